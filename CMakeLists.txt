@@ -1,0 +1,47 @@
+# Lookahead toolkit: tracking control by lookahead simulation (Wardi, Seatzu, Egerstedt, Buckley).
+cmake_minimum_required(VERSION 3.20)
+project(lookahead VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(LOOKAHEAD_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(LOOKAHEAD_BUILD_STUDIES "Build the study executables" ON)
+option(LOOKAHEAD_WARNINGS_AS_ERRORS "Treat warnings as errors on the project's own targets" ON)
+option(LOOKAHEAD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+find_package(Eigen3 3.4 REQUIRED CONFIG)
+find_package(SUNDIALS 6 REQUIRED CONFIG)
+find_package(Boost 1.74 REQUIRED)
+find_package(Threads REQUIRED)
+
+# Warnings are set per target, on the project's own code only.
+function(lookahead_set_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+  # GCC 12 reports false -Wrestrict and -Wmaybe-uninitialized positives inside libstdc++ and
+  # Eigen at -O2/-O3 (GCC bugs 105329, 105562); they are not in the project's code.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(${target} PRIVATE -Wno-restrict -Wno-maybe-uninitialized)
+  endif()
+  if(LOOKAHEAD_WARNINGS_AS_ERRORS)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+endfunction()
+
+if(LOOKAHEAD_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+add_subdirectory(lib)
+if(LOOKAHEAD_BUILD_STUDIES)
+  add_subdirectory(studies)
+endif()
+if(LOOKAHEAD_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

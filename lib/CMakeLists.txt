@@ -1,0 +1,33 @@
+# The lookahead library: plants, integrators, prediction, control, analysis, io.
+add_library(lookahead
+  src/core/errors.cc
+  src/core/validation.cc
+  src/systems/ode_system.cc
+  src/systems/plant.cc
+  src/systems/finite_difference_jacobian.cc
+  src/systems/lti_plant.cc
+  src/systems/inverted_pendulum_plant.cc
+  src/systems/unicycle_point_ahead_plant.cc
+  src/systems/memoryless_plant.cc
+  src/integrators/integrator.cc
+  src/integrators/integrator_statistics.cc
+  src/integrators/integrator_config.cc
+  src/integrators/fixed_step_grid.cc
+  src/integrators/euler_integrator.cc
+  src/integrators/runge_kutta4_integrator.cc
+  src/integrators/cvodes_integrator.cc
+  src/integrators/odeint_runge_kutta4_integrator.cc
+  src/integrators/odeint_dopri5_integrator.cc
+  src/analysis/lti_closed_form.cc
+  src/analysis/position_example.cc
+)
+add_library(lookahead::lookahead ALIAS lookahead)
+target_include_directories(lookahead PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(lookahead
+  PUBLIC Eigen3::Eigen Boost::headers Threads::Threads
+  PRIVATE SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
+          SUNDIALS::sunlinsoldense_shared SUNDIALS::sunnonlinsolnewton_shared
+          SUNDIALS::sunnonlinsolfixedpoint_shared)
+target_compile_definitions(lookahead PUBLIC LOOKAHEAD_VERSION="${PROJECT_VERSION}")
+lookahead_set_warnings(lookahead)

@@ -1,0 +1,37 @@
+#pragma once
+/// @file
+/// Project error types. Caller mistakes are std::invalid_argument (see validation.h); calls in
+/// the wrong order are std::logic_error; numerical failures are the types below.
+
+#include <stdexcept>
+#include <string>
+
+namespace lookahead {
+
+/// A numerical solver failed: which scheme, the solver's flag, the time reached and the step.
+class SolverError : public std::runtime_error {
+ public:
+  /// @param scheme integrator name, e.g. "cvodes-bdf".
+  /// @param flag_name the solver's name for the failure, e.g. "CV_TOO_MUCH_WORK".
+  /// @param flag the solver's numeric return flag (0 when the failure is not a solver flag).
+  /// @param time the time the solver had reached.
+  /// @param step the last step size the solver tried (0 when unknown).
+  /// @param detail one line of context (which call failed).
+  SolverError(std::string scheme, std::string flag_name, int flag, double time, double step,
+              const std::string& detail);
+
+  const std::string& scheme() const { return scheme_; }
+  const std::string& flag_name() const { return flag_name_; }
+  int flag() const { return flag_; }
+  double time() const { return time_; }
+  double step() const { return step_; }
+
+ private:
+  std::string scheme_;
+  std::string flag_name_;
+  int flag_;
+  double time_;
+  double step_;
+};
+
+}  // namespace lookahead

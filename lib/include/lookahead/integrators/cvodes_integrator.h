@@ -1,0 +1,52 @@
+#pragma once
+/// @file
+/// SUNDIALS CVODES: variable-order, variable-step BDF (orders 1-5, Newton iteration with a
+/// dense direct linear solver and the system's Jacobian) or Adams-Moulton (orders 1-12,
+/// fixed-point iteration), with local error control on rtol, atol. Sensitivities by forward
+/// sensitivity analysis (staggered corrector) with respect to the initial state and the held
+/// input, with the sensitivity right-hand side df/dx s + df/du e_j built from the system's
+/// Jacobians. No SUNDIALS header leaks from here: the solver lives in a private workspace that
+/// is created once and re-initialised (CVodeReInit, CVodeSensReInit) on every call.
+
+#include <memory>
+
+#include "lookahead/integrators/integrator.h"
+
+namespace lookahead {
+
+class CvodesIntegrator final : public Integrator {
+ public:
+  enum class Method { kBdf, kAdams };
+
+  struct Options {
+    Method method = Method::kBdf;
+    double rtol = 1e-8;   ///< > 0
+    double atol = 1e-10;  ///< > 0
+    long max_steps = 100000;  ///< CVodeSetMaxNumSteps, >= 1
+    bool sensitivity_error_control = true;  ///< CVodeSetSensErrCon
+  };
+
+  /// @throws std::invalid_argument on rtol, atol <= 0 or max_steps < 1.
+  explicit CvodesIntegrator(const Options& options);
+  ~CvodesIntegrator() override;
+  CvodesIntegrator(CvodesIntegrator&&) noexcept;
+  CvodesIntegrator& operator=(CvodesIntegrator&&) noexcept;
+
+  std::unique_ptr<Integrator> Clone() const override;
+  bool is_fixed_step() const override { return false; }
+  const Options& options() const { return options_; }
+
+ protected:
+  void DoAdvance(const OdeSystem& system, double t0, double t1, const VectorConstRef& u,
+                 VectorRef x) override;
+  void DoAdvanceWithSensitivities(const OdeSystem& system, double t0, double t1,
+                                  const VectorConstRef& u, VectorRef x, MatrixRef dx_dx0,
+                                  MatrixRef dx_du) override;
+
+ private:
+  struct Workspace;  // SUNContext, N_Vectors, CVODES memory, linear solver; defined in the .cc
+  Options options_;
+  std::unique_ptr<Workspace> workspace_;
+};
+
+}  // namespace lookahead

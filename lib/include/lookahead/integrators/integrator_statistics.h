@@ -1,0 +1,20 @@
+#pragma once
+/// @file
+/// Work counters every integrator keeps, accumulated over calls until reset.
+
+#include <cstdint>
+
+namespace lookahead {
+
+struct IntegratorStatistics {
+  std::int64_t calls = 0;                 ///< Advance calls over a non-empty interval.
+  std::int64_t steps = 0;                 ///< accepted steps
+  std::int64_t rhs_evaluations = 0;       ///< evaluations of f (sensitivity RHS counted apart)
+  std::int64_t sensitivity_rhs_evaluations = 0;  ///< evaluations of the variational RHS
+  std::int64_t jacobian_evaluations = 0;  ///< evaluations of df/dx, df/du
+  std::int64_t rejected_steps = 0;        ///< steps rejected by error control
+
+  IntegratorStatistics& operator+=(const IntegratorStatistics& other);
+};
+
+}  // namespace lookahead

@@ -1,0 +1,42 @@
+#pragma once
+/// @file
+/// Boost.Odeint's controlled runge_kutta_dopri5 (Dormand-Prince 5(4), FSAL, adaptive step with
+/// error control on rtol, atol) on an Eigen state. Sensitivities by integrating the augmented
+/// system (x, vec(dx/dx0), vec(dx/du)); with sensitivity_error_control = false only the state
+/// components enter the error norm.
+
+#include "lookahead/integrators/integrator.h"
+
+namespace lookahead {
+
+class OdeintDopri5Integrator final : public Integrator {
+ public:
+  struct Options {
+    double rtol = 1e-8;   ///< > 0
+    double atol = 1e-10;  ///< > 0
+    long max_steps = 100000;  ///< accepted plus rejected steps per call, >= 1
+    bool sensitivity_error_control = true;
+  };
+
+  /// @throws std::invalid_argument on rtol, atol <= 0 or max_steps < 1.
+  explicit OdeintDopri5Integrator(const Options& options);
+  ~OdeintDopri5Integrator() override;
+
+  std::unique_ptr<Integrator> Clone() const override;
+  bool is_fixed_step() const override { return false; }
+  const Options& options() const { return options_; }
+
+ protected:
+  void DoAdvance(const OdeSystem& system, double t0, double t1, const VectorConstRef& u,
+                 VectorRef x) override;
+  void DoAdvanceWithSensitivities(const OdeSystem& system, double t0, double t1,
+                                  const VectorConstRef& u, VectorRef x, MatrixRef dx_dx0,
+                                  MatrixRef dx_du) override;
+
+ private:
+  struct Workspace;  // the odeint stepper and its Eigen buffers; defined in the .cc
+  Options options_;
+  std::unique_ptr<Workspace> workspace_;
+};
+
+}  // namespace lookahead

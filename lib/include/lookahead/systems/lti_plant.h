@@ -1,0 +1,62 @@
+#pragma once
+/// @file
+/// Linear time-invariant plant with a constant offset: x' = A x + B u + d, y = C x (paper Eq. 16;
+/// the offset d carries the ramp term of the position example, Eq. 26).
+
+#include <string>
+
+#include "lookahead/systems/plant.h"
+
+namespace lookahead {
+
+/// x' = A x + B u + d, y = C x. A is n x n, B n x k, C p x n, d size n (zero by default).
+class LtiPlant : public Plant {
+ public:
+  /// @throws std::invalid_argument on inconsistent shapes or non-finite entries.
+  LtiPlant(Matrix A, Matrix B, Matrix C, std::string name = "lti");
+  /// @throws std::invalid_argument on inconsistent shapes or non-finite entries.
+  LtiPlant(Matrix A, Matrix B, Matrix C, Vector d, std::string name);
+
+  std::string name() const override { return name_; }
+  int state_dimension() const override { return static_cast<int>(A_.rows()); }
+  int input_dimension() const override { return static_cast<int>(B_.cols()); }
+  int output_dimension() const override { return static_cast<int>(C_.rows()); }
+
+  void Dynamics(double t, const VectorConstRef& x, const VectorConstRef& u,
+                VectorRef xdot) const override;
+  bool has_analytic_jacobians() const override { return true; }
+  void DynamicsJacobians(double t, const VectorConstRef& x, const VectorConstRef& u,
+                         MatrixRef dfdx, MatrixRef dfdu) const override;
+  void Output(const VectorConstRef& x, VectorRef y) const override;
+  bool has_analytic_output_jacobian() const override { return true; }
+  void OutputJacobian(const VectorConstRef& x, MatrixRef dhdx) const override;
+
+  const Matrix& A() const { return A_; }
+  const Matrix& B() const { return B_; }
+  const Matrix& C() const { return C_; }
+  const Vector& d() const { return d_; }
+
+ private:
+  Matrix A_;
+  Matrix B_;
+  Matrix C_;
+  Vector d_;
+  std::string name_;
+};
+
+/// Position control with drag in the paper's ramp coordinates (Eq. 26):
+/// x1' = x2 - r, x2' = a x2 + u, y = x1 = position - r t. r = ramp_slope (0: untransformed
+/// plant y' = v, v' = a v + u with y = position).
+/// @throws std::invalid_argument when a or ramp_slope is not finite.
+LtiPlant MakePositionWithDrag(double a, double ramp_slope = 0.0);
+
+/// Single integrator p' = u, y = p in R^dimension (the platoon's point-ahead model, Eq. 33).
+/// @throws std::invalid_argument when dimension < 1.
+LtiPlant MakeSingleIntegrator(int dimension);
+
+/// A seeded random stable LTI plant: A = Q (D + N) Q^T with eigenvalues' real parts in
+/// [-3, -0.5], B and C with standard normal entries. Used as the "random 4-state, 2-input" case.
+/// @throws std::invalid_argument when n < 1 or k < 1 or k > n.
+LtiPlant MakeRandomStableLti(int n, int k, unsigned seed);
+
+}  // namespace lookahead

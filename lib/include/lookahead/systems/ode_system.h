@@ -1,0 +1,42 @@
+#pragma once
+/// @file
+/// The system every integrator advances: x' = f(t, x, u) with the input u held constant over
+/// the interval. Plants are autonomous (they ignore t); the closed loop is not (r(t + T)).
+
+#include "lookahead/core/types.h"
+
+namespace lookahead {
+
+/// x' = f(t, x, u), x in R^n, u in R^k (k may be 0).
+///
+/// Implementations write into caller-owned storage and must not allocate in Dynamics or
+/// DynamicsJacobians when they provide analytic Jacobians: the integrators call them in their
+/// innermost loop. Implementations must be safe to call concurrently from several threads
+/// (const, no mutable scratch), so one system can serve several integrators.
+class OdeSystem {
+ public:
+  virtual ~OdeSystem() = default;
+
+  /// n, the state dimension (>= 1).
+  virtual int state_dimension() const = 0;
+  /// k, the dimension of the held input (>= 0).
+  virtual int input_dimension() const = 0;
+
+  /// Writes f(t, x, u) into xdot (size n).
+  virtual void Dynamics(double t, const VectorConstRef& x, const VectorConstRef& u,
+                        VectorRef xdot) const = 0;
+
+  /// True when DynamicsJacobians is exact (overridden), false for the finite-difference default.
+  virtual bool has_analytic_jacobians() const { return false; }
+
+  /// Writes df/dx (n x n) and df/du (n x k) at (t, x, u).
+  ///
+  /// The default is central finite differences on Dynamics, coordinate j perturbed by
+  /// h_j = cbrt(eps) * max(1, |z_j|): truncation error O(h^2) balances rounding O(eps / h),
+  /// leaving an error of about eps^(2/3) ~ 4e-11 relative. The default allocates scratch; give
+  /// analytic Jacobians on hot paths.
+  virtual void DynamicsJacobians(double t, const VectorConstRef& x, const VectorConstRef& u,
+                                 MatrixRef dfdx, MatrixRef dfdu) const;
+};
+
+}  // namespace lookahead

@@ -1,0 +1,2 @@
+// PLACEHOLDER: not yet written.
+#include "lookahead/analysis/lti_closed_form.h"

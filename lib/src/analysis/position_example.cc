@@ -1,0 +1,2 @@
+// PLACEHOLDER: not yet written.
+#include "lookahead/analysis/position_example.h"

@@ -1,0 +1,29 @@
+#include "lookahead/core/errors.h"
+
+#include <sstream>
+#include <utility>
+
+#include "lookahead/core/validation.h"
+
+namespace lookahead {
+namespace {
+std::string Describe(const std::string& scheme, const std::string& flag_name, int flag,
+                     double time, double step, const std::string& detail) {
+  std::ostringstream out;
+  out << scheme << " failed: " << flag_name << " (flag " << flag << ") at t = "
+      << FormatNumber(time) << ", step = " << FormatNumber(step);
+  if (!detail.empty()) out << "; " << detail;
+  return out.str();
+}
+}  // namespace
+
+SolverError::SolverError(std::string scheme, std::string flag_name, int flag, double time,
+                         double step, const std::string& detail)
+    : std::runtime_error(Describe(scheme, flag_name, flag, time, step, detail)),
+      scheme_(std::move(scheme)),
+      flag_name_(std::move(flag_name)),
+      flag_(flag),
+      time_(time),
+      step_(step) {}
+
+}  // namespace lookahead

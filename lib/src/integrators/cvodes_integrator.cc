@@ -1,0 +1,2 @@
+// PLACEHOLDER: not yet written.
+#include "lookahead/integrators/cvodes_integrator.h"

@@ -1,0 +1,47 @@
+#include "lookahead/integrators/integrator.h"
+
+#include "lookahead/core/validation.h"
+
+namespace lookahead {
+
+void Integrator::Validate(const OdeSystem& system, double t0, double t1, const VectorConstRef& u,
+                          const VectorRef& x) const {
+  const std::string context = "Integrator " + name_ + " Advance";
+  RequireFinite(context, "t0", t0);
+  RequireFinite(context, "t1", t1);
+  if (t1 < t0) {
+    ThrowInvalidArgument(context, "t1", FormatNumber(t1), ">= t0 = " + FormatNumber(t0));
+  }
+  RequireDimension(context, "x", x.size(), system.state_dimension());
+  RequireDimension(context, "u", u.size(), system.input_dimension());
+  RequireFinite(context, "x", x);
+  RequireFinite(context, "u", u);
+}
+
+void Integrator::Advance(const OdeSystem& system, double t0, double t1, const VectorConstRef& u,
+                         VectorRef x) {
+  Validate(system, t0, t1, u, x);
+  if (t1 == t0) return;
+  ++statistics_.calls;
+  DoAdvance(system, t0, t1, u, x);
+}
+
+void Integrator::AdvanceWithSensitivities(const OdeSystem& system, double t0, double t1,
+                                          const VectorConstRef& u, VectorRef x,
+                                          MatrixRef dx_dx0, MatrixRef dx_du) {
+  Validate(system, t0, t1, u, x);
+  const std::string context = "Integrator " + name() + " AdvanceWithSensitivities";
+  const Eigen::Index n = system.state_dimension();
+  const Eigen::Index k = system.input_dimension();
+  RequireShape(context, "dx_dx0", dx_dx0, n, n);
+  RequireShape(context, "dx_du", dx_du, n, k);
+  if (t1 == t0) {
+    dx_dx0.setIdentity();
+    dx_du.setZero();
+    return;
+  }
+  ++statistics_.calls;
+  DoAdvanceWithSensitivities(system, t0, t1, u, x, dx_dx0, dx_du);
+}
+
+}  // namespace lookahead

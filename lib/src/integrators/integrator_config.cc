@@ -1,0 +1,79 @@
+#include "lookahead/integrators/integrator_config.h"
+
+#include <algorithm>
+
+#include "lookahead/core/validation.h"
+#include "lookahead/integrators/cvodes_integrator.h"
+#include "lookahead/integrators/euler_integrator.h"
+#include "lookahead/integrators/odeint_dopri5_integrator.h"
+#include "lookahead/integrators/odeint_runge_kutta4_integrator.h"
+#include "lookahead/integrators/runge_kutta4_integrator.h"
+
+namespace lookahead {
+namespace {
+
+constexpr const char* kContext = "IntegratorConfig";
+
+std::string JoinNames() {
+  std::string joined;
+  for (const std::string& name : IntegratorNames()) {
+    if (!joined.empty()) joined += ", ";
+    joined += name;
+  }
+  return joined;
+}
+
+FixedStepSettings FixedStepFrom(const IntegratorConfig& config) {
+  return FixedStepSettings{config.step_size, config.step_count};
+}
+
+}  // namespace
+
+const std::vector<std::string>& IntegratorNames() {
+  static const std::vector<std::string> kNames = {"euler",        "rk4",        "cvodes-bdf",
+                                                  "cvodes-adams", "odeint-rk4", "odeint-dopri5"};
+  return kNames;
+}
+
+bool IsFixedStepIntegratorName(const std::string& name) {
+  return name == "euler" || name == "rk4" || name == "odeint-rk4";
+}
+
+void ValidateIntegratorConfig(const IntegratorConfig& config) {
+  const auto& names = IntegratorNames();
+  if (std::find(names.begin(), names.end(), config.name) == names.end()) {
+    ThrowInvalidArgument(kContext, "name", "\"" + config.name + "\"", "one of " + JoinNames());
+  }
+  if (IsFixedStepIntegratorName(config.name)) {
+    ValidateFixedStepSettings(FixedStepFrom(config));
+  } else {
+    RequirePositive(kContext, "rtol", config.rtol);
+    RequirePositive(kContext, "atol", config.atol);
+    if (config.max_steps < 1) {
+      ThrowInvalidArgument(kContext, "max_steps", std::to_string(config.max_steps), ">= 1");
+    }
+  }
+}
+
+std::unique_ptr<Integrator> MakeIntegrator(const IntegratorConfig& config) {
+  ValidateIntegratorConfig(config);
+  if (config.name == "euler") return std::make_unique<EulerIntegrator>(FixedStepFrom(config));
+  if (config.name == "rk4") return std::make_unique<RungeKutta4Integrator>(FixedStepFrom(config));
+  if (config.name == "odeint-rk4") {
+    return std::make_unique<OdeintRungeKutta4Integrator>(FixedStepFrom(config));
+  }
+  if (config.name == "odeint-dopri5") {
+    return std::make_unique<OdeintDopri5Integrator>(OdeintDopri5Integrator::Options{
+        config.rtol, config.atol, config.max_steps, config.sensitivity_error_control});
+  }
+  CvodesIntegrator::Options options;
+  options.method = config.name == "cvodes-bdf" ? CvodesIntegrator::Method::kBdf
+                                               : CvodesIntegrator::Method::kAdams;
+  options.rtol = config.rtol;
+  options.atol = config.atol;
+  options.max_steps = config.max_steps;
+  options.sensitivity_error_control = config.sensitivity_error_control;
+  return std::make_unique<CvodesIntegrator>(options);
+}
+
+}  // namespace lookahead

@@ -1,0 +1,2 @@
+// PLACEHOLDER: not yet written.
+#include "lookahead/integrators/runge_kutta4_integrator.h"

@@ -1,0 +1,2 @@
+// PLACEHOLDER: not yet written.
+#include "lookahead/systems/memoryless_plant.h"

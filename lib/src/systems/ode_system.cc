@@ -1,0 +1,18 @@
+#include "lookahead/systems/ode_system.h"
+
+#include "lookahead/systems/finite_difference_jacobian.h"
+
+namespace lookahead {
+
+void OdeSystem::DynamicsJacobians(double t, const VectorConstRef& x, const VectorConstRef& u,
+                                  MatrixRef dfdx, MatrixRef dfdu) const {
+  const Eigen::Index n = state_dimension();
+  CentralDifferenceJacobian(
+      [&](const VectorConstRef& xp, VectorRef out) { Dynamics(t, xp, u, out); }, x, n, dfdx);
+  if (input_dimension() > 0) {
+    CentralDifferenceJacobian(
+        [&](const VectorConstRef& up, VectorRef out) { Dynamics(t, x, up, out); }, u, n, dfdu);
+  }
+}
+
+}  // namespace lookahead

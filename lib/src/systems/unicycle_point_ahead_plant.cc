@@ -1,0 +1,2 @@
+// PLACEHOLDER: not yet written.
+#include "lookahead/systems/unicycle_point_ahead_plant.h"

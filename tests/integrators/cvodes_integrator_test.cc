@@ -1,0 +1,2 @@
+// PLACEHOLDER: not yet written.
+#include <gtest/gtest.h>
