@@ -4,6 +4,7 @@ include(GoogleTest)
 
 add_library(lookahead_test_utilities
   test_utilities/analytic_systems.cc
+  test_utilities/discrete_lti_flow.cc
 )
 target_include_directories(lookahead_test_utilities PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lookahead_test_utilities PUBLIC lookahead::lookahead GTest::gtest)
@@ -26,6 +27,8 @@ lookahead_add_test(systems/inverted_pendulum_plant_test LABELS unit)
 lookahead_add_test(systems/unicycle_point_ahead_plant_test LABELS unit)
 lookahead_add_test(systems/memoryless_plant_test LABELS unit)
 lookahead_add_test(integrators/fixed_step_grid_test LABELS unit)
+lookahead_add_test(integrators/euler_integrator_test LABELS unit sensitivity)
+lookahead_add_test(integrators/runge_kutta4_integrator_test LABELS unit sensitivity)
 lookahead_add_test(integrators/integrator_config_test LABELS unit)
 lookahead_add_test(integrators/integrator_contract_test LABELS unit)
 lookahead_add_test(integrators/integrator_lti_accuracy_test LABELS unit sensitivity)
