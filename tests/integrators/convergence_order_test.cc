@@ -1,2 +1,123 @@
-// PLACEHOLDER: not yet written.
+// Observed convergence order by step halving (fixed-step schemes) and global error against the
+// tolerance (adaptive schemes), for the state and the sensitivities, on the nonlinear pendulum.
+#include <cmath>
+#include <string>
+
 #include <gtest/gtest.h>
+
+#include "lookahead/integrators/integrator_config.h"
+#include "lookahead/systems/inverted_pendulum_plant.h"
+#include "test_utilities/analytic_systems.h"
+
+namespace lookahead {
+namespace {
+
+struct Solution {
+  Vector x;
+  Matrix dx_dx0;
+  Matrix dx_du;
+};
+
+constexpr double kHorizon = 1.0;
+
+Solution Solve(const IntegratorConfig& config) {
+  const InvertedPendulumPlant pendulum;
+  auto integrator = MakeIntegrator(config);
+  Solution s{Vector(2), Matrix(2, 2), Matrix(2, 1)};
+  s.x << 0.5, 0.0;
+  integrator->AdvanceWithSensitivities(pendulum, 0.0, kHorizon, Vector::Constant(1, 0.2), s.x,
+                                       s.dx_dx0, s.dx_du);
+  return s;
+}
+
+/// Reference: RK4 with 4000 steps (error ~ h^4 = 4e-15, below every error measured here).
+const Solution& Reference() {
+  static const Solution reference = [] {
+    IntegratorConfig config;
+    config.name = "rk4";
+    config.step_count = 4000;
+    return Solve(config);
+  }();
+  return reference;
+}
+
+struct Errors {
+  double state;
+  double dx_dx0;
+  double dx_du;
+};
+
+Errors ErrorsOf(const Solution& s) {
+  const Solution& r = Reference();
+  return {test::RelativeError(s.x, r.x), test::RelativeError(s.dx_dx0, r.dx_dx0),
+          test::RelativeError(s.dx_du, r.dx_du)};
+}
+
+struct OrderCase {
+  std::string name;
+  int nominal_order;
+  int first_step_count;  // start of the asymptotic range, above round-off at the finest
+};
+
+class FixedStepOrderTest : public ::testing::TestWithParam<OrderCase> {};
+
+TEST_P(FixedStepOrderTest, ObservedOrderByStepHalvingIsNominal) {
+  const OrderCase& c = GetParam();
+  IntegratorConfig config;
+  config.name = c.name;
+  std::vector<Errors> errors;
+  for (int steps = c.first_step_count; steps <= 8 * c.first_step_count; steps *= 2) {
+    config.step_count = steps;
+    errors.push_back(ErrorsOf(Solve(config)));
+  }
+  for (std::size_t i = 0; i + 1 < errors.size(); ++i) {
+    // order = log2(e(h) / e(h/2)); within 0.1 of nominal, as the issue asks.
+    EXPECT_NEAR(std::log2(errors[i].state / errors[i + 1].state), c.nominal_order, 0.1)
+        << c.name << " state, pair " << i;
+    EXPECT_NEAR(std::log2(errors[i].dx_dx0 / errors[i + 1].dx_dx0), c.nominal_order, 0.1)
+        << c.name << " dx/dx0, pair " << i;
+    EXPECT_NEAR(std::log2(errors[i].dx_du / errors[i + 1].dx_du), c.nominal_order, 0.1)
+        << c.name << " dx/du, pair " << i;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(FixedStep, FixedStepOrderTest,
+                         ::testing::Values(OrderCase{"euler", 1, 80}, OrderCase{"rk4", 4, 8},
+                                           OrderCase{"odeint-rk4", 4, 8}),
+                         [](const auto& info) {
+                           std::string name = info.param.name;
+                           for (char& ch : name) {
+                             if (ch == '-') ch = '_';
+                           }
+                           return name;
+                         });
+
+class AdaptiveAccuracyTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(AdaptiveAccuracyTest, GlobalErrorIsASmallMultipleOfTheTolerance) {
+  // Local error control at rtol bounds each step's error; over this non-stiff unit interval
+  // the global error stays within 100 x rtol (a usual factor for step-size controllers).
+  for (double rtol : {1e-6, 1e-8, 1e-10}) {
+    IntegratorConfig config;
+    config.name = GetParam();
+    config.rtol = rtol;
+    config.atol = rtol;
+    const Errors e = ErrorsOf(Solve(config));
+    EXPECT_LT(e.state, 100 * rtol) << GetParam() << " rtol " << rtol;
+    EXPECT_LT(e.dx_dx0, 100 * rtol) << GetParam() << " rtol " << rtol;
+    EXPECT_LT(e.dx_du, 100 * rtol) << GetParam() << " rtol " << rtol;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Adaptive, AdaptiveAccuracyTest,
+                         ::testing::Values("cvodes-bdf", "cvodes-adams", "odeint-dopri5"),
+                         [](const auto& info) {
+                           std::string name = info.param;
+                           for (char& ch : name) {
+                             if (ch == '-') ch = '_';
+                           }
+                           return name;
+                         });
+
+}  // namespace
+}  // namespace lookahead

@@ -1,2 +1,64 @@
-// PLACEHOLDER: not yet written.
+#include "lookahead/integrators/integrator_config.h"
+
+#include <stdexcept>
+#include <string>
+
 #include <gtest/gtest.h>
+
+namespace lookahead {
+namespace {
+
+std::string MessageOf(const IntegratorConfig& config) {
+  try {
+    MakeIntegrator(config);
+  } catch (const std::invalid_argument& error) {
+    return error.what();
+  }
+  return "<no exception>";
+}
+
+TEST(IntegratorConfigTest, EveryNameMakesThatIntegrator) {
+  for (const std::string& name : IntegratorNames()) {
+    IntegratorConfig config;
+    config.name = name;
+    const auto integrator = MakeIntegrator(config);
+    EXPECT_EQ(integrator->name(), name);
+    EXPECT_EQ(integrator->is_fixed_step(), IsFixedStepIntegratorName(name));
+    EXPECT_EQ(integrator->Clone()->name(), name);
+  }
+  EXPECT_EQ(IntegratorNames().size(), 6u);
+}
+
+TEST(IntegratorConfigTest, UnknownNameListsTheValidOnes) {
+  IntegratorConfig config;
+  config.name = "rk45";
+  const std::string message = MessageOf(config);
+  EXPECT_NE(message.find("name = \"rk45\""), std::string::npos) << message;
+  for (const std::string& name : IntegratorNames()) {
+    EXPECT_NE(message.find(name), std::string::npos) << message;
+  }
+}
+
+TEST(IntegratorConfigTest, BadSettingsNameTheField) {
+  IntegratorConfig fixed;
+  fixed.name = "euler";
+  fixed.step_size = 0.0;
+  EXPECT_NE(MessageOf(fixed).find("step_size = 0"), std::string::npos);
+  fixed.step_size.reset();
+  fixed.step_count = 0;
+  EXPECT_NE(MessageOf(fixed).find("step_count = 0"), std::string::npos);
+
+  IntegratorConfig adaptive;
+  adaptive.name = "cvodes-bdf";
+  adaptive.rtol = 0.0;
+  EXPECT_NE(MessageOf(adaptive).find("rtol = 0"), std::string::npos);
+  adaptive.rtol = 1e-6;
+  adaptive.atol = -1.0;
+  EXPECT_NE(MessageOf(adaptive).find("atol = -1"), std::string::npos);
+  adaptive.atol = 1e-8;
+  adaptive.max_steps = 0;
+  EXPECT_NE(MessageOf(adaptive).find("max_steps = 0"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace lookahead

@@ -1,2 +1,84 @@
-// PLACEHOLDER: not yet written.
+// g(u) = C x(T) and dg/du = C dx/du of every integrator against the LTI closed form
+// (block matrix exponential, paper Eqs. 17-18), on the position example and a random plant.
+#include <string>
+
 #include <gtest/gtest.h>
+
+#include "lookahead/analysis/lti_closed_form.h"
+#include "lookahead/integrators/integrator_config.h"
+#include "lookahead/systems/lti_plant.h"
+#include "test_utilities/analytic_systems.h"
+
+namespace lookahead {
+namespace {
+
+struct AccuracyCase {
+  std::string name;
+  int step_count;    // fixed-step schemes
+  double tolerance;  // relative, on g and dg/du
+};
+
+void ExpectPredictionMatchesClosedForm(const AccuracyCase& c, const LtiPlant& plant,
+                                       const Vector& x0, const Vector& u, double T) {
+  IntegratorConfig config;
+  config.name = c.name;
+  config.step_count = c.step_count;
+  config.rtol = 1e-10;
+  config.atol = 1e-12;
+  auto integrator = MakeIntegrator(config);
+  const Eigen::Index n = plant.state_dimension();
+  const Eigen::Index k = plant.input_dimension();
+  Vector x = x0;
+  Matrix dx_dx0(n, n), dx_du(n, k);
+  integrator->AdvanceWithSensitivities(plant, 0.0, T, u, x, dx_dx0, dx_du);
+  const LtiPrediction exact = PredictLti(plant, x0, u, T);
+  const Vector g = plant.C() * x;
+  const Matrix dg_du = plant.C() * dx_du;
+  EXPECT_LT(test::RelativeError(g, exact.g), c.tolerance) << c.name << " " << plant.name()
+                                                          << " T = " << T;
+  EXPECT_LT(test::RelativeError(dg_du, exact.dg_du), c.tolerance)
+      << c.name << " " << plant.name() << " T = " << T;
+  EXPECT_LT(test::RelativeError(plant.C() * dx_dx0, exact.dg_dx), c.tolerance)
+      << c.name << " " << plant.name() << " T = " << T;
+}
+
+class IntegratorLtiAccuracyTest : public ::testing::TestWithParam<AccuracyCase> {};
+
+TEST_P(IntegratorLtiAccuracyTest, PositionExample) {
+  Vector x0(2);
+  x0 << 0.3, -0.7;
+  for (double a : {-1.0, 0.5}) {
+    for (double T : {0.5, 1.0, 3.0}) {
+      ExpectPredictionMatchesClosedForm(GetParam(), MakePositionWithDrag(a, 2.0), x0,
+                                        Vector::Constant(1, 1.5), T);
+    }
+  }
+}
+
+TEST_P(IntegratorLtiAccuracyTest, RandomStableFourStateTwoInputPlant) {
+  const LtiPlant plant = MakeRandomStableLti(4, 2, 2024u);
+  const Vector x0 = Vector::LinSpaced(4, -1.0, 1.0);
+  Vector u(2);
+  u << 0.4, -0.9;
+  for (double T : {0.5, 1.0, 3.0}) ExpectPredictionMatchesClosedForm(GetParam(), plant, x0, u, T);
+}
+
+// Tolerances: fixed-step global error C h^p with C = O(1) for these plants and T <= 3 (the
+// largest |eigenvalue| is 3): euler h = 3e-4 -> 1e-3; rk4 h = 3e-3 -> h^4 ~ 1e-10, so 1e-8.
+// Adaptive at rtol 1e-10: 1e-8, the acceptance bound for CVODES dg/du.
+INSTANTIATE_TEST_SUITE_P(
+    AllIntegrators, IntegratorLtiAccuracyTest,
+    ::testing::Values(AccuracyCase{"euler", 10000, 1e-3}, AccuracyCase{"rk4", 1000, 1e-8},
+                      AccuracyCase{"odeint-rk4", 1000, 1e-8},
+                      AccuracyCase{"cvodes-bdf", 0, 1e-8}, AccuracyCase{"cvodes-adams", 0, 1e-8},
+                      AccuracyCase{"odeint-dopri5", 0, 1e-8}),
+    [](const auto& info) {
+      std::string name = info.param.name;
+      for (char& ch : name) {
+        if (ch == '-') ch = '_';
+      }
+      return name;
+    });
+
+}  // namespace
+}  // namespace lookahead

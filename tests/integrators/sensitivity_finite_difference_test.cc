@@ -1,2 +1,83 @@
-// PLACEHOLDER: not yet written.
+// The sensitivities of every integrator agree with central finite differences of its own map.
+#include <string>
+
 #include <gtest/gtest.h>
+
+#include "lookahead/integrators/integrator_config.h"
+#include "lookahead/systems/inverted_pendulum_plant.h"
+#include "lookahead/systems/unicycle_point_ahead_plant.h"
+#include "test_utilities/analytic_systems.h"
+
+namespace lookahead {
+namespace {
+
+void ExpectSensitivitiesMatchFiniteDifferences(const std::string& name, const OdeSystem& system,
+                                               const Vector& x0, const Vector& u, double T) {
+  IntegratorConfig config;
+  config.name = name;
+  config.step_count = 40;
+  config.rtol = 1e-12;
+  config.atol = 1e-12;
+  auto integrator = MakeIntegrator(config);
+  const Eigen::Index n = x0.size();
+  const Eigen::Index k = u.size();
+  Vector x = x0;
+  Matrix dx_dx0(n, n), dx_du(n, k);
+  integrator->AdvanceWithSensitivities(system, 0.0, T, u, x, dx_dx0, dx_du);
+  auto flow = [&](Vector start, const Vector& input) {
+    integrator->Advance(system, 0.0, T, input, start);
+    return start;
+  };
+  // Fixed step: the map is smooth, h = 1e-5 gives ~1e-10 differencing error. Adaptive: the map
+  // is smooth only up to the tolerance (step choices change with the perturbation), so the
+  // step must be large enough that rtol / h stays small: h = 1e-3 leaves 1e-9 from the noise
+  // and ~h^2 = 1e-6 from truncation.
+  const bool fixed = integrator->is_fixed_step();
+  const double h = fixed ? 1e-5 : 1e-3;
+  const double tolerance = fixed ? 1e-8 : 1e-5;
+  for (Eigen::Index j = 0; j < n; ++j) {
+    Vector plus = x0, minus = x0;
+    plus[j] += h;
+    minus[j] -= h;
+    EXPECT_LT(test::RelativeError(dx_dx0.col(j), (flow(plus, u) - flow(minus, u)) / (2 * h)),
+              tolerance)
+        << name << " dx/dx0 column " << j;
+  }
+  for (Eigen::Index j = 0; j < k; ++j) {
+    Vector plus = u, minus = u;
+    plus[j] += h;
+    minus[j] -= h;
+    EXPECT_LT(test::RelativeError(dx_du.col(j), (flow(x0, plus) - flow(x0, minus)) / (2 * h)),
+              tolerance)
+        << name << " dx/du column " << j;
+  }
+}
+
+class SensitivityFiniteDifferenceTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(SensitivityFiniteDifferenceTest, Pendulum) {
+  Vector x0(2);
+  x0 << 0.7, -0.2;
+  ExpectSensitivitiesMatchFiniteDifferences(GetParam(), InvertedPendulumPlant(), x0,
+                                            Vector::Constant(1, 0.3), 1.2);
+}
+
+TEST_P(SensitivityFiniteDifferenceTest, UnicycleWithTwoInputs) {
+  Vector x0(3);
+  x0 << 0.1, -0.2, 0.8;
+  Vector u(2);
+  u << 0.05, 0.02;
+  ExpectSensitivitiesMatchFiniteDifferences(GetParam(), UnicyclePointAheadPlant(0.03), x0, u, 0.6);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllIntegrators, SensitivityFiniteDifferenceTest,
+                         ::testing::ValuesIn(IntegratorNames()), [](const auto& info) {
+                           std::string name = info.param;
+                           for (char& ch : name) {
+                             if (ch == '-') ch = '_';
+                           }
+                           return name;
+                         });
+
+}  // namespace
+}  // namespace lookahead
