@@ -1,5 +1,6 @@
 #include "lookahead/systems/finite_difference_jacobian.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 

@@ -43,8 +43,10 @@ class FunctionMemorylessPlant : public MemorylessPlant {
 };
 
 /// Scalar cubic y = u^3 + c u (c > 0 keeps dg/du = 3u^2 + c > 0).
+/// @throws std::invalid_argument unless c is finite and > 0.
 FunctionMemorylessPlant MakeCubicMemorylessPlant(double c = 1.0);
 /// Scalar y = tanh(u) + c u (c > 0 keeps the derivative positive).
+/// @throws std::invalid_argument unless c is finite and > 0.
 FunctionMemorylessPlant MakeTanhMemorylessPlant(double c = 0.5);
 /// Two-dimensional y = M u + 0.1 * (sin u1, sin u2) with M = [[2, 1], [0.5, 1.5]] (invertible
 /// Jacobian everywhere since M is diagonally dominant by more than 0.1).
