@@ -163,9 +163,9 @@ void ExpectJacobiansMatchFiniteDifferences(const UnicyclePointAheadPlant& plant,
                             x, 2, fd_dhdx);
 
   // f is linear in u (away from the kink) and trigonometric in theta: its third theta-derivative
-  // is at most 8 |u| / min(1, l) <= 23 max|J| (max|J| >= 1 / l from domega/du). With
-  // h = cbrt(eps) max(1, |theta|) <= 3.8e-5 the truncation h^2 / 6 * 23 max|J| is below
-  // 6e-9 max|J|, the rounding eps |f| / h below 1e-10 max|J|; 3e-8 gives a 5x margin.
+  // is at most 4 |u| max(1, 1 / l) <= 32 max|J| (|u| <= 2.9, max|J| >= 1 / (sqrt(2) l) from
+  // domega/du). With h = cbrt(eps) max(1, |theta|) <= 3.8e-5 the truncation h^2 / 6 * 32 max|J|
+  // is below 8e-9 max|J|, the rounding eps |f| / h below 2e-10 max|J|; 3e-8 gives ~4x margin.
   const double scale = std::max({1.0, dfdx.cwiseAbs().maxCoeff(), dfdu.cwiseAbs().maxCoeff()});
   const double tolerance = 3e-8 * scale;
   EXPECT_LT((dfdx - fd_dfdx).cwiseAbs().maxCoeff(), tolerance) << "x = " << x.transpose()
@@ -173,8 +173,8 @@ void ExpectJacobiansMatchFiniteDifferences(const UnicyclePointAheadPlant& plant,
   EXPECT_LT((dfdu - fd_dfdu).cwiseAbs().maxCoeff(), tolerance) << "x = " << x.transpose()
                                                                 << ", u = " << u.transpose();
   // h is trigonometric with amplitude l: the same bound with scale max(1, l).
-  EXPECT_LT((dhdx - fd_dhdx).cwiseAbs().maxCoeff(), 3e-8 * std::max(1.0, plant.lookahead_distance()))
-      << "x = " << x.transpose();
+  const double output_tolerance = 3e-8 * std::max(1.0, plant.lookahead_distance());
+  EXPECT_LT((dhdx - fd_dhdx).cwiseAbs().maxCoeff(), output_tolerance) << "x = " << x.transpose();
 }
 
 TEST(UnicyclePointAheadPlantTest, JacobiansAgreeWithFiniteDifferences) {
