@@ -55,6 +55,10 @@ class Integrator {
 
  protected:
   explicit Integrator(std::string name) : name_(std::move(name)) {}
+  /// Move-only schemes (e.g. CvodesIntegrator) move the name and the counters along; protected
+  /// so that an Integrator is never moved out of a derived object (slicing).
+  Integrator(Integrator&&) noexcept = default;
+  Integrator& operator=(Integrator&&) noexcept = default;
 
   /// Hooks called with validated arguments and t1 > t0.
   virtual void DoAdvance(const OdeSystem& system, double t0, double t1, const VectorConstRef& u,
