@@ -16,6 +16,7 @@ add_library(lookahead
   src/integrators/euler_integrator.cc
   src/integrators/runge_kutta4_integrator.cc
   src/integrators/cvodes_integrator.cc
+  src/integrators/sundials_compat.h
   src/integrators/odeint_runge_kutta4_integrator.cc
   src/integrators/odeint_dopri5_integrator.cc
   src/analysis/lti_closed_form.cc

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdint>
 #include <memory>
+#include <ostream>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -15,6 +16,12 @@
 #include "test_utilities/analytic_systems.h"
 
 namespace lookahead {
+
+// Readable parameter values in gtest messages (found by argument-dependent lookup).
+void PrintTo(CvodesIntegrator::Method method, std::ostream* out) {
+  *out << (method == CvodesIntegrator::Method::kBdf ? "kBdf" : "kAdams");
+}
+
 namespace {
 
 using Method = CvodesIntegrator::Method;

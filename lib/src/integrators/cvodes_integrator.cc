@@ -416,6 +416,8 @@ void CvodesIntegrator::Workspace::Solve(double t0, double t1, IntegratorStatisti
 
   if (callback_data.error) std::rethrow_exception(std::exchange(callback_data.error, nullptr));
   if (flag < 0) {
+    // Best effort: these only read the memory CVode just used; their own failure would leave
+    // the defaults, and must not replace the error being reported.
     Real current_time = reached;
     Real last_step = 0.0;
     CVodeGetCurrentTime(memory, &current_time);
