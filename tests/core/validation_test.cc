@@ -26,6 +26,7 @@ TEST(FormatNumberTest, ShortestRoundTrip) {
   EXPECT_EQ(FormatNumber(-1.0), "-1");
   EXPECT_EQ(FormatNumber(0.1), "0.1");
   EXPECT_EQ(FormatNumber(1e-10), "1e-10");
+  EXPECT_EQ(FormatNumber(100.0), "100");
   const double third = 1.0 / 3.0;
   EXPECT_EQ(std::stod(FormatNumber(third)), third);
   EXPECT_EQ(FormatNumber(std::numeric_limits<double>::infinity()), "inf");

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "lookahead/core/errors.h"
 #include "lookahead/integrators/integrator_config.h"
 #include "lookahead/systems/inverted_pendulum_plant.h"
 #include "test_utilities/analytic_systems.h"
@@ -150,6 +151,32 @@ TEST_P(IntegratorContractTest, StatisticsAreCountedAndReset) {
   integrator_->ResetStatistics();
   EXPECT_EQ(integrator_->statistics().steps, 0);
   EXPECT_EQ(integrator_->statistics().calls, 0);
+}
+
+/// x' = NaN: a right-hand side gone bad.
+class NotANumberSystem : public OdeSystem {
+ public:
+  int state_dimension() const override { return 1; }
+  int input_dimension() const override { return 0; }
+  void Dynamics(double, const VectorConstRef&, const VectorConstRef&,
+                VectorRef xdot) const override {
+    xdot[0] = std::nan("");
+  }
+  bool has_analytic_jacobians() const override { return true; }
+  void DynamicsJacobians(double, const VectorConstRef&, const VectorConstRef&, MatrixRef dfdx,
+                         MatrixRef) const override {
+    dfdx(0, 0) = 0.0;
+  }
+};
+
+TEST_P(IntegratorContractTest, NonFiniteStateIsASolverErrorNotASilentNan) {
+  const NotANumberSystem system;
+  Vector x = Vector::Zero(1);
+  EXPECT_THROW(integrator_->Advance(system, 0.0, 1.0, Vector(0), x), SolverError);
+  Matrix dx_dx0(1, 1), dx_du(1, 0);
+  x.setZero();
+  EXPECT_THROW(integrator_->AdvanceWithSensitivities(system, 0.0, 1.0, Vector(0), x, dx_dx0, dx_du),
+               SolverError);
 }
 
 INSTANTIATE_TEST_SUITE_P(AllIntegrators, IntegratorContractTest,

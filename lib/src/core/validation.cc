@@ -1,24 +1,17 @@
 #include "lookahead/core/validation.h"
 
+#include <array>
+#include <charconv>
 #include <cmath>
-#include <iomanip>
-#include <limits>
-#include <sstream>
 #include <stdexcept>
 
 namespace lookahead {
 
 std::string FormatNumber(double value) {
-  std::ostringstream out;
-  out << std::setprecision(std::numeric_limits<double>::max_digits10) << value;
-  std::string shortest = out.str();
-  // Prefer the shortest representation that round-trips (0.1 rather than 0.10000000000000001).
-  for (int digits = 1; digits < std::numeric_limits<double>::max_digits10; ++digits) {
-    std::ostringstream candidate;
-    candidate << std::setprecision(digits) << value;
-    if (std::stod(candidate.str()) == value || std::isnan(value)) return candidate.str();
-  }
-  return shortest;
+  // Shortest representation that round-trips: 100 -> "100", 0.1 -> "0.1", 1e-10 -> "1e-10".
+  std::array<char, 64> buffer{};
+  const auto result = std::to_chars(buffer.data(), buffer.data() + buffer.size(), value);
+  return std::string(buffer.data(), result.ptr);
 }
 
 void ThrowInvalidArgument(std::string_view context, std::string_view name, std::string_view value,

@@ -1,8 +1,21 @@
 #include "lookahead/integrators/integrator.h"
 
+#include "lookahead/core/errors.h"
 #include "lookahead/core/validation.h"
 
 namespace lookahead {
+namespace {
+
+// Every scheme reports a state that left the floating-point range the same way (cheap: one
+// pass over n numbers per call, outside the hot loop).
+void RequireFiniteResult(const std::string& scheme, double t1, const VectorConstRef& x) {
+  if (!x.allFinite()) {
+    throw SolverError(scheme, "NON_FINITE_STATE", 0, t1, 0.0,
+                      "the state is not finite at the end of the interval");
+  }
+}
+
+}  // namespace
 
 void Integrator::Validate(const OdeSystem& system, double t0, double t1, const VectorConstRef& u,
                           const VectorRef& x) const {
@@ -24,6 +37,7 @@ void Integrator::Advance(const OdeSystem& system, double t0, double t1, const Ve
   if (t1 == t0) return;
   ++statistics_.calls;
   DoAdvance(system, t0, t1, u, x);
+  RequireFiniteResult(name_, t1, x);
 }
 
 void Integrator::AdvanceWithSensitivities(const OdeSystem& system, double t0, double t1,
@@ -42,6 +56,7 @@ void Integrator::AdvanceWithSensitivities(const OdeSystem& system, double t0, do
   }
   ++statistics_.calls;
   DoAdvanceWithSensitivities(system, t0, t1, u, x, dx_dx0, dx_du);
+  RequireFiniteResult(name(), t1, x);
 }
 
 }  // namespace lookahead

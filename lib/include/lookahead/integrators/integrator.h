@@ -31,7 +31,8 @@ class Integrator {
   /// Lands on t1 exactly; t1 == t0 leaves x unchanged.
   /// @throws std::invalid_argument on sizes that do not match the system, non-finite t0, t1,
   ///   x or u, or t1 < t0.
-  /// @throws SolverError when an adaptive scheme fails.
+  /// @throws SolverError when an adaptive scheme fails, and from every scheme with flag name
+  ///   NON_FINITE_STATE when the state at t1 is not finite.
   void Advance(const OdeSystem& system, double t0, double t1, const VectorConstRef& u,
                VectorRef x);
 
