@@ -104,7 +104,8 @@ std::array<double, 4> PositionExampleCharacteristicPolynomial(double a, double T
   const double remainder = ExpRemainder(a * T);
   // det(lambda I - Phi_T) by the first row: lambda ((lambda - a)(lambda + alpha) - phi32)
   // - phi31, with phi31 = -alpha a^2 / D, phi32 = -alpha a (e^{aT} - 1) / D; the lambda
-  // coefficient -alpha a + alpha a (e^{aT} - 1) / D = alpha a (e^{aT} - 1 - D) / D = alpha a^2 T / D.
+  // coefficient -alpha a + alpha a (e^{aT} - 1) / D = alpha a (e^{aT} - 1 - D) / D
+  // = alpha a^2 T / D.
   const double gain = alpha * a * a / remainder;
   return {1.0, alpha - a, gain * T, gain};
 }
@@ -138,8 +139,9 @@ double PositionExampleCriticalHorizon(double a, double alpha) {
   RequireFinite(kContext, "a", a);
   RequirePositive(kContext, "alpha", alpha);
   if (!(a < alpha)) {
-    ThrowInvalidArgument(kContext, "a", FormatNumber(a),
-                         "< alpha = " + FormatNumber(alpha) + " (no horizon stabilises a >= alpha)");
+    ThrowInvalidArgument(
+        kContext, "a", FormatNumber(a),
+        "< alpha = " + FormatNumber(alpha) + " (no horizon stabilises a >= alpha)");
   }
   return 1.0 / (alpha - a);
 }
