@@ -17,7 +17,12 @@ function(lookahead_add_test source)
   add_executable(${test_name} ${source}.cc)
   target_link_libraries(${test_name} PRIVATE lookahead_test_utilities GTest::gtest_main)
   lookahead_set_warnings(${test_name})
-  gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
+  gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 TEST_LIST ${test_name}_TESTS)
+  # Labels are set after discovery: gtest_discover_tests's PROPERTIES splits a list value.
+  set(label_script ${CMAKE_CURRENT_BINARY_DIR}/${test_name}_labels.cmake)
+  file(WRITE ${label_script}
+       "set_tests_properties(\${${test_name}_TESTS} PROPERTIES LABELS \"${ARG_LABELS}\")\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${label_script})
 endfunction()
 
 lookahead_add_test(core/validation_test LABELS unit)

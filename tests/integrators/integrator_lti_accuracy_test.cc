@@ -1,5 +1,6 @@
 // g(u) = C x(T) and dg/du = C dx/du of every integrator against the LTI closed form
 // (block matrix exponential, paper Eqs. 17-18), on the position example and a random plant.
+#include <cmath>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -15,8 +16,13 @@ namespace {
 struct AccuracyCase {
   std::string name;
   int step_count;    // fixed-step schemes
-  double tolerance;  // relative, on g and dg/du
+  int order;         // fixed-step schemes: tolerance = kErrorConstant h^order; adaptive: 0
+  double tolerance;  // adaptive schemes: relative, on g and dg/du
 };
+
+// Fixed-step global error is C h^p. For these plants and T <= 3, C stays below 10: the
+// eigenvalues are at most 3 in modulus and the unstable a = 0.5 case grows by e^{1.5} ~ 4.5.
+constexpr double kErrorConstant = 10.0;
 
 void ExpectPredictionMatchesClosedForm(const AccuracyCase& c, const LtiPlant& plant,
                                        const Vector& x0, const Vector& u, double T) {
@@ -26,6 +32,8 @@ void ExpectPredictionMatchesClosedForm(const AccuracyCase& c, const LtiPlant& pl
   config.rtol = 1e-10;
   config.atol = 1e-12;
   auto integrator = MakeIntegrator(config);
+  const double tolerance =
+      c.order > 0 ? kErrorConstant * std::pow(T / c.step_count, c.order) : c.tolerance;
   const Eigen::Index n = plant.state_dimension();
   const Eigen::Index k = plant.input_dimension();
   Vector x = x0;
@@ -34,11 +42,11 @@ void ExpectPredictionMatchesClosedForm(const AccuracyCase& c, const LtiPlant& pl
   const LtiPrediction exact = PredictLti(plant, x0, u, T);
   const Vector g = plant.C() * x;
   const Matrix dg_du = plant.C() * dx_du;
-  EXPECT_LT(test::RelativeError(g, exact.g), c.tolerance) << c.name << " " << plant.name()
+  EXPECT_LT(test::RelativeError(g, exact.g), tolerance) << c.name << " " << plant.name()
                                                           << " T = " << T;
-  EXPECT_LT(test::RelativeError(dg_du, exact.dg_du), c.tolerance)
+  EXPECT_LT(test::RelativeError(dg_du, exact.dg_du), tolerance)
       << c.name << " " << plant.name() << " T = " << T;
-  EXPECT_LT(test::RelativeError(plant.C() * dx_dx0, exact.dg_dx), c.tolerance)
+  EXPECT_LT(test::RelativeError(plant.C() * dx_dx0, exact.dg_dx), tolerance)
       << c.name << " " << plant.name() << " T = " << T;
 }
 
@@ -63,15 +71,14 @@ TEST_P(IntegratorLtiAccuracyTest, RandomStableFourStateTwoInputPlant) {
   for (double T : {0.5, 1.0, 3.0}) ExpectPredictionMatchesClosedForm(GetParam(), plant, x0, u, T);
 }
 
-// Tolerances: fixed-step global error C h^p with C = O(1) for these plants and T <= 3 (the
-// largest |eigenvalue| is 3): euler h = 3e-4 -> 1e-3; rk4 h = 3e-3 -> h^4 ~ 1e-10, so 1e-8.
 // Adaptive at rtol 1e-10: 1e-8, the acceptance bound for CVODES dg/du.
 INSTANTIATE_TEST_SUITE_P(
     AllIntegrators, IntegratorLtiAccuracyTest,
-    ::testing::Values(AccuracyCase{"euler", 10000, 1e-3}, AccuracyCase{"rk4", 1000, 1e-8},
-                      AccuracyCase{"odeint-rk4", 1000, 1e-8},
-                      AccuracyCase{"cvodes-bdf", 0, 1e-8}, AccuracyCase{"cvodes-adams", 0, 1e-8},
-                      AccuracyCase{"odeint-dopri5", 0, 1e-8}),
+    ::testing::Values(AccuracyCase{"euler", 10000, 1, 0.0}, AccuracyCase{"rk4", 200, 4, 0.0},
+                      AccuracyCase{"odeint-rk4", 200, 4, 0.0},
+                      AccuracyCase{"cvodes-bdf", 0, 0, 1e-8},
+                      AccuracyCase{"cvodes-adams", 0, 0, 1e-8},
+                      AccuracyCase{"odeint-dopri5", 0, 0, 1e-8}),
     [](const auto& info) {
       std::string name = info.param.name;
       for (char& ch : name) {

@@ -30,10 +30,11 @@ void ExpectSensitivitiesMatchFiniteDifferences(const std::string& name, const Od
   };
   // Fixed step: the map is smooth, h = 1e-5 gives ~1e-10 differencing error. Adaptive: the map
   // is smooth only up to the tolerance (step choices change with the perturbation), so the
-  // step must be large enough that rtol / h stays small: h = 1e-3 leaves 1e-9 from the noise
-  // and ~h^2 = 1e-6 from truncation.
+  // step must be large enough that rtol / h stays small: h = 1e-4 leaves 1e-8 from the noise;
+  // the truncation error h^2 x''' / 6 is below 1e-6 (the unicycle's curvature scale is
+  // l = 0.03, so (h / l)^2 / 6 ~ 2e-6 in the worst component).
   const bool fixed = integrator->is_fixed_step();
-  const double h = fixed ? 1e-5 : 1e-3;
+  const double h = fixed ? 1e-5 : 1e-4;
   const double tolerance = fixed ? 1e-8 : 1e-5;
   for (Eigen::Index j = 0; j < n; ++j) {
     Vector plus = x0, minus = x0;

@@ -54,7 +54,8 @@ LtiPlant MakePositionWithDrag(double a, double ramp_slope = 0.0);
 /// @throws std::invalid_argument when dimension < 1.
 LtiPlant MakeSingleIntegrator(int dimension);
 
-/// A seeded random stable LTI plant: A = Q (D + N) Q^T with eigenvalues' real parts in
+/// A seeded random stable LTI plant: A = Q D Q^T (Q orthogonal, D real block-diagonal, so A is
+/// normal) with eigenvalues' real parts in
 /// [-3, -0.5], B and C with standard normal entries. Used as the "random 4-state, 2-input" case.
 /// @throws std::invalid_argument when n < 1 or k < 1 or k > n.
 LtiPlant MakeRandomStableLti(int n, int k, unsigned seed);
