@@ -20,6 +20,21 @@ add_library(lookahead
   src/integrators/odeint_dopri5_integrator.cc
   src/analysis/lti_closed_form.cc
   src/analysis/position_example.cc
+  src/prediction/derivative_method.cc
+  src/prediction/predictor.cc
+  src/control/reference.cc
+  src/control/constant_reference.cc
+  src/control/ramp_reference.cc
+  src/control/sinusoid_reference.cc
+  src/control/sum_reference.cc
+  src/control/gain_schedule.cc
+  src/control/newton_direction_solver.cc
+  src/control/newton_flow_controller.cc
+  src/control/memoryless_newton.cc
+  src/simulation/closed_loop_system.cc
+  src/simulation/simulation_config.cc
+  src/simulation/closed_loop_simulator.cc
+  src/simulation/metrics.cc
 )
 add_library(lookahead::lookahead ALIAS lookahead)
 target_include_directories(lookahead PUBLIC

@@ -26,4 +26,21 @@ SolverError::SolverError(std::string scheme, std::string flag_name, int flag, do
       time_(time),
       step_(step) {}
 
+namespace {
+std::string DescribeSingular(double time, double reciprocal_condition, double threshold) {
+  std::ostringstream out;
+  out << "Singular dg/du at t = " << FormatNumber(time)
+      << ": reciprocal condition number = " << FormatNumber(reciprocal_condition)
+      << "; must be >= " << FormatNumber(threshold);
+  return out.str();
+}
+}  // namespace
+
+SingularJacobianError::SingularJacobianError(double time, double reciprocal_condition,
+                                             double threshold)
+    : std::runtime_error(DescribeSingular(time, reciprocal_condition, threshold)),
+      time_(time),
+      reciprocal_condition_(reciprocal_condition),
+      threshold_(threshold) {}
+
 }  // namespace lookahead

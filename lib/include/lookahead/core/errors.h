@@ -34,4 +34,24 @@ class SolverError : public std::runtime_error {
   double step_;
 };
 
+/// The controller's Jacobian dg/du is singular to the working threshold: its estimated
+/// reciprocal condition number is below the configured minimum (or not finite), so the
+/// Newton-Raphson direction (dg/du)^{-1} (r - g) cannot be trusted. Carries the time and rcond.
+class SingularJacobianError : public std::runtime_error {
+ public:
+  /// @param time the time t at which dg/du was evaluated.
+  /// @param reciprocal_condition the estimate of 1 / cond(dg/du) (0 for an exact zero, NaN kept).
+  /// @param threshold the minimum the controller accepts.
+  SingularJacobianError(double time, double reciprocal_condition, double threshold);
+
+  double time() const { return time_; }
+  double reciprocal_condition() const { return reciprocal_condition_; }
+  double threshold() const { return threshold_; }
+
+ private:
+  double time_;
+  double reciprocal_condition_;
+  double threshold_;
+};
+
 }  // namespace lookahead

@@ -1,0 +1,40 @@
+#pragma once
+/// @file
+/// Runs the closed loop of plant and Newton-flow controller and records it.
+
+#include "lookahead/control/newton_flow_controller.h"
+#include "lookahead/control/reference.h"
+#include "lookahead/simulation/simulation_config.h"
+#include "lookahead/simulation/simulation_result.h"
+#include "lookahead/systems/plant.h"
+
+namespace lookahead {
+
+/// Simulates z = (x, u) from (x0, u0) at config.t_initial to config.t_final.
+///
+/// Plain mode: the loop integrator advances z' = F(t, z) (ClosedLoopSystem) over each output
+/// interval [t_i, t_{i+1}], taking its own steps inside.
+/// Sampled-data mode (config.sample_period = h): at t_j = t_initial + j h,
+/// u'_j = InputRate(t_j, x_j, u_j); the loop integrator advances the plant over [t_j, t_{j+1}]
+/// with u_j held; u_{j+1} = u_j + (t_{j+1} - t_j) u'_j. Every m-th sample is recorded,
+/// m = output_step / h (an integer), and the last one. With h equal to a forward-Euler loop
+/// step this is the plain Euler loop.
+///
+/// After each interval the state is checked: a non-finite entry or |z|_inf > divergence_bound
+/// stops the run with diverged = true and divergence_time = the interval's end (that state is
+/// not recorded). A SolverError or SingularJacobianError raised inside the loop is not
+/// rethrown: the run stops as diverged at the error's time (the interval's start for a solver
+/// error reported without one) with the message in divergence_reason, so parameter sweeps never
+/// crash on an unstable case.
+///
+/// Lookahead statistics are reset at the start and copied into the result.
+///
+/// @param plant, reference must be the ones the controller was built with (checked by
+///   address), so that the plant integrated is the plant predicted.
+/// @throws std::invalid_argument on a bad config (ValidateSimulationConfig), x0 or u0 of the
+///   wrong size or not finite, or a plant / reference other than the controller's.
+SimulationResult Simulate(const Plant& plant, NewtonFlowController& controller,
+                          const Reference& reference, const VectorConstRef& x0,
+                          const VectorConstRef& u0, const SimulationConfig& config);
+
+}  // namespace lookahead

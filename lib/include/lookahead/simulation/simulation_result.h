@@ -1,0 +1,38 @@
+#pragma once
+/// @file
+/// What a closed-loop run records.
+
+#include <string>
+#include <vector>
+
+#include "lookahead/core/types.h"
+#include "lookahead/integrators/integrator_statistics.h"
+
+namespace lookahead {
+
+/// Samples on the output grid; row i of each matrix belongs to time[i].
+struct SimulationResult {
+  double t_initial = 0.0;  ///< the configured run interval (samples may stop early)
+  double t_final = 0.0;
+  std::vector<double> time;
+  Matrix states;       ///< samples x n
+  Matrix inputs;       ///< samples x k
+  Matrix outputs;      ///< samples x p, y = h(x)
+  Matrix references;   ///< samples x k, r(t) at the sample time (not the preview r(t + T))
+  /// samples x k: u' = InputRate(t, x, u) at the sample (plain mode: one extra lookahead per
+  /// sample, counted in lookahead statistics; sampled-data mode: the rate the controller used).
+  /// NaN where it could not be evaluated (the last sample before a failure).
+  Matrix input_rates;
+  bool diverged = false;
+  /// The time at which the run stopped (NaN when it did not diverge).
+  double divergence_time = 0.0;
+  /// Why: "non-finite state", "|z|_inf = ... above divergence_bound = ...", or the message of
+  /// the SolverError / SingularJacobianError caught. Empty when not diverged.
+  std::string divergence_reason;
+  IntegratorStatistics loop;       ///< the loop integrator's counters
+  IntegratorStatistics lookahead;  ///< the predictor's lookahead integrator's counters
+
+  std::size_t sample_count() const { return time.size(); }
+};
+
+}  // namespace lookahead

@@ -1,0 +1,37 @@
+#include "newton_direction_solver.h"
+
+#include <cmath>
+
+#include "lookahead/core/errors.h"
+
+namespace lookahead::internal {
+
+NewtonDirectionSolver::NewtonDirectionSolver(Eigen::Index k, double min_reciprocal_condition)
+    : min_reciprocal_condition_(min_reciprocal_condition), lu_(k) {}
+
+void NewtonDirectionSolver::Solve(double t, const MatrixConstRef& jacobian,
+                                  const VectorConstRef& b, VectorRef direction) {
+  if (jacobian.rows() == 1) {
+    // A 1 x 1 matrix has condition number 1 unless it is zero (or not finite).
+    const double d = jacobian(0, 0);
+    last_reciprocal_condition_ =
+        !std::isfinite(d) ? std::nan("") : (d != 0.0 ? 1.0 : 0.0);
+    if (!(last_reciprocal_condition_ >= min_reciprocal_condition_) ||
+        last_reciprocal_condition_ == 0.0) {
+      throw SingularJacobianError(t, last_reciprocal_condition_, min_reciprocal_condition_);
+    }
+    direction(0) = b(0) / d;
+    return;
+  }
+  lu_.compute(jacobian);
+  last_reciprocal_condition_ = lu_.rcond();
+  // The negated comparison also refuses a NaN estimate; an exact zero is refused at any
+  // threshold (the LU of a singular matrix has a zero pivot).
+  if (!(last_reciprocal_condition_ >= min_reciprocal_condition_) ||
+      !std::isfinite(last_reciprocal_condition_) || last_reciprocal_condition_ == 0.0) {
+    throw SingularJacobianError(t, last_reciprocal_condition_, min_reciprocal_condition_);
+  }
+  direction = lu_.solve(b);
+}
+
+}  // namespace lookahead::internal

@@ -1,0 +1,148 @@
+#include "lookahead/prediction/predictor.h"
+
+#include <limits>
+
+#include "lookahead/analysis/lti_closed_form.h"
+#include "lookahead/core/validation.h"
+#include "lookahead/systems/finite_difference_jacobian.h"
+#include "lookahead/systems/lti_plant.h"
+
+namespace lookahead {
+namespace {
+
+constexpr const char* kContext = "PredictorConfig";
+
+}  // namespace
+
+void ValidatePredictorConfig(const PredictorConfig& config) {
+  RequirePositive(kContext, "horizon", config.horizon);
+  ValidateIntegratorConfig(config.lookahead);
+  ParseDerivativeMethod(config.derivative_method);
+}
+
+Predictor::Predictor(const Plant& plant, const PredictorConfig& config)
+    : plant_(plant), config_(config), method_(ParseDerivativeMethod(config.derivative_method)) {
+  ValidatePredictorConfig(config_);
+  const int n = plant_.state_dimension();
+  const int k = plant_.input_dimension();
+  const int p = plant_.output_dimension();
+  if (k < 1) {
+    ThrowInvalidArgument(kContext, "plant input dimension k", std::to_string(k),
+                         ">= 1 (plant = " + plant_.name() + ")");
+  }
+  if (p != k) {
+    ThrowInvalidArgument(kContext, "plant output dimension p", std::to_string(p),
+                         "equal to the input dimension k = " + std::to_string(k) +
+                             " (the controller inverts a square dg/du; plant = " +
+                             plant_.name() + ")");
+  }
+  integrator_ = MakeIntegrator(config_.lookahead);
+  prediction_.g.resize(p);
+  prediction_.dg_du.resize(p, k);
+  prediction_.dg_dx.resize(p, n);
+  xi_.resize(n);
+  dx_dx0_.resize(n, n);
+  dx_du_.resize(n, k);
+  dh_dx_.resize(p, n);
+  x_perturbed_.resize(n);
+  u_perturbed_.resize(k);
+  g_plus_.resize(p);
+  g_minus_.resize(p);
+  if (method_ == DerivativeMethod::kAnalytic) {
+    const auto* lti = dynamic_cast<const LtiPlant*>(&plant_);
+    if (lti == nullptr) {
+      ThrowInvalidArgument(kContext, "derivative_method", "analytic",
+                           "used with an LTI plant (plant = " + plant_.name() + ")");
+    }
+    const LtiFlow flow = ComputeLtiFlow(*lti, config_.horizon);
+    output_transition_ = lti->C() * flow.transition;
+    output_input_gain_ = lti->C() * flow.input_gain;
+    output_offset_ = lti->C() * flow.offset;
+  }
+}
+
+const Prediction& Predictor::Predict(double t, const VectorConstRef& x, const VectorConstRef& u,
+                                     bool with_state_jacobian) {
+  constexpr const char* kPredict = "Predictor::Predict";
+  RequireDimension(kPredict, "x", x.size(), plant_.state_dimension());
+  RequireDimension(kPredict, "u", u.size(), plant_.input_dimension());
+  switch (method_) {
+    case DerivativeMethod::kIntegrator:
+      PredictIntegrator(t, x, u, with_state_jacobian);
+      break;
+    case DerivativeMethod::kFiniteDifference:
+      PredictFiniteDifference(t, x, u, with_state_jacobian);
+      break;
+    case DerivativeMethod::kAnalytic:
+      RequireFinite(kPredict, "x", x);
+      RequireFinite(kPredict, "u", u);
+      PredictAnalytic(x, u);
+      break;
+  }
+  if (!with_state_jacobian) {
+    prediction_.dg_dx.setConstant(std::numeric_limits<double>::quiet_NaN());
+  }
+  return prediction_;
+}
+
+void Predictor::PredictValue(double t, const VectorConstRef& x, const VectorConstRef& u,
+                             VectorRef g) {
+  xi_ = x;
+  integrator_->Advance(plant_, t, t + config_.horizon, u, xi_);
+  plant_.Output(xi_, g);
+}
+
+void Predictor::PredictIntegrator(double t, const VectorConstRef& x, const VectorConstRef& u,
+                                  bool with_state_jacobian) {
+  xi_ = x;
+  integrator_->AdvanceWithSensitivities(plant_, t, t + config_.horizon, u, xi_, dx_dx0_,
+                                        dx_du_);
+  plant_.Output(xi_, prediction_.g);
+  plant_.OutputJacobian(xi_, dh_dx_);
+  // Chain rule through y = h(xi(t + T)).
+  prediction_.dg_du.noalias() = dh_dx_ * dx_du_;
+  if (with_state_jacobian) prediction_.dg_dx.noalias() = dh_dx_ * dx_dx0_;
+}
+
+void Predictor::PredictFiniteDifference(double t, const VectorConstRef& x,
+                                        const VectorConstRef& u, bool with_state_jacobian) {
+  PredictValue(t, x, u, prediction_.g);
+  // Central differences; the denominator is the difference of the perturbed coordinates as
+  // stored, so the rounding of z +- h does not bias the quotient.
+  u_perturbed_ = u;
+  for (Eigen::Index j = 0; j < u.size(); ++j) {
+    const double h = CentralDifferenceStep(u(j));
+    const double plus = u(j) + h;
+    const double minus = u(j) - h;
+    u_perturbed_(j) = plus;
+    PredictValue(t, x, u_perturbed_, g_plus_);
+    u_perturbed_(j) = minus;
+    PredictValue(t, x, u_perturbed_, g_minus_);
+    u_perturbed_(j) = u(j);
+    prediction_.dg_du.col(j) = (g_plus_ - g_minus_) / (plus - minus);
+  }
+  if (!with_state_jacobian) return;
+  x_perturbed_ = x;
+  for (Eigen::Index j = 0; j < x.size(); ++j) {
+    const double h = CentralDifferenceStep(x(j));
+    const double plus = x(j) + h;
+    const double minus = x(j) - h;
+    x_perturbed_(j) = plus;
+    PredictValue(t, x_perturbed_, u, g_plus_);
+    x_perturbed_(j) = minus;
+    PredictValue(t, x_perturbed_, u, g_minus_);
+    x_perturbed_(j) = x(j);
+    prediction_.dg_dx.col(j) = (g_plus_ - g_minus_) / (plus - minus);
+  }
+}
+
+void Predictor::PredictAnalytic(const VectorConstRef& x, const VectorConstRef& u) {
+  // g = C e^{AT} x + C Gamma_T u + C gamma_T (Eq. 17 with the offset term).
+  prediction_.g = output_offset_;
+  prediction_.g.noalias() += output_transition_ * x;
+  prediction_.g.noalias() += output_input_gain_ * u;
+  prediction_.dg_du = output_input_gain_;
+  prediction_.dg_dx = output_transition_;
+}
+
+}  // namespace lookahead

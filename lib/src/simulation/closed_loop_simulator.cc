@@ -1,0 +1,223 @@
+#include "lookahead/simulation/closed_loop_simulator.h"
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <optional>
+
+#include "lookahead/core/errors.h"
+#include "lookahead/core/validation.h"
+#include "lookahead/integrators/fixed_step_grid.h"
+#include "lookahead/simulation/closed_loop_system.h"
+
+namespace lookahead {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Fills the result's sample rows; all storage is sized once for the largest sample count.
+class Recorder {
+ public:
+  Recorder(const Plant& plant, const Reference& reference, std::int64_t capacity,
+           SimulationResult& result)
+      : plant_(plant), reference_(reference), result_(result) {
+    const auto rows = static_cast<Eigen::Index>(capacity);
+    result_.time.reserve(static_cast<std::size_t>(capacity));
+    result_.states.resize(rows, plant.state_dimension());
+    result_.inputs.resize(rows, plant.input_dimension());
+    result_.outputs.resize(rows, plant.output_dimension());
+    result_.references.resize(rows, reference.dimension());
+    result_.input_rates.resize(rows, plant.input_dimension());
+    output_.resize(plant.output_dimension());
+    reference_value_.resize(reference.dimension());
+  }
+
+  // Records (t, x, u, h(x), r(t)) with a NaN input rate; returns the row.
+  Eigen::Index Record(double t, const VectorConstRef& x, const VectorConstRef& u) {
+    const auto row = static_cast<Eigen::Index>(result_.time.size());
+    result_.time.push_back(t);
+    result_.states.row(row) = x.transpose();
+    result_.inputs.row(row) = u.transpose();
+    plant_.Output(x, output_);
+    result_.outputs.row(row) = output_.transpose();
+    reference_.Value(t, reference_value_);
+    result_.references.row(row) = reference_value_.transpose();
+    result_.input_rates.row(row).setConstant(kNaN);
+    return row;
+  }
+
+  void SetInputRate(Eigen::Index row, const VectorConstRef& rate) {
+    result_.input_rates.row(row) = rate.transpose();
+  }
+
+  void Finish() {
+    const auto rows = static_cast<Eigen::Index>(result_.time.size());
+    result_.states.conservativeResize(rows, Eigen::NoChange);
+    result_.inputs.conservativeResize(rows, Eigen::NoChange);
+    result_.outputs.conservativeResize(rows, Eigen::NoChange);
+    result_.references.conservativeResize(rows, Eigen::NoChange);
+    result_.input_rates.conservativeResize(rows, Eigen::NoChange);
+  }
+
+ private:
+  const Plant& plant_;
+  const Reference& reference_;
+  SimulationResult& result_;
+  Vector output_;
+  Vector reference_value_;
+};
+
+// The reason the state (x, u) at t stops the run, or nothing.
+std::optional<std::string> DivergenceReason(const VectorConstRef& x, const VectorConstRef& u,
+                                            double bound) {
+  if (!x.allFinite() || !u.allFinite()) return std::string("non-finite state");
+  const double norm = std::max(x.lpNorm<Eigen::Infinity>(), u.lpNorm<Eigen::Infinity>());
+  if (norm > bound) {
+    return "|z|_inf = " + FormatNumber(norm) + " above divergence_bound = " +
+           FormatNumber(bound);
+  }
+  return std::nullopt;
+}
+
+void MarkDiverged(SimulationResult& result, double t, std::string reason) {
+  result.diverged = true;
+  result.divergence_time = t;
+  result.divergence_reason = std::move(reason);
+}
+
+// Runs body(); a SingularJacobianError or SolverError marks the run diverged (at the error's
+// time, or fallback_time when the error carries none) instead of propagating.
+template <typename Body>
+void RunGuarded(SimulationResult& result, const double& fallback_time, Body&& body) {
+  try {
+    body();
+  } catch (const SingularJacobianError& error) {
+    MarkDiverged(result, error.time(), error.what());
+  } catch (const SolverError& error) {
+    MarkDiverged(result, std::isfinite(error.time()) ? error.time() : fallback_time,
+                 error.what());
+  }
+}
+
+void SimulatePlain(const Plant& plant, NewtonFlowController& controller, Integrator& loop,
+                   const VectorConstRef& x0, const VectorConstRef& u0,
+                   const SimulationConfig& config, Recorder& recorder,
+                   SimulationResult& result) {
+  const int n = plant.state_dimension();
+  const int k = plant.input_dimension();
+  const ClosedLoopSystem system(controller);
+  const FixedStepGrid grid(config.t_initial, config.t_final,
+                           FixedStepSettings{config.output_step, std::nullopt});
+  const std::int64_t intervals = grid.step_count();
+  Vector z(n + k);
+  z << x0, u0;
+  Vector rate(k);
+  const Vector no_input(0);
+  double t = config.t_initial;
+  RunGuarded(result, t, [&] {
+    for (std::int64_t i = 0;; ++i) {
+      t = grid.time(i);
+      const Eigen::Index row = recorder.Record(t, z.head(n), z.tail(k));
+      controller.InputRate(t, z.head(n), z.tail(k), rate);
+      recorder.SetInputRate(row, rate);
+      if (i == intervals) break;
+      const double t_next = grid.time(i + 1);
+      loop.Advance(system, t, t_next, no_input, z);
+      if (auto reason = DivergenceReason(z.head(n), z.tail(k), config.divergence_bound)) {
+        MarkDiverged(result, t_next, *reason);
+        break;
+      }
+    }
+  });
+}
+
+void SimulateSampled(const Plant& plant, NewtonFlowController& controller, Integrator& loop,
+                     const VectorConstRef& x0, const VectorConstRef& u0,
+                     const SimulationConfig& config, Recorder& recorder,
+                     SimulationResult& result) {
+  const double h = *config.sample_period;
+  const FixedStepGrid grid(config.t_initial, config.t_final, FixedStepSettings{h, std::nullopt});
+  const std::int64_t intervals = grid.step_count();
+  const auto stride = static_cast<std::int64_t>(std::llround(config.output_step / h));
+  Vector x = x0;
+  Vector u = u0;
+  Vector rate(plant.input_dimension());
+  double t = config.t_initial;
+  RunGuarded(result, t, [&] {
+    for (std::int64_t j = 0;; ++j) {
+      t = grid.time(j);
+      const bool record = j % stride == 0 || j == intervals;
+      const Eigen::Index row = record ? recorder.Record(t, x, u) : -1;
+      // The controller samples (t_j, x_j, u_j) once; u is held over [t_j, t_{j+1}].
+      controller.InputRate(t, x, u, rate);
+      if (record) recorder.SetInputRate(row, rate);
+      if (j == intervals) break;
+      const double t_next = grid.time(j + 1);
+      loop.Advance(plant, t, t_next, u, x);
+      u += (t_next - t) * rate;
+      if (auto reason = DivergenceReason(x, u, config.divergence_bound)) {
+        MarkDiverged(result, t_next, *reason);
+        break;
+      }
+    }
+  });
+}
+
+std::int64_t SampleCapacity(const SimulationConfig& config) {
+  if (!config.sample_period) {
+    return FixedStepGrid(config.t_initial, config.t_final,
+                         FixedStepSettings{config.output_step, std::nullopt})
+               .step_count() +
+           1;
+  }
+  const std::int64_t samples =
+      FixedStepGrid(config.t_initial, config.t_final,
+                    FixedStepSettings{*config.sample_period, std::nullopt})
+          .step_count();
+  const auto stride =
+      static_cast<std::int64_t>(std::llround(config.output_step / *config.sample_period));
+  return samples / stride + 2;
+}
+
+}  // namespace
+
+SimulationResult Simulate(const Plant& plant, NewtonFlowController& controller,
+                          const Reference& reference, const VectorConstRef& x0,
+                          const VectorConstRef& u0, const SimulationConfig& config) {
+  constexpr const char* kContext = "Simulate";
+  ValidateSimulationConfig(config);
+  if (&controller.predictor().plant() != &plant) {
+    ThrowInvalidArgument(kContext, "plant", plant.name(),
+                         "the plant the controller's predictor was built with (" +
+                             controller.predictor().plant().name() + ")");
+  }
+  if (&controller.reference() != &reference) {
+    ThrowInvalidArgument(kContext, "reference", reference.Describe(),
+                         "the reference the controller was built with (" +
+                             controller.reference().Describe() + ")");
+  }
+  RequireDimension(kContext, "x0", x0.size(), plant.state_dimension());
+  RequireDimension(kContext, "u0", u0.size(), plant.input_dimension());
+  RequireFinite(kContext, "x0", x0);
+  RequireFinite(kContext, "u0", u0);
+
+  SimulationResult result;
+  result.t_initial = config.t_initial;
+  result.t_final = config.t_final;
+  result.divergence_time = kNaN;
+  const std::unique_ptr<Integrator> loop = MakeIntegrator(config.loop);
+  controller.predictor().ResetLookaheadStatistics();
+  Recorder recorder(plant, reference, SampleCapacity(config), result);
+  if (config.sample_period) {
+    SimulateSampled(plant, controller, *loop, x0, u0, config, recorder, result);
+  } else {
+    SimulatePlain(plant, controller, *loop, x0, u0, config, recorder, result);
+  }
+  recorder.Finish();
+  result.loop = loop->statistics();
+  result.lookahead = controller.predictor().lookahead_statistics();
+  return result;
+}
+
+}  // namespace lookahead
