@@ -80,6 +80,53 @@ std::optional<std::string> DivergenceReason(const VectorConstRef& x, const Vecto
   return std::nullopt;
 }
 
+// The loop integrator for intervals of the given length. A fixed-step loop configured by
+// step_size gets step_count = the number of such steps in the interval instead (the nearest
+// integer when the quotient is one up to 64 eps, otherwise its ceiling): the interval ends are
+// differences of times t0 + i * interval whose rounding grows with t, and with a step size the
+// grid would add a sliver step whenever that rounding exceeds its slack.
+std::unique_ptr<Integrator> MakeIntervalIntegrator(const IntegratorConfig& loop, double interval) {
+  IntegratorConfig config = loop;
+  if (IsFixedStepIntegratorName(config.name) && config.step_size) {
+    const double quotient = interval / *config.step_size;
+    const double nearest = std::round(quotient);
+    const double slack = 64.0 * std::numeric_limits<double>::epsilon() * std::max(1.0, quotient);
+    const double count = std::abs(quotient - nearest) <= slack ? nearest : std::ceil(quotient);
+    config.step_size.reset();
+    config.step_count = static_cast<int>(std::max(1.0, count));
+  }
+  return MakeIntegrator(config);
+}
+
+// The loop integrators of a grid: one for the nominal interval and one for a shorter last one.
+class IntervalIntegrators {
+ public:
+  IntervalIntegrators(const IntegratorConfig& loop, const FixedStepGrid& grid)
+      : intervals_(grid.step_count()),
+        nominal_(MakeIntervalIntegrator(loop, grid.step_size())) {
+    const double last = grid.time(intervals_) - grid.time(intervals_ - 1);
+    if (std::abs(last - grid.step_size()) >
+        64.0 * std::numeric_limits<double>::epsilon() * std::abs(grid.time(intervals_))) {
+      last_ = MakeIntervalIntegrator(loop, last);
+    }
+  }
+
+  Integrator& For(std::int64_t interval) {
+    return (interval + 1 == intervals_ && last_) ? *last_ : *nominal_;
+  }
+
+  IntegratorStatistics statistics() const {
+    IntegratorStatistics total = nominal_->statistics();
+    if (last_) total += last_->statistics();
+    return total;
+  }
+
+ private:
+  std::int64_t intervals_;
+  std::unique_ptr<Integrator> nominal_;
+  std::unique_ptr<Integrator> last_;
+};
+
 void MarkDiverged(SimulationResult& result, double t, std::string reason) {
   result.diverged = true;
   result.divergence_time = t;
@@ -100,7 +147,8 @@ void RunGuarded(SimulationResult& result, const double& fallback_time, Body&& bo
   }
 }
 
-void SimulatePlain(const Plant& plant, NewtonFlowController& controller, Integrator& loop,
+void SimulatePlain(const Plant& plant, NewtonFlowController& controller,
+                   const IntegratorConfig& loop_config,
                    const VectorConstRef& x0, const VectorConstRef& u0,
                    const SimulationConfig& config, Recorder& recorder,
                    SimulationResult& result) {
@@ -110,6 +158,7 @@ void SimulatePlain(const Plant& plant, NewtonFlowController& controller, Integra
   const FixedStepGrid grid(config.t_initial, config.t_final,
                            FixedStepSettings{config.output_step, std::nullopt});
   const std::int64_t intervals = grid.step_count();
+  IntervalIntegrators loop(loop_config, grid);
   Vector z(n + k);
   z << x0, u0;
   Vector rate(k);
@@ -123,16 +172,18 @@ void SimulatePlain(const Plant& plant, NewtonFlowController& controller, Integra
       recorder.SetInputRate(row, rate);
       if (i == intervals) break;
       const double t_next = grid.time(i + 1);
-      loop.Advance(system, t, t_next, no_input, z);
+      loop.For(i).Advance(system, t, t_next, no_input, z);
       if (auto reason = DivergenceReason(z.head(n), z.tail(k), config.divergence_bound)) {
         MarkDiverged(result, t_next, *reason);
         break;
       }
     }
   });
+  result.loop = loop.statistics();
 }
 
-void SimulateSampled(const Plant& plant, NewtonFlowController& controller, Integrator& loop,
+void SimulateSampled(const Plant& plant, NewtonFlowController& controller,
+                     const IntegratorConfig& loop_config,
                      const VectorConstRef& x0, const VectorConstRef& u0,
                      const SimulationConfig& config, Recorder& recorder,
                      SimulationResult& result) {
@@ -140,6 +191,7 @@ void SimulateSampled(const Plant& plant, NewtonFlowController& controller, Integ
   const FixedStepGrid grid(config.t_initial, config.t_final, FixedStepSettings{h, std::nullopt});
   const std::int64_t intervals = grid.step_count();
   const auto stride = static_cast<std::int64_t>(std::llround(config.output_step / h));
+  IntervalIntegrators loop(loop_config, grid);
   Vector x = x0;
   Vector u = u0;
   Vector rate(plant.input_dimension());
@@ -154,7 +206,7 @@ void SimulateSampled(const Plant& plant, NewtonFlowController& controller, Integ
       if (record) recorder.SetInputRate(row, rate);
       if (j == intervals) break;
       const double t_next = grid.time(j + 1);
-      loop.Advance(plant, t, t_next, u, x);
+      loop.For(j).Advance(plant, t, t_next, u, x);
       u += (t_next - t) * rate;
       if (auto reason = DivergenceReason(x, u, config.divergence_bound)) {
         MarkDiverged(result, t_next, *reason);
@@ -162,6 +214,7 @@ void SimulateSampled(const Plant& plant, NewtonFlowController& controller, Integ
       }
     }
   });
+  result.loop = loop.statistics();
 }
 
 std::int64_t SampleCapacity(const SimulationConfig& config) {
@@ -206,16 +259,14 @@ SimulationResult Simulate(const Plant& plant, NewtonFlowController& controller,
   result.t_initial = config.t_initial;
   result.t_final = config.t_final;
   result.divergence_time = kNaN;
-  const std::unique_ptr<Integrator> loop = MakeIntegrator(config.loop);
   controller.predictor().ResetLookaheadStatistics();
   Recorder recorder(plant, reference, SampleCapacity(config), result);
   if (config.sample_period) {
-    SimulateSampled(plant, controller, *loop, x0, u0, config, recorder, result);
+    SimulateSampled(plant, controller, config.loop, x0, u0, config, recorder, result);
   } else {
-    SimulatePlain(plant, controller, *loop, x0, u0, config, recorder, result);
+    SimulatePlain(plant, controller, config.loop, x0, u0, config, recorder, result);
   }
   recorder.Finish();
-  result.loop = loop->statistics();
   result.lookahead = controller.predictor().lookahead_statistics();
   return result;
 }

@@ -13,10 +13,13 @@ namespace lookahead {
 /// Simulates z = (x, u) from (x0, u0) at config.t_initial to config.t_final.
 ///
 /// Plain mode: the loop integrator advances z' = F(t, z) (ClosedLoopSystem) over each output
-/// interval [t_i, t_{i+1}], taking its own steps inside.
+/// interval [t_i, t_{i+1}], taking its own steps inside. A fixed-step loop given a step_size dt
+/// takes m = interval / dt steps of (t_{i+1} - t_i) / m per interval (m rounded to the nearest
+/// integer when the quotient is one to 64 eps, else its ceiling), so rounding in the interval
+/// ends never adds a sliver step; the steps are dt exactly when the interval is a multiple of dt.
 /// Sampled-data mode (config.sample_period = h): at t_j = t_initial + j h,
 /// u'_j = InputRate(t_j, x_j, u_j); the loop integrator advances the plant over [t_j, t_{j+1}]
-/// with u_j held; u_{j+1} = u_j + (t_{j+1} - t_j) u'_j. Every m-th sample is recorded,
+/// with u_j held (same step rule per sample interval); u_{j+1} = u_j + (t_{j+1} - t_j) u'_j. Every m-th sample is recorded,
 /// m = output_step / h (an integer), and the last one. With h equal to a forward-Euler loop
 /// step this is the plain Euler loop.
 ///
