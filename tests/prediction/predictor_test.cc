@@ -146,6 +146,25 @@ TEST(PredictorTest, AutonomousPlantPredictionIndependentOfTime) {
   EXPECT_NEAR(g0(0), g1(0), 1e-14);
 }
 
+// Regression: a lookahead step size h over [t, t + T] at large t must take T / h steps, not one
+// more sliver step caused by the rounding of (t + T) - t (about eps t, above the grid's slack).
+// A bare FixedStepGrid over [255.09, 256.09] with h = 0.01 has 101 steps.
+TEST(PredictorTest, StepSizeLookaheadTakesTheSameStepsAtLargeTimes) {
+  const InvertedPendulumPlant plant;
+  PredictorConfig config;
+  config.horizon = 1.0;
+  config.lookahead.name = "euler";
+  config.lookahead.step_size = 0.01;
+  Predictor predictor(plant, config);
+  const Vector x = (Vector(2) << 0.2, 0.1).finished();
+  const Vector u = (Vector(1) << -0.3).finished();
+  for (double t : {0.0, 0.37, 30.01, 255.08, 255.09}) {
+    predictor.ResetLookaheadStatistics();
+    predictor.Predict(t, x, u);
+    EXPECT_EQ(predictor.lookahead_statistics().steps, 100) << "t = " << t;
+  }
+}
+
 TEST(PredictorTest, RejectsBadConfigurations) {
   const InvertedPendulumPlant pendulum;
   for (double horizon : {0.0, -1.0, std::nan("")}) {

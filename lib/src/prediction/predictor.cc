@@ -1,5 +1,7 @@
 #include "lookahead/prediction/predictor.h"
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "lookahead/analysis/lti_closed_form.h"
@@ -11,6 +13,23 @@ namespace lookahead {
 namespace {
 
 constexpr const char* kContext = "PredictorConfig";
+
+// A fixed-step lookahead given a step size h runs N = T / h steps per prediction (the nearest
+// integer when the quotient is one to 64 eps, else its ceiling), set as a step count: over
+// [t, t + T] the length (t + T) - t carries a rounding of about eps t, which for large t exceeds
+// the grid's 64 eps slack and would add a sliver step to every prediction.
+IntegratorConfig LookaheadWithStepCount(const IntegratorConfig& lookahead, double horizon) {
+  IntegratorConfig config = lookahead;
+  if (IsFixedStepIntegratorName(config.name) && config.step_size) {
+    const double quotient = horizon / *config.step_size;
+    const double nearest = std::round(quotient);
+    const double slack = 64.0 * std::numeric_limits<double>::epsilon() * std::max(1.0, quotient);
+    const double count = std::abs(quotient - nearest) <= slack ? nearest : std::ceil(quotient);
+    config.step_size.reset();
+    config.step_count = static_cast<int>(std::max(1.0, count));
+  }
+  return config;
+}
 
 }  // namespace
 
@@ -36,7 +55,7 @@ Predictor::Predictor(const Plant& plant, const PredictorConfig& config)
                              " (the controller inverts a square dg/du; plant = " +
                              plant_.name() + ")");
   }
-  integrator_ = MakeIntegrator(config_.lookahead);
+  integrator_ = MakeIntegrator(LookaheadWithStepCount(config_.lookahead, config_.horizon));
   prediction_.g.resize(p);
   prediction_.dg_du.resize(p, k);
   prediction_.dg_dx.resize(p, n);

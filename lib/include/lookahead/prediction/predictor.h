@@ -18,7 +18,10 @@ namespace lookahead {
 /// Settings of a Predictor.
 struct PredictorConfig {
   double horizon = 1.0;           ///< the lookahead horizon T > 0
-  IntegratorConfig lookahead;     ///< the lookahead integrator (default rk4, 100 steps)
+  /// The lookahead integrator (default rk4, 100 steps). A fixed-step step_size h becomes the
+  /// step count T / h (rounded to the nearest integer within 64 eps, else up), so that every
+  /// prediction over [t, t + T] takes the same steps whatever the rounding of t + T.
+  IntegratorConfig lookahead;
   /// "integrator", "finite-difference" or "analytic" (see DerivativeMethod).
   std::string derivative_method = "integrator";
 };
