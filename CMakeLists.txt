@@ -18,6 +18,7 @@ find_package(Eigen3 3.4 REQUIRED CONFIG)
 find_package(SUNDIALS 6 REQUIRED CONFIG)
 find_package(Boost 1.74 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(nlohmann_json 3 CONFIG REQUIRED)
 
 # Warnings are set per target, on the project's own code only.
 function(lookahead_set_warnings target)

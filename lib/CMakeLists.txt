@@ -20,12 +20,16 @@ add_library(lookahead
   src/integrators/odeint_dopri5_integrator.cc
   src/analysis/lti_closed_form.cc
   src/analysis/position_example.cc
+  src/io/atomic_file.cc
+  src/io/csv_table.cc
+  src/io/json_summary.cc
+  src/io/gnuplot_figure.cc
 )
 add_library(lookahead::lookahead ALIAS lookahead)
 target_include_directories(lookahead PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(lookahead
-  PUBLIC Eigen3::Eigen Boost::headers Threads::Threads
+  PUBLIC Eigen3::Eigen Boost::headers Threads::Threads nlohmann_json::nlohmann_json
   PRIVATE SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
           SUNDIALS::sunlinsoldense_shared SUNDIALS::sunnonlinsolnewton_shared
           SUNDIALS::sunnonlinsolfixedpoint_shared)

@@ -1,10 +1,19 @@
 # Study executables: thin programs that parse flags, build objects by name, run, write results.
 find_package(CLI11 CONFIG REQUIRED)
 
+# Shared command line, exit-status mapping and progress display of the study executables.
+add_library(lookahead_study_common
+  common/study_options.cc
+  common/progress_reporter.cc
+)
+target_include_directories(lookahead_study_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(lookahead_study_common PUBLIC lookahead::lookahead CLI11::CLI11)
+lookahead_set_warnings(lookahead_study_common)
+
 # lookahead_add_study(<name>): studies/<name>.cc -> executable <name>
 function(lookahead_add_study name)
   add_executable(${name} ${name}.cc)
-  target_link_libraries(${name} PRIVATE lookahead::lookahead CLI11::CLI11)
+  target_link_libraries(${name} PRIVATE lookahead_study_common lookahead::lookahead CLI11::CLI11)
   lookahead_set_warnings(${name})
 endfunction()
 

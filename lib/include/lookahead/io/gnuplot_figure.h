@@ -1,0 +1,142 @@
+#pragma once
+/// @file
+/// Figures described as plain data and rendered by gnuplot to PNG (pngcairo) and SVG: line
+/// charts, heat maps with overlay curves, and several line charts side by side.
+///
+/// The data are passed inline to gnuplot ($DATA heredoc blocks in a script), the outputs are
+/// written through temporary names and renamed on success, so a failed render leaves no
+/// partial image. Texts are rendered literally (gnuplot's "noenhanced" mode: "x_1" is not a
+/// subscript); use UTF-8 for symbols ("α", "Δt", "²"). Non-finite values are passed as NaN,
+/// which gnuplot treats as missing: a line is interrupted there, a heat-map cell is left
+/// blank (white).
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "lookahead/core/types.h"
+
+namespace lookahead {
+
+/// Where the legend ("key") goes. kAuto picks the inside corner that the curves cross least
+/// (estimated from the data), and moves the legend outside to the right when every corner is
+/// crossed.
+enum class LegendPosition {
+  kAuto,
+  kTopRight,
+  kTopLeft,
+  kBottomRight,
+  kBottomLeft,
+  kOutsideRight,
+  kBelow,
+  kHidden,
+};
+
+/// A closed axis interval [min, max], min < max (both > 0 on a log axis).
+struct AxisRange {
+  double min = 0.0;
+  double max = 1.0;
+};
+
+/// One curve: y against x.
+struct Series {
+  std::string label;  ///< legend entry; empty: no entry
+  std::vector<double> x;
+  std::vector<double> y;  ///< same length as x, at least one point
+  /// "lines" (solid, or a dash type per series index when Figure::vary_dash_types), "dashed",
+  /// "dotted", "dashdot", "points", "linespoints", "steps".
+  std::string style = "lines";
+  /// "#rrggbb"; empty: the series index picks from a colour-blind-safe palette.
+  std::string color;
+  double line_width = 2.0;  ///< in gnuplot line-width units, > 0
+};
+
+/// A line chart.
+struct Figure {
+  std::string title;
+  std::string x_label;
+  std::string y_label;
+  std::vector<Series> series;  ///< at least one
+  bool log_x = false;
+  bool log_y = false;
+  std::optional<AxisRange> x_range;  ///< absent: autoscale
+  std::optional<AxisRange> y_range;  ///< absent: autoscale
+  LegendPosition legend = LegendPosition::kAuto;
+  bool grid = true;
+  /// Series drawn with style "lines" get dash types 1 (solid), 2, 3, ... by index, so that
+  /// cases are told apart in black-and-white print as well as by colour.
+  bool vary_dash_types = true;
+};
+
+/// A colour map of z over an (x, y) grid, with optional curves on top (e.g. a stability
+/// boundary). A uniform grid on linear axes is drawn "with image" (one cell per grid point,
+/// centred on it); otherwise as a "pm3d map" surface (cells between grid points, coloured by
+/// the mean of their corners; a cell with a NaN corner is left blank).
+struct HeatMap {
+  std::string title;
+  std::string x_label;
+  std::string y_label;
+  std::string colorbar_label;
+  std::vector<double> x;  ///< strictly increasing, at least 2 (> 0 on a log axis)
+  std::vector<double> y;  ///< strictly increasing, at least 2 (> 0 on a log axis)
+  Matrix z;               ///< z(i, j) is the value at (x[i], y[j]): x.size() x y.size()
+  bool log_x = false;
+  bool log_y = false;
+  bool log_z = false;  ///< logarithmic colour scale (non-positive z left blank)
+  std::optional<AxisRange> z_range;  ///< colour range; absent: autoscale
+  std::vector<Series> overlays;      ///< curves drawn over the map (default colours contrast)
+  LegendPosition legend = LegendPosition::kBelow;  ///< for the overlays' labels
+};
+
+/// Several line charts side by side (e.g. snapshots of a platoon at several times), in a grid
+/// of `columns` columns filled row by row.
+struct MultiPanelFigure {
+  std::string title;  ///< over all panels; may be empty
+  std::vector<Figure> panels;  ///< at least one
+  int columns = 0;  ///< >= 1; 0: all panels in one row
+};
+
+/// Output settings shared by all figure kinds.
+struct RenderOptions {
+  int width = 1000;   ///< pixels (PNG) / points (SVG), > 0
+  int height = 650;   ///< pixels (PNG) / points (SVG), > 0
+  int font_size = 14;  ///< points, > 0
+  bool write_png = true;
+  bool write_svg = true;
+  /// The gnuplot executable, looked up on PATH unless it contains a '/'.
+  std::string gnuplot = "gnuplot";
+  /// Also write <stem>.gp: the script that made the figure, to edit and re-run by hand.
+  bool keep_script = false;
+};
+
+/// True if `gnuplot` can be started (runs "gnuplot --version").
+bool GnuplotAvailable(const std::string& gnuplot = "gnuplot");
+
+/// Renders a line chart to <stem>.png and <stem>.svg (as selected in `options`). The directory
+/// of `stem` must exist; existing files are replaced atomically.
+/// @throws std::invalid_argument for an invalid description (empty series, length mismatch,
+///         bad range, unknown style or colour);
+///         std::runtime_error "gnuplot not found: apt-get install gnuplot-nox" when gnuplot
+///         cannot be started, or with gnuplot's messages when it fails.
+void RenderFigure(const Figure& figure, const std::filesystem::path& stem,
+                  const RenderOptions& options = {});
+/// Renders a heat map; as above. @throws std::invalid_argument also for grid/shape mismatch.
+void RenderFigure(const HeatMap& heat_map, const std::filesystem::path& stem,
+                  const RenderOptions& options = {});
+/// Renders the panels with gnuplot's multiplot; as above.
+void RenderFigure(const MultiPanelFigure& figure, const std::filesystem::path& stem,
+                  const RenderOptions& options = {});
+
+/// Resolves LegendPosition::kAuto for `figure` drawn at the size in `options`: the first of
+/// top right, top left, bottom right, bottom left whose estimated legend box no curve crosses,
+/// else kOutsideRight (kBelow when the labels are long); kHidden when no series has a label.
+/// Any other position is returned unchanged.
+LegendPosition ChooseLegendPosition(const Figure& figure, const RenderOptions& options = {});
+
+/// `text` as a double-quoted gnuplot string literal: backslash and double quote escaped, a line
+/// break as "\n", other control characters dropped.
+std::string QuoteGnuplotString(std::string_view text);
+
+}  // namespace lookahead

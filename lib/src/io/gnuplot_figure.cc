@@ -1,0 +1,656 @@
+#include "lookahead/io/gnuplot_figure.h"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <stdexcept>
+
+#include "lookahead/core/validation.h"
+#include "lookahead/io/atomic_file.h"
+#include "lookahead/io/csv_table.h"
+
+extern char** environ;
+
+namespace lookahead {
+namespace {
+
+constexpr const char* kNotFound = "gnuplot not found: apt-get install gnuplot-nox";
+
+// Okabe-Ito colour-blind-safe colours (yellow replaced by a dark red), for lines on white.
+constexpr std::array<const char*, 8> kLineColors = {"#0072B2", "#D55E00", "#009E73", "#CC79A7",
+                                                    "#E69F00", "#56B4E9", "#000000", "#8B0000"};
+// Colours that stand out on the viridis map (dark blue to yellow).
+constexpr std::array<const char*, 4> kOverlayColors = {"#FFFFFF", "#E41A1C", "#000000",
+                                                       "#FF7F00"};
+// Filled circle, square, triangle, diamond, then open ones.
+constexpr std::array<int, 8> kPointTypes = {7, 5, 9, 13, 6, 4, 8, 12};
+constexpr int kDashTypes = 5;
+
+// ----------------------------------------------------------------------------------- checks
+
+void CheckRange(const std::string& context, const char* name, const std::optional<AxisRange>& range,
+                bool log_axis) {
+  if (!range) return;
+  RequireFinite(context, std::string(name) + ".min", range->min);
+  RequireFinite(context, std::string(name) + ".max", range->max);
+  if (!(range->min < range->max)) {
+    ThrowInvalidArgument(context, name,
+                         "[" + FormatCsvNumber(range->min) + ", " + FormatCsvNumber(range->max) + "]",
+                         "an interval with min < max");
+  }
+  if (log_axis && !(range->min > 0.0)) {
+    ThrowInvalidArgument(context, std::string(name) + ".min", FormatCsvNumber(range->min),
+                         "> 0 on a log axis");
+  }
+}
+
+bool IsHexColor(const std::string& color) {
+  if (color.size() != 7 || color[0] != '#') return false;
+  return std::all_of(color.begin() + 1, color.end(),
+                     [](char c) { return std::isxdigit(static_cast<unsigned char>(c)) != 0; });
+}
+
+bool IsKnownStyle(const std::string& style) {
+  for (const char* known :
+       {"lines", "dashed", "dotted", "dashdot", "points", "linespoints", "steps"}) {
+    if (style == known) return true;
+  }
+  return false;
+}
+
+void CheckSeries(const std::string& context, const Series& series, std::size_t index) {
+  const std::string name = "series[" + std::to_string(index) + "]";
+  if (series.x.empty()) ThrowInvalidArgument(context, name + ".x size", "0", ">= 1");
+  RequireDimension(context, name + ".y", static_cast<Eigen::Index>(series.y.size()),
+                   static_cast<Eigen::Index>(series.x.size()));
+  if (!IsKnownStyle(series.style)) {
+    ThrowInvalidArgument(context, name + ".style", "\"" + series.style + "\"",
+                         "one of lines, dashed, dotted, dashdot, points, linespoints, steps");
+  }
+  if (!series.color.empty() && !IsHexColor(series.color)) {
+    ThrowInvalidArgument(context, name + ".color", "\"" + series.color + "\"",
+                         "empty or \"#rrggbb\"");
+  }
+  RequirePositive(context, name + ".line_width", series.line_width);
+}
+
+void CheckFigure(const Figure& figure, const std::string& context) {
+  if (figure.series.empty()) ThrowInvalidArgument(context, "series size", "0", ">= 1");
+  for (std::size_t i = 0; i < figure.series.size(); ++i) CheckSeries(context, figure.series[i], i);
+  CheckRange(context, "x_range", figure.x_range, figure.log_x);
+  CheckRange(context, "y_range", figure.y_range, figure.log_y);
+}
+
+void CheckGrid(const std::string& context, const char* name, const std::vector<double>& grid,
+               bool log_axis) {
+  if (grid.size() < 2) {
+    ThrowInvalidArgument(context, std::string(name) + " size", std::to_string(grid.size()), ">= 2");
+  }
+  for (std::size_t i = 0; i < grid.size(); ++i) {
+    const std::string entry = std::string(name) + "[" + std::to_string(i) + "]";
+    RequireFinite(context, entry, grid[i]);
+    if (log_axis && !(grid[i] > 0.0)) {
+      ThrowInvalidArgument(context, entry, FormatCsvNumber(grid[i]), "> 0 on a log axis");
+    }
+    if (i > 0 && !(grid[i] > grid[i - 1])) {
+      ThrowInvalidArgument(context, entry, FormatCsvNumber(grid[i]),
+                           "> " + FormatCsvNumber(grid[i - 1]) + " (strictly increasing grid)");
+    }
+  }
+}
+
+void CheckOptions(const RenderOptions& options) {
+  constexpr const char* kContext = "RenderOptions";
+  if (options.width <= 0) ThrowInvalidArgument(kContext, "width", std::to_string(options.width), "> 0");
+  if (options.height <= 0) {
+    ThrowInvalidArgument(kContext, "height", std::to_string(options.height), "> 0");
+  }
+  if (options.font_size <= 0) {
+    ThrowInvalidArgument(kContext, "font_size", std::to_string(options.font_size), "> 0");
+  }
+  if (!options.write_png && !options.write_svg) {
+    ThrowInvalidArgument(kContext, "write_png, write_svg", "false, false", "at least one true");
+  }
+  if (options.gnuplot.empty()) ThrowInvalidArgument(kContext, "gnuplot", "\"\"", "non-empty");
+}
+
+// ------------------------------------------------------------------------------- script text
+
+std::string Number(double value) { return std::isfinite(value) ? FormatCsvNumber(value) : "NaN"; }
+
+// Collects the inline data blocks $D0, $D1, ... of one script.
+class DataBlocks {
+ public:
+  std::string AddSeries(const Series& series) {
+    const std::string name = NextName();
+    text_ += name + " << EOD\n";
+    for (std::size_t i = 0; i < series.x.size(); ++i) {
+      text_ += Number(series.x[i]) + ' ' + Number(series.y[i]) + '\n';
+    }
+    text_ += "EOD\n";
+    return name;
+  }
+
+  // One "x y z" line per grid point, a blank line after each x (gnuplot's grid format).
+  std::string AddGrid(const HeatMap& map) {
+    const std::string name = NextName();
+    text_ += name + " << EOD\n";
+    for (std::size_t i = 0; i < map.x.size(); ++i) {
+      for (std::size_t j = 0; j < map.y.size(); ++j) {
+        double z = map.z(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
+        if (map.log_z && !(z > 0.0)) z = std::nan("");
+        text_ += Number(map.x[i]) + ' ' + Number(map.y[j]) + ' ' + Number(z) + '\n';
+      }
+      text_ += '\n';
+    }
+    text_ += "EOD\n";
+    return name;
+  }
+
+  const std::string& text() const { return text_; }
+
+ private:
+  std::string NextName() { return "$D" + std::to_string(count_++); }
+
+  std::string text_;
+  int count_ = 0;
+};
+
+std::string LegendCommand(LegendPosition position) {
+  const char* common = " spacing 1.15 samplen 3 noopaque nobox\n";
+  switch (position) {
+    case LegendPosition::kTopRight: return std::string("set key inside top right") + common;
+    case LegendPosition::kTopLeft: return std::string("set key inside top left") + common;
+    case LegendPosition::kBottomRight: return std::string("set key inside bottom right") + common;
+    case LegendPosition::kBottomLeft: return std::string("set key inside bottom left") + common;
+    case LegendPosition::kOutsideRight: return std::string("set key outside right top") + common;
+    case LegendPosition::kBelow: return std::string("set key below") + common;
+    case LegendPosition::kHidden:
+    case LegendPosition::kAuto: break;
+  }
+  return "unset key\n";
+}
+
+std::string AxisCommands(const char* axis, bool log_axis, const std::optional<AxisRange>& range) {
+  std::string out;
+  out += log_axis ? std::string("set logscale ") + axis + " 10\n"
+                  : std::string("unset logscale ") + axis + "\n";
+  if (range) {
+    out += std::string("set ") + axis + "range [" + Number(range->min) + ":" + Number(range->max) +
+           "]\n";
+  } else {
+    out += std::string("set autoscale ") + axis + "\n";
+  }
+  return out;
+}
+
+std::string Labels(const std::string& title, const std::string& x_label,
+                   const std::string& y_label) {
+  return "set title " + QuoteGnuplotString(title) + "\nset xlabel " + QuoteGnuplotString(x_label) +
+         "\nset ylabel " + QuoteGnuplotString(y_label) + "\n";
+}
+
+// The plot clause of one series: data, style, colour, dash and point type, legend title.
+std::string SeriesClause(const std::string& block, const std::string& columns,
+                         const Series& series, std::size_t index, bool vary_dash_types,
+                         bool overlay) {
+  const std::string color =
+      !series.color.empty() ? series.color
+      : overlay             ? kOverlayColors[index % kOverlayColors.size()]
+                            : kLineColors[index % kLineColors.size()];
+  int dash = 1;
+  if (series.style == "dashed") {
+    dash = 2;
+  } else if (series.style == "dotted") {
+    dash = 3;
+  } else if (series.style == "dashdot") {
+    dash = 4;
+  } else if (vary_dash_types) {
+    dash = static_cast<int>(index % kDashTypes) + 1;
+  }
+  const int point = kPointTypes[index % kPointTypes.size()];
+  const std::string width = Number(series.line_width);
+  std::string with;
+  if (series.style == "points") {
+    with = "points pt " + std::to_string(point) + " ps 1.3";
+  } else if (series.style == "linespoints") {
+    with = "linespoints lw " + width + " dt " + std::to_string(dash) + " pt " +
+           std::to_string(point) + " ps 1.3";
+  } else if (series.style == "steps") {
+    with = "steps lw " + width + " dt " + std::to_string(dash);
+  } else {
+    with = "lines lw " + width + " dt " + std::to_string(dash);
+  }
+  const std::string title =
+      series.label.empty() ? std::string("notitle") : "title " + QuoteGnuplotString(series.label);
+  return block + " using " + columns + " with " + with + " lc rgb \"" + color + "\" " + title;
+}
+
+// Self-contained commands for one line chart: every setting a previous panel may have changed
+// is set again, so panels of a multiplot do not inherit each other's axes.
+std::string FigureCommands(const Figure& figure, const RenderOptions& options, int width,
+                           int height, DataBlocks& blocks) {
+  std::string out = Labels(figure.title, figure.x_label, figure.y_label);
+  out += "unset colorbox\nset tics in\nset format x \"% h\"\nset format y \"% h\"\n";
+  out += AxisCommands("x", figure.log_x, figure.x_range);
+  out += AxisCommands("y", figure.log_y, figure.y_range);
+  out += figure.grid ? "set grid xtics ytics lc rgb \"#d9d9d9\" lw 1 dt 1\n" : "unset grid\n";
+  RenderOptions panel = options;
+  panel.width = width;
+  panel.height = height;
+  out += LegendCommand(ChooseLegendPosition(figure, panel));
+  std::vector<std::string> clauses;
+  for (std::size_t i = 0; i < figure.series.size(); ++i) {
+    clauses.push_back(SeriesClause(blocks.AddSeries(figure.series[i]), "1:2", figure.series[i], i,
+                                   figure.vary_dash_types, false));
+  }
+  out += "plot ";
+  for (std::size_t i = 0; i < clauses.size(); ++i) {
+    out += (i == 0 ? "" : ", \\\n     ") + clauses[i];
+  }
+  out += "\n";
+  return out;
+}
+
+bool IsUniform(const std::vector<double>& grid) {
+  const double step = (grid.back() - grid.front()) / static_cast<double>(grid.size() - 1);
+  for (std::size_t i = 1; i < grid.size(); ++i) {
+    // 1e-6 of a step: linspace rounding is ~1e-15 of the span, a deliberately non-uniform grid
+    // differs by far more.
+    if (std::abs((grid[i] - grid[i - 1]) - step) > 1e-6 * step) return false;
+  }
+  return true;
+}
+
+std::string HeatMapCommands(const HeatMap& map, DataBlocks& blocks) {
+  const bool image = !map.log_x && !map.log_y && IsUniform(map.x) && IsUniform(map.y);
+  std::string out = Labels(map.title, map.x_label, map.y_label);
+  out += "set cblabel " + QuoteGnuplotString(map.colorbar_label) + "\n";
+  out += "set colorbox\nset tics out\nunset grid\n";
+  out += "set format x \"% h\"\nset format y \"% h\"\nset format cb \"% h\"\n";
+  // Viridis: perceptually uniform and readable in grey.
+  out += "set palette defined (0 \"#440154\", 1 \"#3B528B\", 2 \"#21918C\", 3 \"#5EC962\", "
+         "4 \"#FDE725\")\n";
+  // The axes span the map exactly: image cells are centred on the grid points, pm3d cells lie
+  // between them.
+  const double half_x = image ? 0.5 * (map.x[1] - map.x[0]) : 0.0;
+  const double half_y = image ? 0.5 * (map.y[1] - map.y[0]) : 0.0;
+  out += AxisCommands("x", map.log_x, AxisRange{map.x.front() - half_x, map.x.back() + half_x});
+  out += AxisCommands("y", map.log_y, AxisRange{map.y.front() - half_y, map.y.back() + half_y});
+  out += map.log_z ? "set logscale cb 10\n" : "unset logscale cb\n";
+  out += map.z_range ? "set cbrange [" + Number(map.z_range->min) + ":" +
+                           Number(map.z_range->max) + "]\n"
+                     : std::string("set autoscale cb\n");
+  out += LegendCommand(map.legend == LegendPosition::kAuto ? LegendPosition::kBelow : map.legend);
+  const std::string grid_block = blocks.AddGrid(map);
+  std::vector<std::string> overlays;
+  for (std::size_t i = 0; i < map.overlays.size(); ++i) {
+    overlays.push_back(SeriesClause(blocks.AddSeries(map.overlays[i]), image ? "1:2" : "1:2:(0)",
+                                    map.overlays[i], i, true, true));
+  }
+  if (image) {
+    out += "plot " + grid_block + " using 1:2:3 with image notitle";
+  } else {
+    out += "set view map\nset pm3d at b corners2color mean\nunset surface\nunset ztics\n";
+    out += "splot " + grid_block + " using 1:2:3 with pm3d notitle";
+  }
+  for (const std::string& clause : overlays) out += ", \\\n     " + clause;
+  out += "\n";
+  if (!image) out += "set surface\nunset view\nunset pm3d\nset ztics\n";
+  return out;
+}
+
+// -------------------------------------------------------------------------------- running
+
+struct Output {
+  std::filesystem::path final_path;
+  std::filesystem::path temporary_path;
+  std::string terminal;
+};
+
+std::filesystem::path WithSuffix(const std::filesystem::path& stem, const char* suffix) {
+  std::filesystem::path path = stem;
+  path += suffix;
+  return path;
+}
+
+std::string ReadWholeFile(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// Runs `gnuplot script` with stdin from /dev/null and stdout+stderr into `log`; returns the
+// wait status. @throws std::runtime_error(kNotFound) if the executable cannot be started.
+int RunGnuplot(const std::string& gnuplot, const std::vector<std::string>& arguments,
+               const std::filesystem::path& log) {
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  std::vector<std::string> argv_storage = {gnuplot};
+  argv_storage.insert(argv_storage.end(), arguments.begin(), arguments.end());
+  std::vector<char*> argv;
+  for (std::string& argument : argv_storage) argv.push_back(argument.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  const int spawn_error =
+      posix_spawnp(&pid, gnuplot.c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (spawn_error == ENOENT || spawn_error == EACCES) throw std::runtime_error(kNotFound);
+  if (spawn_error != 0) {
+    throw std::runtime_error(std::string("Cannot start gnuplot: ") + std::strerror(spawn_error));
+  }
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) {
+      throw std::runtime_error(std::string("waitpid(gnuplot) failed: ") + std::strerror(errno));
+    }
+  }
+  // glibc reports a failed exec as exit status 127 of the child.
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 127 && ReadWholeFile(log).empty()) {
+    throw std::runtime_error(kNotFound);
+  }
+  return status;
+}
+
+std::string Script(const std::string& data, const std::string& commands,
+                   const std::vector<Output>& outputs, bool temporary) {
+  std::string script = "# Made by lookahead (gnuplot_figure.cc); data inline.\nset encoding utf8\n";
+  script += data;
+  for (const Output& output : outputs) {
+    script += "set terminal " + output.terminal + "\n";
+    script += "set output " +
+              QuoteGnuplotString((temporary ? output.temporary_path : output.final_path).string()) +
+              "\n";
+    script += commands;
+    script += "unset output\n";
+  }
+  return script;
+}
+
+void RemoveQuietly(const std::filesystem::path& path) {
+  std::error_code ignored;
+  std::filesystem::remove(path, ignored);
+}
+
+// Writes the script, runs gnuplot, checks and renames the outputs into place.
+void Render(const std::string& data, const std::string& commands, const std::filesystem::path& stem,
+            const RenderOptions& options) {
+  if (stem.filename().empty()) {
+    throw std::invalid_argument("Invalid figure stem: stem = \"" + stem.string() +
+                                "\"; must name a file");
+  }
+  const std::filesystem::path directory =
+      stem.parent_path().empty() ? std::filesystem::path(".") : stem.parent_path();
+  if (!std::filesystem::is_directory(directory)) {
+    throw std::runtime_error("Cannot render " + stem.string() + ": directory " +
+                             directory.string() + " does not exist");
+  }
+  const std::string font = "font \"sans," + std::to_string(options.font_size) + "\"";
+  const std::string size = "size " + std::to_string(options.width) + "," +
+                           std::to_string(options.height);
+  std::vector<Output> outputs;
+  if (options.write_png) {
+    const auto path = WithSuffix(stem, ".png");
+    outputs.push_back({path, MakeTemporaryPath(path),
+                       "pngcairo " + size + " noenhanced " + font +
+                           " linewidth 1 background \"#ffffff\""});
+  }
+  if (options.write_svg) {
+    const auto path = WithSuffix(stem, ".svg");
+    outputs.push_back({path, MakeTemporaryPath(path),
+                       "svg " + size + " dynamic noenhanced " + font +
+                           " linewidth 1 background \"#ffffff\""});
+  }
+  const std::filesystem::path script_path = MakeTemporaryPath(WithSuffix(stem, ".gp"));
+  const std::filesystem::path log_path = MakeTemporaryPath(WithSuffix(stem, ".log"));
+  auto cleanup = [&]() {
+    RemoveQuietly(script_path);
+    RemoveQuietly(log_path);
+    for (const Output& output : outputs) RemoveQuietly(output.temporary_path);
+  };
+  try {
+    WriteFileAtomically(script_path, Script(data, commands, outputs, true));
+    const int status = RunGnuplot(options.gnuplot, {script_path.string()}, log_path);
+    const std::string messages = ReadWholeFile(log_path);
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+      const std::string how = WIFEXITED(status)
+                                  ? "exit status " + std::to_string(WEXITSTATUS(status))
+                                  : "signal " + std::to_string(WTERMSIG(status));
+      throw std::runtime_error("gnuplot failed rendering " + stem.string() + " (" + how +
+                               "): " + messages);
+    }
+    for (const Output& output : outputs) {
+      std::error_code error;
+      const auto bytes = std::filesystem::file_size(output.temporary_path, error);
+      if (error || bytes == 0) {
+        throw std::runtime_error("gnuplot wrote no " + output.final_path.string() + ": " +
+                                 messages);
+      }
+    }
+    for (const Output& output : outputs) {
+      std::error_code error;
+      std::filesystem::rename(output.temporary_path, output.final_path, error);
+      if (error) {
+        throw std::runtime_error("Cannot write " + output.final_path.string() +
+                                 ": rename from temporary failed: " + error.message());
+      }
+    }
+    if (options.keep_script) {
+      WriteFileAtomically(WithSuffix(stem, ".gp"), Script(data, commands, outputs, false));
+    }
+  } catch (...) {
+    cleanup();
+    throw;
+  }
+  cleanup();
+}
+
+// ------------------------------------------------------------------------- legend placement
+
+// A point in [0, 1]^2 plot coordinates.
+struct Unit {
+  double x;
+  double y;
+};
+
+}  // namespace
+
+std::string QuoteGnuplotString(std::string_view text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '\\') {
+      out += "\\\\";
+    } else if (c == '"') {
+      out += "\\\"";
+    } else if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\t') {
+      out += ' ';
+    } else if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+      continue;
+    } else {
+      out += c;
+    }
+  }
+  out += '"';
+  return out;
+}
+
+LegendPosition ChooseLegendPosition(const Figure& figure, const RenderOptions& options) {
+  if (figure.legend != LegendPosition::kAuto) return figure.legend;
+  std::size_t entries = 0;
+  std::size_t longest_label = 0;
+  for (const Series& series : figure.series) {
+    if (series.label.empty()) continue;
+    ++entries;
+    longest_label = std::max(longest_label, series.label.size());
+  }
+  if (entries == 0) return LegendPosition::kHidden;
+
+  // Axis coordinates (log10 on a log axis); invalid points are skipped as gnuplot does.
+  auto axis_value = [](double value, bool log_axis) {
+    if (!std::isfinite(value) || (log_axis && !(value > 0.0))) return std::nan("");
+    return log_axis ? std::log10(value) : value;
+  };
+  auto extent = [&](bool is_x) {
+    const bool log_axis = is_x ? figure.log_x : figure.log_y;
+    const auto& range = is_x ? figure.x_range : figure.y_range;
+    if (range) return std::pair{axis_value(range->min, log_axis), axis_value(range->max, log_axis)};
+    double low = INFINITY;
+    double high = -INFINITY;
+    for (const Series& series : figure.series) {
+      for (const double v : is_x ? series.x : series.y) {
+        const double a = axis_value(v, log_axis);
+        if (std::isnan(a)) continue;
+        low = std::min(low, a);
+        high = std::max(high, a);
+      }
+    }
+    if (!(low <= high)) return std::pair{0.0, 1.0};
+    if (low == high) return std::pair{low - 1.0, high + 1.0};
+    return std::pair{low, high};
+  };
+  const auto [x_low, x_high] = extent(true);
+  const auto [y_low, y_high] = extent(false);
+
+  // Legend box as a fraction of the plot area: the plot area is the canvas less the margins
+  // for tick labels, axis labels and title (about 10 and 8 font heights); a character is about
+  // 0.55 font sizes wide, a legend line 1.3 font sizes high, the sample line 4 characters.
+  const double font = options.font_size;
+  const double plot_width = std::max(1.0, options.width - 10.0 * font);
+  const double plot_height = std::max(1.0, options.height - 8.0 * font);
+  const double box_width =
+      std::min(1.0, (static_cast<double>(longest_label) + 7.0) * 0.55 * font / plot_width + 0.02);
+  const double box_height =
+      std::min(1.0, (static_cast<double>(entries) * 1.3 + 0.6) * font / plot_height + 0.02);
+
+  struct Corner {
+    LegendPosition position;
+    double x0, y0;
+    long long crossings = 0;
+  };
+  std::array<Corner, 4> corners = {Corner{LegendPosition::kTopRight, 1.0 - box_width, 1.0 - box_height},
+                                   Corner{LegendPosition::kTopLeft, 0.0, 1.0 - box_height},
+                                   Corner{LegendPosition::kBottomRight, 1.0 - box_width, 0.0},
+                                   Corner{LegendPosition::kBottomLeft, 0.0, 0.0}};
+  auto count = [&](Unit p) {
+    for (Corner& corner : corners) {
+      if (p.x >= corner.x0 && p.x <= corner.x0 + box_width && p.y >= corner.y0 &&
+          p.y <= corner.y0 + box_height) {
+        ++corner.crossings;
+      }
+    }
+  };
+  for (const Series& series : figure.series) {
+    const bool joined = series.style != "points";
+    bool have_previous = false;
+    Unit previous{0.0, 0.0};
+    for (std::size_t i = 0; i < series.x.size(); ++i) {
+      const double ax = axis_value(series.x[i], figure.log_x);
+      const double ay = axis_value(series.y[i], figure.log_y);
+      if (std::isnan(ax) || std::isnan(ay)) {
+        have_previous = false;
+        continue;
+      }
+      const Unit p{(ax - x_low) / (x_high - x_low), (ay - y_low) / (y_high - y_low)};
+      if (joined && have_previous) {
+        // Sample the segment every 1% of the plot so sparse lines through a corner count.
+        const double length = std::hypot(p.x - previous.x, p.y - previous.y);
+        const int pieces = static_cast<int>(std::min(1000.0, std::ceil(length / 0.01)));
+        for (int k = 1; k < pieces; ++k) {
+          const double s = static_cast<double>(k) / pieces;
+          count({previous.x + s * (p.x - previous.x), previous.y + s * (p.y - previous.y)});
+        }
+      }
+      count(p);
+      previous = p;
+      have_previous = true;
+    }
+  }
+  for (const Corner& corner : corners) {
+    if (corner.crossings == 0) return corner.position;
+  }
+  return box_width < 0.3 ? LegendPosition::kOutsideRight : LegendPosition::kBelow;
+}
+
+bool GnuplotAvailable(const std::string& gnuplot) {
+  try {
+    const std::filesystem::path log = MakeTemporaryPath(std::filesystem::temp_directory_path() /
+                                                        "lookahead_gnuplot_probe");
+    const int status = RunGnuplot(gnuplot, {"--version"}, log);
+    RemoveQuietly(log);
+    return WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+void RenderFigure(const Figure& figure, const std::filesystem::path& stem,
+                  const RenderOptions& options) {
+  CheckOptions(options);
+  CheckFigure(figure, "Figure");
+  DataBlocks blocks;
+  const std::string commands =
+      FigureCommands(figure, options, options.width, options.height, blocks);
+  Render(blocks.text(), commands, stem, options);
+}
+
+void RenderFigure(const HeatMap& heat_map, const std::filesystem::path& stem,
+                  const RenderOptions& options) {
+  constexpr const char* kContext = "HeatMap";
+  CheckOptions(options);
+  CheckGrid(kContext, "x", heat_map.x, heat_map.log_x);
+  CheckGrid(kContext, "y", heat_map.y, heat_map.log_y);
+  RequireShape(kContext, "z", heat_map.z, static_cast<Eigen::Index>(heat_map.x.size()),
+               static_cast<Eigen::Index>(heat_map.y.size()));
+  CheckRange(kContext, "z_range", heat_map.z_range, heat_map.log_z);
+  for (std::size_t i = 0; i < heat_map.overlays.size(); ++i) {
+    CheckSeries(kContext, heat_map.overlays[i], i);
+  }
+  DataBlocks blocks;
+  const std::string commands = HeatMapCommands(heat_map, blocks);
+  Render(blocks.text(), commands, stem, options);
+}
+
+void RenderFigure(const MultiPanelFigure& figure, const std::filesystem::path& stem,
+                  const RenderOptions& options) {
+  constexpr const char* kContext = "MultiPanelFigure";
+  CheckOptions(options);
+  if (figure.panels.empty()) ThrowInvalidArgument(kContext, "panels size", "0", ">= 1");
+  if (figure.columns < 0) {
+    ThrowInvalidArgument(kContext, "columns", std::to_string(figure.columns), ">= 0");
+  }
+  for (std::size_t i = 0; i < figure.panels.size(); ++i) {
+    CheckFigure(figure.panels[i], std::string(kContext) + " panel " + std::to_string(i));
+  }
+  const int panels = static_cast<int>(figure.panels.size());
+  const int columns = figure.columns == 0 ? panels : std::min(figure.columns, panels);
+  const int rows = (panels + columns - 1) / columns;
+  DataBlocks blocks;
+  std::string commands = "set multiplot layout " + std::to_string(rows) + "," +
+                         std::to_string(columns) + " rowsfirst";
+  if (!figure.title.empty()) commands += " title " + QuoteGnuplotString(figure.title);
+  commands += "\n";
+  for (const Figure& panel : figure.panels) {
+    commands += FigureCommands(panel, options, options.width / columns, options.height / rows,
+                               blocks);
+  }
+  commands += "unset multiplot\n";
+  Render(blocks.text(), commands, stem, options);
+}
+
+}  // namespace lookahead

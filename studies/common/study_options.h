@@ -1,0 +1,81 @@
+#pragma once
+/// @file
+/// The command line shared by every study executable (SPEC "Contract of a study executable")
+/// and RunStudy, which turns flags and exceptions into the contract's exit statuses:
+///   0  success (or --help),
+///   2  usage error: unknown flag, missing or malformed value, bad number or name, an output
+///      directory that cannot be written, or std::invalid_argument from the study; nothing is
+///      written (the output directory is created only after the flags were accepted),
+///   1  any other failure (solver error, I/O error, ...),
+/// each failure reported as one line "<study>: <message>" on stderr.
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "lookahead/integrators/integrator_config.h"
+
+namespace lookahead {
+
+/// The values of the shared flags. An absent optional means "not given": the study then uses
+/// the paper's settings for that quantity. Numbers are already checked (see RunStudy).
+struct StudyOptions {
+  std::string study;                ///< the study's name
+  std::filesystem::path out;        ///< --out, default results/<study>; exists and is writable
+  std::optional<std::string> loop_integrator;       ///< --loop-integrator, an IntegratorNames()
+  std::optional<std::string> lookahead_integrator;  ///< --lookahead-integrator, likewise
+  std::optional<double> dt;               ///< --dt, the loop's time step, > 0
+  std::optional<int> lookahead_steps;     ///< --lookahead-steps, fixed steps per lookahead, >= 1
+  std::optional<double> rtol;             ///< --rtol of adaptive integrators, > 0
+  std::optional<double> atol;             ///< --atol of adaptive integrators, > 0
+  std::optional<std::string> sensitivity; ///< --sensitivity, one of SensitivityMethodNames()
+  std::optional<std::string> preview;     ///< --preview, one of PreviewModeNames()
+  std::optional<double> T;                ///< --T, the lookahead horizon, > 0
+  std::optional<double> alpha;            ///< --alpha, the controller gain, > 0
+  bool quick = false;                     ///< --quick: a reduced case set for smoke tests
+  std::optional<std::uint64_t> seed;      ///< --seed for studies that randomise
+  std::vector<std::string> command_line;  ///< argv, argv[0] first (for JsonSummary)
+
+  /// `paper` with the lookahead overrides applied: name from --lookahead-integrator,
+  /// step_count from --lookahead-steps (clearing step_size), rtol and atol.
+  IntegratorConfig LookaheadIntegratorConfig(IntegratorConfig paper) const;
+  /// `paper` with the loop overrides applied: name from --loop-integrator, rtol and atol
+  /// (--dt is the study's to interpret).
+  IntegratorConfig LoopIntegratorConfig(IntegratorConfig paper) const;
+
+  /// Every shared option as a JSON object, null for the ones not given (for summary.json).
+  nlohmann::json ToJson() const;
+};
+
+/// The valid --sensitivity names: integrator, finite-difference, analytic.
+const std::vector<std::string>& SensitivityMethodNames();
+/// The valid --preview names: "t+T" (reference previewed at the end of the horizon) and "t".
+const std::vector<std::string>& PreviewModeNames();
+
+/// What RunStudy needs to know about a study.
+struct StudyDescription {
+  std::string name;     ///< executable name, used in messages and the default --out
+  std::string summary;  ///< first lines of --help: the question, what it writes
+  /// Optional: adds study-specific flags to the parser (bind them to the study's variables;
+  /// CLI11 checks such as ->check(CLI::PositiveNumber) become usage errors, exit 2).
+  std::function<void(CLI::App&)> add_flags;
+  /// Optional: checks study-specific values after parsing, before anything is written;
+  /// std::invalid_argument from it is a usage error (exit 2).
+  std::function<void(const StudyOptions&)> validate;
+};
+
+/// Parses and checks the command line, creates the output directory, runs `body` and maps
+/// failures to exit statuses as described in this file's header. Returns the process's exit
+/// status (body's return value on success).
+/// Checks: dt, rtol, atol, T, alpha finite and > 0; lookahead-steps >= 1; integrator,
+/// sensitivity and preview names in their lists (a wrong one is reported with the valid ones).
+int RunStudy(int argc, char** argv, const StudyDescription& description,
+             const std::function<int(const StudyOptions&)>& body);
+
+}  // namespace lookahead

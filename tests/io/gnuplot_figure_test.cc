@@ -1,0 +1,256 @@
+#include "lookahead/io/gnuplot_figure.h"
+
+#include <cmath>
+#include <fstream>
+#include <iterator>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "io/test_directory.h"
+
+namespace lookahead {
+namespace {
+
+using ::lookahead::testing::ScratchDirectory;
+
+std::string ReadFile(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+void ExpectPng(const std::filesystem::path& path) {
+  const std::string content = ReadFile(path);
+  ASSERT_GT(content.size(), 1000u) << path;
+  // The 8-byte PNG signature.
+  EXPECT_EQ(content.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8)) << path;
+}
+
+void ExpectSvg(const std::filesystem::path& path) {
+  const std::string content = ReadFile(path);
+  EXPECT_NE(content.find("<svg"), std::string::npos) << path;
+  EXPECT_NE(content.find("</svg>"), std::string::npos) << path;
+}
+
+Series Line(std::string label, double slope, double offset, int points = 50) {
+  Series series;
+  series.label = std::move(label);
+  for (int i = 0; i < points; ++i) {
+    const double x = static_cast<double>(i) / (points - 1);
+    series.x.push_back(x);
+    series.y.push_back(offset + slope * x);
+  }
+  return series;
+}
+
+class GnuplotFigureTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!GnuplotAvailable()) GTEST_SKIP() << "gnuplot is not installed";
+  }
+  ScratchDirectory dir_;
+};
+
+TEST_F(GnuplotFigureTest, LineChartRendersPngAndSvgWithoutLeftovers) {
+  Figure figure;
+  figure.title = "Tracking: y(t) and r(t)";
+  figure.x_label = "t [s]";
+  figure.y_label = "y";
+  figure.series.push_back(Line("reference r(t)", 1.0, 0.0));
+  figure.series.push_back(Line("output y(t), \"quoted\" and back\\slash", 0.9, 0.05));
+  figure.series.back().style = "dashed";
+  Series points = Line("samples", 0.5, 0.2, 8);
+  points.style = "points";
+  figure.series.push_back(points);
+  RenderFigure(figure, dir_.path() / "tracking");
+  ExpectPng(dir_.path() / "tracking.png");
+  ExpectSvg(dir_.path() / "tracking.svg");
+  EXPECT_NE(ReadFile(dir_.path() / "tracking.svg").find("back\\slash"), std::string::npos)
+      << "label must be rendered literally";
+  EXPECT_EQ(dir_.Entries(), (std::vector<std::string>{"tracking.png", "tracking.svg"}));
+}
+
+TEST_F(GnuplotFigureTest, LogAxesNonFiniteValuesAndPngOnly) {
+  Figure figure;
+  figure.log_x = true;
+  figure.log_y = true;
+  figure.y_range = AxisRange{1e-12, 1.0};
+  Series series;
+  series.label = "error";
+  for (int i = 1; i <= 20; ++i) {
+    series.x.push_back(std::pow(2.0, i));
+    series.y.push_back(i == 10 ? std::numeric_limits<double>::quiet_NaN() : std::pow(2.0, -i));
+  }
+  figure.series.push_back(series);
+  RenderOptions options;
+  options.write_svg = false;
+  options.keep_script = true;
+  RenderFigure(figure, dir_.path() / "convergence", options);
+  ExpectPng(dir_.path() / "convergence.png");
+  EXPECT_EQ(dir_.Entries(), (std::vector<std::string>{"convergence.gp", "convergence.png"}));
+  const std::string script = ReadFile(dir_.path() / "convergence.gp");
+  EXPECT_NE(script.find("set logscale x 10"), std::string::npos);
+  EXPECT_NE(script.find("NaN"), std::string::npos);
+  EXPECT_EQ(script.find(".tmp."), std::string::npos) << "kept script names the final files";
+}
+
+TEST_F(GnuplotFigureTest, UniformAndNonUniformHeatMapsRender) {
+  HeatMap map;
+  map.title = "stability";
+  map.x_label = "T";
+  map.y_label = "alpha";
+  map.colorbar_label = "spectral radius";
+  for (int i = 0; i < 30; ++i) map.x.push_back(0.05 * (i + 1));
+  for (int j = 0; j < 20; ++j) map.y.push_back(1.0 + j);
+  map.z.resize(30, 20);
+  for (int i = 0; i < 30; ++i) {
+    for (int j = 0; j < 20; ++j) map.z(i, j) = std::exp(-map.x[i] * map.y[j] / 5.0);
+  }
+  map.z(3, 4) = std::numeric_limits<double>::quiet_NaN();
+  Series boundary = Line("boundary", 10.0, 5.0);
+  boundary.x = {0.1, 1.5};
+  boundary.y = {15.0, 3.0};
+  map.overlays.push_back(boundary);
+  RenderFigure(map, dir_.path() / "uniform");
+  ExpectPng(dir_.path() / "uniform.png");
+  ExpectSvg(dir_.path() / "uniform.svg");
+
+  map.log_y = true;  // non-uniform on a log axis: pm3d
+  map.log_z = true;
+  RenderFigure(map, dir_.path() / "logarithmic");
+  ExpectPng(dir_.path() / "logarithmic.png");
+  EXPECT_EQ(dir_.Entries(), (std::vector<std::string>{"logarithmic.png", "logarithmic.svg",
+                                                      "uniform.png", "uniform.svg"}));
+}
+
+TEST_F(GnuplotFigureTest, MultiPanelFigureRenders) {
+  MultiPanelFigure figure;
+  figure.title = "platoon";
+  figure.columns = 2;
+  for (int k = 0; k < 3; ++k) {
+    Figure panel;
+    panel.title = "t = " + std::to_string(k);
+    panel.series.push_back(Line("car 1", 1.0 + k, 0.0));
+    panel.series.push_back(Line("car 2", 1.0, 0.5 * k));
+    panel.log_y = k == 2;
+    if (k == 2) panel.series[0].y[0] = 1e-3;  // log axis: keep values positive
+    figure.panels.push_back(panel);
+  }
+  figure.panels[2].series[1].y[0] = 1e-3;
+  RenderFigure(figure, dir_.path() / "panels");
+  ExpectPng(dir_.path() / "panels.png");
+  ExpectSvg(dir_.path() / "panels.svg");
+}
+
+TEST_F(GnuplotFigureTest, ReplacesExistingOutputs) {
+  std::ofstream(dir_.path() / "figure.png") << "old";
+  Figure figure;
+  figure.series.push_back(Line("a", 1.0, 0.0));
+  RenderFigure(figure, dir_.path() / "figure");
+  ExpectPng(dir_.path() / "figure.png");
+}
+
+TEST(GnuplotFigureErrorTest, MissingGnuplotIsAClearError) {
+  ScratchDirectory dir;
+  Figure figure;
+  figure.series.push_back(Line("a", 1.0, 0.0));
+  RenderOptions options;
+  options.gnuplot = "lookahead-no-such-gnuplot-executable";
+  EXPECT_FALSE(GnuplotAvailable(options.gnuplot));
+  try {
+    RenderFigure(figure, dir.path() / "figure", options);
+    FAIL() << "expected std::runtime_error";
+  } catch (const std::runtime_error& error) {
+    EXPECT_STREQ(error.what(), "gnuplot not found: apt-get install gnuplot-nox");
+  }
+  EXPECT_TRUE(dir.Entries().empty());
+}
+
+TEST(GnuplotFigureErrorTest, FailingGnuplotThrowsAndLeavesNoFiles) {
+  ScratchDirectory dir;
+  Figure figure;
+  figure.series.push_back(Line("a", 1.0, 0.0));
+  RenderOptions options;
+  options.gnuplot = "false";  // coreutils: exits with status 1, writes nothing
+  try {
+    RenderFigure(figure, dir.path() / "figure", options);
+    FAIL() << "expected std::runtime_error";
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(std::string(error.what()).find("exit status 1"), std::string::npos) << error.what();
+  }
+  EXPECT_TRUE(dir.Entries().empty());
+}
+
+TEST(GnuplotFigureErrorTest, InvalidDescriptionsAreInvalidArguments) {
+  ScratchDirectory dir;
+  const auto stem = dir.path() / "figure";
+  Figure empty;
+  EXPECT_THROW(RenderFigure(empty, stem), std::invalid_argument);
+  Figure mismatch;
+  mismatch.series.push_back(Line("a", 1.0, 0.0));
+  mismatch.series[0].y.pop_back();
+  EXPECT_THROW(RenderFigure(mismatch, stem), std::invalid_argument);
+  Figure style;
+  style.series.push_back(Line("a", 1.0, 0.0));
+  style.series[0].style = "bars";
+  EXPECT_THROW(RenderFigure(style, stem), std::invalid_argument);
+  style.series[0].style = "lines";
+  style.series[0].color = "red";
+  EXPECT_THROW(RenderFigure(style, stem), std::invalid_argument);
+  Figure range;
+  range.series.push_back(Line("a", 1.0, 0.0));
+  range.x_range = AxisRange{1.0, 1.0};
+  EXPECT_THROW(RenderFigure(range, stem), std::invalid_argument);
+  range.x_range = AxisRange{0.0, 1.0};
+  range.log_x = true;
+  EXPECT_THROW(RenderFigure(range, stem), std::invalid_argument);
+
+  HeatMap map;
+  map.x = {0.0, 1.0};
+  map.y = {0.0, 1.0, 2.0};
+  map.z = Matrix::Zero(3, 2);  // transposed
+  EXPECT_THROW(RenderFigure(map, stem), std::invalid_argument);
+  map.z = Matrix::Zero(2, 3);
+  map.y = {0.0, 2.0, 1.0};  // not increasing
+  EXPECT_THROW(RenderFigure(map, stem), std::invalid_argument);
+  MultiPanelFigure panels;
+  EXPECT_THROW(RenderFigure(panels, stem), std::invalid_argument);
+  EXPECT_TRUE(dir.Entries().empty());
+}
+
+TEST(ChooseLegendPositionTest, PicksACornerNoCurveCrosses) {
+  Figure figure;
+  figure.series.push_back(Line("rising", 1.0, 0.0));  // crosses bottom left and top right
+  EXPECT_EQ(ChooseLegendPosition(figure), LegendPosition::kTopLeft);
+  figure.series[0] = Line("falling", -1.0, 1.0);  // crosses top left and bottom right
+  EXPECT_EQ(ChooseLegendPosition(figure), LegendPosition::kTopRight);
+  // A sparse line (two points) through the top right corner still counts as crossing it.
+  figure.series[0] = Line("sparse", 1.0, 0.0, 2);
+  EXPECT_EQ(ChooseLegendPosition(figure), LegendPosition::kTopLeft);
+}
+
+TEST(ChooseLegendPositionTest, GoesOutsideWhenEveryCornerIsCrossed) {
+  Figure figure;
+  figure.series.push_back(Line("top", 0.0, 1.0));
+  figure.series.push_back(Line("bottom", 0.0, 0.0));
+  EXPECT_EQ(ChooseLegendPosition(figure), LegendPosition::kOutsideRight);
+}
+
+TEST(ChooseLegendPositionTest, HiddenWithoutLabelsAndExplicitPositionsKept) {
+  Figure figure;
+  figure.series.push_back(Line("", 1.0, 0.0));
+  EXPECT_EQ(ChooseLegendPosition(figure), LegendPosition::kHidden);
+  figure.legend = LegendPosition::kBottomRight;
+  EXPECT_EQ(ChooseLegendPosition(figure), LegendPosition::kBottomRight);
+}
+
+TEST(QuoteGnuplotStringTest, EscapesQuotesBackslashesAndLineBreaks) {
+  EXPECT_EQ(QuoteGnuplotString("plain"), "\"plain\"");
+  EXPECT_EQ(QuoteGnuplotString("a \"b\" c\\d"), "\"a \\\"b\\\" c\\\\d\"");
+  EXPECT_EQ(QuoteGnuplotString("one\ntwo\r"), "\"one\\ntwo\"");
+}
+
+}  // namespace
+}  // namespace lookahead
