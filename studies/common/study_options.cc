@@ -57,6 +57,11 @@ std::string OneLine(std::string text) {
   return text;
 }
 
+std::string EndWithNewline(std::string text) {
+  if (text.empty() || text.back() != '\n') text += '\n';
+  return text;
+}
+
 template <typename T>
 void Bind(CLI::App& app, const char* flag, std::optional<T>& target, const std::string& help) {
   // CLI11 2.1 fills std::optional only with CLI11_STD_OPTIONAL; a callback works everywhere.
@@ -152,10 +157,10 @@ int RunStudy(int argc, char** argv, const StudyDescription& description,
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {
-    std::cout << app.help();
+    std::cout << EndWithNewline(app.help());
     return 0;
   } catch (const CLI::CallForAllHelp&) {
-    std::cout << app.help("", CLI::AppFormatMode::All);
+    std::cout << EndWithNewline(app.help("", CLI::AppFormatMode::All));
     return 0;
   } catch (const CLI::ParseError& error) {
     std::cerr << name << ": " << OneLine(error.what()) << " (see --help)\n";

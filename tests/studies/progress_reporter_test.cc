@@ -1,5 +1,6 @@
 #include "common/progress_reporter.h"
 
+#include <algorithm>
 #include <chrono>
 #include <sstream>
 #include <string>
@@ -37,8 +38,9 @@ TEST(ProgressReporterTest, PrintsAgainAfterTheInterval) {
   EXPECT_EQ(progress.lines_written(), 2) << "final state already shown";
   progress.Finish();
   progress.Update(5);
-  EXPECT_EQ(out.str().back(), '\n');
-  EXPECT_EQ(std::count(out.str().begin(), out.str().end(), '\n'), 1);
+  const std::string text = out.str();
+  EXPECT_EQ(text.back(), '\n');
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1);
 }
 
 TEST(ProgressReporterTest, FinishShowsUnshownFinalState) {

@@ -1,5 +1,6 @@
 #include "common/study_options.h"
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -17,7 +18,7 @@ namespace {
 using ::lookahead::testing::ScratchDirectory;
 
 // Runs RunStudy on {"demo", args...} and records whether the body ran and what stderr said.
-struct Run {
+struct StudyRun {
   int status = -1;
   bool body_ran = false;
   StudyOptions options;
@@ -25,13 +26,13 @@ struct Run {
   std::string stdout_text;
 };
 
-Run RunWith(std::vector<std::string> args, const std::function<int(const StudyOptions&)>& body,
+StudyRun RunWith(std::vector<std::string> args, const std::function<int(const StudyOptions&)>& body,
             const StudyDescription& description = {"demo", "A demo study.", {}, {}}) {
   args.insert(args.begin(), "demo");
   std::vector<char*> argv;
   for (std::string& arg : args) argv.push_back(arg.data());
   argv.push_back(nullptr);
-  Run run;
+  StudyRun run;
   std::ostringstream captured_err;
   std::ostringstream captured_out;
   std::streambuf* old_err = std::cerr.rdbuf(captured_err.rdbuf());
@@ -55,7 +56,7 @@ TEST(StudyOptionsTest, NoFlagsMeansPaperSettingsAndDefaultOut) {
   ScratchDirectory dir;
   const auto previous = std::filesystem::current_path();
   std::filesystem::current_path(dir.path());
-  const Run run = RunWith({}, Succeed);
+  const StudyRun run = RunWith({}, Succeed);
   std::filesystem::current_path(previous);
   ASSERT_EQ(run.status, 0) << run.stderr_text;
   EXPECT_EQ(run.options.study, "demo");
@@ -72,7 +73,7 @@ TEST(StudyOptionsTest, NoFlagsMeansPaperSettingsAndDefaultOut) {
 TEST(StudyOptionsTest, EveryFlagIsParsed) {
   ScratchDirectory dir;
   const auto out = dir.path() / "out";
-  const Run run = RunWith({"--out", out.string(), "--loop-integrator", "cvodes-bdf",
+  const StudyRun run = RunWith({"--out", out.string(), "--loop-integrator", "cvodes-bdf",
                            "--lookahead-integrator=euler", "--dt", "0.001", "--lookahead-steps",
                            "20", "--rtol", "1e-6", "--atol", "1e-9", "--sensitivity",
                            "finite-difference", "--preview", "t", "--T", "0.25", "--alpha", "12.5",
@@ -94,7 +95,10 @@ TEST(StudyOptionsTest, EveryFlagIsParsed) {
   EXPECT_EQ(o.alpha, 12.5);
   EXPECT_TRUE(o.quick);
   EXPECT_EQ(o.seed, 42u);
-  EXPECT_EQ(o.command_line.size(), 27u);
+  ASSERT_EQ(o.command_line.size(), 25u);  // argv[0] + 11 flag-value pairs + 2 single words
+  EXPECT_EQ(o.command_line.front(), "demo");
+  EXPECT_EQ(o.command_line[5], "--lookahead-integrator=euler");
+  EXPECT_EQ(o.command_line.back(), "42");
 
   const nlohmann::json json = o.ToJson();
   EXPECT_EQ(json.at("T"), 0.25);
@@ -114,14 +118,14 @@ TEST(StudyOptionsTest, EveryFlagIsParsed) {
 
 TEST(StudyOptionsTest, PreviewAcceptsTPlusT) {
   ScratchDirectory dir;
-  const Run run = RunWith({"--out", dir.path().string(), "--preview", "t+T"}, Succeed);
+  const StudyRun run = RunWith({"--out", dir.path().string(), "--preview", "t+T"}, Succeed);
   ASSERT_EQ(run.status, 0) << run.stderr_text;
   EXPECT_EQ(run.options.preview, "t+T");
   EXPECT_TRUE(run.options.ToJson().at("dt").is_null());
 }
 
 TEST(StudyOptionsTest, HelpPrintsUsageExitsZeroAndRunsNothing) {
-  const Run run = RunWith({"--help"}, Succeed);
+  const StudyRun run = RunWith({"--help"}, Succeed);
   EXPECT_EQ(run.status, 0);
   EXPECT_FALSE(run.body_ran);
   EXPECT_NE(run.stdout_text.find("A demo study."), std::string::npos);
@@ -161,7 +165,7 @@ TEST(StudyOptionsTest, UsageErrorsExitTwoWithoutRunningOrWriting) {
   for (const BadCase& bad : cases) {
     std::vector<std::string> args = {"--out", out};
     args.insert(args.end(), bad.args.begin(), bad.args.end());
-    const Run run = RunWith(args, Succeed);
+    const StudyRun run = RunWith(args, Succeed);
     EXPECT_EQ(run.status, 2) << bad.args.front();
     EXPECT_FALSE(run.body_ran) << bad.args.front();
     EXPECT_EQ(run.stderr_text.rfind("demo: ", 0), 0u) << run.stderr_text;
@@ -177,7 +181,7 @@ TEST(StudyOptionsTest, OutUnderARegularFileExitsTwo) {
   ScratchDirectory dir;
   std::ofstream(dir.path() / "regular_file") << "x";
   for (const auto& out : {dir.path() / "regular_file", dir.path() / "regular_file" / "sub"}) {
-    const Run run = RunWith({"--out", out.string()}, Succeed);
+    const StudyRun run = RunWith({"--out", out.string()}, Succeed);
     EXPECT_EQ(run.status, 2);
     EXPECT_FALSE(run.body_ran);
     EXPECT_NE(run.stderr_text.find("Invalid output directory: out = " + out.string()),
@@ -189,7 +193,7 @@ TEST(StudyOptionsTest, OutUnderARegularFileExitsTwo) {
 TEST(StudyOptionsTest, BodyExceptionsMapToExitStatuses) {
   ScratchDirectory dir;
   const std::vector<std::string> args = {"--out", dir.path().string()};
-  Run run = RunWith(args, [](const StudyOptions&) -> int {
+  StudyRun run = RunWith(args, [](const StudyOptions&) -> int {
     throw std::invalid_argument("Invalid LookaheadConfig: horizon = -1; must be > 0");
   });
   EXPECT_EQ(run.status, 2);
@@ -224,7 +228,7 @@ TEST(StudyOptionsTest, StudySpecificFlagsAndValidation) {
                                   "; must be <= 10 with --quick");
     }
   };
-  Run run = RunWith({"--out", out.string(), "--cars", "7"}, Succeed, description);
+  StudyRun run = RunWith({"--out", out.string(), "--cars", "7"}, Succeed, description);
   EXPECT_EQ(run.status, 0) << run.stderr_text;
   EXPECT_EQ(cars, 7);
 

@@ -30,9 +30,9 @@ constexpr const char* kNotFound = "gnuplot not found: apt-get install gnuplot-no
 // Okabe-Ito colour-blind-safe colours (yellow replaced by a dark red), for lines on white.
 constexpr std::array<const char*, 8> kLineColors = {"#0072B2", "#D55E00", "#009E73", "#CC79A7",
                                                     "#E69F00", "#56B4E9", "#000000", "#8B0000"};
-// Colours that stand out on the viridis map (dark blue to yellow).
-constexpr std::array<const char*, 4> kOverlayColors = {"#FFFFFF", "#E41A1C", "#000000",
-                                                       "#FF7F00"};
+// Colours that stand out on the viridis map (dark blue to yellow) and on the white legend.
+constexpr std::array<const char*, 4> kOverlayColors = {"#E41A1C", "#000000", "#FF7F00",
+                                                       "#F781BF"};
 // Filled circle, square, triangle, diamond, then open ones.
 constexpr std::array<int, 8> kPointTypes = {7, 5, 9, 13, 6, 4, 8, 12};
 constexpr int kDashTypes = 5;
@@ -148,11 +148,31 @@ class DataBlocks {
     text_ += name + " << EOD\n";
     for (std::size_t i = 0; i < map.x.size(); ++i) {
       for (std::size_t j = 0; j < map.y.size(); ++j) {
-        double z = map.z(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
-        if (map.log_z && !(z > 0.0)) z = std::nan("");
-        text_ += Number(map.x[i]) + ' ' + Number(map.y[j]) + ' ' + Number(z) + '\n';
+        text_ += Number(map.x[i]) + ' ' + Number(map.y[j]) + ' ' + Number(CellValue(map, i, j)) +
+                 '\n';
       }
       text_ += '\n';
+    }
+    text_ += "EOD\n";
+    return name;
+  }
+
+  // One "x y x_low x_high y_low y_high z" box per cell with a drawable value; cells without
+  // one are left out (blank). The edge vectors hold each cell's low edge and its (slightly
+  // extended) high edge.
+  std::string AddCells(const HeatMap& map, const std::vector<double>& x_edges,
+                       const std::vector<double>& x_high, const std::vector<double>& y_edges,
+                       const std::vector<double>& y_high) {
+    const std::string name = NextName();
+    text_ += name + " << EOD\n";
+    for (std::size_t i = 0; i < map.x.size(); ++i) {
+      for (std::size_t j = 0; j < map.y.size(); ++j) {
+        const double z = CellValue(map, i, j);
+        if (std::isnan(z)) continue;
+        text_ += Number(map.x[i]) + ' ' + Number(map.y[j]) + ' ' + Number(x_edges[i]) + ' ' +
+                 Number(x_high[i]) + ' ' + Number(y_edges[j]) + ' ' + Number(y_high[j]) +
+                 ' ' + Number(z) + '\n';
+      }
     }
     text_ += "EOD\n";
     return name;
@@ -163,19 +183,30 @@ class DataBlocks {
  private:
   std::string NextName() { return "$D" + std::to_string(count_++); }
 
+  // The value to colour, NaN when the cell is left blank (non-finite, or <= 0 on a log scale).
+  static double CellValue(const HeatMap& map, std::size_t i, std::size_t j) {
+    const double z = map.z(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
+    if (!std::isfinite(z) || (map.log_z && !(z > 0.0))) return std::nan("");
+    return z;
+  }
+
   std::string text_;
   int count_ = 0;
 };
 
 std::string LegendCommand(LegendPosition position) {
-  const char* common = " spacing 1.15 samplen 3 noopaque nobox\n";
+  // Every attribute is set, since a multiplot panel inherits the previous panel's key.
+  const char* common = " vertical Right noreverse maxrows auto maxcols auto spacing 1.15 samplen 3 "
+                       "noopaque nobox\n";
   switch (position) {
     case LegendPosition::kTopRight: return std::string("set key inside top right") + common;
     case LegendPosition::kTopLeft: return std::string("set key inside top left") + common;
     case LegendPosition::kBottomRight: return std::string("set key inside bottom right") + common;
     case LegendPosition::kBottomLeft: return std::string("set key inside bottom left") + common;
     case LegendPosition::kOutsideRight: return std::string("set key outside right top") + common;
-    case LegendPosition::kBelow: return std::string("set key below") + common;
+    case LegendPosition::kBelow:
+      return "set key below horizontal Right noreverse maxrows auto maxcols auto spacing 1.15 "
+             "samplen 3 noopaque nobox\n";
     case LegendPosition::kHidden:
     case LegendPosition::kAuto: break;
   }
@@ -201,24 +232,23 @@ std::string Labels(const std::string& title, const std::string& x_label,
          "\nset ylabel " + QuoteGnuplotString(y_label) + "\n";
 }
 
+// The dash type of a series: fixed by its style, or the next one in turn for an automatic style
+// when `vary` (counting only such series, so the first of them is solid).
+int AutomaticDash(const Series& series, bool vary, int& automatic_index) {
+  if (series.style == "dashed") return 2;
+  if (series.style == "dotted") return 3;
+  if (series.style == "dashdot") return 4;
+  if (series.style == "points" || !vary) return 1;
+  return (automatic_index++ % kDashTypes) + 1;
+}
+
 // The plot clause of one series: data, style, colour, dash and point type, legend title.
-std::string SeriesClause(const std::string& block, const std::string& columns,
-                         const Series& series, std::size_t index, bool vary_dash_types,
-                         bool overlay) {
+std::string SeriesClause(const std::string& block, const Series& series, std::size_t index,
+                         int dash, bool overlay) {
   const std::string color =
       !series.color.empty() ? series.color
       : overlay             ? kOverlayColors[index % kOverlayColors.size()]
                             : kLineColors[index % kLineColors.size()];
-  int dash = 1;
-  if (series.style == "dashed") {
-    dash = 2;
-  } else if (series.style == "dotted") {
-    dash = 3;
-  } else if (series.style == "dashdot") {
-    dash = 4;
-  } else if (vary_dash_types) {
-    dash = static_cast<int>(index % kDashTypes) + 1;
-  }
   const int point = kPointTypes[index % kPointTypes.size()];
   const std::string width = Number(series.line_width);
   std::string with;
@@ -234,26 +264,25 @@ std::string SeriesClause(const std::string& block, const std::string& columns,
   }
   const std::string title =
       series.label.empty() ? std::string("notitle") : "title " + QuoteGnuplotString(series.label);
-  return block + " using " + columns + " with " + with + " lc rgb \"" + color + "\" " + title;
+  return block + " using 1:2 with " + with + " lc rgb \"" + color + "\" " + title;
 }
 
 // Self-contained commands for one line chart: every setting a previous panel may have changed
 // is set again, so panels of a multiplot do not inherit each other's axes.
-std::string FigureCommands(const Figure& figure, const RenderOptions& options, int width,
-                           int height, DataBlocks& blocks) {
+std::string FigureCommands(const Figure& figure, LegendPosition legend, DataBlocks& blocks) {
   std::string out = Labels(figure.title, figure.x_label, figure.y_label);
   out += "unset colorbox\nset tics in\nset format x \"% h\"\nset format y \"% h\"\n";
   out += AxisCommands("x", figure.log_x, figure.x_range);
   out += AxisCommands("y", figure.log_y, figure.y_range);
-  out += figure.grid ? "set grid xtics ytics lc rgb \"#d9d9d9\" lw 1 dt 1\n" : "unset grid\n";
-  RenderOptions panel = options;
-  panel.width = width;
-  panel.height = height;
-  out += LegendCommand(ChooseLegendPosition(figure, panel));
+  out += figure.grid ? "set grid xtics ytics lc rgb \"#cccccc\" lw 1 dt 1\n" : "unset grid\n";
+  out += LegendCommand(legend);
   std::vector<std::string> clauses;
+  int dash_index = 0;
   for (std::size_t i = 0; i < figure.series.size(); ++i) {
-    clauses.push_back(SeriesClause(blocks.AddSeries(figure.series[i]), "1:2", figure.series[i], i,
-                                   figure.vary_dash_types, false));
+    const Series& series = figure.series[i];
+    clauses.push_back(SeriesClause(blocks.AddSeries(series), series, i,
+                                   AutomaticDash(series, figure.vary_dash_types, dash_index),
+                                   false));
   }
   out += "plot ";
   for (std::size_t i = 0; i < clauses.size(); ++i) {
@@ -273,7 +302,39 @@ bool IsUniform(const std::vector<double>& grid) {
   return true;
 }
 
-std::string HeatMapCommands(const HeatMap& map, DataBlocks& blocks) {
+// Cell edges around grid points: midpoints between neighbours, half a spacing beyond the ends;
+// on a log axis in log10 coordinates (geometric midpoints).
+std::vector<double> CellEdges(const std::vector<double>& grid, bool log_axis) {
+  std::vector<double> c(grid.size());
+  for (std::size_t i = 0; i < grid.size(); ++i) c[i] = log_axis ? std::log10(grid[i]) : grid[i];
+  std::vector<double> edges(grid.size() + 1);
+  edges.front() = c[0] - 0.5 * (c[1] - c[0]);
+  for (std::size_t i = 1; i < c.size(); ++i) edges[i] = 0.5 * (c[i - 1] + c[i]);
+  edges.back() = c.back() + 0.5 * (c.back() - c[c.size() - 2]);
+  if (log_axis) {
+    for (double& edge : edges) edge = std::pow(10.0, edge);
+  }
+  return edges;
+}
+
+// A uniform grid on linear axes is an image (gnuplot centres a pixel on each point); otherwise
+// every cell is a filled box (boxxyerror), which allows non-uniform grids and log axes. Either
+// way the plot is 2D, so overlays and the legend behave as in a line chart.
+// The high edge of each cell moved up by `pixels` screen pixels (estimated for a plot area of
+// `plot_pixels`), so that a box overlaps its successor, which is drawn after it: this hides the
+// hairline seams that antialiasing leaves between abutting filled boxes.
+std::vector<double> ExtendedHighEdges(const std::vector<double>& edges, bool log_axis,
+                                      double plot_pixels, double pixels) {
+  auto to_axis = [log_axis](double v) { return log_axis ? std::log10(v) : v; };
+  auto from_axis = [log_axis](double v) { return log_axis ? std::pow(10.0, v) : v; };
+  const double pad = pixels * (to_axis(edges.back()) - to_axis(edges.front())) / plot_pixels;
+  std::vector<double> high(edges.size() - 1);
+  for (std::size_t i = 0; i + 1 < edges.size(); ++i) high[i] = from_axis(to_axis(edges[i + 1]) + pad);
+  return high;
+}
+
+std::string HeatMapCommands(const HeatMap& map, const RenderOptions& options,
+                            DataBlocks& blocks) {
   const bool image = !map.log_x && !map.log_y && IsUniform(map.x) && IsUniform(map.y);
   std::string out = Labels(map.title, map.x_label, map.y_label);
   out += "set cblabel " + QuoteGnuplotString(map.colorbar_label) + "\n";
@@ -282,32 +343,33 @@ std::string HeatMapCommands(const HeatMap& map, DataBlocks& blocks) {
   // Viridis: perceptually uniform and readable in grey.
   out += "set palette defined (0 \"#440154\", 1 \"#3B528B\", 2 \"#21918C\", 3 \"#5EC962\", "
          "4 \"#FDE725\")\n";
-  // The axes span the map exactly: image cells are centred on the grid points, pm3d cells lie
-  // between them.
-  const double half_x = image ? 0.5 * (map.x[1] - map.x[0]) : 0.0;
-  const double half_y = image ? 0.5 * (map.y[1] - map.y[0]) : 0.0;
-  out += AxisCommands("x", map.log_x, AxisRange{map.x.front() - half_x, map.x.back() + half_x});
-  out += AxisCommands("y", map.log_y, AxisRange{map.y.front() - half_y, map.y.back() + half_y});
+  const std::vector<double> x_edges = CellEdges(map.x, map.log_x);
+  const std::vector<double> y_edges = CellEdges(map.y, map.log_y);
+  // The axes span the cells exactly.
+  out += AxisCommands("x", map.log_x, AxisRange{x_edges.front(), x_edges.back()});
+  out += AxisCommands("y", map.log_y, AxisRange{y_edges.front(), y_edges.back()});
   out += map.log_z ? "set logscale cb 10\n" : "unset logscale cb\n";
   out += map.z_range ? "set cbrange [" + Number(map.z_range->min) + ":" +
                            Number(map.z_range->max) + "]\n"
                      : std::string("set autoscale cb\n");
   out += LegendCommand(map.legend == LegendPosition::kAuto ? LegendPosition::kBelow : map.legend);
-  const std::string grid_block = blocks.AddGrid(map);
-  std::vector<std::string> overlays;
+  // The plot area is at least ~60% of the canvas (margins, colour box): 1.5 px of overlap at
+  // that estimate is 1.5 to 2.5 px on the real plot, hidden under the next cell.
+  const std::string cells =
+      image ? blocks.AddGrid(map)
+            : blocks.AddCells(map, x_edges,
+                              ExtendedHighEdges(x_edges, map.log_x, 0.6 * options.width, 1.5),
+                              y_edges,
+                              ExtendedHighEdges(y_edges, map.log_y, 0.6 * options.height, 1.5));
+  out += image ? "plot " + cells + " using 1:2:3 with image notitle"
+               : "plot " + cells +
+                     " using 1:2:3:4:5:6:7 with boxxyerror fs solid 1.0 noborder fc palette notitle";
+  int dash_index = 0;
   for (std::size_t i = 0; i < map.overlays.size(); ++i) {
-    overlays.push_back(SeriesClause(blocks.AddSeries(map.overlays[i]), image ? "1:2" : "1:2:(0)",
-                                    map.overlays[i], i, true, true));
+    out += ", \\\n     " + SeriesClause(blocks.AddSeries(map.overlays[i]), map.overlays[i], i,
+                                         AutomaticDash(map.overlays[i], true, dash_index), true);
   }
-  if (image) {
-    out += "plot " + grid_block + " using 1:2:3 with image notitle";
-  } else {
-    out += "set view map\nset pm3d at b corners2color mean\nunset surface\nunset ztics\n";
-    out += "splot " + grid_block + " using 1:2:3 with pm3d notitle";
-  }
-  for (const std::string& clause : overlays) out += ", \\\n     " + clause;
   out += "\n";
-  if (!image) out += "set surface\nunset view\nunset pm3d\nset ztics\n";
   return out;
 }
 
@@ -584,7 +646,10 @@ LegendPosition ChooseLegendPosition(const Figure& figure, const RenderOptions& o
   for (const Corner& corner : corners) {
     if (corner.crossings == 0) return corner.position;
   }
-  return box_width < 0.3 ? LegendPosition::kOutsideRight : LegendPosition::kBelow;
+  // Outside on the right costs the plot the legend's width: worth it only on a wide plot with
+  // short labels; otherwise below (a narrow multiplot panel keeps its width).
+  const bool wide = plot_width >= 600.0;
+  return wide && box_width < 0.3 ? LegendPosition::kOutsideRight : LegendPosition::kBelow;
 }
 
 bool GnuplotAvailable(const std::string& gnuplot) {
@@ -605,7 +670,7 @@ void RenderFigure(const Figure& figure, const std::filesystem::path& stem,
   CheckFigure(figure, "Figure");
   DataBlocks blocks;
   const std::string commands =
-      FigureCommands(figure, options, options.width, options.height, blocks);
+      FigureCommands(figure, ChooseLegendPosition(figure, options), blocks);
   Render(blocks.text(), commands, stem, options);
 }
 
@@ -622,7 +687,7 @@ void RenderFigure(const HeatMap& heat_map, const std::filesystem::path& stem,
     CheckSeries(kContext, heat_map.overlays[i], i);
   }
   DataBlocks blocks;
-  const std::string commands = HeatMapCommands(heat_map, blocks);
+  const std::string commands = HeatMapCommands(heat_map, options, blocks);
   Render(blocks.text(), commands, stem, options);
 }
 
@@ -645,8 +710,23 @@ void RenderFigure(const MultiPanelFigure& figure, const std::filesystem::path& s
                          std::to_string(columns) + " rowsfirst";
   if (!figure.title.empty()) commands += " title " + QuoteGnuplotString(figure.title);
   commands += "\n";
+  // Legends are placed per panel at the panel's size; if one automatic legend has to go outside,
+  // all automatic ones go there, so that the panels' plot areas line up.
+  RenderOptions panel_options = options;
+  panel_options.width = options.width / columns;
+  panel_options.height = options.height / rows;
+  std::vector<LegendPosition> legends;
+  std::optional<LegendPosition> outside;
   for (const Figure& panel : figure.panels) {
-    commands += FigureCommands(panel, options, options.width / columns, options.height / rows,
+    legends.push_back(ChooseLegendPosition(panel, panel_options));
+    const bool is_outside = legends.back() == LegendPosition::kOutsideRight ||
+                            legends.back() == LegendPosition::kBelow;
+    if (panel.legend == LegendPosition::kAuto && is_outside && !outside) outside = legends.back();
+  }
+  for (std::size_t i = 0; i < figure.panels.size(); ++i) {
+    const bool automatic = figure.panels[i].legend == LegendPosition::kAuto &&
+                           legends[i] != LegendPosition::kHidden;
+    commands += FigureCommands(figure.panels[i], automatic && outside ? *outside : legends[i],
                                blocks);
   }
   commands += "unset multiplot\n";

@@ -7,8 +7,7 @@
 /// written through temporary names and renamed on success, so a failed render leaves no
 /// partial image. Texts are rendered literally (gnuplot's "noenhanced" mode: "x_1" is not a
 /// subscript); use UTF-8 for symbols ("α", "Δt", "²"). Non-finite values are passed as NaN,
-/// which gnuplot treats as missing: a line is interrupted there, a heat-map cell is left
-/// blank (white).
+/// which gnuplot treats as missing: a line is interrupted there; a heat-map cell is left blank.
 
 #include <filesystem>
 #include <optional>
@@ -20,9 +19,9 @@
 
 namespace lookahead {
 
-/// Where the legend ("key") goes. kAuto picks the inside corner that the curves cross least
-/// (estimated from the data), and moves the legend outside to the right when every corner is
-/// crossed.
+/// Where the legend ("key") goes. kAuto picks an inside corner that no curve crosses
+/// (estimated from the data), else puts the legend outside: to the right of a wide plot with
+/// short labels, below otherwise (see ChooseLegendPosition).
 enum class LegendPosition {
   kAuto,
   kTopRight,
@@ -71,9 +70,10 @@ struct Figure {
 };
 
 /// A colour map of z over an (x, y) grid, with optional curves on top (e.g. a stability
-/// boundary). A uniform grid on linear axes is drawn "with image" (one cell per grid point,
-/// centred on it); otherwise as a "pm3d map" surface (cells between grid points, coloured by
-/// the mean of their corners; a cell with a NaN corner is left blank).
+/// boundary). Each grid point is the centre of a cell reaching halfway to its neighbours (half a
+/// spacing beyond the ends; geometric midpoints on a log axis), and the axes span the cells
+/// exactly. A uniform grid on linear axes is drawn "with image", any other as one filled box per
+/// cell. A cell whose z is not finite (or not > 0 with log_z) is left blank (white).
 struct HeatMap {
   std::string title;
   std::string x_label;
@@ -131,7 +131,8 @@ void RenderFigure(const MultiPanelFigure& figure, const std::filesystem::path& s
 
 /// Resolves LegendPosition::kAuto for `figure` drawn at the size in `options`: the first of
 /// top right, top left, bottom right, bottom left whose estimated legend box no curve crosses,
-/// else kOutsideRight (kBelow when the labels are long); kHidden when no series has a label.
+/// else kOutsideRight when the plot area is wide (>= 600 px) and the legend narrow (< 30% of
+/// it), else kBelow; kHidden when no series has a label.
 /// Any other position is returned unchanged.
 LegendPosition ChooseLegendPosition(const Figure& figure, const RenderOptions& options = {});
 
