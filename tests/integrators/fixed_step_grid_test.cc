@@ -29,6 +29,17 @@ TEST(FixedStepGridTest, StepSizeThatDividesUpToRoundingAddsNoSliver) {
   EXPECT_EQ(shifted.step_count(), 3);
 }
 
+TEST(FixedStepGridTest, LateIntervalsOfALongRunAddNoSliver) {
+  // Regression: at t ~ 255 the interval t1 - t0 is known to ~eps * 256 only, far more than
+  // 64 eps relative to the quotient; a sampled loop over [t, t + 1] with h = 0.01 must still
+  // take 100 steps.
+  for (double t0 : {254.99999999999997, 255.01, 1000.3, 12345.67}) {
+    const double t1 = t0 + 1.0;
+    const FixedStepGrid grid(t0, t1, FixedStepSettings{0.01, std::nullopt});
+    EXPECT_EQ(grid.step_count(), 100) << "t0 = " << t0;
+  }
+}
+
 TEST(FixedStepGridTest, StepSizeThatDoesNotDivideShortensTheLastStep) {
   const FixedStepGrid grid(0.0, 1.0, FixedStepSettings{0.3, std::nullopt});
   EXPECT_EQ(grid.step_count(), 4);

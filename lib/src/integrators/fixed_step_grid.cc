@@ -1,5 +1,6 @@
 #include "lookahead/integrators/fixed_step_grid.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -26,9 +27,12 @@ FixedStepGrid::FixedStepGrid(double t0, double t1, const FixedStepSettings& sett
   if (settings.step_size) {
     const double quotient = (t1 - t0) / *settings.step_size;
     const double nearest = std::round(quotient);
-    // A quotient within 64 eps of an integer is that integer: rounding in (t1 - t0) / h must not
-    // add a sliver step.
-    const double slack = 64.0 * std::numeric_limits<double>::epsilon() * std::max(1.0, quotient);
+    // A quotient within rounding of an integer is that integer: rounding must not add a sliver
+    // step. t1 - t0 carries an error of about eps * max(|t0|, |t1|) (the interval [255, 256] of
+    // a long run is known to ~6e-14 only), and the division adds eps * quotient.
+    const double eps = std::numeric_limits<double>::epsilon();
+    const double time_scale = std::max({1.0, std::abs(t0), std::abs(t1)});
+    const double slack = 64.0 * eps * (std::max(1.0, quotient) + time_scale / *settings.step_size);
     const double count = std::abs(quotient - nearest) <= slack ? nearest : std::ceil(quotient);
     count_ = std::max<std::int64_t>(1, static_cast<std::int64_t>(count));
     h_ = *settings.step_size;

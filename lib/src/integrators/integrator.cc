@@ -1,5 +1,7 @@
 #include "lookahead/integrators/integrator.h"
 
+#include <cmath>
+
 #include "lookahead/core/errors.h"
 #include "lookahead/core/validation.h"
 
@@ -19,6 +21,11 @@ void RequireFiniteResult(const std::string& scheme, double t1, const VectorConst
 
 void Integrator::Validate(const OdeSystem& system, double t0, double t1, const VectorConstRef& u,
                           const VectorRef& x) const {
+  // The fast path builds no message (no allocation per call); only a failure names the argument.
+  if (std::isfinite(t0) && std::isfinite(t1) && t1 >= t0 && x.size() == system.state_dimension() &&
+      u.size() == system.input_dimension() && x.allFinite() && u.allFinite()) {
+    return;
+  }
   const std::string context = "Integrator " + name_ + " Advance";
   RequireFinite(context, "t0", t0);
   RequireFinite(context, "t1", t1);
@@ -44,11 +51,13 @@ void Integrator::AdvanceWithSensitivities(const OdeSystem& system, double t0, do
                                           const VectorConstRef& u, VectorRef x,
                                           MatrixRef dx_dx0, MatrixRef dx_du) {
   Validate(system, t0, t1, u, x);
-  const std::string context = "Integrator " + name() + " AdvanceWithSensitivities";
   const Eigen::Index n = system.state_dimension();
   const Eigen::Index k = system.input_dimension();
-  RequireShape(context, "dx_dx0", dx_dx0, n, n);
-  RequireShape(context, "dx_du", dx_du, n, k);
+  if (dx_dx0.rows() != n || dx_dx0.cols() != n || dx_du.rows() != n || dx_du.cols() != k) {
+    const std::string context = "Integrator " + name() + " AdvanceWithSensitivities";
+    RequireShape(context, "dx_dx0", dx_dx0, n, n);
+    RequireShape(context, "dx_du", dx_du, n, k);
+  }
   if (t1 == t0) {
     dx_dx0.setIdentity();
     dx_du.setZero();

@@ -19,8 +19,9 @@ struct FixedStepSettings {
 void ValidateFixedStepSettings(const FixedStepSettings& settings);
 
 /// Fixed-step grid over [t0, t1]. With a step count N: h = (t1 - t0) / N. With a step size h:
-/// N = ceil((t1 - t0) / h), except that a quotient within 64 eps of an integer counts as that
-/// integer (so [0, 35] with h = 0.01 is 3500 steps, not 3501 with a sliver). Time i is computed
+/// N = ceil((t1 - t0) / h), except that a quotient within rounding of an integer counts as that
+/// integer (so [0, 35] with h = 0.01 is 3500 steps, not 3501 with a sliver, and so is
+/// [255, 290]: the slack is 64 eps (N + max(1, |t0|, |t1|) / h)). Time i is computed
 /// as t0 + i h, never accumulated, and time N is t1 exactly.
 class FixedStepGrid {
  public:
