@@ -5,6 +5,7 @@ find_package(CLI11 CONFIG REQUIRED)
 add_library(lookahead_study_common
   common/study_options.cc
   common/progress_reporter.cc
+  common/closed_loop_case.cc
 )
 target_include_directories(lookahead_study_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lookahead_study_common PUBLIC lookahead::lookahead CLI11::CLI11)

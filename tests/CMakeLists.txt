@@ -61,3 +61,17 @@ if(TARGET lookahead_study_common)
   target_link_libraries(study_options_test PRIVATE lookahead_study_common)
   target_link_libraries(progress_reporter_test PRIVATE lookahead_study_common)
 endif()
+
+# Study smoke tests: each study in --quick mode, its key numbers against data/golden/<study>.json.
+add_executable(check_golden studies/check_golden.cc)
+target_link_libraries(check_golden PRIVATE nlohmann_json::nlohmann_json)
+lookahead_set_warnings(check_golden)
+
+# lookahead_add_study_test(<study>): runs `<study> --quick --out <build>/study-tests/<study>` and
+# compares its summary.json with data/golden/<study>.json.
+function(lookahead_add_study_test study)
+  set(out ${CMAKE_BINARY_DIR}/study-tests/${study})
+  add_test(NAME study.${study}.quick
+           COMMAND sh -c "rm -rf '${out}' && '$<TARGET_FILE:${study}>' --quick --out '${out}' > '${out}.stdout' && '$<TARGET_FILE:check_golden>' '${out}/summary.json' '${PROJECT_SOURCE_DIR}/data/golden/${study}.json'")
+  set_tests_properties(study.${study}.quick PROPERTIES LABELS study TIMEOUT 600)
+endfunction()
