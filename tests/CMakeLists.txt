@@ -72,6 +72,6 @@ lookahead_set_warnings(check_golden)
 function(lookahead_add_study_test study)
   set(out ${CMAKE_BINARY_DIR}/study-tests/${study})
   add_test(NAME study.${study}.quick
-           COMMAND sh -c "rm -rf '${out}' && '$<TARGET_FILE:${study}>' --quick --out '${out}' > '${out}.stdout' && '$<TARGET_FILE:check_golden>' '${out}/summary.json' '${PROJECT_SOURCE_DIR}/data/golden/${study}.json'")
+           COMMAND sh -c "mkdir -p '${CMAKE_BINARY_DIR}/study-tests' && rm -rf '${out}' && '$<TARGET_FILE:${study}>' --quick --out '${out}' > '${out}.stdout' && '$<TARGET_FILE:check_golden>' '${out}/summary.json' '${PROJECT_SOURCE_DIR}/data/golden/${study}.json'")
   set_tests_properties(study.${study}.quick PROPERTIES LABELS study TIMEOUT 600)
 endfunction()
