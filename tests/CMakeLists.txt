@@ -70,6 +70,9 @@ lookahead_set_warnings(check_golden)
 # lookahead_add_study_test(<study>): runs `<study> --quick --out <build>/study-tests/<study>` and
 # compares its summary.json with data/golden/<study>.json.
 function(lookahead_add_study_test study)
+  if(NOT TARGET ${study})  # studies not built (LOOKAHEAD_BUILD_STUDIES=OFF)
+    return()
+  endif()
   set(out ${CMAKE_BINARY_DIR}/study-tests/${study})
   add_test(NAME study.${study}.quick
            COMMAND sh -c "mkdir -p '${CMAKE_BINARY_DIR}/study-tests' && rm -rf '${out}' && '$<TARGET_FILE:${study}>' --quick --out '${out}' > '${out}.stdout' && '$<TARGET_FILE:check_golden>' '${out}/summary.json' '${PROJECT_SOURCE_DIR}/data/golden/${study}.json'")
