@@ -78,3 +78,7 @@ function(lookahead_add_study_test study)
            COMMAND sh -c "mkdir -p '${CMAKE_BINARY_DIR}/study-tests' && rm -rf '${out}' && '$<TARGET_FILE:${study}>' --quick --out '${out}' > '${out}.stdout' && '$<TARGET_FILE:check_golden>' '${out}/summary.json' '${PROJECT_SOURCE_DIR}/data/golden/${study}.json'")
   set_tests_properties(study.${study}.quick PROPERTIES LABELS study TIMEOUT 600)
 endfunction()
+
+# Seeded property tests over random plants.
+lookahead_add_test(property/random_lti_property_test LABELS unit property)
+lookahead_add_test(property/random_memoryless_property_test LABELS unit property)
