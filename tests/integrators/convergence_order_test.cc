@@ -8,6 +8,7 @@
 #include "lookahead/integrators/integrator_config.h"
 #include "lookahead/systems/inverted_pendulum_plant.h"
 #include "test_utilities/analytic_systems.h"
+#include "test_utilities/test_names.h"
 
 namespace lookahead {
 namespace {
@@ -84,13 +85,7 @@ TEST_P(FixedStepOrderTest, ObservedOrderByStepHalvingIsNominal) {
 INSTANTIATE_TEST_SUITE_P(FixedStep, FixedStepOrderTest,
                          ::testing::Values(OrderCase{"euler", 1, 80}, OrderCase{"rk4", 4, 8},
                                            OrderCase{"odeint-rk4", 4, 8}),
-                         [](const auto& info) {
-                           std::string name = info.param.name;
-                           for (char& ch : name) {
-                             if (ch == '-') ch = '_';
-                           }
-                           return name;
-                         });
+                         [](const auto& info) { return test::GoogleTestName(info.param.name); });
 
 class AdaptiveAccuracyTest : public ::testing::TestWithParam<std::string> {};
 
@@ -111,13 +106,7 @@ TEST_P(AdaptiveAccuracyTest, GlobalErrorIsASmallMultipleOfTheTolerance) {
 
 INSTANTIATE_TEST_SUITE_P(Adaptive, AdaptiveAccuracyTest,
                          ::testing::Values("cvodes-bdf", "cvodes-adams", "odeint-dopri5"),
-                         [](const auto& info) {
-                           std::string name = info.param;
-                           for (char& ch : name) {
-                             if (ch == '-') ch = '_';
-                           }
-                           return name;
-                         });
+                         [](const auto& info) { return test::GoogleTestName(info.param); });
 
 }  // namespace
 }  // namespace lookahead

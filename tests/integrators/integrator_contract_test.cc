@@ -10,6 +10,7 @@
 #include "lookahead/integrators/integrator_config.h"
 #include "lookahead/systems/inverted_pendulum_plant.h"
 #include "test_utilities/analytic_systems.h"
+#include "test_utilities/test_names.h"
 
 namespace lookahead {
 namespace {
@@ -181,13 +182,7 @@ TEST_P(IntegratorContractTest, NonFiniteStateIsASolverErrorNotASilentNan) {
 
 INSTANTIATE_TEST_SUITE_P(AllIntegrators, IntegratorContractTest,
                          ::testing::ValuesIn(IntegratorNames()),
-                         [](const ::testing::TestParamInfo<std::string>& info) {
-                           std::string name = info.param;
-                           for (char& c : name) {
-                             if (c == '-') c = '_';
-                           }
-                           return name;
-                         });
+                         [](const auto& info) { return test::GoogleTestName(info.param); });
 
 }  // namespace
 }  // namespace lookahead

@@ -9,6 +9,7 @@
 #include "lookahead/integrators/integrator_config.h"
 #include "lookahead/systems/lti_plant.h"
 #include "test_utilities/analytic_systems.h"
+#include "test_utilities/test_names.h"
 
 namespace lookahead {
 namespace {
@@ -79,13 +80,7 @@ INSTANTIATE_TEST_SUITE_P(
                       AccuracyCase{"cvodes-bdf", 0, 0, 1e-8},
                       AccuracyCase{"cvodes-adams", 0, 0, 1e-8},
                       AccuracyCase{"odeint-dopri5", 0, 0, 1e-8}),
-    [](const auto& info) {
-      std::string name = info.param.name;
-      for (char& ch : name) {
-        if (ch == '-') ch = '_';
-      }
-      return name;
-    });
+    [](const auto& info) { return test::GoogleTestName(info.param.name); });
 
 }  // namespace
 }  // namespace lookahead

@@ -7,6 +7,7 @@
 #include "lookahead/systems/inverted_pendulum_plant.h"
 #include "lookahead/systems/unicycle_point_ahead_plant.h"
 #include "test_utilities/analytic_systems.h"
+#include "test_utilities/test_names.h"
 
 namespace lookahead {
 namespace {
@@ -72,13 +73,7 @@ TEST_P(SensitivityFiniteDifferenceTest, UnicycleWithTwoInputs) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllIntegrators, SensitivityFiniteDifferenceTest,
-                         ::testing::ValuesIn(IntegratorNames()), [](const auto& info) {
-                           std::string name = info.param;
-                           for (char& ch : name) {
-                             if (ch == '-') ch = '_';
-                           }
-                           return name;
-                         });
+                         ::testing::ValuesIn(IntegratorNames()), [](const auto& info) { return test::GoogleTestName(info.param); });
 
 }  // namespace
 }  // namespace lookahead
