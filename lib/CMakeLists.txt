@@ -21,6 +21,7 @@ add_library(lookahead
   src/integrators/odeint_dopri5_integrator.cc
   src/analysis/lti_closed_form.cc
   src/analysis/position_example.cc
+  src/analysis/platoon_steady_state.cc
   src/prediction/derivative_method.cc
   src/prediction/predictor.cc
   src/control/reference.cc
@@ -36,6 +37,10 @@ add_library(lookahead
   src/simulation/simulation_config.cc
   src/simulation/closed_loop_simulator.cc
   src/simulation/metrics.cc
+  src/simulation/platoon_config.cc
+  src/simulation/platoon_geometry.cc
+  src/simulation/platoon_simulator.cc
+  src/simulation/platoon_metrics.cc
   src/io/atomic_file.cc
   src/io/csv_table.cc
   src/io/json_summary.cc

@@ -275,6 +275,7 @@ std::string FigureCommands(const Figure& figure, LegendPosition legend, DataBloc
   out += AxisCommands("x", figure.log_x, figure.x_range);
   out += AxisCommands("y", figure.log_y, figure.y_range);
   out += figure.grid ? "set grid xtics ytics lc rgb \"#cccccc\" lw 1 dt 1\n" : "unset grid\n";
+  out += figure.equal_aspect ? "set size ratio -1\n" : "set size noratio\n";
   out += LegendCommand(legend);
   std::vector<std::string> clauses;
   int dash_index = 0;

@@ -67,6 +67,9 @@ struct Figure {
   /// Series drawn with style "lines" get dash types 1 (solid), 2, 3, ... by index, so that
   /// cases are told apart in black-and-white print as well as by colour.
   bool vary_dash_types = true;
+  /// One unit on x is as long as one unit on y (gnuplot "set size ratio -1"), e.g. for
+  /// positions in the plane; the plot area shrinks in one direction to keep it.
+  bool equal_aspect = false;
 };
 
 /// A colour map of z over an (x, y) grid, with optional curves on top (e.g. a stability
