@@ -19,3 +19,5 @@ function(lookahead_add_study name)
 endfunction()
 
 lookahead_add_study(convergence_table)
+lookahead_add_study(platoon)
+lookahead_add_study(memoryless)
