@@ -109,7 +109,8 @@ constexpr double kReferenceRtol = 1e-12;
 constexpr double kReferenceAtol = 1e-14;
 // Both references carry a global error of a few times their tolerance 1e-12 (the flow over
 // T <= 2 is mildly unstable, growth e^{2} at most); 1e-9 leaves a factor ~100 for that.
-constexpr double kReferenceAgreement = 1e-9;
+// --reference-agreement overrides it (a tiny value exercises the failure path in a test).
+double reference_agreement = 1e-9;
 // PredictLti (block exponential, Pade) against Eqs. 28-29 (scalar formulas): both exact up to
 // round-off; (e^{aT} - 1 - aT) / a^2 loses ~2 digits to cancellation at T = 0.15, hence ~1e4 eps.
 constexpr double kClosedFormAgreement = 1e-12;
@@ -280,7 +281,7 @@ std::vector<ReferenceCheck> CheckReferences(const std::vector<Problem>& problems
     checks.push_back({pendulum.name, T, "cvodes-bdf vs odeint-dopri5 (rtol 1e-12, atol 1e-14)",
                       RelativeMaxNormDifference(bdf.g, dopri.g),
                       RelativeMaxNormDifference(bdf.dg_du, dopri.dg_du),
-                      RelativeMaxNormDifference(bdf.dg_dx, dopri.dg_dx), kReferenceAgreement});
+                      RelativeMaxNormDifference(bdf.dg_dx, dopri.dg_dx), reference_agreement});
   }
   return checks;
 }
@@ -1017,6 +1018,13 @@ int main(int argc, char** argv) {
       "effect (pendulum_sine E, position-example T*). The shared flags change the closed-loop "
       "part only; --seed picks the random LTI plant. Writes summary.json, CSV tables and "
       "work-precision / convergence figures.";
+  description.add_flags = [](CLI::App& app) {
+    app.add_option("--reference-agreement", reference_agreement,
+                   "required agreement of the cvodes-bdf and odeint-dopri5 pendulum references "
+                   "(relative max-norm, > 0); the study fails (exit 1) beyond it")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+  };
   description.validate = [](const lookahead::StudyOptions& options) {
     if (options.seed && *options.seed > std::numeric_limits<unsigned>::max()) {
       lookahead::ThrowInvalidArgument("integrator_comparison", "--seed",

@@ -75,3 +75,9 @@ function(lookahead_add_study_test study)
            COMMAND sh -c "mkdir -p '${CMAKE_BINARY_DIR}/study-tests' && rm -rf '${out}' && '$<TARGET_FILE:${study}>' --quick --out '${out}' > '${out}.stdout' && '$<TARGET_FILE:check_golden>' '${out}/summary.json' '${PROJECT_SOURCE_DIR}/data/golden/${study}.json'")
   set_tests_properties(study.${study}.quick PROPERTIES LABELS study TIMEOUT 600)
 endfunction()
+lookahead_add_study_test(integrator_comparison)
+# integrator_comparison fails (exit 1) but still writes summary.json when its pendulum
+# references disagree beyond the required agreement (forced here with a limit of 1e-20).
+add_test(NAME study.integrator_comparison.reference_disagreement
+         COMMAND sh -c "out='${CMAKE_BINARY_DIR}/study-tests/integrator_comparison_fail' && rm -rf \"$out\" && '$<TARGET_FILE:integrator_comparison>' --quick --reference-agreement 1e-20 --out \"$out\" > /dev/null 2> \"$out.stderr\"; status=$?; test $status -eq 1 && grep -q 'references disagree' \"$out.stderr\" && grep -q '\"references_agree\": false' \"$out/summary.json\"")
+set_tests_properties(study.integrator_comparison.reference_disagreement PROPERTIES LABELS study TIMEOUT 600)
