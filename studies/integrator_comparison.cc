@@ -57,7 +57,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <iostream>
 #include <limits>
 #include <memory>
 #include <numbers>
@@ -977,9 +976,13 @@ int Run(const lookahead::StudyOptions& options) {
                 r.method_b.c_str(), r.difference);
   }
   std::printf("\n");
+  const lookahead::ClosedLoopCase& first = runs.front().spec;
   lookahead::PrintClosedLoopTable(
-      "Closed loop pendulum_sine, T = 0.15, alpha = 20, Euler loop dt = 0.01 (case: preview | "
-      "lookahead; the paper reports E = 1.056 over [5, 35] with preview t+T, euler 100)",
+      "Closed loop pendulum_sine, T = " + lookahead::FormatNumber(first.T) +
+          ", alpha = " + lookahead::FormatNumber(first.gain.final_alpha()) + ", loop " +
+          lookahead::DescribeIntegrator(first.loop) +
+          " (case: preview | lookahead; the paper reports E = 1.056 over [5, 35] for T = 0.15, "
+          "alpha = 20 with preview t+T, euler 100)",
       runs);
   std::printf("\nT* of the position example (a = -1, alpha = 1, Euler loop dt = %g; "
               "continuous: 0.5)\n", dt);
