@@ -85,3 +85,9 @@ lookahead_add_test(property/random_lti_property_test LABELS unit property)
 lookahead_add_test(property/random_memoryless_property_test LABELS unit property)
 lookahead_add_study_test(platoon)
 lookahead_add_study_test(memoryless)
+lookahead_add_study_test(integrator_comparison)
+# integrator_comparison fails (exit 1) but still writes summary.json when its pendulum
+# references disagree beyond the required agreement (forced here with a limit of 1e-20).
+add_test(NAME study.integrator_comparison.reference_disagreement
+         COMMAND sh -c "mkdir -p '${CMAKE_BINARY_DIR}/study-tests' && out='${CMAKE_BINARY_DIR}/study-tests/integrator_comparison_fail' && rm -rf \"$out\" && '$<TARGET_FILE:integrator_comparison>' --quick --reference-agreement 1e-20 --out \"$out\" > /dev/null 2> \"$out.stderr\"; status=$?; test $status -eq 1 && grep -q 'references disagree' \"$out.stderr\" && grep -q '\"references_agree\": false' \"$out/summary.json\"")
+set_tests_properties(study.integrator_comparison.reference_disagreement PROPERTIES LABELS study TIMEOUT 600)
