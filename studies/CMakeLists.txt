@@ -6,6 +6,9 @@ add_library(lookahead_study_common
   common/study_options.cc
   common/progress_reporter.cc
   common/closed_loop_case.cc
+  common/closed_loop_study.cc
+  common/loop_stability.cc
+  common/paper_report.cc
 )
 target_include_directories(lookahead_study_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lookahead_study_common PUBLIC lookahead::lookahead CLI11::CLI11)
@@ -19,3 +22,10 @@ function(lookahead_add_study name)
 endfunction()
 
 lookahead_add_study(convergence_table)
+lookahead_add_study(position_ramp)
+lookahead_add_study(position_sine)
+lookahead_add_study(pendulum_constant)
+lookahead_add_study(pendulum_sine)
+# The driver: runs every study next to it and writes REPORT.md from data/paper_values.csv.
+lookahead_add_study(run_all)
+target_compile_definitions(run_all PRIVATE LOOKAHEAD_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

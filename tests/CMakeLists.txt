@@ -60,6 +60,10 @@ if(TARGET lookahead_study_common)
   lookahead_add_test(studies/progress_reporter_test LABELS unit)
   target_link_libraries(study_options_test PRIVATE lookahead_study_common)
   target_link_libraries(progress_reporter_test PRIVATE lookahead_study_common)
+  lookahead_add_test(studies/loop_stability_test LABELS unit)
+  lookahead_add_test(studies/paper_report_test LABELS unit)
+  target_link_libraries(loop_stability_test PRIVATE lookahead_study_common)
+  target_link_libraries(paper_report_test PRIVATE lookahead_study_common)
 endif()
 
 # Study smoke tests: each study in --quick mode, its key numbers against data/golden/<study>.json.
@@ -75,3 +79,12 @@ function(lookahead_add_study_test study)
            COMMAND sh -c "mkdir -p '${CMAKE_BINARY_DIR}/study-tests' && rm -rf '${out}' && '$<TARGET_FILE:${study}>' --quick --out '${out}' > '${out}.stdout' && '$<TARGET_FILE:check_golden>' '${out}/summary.json' '${PROJECT_SOURCE_DIR}/data/golden/${study}.json'")
   set_tests_properties(study.${study}.quick PROPERTIES LABELS study TIMEOUT 600)
 endfunction()
+lookahead_add_study_test(position_ramp)
+lookahead_add_study_test(position_sine)
+lookahead_add_study_test(pendulum_constant)
+lookahead_add_study_test(pendulum_sine)
+# The driver on the four closed-loop studies in --quick mode: it must write a report with their
+# figures and the paper's values beside ours.
+add_test(NAME study.run_all.quick
+         COMMAND sh -c "rm -rf '${CMAKE_BINARY_DIR}/study-tests/run_all' && '$<TARGET_FILE:run_all>' --quick --studies position_ramp,position_sine,pendulum_constant,pendulum_sine --out '${CMAKE_BINARY_DIR}/study-tests/run_all' && grep -q 'pendulum_sine/pendulum_sine.png' '${CMAKE_BINARY_DIR}/study-tests/run_all/REPORT.md' && grep -q 'difference (ours - paper)' '${CMAKE_BINARY_DIR}/study-tests/run_all/REPORT.md'")
+set_tests_properties(study.run_all.quick PROPERTIES LABELS study TIMEOUT 600)

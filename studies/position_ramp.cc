@@ -1,0 +1,141 @@
+// Paper Fig. 2: the position example with drag tracking a ramp (Sec. III.A, Eqs. 26-31).
+//
+// Plant x1' = x2 - r, x2' = a x2 + u with a = -1, r = 2 (ramp coordinates: x1 = y - r t, the
+// target is x1 -> 0), cases T = 1 (stable), T = 0.5 (Prop. 2's boundary: the paper sees growing
+// oscillations) and T = 0.53 (where the paper sees the undamped oscillation). Besides the
+// tracking metrics each case reports
+//   spectral_radius: of the Jacobian of one step of the simulated discrete loop z_{n+1} =
+//     Phi(z_n), z = (x1, x2, u), by central differences of one loop step (exact: the map is
+//     affine for this LTI plant); > 1 means the simulated loop is unstable;
+//   implied_growth_rate: ln(spectral_radius) / dt, the per-second rate that radius implies;
+//   envelope_growth_rate: least-squares slope of ln|x1| at the local maxima of |x1| over the
+//     second half of the run (positive: growing oscillation; null with fewer than 3 peaks);
+//   continuous_max_real_eigenvalue: max Re of the eigenvalues of Phi_T (Eq. 30), the
+//     continuous-time loop of Prop. 2 (0 at T = 1 / (alpha - a) = 0.5).
+// Run:    position_ramp [--out DIR] [--quick] [shared flags, see --help]
+// Writes: DIR/summary.json, DIR/<case>.csv, DIR/position_ramp.{png,svg} (x1(t), Fig. 2),
+//         DIR/position_ramp_error.{png,svg} (|x1(t)| on a log axis); a table on stdout.
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <vector>
+
+#include <Eigen/Eigenvalues>
+
+#include "common/closed_loop_case.h"
+#include "common/closed_loop_study.h"
+#include "common/loop_stability.h"
+#include "common/study_options.h"
+#include "lookahead/analysis/position_example.h"
+#include "lookahead/control/constant_reference.h"
+#include "lookahead/integrators/integrator_config.h"
+#include "lookahead/io/gnuplot_figure.h"
+#include "lookahead/io/json_summary.h"
+#include "lookahead/systems/lti_plant.h"
+
+namespace {
+
+using namespace lookahead;
+
+constexpr double kDrag = -1.0;      // a
+constexpr double kRampSlope = 2.0;  // r
+constexpr double kFullRun = 40.0;   // s: shows the T = 0.5 envelope growing by a visible factor
+constexpr double kQuickRun = 10.0;  // s
+
+struct StabilityMeasures {
+  std::optional<double> spectral_radius;
+  std::optional<double> implied_growth_rate;
+  std::optional<double> envelope_growth_rate;
+  double continuous_max_real_eigenvalue = 0.0;
+};
+
+nlohmann::json OptionalJson(const std::optional<double>& value) {
+  return value && std::isfinite(*value) ? nlohmann::json(*value) : nlohmann::json();
+}
+
+StabilityMeasures Measure(const ClosedLoopCaseRun& run) {
+  const ClosedLoopCase& c = run.spec;
+  StabilityMeasures measures;
+  // The step map is affine only for a fixed-step loop (and constant alpha); otherwise no radius.
+  if (IsFixedStepIntegratorName(c.loop.name) && c.loop.step_size && c.gain.is_constant() &&
+      !c.sample_period) {
+    const Vector z = Vector::Zero(3);
+    const double radius = SpectralRadius(LoopStepJacobianByDifferences(c, 0.0, z));
+    measures.spectral_radius = radius;
+    measures.implied_growth_rate = std::log(radius) / *c.loop.step_size;
+  }
+  std::vector<double> x1(run.result.sample_count());
+  for (std::size_t i = 0; i < x1.size(); ++i) x1[i] = run.result.states(static_cast<Eigen::Index>(i), 0);
+  measures.envelope_growth_rate = EnvelopeGrowthRate(run.result.time, x1, 0.5 * c.t_final);
+  const Matrix phi = PositionExampleClosedLoopMatrix(kDrag, c.T, c.gain.final_alpha());
+  Eigen::EigenSolver<Matrix> solver(phi, false);
+  measures.continuous_max_real_eigenvalue = solver.eigenvalues().real().maxCoeff();
+  return measures;
+}
+
+int Run(const StudyOptions& options) {
+  const double t_final = options.quick ? kQuickRun : kFullRun;
+  auto plant = std::make_shared<const LtiPlant>(MakePositionWithDrag(kDrag, kRampSlope));
+  auto target = std::make_shared<const ConstantReference>(Vector::Zero(1));
+  std::vector<ClosedLoopCase> paper;
+  for (double T : {1.0, 0.5, 0.53}) {
+    ClosedLoopCase c;
+    c.label = CaseLabel(T, 1.0);
+    c.plant = plant;
+    c.reference = target;
+    c.T = T;
+    c.t_final = t_final;
+    c.error_window = {0.0, t_final};
+    paper.push_back(c);
+  }
+  const std::vector<ClosedLoopCaseRun> runs = RunCases(options.study, ResolveCases(paper, options));
+
+  JsonSummary summary(options.study, options.command_line);
+  summary.root()["options"] = options.ToJson();
+  summary.root()["envelope_method"] =
+      "least-squares slope of ln|x1| at the local maxima of |x1| over t >= t_final / 2";
+  summary.root()["spectral_radius_method"] =
+      "central differences (step 1) of one loop step of z = (x1, x2, u) at z = 0, t = 0";
+  std::printf("%-20s %16s %20s %20s %22s\n", "case", "spectral_radius", "implied_rate(1/s)",
+              "envelope_rate(1/s)", "continuous_max_Re(1/s)");
+  for (const ClosedLoopCaseRun& run : runs) {
+    const StabilityMeasures m = Measure(run);
+    nlohmann::json json = ClosedLoopCaseToJson(run);
+    json["metrics"]["spectral_radius"] = OptionalJson(m.spectral_radius);
+    json["metrics"]["implied_growth_rate"] = OptionalJson(m.implied_growth_rate);
+    json["metrics"]["envelope_growth_rate"] = OptionalJson(m.envelope_growth_rate);
+    json["metrics"]["continuous_max_real_eigenvalue"] = m.continuous_max_real_eigenvalue;
+    summary.AddCase(json);
+    std::printf("%-20s %16.10f %20.6g %20.6g %22.6g\n", run.spec.label.c_str(),
+                m.spectral_radius.value_or(NAN), m.implied_growth_rate.value_or(NAN),
+                m.envelope_growth_rate.value_or(NAN), m.continuous_max_real_eigenvalue);
+  }
+  std::printf("\n");
+  PrintClosedLoopTable(options.study, runs);
+
+  const std::vector<std::string> csv = WriteCaseCsvFiles(runs, options.out);
+  Figure figure;
+  figure.title = "Fig. 2: position control with drag (a = -1), ramp r t with r = 2";
+  figure.x_label = "time t (s)";
+  figure.y_label = "x1(t) = y(t) - r t (m)";
+  for (const ClosedLoopCaseRun& run : runs) figure.series.push_back(OutputSeries(run, run.spec.label));
+  figure.legend = LegendPosition::kBelow;
+  RenderFigure(figure, options.out / "position_ramp");
+  RenderFigure(TrackingErrorFigure("Position control, ramp target: tracking error |x1(t)|", runs),
+               options.out / "position_ramp_error");
+  summary.root()["outputs"] = OutputFilesJson({"position_ramp", "position_ramp_error"}, csv);
+  summary.Write(options.out / "summary.json");
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return RunStudy(argc, argv,
+                  {"position_ramp",
+                   "Paper Fig. 2: position control with drag (a = -1) tracking the ramp 2 t, "
+                   "T = 1, 0.5, 0.53; spectral radius of the simulated discrete loop and the "
+                   "fitted growth rate of the oscillation envelope.",
+                   nullptr, nullptr},
+                  Run);
+}
