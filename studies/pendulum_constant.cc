@@ -24,7 +24,7 @@ namespace {
 
 using namespace lookahead;
 
-constexpr double kFullRun = 20.0;  // s
+constexpr double kFullRun = 40.0;  // s: T = 2 settles with a period of about 10 s
 constexpr double kQuickRun = 8.0;  // s
 
 int Run(const StudyOptions& options) {
@@ -63,7 +63,8 @@ int Run(const StudyOptions& options) {
   figure.legend = LegendPosition::kBelow;
   RenderFigure(figure, options.out / "pendulum_constant");
   RenderFigure(TrackingErrorFigure("Inverted pendulum, constant target: tracking error", runs),
-               options.out / "pendulum_constant_error");
+               options.out / "pendulum_constant_error",
+               WideFigureOptions());
   summary.root()["outputs"] =
       OutputFilesJson({"pendulum_constant", "pendulum_constant_error"}, csv);
   summary.Write(options.out / "summary.json");

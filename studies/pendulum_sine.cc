@@ -9,7 +9,7 @@
 // Writes: DIR/summary.json, DIR/<case>.csv, DIR/pendulum_sine.{png,svg} (three panels: the
 //         tracking cases and r with preview t+T, the same with preview t, and |x1| of the
 //         unstable T = 0.15 case on a log axis), DIR/pendulum_sine_error.{png,svg}
-//         (|r - x1| on a log axis, every case); a table on stdout.
+//         (|r - x1| on a log axis, every case, clipped at 10); a table on stdout.
 #include <memory>
 #include <numbers>
 #include <string>
@@ -83,7 +83,7 @@ int Run(const StudyOptions& options) {
   MultiPanelFigure figure;
   figure.title = "Fig. 5: inverted pendulum (a = 1, b = 0.2), target r(t) = pi/6 + (pi/8) sin t";
   Figure unstable;
-  unstable.title = "unstable T = 0.15, alpha = 1: |x1| (log scale)";
+  unstable.title = "unstable T = 0.15, alpha = 1";
   unstable.x_label = "time t (s)";
   unstable.y_label = "|x1(t)| (rad, log scale)";
   unstable.log_y = true;
@@ -118,8 +118,12 @@ int Run(const StudyOptions& options) {
   wide.width = 1800;
   wide.height = 700;
   RenderFigure(figure, options.out / "pendulum_sine", wide);
-  RenderFigure(TrackingErrorFigure("Inverted pendulum, sinusoidal target: tracking error", runs),
-               options.out / "pendulum_sine_error");
+  // The unstable T = 0.15 cases reach 1e21; clipped here (they are in Fig. 5's third panel)
+  // so that the tracking cases' errors stay readable.
+  Figure error = TrackingErrorFigure(
+      "Inverted pendulum, sinusoidal target: tracking error (unstable cases clipped at 10)", runs);
+  error.y_range = AxisRange{1e-6, 10.0};
+  RenderFigure(error, options.out / "pendulum_sine_error", WideFigureOptions());
   summary.root()["outputs"] = OutputFilesJson({"pendulum_sine", "pendulum_sine_error"}, csv);
   summary.Write(options.out / "summary.json");
   return 0;

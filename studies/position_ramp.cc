@@ -11,7 +11,9 @@
 //   envelope_growth_rate: least-squares slope of ln|x1| at the local maxima of |x1| over the
 //     second half of the run (positive: growing oscillation; null with fewer than 3 peaks);
 //   continuous_max_real_eigenvalue: max Re of the eigenvalues of Phi_T (Eq. 30), the
-//     continuous-time loop of Prop. 2 (0 at T = 1 / (alpha - a) = 0.5).
+//     continuous-time loop of Prop. 2 (0 at T = 1 / (alpha - a) = 0.5);
+// and, for the whole study, discrete_critical_horizon: the T where spectral_radius crosses 1
+// (bisection), beside continuous_critical_horizon = 1 / (alpha - a).
 // Run:    position_ramp [--out DIR] [--quick] [shared flags, see --help]
 // Writes: DIR/summary.json, DIR/<case>.csv, DIR/position_ramp.{png,svg} (x1(t), Fig. 2),
 //         DIR/position_ramp_error.{png,svg} (|x1(t)| on a log axis); a table on stdout.
@@ -73,6 +75,28 @@ StabilityMeasures Measure(const ClosedLoopCaseRun& run) {
   return measures;
 }
 
+// The horizon T* in [0.3, 1] where the spectral radius of the simulated loop's step map
+// crosses 1 (the discrete counterpart of Prop. 2's 1 / (alpha - a)), by bisection to 1e-6;
+// the first case's integrators and alpha. Empty when the radius is not defined (adaptive loop)
+// or does not cross 1 in the bracket.
+std::optional<double> DiscreteCriticalHorizon(ClosedLoopCase c) {
+  if (!IsFixedStepIntegratorName(c.loop.name) || !c.loop.step_size || !c.gain.is_constant() ||
+      c.sample_period) {
+    return std::nullopt;
+  }
+  auto radius_minus_one = [&](double T) {
+    c.T = T;
+    return SpectralRadius(LoopStepJacobianByDifferences(c, 0.0, Vector::Zero(3))) - 1.0;
+  };
+  double low = 0.3, high = 1.0;  // unstable at 0.3, stable at 1 for the paper's settings
+  if (!(radius_minus_one(low) > 0.0) || !(radius_minus_one(high) < 0.0)) return std::nullopt;
+  while (high - low > 1e-6) {
+    const double middle = 0.5 * (low + high);
+    (radius_minus_one(middle) > 0.0 ? low : high) = middle;
+  }
+  return 0.5 * (low + high);
+}
+
 int Run(const StudyOptions& options) {
   const double t_final = options.quick ? kQuickRun : kFullRun;
   auto plant = std::make_shared<const LtiPlant>(MakePositionWithDrag(kDrag, kRampSlope));
@@ -96,6 +120,12 @@ int Run(const StudyOptions& options) {
       "least-squares slope of ln|x1| at the local maxima of |x1| over t >= t_final / 2";
   summary.root()["spectral_radius_method"] =
       "central differences (step 1) of one loop step of z = (x1, x2, u) at z = 0, t = 0";
+  const std::optional<double> critical = DiscreteCriticalHorizon(runs.front().spec);
+  summary.root()["discrete_critical_horizon"] = OptionalJson(critical);
+  summary.root()["continuous_critical_horizon"] =
+      PositionExampleCriticalHorizon(kDrag, runs.front().spec.gain.final_alpha());
+  summary.root()["critical_horizon_method"] =
+      "bisection to 1e-6 on spectral_radius(T) = 1 over T in [0.3, 1], first case's settings";
   std::printf("%-20s %16s %20s %20s %22s\n", "case", "spectral_radius", "implied_rate(1/s)",
               "envelope_rate(1/s)", "continuous_max_Re(1/s)");
   for (const ClosedLoopCaseRun& run : runs) {
@@ -110,7 +140,9 @@ int Run(const StudyOptions& options) {
                 m.spectral_radius.value_or(NAN), m.implied_growth_rate.value_or(NAN),
                 m.envelope_growth_rate.value_or(NAN), m.continuous_max_real_eigenvalue);
   }
-  std::printf("\n");
+  std::printf("stability boundary: simulated loop T* = %.6f, continuous (Prop. 2) T* = %g\n\n",
+              critical.value_or(NAN),
+              PositionExampleCriticalHorizon(kDrag, runs.front().spec.gain.final_alpha()));
   PrintClosedLoopTable(options.study, runs);
 
   const std::vector<std::string> csv = WriteCaseCsvFiles(runs, options.out);
@@ -122,7 +154,8 @@ int Run(const StudyOptions& options) {
   figure.legend = LegendPosition::kBelow;
   RenderFigure(figure, options.out / "position_ramp");
   RenderFigure(TrackingErrorFigure("Position control, ramp target: tracking error |x1(t)|", runs),
-               options.out / "position_ramp_error");
+               options.out / "position_ramp_error",
+               WideFigureOptions());
   summary.root()["outputs"] = OutputFilesJson({"position_ramp", "position_ramp_error"}, csv);
   summary.Write(options.out / "summary.json");
   return 0;

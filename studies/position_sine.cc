@@ -92,7 +92,8 @@ int Run(const StudyOptions& options) {
   rate.legend = LegendPosition::kBelow;
   RenderFigure(rate, options.out / "position_sine_input_rate");
   RenderFigure(TrackingErrorFigure("Position control, sinusoidal target: tracking error", runs),
-               options.out / "position_sine_error");
+               options.out / "position_sine_error",
+               WideFigureOptions());
   summary.root()["outputs"] = OutputFilesJson(
       {"position_sine", "position_sine_input_rate", "position_sine_error"}, csv);
   summary.Write(options.out / "summary.json");

@@ -110,8 +110,15 @@ Figure TrackingErrorFigure(const std::string& title, const std::vector<ClosedLoo
   for (const ClosedLoopCaseRun& run : runs) {
     figure.series.push_back(TrackingErrorSeries(run, run.spec.label, kRoundOffFloor));
   }
-  figure.legend = LegendPosition::kBelow;
+  figure.legend = LegendPosition::kOutsideRight;
   return figure;
+}
+
+RenderOptions WideFigureOptions() {
+  RenderOptions options;
+  options.width = 1400;
+  options.height = 650;
+  return options;
 }
 
 nlohmann::json OutputFilesJson(const std::vector<std::string>& figure_stems,

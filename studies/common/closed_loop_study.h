@@ -50,9 +50,13 @@ Series TrackingErrorSeries(const ClosedLoopCaseRun& run, const std::string& labe
 Series InputRateSeries(const ClosedLoopCaseRun& run, const std::string& label,
                        int component = 0);
 
-/// The tracking-error-over-time figure of a study: |r - y| of every run on a log axis.
-/// Values at or below 1e-12 (the round-off level of these runs' outputs) are left out.
+/// The tracking-error-over-time figure of a study: |r - y| of every run on a log axis, the
+/// legend to the right (render it with WideFigureOptions()). Values at or below 1e-12 (the
+/// round-off level of these runs' outputs) are left out.
 Figure TrackingErrorFigure(const std::string& title, const std::vector<ClosedLoopCaseRun>& runs);
+
+/// 1400 x 650: room for a legend of long case labels beside the plot.
+RenderOptions WideFigureOptions();
 
 /// The summary's "figures" and "csv" lists as a JSON object, for readers such as run_all.
 nlohmann::json OutputFilesJson(const std::vector<std::string>& figure_stems,

@@ -99,6 +99,7 @@ void AppendCaseTable(std::ostringstream& out, const nlohmann::json& summary) {
       {"metrics.peak_abs_input", "peak abs u"},
       {"metrics.peak_abs_input_rate", "peak abs u'"},
       {"metrics.spectral_radius", "spectral radius"},
+      {"metrics.implied_growth_rate", "ln(radius)/dt (1/s)"},
       {"metrics.envelope_growth_rate", "envelope rate (1/s)"}};
   std::vector<std::pair<std::string, std::string>> shown;
   for (const auto& column : columns) {
@@ -233,7 +234,7 @@ const nlohmann::json* FindCase(const nlohmann::json& summary, const std::string&
 std::string FormatReportNumber(double value) {
   if (!std::isfinite(value)) return std::isnan(value) ? "nan" : (value > 0 ? "inf" : "-inf");
   char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.4g", value);
+  std::snprintf(buffer, sizeof buffer, "%.6g", value);
   return buffer;
 }
 

@@ -51,7 +51,7 @@ const nlohmann::json* FindDotted(const nlohmann::json& node, const std::string& 
 /// The case object with this label in a summary (the root for an empty label), or nullptr.
 const nlohmann::json* FindCase(const nlohmann::json& summary, const std::string& label);
 
-/// A number as the report prints it: 4 significant digits ("1.138", "9.237e+20", "0.005").
+/// A number as the report prints it: 6 significant digits ("1.13817", "9.02404e+20").
 std::string FormatReportNumber(double value);
 
 /// The generated comparison of one paper value with ours (`ours` may be nullptr: absent):

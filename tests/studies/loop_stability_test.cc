@@ -34,7 +34,7 @@ TEST(LoopStabilityTest, DifferencesOfOneLoopStepMatchTheEulerFormulaFromThePredi
       const Matrix by_formula = EulerLoopStepJacobian(c, 0.0, z);
       // The step map is affine: the central difference is exact up to rounding of two loop
       // steps of entries of order 1-100 (a few hundred eps).
-      EXPECT_LT(RelativeError(by_differences, by_formula), 1e-12) << "T = " << T;
+      EXPECT_LT(test::RelativeError(by_differences, by_formula), 1e-12) << "T = " << T;
     }
   }
 }
@@ -46,7 +46,7 @@ TEST(LoopStabilityTest, TheStepMapIsAffineSoItsJacobianDoesNotDependOnThePoint) 
   const Matrix at_zero = LoopStepJacobianByDifferences(c, 0.0, Vector::Zero(3));
   const Matrix elsewhere = LoopStepJacobianByDifferences(c, 12.34, z, 0.25);
   // Rounding of the differences, divided by a step of 0.25: a few thousand eps.
-  EXPECT_LT(RelativeError(at_zero, elsewhere), 1e-12);
+  EXPECT_LT(test::RelativeError(at_zero, elsewhere), 1e-12);
 }
 
 TEST(LoopStabilityTest, FineStepsRecoverTheContinuousGrowthRateOfProposition2) {

@@ -215,7 +215,10 @@ std::string LegendCommand(LegendPosition position) {
 
 std::string AxisCommands(const char* axis, bool log_axis, const std::optional<AxisRange>& range) {
   std::string out;
-  out += log_axis ? std::string("set logscale ") + axis + " 10\n"
+  // A log axis gets decade labels "1e+20": gnuplot 5.4's "% h" prints them as "%f" under
+  // pngcairo noenhanced ("100000000000000000000.000000").
+  out += log_axis ? std::string("set logscale ") + axis + " 10\nset format " + axis +
+                        " \"%.0e\"\n"
                   : std::string("unset logscale ") + axis + "\n";
   if (range) {
     out += std::string("set ") + axis + "range [" + Number(range->min) + ":" + Number(range->max) +
@@ -348,7 +351,7 @@ std::string HeatMapCommands(const HeatMap& map, const RenderOptions& options,
   // The axes span the cells exactly.
   out += AxisCommands("x", map.log_x, AxisRange{x_edges.front(), x_edges.back()});
   out += AxisCommands("y", map.log_y, AxisRange{y_edges.front(), y_edges.back()});
-  out += map.log_z ? "set logscale cb 10\n" : "unset logscale cb\n";
+  out += map.log_z ? "set logscale cb 10\nset format cb \"%.0e\"\n" : "unset logscale cb\n";
   out += map.z_range ? "set cbrange [" + Number(map.z_range->min) + ":" +
                            Number(map.z_range->max) + "]\n"
                      : std::string("set autoscale cb\n");
