@@ -61,6 +61,10 @@ if(TARGET lookahead_study_common)
   lookahead_add_test(studies/progress_reporter_test LABELS unit)
   target_link_libraries(study_options_test PRIVATE lookahead_study_common)
   target_link_libraries(progress_reporter_test PRIVATE lookahead_study_common)
+  lookahead_add_test(studies/loop_stability_test LABELS unit)
+  lookahead_add_test(studies/paper_report_test LABELS unit)
+  target_link_libraries(loop_stability_test PRIVATE lookahead_study_common)
+  target_link_libraries(paper_report_test PRIVATE lookahead_study_common)
 endif()
 
 # Study smoke tests: each study in --quick mode, its key numbers against data/golden/<study>.json.
@@ -91,3 +95,12 @@ lookahead_add_study_test(integrator_comparison)
 add_test(NAME study.integrator_comparison.reference_disagreement
          COMMAND sh -c "mkdir -p '${CMAKE_BINARY_DIR}/study-tests' && out='${CMAKE_BINARY_DIR}/study-tests/integrator_comparison_fail' && rm -rf \"$out\" && '$<TARGET_FILE:integrator_comparison>' --quick --reference-agreement 1e-20 --out \"$out\" > /dev/null 2> \"$out.stderr\"; status=$?; test $status -eq 1 && grep -q 'references disagree' \"$out.stderr\" && grep -q '\"references_agree\": false' \"$out/summary.json\"")
 set_tests_properties(study.integrator_comparison.reference_disagreement PROPERTIES LABELS study TIMEOUT 600)
+lookahead_add_study_test(position_ramp)
+lookahead_add_study_test(position_sine)
+lookahead_add_study_test(pendulum_constant)
+lookahead_add_study_test(pendulum_sine)
+# The driver on the four closed-loop studies in --quick mode: it must write a report with their
+# figures and the paper's values beside ours.
+add_test(NAME study.run_all.quick
+         COMMAND sh -c "rm -rf '${CMAKE_BINARY_DIR}/study-tests/run_all' && '$<TARGET_FILE:run_all>' --quick --studies position_ramp,position_sine,pendulum_constant,pendulum_sine --out '${CMAKE_BINARY_DIR}/study-tests/run_all' && grep -q 'pendulum_sine/pendulum_sine.png' '${CMAKE_BINARY_DIR}/study-tests/run_all/REPORT.md' && grep -q 'difference (ours - paper)' '${CMAKE_BINARY_DIR}/study-tests/run_all/REPORT.md'")
+set_tests_properties(study.run_all.quick PROPERTIES LABELS study TIMEOUT 600)
