@@ -21,6 +21,15 @@ add_library(lookahead
   src/integrators/odeint_dopri5_integrator.cc
   src/analysis/lti_closed_form.cc
   src/analysis/position_example.cc
+  src/analysis/equilibrium.cc
+  src/analysis/closed_loop_jacobian.cc
+  src/analysis/discrete_step_jacobian.cc
+  src/analysis/spectral.cc
+  src/analysis/closed_loop_stability.cc
+  src/analysis/parameter_grid.cc
+  src/analysis/boundary_search.cc
+  src/analysis/stability_map.cc
+  src/analysis/envelope_growth_rate.cc
   src/prediction/derivative_method.cc
   src/prediction/predictor.cc
   src/control/reference.cc

@@ -19,3 +19,4 @@ function(lookahead_add_study name)
 endfunction()
 
 lookahead_add_study(convergence_table)
+lookahead_add_study(stability_boundary)

@@ -1,0 +1,62 @@
+#pragma once
+/// @file
+/// The Jacobian of one step of the simulated closed loop at an equilibrium z*. A one-step loop
+/// scheme applied to z' = F(z) has every stage at z* when it starts there, so the Jacobian of
+/// its step map is its stability function evaluated at dt J, J = DF(z*):
+///   forward Euler  R(Z) = I + Z,
+///   classical RK4  R(Z) = I + Z + Z^2/2 + Z^3/6 + Z^4/24.
+/// The lookahead computation inside F is part of J (closed_loop_jacobian.h). For LTI plants the
+/// step map is affine, so R(dt J) is its exact Jacobian everywhere.
+
+#include <complex>
+#include <string>
+
+#include "lookahead/core/types.h"
+#include "lookahead/integrators/integrator.h"
+#include "lookahead/integrators/integrator_config.h"
+#include "lookahead/simulation/closed_loop_system.h"
+
+namespace lookahead {
+
+/// How the loop is discretised.
+enum class LoopScheme {
+  kContinuous,   ///< the exact flow of z' = F(z) (the dt -> 0 limit; adaptive loop integrators)
+  kEuler,        ///< forward Euler with step dt (the paper's loop)
+  kRungeKutta4,  ///< classical RK4 with step dt (rk4, odeint-rk4)
+};
+
+/// "continuous", "euler" or "rk4".
+std::string LoopSchemeName(LoopScheme scheme);
+
+/// The scheme of a loop integrator: euler -> kEuler, rk4 and odeint-rk4 -> kRungeKutta4, the
+/// adaptive ones -> kContinuous (their step follows a tolerance, so the continuous analysis is
+/// the one that applies, up to that tolerance).
+/// @throws std::invalid_argument for a name not in IntegratorNames().
+LoopScheme LoopSchemeForIntegrator(const std::string& integrator_name);
+
+/// A loop scheme with its step: the discretisation whose stability is analysed.
+struct LoopDiscretization {
+  LoopScheme scheme = LoopScheme::kEuler;
+  double dt = 0.01;  ///< > 0; ignored for kContinuous
+};
+
+/// R(z) of the scheme at a complex z = dt lambda (exp(z) for kContinuous).
+std::complex<double> StabilityFunction(LoopScheme scheme, std::complex<double> z);
+
+/// R(dt J) (n x n), the Jacobian of one loop step at the equilibrium.
+/// @throws std::invalid_argument for kContinuous (the flow has no step; use the eigenvalues of
+///   J), dt <= 0, or a J that is not square.
+Matrix DiscreteStepJacobian(const LoopDiscretization& loop, const MatrixConstRef& jacobian);
+
+/// The Jacobian of one actual loop step z -> Phi(z) over [t, t + dt] (integrator.Advance on
+/// `system`), by central differences with step h_j = relative_step max(1, |z_j|). For an
+/// affine step map (LTI plant) the result is exact up to rounding, about eps |Phi| / h.
+/// An independent check of DiscreteStepJacobian, and the discrete Jacobian of loop schemes
+/// that have no stability function here.
+/// @throws std::invalid_argument on a wrong size of z, dt <= 0 or relative_step <= 0; what the
+///   integrator throws.
+Matrix LoopStepJacobianByFiniteDifference(const ClosedLoopSystem& system, Integrator& integrator,
+                                          double t, double dt, const VectorConstRef& z,
+                                          double relative_step = 1e-4);
+
+}  // namespace lookahead

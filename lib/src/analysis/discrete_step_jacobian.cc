@@ -1,0 +1,92 @@
+#include "lookahead/analysis/discrete_step_jacobian.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "lookahead/core/validation.h"
+
+namespace lookahead {
+
+std::string LoopSchemeName(LoopScheme scheme) {
+  switch (scheme) {
+    case LoopScheme::kContinuous:
+      return "continuous";
+    case LoopScheme::kEuler:
+      return "euler";
+    case LoopScheme::kRungeKutta4:
+      return "rk4";
+  }
+  return "unknown";
+}
+
+LoopScheme LoopSchemeForIntegrator(const std::string& integrator_name) {
+  IntegratorConfig config;
+  config.name = integrator_name;
+  ValidateIntegratorConfig(config);  // throws for an unknown name, listing the valid ones
+  if (integrator_name == "euler") return LoopScheme::kEuler;
+  if (integrator_name == "rk4" || integrator_name == "odeint-rk4") return LoopScheme::kRungeKutta4;
+  return LoopScheme::kContinuous;
+}
+
+std::complex<double> StabilityFunction(LoopScheme scheme, std::complex<double> z) {
+  switch (scheme) {
+    case LoopScheme::kContinuous:
+      return std::exp(z);
+    case LoopScheme::kEuler:
+      return 1.0 + z;
+    case LoopScheme::kRungeKutta4:
+      // 1 + z + z^2/2 + z^3/6 + z^4/24 by Horner.
+      return 1.0 + z * (1.0 + z * (0.5 + z * (1.0 / 6.0 + z / 24.0)));
+  }
+  return {std::nan(""), std::nan("")};
+}
+
+Matrix DiscreteStepJacobian(const LoopDiscretization& loop, const MatrixConstRef& jacobian) {
+  constexpr const char* kContext = "DiscreteStepJacobian";
+  if (loop.scheme == LoopScheme::kContinuous) {
+    ThrowInvalidArgument(kContext, "loop.scheme", "continuous",
+                         "a discrete scheme (euler or rk4); the continuous loop has no step");
+  }
+  RequirePositive(kContext, "loop.dt", loop.dt);
+  RequireShape(kContext, "jacobian", jacobian, jacobian.rows(), jacobian.rows());
+  const Eigen::Index size = jacobian.rows();
+  const Matrix Z = loop.dt * jacobian;
+  const Matrix identity = Matrix::Identity(size, size);
+  if (loop.scheme == LoopScheme::kEuler) return identity + Z;
+  // I + Z (I + Z/2 (I + Z/3 (I + Z/4))): the degree-4 Taylor polynomial by Horner.
+  Matrix R = identity + Z / 4.0;
+  R = identity + Z * R / 3.0;
+  R = identity + Z * R / 2.0;
+  R = identity + Z * R;
+  return R;
+}
+
+Matrix LoopStepJacobianByFiniteDifference(const ClosedLoopSystem& system, Integrator& integrator,
+                                          double t, double dt, const VectorConstRef& z,
+                                          double relative_step) {
+  constexpr const char* kContext = "LoopStepJacobianByFiniteDifference";
+  const int size = system.state_dimension();
+  RequireDimension(kContext, "z", z.size(), size);
+  RequireFinite(kContext, "z", z);
+  RequirePositive(kContext, "dt", dt);
+  RequirePositive(kContext, "relative_step", relative_step);
+  const Vector no_input(0);
+  Matrix jacobian(size, size);
+  Vector plus(size), minus(size);
+  for (int j = 0; j < size; ++j) {
+    const double h = relative_step * std::max(1.0, std::abs(z(j)));
+    plus = z;
+    minus = z;
+    plus(j) += h;
+    minus(j) -= h;
+    // Divide by the difference as stored, so the rounding of z_j +- h does not bias it.
+    const double denominator = plus(j) - minus(j);
+    integrator.Advance(system, t, t + dt, no_input, plus);
+    integrator.Advance(system, t, t + dt, no_input, minus);
+    jacobian.col(j) = (plus - minus) / denominator;
+  }
+  return jacobian;
+}
+
+}  // namespace lookahead
