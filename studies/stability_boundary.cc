@@ -616,37 +616,41 @@ int Run(const StudyOptions& options) {
     const double predicted_053 = analyzer->GrowthRate(euler_loop, 0.53, 1.0);
 
     explanation = {
+        {"loop_step", 0.01},
+        {"lookahead_steps", 100},
         {"T_star_continuous_loop_exact_lookahead", t1},
-        {"T_star_continuous_loop_euler100_lookahead", t2},
-        {"T_star_euler_loop_dt0.01_exact_lookahead", t3},
-        {"T_star_euler_loop_dt0.01_euler100_lookahead", t4},
+        {"T_star_continuous_loop_euler_lookahead", t2},
+        {"T_star_euler_loop_exact_lookahead", t3},
+        {"T_star_paper_loop_euler_lookahead", t4},
         {"shift_from_loop_step", loop_shift},
         {"shift_from_lookahead_step", lookahead_shift},
         {"shift_total", total},
         {"shift_interaction", interaction},
         {"T_where_30s_run_envelope_rate_is_zero", T_run_zero},
-        {"run_growth_rate_at_T0.5", rate_05},
-        {"run_growth_rate_at_T0.53", rate_053},
-        {"predicted_growth_rate_at_T0.5", predicted_05},
-        {"predicted_growth_rate_at_T0.53", predicted_053},
-        {"amplitude_factor_over_30s_at_T0.5", std::exp(30.0 * predicted_05)},
-        {"amplitude_factor_over_30s_at_T0.53", std::exp(30.0 * predicted_053)},
+        {"run_growth_rate_at_T_050", rate_05},
+        {"run_growth_rate_at_T_053", rate_053},
+        {"predicted_growth_rate_at_T_050", predicted_05},
+        {"predicted_growth_rate_at_T_053", predicted_053},
+        {"amplitude_factor_over_30s_at_T_050", std::exp(30.0 * predicted_05)},
+        {"amplitude_factor_over_30s_at_T_053", std::exp(30.0 * predicted_053)},
     };
-    char buffer[2048];
+    char buffer[4096];
     std::snprintf(
         buffer, sizeof buffer,
         "Position example a = -1, alpha = 1: the continuous loop with the exact lookahead has "
-        "T* = %.6f (Proposition 2: 0.5). The paper's discretisation moves it to T* = %.6f "
-        "(+%.4f). The Euler loop step dt = 0.01 alone moves it by %+.4f (T* = %.6f); the Euler "
-        "lookahead with 100 steps alone by %+.4f (T* = %.6f); together %+.4f (interaction "
-        "%+.1e). So %.0f%% of the shift comes from the loop step and %.0f%% from the lookahead "
-        "step. The boundary is not at 0.53: at T = 0.53 the paper's loop decays at %.4f 1/s "
+        "T* = %.6f (Proposition 2: 0.5). The paper's discretisation (Euler loop dt = 0.01, Euler "
+        "lookahead 100 steps) moves it to T* = %.6f (%+.4f). The Euler loop step alone moves it "
+        "by %+.4f (T* = %.6f, %.1f%% of the shift); the Euler lookahead alone by %+.1e "
+        "(T* = %.6f): for this plant every Runge-Kutta lookahead gives dg/dx2 - a dg/du = T "
+        "exactly, so the continuous boundary ignores the lookahead step; with the Euler loop the "
+        "lookahead adds %+.1e. The loop step, not the lookahead, moves the boundary, by about "
+        "%.2f dt. The boundary is not at 0.53: at T = 0.53 the paper's loop decays at %.4f 1/s "
         "(amplitude x %.3f over 30 s) and at T = 0.5 it grows at %.4f 1/s (x %.3f over 30 s), "
         "both slow enough that a 30 s plot looks nearly undamped; the envelope rate of the "
         "paper's 30 s run from rest is zero at T = %.4f.",
-        t1, t4, total, loop_shift, t3, lookahead_shift, t2, total, interaction,
-        100.0 * loop_shift / total, 100.0 * lookahead_shift / total, predicted_053,
-        std::exp(30.0 * predicted_053), predicted_05, std::exp(30.0 * predicted_05), T_run_zero);
+        t1, t4, total, loop_shift, t3, 100.0 * loop_shift / total, lookahead_shift, t2,
+        t4 - t3, loop_shift / 0.01, predicted_053, std::exp(30.0 * predicted_053), predicted_05,
+        std::exp(30.0 * predicted_05), T_run_zero);
     explanation_text = buffer;
     explanation["text"] = explanation_text;
   }
@@ -687,8 +691,8 @@ int Run(const StudyOptions& options) {
     growth_sim = sim;
     growth_run = run;
     Figure figure;
-    figure.title = "Envelope growth rate near T* (position example a = -1, alpha = 1, paper's "
-                   "loop: Euler dt = 0.01, Euler lookahead 100 steps)";
+    figure.title = "Envelope growth rate near T*\nposition example a = -1, alpha = 1; paper's "
+                   "loop: Euler dt = 0.01, Euler lookahead 100 steps";
     figure.x_label = "lookahead horizon T (s)";
     figure.y_label = "growth rate of |x1 - x1*| envelope (1/s)";
     figure.series.push_back({"predicted ln(rho)/dt", growth_T, growth_predicted, "lines", "", 2.0});
@@ -705,8 +709,10 @@ int Run(const StudyOptions& options) {
                              {ymin, ymax}, "dashdot", "#d62728", 1.5});
     figure.series.push_back({"T = 0.53 (paper: looks undamped)", {0.53, 0.53}, {ymin, ymax},
                              "dotted", "#2ca02c", 1.5});
-    figure.legend = LegendPosition::kTopRight;
-    RenderFigure(figure, options.out / "growth_rate_near_tstar");
+    figure.legend = LegendPosition::kBelow;
+    RenderOptions render;
+    render.height = 800;
+    RenderFigure(figure, options.out / "growth_rate_near_tstar", render);
   }
   growth_csv.WriteCsv(options.out / "growth_rate_near_tstar.csv");
 
@@ -767,8 +773,8 @@ int Run(const StudyOptions& options) {
       }
     }
     HeatMap map;
-    map.title = "Spectral radius of one loop step (Euler dt = 0.01, Euler lookahead 100 steps), "
-                "a = -1; colours clipped to [0.99, 1.01]";
+    map.title = "Spectral radius rho of one loop step, position example a = -1\nEuler loop "
+                "dt = 0.01, Euler lookahead 100 steps; colours clipped to [0.99, 1.01]";
     map.x_label = "lookahead horizon T (s)";
     map.y_label = "speed-up alpha";
     map.colorbar_label = "spectral radius rho";
@@ -812,8 +818,8 @@ int Run(const StudyOptions& options) {
       }
     }
     HeatMap dt_map;
-    dt_map.title = "Growth rate ln(rho)/dt of the Euler loop, Euler lookahead 100 steps, a = -1, "
-                   "alpha = 1; clipped to [-0.5, 0.5] 1/s";
+    dt_map.title = "Growth rate ln(rho)/dt of the Euler loop over (T, dt)\nEuler lookahead 100 "
+                   "steps, a = -1, alpha = 1; colours clipped to [-0.5, 0.5] 1/s";
     dt_map.x_label = "lookahead horizon T (s)";
     dt_map.y_label = "log10 of the loop step dt (s)";
     dt_map.colorbar_label = "growth rate (1/s)";
