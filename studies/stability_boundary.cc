@@ -837,7 +837,8 @@ int Run(const StudyOptions& options) {
   // --- T* against dt (log-log).
   {
     MultiPanelFigure figure;
-    figure.title = "|T*(dt) - T*_analytic| against the loop step (position example)";
+    figure.title = "|T*(dt) - T*_analytic| against the loop step (position example); the lookahead "
+                   "variants coincide: the loop step sets the shift (Euler ~ dt, RK4 ~ dt^5)";
     for (const PlantCase& pc : plant_cases) {
       if (pc.plant_name != "position-with-drag") continue;
       Figure panel;
