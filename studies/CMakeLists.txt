@@ -32,3 +32,4 @@ lookahead_add_study(pendulum_sine)
 # The driver: runs every study next to it and writes REPORT.md from data/paper_values.csv.
 lookahead_add_study(run_all)
 target_compile_definitions(run_all PRIVATE LOOKAHEAD_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+lookahead_add_study(stability_boundary)
