@@ -475,6 +475,81 @@ TEST(CvodesIntegratorOptionsTest, RejectsBadOptions) {
     CvodesIntegrator::Options options;
     options.max_steps = bad;
     ExpectInvalidOption(options, "max_steps");
+    options = CvodesIntegrator::Options{};
+    options.max_error_test_failures = static_cast<int>(bad);
+    ExpectInvalidOption(options, "max_error_test_failures");
+    options = CvodesIntegrator::Options{};
+    options.max_convergence_failures = static_cast<int>(bad);
+    ExpectInvalidOption(options, "max_convergence_failures");
+  }
+  {
+    CvodesIntegrator::Options options;
+    options.initial_step = -1e-3;
+    ExpectInvalidOption(options, "initial_step");
+  }
+}
+
+/// x' = -1000 x whose reported Jacobian has the wrong sign: Newton's iteration matrix
+/// I - gamma J is then wrong by 2 gamma 1000, so the corrector cannot converge on a long step.
+class WrongJacobianStiffSystem : public OdeSystem {
+ public:
+  int state_dimension() const override { return 1; }
+  int input_dimension() const override { return 0; }
+  void Dynamics(double, const VectorConstRef& x, const VectorConstRef&,
+                VectorRef xdot) const override {
+    xdot[0] = -1000.0 * x[0];
+  }
+  bool has_analytic_jacobians() const override { return true; }
+  void DynamicsJacobians(double, const VectorConstRef&, const VectorConstRef&, MatrixRef dfdx,
+                         MatrixRef) const override {
+    dfdx(0, 0) = +1000.0;
+  }
+};
+
+TEST(CvodesFailureTest, ConvergenceFailureIsASolverError) {
+  // With one convergence failure allowed per step and a first step of 0.1 (100 time constants),
+  // the corrector's failure ends the solve with CV_CONV_FAILURE.
+  CvodesIntegrator::Options options;
+  options.method = CvodesIntegrator::Method::kBdf;
+  options.max_convergence_failures = 1;
+  options.initial_step = 0.1;
+  CvodesIntegrator integrator(options);
+  const WrongJacobianStiffSystem system;
+  Vector x = Vector::Ones(1);
+  try {
+    integrator.Advance(system, 0.0, 1.0, Vector(0), x);
+    FAIL() << "no SolverError";
+  } catch (const SolverError& error) {
+    EXPECT_EQ(error.flag_name(), "CV_CONV_FAILURE") << error.what();
+    EXPECT_TRUE(std::isfinite(error.time()));
+    EXPECT_EQ(error.scheme(), "cvodes-bdf");
+  }
+}
+
+TEST(CvodesFailureTest, ErrorTestFailureIsASolverError) {
+  // A first step of 1 on x' = -1000 x misses the local error tolerance by many orders of
+  // magnitude; with one error-test failure allowed per step, CVODES gives up with
+  // CV_ERR_FAILURE (the Jacobian is right, so the corrector converges).
+  for (const auto method : {CvodesIntegrator::Method::kBdf, CvodesIntegrator::Method::kAdams}) {
+    CvodesIntegrator::Options options;
+    options.method = method;
+    options.max_error_test_failures = 1;
+    options.initial_step = 1.0;
+    CvodesIntegrator integrator(options);
+    const test::ScalarLinearSystem system(-1000.0);
+    Vector x = Vector::Ones(1);
+    try {
+      integrator.Advance(system, 0.0, 2.0, Vector::Zero(1), x);
+      FAIL() << "no SolverError";
+    } catch (const SolverError& error) {
+      // Adams' fixed-point corrector may diverge before the error test: both are the step
+      // failing on the stiff problem, reported with the solver's flag, time and step.
+      const bool expected = error.flag_name() == "CV_ERR_FAILURE" ||
+                            (method == CvodesIntegrator::Method::kAdams &&
+                             error.flag_name() == "CV_CONV_FAILURE");
+      EXPECT_TRUE(expected) << error.what();
+      EXPECT_TRUE(std::isfinite(error.time()));
+    }
   }
 }
 

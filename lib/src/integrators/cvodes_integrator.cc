@@ -197,6 +197,15 @@ const CvodesIntegrator::Options& Validated(const CvodesIntegrator::Options& opti
   if (options.max_steps < 1) {
     ThrowInvalidArgument(kOptionsContext, "max_steps", std::to_string(options.max_steps), ">= 1");
   }
+  if (options.max_error_test_failures < 1) {
+    ThrowInvalidArgument(kOptionsContext, "max_error_test_failures",
+                         std::to_string(options.max_error_test_failures), ">= 1");
+  }
+  if (options.max_convergence_failures < 1) {
+    ThrowInvalidArgument(kOptionsContext, "max_convergence_failures",
+                         std::to_string(options.max_convergence_failures), ">= 1");
+  }
+  RequireNonNegative(kOptionsContext, "initial_step", options.initial_step);
   return options;
 }
 
@@ -300,6 +309,11 @@ CvodesIntegrator::Workspace::Workspace(const Options& options_in, std::string sc
   Check(CVodeSetUserData(memory, &callback_data), "CVodeSetUserData", 0.0);
   Check(CVodeSStolerances(memory, options.rtol, options.atol), "CVodeSStolerances", 0.0);
   Check(CVodeSetMaxNumSteps(memory, options.max_steps), "CVodeSetMaxNumSteps", 0.0);
+  Check(CVodeSetMaxErrTestFails(memory, options.max_error_test_failures),
+        "CVodeSetMaxErrTestFails", 0.0);
+  Check(CVodeSetMaxConvFails(memory, options.max_convergence_failures), "CVodeSetMaxConvFails",
+        0.0);
+  Check(CVodeSetInitStep(memory, options.initial_step), "CVodeSetInitStep", 0.0);
   if (bdf) {
     CheckLinearSolver(CVodeSetLinearSolver(memory, linear_solver.get(), jacobian_matrix.get()),
                       "CVodeSetLinearSolver");

@@ -23,10 +23,14 @@ class CvodesIntegrator final : public Integrator {
     double rtol = 1e-8;   ///< > 0
     double atol = 1e-10;  ///< > 0
     long max_steps = 100000;  ///< CVodeSetMaxNumSteps, >= 1
+    int max_error_test_failures = 7;  ///< per step, CVodeSetMaxErrTestFails (CVODES default), >= 1
+    int max_convergence_failures = 10;  ///< per step, CVodeSetMaxConvFails (CVODES default), >= 1
+    double initial_step = 0.0;  ///< CVodeSetInitStep; 0: CVODES estimates it; >= 0
     bool sensitivity_error_control = true;  ///< CVodeSetSensErrCon
   };
 
-  /// @throws std::invalid_argument on rtol, atol <= 0 or max_steps < 1.
+  /// @throws std::invalid_argument on rtol, atol <= 0, max_steps, max_error_test_failures or
+  ///   max_convergence_failures < 1, or initial_step < 0.
   explicit CvodesIntegrator(const Options& options);
   ~CvodesIntegrator() override;
   CvodesIntegrator(CvodesIntegrator&&) noexcept;
