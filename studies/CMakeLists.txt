@@ -6,6 +6,7 @@ add_library(lookahead_study_common
   common/study_options.cc
   common/progress_reporter.cc
   common/closed_loop_case.cc
+  common/pendulum_sine_benchmark_case.cc
 )
 target_include_directories(lookahead_study_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lookahead_study_common PUBLIC lookahead::lookahead CLI11::CLI11)
@@ -19,3 +20,13 @@ function(lookahead_add_study name)
 endfunction()
 
 lookahead_add_study(convergence_table)
+
+# The performance study (issue 7) times the toolkit with Google Benchmark and calls CVODES
+# directly for its raw baseline.
+find_package(benchmark CONFIG)
+if(benchmark_FOUND)
+  lookahead_add_study(performance)
+  target_link_libraries(performance PRIVATE benchmark::benchmark SUNDIALS::cvodes_shared
+                        SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
+                        SUNDIALS::sunlinsoldense_shared)
+endif()

@@ -1,0 +1,871 @@
+// Performance study (issue 7): is the toolkit far faster than the paper's MATLAB scripts and as
+// fast as hand-written C++?
+//
+// Measured with Google Benchmark, each benchmark repeated (--repetitions, default 7) with the
+// repetitions of all benchmarks randomly interleaved, so that a change in the machine's load
+// falls on every benchmark alike; every number quoted is the median over the repetitions of the
+// mean time per iteration (wall clock).
+//   - lookahead: one Predictor::Predict (g and dg/du, no dg/dx) for every integrator and
+//     derivative method, on the inverted pendulum (T = 0.15) and a seeded random 4-state,
+//     2-input LTI plant (T = 0.15); fixed-step schemes take 100 steps, adaptive ones rtol 1e-8,
+//     atol 1e-10.
+//   - case: the whole pendulum_sine case T = 0.15, alpha = 20 (Euler loop dt = 0.01 to 35 s,
+//     Euler lookahead with 100 steps, exact discrete sensitivity), built and run through the
+//     library (Predictor + NewtonFlowController + Simulate, recording only the two ends; and
+//     ClosedLoopSystem + EulerIntegrator), and the hand-fused baseline of the same arithmetic
+//     (studies/common/pendulum_sine_benchmark_case.h); the same with an RK4 lookahead.
+//     ratio_to_fused = toolkit median / fused median, from the same run. Before timing, the
+//     toolkit's and the baseline's trajectories are compared at every loop step.
+//   - map: the kernel of a (T, alpha) stability map of the position example (Eq. 26, a = -1):
+//     per point one Predict of dg/du and dg/dx (Euler lookahead, 100 steps) and the eigenvalues
+//     of I + dt J, J = [[A, B], [-alpha (dg/du)^{-1} dg/dx, -alpha]]; one thread and std::thread
+//     over all cores; points per second.
+//   - cvodes: the cvodes-bdf lookahead of the pendulum at rtol 1e-6, 1e-8, 1e-10 (atol =
+//     rtol / 100), solver memory reused, beside a direct CVODES call written here with the same
+//     settings (forward sensitivities, staggered, CVodeReInit / CVodeSensReInit);
+//     ratio_to_raw_cvodes = toolkit median / raw median.
+// Run:    performance [--quick] [--out DIR] [--repetitions N] [--min-time SECONDS]
+// Writes: DIR/summary.json (machine, settings, every benchmark as a case, ratio_to_fused,
+//         ratio_to_fused_rk4, ratio_to_raw_cvodes, lookahead_timings, map_points_per_second,
+//         cvodes rows, targets, checks), DIR/lookahead_timings.csv, DIR/table.md (the README
+//         table) and the same table on stdout.
+#include <benchmark/benchmark.h>
+#include <cvodes/cvodes.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <Eigen/Eigenvalues>
+#include <nlohmann/json.hpp>
+
+#include "common/pendulum_sine_benchmark_case.h"
+#include "common/study_options.h"
+#include "lookahead/control/newton_flow_controller.h"
+#include "lookahead/control/sinusoid_reference.h"
+#include "lookahead/integrators/euler_integrator.h"
+#include "lookahead/integrators/integrator_config.h"
+#include "lookahead/io/atomic_file.h"
+#include "lookahead/io/csv_table.h"
+#include "lookahead/io/json_summary.h"
+#include "lookahead/prediction/predictor.h"
+#include "lookahead/simulation/closed_loop_system.h"
+#include "lookahead/systems/inverted_pendulum_plant.h"
+#include "lookahead/systems/lti_plant.h"
+
+namespace {
+
+using lookahead::IntegratorConfig;
+using lookahead::Matrix;
+using lookahead::PendulumSineBenchmarkCase;
+using lookahead::Predictor;
+using lookahead::PredictorConfig;
+using lookahead::Vector;
+
+constexpr const char* kStudy = "performance";
+constexpr double kLookaheadHorizon = 0.15;
+constexpr int kFixedSteps = 100;
+constexpr unsigned kLtiSeed = 7u;
+constexpr double kTargetRatioToFused = 1.25;
+constexpr double kTargetRatioToRawCvodes = 1.2;
+constexpr std::array<double, 3> kCvodesTolerances{1e-6, 1e-8, 1e-10};
+// Position example of the stability map (paper Eq. 26 with the position_ramp drag a = -1).
+constexpr double kMapDrag = -1.0;
+constexpr double kMapRampSlope = 2.0;
+constexpr double kMapLoopStep = 0.01;
+
+// ---------------------------------------------------------------------------------------------
+// Machine description.
+
+std::string CpuModel() {
+  std::ifstream cpuinfo("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(cpuinfo, line)) {
+    if (line.rfind("model name", 0) == 0) {
+      const auto colon = line.find(':');
+      if (colon != std::string::npos) {
+        std::string model = line.substr(colon + 1);
+        model.erase(0, model.find_first_not_of(' '));
+        return model;
+      }
+    }
+  }
+  return "unknown";
+}
+
+std::string LoadAverage() {
+  std::ifstream file("/proc/loadavg");
+  std::string one, five, fifteen;
+  file >> one >> five >> fifteen;
+  return one + " " + five + " " + fifteen;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Collects every repetition of every benchmark (wall time per iteration and counters).
+
+struct Measurement {
+  std::vector<double> nanoseconds;  // one per repetition
+  std::map<std::string, double> counters;  // from the last repetition
+  long long iterations = 0;               // of the last repetition
+};
+
+class CollectingReporter final : public benchmark::BenchmarkReporter {
+ public:
+  bool ReportContext(const Context& /*context*/) override { return true; }
+  void ReportRuns(const std::vector<Run>& runs) override {
+    for (const Run& run : runs) {
+      if (run.run_type != Run::RT_Iteration) continue;
+      if (run.error_occurred) {
+        errors_.push_back(run.run_name.function_name + ": " + run.error_message);
+        continue;
+      }
+      Measurement& m = measurements_[run.run_name.function_name];
+      // Time per iteration in nanoseconds (all benchmarks use the default unit, ns).
+      m.nanoseconds.push_back(run.GetAdjustedRealTime());
+      m.iterations = run.iterations;
+      for (const auto& [name, counter] : run.counters) m.counters[name] = counter.value;
+      if (reporter_progress_) {
+        std::cerr << "\r" << ++reported_ << " runs measured" << std::flush;
+      }
+    }
+  }
+  void Finalize() override {
+    if (reporter_progress_) std::cerr << "\n";
+  }
+
+  const std::map<std::string, Measurement>& measurements() const { return measurements_; }
+  const std::vector<std::string>& errors() const { return errors_; }
+
+ private:
+  std::map<std::string, Measurement> measurements_;
+  std::vector<std::string> errors_;
+  bool reporter_progress_ = true;
+  int reported_ = 0;
+};
+
+double Median(std::vector<double> values) {
+  if (values.empty()) return std::nan("");
+  std::sort(values.begin(), values.end());
+  const std::size_t middle = values.size() / 2;
+  return values.size() % 2 == 1 ? values[middle] : 0.5 * (values[middle - 1] + values[middle]);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Lookahead evaluations.
+
+struct LookaheadBenchmark {
+  std::string plant;   // "pendulum" or "lti4"
+  std::string integrator;
+  std::string method;  // derivative method
+  std::string Name() const { return "lookahead/" + plant + "/" + integrator + "/" + method; }
+};
+
+std::shared_ptr<const lookahead::Plant> MakeBenchmarkPlant(const std::string& name) {
+  if (name == "pendulum") return std::make_shared<lookahead::InvertedPendulumPlant>(1.0, 0.2);
+  return std::make_shared<lookahead::LtiPlant>(lookahead::MakeRandomStableLti(4, 2, kLtiSeed));
+}
+
+Vector BenchmarkState(int n) {
+  Vector x(n);
+  for (int i = 0; i < n; ++i) x(i) = (i % 2 == 0 ? 0.3 : -0.2) / (1 + i / 2);
+  return x;
+}
+Vector BenchmarkInput(int k) {
+  Vector u(k);
+  for (int j = 0; j < k; ++j) u(j) = j % 2 == 0 ? 0.4 : -0.1;
+  return u;
+}
+
+PredictorConfig LookaheadConfig(const std::string& integrator, const std::string& method,
+                                double rtol = 1e-8, double atol = 1e-10) {
+  PredictorConfig config;
+  config.horizon = kLookaheadHorizon;
+  config.lookahead.name = integrator;
+  if (lookahead::IsFixedStepIntegratorName(integrator)) config.lookahead.step_count = kFixedSteps;
+  config.lookahead.rtol = rtol;
+  config.lookahead.atol = atol;
+  config.derivative_method = method;
+  return config;
+}
+
+void RunLookahead(benchmark::State& state, const LookaheadBenchmark& spec) {
+  const auto plant = MakeBenchmarkPlant(spec.plant);
+  // The analytic method uses no integrator ("none"); its config keeps the default name.
+  const std::string integrator = spec.integrator == "none" ? "rk4" : spec.integrator;
+  Predictor predictor(*plant, LookaheadConfig(integrator, spec.method));
+  const Vector x = BenchmarkState(plant->state_dimension());
+  const Vector u = BenchmarkInput(plant->input_dimension());
+  predictor.Predict(0.0, x, u, false);  // sizes any first-use scratch
+  predictor.ResetLookaheadStatistics();
+  for (auto _ : state) {
+    const lookahead::Prediction& prediction = predictor.Predict(0.0, x, u, false);
+    benchmark::DoNotOptimize(prediction.g.data());
+    benchmark::DoNotOptimize(prediction.dg_du.data());
+    benchmark::ClobberMemory();
+  }
+  const lookahead::IntegratorStatistics& statistics = predictor.lookahead_statistics();
+  const double evaluations = static_cast<double>(state.iterations());
+  state.counters["integrator_calls"] = static_cast<double>(statistics.calls) / evaluations;
+  state.counters["internal_steps"] = static_cast<double>(statistics.steps) / evaluations;
+  state.counters["rhs_evaluations"] = static_cast<double>(statistics.rhs_evaluations) / evaluations;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The whole pendulum_sine case.
+
+PendulumSineBenchmarkCase PaperCase(const std::string& lookahead_name) {
+  PendulumSineBenchmarkCase c;
+  c.lookahead = lookahead_name;
+  return c;
+}
+
+void RunToolkitCase(benchmark::State& state, const std::string& lookahead_name) {
+  const PendulumSineBenchmarkCase c = PaperCase(lookahead_name);
+  for (auto _ : state) {
+    lookahead::SimulationResult result = lookahead::RunToolkitPendulumSine(c, c.t_final);
+    benchmark::DoNotOptimize(result.states.data());
+  }
+}
+
+// ClosedLoopSystem + EulerIntegrator: the loop without Simulate's recording and checks.
+void RunClosedLoopSystemCase(benchmark::State& state) {
+  const PendulumSineBenchmarkCase c = PaperCase("euler");
+  for (auto _ : state) {
+    const lookahead::InvertedPendulumPlant plant(c.a, c.b);
+    const lookahead::SinusoidReference reference(Vector::Constant(1, c.r_offset),
+                                                 Vector::Constant(1, c.r_amplitude), c.omega);
+    PredictorConfig config;
+    config.horizon = c.T;
+    config.lookahead.name = "euler";
+    config.lookahead.step_count = c.lookahead_steps;
+    Predictor predictor(plant, config);
+    lookahead::ControllerConfig controller_config;
+    controller_config.gain = lookahead::GainSchedule(c.alpha);
+    lookahead::NewtonFlowController controller(predictor, reference, controller_config);
+    const lookahead::ClosedLoopSystem system(controller);
+    lookahead::FixedStepSettings settings;
+    settings.step_count = c.LoopSteps();
+    lookahead::EulerIntegrator loop(settings);
+    Vector z = Vector::Zero(3);
+    loop.Advance(system, 0.0, c.t_final, Vector(0), z);
+    benchmark::DoNotOptimize(z.data());
+  }
+}
+
+void RunFusedCase(benchmark::State& state, const std::string& lookahead_name) {
+  const PendulumSineBenchmarkCase c = PaperCase(lookahead_name);
+  for (auto _ : state) {
+    std::array<double, 3> z = lookahead::RunFusedPendulumSine(c);
+    benchmark::DoNotOptimize(z.data());
+  }
+}
+
+// Largest |toolkit - fused| over every loop step and component of z (Simulate recording every
+// step), and the final toolkit z.
+struct TrajectoryCheck {
+  double max_abs_difference = 0.0;
+  std::array<double, 3> final_z{};
+  std::size_t samples = 0;
+};
+
+TrajectoryCheck CompareTrajectories(const std::string& lookahead_name) {
+  const PendulumSineBenchmarkCase c = PaperCase(lookahead_name);
+  std::vector<double> fused;
+  lookahead::RunFusedPendulumSine(c, &fused);
+  const lookahead::SimulationResult toolkit = lookahead::RunToolkitPendulumSine(c, c.dt);
+  TrajectoryCheck check;
+  check.samples = toolkit.sample_count();
+  if (check.samples * 3 != fused.size()) {
+    throw std::runtime_error("toolkit and fused runs of " + lookahead_name +
+                             " recorded different sample counts");
+  }
+  for (std::size_t i = 0; i < check.samples; ++i) {
+    const auto row = static_cast<Eigen::Index>(i);
+    const std::array<double, 3> z{toolkit.states(row, 0), toolkit.states(row, 1),
+                                  toolkit.inputs(row, 0)};
+    for (int j = 0; j < 3; ++j) {
+      check.max_abs_difference =
+          std::max(check.max_abs_difference, std::abs(z[static_cast<std::size_t>(j)] -
+                                                      fused[3 * i + static_cast<std::size_t>(j)]));
+    }
+    if (i + 1 == check.samples) check.final_z = z;
+  }
+  return check;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The stability-map kernel.
+
+struct MapGrid {
+  std::vector<double> horizons;
+  std::vector<double> gains;
+  std::size_t points() const { return horizons.size() * gains.size(); }
+};
+
+MapGrid MakeMapGrid(bool quick) {
+  const int rows = quick ? 8 : 40;
+  const int columns = quick ? 8 : 40;
+  MapGrid grid;
+  for (int i = 0; i < rows; ++i) grid.horizons.push_back(0.05 + 1.95 * i / (rows - 1));
+  for (int j = 0; j < columns; ++j) grid.gains.push_back(1.0 + 39.0 * j / (columns - 1));
+  return grid;
+}
+
+// The points of rows first, first + stride, ... : per row one Predictor (its horizon is T), per
+// point one Predict of dg/du, dg/dx and the spectral radius of the Euler loop's Jacobian
+// I + dt J. Returns the number of points with spectral radius < 1.
+long MapRows(const lookahead::LtiPlant& plant, const MapGrid& grid, std::size_t first,
+             std::size_t stride) {
+  const Eigen::Matrix2d A = plant.A();
+  const Eigen::Vector2d B = plant.B();
+  const Vector x0 = Vector::Zero(2);
+  const Vector u0 = Vector::Zero(1);
+  long stable = 0;
+  for (std::size_t row = first; row < grid.horizons.size(); row += stride) {
+    PredictorConfig config;
+    config.horizon = grid.horizons[row];
+    config.lookahead.name = "euler";
+    config.lookahead.step_count = kFixedSteps;
+    Predictor predictor(plant, config);
+    for (const double alpha : grid.gains) {
+      const lookahead::Prediction& prediction = predictor.Predict(0.0, x0, u0, true);
+      Eigen::Matrix3d J;
+      J.topLeftCorner<2, 2>() = A;
+      J.topRightCorner<2, 1>() = B;
+      J.bottomLeftCorner<1, 2>() = (-alpha / prediction.dg_du(0, 0)) * prediction.dg_dx;
+      J(2, 2) = -alpha;
+      const Eigen::Matrix3d M = Eigen::Matrix3d::Identity() + kMapLoopStep * J;
+      const Eigen::EigenSolver<Eigen::Matrix3d> eigen(M, /*computeEigenvectors=*/false);
+      if (eigen.eigenvalues().cwiseAbs().maxCoeff() < 1.0) ++stable;
+    }
+  }
+  return stable;
+}
+
+long MapAllThreads(const lookahead::LtiPlant& plant, const MapGrid& grid, unsigned threads) {
+  std::vector<long> stable(threads, 0);
+  std::vector<std::thread> workers;
+  workers.reserve(threads);
+  for (unsigned i = 0; i < threads; ++i) {
+    workers.emplace_back([&, i] { stable[i] = MapRows(plant, grid, i, threads); });
+  }
+  for (std::thread& worker : workers) worker.join();
+  long total = 0;
+  for (const long s : stable) total += s;
+  return total;
+}
+
+void RunMap(benchmark::State& state, const MapGrid& grid, unsigned threads) {
+  const lookahead::LtiPlant plant = lookahead::MakePositionWithDrag(kMapDrag, kMapRampSlope);
+  long stable = 0;
+  for (auto _ : state) {
+    stable = threads == 1 ? MapRows(plant, grid, 0, 1) : MapAllThreads(plant, grid, threads);
+    benchmark::DoNotOptimize(stable);
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(grid.points()));
+  state.counters["stable_points"] = static_cast<double>(stable);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Direct CVODES: the pendulum's lookahead written against the C API, the settings of
+// CvodesIntegrator (BDF, dense Newton with the analytic Jacobian, n + k forward sensitivities,
+// staggered corrector, all-at-once sensitivity RHS, CVodeSensEEtolerances, CVodeSetSensErrCon
+// true, max 100000 steps, stop time t1), memory reused through CVodeReInit / CVodeSensReInit.
+
+struct RawPendulumData {
+  double a = 1.0;
+  double b = 0.2;
+  double u = 0.0;
+};
+
+int RawRightHandSide(realtype /*t*/, N_Vector y, N_Vector ydot, void* user_data) {
+  const auto& data = *static_cast<const RawPendulumData*>(user_data);
+  const double* x = N_VGetArrayPointer(y);
+  double* f = N_VGetArrayPointer(ydot);
+  f[0] = x[1];
+  f[1] = data.a * std::sin(x[0]) - data.b * x[1] + data.u;
+  return 0;
+}
+
+int RawJacobian(realtype /*t*/, N_Vector y, N_Vector /*fy*/, SUNMatrix jacobian, void* user_data,
+                N_Vector /*tmp1*/, N_Vector /*tmp2*/, N_Vector /*tmp3*/) {
+  const auto& data = *static_cast<const RawPendulumData*>(user_data);
+  const double* x = N_VGetArrayPointer(y);
+  double* j = SUNDenseMatrix_Data(jacobian);  // column-major 2 x 2
+  j[0] = 0.0;
+  j[1] = data.a * std::cos(x[0]);
+  j[2] = 1.0;
+  j[3] = -data.b;
+  return 0;
+}
+
+// s_i' = J s_i (+ B for the input's sensitivity, i = 2).
+int RawSensitivityRightHandSide(int count, realtype /*t*/, N_Vector y, N_Vector /*ydot*/,
+                                N_Vector* yS, N_Vector* ySdot, void* user_data,
+                                N_Vector /*tmp1*/, N_Vector /*tmp2*/) {
+  const auto& data = *static_cast<const RawPendulumData*>(user_data);
+  const double* x = N_VGetArrayPointer(y);
+  const double c = data.a * std::cos(x[0]);
+  for (int i = 0; i < count; ++i) {
+    const double* s = N_VGetArrayPointer(yS[i]);
+    double* d = N_VGetArrayPointer(ySdot[i]);
+    d[0] = s[1];
+    d[1] = c * s[0] - data.b * s[1] + (i == 2 ? 1.0 : 0.0);
+  }
+  return 0;
+}
+
+void RawCheck(int flag, const char* call) {
+  if (flag < 0) throw std::runtime_error(std::string("raw CVODES: ") + call + " failed");
+}
+
+class RawCvodesPendulum {
+ public:
+  RawCvodesPendulum(double rtol, double atol) {
+    RawCheck(SUNContext_Create(nullptr, &context_), "SUNContext_Create");
+    y_ = N_VNew_Serial(2, context_);
+    sensitivities_ = N_VCloneVectorArray(3, y_);
+    N_VConst(0.0, y_);
+    SetInitialSensitivities();
+    memory_ = CVodeCreate(CV_BDF, context_);
+    if (y_ == nullptr || sensitivities_ == nullptr || memory_ == nullptr) {
+      throw std::runtime_error("raw CVODES: allocation failed");
+    }
+    RawCheck(CVodeInit(memory_, RawRightHandSide, 0.0, y_), "CVodeInit");
+    RawCheck(CVodeSetUserData(memory_, &data_), "CVodeSetUserData");
+    RawCheck(CVodeSStolerances(memory_, rtol, atol), "CVodeSStolerances");
+    RawCheck(CVodeSetMaxNumSteps(memory_, 100000), "CVodeSetMaxNumSteps");
+    matrix_ = SUNDenseMatrix(2, 2, context_);
+    solver_ = SUNLinSol_Dense(y_, matrix_, context_);
+    RawCheck(CVodeSetLinearSolver(memory_, solver_, matrix_), "CVodeSetLinearSolver");
+    RawCheck(CVodeSetJacFn(memory_, RawJacobian), "CVodeSetJacFn");
+    RawCheck(CVodeSensInit(memory_, 3, CV_STAGGERED, RawSensitivityRightHandSide, sensitivities_),
+             "CVodeSensInit");
+    RawCheck(CVodeSensEEtolerances(memory_), "CVodeSensEEtolerances");
+    RawCheck(CVodeSetSensErrCon(memory_, SUNTRUE), "CVodeSetSensErrCon");
+  }
+  ~RawCvodesPendulum() {
+    CVodeFree(&memory_);
+    SUNLinSolFree(solver_);
+    SUNMatDestroy(matrix_);
+    N_VDestroyVectorArray(sensitivities_, 3);
+    N_VDestroy(y_);
+    SUNContext_Free(&context_);
+  }
+  RawCvodesPendulum(const RawCvodesPendulum&) = delete;
+  RawCvodesPendulum& operator=(const RawCvodesPendulum&) = delete;
+
+  // g = x1(t0 + T) and dg/du from (x1, x2) at t0 with u held; steps receives CVODES's count.
+  void Evaluate(double t0, double horizon, double x1, double x2, double u, double& g,
+                double& dg_du, long& steps) {
+    data_.u = u;
+    double* y = N_VGetArrayPointer(y_);
+    y[0] = x1;
+    y[1] = x2;
+    RawCheck(CVodeReInit(memory_, t0, y_), "CVodeReInit");
+    SetInitialSensitivities();
+    RawCheck(CVodeSensReInit(memory_, CV_STAGGERED, sensitivities_), "CVodeSensReInit");
+    const double t1 = t0 + horizon;
+    RawCheck(CVodeSetStopTime(memory_, t1), "CVodeSetStopTime");
+    realtype reached = t0;
+    RawCheck(CVode(memory_, t1, y_, &reached, CV_NORMAL), "CVode");
+    RawCheck(CVodeGetSens(memory_, &reached, sensitivities_), "CVodeGetSens");
+    g = y[0];
+    dg_du = N_VGetArrayPointer(sensitivities_[2])[0];
+    RawCheck(CVodeGetNumSteps(memory_, &steps), "CVodeGetNumSteps");
+  }
+
+ private:
+  void SetInitialSensitivities() {
+    for (int i = 0; i < 3; ++i) {
+      double* s = N_VGetArrayPointer(sensitivities_[i]);
+      s[0] = i == 0 ? 1.0 : 0.0;
+      s[1] = i == 1 ? 1.0 : 0.0;
+    }
+  }
+
+  RawPendulumData data_;
+  SUNContext context_ = nullptr;
+  N_Vector y_ = nullptr;
+  N_Vector* sensitivities_ = nullptr;
+  SUNMatrix matrix_ = nullptr;
+  SUNLinearSolver solver_ = nullptr;
+  void* memory_ = nullptr;
+};
+
+std::string ToleranceLabel(double rtol) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.0e", rtol);
+  return buffer;
+}
+
+void RunToolkitCvodes(benchmark::State& state, double rtol) {
+  const lookahead::InvertedPendulumPlant plant(1.0, 0.2);
+  Predictor predictor(plant, LookaheadConfig("cvodes-bdf", "integrator", rtol, rtol / 100.0));
+  const Vector x = BenchmarkState(2);
+  const Vector u = BenchmarkInput(1);
+  predictor.Predict(0.0, x, u, false);
+  predictor.ResetLookaheadStatistics();
+  for (auto _ : state) {
+    const lookahead::Prediction& prediction = predictor.Predict(0.0, x, u, false);
+    benchmark::DoNotOptimize(prediction.dg_du.data());
+  }
+  state.counters["internal_steps"] = static_cast<double>(predictor.lookahead_statistics().steps) /
+                                     static_cast<double>(state.iterations());
+}
+
+void RunRawCvodes(benchmark::State& state, double rtol) {
+  RawCvodesPendulum raw(rtol, rtol / 100.0);
+  const Vector x = BenchmarkState(2);
+  const Vector u = BenchmarkInput(1);
+  double g = 0.0, dg_du = 0.0;
+  long steps = 0;
+  for (auto _ : state) {
+    raw.Evaluate(0.0, kLookaheadHorizon, x(0), x(1), u(0), g, dg_du, steps);
+    benchmark::DoNotOptimize(g);
+    benchmark::DoNotOptimize(dg_du);
+  }
+  state.counters["internal_steps"] = static_cast<double>(steps);
+}
+
+// |toolkit - raw| of g and dg/du, and both step counts, at one tolerance.
+nlohmann::json CompareCvodes(double rtol) {
+  const lookahead::InvertedPendulumPlant plant(1.0, 0.2);
+  Predictor predictor(plant, LookaheadConfig("cvodes-bdf", "integrator", rtol, rtol / 100.0));
+  const Vector x = BenchmarkState(2);
+  const Vector u = BenchmarkInput(1);
+  const lookahead::Prediction& prediction = predictor.Predict(0.0, x, u, false);
+  RawCvodesPendulum raw(rtol, rtol / 100.0);
+  double g = 0.0, dg_du = 0.0;
+  long steps = 0;
+  raw.Evaluate(0.0, kLookaheadHorizon, x(0), x(1), u(0), g, dg_du, steps);
+  return {{"rtol", rtol},
+          {"abs_difference_g", std::abs(prediction.g(0) - g)},
+          {"abs_difference_dg_du", std::abs(prediction.dg_du(0, 0) - dg_du)},
+          {"toolkit_internal_steps", predictor.lookahead_statistics().steps},
+          {"raw_internal_steps", steps}};
+}
+
+// ---------------------------------------------------------------------------------------------
+// Registration, run and report.
+
+struct Settings {
+  int repetitions = 7;
+  double min_time = 0.2;
+};
+
+void Register(const std::string& name, const Settings& settings,
+              std::function<void(benchmark::State&)> body, bool real_time = false) {
+  auto* benchmark = benchmark::RegisterBenchmark(
+      name.c_str(), [body = std::move(body)](benchmark::State& state) { body(state); });
+  benchmark->Repetitions(settings.repetitions)->MinTime(settings.min_time);
+  if (real_time) benchmark->UseRealTime();
+}
+
+std::string FormatTime(double nanoseconds) {
+  char buffer[64];
+  if (!std::isfinite(nanoseconds)) return "n/a";
+  if (nanoseconds < 1e3) {
+    std::snprintf(buffer, sizeof buffer, "%.0f ns", nanoseconds);
+  } else if (nanoseconds < 1e6) {
+    std::snprintf(buffer, sizeof buffer, "%.2f us", nanoseconds / 1e3);
+  } else {
+    std::snprintf(buffer, sizeof buffer, "%.2f ms", nanoseconds / 1e6);
+  }
+  return buffer;
+}
+
+std::string FormatNumber(double value, const char* format = "%.3g") {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, format, value);
+  return buffer;
+}
+
+int RunPerformance(const lookahead::StudyOptions& options, const Settings& requested) {
+  Settings settings = requested;
+  if (options.quick) {
+    settings.repetitions = std::min(settings.repetitions, 2);
+    settings.min_time = std::min(settings.min_time, 0.01);
+  }
+  const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
+  const std::string load_start = LoadAverage();
+
+  // Checks before timing: equal work in toolkit and baseline, toolkit and raw CVODES.
+  const TrajectoryCheck euler_check = CompareTrajectories("euler");
+  const TrajectoryCheck rk4_check = CompareTrajectories("rk4");
+  nlohmann::json cvodes_checks = nlohmann::json::array();
+  for (const double rtol : kCvodesTolerances) cvodes_checks.push_back(CompareCvodes(rtol));
+
+  // Benchmarks.
+  std::vector<LookaheadBenchmark> lookaheads;
+  for (const std::string plant : {"pendulum", "lti4"}) {
+    for (const std::string& integrator : lookahead::IntegratorNames()) {
+      for (const std::string method : {"integrator", "finite-difference"}) {
+        lookaheads.push_back({plant, integrator, method});
+      }
+    }
+  }
+  lookaheads.push_back({"lti4", "none", "analytic"});
+  for (const LookaheadBenchmark& spec : lookaheads) {
+    Register(spec.Name(), settings, [spec](benchmark::State& state) { RunLookahead(state, spec); });
+  }
+  for (const std::string lookahead_name : {"euler", "rk4"}) {
+    Register("case/toolkit-simulate/" + lookahead_name, settings,
+             [lookahead_name](benchmark::State& state) { RunToolkitCase(state, lookahead_name); });
+    Register("case/fused/" + lookahead_name, settings,
+             [lookahead_name](benchmark::State& state) { RunFusedCase(state, lookahead_name); });
+  }
+  Register("case/toolkit-closed-loop-system/euler", settings, RunClosedLoopSystemCase);
+  const MapGrid grid = MakeMapGrid(options.quick);
+  Register("map/1-thread", settings,
+           [&grid](benchmark::State& state) { RunMap(state, grid, 1); }, true);
+  Register("map/all-threads", settings,
+           [&grid, threads](benchmark::State& state) { RunMap(state, grid, threads); }, true);
+  for (const double rtol : kCvodesTolerances) {
+    Register("cvodes/toolkit/" + ToleranceLabel(rtol), settings,
+             [rtol](benchmark::State& state) { RunToolkitCvodes(state, rtol); });
+    Register("cvodes/raw/" + ToleranceLabel(rtol), settings,
+             [rtol](benchmark::State& state) { RunRawCvodes(state, rtol); });
+  }
+
+  std::vector<std::string> arguments{kStudy, "--benchmark_enable_random_interleaving=true"};
+  std::vector<char*> argv;
+  for (std::string& argument : arguments) argv.push_back(argument.data());
+  int argc = static_cast<int>(argv.size());
+  benchmark::Initialize(&argc, argv.data());
+  CollectingReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  benchmark::Shutdown();
+  if (!reporter.errors().empty()) throw std::runtime_error(reporter.errors().front());
+  const std::string load_end = LoadAverage();
+
+  const auto& measured = reporter.measurements();
+  auto median = [&](const std::string& name) {
+    const auto it = measured.find(name);
+    if (it == measured.end()) throw std::runtime_error("benchmark " + name + " did not run");
+    return Median(it->second.nanoseconds);
+  };
+  auto counter = [&](const std::string& name, const std::string& key) {
+    const auto& counters = measured.at(name).counters;
+    const auto it = counters.find(key);
+    return it == counters.end() ? std::nan("") : it->second;
+  };
+
+  // Summary.
+  lookahead::JsonSummary summary(kStudy, options.command_line);
+  nlohmann::json& root = summary.root();
+  root["machine"] = {{"cpu_model", CpuModel()},
+                     {"nproc", threads},
+                     {"compiler", __VERSION__},
+                     {"loadavg_start", load_start},
+                     {"loadavg_end", load_end}};
+  root["settings"] = {
+      {"repetitions", settings.repetitions},
+      {"min_time_seconds", settings.min_time},
+      {"random_interleaving", true},
+      {"quick", options.quick},
+      {"statistic", "median over repetitions of the mean wall time per iteration"},
+      {"options", options.ToJson()}};
+  for (const auto& [name, m] : measured) {
+    nlohmann::json metrics = {{"median_ns", Median(m.nanoseconds)},
+                              {"min_ns", *std::min_element(m.nanoseconds.begin(),
+                                                           m.nanoseconds.end())},
+                              {"max_ns", *std::max_element(m.nanoseconds.begin(),
+                                                           m.nanoseconds.end())},
+                              {"repetitions", m.nanoseconds.size()},
+                              {"iterations_last_repetition", m.iterations}};
+    for (const auto& [key, value] : m.counters) metrics[key] = value;
+    summary.AddCase({{"label", name}, {"params", {{"benchmark", name}}}, {"metrics", metrics}});
+  }
+
+  nlohmann::json timings = nlohmann::json::array();
+  lookahead::CsvTable csv({"plant", "T", "integrator", "derivative_method", "median_ns",
+                           "internal_steps", "rhs_evaluations", "integrator_calls"});
+  for (const LookaheadBenchmark& spec : lookaheads) {
+    const std::string name = spec.Name();
+    timings.push_back({{"plant", spec.plant},
+                       {"T", kLookaheadHorizon},
+                       {"integrator", spec.integrator},
+                       {"derivative_method", spec.method},
+                       {"median_ns", median(name)},
+                       {"internal_steps", counter(name, "internal_steps")},
+                       {"rhs_evaluations", counter(name, "rhs_evaluations")},
+                       {"integrator_calls", counter(name, "integrator_calls")}});
+    csv.AddMixedRow({spec.plant, kLookaheadHorizon, spec.integrator, spec.method, median(name),
+                     counter(name, "internal_steps"), counter(name, "rhs_evaluations"),
+                     counter(name, "integrator_calls")});
+  }
+  root["lookahead_timings"] = timings;
+  csv.WriteCsv(options.out / "lookahead_timings.csv");
+
+  const double toolkit_euler = median("case/toolkit-simulate/euler");
+  const double fused_euler = median("case/fused/euler");
+  const double toolkit_rk4 = median("case/toolkit-simulate/rk4");
+  const double fused_rk4 = median("case/fused/rk4");
+  const double closed_loop_system = median("case/toolkit-closed-loop-system/euler");
+  const double ratio_to_fused = toolkit_euler / fused_euler;
+  const double ratio_to_fused_rk4 = toolkit_rk4 / fused_rk4;
+  root["ratio_to_fused"] = ratio_to_fused;
+  root["ratio_to_fused_rk4"] = ratio_to_fused_rk4;
+  root["ratio_to_fused_closed_loop_system"] = closed_loop_system / fused_euler;
+  root["whole_case"] = {
+      {"case", "pendulum_sine T = 0.15, alpha = 20, Euler loop dt = 0.01 to 35 s, lookahead "
+               "100 steps with the exact discrete sensitivity"},
+      {"toolkit_simulate_euler_ns", toolkit_euler},
+      {"fused_euler_ns", fused_euler},
+      {"toolkit_simulate_rk4_ns", toolkit_rk4},
+      {"fused_rk4_ns", fused_rk4},
+      {"toolkit_closed_loop_system_euler_ns", closed_loop_system},
+      {"included",
+       "toolkit: building plant, reference, Predictor, NewtonFlowController and running "
+       "Simulate with output_step = t_final (2 recorded samples, each with one extra lookahead: "
+       "3502 lookaheads against the baseline's 3500); closed-loop-system: the same objects, "
+       "ClosedLoopSystem and one EulerIntegrator::Advance over [0, 35] (3500 lookaheads); "
+       "fused: one function on doubles, 3500 loop steps, no recording"}};
+
+  const double map_one = median("map/1-thread");
+  const double map_all = median("map/all-threads");
+  const auto points = static_cast<double>(grid.points());
+  root["map_points_per_second"] = {
+      {"one_thread", points / (map_one * 1e-9)},
+      {"all_threads", points / (map_all * 1e-9)},
+      {"threads", threads},
+      {"grid_points", grid.points()},
+      {"stable_points_one_thread", counter("map/1-thread", "stable_points")},
+      {"stable_points_all_threads", counter("map/all-threads", "stable_points")},
+      {"kernel",
+       "position example (Eq. 26, a = -1): per (T, alpha) point one Predictor::Predict of "
+       "dg/du and dg/dx (Euler lookahead, 100 steps) and the eigenvalues of I + dt J (dt = "
+       "0.01); one Predictor built per T row. This is the kernel of the stability map, not the "
+       "stability_boundary study itself."}};
+
+  nlohmann::json cvodes_rows = nlohmann::json::array();
+  nlohmann::json ratio_to_raw = nlohmann::json::object();
+  double worst_raw_ratio = 0.0;
+  for (const double rtol : kCvodesTolerances) {
+    const std::string label = ToleranceLabel(rtol);
+    const double toolkit = median("cvodes/toolkit/" + label);
+    const double raw = median("cvodes/raw/" + label);
+    ratio_to_raw[label] = toolkit / raw;
+    worst_raw_ratio = std::max(worst_raw_ratio, toolkit / raw);
+    cvodes_rows.push_back({{"rtol", rtol},
+                           {"atol", rtol / 100.0},
+                           {"toolkit_ns", toolkit},
+                           {"raw_ns", raw},
+                           {"ratio_to_raw_cvodes", toolkit / raw},
+                           {"toolkit_internal_steps", counter("cvodes/toolkit/" + label,
+                                                              "internal_steps")},
+                           {"raw_internal_steps", counter("cvodes/raw/" + label,
+                                                          "internal_steps")}});
+  }
+  root["ratio_to_raw_cvodes"] = ratio_to_raw;
+  root["cvodes"] = cvodes_rows;
+  root["targets"] = {{"ratio_to_fused_max", kTargetRatioToFused},
+                     {"ratio_to_fused_met", ratio_to_fused <= kTargetRatioToFused},
+                     {"ratio_to_fused_rk4_met", ratio_to_fused_rk4 <= kTargetRatioToFused},
+                     {"ratio_to_raw_cvodes_max", kTargetRatioToRawCvodes},
+                     {"ratio_to_raw_cvodes_met", worst_raw_ratio <= kTargetRatioToRawCvodes}};
+  root["checks"] = {
+      {"trajectory_max_abs_difference_euler", euler_check.max_abs_difference},
+      {"trajectory_max_abs_difference_rk4", rk4_check.max_abs_difference},
+      {"trajectory_samples", euler_check.samples},
+      {"final_z_euler", euler_check.final_z},
+      {"final_z_rk4", rk4_check.final_z},
+      {"cvodes", cvodes_checks}};
+  summary.Write(options.out / "summary.json");
+
+  // The table (stdout and table.md).
+  std::ostringstream table;
+  table << "Machine: " << CpuModel() << ", " << threads << " threads; load average "
+        << load_start << " (start), " << load_end << " (end). Medians of "
+        << settings.repetitions << " repetitions.\n\n";
+  table << "| benchmark | median | note |\n|---|---|---|\n";
+  table << "| pendulum_sine case, toolkit (Simulate), Euler lookahead | "
+        << FormatTime(toolkit_euler) << " | ratio_to_fused = " << FormatNumber(ratio_to_fused)
+        << " (target <= 1.25) |\n";
+  table << "| pendulum_sine case, toolkit (ClosedLoopSystem + EulerIntegrator) | "
+        << FormatTime(closed_loop_system)
+        << " | ratio = " << FormatNumber(closed_loop_system / fused_euler) << " |\n";
+  table << "| pendulum_sine case, hand-fused baseline, Euler | " << FormatTime(fused_euler)
+        << " | max trajectory difference " << FormatNumber(euler_check.max_abs_difference)
+        << " |\n";
+  table << "| pendulum_sine case, toolkit (Simulate), RK4 lookahead | " << FormatTime(toolkit_rk4)
+        << " | ratio_to_fused_rk4 = " << FormatNumber(ratio_to_fused_rk4)
+        << " (target <= 1.25) |\n";
+  table << "| pendulum_sine case, hand-fused baseline, RK4 | " << FormatTime(fused_rk4)
+        << " | max trajectory difference " << FormatNumber(rk4_check.max_abs_difference)
+        << " |\n";
+  table << "| stability-map kernel, 1 thread | " << FormatTime(map_one / points)
+        << " per point | " << FormatNumber(points / (map_one * 1e-9), "%.0f")
+        << " points/s |\n";
+  table << "| stability-map kernel, " << threads << " threads | " << FormatTime(map_all / points)
+        << " per point | " << FormatNumber(points / (map_all * 1e-9), "%.0f")
+        << " points/s |\n";
+  for (const auto& row : cvodes_rows) {
+    const std::string label = ToleranceLabel(row["rtol"].get<double>());
+    table << "| cvodes-bdf lookahead, rtol " << label << ", toolkit / raw CVODES | "
+          << FormatTime(row["toolkit_ns"].get<double>()) << " / "
+          << FormatTime(row["raw_ns"].get<double>()) << " | ratio_to_raw_cvodes = "
+          << FormatNumber(row["ratio_to_raw_cvodes"].get<double>()) << ", "
+          << FormatNumber(row["toolkit_internal_steps"].get<double>(), "%.0f")
+          << " internal steps |\n";
+  }
+  table << "\nLookahead evaluation (g and dg/du), T = 0.15, median per evaluation:\n\n";
+  table << "| integrator | pendulum, integrator | pendulum, finite-difference | "
+           "lti4, integrator | lti4, finite-difference |\n|---|---|---|---|---|\n";
+  for (const std::string& integrator : lookahead::IntegratorNames()) {
+    table << "| " << integrator;
+    for (const std::string plant : {"pendulum", "lti4"}) {
+      for (const std::string method : {"integrator", "finite-difference"}) {
+        table << " | " << FormatTime(median(LookaheadBenchmark{plant, integrator, method}.Name()));
+      }
+    }
+    table << " |\n";
+  }
+  table << "| analytic (LTI closed form) | | | "
+        << FormatTime(median(LookaheadBenchmark{"lti4", "none", "analytic"}.Name())) << " | |\n";
+  std::cout << table.str();
+  lookahead::WriteFileAtomically(options.out / "table.md", table.str());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Settings settings;
+  lookahead::StudyDescription description;
+  description.name = kStudy;
+  description.summary =
+      "Timing of the toolkit (issue 7): lookahead evaluations for every integrator and "
+      "derivative method, the whole pendulum_sine case against a hand-fused baseline, the "
+      "stability-map kernel and CVODES against a direct CVODES call. Writes summary.json, "
+      "lookahead_timings.csv and table.md.";
+  description.add_flags = [&settings](CLI::App& app) {
+    app.add_option("--repetitions", settings.repetitions,
+                   "repetitions of each benchmark (the median is quoted)")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    app.add_option("--min-time", settings.min_time,
+                   "minimum seconds per repetition of each benchmark")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+  };
+  return lookahead::RunStudy(argc, argv, description,
+                             [&settings](const lookahead::StudyOptions& options) {
+                               return RunPerformance(options, settings);
+                             });
+}
