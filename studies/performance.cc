@@ -118,7 +118,8 @@ std::string LoadAverage() {
 // Collects every repetition of every benchmark (wall time per iteration and counters).
 
 struct Measurement {
-  std::vector<double> nanoseconds;  // one per repetition
+  std::vector<double> nanoseconds;      // CPU time per iteration, one per repetition
+  std::vector<double> wall_nanoseconds; // wall time per iteration, one per repetition
   std::map<std::string, double> counters;  // from the last repetition
   long long iterations = 0;               // of the last repetition
 };
@@ -135,16 +136,12 @@ class CollectingReporter final : public benchmark::BenchmarkReporter {
       }
       Measurement& m = measurements_[run.run_name.function_name];
       // Time per iteration in nanoseconds (all benchmarks use the default unit, ns).
-      m.nanoseconds.push_back(run.GetAdjustedRealTime());
+      m.nanoseconds.push_back(run.GetAdjustedCPUTime());
+      m.wall_nanoseconds.push_back(run.GetAdjustedRealTime());
       m.iterations = run.iterations;
       for (const auto& [name, counter] : run.counters) m.counters[name] = counter.value;
-      if (reporter_progress_) {
-        std::cerr << "\r" << ++reported_ << " runs measured" << std::flush;
-      }
+      if (++reported_ % 20 == 0) std::cerr << reported_ << " runs measured\n";
     }
-  }
-  void Finalize() override {
-    if (reporter_progress_) std::cerr << "\n";
   }
 
   const std::map<std::string, Measurement>& measurements() const { return measurements_; }
@@ -153,7 +150,6 @@ class CollectingReporter final : public benchmark::BenchmarkReporter {
  private:
   std::map<std::string, Measurement> measurements_;
   std::vector<std::string> errors_;
-  bool reporter_progress_ = true;
   int reported_ = 0;
 };
 
@@ -659,6 +655,9 @@ int RunPerformance(const lookahead::StudyOptions& options, const Settings& reque
     if (it == measured.end()) throw std::runtime_error("benchmark " + name + " did not run");
     return Median(it->second.nanoseconds);
   };
+  auto wall_median = [&](const std::string& name) {
+    return Median(measured.at(name).wall_nanoseconds);
+  };
   auto counter = [&](const std::string& name, const std::string& key) {
     const auto& counters = measured.at(name).counters;
     const auto it = counters.find(key);
@@ -678,10 +677,14 @@ int RunPerformance(const lookahead::StudyOptions& options, const Settings& reque
       {"min_time_seconds", settings.min_time},
       {"random_interleaving", true},
       {"quick", options.quick},
-      {"statistic", "median over repetitions of the mean wall time per iteration"},
+      {"statistic",
+       "median over repetitions of the mean CPU time per iteration (median_ns; the machine is "
+       "shared, and CPU time does not count the time the process waits for a core); the "
+       "wall-clock median is beside it (median_wall_ns); the all-threads map uses wall time"},
       {"options", options.ToJson()}};
   for (const auto& [name, m] : measured) {
     nlohmann::json metrics = {{"median_ns", Median(m.nanoseconds)},
+                              {"median_wall_ns", Median(m.wall_nanoseconds)},
                               {"min_ns", *std::min_element(m.nanoseconds.begin(),
                                                            m.nanoseconds.end())},
                               {"max_ns", *std::max_element(m.nanoseconds.begin(),
@@ -737,11 +740,15 @@ int RunPerformance(const lookahead::StudyOptions& options, const Settings& reque
        "ClosedLoopSystem and one EulerIntegrator::Advance over [0, 35] (3500 lookaheads); "
        "fused: one function on doubles, 3500 loop steps, no recording"}};
 
+  // One thread: CPU time (what one core delivers); all threads: wall time (CPU time would
+  // count the main thread only).
   const double map_one = median("map/1-thread");
-  const double map_all = median("map/all-threads");
+  const double map_one_wall = wall_median("map/1-thread");
+  const double map_all = wall_median("map/all-threads");
   const auto points = static_cast<double>(grid.points());
   root["map_points_per_second"] = {
       {"one_thread", points / (map_one * 1e-9)},
+      {"one_thread_wall_clock", points / (map_one_wall * 1e-9)},
       {"all_threads", points / (map_all * 1e-9)},
       {"threads", threads},
       {"grid_points", grid.points()},
@@ -792,7 +799,8 @@ int RunPerformance(const lookahead::StudyOptions& options, const Settings& reque
   std::ostringstream table;
   table << "Machine: " << CpuModel() << ", " << threads << " threads; load average "
         << load_start << " (start), " << load_end << " (end). Medians of "
-        << settings.repetitions << " repetitions.\n\n";
+        << settings.repetitions << " repetitions of the CPU time per iteration (the all-threads "
+           "map: wall time).\n\n";
   table << "| benchmark | median | note |\n|---|---|---|\n";
   table << "| pendulum_sine case, toolkit (Simulate), Euler lookahead | "
         << FormatTime(toolkit_euler) << " | ratio_to_fused = " << FormatNumber(ratio_to_fused)

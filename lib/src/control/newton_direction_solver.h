@@ -10,6 +10,11 @@ namespace lookahead::internal {
 
 class NewtonDirectionSolver {
  public:
+  // Up to this k the LU and its condition estimate live in bounded-size storage (no heap
+  // allocation per solve: Eigen's rcond estimator sizes its work vectors like the matrix);
+  // beyond it a dynamic LU is used, which allocates in rcond.
+  static constexpr int kMaxBoundedSize = 8;
+
   NewtonDirectionSolver(Eigen::Index k, double min_reciprocal_condition);
 
   // direction = J^{-1} b. t is the time reported in the error.
@@ -21,8 +26,18 @@ class NewtonDirectionSolver {
   double last_reciprocal_condition() const { return last_reciprocal_condition_; }
 
  private:
+  using BoundedMatrix =
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMaxBoundedSize,
+                    kMaxBoundedSize>;
+
+  // The LU step of Solve for k > 1 on either LU type.
+  template <class Lu>
+  void SolveWith(Lu& lu, double t, const MatrixConstRef& jacobian, const VectorConstRef& b,
+                 VectorRef direction);
+
   double min_reciprocal_condition_;
-  Eigen::PartialPivLU<Matrix> lu_;
+  Eigen::PartialPivLU<BoundedMatrix> bounded_lu_;  // k <= kMaxBoundedSize
+  Eigen::PartialPivLU<Matrix> lu_;                 // k > kMaxBoundedSize
   double last_reciprocal_condition_ = 0.0;
 };
 

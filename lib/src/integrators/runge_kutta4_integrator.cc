@@ -1,6 +1,105 @@
 #include "lookahead/integrators/runge_kutta4_integrator.h"
 
+#include "fixed_size_dispatch.h"
+
 namespace lookahead {
+namespace {
+
+// Stage storage of one RK4 step: fixed-size for small systems (the fast path, on the stack) or
+// references to the integrator's dynamic scratch.
+template <class StageVector>
+struct StateStages {
+  StageVector& stage_state;
+  StageVector& k1;
+  StageVector& k2;
+  StageVector& k3;
+  StageVector& k4;
+};
+
+template <class JacobianX, class JacobianU, class SensitivityMatrix>
+struct SensitivityStages {
+  JacobianX& dfdx;
+  JacobianU& dfdu;
+  SensitivityMatrix& sensitivity;
+  SensitivityMatrix& stage_sensitivity;
+  SensitivityMatrix& K1;
+  SensitivityMatrix& K2;
+  SensitivityMatrix& K3;
+  SensitivityMatrix& K4;
+};
+
+template <class State, class StageVector>
+void Rk4Steps(const OdeSystem& system, const FixedStepGrid& grid, const VectorConstRef& u,
+              State& x, StateStages<StageVector> s) {
+  // Views built once: converting fixed-size storage to the Ref parameters on every call would
+  // construct (and destroy) a temporary per stage.
+  const VectorConstRef x_view(x);
+  const VectorConstRef stage_view(s.stage_state);
+  VectorRef k1(s.k1), k2(s.k2), k3(s.k3), k4(s.k4);
+  const std::int64_t steps = grid.step_count();
+  for (std::int64_t i = 0; i < steps; ++i) {
+    const double t = grid.time(i);
+    const double h = grid.time(i + 1) - t;
+    const double half = 0.5 * h;
+    system.Dynamics(t, x_view, u, k1);
+    s.stage_state = x + half * s.k1;
+    system.Dynamics(t + half, stage_view, u, k2);
+    s.stage_state = x + half * s.k2;
+    system.Dynamics(t + half, stage_view, u, k3);
+    s.stage_state = x + h * s.k3;
+    system.Dynamics(t + h, stage_view, u, k4);
+    x += (h / 6.0) * (s.k1 + 2.0 * s.k2 + 2.0 * s.k3 + s.k4);
+  }
+}
+
+template <class State, class StageVector, class JacobianX, class JacobianU,
+          class SensitivityMatrix>
+void Rk4SensitivitySteps(const OdeSystem& system, const FixedStepGrid& grid,
+                         const VectorConstRef& u, State& x, StateStages<StageVector> s,
+                         SensitivityStages<JacobianX, JacobianU, SensitivityMatrix> w) {
+  constexpr int kInputs = JacobianU::ColsAtCompileTime;
+  const Eigen::Index n = x.size();
+  const Eigen::Index k = u.size();
+  w.sensitivity.leftCols(n).setIdentity();
+  w.sensitivity.rightCols(k).setZero();
+
+  // Stage j of the variational equation: K_j = df/dx(X_j) W_j + [0 | df/du(X_j)], where X_j and
+  // W_j are the stage state and stage sensitivity built with the same tableau as the state.
+  // Views built once: converting fixed-size storage to the Ref parameters on every call would
+  // construct (and destroy) a temporary per stage.
+  const VectorConstRef x_view(x);
+  const VectorConstRef stage_view(s.stage_state);
+  VectorRef k1(s.k1), k2(s.k2), k3(s.k3), k4(s.k4);
+  MatrixRef dfdx_view(w.dfdx);
+  MatrixRef dfdu_view(w.dfdu);
+  auto stage = [&](double t, const VectorConstRef& state, const SensitivityMatrix& sensitivity,
+                   VectorRef& k_out, SensitivityMatrix& K_out) {
+    system.DynamicsAndJacobians(t, state, u, k_out, dfdx_view, dfdu_view);
+    K_out.noalias() = w.dfdx * sensitivity;
+    K_out.template rightCols<kInputs>(k) += w.dfdu;
+  };
+
+  const std::int64_t steps = grid.step_count();
+  for (std::int64_t i = 0; i < steps; ++i) {
+    const double t = grid.time(i);
+    const double h = grid.time(i + 1) - t;
+    const double half = 0.5 * h;
+    stage(t, x_view, w.sensitivity, k1, w.K1);
+    s.stage_state = x + half * s.k1;
+    w.stage_sensitivity = w.sensitivity + half * w.K1;
+    stage(t + half, stage_view, w.stage_sensitivity, k2, w.K2);
+    s.stage_state = x + half * s.k2;
+    w.stage_sensitivity = w.sensitivity + half * w.K2;
+    stage(t + half, stage_view, w.stage_sensitivity, k3, w.K3);
+    s.stage_state = x + h * s.k3;
+    w.stage_sensitivity = w.sensitivity + h * w.K3;
+    stage(t + h, stage_view, w.stage_sensitivity, k4, w.K4);
+    x += (h / 6.0) * (s.k1 + 2.0 * s.k2 + 2.0 * s.k3 + s.k4);
+    w.sensitivity += (h / 6.0) * (w.K1 + 2.0 * w.K2 + 2.0 * w.K3 + w.K4);
+  }
+}
+
+}  // namespace
 
 RungeKutta4Integrator::RungeKutta4Integrator(const FixedStepSettings& settings)
     : Integrator("rk4"), settings_(settings) {
@@ -30,22 +129,20 @@ void RungeKutta4Integrator::Resize(Eigen::Index n, Eigen::Index k) {
 
 void RungeKutta4Integrator::DoAdvance(const OdeSystem& system, double t0, double t1,
                                       const VectorConstRef& u, VectorRef x) {
-  Resize(x.size(), u.size());
   const FixedStepGrid grid(t0, t1, settings_);
-  const std::int64_t steps = grid.step_count();
-  for (std::int64_t i = 0; i < steps; ++i) {
-    const double t = grid.time(i);
-    const double h = grid.time(i + 1) - t;
-    const double half = 0.5 * h;
-    system.Dynamics(t, x, u, k1_);
-    stage_state_ = x + half * k1_;
-    system.Dynamics(t + half, stage_state_, u, k2_);
-    stage_state_ = x + half * k2_;
-    system.Dynamics(t + half, stage_state_, u, k3_);
-    stage_state_ = x + h * k3_;
-    system.Dynamics(t + h, stage_state_, u, k4_);
-    x += (h / 6.0) * (k1_ + 2.0 * k2_ + 2.0 * k3_ + k4_);
+  const bool fixed_size = internal::DispatchStateSize(x.size(), [&](auto state_size) {
+    constexpr int kN = decltype(state_size)::value;
+    using StageVector = Eigen::Matrix<double, kN, 1>;
+    StageVector state = x;
+    StageVector stage_state, k1, k2, k3, k4;
+    Rk4Steps(system, grid, u, state, StateStages<StageVector>{stage_state, k1, k2, k3, k4});
+    x = state;
+  });
+  if (!fixed_size) {
+    Resize(x.size(), u.size());
+    Rk4Steps(system, grid, u, x, StateStages<Vector>{stage_state_, k1_, k2_, k3_, k4_});
   }
+  const std::int64_t steps = grid.step_count();
   IntegratorStatistics& statistics = mutable_statistics();
   statistics.steps += steps;
   statistics.rhs_evaluations += 4 * steps;
@@ -57,41 +154,39 @@ void RungeKutta4Integrator::DoAdvanceWithSensitivities(const OdeSystem& system, 
                                                        MatrixRef dx_du) {
   const Eigen::Index n = x.size();
   const Eigen::Index k = u.size();
-  Resize(n, k);
   const FixedStepGrid grid(t0, t1, settings_);
-  const std::int64_t steps = grid.step_count();
-  sensitivity_.leftCols(n).setIdentity();
-  sensitivity_.rightCols(k).setZero();
-
-  // Stage j of the variational equation: K_j = df/dx(X_j) W_j + [0 | df/du(X_j)], where X_j and
-  // W_j are the stage state and stage sensitivity built with the same tableau as the state.
-  auto stage = [&](double t, const VectorConstRef& state, const MatrixConstRef& w, VectorRef k_out,
-                   MatrixRef K_out) {
-    system.Dynamics(t, state, u, k_out);
-    system.DynamicsJacobians(t, state, u, dfdx_, dfdu_);
-    K_out.noalias() = dfdx_ * w;
-    K_out.rightCols(k) += dfdu_;
-  };
-
-  for (std::int64_t i = 0; i < steps; ++i) {
-    const double t = grid.time(i);
-    const double h = grid.time(i + 1) - t;
-    const double half = 0.5 * h;
-    stage(t, x, sensitivity_, k1_, K1_);
-    stage_state_ = x + half * k1_;
-    stage_sensitivity_ = sensitivity_ + half * K1_;
-    stage(t + half, stage_state_, stage_sensitivity_, k2_, K2_);
-    stage_state_ = x + half * k2_;
-    stage_sensitivity_ = sensitivity_ + half * K2_;
-    stage(t + half, stage_state_, stage_sensitivity_, k3_, K3_);
-    stage_state_ = x + h * k3_;
-    stage_sensitivity_ = sensitivity_ + h * K3_;
-    stage(t + h, stage_state_, stage_sensitivity_, k4_, K4_);
-    x += (h / 6.0) * (k1_ + 2.0 * k2_ + 2.0 * k3_ + k4_);
-    sensitivity_ += (h / 6.0) * (K1_ + 2.0 * K2_ + 2.0 * K3_ + K4_);
+  const bool fixed_size =
+      internal::DispatchStateAndInputSize(n, k, [&](auto state_size, auto input_size) {
+        constexpr int kN = decltype(state_size)::value;
+        constexpr int kK = decltype(input_size)::value;
+        using StageVector = Eigen::Matrix<double, kN, 1>;
+        using JacobianX = Eigen::Matrix<double, kN, kN>;
+        using JacobianU = Eigen::Matrix<double, kN, kK>;
+        using SensitivityMatrix = Eigen::Matrix<double, kN, kN + kK>;
+        StageVector state = x;
+        StageVector stage_state, k1, k2, k3, k4;
+        JacobianX dfdx;
+        JacobianU dfdu;
+        SensitivityMatrix sensitivity, stage_sensitivity, K1, K2, K3, K4;
+        Rk4SensitivitySteps(
+            system, grid, u, state, StateStages<StageVector>{stage_state, k1, k2, k3, k4},
+            SensitivityStages<JacobianX, JacobianU, SensitivityMatrix>{
+                dfdx, dfdu, sensitivity, stage_sensitivity, K1, K2, K3, K4});
+        x = state;
+        dx_dx0 = sensitivity.template leftCols<kN>();
+        dx_du = sensitivity.template rightCols<kK>();
+      });
+  if (!fixed_size) {
+    Resize(n, k);
+    Rk4SensitivitySteps(system, grid, u, x,
+                        StateStages<Vector>{stage_state_, k1_, k2_, k3_, k4_},
+                        SensitivityStages<Matrix, Matrix, Matrix>{dfdx_, dfdu_, sensitivity_,
+                                                                  stage_sensitivity_, K1_, K2_,
+                                                                  K3_, K4_});
+    dx_dx0 = sensitivity_.leftCols(n);
+    dx_du = sensitivity_.rightCols(k);
   }
-  dx_dx0 = sensitivity_.leftCols(n);
-  dx_du = sensitivity_.rightCols(k);
+  const std::int64_t steps = grid.step_count();
   IntegratorStatistics& statistics = mutable_statistics();
   statistics.steps += steps;
   statistics.rhs_evaluations += 4 * steps;

@@ -40,6 +40,13 @@ void LtiPlant::DynamicsJacobians(double /*t*/, const VectorConstRef& /*x*/,
   dfdu = B_;
 }
 
+void LtiPlant::DynamicsAndJacobians(double t, const VectorConstRef& x, const VectorConstRef& u,
+                                    VectorRef xdot, MatrixRef dfdx, MatrixRef dfdu) const {
+  Dynamics(t, x, u, xdot);
+  dfdx = A_;
+  dfdu = B_;
+}
+
 void LtiPlant::Output(const VectorConstRef& x, VectorRef y) const { y.noalias() = C_ * x; }
 
 void LtiPlant::OutputJacobian(const VectorConstRef& /*x*/, MatrixRef dhdx) const { dhdx = C_; }

@@ -15,4 +15,10 @@ void OdeSystem::DynamicsJacobians(double t, const VectorConstRef& x, const Vecto
   }
 }
 
+void OdeSystem::DynamicsAndJacobians(double t, const VectorConstRef& x, const VectorConstRef& u,
+                                     VectorRef xdot, MatrixRef dfdx, MatrixRef dfdu) const {
+  Dynamics(t, x, u, xdot);
+  DynamicsJacobians(t, x, u, dfdx, dfdu);
+}
+
 }  // namespace lookahead

@@ -24,6 +24,8 @@ class InvertedPendulumPlant : public Plant {
   bool has_analytic_jacobians() const override { return true; }
   void DynamicsJacobians(double t, const VectorConstRef& x, const VectorConstRef& u,
                          MatrixRef dfdx, MatrixRef dfdu) const override;
+  void DynamicsAndJacobians(double t, const VectorConstRef& x, const VectorConstRef& u,
+                            VectorRef xdot, MatrixRef dfdx, MatrixRef dfdu) const override;
   void Output(const VectorConstRef& x, VectorRef y) const override;
   bool has_analytic_output_jacobian() const override { return true; }
   void OutputJacobian(const VectorConstRef& x, MatrixRef dhdx) const override;

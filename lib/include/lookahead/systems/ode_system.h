@@ -37,6 +37,14 @@ class OdeSystem {
   /// analytic Jacobians on hot paths.
   virtual void DynamicsJacobians(double t, const VectorConstRef& x, const VectorConstRef& u,
                                  MatrixRef dfdx, MatrixRef dfdu) const;
+
+  /// Writes f(t, x, u) into xdot and df/dx, df/du into dfdx, dfdu in one call: the fixed-step
+  /// schemes' sensitivity loops call this once per stage instead of Dynamics and
+  /// DynamicsJacobians, so a plant can share work between them (e.g. sin and cos of one angle)
+  /// and one virtual call is saved. Must write exactly what the two calls write. The default
+  /// calls Dynamics, then DynamicsJacobians.
+  virtual void DynamicsAndJacobians(double t, const VectorConstRef& x, const VectorConstRef& u,
+                                    VectorRef xdot, MatrixRef dfdx, MatrixRef dfdu) const;
 };
 
 }  // namespace lookahead
