@@ -4,7 +4,8 @@
 // Measured with Google Benchmark, each benchmark repeated (--repetitions, default 7) with the
 // repetitions of all benchmarks randomly interleaved, so that a change in the machine's load
 // falls on every benchmark alike; every number quoted is the median over the repetitions of the
-// mean time per iteration (wall clock).
+// mean CPU time per iteration (the machine may be shared; the wall-clock medians are written
+// beside them, and the all-threads map is timed by the wall clock).
 //   - lookahead: one Predictor::Predict (g and dg/du, no dg/dx) for every integrator and
 //     derivative method, on the inverted pendulum (T = 0.15) and a seeded random 4-state,
 //     2-input LTI plant (T = 0.15); fixed-step schemes take 100 steps, adaptive ones rtol 1e-8,
@@ -871,6 +872,19 @@ int main(int argc, char** argv) {
                    "minimum seconds per repetition of each benchmark")
         ->check(CLI::PositiveNumber)
         ->capture_default_str();
+  };
+  // The benchmarks time fixed, named settings (the cases); a shared override would
+  // silently not apply, so it is refused as a usage error.
+  description.validate = [](const lookahead::StudyOptions& options) {
+    const bool overridden = options.loop_integrator || options.lookahead_integrator ||
+                            options.dt || options.lookahead_steps || options.rtol ||
+                            options.atol || options.sensitivity || options.preview ||
+                            options.T || options.alpha || options.seed;
+    if (overridden) {
+      throw std::invalid_argument(
+          "the performance study times fixed cases; of the shared flags it takes only --out "
+          "and --quick (see --help for --repetitions and --min-time)");
+    }
   };
   return lookahead::RunStudy(argc, argv, description,
                              [&settings](const lookahead::StudyOptions& options) {
