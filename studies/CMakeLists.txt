@@ -9,6 +9,7 @@ add_library(lookahead_study_common
   common/closed_loop_study.cc
   common/loop_stability.cc
   common/paper_report.cc
+  common/pendulum_sine_benchmark_case.cc
 )
 target_include_directories(lookahead_study_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lookahead_study_common PUBLIC lookahead::lookahead CLI11::CLI11)
@@ -33,3 +34,13 @@ lookahead_add_study(pendulum_sine)
 lookahead_add_study(run_all)
 target_compile_definitions(run_all PRIVATE LOOKAHEAD_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 lookahead_add_study(stability_boundary)
+
+# The performance study (issue 7) times the toolkit with Google Benchmark and calls CVODES
+# directly for its raw baseline.
+find_package(benchmark CONFIG)
+if(benchmark_FOUND)
+  lookahead_add_study(performance)
+  target_link_libraries(performance PRIVATE benchmark::benchmark SUNDIALS::cvodes_shared
+                        SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
+                        SUNDIALS::sunlinsoldense_shared)
+endif()
