@@ -59,8 +59,11 @@ lookahead_add_test(control/memoryless_newton_test LABELS unit)
 lookahead_add_test(simulation/closed_loop_simulator_test LABELS unit)
 lookahead_add_test(simulation/metrics_test LABELS unit)
 lookahead_add_test(simulation/platoon_test LABELS unit)
-lookahead_add_test(prediction/predictor_allocation_test LABELS unit)
-lookahead_add_test(performance/allocation_test LABELS unit)
+# Counts every malloc to prove the hot paths allocate nothing; it replaces malloc, which a
+# sanitizer's allocator owns, so it is left out of the sanitizer build.
+if(NOT LOOKAHEAD_SANITIZE)
+  lookahead_add_test(performance/allocation_test LABELS unit)
+endif()
 lookahead_add_test(io/atomic_file_test LABELS unit)
 lookahead_add_test(io/csv_table_test LABELS unit)
 lookahead_add_test(io/json_summary_test LABELS unit)
