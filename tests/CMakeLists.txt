@@ -81,44 +81,44 @@ if(TARGET lookahead_study_common)
   target_link_libraries(pendulum_sine_benchmark_case_test PRIVATE lookahead_study_common)
 endif()
 
-# Study smoke tests: each study in --quick mode, its key numbers against data/golden/<study>.json.
-add_executable(check_golden studies/check_golden.cc)
-target_link_libraries(check_golden PRIVATE nlohmann_json::nlohmann_json)
-lookahead_set_warnings(check_golden)
-
-# lookahead_add_study_test(<study>): runs `<study> --quick --out <build>/study-tests/<study>` and
-# compares its summary.json with data/golden/<study>.json.
-function(lookahead_add_study_test study)
-  if(NOT TARGET ${study})  # studies not built (LOOKAHEAD_BUILD_STUDIES=OFF)
-    return()
-  endif()
-  set(out ${CMAKE_BINARY_DIR}/study-tests/${study})
-  add_test(NAME study.${study}.quick
-           COMMAND sh -c "mkdir -p '${CMAKE_BINARY_DIR}/study-tests' && rm -rf '${out}' && '$<TARGET_FILE:${study}>' --quick --out '${out}' > '${out}.stdout' && '$<TARGET_FILE:check_golden>' '${out}/summary.json' '${PROJECT_SOURCE_DIR}/data/golden/${study}.json'")
-  set_tests_properties(study.${study}.quick PROPERTIES LABELS study TIMEOUT 600)
-endfunction()
-
 # Seeded property tests over random plants.
 lookahead_add_test(property/random_lti_property_test LABELS unit property)
 lookahead_add_test(property/random_memoryless_property_test LABELS unit property)
-lookahead_add_study_test(platoon)
-lookahead_add_study_test(memoryless)
-lookahead_add_study_test(integrator_comparison)
-# integrator_comparison fails (exit 1) but still writes summary.json when its pendulum
-# references disagree beyond the required agreement (forced here with a limit of 1e-20).
-add_test(NAME study.integrator_comparison.reference_disagreement
-         COMMAND sh -c "mkdir -p '${CMAKE_BINARY_DIR}/study-tests' && out='${CMAKE_BINARY_DIR}/study-tests/integrator_comparison_fail' && rm -rf \"$out\" && '$<TARGET_FILE:integrator_comparison>' --quick --reference-agreement 1e-20 --out \"$out\" > /dev/null 2> \"$out.stderr\"; status=$?; test $status -eq 1 && grep -q 'references disagree' \"$out.stderr\" && grep -q '\"references_agree\": false' \"$out/summary.json\"")
-set_tests_properties(study.integrator_comparison.reference_disagreement PROPERTIES LABELS study TIMEOUT 600)
-lookahead_add_study_test(position_ramp)
-lookahead_add_study_test(position_sine)
-lookahead_add_study_test(pendulum_constant)
-lookahead_add_study_test(pendulum_sine)
-# The driver on the four closed-loop studies in --quick mode: it must write a report with their
-# figures and the paper's values beside ours.
-add_test(NAME study.run_all.quick
-         COMMAND sh -c "rm -rf '${CMAKE_BINARY_DIR}/study-tests/run_all' && '$<TARGET_FILE:run_all>' --quick --studies position_ramp,position_sine,pendulum_constant,pendulum_sine --out '${CMAKE_BINARY_DIR}/study-tests/run_all' && grep -q 'pendulum_sine/pendulum_sine.png' '${CMAKE_BINARY_DIR}/study-tests/run_all/REPORT.md' && grep -q 'difference (ours - paper)' '${CMAKE_BINARY_DIR}/study-tests/run_all/REPORT.md'")
-set_tests_properties(study.run_all.quick PROPERTIES LABELS study TIMEOUT 600)
-lookahead_add_study_test(stability_boundary)
-if(TARGET performance)
-  lookahead_add_study_test(performance)
+
+if(LOOKAHEAD_BUILD_STUDIES)
+  # Study smoke tests: each study in --quick mode, its key numbers against data/golden/<study>.json.
+  add_executable(check_golden studies/check_golden.cc)
+  target_link_libraries(check_golden PRIVATE nlohmann_json::nlohmann_json)
+  lookahead_set_warnings(check_golden)
+
+  # lookahead_add_study_test(<study>): runs `<study> --quick --out <build>/study-tests/<study>` and
+  # compares its summary.json with data/golden/<study>.json.
+  function(lookahead_add_study_test study)
+    set(out ${CMAKE_BINARY_DIR}/study-tests/${study})
+    add_test(NAME study.${study}.quick
+             COMMAND sh -c "mkdir -p '${CMAKE_BINARY_DIR}/study-tests' && rm -rf '${out}' && '$<TARGET_FILE:${study}>' --quick --out '${out}' > '${out}.stdout' && '$<TARGET_FILE:check_golden>' '${out}/summary.json' '${PROJECT_SOURCE_DIR}/data/golden/${study}.json'")
+    set_tests_properties(study.${study}.quick PROPERTIES LABELS study TIMEOUT 600)
+  endfunction()
+
+  lookahead_add_study_test(platoon)
+  lookahead_add_study_test(memoryless)
+  lookahead_add_study_test(integrator_comparison)
+  # integrator_comparison fails (exit 1) but still writes summary.json when its pendulum
+  # references disagree beyond the required agreement (forced here with a limit of 1e-20).
+  add_test(NAME study.integrator_comparison.reference_disagreement
+           COMMAND sh -c "mkdir -p '${CMAKE_BINARY_DIR}/study-tests' && out='${CMAKE_BINARY_DIR}/study-tests/integrator_comparison_fail' && rm -rf \"$out\" && '$<TARGET_FILE:integrator_comparison>' --quick --reference-agreement 1e-20 --out \"$out\" > /dev/null 2> \"$out.stderr\"; status=$?; test $status -eq 1 && grep -q 'references disagree' \"$out.stderr\" && grep -q '\"references_agree\": false' \"$out/summary.json\"")
+  set_tests_properties(study.integrator_comparison.reference_disagreement PROPERTIES LABELS study TIMEOUT 600)
+  lookahead_add_study_test(position_ramp)
+  lookahead_add_study_test(position_sine)
+  lookahead_add_study_test(pendulum_constant)
+  lookahead_add_study_test(pendulum_sine)
+  # The driver on the four closed-loop studies in --quick mode: it must write a report with their
+  # figures and the paper's values beside ours.
+  add_test(NAME study.run_all.quick
+           COMMAND sh -c "rm -rf '${CMAKE_BINARY_DIR}/study-tests/run_all' && '$<TARGET_FILE:run_all>' --quick --studies position_ramp,position_sine,pendulum_constant,pendulum_sine --out '${CMAKE_BINARY_DIR}/study-tests/run_all' && grep -q 'pendulum_sine/pendulum_sine.png' '${CMAKE_BINARY_DIR}/study-tests/run_all/REPORT.md' && grep -q 'difference (ours - paper)' '${CMAKE_BINARY_DIR}/study-tests/run_all/REPORT.md'")
+  set_tests_properties(study.run_all.quick PROPERTIES LABELS study TIMEOUT 600)
+  lookahead_add_study_test(stability_boundary)
+  if(TARGET performance)
+    lookahead_add_study_test(performance)
+  endif()
 endif()
