@@ -13,8 +13,7 @@ add_library(lookahead
   src/integrators/integrator_statistics.cc
   src/integrators/integrator_config.cc
   src/integrators/fixed_step_grid.cc
-  src/integrators/euler_integrator.cc
-  src/integrators/runge_kutta4_integrator.cc
+  src/integrators/fixed_step_integrator.cc
   src/integrators/cvodes_integrator.cc
   src/integrators/sundials_compat.h
   src/integrators/odeint_runge_kutta4_integrator.cc

@@ -68,4 +68,30 @@ void Integrator::AdvanceWithSensitivities(const OdeSystem& system, double t0, do
   RequireFiniteResult(name(), t1, x);
 }
 
+void Integrator::AdvanceWithInputSensitivity(const OdeSystem& system, double t0, double t1,
+                                             const VectorConstRef& u, VectorRef x,
+                                             MatrixRef dx_du) {
+  Validate(system, t0, t1, u, x);
+  const Eigen::Index n = system.state_dimension();
+  const Eigen::Index k = system.input_dimension();
+  if (dx_du.rows() != n || dx_du.cols() != k) {
+    RequireShape("Integrator " + name() + " AdvanceWithInputSensitivity", "dx_du", dx_du, n, k);
+  }
+  if (t1 == t0) {
+    dx_du.setZero();
+    return;
+  }
+  ++statistics_.calls;
+  DoAdvanceWithInputSensitivity(system, t0, t1, u, x, dx_du);
+  RequireFiniteResult(name(), t1, x);
+}
+
+void Integrator::DoAdvanceWithInputSensitivity(const OdeSystem& system, double t0, double t1,
+                                               const VectorConstRef& u, VectorRef x,
+                                               MatrixRef dx_du) {
+  const Eigen::Index n = x.size();
+  if (dx_dx0_scratch_.rows() != n) dx_dx0_scratch_.resize(n, n);
+  DoAdvanceWithSensitivities(system, t0, t1, u, x, dx_dx0_scratch_, dx_du);
+}
+
 }  // namespace lookahead

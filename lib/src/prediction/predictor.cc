@@ -114,8 +114,12 @@ void Predictor::PredictValue(double t, const VectorConstRef& x, const VectorCons
 void Predictor::PredictIntegrator(double t, const VectorConstRef& x, const VectorConstRef& u,
                                   bool with_state_jacobian) {
   xi_ = x;
-  integrator_->AdvanceWithSensitivities(plant_, t, t + config_.horizon, u, xi_, dx_dx0_,
-                                        dx_du_);
+  if (with_state_jacobian) {
+    integrator_->AdvanceWithSensitivities(plant_, t, t + config_.horizon, u, xi_, dx_dx0_,
+                                          dx_du_);
+  } else {
+    integrator_->AdvanceWithInputSensitivity(plant_, t, t + config_.horizon, u, xi_, dx_du_);
+  }
   plant_.Output(xi_, prediction_.g);
   plant_.OutputJacobian(xi_, dh_dx_);
   // Chain rule through y = h(xi(t + T)).

@@ -4,37 +4,21 @@
 /// estimate. Sensitivities are the exact derivative of this map:
 /// W_{i+1} = W_i + h (df/dx W_i + [0 | df/du]), W = [dx/dx0 | dx/du], W_0 = [I | 0].
 
-#include "lookahead/integrators/fixed_step_grid.h"
-#include "lookahead/integrators/integrator.h"
+#include <memory>
+
+#include "lookahead/integrators/fixed_step_integrator.h"
 
 namespace lookahead {
 
-class EulerIntegrator final : public Integrator {
+class EulerIntegrator final : public FixedStepIntegrator {
  public:
   /// @throws std::invalid_argument as ValidateFixedStepSettings.
-  explicit EulerIntegrator(const FixedStepSettings& settings = {});
+  explicit EulerIntegrator(const FixedStepSettings& settings = {})
+      : FixedStepIntegrator("euler", FixedStepScheme::kEuler, settings) {}
 
-  std::unique_ptr<Integrator> Clone() const override;
-  bool is_fixed_step() const override { return true; }
-  const FixedStepSettings& settings() const { return settings_; }
-
- protected:
-  void DoAdvance(const OdeSystem& system, double t0, double t1, const VectorConstRef& u,
-                 VectorRef x) override;
-  void DoAdvanceWithSensitivities(const OdeSystem& system, double t0, double t1,
-                                  const VectorConstRef& u, VectorRef x, MatrixRef dx_dx0,
-                                  MatrixRef dx_du) override;
-
- private:
-  void Resize(Eigen::Index n, Eigen::Index k);
-
-  FixedStepSettings settings_;
-  // Scratch, sized once per system dimension.
-  Vector xdot_;
-  Matrix dfdx_;
-  Matrix dfdu_;
-  Matrix sensitivity_rate_;  // n x (n + k)
-  Matrix sensitivity_;       // n x (n + k): [dx/dx0 | dx/du]
+  std::unique_ptr<Integrator> Clone() const override {
+    return std::make_unique<EulerIntegrator>(settings());
+  }
 };
 
 }  // namespace lookahead

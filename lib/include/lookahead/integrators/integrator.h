@@ -44,6 +44,13 @@ class Integrator {
                                 const VectorConstRef& u, VectorRef x, MatrixRef dx_dx0,
                                 MatrixRef dx_du);
 
+  /// As AdvanceWithSensitivities without dx/dx0: writes dx_du = dx(t1)/du (n x k) only, all a
+  /// lookahead needs when dg/dx is not asked for. The fixed-step schemes then carry n x k
+  /// sensitivities instead of n x (n + k); others may compute dx/dx0 and drop it.
+  /// @throws as Advance, and std::invalid_argument when dx_du has the wrong shape.
+  void AdvanceWithInputSensitivity(const OdeSystem& system, double t0, double t1,
+                                   const VectorConstRef& u, VectorRef x, MatrixRef dx_du);
+
   /// Counters accumulated since construction or the last ResetStatistics().
   const IntegratorStatistics& statistics() const { return statistics_; }
   void ResetStatistics() { statistics_ = IntegratorStatistics{}; }
@@ -67,6 +74,10 @@ class Integrator {
   virtual void DoAdvanceWithSensitivities(const OdeSystem& system, double t0, double t1,
                                           const VectorConstRef& u, VectorRef x,
                                           MatrixRef dx_dx0, MatrixRef dx_du) = 0;
+  /// Default: DoAdvanceWithSensitivities, dx/dx0 into scratch that is sized on first use.
+  virtual void DoAdvanceWithInputSensitivity(const OdeSystem& system, double t0, double t1,
+                                             const VectorConstRef& u, VectorRef x,
+                                             MatrixRef dx_du);
 
   IntegratorStatistics& mutable_statistics() { return statistics_; }
 
@@ -76,6 +87,7 @@ class Integrator {
 
   std::string name_;
   IntegratorStatistics statistics_;
+  Matrix dx_dx0_scratch_;  // for the default DoAdvanceWithInputSensitivity
 };
 
 }  // namespace lookahead

@@ -2,30 +2,44 @@
 /// @file
 /// Inverted pendulum of paper Sec. III.B: x1' = x2, x2' = a sin(x1) - b x2 + u, y = x1.
 
+#include <cmath>
 #include <string>
 
-#include "lookahead/systems/plant.h"
+#include "lookahead/systems/fixed_size_plant.h"
 
 namespace lookahead {
 
 /// x1 is the angle from the upper equilibrium, x2 the angular velocity; a, b > 0 in the paper
 /// (a = 1, b = 0.2). Analytic Jacobians: df/dx = [[0, 1], [a cos x1, -b]], df/du = [0; 1].
-class InvertedPendulumPlant : public Plant {
+/// A FixedSizePlant: the Euler and RK4 lookaheads run on the inline functions below.
+class InvertedPendulumPlant final : public FixedSizePlant<InvertedPendulumPlant, 2, 1> {
  public:
   /// @throws std::invalid_argument when a or b is not finite.
   explicit InvertedPendulumPlant(double a = 1.0, double b = 0.2);
 
   std::string name() const override { return "inverted-pendulum"; }
-  int state_dimension() const override { return 2; }
-  int input_dimension() const override { return 1; }
 
-  void Dynamics(double t, const VectorConstRef& x, const VectorConstRef& u,
-                VectorRef xdot) const override;
-  bool has_analytic_jacobians() const override { return true; }
-  void DynamicsJacobians(double t, const VectorConstRef& x, const VectorConstRef& u,
-                         MatrixRef dfdx, MatrixRef dfdu) const override;
-  void DynamicsAndJacobians(double t, const VectorConstRef& x, const VectorConstRef& u,
-                            VectorRef xdot, MatrixRef dfdx, MatrixRef dfdu) const override;
+  template <class X, class U, class Xdot>
+  void EvaluateDynamics(double /*t*/, const X& x, const U& u, Xdot& xdot) const {
+    xdot[0] = x[1];
+    xdot[1] = a_ * std::sin(x[0]) - b_ * x[1] + u[0];
+  }
+  template <class X, class U, class Xdot, class DfDx, class DfDu>
+  void EvaluateDynamicsAndJacobians(double /*t*/, const X& x, const U& u, Xdot& xdot,
+                                    DfDx& dfdx, DfDu& dfdu) const {
+    // sin and cos of the one angle side by side (the compiler forms one sincos call).
+    const double sine = std::sin(x[0]);
+    const double cosine = std::cos(x[0]);
+    xdot[0] = x[1];
+    xdot[1] = a_ * sine - b_ * x[1] + u[0];
+    dfdx(0, 0) = 0.0;
+    dfdx(0, 1) = 1.0;
+    dfdx(1, 0) = a_ * cosine;
+    dfdx(1, 1) = -b_;
+    dfdu(0, 0) = 0.0;
+    dfdu(1, 0) = 1.0;
+  }
+
   void Output(const VectorConstRef& x, VectorRef y) const override;
   bool has_analytic_output_jacobian() const override { return true; }
   void OutputJacobian(const VectorConstRef& x, MatrixRef dhdx) const override;

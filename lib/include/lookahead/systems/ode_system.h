@@ -4,6 +4,7 @@
 /// the interval. Plants are autonomous (they ignore t); the closed loop is not (r(t + T)).
 
 #include "lookahead/core/types.h"
+#include "lookahead/integrators/fixed_step_run.h"
 
 namespace lookahead {
 
@@ -45,6 +46,12 @@ class OdeSystem {
   /// calls Dynamics, then DynamicsJacobians.
   virtual void DynamicsAndJacobians(double t, const VectorConstRef& x, const VectorConstRef& u,
                                     VectorRef xdot, MatrixRef dfdx, MatrixRef dfdu) const;
+
+  /// The fixed-step schemes' fast path: a system that compiles their loops into its own code
+  /// (FixedSizePlant does, from fixed_step_kernels.h) runs the whole of run there, with no
+  /// virtual call per stage, and returns true. The default returns false, and the integrator
+  /// runs the same loop through the functions above. Must write what that loop writes.
+  virtual bool RunFixedStepKernel(const FixedStepRun& /*run*/) const { return false; }
 };
 
 }  // namespace lookahead

@@ -1,0 +1,60 @@
+#pragma once
+/// @file
+/// A plant with compile-time sizes whose dynamics are inline templates: the forward Euler and
+/// RK4 lookaheads (and loops) then run on it with no virtual call per stage, as fast as a loop
+/// written by hand for that plant (the performance study measures it).
+
+#include <Eigen/Core>
+
+#include "lookahead/integrators/fixed_step_kernels.h"
+#include "lookahead/systems/plant.h"
+
+namespace lookahead {
+
+/// Base of a plant `class P final : public FixedSizePlant<P, kN, kK>` with kN states and kK
+/// inputs. P writes its dynamics once, as two public const templates over Eigen arguments:
+///
+///   template <class X, class U, class Xdot>
+///   void EvaluateDynamics(double t, const X& x, const U& u, Xdot& xdot) const;
+///   template <class X, class U, class Xdot, class DfDx, class DfDu>
+///   void EvaluateDynamicsAndJacobians(double t, const X& x, const U& u, Xdot& xdot,
+///                                     DfDx& dfdx, DfDu& dfdu) const;
+///
+/// which must write every entry of xdot (kN), dfdx (kN x kN) and dfdu (kN x kK). This base
+/// derives the OdeSystem functions from them (so every integrator sees the same f) and compiles
+/// the fixed-step loops of fixed_step_kernels.h against them (RunFixedStepKernel). P still
+/// provides name(), Output() and, if it has one, an analytic OutputJacobian().
+template <class Derived, int kN, int kK>
+class FixedSizePlant : public Plant {
+  static_assert(kN >= 1 && kK >= 1, "FixedSizePlant needs at least one state and one input");
+
+ public:
+  int state_dimension() const final { return kN; }
+  int input_dimension() const final { return kK; }
+
+  void Dynamics(double t, const VectorConstRef& x, const VectorConstRef& u,
+                VectorRef xdot) const final {
+    derived().EvaluateDynamics(t, x, u, xdot);
+  }
+  bool has_analytic_jacobians() const final { return true; }
+  void DynamicsJacobians(double t, const VectorConstRef& x, const VectorConstRef& u,
+                         MatrixRef dfdx, MatrixRef dfdu) const final {
+    Eigen::Matrix<double, kN, 1> xdot;
+    derived().EvaluateDynamicsAndJacobians(t, x, u, xdot, dfdx, dfdu);
+  }
+  void DynamicsAndJacobians(double t, const VectorConstRef& x, const VectorConstRef& u,
+                            VectorRef xdot, MatrixRef dfdx, MatrixRef dfdu) const final {
+    derived().EvaluateDynamicsAndJacobians(t, x, u, xdot, dfdx, dfdu);
+  }
+
+  bool RunFixedStepKernel(const FixedStepRun& run) const final {
+    const Eigen::Matrix<double, kK, 1> u = *run.u;  // held input, a local the loop can keep
+    fixed_step::RunFixedSize<kN, kK>(fixed_step::InlineEvaluator<Derived>(derived()), run, u);
+    return true;
+  }
+
+ private:
+  const Derived& derived() const { return static_cast<const Derived&>(*this); }
+};
+
+}  // namespace lookahead
