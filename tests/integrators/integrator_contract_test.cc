@@ -73,6 +73,50 @@ TEST_P(IntegratorContractTest, ZeroLengthIntervalChangesNothing) {
   EXPECT_EQ(integrator_->statistics().rhs_evaluations, 0);
 }
 
+TEST_P(IntegratorContractTest, InputSensitivityAloneMatchesTheFullSensitivity) {
+  // The same state and the same dx/du as AdvanceWithSensitivities; fixed-step schemes carry
+  // only dx/du (each column of W follows its own recursion, so nothing changes), the others
+  // compute dx/dx0 and drop it.
+  const InvertedPendulumPlant plant;
+  Vector x0(2);
+  x0 << 0.6, -0.2;
+  const Vector u = Vector::Constant(1, 0.25);
+  Vector x_full = x0, x_alone = x0;
+  Matrix dx_dx0(2, 2), dx_du(2, 1), dx_du_alone(2, 1);
+  integrator_->AdvanceWithSensitivities(plant, 0.5, 1.5, u, x_full, dx_dx0, dx_du);
+  const IntegratorStatistics full = integrator_->statistics();
+  integrator_->ResetStatistics();
+  integrator_->AdvanceWithInputSensitivity(plant, 0.5, 1.5, u, x_alone, dx_du_alone);
+  EXPECT_EQ(x_alone, x_full);
+  EXPECT_EQ(dx_du_alone, dx_du);
+  EXPECT_EQ(integrator_->statistics().calls, 1);
+  EXPECT_EQ(integrator_->statistics().steps, full.steps);
+  EXPECT_EQ(integrator_->statistics().sensitivity_rhs_evaluations,
+            full.sensitivity_rhs_evaluations);
+}
+
+TEST_P(IntegratorContractTest, InputSensitivityAloneChecksItsArguments) {
+  const InvertedPendulumPlant plant;
+  Vector x(2);
+  x << 0.3, -0.1;
+  const Vector before = x;
+  Matrix dx_du = Matrix::Constant(2, 1, 7.0);
+  integrator_->AdvanceWithInputSensitivity(plant, 2.0, 2.0, Vector::Ones(1), x, dx_du);
+  EXPECT_EQ(x, before);
+  EXPECT_EQ(dx_du, Matrix::Zero(2, 1));
+  EXPECT_EQ(integrator_->statistics().calls, 0);
+  Matrix wrong(2, 2);
+  try {
+    integrator_->AdvanceWithInputSensitivity(plant, 0.0, 1.0, Vector::Ones(1), x, wrong);
+    FAIL() << "a 2 x 2 dx_du accepted for k = 1";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("dx_du"), std::string::npos) << error.what();
+  }
+  EXPECT_THROW(integrator_->AdvanceWithInputSensitivity(plant, 0.0, 1.0, Vector::Ones(2), x,
+                                                        dx_du),
+               std::invalid_argument);
+}
+
 TEST_P(IntegratorContractTest, GoingBackwardsIsRefused) {
   const InvertedPendulumPlant plant;
   Vector x = Vector::Zero(2);
