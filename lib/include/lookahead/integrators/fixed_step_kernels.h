@@ -301,3 +301,5 @@ void RunFixedSize(const F& f, const FixedStepRun& run, const Input& u) {
 }
 
 }  // namespace lookahead::fixed_step
+
+#undef LOOKAHEAD_KERNEL_INLINE
