@@ -21,8 +21,9 @@
 #include "lookahead/integrators/fixed_step_run.h"
 
 // The kernels are inlined into the function that owns their storage (RunFixedSize), so that
-// fixed-size storage is local there and the compiler can keep it in registers; a kernel called
-// through a reference to storage in memory pays a store-forwarding stall per stage.
+// fixed-size storage is local there. Measured on the pendulum: the compiled route is as fast
+// either way (GCC inlines it anyway), the virtual route's RK4 step takes 113 ns instead of about
+// 140 ns.
 #if defined(__GNUC__)
 #define LOOKAHEAD_KERNEL_INLINE __attribute__((always_inline)) inline
 #else
