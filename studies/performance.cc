@@ -410,19 +410,16 @@ int RawJacobian(realtype /*t*/, N_Vector y, N_Vector /*fy*/, SUNMatrix jacobian,
   return 0;
 }
 
-// s_i' = J s_i (+ B for the input's sensitivity, i = 2).
-int RawSensitivityRightHandSide(int count, realtype /*t*/, N_Vector y, N_Vector /*ydot*/,
+// The one sensitivity the controller needs, s = dx/du: s' = J s + B, B = [0; 1].
+int RawSensitivityRightHandSide(int /*count*/, realtype /*t*/, N_Vector y, N_Vector /*ydot*/,
                                 N_Vector* yS, N_Vector* ySdot, void* user_data,
                                 N_Vector /*tmp1*/, N_Vector /*tmp2*/) {
   const auto& data = *static_cast<const RawPendulumData*>(user_data);
   const double* x = N_VGetArrayPointer(y);
-  const double c = data.a * std::cos(x[0]);
-  for (int i = 0; i < count; ++i) {
-    const double* s = N_VGetArrayPointer(yS[i]);
-    double* d = N_VGetArrayPointer(ySdot[i]);
-    d[0] = s[1];
-    d[1] = c * s[0] - data.b * s[1] + (i == 2 ? 1.0 : 0.0);
-  }
+  const double* s = N_VGetArrayPointer(yS[0]);
+  double* d = N_VGetArrayPointer(ySdot[0]);
+  d[0] = s[1];
+  d[1] = data.a * std::cos(x[0]) * s[0] - data.b * s[1] + 1.0;
   return 0;
 }
 
@@ -435,7 +432,7 @@ class RawCvodesPendulum {
   RawCvodesPendulum(double rtol, double atol) {
     RawCheck(SUNContext_Create(nullptr, &context_), "SUNContext_Create");
     y_ = N_VNew_Serial(2, context_);
-    sensitivities_ = N_VCloneVectorArray(3, y_);
+    sensitivities_ = N_VCloneVectorArray(kSensitivities, y_);
     N_VConst(0.0, y_);
     SetInitialSensitivities();
     memory_ = CVodeCreate(CV_BDF, context_);
@@ -450,7 +447,8 @@ class RawCvodesPendulum {
     solver_ = SUNLinSol_Dense(y_, matrix_, context_);
     RawCheck(CVodeSetLinearSolver(memory_, solver_, matrix_), "CVodeSetLinearSolver");
     RawCheck(CVodeSetJacFn(memory_, RawJacobian), "CVodeSetJacFn");
-    RawCheck(CVodeSensInit(memory_, 3, CV_STAGGERED, RawSensitivityRightHandSide, sensitivities_),
+    RawCheck(CVodeSensInit(memory_, kSensitivities, CV_STAGGERED, RawSensitivityRightHandSide,
+                           sensitivities_),
              "CVodeSensInit");
     RawCheck(CVodeSensEEtolerances(memory_), "CVodeSensEEtolerances");
     RawCheck(CVodeSetSensErrCon(memory_, SUNTRUE), "CVodeSetSensErrCon");
@@ -459,7 +457,7 @@ class RawCvodesPendulum {
     CVodeFree(&memory_);
     SUNLinSolFree(solver_);
     SUNMatDestroy(matrix_);
-    N_VDestroyVectorArray(sensitivities_, 3);
+    N_VDestroyVectorArray(sensitivities_, kSensitivities);
     N_VDestroy(y_);
     SUNContext_Free(&context_);
   }
@@ -482,18 +480,14 @@ class RawCvodesPendulum {
     RawCheck(CVode(memory_, t1, y_, &reached, CV_NORMAL), "CVode");
     RawCheck(CVodeGetSens(memory_, &reached, sensitivities_), "CVodeGetSens");
     g = y[0];
-    dg_du = N_VGetArrayPointer(sensitivities_[2])[0];
+    dg_du = N_VGetArrayPointer(sensitivities_[0])[0];
     RawCheck(CVodeGetNumSteps(memory_, &steps), "CVodeGetNumSteps");
   }
 
  private:
-  void SetInitialSensitivities() {
-    for (int i = 0; i < 3; ++i) {
-      double* s = N_VGetArrayPointer(sensitivities_[i]);
-      s[0] = i == 0 ? 1.0 : 0.0;
-      s[1] = i == 1 ? 1.0 : 0.0;
-    }
-  }
+  void SetInitialSensitivities() { N_VConst(0.0, sensitivities_[0]); }  // dx(t0)/du = 0
+
+  static constexpr int kSensitivities = 1;  // dx/du only, as the toolkit's Predict(.., false)
 
   RawPendulumData data_;
   SUNContext context_ = nullptr;

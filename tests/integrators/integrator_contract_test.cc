@@ -74,9 +74,11 @@ TEST_P(IntegratorContractTest, ZeroLengthIntervalChangesNothing) {
 }
 
 TEST_P(IntegratorContractTest, InputSensitivityAloneMatchesTheFullSensitivity) {
-  // The same state and the same dx/du as AdvanceWithSensitivities; fixed-step schemes carry
-  // only dx/du (each column of W follows its own recursion, so nothing changes), the others
-  // compute dx/dx0 and drop it.
+  // The same state and dx/du as AdvanceWithSensitivities. Fixed-step schemes carry only dx/du
+  // (each column of W follows its own recursion: bit-identical), odeint-dopri5 computes dx/dx0
+  // and drops it (bit-identical); CVODES integrates the k sensitivities alone, so its error
+  // control sees fewer of them and may choose other steps: both answers are then within the
+  // global error of the exact flow, a small multiple of rtol = 1e-9 here.
   const InvertedPendulumPlant plant;
   Vector x0(2);
   x0 << 0.6, -0.2;
@@ -87,9 +89,16 @@ TEST_P(IntegratorContractTest, InputSensitivityAloneMatchesTheFullSensitivity) {
   const IntegratorStatistics full = integrator_->statistics();
   integrator_->ResetStatistics();
   integrator_->AdvanceWithInputSensitivity(plant, 0.5, 1.5, u, x_alone, dx_du_alone);
+  EXPECT_EQ(integrator_->statistics().calls, 1);
+  EXPECT_GT(integrator_->statistics().sensitivity_rhs_evaluations, 0);
+  if (GetParam().rfind("cvodes", 0) == 0) {
+    const double tolerance = 1e3 * 1e-9;
+    EXPECT_LT(test::RelativeError(x_alone, x_full), tolerance);
+    EXPECT_LT(test::RelativeError(dx_du_alone, dx_du), tolerance);
+    return;
+  }
   EXPECT_EQ(x_alone, x_full);
   EXPECT_EQ(dx_du_alone, dx_du);
-  EXPECT_EQ(integrator_->statistics().calls, 1);
   EXPECT_EQ(integrator_->statistics().steps, full.steps);
   EXPECT_EQ(integrator_->statistics().sensitivity_rhs_evaluations,
             full.sensitivity_rhs_evaluations);

@@ -104,6 +104,7 @@ ConstVectorMap ConstMap(N_Vector vector, Eigen::Index size) {
 struct CallbackData {
   const OdeSystem* system = nullptr;
   Eigen::Index state_dimension = 0;
+  int first_input_sensitivity = 0;  // n with dx/dx0 carried, 0 for dx/du alone
   Vector u;     // k, the held input
   Matrix dfdx;  // n x n at (jacobian_time, jacobian_state)
   Matrix dfdu;  // n x k
@@ -164,8 +165,8 @@ int DenseJacobian(Real t, N_Vector y, N_Vector /*fy*/, SUNMatrix jacobian, void*
   }
 }
 
-// All sensitivities at once: s_i' = df/dx s_i for i < n (w.r.t. x0_i) and
-// s_{n+j}' = df/dx s_{n+j} + df/du e_j (w.r.t. u_j), with one Jacobian evaluation.
+// All sensitivities at once, with one Jacobian evaluation: s_i' = df/dx s_i for i < m (w.r.t.
+// x0_i) and s_{m+j}' = df/dx s_{m+j} + df/du e_j (w.r.t. u_j), m = first_input_sensitivity.
 int SensitivityRightHandSide(int sensitivity_count, Real t, N_Vector y, N_Vector /*ydot*/,
                              N_Vector* yS, N_Vector* ySdot, void* user_data, N_Vector /*tmp1*/,
                              N_Vector /*tmp2*/) noexcept {
@@ -173,11 +174,12 @@ int SensitivityRightHandSide(int sensitivity_count, Real t, N_Vector y, N_Vector
   if (Failed(data)) return kUnrecoverable;
   try {
     const Eigen::Index n = data.state_dimension;
+    const int m = data.first_input_sensitivity;
     EvaluateJacobians(data, t, ConstMap(y, n));
     for (int i = 0; i < sensitivity_count; ++i) {
       VectorMap derivative = Map(ySdot[i], n);
       derivative.noalias() = data.dfdx * ConstMap(yS[i], n);
-      if (i >= n) derivative += data.dfdu.col(i - n);
+      if (i >= m) derivative += data.dfdu.col(i - m);
     }
     return 0;
   } catch (...) {
@@ -215,22 +217,27 @@ const char* SchemeName(CvodesIntegrator::Method method) {
 
 }  // namespace
 
-// The solver for one (n, k): created once, re-initialised on every call.
+// Which sensitivities a workspace carries: [dx/dx0 | dx/du] (n + k of them) or dx/du alone (k).
+enum class SensitivitySet { kStateAndInput, kInputOnly };
+
+// The solver for one (n, k) and sensitivity set: created once, re-initialised on every call.
 struct CvodesIntegrator::Workspace {
-  Workspace(const Options& options, std::string scheme_name, int n, int k);
+  Workspace(const Options& options, std::string scheme_name, int n, int k, SensitivitySet set);
 
   // The workspace for system, (re)created when there is none or the dimensions changed.
   static Workspace& For(std::unique_ptr<Workspace>& workspace, const Options& options,
-                        const std::string& scheme_name, const OdeSystem& system);
+                        const std::string& scheme_name, const OdeSystem& system,
+                        SensitivitySet set);
 
   // Re-initialises at (t0, x) with u held and the stop time t1; with_sensitivities starts the
-  // sensitivities at [I | 0], otherwise switches them off.
+  // sensitivities at [I | 0] (or 0 for dx/du alone), otherwise switches them off.
   void Prepare(const OdeSystem& system, double t0, double t1, const VectorConstRef& u,
                const VectorConstRef& x, bool with_sensitivities);
   // Integrates to t1, adds this call's counters to statistics, and rethrows a callback's
   // exception or throws SolverError on failure.
   void Solve(double t0, double t1, IntegratorStatistics& statistics);
-  void CopySensitivities(MatrixRef dx_dx0, MatrixRef dx_du);
+  // Writes dx/du, and dx/dx0 when the workspace carries it and dx_dx0 is not null.
+  void CopySensitivities(MatrixRef* dx_dx0, MatrixRef dx_du);
 
   // @throws SolverError naming call and flag when flag < 0.
   void Check(int flag, const char* call, double time) const;
@@ -241,7 +248,8 @@ struct CvodesIntegrator::Workspace {
   std::string scheme;
   int state_dimension;
   int input_dimension;
-  int sensitivity_count;  // n + k
+  int first_input_sensitivity;  // n for kStateAndInput, 0 for kInputOnly
+  int sensitivity_count;        // first_input_sensitivity + k
   std::string error_message;  // the last error CVODES reported, set by the error handler
   CallbackData callback_data;
   bool sensitivities_initialized = false;  // CVodeSensInit done
@@ -258,13 +266,15 @@ struct CvodesIntegrator::Workspace {
 };
 
 CvodesIntegrator::Workspace::Workspace(const Options& options_in, std::string scheme_name, int n,
-                                       int k)
+                                       int k, SensitivitySet set)
     : options(options_in),
       scheme(std::move(scheme_name)),
       state_dimension(n),
       input_dimension(k),
-      sensitivity_count(n + k) {
+      first_input_sensitivity(set == SensitivitySet::kStateAndInput ? n : 0),
+      sensitivity_count(first_input_sensitivity + k) {
   callback_data.state_dimension = n;
+  callback_data.first_input_sensitivity = first_input_sensitivity;
   callback_data.u.resize(k);
   callback_data.dfdx.resize(n, n);
   callback_data.dfdu.resize(n, k);
@@ -326,12 +336,12 @@ CvodesIntegrator::Workspace::Workspace(const Options& options_in, std::string sc
 
 CvodesIntegrator::Workspace& CvodesIntegrator::Workspace::For(
     std::unique_ptr<Workspace>& workspace, const Options& options,
-    const std::string& scheme_name, const OdeSystem& system) {
+    const std::string& scheme_name, const OdeSystem& system, SensitivitySet set) {
   const int n = system.state_dimension();
   const int k = system.input_dimension();
   if (!workspace || workspace->state_dimension != n || workspace->input_dimension != k) {
     workspace.reset();  // free the old solver before making the new one
-    workspace = std::make_unique<Workspace>(options, scheme_name, n, k);
+    workspace = std::make_unique<Workspace>(options, scheme_name, n, k, set);
   }
   return *workspace;
 }
@@ -370,11 +380,11 @@ void CvodesIntegrator::Workspace::Prepare(const OdeSystem& system, double t0, do
   Map(state.get(), state_dimension) = x;
   Check(CVodeReInit(memory, t0, state.get()), "CVodeReInit", t0);
   if (with_sensitivities) {
-    // S(t0) = [dx0/dx0 | dx0/du] = [I | 0].
+    // S(t0) = [dx0/dx0 | dx0/du] = [I | 0], or dx0/du = 0 alone.
     for (int i = 0; i < sensitivity_count; ++i) {
       VectorMap initial = Map(sensitivities[i], state_dimension);
       initial.setZero();
-      if (i < state_dimension) initial[i] = 1.0;
+      if (i < first_input_sensitivity) initial[i] = 1.0;
     }
     if (!sensitivities_initialized) {
       Check(CVodeSensInit(memory, sensitivity_count, kSensitivityMethod, SensitivityRightHandSide,
@@ -448,15 +458,17 @@ void CvodesIntegrator::Workspace::Solve(double t0, double t1, IntegratorStatisti
   }
 }
 
-void CvodesIntegrator::Workspace::CopySensitivities(MatrixRef dx_dx0, MatrixRef dx_du) {
+void CvodesIntegrator::Workspace::CopySensitivities(MatrixRef* dx_dx0, MatrixRef dx_du) {
   void* memory = cvode_memory.get();
   Real time = 0.0;
   Check(CVodeGetSens(memory, &time, sensitivities.get()), "CVodeGetSens", time);
-  for (int i = 0; i < state_dimension; ++i) {
-    dx_dx0.col(i) = ConstMap(sensitivities[i], state_dimension);
+  if (dx_dx0 != nullptr) {
+    for (int i = 0; i < first_input_sensitivity; ++i) {
+      dx_dx0->col(i) = ConstMap(sensitivities[i], state_dimension);
+    }
   }
   for (int j = 0; j < input_dimension; ++j) {
-    dx_du.col(j) = ConstMap(sensitivities[state_dimension + j], state_dimension);
+    dx_du.col(j) = ConstMap(sensitivities[first_input_sensitivity + j], state_dimension);
   }
 }
 
@@ -473,7 +485,8 @@ std::unique_ptr<Integrator> CvodesIntegrator::Clone() const {
 
 void CvodesIntegrator::DoAdvance(const OdeSystem& system, double t0, double t1,
                                  const VectorConstRef& u, VectorRef x) {
-  Workspace& workspace = Workspace::For(workspace_, options_, name(), system);
+  Workspace& workspace =
+      Workspace::For(workspace_, options_, name(), system, SensitivitySet::kStateAndInput);
   workspace.Prepare(system, t0, t1, u, x, /*with_sensitivities=*/false);
   workspace.Solve(t0, t1, mutable_statistics());
   x = ConstMap(workspace.state.get(), workspace.state_dimension);
@@ -482,11 +495,29 @@ void CvodesIntegrator::DoAdvance(const OdeSystem& system, double t0, double t1,
 void CvodesIntegrator::DoAdvanceWithSensitivities(const OdeSystem& system, double t0, double t1,
                                                   const VectorConstRef& u, VectorRef x,
                                                   MatrixRef dx_dx0, MatrixRef dx_du) {
-  Workspace& workspace = Workspace::For(workspace_, options_, name(), system);
+  Workspace& workspace =
+      Workspace::For(workspace_, options_, name(), system, SensitivitySet::kStateAndInput);
   workspace.Prepare(system, t0, t1, u, x, /*with_sensitivities=*/true);
   workspace.Solve(t0, t1, mutable_statistics());
   x = ConstMap(workspace.state.get(), workspace.state_dimension);
-  workspace.CopySensitivities(dx_dx0, dx_du);
+  workspace.CopySensitivities(&dx_dx0, dx_du);
+}
+
+void CvodesIntegrator::DoAdvanceWithInputSensitivity(const OdeSystem& system, double t0,
+                                                     double t1, const VectorConstRef& u,
+                                                     VectorRef x, MatrixRef dx_du) {
+  if (system.input_dimension() == 0) {  // no dx/du to integrate (CVODES needs Ns >= 1)
+    DoAdvance(system, t0, t1, u, x);
+    return;
+  }
+  // A solver of its own with k sensitivities (n + k in the other): switching between the two
+  // uses re-initialises, never re-allocates.
+  Workspace& workspace = Workspace::For(input_workspace_, options_, name(), system,
+                                        SensitivitySet::kInputOnly);
+  workspace.Prepare(system, t0, t1, u, x, /*with_sensitivities=*/true);
+  workspace.Solve(t0, t1, mutable_statistics());
+  x = ConstMap(workspace.state.get(), workspace.state_dimension);
+  workspace.CopySensitivities(nullptr, dx_du);
 }
 
 }  // namespace lookahead

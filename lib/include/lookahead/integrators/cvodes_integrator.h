@@ -46,11 +46,16 @@ class CvodesIntegrator final : public Integrator {
   void DoAdvanceWithSensitivities(const OdeSystem& system, double t0, double t1,
                                   const VectorConstRef& u, VectorRef x, MatrixRef dx_dx0,
                                   MatrixRef dx_du) override;
+  /// Integrates the k sensitivities dx/du alone (a solver of its own, created on first use).
+  void DoAdvanceWithInputSensitivity(const OdeSystem& system, double t0, double t1,
+                                     const VectorConstRef& u, VectorRef x,
+                                     MatrixRef dx_du) override;
 
  private:
   struct Workspace;  // SUNContext, N_Vectors, CVODES memory, linear solver; defined in the .cc
   Options options_;
-  std::unique_ptr<Workspace> workspace_;
+  std::unique_ptr<Workspace> workspace_;        // n + k sensitivities (and Advance)
+  std::unique_ptr<Workspace> input_workspace_;  // k sensitivities: dx/du alone
 };
 
 }  // namespace lookahead
