@@ -23,11 +23,13 @@
 //     over all cores; points per second.
 //   - cvodes: the cvodes-bdf lookahead of the pendulum at rtol 1e-6, 1e-8, 1e-10 (atol =
 //     rtol / 100), solver memory reused, beside a direct CVODES call written here with the same
-//     settings (forward sensitivities, staggered, CVodeReInit / CVodeSensReInit);
+//     settings (forward sensitivity of dx/du alone, as Predict without dg/dx, staggered,
+//     CVodeReInit / CVodeSensReInit);
 //     ratio_to_raw_cvodes = toolkit median / raw median.
 // Run:    performance [--quick] [--out DIR] [--repetitions N] [--min-time SECONDS]
 // Writes: DIR/summary.json (machine, settings, every benchmark as a case, ratio_to_fused,
-//         ratio_to_fused_rk4, ratio_to_raw_cvodes, lookahead_timings, map_points_per_second,
+//         ratio_to_fused_rk4, ratio_to_raw_cvodes, ratios_of_fastest_repetitions,
+//         lookahead_timings, map_points_per_second,
 //         cvodes rows, targets, checks), DIR/lookahead_timings.csv, DIR/table.md (the README
 //         table) and the same table on stdout.
 #include <benchmark/benchmark.h>
@@ -650,6 +652,12 @@ int RunPerformance(const lookahead::StudyOptions& options, const Settings& reque
     if (it == measured.end()) throw std::runtime_error("benchmark " + name + " did not run");
     return Median(it->second.nanoseconds);
   };
+  // The fastest repetition: on a machine whose load comes in bursts (a shared VM) it is the
+  // steadier estimate of the undisturbed time; the targets are judged on the medians.
+  auto minimum = [&](const std::string& name) {
+    const std::vector<double>& values = measured.at(name).nanoseconds;
+    return *std::min_element(values.begin(), values.end());
+  };
   auto wall_median = [&](const std::string& name) {
     return Median(measured.at(name).wall_nanoseconds);
   };
@@ -720,6 +728,10 @@ int RunPerformance(const lookahead::StudyOptions& options, const Settings& reque
   root["ratio_to_fused"] = ratio_to_fused;
   root["ratio_to_fused_rk4"] = ratio_to_fused_rk4;
   root["ratio_to_fused_closed_loop_system"] = closed_loop_system / fused_euler;
+  const double minimum_ratio_to_fused =
+      minimum("case/toolkit-simulate/euler") / minimum("case/fused/euler");
+  const double minimum_ratio_to_fused_rk4 =
+      minimum("case/toolkit-simulate/rk4") / minimum("case/fused/rk4");
   root["whole_case"] = {
       {"case", "pendulum_sine T = 0.15, alpha = 20, Euler loop dt = 0.01 to 35 s, lookahead "
                "100 steps with the exact discrete sensitivity"},
@@ -757,12 +769,15 @@ int RunPerformance(const lookahead::StudyOptions& options, const Settings& reque
 
   nlohmann::json cvodes_rows = nlohmann::json::array();
   nlohmann::json ratio_to_raw = nlohmann::json::object();
+  nlohmann::json minimum_ratio_to_raw = nlohmann::json::object();
   double worst_raw_ratio = 0.0;
   for (const double rtol : kCvodesTolerances) {
     const std::string label = ToleranceLabel(rtol);
     const double toolkit = median("cvodes/toolkit/" + label);
     const double raw = median("cvodes/raw/" + label);
     ratio_to_raw[label] = toolkit / raw;
+    minimum_ratio_to_raw[label] =
+        minimum("cvodes/toolkit/" + label) / minimum("cvodes/raw/" + label);
     worst_raw_ratio = std::max(worst_raw_ratio, toolkit / raw);
     cvodes_rows.push_back({{"rtol", rtol},
                            {"atol", rtol / 100.0},
@@ -776,6 +791,14 @@ int RunPerformance(const lookahead::StudyOptions& options, const Settings& reque
   }
   root["ratio_to_raw_cvodes"] = ratio_to_raw;
   root["cvodes"] = cvodes_rows;
+  root["ratios_of_fastest_repetitions"] = {
+      {"ratio_to_fused", minimum_ratio_to_fused},
+      {"ratio_to_fused_rk4", minimum_ratio_to_fused_rk4},
+      {"ratio_to_raw_cvodes", minimum_ratio_to_raw},
+      {"meaning",
+       "the same ratios from the fastest repetition of each benchmark instead of the median: "
+       "the steadier estimate when the machine's load comes in bursts; targets are judged on "
+       "the medians"}};
   root["targets"] = {{"ratio_to_fused_max", kTargetRatioToFused},
                      {"ratio_to_fused_met", ratio_to_fused <= kTargetRatioToFused},
                      {"ratio_to_fused_rk4_met", ratio_to_fused_rk4 <= kTargetRatioToFused},
@@ -799,7 +822,8 @@ int RunPerformance(const lookahead::StudyOptions& options, const Settings& reque
   table << "| benchmark | median | note |\n|---|---|---|\n";
   table << "| pendulum_sine case, toolkit (Simulate), Euler lookahead | "
         << FormatTime(toolkit_euler) << " | ratio_to_fused = " << FormatNumber(ratio_to_fused)
-        << " (target <= 1.25) |\n";
+        << " (target <= 1.25; fastest repetitions: " << FormatNumber(minimum_ratio_to_fused)
+        << ") |\n";
   table << "| pendulum_sine case, toolkit (ClosedLoopSystem + EulerIntegrator) | "
         << FormatTime(closed_loop_system)
         << " | ratio = " << FormatNumber(closed_loop_system / fused_euler) << " |\n";
@@ -808,7 +832,8 @@ int RunPerformance(const lookahead::StudyOptions& options, const Settings& reque
         << " |\n";
   table << "| pendulum_sine case, toolkit (Simulate), RK4 lookahead | " << FormatTime(toolkit_rk4)
         << " | ratio_to_fused_rk4 = " << FormatNumber(ratio_to_fused_rk4)
-        << " (target <= 1.25) |\n";
+        << " (target <= 1.25; fastest repetitions: " << FormatNumber(minimum_ratio_to_fused_rk4)
+        << ") |\n";
   table << "| pendulum_sine case, hand-fused baseline, RK4 | " << FormatTime(fused_rk4)
         << " | max trajectory difference " << FormatNumber(rk4_check.max_abs_difference)
         << " |\n";
@@ -823,7 +848,8 @@ int RunPerformance(const lookahead::StudyOptions& options, const Settings& reque
     table << "| cvodes-bdf lookahead, rtol " << label << ", toolkit / raw CVODES | "
           << FormatTime(row["toolkit_ns"].get<double>()) << " / "
           << FormatTime(row["raw_ns"].get<double>()) << " | ratio_to_raw_cvodes = "
-          << FormatNumber(row["ratio_to_raw_cvodes"].get<double>()) << ", "
+          << FormatNumber(row["ratio_to_raw_cvodes"].get<double>()) << " (fastest repetitions: "
+          << FormatNumber(minimum_ratio_to_raw[label].get<double>()) << "), "
           << FormatNumber(row["toolkit_internal_steps"].get<double>(), "%.0f")
           << " internal steps |\n";
   }

@@ -75,7 +75,7 @@ TEST_P(IntegratorContractTest, ZeroLengthIntervalChangesNothing) {
 
 TEST_P(IntegratorContractTest, InputSensitivityAloneMatchesTheFullSensitivity) {
   // The same state and dx/du as AdvanceWithSensitivities. Fixed-step schemes carry only dx/du
-  // (each column of W follows its own recursion: bit-identical), odeint-dopri5 computes dx/dx0
+  // (each column of W follows its own recursion: bit-identical), the odeint schemes compute dx/dx0
   // and drops it (bit-identical); CVODES integrates the k sensitivities alone, so its error
   // control sees fewer of them and may choose other steps: both answers are then within the
   // global error of the exact flow, a small multiple of rtol = 1e-9 here.
