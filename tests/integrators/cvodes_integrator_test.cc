@@ -152,6 +152,44 @@ TEST_P(CvodesIntegratorTest, PositionExampleMatchesPaperEquations28And29) {
   }
 }
 
+// dx/du alone runs a solver of its own with the k sensitivities: it meets Eq. 29 as the full one
+// does, and calls of the three kinds interleaved on one integrator repeat a fresh integrator's
+// answers exactly (each solver is re-initialised, never re-created).
+TEST_P(CvodesIntegratorTest, InputSensitivityAloneMatchesEquation29AndReusesItsSolver) {
+  const double r = 2.0;
+  const Vector x0 = (Vector(2) << 0.4, -0.3).finished();
+  const double u_value = 0.8;
+  const Vector u = Vector::Constant(1, u_value);
+  CvodesIntegrator reused = MakeIntegrator();
+  for (const double a : {-1.0, 0.5}) {
+    const LtiPlant plant = MakePositionWithDrag(a, r);
+    for (const double T : {0.5, 3.0}) {
+      SCOPED_TRACE("a = " + std::to_string(a) + ", T = " + std::to_string(T));
+      Vector x_full = x0, x_plain = x0, x_alone = x0, x_fresh = x0;
+      Matrix dx_dx0(2, 2), dx_du_full(2, 1), dx_du_alone(2, 1), dx_du_fresh(2, 1);
+      reused.AdvanceWithSensitivities(plant, 0.0, T, u, x_full, dx_dx0, dx_du_full);
+      reused.Advance(plant, 0.0, T, u, x_plain);
+      reused.AdvanceWithInputSensitivity(plant, 0.0, T, u, x_alone, dx_du_alone);
+      CvodesIntegrator fresh = MakeIntegrator();
+      fresh.AdvanceWithInputSensitivity(plant, 0.0, T, u, x_fresh, dx_du_fresh);
+      EXPECT_EQ(x_alone, x_fresh);
+      EXPECT_EQ(dx_du_alone, dx_du_fresh);
+      const double growth = std::exp(a * T) - 1.0;
+      const double expected_dg_du = (growth - a * T) / (a * a);
+      const double dg_du = (plant.C() * dx_du_alone)(0, 0);
+      EXPECT_LT(std::abs(dg_du - expected_dg_du) / std::abs(expected_dg_du),
+                kInputDerivativeTolerance);
+      EXPECT_LT(RelativeError(x_alone, x_full), kStateTolerance);
+    }
+  }
+  // k = 0: nothing to integrate beyond the state.
+  const PolynomialInTime no_input(2);
+  Vector x = Vector::Constant(1, 0.5);
+  Matrix empty(1, 0);
+  reused.AdvanceWithInputSensitivity(no_input, 1.0, 2.0, Vector(0), x, empty);
+  EXPECT_LT(RelativeError(x, Vector::Constant(1, 0.5 + (8.0 - 1.0) / 3.0)), kStateTolerance);
+}
+
 // A system with n = 1, k = 0 (x' = t^2) exercises the empty dx/du.
 TEST_P(CvodesIntegratorTest, SystemWithoutInputHasIdentityStateSensitivity) {
   const PolynomialInTime system(2);

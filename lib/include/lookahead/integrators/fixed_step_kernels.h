@@ -145,7 +145,8 @@ LOOKAHEAD_KERNEL_INLINE void SetSensitivitySlope(Slope& K, const JacobianX& dfdx
 
 /// x_{i+1} = x_i + h f(t_i, x_i, u) over the grid, x in s.x.
 template <class F, class Input, int kN>
-LOOKAHEAD_KERNEL_INLINE void EulerSteps(const F& f, const FixedStepGrid& grid, const Input& u, StateStages<kN>& s) {
+LOOKAHEAD_KERNEL_INLINE void EulerSteps(const F& f, const FixedStepGrid& grid, const Input& u,
+                                        StateStages<kN>& s) {
   auto&& x = f.ReadView(s.x);
   auto&& rate = f.WriteView(s.k1);
   const std::int64_t steps = grid.step_count();
@@ -158,7 +159,8 @@ LOOKAHEAD_KERNEL_INLINE void EulerSteps(const F& f, const FixedStepGrid& grid, c
 
 /// RK4 over the grid, x in s.x.
 template <class F, class Input, int kN>
-LOOKAHEAD_KERNEL_INLINE void Rk4Steps(const F& f, const FixedStepGrid& grid, const Input& u, StateStages<kN>& s) {
+LOOKAHEAD_KERNEL_INLINE void Rk4Steps(const F& f, const FixedStepGrid& grid, const Input& u,
+                                      StateStages<kN>& s) {
   auto&& x = f.ReadView(s.x);
   auto&& stage = f.ReadView(s.stage);
   auto&& k1 = f.WriteView(s.k1);
@@ -191,7 +193,8 @@ LOOKAHEAD_KERNEL_INLINE void SetInitialSensitivity(SensitivityStages<kN, kK, kM>
 /// Euler with W_{i+1} = W_i + h (df/dx W_i + [0 | df/du]), the state and both Jacobians from
 /// one DynamicsAndJacobians per step.
 template <class F, class Input, int kN, int kK, int kM>
-LOOKAHEAD_KERNEL_INLINE void EulerSensitivitySteps(const F& f, const FixedStepGrid& grid, const Input& u,
+LOOKAHEAD_KERNEL_INLINE void EulerSensitivitySteps(const F& f, const FixedStepGrid& grid,
+                                                   const Input& u,
                            StateStages<kN>& s, SensitivityStages<kN, kK, kM>& w) {
   SetInitialSensitivity(w);
   auto&& x = f.ReadView(s.x);
@@ -212,7 +215,8 @@ LOOKAHEAD_KERNEL_INLINE void EulerSensitivitySteps(const F& f, const FixedStepGr
 /// RK4 with the variational equation stepped by the same tableau: stage j has
 /// K_j = df/dx(X_j) W_j + [0 | df/du(X_j)], X_j and W_j built like the state's stages.
 template <class F, class Input, int kN, int kK, int kM>
-LOOKAHEAD_KERNEL_INLINE void Rk4SensitivitySteps(const F& f, const FixedStepGrid& grid, const Input& u,
+LOOKAHEAD_KERNEL_INLINE void Rk4SensitivitySteps(const F& f, const FixedStepGrid& grid,
+                                                 const Input& u,
                          StateStages<kN>& s, SensitivityStages<kN, kK, kM>& w) {
   SetInitialSensitivity(w);
   auto&& x = f.ReadView(s.x);
@@ -252,7 +256,8 @@ LOOKAHEAD_KERNEL_INLINE void Rk4SensitivitySteps(const F& f, const FixedStepGrid
 
 /// Runs run.scheme without sensitivities on the storage s.
 template <class F, class Input, int kN>
-LOOKAHEAD_KERNEL_INLINE void RunState(const F& f, const FixedStepRun& run, const Input& u, StateStages<kN>& s) {
+LOOKAHEAD_KERNEL_INLINE void RunState(const F& f, const FixedStepRun& run, const Input& u,
+                                      StateStages<kN>& s) {
   s.x = *run.x;
   if (run.scheme == FixedStepScheme::kEuler) {
     EulerSteps(f, *run.grid, u, s);
@@ -265,7 +270,8 @@ LOOKAHEAD_KERNEL_INLINE void RunState(const F& f, const FixedStepRun& run, const
 /// Runs run.scheme with the sensitivities on the storage s, w (w has k columns when dx_dx0 is
 /// not asked for, n + k when it is) and writes those asked for.
 template <class F, class Input, int kN, int kK, int kM>
-LOOKAHEAD_KERNEL_INLINE void RunWithSensitivities(const F& f, const FixedStepRun& run, const Input& u,
+LOOKAHEAD_KERNEL_INLINE void RunWithSensitivities(const F& f, const FixedStepRun& run,
+                                                  const Input& u,
                           StateStages<kN>& s, SensitivityStages<kN, kK, kM>& w) {
   s.x = *run.x;
   if (run.scheme == FixedStepScheme::kEuler) {
