@@ -194,8 +194,8 @@ LOOKAHEAD_KERNEL_INLINE void SetInitialSensitivity(SensitivityStages<kN, kK, kM>
 /// one DynamicsAndJacobians per step.
 template <class F, class Input, int kN, int kK, int kM>
 LOOKAHEAD_KERNEL_INLINE void EulerSensitivitySteps(const F& f, const FixedStepGrid& grid,
-                                                   const Input& u,
-                           StateStages<kN>& s, SensitivityStages<kN, kK, kM>& w) {
+                                                   const Input& u, StateStages<kN>& s,
+                                                   SensitivityStages<kN, kK, kM>& w) {
   SetInitialSensitivity(w);
   auto&& x = f.ReadView(s.x);
   auto&& rate = f.WriteView(s.k1);
@@ -216,8 +216,8 @@ LOOKAHEAD_KERNEL_INLINE void EulerSensitivitySteps(const F& f, const FixedStepGr
 /// K_j = df/dx(X_j) W_j + [0 | df/du(X_j)], X_j and W_j built like the state's stages.
 template <class F, class Input, int kN, int kK, int kM>
 LOOKAHEAD_KERNEL_INLINE void Rk4SensitivitySteps(const F& f, const FixedStepGrid& grid,
-                                                 const Input& u,
-                         StateStages<kN>& s, SensitivityStages<kN, kK, kM>& w) {
+                                                 const Input& u, StateStages<kN>& s,
+                                                 SensitivityStages<kN, kK, kM>& w) {
   SetInitialSensitivity(w);
   auto&& x = f.ReadView(s.x);
   auto&& stage = f.ReadView(s.stage);
@@ -227,28 +227,25 @@ LOOKAHEAD_KERNEL_INLINE void Rk4SensitivitySteps(const F& f, const FixedStepGrid
   auto&& k4 = f.WriteView(s.k4);
   auto&& dfdx = f.WriteMatrixView(w.dfdx);
   auto&& dfdu = f.WriteMatrixView(w.dfdu);
-  auto stage_slope = [&](auto& K, const auto& stage_W) {
-    SetSensitivitySlope(K, w.dfdx, stage_W, w.dfdu);
-  };
   const std::int64_t steps = grid.step_count();
   for (std::int64_t i = 0; i < steps; ++i) {
     const double t = grid.time(i);
     const double h = grid.time(i + 1) - t;
     const double half = 0.5 * h;
     f.DynamicsAndJacobians(t, x, u, k1, dfdx, dfdu);
-    stage_slope(w.K1, w.W);
+    SetSensitivitySlope(w.K1, w.dfdx, w.W, w.dfdu);
     SetSumScaled(s.stage, s.x, half, s.k1);
     SetSumScaled(w.stage_W, w.W, half, w.K1);
     f.DynamicsAndJacobians(t + half, stage, u, k2, dfdx, dfdu);
-    stage_slope(w.K2, w.stage_W);
+    SetSensitivitySlope(w.K2, w.dfdx, w.stage_W, w.dfdu);
     SetSumScaled(s.stage, s.x, half, s.k2);
     SetSumScaled(w.stage_W, w.W, half, w.K2);
     f.DynamicsAndJacobians(t + half, stage, u, k3, dfdx, dfdu);
-    stage_slope(w.K3, w.stage_W);
+    SetSensitivitySlope(w.K3, w.dfdx, w.stage_W, w.dfdu);
     SetSumScaled(s.stage, s.x, h, s.k3);
     SetSumScaled(w.stage_W, w.W, h, w.K3);
     f.DynamicsAndJacobians(t + h, stage, u, k4, dfdx, dfdu);
-    stage_slope(w.K4, w.stage_W);
+    SetSensitivitySlope(w.K4, w.dfdx, w.stage_W, w.dfdu);
     AddRk4Combination(s.x, h / 6.0, s.k1, s.k2, s.k3, s.k4);
     AddRk4Combination(w.W, h / 6.0, w.K1, w.K2, w.K3, w.K4);
   }
@@ -271,8 +268,8 @@ LOOKAHEAD_KERNEL_INLINE void RunState(const F& f, const FixedStepRun& run, const
 /// not asked for, n + k when it is) and writes those asked for.
 template <class F, class Input, int kN, int kK, int kM>
 LOOKAHEAD_KERNEL_INLINE void RunWithSensitivities(const F& f, const FixedStepRun& run,
-                                                  const Input& u,
-                          StateStages<kN>& s, SensitivityStages<kN, kK, kM>& w) {
+                                                  const Input& u, StateStages<kN>& s,
+                                                  SensitivityStages<kN, kK, kM>& w) {
   s.x = *run.x;
   if (run.scheme == FixedStepScheme::kEuler) {
     EulerSensitivitySteps(f, *run.grid, u, s, w);
