@@ -30,6 +30,7 @@ add_library(lookahead
   src/analysis/boundary_search.cc
   src/analysis/stability_map.cc
   src/analysis/envelope_growth_rate.cc
+  src/analysis/line_fit.cc
   src/prediction/derivative_method.cc
   src/prediction/predictor.cc
   src/control/reference.cc
@@ -44,6 +45,7 @@ add_library(lookahead
   src/simulation/closed_loop_system.cc
   src/simulation/simulation_config.cc
   src/simulation/closed_loop_simulator.cc
+  src/simulation/closed_loop_case.cc
   src/simulation/metrics.cc
   src/simulation/platoon_config.cc
   src/simulation/platoon_geometry.cc

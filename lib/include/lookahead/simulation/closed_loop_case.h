@@ -1,0 +1,75 @@
+#pragma once
+/// @file
+/// A tracking case: plant, reference, controller and simulation settings in, the run and its
+/// metrics out (one row of the paper's experiment tables, or a user's own case), and the
+/// study contract's shapes for it (summary.json case, CSV time series).
+
+#include <array>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "lookahead/control/gain_schedule.h"
+#include "lookahead/control/newton_flow_controller.h"
+#include "lookahead/control/reference.h"
+#include "lookahead/integrators/integrator_config.h"
+#include "lookahead/simulation/metrics.h"
+#include "lookahead/simulation/simulation_config.h"
+#include "lookahead/simulation/simulation_result.h"
+#include "lookahead/systems/plant.h"
+
+namespace lookahead {
+
+/// Everything that defines a closed-loop case. Defaults are the paper's (SPEC, Section III):
+/// Euler loop dt = 0.01, Euler lookahead with 100 steps, exact discrete sensitivities,
+/// alpha = 1, preview t+T, x0 = 0, u0 = 0.
+struct ClosedLoopCase {
+  std::string label;                            ///< e.g. "T = 0.15, alpha = 20"
+  std::shared_ptr<const Plant> plant;           ///< required
+  std::shared_ptr<const Reference> reference;   ///< required, dimension k
+  double T = 1.0;                               ///< lookahead horizon
+  GainSchedule gain;                            ///< alpha (constant 1 by default)
+  ControllerConfig::ReferencePreview preview = ControllerConfig::ReferencePreview::kAhead;
+  IntegratorConfig loop = PaperLoopIntegratorConfig();  ///< euler, step_size 0.01
+  IntegratorConfig lookahead = PaperLookaheadIntegratorConfig();
+  std::string sensitivity = "integrator";       ///< derivative method name
+  Vector x0;                                    ///< empty: zero of size n
+  Vector u0;                                    ///< empty: zero of size k
+  double t_final = 10.0;
+  double output_step = 0.01;
+  std::optional<double> sample_period;          ///< sampled-data mode
+  std::array<double, 2> error_window{0.0, 10.0};  ///< for error_integral
+
+  /// The paper's lookahead: forward Euler with 100 steps (step 0.01 T).
+  static IntegratorConfig PaperLookaheadIntegratorConfig();
+};
+
+/// A case after it ran.
+struct ClosedLoopCaseRun {
+  ClosedLoopCase spec;
+  SimulationResult result;
+  TrackingMetrics metrics;
+  double wall_seconds = 0.0;
+};
+
+/// Builds predictor and controller, simulates and computes the metrics over error_window.
+/// @throws std::invalid_argument on a bad case (names the field).
+ClosedLoopCaseRun RunClosedLoopCase(const ClosedLoopCase& spec);
+
+/// "euler dt=0.01" / "rk4 100 steps" / "cvodes-bdf rtol=1e-08 atol=1e-10".
+std::string DescribeIntegrator(const IntegratorConfig& config);
+
+/// {"label", "params": {...}, "metrics": {...}} with the keys: params plant, T, alpha
+/// (and alpha0, ramp_time for a ramp), preview, loop_integrator, lookahead_integrator, dt,
+/// lookahead_steps, sensitivity_method, rtol, atol, t_final; metrics error_integral,
+/// error_window, mean_abs_error, max_abs_output, final_output, diverged, divergence_time,
+/// peak_abs_input, peak_abs_input_rate, plus statistics.
+nlohmann::json ClosedLoopCaseToJson(const ClosedLoopCaseRun& run);
+
+/// CSV with a header row: t, x1..xn, u1..uk, y1..yp, r1..rk, error (|r - y|), udot1..udotk.
+void WriteClosedLoopCaseCsv(const ClosedLoopCaseRun& run, const std::filesystem::path& path);
+
+}  // namespace lookahead

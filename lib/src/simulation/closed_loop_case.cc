@@ -1,0 +1,174 @@
+#include "lookahead/simulation/closed_loop_case.h"
+
+#include <chrono>
+#include <cmath>
+#include <vector>
+
+#include "lookahead/core/validation.h"
+#include "lookahead/io/csv_table.h"
+#include "lookahead/io/json_summary.h"
+#include "lookahead/prediction/predictor.h"
+#include "lookahead/simulation/closed_loop_simulator.h"
+
+namespace lookahead {
+
+IntegratorConfig ClosedLoopCase::PaperLookaheadIntegratorConfig() {
+  IntegratorConfig config;
+  config.name = "euler";
+  config.step_count = 100;
+  return config;
+}
+
+ClosedLoopCaseRun RunClosedLoopCase(const ClosedLoopCase& spec) {
+  if (!spec.plant) ThrowInvalidArgument("ClosedLoopCase " + spec.label, "plant", "null", "set");
+  if (!spec.reference) {
+    ThrowInvalidArgument("ClosedLoopCase " + spec.label, "reference", "null", "set");
+  }
+  const auto start = std::chrono::steady_clock::now();
+  PredictorConfig predictor_config;
+  predictor_config.horizon = spec.T;
+  predictor_config.lookahead = spec.lookahead;
+  predictor_config.derivative_method = spec.sensitivity;
+  Predictor predictor(*spec.plant, predictor_config);
+  ControllerConfig controller_config;
+  controller_config.gain = spec.gain;
+  controller_config.preview = spec.preview;
+  NewtonFlowController controller(predictor, *spec.reference, controller_config);
+  SimulationConfig simulation;
+  simulation.t_final = spec.t_final;
+  simulation.output_step = spec.output_step;
+  simulation.loop = spec.loop;
+  simulation.sample_period = spec.sample_period;
+  const Vector x0 = spec.x0.size() ? spec.x0 : Vector::Zero(spec.plant->state_dimension());
+  const Vector u0 = spec.u0.size() ? spec.u0 : Vector::Zero(spec.plant->input_dimension());
+  ClosedLoopCaseRun run{spec, Simulate(*spec.plant, controller, *spec.reference, x0, u0,
+                                       simulation),
+                        {}, 0.0};
+  run.metrics = ComputeMetrics(run.result, spec.error_window);
+  run.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return run;
+}
+
+std::string DescribeIntegrator(const IntegratorConfig& config) {
+  if (IsFixedStepIntegratorName(config.name)) {
+    if (config.step_size) return config.name + " dt=" + FormatNumber(*config.step_size);
+    return config.name + " " + std::to_string(config.step_count.value_or(100)) + " steps";
+  }
+  return config.name + " rtol=" + FormatNumber(config.rtol) + " atol=" + FormatNumber(config.atol);
+}
+
+namespace {
+
+nlohmann::json IntegratorJson(const IntegratorConfig& config) {
+  nlohmann::json j;
+  j["name"] = config.name;
+  if (IsFixedStepIntegratorName(config.name)) {
+    j["step_size"] = config.step_size ? nlohmann::json(*config.step_size) : nlohmann::json();
+    j["step_count"] = config.step_count ? nlohmann::json(*config.step_count) : nlohmann::json();
+  } else {
+    j["rtol"] = config.rtol;
+    j["atol"] = config.atol;
+  }
+  return j;
+}
+
+nlohmann::json StatisticsJson(const IntegratorStatistics& s) {
+  return {{"calls", s.calls},
+          {"steps", s.steps},
+          {"rhs_evaluations", s.rhs_evaluations},
+          {"sensitivity_rhs_evaluations", s.sensitivity_rhs_evaluations},
+          {"jacobian_evaluations", s.jacobian_evaluations},
+          {"rejected_steps", s.rejected_steps}};
+}
+
+// JSON has no NaN or infinity: null stands for them.
+nlohmann::json Number(double value) {
+  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json();
+}
+
+}  // namespace
+
+nlohmann::json ClosedLoopCaseToJson(const ClosedLoopCaseRun& run) {
+  const ClosedLoopCase& c = run.spec;
+  const TrackingMetrics& m = run.metrics;
+  nlohmann::json params;
+  params["plant"] = c.plant->name();
+  params["reference"] = c.reference->Describe();
+  params["T"] = c.T;
+  params["alpha"] = c.gain.final_alpha();
+  if (!c.gain.is_constant()) {
+    params["alpha0"] = c.gain.initial_alpha();
+    params["ramp_time"] = c.gain.ramp_time();
+  }
+  params["preview"] = ReferencePreviewName(c.preview);
+  params["loop_integrator"] = c.loop.name;
+  params["dt"] = c.sample_period ? nlohmann::json(*c.sample_period)
+                 : c.loop.step_size ? nlohmann::json(*c.loop.step_size)
+                                    : nlohmann::json();
+  params["sampled_data"] = c.sample_period.has_value();
+  params["lookahead_integrator"] = c.lookahead.name;
+  params["lookahead_steps"] = IsFixedStepIntegratorName(c.lookahead.name) && !c.lookahead.step_size
+                                  ? nlohmann::json(c.lookahead.step_count.value_or(100))
+                                  : nlohmann::json();
+  params["sensitivity_method"] = c.sensitivity;
+  params["loop"] = IntegratorJson(c.loop);
+  params["lookahead"] = IntegratorJson(c.lookahead);
+  params["t_final"] = c.t_final;
+  params["output_step"] = c.output_step;
+  params["x0"] = VectorToJson(c.x0.size() ? c.x0 : Vector::Zero(c.plant->state_dimension()));
+  params["u0"] = VectorToJson(c.u0.size() ? c.u0 : Vector::Zero(c.plant->input_dimension()));
+
+  nlohmann::json metrics;
+  metrics["error_integral"] = Number(m.error_integral);
+  metrics["error_window"] = {m.error_window[0], m.error_window[1]};
+  metrics["mean_abs_error"] = Number(m.mean_abs_error);
+  metrics["max_abs_output"] = Number(m.max_abs_output);
+  metrics["final_output"] = VectorToJson(m.final_output);
+  metrics["final_state"] = VectorToJson(m.final_state);
+  metrics["diverged"] = m.diverged;
+  metrics["divergence_time"] = Number(m.divergence_time);
+  metrics["divergence_reason"] = run.result.divergence_reason;
+  metrics["peak_abs_input"] = Number(m.peak_abs_input);
+  metrics["peak_abs_input_rate"] = Number(m.peak_abs_input_rate);
+
+  return {{"label", c.label},
+          {"params", params},
+          {"metrics", metrics},
+          {"statistics",
+           {{"loop", StatisticsJson(run.result.loop)},
+            {"lookahead", StatisticsJson(run.result.lookahead)},
+            {"wall_seconds", run.wall_seconds}}}};
+}
+
+void WriteClosedLoopCaseCsv(const ClosedLoopCaseRun& run, const std::filesystem::path& path) {
+  const SimulationResult& r = run.result;
+  std::vector<std::string> header{"t"};
+  auto add = [&](const std::string& stem, Eigen::Index count) {
+    for (Eigen::Index i = 0; i < count; ++i) header.push_back(stem + std::to_string(i + 1));
+  };
+  add("x", r.states.cols());
+  add("u", r.inputs.cols());
+  add("y", r.outputs.cols());
+  add("r", r.references.cols());
+  header.push_back("error");
+  add("udot", r.input_rates.cols());
+  CsvTable table(header);
+  for (std::size_t i = 0; i < r.sample_count(); ++i) {
+    const Eigen::Index row = static_cast<Eigen::Index>(i);
+    std::vector<double> values{r.time[i]};
+    auto append = [&](const Matrix& m) {
+      for (Eigen::Index j = 0; j < m.cols(); ++j) values.push_back(m(row, j));
+    };
+    append(r.states);
+    append(r.inputs);
+    append(r.outputs);
+    append(r.references);
+    values.push_back((r.references.row(row) - r.outputs.row(row)).norm());
+    append(r.input_rates);
+    table.AddRow(values);
+  }
+  table.WriteCsv(path);
+}
+
+}  // namespace lookahead
