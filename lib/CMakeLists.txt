@@ -31,6 +31,7 @@ add_library(lookahead
   src/analysis/stability_map.cc
   src/analysis/envelope_growth_rate.cc
   src/analysis/line_fit.cc
+  src/analysis/lookahead_comparison.cc
   src/prediction/derivative_method.cc
   src/prediction/predictor.cc
   src/control/reference.cc
@@ -46,6 +47,7 @@ add_library(lookahead
   src/simulation/simulation_config.cc
   src/simulation/closed_loop_simulator.cc
   src/simulation/closed_loop_case.cc
+  src/simulation/memoryless_experiment.cc
   src/simulation/metrics.cc
   src/simulation/platoon_config.cc
   src/simulation/platoon_geometry.cc

@@ -72,6 +72,7 @@
 #include "common/closed_loop_case.h"
 #include "common/progress_reporter.h"
 #include "common/study_options.h"
+#include "lookahead/analysis/lookahead_comparison.h"
 #include "lookahead/analysis/lti_closed_form.h"
 #include "lookahead/analysis/position_example.h"
 #include "lookahead/control/sinusoid_reference.h"
@@ -92,6 +93,7 @@ using lookahead::Prediction;
 using lookahead::Predictor;
 using lookahead::PredictorConfig;
 using lookahead::Vector;
+using lookahead::WorkPrecisionRow;
 using nlohmann::json;
 
 constexpr char kStudy[] = "integrator_comparison";
@@ -121,24 +123,6 @@ constexpr double kReferenceUncertaintyFactor = 10.0;
 // Errors below this are drawn at it on the log axes (an exact zero has no logarithm).
 constexpr double kPlotFloor = 1e-16;
 
-// ----- relative max-norm errors -----
-
-// max_ij |value - reference| / max_ij |reference| (absolute when the reference is zero).
-double RelativeMaxNormError(const Matrix& value, const Matrix& reference) {
-  const double scale = reference.cwiseAbs().maxCoeff();
-  const double difference = (value - reference).cwiseAbs().maxCoeff();
-  return scale > 0.0 ? difference / scale : difference;
-}
-
-// Symmetric: max |a - b| / max(max |a|, max |b|).
-double RelativeMaxNormDifference(const Matrix& a, const Matrix& b) {
-  const double scale = std::max(a.cwiseAbs().maxCoeff(), b.cwiseAbs().maxCoeff());
-  const double difference = (a - b).cwiseAbs().maxCoeff();
-  return scale > 0.0 ? difference / scale : difference;
-}
-
-json Number(double value) { return std::isfinite(value) ? json(value) : json(); }
-
 // ----- problems -----
 
 struct Problem {
@@ -149,46 +133,36 @@ struct Problem {
   Vector u;
   bool is_lti = false;
   std::string reference_source;
-  Prediction reference;  // at kAccuracyHorizon
   // Uncertainty of the reference's g and dg/du (relative max-norm) at kAccuracyHorizon.
   double uncertainty_g = 0.0;
   double uncertainty_dgdu = 0.0;
 };
 
-// g, dg/du, dg/dx of one Predictor call (copied out of the predictor's buffers).
-Prediction PredictOnce(const Problem& problem, double T, const IntegratorConfig& lookahead,
-                       const std::string& method = "integrator") {
-  PredictorConfig config;
-  config.horizon = T;
-  config.lookahead = lookahead;
-  config.derivative_method = method;
-  Predictor predictor(*problem.plant, config);
-  return predictor.Predict(0.0, problem.x, problem.u, true);
-}
-
-Prediction LtiReference(const Problem& problem, double T) {
-  const auto& plant = static_cast<const lookahead::LtiPlant&>(*problem.plant);
-  const lookahead::LtiPrediction exact = lookahead::PredictLti(plant, problem.x, problem.u, T);
-  return {exact.g, exact.dg_du, exact.dg_dx};
+Prediction PredictOnce(const Problem& problem, double T, const IntegratorConfig& lookahead) {
+  return lookahead::PredictOnce(*problem.plant, 0.0, problem.x, problem.u, T, lookahead);
 }
 
 IntegratorConfig FixedStep(const std::string& name, int steps) {
-  IntegratorConfig config;
-  config.name = name;
-  config.step_count = steps;
-  return config;
+  return lookahead::FixedStepSetting(name, steps).config;
 }
 
 IntegratorConfig Adaptive(const std::string& name, double rtol, double atol) {
-  IntegratorConfig config;
-  config.name = name;
-  config.rtol = rtol;
-  config.atol = atol;
-  return config;
+  return lookahead::ToleranceSetting(name, rtol, atol).config;
 }
 
-Prediction PendulumReference(const Problem& problem, double T) {
-  return PredictOnce(problem, T, Adaptive("cvodes-bdf", kReferenceRtol, kReferenceAtol));
+const IntegratorConfig kPendulumReference = Adaptive("cvodes-bdf", kReferenceRtol, kReferenceAtol);
+
+// The reference of a problem: the closed form (LTI) or cvodes-bdf 1e-12 (pendulum), with the
+// uncertainty of the cross-check at kAccuracyHorizon.
+lookahead::ComparisonReference ReferenceOf(const Problem& problem) {
+  lookahead::ComparisonReference reference =
+      problem.is_lti ? lookahead::LtiClosedFormReference(
+                           static_cast<const lookahead::LtiPlant&>(*problem.plant))
+                     : lookahead::IntegratorReference(*problem.plant, kPendulumReference);
+  reference.description = problem.reference_source;
+  reference.uncertainty_g = problem.uncertainty_g;
+  reference.uncertainty_dgdu = problem.uncertainty_dgdu;
+  return reference;
 }
 
 // A uniform number in [-1, 1] from the raw 32-bit output (same on every standard library).
@@ -244,109 +218,57 @@ struct ReferenceCheck {
   std::string problem;
   double T = 0.0;
   std::string compared;
-  double difference_g = 0.0;
-  double difference_dgdu = 0.0;
-  double difference_dgdx = 0.0;
+  lookahead::PredictionDifference difference;
   double limit = 0.0;
-  bool passed() const {
-    return std::max({difference_g, difference_dgdu, difference_dgdx}) <= limit;
-  }
+  bool passed() const { return difference.max() <= limit; }
 };
 
 std::vector<ReferenceCheck> CheckReferences(const std::vector<Problem>& problems) {
   std::vector<ReferenceCheck> checks;
   const Problem& position = problems[0];
   const Problem& pendulum = problems[2];
+  const auto& position_plant = static_cast<const lookahead::LtiPlant&>(*position.plant);
   for (double T : kAgreementHorizons) {
     // Position: the block exponential against the scalar formulas of Eqs. 28-29.
-    const Prediction exact = LtiReference(position, T);
+    const Prediction exact =
+        lookahead::LtiClosedFormReference(position_plant).predict(0.0, position.x, position.u, T);
     const double a = -1.0;
     const double ramp = 2.0;
-    Matrix g_eq28(1, 1), dgdu_eq29(1, 1);
-    g_eq28(0, 0) = lookahead::PositionExamplePrediction(a, T, ramp, position.x(0), position.x(1),
-                                                        position.u(0));
-    dgdu_eq29(0, 0) = lookahead::PositionExampleInputDerivative(a, T);
+    Prediction eq28{Vector(1), Matrix(1, 1), Matrix(1, 2)};
+    eq28.g(0) = lookahead::PositionExamplePrediction(a, T, ramp, position.x(0), position.x(1),
+                                                     position.u(0));
+    eq28.dg_du(0, 0) = lookahead::PositionExampleInputDerivative(a, T);
     // dg/dx of Eq. 28: (1, (e^{aT} - 1) / a).
-    Matrix dgdx_eq28(1, 2);
-    dgdx_eq28 << 1.0, std::expm1(a * T) / a;
+    eq28.dg_dx << 1.0, std::expm1(a * T) / a;
     checks.push_back({position.name, T, "PredictLti vs Eqs. 28-29",
-                      RelativeMaxNormDifference(exact.g, g_eq28),
-                      RelativeMaxNormDifference(exact.dg_du, dgdu_eq29),
-                      RelativeMaxNormDifference(exact.dg_dx, dgdx_eq28), kClosedFormAgreement});
+                      lookahead::DifferenceOfPredictions(exact, eq28), kClosedFormAgreement});
     // Pendulum: cvodes-bdf against odeint-dopri5, both at 1e-12.
-    const Prediction bdf = PendulumReference(pendulum, T);
+    const Prediction bdf = PredictOnce(pendulum, T, kPendulumReference);
     const Prediction dopri =
         PredictOnce(pendulum, T, Adaptive("odeint-dopri5", kReferenceRtol, kReferenceAtol));
     checks.push_back({pendulum.name, T, "cvodes-bdf vs odeint-dopri5 (rtol 1e-12, atol 1e-14)",
-                      RelativeMaxNormDifference(bdf.g, dopri.g),
-                      RelativeMaxNormDifference(bdf.dg_du, dopri.dg_du),
-                      RelativeMaxNormDifference(bdf.dg_dx, dopri.dg_dx), reference_agreement});
+                      lookahead::DifferenceOfPredictions(bdf, dopri), reference_agreement});
   }
   return checks;
 }
 
-// ----- work precision -----
-
-struct Setting {
-  IntegratorConfig config;
-  std::optional<int> step_count;
-  std::optional<double> tolerance;
-  std::string label;  // "100 steps" / "tol=1e-08"
-};
-
-struct Measurement {
-  std::string problem;
-  Setting setting;
-  double error_g = 0.0;
-  double error_dgdu = 0.0;
-  double error_dgdx = 0.0;
-  double seconds_per_eval = 0.0;
-  lookahead::IntegratorStatistics statistics;  // of one evaluation
-};
-
-// Median over 5 batches of the wall time per Predict call; a batch repeats the call until
-// batch_seconds have passed and at least 3 times. One warm-up call first.
-double SecondsPerEvaluation(Predictor& predictor, const Problem& problem, double batch_seconds) {
-  using Clock = std::chrono::steady_clock;
-  predictor.Predict(0.0, problem.x, problem.u, false);
-  std::vector<double> batches;
-  for (int batch = 0; batch < 5; ++batch) {
-    const auto start = Clock::now();
-    long reps = 0;
-    double elapsed = 0.0;
-    do {
-      predictor.Predict(0.0, problem.x, problem.u, false);
-      ++reps;
-      elapsed = std::chrono::duration<double>(Clock::now() - start).count();
-    } while (reps < 3 || elapsed < batch_seconds);
-    batches.push_back(elapsed / static_cast<double>(reps));
-  }
-  std::sort(batches.begin(), batches.end());
-  return batches[2];
+json ReferenceCheckToJson(const ReferenceCheck& c) {
+  return {{"problem", c.problem},
+          {"T", c.T},
+          {"compared", c.compared},
+          {"difference_g", c.difference.g},
+          {"difference_dgdu", c.difference.dg_du},
+          {"difference_dgdx", c.difference.dg_dx},
+          {"limit", c.limit},
+          {"passed", c.passed()}};
 }
 
-Measurement Measure(const Problem& problem, const Setting& setting, double batch_seconds) {
-  PredictorConfig config;
-  config.horizon = kAccuracyHorizon;
-  config.lookahead = setting.config;
-  Predictor predictor(*problem.plant, config);
-  Measurement m;
-  m.problem = problem.name;
-  m.setting = setting;
-  predictor.ResetLookaheadStatistics();
-  const Prediction& p = predictor.Predict(0.0, problem.x, problem.u, true);
-  m.statistics = predictor.lookahead_statistics();
-  m.error_g = RelativeMaxNormError(p.g, problem.reference.g);
-  m.error_dgdu = RelativeMaxNormError(p.dg_du, problem.reference.dg_du);
-  m.error_dgdx = RelativeMaxNormError(p.dg_dx, problem.reference.dg_dx);
-  m.seconds_per_eval = SecondsPerEvaluation(predictor, problem, batch_seconds);
-  return m;
-}
+// ----- the comparison of every problem -----
 
 const std::vector<std::string> kFixedStepNames{"euler", "rk4", "odeint-rk4"};
 const std::vector<std::string> kAdaptiveNames{"cvodes-bdf", "cvodes-adams", "odeint-dopri5"};
 
-std::vector<Setting> MakeSettings(bool quick) {
+std::vector<lookahead::ComparisonSetting> MakeSettings(bool quick) {
   const std::vector<int> steps = quick ? std::vector<int>{10, 20, 40, 80, 160}
                                        : std::vector<int>{5, 10, 15, 20, 30, 50, 100, 200, 500,
                                                           1000, 2000, 5000};
@@ -356,126 +278,47 @@ std::vector<Setting> MakeSettings(bool quick) {
   } else {
     for (int e = 3; e <= 12; ++e) tolerances.push_back(std::pow(10.0, -e));
   }
-  std::vector<Setting> settings;
+  std::vector<lookahead::ComparisonSetting> settings;
   for (const std::string& name : kFixedStepNames) {
-    for (int n : steps) {
-      settings.push_back({FixedStep(name, n), n, std::nullopt, std::to_string(n) + " steps"});
-    }
+    for (int n : steps) settings.push_back(lookahead::FixedStepSetting(name, n));
   }
   for (const std::string& name : kAdaptiveNames) {
-    for (double tol : tolerances) {
-      settings.push_back({Adaptive(name, tol, tol), std::nullopt, tol,
-                          "tol=" + lookahead::FormatNumber(tol)});
-    }
+    for (double tol : tolerances) settings.push_back(lookahead::ToleranceSetting(name, tol));
   }
   return settings;
 }
 
-json MeasurementToJson(const Measurement& m) {
-  return {{"problem", m.problem},
-          {"integrator", m.setting.config.name},
-          {"setting", m.setting.label},
-          {"step_count", m.setting.step_count ? json(*m.setting.step_count) : json()},
-          {"tolerance", m.setting.tolerance ? json(*m.setting.tolerance) : json()},
-          {"error_g", Number(m.error_g)},
-          {"error_dgdu", Number(m.error_dgdu)},
-          {"error_dgdx", Number(m.error_dgdx)},
-          {"seconds_per_eval", Number(m.seconds_per_eval)},
-          {"rhs_evals", m.statistics.rhs_evaluations},
-          {"sensitivity_rhs_evals", m.statistics.sensitivity_rhs_evaluations},
-          {"jacobian_evals", m.statistics.jacobian_evaluations},
-          {"steps", m.statistics.steps},
-          {"rejected_steps", m.statistics.rejected_steps}};
-}
-
-// ----- observed orders -----
-
-struct OrderFit {
-  std::string problem;
-  std::string integrator;
-  std::string quantity;  // "g" or "dg/du"
-  int expected = 0;
-  std::optional<double> order;
-  std::vector<int> step_counts;  // the points used
-  double floor = 0.0;            // errors below it were not used
+// All rows of all problems, in problem order.
+struct Accuracy {
+  std::vector<Prediction> references;  // per problem, at kAccuracyHorizon
+  std::vector<WorkPrecisionRow> measurements;
+  std::vector<lookahead::OrderRow> orders;
+  std::vector<lookahead::AgreementRow> agreement;
 };
 
-// Least-squares slope of log(error) against log(h = T / N) over the asymptotic range (see the
-// file header): N >= kMinAsymptoticSteps, stopping before the first error below the floor
-// max(kRoundOffFloor, 10 u_ref) or not below the previous one.
-OrderFit FitOrder(const std::vector<const Measurement*>& rows, const Problem& problem,
-                  bool sensitivity) {
-  OrderFit fit;
-  fit.floor = std::max(kRoundOffFloor,
-                       kReferenceUncertaintyFactor *
-                           (sensitivity ? problem.uncertainty_dgdu : problem.uncertainty_g));
-  std::vector<double> log_h, log_e;
-  double previous = std::numeric_limits<double>::infinity();
-  for (const Measurement* m : rows) {
-    const int n = *m->setting.step_count;
-    const double error = sensitivity ? m->error_dgdu : m->error_g;
-    if (n < kMinAsymptoticSteps) {
-      previous = error;
-      continue;
-    }
-    if (!(error >= fit.floor) || !(error < previous)) break;
-    previous = error;
-    log_h.push_back(std::log(kAccuracyHorizon / n));
-    log_e.push_back(std::log(error));
-    fit.step_counts.push_back(n);
+Accuracy CompareAll(const std::vector<Problem>& problems, bool quick) {
+  lookahead::LookaheadComparisonConfig config;
+  config.settings = MakeSettings(quick);
+  config.batch_seconds = quick ? 0.002 : 0.020;
+  config.min_asymptotic_steps = kMinAsymptoticSteps;
+  config.round_off_floor = kRoundOffFloor;
+  config.reference_uncertainty_factor = kReferenceUncertaintyFactor;
+  config.agreement_horizons = kAgreementHorizons;
+  lookahead::ProgressReporter progress(
+      kStudy, "evaluations", static_cast<long long>(config.settings.size() * problems.size()));
+  config.on_setting_measured = [&progress] { progress.Advance(); };
+  Accuracy all;
+  for (const Problem& p : problems) {
+    config.agreement_methods = lookahead::DefaultAgreementMethods(*p.plant);
+    lookahead::LookaheadPoint point{p.name, 0.0, p.x, p.u, kAccuracyHorizon};
+    lookahead::LookaheadComparison c =
+        lookahead::CompareLookaheads(*p.plant, point, ReferenceOf(p), config);
+    all.references.push_back(c.reference);
+    for (auto& row : c.work_precision) all.measurements.push_back(std::move(row));
+    for (auto& row : c.orders) all.orders.push_back(std::move(row));
+    for (auto& row : c.agreement) all.agreement.push_back(std::move(row));
   }
-  if (log_h.size() >= 2) {
-    const double count = static_cast<double>(log_h.size());
-    double mean_x = 0.0, mean_y = 0.0;
-    for (std::size_t i = 0; i < log_h.size(); ++i) {
-      mean_x += log_h[i] / count;
-      mean_y += log_e[i] / count;
-    }
-    double sxy = 0.0, sxx = 0.0;
-    for (std::size_t i = 0; i < log_h.size(); ++i) {
-      sxy += (log_h[i] - mean_x) * (log_e[i] - mean_y);
-      sxx += (log_h[i] - mean_x) * (log_h[i] - mean_x);
-    }
-    fit.order = sxy / sxx;
-  }
-  return fit;
-}
-
-// ----- agreement of the derivative methods -----
-
-struct AgreementRow {
-  std::string problem;
-  double T;
-  std::string method_a;
-  std::string method_b;
-  double difference;
-};
-
-std::vector<AgreementRow> Agreement(const std::vector<Problem>& problems) {
-  std::vector<AgreementRow> rows;
-  const IntegratorConfig rk4 = FixedStep("rk4", 1000);
-  const IntegratorConfig bdf = Adaptive("cvodes-bdf", 1e-10, 1e-10);
-  for (const Problem& problem : problems) {
-    for (double T : kAgreementHorizons) {
-      std::vector<std::pair<std::string, Matrix>> methods;
-      methods.emplace_back("integrator (rk4 1000 steps)", PredictOnce(problem, T, rk4).dg_du);
-      methods.emplace_back("integrator (cvodes-bdf 1e-10)", PredictOnce(problem, T, bdf).dg_du);
-      methods.emplace_back("finite-difference (rk4 1000 steps)",
-                           PredictOnce(problem, T, rk4, "finite-difference").dg_du);
-      if (problem.is_lti) {
-        methods.emplace_back("analytic", PredictOnce(problem, T, rk4, "analytic").dg_du);
-      } else {
-        methods.emplace_back("reference (cvodes-bdf 1e-12)", PendulumReference(problem, T).dg_du);
-      }
-      for (std::size_t i = 0; i < methods.size(); ++i) {
-        for (std::size_t j = i + 1; j < methods.size(); ++j) {
-          rows.push_back({problem.name, T, methods[i].first, methods[j].first,
-                          RelativeMaxNormDifference(methods[i].second, methods[j].second)});
-        }
-      }
-    }
-  }
-  return rows;
+  return all;
 }
 
 // ----- T* of the position example per lookahead integrator -----
@@ -544,10 +387,10 @@ std::vector<double> Floor(std::vector<double> values) {
   return values;
 }
 
-std::vector<const Measurement*> Select(const std::vector<Measurement>& all,
+std::vector<const WorkPrecisionRow*> Select(const std::vector<WorkPrecisionRow>& all,
                                        const std::string& problem, const std::string& name) {
-  std::vector<const Measurement*> rows;
-  for (const Measurement& m : all) {
+  std::vector<const WorkPrecisionRow*> rows;
+  for (const WorkPrecisionRow& m : all) {
     if (m.problem == problem && m.setting.config.name == name) rows.push_back(&m);
   }
   return rows;
@@ -581,13 +424,13 @@ void AddUncertaintyLine(const Problem& problem, bool sensitivity, double x0, dou
 }
 
 // Error axes of all panels alike: [1e-16, the next power of ten above the largest error].
-lookahead::AxisRange ErrorRange(const std::vector<Measurement>& all) {
+lookahead::AxisRange ErrorRange(const std::vector<WorkPrecisionRow>& all) {
   double largest = kPlotFloor;
-  for (const Measurement& m : all) largest = std::max({largest, m.error_g, m.error_dgdu});
+  for (const WorkPrecisionRow& m : all) largest = std::max({largest, m.error_g, m.error_dgdu});
   return {kPlotFloor, std::pow(10.0, std::ceil(std::log10(largest) + 1e-9))};
 }
 
-void RenderWorkPrecision(const std::vector<Measurement>& all, const std::vector<Problem>& problems,
+void RenderWorkPrecision(const std::vector<WorkPrecisionRow>& all, const std::vector<Problem>& problems,
                          bool sensitivity, const std::filesystem::path& stem) {
   lookahead::MultiPanelFigure figure;
   figure.title = std::string("Work precision of ") + (sensitivity ? "dg/du" : "g") +
@@ -607,7 +450,7 @@ void RenderWorkPrecision(const std::vector<Measurement>& all, const std::vector<
       lookahead::Series s;
       s.label = name;
       s.style = StyleOf(name);
-      for (const Measurement* m : Select(all, problem.name, name)) {
+      for (const WorkPrecisionRow* m : Select(all, problem.name, name)) {
         s.x.push_back(m->seconds_per_eval);
         s.y.push_back(sensitivity ? m->error_dgdu : m->error_g);
       }
@@ -631,7 +474,7 @@ void RenderWorkPrecision(const std::vector<Measurement>& all, const std::vector<
 
 // Error against step count (fixed-step) or tolerance (adaptive), one panel per problem and
 // quantity: rows g and dg/du, columns the problems.
-void RenderConvergence(const std::vector<Measurement>& all, const std::vector<Problem>& problems,
+void RenderConvergence(const std::vector<WorkPrecisionRow>& all, const std::vector<Problem>& problems,
                        bool adaptive, const std::filesystem::path& stem) {
   lookahead::MultiPanelFigure figure;
   figure.title = adaptive ? "Error against tolerance rtol = atol (T = 0.5; dotted: error = tol "
@@ -653,7 +496,7 @@ void RenderConvergence(const std::vector<Measurement>& all, const std::vector<Pr
         lookahead::Series s;
         s.label = name;
         s.style = StyleOf(name);
-        for (const Measurement* m : Select(all, problem.name, name)) {
+        for (const WorkPrecisionRow* m : Select(all, problem.name, name)) {
           s.x.push_back(adaptive ? *m->setting.tolerance
                                  : static_cast<double>(*m->setting.step_count));
           s.y.push_back(sensitivity ? m->error_dgdu : m->error_g);
@@ -743,50 +586,12 @@ std::vector<IntegratorConfig> ClosedLoopLookaheads(const lookahead::StudyOptions
   return configs;
 }
 
-int Run(const lookahead::StudyOptions& options) {
-  const std::uint64_t seed64 = options.seed.value_or(kDefaultSeed);
-  const unsigned seed = static_cast<unsigned>(seed64);
-  const bool quick = options.quick;
-  const double batch_seconds = quick ? 0.002 : 0.020;
-  lookahead::JsonSummary summary(kStudy, options.command_line);
-  summary.root()["options"] = options.ToJson();
-  summary.root()["seed"] = seed;
-  summary.root()["accuracy_horizon"] = kAccuracyHorizon;
-  summary.root()["error_norm"] =
-      "relative max-norm: max_ij |A_ij - R_ij| / max_ij |R_ij| against the reference R";
-  summary.root()["rhs_evals_note"] =
-      "rhs_evals counts evaluations of f only; sensitivity_rhs_evals (variational RHS) and "
-      "jacobian_evals are counted apart; all for one Predict call";
-
-  // Problems and references.
-  std::vector<Problem> problems = MakeProblems(seed);
-  for (Problem& p : problems) {
-    p.reference = p.is_lti ? LtiReference(p, kAccuracyHorizon)
-                           : PendulumReference(p, kAccuracyHorizon);
-  }
-  const std::vector<ReferenceCheck> checks = CheckReferences(problems);
-  for (const ReferenceCheck& c : checks) {
-    if (c.problem == "pendulum" && c.T == kAccuracyHorizon) {
-      problems[2].uncertainty_g = c.difference_g;
-      problems[2].uncertainty_dgdu = c.difference_dgdu;
-    }
-  }
-  bool references_ok = true;
-  json checks_json = json::array();
-  for (const ReferenceCheck& c : checks) {
-    references_ok = references_ok && c.passed();
-    checks_json.push_back({{"problem", c.problem},
-                           {"T", c.T},
-                           {"compared", c.compared},
-                           {"difference_g", c.difference_g},
-                           {"difference_dgdu", c.difference_dgdu},
-                           {"difference_dgdx", c.difference_dgdx},
-                           {"limit", c.limit},
-                           {"passed", c.passed()}});
-  }
-  summary.root()["reference_check"] = checks_json;
-  summary.root()["references_agree"] = references_ok;
-  for (const Problem& p : problems) {
+// The summary's root keys of the accuracy part and one case per problem.
+void AddAccuracy(const std::vector<Problem>& problems, const Accuracy& accuracy,
+                 lookahead::JsonSummary& summary) {
+  for (std::size_t i = 0; i < problems.size(); ++i) {
+    const Problem& p = problems[i];
+    const Prediction& reference = accuracy.references[i];
     summary.AddCase({{"label", "problem " + p.name},
                      {"params",
                       {{"problem", p.name},
@@ -796,128 +601,71 @@ int Run(const lookahead::StudyOptions& options) {
                        {"T", kAccuracyHorizon},
                        {"reference", p.reference_source}}},
                      {"metrics",
-                      {{"g", lookahead::VectorToJson(p.reference.g)},
-                       {"dg_du", lookahead::MatrixToJson(p.reference.dg_du)},
-                       {"dg_dx", lookahead::MatrixToJson(p.reference.dg_dx)},
+                      {{"g", lookahead::VectorToJson(reference.g)},
+                       {"dg_du", lookahead::MatrixToJson(reference.dg_du)},
+                       {"dg_dx", lookahead::MatrixToJson(reference.dg_dx)},
                        {"reference_uncertainty_g", p.uncertainty_g},
                        {"reference_uncertainty_dgdu", p.uncertainty_dgdu}}}});
   }
-
-  // Work precision.
-  const std::vector<Setting> settings = MakeSettings(quick);
-  std::vector<Measurement> measurements;
-  {
-    lookahead::ProgressReporter progress(kStudy, "evaluations",
-                                         static_cast<long long>(settings.size() * problems.size()));
-    for (const Problem& p : problems) {
-      for (const Setting& s : settings) {
-        measurements.push_back(Measure(p, s, batch_seconds));
-        progress.Advance();
-      }
-    }
+  json& root = summary.root();
+  root["work_precision"] = json::array();
+  for (const WorkPrecisionRow& m : accuracy.measurements) {
+    root["work_precision"].push_back(lookahead::WorkPrecisionRowToJson(m));
   }
-  json wp = json::array();
-  lookahead::CsvTable wp_csv({"problem", "integrator", "setting", "step_count", "tolerance",
-                              "error_g", "error_dgdu", "error_dgdx", "seconds_per_eval",
-                              "rhs_evals", "sensitivity_rhs_evals", "jacobian_evals", "steps"});
-  const double kNan = std::numeric_limits<double>::quiet_NaN();
-  for (const Measurement& m : measurements) {
-    wp.push_back(MeasurementToJson(m));
-    wp_csv.AddMixedRow({m.problem, m.setting.config.name, m.setting.label,
-                        m.setting.step_count ? double(*m.setting.step_count) : kNan,
-                        m.setting.tolerance.value_or(kNan), m.error_g, m.error_dgdu,
-                        m.error_dgdx, m.seconds_per_eval,
-                        double(m.statistics.rhs_evaluations),
-                        double(m.statistics.sensitivity_rhs_evaluations),
-                        double(m.statistics.jacobian_evaluations), double(m.statistics.steps)});
+  root["orders"] = json::array();
+  for (const lookahead::OrderRow& f : accuracy.orders) {
+    root["orders"].push_back(lookahead::OrderRowToJson(f));
   }
-  summary.root()["work_precision"] = wp;
-  wp_csv.WriteCsv(options.out / "work_precision.csv");
-
-  // Orders.
-  std::vector<OrderFit> orders;
-  for (const Problem& p : problems) {
-    for (const std::string& name : kFixedStepNames) {
-      for (bool sensitivity : {false, true}) {
-        OrderFit fit = FitOrder(Select(measurements, p.name, name), p, sensitivity);
-        fit.problem = p.name;
-        fit.integrator = name;
-        fit.quantity = sensitivity ? "dg/du" : "g";
-        fit.expected = name == "euler" ? 1 : 4;
-        orders.push_back(fit);
-      }
-    }
-  }
-  json orders_json = json::array();
-  lookahead::CsvTable orders_csv(
-      {"problem", "integrator", "quantity", "observed_order", "expected_order", "points"});
-  for (const OrderFit& f : orders) {
-    orders_json.push_back({{"problem", f.problem},
-                           {"integrator", f.integrator},
-                           {"quantity", f.quantity},
-                           {"order", f.order ? json(*f.order) : json()},
-                           {"expected_order", f.expected},
-                           {"step_counts_used", f.step_counts},
-                           {"error_floor", f.floor}});
-    orders_csv.AddMixedRow({f.problem, f.integrator, f.quantity, f.order.value_or(kNan),
-                            double(f.expected), double(f.step_counts.size())});
-  }
-  summary.root()["orders"] = orders_json;
-  summary.root()["orders_rule"] =
+  root["orders_rule"] =
       "least-squares slope of log(error) vs log(h = T/N) over N >= 10, stopping before the "
       "first error below max(1e4 eps, 10 x the reference's uncertainty) or not below the "
       "previous one; null with fewer than 2 points";
-  orders_csv.WriteCsv(options.out / "orders.csv");
-
-  // Agreement of the derivative methods.
-  const std::vector<AgreementRow> agreement = Agreement(problems);
-  json agreement_json = json::array();
-  lookahead::CsvTable agreement_csv({"problem", "T", "method_a", "method_b", "max_rel_diff"});
-  for (const AgreementRow& r : agreement) {
-    agreement_json.push_back({{"problem", r.problem},
-                              {"T", r.T},
-                              {"method_a", r.method_a},
-                              {"method_b", r.method_b},
-                              {"max_rel_diff_dgdu", r.difference}});
-    agreement_csv.AddMixedRow({r.problem, r.T, r.method_a, r.method_b, r.difference});
+  root["sensitivity_agreement"] = json::array();
+  for (const lookahead::AgreementRow& r : accuracy.agreement) {
+    root["sensitivity_agreement"].push_back(lookahead::AgreementRowToJson(r));
   }
-  summary.root()["sensitivity_agreement"] = agreement_json;
-  agreement_csv.WriteCsv(options.out / "sensitivity_agreement.csv");
+}
 
-  // Closed-loop effect: pendulum_sine per lookahead integrator and preview.
-  std::vector<lookahead::ClosedLoopCaseRun> runs;
-  const std::vector<IntegratorConfig> lookaheads = ClosedLoopLookaheads(options);
+// Closed-loop effect: pendulum_sine per preview and lookahead integrator.
+std::vector<lookahead::ClosedLoopCaseRun> RunClosedLoops(
+    const std::vector<IntegratorConfig>& lookaheads, const lookahead::StudyOptions& options) {
   std::vector<lookahead::ControllerConfig::ReferencePreview> previews{
       lookahead::ControllerConfig::ReferencePreview::kAhead,
       lookahead::ControllerConfig::ReferencePreview::kCurrent};
   if (options.preview) previews = {lookahead::ParseReferencePreview(*options.preview)};
-  {
-    lookahead::ProgressReporter progress(
-        kStudy, "closed loops", static_cast<long long>(lookaheads.size() * previews.size()));
-    for (auto preview : previews) {
-      for (const IntegratorConfig& la : lookaheads) {
-        runs.push_back(lookahead::RunClosedLoopCase(PendulumSineCase(la, preview, quick, options)));
-        progress.Advance();
-      }
+  std::vector<lookahead::ClosedLoopCaseRun> runs;
+  lookahead::ProgressReporter progress(
+      kStudy, "closed loops", static_cast<long long>(lookaheads.size() * previews.size()));
+  for (auto preview : previews) {
+    for (const IntegratorConfig& la : lookaheads) {
+      runs.push_back(
+          lookahead::RunClosedLoopCase(PendulumSineCase(la, preview, options.quick, options)));
+      progress.Advance();
     }
   }
-  for (const auto& run : runs) {
-    summary.AddCase(lookahead::ClosedLoopCaseToJson(run));
-    lookahead::WriteClosedLoopCaseCsv(run, options.out / ClosedLoopFileName(run.spec));
-  }
+  return runs;
+}
 
-  // T* of the position example per lookahead integrator (Euler loop).
-  const double a = -1.0;
-  const double alpha = 1.0;
-  const double dt = options.dt.value_or(0.01);
-  const lookahead::LtiPlant position = lookahead::MakePositionWithDrag(a, 2.0);
+constexpr double kHorizonDrag = -1.0;
+constexpr double kHorizonAlpha = 1.0;
+
+// T* of the position example per lookahead integrator (Euler loop), first the closed form.
+std::vector<HorizonRow> StabilityHorizons(const std::vector<IntegratorConfig>& lookaheads,
+                                          double dt) {
+  const lookahead::LtiPlant position = lookahead::MakePositionWithDrag(kHorizonDrag, 2.0);
   std::vector<HorizonRow> horizons;
-  horizons.push_back(CriticalHorizon(position, std::nullopt, alpha, dt));
+  horizons.push_back(CriticalHorizon(position, std::nullopt, kHorizonAlpha, dt));
   for (const IntegratorConfig& la : lookaheads) {
-    horizons.push_back(CriticalHorizon(position, la, alpha, dt));
+    horizons.push_back(CriticalHorizon(position, la, kHorizonAlpha, dt));
   }
+  return horizons;
+}
+
+void AddStabilityHorizons(const std::vector<HorizonRow>& horizons, double dt,
+                          lookahead::JsonSummary& summary,
+                          lookahead::CsvTable& horizons_csv) {
+  const double kNan = std::numeric_limits<double>::quiet_NaN();
   json horizons_json = json::array();
-  lookahead::CsvTable horizons_csv({"lookahead", "T_star", "rho_at_0.3", "rho_at_1.0"});
   for (const HorizonRow& h : horizons) {
     const json row = {{"lookahead", h.lookahead},
                       {"T_star", h.T_star ? json(*h.T_star) : json()},
@@ -927,7 +675,7 @@ int Run(const lookahead::StudyOptions& options) {
     summary.AddCase({{"label", "T* position, lookahead " + h.lookahead},
                      {"params",
                       {{"plant", "position example a = -1"},
-                       {"alpha", alpha},
+                       {"alpha", kHorizonAlpha},
                        {"loop_integrator", "euler"},
                        {"dt", dt},
                        {"lookahead", h.lookahead},
@@ -939,29 +687,22 @@ int Run(const lookahead::StudyOptions& options) {
   summary.root()["stability_horizon_note"] =
       "T* where the spectral radius of the Euler loop step I + dt J crosses 1 (bisection over "
       "[0.3, 1.0]); continuous-time boundary 1 / (alpha - a) = " +
-      lookahead::FormatNumber(lookahead::PositionExampleCriticalHorizon(a, alpha));
-  horizons_csv.WriteCsv(options.out / "stability_horizon.csv");
+      lookahead::FormatNumber(
+          lookahead::PositionExampleCriticalHorizon(kHorizonDrag, kHorizonAlpha));
+}
 
-  // Figures.
-  RenderWorkPrecision(measurements, problems, false, options.out / "work_precision_g");
-  RenderWorkPrecision(measurements, problems, true, options.out / "work_precision_dgdu");
-  RenderConvergence(measurements, problems, false, options.out / "convergence");
-  RenderConvergence(measurements, problems, true, options.out / "tolerance_convergence");
-
-  summary.Write(options.out / "summary.json");
-
-  // Tables on stdout.
+void PrintAccuracy(unsigned seed, const Accuracy& accuracy) {
   std::printf("%s (seed %u, T = %g; relative max-norm errors)\n", kStudy, seed, kAccuracyHorizon);
   std::printf("%-11s %-14s %-12s %11s %11s %11s %8s %8s\n", "problem", "integrator", "setting",
               "error_g", "error_dgdu", "s/eval", "f evals", "sens");
-  for (const Measurement& m : measurements) {
+  for (const WorkPrecisionRow& m : accuracy.measurements) {
     std::printf("%-11s %-14s %-12s %11.3e %11.3e %11.3e %8lld %8lld\n", m.problem.c_str(),
                 m.setting.config.name.c_str(), m.setting.label.c_str(), m.error_g, m.error_dgdu,
                 m.seconds_per_eval, static_cast<long long>(m.statistics.rhs_evaluations),
                 static_cast<long long>(m.statistics.sensitivity_rhs_evaluations));
   }
   std::printf("\nObserved orders (expected: euler 1, rk4 4)\n");
-  for (const OrderFit& f : orders) {
+  for (const lookahead::OrderRow& f : accuracy.orders) {
     if (f.order) {
       std::printf("%-11s %-11s %-6s %7.3f (%zu points)\n", f.problem.c_str(), f.integrator.c_str(),
                   f.quantity.c_str(), *f.order, f.step_counts.size());
@@ -971,11 +712,15 @@ int Run(const lookahead::StudyOptions& options) {
     }
   }
   std::printf("\nAgreement of dg/du (max relative difference)\n");
-  for (const AgreementRow& r : agreement) {
+  for (const lookahead::AgreementRow& r : accuracy.agreement) {
     std::printf("%-11s T=%-5g %-36s %-36s %10.2e\n", r.problem.c_str(), r.T, r.method_a.c_str(),
                 r.method_b.c_str(), r.difference);
   }
   std::printf("\n");
+}
+
+void PrintClosedLoopAndHorizons(const std::vector<lookahead::ClosedLoopCaseRun>& runs,
+                                const std::vector<HorizonRow>& horizons, double dt) {
   const lookahead::ClosedLoopCase& first = runs.front().spec;
   lookahead::PrintClosedLoopTable(
       "Closed loop pendulum_sine, T = " + lookahead::FormatNumber(first.T) +
@@ -994,19 +739,85 @@ int Run(const lookahead::StudyOptions& options) {
                   h.rho_low, h.rho_high);
     }
   }
+}
 
-  if (!references_ok) {
-    for (const ReferenceCheck& c : checks) {
-      if (c.passed()) continue;
-      std::fprintf(stderr,
-                   "%s: references disagree for %s at T = %g (%s): differences g %.3e, dg/du "
-                   "%.3e, dg/dx %.3e > %.0e\n",
-                   kStudy, c.problem.c_str(), c.T, c.compared.c_str(), c.difference_g,
-                   c.difference_dgdu, c.difference_dgdx, c.limit);
-    }
-    return 1;
+// One line on stderr per failed reference check; true when all passed.
+bool ReportReferenceChecks(const std::vector<ReferenceCheck>& checks) {
+  bool ok = true;
+  for (const ReferenceCheck& c : checks) {
+    if (c.passed()) continue;
+    ok = false;
+    std::fprintf(stderr,
+                 "%s: references disagree for %s at T = %g (%s): differences g %.3e, dg/du "
+                 "%.3e, dg/dx %.3e > %.0e\n",
+                 kStudy, c.problem.c_str(), c.T, c.compared.c_str(), c.difference.g,
+                 c.difference.dg_du, c.difference.dg_dx, c.limit);
   }
-  return 0;
+  return ok;
+}
+
+void AddHeader(const lookahead::StudyOptions& options, unsigned seed,
+               lookahead::JsonSummary& summary) {
+  summary.root()["options"] = options.ToJson();
+  summary.root()["seed"] = seed;
+  summary.root()["accuracy_horizon"] = kAccuracyHorizon;
+  summary.root()["error_norm"] =
+      "relative max-norm: max_ij |A_ij - R_ij| / max_ij |R_ij| against the reference R";
+  summary.root()["rhs_evals_note"] =
+      "rhs_evals counts evaluations of f only; sensitivity_rhs_evals (variational RHS) and "
+      "jacobian_evals are counted apart; all for one Predict call";
+}
+
+int Run(const lookahead::StudyOptions& options) {
+  const unsigned seed = static_cast<unsigned>(options.seed.value_or(kDefaultSeed));
+  lookahead::JsonSummary summary(kStudy, options.command_line);
+  AddHeader(options, seed, summary);
+
+  // Problems, the checks of their references, and the comparison against them.
+  std::vector<Problem> problems = MakeProblems(seed);
+  const std::vector<ReferenceCheck> checks = CheckReferences(problems);
+  json checks_json = json::array();
+  bool references_ok = true;
+  for (const ReferenceCheck& c : checks) {
+    if (c.problem == "pendulum" && c.T == kAccuracyHorizon) {
+      problems[2].uncertainty_g = c.difference.g;
+      problems[2].uncertainty_dgdu = c.difference.dg_du;
+    }
+    references_ok = references_ok && c.passed();
+    checks_json.push_back(ReferenceCheckToJson(c));
+  }
+  summary.root()["reference_check"] = checks_json;
+  summary.root()["references_agree"] = references_ok;
+  const Accuracy accuracy = CompareAll(problems, options.quick);
+  AddAccuracy(problems, accuracy, summary);
+  lookahead::WorkPrecisionTable(accuracy.measurements).WriteCsv(options.out / "work_precision.csv");
+  lookahead::OrdersTable(accuracy.orders).WriteCsv(options.out / "orders.csv");
+  lookahead::AgreementTable(accuracy.agreement)
+      .WriteCsv(options.out / "sensitivity_agreement.csv");
+
+  // Closed-loop effect and T* per lookahead integrator.
+  const std::vector<IntegratorConfig> lookaheads = ClosedLoopLookaheads(options);
+  const std::vector<lookahead::ClosedLoopCaseRun> runs = RunClosedLoops(lookaheads, options);
+  for (const auto& run : runs) {
+    summary.AddCase(lookahead::ClosedLoopCaseToJson(run));
+    lookahead::WriteClosedLoopCaseCsv(run, options.out / ClosedLoopFileName(run.spec));
+  }
+  const double dt = options.dt.value_or(0.01);
+  const std::vector<HorizonRow> horizons = StabilityHorizons(lookaheads, dt);
+  lookahead::CsvTable horizons_csv({"lookahead", "T_star", "rho_at_0.3", "rho_at_1.0"});
+  AddStabilityHorizons(horizons, dt, summary, horizons_csv);
+  horizons_csv.WriteCsv(options.out / "stability_horizon.csv");
+
+  // Figures, summary, tables.
+  const std::vector<WorkPrecisionRow>& all = accuracy.measurements;
+  RenderWorkPrecision(all, problems, false, options.out / "work_precision_g");
+  RenderWorkPrecision(all, problems, true, options.out / "work_precision_dgdu");
+  RenderConvergence(all, problems, false, options.out / "convergence");
+  RenderConvergence(all, problems, true, options.out / "tolerance_convergence");
+  summary.Write(options.out / "summary.json");
+  PrintAccuracy(seed, accuracy);
+  PrintClosedLoopAndHorizons(runs, horizons, dt);
+  return ReportReferenceChecks(checks) ? 0 : 1;
 }
 
 }  // namespace
