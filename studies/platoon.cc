@@ -283,6 +283,126 @@ lookahead::Figure SpacingPanel(const PlatoonCase& c) {
   return f;
 }
 
+// The platoon configuration from the flags (the paper's defaults otherwise).
+PlatoonConfig BaseConfig(const StudyFlags& flags, const lookahead::StudyOptions& o) {
+  PlatoonConfig base;
+  base.robot_count = flags.robots.value_or(o.quick ? 4 : 8);
+  base.t_final = o.quick ? 8.0 : 20.0;
+  base.leader_speed = flags.leader_speed;
+  if (flags.speed_limit) base.speed_limit = *flags.speed_limit;
+  if (o.T) base.T = *o.T;
+  if (o.alpha) base.alpha = *o.alpha;
+  if (o.dt) base.controller_rate = 1.0 / *o.dt;
+  if (o.seed) base.seed = *o.seed;
+  base.lookahead = o.LookaheadIntegratorConfig(base.lookahead);
+  base.loop = o.LoopIntegratorConfig(base.loop);
+  if (o.sensitivity && *o.sensitivity != "integrator") {
+    lookahead::ThrowInvalidArgument("command line", "--sensitivity", *o.sensitivity,
+                                    "integrator (the platoon's only derivative method)");
+  }
+  lookahead::ValidatePlatoonConfig(base);
+  return base;
+}
+
+// One case per preview: simulation, metrics over the window, closed-form steady state.
+std::vector<PlatoonCase> RunCases(const PlatoonConfig& base, const std::array<double, 2>& window,
+                                  const lookahead::StudyOptions& o) {
+  std::vector<std::string> previews{"t+T", "t"};
+  if (o.preview) previews = {*o.preview};
+  std::vector<PlatoonCase> cases;
+  lookahead::ProgressReporter progress("platoon", "cases", static_cast<long long>(previews.size()));
+  for (const std::string& preview : previews) {
+    PlatoonCase c;
+    c.label = "preview " + preview;
+    c.config = base;
+    c.config.preview = lookahead::ParseReferencePreview(preview);
+    c.window = window;
+    c.result = lookahead::SimulatePlatoon(c.config);
+    c.metrics = lookahead::ComputePlatoonMetrics(c.result, c.config, window);
+    c.steady = lookahead::ComputePlatoonSteadyState(c.config);
+    cases.push_back(std::move(c));
+    progress.Advance();
+  }
+  progress.Finish();
+  return cases;
+}
+
+// Fig. 6: a row of snapshots per case at 0, 0.35 t_final (7 s) and t_final (20 s); Fig. 7: the
+// adjacent-pair distances per case.
+void RenderFigures(const std::vector<PlatoonCase>& cases, const PlatoonConfig& base,
+                   const std::filesystem::path& out) {
+  const std::array<double, 3> times{0.0, 0.35 * base.t_final, base.t_final};
+  lookahead::MultiPanelFigure snapshots;
+  snapshots.title =
+      "Platoon snapshots (orange, thick: leader R1; blue: followers; dark segments: robot body to its "
+      "steered point; light: paths since the previous snapshot; grey: the circle; counter-clockwise)";
+  snapshots.columns = 3;
+  for (const PlatoonCase& c : cases) {
+    for (std::size_t k = 0; k < times.size(); ++k) {
+      snapshots.panels.push_back(SnapshotPanel(c, times[k], k == 0 ? 0.0 : times[k - 1]));
+    }
+  }
+  lookahead::RenderOptions snapshot_options;
+  snapshot_options.width = 1500;
+  snapshot_options.height = 520 * static_cast<int>(cases.size()) + 40;
+  snapshot_options.font_size = 12;
+  lookahead::RenderFigure(snapshots, out / "platoon_snapshots", snapshot_options);
+
+  if (base.robot_count > 1) {
+    lookahead::MultiPanelFigure spacing;
+    spacing.columns = 1;
+    for (const PlatoonCase& c : cases) spacing.panels.push_back(SpacingPanel(c));
+    lookahead::RenderOptions spacing_options;
+    spacing_options.width = 1100;
+    spacing_options.height = 420 * static_cast<int>(cases.size());
+    lookahead::RenderFigure(spacing, out / "platoon_spacing", spacing_options);
+  }
+}
+
+void PrintTable(const std::vector<PlatoonCase>& cases, const PlatoonConfig& base,
+                const std::array<double, 2>& window) {
+  std::printf("platoon: %d robots, R = %g cm, d = %g cm, v = %g cm/s, T = %g, alpha = %g, "
+              "%g Hz; metrics over [%g, %g] s (lengths in cm)\n",
+              base.robot_count, 100.0 * base.circle_radius, 100.0 * base.spacing,
+              100.0 * base.leader_speed, base.T, base.alpha, base.controller_rate, window[0],
+              window[1]);
+  std::printf("%-14s %10s %10s %10s %10s %10s %10s %10s %9s\n", "case", "spacing", "(closed)",
+              "radial", "(closed)", "lead.lag", "speed.err", "min.pair", "diverged");
+  for (const PlatoonCase& c : cases) {
+    const PlatoonMetrics& m = c.metrics;
+    std::printf("%-14s %10.4g %10.4g %10.4g %10.4g %10.4g %10.4g %10.4g %9s\n", c.label.c_str(),
+                100.0 * m.spacing_error_max, 100.0 * std::abs(c.steady.spacing_error),
+                100.0 * m.radial_error_max, 100.0 * std::abs(c.steady.radial_error),
+                100.0 * m.leader_position_error_max, 100.0 * m.leader_speed_error,
+                100.0 * m.min_pair_distance, m.diverged ? "yes" : "no");
+  }
+  std::printf("(spacing, radial: max errors over the window; (closed): the closed-form steady "
+              "state; lead.lag: max |p_1 - r_1(t)|; speed.err in cm/s)\n");
+}
+
+int Run(const StudyFlags& flags, const lookahead::StudyOptions& o) {
+  const PlatoonConfig base = BaseConfig(flags, o);
+  // The metrics window: the last 5 s ([15, 20] s in the paper's run).
+  const std::array<double, 2> window{std::max(0.0, base.t_final - 5.0), base.t_final};
+  const std::vector<PlatoonCase> cases = RunCases(base, window, o);
+
+  lookahead::JsonSummary summary("platoon", o.command_line);
+  summary.root()["options"] = o.ToJson();
+  summary.root()["study_options"] = {{"leader_speed", flags.leader_speed},
+                                     {"speed_limit", flags.speed_limit
+                                                         ? nlohmann::json(*flags.speed_limit)
+                                                         : nlohmann::json()},
+                                     {"robots", base.robot_count}};
+  for (const PlatoonCase& c : cases) {
+    summary.AddCase(CaseToJson(c));
+    WriteCsv(c, o.out / ("platoon_" + lookahead::Slug(c.label) + ".csv"));
+  }
+  summary.Write(o.out / "summary.json");
+  RenderFigures(cases, base, o.out);
+  PrintTable(cases, base, window);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -313,103 +433,6 @@ int main(int argc, char** argv) {
                                       ">= 1");
     }
   };
-  return lookahead::RunStudy(argc, argv, description, [&](const lookahead::StudyOptions& o) {
-    PlatoonConfig base;
-    base.robot_count = flags.robots.value_or(o.quick ? 4 : 8);
-    base.t_final = o.quick ? 8.0 : 20.0;
-    base.leader_speed = flags.leader_speed;
-    if (flags.speed_limit) base.speed_limit = *flags.speed_limit;
-    if (o.T) base.T = *o.T;
-    if (o.alpha) base.alpha = *o.alpha;
-    if (o.dt) base.controller_rate = 1.0 / *o.dt;
-    if (o.seed) base.seed = *o.seed;
-    base.lookahead = o.LookaheadIntegratorConfig(base.lookahead);
-    base.loop = o.LoopIntegratorConfig(base.loop);
-    if (o.sensitivity && *o.sensitivity != "integrator") {
-      lookahead::ThrowInvalidArgument("command line", "--sensitivity", *o.sensitivity,
-                                      "integrator (the platoon's only derivative method)");
-    }
-    lookahead::ValidatePlatoonConfig(base);
-    // The metrics window: the last 5 s ([15, 20] s in the paper's run).
-    const std::array<double, 2> window{std::max(0.0, base.t_final - 5.0), base.t_final};
-
-    std::vector<std::string> previews{"t+T", "t"};
-    if (o.preview) previews = {*o.preview};
-    std::vector<PlatoonCase> cases;
-    lookahead::ProgressReporter progress("platoon", "cases", static_cast<long long>(previews.size()));
-    for (const std::string& preview : previews) {
-      PlatoonCase c;
-      c.label = "preview " + preview;
-      c.config = base;
-      c.config.preview = lookahead::ParseReferencePreview(preview);
-      c.window = window;
-      c.result = lookahead::SimulatePlatoon(c.config);
-      c.metrics = lookahead::ComputePlatoonMetrics(c.result, c.config, window);
-      c.steady = lookahead::ComputePlatoonSteadyState(c.config);
-      cases.push_back(std::move(c));
-      progress.Advance();
-    }
-    progress.Finish();
-
-    lookahead::JsonSummary summary("platoon", o.command_line);
-    summary.root()["options"] = o.ToJson();
-    summary.root()["study_options"] = {{"leader_speed", flags.leader_speed},
-                                       {"speed_limit", flags.speed_limit
-                                                           ? nlohmann::json(*flags.speed_limit)
-                                                           : nlohmann::json()},
-                                       {"robots", base.robot_count}};
-    for (const PlatoonCase& c : cases) {
-      summary.AddCase(CaseToJson(c));
-      WriteCsv(c, o.out / ("platoon_" + lookahead::Slug(c.label) + ".csv"));
-    }
-    summary.Write(o.out / "summary.json");
-
-    // Fig. 6: a row of snapshots per case at 0, 0.35 t_final (7 s) and t_final (20 s).
-    const std::array<double, 3> times{0.0, 0.35 * base.t_final, base.t_final};
-    lookahead::MultiPanelFigure snapshots;
-    snapshots.title =
-        "Platoon snapshots (orange, thick: leader R1; blue: followers; dark segments: robot body to its "
-        "steered point; light: paths since the previous snapshot; grey: the circle; counter-clockwise)";
-    snapshots.columns = 3;
-    for (const PlatoonCase& c : cases) {
-      for (std::size_t k = 0; k < times.size(); ++k) {
-        snapshots.panels.push_back(SnapshotPanel(c, times[k], k == 0 ? 0.0 : times[k - 1]));
-      }
-    }
-    lookahead::RenderOptions snapshot_options;
-    snapshot_options.width = 1500;
-    snapshot_options.height = 520 * static_cast<int>(cases.size()) + 40;
-    snapshot_options.font_size = 12;
-    lookahead::RenderFigure(snapshots, o.out / "platoon_snapshots", snapshot_options);
-
-    // Fig. 7: the adjacent-pair distances per case.
-    if (base.robot_count > 1) {
-      lookahead::MultiPanelFigure spacing;
-      spacing.columns = 1;
-      for (const PlatoonCase& c : cases) spacing.panels.push_back(SpacingPanel(c));
-      lookahead::RenderOptions spacing_options;
-      spacing_options.width = 1100;
-      spacing_options.height = 420 * static_cast<int>(cases.size());
-      lookahead::RenderFigure(spacing, o.out / "platoon_spacing", spacing_options);
-    }
-
-    std::printf("platoon: %d robots, R = %g cm, d = %g cm, v = %g cm/s, T = %g, alpha = %g, "
-                "%g Hz; metrics over [%g, %g] s (lengths in cm)\n",
-                base.robot_count, 100.0 * base.circle_radius, 100.0 * base.spacing,
-                100.0 * base.leader_speed, base.T, base.alpha, base.controller_rate, window[0],
-                window[1]);
-    std::printf("%-14s %10s %10s %10s %10s %10s %10s %10s %9s\n", "case", "spacing", "(closed)",
-                "radial", "(closed)", "lead.lag", "speed.err", "min.pair", "diverged");
-    for (const PlatoonCase& c : cases) {
-      const PlatoonMetrics& m = c.metrics;
-      std::printf("%-14s %10.4g %10.4g %10.4g %10.4g %10.4g %10.4g %10.4g %9s\n", c.label.c_str(),
-                  100.0 * m.spacing_error_max, 100.0 * std::abs(c.steady.spacing_error),
-                  100.0 * m.radial_error_max, 100.0 * std::abs(c.steady.radial_error),
-                  100.0 * m.leader_position_error_max, 100.0 * m.leader_speed_error,
-                  100.0 * m.min_pair_distance, m.diverged ? "yes" : "no");
-    }
-    std::printf("(spacing, radial: max errors over the window; (closed): the closed-form steady "
-                "state; lead.lag: max |p_1 - r_1(t)|; speed.err in cm/s)\n");
-    return 0;
-  });
+  return lookahead::RunStudy(argc, argv, description,
+                             [&flags](const lookahead::StudyOptions& o) { return Run(flags, o); });
 }
