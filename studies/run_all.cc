@@ -115,28 +115,34 @@ std::string Seconds(double seconds) {
   return buffer;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{"Runs every study with the paper's settings and writes OUT/REPORT.md (the paper's "
-               "values beside ours).",
-               "run_all"};
+// The command line of run_all.
+struct RunnerOptions {
   std::string out = "results";
   bool quick = false;
   bool with_performance = false;
   std::vector<std::string> only;
   std::string bin_dir;
   std::string paper_values_path = std::string(LOOKAHEAD_DATA_DIR) + "/paper_values.csv";
-  app.add_option("--out", out, "output directory; study <s> writes into OUT/<s>")
+};
+
+// Parses the command line; returns the exit status when run_all must stop (help: 0, usage
+// error: 2), nothing to go on.
+std::optional<int> ParseArguments(int argc, char** argv, RunnerOptions& options) {
+  CLI::App app{"Runs every study with the paper's settings and writes OUT/REPORT.md (the paper's "
+               "values beside ours).",
+               "run_all"};
+  app.add_option("--out", options.out, "output directory; study <s> writes into OUT/<s>")
       ->capture_default_str();
-  app.add_flag("--quick", quick, "pass --quick to every study (short runs, for smoke tests)");
-  app.add_flag("--with-performance", with_performance, "also run the (long) performance study");
-  app.add_option("--studies", only, "run only these studies (comma separated)")
+  app.add_flag("--quick", options.quick,
+               "pass --quick to every study (short runs, for smoke tests)");
+  app.add_flag("--with-performance", options.with_performance,
+               "also run the (long) performance study");
+  app.add_option("--studies", options.only, "run only these studies (comma separated)")
       ->delimiter(',')
       ->check(CLI::IsMember(kStudies));
-  app.add_option("--bin-dir", bin_dir, "where the study executables are (default: run_all's own "
-                                       "directory)");
-  app.add_option("--paper-values", paper_values_path, "the paper's values (CSV)")
+  app.add_option("--bin-dir", options.bin_dir, "where the study executables are (default: "
+                                               "run_all's own directory)");
+  app.add_option("--paper-values", options.paper_values_path, "the paper's values (CSV)")
       ->capture_default_str();
   app.footer("Exit status: 0 every study ran, 1 a study is missing or failed (the report is "
              "still written), 2 usage error.");
@@ -149,91 +155,131 @@ int main(int argc, char** argv) {
     std::cerr << "run_all: " << error.what() << " (see --help)\n";
     return 2;
   }
+  return std::nullopt;
+}
 
-  const std::filesystem::path out_dir(out);
-  try {
-    lookahead::EnsureWritableDirectory(out_dir);
-  } catch (const std::exception& error) {
-    std::cerr << "run_all: " << error.what() << "\n";
-    return 2;
-  }
-  std::filesystem::path bin = bin_dir;
+// --bin-dir, else the directory of this executable.
+std::filesystem::path StudyDirectory(const RunnerOptions& options, const char* argv0) {
+  std::filesystem::path bin = options.bin_dir;
   if (bin.empty()) {
     std::error_code error;
     bin = std::filesystem::read_symlink("/proc/self/exe", error).parent_path();
-    if (error) bin = std::filesystem::path(argv[0]).parent_path();
+    if (error) bin = std::filesystem::path(argv0).parent_path();
   }
+  return bin;
+}
 
-  bool failed = false;
-  std::vector<lookahead::PaperValue> paper_values;
-  try {
-    paper_values = lookahead::ReadPaperValues(paper_values_path);
-  } catch (const std::exception& error) {
-    std::cerr << "run_all: paper values: " << error.what() << "\n";
-    failed = true;
-  }
-
+// The studies to run, in kStudies order.
+std::vector<std::string> SelectStudies(const RunnerOptions& options) {
   std::vector<std::string> selected;
   for (const std::string& name : kStudies) {
-    const bool wanted = only.empty() ? (name != "performance" || with_performance)
-                                     : std::find(only.begin(), only.end(), name) != only.end();
+    const bool wanted =
+        options.only.empty()
+            ? (name != "performance" || options.with_performance)
+            : std::find(options.only.begin(), options.only.end(), name) != options.only.end();
     if (wanted) selected.push_back(name);
   }
+  return selected;
+}
 
+// Runs one study with --out OUT/<name> (and --quick), its stdout to OUT/<name>/stdout.txt;
+// `prefix` starts its progress lines. Sets `failed` when it is missing or fails.
+StudyRecord RunOneStudy(const std::string& name, const std::string& prefix,
+                        const std::filesystem::path& bin, const std::filesystem::path& out_dir,
+                        bool quick, bool& failed) {
+  StudyRecord record;
+  record.name = name;
+  record.directory = name;
+  const std::filesystem::path program = bin / name;
+  if (access(program.c_str(), X_OK) != 0) {
+    record.status = StudyRecord::Status::kMissing;
+    std::cerr << prefix << " missing (no " << program.string() << ")\n";
+    failed = true;
+    return record;
+  }
+  std::cerr << prefix << "\n" << std::flush;
+  const std::filesystem::path study_out = out_dir / name;
+  std::error_code error;
+  std::filesystem::create_directories(study_out, error);
+  std::vector<std::string> args{"--out", study_out.string()};
+  if (quick) args.push_back("--quick");
+  const auto start = std::chrono::steady_clock::now();
+  record.exit_status = RunChild(program, args, study_out / "stdout.txt");
+  record.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (record.exit_status == 0) {
+    record.status = StudyRecord::Status::kDone;
+    std::cerr << prefix << " done in " << Seconds(record.seconds) << " s\n";
+  } else {
+    record.status = StudyRecord::Status::kFailed;
+    failed = true;
+    std::cerr << prefix << " FAILED (exit status " << record.exit_status << ") after "
+              << Seconds(record.seconds) << " s\n";
+  }
+  record.summary = ReadJson(study_out / "summary.json");
+  record.figures = FindFigures(record, study_out);
+  return record;
+}
+
+// A record for every study of kStudies: run when selected, else skipped with the reason.
+std::vector<StudyRecord> RunStudies(const RunnerOptions& options,
+                                    const std::filesystem::path& bin,
+                                    const std::filesystem::path& out_dir, bool& failed) {
+  const std::vector<std::string> selected = SelectStudies(options);
   std::vector<StudyRecord> records;
   const std::size_t total = selected.size();
   std::size_t started = 0;
   for (const std::string& name : kStudies) {
-    StudyRecord record;
-    record.name = name;
-    record.directory = name;
     if (std::find(selected.begin(), selected.end(), name) == selected.end()) {
+      StudyRecord record;
+      record.name = name;
+      record.directory = name;
       record.status = StudyRecord::Status::kSkipped;
-      record.skip_reason = name == "performance" && only.empty() ? "long: run_all --with-performance"
-                                                                 : "not selected by --studies";
+      record.skip_reason = name == "performance" && options.only.empty()
+                               ? "long: run_all --with-performance"
+                               : "not selected by --studies";
       records.push_back(record);
       continue;
     }
     const std::size_t index = ++started;
     const std::string prefix = "[run_all] " + std::to_string(index) + "/" +
                                std::to_string(total) + " " + name + " ...";
-    const std::filesystem::path program = bin / name;
-    if (access(program.c_str(), X_OK) != 0) {
-      record.status = StudyRecord::Status::kMissing;
-      std::cerr << prefix << " missing (no " << program.string() << ")\n";
-      failed = true;
-      records.push_back(record);
-      continue;
-    }
-    std::cerr << prefix << "\n" << std::flush;
-    const std::filesystem::path study_out = out_dir / name;
-    std::error_code error;
-    std::filesystem::create_directories(study_out, error);
-    std::vector<std::string> args{"--out", study_out.string()};
-    if (quick) args.push_back("--quick");
-    const auto start = std::chrono::steady_clock::now();
-    record.exit_status = RunChild(program, args, study_out / "stdout.txt");
-    record.seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (record.exit_status == 0) {
-      record.status = StudyRecord::Status::kDone;
-      std::cerr << prefix << " done in " << Seconds(record.seconds) << " s\n";
-    } else {
-      record.status = StudyRecord::Status::kFailed;
-      failed = true;
-      std::cerr << prefix << " FAILED (exit status " << record.exit_status << ") after "
-                << Seconds(record.seconds) << " s\n";
-    }
-    record.summary = ReadJson(study_out / "summary.json");
-    record.figures = FindFigures(record, study_out);
-    records.push_back(record);
+    records.push_back(RunOneStudy(name, prefix, bin, out_dir, options.quick, failed));
   }
+  return records;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  RunnerOptions options;
+  if (const std::optional<int> status = ParseArguments(argc, argv, options)) return *status;
+
+  const std::filesystem::path out_dir(options.out);
+  try {
+    lookahead::EnsureWritableDirectory(out_dir);
+  } catch (const std::exception& error) {
+    std::cerr << "run_all: " << error.what() << "\n";
+    return 2;
+  }
+  const std::filesystem::path bin = StudyDirectory(options, argv[0]);
+
+  bool failed = false;
+  std::vector<lookahead::PaperValue> paper_values;
+  try {
+    paper_values = lookahead::ReadPaperValues(options.paper_values_path);
+  } catch (const std::exception& error) {
+    std::cerr << "run_all: paper values: " << error.what() << "\n";
+    failed = true;
+  }
+
+  const std::vector<StudyRecord> records = RunStudies(options, bin, out_dir, failed);
 
   lookahead::ReportContext context;
   context.version = LOOKAHEAD_VERSION;
   context.created_utc = lookahead::CurrentUtcTimestamp();
   for (int i = 0; i < argc; ++i) context.command_line += (i ? " " : "") + std::string(argv[i]);
-  context.quick = quick;
+  context.quick = options.quick;
   try {
     lookahead::WriteFileAtomically(out_dir / "REPORT.md",
                                    lookahead::BuildReport(records, paper_values, context));
