@@ -588,22 +588,48 @@ std::string FormatNumber(double value, const char* format = "%.3g") {
   return buffer;
 }
 
-int RunPerformance(const lookahead::StudyOptions& options, const Settings& requested) {
-  Settings settings = requested;
-  if (options.quick) {
-    settings.repetitions = std::min(settings.repetitions, 2);
-    settings.min_time = std::min(settings.min_time, 0.01);
+// The measured repetitions by benchmark name, and the statistics the summary quotes.
+struct Results {
+  const std::map<std::string, Measurement>& measured;
+
+  double median(const std::string& name) const {
+    const auto it = measured.find(name);
+    if (it == measured.end()) throw std::runtime_error("benchmark " + name + " did not run");
+    return Median(it->second.nanoseconds);
   }
-  const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
-  const std::string load_start = LoadAverage();
+  // The fastest repetition: on a machine whose load comes in bursts (a shared VM) it is the
+  // steadier estimate of the undisturbed time; the targets are judged on the medians.
+  double minimum(const std::string& name) const {
+    const std::vector<double>& values = measured.at(name).nanoseconds;
+    return *std::min_element(values.begin(), values.end());
+  }
+  double wall_median(const std::string& name) const {
+    return Median(measured.at(name).wall_nanoseconds);
+  }
+  double counter(const std::string& name, const std::string& key) const {
+    const auto& counters = measured.at(name).counters;
+    const auto it = counters.find(key);
+    return it == counters.end() ? std::nan("") : it->second;
+  }
+};
 
-  // Checks before timing: equal work in toolkit and baseline, toolkit and raw CVODES.
-  const TrajectoryCheck euler_check = CompareTrajectories("euler");
-  const TrajectoryCheck rk4_check = CompareTrajectories("rk4");
-  nlohmann::json cvodes_checks = nlohmann::json::array();
-  for (const double rtol : kCvodesTolerances) cvodes_checks.push_back(CompareCvodes(rtol));
+// Checks before timing: equal work in toolkit and baseline, toolkit and raw CVODES.
+struct Checks {
+  TrajectoryCheck euler;
+  TrajectoryCheck rk4;
+  nlohmann::json cvodes = nlohmann::json::array();
+};
 
-  // Benchmarks.
+Checks RunChecks() {
+  Checks checks;
+  checks.euler = CompareTrajectories("euler");
+  checks.rk4 = CompareTrajectories("rk4");
+  for (const double rtol : kCvodesTolerances) checks.cvodes.push_back(CompareCvodes(rtol));
+  return checks;
+}
+
+// Every lookahead benchmark: plant x integrator x derivative method, and the LTI closed form.
+std::vector<LookaheadBenchmark> LookaheadBenchmarks() {
   std::vector<LookaheadBenchmark> lookaheads;
   for (const std::string plant : {"pendulum", "lti4"}) {
     for (const std::string& integrator : lookahead::IntegratorNames()) {
@@ -613,6 +639,11 @@ int RunPerformance(const lookahead::StudyOptions& options, const Settings& reque
     }
   }
   lookaheads.push_back({"lti4", "none", "analytic"});
+  return lookaheads;
+}
+
+void RegisterBenchmarks(const std::vector<LookaheadBenchmark>& lookaheads, const MapGrid& grid,
+                        unsigned threads, const Settings& settings) {
   for (const LookaheadBenchmark& spec : lookaheads) {
     Register(spec.Name(), settings, [spec](benchmark::State& state) { RunLookahead(state, spec); });
   }
@@ -623,7 +654,6 @@ int RunPerformance(const lookahead::StudyOptions& options, const Settings& reque
              [lookahead_name](benchmark::State& state) { RunFusedCase(state, lookahead_name); });
   }
   Register("case/toolkit-closed-loop-system/euler", settings, RunClosedLoopSystemCase);
-  const MapGrid grid = MakeMapGrid(options.quick);
   Register("map/1-thread", settings,
            [&grid](benchmark::State& state) { RunMap(state, grid, 1); }, true);
   Register("map/all-threads", settings,
@@ -634,41 +664,25 @@ int RunPerformance(const lookahead::StudyOptions& options, const Settings& reque
     Register("cvodes/raw/" + ToleranceLabel(rtol), settings,
              [rtol](benchmark::State& state) { RunRawCvodes(state, rtol); });
   }
+}
 
+// Runs the registered benchmarks, repetitions randomly interleaved, into the reporter.
+void RunBenchmarks(CollectingReporter& reporter) {
   std::vector<std::string> arguments{kStudy, "--benchmark_enable_random_interleaving=true"};
   std::vector<char*> argv;
   for (std::string& argument : arguments) argv.push_back(argument.data());
   int argc = static_cast<int>(argv.size());
   benchmark::Initialize(&argc, argv.data());
-  CollectingReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();
   if (!reporter.errors().empty()) throw std::runtime_error(reporter.errors().front());
-  const std::string load_end = LoadAverage();
+}
 
-  const auto& measured = reporter.measurements();
-  auto median = [&](const std::string& name) {
-    const auto it = measured.find(name);
-    if (it == measured.end()) throw std::runtime_error("benchmark " + name + " did not run");
-    return Median(it->second.nanoseconds);
-  };
-  // The fastest repetition: on a machine whose load comes in bursts (a shared VM) it is the
-  // steadier estimate of the undisturbed time; the targets are judged on the medians.
-  auto minimum = [&](const std::string& name) {
-    const std::vector<double>& values = measured.at(name).nanoseconds;
-    return *std::min_element(values.begin(), values.end());
-  };
-  auto wall_median = [&](const std::string& name) {
-    return Median(measured.at(name).wall_nanoseconds);
-  };
-  auto counter = [&](const std::string& name, const std::string& key) {
-    const auto& counters = measured.at(name).counters;
-    const auto it = counters.find(key);
-    return it == counters.end() ? std::nan("") : it->second;
-  };
-
-  // Summary.
-  lookahead::JsonSummary summary(kStudy, options.command_line);
+// The machine, the settings and one case per benchmark.
+void AddRunDescription(const Results& results, const Settings& settings,
+                       const lookahead::StudyOptions& options, unsigned threads,
+                       const std::string& load_start, const std::string& load_end,
+                       lookahead::JsonSummary& summary) {
   nlohmann::json& root = summary.root();
   root["machine"] = {{"cpu_model", CpuModel()},
                      {"nproc", threads},
@@ -685,7 +699,7 @@ int RunPerformance(const lookahead::StudyOptions& options, const Settings& reque
        "shared, and CPU time does not count the time the process waits for a core); the "
        "wall-clock median is beside it (median_wall_ns); the all-threads map uses wall time"},
       {"options", options.ToJson()}};
-  for (const auto& [name, m] : measured) {
+  for (const auto& [name, m] : results.measured) {
     nlohmann::json metrics = {{"median_ns", Median(m.nanoseconds)},
                               {"median_wall_ns", Median(m.wall_nanoseconds)},
                               {"min_ns", *std::min_element(m.nanoseconds.begin(),
@@ -697,7 +711,11 @@ int RunPerformance(const lookahead::StudyOptions& options, const Settings& reque
     for (const auto& [key, value] : m.counters) metrics[key] = value;
     summary.AddCase({{"label", name}, {"params", {{"benchmark", name}}}, {"metrics", metrics}});
   }
+}
 
+// lookahead_timings (summary and CSV).
+void AddLookaheadTimings(const Results& results, const std::vector<LookaheadBenchmark>& lookaheads,
+                         nlohmann::json& root, const std::filesystem::path& csv_path) {
   nlohmann::json timings = nlohmann::json::array();
   lookahead::CsvTable csv({"plant", "T", "integrator", "derivative_method", "median_ns",
                            "internal_steps", "rhs_evaluations", "integrator_calls"});
@@ -707,51 +725,69 @@ int RunPerformance(const lookahead::StudyOptions& options, const Settings& reque
                        {"T", kLookaheadHorizon},
                        {"integrator", spec.integrator},
                        {"derivative_method", spec.method},
-                       {"median_ns", median(name)},
-                       {"internal_steps", counter(name, "internal_steps")},
-                       {"rhs_evaluations", counter(name, "rhs_evaluations")},
-                       {"integrator_calls", counter(name, "integrator_calls")}});
-    csv.AddMixedRow({spec.plant, kLookaheadHorizon, spec.integrator, spec.method, median(name),
-                     counter(name, "internal_steps"), counter(name, "rhs_evaluations"),
-                     counter(name, "integrator_calls")});
+                       {"median_ns", results.median(name)},
+                       {"internal_steps", results.counter(name, "internal_steps")},
+                       {"rhs_evaluations", results.counter(name, "rhs_evaluations")},
+                       {"integrator_calls", results.counter(name, "integrator_calls")}});
+    csv.AddMixedRow({spec.plant, kLookaheadHorizon, spec.integrator, spec.method,
+                     results.median(name), results.counter(name, "internal_steps"),
+                     results.counter(name, "rhs_evaluations"),
+                     results.counter(name, "integrator_calls")});
   }
   root["lookahead_timings"] = timings;
-  csv.WriteCsv(options.out / "lookahead_timings.csv");
+  csv.WriteCsv(csv_path);
+}
 
-  const double toolkit_euler = median("case/toolkit-simulate/euler");
-  const double fused_euler = median("case/fused/euler");
-  const double toolkit_rk4 = median("case/toolkit-simulate/rk4");
-  const double fused_rk4 = median("case/fused/rk4");
-  const double closed_loop_system = median("case/toolkit-closed-loop-system/euler");
-  const double ratio_to_fused = toolkit_euler / fused_euler;
-  const double ratio_to_fused_rk4 = toolkit_rk4 / fused_rk4;
-  root["ratio_to_fused"] = ratio_to_fused;
-  root["ratio_to_fused_rk4"] = ratio_to_fused_rk4;
-  root["ratio_to_fused_closed_loop_system"] = closed_loop_system / fused_euler;
-  const double minimum_ratio_to_fused =
-      minimum("case/toolkit-simulate/euler") / minimum("case/fused/euler");
-  const double minimum_ratio_to_fused_rk4 =
-      minimum("case/toolkit-simulate/rk4") / minimum("case/fused/rk4");
+// The whole pendulum_sine case against the hand-fused baseline.
+struct WholeCase {
+  double toolkit_euler, fused_euler, toolkit_rk4, fused_rk4, closed_loop_system;
+  double ratio_to_fused, ratio_to_fused_rk4, minimum_ratio_to_fused, minimum_ratio_to_fused_rk4;
+};
+
+WholeCase AddWholeCase(const Results& results, nlohmann::json& root) {
+  WholeCase w;
+  w.toolkit_euler = results.median("case/toolkit-simulate/euler");
+  w.fused_euler = results.median("case/fused/euler");
+  w.toolkit_rk4 = results.median("case/toolkit-simulate/rk4");
+  w.fused_rk4 = results.median("case/fused/rk4");
+  w.closed_loop_system = results.median("case/toolkit-closed-loop-system/euler");
+  w.ratio_to_fused = w.toolkit_euler / w.fused_euler;
+  w.ratio_to_fused_rk4 = w.toolkit_rk4 / w.fused_rk4;
+  root["ratio_to_fused"] = w.ratio_to_fused;
+  root["ratio_to_fused_rk4"] = w.ratio_to_fused_rk4;
+  root["ratio_to_fused_closed_loop_system"] = w.closed_loop_system / w.fused_euler;
+  w.minimum_ratio_to_fused =
+      results.minimum("case/toolkit-simulate/euler") / results.minimum("case/fused/euler");
+  w.minimum_ratio_to_fused_rk4 =
+      results.minimum("case/toolkit-simulate/rk4") / results.minimum("case/fused/rk4");
   root["whole_case"] = {
       {"case", "pendulum_sine T = 0.15, alpha = 20, Euler loop dt = 0.01 to 35 s, lookahead "
                "100 steps with the exact discrete sensitivity"},
-      {"toolkit_simulate_euler_ns", toolkit_euler},
-      {"fused_euler_ns", fused_euler},
-      {"toolkit_simulate_rk4_ns", toolkit_rk4},
-      {"fused_rk4_ns", fused_rk4},
-      {"toolkit_closed_loop_system_euler_ns", closed_loop_system},
+      {"toolkit_simulate_euler_ns", w.toolkit_euler},
+      {"fused_euler_ns", w.fused_euler},
+      {"toolkit_simulate_rk4_ns", w.toolkit_rk4},
+      {"fused_rk4_ns", w.fused_rk4},
+      {"toolkit_closed_loop_system_euler_ns", w.closed_loop_system},
       {"included",
        "toolkit: building plant, reference, Predictor, NewtonFlowController and running "
        "Simulate with output_step = t_final (2 recorded samples, each with one extra lookahead: "
        "3502 lookaheads against the baseline's 3500); closed-loop-system: the same objects, "
        "ClosedLoopSystem and one EulerIntegrator::Advance over [0, 35] (3500 lookaheads); "
        "fused: one function on doubles, 3500 loop steps, no recording"}};
+  return w;
+}
 
-  // One thread: CPU time (what one core delivers); all threads: wall time (CPU time would
-  // count the main thread only).
-  const double map_one = median("map/1-thread");
-  const double map_one_wall = wall_median("map/1-thread");
-  const double map_all = wall_median("map/all-threads");
+// The stability-map kernel. One thread: CPU time (what one core delivers); all threads: wall
+// time (CPU time would count the main thread only).
+struct MapRates {
+  double one, all, points;
+};
+
+MapRates AddMap(const Results& results, const MapGrid& grid, unsigned threads,
+                nlohmann::json& root) {
+  const double map_one = results.median("map/1-thread");
+  const double map_one_wall = results.wall_median("map/1-thread");
+  const double map_all = results.wall_median("map/all-threads");
   const auto points = static_cast<double>(grid.points());
   root["map_points_per_second"] = {
       {"one_thread", points / (map_one * 1e-9)},
@@ -759,90 +795,99 @@ int RunPerformance(const lookahead::StudyOptions& options, const Settings& reque
       {"all_threads", points / (map_all * 1e-9)},
       {"threads", threads},
       {"grid_points", grid.points()},
-      {"stable_points_one_thread", counter("map/1-thread", "stable_points")},
-      {"stable_points_all_threads", counter("map/all-threads", "stable_points")},
+      {"stable_points_one_thread", results.counter("map/1-thread", "stable_points")},
+      {"stable_points_all_threads", results.counter("map/all-threads", "stable_points")},
       {"kernel",
        "position example (Eq. 26, a = -1): per (T, alpha) point one Predictor::Predict of "
        "dg/du and dg/dx (Euler lookahead, 100 steps) and the eigenvalues of I + dt J (dt = "
        "0.01); one Predictor built per T row. This is the kernel of the stability map, not the "
        "stability_boundary study itself."}};
+  return {map_one, map_all, points};
+}
 
+// The toolkit's cvodes-bdf lookahead against raw CVODES; returns the worst median ratio and
+// fills the fastest-repetition ratios.
+double AddCvodes(const Results& results, nlohmann::json& root,
+                 nlohmann::json& minimum_ratio_to_raw) {
   nlohmann::json cvodes_rows = nlohmann::json::array();
   nlohmann::json ratio_to_raw = nlohmann::json::object();
-  nlohmann::json minimum_ratio_to_raw = nlohmann::json::object();
+  minimum_ratio_to_raw = nlohmann::json::object();
   double worst_raw_ratio = 0.0;
   for (const double rtol : kCvodesTolerances) {
     const std::string label = ToleranceLabel(rtol);
-    const double toolkit = median("cvodes/toolkit/" + label);
-    const double raw = median("cvodes/raw/" + label);
+    const double toolkit = results.median("cvodes/toolkit/" + label);
+    const double raw = results.median("cvodes/raw/" + label);
     ratio_to_raw[label] = toolkit / raw;
     minimum_ratio_to_raw[label] =
-        minimum("cvodes/toolkit/" + label) / minimum("cvodes/raw/" + label);
+        results.minimum("cvodes/toolkit/" + label) / results.minimum("cvodes/raw/" + label);
     worst_raw_ratio = std::max(worst_raw_ratio, toolkit / raw);
     cvodes_rows.push_back({{"rtol", rtol},
                            {"atol", rtol / 100.0},
                            {"toolkit_ns", toolkit},
                            {"raw_ns", raw},
                            {"ratio_to_raw_cvodes", toolkit / raw},
-                           {"toolkit_internal_steps", counter("cvodes/toolkit/" + label,
-                                                              "internal_steps")},
-                           {"raw_internal_steps", counter("cvodes/raw/" + label,
-                                                          "internal_steps")}});
+                           {"toolkit_internal_steps",
+                            results.counter("cvodes/toolkit/" + label, "internal_steps")},
+                           {"raw_internal_steps",
+                            results.counter("cvodes/raw/" + label, "internal_steps")}});
   }
   root["ratio_to_raw_cvodes"] = ratio_to_raw;
   root["cvodes"] = cvodes_rows;
+  return worst_raw_ratio;
+}
+
+void AddTargetsAndChecks(const WholeCase& w, const nlohmann::json& minimum_ratio_to_raw,
+                         double worst_raw_ratio, const Checks& checks, nlohmann::json& root) {
   root["ratios_of_fastest_repetitions"] = {
-      {"ratio_to_fused", minimum_ratio_to_fused},
-      {"ratio_to_fused_rk4", minimum_ratio_to_fused_rk4},
+      {"ratio_to_fused", w.minimum_ratio_to_fused},
+      {"ratio_to_fused_rk4", w.minimum_ratio_to_fused_rk4},
       {"ratio_to_raw_cvodes", minimum_ratio_to_raw},
       {"meaning",
        "the same ratios from the fastest repetition of each benchmark instead of the median: "
        "the steadier estimate when the machine's load comes in bursts; targets are judged on "
        "the medians"}};
   root["targets"] = {{"ratio_to_fused_max", kTargetRatioToFused},
-                     {"ratio_to_fused_met", ratio_to_fused <= kTargetRatioToFused},
-                     {"ratio_to_fused_rk4_met", ratio_to_fused_rk4 <= kTargetRatioToFused},
+                     {"ratio_to_fused_met", w.ratio_to_fused <= kTargetRatioToFused},
+                     {"ratio_to_fused_rk4_met", w.ratio_to_fused_rk4 <= kTargetRatioToFused},
                      {"ratio_to_raw_cvodes_max", kTargetRatioToRawCvodes},
                      {"ratio_to_raw_cvodes_met", worst_raw_ratio <= kTargetRatioToRawCvodes}};
   root["checks"] = {
-      {"trajectory_max_abs_difference_euler", euler_check.max_abs_difference},
-      {"trajectory_max_abs_difference_rk4", rk4_check.max_abs_difference},
-      {"trajectory_samples", euler_check.samples},
-      {"final_z_euler", euler_check.final_z},
-      {"final_z_rk4", rk4_check.final_z},
-      {"cvodes", cvodes_checks}};
-  summary.Write(options.out / "summary.json");
+      {"trajectory_max_abs_difference_euler", checks.euler.max_abs_difference},
+      {"trajectory_max_abs_difference_rk4", checks.rk4.max_abs_difference},
+      {"trajectory_samples", checks.euler.samples},
+      {"final_z_euler", checks.euler.final_z},
+      {"final_z_rk4", checks.rk4.final_z},
+      {"cvodes", checks.cvodes}};
+}
 
-  // The table (stdout and table.md).
-  std::ostringstream table;
-  table << "Machine: " << CpuModel() << ", " << threads << " threads; load average "
-        << load_start << " (start), " << load_end << " (end). Medians of "
-        << settings.repetitions << " repetitions of the CPU time per iteration (the all-threads "
-           "map: wall time).\n\n";
+// The README table: whole case, map kernel, CVODES.
+void WriteCaseTable(const WholeCase& w, const MapRates& map, const Checks& checks,
+                    const nlohmann::json& cvodes_rows, const nlohmann::json& minimum_ratio_to_raw,
+                    unsigned threads, std::ostringstream& table) {
   table << "| benchmark | median | note |\n|---|---|---|\n";
   table << "| pendulum_sine case, toolkit (Simulate), Euler lookahead | "
-        << FormatTime(toolkit_euler) << " | ratio_to_fused = " << FormatNumber(ratio_to_fused)
-        << " (target <= 1.25; fastest repetitions: " << FormatNumber(minimum_ratio_to_fused)
+        << FormatTime(w.toolkit_euler) << " | ratio_to_fused = " << FormatNumber(w.ratio_to_fused)
+        << " (target <= 1.25; fastest repetitions: " << FormatNumber(w.minimum_ratio_to_fused)
         << ") |\n";
   table << "| pendulum_sine case, toolkit (ClosedLoopSystem + EulerIntegrator) | "
-        << FormatTime(closed_loop_system)
-        << " | ratio = " << FormatNumber(closed_loop_system / fused_euler) << " |\n";
-  table << "| pendulum_sine case, hand-fused baseline, Euler | " << FormatTime(fused_euler)
-        << " | max trajectory difference " << FormatNumber(euler_check.max_abs_difference)
+        << FormatTime(w.closed_loop_system)
+        << " | ratio = " << FormatNumber(w.closed_loop_system / w.fused_euler) << " |\n";
+  table << "| pendulum_sine case, hand-fused baseline, Euler | " << FormatTime(w.fused_euler)
+        << " | max trajectory difference " << FormatNumber(checks.euler.max_abs_difference)
         << " |\n";
-  table << "| pendulum_sine case, toolkit (Simulate), RK4 lookahead | " << FormatTime(toolkit_rk4)
-        << " | ratio_to_fused_rk4 = " << FormatNumber(ratio_to_fused_rk4)
-        << " (target <= 1.25; fastest repetitions: " << FormatNumber(minimum_ratio_to_fused_rk4)
-        << ") |\n";
-  table << "| pendulum_sine case, hand-fused baseline, RK4 | " << FormatTime(fused_rk4)
-        << " | max trajectory difference " << FormatNumber(rk4_check.max_abs_difference)
+  table << "| pendulum_sine case, toolkit (Simulate), RK4 lookahead | "
+        << FormatTime(w.toolkit_rk4) << " | ratio_to_fused_rk4 = "
+        << FormatNumber(w.ratio_to_fused_rk4) << " (target <= 1.25; fastest repetitions: "
+        << FormatNumber(w.minimum_ratio_to_fused_rk4) << ") |\n";
+  table << "| pendulum_sine case, hand-fused baseline, RK4 | " << FormatTime(w.fused_rk4)
+        << " | max trajectory difference " << FormatNumber(checks.rk4.max_abs_difference)
         << " |\n";
-  table << "| stability-map kernel, 1 thread | " << FormatTime(map_one / points)
-        << " per point | " << FormatNumber(points / (map_one * 1e-9), "%.0f")
+  table << "| stability-map kernel, 1 thread | " << FormatTime(map.one / map.points)
+        << " per point | " << FormatNumber(map.points / (map.one * 1e-9), "%.0f")
         << " points/s |\n";
-  table << "| stability-map kernel, " << threads << " threads | " << FormatTime(map_all / points)
-        << " per point | " << FormatNumber(points / (map_all * 1e-9), "%.0f")
-        << " points/s |\n";
+  table << "| stability-map kernel, " << threads << " threads | "
+        << FormatTime(map.all / map.points) << " per point | "
+        << FormatNumber(map.points / (map.all * 1e-9), "%.0f") << " points/s |\n";
   for (const auto& row : cvodes_rows) {
     const std::string label = ToleranceLabel(row["rtol"].get<double>());
     table << "| cvodes-bdf lookahead, rtol " << label << ", toolkit / raw CVODES | "
@@ -853,6 +898,10 @@ int RunPerformance(const lookahead::StudyOptions& options, const Settings& reque
           << FormatNumber(row["toolkit_internal_steps"].get<double>(), "%.0f")
           << " internal steps |\n";
   }
+}
+
+// The lookahead table: integrator x (plant, derivative method).
+void WriteLookaheadTable(const Results& results, std::ostringstream& table) {
   table << "\nLookahead evaluation (g and dg/du), T = 0.15, median per evaluation:\n\n";
   table << "| integrator | pendulum, integrator | pendulum, finite-difference | "
            "lti4, integrator | lti4, finite-difference |\n|---|---|---|---|---|\n";
@@ -860,13 +909,54 @@ int RunPerformance(const lookahead::StudyOptions& options, const Settings& reque
     table << "| " << integrator;
     for (const std::string plant : {"pendulum", "lti4"}) {
       for (const std::string method : {"integrator", "finite-difference"}) {
-        table << " | " << FormatTime(median(LookaheadBenchmark{plant, integrator, method}.Name()));
+        table << " | "
+              << FormatTime(results.median(LookaheadBenchmark{plant, integrator, method}.Name()));
       }
     }
     table << " |\n";
   }
   table << "| analytic (LTI closed form) | | | "
-        << FormatTime(median(LookaheadBenchmark{"lti4", "none", "analytic"}.Name())) << " | |\n";
+        << FormatTime(results.median(LookaheadBenchmark{"lti4", "none", "analytic"}.Name()))
+        << " | |\n";
+}
+
+int RunPerformance(const lookahead::StudyOptions& options, const Settings& requested) {
+  Settings settings = requested;
+  if (options.quick) {
+    settings.repetitions = std::min(settings.repetitions, 2);
+    settings.min_time = std::min(settings.min_time, 0.01);
+  }
+  const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
+  const std::string load_start = LoadAverage();
+  const Checks checks = RunChecks();
+
+  const std::vector<LookaheadBenchmark> lookaheads = LookaheadBenchmarks();
+  const MapGrid grid = MakeMapGrid(options.quick);
+  RegisterBenchmarks(lookaheads, grid, threads, settings);
+  CollectingReporter reporter;
+  RunBenchmarks(reporter);
+  const std::string load_end = LoadAverage();
+  const Results results{reporter.measurements()};
+
+  lookahead::JsonSummary summary(kStudy, options.command_line);
+  nlohmann::json& root = summary.root();
+  AddRunDescription(results, settings, options, threads, load_start, load_end, summary);
+  AddLookaheadTimings(results, lookaheads, root, options.out / "lookahead_timings.csv");
+  const WholeCase whole = AddWholeCase(results, root);
+  const MapRates map = AddMap(results, grid, threads, root);
+  nlohmann::json minimum_ratio_to_raw;
+  const double worst_raw_ratio = AddCvodes(results, root, minimum_ratio_to_raw);
+  AddTargetsAndChecks(whole, minimum_ratio_to_raw, worst_raw_ratio, checks, root);
+  summary.Write(options.out / "summary.json");
+
+  // The table (stdout and table.md).
+  std::ostringstream table;
+  table << "Machine: " << CpuModel() << ", " << threads << " threads; load average "
+        << load_start << " (start), " << load_end << " (end). Medians of "
+        << settings.repetitions << " repetitions of the CPU time per iteration (the all-threads "
+           "map: wall time).\n\n";
+  WriteCaseTable(whole, map, checks, root["cvodes"], minimum_ratio_to_raw, threads, table);
+  WriteLookaheadTable(results, table);
   std::cout << table.str();
   lookahead::WriteFileAtomically(options.out / "table.md", table.str());
   return 0;
