@@ -16,6 +16,8 @@
 //               odeint-dopri5 at the same tolerances at T in {0.15, 0.5, 2}: the two must agree
 //               to 1e-9 (relative max-norm of g, dg/du and dg/dx), else the study says so on
 //               stderr, still writes everything and exits 1.
+// The accuracy part is one CompareLookaheads call per problem (analysis/lookahead_comparison.h);
+// this file adds the problems, the reference checks, the closed loops, T*, figures and tables.
 // Errors are relative in the max-norm: max_ij |A_ij - R_ij| / max_ij |R_ij| (R the reference).
 // Cost: wall time per Predict call (steady_clock; warm-up call first; a batch repeats the call
 // until 20 ms have passed and at least 3 times; the median over 5 batches), and the integrator's

@@ -6,6 +6,8 @@
 // limsup |r - y| <= sup |r'| / alpha (Eq. 10) for sinusoidal references, alpha in {1, 5, 20}?
 // Along the flow e = r - y obeys e' = r' - alpha e exactly, so for r = offset + a sin(omega t)
 // the limit is |a| omega / sqrt(alpha^2 + omega^2) (reported as "continuous_limsup").
+// Both experiments are library calls (RunNewtonRaphson, RunMemorylessFlow in
+// simulation/memoryless_experiment.h); this file adds the plants, JSON, CSV, figures, tables.
 // Plants: cubic u^3 + u, tanh(u) + 0.5 u, and the coupled 2-D plant M u + 0.1 sin(u).
 // Run:    memoryless [--out DIR] [--alpha A] [--loop-integrator NAME] [--dt H] [--quick]
 //         (--quick: 15 s instead of 30 s; the limsup is the max over the last third)
