@@ -279,13 +279,15 @@ TEST(LookaheadComparisonTest, RelativeNormsAreRelativeToTheReference) {
   EXPECT_NEAR(RelativeMaxNormError(a, a), 0.0, kEps);
 }
 
-// The message names the field: "Invalid <context>: <field> = ...".
+// The message names the field: "Invalid <context>: <field> = ...", or, for a nested config,
+// "<context> <field>: Invalid ..." (a field given with ": Invalid" is matched as it is).
 void ExpectInvalidNaming(const std::function<void()>& call, const std::string& field) {
+  const std::string expected = field.find(": ") != std::string::npos ? field : field + " = ";
   try {
     call();
     ADD_FAILURE() << "no exception; expected one naming " << field;
   } catch (const std::invalid_argument& error) {
-    EXPECT_NE(std::string(error.what()).find(field + " = "), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find(expected), std::string::npos) << error.what();
   }
 }
 
@@ -309,6 +311,9 @@ TEST(LookaheadComparisonTest, BadArgumentsAreRefusedByName) {
   config.settings[1].step_count = 0;
   ExpectInvalidNaming(run(config, point, reference), "settings[1].step_count");
   config = good;
+  config.settings[1].step_count = 7;  // config.step_count is 20
+  ExpectInvalidNaming(run(config, point, reference), "settings[1].step_count");
+  config = good;
   config.timing_batches = 4;
   ExpectInvalidNaming(run(config, point, reference), "timing_batches");
   config = good;
@@ -320,6 +325,13 @@ TEST(LookaheadComparisonTest, BadArgumentsAreRefusedByName) {
   config = good;
   config.agreement_horizons = {0.5, -1.0};
   ExpectInvalidNaming(run(config, point, reference), "agreement_horizons[1]");
+  config = good;
+  config.settings[2].config.step_count = -3;
+  ExpectInvalidNaming(run(config, point, reference), "settings[2].config: Invalid");
+  config = good;
+  config.agreement_methods[1].derivative_method = "secant";
+  ExpectInvalidNaming(run(config, point, reference),
+                      "agreement_methods[1].derivative_method: Invalid");
   LookaheadPoint bad = point;
   bad.T = 0.0;
   ExpectInvalidNaming(run(good, bad, reference), "T");

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <utility>
 
@@ -12,6 +13,7 @@
 #include "lookahead/analysis/lti_closed_form.h"
 #include "lookahead/core/validation.h"
 #include "lookahead/io/json_summary.h"
+#include "lookahead/prediction/derivative_method.h"
 #include "lookahead/simulation/closed_loop_case.h"
 
 namespace lookahead {
@@ -137,6 +139,23 @@ std::vector<AgreementRow> Agreement(const Plant& plant, const LookaheadPoint& po
   return rows;
 }
 
+// ValidateIntegratorConfig, its message prefixed with the field that holds the config.
+void ValidateIntegratorConfigAt(const std::string& field, const IntegratorConfig& config) {
+  try {
+    ValidateIntegratorConfig(config);
+  } catch (const std::invalid_argument& error) {
+    throw std::invalid_argument(std::string(kContext) + " " + field + ": " + error.what());
+  }
+}
+
+void ParseDerivativeMethodAt(const std::string& field, const std::string& name) {
+  try {
+    ParseDerivativeMethod(name);
+  } catch (const std::invalid_argument& error) {
+    throw std::invalid_argument(std::string(kContext) + " " + field + ": " + error.what());
+  }
+}
+
 void ValidatePoint(const Plant& plant, const LookaheadPoint& point) {
   constexpr char kPoint[] = "LookaheadPoint";
   RequireFinite(kPoint, "t", point.t);
@@ -260,7 +279,7 @@ void ValidateLookaheadComparisonConfig(const LookaheadComparisonConfig& config) 
   for (std::size_t i = 0; i < config.settings.size(); ++i) {
     const ComparisonSetting& s = config.settings[i];
     const std::string field = "settings[" + std::to_string(i) + "]";
-    ValidateIntegratorConfig(s.config);
+    ValidateIntegratorConfigAt(field + ".config", s.config);
     if (IsFixedStepIntegratorName(s.config.name) && !s.step_count) {
       ThrowInvalidArgument(kContext, field + ".step_count", "absent",
                            "given for the fixed-step scheme " + s.config.name);
@@ -268,6 +287,11 @@ void ValidateLookaheadComparisonConfig(const LookaheadComparisonConfig& config) 
     if (s.step_count && *s.step_count < 1) {
       ThrowInvalidArgument(kContext, field + ".step_count", std::to_string(*s.step_count),
                            ">= 1");
+    }
+    // The order fit reads step_count as the scheme's N: it must be the config's.
+    if (IsFixedStepIntegratorName(s.config.name) && s.config.step_count != s.step_count) {
+      ThrowInvalidArgument(kContext, field + ".step_count", std::to_string(*s.step_count),
+                           "equal to config.step_count (use FixedStepSetting)");
     }
   }
   if (config.timing_batches < 0 ||
@@ -283,6 +307,12 @@ void ValidateLookaheadComparisonConfig(const LookaheadComparisonConfig& config) 
   RequireNonNegative(kContext, "round_off_floor", config.round_off_floor);
   RequireNonNegative(kContext, "reference_uncertainty_factor",
                      config.reference_uncertainty_factor);
+  for (std::size_t i = 0; i < config.agreement_methods.size(); ++i) {
+    const DerivativeMethodSetting& m = config.agreement_methods[i];
+    const std::string field = "agreement_methods[" + std::to_string(i) + "]";
+    ParseDerivativeMethodAt(field + ".derivative_method", m.derivative_method);
+    ValidateIntegratorConfigAt(field + ".lookahead", m.lookahead);
+  }
   for (std::size_t i = 0; i < config.agreement_horizons.size(); ++i) {
     RequirePositive(kContext, "agreement_horizons[" + std::to_string(i) + "]",
                     config.agreement_horizons[i]);
