@@ -125,9 +125,9 @@ TEST(LookaheadComparisonTest, LtiErrorsAreAgainstTheClosedFormAndOrdersAreOneAnd
     EXPECT_GT(row.statistics.rhs_evaluations, 0);
     EXPECT_TRUE(std::isnan(row.seconds_per_eval));  // timing_batches = 0
   }
-  // Adaptive: tolerance 1e-9 gives an error within a factor 100 of it (global error of a
-  // mildly damped flow over T = 0.5 stays within a few times the local tolerance).
-  EXPECT_LT(c.work_precision.back().error_g, 100 * 1e-9);
+  // Adaptive: tolerance 1e-9 gives an error of g within a small multiple of it (global error
+  // of a mildly damped flow over T = 0.5 is a few local tolerances; observed 8x): 20x.
+  EXPECT_LT(c.work_precision.back().error_g, 20 * 1e-9);
   ASSERT_EQ(c.orders.size(), 4u);  // euler g, dg/du; rk4 g, dg/du
   for (const std::string quantity : {"g", "dg/du"}) {
     const OrderRow& euler = FindOrder(c, "euler", quantity);
@@ -196,12 +196,18 @@ TEST(LookaheadComparisonTest, APlantThatIsNotBuiltInGetsOrdersAndCvodesAgreesWit
     EXPECT_NEAR(*FindOrder(c, "rk4", quantity).order, 4.0, kOrderTolerance)
         << quantity << ": " << ErrorsOf(c, "rk4", dgdu);
   }
-  // CVODES agrees with the reference within a small multiple of its tolerance (rtol = atol;
-  // its global error over T = 0.5 stays within 100 times the local tolerance here).
+  // The reference is confirmed by a second, independent scheme: odeint-dopri5 at 1e-13 agrees
+  // with it to ~1e-14 (1e-12 leaves a factor 100).
+  const Prediction check = PredictOnce(plant, 0.0, point.x, point.u, point.T,
+                                       ToleranceSetting("odeint-dopri5", 1e-13).config);
+  EXPECT_LT(DifferenceOfPredictions(c.reference, check).max(), 1e-12);
+  // CVODES agrees with the reference within a small multiple of its tolerance: rtol = atol
+  // bound the local error of each of its few dozen steps (the sensitivity under the same error
+  // control), so the global error over T = 0.5 is a few tolerances (observed 0.4-6); 20x.
   for (const WorkPrecisionRow& row : c.work_precision) {
     if (!row.setting.tolerance) continue;
-    EXPECT_LT(row.error_g, 100 * *row.setting.tolerance) << row.setting.label;
-    EXPECT_LT(row.error_dgdu, 100 * *row.setting.tolerance) << row.setting.label;
+    EXPECT_LT(row.error_g, 20 * *row.setting.tolerance) << row.setting.label;
+    EXPECT_LT(row.error_dgdu, 20 * *row.setting.tolerance) << row.setting.label;
     EXPECT_GT(row.statistics.steps, 0);
   }
   // No analytic method on a nonlinear plant; the reference joins the agreement table.
