@@ -28,6 +28,7 @@ add_library(lookahead
   src/analysis/closed_loop_stability.cc
   src/analysis/parameter_grid.cc
   src/analysis/boundary_search.cc
+  src/analysis/case_boundary.cc
   src/analysis/stability_map.cc
   src/analysis/envelope_growth_rate.cc
   src/analysis/line_fit.cc

@@ -7,7 +7,6 @@ add_library(lookahead_study_common
   common/progress_reporter.cc
   common/closed_loop_case.cc
   common/closed_loop_study.cc
-  common/loop_stability.cc
   common/paper_report.cc
   common/pendulum_sine_benchmark_case.cc
 )

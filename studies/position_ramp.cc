@@ -26,9 +26,11 @@
 
 #include "common/closed_loop_case.h"
 #include "common/closed_loop_study.h"
-#include "common/loop_stability.h"
 #include "common/study_options.h"
+#include "lookahead/analysis/discrete_step_jacobian.h"
+#include "lookahead/analysis/envelope_growth_rate.h"
 #include "lookahead/analysis/position_example.h"
+#include "lookahead/analysis/spectral.h"
 #include "lookahead/control/constant_reference.h"
 #include "lookahead/integrators/integrator_config.h"
 #include "lookahead/io/gnuplot_figure.h"
@@ -62,13 +64,16 @@ StabilityMeasures Measure(const ClosedLoopCaseRun& run) {
   if (IsFixedStepIntegratorName(c.loop.name) && c.loop.step_size && c.gain.is_constant() &&
       !c.sample_period) {
     const Vector z = Vector::Zero(3);
-    const double radius = SpectralRadius(LoopStepJacobianByDifferences(c, 0.0, z));
+    const double radius = SpectralRadius(LoopStepJacobianByFiniteDifference(c, 0.0, z, 1.0));
     measures.spectral_radius = radius;
     measures.implied_growth_rate = std::log(radius) / *c.loop.step_size;
   }
   std::vector<double> x1(run.result.sample_count());
   for (std::size_t i = 0; i < x1.size(); ++i) x1[i] = run.result.states(static_cast<Eigen::Index>(i), 0);
-  measures.envelope_growth_rate = EnvelopeGrowthRate(run.result.time, x1, 0.5 * c.t_final);
+  // At least three peaks, or no rate (a run that decays without oscillating).
+  if (const auto growth = TryFitEnvelopeGrowth(run.result.time, x1, 0.5 * c.t_final, 3)) {
+    measures.envelope_growth_rate = growth->rate;
+  }
   const Matrix phi = PositionExampleClosedLoopMatrix(kDrag, c.T, c.gain.final_alpha());
   Eigen::EigenSolver<Matrix> solver(phi, false);
   measures.continuous_max_real_eigenvalue = solver.eigenvalues().real().maxCoeff();
@@ -86,7 +91,8 @@ std::optional<double> DiscreteCriticalHorizon(ClosedLoopCase c) {
   }
   auto radius_minus_one = [&](double T) {
     c.T = T;
-    return SpectralRadius(LoopStepJacobianByDifferences(c, 0.0, Vector::Zero(3))) - 1.0;
+    const Vector z = Vector::Zero(3);
+    return SpectralRadius(LoopStepJacobianByFiniteDifference(c, 0.0, z, 1.0)) - 1.0;
   };
   double low = 0.3, high = 1.0;  // unstable at 0.3, stable at 1 for the paper's settings
   if (!(radius_minus_one(low) > 0.0) || !(radius_minus_one(high) < 0.0)) return std::nullopt;

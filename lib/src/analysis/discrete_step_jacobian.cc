@@ -4,7 +4,9 @@
 #include <cmath>
 #include <string>
 
+#include "lookahead/control/newton_flow_controller.h"
 #include "lookahead/core/validation.h"
+#include "lookahead/prediction/predictor.h"
 
 namespace lookahead {
 
@@ -87,6 +89,34 @@ Matrix LoopStepJacobianByFiniteDifference(const ClosedLoopSystem& system, Integr
     jacobian.col(j) = (plus - minus) / denominator;
   }
   return jacobian;
+}
+
+Matrix LoopStepJacobianByFiniteDifference(const ClosedLoopCase& spec, double t,
+                                          const VectorConstRef& z, double relative_step) {
+  const std::string context = "LoopStepJacobianByFiniteDifference: ClosedLoopCase " + spec.label;
+  if (!spec.plant) ThrowInvalidArgument(context, "plant", "null", "set");
+  if (!spec.reference) ThrowInvalidArgument(context, "reference", "null", "set");
+  if (!IsFixedStepIntegratorName(spec.loop.name) || !spec.loop.step_size) {
+    ThrowInvalidArgument(context, "loop", DescribeIntegrator(spec.loop),
+                         "a fixed-step integrator with a step_size");
+  }
+  if (spec.sample_period) {
+    ThrowInvalidArgument(context, "sample_period", FormatNumber(*spec.sample_period),
+                         "unset (one step of the plain loop)");
+  }
+  PredictorConfig predictor_config;
+  predictor_config.horizon = spec.T;
+  predictor_config.lookahead = spec.lookahead;
+  predictor_config.derivative_method = spec.sensitivity;
+  Predictor predictor(*spec.plant, predictor_config);
+  ControllerConfig controller_config;
+  controller_config.gain = spec.gain;
+  controller_config.preview = spec.preview;
+  NewtonFlowController controller(predictor, *spec.reference, controller_config);
+  const ClosedLoopSystem system(controller);
+  const std::unique_ptr<Integrator> integrator = MakeIntegrator(spec.loop);
+  return LoopStepJacobianByFiniteDifference(system, *integrator, t, *spec.loop.step_size, z,
+                                            relative_step);
 }
 
 }  // namespace lookahead

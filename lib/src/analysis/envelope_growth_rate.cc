@@ -3,13 +3,18 @@
 #include <cmath>
 #include <string>
 
+#include "lookahead/analysis/line_fit.h"
 #include "lookahead/core/validation.h"
 
 namespace lookahead {
 
-EnvelopeGrowth FitEnvelopeGrowth(const std::vector<double>& time, const std::vector<double>& e,
-                                 double t_start) {
-  constexpr const char* kContext = "FitEnvelopeGrowth";
+namespace {
+
+constexpr const char* kContext = "FitEnvelopeGrowth";
+
+// The fit over the peaks after t_start; rate and the peak times are set only with >= 2 peaks.
+EnvelopeGrowth FitPeaks(const std::vector<double>& time, const std::vector<double>& e,
+                        double t_start) {
   if (time.size() != e.size()) {
     ThrowInvalidArgument(kContext, "e size", std::to_string(e.size()),
                          "equal to the time size " + std::to_string(time.size()));
@@ -26,8 +31,8 @@ EnvelopeGrowth FitEnvelopeGrowth(const std::vector<double>& time, const std::vec
                            "> the previous sample time (increasing)");
     }
   }
-  // Least squares ln|e_peak| = c + rate t over the strict local maxima after t_start.
-  double sum_t = 0.0, sum_y = 0.0, sum_tt = 0.0, sum_ty = 0.0;
+  // ln|e_peak| = c + rate t over the strict local maxima after t_start.
+  std::vector<double> peak_time, peak_log;
   EnvelopeGrowth growth;
   double first_value = 0.0, last_value = 0.0;
   for (std::size_t i = 1; i + 1 < end; ++i) {
@@ -36,29 +41,66 @@ EnvelopeGrowth FitEnvelopeGrowth(const std::vector<double>& time, const std::vec
     const double value = std::abs(e[i]);
     const double next = std::abs(e[i + 1]);
     if (!(previous < value && value >= next) || value == 0.0) continue;
-    const double log_value = std::log(value);
-    sum_t += time[i];
-    sum_y += log_value;
-    sum_tt += time[i] * time[i];
-    sum_ty += time[i] * log_value;
-    if (growth.peaks == 0) {
-      growth.first_peak_time = time[i];
-      first_value = value;
-    }
-    growth.last_peak_time = time[i];
+    if (peak_time.empty()) first_value = value;
     last_value = value;
-    ++growth.peaks;
+    peak_time.push_back(time[i]);
+    peak_log.push_back(std::log(value));
   }
+  growth.peaks = static_cast<int>(peak_time.size());
+  if (growth.peaks < 2) return growth;
+  // Peak times strictly increase, so the fit exists.
+  growth.rate = FitLine(peak_time, peak_log)->slope;
+  growth.first_peak_time = peak_time.front();
+  growth.last_peak_time = peak_time.back();
+  growth.amplitude_ratio = last_value / first_value;
+  return growth;
+}
+
+}  // namespace
+
+std::optional<EnvelopeGrowth> TryFitEnvelopeGrowth(const std::vector<double>& time,
+                                                   const std::vector<double>& e, double t_start,
+                                                   int min_peaks) {
+  if (min_peaks < 2) ThrowInvalidArgument(kContext, "min_peaks", std::to_string(min_peaks), ">= 2");
+  const EnvelopeGrowth growth = FitPeaks(time, e, t_start);
+  if (growth.peaks < min_peaks) return std::nullopt;
+  return growth;
+}
+
+EnvelopeGrowth FitEnvelopeGrowth(const std::vector<double>& time, const std::vector<double>& e,
+                                 double t_start) {
+  const EnvelopeGrowth growth = FitPeaks(time, e, t_start);
   if (growth.peaks < 2) {
     ThrowInvalidArgument(kContext, "peaks after t_start", std::to_string(growth.peaks),
                          ">= 2 (an oscillation over the fitted window)");
   }
-  const double count = growth.peaks;
-  const double mean_t = sum_t / count;
-  const double denominator = sum_tt - count * mean_t * mean_t;
-  growth.rate = (sum_ty - mean_t * sum_y) / denominator;
-  growth.amplitude_ratio = last_value / first_value;
   return growth;
+}
+
+double DeviationGrowthRate(const SimulationResult& result, double target_output, double t_start,
+                           int output) {
+  constexpr const char* kContext = "DeviationGrowthRate";
+  if (output < 0 || output >= result.outputs.cols()) {
+    ThrowInvalidArgument(kContext, "output", std::to_string(output),
+                         "in [0, " + std::to_string(result.outputs.cols()) + ")");
+  }
+  std::vector<double> e(result.sample_count());
+  for (std::size_t i = 0; i < e.size(); ++i) {
+    e[i] = result.outputs(static_cast<Eigen::Index>(i), output) - target_output;
+  }
+  if (const auto growth = TryFitEnvelopeGrowth(result.time, e, t_start)) return growth->rate;
+  std::vector<double> t, log_e;
+  for (std::size_t i = 0; i < e.size(); ++i) {
+    if (result.time[i] < t_start || !std::isfinite(e[i]) || e[i] == 0.0) continue;
+    t.push_back(result.time[i]);
+    log_e.push_back(std::log(std::abs(e[i])));
+  }
+  const std::optional<LineFit> fit = FitLine(t, log_e);
+  if (!fit) {
+    ThrowInvalidArgument(kContext, "samples after t_start", std::to_string(t.size()),
+                         ">= 2 finite, nonzero deviations");
+  }
+  return fit->slope;
 }
 
 }  // namespace lookahead

@@ -14,6 +14,7 @@
 #include "lookahead/core/types.h"
 #include "lookahead/integrators/integrator.h"
 #include "lookahead/integrators/integrator_config.h"
+#include "lookahead/simulation/closed_loop_case.h"
 #include "lookahead/simulation/closed_loop_system.h"
 
 namespace lookahead {
@@ -58,5 +59,16 @@ Matrix DiscreteStepJacobian(const LoopDiscretization& loop, const MatrixConstRef
 Matrix LoopStepJacobianByFiniteDifference(const ClosedLoopSystem& system, Integrator& integrator,
                                           double t, double dt, const VectorConstRef& z,
                                           double relative_step = 1e-4);
+
+/// The same Jacobian for a tracking case: one step of its loop integrator (spec.loop, fixed
+/// step with a step_size dt) on the closed loop of its predictor, controller and reference.
+/// For an LTI plant with a fixed-step lookahead, a constant alpha and a constant reference the
+/// step map is affine, so any step gives the exact Jacobian up to rounding (relative_step = 1 at
+/// z = 0 perturbs each coordinate by 1).
+/// @param z the point (x, u), size n + k.
+/// @throws std::invalid_argument when the case has no plant or reference, its loop integrator
+///   is not fixed-step with a step_size, it is sampled-data, z has the wrong size; as above.
+Matrix LoopStepJacobianByFiniteDifference(const ClosedLoopCase& spec, double t,
+                                          const VectorConstRef& z, double relative_step = 1e-4);
 
 }  // namespace lookahead

@@ -1,0 +1,367 @@
+#include "lookahead/analysis/case_boundary.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <exception>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <utility>
+
+#include "lookahead/analysis/envelope_growth_rate.h"
+#include "lookahead/analysis/parameter_grid.h"
+#include "lookahead/control/constant_reference.h"
+#include "lookahead/core/validation.h"
+#include "lookahead/integrators/integrator_config.h"
+
+namespace lookahead {
+namespace {
+
+constexpr const char* kContext = "CaseBoundarySpec";
+
+bool IsIntegratorName(const std::string& name) {
+  const auto& names = IntegratorNames();
+  return std::find(names.begin(), names.end(), name) != names.end();
+}
+
+std::string JoinedIntegratorNames() {
+  std::string joined;
+  for (const std::string& name : IntegratorNames()) joined += (joined.empty() ? "" : ", ") + name;
+  return joined;
+}
+
+LoopDiscretization Discretize(const BoundaryLoop& loop) {
+  if (loop.integrator == "continuous") return {LoopScheme::kContinuous, 0.0};
+  return {LoopSchemeForIntegrator(loop.integrator), loop.dt};
+}
+
+void ValidateRange(const std::string& field, const BoundaryRange& range) {
+  RequirePositive(kContext, field + ".min", range.min);
+  RequireFinite(kContext, field + ".max", range.max);
+  if (!(range.max > range.min)) {
+    ThrowInvalidArgument(kContext, field + ".max", FormatNumber(range.max),
+                         "> " + field + ".min = " + FormatNumber(range.min) + " (a range)");
+  }
+  if (range.points < 2) {
+    ThrowInvalidArgument(kContext, field + ".points", std::to_string(range.points), ">= 2");
+  }
+}
+
+void ValidateConfirmation(const BoundaryConfirmation& c, int k) {
+  if (!c.enabled) return;
+  const std::string p = "confirmation.";
+  RequirePositive(kContext, p + "relative_offset", c.relative_offset);
+  if (!(c.relative_offset < 1.0)) {
+    ThrowInvalidArgument(kContext, p + "relative_offset", FormatNumber(c.relative_offset), "< 1");
+  }
+  RequirePositive(kContext, p + "t_final", c.t_final);
+  RequireNonNegative(kContext, p + "fit_start", c.fit_start);
+  if (!(c.fit_start < c.t_final)) {
+    ThrowInvalidArgument(kContext, p + "fit_start", FormatNumber(c.fit_start), "< t_final");
+  }
+  RequireFinite(kContext, p + "perturbation", c.perturbation);
+  if (c.perturbation == 0.0) ThrowInvalidArgument(kContext, p + "perturbation", "0", "!= 0");
+  RequirePositive(kContext, p + "output_step", c.output_step);
+  if (c.output < 0 || c.output >= k) {
+    ThrowInvalidArgument(kContext, p + "output", std::to_string(c.output),
+                         "in [0, " + std::to_string(k) + ")");
+  }
+  if (!(c.max_cost > 0.0)) {
+    ThrowInvalidArgument(kContext, p + "max_cost", FormatNumber(c.max_cost), "> 0");
+  }
+  if (c.threads < 0) {
+    ThrowInvalidArgument(kContext, p + "threads", std::to_string(c.threads), ">= 0");
+  }
+}
+
+// What a confirming simulation needs: plant, target, lookahead, confirmation settings.
+void ValidateCase(const CaseBoundarySpec& spec) {
+  if (!spec.plant) ThrowInvalidArgument(kContext, "plant", "null", "set");
+  const int k = spec.plant->input_dimension();
+  RequireDimension(kContext, "target", spec.target.size(), k);
+  RequireFinite(kContext, "target", spec.target);
+  if (!IsIntegratorName(spec.lookahead.integrator.name)) {
+    ThrowInvalidArgument(kContext, "lookahead.integrator.name",
+                         "\"" + spec.lookahead.integrator.name + "\"",
+                         "one of " + JoinedIntegratorNames());
+  }
+  ValidateConfirmation(spec.confirmation, k);
+}
+
+void ValidateSpec(const CaseBoundarySpec& spec, BoundaryParameter parameter) {
+  ValidateCase(spec);
+  if (parameter == BoundaryParameter::kHorizon) {
+    RequirePositive(kContext, "alpha", spec.alpha);
+    ValidateRange("T_range", spec.T_range);
+  } else {
+    RequirePositive(kContext, "T", spec.T);
+    ValidateRange("alpha_range", spec.alpha_range);
+  }
+  if (spec.loops.empty()) ThrowInvalidArgument(kContext, "loops", "empty", "at least one loop");
+  for (std::size_t i = 0; i < spec.loops.size(); ++i) {
+    const std::string field = "loops[" + std::to_string(i) + "]";
+    const BoundaryLoop& loop = spec.loops[i];
+    if (loop.integrator != "continuous" && !IsIntegratorName(loop.integrator)) {
+      ThrowInvalidArgument(kContext, field + ".integrator", "\"" + loop.integrator + "\"",
+                           "continuous or one of " + JoinedIntegratorNames());
+    }
+    if (IsFixedStepIntegratorName(loop.integrator)) {
+      RequirePositive(kContext, field + ".dt", loop.dt);
+    }
+  }
+}
+
+std::vector<double> Grid(const BoundaryRange& range) {
+  return range.logarithmic ? LogGrid(range.min, range.max, range.points)
+                           : LinearGrid(range.min, range.max, range.points);
+}
+
+bool IsExactLookahead(const LookaheadSettings& lookahead) {
+  return lookahead.derivative_method == "analytic";
+}
+
+// Stages (right-hand sides) per step of a fixed-step scheme.
+double StagesPerStep(const std::string& fixed_step_name) {
+  return fixed_step_name == "euler" ? 1.0 : 4.0;
+}
+
+double EstimatedCost(const CaseBoundaryRow& row, double T, double t_final) {
+  const IntegratorConfig& lookahead = row.lookahead.integrator;
+  if (!IsFixedStepIntegratorName(lookahead.name)) return std::numeric_limits<double>::infinity();
+  const double steps = lookahead.step_size ? std::ceil(T / *lookahead.step_size)
+                                           : static_cast<double>(lookahead.step_count.value_or(100));
+  return t_final / row.loop.dt * StagesPerStep(row.loop.integrator) * steps *
+         StagesPerStep(lookahead.name);
+}
+
+// The (T, alpha) of a row at parameter value p.
+std::pair<double, double> At(const CaseBoundaryRow& row, double p) {
+  return row.parameter == BoundaryParameter::kHorizon ? std::pair{p, row.alpha}
+                                                      : std::pair{row.T, p};
+}
+
+// Why a row's crossings are not simulated, or empty when they are.
+std::string SkipReason(const CaseBoundarySpec& spec, const CaseBoundaryRow& row, double p) {
+  const BoundaryConfirmation& c = spec.confirmation;
+  if (!c.enabled) return "not simulated: confirmation not requested";
+  if (row.discretization.scheme == LoopScheme::kContinuous) {
+    return "not simulated: the continuous loop has no step";
+  }
+  if (IsExactLookahead(row.lookahead) && !c.simulate_exact_lookahead) {
+    return "not simulated: the exact lookahead is an analysis device";
+  }
+  if (EstimatedCost(row, At(row, p * (1.0 + c.relative_offset)).first, c.t_final) > c.max_cost) {
+    return "not simulated: above the cost budget";
+  }
+  return "";
+}
+
+CrossingCheck Confirm(const CaseBoundarySpec& spec, const CaseBoundaryRow& row,
+                      const Crossing& crossing, ClosedLoopStabilityAnalyzer& analyzer) {
+  CrossingCheck check;
+  check.note = SkipReason(spec, row, crossing.location);
+  if (!check.note.empty()) return check;
+  const BoundaryConfirmation& c = spec.confirmation;
+  check.below = crossing.location * (1.0 - c.relative_offset);
+  check.above = crossing.location * (1.0 + c.relative_offset);
+  auto simulated_rate = [&](double p) {
+    const auto [T, alpha] = At(row, p);
+    const ClosedLoopCaseRun run = RunClosedLoopCase(BoundaryCheckCase(spec, row.loop, T, alpha));
+    return DeviationGrowthRate(run.result, spec.target(c.output), c.fit_start, c.output);
+  };
+  auto predicted_rate = [&](double p) {
+    const auto [T, alpha] = At(row, p);
+    return analyzer.GrowthRate(row.discretization, T, alpha);
+  };
+  check.growth_rate_below = simulated_rate(check.below);
+  check.growth_rate_above = simulated_rate(check.above);
+  check.predicted_below = predicted_rate(check.below);
+  check.predicted_above = predicted_rate(check.above);
+  // The envelope's sign must change as the indicator's does across the crossing.
+  const bool below_unstable = crossing.direction < 0;
+  check.confirmed = (check.growth_rate_below > 0.0) == below_unstable &&
+                    (check.growth_rate_above > 0.0) == !below_unstable;
+  check.simulated = true;
+  return check;
+}
+
+// Fills every row's checks, the simulations spread over threads (each with its own analyzer).
+void ConfirmAll(const CaseBoundarySpec& spec, const ClosedLoopStabilityAnalyzer& prototype,
+                std::vector<CaseBoundaryRow>& rows) {
+  std::vector<std::pair<std::size_t, std::size_t>> tasks;
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    rows[r].checks.assign(rows[r].crossings.size(), CrossingCheck{});
+    for (std::size_t c = 0; c < rows[r].crossings.size(); ++c) tasks.emplace_back(r, c);
+  }
+  std::atomic<std::size_t> next{0};
+  std::exception_ptr error;
+  std::mutex mutex;
+  auto worker = [&]() {
+    const std::unique_ptr<ClosedLoopStabilityAnalyzer> analyzer = prototype.Clone();
+    for (std::size_t i = next++; i < tasks.size(); i = next++) {
+      try {
+        CaseBoundaryRow& row = rows[tasks[i].first];
+        row.checks[tasks[i].second] = Confirm(spec, row, row.crossings[tasks[i].second], *analyzer);
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(mutex);
+        if (!error) error = std::current_exception();
+      }
+    }
+  };
+  const unsigned wanted = spec.confirmation.threads > 0
+                              ? static_cast<unsigned>(spec.confirmation.threads)
+                              : std::max(1u, std::thread::hardware_concurrency());
+  const unsigned threads = std::max(1u, std::min<unsigned>(wanted, tasks.size()));
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (std::thread& thread : pool) thread.join();
+  if (error) std::rethrow_exception(error);
+}
+
+std::vector<CaseBoundaryRow> Search(const CaseBoundarySpec& spec, BoundaryParameter parameter) {
+  ValidateSpec(spec, parameter);
+  const Equilibrium point =
+      spec.equilibrium ? *spec.equilibrium : FindEquilibrium(*spec.plant, spec.target);
+  ClosedLoopStabilityAnalyzer analyzer(*spec.plant, point, spec.lookahead);
+  const bool in_T = parameter == BoundaryParameter::kHorizon;
+  const std::vector<double> grid = Grid(in_T ? spec.T_range : spec.alpha_range);
+  auto at = [&](double p) { return in_T ? std::pair{p, spec.alpha} : std::pair{spec.T, p}; };
+  // The eigenvalues of J on the grid once; every loop's indicator follows from them.
+  std::vector<ComplexVector> eigenvalues(grid.size());
+  for (std::size_t i = 0; i < grid.size(); ++i) {
+    const auto [T, alpha] = at(grid[i]);
+    eigenvalues[i] = analyzer.JacobianEigenvalues(T, alpha);
+  }
+  std::vector<CaseBoundaryRow> rows;
+  for (const BoundaryLoop& loop : spec.loops) {
+    CaseBoundaryRow row;
+    row.plant = spec.label.empty() ? spec.plant->name() : spec.label;
+    row.parameter = parameter;
+    row.alpha = spec.alpha;
+    row.T = spec.T;
+    row.loop = loop;
+    row.discretization = Discretize(loop);
+    row.lookahead = spec.lookahead;
+    row.analytic = spec.analytic;
+    std::vector<double> values(grid.size());
+    for (std::size_t i = 0; i < grid.size(); ++i) {
+      values[i] = StabilityIndicator(row.discretization, eigenvalues[i]);
+    }
+    row.crossings = FindCrossingsFromSamples(
+        [&](double p) {
+          const auto [T, alpha] = at(p);
+          return analyzer.Indicator(row.discretization, T, alpha);
+        },
+        grid, values, spec.search);
+    rows.push_back(std::move(row));
+  }
+  ConfirmAll(spec, analyzer, rows);
+  return rows;
+}
+
+nlohmann::json Number(double value) {
+  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json();
+}
+
+nlohmann::json CheckJson(const CrossingCheck& c, const std::string& p) {
+  if (!c.simulated) return {{"note", c.note}};
+  return {{p + "_below", Number(c.below)},
+          {"growth_rate_below", Number(c.growth_rate_below)},
+          {"predicted_below", Number(c.predicted_below)},
+          {p + "_above", Number(c.above)},
+          {"growth_rate_above", Number(c.growth_rate_above)},
+          {"predicted_above", Number(c.predicted_above)},
+          {"confirmed", c.confirmed}};
+}
+
+}  // namespace
+
+std::string BoundaryParameterName(BoundaryParameter parameter) {
+  return parameter == BoundaryParameter::kHorizon ? "T" : "alpha";
+}
+
+std::vector<CaseBoundaryRow> FindCaseBoundaries(const CaseBoundarySpec& spec) {
+  return Search(spec, BoundaryParameter::kHorizon);
+}
+
+std::vector<CaseBoundaryRow> FindCaseBoundariesInAlpha(const CaseBoundarySpec& spec) {
+  return Search(spec, BoundaryParameter::kAlpha);
+}
+
+ClosedLoopCase BoundaryCheckCase(const CaseBoundarySpec& spec, const BoundaryLoop& loop,
+                                 double T, double alpha) {
+  ValidateCase(spec);
+  if (!IsFixedStepIntegratorName(loop.integrator)) {
+    ThrowInvalidArgument(kContext, "loop.integrator", "\"" + loop.integrator + "\"",
+                         "a fixed-step loop integrator (euler, rk4, odeint-rk4)");
+  }
+  RequirePositive(kContext, "loop.dt", loop.dt);
+  const BoundaryConfirmation& c = spec.confirmation;
+  const Equilibrium point =
+      spec.equilibrium ? *spec.equilibrium : FindEquilibrium(*spec.plant, spec.target);
+  ClosedLoopCase check;
+  check.label = (spec.label.empty() ? spec.plant->name() : spec.label) + " check";
+  check.plant = spec.plant;
+  check.reference = std::make_shared<const ConstantReference>(spec.target);
+  check.T = T;
+  check.gain = GainSchedule(alpha);
+  check.loop = PaperLoopIntegratorConfig();
+  check.loop.name = loop.integrator;
+  check.loop.step_size = loop.dt;
+  check.lookahead = spec.lookahead.integrator;
+  check.sensitivity = spec.lookahead.derivative_method;
+  check.x0 = point.x;
+  check.x0(0) += c.perturbation;
+  check.u0 = point.u;
+  check.t_final = c.t_final;
+  check.output_step = std::max(loop.dt, c.output_step);
+  check.error_window = {0.0, c.t_final};
+  return check;
+}
+
+nlohmann::json CaseBoundaryRowToJson(const CaseBoundaryRow& row) {
+  const std::string p = BoundaryParameterName(row.parameter);
+  const IntegratorConfig& lookahead = row.lookahead.integrator;
+  const bool exact = IsExactLookahead(row.lookahead);
+  const bool fixed_step = !exact && IsFixedStepIntegratorName(lookahead.name);
+  nlohmann::json j;
+  j["plant"] = row.plant;
+  if (row.parameter == BoundaryParameter::kHorizon) {
+    j["alpha"] = row.alpha;
+  } else {
+    j["T"] = row.T;
+  }
+  j["loop_integrator"] = row.loop.integrator;
+  j["dt"] = row.discretization.scheme == LoopScheme::kContinuous ? nlohmann::json()
+                                                                 : nlohmann::json(row.loop.dt);
+  j["lookahead_integrator"] = exact ? std::string("exact") : lookahead.name;
+  j["lookahead_steps"] = fixed_step && !lookahead.step_size
+                             ? nlohmann::json(lookahead.step_count.value_or(100))
+                             : nlohmann::json();
+  if (fixed_step && lookahead.step_size) j["lookahead_step_size"] = *lookahead.step_size;
+  j["sensitivity_method"] = row.lookahead.derivative_method;
+  if (!exact && !IsFixedStepIntegratorName(lookahead.name)) {
+    j["rtol"] = lookahead.rtol;
+    j["atol"] = lookahead.atol;
+  }
+  nlohmann::json locations = nlohmann::json::array();
+  nlohmann::json directions = nlohmann::json::array();
+  for (const Crossing& c : row.crossings) {
+    locations.push_back(c.location);
+    directions.push_back(c.direction);
+  }
+  j[p + "_star"] = locations;
+  j["crossing_directions"] = directions;
+  j[p + "_star_analytic"] = row.analytic ? Number(*row.analytic) : nlohmann::json();
+  j[p + "_star_minus_analytic"] = row.analytic && !row.crossings.empty()
+                                      ? Number(row.crossings.back().location - *row.analytic)
+                                      : nlohmann::json();
+  nlohmann::json checks = nlohmann::json::array();
+  for (const CrossingCheck& c : row.checks) checks.push_back(CheckJson(c, p));
+  j["simulation_checks"] = checks;
+  return j;
+}
+
+}  // namespace lookahead
