@@ -162,7 +162,8 @@ std::vector<BoundaryLoop> SweepLoops(const StudyOptions& options, const std::vec
     }
   }
   if (options.quick && !options.loop_integrator) {
-    std::erase_if(loops, [](const BoundaryLoop& l) { return l.integrator == "rk4" && l.dt != 0.01; });
+    std::erase_if(loops,
+                  [](const BoundaryLoop& l) { return l.integrator == "rk4" && l.dt != 0.01; });
   }
   return loops;
 }

@@ -101,7 +101,10 @@ TEST(CaseBoundaryTest, SimulatedLoopCrossingIsWhereTheStepMapsRadiusCrossesOne) 
   double low = 0.4, high = 0.6;
   ASSERT_GT(radius_minus_one(low), 0.0);
   ASSERT_LT(radius_minus_one(high), 0.0);
-  while (high - low > 1e-12) (radius_minus_one(0.5 * (low + high)) > 0.0 ? low : high) = 0.5 * (low + high);
+  while (high - low > 1e-12) {
+    const double middle = 0.5 * (low + high);
+    (radius_minus_one(middle) > 0.0 ? low : high) = middle;
+  }
   EXPECT_NEAR(T_star, 0.5 * (low + high), 1e-9);
 }
 

@@ -1,10 +1,14 @@
 #include "lookahead/analysis/discrete_step_jacobian.h"
 
+#include <cmath>
+#include <memory>
 #include <numbers>
 
 #include <gtest/gtest.h>
 
 #include "lookahead/analysis/closed_loop_jacobian.h"
+#include "lookahead/analysis/position_example.h"
+#include "lookahead/analysis/spectral.h"
 #include "lookahead/control/constant_reference.h"
 #include "lookahead/control/newton_flow_controller.h"
 #include "lookahead/systems/inverted_pendulum_plant.h"
@@ -78,6 +82,79 @@ TEST(DiscreteStepJacobianTest, PendulumStepJacobianAtTheEquilibrium) {
     // plus rounding eps / h ~ 2e-11.
     EXPECT_LT(test::RelativeError(fd, R), 1e-8) << loop_name;
   }
+}
+
+// The position example's ramp case of paper Fig. 2 (a = -1, r = 2), target x1 -> 0, with the
+// paper's loop (Euler dt = 0.01) and lookahead (Euler, 100 steps).
+ClosedLoopCase RampCase(double T, double alpha = 1.0) {
+  ClosedLoopCase c;
+  c.label = "ramp";
+  c.plant = std::make_shared<const LtiPlant>(MakePositionWithDrag(-1.0, 2.0));
+  c.reference = std::make_shared<const ConstantReference>(Vector::Zero(1));
+  c.T = T;
+  c.gain = GainSchedule(alpha);
+  return c;
+}
+
+TEST(DiscreteStepJacobianTest, StepOfATrackingCaseIsTheEulerFunctionOfTheClosedLoopJacobian) {
+  for (double T : {1.0, 0.5, 0.53}) {
+    for (double alpha : {1.0, 5.0}) {
+      const ClosedLoopCase c = RampCase(T, alpha);
+      const Matrix by_differences =
+          LoopStepJacobianByFiniteDifference(c, 0.0, Vector::Zero(3), 1.0);
+      PredictorConfig config;
+      config.horizon = T;
+      config.lookahead = c.lookahead;
+      Predictor predictor(*c.plant, config);
+      const Equilibrium point = FindEquilibrium(*c.plant, Vector::Zero(1));
+      const Matrix J = ClosedLoopJacobian(predictor, point, alpha);
+      const Matrix by_formula = DiscreteStepJacobian({LoopScheme::kEuler, 0.01}, J);
+      // The step map is affine: the central difference is exact up to rounding of two loop
+      // steps of entries of order 1-100 (a few hundred eps).
+      EXPECT_LT(test::RelativeError(by_differences, by_formula), 1e-12) << "T = " << T;
+    }
+  }
+}
+
+TEST(DiscreteStepJacobianTest, AffineStepMapOfATrackingCaseHasOneJacobianEverywhere) {
+  const ClosedLoopCase c = RampCase(0.5);
+  Vector z(3);
+  z << 0.7, -1.3, 2.1;
+  const Matrix at_zero = LoopStepJacobianByFiniteDifference(c, 0.0, Vector::Zero(3), 1.0);
+  const Matrix elsewhere = LoopStepJacobianByFiniteDifference(c, 12.34, z, 0.25);
+  // Rounding of the differences, divided by steps of 0.25-0.5: a few thousand eps.
+  EXPECT_LT(test::RelativeError(at_zero, elsewhere), 1e-12);
+}
+
+TEST(DiscreteStepJacobianTest, FineStepsRecoverTheContinuousGrowthRateOfProposition2) {
+  // Loop dt = 1e-4 and 10000 lookahead steps: ln(rho) / dt tends to max Re eig(Phi_T) (Eq. 30).
+  for (double T : {1.0, 0.5, 0.4}) {
+    ClosedLoopCase c = RampCase(T);
+    c.loop.step_size = 1e-4;
+    c.lookahead.step_count = 10000;
+    const double rate =
+        std::log(SpectralRadius(LoopStepJacobianByFiniteDifference(c, 0.0, Vector::Zero(3), 1.0))) /
+        1e-4;
+    const double continuous =
+        Eigenvalues(PositionExampleClosedLoopMatrix(-1.0, T)).real().maxCoeff();
+    // Euler loop error dt |lambda|^2 / 2 ~ 3e-4 plus the lookahead's O(T / 10000) error in
+    // g and dg/du, each moving the rate by well under 2e-3.
+    EXPECT_NEAR(rate, continuous, 2e-3) << "T = " << T;
+  }
+}
+
+TEST(DiscreteStepJacobianTest, StepOfATrackingCaseNeedsAFixedStepPlainLoop) {
+  ClosedLoopCase c = RampCase(1.0);
+  c.loop.name = "cvodes-bdf";
+  c.loop.step_size.reset();
+  EXPECT_THROW(LoopStepJacobianByFiniteDifference(c, 0.0, Vector::Zero(3)), std::invalid_argument);
+  c = RampCase(1.0);
+  c.sample_period = 0.05;
+  EXPECT_THROW(LoopStepJacobianByFiniteDifference(c, 0.0, Vector::Zero(3)), std::invalid_argument);
+  c = RampCase(1.0);
+  EXPECT_THROW(LoopStepJacobianByFiniteDifference(c, 0.0, Vector::Zero(2)), std::invalid_argument);
+  c.plant = nullptr;
+  EXPECT_THROW(LoopStepJacobianByFiniteDifference(c, 0.0, Vector::Zero(3)), std::invalid_argument);
 }
 
 TEST(DiscreteStepJacobianTest, StabilityFunctions) {

@@ -51,5 +51,44 @@ TEST(EnvelopeGrowthRateTest, RejectsBadInput) {
   EXPECT_THROW(FitEnvelopeGrowth(t, e), std::invalid_argument);
 }
 
+TEST(EnvelopeGrowthRateTest, TryFitIsEmptyWithTooFewPeaks) {
+  std::vector<double> t, e;
+  for (int i = 0; i <= 1000; ++i) {
+    t.push_back(0.01 * i);
+    e.push_back(std::exp(-t.back()));  // monotone: no local maximum
+  }
+  EXPECT_FALSE(TryFitEnvelopeGrowth(t, e).has_value());
+  // |sin t| peaks three times in [0, 10] (pi/2, 3 pi/2, 5 pi/2): min_peaks decides.
+  for (std::size_t i = 0; i < t.size(); ++i) e[i] = std::sin(t[i]);
+  const auto three = TryFitEnvelopeGrowth(t, e, 0.0, 3);
+  ASSERT_TRUE(three.has_value());
+  EXPECT_EQ(three->peaks, 3);
+  EXPECT_FALSE(TryFitEnvelopeGrowth(t, e, 0.0, 4).has_value());
+  EXPECT_THROW(TryFitEnvelopeGrowth(t, e, 0.0, 1), std::invalid_argument);
+}
+
+SimulationResult OneOutputRun(const std::vector<double>& t, const std::vector<double>& y) {
+  SimulationResult result;
+  result.time = t;
+  result.outputs.resize(static_cast<Eigen::Index>(t.size()), 1);
+  for (std::size_t i = 0; i < t.size(); ++i) result.outputs(static_cast<Eigen::Index>(i), 0) = y[i];
+  return result;
+}
+
+TEST(EnvelopeGrowthRateTest, DeviationGrowthRateOfAnOscillationAndOfAMonotoneDecay) {
+  std::vector<double> t, oscillating, monotone;
+  for (int i = 0; i <= 20000; ++i) {
+    t.push_back(1e-3 * i);
+    oscillating.push_back(2.0 + std::exp(-0.2 * t.back()) * std::cos(3.0 * t.back()));
+    monotone.push_back(2.0 + std::exp(-0.4 * t.back()));
+  }
+  // Envelope of the oscillation about the target 2 (peaks sampled every 1e-3 s: as above).
+  EXPECT_NEAR(DeviationGrowthRate(OneOutputRun(t, oscillating), 2.0, 1.0), -0.2, 1e-5);
+  // No peaks: ln|e| itself is a line of slope -0.4 (the rounding of (2 + e) - 2, 4e-16 against
+  // e >= e^{-8} = 3e-4, moves ln|e| by at most 1e-12).
+  EXPECT_NEAR(DeviationGrowthRate(OneOutputRun(t, monotone), 2.0, 1.0), -0.4, 1e-9);
+  EXPECT_THROW(DeviationGrowthRate(OneOutputRun(t, monotone), 2.0, 1.0, 1), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace lookahead

@@ -129,8 +129,9 @@ double StagesPerStep(const std::string& fixed_step_name) {
 double EstimatedCost(const CaseBoundaryRow& row, double T, double t_final) {
   const IntegratorConfig& lookahead = row.lookahead.integrator;
   if (!IsFixedStepIntegratorName(lookahead.name)) return std::numeric_limits<double>::infinity();
-  const double steps = lookahead.step_size ? std::ceil(T / *lookahead.step_size)
-                                           : static_cast<double>(lookahead.step_count.value_or(100));
+  const double steps = lookahead.step_size
+                           ? std::ceil(T / *lookahead.step_size)
+                           : static_cast<double>(lookahead.step_count.value_or(100));
   return t_final / row.loop.dt * StagesPerStep(row.loop.integrator) * steps *
          StagesPerStep(lookahead.name);
 }
