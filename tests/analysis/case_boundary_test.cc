@@ -127,6 +127,12 @@ TEST(CaseBoundaryTest, ConfirmingSimulationsGrowBelowAndDecayAbove) {
               0.01 * std::abs(check.predicted_below));
   EXPECT_NEAR(check.growth_rate_above, check.predicted_above,
               0.01 * std::abs(check.predicted_above));
+  // The simulations are independent: one thread or several give the same numbers.
+  spec.confirmation.threads = 1;
+  const CrossingCheck serial = RowOf(FindCaseBoundaries(spec), "euler").checks.at(0);
+  EXPECT_EQ(serial.growth_rate_below, check.growth_rate_below);
+  EXPECT_EQ(serial.growth_rate_above, check.growth_rate_above);
+  EXPECT_EQ(serial.predicted_below, check.predicted_below);
 }
 
 TEST(CaseBoundaryTest, CrossingInAlphaAtFixedHorizon) {

@@ -145,7 +145,6 @@ std::pair<double, double> At(const CaseBoundaryRow& row, double p) {
 // Why a row's crossings are not simulated, or empty when they are.
 std::string SkipReason(const CaseBoundarySpec& spec, const CaseBoundaryRow& row, double p) {
   const BoundaryConfirmation& c = spec.confirmation;
-  if (!c.enabled) return "not simulated: confirmation not requested";
   if (row.discretization.scheme == LoopScheme::kContinuous) {
     return "not simulated: the continuous loop has no step";
   }
@@ -190,6 +189,15 @@ CrossingCheck Confirm(const CaseBoundarySpec& spec, const CaseBoundaryRow& row,
 // Fills every row's checks, the simulations spread over threads (each with its own analyzer).
 void ConfirmAll(const CaseBoundarySpec& spec, const ClosedLoopStabilityAnalyzer& prototype,
                 std::vector<CaseBoundaryRow>& rows) {
+  if (!spec.confirmation.enabled) {
+    for (CaseBoundaryRow& row : rows) {
+      row.checks.assign(row.crossings.size(), CrossingCheck{});
+      for (CrossingCheck& check : row.checks) {
+        check.note = "not simulated: confirmation not requested";
+      }
+    }
+    return;
+  }
   std::vector<std::pair<std::size_t, std::size_t>> tasks;
   for (std::size_t r = 0; r < rows.size(); ++r) {
     rows[r].checks.assign(rows[r].crossings.size(), CrossingCheck{});
