@@ -27,7 +27,8 @@ using namespace lookahead;
 constexpr double kFullRun = 40.0;  // s: T = 2 settles with a period of about 10 s
 constexpr double kQuickRun = 8.0;  // s
 
-int Run(const StudyOptions& options) {
+// The cases this run takes: the paper's, with the shared flags applied.
+std::vector<ClosedLoopCase> Cases(const StudyOptions& options) {
   const double t_final = options.quick ? kQuickRun : kFullRun;
   auto plant = std::make_shared<const InvertedPendulumPlant>(1.0, 0.2);
   auto target = std::make_shared<const ConstantReference>(Vector::Constant(1, std::numbers::pi / 6));
@@ -42,7 +43,14 @@ int Run(const StudyOptions& options) {
     c.error_window = {0.0, t_final};
     paper.push_back(c);
   }
-  const std::vector<ClosedLoopCaseRun> runs = RunCases(options.study, ResolveCases(paper, options));
+  return ResolveCases(paper, options);
+}
+
+// Usage errors (a flag that no case can take) are found here, before anything is written.
+void Validate(const StudyOptions& options) { ValidateCasesForFlags(Cases(options), options); }
+
+int Run(const StudyOptions& options) {
+  const std::vector<ClosedLoopCaseRun> runs = RunCases(options.study, Cases(options));
 
   JsonSummary summary(options.study, options.command_line);
   summary.root()["options"] = options.ToJson();
@@ -78,6 +86,6 @@ int main(int argc, char** argv) {
                   {"pendulum_constant",
                    "Paper Fig. 4: inverted pendulum (a = 1, b = 0.2) regulated to pi/6 with "
                    "T = 2 and T = 0.8.",
-                   nullptr, nullptr},
+                   nullptr, Validate},
                   Run);
 }

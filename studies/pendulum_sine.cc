@@ -44,16 +44,21 @@ bool IsUnstablePaperCase(const ClosedLoopCase& c) {
   return c.T == 0.15 && c.gain.final_alpha() == 1.0;
 }
 
-int Run(const StudyOptions& options) {
+// The previews this run takes: both, or the one --preview names.
+std::vector<Preview> Previews(const StudyOptions& options) {
+  if (options.preview) return {ParseReferencePreview(*options.preview)};
+  return {Preview::kAhead, Preview::kCurrent};
+}
+
+// The cases this run takes: the paper's per preview, with the shared flags applied.
+std::vector<ClosedLoopCase> Cases(const StudyOptions& options) {
   const double t_final = options.quick ? kQuickRun : kFullRun;
   auto plant = std::make_shared<const InvertedPendulumPlant>(1.0, 0.2);
   auto target = std::make_shared<const SinusoidReference>(
       Vector::Constant(1, std::numbers::pi / 6), Vector::Constant(1, std::numbers::pi / 8), 1.0);
-  std::vector<Preview> previews{Preview::kAhead, Preview::kCurrent};
-  if (options.preview) previews = {ParseReferencePreview(*options.preview)};
 
   std::vector<ClosedLoopCase> cases;
-  for (Preview preview : previews) {
+  for (Preview preview : Previews(options)) {
     std::vector<ClosedLoopCase> paper;
     for (const PaperCase& pc : kCases) {
       ClosedLoopCase c;
@@ -72,7 +77,15 @@ int Run(const StudyOptions& options) {
       cases.push_back(c);
     }
   }
-  const std::vector<ClosedLoopCaseRun> runs = RunCases(options.study, cases);
+  return cases;
+}
+
+// Usage errors (a flag that no case can take) are found here, before anything is written.
+void Validate(const StudyOptions& options) { ValidateCasesForFlags(Cases(options), options); }
+
+int Run(const StudyOptions& options) {
+  const std::vector<Preview> previews = Previews(options);
+  const std::vector<ClosedLoopCaseRun> runs = RunCases(options.study, Cases(options));
 
   JsonSummary summary(options.study, options.command_line);
   summary.root()["options"] = options.ToJson();
@@ -137,6 +150,6 @@ int main(int argc, char** argv) {
                    "Paper Fig. 5: inverted pendulum tracking pi/6 + (pi/8) sin t with T = 2; "
                    "T = 0.15; T = 0.15, alpha = 20; T = 0.2, alpha = 8; each with the preview "
                    "r(t+T) and r(t); E = int_5^35 |r - x1| dt.",
-                   nullptr, nullptr},
+                   nullptr, Validate},
                   Run);
 }

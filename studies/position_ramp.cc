@@ -97,7 +97,8 @@ std::optional<double> DiscreteCriticalHorizon(ClosedLoopCase c) {
   return 0.5 * (low + high);
 }
 
-int Run(const StudyOptions& options) {
+// The cases this run takes: the paper's, with the shared flags applied.
+std::vector<ClosedLoopCase> Cases(const StudyOptions& options) {
   const double t_final = options.quick ? kQuickRun : kFullRun;
   auto plant = std::make_shared<const LtiPlant>(MakePositionWithDrag(kDrag, kRampSlope));
   auto target = std::make_shared<const ConstantReference>(Vector::Zero(1));
@@ -112,7 +113,14 @@ int Run(const StudyOptions& options) {
     c.error_window = {0.0, t_final};
     paper.push_back(c);
   }
-  const std::vector<ClosedLoopCaseRun> runs = RunCases(options.study, ResolveCases(paper, options));
+  return ResolveCases(paper, options);
+}
+
+// Usage errors (a flag that no case can take) are found here, before anything is written.
+void Validate(const StudyOptions& options) { ValidateCasesForFlags(Cases(options), options); }
+
+int Run(const StudyOptions& options) {
+  const std::vector<ClosedLoopCaseRun> runs = RunCases(options.study, Cases(options));
 
   JsonSummary summary(options.study, options.command_line);
   summary.root()["options"] = options.ToJson();
@@ -169,6 +177,6 @@ int main(int argc, char** argv) {
                    "Paper Fig. 2: position control with drag (a = -1) tracking the ramp 2 t, "
                    "T = 1, 0.5, 0.53; spectral radius of the simulated discrete loop and the "
                    "fitted growth rate of the oscillation envelope.",
-                   nullptr, nullptr},
+                   nullptr, Validate},
                   Run);
 }

@@ -35,7 +35,8 @@ constexpr double kFullRun = 20.0;    // s: about three periods of the target
 constexpr double kQuickRun = 6.0;    // s
 constexpr double kStartUp = 3.0;     // s: the paper's "first 3 seconds", also the ramp time
 
-int Run(const StudyOptions& options) {
+// The cases this run takes: the paper's, with the shared flags applied.
+std::vector<ClosedLoopCase> Cases(const StudyOptions& options) {
   const double t_final = options.quick ? kQuickRun : kFullRun;
   auto plant = std::make_shared<const LtiPlant>(MakePositionWithDrag(kDrag, 0.0));
   auto target = std::make_shared<const SinusoidReference>(Vector::Constant(1, 2.0),
@@ -56,7 +57,15 @@ int Run(const StudyOptions& options) {
   add(0.4, GainSchedule(5.0), CaseLabel(0.4, 5.0));
   const GainSchedule ramp = GainSchedule::Ramp(1.0, 5.0, kStartUp);
   add(0.4, ramp, "T = 0.4, " + ramp.Describe());
-  const std::vector<ClosedLoopCaseRun> runs = RunCases(options.study, ResolveCases(paper, options));
+  return ResolveCases(paper, options);
+}
+
+// Usage errors (a flag that no case can take) are found here, before anything is written.
+void Validate(const StudyOptions& options) { ValidateCasesForFlags(Cases(options), options); }
+
+int Run(const StudyOptions& options) {
+  const double t_final = options.quick ? kQuickRun : kFullRun;
+  const std::vector<ClosedLoopCaseRun> runs = RunCases(options.study, Cases(options));
 
   JsonSummary summary(options.study, options.command_line);
   summary.root()["options"] = options.ToJson();
@@ -107,6 +116,6 @@ int main(int argc, char** argv) {
                   {"position_sine",
                    "Paper Fig. 3: unstable position plant (a = 0.5) tracking 2 + sin t: T = 3; "
                    "T = 0.4 with alpha = 5; and alpha ramped 1 -> 5 over 3 s (start-up jerk).",
-                   nullptr, nullptr},
+                   nullptr, Validate},
                   Run);
 }

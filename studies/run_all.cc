@@ -12,6 +12,7 @@
 // Exit:   0 all studies ran; 1 a study is missing from the build directory or failed (the
 //         report is still written for the others); 2 usage error.
 #include <fcntl.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -46,8 +47,28 @@ const std::vector<std::string> kStudies{"position_ramp",      "position_sine",
                                         "stability_boundary", "integrator_comparison",
                                         "performance"};
 
+// SIGINT / SIGTERM: forwarded to the running study, which removes its staged outputs and
+// exits; run_all waits for it and then stops with 128 + signal.
+volatile sig_atomic_t g_child = 0;
+volatile sig_atomic_t g_signal = 0;
+
+void OnSignal(int signal_number) {
+  g_signal = signal_number;
+  if (g_child > 0) kill(static_cast<pid_t>(g_child), signal_number);
+}
+
+void InstallSignalForwarding() {
+  struct sigaction action = {};
+  action.sa_handler = OnSignal;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = 0;  // no SA_RESTART: waitpid returns EINTR and loops
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
+
 // Runs `program args...` with stdout to `stdout_path`; returns the exit status (128 + signal
-// when killed, -1 when it could not be started).
+// when killed, -1 when it could not be started). A signal to run_all meanwhile is forwarded
+// to the child, and the child is waited for.
 int RunChild(const std::filesystem::path& program, const std::vector<std::string>& args,
              const std::filesystem::path& stdout_path) {
   std::vector<std::string> storage{program.string()};
@@ -63,10 +84,16 @@ int RunChild(const std::filesystem::path& program, const std::vector<std::string
   const int error = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   if (error != 0) return -1;
+  g_child = pid;
+  if (g_signal) kill(pid, g_signal);  // arrived between the spawn and g_child
   int status = 0;
   while (waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) return -1;
+    if (errno != EINTR) {
+      g_child = 0;
+      return -1;
+    }
   }
+  g_child = 0;
   if (WIFEXITED(status)) return WEXITSTATUS(status);
   if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
   return -1;
@@ -150,6 +177,7 @@ int main(int argc, char** argv) {
     return 2;
   }
 
+  InstallSignalForwarding();
   const std::filesystem::path out_dir(out);
   try {
     lookahead::EnsureWritableDirectory(out_dir);
@@ -205,14 +233,28 @@ int main(int argc, char** argv) {
       records.push_back(record);
       continue;
     }
+    if (g_signal) break;
     std::cerr << prefix << "\n" << std::flush;
     const std::filesystem::path study_out = out_dir / name;
-    std::error_code error;
-    std::filesystem::create_directories(study_out, error);
+    // The study replaces study_out whole when it finishes; its stdout waits beside it.
+    const std::filesystem::path stdout_staging = out_dir / ("." + name + ".stdout.tmp");
     std::vector<std::string> args{"--out", study_out.string()};
     if (quick) args.push_back("--quick");
     const auto start = std::chrono::steady_clock::now();
-    record.exit_status = RunChild(program, args, study_out / "stdout.txt");
+    record.exit_status = RunChild(program, args, stdout_staging);
+    std::error_code error;
+    if (std::filesystem::is_directory(study_out / "summary.json", error) ||
+        !std::filesystem::exists(study_out / "summary.json", error)) {
+      std::filesystem::remove(stdout_staging, error);
+    } else {
+      std::filesystem::rename(stdout_staging, study_out / "stdout.txt", error);
+    }
+    if (g_signal) {
+      std::filesystem::remove(stdout_staging, error);
+      std::cerr << "run_all: interrupted by " << (g_signal == SIGINT ? "SIGINT" : "SIGTERM")
+                << "; " << name << " was stopped (its outputs removed) and waited for\n";
+      return 128 + g_signal;
+    }
     record.seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (record.exit_status == 0) {

@@ -2,6 +2,7 @@
 
 #include <cctype>
 #include <cstdio>
+#include <stdexcept>
 
 namespace lookahead {
 
@@ -10,7 +11,8 @@ ClosedLoopCase ApplyStudyOptions(ClosedLoopCase c, const StudyOptions& options) 
   if (options.dt) {
     if (c.sample_period) {
       c.sample_period = *options.dt;
-    } else if (IsFixedStepIntegratorName(c.loop.name)) {
+    } else {
+      // Also on an adaptive loop, whose validation then refuses it (never silently ignored).
       c.loop.step_size = *options.dt;
       c.loop.step_count.reset();
     }
@@ -21,6 +23,64 @@ ClosedLoopCase ApplyStudyOptions(ClosedLoopCase c, const StudyOptions& options) 
   if (options.T) c.T = *options.T;
   if (options.alpha) c.gain = GainSchedule(*options.alpha);
   return c;
+}
+
+namespace {
+
+// A shared flag and its key in StudyOptions::ToJson().
+struct SharedFlag {
+  const char* flag;
+  const char* key;
+};
+
+// The shared flags that set each part of a case.
+std::vector<SharedFlag> FlagsOf(ClosedLoopCasePart part) {
+  const SharedFlag loop{"--loop-integrator", "loop_integrator"};
+  const SharedFlag lookahead{"--lookahead-integrator", "lookahead_integrator"};
+  const SharedFlag steps{"--lookahead-steps", "lookahead_steps"};
+  const SharedFlag dt{"--dt", "dt"};
+  const SharedFlag rtol{"--rtol", "rtol"};
+  const SharedFlag atol{"--atol", "atol"};
+  const SharedFlag T{"--T", "T"};
+  switch (part) {
+    case ClosedLoopCasePart::kCase: return {T};
+    case ClosedLoopCasePart::kLoop: return {loop, dt, rtol, atol};
+    case ClosedLoopCasePart::kLookahead: return {lookahead, steps, rtol, atol};
+    case ClosedLoopCasePart::kPredictor:
+      return {{"--sensitivity", "sensitivity"}, T, lookahead, steps};
+    case ClosedLoopCasePart::kSimulation: return {dt, loop};
+  }
+  return {};
+}
+
+// "--sensitivity analytic --T 0.5": the flags of `part` the user gave, with their values.
+std::string GivenFlags(ClosedLoopCasePart part, const StudyOptions& options) {
+  const nlohmann::json given = options.ToJson();
+  std::string text;
+  for (const SharedFlag& flag : FlagsOf(part)) {
+    const nlohmann::json& value = given.at(flag.key);
+    if (value.is_null()) continue;
+    if (!text.empty()) text += " ";
+    text += std::string(flag.flag) + " " +
+            (value.is_string() ? value.get<std::string>() : value.dump());
+  }
+  return text;
+}
+
+}  // namespace
+
+void ValidateCasesForFlags(const std::vector<ClosedLoopCase>& cases, const StudyOptions& options) {
+  for (const ClosedLoopCase& c : cases) {
+    try {
+      ValidateClosedLoopCase(c);
+    } catch (const InvalidClosedLoopCase& error) {
+      const std::string flags = GivenFlags(error.part(), options);
+      throw std::invalid_argument("Invalid command line: " +
+                                  (flags.empty() ? std::string("the study's case")
+                                                 : flags) +
+                                  " (case " + c.label + "): " + error.what());
+    }
+  }
 }
 
 std::string Slug(const std::string& label) {

@@ -16,6 +16,12 @@ namespace lookahead {
 /// --sensitivity, --preview, --T, --alpha (a constant alpha replaces the case's schedule).
 ClosedLoopCase ApplyStudyOptions(ClosedLoopCase paper_case, const StudyOptions& options);
 
+/// Checks every case (ValidateClosedLoopCase) before anything runs or is written; a bad one
+/// is reported naming the shared flags the user gave for the part that is wrong:
+/// "Invalid command line: --sensitivity analytic (case T = 2): predictor: Invalid ...".
+/// @throws std::invalid_argument (a usage error, exit status 2, in RunStudy's validate step).
+void ValidateCasesForFlags(const std::vector<ClosedLoopCase>& cases, const StudyOptions& options);
+
 /// A file-name-safe slug of a label: "T = 0.15, alpha = 20" -> "T0.15_alpha20".
 std::string Slug(const std::string& label);
 

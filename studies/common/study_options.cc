@@ -1,12 +1,24 @@
 #include "common/study_options.h"
 
+#include <fcntl.h>
+#include <signal.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
 #include <exception>
+#include <fstream>
+#include <mutex>
+#include <thread>
+#include <limits>
 #include <iostream>
 #include <stdexcept>
 
 #include "lookahead/core/validation.h"
 #include "lookahead/io/atomic_file.h"
+#include "lookahead/io/staged_directory.h"
 
 namespace lookahead {
 namespace {
@@ -44,9 +56,10 @@ void CheckOptions(const StudyOptions& options) {
   RequirePositiveOption("--atol", options.atol);
   RequirePositiveOption("--T", options.T);
   RequirePositiveOption("--alpha", options.alpha);
-  if (options.lookahead_steps && *options.lookahead_steps < 1) {
+  if (options.lookahead_steps &&
+      (*options.lookahead_steps < 1 || *options.lookahead_steps > kMaxLookaheadSteps)) {
     ThrowInvalidArgument(kContext, "--lookahead-steps", std::to_string(*options.lookahead_steps),
-                         ">= 1");
+                         ">= 1 and <= " + std::to_string(kMaxLookaheadSteps));
   }
 }
 
@@ -62,6 +75,75 @@ std::string EndWithNewline(std::string text) {
   return text;
 }
 
+bool IsDigit(char ch) { return ch >= '0' && ch <= '9'; }
+
+std::string Shown(const std::string& text) {
+  constexpr std::size_t kShownLength = 40;
+  if (text.size() <= kShownLength) return "\"" + text + "\"";
+  return "\"" + text.substr(0, kShownLength) + "...\" (" + std::to_string(text.size()) +
+         " characters)";
+}
+
+// Digits from position i on; returns the position after them.
+std::size_t SkipDigits(const std::string& text, std::size_t i) {
+  while (i < text.size() && IsDigit(text[i])) ++i;
+  return i;
+}
+
+// The decimal grammar: [sign] digits [. digits] [(e|E) [sign] digits], the parts allowed by
+// kind; at least one digit in the mantissa.
+bool IsDecimal(const std::string& text, NumberKind kind) {
+  std::size_t i = 0;
+  if (i < text.size() && (text[i] == '-' || text[i] == '+')) {
+    if (kind == NumberKind::kUnsigned) return false;
+    ++i;
+  }
+  const std::size_t integer_end = SkipDigits(text, i);
+  std::size_t digits = integer_end - i;
+  i = integer_end;
+  if (kind == NumberKind::kReal && i < text.size() && text[i] == '.') {
+    const std::size_t fraction_end = SkipDigits(text, i + 1);
+    digits += fraction_end - i - 1;
+    i = fraction_end;
+  }
+  if (digits == 0) return false;
+  if (kind == NumberKind::kReal && i < text.size() && (text[i] == 'e' || text[i] == 'E')) {
+    ++i;
+    if (i < text.size() && (text[i] == '-' || text[i] == '+')) ++i;
+    const std::size_t exponent_end = SkipDigits(text, i);
+    if (exponent_end == i) return false;
+    i = exponent_end;
+  }
+  return i == text.size();
+}
+
+const char* KindName(NumberKind kind) {
+  switch (kind) {
+    case NumberKind::kReal: return "a finite decimal number";
+    case NumberKind::kInteger: return "a decimal integer";
+    case NumberKind::kUnsigned: return "a decimal integer >= 0 without a sign";
+  }
+  return "a number";
+}
+
+std::optional<NumberKind> KindOfOption(const CLI::Option& option) {
+  const std::string type = option.get_type_name();
+  if (type.rfind("FLOAT", 0) == 0) return NumberKind::kReal;
+  if (type.rfind("UINT", 0) == 0) return NumberKind::kUnsigned;
+  if (type.rfind("INT", 0) == 0) return NumberKind::kInteger;
+  return std::nullopt;
+}
+
+// Every numeric option, shared or the study's own, goes through CheckNumberText.
+void CheckEveryNumericOption(CLI::App& app) {
+  for (CLI::Option* option : app.get_options()) {
+    const std::optional<NumberKind> kind = KindOfOption(*option);
+    if (!kind) continue;
+    option->check(CLI::Validator(
+        [kind](std::string& text) { return CheckNumberText(text, *kind); }, ""));
+  }
+}
+
 template <typename T>
 void Bind(CLI::App& app, const char* flag, std::optional<T>& target, const std::string& help) {
   // CLI11 2.1 fills std::optional only with CLI11_STD_OPTIONAL; a callback works everywhere.
@@ -75,6 +157,33 @@ nlohmann::json OrNull(const std::optional<T>& value) {
 
 }  // namespace
 
+std::string CheckNumberText(const std::string& text, NumberKind kind) {
+  if (text.empty()) return std::string("empty value; must be ") + KindName(kind);
+  if (!IsDecimal(text, kind)) {
+    return Shown(text) + " is not " + KindName(kind) +
+           " (no spaces, hexadecimal, nan or inf)";
+  }
+  errno = 0;
+  char* end = nullptr;
+  if (kind == NumberKind::kReal) {
+    const double value = std::strtod(text.c_str(), &end);
+    if (errno == ERANGE || !std::isfinite(value)) {
+      return Shown(text) + " is out of the range of a double (magnitude between " +
+             FormatNumber(std::numeric_limits<double>::min()) + " and " +
+             FormatNumber(std::numeric_limits<double>::max()) + ", or 0)";
+    }
+  } else if (kind == NumberKind::kInteger) {
+    std::strtoll(text.c_str(), &end, 10);
+  } else {
+    std::strtoull(text.c_str(), &end, 10);
+  }
+  if (errno == ERANGE) {
+    return Shown(text) + " is out of the range of a " +
+           (kind == NumberKind::kInteger ? "64-bit integer" : "64-bit unsigned integer");
+  }
+  return "";
+}
+
 const std::vector<std::string>& SensitivityMethodNames() {
   static const std::vector<std::string> kNames = {"integrator", "finite-difference", "analytic"};
   return kNames;
@@ -85,8 +194,21 @@ const std::vector<std::string>& PreviewModeNames() {
   return kNames;
 }
 
+namespace {
+
+// An adaptive scheme reads no step setting: the paper's fixed-step one is dropped with the name.
+void DropStepSettingsIfAdaptive(IntegratorConfig& config) {
+  if (IsFixedStepIntegratorName(config.name)) return;
+  config.step_size.reset();
+  config.step_count.reset();
+}
+
+}  // namespace
+
 IntegratorConfig StudyOptions::LookaheadIntegratorConfig(IntegratorConfig paper) const {
   if (lookahead_integrator) paper.name = *lookahead_integrator;
+  DropStepSettingsIfAdaptive(paper);
+  // Set even for an adaptive scheme, whose validation then refuses it (not silently ignored).
   if (lookahead_steps) {
     paper.step_count = *lookahead_steps;
     paper.step_size.reset();
@@ -98,13 +220,14 @@ IntegratorConfig StudyOptions::LookaheadIntegratorConfig(IntegratorConfig paper)
 
 IntegratorConfig StudyOptions::LoopIntegratorConfig(IntegratorConfig paper) const {
   if (loop_integrator) paper.name = *loop_integrator;
+  DropStepSettingsIfAdaptive(paper);
   if (rtol) paper.rtol = *rtol;
   if (atol) paper.atol = *atol;
   return paper;
 }
 
 nlohmann::json StudyOptions::ToJson() const {
-  return {{"out", out.string()},
+  return {{"out", out_requested.string()},
           {"loop_integrator", OrNull(loop_integrator)},
           {"lookahead_integrator", OrNull(lookahead_integrator)},
           {"dt", OrNull(dt)},
@@ -119,41 +242,130 @@ nlohmann::json StudyOptions::ToJson() const {
           {"seed", OrNull(seed)}};
 }
 
-int RunStudy(int argc, char** argv, const StudyDescription& description,
-             const std::function<int(const StudyOptions&)>& body) {
-  const std::string& name = description.name;
-  StudyOptions options;
-  options.study = name;
-  for (int i = 0; i < argc; ++i) options.command_line.emplace_back(argv[i]);
+namespace {
 
+// ---- SIGINT / SIGTERM: remove the staged outputs, exit 128 + signal -----------------------
+
+int g_signal_pipe[2] = {-1, -1};
+
+void OnSignal(int signal_number) {
+  const auto byte = static_cast<unsigned char>(signal_number);
+  const int saved = errno;
+  (void)!write(g_signal_pipe[1], &byte, 1);  // async-signal-safe; the thread does the rest
+  errno = saved;
+}
+
+// A thread waits for the signal handler's byte, removes every staged directory and its lock,
+// and exits with 130 (SIGINT) or 143 (SIGTERM). Installed once per process.
+void InstallInterruptCleanup(const std::string& study) {
+  static std::once_flag once;
+  std::call_once(once, [&study] {
+    if (pipe2(g_signal_pipe, O_CLOEXEC) != 0) return;
+    std::thread([name = study] {
+      unsigned char byte = 0;
+      while (read(g_signal_pipe[0], &byte, 1) != 1) {
+        if (errno != EINTR) return;
+      }
+      RemoveAllStagedDirectories();
+      const std::string message = name + ": interrupted by " +
+                                  (byte == SIGINT ? "SIGINT" : "SIGTERM") +
+                                  "; the outputs of this run were removed\n";
+      (void)!write(STDERR_FILENO, message.data(), message.size());
+      _exit(128 + byte);
+    }).detach();
+    struct sigaction action = {};
+    action.sa_handler = OnSignal;
+    sigemptyset(&action.sa_mask);
+    action.sa_flags = SA_RESTART;
+    sigaction(SIGINT, &action, nullptr);
+    sigaction(SIGTERM, &action, nullptr);
+  });
+}
+
+// ---- the outputs list ----------------------------------------------------------------------
+
+// Every file under `dir`, as paths relative to it, sorted.
+std::vector<std::string> FilesUnder(const std::filesystem::path& dir) {
+  std::vector<std::string> files;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(dir)) {
+    if (entry.is_regular_file()) {
+      files.push_back(std::filesystem::relative(entry.path(), dir).generic_string());
+    }
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+// Completes summary.json's "outputs" with "files" (every file the run wrote, itself included)
+// and, when the study gave none, "figures" (every PNG with its SVG), so a reader such as
+// run_all never has to look at the directory.
+void ListOutputs(const std::filesystem::path& dir) {
+  const std::filesystem::path path = dir / "summary.json";
+  if (!std::filesystem::exists(path)) return;
+  nlohmann::json summary;
+  std::ifstream(path) >> summary;
+  nlohmann::json& outputs = summary["outputs"];
+  if (!outputs.is_object()) outputs = nlohmann::json::object();
+  const std::vector<std::string> files = FilesUnder(dir);
+  outputs["files"] = files;
+  if (!outputs.contains("figures")) {
+    nlohmann::json figures = nlohmann::json::array();
+    for (const std::string& file : files) {
+      const std::filesystem::path png(file);
+      if (png.extension() != ".png") continue;
+      nlohmann::json figure = {{"png", file}};
+      const std::string svg = std::filesystem::path(png).replace_extension(".svg").generic_string();
+      if (std::binary_search(files.begin(), files.end(), svg)) figure["svg"] = svg;
+      figures.push_back(figure);
+    }
+    outputs["figures"] = figures;
+  }
+  WriteFileAtomically(path, summary.dump(2, ' ', false,
+                                         nlohmann::json::error_handler_t::replace) + "\n");
+}
+
+// ---- the steps of RunStudy -----------------------------------------------------------------
+
+void AddSharedFlags(CLI::App& app, StudyOptions& options, std::string& out) {
+  app.add_option("--out", out, "output directory (created if missing; replaced whole by each "
+                               "run, so it holds exactly that run's outputs)")
+      ->capture_default_str();
+  Bind(app, "--loop-integrator", options.loop_integrator,
+       "integrator of the closed loop: one of " + Join(IntegratorNames()));
+  Bind(app, "--lookahead-integrator", options.lookahead_integrator,
+       "integrator of the lookahead simulation: one of " + Join(IntegratorNames()));
+  Bind(app, "--dt", options.dt, "time step of the closed loop in seconds (> 0)");
+  Bind(app, "--lookahead-steps", options.lookahead_steps,
+       "fixed steps per lookahead simulation (>= 1, <= " + std::to_string(kMaxLookaheadSteps) +
+           ")");
+  Bind(app, "--rtol", options.rtol, "relative tolerance of adaptive integrators (> 0)");
+  Bind(app, "--atol", options.atol, "absolute tolerance of adaptive integrators (> 0)");
+  Bind(app, "--sensitivity", options.sensitivity,
+       "how dg/du is computed: one of " + Join(SensitivityMethodNames()));
+  Bind(app, "--preview", options.preview,
+       "reference used by the controller: t+T (previewed) or t (current)");
+  Bind(app, "--T", options.T, "lookahead horizon T in seconds (> 0); runs this one case");
+  Bind(app, "--alpha", options.alpha, "controller gain alpha (> 0); runs this one case");
+  app.add_flag("--quick", options.quick, "a reduced set of cases (smoke test)");
+  Bind(app, "--seed", options.seed, "seed of the random number generator (0 to 2^64 - 1)");
+}
+
+// Parses and checks; returns the exit status when the run stops here (help or usage error).
+std::optional<int> ParseAndCheck(int argc, char** argv, const StudyDescription& description,
+                                 StudyOptions& options) {
+  const std::string& name = description.name;
   CLI::App app{description.summary, name};
   std::string out = "results/" + name;
   try {
-    app.add_option("--out", out, "output directory (created if missing)")->capture_default_str();
-    Bind(app, "--loop-integrator", options.loop_integrator,
-         "integrator of the closed loop: one of " + Join(IntegratorNames()));
-    Bind(app, "--lookahead-integrator", options.lookahead_integrator,
-         "integrator of the lookahead simulation: one of " + Join(IntegratorNames()));
-    Bind(app, "--dt", options.dt, "time step of the closed loop in seconds (> 0)");
-    Bind(app, "--lookahead-steps", options.lookahead_steps,
-         "fixed steps per lookahead simulation (>= 1)");
-    Bind(app, "--rtol", options.rtol, "relative tolerance of adaptive integrators (> 0)");
-    Bind(app, "--atol", options.atol, "absolute tolerance of adaptive integrators (> 0)");
-    Bind(app, "--sensitivity", options.sensitivity,
-         "how dg/du is computed: one of " + Join(SensitivityMethodNames()));
-    Bind(app, "--preview", options.preview,
-         "reference used by the controller: t+T (previewed) or t (current)");
-    Bind(app, "--T", options.T, "lookahead horizon T in seconds (> 0); runs this one case");
-    Bind(app, "--alpha", options.alpha, "controller gain alpha (> 0); runs this one case");
-    app.add_flag("--quick", options.quick, "a reduced set of cases (smoke test)");
-    Bind(app, "--seed", options.seed, "seed of the random number generator");
+    AddSharedFlags(app, options, out);
     if (description.add_flags) description.add_flags(app);
+    CheckEveryNumericOption(app);
   } catch (const std::exception& error) {
     std::cerr << name << ": " << OneLine(error.what()) << "\n";
     return 1;
   }
-  app.footer("Exit status: 0 success, 2 usage error (nothing written), 1 failure.");
-
+  app.footer("Exit status: 0 success, 2 usage error (nothing written), 1 failure, 130 / 143 "
+             "interrupted by SIGINT / SIGTERM (nothing written).");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {
@@ -166,12 +378,11 @@ int RunStudy(int argc, char** argv, const StudyDescription& description,
     std::cerr << name << ": " << OneLine(error.what()) << " (see --help)\n";
     return 2;
   }
-
   try {
     options.out = out;
+    options.out_requested = out;
     CheckOptions(options);
     if (description.validate) description.validate(options);
-    EnsureWritableDirectory(options.out);
   } catch (const std::invalid_argument& error) {
     std::cerr << name << ": " << OneLine(error.what()) << "\n";
     return 2;
@@ -179,9 +390,36 @@ int RunStudy(int argc, char** argv, const StudyDescription& description,
     std::cerr << name << ": " << OneLine(error.what()) << "\n";
     return 1;
   }
+  return std::nullopt;
+}
 
+}  // namespace
+
+int RunStudy(int argc, char** argv, const StudyDescription& description,
+             const std::function<int(const StudyOptions&)>& body) {
+  const std::string& name = description.name;
+  StudyOptions options;
+  options.study = name;
+  for (int i = 0; i < argc; ++i) options.command_line.emplace_back(argv[i]);
+  if (const std::optional<int> status = ParseAndCheck(argc, argv, description, options)) {
+    return *status;
+  }
+  InstallInterruptCleanup(name);
   try {
-    return body(options);
+    std::optional<StagedDirectory> stage;
+    try {
+      stage.emplace(options.out_requested, "summary.json");
+      options.out = stage->path();
+    } catch (const std::invalid_argument& error) {
+      std::cerr << name << ": " << OneLine(error.what()) << "\n";
+      return 2;
+    }
+    // A body that returns (even with a failure status, e.g. a check that failed but whose
+    // summary says so) has written its outputs: they go in place together.
+    const int status = body(options);
+    ListOutputs(stage->path());
+    stage->Commit();
+    return status;
   } catch (const std::invalid_argument& error) {
     std::cerr << name << ": " << OneLine(error.what()) << "\n";
     return 2;

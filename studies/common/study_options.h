@@ -4,9 +4,14 @@
 /// and RunStudy, which turns flags and exceptions into the contract's exit statuses:
 ///   0  success (or --help),
 ///   2  usage error: unknown flag, missing or malformed value, bad number or name, an output
-///      directory that cannot be written, or std::invalid_argument from the study; nothing is
-///      written (the output directory is created only after the flags were accepted),
+///      directory that cannot be written or that another run is writing, or
+///      std::invalid_argument from the study; nothing is written,
 ///   1  any other failure (solver error, I/O error, ...),
+///   130 / 143  interrupted by SIGINT / SIGTERM: the run's staged outputs are removed,
+/// The outputs of a run appear together or not at all: the body writes into a staging
+/// directory (StagedDirectory) that replaces --out whole when the body returns, after RunStudy
+/// completed summary.json's "outputs" with every file written; an exception or a signal
+/// leaves --out as it was.
 /// each failure reported as one line "<study>: <message>" on stderr.
 
 #include <cstdint>
@@ -27,7 +32,10 @@ namespace lookahead {
 /// the paper's settings for that quantity. Numbers are already checked (see RunStudy).
 struct StudyOptions {
   std::string study;                ///< the study's name
-  std::filesystem::path out;        ///< --out, default results/<study>; exists and is writable
+  /// The directory to write into: a hidden staging directory beside --out while the run lasts
+  /// (RunStudy puts it in --out's place when the body returns, or removes it).
+  std::filesystem::path out;
+  std::filesystem::path out_requested;  ///< --out as given, default results/<study>
   std::optional<std::string> loop_integrator;       ///< --loop-integrator, an IntegratorNames()
   std::optional<std::string> lookahead_integrator;  ///< --lookahead-integrator, likewise
   std::optional<double> dt;               ///< --dt, the loop's time step, > 0
@@ -42,16 +50,38 @@ struct StudyOptions {
   std::optional<std::uint64_t> seed;      ///< --seed for studies that randomise
   std::vector<std::string> command_line;  ///< argv, argv[0] first (for JsonSummary)
 
-  /// `paper` with the lookahead overrides applied: name from --lookahead-integrator,
-  /// step_count from --lookahead-steps (clearing step_size), rtol and atol.
+  /// `paper` with the lookahead overrides applied: name from --lookahead-integrator (an
+  /// adaptive name drops the paper's step setting), step_count from --lookahead-steps (clearing
+  /// step_size; kept for an adaptive scheme so that validating the config refuses it), rtol and
+  /// atol.
   IntegratorConfig LookaheadIntegratorConfig(IntegratorConfig paper) const;
-  /// `paper` with the loop overrides applied: name from --loop-integrator, rtol and atol
-  /// (--dt is the study's to interpret).
+  /// `paper` with the loop overrides applied: name from --loop-integrator (an adaptive name
+  /// drops the paper's step setting), rtol and atol (--dt is the study's to interpret).
   IntegratorConfig LoopIntegratorConfig(IntegratorConfig paper) const;
 
   /// Every shared option as a JSON object, null for the ones not given (for summary.json).
   nlohmann::json ToJson() const;
 };
+
+/// The kind of number a flag takes, for CheckNumberText.
+enum class NumberKind {
+  kReal,      ///< a finite double
+  kInteger,   ///< a signed integer
+  kUnsigned,  ///< an integer >= 0, written without a sign
+};
+
+/// The one parser's syntax check of every numeric flag (RunStudy applies it to every option
+/// whose type is a number, shared or study-specific, before CLI11 converts the text): a
+/// decimal number, optionally signed ("-" only for kUnsigned: none), with fraction and
+/// exponent for kReal only. Refused: empty text, leading or trailing spaces or junk,
+/// hexadecimal, nan, inf, and values out of the double's range (1e999, 1e-999) or of int64 /
+/// uint64. Returns "" when `text` is good, else what is wrong, e.g. "\"0x10\" is not a decimal
+/// number" (long text is shortened to 40 characters).
+std::string CheckNumberText(const std::string& text, NumberKind kind);
+
+/// The largest --lookahead-steps: a million steps per lookahead (a run makes thousands of
+/// lookaheads; RK4's error at h = 1e-6 T is far below round-off already).
+inline constexpr int kMaxLookaheadSteps = 1000000;
 
 /// The valid --sensitivity names: integrator, finite-difference, analytic.
 const std::vector<std::string>& SensitivityMethodNames();

@@ -60,5 +60,25 @@ TEST(IntegratorConfigTest, BadSettingsNameTheField) {
   EXPECT_NE(MessageOf(adaptive).find("max_steps = 0"), std::string::npos);
 }
 
+// Issue 13, item 2: a setting the scheme does not read is refused, not ignored: an adaptive
+// scheme chooses its own steps.
+TEST(IntegratorConfigTest, StepSettingsOfAnAdaptiveSchemeAreRefused) {
+  for (const char* name : {"cvodes-bdf", "cvodes-adams", "odeint-dopri5"}) {
+    IntegratorConfig config;
+    config.name = name;
+    config.step_size = 0.01;
+    EXPECT_NE(MessageOf(config).find("step_size = 0.01; must be unset for the adaptive "
+                                     "integrator " + std::string(name)),
+              std::string::npos)
+        << MessageOf(config);
+    config.step_size.reset();
+    config.step_count = 20;
+    EXPECT_NE(MessageOf(config).find("step_count = 20; must be unset"), std::string::npos)
+        << MessageOf(config);
+    config.step_count.reset();
+    EXPECT_NO_THROW(ValidateIntegratorConfig(config));
+  }
+}
+
 }  // namespace
 }  // namespace lookahead

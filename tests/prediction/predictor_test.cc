@@ -190,6 +190,21 @@ TEST(PredictorTest, RejectsBadConfigurations) {
   EXPECT_NE(not_square.find("output dimension"), std::string::npos) << not_square;
 }
 
+// Issue 13, item 2: a fixed lookahead step longer than T was silently one step of T.
+TEST(PredictorTest, LookaheadStepLongerThanTheHorizonIsRefused) {
+  const InvertedPendulumPlant pendulum;
+  PredictorConfig config;
+  config.horizon = 0.1;
+  config.lookahead.name = "euler";
+  config.lookahead.step_size = 0.5;
+  const std::string message = MessageOf([&] { Predictor(pendulum, config); });
+  EXPECT_NE(message.find("lookahead.step_size = 0.5; must be <= horizon = 0.1"),
+            std::string::npos)
+      << message;
+  config.lookahead.step_size = 0.1;
+  EXPECT_NO_THROW(Predictor(pendulum, config));
+}
+
 TEST(PredictorTest, RejectsWrongSizes) {
   const InvertedPendulumPlant plant;
   Predictor predictor(plant, Config("integrator", "rk4", 10, 1.0));

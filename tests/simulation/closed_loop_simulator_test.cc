@@ -298,6 +298,99 @@ TEST(ClosedLoopSimulatorTest, NaNFromThePlantIsReportedAsDivergence) {
   }
 }
 
+// Issue 13, item 4: a lookahead that fails inside [t, t + T] stops the run at the loop time t
+// of the prediction, not at the lookahead's internal time (which was reported as t + T).
+TEST(ClosedLoopSimulatorTest, LookaheadSolverErrorIsReportedAtTheLoopTime) {
+  const PoisonedIntegrator plant;
+  Predictor predictor(plant, Lookahead("euler", 10, 0.5));
+  const ConstantReference reference(Vector::Constant(1, 1.0));
+  NewtonFlowController controller(predictor, reference, Gain(1.0));
+  const SimulationResult result = Simulate(plant, controller, reference, Vector::Zero(1),
+                                           Vector::Zero(1), RunConfig("euler", 0.01, 5.0, 0.01));
+  ASSERT_TRUE(result.diverged);
+  ASSERT_NE(result.divergence_reason.find("in the lookahead from t = "), std::string::npos)
+      << result.divergence_reason;
+  // The failing prediction was made at the last recorded sample (its rate is NaN).
+  EXPECT_EQ(result.divergence_time, result.time.back());
+  EXPECT_TRUE(std::isnan(result.input_rates(result.input_rates.rows() - 1, 0)));
+  EXPECT_LT(result.divergence_time, 5.0 - 0.5);
+}
+
+// Issue 13, item 1: a loop step longer than the recording step is taken as asked (it was one
+// step of output_step); the recording step becomes that step, and the result says so.
+TEST(ClosedLoopSimulatorTest, LoopStepLongerThanTheRecordingStepIsTaken) {
+  const LtiPlant plant = MakePositionWithDrag(-1.0, 0.0);
+  Predictor predictor(plant, Lookahead("euler", 10, 0.5));
+  const ConstantReference reference(Vector::Constant(1, 1.0));
+  NewtonFlowController controller(predictor, reference, Gain(2.0));
+  const SimulationResult coarse = Simulate(plant, controller, reference, Vector::Zero(2),
+                                           Vector::Zero(1), RunConfig("euler", 0.05, 1.0, 0.01));
+  EXPECT_EQ(coarse.loop.steps, 20);
+  EXPECT_EQ(coarse.output_step, 0.05);
+  EXPECT_EQ(coarse.loop_step_size, 0.05);
+  ASSERT_EQ(coarse.sample_count(), 21u);
+  // The same as recording at the loop step directly: bit for bit.
+  const SimulationResult direct = Simulate(plant, controller, reference, Vector::Zero(2),
+                                           Vector::Zero(1), RunConfig("euler", 0.05, 1.0, 0.05));
+  EXPECT_EQ(coarse.time, direct.time);
+  EXPECT_EQ(coarse.states, direct.states);
+  // A step that does not divide the recording step: recorded every 3 steps of 0.003.
+  const SimulationResult fine = Simulate(plant, controller, reference, Vector::Zero(2),
+                                         Vector::Zero(1), RunConfig("euler", 0.003, 0.9, 0.01));
+  EXPECT_NEAR(fine.output_step, 0.009, 1e-17);
+  EXPECT_EQ(fine.loop.steps, 300);
+  EXPECT_EQ(fine.sample_count(), 101u);
+}
+
+// Issue 13, items 1 and 11: steps longer than the run, and steps so small that their count
+// overflows (it was cast to int: "step_count = -2147483648"), are refused by name.
+TEST(ClosedLoopSimulatorTest, LoopStepsOutOfRangeAreRefusedByName) {
+  const LtiPlant plant = MakePositionWithDrag(-1.0, 0.0);
+  Predictor predictor(plant, Lookahead("euler", 10, 0.5));
+  const ConstantReference reference(Vector::Constant(1, 1.0));
+  NewtonFlowController controller(predictor, reference, Gain(2.0));
+  auto run = [&](double dt, double output_step) {
+    return InvalidArgumentMessage([&] {
+      Simulate(plant, controller, reference, Vector::Zero(2), Vector::Zero(1),
+               RunConfig("euler", dt, 1.0, output_step));
+    });
+  };
+  EXPECT_NE(run(100.0, 0.01).find("loop.step_size = 100; must be <= t_final - t_initial = 1"),
+            std::string::npos);
+  const std::string tiny = run(1e-12, 0.01);
+  EXPECT_NE(tiny.find("loop.step_size = 1e-12"), std::string::npos) << tiny;
+  EXPECT_NE(tiny.find("at most 2147483647 steps"), std::string::npos) << tiny;
+  EXPECT_NE(run(0.01, 1e-9).find("output_step = 1e-09; must be at most 1e+08 samples"),
+            std::string::npos);
+}
+
+// Issue 13, item 3: the default loop (Euler, dt = 0.01) does not collide with the other way of
+// saying its step: setting only step_count is accepted (it threw "step_size must be unset").
+TEST(ClosedLoopSimulatorTest, LoopStepCountAloneIsAcceptedAndDefaultIsThePaperStep) {
+  const LtiPlant plant = MakePositionWithDrag(-1.0, 0.0);
+  Predictor predictor(plant, Lookahead("euler", 10, 0.5));
+  const ConstantReference reference(Vector::Constant(1, 1.0));
+  NewtonFlowController controller(predictor, reference, Gain(2.0));
+  SimulationConfig by_count;
+  by_count.t_final = 1.0;
+  by_count.loop.step_count = 5;
+  const SimulationResult counted =
+      Simulate(plant, controller, reference, Vector::Zero(2), Vector::Zero(1), by_count);
+  EXPECT_EQ(counted.loop.steps, 500);
+  EXPECT_TRUE(std::isnan(counted.loop_step_size));
+
+  SimulationConfig by_default;
+  by_default.t_final = 1.0;
+  const SimulationResult defaulted =
+      Simulate(plant, controller, reference, Vector::Zero(2), Vector::Zero(1), by_default);
+  SimulationConfig paper = by_default;
+  paper.loop = PaperLoopIntegratorConfig();
+  const SimulationResult explicit_paper =
+      Simulate(plant, controller, reference, Vector::Zero(2), Vector::Zero(1), paper);
+  EXPECT_EQ(defaulted.loop_step_size, kDefaultLoopStep);
+  EXPECT_EQ(defaulted.states, explicit_paper.states);
+}
+
 // The closed-loop vector field at (x, u) is (f(x, u), u'(t, x, u)): Euler on it uses x_n, u_n.
 TEST(ClosedLoopSystemTest, DynamicsStacksPlantAndControllerAndPropagatesNaN) {
   const LtiPlant plant = MakePositionWithDrag(-1.0, 0.0);

@@ -1,6 +1,9 @@
 #include "common/study_options.h"
 
 #include <algorithm>
+#include <chrono>
+#include <csignal>
+#include <thread>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -60,7 +63,7 @@ TEST(StudyOptionsTest, NoFlagsMeansPaperSettingsAndDefaultOut) {
   std::filesystem::current_path(previous);
   ASSERT_EQ(run.status, 0) << run.stderr_text;
   EXPECT_EQ(run.options.study, "demo");
-  EXPECT_EQ(run.options.out, std::filesystem::path("results/demo"));
+  EXPECT_EQ(run.options.out_requested, std::filesystem::path("results/demo"));
   EXPECT_TRUE(std::filesystem::is_directory(dir.path() / "results" / "demo"));
   EXPECT_FALSE(run.options.loop_integrator || run.options.lookahead_integrator ||
                run.options.dt || run.options.lookahead_steps || run.options.rtol ||
@@ -81,7 +84,7 @@ TEST(StudyOptionsTest, EveryFlagIsParsed) {
                           Succeed);
   ASSERT_EQ(run.status, 0) << run.stderr_text;
   const StudyOptions& o = run.options;
-  EXPECT_EQ(o.out, out);
+  EXPECT_EQ(o.out_requested, out);
   EXPECT_TRUE(std::filesystem::is_directory(out));
   EXPECT_EQ(o.loop_integrator, "cvodes-bdf");
   EXPECT_EQ(o.lookahead_integrator, "euler");
@@ -147,7 +150,7 @@ TEST(StudyOptionsTest, UsageErrorsExitTwoWithoutRunningOrWriting) {
   const std::vector<BadCase> cases = {
       {{"--no-such-flag"}, "--no-such-flag"},
       {{"--T", "-1"}, "--T = -1; must be finite and > 0"},
-      {{"--T", "nan"}, "--T = nan"},
+      {{"--T", "nan"}, "--T: \"nan\" is not a finite decimal number"},
       {{"--dt", "0"}, "--dt = 0; must be finite and > 0"},
       {{"--dt", "abc"}, "abc"},
       {{"--dt"}, "--dt"},
@@ -243,6 +246,178 @@ TEST(StudyOptionsTest, StudySpecificFlagsAndValidation) {
   EXPECT_FALSE(run.body_ran);
   EXPECT_NE(run.stderr_text.find("--cars = 20"), std::string::npos);
   EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+// Issue 13, item 10: one parser for every numeric flag, shared or the study's own.
+TEST(StudyOptionsTest, CheckNumberTextAcceptsDecimalsOnly) {
+  for (const char* good : {"1", "-2.5e-3", ".5", "5.", "+3", "1E6", "0"}) {
+    EXPECT_EQ(CheckNumberText(good, NumberKind::kReal), "") << good;
+  }
+  for (const char* bad : {"", " 1", "1 ", "1x", "0x10", "nan", "NaN", "inf", "-inf",
+                          "infinity", "1e999", "1e-999", "1e", ".", "-", "1,5"}) {
+    EXPECT_NE(CheckNumberText(bad, NumberKind::kReal), "") << '"' << bad << '"';
+  }
+  EXPECT_EQ(CheckNumberText("-3", NumberKind::kInteger), "");
+  EXPECT_NE(CheckNumberText("2.5", NumberKind::kInteger), "");
+  EXPECT_NE(CheckNumberText("1e3", NumberKind::kInteger), "");
+  EXPECT_NE(CheckNumberText("99999999999999999999", NumberKind::kInteger), "");
+  EXPECT_EQ(CheckNumberText("18446744073709551615", NumberKind::kUnsigned), "");
+  EXPECT_NE(CheckNumberText("18446744073709551616", NumberKind::kUnsigned), "");
+  EXPECT_NE(CheckNumberText("-1", NumberKind::kUnsigned), "");
+  // A long value is shown shortened, not as a 300-digit number.
+  const std::string long_text(400, '9');
+  EXPECT_LT(CheckNumberText(long_text + "x", NumberKind::kReal).size(), 200u);
+}
+
+TEST(StudyOptionsTest, EveryNumericFlagRefusesNanInfEmptyJunkHexAndOutOfRange) {
+  ScratchDirectory dir;
+  const std::string out = (dir.path() / "out").string();
+  double min_time = 0.5;
+  int repetitions = 3;
+  StudyDescription description{"demo", "A demo study.", {}, {}};
+  description.add_flags = [&](CLI::App& app) {
+    app.add_option("--min-time", min_time, "seconds")->check(CLI::PositiveNumber);
+    app.add_option("--repetitions", repetitions, "count");
+  };
+  const std::vector<std::string> real_flags = {"--dt", "--rtol", "--atol", "--T", "--alpha",
+                                               "--min-time"};
+  const std::vector<std::string> bad_reals = {"nan", "inf", "-inf", "", " 0.1", "0.1 ",
+                                              "0.1x", "0x10", "1e999"};
+  for (const std::string& flag : real_flags) {
+    for (const std::string& value : bad_reals) {
+      const StudyRun run = RunWith({"--out", out, flag, value}, Succeed, description);
+      EXPECT_EQ(run.status, 2) << flag << " '" << value << "'";
+      EXPECT_FALSE(run.body_ran) << flag << " '" << value << "'";
+      EXPECT_EQ(run.stderr_text.rfind("demo: " + flag, 0), 0u) << run.stderr_text;
+      EXPECT_FALSE(std::filesystem::exists(out));
+    }
+  }
+  for (const std::string flag : {"--lookahead-steps", "--repetitions", "--seed"}) {
+    for (const std::string value : {"", "1.5", " 3", "0x10", "3x", "99999999999999999999"}) {
+      const StudyRun run = RunWith({"--out", out, flag, value}, Succeed, description);
+      EXPECT_EQ(run.status, 2) << flag << " '" << value << "'";
+      EXPECT_NE(run.stderr_text.find(flag), std::string::npos) << run.stderr_text;
+    }
+  }
+  // Issue 13, item 13: --seed -1 was 18446744073709551615, --seed "" was 0.
+  for (const std::string value : {"-1", ""}) {
+    const StudyRun run = RunWith({"--out", out, "--seed", value}, Succeed, description);
+    EXPECT_EQ(run.status, 2) << value;
+  }
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+// Issue 13, item 11: sizes are range-checked before use.
+TEST(StudyOptionsTest, LookaheadStepsAreRangeChecked) {
+  ScratchDirectory dir;
+  const std::string out = (dir.path() / "out").string();
+  const StudyRun run = RunWith({"--out", out, "--lookahead-steps", "2000000000"}, Succeed);
+  EXPECT_EQ(run.status, 2);
+  EXPECT_NE(run.stderr_text.find("--lookahead-steps = 2000000000; must be >= 1 and <= 1000000"),
+            std::string::npos)
+      << run.stderr_text;
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+// Writes the named files (and summary.json) into the run's directory.
+std::function<int(const StudyOptions&)> Writes(std::vector<std::string> files) {
+  return [files](const StudyOptions& options) {
+    for (const std::string& file : files) std::ofstream(options.out / file) << file;
+    std::ofstream(options.out / "summary.json") << "{\"study\": \"demo\"}";
+    return 0;
+  };
+}
+
+std::vector<std::string> EntriesOf(const std::filesystem::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    names.push_back(entry.path().filename().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+nlohmann::json ReadSummary(const std::filesystem::path& dir) {
+  nlohmann::json json;
+  std::ifstream(dir / "summary.json") >> json;
+  return json;
+}
+
+// Issue 13, items 5 and 6: a run's outputs appear together or not at all, the directory holds
+// exactly that run's outputs, each listed in summary.json's "outputs".
+TEST(StudyOptionsTest, OutputsAppearTogetherWithoutStaleFilesAndAreListed) {
+  ScratchDirectory dir;
+  const std::filesystem::path out = dir.path() / "out";
+  ASSERT_EQ(RunWith({"--out", out.string()}, Writes({"a.csv", "b.csv", "f.png", "f.svg"})).status,
+            0);
+  EXPECT_EQ(EntriesOf(out),
+            (std::vector<std::string>{"a.csv", "b.csv", "f.png", "f.svg", "summary.json"}));
+  const nlohmann::json first = ReadSummary(out);
+  EXPECT_EQ(first.at("outputs").at("files"),
+            nlohmann::json({"a.csv", "b.csv", "f.png", "f.svg", "summary.json"}));
+  EXPECT_EQ(first.at("outputs").at("figures"),
+            nlohmann::json::parse(R"([{"png": "f.png", "svg": "f.svg"}])"));
+
+  ASSERT_EQ(RunWith({"--out", out.string()}, Writes({"c.csv"})).status, 0);
+  EXPECT_EQ(EntriesOf(out), (std::vector<std::string>{"c.csv", "summary.json"}))
+      << "the earlier run's files are gone";
+
+  // A run that fails part-way leaves the previous outputs whole and nothing beside them.
+  const StudyRun failed = RunWith({"--out", out.string()}, [](const StudyOptions& options) -> int {
+    std::ofstream(options.out / "d.csv") << "partial";
+    throw std::runtime_error("disk full");
+  });
+  EXPECT_EQ(failed.status, 1);
+  EXPECT_EQ(EntriesOf(out), (std::vector<std::string>{"c.csv", "summary.json"}));
+  EXPECT_EQ(EntriesOf(dir.path()), std::vector<std::string>{"out"}) << "no staging left";
+}
+
+// Issue 13, item 5: a second run into a directory that a live run is writing is refused.
+TEST(StudyOptionsTest, ConcurrentRunIntoTheSameOutIsRefused) {
+  ScratchDirectory dir;
+  const std::filesystem::path out = dir.path() / "out";
+  StudyRun inner;
+  const StudyRun outer = RunWith({"--out", out.string()}, [&](const StudyOptions& options) {
+    inner = RunWith({"--out", out.string()}, Writes({"other.csv"}));
+    return Writes({"mine.csv"})(options);
+  });
+  EXPECT_EQ(outer.status, 0);
+  EXPECT_EQ(inner.status, 2);
+  EXPECT_FALSE(inner.body_ran);
+  EXPECT_NE(inner.stderr_text.find("another run (pid"), std::string::npos) << inner.stderr_text;
+  EXPECT_EQ(EntriesOf(out), (std::vector<std::string>{"mine.csv", "summary.json"}));
+  EXPECT_EQ(EntriesOf(dir.path()), std::vector<std::string>{"out"}) << "lock released";
+}
+
+// The run replaces --out whole, so a directory of someone's other files is refused, not wiped.
+TEST(StudyOptionsTest, OutHoldingOtherFilesIsRefusedAndKept) {
+  ScratchDirectory dir;
+  std::ofstream(dir.path() / "notes.txt") << "mine";
+  const StudyRun run = RunWith({"--out", dir.path().string()}, Succeed);
+  EXPECT_EQ(run.status, 2);
+  EXPECT_FALSE(run.body_ran);
+  EXPECT_NE(run.stderr_text.find("holds other files but no summary.json"), std::string::npos)
+      << run.stderr_text;
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "notes.txt"));
+}
+
+// Issue 13, item 7: SIGINT / SIGTERM remove the run's temporaries and exit 130 / 143.
+void WriteThenRaise(const std::filesystem::path& out, int signal_number) {
+  RunWith({"--out", out.string()}, [signal_number](const StudyOptions& options) -> int {
+    std::ofstream(options.out / ".figure.gp.tmp.1.1") << "partial";
+    std::ofstream(options.out / "a.csv") << "partial";
+    std::raise(signal_number);
+    for (;;) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  });
+}
+
+TEST(StudyOptionsDeathTest, SignalsRemoveTheStagedOutputsAndExit128PlusSignal) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  ScratchDirectory dir;
+  const std::filesystem::path out = dir.path() / "out";
+  EXPECT_EXIT(WriteThenRaise(out, SIGTERM), ::testing::ExitedWithCode(143), "interrupted by SIGTERM");
+  EXPECT_EXIT(WriteThenRaise(out, SIGINT), ::testing::ExitedWithCode(130), "interrupted by SIGINT");
+  EXPECT_TRUE(EntriesOf(dir.path()).empty()) << "no staging directory, lock or --out left";
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "lookahead/control/newton_flow_controller.h"
 
+#include "lookahead/core/errors.h"
 #include "lookahead/core/validation.h"
 #include "newton_direction_solver.h"
 
@@ -39,10 +40,30 @@ double NewtonFlowController::last_reciprocal_condition() const {
   return solver_->last_reciprocal_condition();
 }
 
+namespace {
+
+// A lookahead that fails inside [t, t + T] is the loop's failure at t: the error carries the
+// loop time, and its message keeps where the lookahead stopped.
+[[noreturn]] void RethrowAtLoopTime(const SolverError& error, double t) {
+  throw SolverError(error.scheme(), error.flag_name(), 0, t, error.step(),
+                    "in the lookahead from t = " + FormatNumber(t) + ": " + error.what());
+}
+
+}  // namespace
+
+const Prediction& NewtonFlowController::PredictAtLoopTime(double t, const VectorConstRef& x,
+                                                          const VectorConstRef& u) {
+  try {
+    return predictor_.Predict(t, x, u, /*with_state_jacobian=*/false);
+  } catch (const SolverError& error) {
+    RethrowAtLoopTime(error, t);
+  }
+}
+
 void NewtonFlowController::InputRate(double t, const VectorConstRef& x, const VectorConstRef& u,
                                      VectorRef u_dot) {
   RequireDimension("NewtonFlowController::InputRate", "u_dot", u_dot.size(), error_.size());
-  const Prediction& prediction = predictor_.Predict(t, x, u, /*with_state_jacobian=*/false);
+  const Prediction& prediction = PredictAtLoopTime(t, x, u);
   reference_.Value(PreviewTime(t), reference_value_);
   error_ = reference_value_ - prediction.g;
   // u' = alpha(t) (dg/du)^{-1} (r - g): solve, then scale.

@@ -47,6 +47,17 @@ void ValidateIntegratorConfig(const IntegratorConfig& config) {
   if (IsFixedStepIntegratorName(config.name)) {
     ValidateFixedStepSettings(FixedStepFrom(config));
   } else {
+    // An adaptive scheme chooses its own steps: a step setting would be silently ignored.
+    if (config.step_size) {
+      ThrowInvalidArgument(kContext, "step_size", FormatNumber(*config.step_size),
+                           "unset for the adaptive integrator " + config.name +
+                               " (it chooses its own steps; set rtol and atol)");
+    }
+    if (config.step_count) {
+      ThrowInvalidArgument(kContext, "step_count", std::to_string(*config.step_count),
+                           "unset for the adaptive integrator " + config.name +
+                               " (it chooses its own steps; set rtol and atol)");
+    }
     RequirePositive(kContext, "rtol", config.rtol);
     RequirePositive(kContext, "atol", config.atol);
     if (config.max_steps < 1) {

@@ -36,6 +36,12 @@ IntegratorConfig LookaheadWithStepCount(const IntegratorConfig& lookahead, doubl
 void ValidatePredictorConfig(const PredictorConfig& config) {
   RequirePositive(kContext, "horizon", config.horizon);
   ValidateIntegratorConfig(config.lookahead);
+  // A step longer than the horizon would silently become one step of T.
+  if (IsFixedStepIntegratorName(config.lookahead.name) && config.lookahead.step_size &&
+      *config.lookahead.step_size > config.horizon) {
+    ThrowInvalidArgument(kContext, "lookahead.step_size", FormatNumber(*config.lookahead.step_size),
+                         "<= horizon = " + FormatNumber(config.horizon));
+  }
   ParseDerivativeMethod(config.derivative_method);
 }
 

@@ -19,30 +19,85 @@ IntegratorConfig ClosedLoopCase::PaperLookaheadIntegratorConfig() {
   return config;
 }
 
-ClosedLoopCaseRun RunClosedLoopCase(const ClosedLoopCase& spec) {
-  if (!spec.plant) ThrowInvalidArgument("ClosedLoopCase " + spec.label, "plant", "null", "set");
-  if (!spec.reference) {
-    ThrowInvalidArgument("ClosedLoopCase " + spec.label, "reference", "null", "set");
+std::string ClosedLoopCasePartName(ClosedLoopCasePart part) {
+  switch (part) {
+    case ClosedLoopCasePart::kCase: return "case";
+    case ClosedLoopCasePart::kLoop: return "loop";
+    case ClosedLoopCasePart::kLookahead: return "lookahead";
+    case ClosedLoopCasePart::kPredictor: return "predictor";
+    case ClosedLoopCasePart::kSimulation: return "simulation";
   }
-  const auto start = std::chrono::steady_clock::now();
-  PredictorConfig predictor_config;
-  predictor_config.horizon = spec.T;
-  predictor_config.lookahead = spec.lookahead;
-  predictor_config.derivative_method = spec.sensitivity;
-  Predictor predictor(*spec.plant, predictor_config);
-  ControllerConfig controller_config;
-  controller_config.gain = spec.gain;
-  controller_config.preview = spec.preview;
-  NewtonFlowController controller(predictor, *spec.reference, controller_config);
+  return "case";
+}
+
+InvalidClosedLoopCase::InvalidClosedLoopCase(ClosedLoopCasePart part, const std::string& message)
+    : std::invalid_argument(ClosedLoopCasePartName(part) + ": " + message), part_(part) {}
+
+namespace {
+
+PredictorConfig PredictorConfigOf(const ClosedLoopCase& spec) {
+  PredictorConfig config;
+  config.horizon = spec.T;
+  config.lookahead = spec.lookahead;
+  config.derivative_method = spec.sensitivity;
+  return config;
+}
+
+SimulationConfig SimulationConfigOf(const ClosedLoopCase& spec) {
   SimulationConfig simulation;
   simulation.t_final = spec.t_final;
   simulation.output_step = spec.output_step;
   simulation.loop = spec.loop;
   simulation.sample_period = spec.sample_period;
+  return simulation;
+}
+
+// Runs check(); a std::invalid_argument from it becomes InvalidClosedLoopCase(part).
+template <typename Check>
+void CheckPart(ClosedLoopCasePart part, Check&& check) {
+  try {
+    check();
+  } catch (const InvalidClosedLoopCase&) {
+    throw;
+  } catch (const std::invalid_argument& error) {
+    throw InvalidClosedLoopCase(part, error.what());
+  }
+}
+
+}  // namespace
+
+void ValidateClosedLoopCase(const ClosedLoopCase& spec) {
+  const std::string context = "ClosedLoopCase " + spec.label;
+  CheckPart(ClosedLoopCasePart::kCase, [&] {
+    if (!spec.plant) ThrowInvalidArgument(context, "plant", "null", "set");
+    if (!spec.reference) ThrowInvalidArgument(context, "reference", "null", "set");
+    const auto& [a, b] = spec.error_window;
+    if (!(std::isfinite(a) && std::isfinite(b) && 0.0 <= a && a < b && b <= spec.t_final)) {
+      ThrowInvalidArgument(context, "error_window",
+                           "[" + FormatNumber(a) + ", " + FormatNumber(b) + "]",
+                           "inside [0, t_final = " + FormatNumber(spec.t_final) + "], a < b");
+    }
+  });
+  CheckPart(ClosedLoopCasePart::kLoop, [&] { ValidateIntegratorConfig(spec.loop); });
+  CheckPart(ClosedLoopCasePart::kLookahead, [&] { ValidateIntegratorConfig(spec.lookahead); });
+  CheckPart(ClosedLoopCasePart::kPredictor,
+            [&] { Predictor predictor(*spec.plant, PredictorConfigOf(spec)); });
+  CheckPart(ClosedLoopCasePart::kSimulation,
+            [&] { ResolveSimulationConfig(SimulationConfigOf(spec)); });
+}
+
+ClosedLoopCaseRun RunClosedLoopCase(const ClosedLoopCase& spec) {
+  ValidateClosedLoopCase(spec);
+  const auto start = std::chrono::steady_clock::now();
+  Predictor predictor(*spec.plant, PredictorConfigOf(spec));
+  ControllerConfig controller_config;
+  controller_config.gain = spec.gain;
+  controller_config.preview = spec.preview;
+  NewtonFlowController controller(predictor, *spec.reference, controller_config);
   const Vector x0 = spec.x0.size() ? spec.x0 : Vector::Zero(spec.plant->state_dimension());
   const Vector u0 = spec.u0.size() ? spec.u0 : Vector::Zero(spec.plant->input_dimension());
   ClosedLoopCaseRun run{spec, Simulate(*spec.plant, controller, *spec.reference, x0, u0,
-                                       simulation),
+                                       SimulationConfigOf(spec)),
                         {}, 0.0};
   run.metrics = ComputeMetrics(run.result, spec.error_window);
   run.wall_seconds =
@@ -103,9 +158,9 @@ nlohmann::json ClosedLoopCaseToJson(const ClosedLoopCaseRun& run) {
   }
   params["preview"] = ReferencePreviewName(c.preview);
   params["loop_integrator"] = c.loop.name;
+  // What ran (Simulate's resolved settings), not only what was asked.
   params["dt"] = c.sample_period ? nlohmann::json(*c.sample_period)
-                 : c.loop.step_size ? nlohmann::json(*c.loop.step_size)
-                                    : nlohmann::json();
+                                 : Number(run.result.loop_step_size);
   params["sampled_data"] = c.sample_period.has_value();
   params["lookahead_integrator"] = c.lookahead.name;
   params["lookahead_steps"] = IsFixedStepIntegratorName(c.lookahead.name) && !c.lookahead.step_size
@@ -115,7 +170,7 @@ nlohmann::json ClosedLoopCaseToJson(const ClosedLoopCaseRun& run) {
   params["loop"] = IntegratorJson(c.loop);
   params["lookahead"] = IntegratorJson(c.lookahead);
   params["t_final"] = c.t_final;
-  params["output_step"] = c.output_step;
+  params["output_step"] = run.result.output_step;
   params["x0"] = VectorToJson(c.x0.size() ? c.x0 : Vector::Zero(c.plant->state_dimension()));
   params["u0"] = VectorToJson(c.u0.size() ? c.u0 : Vector::Zero(c.plant->input_dimension()));
 

@@ -255,16 +255,19 @@ SimulationResult Simulate(const Plant& plant, NewtonFlowController& controller,
   RequireFinite(kContext, "x0", x0);
   RequireFinite(kContext, "u0", u0);
 
+  const SimulationConfig resolved = ResolveSimulationConfig(config);
   SimulationResult result;
+  result.output_step = resolved.output_step;
+  result.loop_step_size = resolved.loop.step_size ? *resolved.loop.step_size : kNaN;
   result.t_initial = config.t_initial;
   result.t_final = config.t_final;
   result.divergence_time = kNaN;
   controller.predictor().ResetLookaheadStatistics();
-  Recorder recorder(plant, reference, SampleCapacity(config), result);
-  if (config.sample_period) {
-    SimulateSampled(plant, controller, config.loop, x0, u0, config, recorder, result);
+  Recorder recorder(plant, reference, SampleCapacity(resolved), result);
+  if (resolved.sample_period) {
+    SimulateSampled(plant, controller, resolved.loop, x0, u0, resolved, recorder, result);
   } else {
-    SimulatePlain(plant, controller, config.loop, x0, u0, config, recorder, result);
+    SimulatePlain(plant, controller, resolved.loop, x0, u0, resolved, recorder, result);
   }
   recorder.Finish();
   result.lookahead = controller.predictor().lookahead_statistics();

@@ -57,7 +57,9 @@ class NewtonFlowController {
 
   /// Writes u' = alpha(t) (dg/du)^{-1} (r(t + T) - g(u)) at (t, x, u) into u_dot (size k)
   /// (r(t) with ReferencePreview::kCurrent).
-  /// @throws SingularJacobianError as described above; what Predictor::Predict throws.
+  /// @throws SingularJacobianError as described above; what Predictor::Predict throws, except
+  ///   that a SolverError of the lookahead is rethrown with time() = t, the loop time of the
+  ///   prediction (its message keeps where inside [t, t + T] the lookahead stopped).
   void InputRate(double t, const VectorConstRef& x, const VectorConstRef& u, VectorRef u_dot);
 
   Predictor& predictor() { return predictor_; }
@@ -70,6 +72,8 @@ class NewtonFlowController {
   double last_reciprocal_condition() const;
 
  private:
+  const Prediction& PredictAtLoopTime(double t, const VectorConstRef& x, const VectorConstRef& u);
+
   Predictor& predictor_;
   const Reference& reference_;
   ControllerConfig config_;

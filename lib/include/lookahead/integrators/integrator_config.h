@@ -33,7 +33,8 @@ const std::vector<std::string>& IntegratorNames();
 bool IsFixedStepIntegratorName(const std::string& name);
 
 /// Checks the config; @throws std::invalid_argument naming the bad field and its value (an
-/// unknown name lists the valid ones).
+/// unknown name lists the valid ones). A setting the scheme does not read is refused, not
+/// ignored: step_size or step_count on an adaptive scheme.
 void ValidateIntegratorConfig(const IntegratorConfig& config);
 
 /// Creates the integrator named by config.name.

@@ -26,7 +26,8 @@ struct PredictorConfig {
   std::string derivative_method = "integrator";
 };
 
-/// Checks horizon > 0, the lookahead IntegratorConfig and the derivative method's name.
+/// Checks horizon > 0, the lookahead IntegratorConfig (a fixed step_size must be <= horizon)
+/// and the derivative method's name.
 /// @throws std::invalid_argument naming the bad field and its value.
 void ValidatePredictorConfig(const PredictorConfig& config);
 

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -55,8 +56,32 @@ struct ClosedLoopCaseRun {
   double wall_seconds = 0.0;
 };
 
+/// The parts of a case ValidateClosedLoopCase checks, in order; a failure's message starts
+/// with the part's name and ": ".
+enum class ClosedLoopCasePart { kCase, kLoop, kLookahead, kPredictor, kSimulation };
+
+/// "case", "loop", "lookahead", "predictor", "simulation".
+std::string ClosedLoopCasePartName(ClosedLoopCasePart part);
+
+/// std::invalid_argument from ValidateClosedLoopCase: which part was wrong, and the message.
+class InvalidClosedLoopCase : public std::invalid_argument {
+ public:
+  InvalidClosedLoopCase(ClosedLoopCasePart part, const std::string& message);
+  ClosedLoopCasePart part() const { return part_; }
+
+ private:
+  ClosedLoopCasePart part_;
+};
+
+/// Checks everything RunClosedLoopCase would refuse, without running: plant and reference
+/// set, the loop IntegratorConfig, the lookahead IntegratorConfig, the predictor (horizon,
+/// derivative method on this plant, by building it), the resolved SimulationConfig (loop step
+/// against the recording step, sizes) and error_window inside [0, t_final].
+/// @throws InvalidClosedLoopCase naming the part, the field and its value.
+void ValidateClosedLoopCase(const ClosedLoopCase& spec);
+
 /// Builds predictor and controller, simulates and computes the metrics over error_window.
-/// @throws std::invalid_argument on a bad case (names the field).
+/// @throws InvalidClosedLoopCase (a std::invalid_argument) on a bad case, before running.
 ClosedLoopCaseRun RunClosedLoopCase(const ClosedLoopCase& spec);
 
 /// "euler dt=0.01" / "rk4 100 steps" / "cvodes-bdf rtol=1e-08 atol=1e-10".

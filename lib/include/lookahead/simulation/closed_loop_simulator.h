@@ -10,7 +10,10 @@
 
 namespace lookahead {
 
-/// Simulates z = (x, u) from (x0, u0) at config.t_initial to config.t_final.
+/// Simulates z = (x, u) from (x0, u0) at config.t_initial to config.t_final, with the settings
+/// of ResolveSimulationConfig(config) (recorded in result.output_step, result.loop_step_size):
+/// a fixed loop step longer than output_step, or one that does not divide it, is taken as
+/// asked and the recording step becomes a whole multiple of it.
 ///
 /// Plain mode: the loop integrator advances z' = F(t, z) (ClosedLoopSystem) over each output
 /// interval [t_i, t_{i+1}], taking its own steps inside. A fixed-step loop given a step_size dt

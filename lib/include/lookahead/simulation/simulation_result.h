@@ -14,6 +14,10 @@ namespace lookahead {
 struct SimulationResult {
   double t_initial = 0.0;  ///< the configured run interval (samples may stop early)
   double t_final = 0.0;
+  /// The recording step that ran (ResolveSimulationConfig: a multiple of a fixed loop step).
+  double output_step = 0.0;
+  /// The fixed loop step that ran, NaN for a step count or an adaptive loop.
+  double loop_step_size = 0.0;
   std::vector<double> time;
   Matrix states;       ///< samples x n
   Matrix inputs;       ///< samples x k
