@@ -84,6 +84,31 @@ TEST(ReferenceTest, SumIsTheSumOfItsTerms) {
   EXPECT_NE(sum.Describe().find(" + "), std::string::npos);
 }
 
+// Issue 13, item 14: each component has its own amplitude, frequency and phase, so
+// (sin t, cos t) is one SinusoidReference (it needed a SumReference); the one-phase
+// constructor gives the same values as before.
+TEST(ReferenceTest, SinusoidComponentsHaveTheirOwnFrequencyAndPhase) {
+  const SinusoidReference circle(V({0.0, 0.0}), V({1.0, 2.0}), V({1.0, 3.0}),
+                                 V({0.0, M_PI / 2.0}));
+  Vector r(2), r_dot(2);
+  for (double t : {0.0, 0.7, 4.0}) {
+    circle.Value(t, r);
+    circle.Derivative(t, r_dot);
+    // One rounding of sin and one product: a few eps.
+    EXPECT_NEAR(r(0), std::sin(t), 4e-16) << t;
+    EXPECT_NEAR(r(1), 2.0 * std::cos(3.0 * t), 2e-15) << t;
+    EXPECT_NEAR(r_dot(1), -6.0 * std::sin(3.0 * t), 1e-14) << t;
+    ExpectDerivativeMatchesDifference(circle, t);
+  }
+  EXPECT_NE(circle.Describe().find("omega = [1, 3]"), std::string::npos) << circle.Describe();
+  const SinusoidReference uniform(V({2.0}), V({1.0}), 1.0, 0.25);
+  uniform.Value(1.5, r.head(1));
+  EXPECT_EQ(r(0), 2.0 + std::sin(1.0 * 1.5 + 0.25) * 1.0);
+  EXPECT_NE(uniform.Describe().find("omega = 1, phase = 0.25"), std::string::npos);
+  EXPECT_THROW(SinusoidReference(V({0.0, 0.0}), V({1.0, 1.0}), V({1.0}), V({0.0, 0.0})),
+               std::invalid_argument);
+}
+
 TEST(ReferenceTest, RejectsBadArguments) {
   EXPECT_THROW(ConstantReference(Vector(0)), std::invalid_argument);
   EXPECT_THROW(ConstantReference(V({std::nan("")})), std::invalid_argument);

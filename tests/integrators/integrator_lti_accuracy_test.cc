@@ -29,7 +29,8 @@ void ExpectPredictionMatchesClosedForm(const AccuracyCase& c, const LtiPlant& pl
                                        const Vector& x0, const Vector& u, double T) {
   IntegratorConfig config;
   config.name = c.name;
-  config.step_count = c.step_count;
+  // An adaptive scheme refuses a step setting (it would be ignored).
+  if (IsFixedStepIntegratorName(c.name)) config.step_count = c.step_count;
   config.rtol = 1e-10;
   config.atol = 1e-12;
   auto integrator = MakeIntegrator(config);

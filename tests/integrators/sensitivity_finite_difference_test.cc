@@ -16,7 +16,8 @@ void ExpectSensitivitiesMatchFiniteDifferences(const std::string& name, const Od
                                                const Vector& x0, const Vector& u, double T) {
   IntegratorConfig config;
   config.name = name;
-  config.step_count = 40;
+  // An adaptive scheme refuses a step setting (it would be ignored).
+  if (IsFixedStepIntegratorName(name)) config.step_count = 40;
   config.rtol = 1e-12;
   config.atol = 1e-12;
   auto integrator = MakeIntegrator(config);

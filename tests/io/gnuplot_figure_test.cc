@@ -144,6 +144,33 @@ TEST_F(GnuplotFigureTest, MultiPanelFigureRenders) {
   ExpectSvg(dir_.path() / "panels.svg");
 }
 
+// Issue 13, item 12: a run that stopped at its start has one sample and NaN rates, and its
+// unstable case's |y| is zero: a chart with no plottable point renders (empty, with a note)
+// instead of failing with gnuplot's "all points y value undefined".
+TEST_F(GnuplotFigureTest, ChartWithNothingToPlotRendersEmpty) {
+  Figure figure;
+  figure.title = "stopped at t = 0";
+  figure.log_y = true;
+  Series nan_rate;
+  nan_rate.label = "rate";
+  nan_rate.x = {0.0};
+  nan_rate.y = {std::nan("")};
+  Series zero_magnitude;
+  zero_magnitude.label = "|y|";
+  zero_magnitude.x = {0.0, 0.01};
+  zero_magnitude.y = {0.0, 0.0};
+  figure.series = {nan_rate, zero_magnitude};
+  RenderFigure(figure, dir_.path() / "empty");
+  ExpectPng(dir_.path() / "empty.png");
+  ExpectSvg(dir_.path() / "empty.svg");
+  MultiPanelFigure panels;
+  Figure fine;
+  fine.series.push_back(Line("car 1", 1.0, 0.0));
+  panels.panels = {figure, fine};
+  RenderFigure(panels, dir_.path() / "panels_empty");
+  ExpectPng(dir_.path() / "panels_empty.png");
+}
+
 TEST_F(GnuplotFigureTest, ReplacesExistingOutputs) {
   std::ofstream(dir_.path() / "figure.png") << "old";
   Figure figure;

@@ -95,7 +95,8 @@ TEST(RandomLtiPropertyTest, IntegratorsMatchTheClosedForm) {
     for (const std::string name : {"rk4", "cvodes-bdf", "odeint-dopri5"}) {
       IntegratorConfig config;
       config.name = name;
-      config.step_count = 400;
+      // An adaptive scheme refuses a step setting (it would be ignored).
+      if (IsFixedStepIntegratorName(name)) config.step_count = 400;
       config.rtol = 1e-10;
       config.atol = 1e-12;
       auto integrator = MakeIntegrator(config);

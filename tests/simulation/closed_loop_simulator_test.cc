@@ -391,6 +391,31 @@ TEST(ClosedLoopSimulatorTest, LoopStepCountAloneIsAcceptedAndDefaultIsThePaperSt
   EXPECT_EQ(defaulted.states, explicit_paper.states);
 }
 
+// Issue 13, item 16: plain mode records the input rate from the loop's own evaluation at the
+// sample (Euler's only stage, RK4's k1) instead of one more lookahead per sample (it ran
+// 15001 lookaheads for 3000 RK4 steps); the rates are the same numbers, bit for bit.
+TEST(ClosedLoopSimulatorTest, InputRateComesFromTheLoopsOwnEvaluations) {
+  const InvertedPendulumPlant plant(1.0, 0.2);
+  Predictor predictor(plant, Lookahead("euler", 20, 0.2));
+  const SinusoidReference reference(Vector::Constant(1, 0.5), Vector::Constant(1, 0.3), 1.0);
+  NewtonFlowController controller(predictor, reference, Gain(8.0));
+  for (const char* loop : {"euler", "rk4"}) {
+    const SimulationResult result = Simulate(plant, controller, reference, Vector::Zero(2),
+                                             Vector::Zero(1), RunConfig(loop, 0.01, 3.0, 0.01));
+    ASSERT_FALSE(result.diverged) << result.divergence_reason;
+    const long long steps = 300;
+    const long long stages = std::string(loop) == "euler" ? 1 : 4;
+    EXPECT_EQ(result.lookahead.calls, stages * steps + 1) << loop << ": the last sample's only";
+    Vector rate(1);
+    for (Eigen::Index i = 0; i < result.inputs.rows(); i += 37) {
+      controller.InputRate(result.time[static_cast<std::size_t>(i)],
+                           result.states.row(i).transpose(), result.inputs.row(i).transpose(),
+                           rate);
+      EXPECT_EQ(result.input_rates(i, 0), rate(0)) << loop << " sample " << i;
+    }
+  }
+}
+
 // The closed-loop vector field at (x, u) is (f(x, u), u'(t, x, u)): Euler on it uses x_n, u_n.
 TEST(ClosedLoopSystemTest, DynamicsStacksPlantAndControllerAndPropagatesNaN) {
   const LtiPlant plant = MakePositionWithDrag(-1.0, 0.0);

@@ -270,13 +270,41 @@ std::string SeriesClause(const std::string& block, const Series& series, std::si
   return block + " using 1:2 with " + with + " lc rgb \"" + color + "\" " + title;
 }
 
+// True when some point of some series is finite (and > 0 on a log axis): gnuplot refuses a
+// plot without one ("all points y value undefined").
+bool HasPlottablePoint(const Figure& figure) {
+  auto valid = [](double value, bool log_axis) {
+    return std::isfinite(value) && (!log_axis || value > 0.0);
+  };
+  for (const Series& series : figure.series) {
+    for (std::size_t i = 0; i < series.x.size(); ++i) {
+      if (valid(series.x[i], figure.log_x) && valid(series.y[i], figure.log_y)) return true;
+    }
+  }
+  return false;
+}
+
+// The range drawn for an axis of a chart with nothing to plot: the given one, else [1, 10] on a
+// log axis and [0, 1] on a linear one.
+AxisRange EmptyChartRange(const std::optional<AxisRange>& range, bool log_axis) {
+  if (range) return *range;
+  return log_axis ? AxisRange{1.0, 10.0} : AxisRange{0.0, 1.0};
+}
+
 // Self-contained commands for one line chart: every setting a previous panel may have changed
-// is set again, so panels of a multiplot do not inherit each other's axes.
+// is set again, so panels of a multiplot do not inherit each other's axes. A chart with no
+// plottable point (a run that stopped at its start) is drawn empty, with its legend and the
+// note "no finite values to plot", instead of failing.
 std::string FigureCommands(const Figure& figure, LegendPosition legend, DataBlocks& blocks) {
+  const bool empty = !HasPlottablePoint(figure);
   std::string out = Labels(figure.title, figure.x_label, figure.y_label);
   out += "unset colorbox\nset tics in\nset format x \"% h\"\nset format y \"% h\"\n";
-  out += AxisCommands("x", figure.log_x, figure.x_range);
-  out += AxisCommands("y", figure.log_y, figure.y_range);
+  const AxisRange x_empty = EmptyChartRange(figure.x_range, figure.log_x);
+  const AxisRange y_empty = EmptyChartRange(figure.y_range, figure.log_y);
+  out += AxisCommands("x", figure.log_x, empty ? std::optional<AxisRange>(x_empty) : figure.x_range);
+  out += AxisCommands("y", figure.log_y, empty ? std::optional<AxisRange>(y_empty) : figure.y_range);
+  out += empty ? "set label 1 \"no finite values to plot\" at graph 0.5, 0.5 center\n"
+               : "unset label 1\n";
   out += figure.grid ? "set grid xtics ytics lc rgb \"#cccccc\" lw 1 dt 1\n" : "unset grid\n";
   out += figure.equal_aspect ? "set size ratio -1\n" : "set size noratio\n";
   out += LegendCommand(legend);
@@ -287,6 +315,12 @@ std::string FigureCommands(const Figure& figure, LegendPosition legend, DataBloc
     clauses.push_back(SeriesClause(blocks.AddSeries(series), series, i,
                                    AutomaticDash(series, figure.vary_dash_types, dash_index),
                                    false));
+  }
+  // Something gnuplot can draw: an invisible (background-coloured) line inside the range.
+  if (empty) {
+    const double middle = figure.log_y ? std::sqrt(y_empty.min * y_empty.max)
+                                       : 0.5 * (y_empty.min + y_empty.max);
+    clauses.push_back(Number(middle) + " with lines lc rgb \"#ffffff\" notitle");
   }
   out += "plot ";
   for (std::size_t i = 0; i < clauses.size(); ++i) {

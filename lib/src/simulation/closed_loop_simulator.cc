@@ -147,6 +147,46 @@ void RunGuarded(SimulationResult& result, const double& fallback_time, Body&& bo
   }
 }
 
+// The closed-loop vector field, recording the input rate of the first evaluation at the
+// armed (t, z): the loop's own evaluation at a sample's start (Euler's only stage, RK4's k1,
+// CVODES' and dopri5's first call) gives that sample's rate, so no extra lookahead is run
+// for it.
+class RateCapturingSystem final : public OdeSystem {
+ public:
+  RateCapturingSystem(const ClosedLoopSystem& system, Recorder& recorder, int n, int k)
+      : system_(system), recorder_(recorder), k_(k), z_(n + k) {}
+
+  int state_dimension() const override { return system_.state_dimension(); }
+  int input_dimension() const override { return system_.input_dimension(); }
+  void Dynamics(double t, const VectorConstRef& z, const VectorConstRef& input,
+                VectorRef zdot) const override {
+    system_.Dynamics(t, z, input, zdot);
+    if (armed_ && t == t_ && z == z_) {
+      recorder_.SetInputRate(row_, zdot.tail(k_));
+      armed_ = false;
+    }
+  }
+
+  // The next evaluation at (t, z) sets row's input rate.
+  void Arm(Eigen::Index row, double t, const VectorConstRef& z) {
+    row_ = row;
+    t_ = t;
+    z_ = z;
+    armed_ = true;
+  }
+  // True while the armed evaluation has not happened.
+  bool armed() const { return armed_; }
+
+ private:
+  const ClosedLoopSystem& system_;
+  Recorder& recorder_;
+  int k_;
+  Vector z_;
+  double t_ = 0.0;
+  Eigen::Index row_ = 0;
+  mutable bool armed_ = false;
+};
+
 void SimulatePlain(const Plant& plant, NewtonFlowController& controller,
                    const IntegratorConfig& loop_config,
                    const VectorConstRef& x0, const VectorConstRef& u0,
@@ -154,13 +194,15 @@ void SimulatePlain(const Plant& plant, NewtonFlowController& controller,
                    SimulationResult& result) {
   const int n = plant.state_dimension();
   const int k = plant.input_dimension();
-  const ClosedLoopSystem system(controller);
+  const ClosedLoopSystem closed_loop(controller);
+  RateCapturingSystem system(closed_loop, recorder, n, k);
   const FixedStepGrid grid(config.t_initial, config.t_final,
                            FixedStepSettings{config.output_step, std::nullopt});
   const std::int64_t intervals = grid.step_count();
   IntervalIntegrators loop(loop_config, grid);
   Vector z(n + k);
   z << x0, u0;
+  Vector z_start(n + k);
   Vector rate(k);
   const Vector no_input(0);
   double t = config.t_initial;
@@ -168,11 +210,19 @@ void SimulatePlain(const Plant& plant, NewtonFlowController& controller,
     for (std::int64_t i = 0;; ++i) {
       t = grid.time(i);
       const Eigen::Index row = recorder.Record(t, z.head(n), z.tail(k));
-      controller.InputRate(t, z.head(n), z.tail(k), rate);
-      recorder.SetInputRate(row, rate);
-      if (i == intervals) break;
+      if (i == intervals) {  // the last sample: no step follows, one evaluation for its rate
+        controller.InputRate(t, z.head(n), z.tail(k), rate);
+        recorder.SetInputRate(row, rate);
+        break;
+      }
       const double t_next = grid.time(i + 1);
+      z_start = z;
+      system.Arm(row, t, z_start);
       loop.For(i).Advance(system, t, t_next, no_input, z);
+      if (system.armed()) {  // a scheme whose first evaluation is elsewhere
+        controller.InputRate(t, z_start.head(n), z_start.tail(k), rate);
+        recorder.SetInputRate(row, rate);
+      }
       if (auto reason = DivergenceReason(z.head(n), z.tail(k), config.divergence_bound)) {
         MarkDiverged(result, t_next, *reason);
         break;

@@ -23,8 +23,9 @@ struct SimulationResult {
   Matrix inputs;       ///< samples x k
   Matrix outputs;      ///< samples x p, y = h(x)
   Matrix references;   ///< samples x k, r(t) at the sample time (not the preview r(t + T))
-  /// samples x k: u' = InputRate(t, x, u) at the sample (plain mode: one extra lookahead per
-  /// sample, counted in lookahead statistics; sampled-data mode: the rate the controller used).
+  /// samples x k: u' = InputRate(t, x, u) at the sample (plain mode: from the loop's own
+  /// evaluation at the interval's start, the first stage of every scheme shipped, so no extra
+  /// lookahead except at the last sample; sampled-data mode: the rate the controller used).
   /// NaN where it could not be evaluated (the last sample before a failure).
   Matrix input_rates;
   bool diverged = false;
