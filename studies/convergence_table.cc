@@ -3,9 +3,10 @@
 // Question: how fast do g(u) and dg/du of each lookahead integrator converge to the exact LTI
 // closed form? Problem: the position example with drag (paper Eq. 26, a = -1, ramp r = 2),
 // horizon T = 1, x0 = (0.3, -0.7), u = 1.5; reference from the block matrix exponential.
-// Run:    convergence_table [--a A] [--T T]
+// Run:    convergence_table [--a A] [--T T] [--out DIR] [--quick]
 // Writes: a table on stdout (fixed-step schemes by step count with the observed order,
-//         adaptive schemes by tolerance).
+//         adaptive schemes by tolerance) and DIR/summary.json with every row; --quick stops
+//         at 640 steps and tolerance 1e-7. Of the other shared flags none applies (refused).
 #include <cmath>
 #include <cstdio>
 #include <exception>
@@ -13,6 +14,11 @@
 #include <string>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "common/study_options.h"
+#include "lookahead/core/validation.h"
+#include "lookahead/io/json_summary.h"
 
 #include "lookahead/analysis/lti_closed_form.h"
 #include "lookahead/integrators/integrator_config.h"
@@ -43,78 +49,109 @@ Row Evaluate(const IntegratorConfig& config, const lookahead::LtiPlant& plant, c
           static_cast<long long>(integrator->statistics().rhs_evaluations)};
 }
 
+// "n/a" where an error has reached zero (round-off): the ratio has no order.
+std::string Order(double previous, double current) {
+  if (!(previous > 0.0) || !(current > 0.0)) return "n/a";
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.3f", std::log2(previous / current));
+  return buffer;
+}
+
+nlohmann::json RowJson(const IntegratorConfig& config, const Row& row) {
+  nlohmann::json json = {{"integrator", config.name},
+                         {"error_g", row.error_g},
+                         {"error_dgdu", row.error_dgdu},
+                         {"rhs_evaluations", row.rhs_evaluations}};
+  if (config.step_count) json["steps"] = *config.step_count;
+  else json["tolerance"] = config.rtol;
+  return json;
+}
+
+double g_a = -1.0;  // --a
+
+int Run(const lookahead::StudyOptions& options) {
+  const double a = g_a;
+  const double T = options.T.value_or(1.0);
+  const int max_steps = options.quick ? 640 : 5120;
+  const double min_tolerance = options.quick ? 1e-7 : 1e-12;
+  const lookahead::LtiPlant plant = lookahead::MakePositionWithDrag(a, 2.0);
+  Vector x0(2);
+  x0 << 0.3, -0.7;
+  const Vector u = Vector::Constant(1, 1.5);
+  const lookahead::LtiPrediction exact = lookahead::PredictLti(plant, x0, u, T);
+  nlohmann::json rows = nlohmann::json::array();
+
+  std::printf("Position example a = %g, r = 2, T = %g: g = %.15g, dg/du = %.15g (closed form)\n\n",
+              a, T, exact.g(0), exact.dg_du(0, 0));
+  std::printf("%-14s %10s %12s %12s %8s %8s %10s\n", "integrator", "steps", "error_g",
+              "error_dgdu", "order_g", "order_dg", "rhs_evals");
+  for (const std::string name : {"euler", "rk4", "odeint-rk4"}) {
+    Row previous{};
+    for (int steps = 10; steps <= max_steps; steps *= 2) {
+      IntegratorConfig config;
+      config.name = name;
+      config.step_count = steps;
+      const Row row = Evaluate(config, plant, x0, u, T, exact);
+      const bool first = steps == 10;
+      std::printf("%-14s %10d %12.3e %12.3e %8s %8s %10lld\n", name.c_str(), steps, row.error_g,
+                  row.error_dgdu, first ? "" : Order(previous.error_g, row.error_g).c_str(),
+                  first ? "" : Order(previous.error_dgdu, row.error_dgdu).c_str(),
+                  row.rhs_evaluations);
+      rows.push_back(RowJson(config, row));
+      previous = row;
+    }
+  }
+  std::printf("\n%-14s %10s %12s %12s %10s\n", "integrator", "rtol=atol", "error_g",
+              "error_dgdu", "rhs_evals");
+  for (const std::string name : {"cvodes-bdf", "cvodes-adams", "odeint-dopri5"}) {
+    for (double tolerance = 1e-3; tolerance >= min_tolerance; tolerance /= 100.0) {
+      IntegratorConfig config;
+      config.name = name;
+      config.rtol = tolerance;
+      config.atol = tolerance;
+      const Row row = Evaluate(config, plant, x0, u, T, exact);
+      std::printf("%-14s %10.0e %12.3e %12.3e %10lld\n", name.c_str(), tolerance, row.error_g,
+                  row.error_dgdu, row.rhs_evaluations);
+      rows.push_back(RowJson(config, row));
+    }
+  }
+  std::printf("\nOrders are log2 of the error ratio between successive step halvings; n/a "
+              "where the error reached zero (round-off).\n");
+  lookahead::JsonSummary summary(options.study, options.command_line);
+  summary.root()["options"] = options.ToJson();
+  summary.root()["a"] = a;
+  summary.root()["closed_form"] = {{"g", exact.g(0)}, {"dg_du", exact.dg_du(0, 0)}};
+  summary.root()["rows"] = rows;
+  summary.Write(options.out / "summary.json");
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Convergence of g(u) and dg/du for every lookahead integrator against the LTI "
-               "closed form (position example, paper Eq. 26)."};
-  double a = -1.0;
-  double T = 1.0;
-  app.add_option("--a", a, "drag coefficient a of the plant (a != 0)")->capture_default_str();
-  app.add_option("--T", T, "lookahead horizon T in seconds (> 0)")->capture_default_str();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp&) {
-    std::cout << app.help();
-    return 0;
-  } catch (const CLI::ParseError& error) {
-    std::cerr << "convergence_table: " << error.what() << "\n";
-    return 2;
-  }
-  try {
-    if (!(T > 0.0) || !std::isfinite(T)) {
-      std::cerr << "convergence_table: --T = " << T << "; must be finite and > 0\n";
-      return 2;
+  lookahead::StudyDescription description;
+  description.name = "convergence_table";
+  description.summary =
+      "Convergence of g(u) and dg/du for every lookahead integrator against the LTI closed form "
+      "(position example, paper Eq. 26); --T sets the horizon (default 1).";
+  description.add_flags = [](CLI::App& app) {
+    app.add_option("--a", g_a, "drag coefficient a of the plant (finite, a != 0)")
+        ->capture_default_str();
+  };
+  description.validate = [](const lookahead::StudyOptions& options) {
+    if (!std::isfinite(g_a) || g_a == 0.0) {
+      lookahead::ThrowInvalidArgument("command line", "--a", lookahead::FormatNumber(g_a),
+                                      "finite and != 0");
     }
-    const lookahead::LtiPlant plant = lookahead::MakePositionWithDrag(a, 2.0);
-    Vector x0(2);
-    x0 << 0.3, -0.7;
-    const Vector u = Vector::Constant(1, 1.5);
-    const lookahead::LtiPrediction exact = lookahead::PredictLti(plant, x0, u, T);
-
-    std::printf("Position example a = %g, r = 2, T = %g: g = %.15g, dg/du = %.15g (closed form)\n\n",
-                a, T, exact.g(0), exact.dg_du(0, 0));
-    std::printf("%-14s %10s %12s %12s %8s %8s %10s\n", "integrator", "steps", "error_g",
-                "error_dgdu", "order_g", "order_dg", "rhs_evals");
-    for (const std::string name : {"euler", "rk4", "odeint-rk4"}) {
-      Row previous{};
-      for (int steps = 10; steps <= 5120; steps *= 2) {
-        IntegratorConfig config;
-        config.name = name;
-        config.step_count = steps;
-        const Row row = Evaluate(config, plant, x0, u, T, exact);
-        if (steps == 10) {
-          std::printf("%-14s %10d %12.3e %12.3e %8s %8s %10lld\n", name.c_str(), steps,
-                      row.error_g, row.error_dgdu, "", "", row.rhs_evaluations);
-        } else {
-          std::printf("%-14s %10d %12.3e %12.3e %8.3f %8.3f %10lld\n", name.c_str(), steps,
-                      row.error_g, row.error_dgdu, std::log2(previous.error_g / row.error_g),
-                      std::log2(previous.error_dgdu / row.error_dgdu), row.rhs_evaluations);
-        }
-        previous = row;
-      }
+    const bool unread = options.loop_integrator || options.lookahead_integrator || options.dt ||
+                        options.lookahead_steps || options.rtol || options.atol ||
+                        options.sensitivity || options.preview || options.alpha ||
+                        options.seed;
+    if (unread) {
+      throw std::invalid_argument(
+          "Invalid command line: convergence_table takes of the shared flags only --T, --out "
+          "and --quick (it runs every integrator at every setting)");
     }
-    std::printf("\n%-14s %10s %12s %12s %10s\n", "integrator", "rtol=atol", "error_g",
-                "error_dgdu", "rhs_evals");
-    for (const std::string name : {"cvodes-bdf", "cvodes-adams", "odeint-dopri5"}) {
-      for (double tolerance = 1e-3; tolerance >= 1e-12; tolerance /= 100.0) {
-        IntegratorConfig config;
-        config.name = name;
-        config.rtol = tolerance;
-        config.atol = tolerance;
-        const Row row = Evaluate(config, plant, x0, u, T, exact);
-        std::printf("%-14s %10.0e %12.3e %12.3e %10lld\n", name.c_str(), tolerance, row.error_g,
-                    row.error_dgdu, row.rhs_evaluations);
-      }
-    }
-    std::printf("\nOrders are log2 of the error ratio between successive step halvings; rows "
-                "where the error reaches round-off (~1e-15) no longer show the order.\n");
-  } catch (const std::invalid_argument& error) {
-    std::cerr << "convergence_table: " << error.what() << "\n";
-    return 2;
-  } catch (const std::exception& error) {
-    std::cerr << "convergence_table: " << error.what() << "\n";
-    return 1;
-  }
-  return 0;
+  };
+  return lookahead::RunStudy(argc, argv, description, Run);
 }

@@ -70,6 +70,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/closed_loop_case.h"
+#include "common/closed_loop_case.h"
 #include "common/progress_reporter.h"
 #include "common/study_options.h"
 #include "lookahead/analysis/lti_closed_form.h"
@@ -1033,6 +1034,15 @@ int main(int argc, char** argv) {
       lookahead::ThrowInvalidArgument("integrator_comparison", "--seed",
                                       std::to_string(*options.seed), "<= 4294967295");
     }
+    // The closed-loop cases exactly as Run builds them, checked before anything is written.
+    std::vector<lookahead::ClosedLoopCase> cases;
+    for (auto preview : {lookahead::ControllerConfig::ReferencePreview::kAhead,
+                         lookahead::ControllerConfig::ReferencePreview::kCurrent}) {
+      for (const IntegratorConfig& la : ClosedLoopLookaheads(options)) {
+        cases.push_back(PendulumSineCase(la, preview, options.quick, options));
+      }
+    }
+    lookahead::ValidateCasesForFlags(cases, options);
   };
   return lookahead::RunStudy(argc, argv, description, Run);
 }

@@ -235,6 +235,26 @@ double LogPlottable(double value) { return value > 0.0 ? value : kNaN; }
 
 }  // namespace
 
+// --dt must be a fixed loop step between kOutputStep / 10^4 and kOutputStep (a smaller step
+// would take hours, 10^-12 overflowed the step count), checked before anything is written.
+void CheckLoopFlags(const lookahead::StudyOptions& o) {
+  lookahead::IntegratorConfig loop = o.LoopIntegratorConfig(lookahead::PaperLoopIntegratorConfig());
+  if (o.dt) {
+    if (!lookahead::IsFixedStepIntegratorName(loop.name)) {
+      lookahead::ThrowInvalidArgument("command line", "--dt", lookahead::FormatNumber(*o.dt),
+                                      "absent with the adaptive --loop-integrator " + loop.name);
+    }
+    constexpr double kMaxStepsPerOutputStep = 1e4;
+    if (*o.dt > kOutputStep * (1.0 + 1e-12) || *o.dt < kOutputStep / kMaxStepsPerOutputStep) {
+      lookahead::ThrowInvalidArgument("command line", "--dt", lookahead::FormatNumber(*o.dt),
+                                      "between 1e-06 and the output step 0.01");
+    }
+    loop.step_size = *o.dt;
+    loop.step_count.reset();
+  }
+  lookahead::ValidateIntegratorConfig(loop);
+}
+
 int main(int argc, char** argv) {
   lookahead::StudyDescription description;
   description.name = "memoryless";
@@ -255,6 +275,7 @@ int main(int argc, char** argv) {
     reject(o.lookahead_integrator.has_value(), "--lookahead-integrator");
     reject(o.lookahead_steps.has_value(), "--lookahead-steps");
     reject(o.sensitivity.has_value(), "--sensitivity");
+    CheckLoopFlags(o);
   };
   return lookahead::RunStudy(argc, argv, description, [](const lookahead::StudyOptions& o) {
     lookahead::IntegratorConfig loop = o.LoopIntegratorConfig(lookahead::PaperLoopIntegratorConfig());

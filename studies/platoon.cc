@@ -308,9 +308,12 @@ int main(int argc, char** argv) {
   description.validate = [&flags](const lookahead::StudyOptions&) {
     lookahead::RequireFinite("command line", "--leader-speed", flags.leader_speed);
     if (flags.speed_limit) lookahead::RequirePositive("command line", "--speed-limit", *flags.speed_limit);
-    if (flags.robots && *flags.robots < 1) {
+    // Each robot adds its own lookahead per controller sample and its state to every
+    // recorded sample: 1000 robots already take minutes, 2^31 - 1 allocated 100 MB/s.
+    constexpr int kMaxRobots = 1000;
+    if (flags.robots && (*flags.robots < 1 || *flags.robots > kMaxRobots)) {
       lookahead::ThrowInvalidArgument("command line", "--robots", std::to_string(*flags.robots),
-                                      ">= 1");
+                                      ">= 1 and <= " + std::to_string(kMaxRobots));
     }
   };
   return lookahead::RunStudy(argc, argv, description, [&](const lookahead::StudyOptions& o) {

@@ -283,6 +283,10 @@ int main(int argc, char** argv) {
     std::cerr << "run_all: " << error.what() << "\n";
     return 1;
   }
+  for (const std::string& row : lookahead::UnmatchedPaperRows(records, paper_values)) {
+    std::cerr << "run_all: a paper value matches nothing: " << row << "\n";
+    failed = true;
+  }
   std::cerr << "[run_all] report: " << (out_dir / "REPORT.md").string()
             << (failed ? " (some studies missing or failed)" : "") << "\n";
   return failed ? 1 : 0;

@@ -37,6 +37,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/closed_loop_case.h"
 #include "common/progress_reporter.h"
 #include "common/study_options.h"
 #include "lookahead/analysis/boundary_search.h"
@@ -996,5 +997,16 @@ int main(int argc, char** argv) {
       "radius of one loop step's Jacobian over loop integrator x step x lookahead integrator x "
       "steps, against the analytic T* = 1/(alpha - a), confirmed by simulation; the paper's 0.5 "
       "against 0.53 explained; stability maps over (T, alpha) and (T, dt).";
+  // Every search includes the pendulum (nonlinear): the lookahead and loop flags must build a
+  // case of it, checked before anything is written (--sensitivity analytic used to fail after
+  // three of four searches).
+  description.validate = [](const lookahead::StudyOptions& options) {
+    lookahead::ClosedLoopCase pendulum;
+    pendulum.label = "pendulum T* search";
+    pendulum.plant = std::make_shared<const lookahead::InvertedPendulumPlant>(1.0, 0.2);
+    pendulum.reference = std::make_shared<const lookahead::ConstantReference>(
+        lookahead::Vector::Constant(1, std::numbers::pi / 6));
+    lookahead::ValidateCasesForFlags({lookahead::ApplyStudyOptions(pendulum, options)}, options);
+  };
   return lookahead::RunStudy(argc, argv, description, lookahead::Run);
 }

@@ -114,12 +114,17 @@ if(LOOKAHEAD_BUILD_STUDIES)
   lookahead_add_study_test(position_sine)
   lookahead_add_study_test(pendulum_constant)
   lookahead_add_study_test(pendulum_sine)
-  # The driver on the four closed-loop studies in --quick mode: it must write a report with their
-  # figures and the paper's values beside ours.
+  # The driver on every study but performance in --quick mode: it must write a report with their
+  # figures and the paper's values beside ours, and it fails when a paper row matches nothing.
   add_test(NAME study.run_all.quick
-           COMMAND sh -c "rm -rf '${CMAKE_BINARY_DIR}/study-tests/run_all' && '$<TARGET_FILE:run_all>' --quick --studies position_ramp,position_sine,pendulum_constant,pendulum_sine --out '${CMAKE_BINARY_DIR}/study-tests/run_all' && grep -q 'pendulum_sine/pendulum_sine.png' '${CMAKE_BINARY_DIR}/study-tests/run_all/REPORT.md' && grep -q 'difference (ours - paper)' '${CMAKE_BINARY_DIR}/study-tests/run_all/REPORT.md'")
+           COMMAND sh -c "rm -rf '${CMAKE_BINARY_DIR}/study-tests/run_all' && '$<TARGET_FILE:run_all>' --quick --out '${CMAKE_BINARY_DIR}/study-tests/run_all' && grep -q 'pendulum_sine/pendulum_sine.png' '${CMAKE_BINARY_DIR}/study-tests/run_all/REPORT.md' && grep -q 'difference (ours - paper)' '${CMAKE_BINARY_DIR}/study-tests/run_all/REPORT.md'")
   set_tests_properties(study.run_all.quick PROPERTIES LABELS study TIMEOUT 600)
   lookahead_add_study_test(stability_boundary)
+  # The study executables against issue 13's bad inputs, interrupted and concurrent runs.
+  add_test(NAME study.contract
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/studies/study_contract_test.sh
+                   $<TARGET_FILE_DIR:pendulum_sine> ${CMAKE_BINARY_DIR}/study-tests/contract)
+  set_tests_properties(study.contract PROPERTIES LABELS study TIMEOUT 600)
   if(TARGET performance)
     lookahead_add_study_test(performance)
   endif()

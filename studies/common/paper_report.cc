@@ -271,6 +271,25 @@ std::string CompareWithPaper(const PaperValue& value, const nlohmann::json* ours
   return ours_text + " (qualitative statement)";
 }
 
+std::vector<std::string> UnmatchedPaperRows(const std::vector<StudyRecord>& studies,
+                                            const std::vector<PaperValue>& paper_values) {
+  std::vector<std::string> unmatched;
+  for (const StudyRecord& record : studies) {
+    if (!record.summary) continue;
+    for (const PaperValue& value : paper_values) {
+      if (value.study != record.name) continue;
+      const nlohmann::json* c = FindCase(*record.summary, value.case_label);
+      const bool found =
+          c && (Trim(value.quantity).empty() || FindDotted(*c, value.quantity) != nullptr);
+      if (!found) {
+        unmatched.push_back(value.study + ": case \"" + value.case_label + "\" " +
+                            (c ? "has no " + value.quantity : std::string("not in the summary")));
+      }
+    }
+  }
+  return unmatched;
+}
+
 std::string BuildReport(const std::vector<StudyRecord>& studies,
                         const std::vector<PaperValue>& paper_values,
                         const ReportContext& context) {

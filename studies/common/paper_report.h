@@ -91,4 +91,10 @@ std::string BuildReport(const std::vector<StudyRecord>& studies,
                         const std::vector<PaperValue>& paper_values,
                         const ReportContext& context);
 
+/// The rows of paper_values that match nothing in the summary of a study that ran (their case
+/// label is not in it, or the case has no such quantity), one line each: such a row would
+/// compare nothing, so run_all fails on it.
+std::vector<std::string> UnmatchedPaperRows(const std::vector<StudyRecord>& studies,
+                                            const std::vector<PaperValue>& paper_values);
+
 }  // namespace lookahead

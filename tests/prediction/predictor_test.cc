@@ -205,6 +205,42 @@ TEST(PredictorTest, LookaheadStepLongerThanTheHorizonIsRefused) {
   EXPECT_NO_THROW(Predictor(pendulum, config));
 }
 
+// Issue 13, item 15: the finite-difference step is a setting, and it is the step used: on the
+// pendulum with an Euler lookahead (g exact to rounding) the central difference with step r
+// is the quotient of two predictions at u +- r max(1, |u|), and its truncation error grows
+// like r^2 (r = 1e-2 is far worse than the default cbrt(eps)). The setting is refused where
+// it would not be read.
+TEST(PredictorTest, FiniteDifferenceStepIsASettingAndIsTheStepUsed) {
+  const InvertedPendulumPlant pendulum(1.0, 0.2);
+  const Vector x = (Vector(2) << 0.3, -0.2).finished();
+  const Vector u = Vector::Constant(1, 0.7);
+  Predictor exact(pendulum, Config("integrator", "euler", 50, 0.8));
+  const double dg_du = exact.Predict(0.0, x, u).dg_du(0, 0);
+  PredictorConfig config = Config("finite-difference", "euler", 50, 0.8);
+  Predictor default_step(pendulum, config);
+  const double default_error = std::abs(default_step.Predict(0.0, x, u).dg_du(0, 0) - dg_du);
+  config.finite_difference_step = 1e-2;
+  Predictor large_step(pendulum, config);
+  const double large = large_step.Predict(0.0, x, u).dg_du(0, 0);
+  EXPECT_GT(std::abs(large - dg_du), 100.0 * default_error);
+  // By hand: h = 1e-2 max(1, 0.7) = 1e-2; the quotient of the stored perturbed inputs.
+  const Vector plus = u.array() + 1e-2;
+  const Vector minus = u.array() - 1e-2;
+  const double g_plus = exact.Predict(0.0, x, plus).g(0);
+  const double g_minus = exact.Predict(0.0, x, minus).g(0);
+  // The same two Euler lookaheads, with or without the sensitivity columns: rounding only.
+  EXPECT_NEAR(large, (g_plus - g_minus) / (plus(0) - minus(0)), 1e-12);
+
+  config.finite_difference_step = -1.0;
+  EXPECT_NE(MessageOf([&] { Predictor(pendulum, config); }).find("finite_difference_step = -1"),
+            std::string::npos);
+  config.finite_difference_step = 1e-3;
+  config.derivative_method = "integrator";
+  EXPECT_NE(MessageOf([&] { Predictor(pendulum, config); })
+                .find("finite_difference_step = 0.001; must be unset with derivative_method"),
+            std::string::npos);
+}
+
 TEST(PredictorTest, RejectsWrongSizes) {
   const InvertedPendulumPlant plant;
   Predictor predictor(plant, Config("integrator", "rk4", 10, 1.0));

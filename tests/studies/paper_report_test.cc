@@ -81,5 +81,31 @@ TEST(PaperReportTest, ReportHasFiguresTablesAndMarksMissingStudies) {
   EXPECT_NE(report.find("no run (MISSING"), std::string::npos);
 }
 
+// Issue 13, item 17: a paper row whose case or quantity is not in the summary of a study that
+// ran compares nothing (REPORT.md said "case not in our summary" for 9 rows); run_all fails
+// on such rows, listed here. Rows of studies that did not run are not counted.
+TEST(PaperReportTest, UnmatchedPaperRowsAreListed) {
+  StudyRecord done;
+  done.name = "pendulum_sine";
+  done.status = StudyRecord::Status::kDone;
+  done.summary = nlohmann::json{
+      {"explanation", {{"T_star", 0.52}}},
+      {"cases", {{{"label", "T = 0.2, alpha = 8"}, {"metrics", {{"error_integral", 1.5}}}}}}};
+  StudyRecord missing;
+  missing.name = "platoon";
+  missing.status = StudyRecord::Status::kMissing;
+  const std::vector<PaperValue> values{
+      Value("metrics.error_integral", "1.419"),
+      Value("metrics.no_such_key", "1"),
+      {"pendulum_sine", "T = 9", "metrics.error_integral", "1", "Fig. 5", ""},
+      {"pendulum_sine", "", "explanation.T_star", "0.53", "Sec. III.A", ""},
+      {"pendulum_sine", "T = 0.2, alpha = 8", "", "tracks", "Fig. 5", ""},
+      {"platoon", "nothing", "metrics.x", "8", "Sec. III.C", ""}};
+  const std::vector<std::string> unmatched = UnmatchedPaperRows({done, missing}, values);
+  ASSERT_EQ(unmatched.size(), 2u);
+  EXPECT_EQ(unmatched[0], "pendulum_sine: case \"T = 0.2, alpha = 8\" has no metrics.no_such_key");
+  EXPECT_EQ(unmatched[1], "pendulum_sine: case \"T = 9\" not in the summary");
+}
+
 }  // namespace
 }  // namespace lookahead

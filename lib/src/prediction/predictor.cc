@@ -42,7 +42,16 @@ void ValidatePredictorConfig(const PredictorConfig& config) {
     ThrowInvalidArgument(kContext, "lookahead.step_size", FormatNumber(*config.lookahead.step_size),
                          "<= horizon = " + FormatNumber(config.horizon));
   }
-  ParseDerivativeMethod(config.derivative_method);
+  const DerivativeMethod method = ParseDerivativeMethod(config.derivative_method);
+  if (config.finite_difference_step) {
+    if (method != DerivativeMethod::kFiniteDifference) {
+      ThrowInvalidArgument(kContext, "finite_difference_step",
+                           FormatNumber(*config.finite_difference_step),
+                           "unset with derivative_method = " + config.derivative_method +
+                               " (only finite-difference reads it)");
+    }
+    RequirePositive(kContext, "finite_difference_step", *config.finite_difference_step);
+  }
 }
 
 Predictor::Predictor(const Plant& plant, const PredictorConfig& config)
@@ -133,6 +142,11 @@ void Predictor::PredictIntegrator(double t, const VectorConstRef& x, const Vecto
   if (with_state_jacobian) prediction_.dg_dx.noalias() = dh_dx_ * dx_dx0_;
 }
 
+double Predictor::DifferenceStep(double z) const {
+  if (!config_.finite_difference_step) return CentralDifferenceStep(z);
+  return *config_.finite_difference_step * std::max(1.0, std::abs(z));
+}
+
 void Predictor::PredictFiniteDifference(double t, const VectorConstRef& x,
                                         const VectorConstRef& u, bool with_state_jacobian) {
   PredictValue(t, x, u, prediction_.g);
@@ -140,7 +154,7 @@ void Predictor::PredictFiniteDifference(double t, const VectorConstRef& x,
   // stored, so the rounding of z +- h does not bias the quotient.
   u_perturbed_ = u;
   for (Eigen::Index j = 0; j < u.size(); ++j) {
-    const double h = CentralDifferenceStep(u(j));
+    const double h = DifferenceStep(u(j));
     const double plus = u(j) + h;
     const double minus = u(j) - h;
     u_perturbed_(j) = plus;
@@ -153,7 +167,7 @@ void Predictor::PredictFiniteDifference(double t, const VectorConstRef& x,
   if (!with_state_jacobian) return;
   x_perturbed_ = x;
   for (Eigen::Index j = 0; j < x.size(); ++j) {
-    const double h = CentralDifferenceStep(x(j));
+    const double h = DifferenceStep(x(j));
     const double plus = x(j) + h;
     const double minus = x(j) - h;
     x_perturbed_(j) = plus;

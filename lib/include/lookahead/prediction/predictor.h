@@ -5,6 +5,7 @@
 /// Jacobians dg/du (the controller's) and dg/dx (the stability analysis').
 
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "lookahead/core/types.h"
@@ -24,6 +25,15 @@ struct PredictorConfig {
   IntegratorConfig lookahead;
   /// "integrator", "finite-difference" or "analytic" (see DerivativeMethod).
   std::string derivative_method = "integrator";
+  /// finite-difference only: the relative step r of the central differences, h_j =
+  /// r max(1, |z_j|); unset: r = cbrt(eps) ~ 6e-6, right for a g exact to rounding (a
+  /// fixed-step lookahead). On an adaptive lookahead g carries its tolerance's error, which
+  /// can jump with the steps the solver picks, so the quotient's error can reach rtol / r
+  /// (issue 13 measured dg/du 40-200 times worse than the solver's own sensitivities). There,
+  /// prefer "integrator"; if differences are wanted, a step near sqrt(rtol) balances that noise
+  /// against the O(r^2) truncation error.
+  /// Must be finite and > 0, and is refused with another method (it would not be read).
+  std::optional<double> finite_difference_step;
 };
 
 /// Checks horizon > 0, the lookahead IntegratorConfig (a fixed step_size must be <= horizon)
@@ -43,7 +53,9 @@ struct Prediction {
 ///   dg/dx = dh/dx dx/dx0 (exact derivative of a fixed-step map, variational equation for
 ///   adaptive schemes). No allocation per call: all scratch is sized in the constructor.
 /// - finite-difference: central differences of g (each an Advance without sensitivities), step
-///   h_j = cbrt(eps) max(1, |z_j|) (CentralDifferenceStep); 2k + 1 lookaheads, 2n more for dg/dx.
+///   h_j = r max(1, |z_j|) with r = PredictorConfig::finite_difference_step, default cbrt(eps)
+///   (CentralDifferenceStep); 2k + 1 lookaheads, 2n more for dg/dx. A poor choice on an
+///   adaptive lookahead (see finite_difference_step).
 /// - analytic: the LTI closed form g = C (e^{AT} x + Gamma_T u + gamma_T) (Eqs. 17-18), with
 ///   the exponential formed once in the constructor (T is fixed).
 ///
@@ -80,6 +92,8 @@ class Predictor {
   void PredictValue(double t, const VectorConstRef& x, const VectorConstRef& u, VectorRef g);
   void PredictIntegrator(double t, const VectorConstRef& x, const VectorConstRef& u,
                          bool with_state_jacobian);
+  // The central-difference step at coordinate value z (finite_difference_step or the default).
+  double DifferenceStep(double z) const;
   void PredictFiniteDifference(double t, const VectorConstRef& x, const VectorConstRef& u,
                                bool with_state_jacobian);
   void PredictAnalytic(const VectorConstRef& x, const VectorConstRef& u);

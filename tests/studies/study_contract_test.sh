@@ -1,0 +1,150 @@
+#!/bin/sh
+# study_contract_test.sh BIN_DIR SCRATCH_DIR
+#
+# The study executables against the inputs of issue 13 ("What new users broke"): each check
+# runs a study as a user would and fails (exit 1, naming the check) when a setting is not
+# honoured, a usage error is found after output exists, outputs mix or stay stale, or a signal
+# leaves temporaries or an orphaned child.
+set -u
+bin=$1
+scratch=$2
+rm -rf "$scratch"
+mkdir -p "$scratch"
+cd "$scratch" || exit 1
+failures=0
+
+fail() {
+  echo "FAIL: $*"
+  failures=$((failures + 1))
+}
+
+# expect_usage_error NAME STUDY ARGS...: exit status 2, one line on stderr naming something,
+# no progress printed, and nothing at all under ./out-NAME (not even the directory).
+expect_usage_error() {
+  name=$1
+  shift
+  study=$1
+  shift
+  "$bin/$study" --out "out-$name" "$@" > "$name.stdout" 2> "$name.stderr"
+  status=$?
+  [ $status -eq 2 ] || fail "$name: exit status $status, want 2 ($(cat "$name.stderr"))"
+  [ -e "out-$name" ] && fail "$name: --out was created"
+  grep -q '^\[' "$name.stderr" && fail "$name: progress printed before the usage error"
+  [ "$(wc -l < "$name.stderr")" -eq 1 ] || fail "$name: stderr is not one line"
+  ls -a | grep -q "\.out-$name\." && fail "$name: temporaries left beside --out"
+}
+
+# expect_in FILE TEXT NAME
+expect_in() {
+  grep -q -- "$2" "$1" || fail "$3: '$2' not in $1 ($(head -c 300 "$1"))"
+}
+
+# Item 1: --dt longer than the recording step is taken (it was ignored), and recorded.
+"$bin/pendulum_sine" --quick --T 0.2 --alpha 8 --preview t --dt 0.05 --out dt > /dev/null 2>&1 ||
+  fail "dt: pendulum_sine --dt 0.05 failed"
+expect_in dt/summary.json '"dt": 0.05' "dt"
+expect_in dt/summary.json '"output_step": 0.05' "dt"
+sed -n 3p dt/T0.2_alpha8_previewt.csv | grep -q '^0.05,' || fail "dt: second CSV row is not t = 0.05"
+expect_usage_error dt_longer_than_run pendulum_sine --quick --dt 100
+expect_in dt_longer_than_run.stderr "--dt 100" "dt_longer_than_run"
+
+# Item 9: usage errors before any output, naming the flag typed.
+expect_usage_error analytic_pendulum pendulum_sine --quick --sensitivity analytic
+expect_in analytic_pendulum.stderr "--sensitivity analytic" "analytic_pendulum"
+expect_usage_error analytic_boundary stability_boundary --quick --sensitivity analytic
+expect_in analytic_boundary.stderr "--sensitivity analytic" "analytic_boundary"
+expect_usage_error analytic_comparison integrator_comparison --quick --sensitivity analytic
+expect_in analytic_comparison.stderr "--sensitivity analytic" "analytic_comparison"
+expect_usage_error memoryless_dt16 memoryless --dt 16
+expect_in memoryless_dt16.stderr "--dt" "memoryless_dt16"
+expect_usage_error adaptive_loop_dt pendulum_constant --quick --loop-integrator cvodes-bdf --dt 0.05
+expect_in adaptive_loop_dt.stderr "--loop-integrator cvodes-bdf --dt 0.05" "adaptive_loop_dt"
+expect_usage_error adaptive_steps position_ramp --quick --lookahead-integrator cvodes-bdf \
+  --lookahead-steps 5
+expect_in adaptive_steps.stderr "--lookahead-steps 5" "adaptive_steps"
+
+# Item 10: NaN and friends in study-specific flags.
+expect_usage_error agreement_nan integrator_comparison --quick --reference-agreement nan
+if [ -x "$bin/performance" ]; then
+  expect_usage_error min_time_nan performance --quick --min-time nan
+fi
+expect_usage_error leader_speed_hex platoon --quick --leader-speed 0x1
+
+# Item 11: sizes range-checked before use.
+expect_usage_error tiny_dt pendulum_sine --quick --dt 1e-12
+expect_usage_error memoryless_tiny_dt memoryless --quick --dt 1e-12
+expect_usage_error huge_steps pendulum_sine --quick --lookahead-steps 2000000000
+expect_usage_error huge_platoon platoon --robots 2147483647
+
+# Item 13: seeds and convergence_table.
+expect_usage_error seed_negative platoon --quick --seed -1
+expect_usage_error seed_empty platoon --quick --seed ""
+expect_usage_error table_a0 convergence_table --a 0
+"$bin/convergence_table" --quick --out table > table.stdout 2> table.stderr ||
+  fail "table: convergence_table --quick --out failed ($(cat table.stderr))"
+[ -f table/summary.json ] || fail "table: no summary.json"
+grep -qi 'nan\|inf' table.stdout && fail "table: nan or inf printed"
+
+# Item 12: a case that stops at its start is diverged with its reason, figures rendered.
+"$bin/position_sine" --quick --T 1e-300 --out stop > stop.stdout 2> stop.stderr
+status=$?
+[ $status -eq 0 ] || fail "stop: position_sine --T 1e-300 exit status $status ($(cat stop.stderr))"
+expect_in stop/summary.json '"diverged": true' "stop"
+for figure in position_sine position_sine_input_rate position_sine_error; do
+  [ -f "stop/$figure.png" ] || fail "stop: $figure.png not rendered"
+done
+
+# Item 6: exactly this run's outputs, each listed in summary.json.
+"$bin/pendulum_constant" --quick --out stale > /dev/null 2>&1 || fail "stale: first run failed"
+touch stale/tstar_vs_dt.png stale/old_case.csv
+"$bin/pendulum_constant" --quick --out stale > /dev/null 2>&1 || fail "stale: second run failed"
+[ -e stale/tstar_vs_dt.png ] && fail "stale: an earlier run's figure survived"
+[ -e stale/old_case.csv ] && fail "stale: an earlier run's CSV survived"
+for file in $(ls stale); do
+  grep -q "\"$file\"" stale/summary.json || fail "stale: $file not listed in summary.json"
+done
+
+# Items 5 and 7: a concurrent run is refused; SIGTERM and SIGINT leave the previous outputs
+# whole and no temporaries. The slow run: a million lookahead steps per prediction.
+cp stale/summary.json before.json
+"$bin/pendulum_constant" --lookahead-steps 1000000 --out stale > /dev/null 2> slow.stderr &
+slow=$!
+sleep 1
+"$bin/pendulum_constant" --quick --out stale > /dev/null 2> second.stderr
+status=$?
+[ $status -eq 2 ] || fail "concurrent: second run exit status $status, want 2"
+expect_in second.stderr "another run (pid $slow)" "concurrent"
+kill -TERM $slow
+wait $slow
+status=$?
+[ $status -eq 143 ] || fail "sigterm: exit status $status, want 143"
+cmp -s before.json stale/summary.json || fail "sigterm: the previous summary.json changed"
+ls -a | grep -q '^\.stale\.' && fail "sigterm: temporaries or lock left beside --out"
+"$bin/pendulum_constant" --lookahead-steps 1000000 --out stale > /dev/null 2>&1 &
+slow=$!
+sleep 1
+kill -INT $slow
+wait $slow
+status=$?
+[ $status -eq 130 ] || fail "sigint: exit status $status, want 130"
+ls -a | grep -q '^\.stale\.' && fail "sigint: temporaries or lock left beside --out"
+
+# Item 8: run_all forwards the signal to its study and waits for it (the full
+# stability_boundary study takes far longer than the second before the signal).
+"$bin/run_all" --studies stability_boundary --bin-dir "$bin" --out all > /dev/null 2> all.stderr &
+driver=$!
+sleep 2
+kill -TERM $driver
+wait $driver
+status=$?
+[ $status -eq 143 ] || fail "run_all: exit status $status, want 143 ($(cat all.stderr))"
+expect_in all.stderr "stability_boundary was stopped" "run_all"
+pgrep -f "$bin/stability_boundary --out all" > /dev/null && fail "run_all: the study was orphaned"
+ls -a all 2>/dev/null | grep -q 'staging\|lock\|stdout.tmp' && fail "run_all: temporaries left"
+[ -e all/stability_boundary ] && fail "run_all: the stopped study's outputs appeared"
+
+if [ $failures -ne 0 ]; then
+  echo "$failures check(s) failed"
+  exit 1
+fi
+echo "all checks passed"
