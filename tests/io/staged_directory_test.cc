@@ -75,6 +75,7 @@ TEST(StagedDirectoryTest, LiveLockRefusesDeadLockIsTakenOver) {
   }
   // A lock left by a run killed with SIGKILL: a pid that is not running.
   std::ofstream(dir.path() / ".out.lock") << "2147483646\n";
+  std::filesystem::create_directory(dir.path() / ".out.staging.2147483646");
   EXPECT_NO_THROW(StagedDirectory(target, "summary.json"));
   EXPECT_TRUE(Entries(dir.path()).empty());
 }

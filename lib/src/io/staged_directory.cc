@@ -88,8 +88,12 @@ void TakeLock(const std::filesystem::path& lock, const std::filesystem::path& ta
       ThrowInvalidTarget(target, "free: another run (pid " + std::to_string(owner) +
                                      ") is writing it; wait for it or choose another --out");
     }
+    // Stale: its run was killed (SIGKILL), so its staging directory is garbage too.
     std::error_code ignored;
-    std::filesystem::remove(lock, ignored);  // stale: its run was killed
+    if (owner > 0) {
+      std::filesystem::remove_all(Beside(target, ".staging." + std::to_string(owner)), ignored);
+    }
+    std::filesystem::remove(lock, ignored);
   }
   ThrowInvalidTarget(target, "free (cannot take the lock " + lock.string() + ")");
 }

@@ -17,7 +17,8 @@ namespace lookahead {
 ///   ".<name>.lock"             holds the pid of the run that owns the target,
 ///   ".<name>.staging.<pid>"    the directory the run writes into (path()),
 ///   ".<name>.old.<pid>"        the previous target while it is being removed by Commit().
-/// A lock whose pid is no longer running (a run killed with SIGKILL) is taken over.
+/// A lock whose pid is no longer running (a run killed with SIGKILL) is taken over, and that
+/// run's staging directory removed.
 ///
 /// Not copyable or movable. Every live StagedDirectory of the process is registered so that
 /// RemoveAllStagedDirectories() (called from a signal-handling thread) can clean up.
