@@ -308,18 +308,23 @@ void PrintTables(const std::vector<PlantSetup>& plants,
   }
 }
 
-// The loop integrator of the flow: the paper's Euler dt = 0.01 unless the flags change it; a
-// fixed step must not exceed the output step.
+// The loop integrator of the flow: the paper's Euler dt = 0.01 unless the flags change it.
+// --dt must be a fixed loop step between kOutputStep / 10^4 and kOutputStep (a smaller step
+// would take hours, 10^-12 overflowed the step count).
 lookahead::IntegratorConfig FlowLoop(const lookahead::StudyOptions& o) {
   lookahead::IntegratorConfig loop = o.LoopIntegratorConfig(lookahead::PaperLoopIntegratorConfig());
-  if (o.dt && lookahead::IsFixedStepIntegratorName(loop.name)) {
+  if (o.dt) {
+    if (!lookahead::IsFixedStepIntegratorName(loop.name)) {
+      lookahead::ThrowInvalidArgument("command line", "--dt", lookahead::FormatNumber(*o.dt),
+                                      "absent with the adaptive --loop-integrator " + loop.name);
+    }
+    constexpr double kMaxStepsPerOutputStep = 1e4;
+    if (*o.dt > kOutputStep * (1.0 + 1e-12) || *o.dt < kOutputStep / kMaxStepsPerOutputStep) {
+      lookahead::ThrowInvalidArgument("command line", "--dt", lookahead::FormatNumber(*o.dt),
+                                      "between 1e-06 and the output step 0.01");
+    }
     loop.step_size = *o.dt;
     loop.step_count.reset();
-  }
-  if (lookahead::IsFixedStepIntegratorName(loop.name) && loop.step_size &&
-      *loop.step_size > kOutputStep * (1.0 + 1e-12)) {
-    lookahead::ThrowInvalidArgument("command line", "--dt", lookahead::FormatNumber(*loop.step_size),
-                                    "<= the output step 0.01");
   }
   lookahead::ValidateIntegratorConfig(loop);
   return loop;
@@ -388,6 +393,9 @@ int main(int argc, char** argv) {
       "Memoryless plants y = g(u) (paper Sec. II.A): the discrete Newton-Raphson integrator on a "
       "constant target (quadratic convergence) and the continuous flow u' = alpha (dg/du)^-1 "
       "(r - g(u)) on sinusoids, limsup |r - y| against sup|r'| / alpha (Prop. 1, Eq. 10).";
-  description.validate = RejectLookaheadFlags;
+  description.validate = [](const lookahead::StudyOptions& o) {
+    RejectLookaheadFlags(o);
+    FlowLoop(o);
+  };
   return lookahead::RunStudy(argc, argv, description, Run);
 }

@@ -14,13 +14,18 @@ namespace lookahead {
 struct SimulationResult {
   double t_initial = 0.0;  ///< the configured run interval (samples may stop early)
   double t_final = 0.0;
+  /// The recording step that ran (ResolveSimulationConfig: a multiple of a fixed loop step).
+  double output_step = 0.0;
+  /// The fixed loop step that ran, NaN for a step count or an adaptive loop.
+  double loop_step_size = 0.0;
   std::vector<double> time;
   Matrix states;       ///< samples x n
   Matrix inputs;       ///< samples x k
   Matrix outputs;      ///< samples x p, y = h(x)
   Matrix references;   ///< samples x k, r(t) at the sample time (not the preview r(t + T))
-  /// samples x k: u' = InputRate(t, x, u) at the sample (plain mode: one extra lookahead per
-  /// sample, counted in lookahead statistics; sampled-data mode: the rate the controller used).
+  /// samples x k: u' = InputRate(t, x, u) at the sample (plain mode: from the loop's own
+  /// evaluation at the interval's start, the first stage of every scheme shipped, so no extra
+  /// lookahead except at the last sample; sampled-data mode: the rate the controller used).
   /// NaN where it could not be evaluated (the last sample before a failure).
   Matrix input_rates;
   bool diverged = false;
