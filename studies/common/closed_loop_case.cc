@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "lookahead/core/validation.h"
+
 namespace lookahead {
 
 ClosedLoopCase ApplyStudyOptions(ClosedLoopCase c, const StudyOptions& options) {
@@ -81,6 +83,26 @@ void ValidateCasesForFlags(const std::vector<ClosedLoopCase>& cases, const Study
                                   " (case " + c.label + "): " + error.what());
     }
   }
+}
+
+void RequireToleranceFlagsUsed(const std::vector<ClosedLoopCase>& cases,
+                               const StudyOptions& options) {
+  if (!options.rtol && !options.atol) return;
+  for (const ClosedLoopCase& c : cases) {
+    const bool exact_lookahead = c.sensitivity == "analytic";
+    if (!IsFixedStepIntegratorName(c.loop.name)) return;
+    if (!exact_lookahead && !IsFixedStepIntegratorName(c.lookahead.name)) return;
+  }
+  const std::string flag = options.rtol ? "--rtol " + FormatNumber(*options.rtol)
+                                        : "--atol " + FormatNumber(*options.atol);
+  const std::string integrators =
+      cases.empty() ? std::string("none")
+                    : "loop " + cases.front().loop.name + ", lookahead " +
+                          cases.front().lookahead.name;
+  throw std::invalid_argument("Invalid command line: " + flag +
+                              ": every integrator of this run is fixed-step (" + integrators +
+                              ") and reads no tolerance; give an adaptive --loop-integrator or "
+                              "--lookahead-integrator with it, or drop it");
 }
 
 std::string Slug(const std::string& label) {

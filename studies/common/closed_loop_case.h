@@ -22,6 +22,12 @@ ClosedLoopCase ApplyStudyOptions(ClosedLoopCase paper_case, const StudyOptions& 
 /// @throws std::invalid_argument (a usage error, exit status 2, in RunStudy's validate step).
 void ValidateCasesForFlags(const std::vector<ClosedLoopCase>& cases, const StudyOptions& options);
 
+/// Refuses --rtol and --atol when no case has an adaptive loop or lookahead integrator, where
+/// they would change nothing (a setting is honoured or refused, never ignored).
+/// @throws std::invalid_argument naming the flag and the integrators (a usage error).
+void RequireToleranceFlagsUsed(const std::vector<ClosedLoopCase>& cases,
+                               const StudyOptions& options);
+
 /// A file-name-safe slug of a label: "T = 0.15, alpha = 20" -> "T0.15_alpha20".
 std::string Slug(const std::string& label);
 

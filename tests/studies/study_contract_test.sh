@@ -59,6 +59,11 @@ expect_usage_error memoryless_dt16 memoryless --dt 16
 expect_in memoryless_dt16.stderr "--dt" "memoryless_dt16"
 expect_usage_error adaptive_loop_dt pendulum_constant --quick --loop-integrator cvodes-bdf --dt 0.05
 expect_in adaptive_loop_dt.stderr "--loop-integrator cvodes-bdf --dt 0.05" "adaptive_loop_dt"
+# --rtol / --atol with only fixed-step integrators would change nothing: refused, not ignored.
+expect_usage_error rtol_fixed_step pendulum_constant --quick --rtol 1e-8
+expect_in rtol_fixed_step.stderr "--rtol 1e-08" "rtol_fixed_step"
+expect_usage_error atol_fixed_step position_ramp --quick --atol 1e-9
+expect_in atol_fixed_step.stderr "--atol 1e-09" "atol_fixed_step"
 expect_usage_error adaptive_steps position_ramp --quick --lookahead-integrator cvodes-bdf \
   --lookahead-steps 5
 expect_in adaptive_steps.stderr "--lookahead-steps 5" "adaptive_steps"
