@@ -1,17 +1,25 @@
 # Lookahead toolkit: tracking control by lookahead simulation (Wardi, Seatzu, Egerstedt, Buckley).
-cmake_minimum_required(VERSION 3.20)
-project(lookahead VERSION 0.1.0 LANGUAGES CXX)
+cmake_minimum_required(VERSION 3.21)
+project(lookahead VERSION 0.2.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-option(LOOKAHEAD_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(LOOKAHEAD_BUILD_STUDIES "Build the study executables" ON)
-option(LOOKAHEAD_WARNINGS_AS_ERRORS "Treat warnings as errors on the project's own targets" ON)
+# Built with add_subdirectory by another project, the toolkit is just the library: tests,
+# studies and -Werror default to ON only when it is the top-level project.
+option(LOOKAHEAD_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
+option(LOOKAHEAD_BUILD_STUDIES "Build the study executables" ${PROJECT_IS_TOP_LEVEL})
+option(LOOKAHEAD_WARNINGS_AS_ERRORS "Treat warnings as errors on the project's own targets"
+       ${PROJECT_IS_TOP_LEVEL})
+option(LOOKAHEAD_INSTALL "Generate the install rules (library, headers, CMake package, .pc)" ON)
+# Precompiled headers for Eigen, nlohmann-json, CLI11 and GoogleTest (most of the compile time
+# of a small translation unit). With ccache, set CCACHE_SLOPPINESS=pch_defines,time_macros to
+# keep cache hits.
+option(LOOKAHEAD_PRECOMPILED_HEADERS "Precompile the heavy third-party headers" ON)
 option(LOOKAHEAD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 find_package(Eigen3 3.4 REQUIRED CONFIG)

@@ -57,12 +57,28 @@ add_library(lookahead
   src/io/gnuplot_figure.cc
 )
 add_library(lookahead::lookahead ALIAS lookahead)
+include(GNUInstallDirs)
+# lookahead/version.h: LOOKAHEAD_VERSION, the project version, for the library and its users.
+configure_file(include/lookahead/version.h.in include/lookahead/version.h @ONLY)
 target_include_directories(lookahead PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# Consumers inherit the standard the headers need.
+target_compile_features(lookahead PUBLIC cxx_std_20)
+set_target_properties(lookahead PROPERTIES EXPORT_NAME lookahead)
 target_link_libraries(lookahead
   PUBLIC Eigen3::Eigen Boost::headers Threads::Threads nlohmann_json::nlohmann_json
   PRIVATE SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
           SUNDIALS::sunlinsoldense_shared SUNDIALS::sunnonlinsolnewton_shared
           SUNDIALS::sunnonlinsolfixedpoint_shared)
-target_compile_definitions(lookahead PUBLIC LOOKAHEAD_VERSION="${PROJECT_VERSION}")
 lookahead_set_warnings(lookahead)
+if(LOOKAHEAD_PRECOMPILED_HEADERS)
+  target_precompile_headers(lookahead PRIVATE
+    <Eigen/Dense> <nlohmann/json.hpp> <algorithm> <cmath> <functional> <limits> <memory>
+    <optional> <stdexcept> <string> <vector>)
+endif()
+
+if(LOOKAHEAD_INSTALL)
+  include(cmake/install.cmake)
+endif()

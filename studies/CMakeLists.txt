@@ -14,15 +14,32 @@ add_library(lookahead_study_common
 target_include_directories(lookahead_study_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lookahead_study_common PUBLIC lookahead::lookahead CLI11::CLI11)
 lookahead_set_warnings(lookahead_study_common)
+# CLI11 alone takes about 8 s of CPU per translation unit to parse, nlohmann-json and Eigen 2-3 s
+# each: compiled once here, the header is reused by every study (one source file each).
+if(LOOKAHEAD_PRECOMPILED_HEADERS)
+  target_precompile_headers(lookahead_study_common PRIVATE
+    <CLI/CLI.hpp> <nlohmann/json.hpp> <Eigen/Dense> <algorithm> <cmath> <filesystem> <iostream>
+    <map> <memory> <optional> <sstream> <string> <vector>)
+endif()
 
-# lookahead_add_study(<name>): studies/<name>.cc -> executable <name>
+# `studies`: what run_all runs (the main command builds only this, the library and run_all).
+add_custom_target(studies)
+
+# lookahead_add_study(<name> [NOT_RUN_BY_RUN_ALL]): studies/<name>.cc -> executable <name>
 function(lookahead_add_study name)
+  cmake_parse_arguments(ARG "NOT_RUN_BY_RUN_ALL" "" "" ${ARGN})
   add_executable(${name} ${name}.cc)
   target_link_libraries(${name} PRIVATE lookahead_study_common lookahead::lookahead CLI11::CLI11)
   lookahead_set_warnings(${name})
+  if(LOOKAHEAD_PRECOMPILED_HEADERS)
+    target_precompile_headers(${name} REUSE_FROM lookahead_study_common)
+  endif()
+  if(NOT ARG_NOT_RUN_BY_RUN_ALL)
+    add_dependencies(studies ${name})
+  endif()
 endfunction()
 
-lookahead_add_study(convergence_table)
+lookahead_add_study(convergence_table NOT_RUN_BY_RUN_ALL)
 lookahead_add_study(platoon)
 lookahead_add_study(memoryless)
 lookahead_add_study(integrator_comparison)
@@ -39,7 +56,8 @@ lookahead_add_study(stability_boundary)
 # directly for its raw baseline.
 find_package(benchmark CONFIG)
 if(benchmark_FOUND)
-  lookahead_add_study(performance)
+  # Run by run_all only with --with-performance: not part of `studies`.
+  lookahead_add_study(performance NOT_RUN_BY_RUN_ALL)
   target_link_libraries(performance PRIVATE benchmark::benchmark SUNDIALS::cvodes_shared
                         SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
                         SUNDIALS::sunlinsoldense_shared)

@@ -33,6 +33,7 @@
 #include "common/paper_report.h"
 #include "lookahead/io/atomic_file.h"
 #include "lookahead/io/json_summary.h"
+#include "lookahead/version.h"
 
 extern char** environ;
 

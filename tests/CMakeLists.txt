@@ -1,4 +1,7 @@
-# Unit tests: GoogleTest under CTest, one executable per test file, mirroring lib/.
+# Unit tests: GoogleTest under CTest, mirroring lib/. The test files of one area with the same
+# labels are linked into one executable (<area>_<labels>_tests, e.g. integrators_unit_tests):
+# 18 executables instead of 48, with one precompiled GoogleTest and Eigen header for all, so the
+# suite builds in a fraction of the time; CTest still sees every test by its GoogleTest name.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -9,21 +12,58 @@ add_library(lookahead_test_utilities
 target_include_directories(lookahead_test_utilities PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lookahead_test_utilities PUBLIC lookahead::lookahead GTest::gtest)
 lookahead_set_warnings(lookahead_test_utilities)
+if(LOOKAHEAD_PRECOMPILED_HEADERS)
+  target_precompile_headers(lookahead_test_utilities PRIVATE
+    <gtest/gtest.h> <Eigen/Dense> <nlohmann/json.hpp> <algorithm> <cmath> <filesystem>
+    <fstream> <functional> <limits> <memory> <random> <sstream> <stdexcept> <string> <vector>)
+endif()
 
-# lookahead_add_test(<source without .cc> LABELS <labels...>)
+# lookahead_add_test(<area>/<name> LABELS <labels...> [LINK <targets...>] [STANDALONE]):
+# tests/<area>/<name>.cc joins the executable of its area and labels (created at the end of
+# this directory), linked with the LINK targets. STANDALONE: an executable of its own, named
+# <name> (for a test that must not share a process, e.g. one that replaces malloc).
 function(lookahead_add_test source)
-  cmake_parse_arguments(ARG "" "" "LABELS" ${ARGN})
-  get_filename_component(test_name ${source} NAME)
-  add_executable(${test_name} ${source}.cc)
-  target_link_libraries(${test_name} PRIVATE lookahead_test_utilities GTest::gtest_main)
-  lookahead_set_warnings(${test_name})
-  gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 TEST_LIST ${test_name}_TESTS)
-  # Labels are set after discovery: gtest_discover_tests's PROPERTIES splits a list value.
-  set(label_script ${CMAKE_CURRENT_BINARY_DIR}/${test_name}_labels.cmake)
-  file(WRITE ${label_script}
-       "set_tests_properties(\${${test_name}_TESTS} PROPERTIES LABELS \"${ARG_LABELS}\")\n")
-  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${label_script})
+  cmake_parse_arguments(ARG "STANDALONE" "" "LABELS;LINK" ${ARGN})
+  if(ARG_STANDALONE)
+    get_filename_component(group ${source} NAME)
+  else()
+    get_filename_component(area ${source} DIRECTORY)
+    list(JOIN ARG_LABELS "_" label_key)
+    set(group ${area}_${label_key}_tests)
+  endif()
+  get_property(groups GLOBAL PROPERTY LOOKAHEAD_TEST_GROUPS)
+  if(NOT group IN_LIST groups)
+    set_property(GLOBAL APPEND PROPERTY LOOKAHEAD_TEST_GROUPS ${group})
+    set_property(GLOBAL PROPERTY LOOKAHEAD_TEST_GROUP_${group}_LABELS "${ARG_LABELS}")
+  endif()
+  set_property(GLOBAL APPEND PROPERTY LOOKAHEAD_TEST_GROUP_${group}_SOURCES
+               ${CMAKE_CURRENT_SOURCE_DIR}/${source}.cc)
+  set_property(GLOBAL APPEND PROPERTY LOOKAHEAD_TEST_GROUP_${group}_LINK ${ARG_LINK})
 endfunction()
+
+# One executable per group, its tests discovered with the group's labels.
+function(lookahead_create_test_executables)
+  get_property(groups GLOBAL PROPERTY LOOKAHEAD_TEST_GROUPS)
+  foreach(group IN LISTS groups)
+    get_property(sources GLOBAL PROPERTY LOOKAHEAD_TEST_GROUP_${group}_SOURCES)
+    get_property(labels GLOBAL PROPERTY LOOKAHEAD_TEST_GROUP_${group}_LABELS)
+    get_property(link GLOBAL PROPERTY LOOKAHEAD_TEST_GROUP_${group}_LINK)
+    add_executable(${group} ${sources})
+    target_link_libraries(${group} PRIVATE lookahead_test_utilities GTest::gtest_main ${link})
+    lookahead_set_warnings(${group})
+    if(LOOKAHEAD_PRECOMPILED_HEADERS)
+      target_precompile_headers(${group} REUSE_FROM lookahead_test_utilities)
+    endif()
+    gtest_discover_tests(${group} DISCOVERY_TIMEOUT 60 TEST_LIST ${group}_TESTS)
+    # Labels are set after discovery: gtest_discover_tests's PROPERTIES splits a list value.
+    set(label_script ${CMAKE_CURRENT_BINARY_DIR}/${group}_labels.cmake)
+    file(WRITE ${label_script}
+         "set_tests_properties(\${${group}_TESTS} PROPERTIES LABELS \"${labels}\")\n")
+    set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${label_script})
+  endforeach()
+endfunction()
+# Deferred to the end of this directory, so a lookahead_add_test line may go anywhere below.
+cmake_language(DEFER CALL lookahead_create_test_executables)
 
 lookahead_add_test(core/validation_test LABELS unit)
 lookahead_add_test(systems/finite_difference_jacobian_test LABELS unit)
@@ -64,23 +104,19 @@ lookahead_add_test(simulation/platoon_test LABELS unit)
 # Counts every malloc to prove the hot paths allocate nothing; it replaces malloc, which a
 # sanitizer's allocator owns, so it is left out of the sanitizer build.
 if(NOT LOOKAHEAD_SANITIZE)
-  lookahead_add_test(performance/allocation_test LABELS unit)
+  lookahead_add_test(performance/allocation_test LABELS unit STANDALONE)
 endif()
 lookahead_add_test(io/atomic_file_test LABELS unit)
 lookahead_add_test(io/csv_table_test LABELS unit)
 lookahead_add_test(io/json_summary_test LABELS unit)
 lookahead_add_test(io/gnuplot_figure_test LABELS unit)
 if(TARGET lookahead_study_common)
-  lookahead_add_test(studies/study_options_test LABELS unit)
-  lookahead_add_test(studies/progress_reporter_test LABELS unit)
-  target_link_libraries(study_options_test PRIVATE lookahead_study_common)
-  target_link_libraries(progress_reporter_test PRIVATE lookahead_study_common)
-  lookahead_add_test(studies/loop_stability_test LABELS unit)
-  lookahead_add_test(studies/paper_report_test LABELS unit)
-  target_link_libraries(loop_stability_test PRIVATE lookahead_study_common)
-  target_link_libraries(paper_report_test PRIVATE lookahead_study_common)
-  lookahead_add_test(performance/pendulum_sine_benchmark_case_test LABELS unit)
-  target_link_libraries(pendulum_sine_benchmark_case_test PRIVATE lookahead_study_common)
+  lookahead_add_test(studies/study_options_test LABELS unit LINK lookahead_study_common)
+  lookahead_add_test(studies/progress_reporter_test LABELS unit LINK lookahead_study_common)
+  lookahead_add_test(studies/loop_stability_test LABELS unit LINK lookahead_study_common)
+  lookahead_add_test(studies/paper_report_test LABELS unit LINK lookahead_study_common)
+  lookahead_add_test(performance/pendulum_sine_benchmark_case_test LABELS unit
+                     LINK lookahead_study_common)
 endif()
 
 # Seeded property tests over random plants.
@@ -124,3 +160,37 @@ if(LOOKAHEAD_BUILD_STUDIES)
     lookahead_add_study_test(performance)
   endif()
 endif()
+
+# The installed package, used by another project (tests/consumer): this build installed into a
+# prefix under the build directory, then the consumer configured, built and run against it
+# through find_package, and compiled by hand with pkg-config. Not in the sanitizer build: its
+# library needs the sanitizer runtime, which a plain consumer does not link.
+if(LOOKAHEAD_INSTALL AND NOT LOOKAHEAD_SANITIZE)
+  set(consumer_work ${CMAKE_BINARY_DIR}/consumer-test)
+  set(consumer_arguments
+      -DBUILD_DIR=${CMAKE_BINARY_DIR} -DPREFIX=${consumer_work}/prefix -DWORK_DIR=${consumer_work}
+      -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+      -DCXX_COMPILER=${CMAKE_CXX_COMPILER} "-DCXX_COMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}")
+  set(consumer_script ${CMAKE_CURRENT_SOURCE_DIR}/cmake/consumer_test.cmake)
+  add_test(NAME consumer.install
+           COMMAND ${CMAKE_COMMAND} ${consumer_arguments} -DSTEP=install -P ${consumer_script})
+  set_tests_properties(consumer.install PROPERTIES LABELS consumer FIXTURES_SETUP lookahead_prefix
+                       TIMEOUT 300)
+  add_test(NAME consumer.find_package
+           COMMAND ${CMAKE_COMMAND} ${consumer_arguments} -DSTEP=find_package -P ${consumer_script})
+  set_tests_properties(consumer.find_package PROPERTIES LABELS consumer
+                       FIXTURES_REQUIRED lookahead_prefix TIMEOUT 600)
+  find_program(LOOKAHEAD_PKG_CONFIG NAMES pkg-config pkgconf)
+  if(LOOKAHEAD_PKG_CONFIG)
+    add_test(NAME consumer.pkg_config
+             COMMAND ${CMAKE_COMMAND} ${consumer_arguments} -DPKG_CONFIG=${LOOKAHEAD_PKG_CONFIG}
+                     -DSTEP=pkg_config -P ${consumer_script})
+    set_tests_properties(consumer.pkg_config PROPERTIES LABELS consumer
+                         FIXTURES_REQUIRED lookahead_prefix TIMEOUT 600)
+  endif()
+endif()
+# The README's copies of the consumer's files equal the files.
+add_test(NAME consumer.readme_copy
+         COMMAND ${CMAKE_COMMAND} -DREADME=${PROJECT_SOURCE_DIR}/README.md
+                 -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/readme_copy_test.cmake)
+set_tests_properties(consumer.readme_copy PROPERTIES LABELS consumer)

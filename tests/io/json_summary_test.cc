@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "io/test_directory.h"
+#include "lookahead/version.h"
 
 namespace lookahead {
 namespace {

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "lookahead/io/atomic_file.h"
+#include "lookahead/version.h"
 
 namespace lookahead {
 

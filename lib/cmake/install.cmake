@@ -1,0 +1,73 @@
+# Install rules of the library: headers, the library, a CMake package (lookaheadConfig.cmake,
+# lookaheadConfigVersion.cmake, lookaheadTargets.cmake with the namespace lookahead::) and a
+# pkg-config file lookahead.pc. Included from lib/CMakeLists.txt when LOOKAHEAD_INSTALL is ON.
+include(CMakePackageConfigHelpers)
+
+set(LOOKAHEAD_CMAKE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/lookahead)
+
+install(TARGETS lookahead EXPORT lookaheadTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/lookahead
+                  ${CMAKE_CURRENT_BINARY_DIR}/include/lookahead
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+        FILES_MATCHING PATTERN "*.h")
+install(EXPORT lookaheadTargets NAMESPACE lookahead::
+        DESTINATION ${LOOKAHEAD_CMAKE_INSTALL_DIR})
+
+# The config finds every dependency the exported target names, with the versions required
+# here; SUNDIALS too, since a static liblookahead passes its SUNDIALS libraries on to the link.
+configure_package_config_file(cmake/lookaheadConfig.cmake.in
+                              ${CMAKE_CURRENT_BINARY_DIR}/lookaheadConfig.cmake
+                              INSTALL_DESTINATION ${LOOKAHEAD_CMAKE_INSTALL_DIR})
+# 0.x: a minor version may break the interface, so only the same major.minor is compatible.
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/lookaheadConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/lookaheadConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/lookaheadConfigVersion.cmake
+        DESTINATION ${LOOKAHEAD_CMAKE_INSTALL_DIR})
+
+# pkg-config: paths relative to the .pc file, so the prefix can be chosen at install time
+# (cmake --install --prefix P). The SUNDIALS libraries are listed by name from their imported
+# targets; with a static library they belong in Libs, with a shared one in Libs.private.
+set(LOOKAHEAD_PC_SUNDIALS_LIBS "")
+set(LOOKAHEAD_PC_SUNDIALS_DIRS "")
+foreach(component cvodes nvecserial sunmatrixdense sunlinsoldense sunnonlinsolnewton
+                  sunnonlinsolfixedpoint)
+  get_target_property(location SUNDIALS::${component}_shared LOCATION)
+  get_filename_component(directory ${location} DIRECTORY)
+  get_filename_component(file_name ${location} NAME)
+  string(REGEX REPLACE "^lib([^.]+)\\..*$" "\\1" library_name ${file_name})
+  list(APPEND LOOKAHEAD_PC_SUNDIALS_LIBS "-l${library_name}")
+  if(NOT directory IN_LIST CMAKE_CXX_IMPLICIT_LINK_DIRECTORIES)
+    list(APPEND LOOKAHEAD_PC_SUNDIALS_DIRS "-L${directory}")
+  endif()
+endforeach()
+list(REMOVE_DUPLICATES LOOKAHEAD_PC_SUNDIALS_DIRS)
+list(JOIN LOOKAHEAD_PC_SUNDIALS_DIRS " " sundials_dirs)
+list(JOIN LOOKAHEAD_PC_SUNDIALS_LIBS " " sundials_libs)
+string(STRIP "${sundials_dirs} ${sundials_libs}" sundials_link)
+if(BUILD_SHARED_LIBS)
+  set(LOOKAHEAD_PC_LIBS "")
+  set(LOOKAHEAD_PC_LIBS_PRIVATE "${sundials_link}")
+else()
+  set(LOOKAHEAD_PC_LIBS "${sundials_link}")
+  set(LOOKAHEAD_PC_LIBS_PRIVATE "")
+endif()
+# Boost has no .pc file: its include directory is named unless it is a system one.
+set(LOOKAHEAD_PC_BOOST_CFLAGS "")
+get_target_property(boost_include_dirs Boost::headers INTERFACE_INCLUDE_DIRECTORIES)
+foreach(directory IN LISTS boost_include_dirs)
+  if(NOT directory IN_LIST CMAKE_CXX_IMPLICIT_INCLUDE_DIRECTORIES)
+    string(APPEND LOOKAHEAD_PC_BOOST_CFLAGS " -I${directory}")
+  endif()
+endforeach()
+file(RELATIVE_PATH LOOKAHEAD_PC_PREFIX_FROM_PCFILEDIR
+     ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR}/pkgconfig ${CMAKE_INSTALL_PREFIX})
+string(REGEX REPLACE "/$" "" LOOKAHEAD_PC_PREFIX_FROM_PCFILEDIR
+       "${LOOKAHEAD_PC_PREFIX_FROM_PCFILEDIR}")
+configure_file(cmake/lookahead.pc.in ${CMAKE_CURRENT_BINARY_DIR}/lookahead.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/lookahead.pc
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
