@@ -31,13 +31,10 @@ find_package(nlohmann_json 3 CONFIG REQUIRED)
 # Warnings are set per target, on the project's own code only.
 function(lookahead_set_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
-  # GCC 12 reports false -Wrestrict, -Wmaybe-uninitialized and -Wstringop-overflow positives
-  # inside libstdc++ and Eigen at -O2/-O3 (GCC bugs 105329, 105562, 105651; the last one in
-  # std::string's operator+, seen once the precompiled headers change what is inlined); they
-  # are not in the project's code.
+  # GCC 12 reports false -Wrestrict and -Wmaybe-uninitialized positives inside libstdc++ and
+  # Eigen at -O2/-O3 (GCC bugs 105329, 105562); they are not in the project's code.
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-    target_compile_options(${target} PRIVATE -Wno-restrict -Wno-maybe-uninitialized
-                                             -Wno-stringop-overflow)
+    target_compile_options(${target} PRIVATE -Wno-restrict -Wno-maybe-uninitialized)
   endif()
   if(LOOKAHEAD_WARNINGS_AS_ERRORS)
     target_compile_options(${target} PRIVATE -Werror)

@@ -77,6 +77,9 @@ if(LOOKAHEAD_PRECOMPILED_HEADERS)
   target_precompile_headers(lookahead PRIVATE
     <Eigen/Dense> <nlohmann/json.hpp> <algorithm> <cmath> <functional> <limits> <memory>
     <optional> <stdexcept> <string> <vector>)
+  # GCC 12 inlines std::to_string differently here with the header precompiled and reports
+  # false -Wstringop-overflow / -Warray-bounds positives inside libstdc++ (GCC bug 105651).
+  set_source_files_properties(src/core/validation.cc PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 endif()
 
 if(LOOKAHEAD_INSTALL)
