@@ -45,69 +45,70 @@ class CubicSpringPlant final : public Plant {
   double k_ = 1.0, k3_ = 0.5, c_ = 0.4;
 };
 
-// The paper's discretisation: forward Euler loop, dt = 0.01; Euler lookahead, 100 steps.
-ClosedLoopCase MakeCase(std::shared_ptr<const Plant> plant, const Vector& target, double T,
-                        double alpha) {
+// The case: track r = 1 with horizon T and alpha = 1, the paper's discretisation (the
+// defaults: forward Euler loop, dt = 0.01; Euler lookahead, 100 steps), 60 s.
+ClosedLoopCase MakeCase(double T) {
   ClosedLoopCase spec;
   spec.label = "T = " + std::to_string(T);
-  spec.plant = std::move(plant);
-  spec.reference = std::make_shared<ConstantReference>(target);
+  spec.plant = std::make_shared<CubicSpringPlant>();
+  spec.reference = std::make_shared<ConstantReference>(Vector::Constant(1, 1.0));
   spec.T = T;
-  spec.gain = GainSchedule(alpha);
+  spec.gain = GainSchedule(1.0);
   spec.t_final = 60.0;
   spec.error_window = {0.0, spec.t_final};
   return spec;
 }
 
-// T* of the simulated loop: every horizon in [0.05, 5] where the spectral radius of one loop
-// step at the equilibrium crosses 1, for the case's loop and lookahead.
-std::vector<Crossing> FindHorizonBoundaries(const Plant& plant, const Vector& target,
-                                            double alpha) {
-  const ClosedLoopCase spec;  // the default discretisation, as MakeCase uses
+Vector Target(const ClosedLoopCase& spec) {
+  Vector r(spec.reference->dimension());
+  spec.reference->Value(0.0, r);
+  return r;
+}
+
+// T* of the case's simulated loop: every horizon in [0.05, 5] where the spectral radius of one
+// loop step at the equilibrium crosses 1 (the case's loop, lookahead and alpha; its T unused).
+std::vector<Crossing> FindHorizonBoundaries(const ClosedLoopCase& spec) {
   const LoopDiscretization loop{LoopSchemeForIntegrator(spec.loop.name), *spec.loop.step_size};
-  ClosedLoopStabilityAnalyzer analyzer(plant, FindEquilibrium(plant, target),
+  ClosedLoopStabilityAnalyzer analyzer(*spec.plant, FindEquilibrium(*spec.plant, Target(spec)),
                                        {spec.lookahead, spec.sensitivity});
+  const double alpha = spec.gain.final_alpha();
   return FindCrossings([&](double T) { return analyzer.Indicator(loop, T, alpha); },
                        LinearGrid(0.05, 5.0, 100));
 }
 
-// Envelope growth rate of |y - r| from the equilibrium with x1 displaced by 1e-3.
-double SimulatedGrowthRate(const std::shared_ptr<const Plant>& plant, const Vector& target,
-                           double T, double alpha) {
-  ClosedLoopCase spec = MakeCase(plant, target, T, alpha);
-  const Equilibrium rest = FindEquilibrium(*plant, target);
+// Envelope growth rate of |y - r| of the case, started at the equilibrium with x1 displaced by
+// 1e-3, fitted over the last two thirds of the run.
+double SimulatedGrowthRate(ClosedLoopCase spec) {
+  const Equilibrium rest = FindEquilibrium(*spec.plant, Target(spec));
   spec.x0 = rest.x;
   spec.x0(0) += 1e-3;
   spec.u0 = rest.u;
   const ClosedLoopCaseRun run = RunClosedLoopCase(spec);
   std::vector<double> e(run.result.sample_count());
-  for (std::size_t i = 0; i < e.size(); ++i) e[i] = run.result.outputs(i, 0) - target(0);
+  for (std::size_t i = 0; i < e.size(); ++i) e[i] = run.result.outputs(i, 0) - Target(spec)(0);
   return FitEnvelopeGrowth(run.result.time, e, spec.t_final / 3.0).rate;
 }
 
 }  // namespace
 
 int main() {
-  const auto plant = std::make_shared<const CubicSpringPlant>();
-  const Vector target = Vector::Constant(1, 1.0);
-  const double alpha = 1.0;
-  std::cout << "lookahead " << LOOKAHEAD_VERSION << ", plant " << plant->name() << "\n";
-
-  // Tracking r = 1 from rest at T = 1.
-  const ClosedLoopCaseRun run = RunClosedLoopCase(MakeCase(plant, target, 1.0, alpha));
-  const double final_error = std::abs(run.metrics.final_output(0) - target(0));
+  std::cout << "lookahead " << LOOKAHEAD_VERSION << ", plant " << MakeCase(1.0).plant->name()
+            << "\n";
+  // Tracking from rest at T = 1; a stable loop settles far below 1e-6 within the 60 s.
+  const ClosedLoopCaseRun run = RunClosedLoopCase(MakeCase(1.0));
+  const double final_error = std::abs(run.metrics.final_output(0) - 1.0);
   std::cout << "tracking r = 1 at T = 1: mean |r - y| " << run.metrics.mean_abs_error
             << ", final |r - y| " << final_error << (run.metrics.diverged ? ", diverged" : "")
             << "\n";
   bool sane = !run.metrics.diverged && final_error < 1e-6;
 
-  const std::vector<Crossing> boundaries = FindHorizonBoundaries(*plant, target, alpha);
+  const std::vector<Crossing> boundaries = FindHorizonBoundaries(MakeCase(1.0));
   if (boundaries.empty()) std::cout << "no T* found in [0.05, 5]\n";
   sane = sane && !boundaries.empty();
   for (const Crossing& boundary : boundaries) {
     const double T = boundary.location;
-    const double below = SimulatedGrowthRate(plant, target, 0.98 * T, alpha);
-    const double above = SimulatedGrowthRate(plant, target, 1.02 * T, alpha);
+    const double below = SimulatedGrowthRate(MakeCase(0.98 * T));
+    const double above = SimulatedGrowthRate(MakeCase(1.02 * T));
     // direction +1: stable below T*, unstable above; -1: the other way round.
     const bool confirmed = boundary.direction > 0 ? (below < 0.0 && above > 0.0)
                                                   : (below > 0.0 && above < 0.0);
