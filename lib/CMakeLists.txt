@@ -73,14 +73,6 @@ target_link_libraries(lookahead
           SUNDIALS::sunlinsoldense_shared SUNDIALS::sunnonlinsolnewton_shared
           SUNDIALS::sunnonlinsolfixedpoint_shared)
 lookahead_set_warnings(lookahead)
-if(LOOKAHEAD_PRECOMPILED_HEADERS)
-  target_precompile_headers(lookahead PRIVATE
-    <Eigen/Dense> <nlohmann/json.hpp> <algorithm> <cmath> <functional> <limits> <memory>
-    <optional> <stdexcept> <string> <vector>)
-  # GCC 12 inlines std::to_string differently here with the header precompiled and reports
-  # false -Wstringop-overflow / -Warray-bounds positives inside libstdc++ (GCC bug 105651).
-  set_source_files_properties(src/core/validation.cc PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
-endif()
 
 if(LOOKAHEAD_INSTALL)
   include(cmake/install.cmake)

@@ -14,8 +14,8 @@ target_link_libraries(lookahead_test_utilities PUBLIC lookahead::lookahead GTest
 lookahead_set_warnings(lookahead_test_utilities)
 if(LOOKAHEAD_PRECOMPILED_HEADERS)
   target_precompile_headers(lookahead_test_utilities PRIVATE
-    <gtest/gtest.h> <Eigen/Dense> <nlohmann/json.hpp> <algorithm> <cmath> <filesystem>
-    <fstream> <functional> <limits> <memory> <random> <sstream> <stdexcept> <string> <vector>)
+    <gtest/gtest.h> <Eigen/Dense> <algorithm> <cmath> <functional> <limits> <memory> <random>
+    <stdexcept> <string> <vector>)
 endif()
 
 # lookahead_add_test(<area>/<name> LABELS <labels...> [LINK <targets...>] [STANDALONE]):
