@@ -21,6 +21,7 @@ option(LOOKAHEAD_INSTALL "Generate the install rules (library, headers, CMake pa
 # library's files are dominated by code generation: a precompiled header saved nothing there.)
 # With ccache, set CCACHE_SLOPPINESS=pch_defines,time_macros to keep cache hits.
 option(LOOKAHEAD_PRECOMPILED_HEADERS "Precompile the heavy third-party headers" ON)
+option(LOOKAHEAD_UNITY_BUILD "Compile the library's files in batches (faster full builds)" ON)
 option(LOOKAHEAD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 find_package(Eigen3 3.4 REQUIRED CONFIG)

@@ -73,6 +73,22 @@ target_link_libraries(lookahead
           SUNDIALS::sunlinsoldense_shared SUNDIALS::sunnonlinsolnewton_shared
           SUNDIALS::sunnonlinsolfixedpoint_shared)
 lookahead_set_warnings(lookahead)
+# Unity build: the files are compiled in batches of 8, so Eigen's headers are parsed and their
+# common instantiations generated once per batch instead of once per file (measured: a batch of
+# 8 small files takes about half their separate CPU time). Compiled on their own: files whose
+# anonymous-namespace names would collide with another file's (a file-scope kContext;
+# kNaN and DivergenceReason in both simulators) and the two integrators whose private
+# workspace holds anonymous-namespace types (GCC's -Wsubobject-linkage outside the main file).
+# A new file with such names goes in this list too.
+set_target_properties(lookahead PROPERTIES UNITY_BUILD ${LOOKAHEAD_UNITY_BUILD}
+                                           UNITY_BUILD_BATCH_SIZE 8)
+set_source_files_properties(
+  src/analysis/boundary_search.cc src/analysis/equilibrium.cc src/io/csv_table.cc
+  src/integrators/integrator_config.cc src/prediction/predictor.cc
+  src/simulation/platoon_simulator.cc
+  src/integrators/cvodes_integrator.cc src/integrators/odeint_dopri5_integrator.cc
+  src/integrators/odeint_runge_kutta4_integrator.cc
+  PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
 if(LOOKAHEAD_INSTALL)
   include(cmake/install.cmake)
