@@ -16,11 +16,6 @@ option(LOOKAHEAD_BUILD_STUDIES "Build the study executables" ${PROJECT_IS_TOP_LE
 option(LOOKAHEAD_WARNINGS_AS_ERRORS "Treat warnings as errors on the project's own targets"
        ${PROJECT_IS_TOP_LEVEL})
 option(LOOKAHEAD_INSTALL "Generate the install rules (library, headers, CMake package, .pc)" ON)
-# Precompiled headers for the studies (CLI11, nlohmann-json, Eigen) and the tests (GoogleTest,
-# Eigen): parsing them is most of the compile time of a small study or test file. (The
-# library's files are dominated by code generation: a precompiled header saved nothing there.)
-# With ccache, set CCACHE_SLOPPINESS=pch_defines,time_macros to keep cache hits.
-option(LOOKAHEAD_PRECOMPILED_HEADERS "Precompile the heavy third-party headers" ON)
 option(LOOKAHEAD_UNITY_BUILD "Compile the library's files in batches (faster full builds)" ON)
 option(LOOKAHEAD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 

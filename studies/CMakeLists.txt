@@ -14,13 +14,6 @@ add_library(lookahead_study_common
 target_include_directories(lookahead_study_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lookahead_study_common PUBLIC lookahead::lookahead CLI11::CLI11)
 lookahead_set_warnings(lookahead_study_common)
-# CLI11 alone takes about 8 s of CPU per translation unit to parse, nlohmann-json and Eigen 2-3 s
-# each: compiled once here, the header is reused by every study (one source file each).
-if(LOOKAHEAD_PRECOMPILED_HEADERS)
-  target_precompile_headers(lookahead_study_common PRIVATE
-    <CLI/CLI.hpp> <nlohmann/json.hpp> <Eigen/Dense> <algorithm> <cmath> <filesystem> <iostream>
-    <map> <memory> <optional> <sstream> <string> <vector>)
-endif()
 
 # `studies`: what run_all runs (the main command builds only this, the library and run_all).
 add_custom_target(studies)
@@ -31,9 +24,6 @@ function(lookahead_add_study name)
   add_executable(${name} ${name}.cc)
   target_link_libraries(${name} PRIVATE lookahead_study_common lookahead::lookahead CLI11::CLI11)
   lookahead_set_warnings(${name})
-  if(LOOKAHEAD_PRECOMPILED_HEADERS)
-    target_precompile_headers(${name} REUSE_FROM lookahead_study_common)
-  endif()
   if(NOT ARG_NOT_RUN_BY_RUN_ALL)
     add_dependencies(studies ${name})
   endif()
