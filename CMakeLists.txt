@@ -16,6 +16,11 @@ option(LOOKAHEAD_BUILD_STUDIES "Build the study executables" ${PROJECT_IS_TOP_LE
 option(LOOKAHEAD_WARNINGS_AS_ERRORS "Treat warnings as errors on the project's own targets"
        ${PROJECT_IS_TOP_LEVEL})
 option(LOOKAHEAD_INSTALL "Generate the install rules (library, headers, CMake package, .pc)" ON)
+# A precompiled GoogleTest and Eigen header for the tests (measured: 38 % less CPU for them).
+# Not for the studies: there GCC's header of CLI11, nlohmann-json and Eigen is 196 MB and
+# loading it costs as much CPU as parsing them. With ccache, set
+# CCACHE_SLOPPINESS=pch_defines,time_macros to keep cache hits.
+option(LOOKAHEAD_PRECOMPILED_HEADERS "Precompile GoogleTest and Eigen for the tests" ON)
 option(LOOKAHEAD_UNITY_BUILD "Compile the library's files in batches (faster full builds)" ON)
 option(LOOKAHEAD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 

@@ -1,7 +1,7 @@
 # Unit tests: GoogleTest under CTest, mirroring lib/. The test files of one area with the same
 # labels are linked into one executable (<area>_<labels>_tests, e.g. integrators_unit_tests):
-# 18 executables instead of 48 to link and list; CTest still sees every test by its GoogleTest
-# name.
+# 18 executables instead of 48 to link and list, sharing one precompiled header; CTest still
+# sees every test by its GoogleTest name.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -12,6 +12,13 @@ add_library(lookahead_test_utilities
 target_include_directories(lookahead_test_utilities PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lookahead_test_utilities PUBLIC lookahead::lookahead GTest::gtest)
 lookahead_set_warnings(lookahead_test_utilities)
+# GoogleTest and Eigen precompiled once and reused by every test executable: measured, the 44
+# test files compiled in 332 s of CPU instead of 535 s (the header itself takes 11 s).
+if(LOOKAHEAD_PRECOMPILED_HEADERS)
+  target_precompile_headers(lookahead_test_utilities PRIVATE
+    <gtest/gtest.h> <Eigen/Dense> <algorithm> <cmath> <functional> <limits> <memory> <random>
+    <stdexcept> <string> <vector>)
+endif()
 
 # lookahead_add_test(<area>/<name> LABELS <labels...> [LINK <targets...>] [STANDALONE]):
 # tests/<area>/<name>.cc joins the executable of its area and labels (created at the end of
@@ -46,6 +53,9 @@ function(lookahead_create_test_executables)
     add_executable(${group} ${sources})
     target_link_libraries(${group} PRIVATE lookahead_test_utilities GTest::gtest_main ${link})
     lookahead_set_warnings(${group})
+    if(LOOKAHEAD_PRECOMPILED_HEADERS)
+      target_precompile_headers(${group} REUSE_FROM lookahead_test_utilities)
+    endif()
     gtest_discover_tests(${group} DISCOVERY_TIMEOUT 60 TEST_LIST ${group}_TESTS)
     # Labels are set after discovery: gtest_discover_tests's PROPERTIES splits a list value.
     set(label_script ${CMAKE_CURRENT_BINARY_DIR}/${group}_labels.cmake)
