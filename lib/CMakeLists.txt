@@ -77,8 +77,9 @@ lookahead_set_warnings(lookahead)
 # common instantiations generated once per batch instead of once per file (measured: a batch of
 # 8 small files takes about half their separate CPU time). Compiled on their own: files whose
 # anonymous-namespace names would collide with another file's (a file-scope kContext;
-# kNaN and DivergenceReason in both simulators) and the two integrators whose private
-# workspace holds anonymous-namespace types (GCC's -Wsubobject-linkage outside the main file).
+# kNaN and DivergenceReason in both simulators) and the CVODES and odeint integrators, whose
+# private workspaces hold anonymous-namespace types (GCC's -Wsubobject-linkage outside the
+# main file).
 # A new file with such names goes in this list too.
 set_target_properties(lookahead PROPERTIES UNITY_BUILD ${LOOKAHEAD_UNITY_BUILD}
                                            UNITY_BUILD_BATCH_SIZE 8)
