@@ -61,12 +61,43 @@ add_library(lookahead
   src/io/gnuplot_figure.cc
 )
 add_library(lookahead::lookahead ALIAS lookahead)
+include(GNUInstallDirs)
+# lookahead/version.h: LOOKAHEAD_VERSION, the project version, for the library and its users.
+configure_file(include/lookahead/version.h.in include/lookahead/version.h @ONLY)
 target_include_directories(lookahead PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# Consumers inherit the standard the headers need.
+target_compile_features(lookahead PUBLIC cxx_std_20)
+set_target_properties(lookahead PROPERTIES EXPORT_NAME lookahead)
 target_link_libraries(lookahead
   PUBLIC Eigen3::Eigen Boost::headers Threads::Threads nlohmann_json::nlohmann_json
   PRIVATE SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
           SUNDIALS::sunlinsoldense_shared SUNDIALS::sunnonlinsolnewton_shared
           SUNDIALS::sunnonlinsolfixedpoint_shared)
-target_compile_definitions(lookahead PUBLIC LOOKAHEAD_VERSION="${PROJECT_VERSION}")
 lookahead_set_warnings(lookahead)
+# Unity build: the files are compiled in batches of 8, so Eigen's headers are parsed and their
+# common instantiations generated once per batch instead of once per file (measured: a batch of
+# 8 small files takes about half their separate CPU time). Compiled on their own: files whose
+# anonymous-namespace names would collide with another file's (a file-scope kContext;
+# kNaN and DivergenceReason in both simulators) and the CVODES and odeint integrators, whose
+# private workspaces hold anonymous-namespace types (GCC's -Wsubobject-linkage outside the
+# main file).
+# A new file with such names goes in this list too.
+set_target_properties(lookahead PROPERTIES UNITY_BUILD ${LOOKAHEAD_UNITY_BUILD}
+                                           UNITY_BUILD_BATCH_SIZE 8)
+set_source_files_properties(
+  src/analysis/boundary_search.cc src/analysis/equilibrium.cc src/io/csv_table.cc
+  src/integrators/integrator_config.cc src/prediction/predictor.cc
+  src/simulation/platoon_simulator.cc src/analysis/case_boundary.cc
+  src/analysis/envelope_growth_rate.cc src/analysis/closed_loop_stability.cc
+  src/analysis/lookahead_comparison.cc src/simulation/simulation_config.cc
+  src/simulation/memoryless_experiment.cc
+  src/integrators/cvodes_integrator.cc src/integrators/odeint_dopri5_integrator.cc
+  src/integrators/odeint_runge_kutta4_integrator.cc
+  PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+
+if(LOOKAHEAD_INSTALL)
+  include(cmake/install.cmake)
+endif()
