@@ -8,11 +8,23 @@ add_library(lookahead_study_common
   common/closed_loop_case.cc
   common/closed_loop_study.cc
   common/paper_report.cc
-  common/pendulum_sine_benchmark_case.cc
 )
 target_include_directories(lookahead_study_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lookahead_study_common PUBLIC lookahead::lookahead CLI11::CLI11)
 lookahead_set_warnings(lookahead_study_common)
+# The studies are drivers (flags, files, figures); the numerical work is in the library, which
+# keeps -O3. At -O2 they compile in about 8 % less CPU (measured on the three largest study
+# files: 64.6 s at -O3, 59.1 s at -O2, user time), and their results do not change (the golden
+# tests compare them).
+function(lookahead_study_optimization target)
+  target_compile_options(${target} PRIVATE $<$<CONFIG:Release>:-O2>)
+endfunction()
+lookahead_study_optimization(lookahead_study_common)
+
+# The pendulum-sine case timed by the performance study and its test (not built for run_all).
+add_library(lookahead_benchmark_case common/pendulum_sine_benchmark_case.cc)
+target_link_libraries(lookahead_benchmark_case PUBLIC lookahead_study_common)
+lookahead_set_warnings(lookahead_benchmark_case)
 
 # `studies`: what run_all runs (the main command builds only this, the library and run_all).
 add_custom_target(studies)
@@ -23,6 +35,7 @@ function(lookahead_add_study name)
   add_executable(${name} ${name}.cc)
   target_link_libraries(${name} PRIVATE lookahead_study_common lookahead::lookahead CLI11::CLI11)
   lookahead_set_warnings(${name})
+  lookahead_study_optimization(${name})
   if(NOT ARG_NOT_RUN_BY_RUN_ALL)
     add_dependencies(studies ${name})
   endif()
@@ -47,7 +60,8 @@ find_package(benchmark CONFIG)
 if(benchmark_FOUND)
   # Run by run_all only with --with-performance: not part of `studies`.
   lookahead_add_study(performance NOT_RUN_BY_RUN_ALL)
-  target_link_libraries(performance PRIVATE benchmark::benchmark SUNDIALS::cvodes_shared
+  target_link_libraries(performance PRIVATE lookahead_benchmark_case benchmark::benchmark
+                        SUNDIALS::cvodes_shared
                         SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
                         SUNDIALS::sunlinsoldense_shared)
 endif()

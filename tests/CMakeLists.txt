@@ -121,7 +121,7 @@ if(TARGET lookahead_study_common)
   lookahead_add_test(studies/progress_reporter_test LABELS unit LINK lookahead_study_common)
   lookahead_add_test(studies/paper_report_test LABELS unit LINK lookahead_study_common)
   lookahead_add_test(performance/pendulum_sine_benchmark_case_test LABELS unit
-                     LINK lookahead_study_common)
+                     LINK lookahead_benchmark_case)
 endif()
 
 # Seeded property tests over random plants.
