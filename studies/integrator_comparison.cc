@@ -69,6 +69,7 @@
 #include <vector>
 
 #include <Eigen/Eigenvalues>
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include "common/closed_loop_case.h"

@@ -54,6 +54,7 @@
 #include <vector>
 
 #include <Eigen/Eigenvalues>
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include "common/pendulum_sine_benchmark_case.h"

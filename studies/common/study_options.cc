@@ -16,6 +16,8 @@
 #include <iostream>
 #include <stdexcept>
 
+#include <CLI/CLI.hpp>
+
 #include "lookahead/core/validation.h"
 #include "lookahead/io/atomic_file.h"
 #include "lookahead/io/staged_directory.h"

@@ -21,10 +21,15 @@
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include "lookahead/integrators/integrator_config.h"
+
+// CLI11 costs about 4.7 s of CPU per file that includes it: declared here, included only by the
+// files that add or parse flags.
+namespace CLI {
+class App;
+}  // namespace CLI
 
 namespace lookahead {
 

@@ -12,6 +12,8 @@
 
 #include <gtest/gtest.h>
 
+#include <CLI/CLI.hpp>
+
 #include "io/test_directory.h"
 #include "lookahead/core/errors.h"
 
