@@ -47,11 +47,7 @@ std::vector<ClosedLoopCase> Cases(const StudyOptions& options) {
 }
 
 // Usage errors (a flag that no case can take) are found here, before anything is written.
-void Validate(const StudyOptions& options) {
-  const std::vector<ClosedLoopCase> cases = Cases(options);
-  ValidateCasesForFlags(cases, options);
-  RequireToleranceFlagsUsed(cases, options);
-}
+void Validate(const StudyOptions& options) { ValidateStudyCases(Cases(options), options); }
 
 int Run(const StudyOptions& options) {
   const std::vector<ClosedLoopCaseRun> runs = RunCases(options.study, Cases(options));

@@ -105,6 +105,11 @@ void RequireToleranceFlagsUsed(const std::vector<ClosedLoopCase>& cases,
                               "--lookahead-integrator with it, or drop it");
 }
 
+void ValidateStudyCases(const std::vector<ClosedLoopCase>& cases, const StudyOptions& options) {
+  ValidateCasesForFlags(cases, options);
+  RequireToleranceFlagsUsed(cases, options);
+}
+
 std::string Slug(const std::string& label) {
   std::string slug;
   for (char ch : label) {

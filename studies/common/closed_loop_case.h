@@ -28,6 +28,10 @@ void ValidateCasesForFlags(const std::vector<ClosedLoopCase>& cases, const Study
 void RequireToleranceFlagsUsed(const std::vector<ClosedLoopCase>& cases,
                                const StudyOptions& options);
 
+/// The usage checks of a study whose runs are exactly `cases`: ValidateCasesForFlags, then
+/// RequireToleranceFlagsUsed. @throws std::invalid_argument as they do.
+void ValidateStudyCases(const std::vector<ClosedLoopCase>& cases, const StudyOptions& options);
+
 /// A file-name-safe slug of a label: "T = 0.15, alpha = 20" -> "T0.15_alpha20".
 std::string Slug(const std::string& label);
 
