@@ -48,6 +48,7 @@ add_library(lookahead
   src/simulation/simulation_config.cc
   src/simulation/closed_loop_simulator.cc
   src/simulation/closed_loop_case.cc
+  src/simulation/closed_loop_case_overrides.cc
   src/simulation/memoryless_experiment.cc
   src/simulation/metrics.cc
   src/simulation/platoon_config.cc

@@ -9,22 +9,7 @@
 namespace lookahead {
 
 ClosedLoopCase ApplyStudyOptions(ClosedLoopCase c, const StudyOptions& options) {
-  c.loop = options.LoopIntegratorConfig(c.loop);
-  if (options.dt) {
-    if (c.sample_period) {
-      c.sample_period = *options.dt;
-    } else {
-      // Also on an adaptive loop, whose validation then refuses it (never silently ignored).
-      c.loop.step_size = *options.dt;
-      c.loop.step_count.reset();
-    }
-  }
-  c.lookahead = options.LookaheadIntegratorConfig(c.lookahead);
-  if (options.sensitivity) c.sensitivity = *options.sensitivity;
-  if (options.preview) c.preview = ParseReferencePreview(*options.preview);
-  if (options.T) c.T = *options.T;
-  if (options.alpha) c.gain = GainSchedule(*options.alpha);
-  return c;
+  return ApplyCaseOverrides(std::move(c), options.Overrides());
 }
 
 namespace {

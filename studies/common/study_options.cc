@@ -196,36 +196,27 @@ const std::vector<std::string>& PreviewModeNames() {
   return kNames;
 }
 
-namespace {
-
-// An adaptive scheme reads no step setting: the paper's fixed-step one is dropped with the name.
-void DropStepSettingsIfAdaptive(IntegratorConfig& config) {
-  if (IsFixedStepIntegratorName(config.name)) return;
-  config.step_size.reset();
-  config.step_count.reset();
-}
-
-}  // namespace
-
 IntegratorConfig StudyOptions::LookaheadIntegratorConfig(IntegratorConfig paper) const {
-  if (lookahead_integrator) paper.name = *lookahead_integrator;
-  DropStepSettingsIfAdaptive(paper);
-  // Set even for an adaptive scheme, whose validation then refuses it (not silently ignored).
-  if (lookahead_steps) {
-    paper.step_count = *lookahead_steps;
-    paper.step_size.reset();
-  }
-  if (rtol) paper.rtol = *rtol;
-  if (atol) paper.atol = *atol;
-  return paper;
+  return ApplyLookaheadOverrides(std::move(paper), Overrides());
 }
 
 IntegratorConfig StudyOptions::LoopIntegratorConfig(IntegratorConfig paper) const {
-  if (loop_integrator) paper.name = *loop_integrator;
-  DropStepSettingsIfAdaptive(paper);
-  if (rtol) paper.rtol = *rtol;
-  if (atol) paper.atol = *atol;
-  return paper;
+  return ApplyLoopOverrides(std::move(paper), Overrides());
+}
+
+CaseOverrides StudyOptions::Overrides() const {
+  CaseOverrides overrides;
+  overrides.loop_integrator = loop_integrator;
+  overrides.lookahead_integrator = lookahead_integrator;
+  overrides.dt = dt;
+  overrides.lookahead_steps = lookahead_steps;
+  overrides.rtol = rtol;
+  overrides.atol = atol;
+  overrides.sensitivity = sensitivity;
+  overrides.preview = preview;
+  overrides.T = T;
+  overrides.alpha = alpha;
+  return overrides;
 }
 
 nlohmann::json StudyOptions::ToJson() const {

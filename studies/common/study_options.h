@@ -24,6 +24,7 @@
 #include <nlohmann/json.hpp>
 
 #include "lookahead/integrators/integrator_config.h"
+#include "lookahead/simulation/closed_loop_case_overrides.h"
 
 // CLI11 costs about 4.7 s of CPU per file that includes it: declared here, included only by the
 // files that add or parse flags.
@@ -63,6 +64,9 @@ struct StudyOptions {
   /// `paper` with the loop overrides applied: name from --loop-integrator (an adaptive name
   /// drops the paper's step setting), rtol and atol (--dt is the study's to interpret).
   IntegratorConfig LoopIntegratorConfig(IntegratorConfig paper) const;
+
+  /// The shared flags that replace a case's settings, as the library's CaseOverrides.
+  CaseOverrides Overrides() const;
 
   /// Every shared option as a JSON object, null for the ones not given (for summary.json).
   nlohmann::json ToJson() const;

@@ -1,0 +1,104 @@
+#pragma once
+/// @file
+/// Case files: one TOML file describes one tracking case (plant, reference, controller, loop
+/// and lookahead integrators, simulation) and the settings of its analyses, so that a user runs
+/// the toolkit's questions (track, boundary, compare) on a system without writing C++.
+///
+/// Sections and keys (README "Your own system from a case file" has the full table):
+///   label                      optional, the case's label (default: the file's stem)
+///   [plant]        type = lti | position | inverted-pendulum | unicycle-point-ahead |
+///                  single-integrator | memoryless-cubic | memoryless-tanh |
+///                  memoryless-coupled | expression, and the type's parameters
+///   [reference]    type = constant | ramp | sinusoid | sum | expression, and its parameters
+///   [controller]   T, alpha or alpha_schedule = {initial, final, ramp_time}, preview
+///                  ("t+T" | "t"), derivative_method
+///   [loop], [lookahead]  exactly the IntegratorConfig fields: name, step_size, step_count,
+///                  rtol, atol, max_steps, sensitivity_error_control
+///   [simulation]   t_final, x0, u0, output_step, sample_period
+///   [analysis]     error_window, target, T_range, alpha_range, map_T, map_alpha,
+///                  confirmation_t_final
+/// Every unknown key, missing required key, value of the wrong type or dimension, and every
+/// setting the case cannot take is refused with a CaseFileError "FILE:LINE:COLUMN: key:
+/// message"; the semantic checks are ValidateClosedLoopCase's, reported at the key they concern.
+///
+/// The parser (toml++) and the expression plants (GiNaC, muParser) are compiled into this
+/// target's sources only; this header includes neither.
+
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "lookahead/analysis/case_boundary.h"
+#include "lookahead/cases/case_file_error.h"
+#include "lookahead/simulation/closed_loop_case.h"
+#include "lookahead/simulation/closed_loop_case_overrides.h"
+#include "lookahead/simulation/memoryless_experiment.h"
+#include "lookahead/systems/memoryless_plant.h"
+
+namespace lookahead {
+
+/// The [analysis] settings of a case file: what `boundary` searches and maps.
+struct CaseAnalysis {
+  /// The constant target r of the equilibrium analysed; empty: the value of a constant
+  /// [reference] (CaseEquilibriumTarget).
+  std::optional<Vector> target;
+  BoundaryRange T_range{0.02, 10.0, 240, true};      ///< crossings in T (at the case's alpha)
+  BoundaryRange alpha_range{0.1, 100.0, 240, true};  ///< crossings in alpha (at the case's T)
+  BoundaryRange map_T{0.02, 3.0, 60, false};         ///< the (T, alpha) stability map's T axis
+  BoundaryRange map_alpha{0.2, 20.0, 60, false};     ///< and its alpha axis
+  double confirmation_t_final = 60.0;  ///< length of each confirming simulation, > 0
+};
+
+/// A loaded case file.
+struct CaseFile {
+  std::string source;  ///< the file name used in messages (the path as given)
+  std::string text;    ///< the file's text, echoed into summaries
+  /// The tracking case. For a memoryless plant its plant is null and memoryless_plant is set.
+  ClosedLoopCase closed_loop;
+  /// Set for the memoryless plant types: y = g(u), no state, no lookahead; only the flow
+  /// u' = alpha (dg/du)^{-1} (r - g(u)) can run (RunMemorylessFlow).
+  std::shared_ptr<const MemorylessPlant> memoryless_plant;
+  /// The reference's value when it is constant (type = "constant"), else empty.
+  std::optional<Vector> constant_reference;
+  CaseAnalysis analysis;
+  /// Each key read from the file (dotted, e.g. "controller.T", "plant.f[1]") and each table
+  /// ("plant") with the position of its value.
+  std::map<std::string, SourcePosition> positions;
+
+  /// The position of `key`, or of the nearest enclosing table that the file has ("loop" for
+  /// "loop.step_size" when the file does not set it), or {0, 0}.
+  SourcePosition PositionOf(const std::string& key) const;
+  /// A CaseFileError at PositionOf(key).
+  [[noreturn]] void Fail(const std::string& key, const std::string& message) const;
+};
+
+/// Parses a case file's text. `source_name` names it in messages (e.g. the path).
+/// @throws CaseFileError (a std::invalid_argument) on anything wrong, located in the text.
+CaseFile ParseCaseText(const std::string& text, const std::string& source_name);
+
+/// Reads and parses the file at `path` (named by the path as given).
+/// @throws CaseFileError also when the file cannot be read (position 0:0).
+CaseFile LoadCaseFile(const std::filesystem::path& path);
+
+/// The target of the equilibrium analyses: [analysis] target, else a constant reference's
+/// value. @throws CaseFileError at [reference] when there is neither (a reference that varies
+/// has no equilibrium), or when the target has the wrong dimension.
+Vector CaseEquilibriumTarget(const CaseFile& file);
+
+/// The flow settings of a memoryless case (alpha, loop, t_final, output_step, u0, the error
+/// window's start as window_start; its end must be t_final).
+/// @throws CaseFileError at the key when ValidateMemorylessFlowSettings refuses them, or when
+///   the file has no memoryless plant.
+MemorylessFlowSettings CaseMemorylessFlowSettings(const CaseFile& file);
+
+/// The case file with `overrides` applied to its tracking case (ApplyCaseOverrides).
+CaseFile ApplyCaseOverrides(CaseFile file, const CaseOverrides& overrides);
+
+/// {"path": source, "text": text}: the file as it was read, for a summary.
+nlohmann::json CaseFileToJson(const CaseFile& file);
+
+}  // namespace lookahead

@@ -1,0 +1,52 @@
+#pragma once
+/// @file
+/// Settings that replace a tracking case's own (the study contract's shared flags --T, --alpha,
+/// --loop-integrator, --dt, ...), applied the same way by the study executables, the case-file
+/// programs and library users (Python, sweeps).
+
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "lookahead/integrators/integrator_config.h"
+#include "lookahead/simulation/closed_loop_case.h"
+
+namespace lookahead {
+
+/// Each member, when set, replaces the case's setting; unset members leave it alone.
+struct CaseOverrides {
+  std::optional<std::string> loop_integrator;       ///< loop.name
+  std::optional<std::string> lookahead_integrator;  ///< lookahead.name
+  /// The loop step: loop.step_size (step_count cleared), or the sample period of a
+  /// sampled-data case.
+  std::optional<double> dt;
+  std::optional<int> lookahead_steps;  ///< lookahead.step_count (step_size cleared)
+  std::optional<double> rtol;          ///< loop.rtol and lookahead.rtol
+  std::optional<double> atol;          ///< loop.atol and lookahead.atol
+  std::optional<std::string> sensitivity;  ///< the derivative method
+  std::optional<std::string> preview;      ///< "t+T" or "t"
+  std::optional<double> T;                 ///< the horizon
+  std::optional<double> alpha;             ///< a constant alpha (replaces a schedule)
+
+  /// True when no member is set.
+  bool empty() const;
+  /// The members that are set, by the flag's name without dashes ("T", "loop_integrator").
+  nlohmann::json ToJson() const;
+};
+
+/// `config` with the loop overrides: name (an adaptive name drops the fixed-step settings),
+/// rtol, atol (dt is applied by ApplyCaseOverrides, which knows about sampled data).
+IntegratorConfig ApplyLoopOverrides(IntegratorConfig config, const CaseOverrides& overrides);
+
+/// `config` with the lookahead overrides: name (an adaptive name drops the fixed-step
+/// settings), step_count from lookahead_steps (clearing step_size; kept for an adaptive scheme
+/// so that validating the config refuses it rather than ignoring it), rtol, atol.
+IntegratorConfig ApplyLookaheadOverrides(IntegratorConfig config, const CaseOverrides& overrides);
+
+/// The case with every override applied (the label is kept). Nothing is validated here: a
+/// setting the case cannot take is refused by ValidateClosedLoopCase, never dropped (e.g. a dt
+/// given with an adaptive loop integrator stays set as its step_size).
+ClosedLoopCase ApplyCaseOverrides(ClosedLoopCase spec, const CaseOverrides& overrides);
+
+}  // namespace lookahead

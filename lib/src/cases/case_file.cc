@@ -1,0 +1,283 @@
+#include "lookahead/cases/case_file.h"
+
+#include <fstream>
+#include <sstream>
+
+#include "lookahead/core/validation.h"
+#include "plant_section.h"
+#include "reference_section.h"
+#include "section_reader.h"
+#include "toml_document.h"
+
+namespace lookahead {
+
+using cases_internal::SectionReader;
+
+namespace {
+
+constexpr const char* kMemoryless = "a memoryless plant y = g(u) has no state and no lookahead";
+
+const std::vector<std::string>& DerivativeMethodNames() {
+  static const std::vector<std::string> kNames = {"integrator", "finite-difference", "analytic"};
+  return kNames;
+}
+
+// [controller]: T, alpha or alpha_schedule, preview, derivative_method.
+void ReadController(SectionReader controller, ClosedLoopCase& c, bool memoryless) {
+  if (memoryless) {
+    for (const char* key : {"T", "preview", "derivative_method"}) controller.Refuse(key, kMemoryless);
+  } else {
+    c.T = controller.Number("T");
+    if (!(c.T > 0.0)) controller.FailAt("T", FormatNumber(c.T) + "; the horizon must be > 0");
+    c.preview = ParseReferencePreview(
+        controller.OptionalChoice("preview", {"t+T", "t"}).value_or("t+T"));
+    c.sensitivity =
+        controller.OptionalChoice("derivative_method", DerivativeMethodNames()).value_or("integrator");
+  }
+  if (controller.Has("alpha") && controller.Has("alpha_schedule")) {
+    controller.FailAt("alpha_schedule", "give alpha or alpha_schedule, not both");
+  }
+  try {
+    if (std::optional<double> alpha = controller.OptionalNumber("alpha")) {
+      c.gain = GainSchedule(*alpha);
+    } else if (std::optional<SectionReader> schedule = controller.OptionalTable("alpha_schedule")) {
+      const double initial = schedule->Number("initial");
+      const double final_alpha = schedule->Number("final");
+      c.gain = GainSchedule::Ramp(initial, final_alpha, schedule->Number("ramp_time"));
+      schedule->Finish({"initial", "final", "ramp_time"});
+    }
+  } catch (const std::invalid_argument& error) {
+    controller.FailAt(controller.Has("alpha") ? "alpha" : "alpha_schedule", error.what());
+  }
+  controller.Finish({"T", "alpha", "alpha_schedule", "preview", "derivative_method"});
+}
+
+// [loop] / [lookahead]: the IntegratorConfig fields over the paper's settings `config`.
+void ReadIntegrator(std::optional<SectionReader> table, IntegratorConfig& config) {
+  if (!table) return;
+  if (std::optional<std::string> name = table->OptionalChoice("name", IntegratorNames())) {
+    config.name = *name;
+    if (!IsFixedStepIntegratorName(config.name)) {  // the paper's step settings go with it
+      config.step_size.reset();
+      config.step_count.reset();
+    }
+  }
+  const std::optional<double> step_size = table->OptionalNumber("step_size");
+  const std::optional<int> step_count = table->OptionalInteger("step_count", 1, 100000000);
+  if (step_size || step_count) {
+    config.step_size = step_size;
+    config.step_count = step_count;
+  }
+  if (std::optional<double> rtol = table->OptionalNumber("rtol")) config.rtol = *rtol;
+  if (std::optional<double> atol = table->OptionalNumber("atol")) config.atol = *atol;
+  if (std::optional<long> steps = table->OptionalLong("max_steps", 1, 1000000000L)) {
+    config.max_steps = *steps;
+  }
+  if (std::optional<bool> control = table->OptionalBoolean("sensitivity_error_control")) {
+    config.sensitivity_error_control = *control;
+  }
+  table->Finish({"name", "step_size", "step_count", "rtol", "atol", "max_steps",
+                 "sensitivity_error_control"});
+}
+
+// [simulation]: t_final, x0, u0, output_step, sample_period.
+void ReadSimulation(SectionReader simulation, ClosedLoopCase& c, int n, int k, bool memoryless) {
+  c.t_final = simulation.Number("t_final");
+  if (!(c.t_final > 0.0)) simulation.FailAt("t_final", "must be > 0 (the run is [0, t_final])");
+  if (memoryless) {
+    simulation.Refuse("x0", kMemoryless);
+    simulation.Refuse("sample_period", kMemoryless);
+  } else {
+    c.x0 = simulation.OptionalVector("x0", n).value_or(Vector());
+  }
+  c.u0 = simulation.OptionalVector("u0", k).value_or(Vector());
+  c.output_step = simulation.Number("output_step", c.output_step);
+  c.sample_period = simulation.OptionalNumber("sample_period");
+  simulation.Finish({"t_final", "x0", "u0", "output_step", "sample_period"});
+}
+
+BoundaryRange ReadRange(std::optional<SectionReader> range, BoundaryRange value) {
+  if (!range) return value;
+  value.min = range->Number("min", value.min);
+  value.max = range->Number("max", value.max);
+  value.points = range->OptionalInteger("points", 2, 100000).value_or(value.points);
+  value.logarithmic = range->OptionalBoolean("logarithmic").value_or(value.logarithmic);
+  if (!(value.min > 0.0)) range->FailAt("min", "must be > 0");
+  if (!(value.max > value.min)) range->FailAt("max", "must be > min = " + FormatNumber(value.min));
+  range->Finish({"min", "max", "points", "logarithmic"});
+  return value;
+}
+
+// [analysis]: error_window, target, T_range, alpha_range, map_T, map_alpha,
+// confirmation_t_final.
+void ReadAnalysis(std::optional<SectionReader> analysis, CaseFile& file, int k, bool memoryless) {
+  ClosedLoopCase& c = file.closed_loop;
+  c.error_window = {0.0, c.t_final};
+  if (!analysis) return;
+  if (std::optional<Vector> window = analysis->OptionalVector("error_window", 2)) {
+    c.error_window = {(*window)(0), (*window)(1)};
+  }
+  if (memoryless) {
+    for (const char* key : {"target", "T_range", "alpha_range", "map_T", "map_alpha",
+                            "confirmation_t_final"}) {
+      analysis->Refuse(key, kMemoryless);
+    }
+  }
+  CaseAnalysis& a = file.analysis;
+  a.target = analysis->OptionalVector("target", k);
+  a.T_range = ReadRange(analysis->OptionalTable("T_range"), a.T_range);
+  a.alpha_range = ReadRange(analysis->OptionalTable("alpha_range"), a.alpha_range);
+  a.map_T = ReadRange(analysis->OptionalTable("map_T"), a.map_T);
+  a.map_alpha = ReadRange(analysis->OptionalTable("map_alpha"), a.map_alpha);
+  a.confirmation_t_final = analysis->Number("confirmation_t_final", a.confirmation_t_final);
+  if (!(a.confirmation_t_final > 0.0)) analysis->FailAt("confirmation_t_final", "must be > 0");
+  analysis->Finish({"error_window", "target", "T_range", "alpha_range", "map_T", "map_alpha",
+                    "confirmation_t_final"});
+}
+
+// "step_size" of "loop: Invalid IntegratorConfig: step_size = 0; must be > 0".
+std::string FieldOfMessage(const std::string& message) {
+  const std::size_t invalid = message.find("Invalid ");
+  if (invalid == std::string::npos) return "";
+  const std::size_t colon = message.find(": ", invalid);
+  if (colon == std::string::npos) return "";
+  const std::size_t equals = message.find(" = ", colon + 2);
+  if (equals == std::string::npos) return "";
+  return message.substr(colon + 2, equals - colon - 2);
+}
+
+// The key of the file that a ValidateClosedLoopCase failure is about.
+std::string KeyOfValidationError(ClosedLoopCasePart part, const std::string& field) {
+  switch (part) {
+    case ClosedLoopCasePart::kCase:
+      return field == "error_window" ? "analysis.error_window" : field;
+    case ClosedLoopCasePart::kLoop: return "loop." + field;
+    case ClosedLoopCasePart::kLookahead: return "lookahead." + field;
+    case ClosedLoopCasePart::kPredictor:
+      if (field == "horizon") return "controller.T";
+      if (field.rfind("lookahead.", 0) == 0) return field;
+      if (field.rfind("plant", 0) == 0) return "plant";
+      return "controller.derivative_method";
+    case ClosedLoopCasePart::kSimulation:
+      if (field.rfind("loop.", 0) == 0) return field;
+      return field.empty() ? "simulation" : "simulation." + field;
+  }
+  return "";
+}
+
+void ValidateAtKeys(const CaseFile& file) {
+  try {
+    ValidateClosedLoopCase(file.closed_loop);
+  } catch (const InvalidClosedLoopCase& error) {
+    file.Fail(KeyOfValidationError(error.part(), FieldOfMessage(error.what())), error.what());
+  }
+}
+
+std::string StemOf(const std::string& source_name) {
+  const std::string stem = std::filesystem::path(source_name).stem().string();
+  return stem.empty() ? "case" : stem;
+}
+
+}  // namespace
+
+SourcePosition CaseFile::PositionOf(const std::string& key) const {
+  std::string prefix = key;
+  while (!prefix.empty()) {
+    const auto found = positions.find(prefix);
+    if (found != positions.end()) return found->second;
+    const std::size_t cut = prefix.find_last_of(".[");
+    prefix = cut == std::string::npos ? "" : prefix.substr(0, cut);
+  }
+  return {};
+}
+
+void CaseFile::Fail(const std::string& key, const std::string& message) const {
+  throw CaseFileError(source, PositionOf(key), key, message);
+}
+
+CaseFile ParseCaseText(const std::string& text, const std::string& source_name) {
+  const cases_internal::TomlNode document = cases_internal::ParseTomlDocument(text, source_name);
+  CaseFile file;
+  file.source = source_name;
+  file.text = text;
+  SectionReader root(document, "", source_name, &file.positions);
+  ClosedLoopCase& c = file.closed_loop;
+  c.label = root.OptionalString("label").value_or(StemOf(source_name));
+  const cases_internal::PlantSection plant = cases_internal::ReadPlantSection(root.Table("plant"));
+  const bool memoryless = plant.memoryless != nullptr;
+  c.plant = plant.plant;
+  file.memoryless_plant = plant.memoryless;
+  const int k = memoryless ? plant.memoryless->dimension() : plant.plant->input_dimension();
+  const int n = memoryless ? 0 : plant.plant->state_dimension();
+  cases_internal::ReferenceSection reference =
+      cases_internal::ReadReferenceSection(root.Table("reference"), k);
+  c.reference = reference.reference;
+  file.constant_reference = reference.constant_value;
+  ReadController(root.Table("controller"), c, memoryless);
+  if (memoryless) root.Refuse("lookahead", kMemoryless);
+  ReadIntegrator(root.OptionalTable("loop"), c.loop);
+  ReadIntegrator(root.OptionalTable("lookahead"), c.lookahead);
+  ReadSimulation(root.Table("simulation"), c, n, k, memoryless);
+  ReadAnalysis(root.OptionalTable("analysis"), file, k, memoryless);
+  root.Finish({"label", "plant", "reference", "controller", "loop", "lookahead", "simulation",
+               "analysis"});
+  if (!memoryless) ValidateAtKeys(file);
+  return file;
+}
+
+CaseFile LoadCaseFile(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw CaseFileError(path.string(), {}, "", "cannot read the case file (missing or not "
+                                               "readable)");
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  return ParseCaseText(text.str(), path.string());
+}
+
+Vector CaseEquilibriumTarget(const CaseFile& file) {
+  if (file.analysis.target) return *file.analysis.target;
+  if (file.constant_reference) return *file.constant_reference;
+  file.Fail("reference", "the equilibrium analysis needs a constant target: a reference of type "
+                         "\"constant\", or [analysis] target = [...]");
+}
+
+MemorylessFlowSettings CaseMemorylessFlowSettings(const CaseFile& file) {
+  if (!file.memoryless_plant) file.Fail("plant.type", "not a memoryless plant");
+  const ClosedLoopCase& c = file.closed_loop;
+  if (c.error_window[1] != c.t_final) {
+    file.Fail("analysis.error_window", "a memoryless flow's window must end at t_final = " +
+                                           FormatNumber(c.t_final));
+  }
+  MemorylessFlowSettings settings;
+  settings.gain = c.gain;
+  settings.loop = c.loop;
+  settings.t_final = c.t_final;
+  settings.output_step = c.output_step;
+  settings.window_start = c.error_window[0];
+  settings.u0 = c.u0;
+  try {
+    ValidateMemorylessFlowSettings(settings);
+  } catch (const std::invalid_argument& error) {
+    const std::string field = FieldOfMessage(error.what());
+    const bool simulation_field = field == "t_final" || field == "output_step" || field == "u0";
+    const std::string key = field == "window_start" ? "analysis.error_window"
+                            : simulation_field      ? "simulation." + field
+                            : field.rfind("loop.", 0) == 0 ? field
+                                                           : "loop." + field;
+    file.Fail(key, error.what());
+  }
+  return settings;
+}
+
+CaseFile ApplyCaseOverrides(CaseFile file, const CaseOverrides& overrides) {
+  file.closed_loop = ApplyCaseOverrides(std::move(file.closed_loop), overrides);
+  return file;
+}
+
+nlohmann::json CaseFileToJson(const CaseFile& file) {
+  return {{"path", file.source}, {"text", file.text}};
+}
+
+}  // namespace lookahead
