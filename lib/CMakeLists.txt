@@ -98,6 +98,46 @@ set_source_files_properties(
   src/integrators/odeint_runge_kutta4_integrator.cc
   PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
+# Expression plants and references (lookahead::expression): f, h and r(t) as text, parsed and
+# differentiated by GiNaC, evaluated by muParser. A target of its own because GiNaC is
+# GPL-2.0-or-later: a program that links only lookahead::lookahead is not bound by it. Built
+# when both are found (pkg-config files ginac and muparser), unless LOOKAHEAD_BUILD_EXPRESSIONS
+# is OFF.
+find_package(PkgConfig QUIET)
+if(PkgConfig_FOUND)
+  pkg_check_modules(LOOKAHEAD_GINAC QUIET IMPORTED_TARGET ginac)
+  pkg_check_modules(LOOKAHEAD_MUPARSER QUIET IMPORTED_TARGET muparser)
+endif()
+if(LOOKAHEAD_GINAC_FOUND AND LOOKAHEAD_MUPARSER_FOUND)
+  set(lookahead_expression_dependencies_found ON)
+else()
+  set(lookahead_expression_dependencies_found OFF)
+endif()
+option(LOOKAHEAD_BUILD_EXPRESSIONS "Build lookahead::expression (needs GiNaC and muParser)"
+       ${lookahead_expression_dependencies_found})
+if(LOOKAHEAD_BUILD_EXPRESSIONS)
+  if(NOT lookahead_expression_dependencies_found)
+    message(FATAL_ERROR "LOOKAHEAD_BUILD_EXPRESSIONS is ON but GiNaC (pkg-config ginac) or "
+                        "muParser (pkg-config muparser) was not found: install libginac-dev "
+                        "and libmuparser-dev, or set it OFF")
+  endif()
+  # GiNaC is included only by symbolic_expression.cc, muParser only by bytecode_program.cc.
+  add_library(lookahead_expression
+    src/expression/expression_error.cc
+    src/expression/expression_names.cc
+    src/expression/symbolic_expression.cc
+    src/expression/bytecode_program.cc
+    src/expression/expression_plant.cc
+    src/expression/expression_reference.cc
+  )
+  add_library(lookahead::expression ALIAS lookahead_expression)
+  set_target_properties(lookahead_expression PROPERTIES EXPORT_NAME expression)
+  target_link_libraries(lookahead_expression
+    PUBLIC lookahead
+    PRIVATE PkgConfig::LOOKAHEAD_GINAC PkgConfig::LOOKAHEAD_MUPARSER)
+  lookahead_set_warnings(lookahead_expression)
+endif()
+
 if(LOOKAHEAD_INSTALL)
   include(cmake/install.cmake)
 endif()

@@ -10,15 +10,32 @@ install(TARGETS lookahead EXPORT lookaheadTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# lookahead::expression (when built) joins the same export set: its static library names the
+# core and, as link-only dependencies, GiNaC and muParser, which the config finds again.
+if(TARGET lookahead_expression)
+  install(TARGETS lookahead_expression EXPORT lookaheadTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+          INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  set(LOOKAHEAD_EXPRESSION_HEADERS_EXCLUDE "")
+else()
+  set(LOOKAHEAD_EXPRESSION_HEADERS_EXCLUDE PATTERN expression EXCLUDE)
+endif()
 install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/lookahead
                   ${CMAKE_CURRENT_BINARY_DIR}/include/lookahead
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
-        FILES_MATCHING PATTERN "*.h")
+        FILES_MATCHING PATTERN "*.h" ${LOOKAHEAD_EXPRESSION_HEADERS_EXCLUDE})
 install(EXPORT lookaheadTargets NAMESPACE lookahead::
         DESTINATION ${LOOKAHEAD_CMAKE_INSTALL_DIR})
 
 # The config finds every dependency the exported target names, with the versions required
 # here; SUNDIALS too, since a static liblookahead passes its SUNDIALS libraries on to the link.
+if(TARGET lookahead_expression)
+  set(LOOKAHEAD_CONFIG_WITH_EXPRESSION ON)
+else()
+  set(LOOKAHEAD_CONFIG_WITH_EXPRESSION OFF)
+endif()
 configure_package_config_file(cmake/lookaheadConfig.cmake.in
                               ${CMAKE_CURRENT_BINARY_DIR}/lookaheadConfig.cmake
                               INSTALL_DESTINATION ${LOOKAHEAD_CMAKE_INSTALL_DIR})
@@ -71,3 +88,11 @@ string(REGEX REPLACE "/$" "" LOOKAHEAD_PC_PREFIX_FROM_PCFILEDIR
 configure_file(cmake/lookahead.pc.in ${CMAKE_CURRENT_BINARY_DIR}/lookahead.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/lookahead.pc
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+# lookahead-expression.pc: the expression library on top of lookahead.pc, GiNaC and muParser.
+if(TARGET lookahead_expression)
+  configure_file(cmake/lookahead-expression.pc.in
+                 ${CMAKE_CURRENT_BINARY_DIR}/lookahead-expression.pc @ONLY)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/lookahead-expression.pc
+          DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+endif()

@@ -1,0 +1,106 @@
+#pragma once
+/// @file
+/// A plant written as expressions: x' = f(x, u), y = h(x) with states, inputs and parameters by
+/// name, exact Jacobians by symbolic differentiation (GiNaC) when the plant is made, and every
+/// expression then evaluated from compiled bytecode (muParser). In the library target
+/// lookahead::expression (GiNaC is GPL-2.0-or-later: a program linking it is bound by the GPL).
+
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "lookahead/expression/expression_error.h"
+#include "lookahead/systems/plant.h"
+
+namespace lookahead {
+
+/// The plant x' = f(x, u), y = h(x) as text. Expressions use + - * / ^, parentheses, decimal
+/// numbers and the functions sin cos tan asin acos atan sinh cosh tanh asinh acosh atanh exp
+/// log sqrt abs; the names are the states, inputs and parameters (identifiers of letters,
+/// digits and '_', starting with a letter; `t`, the functions and GiNaC's constants `Pi`,
+/// `Euler`, `Catalan`, `I` are reserved).
+struct ExpressionPlantSpec {
+  /// A short name for summaries (Plant::name()).
+  std::string name = "expression";
+  /// x names, n >= 1.
+  std::vector<std::string> states;
+  /// u names, k >= 1.
+  std::vector<std::string> inputs;
+  /// name = value, in order; values finite.
+  std::vector<std::pair<std::string, double>> parameters;
+  /// n expressions in states, inputs and parameters: f[i] is x_i'.
+  std::vector<std::string> f;
+  /// p >= 1 expressions in states and parameters (not inputs): y = h(x).
+  std::vector<std::string> h;
+};
+
+/// The derivatives of an ExpressionPlant as GiNaC printed them (row-major, "0" for a zero
+/// entry): for summaries and for a reader who wants to see what was differentiated.
+struct ExpressionPlantDerivatives {
+  std::vector<std::vector<std::string>> dfdx;  ///< n x n
+  std::vector<std::vector<std::string>> dfdu;  ///< n x k
+  std::vector<std::vector<std::string>> dhdx;  ///< p x n
+};
+
+/// A Plant from an ExpressionPlantSpec, with exact df/dx, df/du and dh/dx.
+///
+/// At construction GiNaC parses every expression (strict: unknown names are errors) and
+/// differentiates it; each entry is then classified once as a constant (evaluated to a double,
+/// e.g. every zero), a bare state or input (copied), or a general expression, and the general
+/// ones of each call (f; f with df/dx and df/du; h; dh/dx) are compiled into one muParser
+/// bytecode with the parameters as constants. Evaluation allocates nothing.
+///
+/// Threads: muParser's evaluator keeps its variables and stack inside the parser object, so
+/// each evaluation needs one to itself. The plant keeps a pool of evaluators, each with its own
+/// variables and parsers; a call takes a free one with one atomic exchange and puts it back.
+/// A thread that finds every evaluator busy makes a new one (this allocates, once per level of
+/// concurrency, up to 64 evaluators; beyond that a call makes a temporary one). So one plant
+/// may be evaluated from any number of threads at once, as OdeSystem requires, with the
+/// results one thread gets. A fixed-step run (Euler, RK4) takes one evaluator for the whole
+/// run and compiles the kernels of fixed_step_kernels.h against it.
+class ExpressionPlant final : public Plant {
+ public:
+  /// @throws ExpressionError naming field, index and symbol: a name that is not an identifier,
+  ///   used twice or reserved (`t`, a function, a GiNaC constant); a non-finite parameter;
+  ///   no states or no inputs; f without n entries; h empty; a syntax error; an undefined
+  ///   symbol; an input in h; a division by an expression that is identically zero.
+  explicit ExpressionPlant(const ExpressionPlantSpec& spec);
+  ~ExpressionPlant() override;
+  ExpressionPlant(const ExpressionPlant&) = delete;
+  ExpressionPlant& operator=(const ExpressionPlant&) = delete;
+
+  std::string name() const override;
+  int state_dimension() const override;
+  int input_dimension() const override;
+  int output_dimension() const override;
+
+  void Dynamics(double t, const VectorConstRef& x, const VectorConstRef& u,
+                VectorRef xdot) const override;
+  bool has_analytic_jacobians() const override { return true; }
+  void DynamicsJacobians(double t, const VectorConstRef& x, const VectorConstRef& u,
+                         MatrixRef dfdx, MatrixRef dfdu) const override;
+  void DynamicsAndJacobians(double t, const VectorConstRef& x, const VectorConstRef& u,
+                            VectorRef xdot, MatrixRef dfdx, MatrixRef dfdu) const override;
+  bool RunFixedStepKernel(const FixedStepRun& run) const override;
+
+  void Output(const VectorConstRef& x, VectorRef y) const override;
+  bool has_analytic_output_jacobian() const override { return true; }
+  void OutputJacobian(const VectorConstRef& x, MatrixRef dhdx) const override;
+
+  /// The spec the plant was made from.
+  const ExpressionPlantSpec& spec() const;
+  /// The symbolic derivatives, as printed by GiNaC.
+  const ExpressionPlantDerivatives& derivatives() const;
+
+ private:
+  struct Model;      // expressions, classification and the evaluator pool (in the .cc)
+  std::unique_ptr<Model> model_;
+};
+
+/// A Plant with exact df/dx, df/du, dh/dx from spec (an ExpressionPlant; see there for
+/// evaluation and threads).
+/// @throws ExpressionError as ExpressionPlant's constructor.
+std::unique_ptr<Plant> MakeExpressionPlant(const ExpressionPlantSpec& spec);
+
+}  // namespace lookahead

@@ -1,0 +1,56 @@
+#pragma once
+/// @file
+/// A reference written as expressions in t: r(t) with its exact derivative r'(t) (symbolic, by
+/// GiNaC), evaluated from muParser bytecode. In the library target lookahead::expression.
+
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "lookahead/control/reference.h"
+#include "lookahead/expression/expression_error.h"
+
+namespace lookahead {
+
+/// r(t) as text: k expressions in `t` and the parameters, with the syntax and functions of
+/// ExpressionPlantSpec.
+struct ExpressionReferenceSpec {
+  /// k >= 1 expressions in t, e.g. {"pi6 + amp*sin(t)"}.
+  std::vector<std::string> r;
+  /// name = value, in order; values finite.
+  std::vector<std::pair<std::string, double>> parameters;
+};
+
+/// A Reference r(t) from an ExpressionReferenceSpec with r'(t) by symbolic differentiation.
+/// Value and Derivative allocate nothing and are safe from several threads at once (a pool of
+/// evaluators, as ExpressionPlant's).
+class ExpressionReference final : public Reference {
+ public:
+  /// @throws ExpressionError (field "r" or "parameters", with index and symbol): no
+  ///   expression, a syntax error, an undefined symbol, a reserved or repeated parameter
+  ///   name, a non-finite parameter value, a division by an identically zero expression.
+  explicit ExpressionReference(const ExpressionReferenceSpec& spec);
+  ~ExpressionReference() override;
+  ExpressionReference(const ExpressionReference&) = delete;
+  ExpressionReference& operator=(const ExpressionReference&) = delete;
+
+  int dimension() const override;
+  void Value(double t, VectorRef r) const override;
+  void Derivative(double t, VectorRef r_dot) const override;
+  /// "expression(r = [\"pi6 + amp*sin(t)\"], r' = [\"amp*cos(t)\"], amp = 0.3927, ...)".
+  std::string Describe() const override;
+
+  /// r'(t) as printed by GiNaC, one entry per component.
+  const std::vector<std::string>& derivative_expressions() const;
+
+ private:
+  struct Model;
+  std::unique_ptr<Model> model_;
+};
+
+/// A Reference r(t) with its exact derivative r'(t) (an ExpressionReference).
+/// @throws ExpressionError as ExpressionReference's constructor.
+std::unique_ptr<Reference> MakeExpressionReference(const ExpressionReferenceSpec& spec);
+
+}  // namespace lookahead
