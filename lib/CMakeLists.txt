@@ -139,6 +139,36 @@ if(LOOKAHEAD_BUILD_EXPRESSIONS)
   lookahead_set_warnings(lookahead_expression)
 endif()
 
+# Case files (lookahead::cases): a tracking case, its integrators and its analysis settings from
+# one TOML file (cases/case_file.h). toml++ (Debian libtomlplusplus-dev: a compiled shared
+# library, libtomlplusplus.so.3, with a CMake package) is included only by
+# src/cases/toml_document.cc. With lookahead::expression built, case files take expression
+# plants and references too (a program linking both is then bound by GiNaC's GPL). Not a unity
+# build: the section readers share anonymous-namespace names (KeysOf, ReadExpression).
+find_package(tomlplusplus 3 CONFIG QUIET)
+option(LOOKAHEAD_BUILD_CASES "Build lookahead::cases (needs toml++)" ${tomlplusplus_FOUND})
+if(LOOKAHEAD_BUILD_CASES)
+  if(NOT tomlplusplus_FOUND)
+    message(FATAL_ERROR "LOOKAHEAD_BUILD_CASES is ON but toml++ was not found: install "
+                        "libtomlplusplus-dev, or set it OFF")
+  endif()
+  add_library(lookahead_cases
+    src/cases/case_file_error.cc
+    src/cases/toml_document.cc
+    src/cases/section_reader.cc
+    src/cases/plant_section.cc
+    src/cases/reference_section.cc
+    src/cases/case_file.cc
+  )
+  add_library(lookahead::cases ALIAS lookahead_cases)
+  target_link_libraries(lookahead_cases PUBLIC lookahead PRIVATE tomlplusplus::tomlplusplus)
+  if(TARGET lookahead_expression)
+    target_link_libraries(lookahead_cases PRIVATE lookahead_expression)
+    target_compile_definitions(lookahead_cases PRIVATE LOOKAHEAD_CASES_WITH_EXPRESSIONS)
+  endif()
+  lookahead_set_warnings(lookahead_cases)
+endif()
+
 if(LOOKAHEAD_INSTALL)
   include(cmake/install.cmake)
 endif()

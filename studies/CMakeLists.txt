@@ -65,3 +65,19 @@ if(benchmark_FOUND)
                         SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
                         SUNDIALS::sunlinsoldense_shared)
 endif()
+
+# The case-file programs (issue 14): track, boundary and compare, each on one case file. In the
+# target `programs`, not in `studies` (run_all does not run them; the README's main command does
+# not build them); the test command builds everything. Built when lookahead::cases is.
+if(TARGET lookahead_cases)
+  add_library(lookahead_case_program common/case_program.cc)
+  target_link_libraries(lookahead_case_program PUBLIC lookahead_study_common lookahead::cases)
+  lookahead_set_warnings(lookahead_case_program)
+  lookahead_study_optimization(lookahead_case_program)
+  add_custom_target(programs)
+  foreach(program track boundary compare)
+    lookahead_add_study(${program} NOT_RUN_BY_RUN_ALL)
+    target_link_libraries(${program} PRIVATE lookahead_case_program)
+    add_dependencies(programs ${program})
+  endforeach()
+endif()

@@ -1,0 +1,254 @@
+// boundary CASE.toml: where does the case's closed loop turn stable or unstable (issue 14).
+//
+// At the equilibrium (x*, u*) of the case's constant target (its constant [reference], or
+// [analysis] target), every crossing T* in [analysis] T_range at the case's alpha, and every
+// crossing alpha* in [analysis] alpha_range at the case's T, of the continuous loop and of the
+// simulated loop (the case's loop integrator and step, its lookahead integrator and derivative
+// method), each confirmed by simulating the loop at 0.98 p* and 1.02 p* (envelope growth rates
+// of opposite sign; FindCaseBoundaries / FindCaseBoundariesInAlpha); and the (T, alpha) map
+// of the simulated loop's growth rate per unit time with the discrete and continuous
+// boundaries drawn over it ([analysis] map_T, map_alpha).
+// Run:    boundary CASE.toml [--out DIR] [--quick] [--T T] [--alpha A] [--loop-integrator NAME]
+//         [--dt DT] [--lookahead-integrator NAME] [--lookahead-steps N] [--rtol R] [--atol A]
+//         [--sensitivity NAME]   (--quick: 60-point searches, a 20 x 20 map, 30 s checks)
+// Writes: DIR/summary.json (equilibrium, boundaries in T and in alpha with their checks, the
+//         map's curves), DIR/boundaries.csv, DIR/stability_map.csv,
+//         DIR/stability_map.{png,svg}; a table on stdout.
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "common/case_program.h"
+#include "common/progress_reporter.h"
+#include "common/study_options.h"
+#include "lookahead/analysis/case_boundary.h"
+#include "lookahead/analysis/closed_loop_stability.h"
+#include "lookahead/analysis/parameter_grid.h"
+#include "lookahead/analysis/stability_map.h"
+#include "lookahead/io/csv_table.h"
+#include "lookahead/io/gnuplot_figure.h"
+#include "lookahead/io/json_summary.h"
+
+namespace {
+
+using namespace lookahead;
+
+// A row is not simulated when its estimated cost (plant right-hand sides) exceeds this.
+constexpr double kSimulationBudget = 4e7;
+
+// The loop step the case runs with (its step_size, or output_step / step_count).
+double LoopStep(const ClosedLoopCase& c) {
+  const SimulationConfig resolved = ResolveSimulationConfig(
+      {0.0, c.t_final, c.output_step, c.loop, c.sample_period, 1e100});
+  if (resolved.loop.step_size) return *resolved.loop.step_size;
+  return resolved.output_step / resolved.loop.step_count.value_or(1);
+}
+
+BoundaryRange Quick(BoundaryRange range, int points, bool quick) {
+  if (quick) range.points = std::min(range.points, points);
+  return range;
+}
+
+// The library call's settings: the case's plant, equilibrium, alpha, T, loops and lookahead.
+CaseBoundarySpec MakeSpec(const CaseFile& file, bool quick) {
+  const ClosedLoopCase& c = file.closed_loop;
+  CaseBoundarySpec spec;
+  spec.plant = c.plant;
+  spec.target = CaseEquilibriumTarget(file);
+  EquilibriumOptions start;
+  start.initial_x = c.x0;
+  start.initial_u = c.u0;
+  spec.equilibrium = FindEquilibrium(*c.plant, spec.target, start);
+  spec.alpha = c.gain.final_alpha();
+  spec.T = c.T;
+  spec.loops = {{"continuous", 0.0}};
+  if (LoopSchemeForIntegrator(c.loop.name) != LoopScheme::kContinuous) {
+    spec.loops.push_back({c.loop.name, LoopStep(c)});
+  }
+  spec.lookahead = {c.lookahead, c.sensitivity};
+  spec.T_range = Quick(file.analysis.T_range, 60, quick);
+  spec.alpha_range = Quick(file.analysis.alpha_range, 60, quick);
+  spec.confirmation.enabled = true;
+  spec.confirmation.t_final = quick ? 30.0 : file.analysis.confirmation_t_final;
+  spec.confirmation.fit_start = spec.confirmation.t_final / 3.0;
+  spec.confirmation.max_cost = kSimulationBudget;
+  return spec;
+}
+
+struct StabilityMapResult {
+  std::vector<double> T, alpha;
+  Matrix growth;  // of the simulated loop (the continuous one for an adaptive loop), 1/s
+  std::vector<double> discrete_T, discrete_alpha, continuous_T, continuous_alpha;
+};
+
+// Per alpha column, the crossings in T of the loop's indicator, refined.
+void ColumnCrossings(ClosedLoopStabilityAnalyzer& analyzer, const LoopDiscretization& loop,
+                     const StabilityMapResult& map, const Matrix& values,
+                     std::vector<double>& curve_T, std::vector<double>& curve_alpha) {
+  for (std::size_t j = 0; j < map.alpha.size(); ++j) {
+    const double alpha = map.alpha[j];
+    std::vector<double> column(map.T.size());
+    for (std::size_t i = 0; i < map.T.size(); ++i) column[i] = values(i, j);
+    BoundarySearchOptions search;
+    search.absolute_tolerance = 1e-9;
+    for (const Crossing& c : FindCrossingsFromSamples(
+             [&](double T) { return analyzer.Indicator(loop, T, alpha); }, map.T, column,
+             search)) {
+      curve_T.push_back(c.location);
+      curve_alpha.push_back(alpha);
+    }
+  }
+}
+
+Matrix GrowthGrid(const ClosedLoopStabilityAnalyzer& prototype, const LoopDiscretization& loop,
+                  const StabilityMapResult& map, ProgressReporter& progress) {
+  StabilityMapOptions options;
+  options.progress = [&](long long done, long long) { progress.Update(done); };
+  return EvaluateOnGrid(map.T, map.alpha, [&]() -> GridFunction {
+    std::shared_ptr<ClosedLoopStabilityAnalyzer> analyzer = prototype.Clone();
+    return [analyzer, loop](double T, double alpha) {
+      return analyzer->GrowthRate(loop, T, alpha);
+    };
+  }, options);
+}
+
+StabilityMapResult StabilityMap(const CaseBoundarySpec& spec, const CaseFile& file, bool quick,
+                                const std::string& study) {
+  const CaseAnalysis& a = file.analysis;
+  StabilityMapResult map;
+  auto axis = [quick](const BoundaryRange& r) {
+    const int points = quick ? std::min(r.points, 20) : r.points;
+    return r.logarithmic ? LogGrid(r.min, r.max, points) : LinearGrid(r.min, r.max, points);
+  };
+  map.T = axis(a.map_T);
+  map.alpha = axis(a.map_alpha);
+  ClosedLoopStabilityAnalyzer analyzer(*spec.plant, *spec.equilibrium, spec.lookahead);
+  const BoundaryLoop& simulated = spec.loops.back();
+  const LoopDiscretization loop{LoopSchemeForIntegrator(simulated.integrator == "continuous"
+                                                            ? "cvodes-bdf"
+                                                            : simulated.integrator),
+                                simulated.dt > 0.0 ? simulated.dt : 1.0};
+  const LoopDiscretization continuous{LoopScheme::kContinuous, 1.0};
+  ProgressReporter progress(study, "map rows (T x alpha)", 2 * static_cast<long long>(map.T.size()));
+  map.growth = GrowthGrid(analyzer, loop, map, progress);
+  const Matrix abscissa = GrowthGrid(analyzer, continuous, map, progress);
+  progress.Finish();
+  ColumnCrossings(analyzer, loop, map, map.growth, map.discrete_T, map.discrete_alpha);
+  ColumnCrossings(analyzer, continuous, map, abscissa, map.continuous_T, map.continuous_alpha);
+  return map;
+}
+
+void RenderMap(const StabilityMapResult& map, const CaseFile& file, const CaseBoundarySpec& spec,
+               const std::filesystem::path& out) {
+  const double limit = std::max(1e-6, map.growth.cwiseAbs().maxCoeff());
+  HeatMap heat;
+  heat.title = file.closed_loop.label + ": growth rate per unit time of the simulated loop (" +
+               spec.loops.back().integrator + ")\nwhite line: continuous boundary, black points: "
+               "the simulated loop's (rate 0)";
+  heat.x_label = "lookahead horizon T (s)";
+  heat.y_label = "speed-up alpha";
+  heat.colorbar_label = "growth rate (1/s), clipped to +-" + FormatNumber(std::min(limit, 1.0));
+  heat.x = map.T;
+  heat.y = map.alpha;
+  heat.log_x = file.analysis.map_T.logarithmic;
+  heat.log_y = file.analysis.map_alpha.logarithmic;
+  const double clip = std::min(limit, 1.0);
+  heat.z = map.growth.cwiseMax(-clip).cwiseMin(clip);
+  heat.z_range = AxisRange{-clip, clip};
+  if (!map.continuous_T.empty()) {
+    heat.overlays.push_back({"continuous loop T*(alpha)", map.continuous_T, map.continuous_alpha,
+                             "points", "#ffffff", 1.5});
+  }
+  if (!map.discrete_T.empty()) {
+    heat.overlays.push_back({"simulated loop T*(alpha)", map.discrete_T, map.discrete_alpha,
+                             "points", "#000000", 1.0});
+  }
+  RenderFigure(heat, out / "stability_map");
+  CsvTable csv({"T", "alpha", "growth_rate"});
+  for (std::size_t i = 0; i < map.T.size(); ++i) {
+    for (std::size_t j = 0; j < map.alpha.size(); ++j) {
+      csv.AddRow({map.T[i], map.alpha[j], map.growth(i, j)});
+    }
+  }
+  csv.WriteCsv(out / "stability_map.csv");
+}
+
+// boundaries.csv and the stdout table: one line per crossing.
+void WriteBoundaries(const std::vector<CaseBoundaryRow>& rows, const std::filesystem::path& path) {
+  CsvTable csv({"parameter", "loop", "dt", "p_star", "direction", "below", "growth_below",
+                "above", "growth_above", "confirmed"});
+  std::printf("%-6s %-12s %10s %20s %10s %10s\n", "param", "loop", "dt", "p*", "direction",
+              "confirmed");
+  for (const CaseBoundaryRow& row : rows) {
+    const std::string parameter = BoundaryParameterName(row.parameter);
+    for (std::size_t i = 0; i < row.crossings.size(); ++i) {
+      const CrossingCheck& check = row.checks[i];
+      const double confirmed = check.simulated ? (check.confirmed ? 1.0 : 0.0) : std::nan("");
+      csv.AddMixedRow({parameter, row.loop.integrator, row.loop.dt, row.crossings[i].location,
+                       static_cast<double>(row.crossings[i].direction), check.below,
+                       check.growth_rate_below, check.above, check.growth_rate_above,
+                       confirmed});
+      std::printf("%-6s %-12s %10g %20.14g %10s %10s\n", parameter.c_str(),
+                  row.loop.integrator.c_str(), row.loop.dt, row.crossings[i].location,
+                  row.crossings[i].direction > 0 ? "unstable" : "stable",
+                  check.simulated ? (check.confirmed ? "yes" : "NO") : "not run");
+    }
+  }
+  csv.WriteCsv(path);
+}
+
+int Run(const StudyOptions& options, const CaseProgram& program) {
+  const CaseFile& file = program.file();
+  const CaseBoundarySpec spec = MakeSpec(file, options.quick);
+  std::vector<CaseBoundaryRow> rows = FindCaseBoundaries(spec);
+  for (CaseBoundaryRow& row : FindCaseBoundariesInAlpha(spec)) rows.push_back(std::move(row));
+  const StabilityMapResult map = StabilityMap(spec, file, options.quick, options.study);
+
+  JsonSummary summary(options.study, options.command_line);
+  program.Describe(summary, options);
+  summary.root()["equilibrium"] = {{"target", VectorToJson(spec.target)},
+                                   {"x", VectorToJson(spec.equilibrium->x)},
+                                   {"u", VectorToJson(spec.equilibrium->u)}};
+  summary.root()["boundaries"] = nlohmann::json::array();
+  for (const CaseBoundaryRow& row : rows) summary.root()["boundaries"].push_back(CaseBoundaryRowToJson(row));
+  summary.root()["map"] = {{"T", map.T},
+                           {"alpha", map.alpha},
+                           {"simulated_loop", spec.loops.back().integrator},
+                           {"discrete_T_star", map.discrete_T},
+                           {"discrete_alpha", map.discrete_alpha},
+                           {"continuous_T_star", map.continuous_T},
+                           {"continuous_alpha", map.continuous_alpha}};
+  WriteBoundaries(rows, options.out / "boundaries.csv");
+  RenderMap(map, file, spec, options.out);
+  summary.root()["outputs"] = {{"figures", {{{"png", "stability_map.png"}, {"svg", "stability_map.svg"}}}},
+                               {"csv", {"boundaries.csv", "stability_map.csv"}}};
+  summary.Write(options.out / "summary.json");
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CaseProgram program({{"--preview", "the target of an equilibrium is constant"},
+                       {"--seed", "nothing in boundary is random"}});
+  auto validate = [&](const StudyOptions& options) {
+    program.Load(options);
+    const CaseFile& file = program.file();
+    if (file.memoryless_plant) {
+      file.Fail("plant.type", "boundary needs a plant with state and a lookahead");
+    }
+    if (file.closed_loop.sample_period) {
+      file.Fail("simulation.sample_period", "boundary analyses the loop integrated with its step "
+                                            "dt; a sampled-data loop is not analysed");
+    }
+    CaseEquilibriumTarget(file);
+  };
+  return RunStudy(
+      argc, argv,
+      {"boundary",
+       "boundary CASE.toml: every stability crossing T* (and alpha*) of the continuous and the "
+       "simulated loop at the equilibrium of the case's constant target, confirmed by "
+       "simulation, and the (T, alpha) map with both boundaries (issue 14).",
+       [&](CLI::App& app) { program.AddArgument(app); }, validate},
+      [&](const StudyOptions& options) { return Run(options, program); });
+}

@@ -1,0 +1,51 @@
+#pragma once
+/// @file
+/// What the case-file programs (track, boundary, compare) share: the one positional argument
+/// CASE.toml, loading it with the shared flags applied over the file's settings (each override
+/// recorded in summary.json), and the usage checks before anything is written.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/study_options.h"
+#include "lookahead/cases/case_file.h"
+#include "lookahead/io/json_summary.h"
+
+namespace lookahead {
+
+/// The shared flags a program does not read; each is refused (exit 2) when given, with `why`.
+struct UnusedFlag {
+  std::string flag;  ///< e.g. "--preview"
+  std::string why;   ///< e.g. "the target of an equilibrium is constant"
+};
+
+/// The case file of one program run.
+class CaseProgram {
+ public:
+  /// @param unused the shared flags this program refuses.
+  explicit CaseProgram(std::vector<UnusedFlag> unused);
+
+  /// Adds the required positional argument CASE.toml to the parser.
+  void AddArgument(CLI::App& app);
+
+  /// Loads the file, applies the shared flags (CaseOverrides) and checks the result as the
+  /// studies do (ValidateStudyCases, naming the flags given); a memoryless case accepts only
+  /// --alpha, --loop-integrator, --dt, --rtol and --atol. Keeps the result for file().
+  /// @throws CaseFileError or std::invalid_argument (usage errors, exit status 2).
+  void Load(const StudyOptions& options);
+
+  /// The loaded case (after Load).
+  const CaseFile& file() const { return *file_; }
+
+  /// Adds "case_file" ({path, text}), "overrides" (the flags that replaced a setting of the
+  /// file, by name, e.g. {"T": 0.5}) and "options" to the summary's root.
+  void Describe(JsonSummary& summary, const StudyOptions& options) const;
+
+ private:
+  std::vector<UnusedFlag> unused_;
+  std::string path_;
+  std::optional<CaseFile> file_;
+};
+
+}  // namespace lookahead

@@ -1,0 +1,212 @@
+// compare CASE.toml: which lookahead integrator for this case, at what cost (issue 14).
+//
+// At the case's initial point (t = 0, x0, u0, horizon T): g and dg/du of every integrator
+// (euler, rk4, odeint-rk4 at 5..2000 steps; cvodes-bdf, cvodes-adams, odeint-dopri5 at rtol =
+// atol = 1e-3..1e-10) against a reference (the closed form for an LTI plant, else cvodes-bdf at
+// rtol 1e-12, atol 1e-14, whose uncertainty is its difference from odeint-dopri5 at the same
+// tolerance), their cost per evaluation, the fitted orders of the fixed-step schemes, the
+// agreement of the derivative methods at T (CompareLookaheads); and the closed-loop effect of
+// the lookahead integrator: the case run with its own lookahead and with euler 100 steps, rk4
+// 100 steps, cvodes-bdf and odeint-dopri5 at 1e-8 / 1e-10, its error integral each time.
+// Run:    compare CASE.toml [--out DIR] [--quick] [shared flags, see --help]
+//         (--quick: step counts 10..160, tolerances 1e-4 and 1e-8, 2 ms timing batches)
+// Writes: DIR/summary.json (reference, work_precision, orders, sensitivity_agreement,
+//         closed_loop cases), DIR/work_precision.csv, DIR/orders.csv,
+//         DIR/sensitivity_agreement.csv, DIR/<closed-loop case>.csv,
+//         DIR/work_precision_g.{png,svg}, DIR/work_precision_dgdu.{png,svg},
+//         DIR/closed_loop_error.{png,svg}; tables on stdout.
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+#include "common/case_program.h"
+#include "common/closed_loop_case.h"
+#include "common/closed_loop_study.h"
+#include "common/progress_reporter.h"
+#include "common/study_options.h"
+#include "lookahead/analysis/lookahead_comparison.h"
+#include "lookahead/io/gnuplot_figure.h"
+#include "lookahead/io/json_summary.h"
+
+namespace {
+
+using namespace lookahead;
+
+const std::vector<std::string> kFixedStepNames{"euler", "rk4", "odeint-rk4"};
+const std::vector<std::string> kAdaptiveNames{"cvodes-bdf", "cvodes-adams", "odeint-dopri5"};
+
+LookaheadComparisonConfig MakeConfig(const Plant& plant, double T, bool quick) {
+  LookaheadComparisonConfig config;
+  const std::vector<int> steps = quick ? std::vector<int>{10, 20, 40, 80, 160}
+                                       : std::vector<int>{5, 10, 20, 50, 100, 200, 500, 1000, 2000};
+  const std::vector<double> tolerances =
+      quick ? std::vector<double>{1e-4, 1e-8}
+            : std::vector<double>{1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10};
+  for (const std::string& name : kFixedStepNames) {
+    for (int n : steps) config.settings.push_back(FixedStepSetting(name, n));
+  }
+  for (const std::string& name : kAdaptiveNames) {
+    for (double tol : tolerances) config.settings.push_back(ToleranceSetting(name, tol));
+  }
+  config.batch_seconds = quick ? 0.002 : 0.020;
+  config.agreement_methods = DefaultAgreementMethods(plant);
+  config.agreement_horizons = {T};
+  return config;
+}
+
+// The closed form for an LTI plant; else cvodes-bdf at 1e-12 / 1e-14, its uncertainty the
+// difference from odeint-dopri5 at the same tolerances.
+ComparisonReference MakeReference(const Plant& plant, const LookaheadPoint& point) {
+  if (const auto* lti = dynamic_cast<const LtiPlant*>(&plant)) return LtiClosedFormReference(*lti);
+  const IntegratorConfig bdf = ToleranceSetting("cvodes-bdf", 1e-12, 1e-14).config;
+  const IntegratorConfig dopri = ToleranceSetting("odeint-dopri5", 1e-12, 1e-14).config;
+  ComparisonReference reference = IntegratorReference(plant, bdf);
+  const PredictionDifference difference =
+      DifferenceOfPredictions(PredictOnce(plant, point.t, point.x, point.u, point.T, bdf),
+                              PredictOnce(plant, point.t, point.x, point.u, point.T, dopri));
+  reference.uncertainty_g = difference.g;
+  reference.uncertainty_dgdu = difference.dg_du;
+  reference.description += " (cross-checked by odeint-dopri5 rtol=1e-12 atol=1e-14)";
+  return reference;
+}
+
+// The case's own lookahead first, then the others of the list that differ from it.
+std::vector<IntegratorConfig> ClosedLoopLookaheads(const ClosedLoopCase& c) {
+  std::vector<IntegratorConfig> configs{c.lookahead};
+  for (const IntegratorConfig& config :
+       {FixedStepSetting("euler", 100).config, FixedStepSetting("rk4", 100).config,
+        ToleranceSetting("cvodes-bdf", 1e-8, 1e-10).config,
+        ToleranceSetting("odeint-dopri5", 1e-8, 1e-10).config}) {
+    if (DescribeIntegrator(config) != DescribeIntegrator(c.lookahead)) configs.push_back(config);
+  }
+  return configs;
+}
+
+std::vector<ClosedLoopCaseRun> RunClosedLoops(const ClosedLoopCase& base,
+                                              const std::string& study) {
+  std::vector<ClosedLoopCase> cases;
+  for (const IntegratorConfig& lookahead : ClosedLoopLookaheads(base)) {
+    ClosedLoopCase c = base;
+    c.lookahead = lookahead;
+    c.label = base.label + " | lookahead " + DescribeIntegrator(lookahead);
+    cases.push_back(c);
+  }
+  return RunCases(study, cases);
+}
+
+// Error against seconds per evaluation, one series per integrator (log-log).
+Figure WorkPrecisionFigure(const std::vector<WorkPrecisionRow>& rows, bool sensitivity,
+                           const std::string& label) {
+  std::map<std::string, Series> by_integrator;
+  std::vector<std::string> order;
+  for (const WorkPrecisionRow& row : rows) {
+    const std::string& name = row.setting.config.name;
+    if (!by_integrator.count(name)) {
+      order.push_back(name);
+      by_integrator[name].label = name;
+      by_integrator[name].style = "linespoints";
+    }
+    const double error = sensitivity ? row.error_dgdu : row.error_g;
+    by_integrator[name].x.push_back(row.seconds_per_eval);
+    by_integrator[name].y.push_back(error > 0.0 ? std::max(error, 1e-17) : 1e-17);
+  }
+  Figure figure;
+  figure.title = label + ": work-precision of " + (sensitivity ? "dg/du" : "g") +
+                 " (errors below 1e-17 drawn at 1e-17)";
+  figure.x_label = "seconds per evaluation of g and dg/du";
+  figure.y_label = std::string("relative max-norm error of ") + (sensitivity ? "dg/du" : "g");
+  figure.log_x = figure.log_y = true;
+  figure.legend = LegendPosition::kOutsideRight;
+  for (const std::string& name : order) figure.series.push_back(by_integrator[name]);
+  return figure;
+}
+
+void AddComparison(JsonSummary& summary, const LookaheadComparison& c,
+                   const ComparisonReference& reference) {
+  nlohmann::json& root = summary.root();
+  root["reference"] = {{"description", reference.description},
+                       {"g", VectorToJson(c.reference.g)},
+                       {"dg_du", MatrixToJson(c.reference.dg_du)},
+                       {"uncertainty_g", reference.uncertainty_g},
+                       {"uncertainty_dgdu", reference.uncertainty_dgdu}};
+  for (const char* key : {"work_precision", "orders", "sensitivity_agreement"}) {
+    root[key] = nlohmann::json::array();
+  }
+  for (const WorkPrecisionRow& row : c.work_precision) {
+    root["work_precision"].push_back(WorkPrecisionRowToJson(row));
+  }
+  for (const OrderRow& row : c.orders) root["orders"].push_back(OrderRowToJson(row));
+  for (const AgreementRow& row : c.agreement) {
+    root["sensitivity_agreement"].push_back(AgreementRowToJson(row));
+  }
+}
+
+void PrintOrders(const LookaheadComparison& c) {
+  std::printf("%-12s %-8s %10s %10s\n", "integrator", "quantity", "order", "expected");
+  for (const OrderRow& row : c.orders) {
+    std::printf("%-12s %-8s %10.3f %10d\n", row.integrator.c_str(), row.quantity.c_str(),
+                row.order.value_or(NAN), row.expected);
+  }
+  for (const AgreementRow& row : c.agreement) {
+    std::printf("dg/du %s vs %s: %.3g\n", row.method_a.c_str(), row.method_b.c_str(),
+                row.difference);
+  }
+}
+
+int Run(const StudyOptions& options, const CaseProgram& program) {
+  const ClosedLoopCase& c = program.file().closed_loop;
+  const LookaheadPoint point{c.plant->name(), 0.0,
+                             c.x0.size() ? c.x0 : Vector::Zero(c.plant->state_dimension()),
+                             c.u0.size() ? c.u0 : Vector::Zero(c.plant->input_dimension()), c.T};
+  LookaheadComparisonConfig config = MakeConfig(*c.plant, c.T, options.quick);
+  ProgressReporter progress(options.study, "settings", static_cast<long long>(config.settings.size()));
+  config.on_setting_measured = [&progress] { progress.Advance(); };
+  const ComparisonReference reference = MakeReference(*c.plant, point);
+  const LookaheadComparison comparison = CompareLookaheads(*c.plant, point, reference, config);
+  progress.Finish();
+  const std::vector<ClosedLoopCaseRun> runs = RunClosedLoops(c, options.study);
+
+  JsonSummary summary(options.study, options.command_line);
+  program.Describe(summary, options);
+  AddComparison(summary, comparison, reference);
+  for (const ClosedLoopCaseRun& run : runs) summary.AddCase(ClosedLoopCaseToJson(run));
+  PrintOrders(comparison);
+  PrintClosedLoopTable(options.study, runs);
+  WorkPrecisionTable(comparison.work_precision).WriteCsv(options.out / "work_precision.csv");
+  OrdersTable(comparison.orders).WriteCsv(options.out / "orders.csv");
+  AgreementTable(comparison.agreement).WriteCsv(options.out / "sensitivity_agreement.csv");
+  std::vector<std::string> csv = WriteCaseCsvFiles(runs, options.out);
+  for (const char* name : {"work_precision.csv", "orders.csv", "sensitivity_agreement.csv"}) {
+    csv.push_back(name);
+  }
+  RenderFigure(WorkPrecisionFigure(comparison.work_precision, false, c.label),
+               options.out / "work_precision_g", WideFigureOptions());
+  RenderFigure(WorkPrecisionFigure(comparison.work_precision, true, c.label),
+               options.out / "work_precision_dgdu", WideFigureOptions());
+  RenderFigure(TrackingErrorFigure(c.label + ": tracking error per lookahead integrator", runs),
+               options.out / "closed_loop_error", WideFigureOptions());
+  summary.root()["outputs"] = OutputFilesJson(
+      {"work_precision_g", "work_precision_dgdu", "closed_loop_error"}, csv);
+  summary.Write(options.out / "summary.json");
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CaseProgram program({{"--seed", "nothing in compare is random"}});
+  auto validate = [&](const StudyOptions& options) {
+    program.Load(options);
+    if (program.file().memoryless_plant) {
+      program.file().Fail("plant.type", "compare needs a plant with state and a lookahead");
+    }
+  };
+  return RunStudy(
+      argc, argv,
+      {"compare",
+       "compare CASE.toml: work-precision of g and dg/du at the case's initial point for every "
+       "integrator, fitted orders, derivative-method agreement, and the closed-loop effect of "
+       "the lookahead integrator on the case's error integral (issue 14).",
+       [&](CLI::App& app) { program.AddArgument(app); }, validate},
+      [&](const StudyOptions& options) { return Run(options, program); });
+}

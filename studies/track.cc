@@ -1,0 +1,197 @@
+// track CASE.toml: does the case's closed loop track its target, and how well (issue 14).
+//
+// Runs the tracking case of a case file (plant, reference, controller, loop and lookahead
+// integrators, simulation; the shared flags override the file) and reports the metrics: the
+// error integral over [analysis] error_window, mean and max |r - y| there, peak |u| and |u'|,
+// divergence with its time and reason. A memoryless plant y = g(u) runs the flow
+// u' = alpha (dg/du)^{-1} (r - g(u)) instead (RunMemorylessFlow).
+// Run:    track CASE.toml [--out DIR] [--T T] [--alpha A] [--loop-integrator NAME] [--dt DT]
+//         [--lookahead-integrator NAME] [--lookahead-steps N] [--rtol R] [--atol A]
+//         [--sensitivity NAME] [--preview t+T|t]
+// Writes: DIR/summary.json (the case file, the overrides, the case's params and metrics),
+//         DIR/<label>.csv (t, x, u, y, r, error, u'), DIR/track_output.{png,svg} (y and r),
+//         DIR/track_error.{png,svg} (|r - y| on a log axis), DIR/track_input.{png,svg} (u),
+//         DIR/track_input_rate.{png,svg} (u'); a table on stdout.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "common/case_program.h"
+#include "common/closed_loop_case.h"
+#include "common/closed_loop_study.h"
+#include "common/study_options.h"
+#include "lookahead/io/csv_table.h"
+#include "lookahead/io/gnuplot_figure.h"
+#include "lookahead/io/json_summary.h"
+#include "lookahead/simulation/memoryless_experiment.h"
+
+namespace {
+
+using namespace lookahead;
+
+// max |r - y| over the samples inside the error window (NaN when none or diverged before).
+double MaxErrorInWindow(const std::vector<double>& time, const Matrix& r, const Matrix& y,
+                        const std::array<double, 2>& window) {
+  double max_error = std::numeric_limits<double>::quiet_NaN();
+  for (std::size_t i = 0; i < time.size(); ++i) {
+    if (time[i] < window[0] || time[i] > window[1]) continue;
+    const Eigen::Index row = static_cast<Eigen::Index>(i);
+    const double error = (r.row(row) - y.row(row)).norm();
+    max_error = std::isnan(max_error) ? error : std::max(max_error, error);
+  }
+  return max_error;
+}
+
+// One series per column of `values` against `time`, labelled stem1, stem2, ...
+std::vector<Series> ColumnSeries(const std::vector<double>& time, const Matrix& values,
+                                 const std::string& stem, const std::string& style = "lines") {
+  std::vector<Series> series;
+  for (Eigen::Index j = 0; j < values.cols(); ++j) {
+    Series s;
+    s.label = stem + std::to_string(j + 1);
+    s.x = time;
+    s.y.assign(values.col(j).data(), values.col(j).data() + values.rows());
+    s.style = style;
+    series.push_back(s);
+  }
+  return series;
+}
+
+Figure LineFigure(const std::string& title, const std::string& y_label, std::vector<Series> s) {
+  Figure figure;
+  figure.title = title;
+  figure.x_label = "time t (s)";
+  figure.y_label = y_label;
+  figure.series = std::move(s);
+  figure.legend = LegendPosition::kBelow;
+  figure.vary_dash_types = false;
+  return figure;
+}
+
+// The figures of a run: y and r, |r - y| (log), u, u'.
+void RenderTrackFigures(const std::string& label, const std::vector<double>& time,
+                        const Matrix& y, const Matrix& r, const Matrix& u, const Matrix& rate,
+                        const Figure& error, const std::filesystem::path& out) {
+  std::vector<Series> outputs = ColumnSeries(time, r, "target r", "dashed");
+  for (Series& s : ColumnSeries(time, y, "output y")) outputs.push_back(s);
+  RenderFigure(LineFigure(label + ": output y and target r", "y, r", outputs),
+               out / "track_output");
+  RenderFigure(error, out / "track_error", WideFigureOptions());
+  RenderFigure(LineFigure(label + ": input u", "u", ColumnSeries(time, u, "u")),
+               out / "track_input");
+  RenderFigure(LineFigure(label + ": input rate u'", "u'", ColumnSeries(time, rate, "u'")),
+               out / "track_input_rate");
+}
+
+int RunClosedLoop(const StudyOptions& options, const CaseProgram& program) {
+  const ClosedLoopCaseRun run = RunCases(options.study, {program.file().closed_loop}).front();
+  JsonSummary summary(options.study, options.command_line);
+  program.Describe(summary, options);
+  nlohmann::json json = ClosedLoopCaseToJson(run);
+  const SimulationResult& r = run.result;
+  json["metrics"]["max_abs_error"] =
+      MaxErrorInWindow(r.time, r.references, r.outputs, run.metrics.error_window);
+  summary.AddCase(json);
+  PrintClosedLoopTable(options.study, {run});
+  const std::vector<std::string> csv = WriteCaseCsvFiles({run}, options.out);
+  RenderTrackFigures(run.spec.label, r.time, r.outputs, r.references, r.inputs, r.input_rates,
+                     TrackingErrorFigure(run.spec.label + ": tracking error", {run}),
+                     options.out);
+  summary.root()["outputs"] = OutputFilesJson(
+      {"track_output", "track_error", "track_input", "track_input_rate"}, csv);
+  summary.Write(options.out / "summary.json");
+  return 0;
+}
+
+// The memoryless flow's metrics and CSV (t, u.., y.., r.., error, udot..).
+nlohmann::json MemorylessJson(const CaseFile& file, const MemorylessFlowRun& run) {
+  const ClosedLoopCase& c = file.closed_loop;
+  return {{"label", c.label},
+          {"params",
+           {{"plant", file.memoryless_plant->name()},
+            {"reference", c.reference->Describe()},
+            {"alpha", c.gain.final_alpha()},
+            {"loop_integrator", c.loop.name},
+            {"t_final", c.t_final}}},
+          {"metrics",
+           {{"limsup_error", run.limsup_error},
+            {"mean_abs_error", run.mean_abs_error},
+            {"max_abs_error", MaxErrorInWindow(run.time, run.references, run.outputs,
+                                               c.error_window)},
+            {"error_window", {run.window_start, c.t_final}},
+            {"max_abs_output", run.max_abs_output},
+            {"final_output", VectorToJson(run.final_output)},
+            {"peak_abs_input", run.peak_abs_input},
+            {"peak_abs_input_rate", run.peak_abs_input_rate},
+            {"diverged", run.diverged},
+            {"divergence_time", run.divergence_time},
+            {"divergence_reason", run.divergence_reason}}}};
+}
+
+void WriteMemorylessCsv(const MemorylessFlowRun& run, const std::filesystem::path& path) {
+  std::vector<std::string> header{"t"};
+  const Eigen::Index k = run.inputs.cols();
+  for (const char* stem : {"u", "y", "r"}) {
+    for (Eigen::Index j = 0; j < k; ++j) header.push_back(stem + std::to_string(j + 1));
+  }
+  header.push_back("error");
+  for (Eigen::Index j = 0; j < k; ++j) header.push_back("udot" + std::to_string(j + 1));
+  CsvTable table(header);
+  for (std::size_t i = 0; i < run.time.size(); ++i) {
+    const Eigen::Index row = static_cast<Eigen::Index>(i);
+    std::vector<double> values{run.time[i]};
+    for (const Matrix* m : {&run.inputs, &run.outputs, &run.references}) {
+      for (Eigen::Index j = 0; j < k; ++j) values.push_back((*m)(row, j));
+    }
+    values.push_back(run.error[i]);
+    for (Eigen::Index j = 0; j < k; ++j) values.push_back(run.rates(row, j));
+    table.AddRow(values);
+  }
+  table.WriteCsv(path);
+}
+
+int RunMemoryless(const StudyOptions& options, const CaseProgram& program) {
+  const CaseFile& file = program.file();
+  const MemorylessFlowRun run = RunMemorylessFlow(*file.memoryless_plant, *file.closed_loop.reference,
+                                                  CaseMemorylessFlowSettings(file));
+  JsonSummary summary(options.study, options.command_line);
+  program.Describe(summary, options);
+  summary.AddCase(MemorylessJson(file, run));
+  std::printf("%s: %s, limsup |r - y| %.6g, mean |r - y| %.6g over [%g, %g]%s\n",
+              options.study.c_str(), file.closed_loop.label.c_str(), run.limsup_error,
+              run.mean_abs_error, run.window_start, file.closed_loop.t_final,
+              run.diverged ? ", diverged" : "");
+  const std::string csv = Slug(file.closed_loop.label) + ".csv";
+  WriteMemorylessCsv(run, options.out / csv);
+  Figure error = LineFigure(file.closed_loop.label + ": tracking error", "|r(t) - y(t)| (log scale)",
+                            {Series{"|r - y|", run.time, run.error}});
+  error.log_y = true;
+  for (double& e : error.series.front().y) e = e > 1e-12 ? e : std::nan("");
+  RenderTrackFigures(file.closed_loop.label, run.time, run.outputs, run.references, run.inputs,
+                     run.rates, error, options.out);
+  summary.root()["outputs"] = OutputFilesJson(
+      {"track_output", "track_error", "track_input", "track_input_rate"}, {csv});
+  summary.Write(options.out / "summary.json");
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CaseProgram program({{"--quick", "track runs the case as its file gives it (shorten "
+                                   "[simulation] t_final instead)"},
+                       {"--seed", "nothing in track is random"}});
+  return RunStudy(
+      argc, argv,
+      {"track",
+       "track CASE.toml: the closed loop of a case file (issue 14), its metrics (error integral "
+       "over the window, mean and max error, peak |u| and |u'|, divergence) and figures of y "
+       "against r, the error on a log axis, u and u'. Shared flags override the file.",
+       [&](CLI::App& app) { program.AddArgument(app); },
+       [&](const StudyOptions& options) { program.Load(options); }},
+      [&](const StudyOptions& options) {
+        return program.file().memoryless_plant ? RunMemoryless(options, program)
+                                               : RunClosedLoop(options, program);
+      });
+}
