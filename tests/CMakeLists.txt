@@ -124,6 +124,11 @@ if(TARGET lookahead_study_common)
                      LINK lookahead_benchmark_case)
 endif()
 
+# Case files (issue 14): the parser, when lookahead::cases is built.
+if(TARGET lookahead_cases)
+  lookahead_add_test(cases/case_file_test LABELS unit LINK lookahead_cases)
+endif()
+
 # Seeded property tests over random plants.
 lookahead_add_test(property/random_lti_property_test LABELS unit property)
 lookahead_add_test(property/random_memoryless_property_test LABELS unit property)
@@ -168,6 +173,33 @@ if(LOOKAHEAD_BUILD_STUDIES)
   set_tests_properties(study.contract PROPERTIES LABELS study TIMEOUT 600)
   if(TARGET performance)
     lookahead_add_study_test(performance)
+  endif()
+  # The case-file programs (issue 14): every paper case file against its study, the bad files
+  # and flags, and a plant the toolkit does not ship (expression plants) against a compiled one.
+  if(TARGET track)
+    add_executable(compare_case_summaries cases/compare_case_summaries.cc)
+    target_link_libraries(compare_case_summaries PRIVATE nlohmann_json::nlohmann_json)
+    lookahead_set_warnings(compare_case_summaries)
+    add_test(NAME cases.paper_case_files
+             COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cases/paper_case_files_test.sh
+                     $<TARGET_FILE_DIR:track> ${PROJECT_SOURCE_DIR}/data/cases
+                     $<TARGET_FILE:compare_case_summaries> ${CMAKE_BINARY_DIR}/case-tests/paper)
+    set_tests_properties(cases.paper_case_files PROPERTIES LABELS "cases;study" TIMEOUT 600)
+    if(TARGET lookahead_expression)
+      set(case_expressions ON)
+    else()
+      set(case_expressions OFF)
+    endif()
+    add_test(NAME cases.bad_files
+             COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cases/bad_case_files_test.sh
+                     $<TARGET_FILE_DIR:track> ${CMAKE_BINARY_DIR}/case-tests/bad ${case_expressions})
+    set_tests_properties(cases.bad_files PROPERTIES LABELS "cases;study" TIMEOUT 600)
+    if(TARGET lookahead_expression)
+      lookahead_add_test(cases/own_plant_case_test LABELS cases study STANDALONE
+                         LINK lookahead_cases)
+      set_source_files_properties(cases/own_plant_case_test.cc PROPERTIES COMPILE_DEFINITIONS
+        "LOOKAHEAD_PROGRAM_DIR=\"$<TARGET_FILE_DIR:track>\";LOOKAHEAD_CASES_DIR=\"${PROJECT_SOURCE_DIR}/data/cases\";LOOKAHEAD_SCRATCH_DIR=\"${CMAKE_BINARY_DIR}/case-tests/own\"")
+    endif()
   endif()
 endif()
 

@@ -1,0 +1,126 @@
+#!/bin/sh
+# bad_case_files_test.sh BIN_DIR SCRATCH_DIR WITH_EXPRESSIONS(ON|OFF)
+#
+# The case-file programs on bad case files and bad flags, one per class of issue 14 (unknown
+# key, missing key, wrong type, wrong dimension, TOML syntax, a setting the case cannot take,
+# and with expression plants an undefined symbol and a division by zero): each must exit with
+# status 2, print one line on stderr that starts with FILE:LINE:COLUMN of the offending value
+# and names the key (or symbol), print no progress and create nothing at --out.
+set -u
+bin=$1
+scratch=$2
+expressions=$3
+rm -rf "$scratch"
+mkdir -p "$scratch"
+cd "$scratch" || exit 1
+failures=0
+fail() {
+  echo "FAIL: $*"
+  failures=$((failures + 1))
+}
+
+# A good case, edited per check (sed expressions applied to it).
+cat > good.toml <<'TOML'
+[plant]
+type = "inverted-pendulum"
+a = 1.0
+b = 0.2
+
+[reference]
+type = "constant"
+value = [0.5]
+
+[controller]
+T = 2.0
+alpha = 1.0
+
+[simulation]
+t_final = 5.0
+x0 = [0.0, 0.0]
+TOML
+
+# expect_bad NAME PROGRAM FILE EXPECTED_PREFIX [FLAGS...]: exit 2, stderr one line starting with
+# "PROGRAM: " EXPECTED_PREFIX, nothing at ./out-NAME.
+expect_bad() {
+  name=$1 program=$2 file=$3 prefix=$4
+  shift 4
+  "$bin/$program" "$file" --out "out-$name" "$@" > "$name.stdout" 2> "$name.stderr"
+  status=$?
+  [ $status -eq 2 ] || fail "$name: exit status $status, want 2 ($(cat "$name.stderr"))"
+  [ -e "out-$name" ] && fail "$name: --out was created"
+  grep -q '^\[' "$name.stderr" && fail "$name: progress printed before the error"
+  [ "$(wc -l < "$name.stderr")" -eq 1 ] || fail "$name: stderr is not one line"
+  case "$(cat "$name.stderr")" in
+    "$program: $prefix"*) ;;
+    *) fail "$name: stderr '$(cat "$name.stderr")' does not start with '$program: $prefix'" ;;
+  esac
+}
+
+# bad NAME SED_EXPRESSION: good.toml edited into NAME.toml.
+bad() { sed "$2" good.toml > "$1.toml"; }
+
+"$bin/track" good.toml --out out-good > /dev/null 2>&1 || fail "good: track failed on the good file"
+[ -f out-good/summary.json ] || fail "good: no summary.json"
+
+bad unknown_key 's/^alpha = 1.0/alhpa = 1.0/'
+expect_bad unknown_key track unknown_key.toml "unknown_key.toml:12:1: controller.alhpa: unknown key"
+bad missing_key '/^T = 2.0/d'
+expect_bad missing_key track missing_key.toml "missing_key.toml:10:1: controller.T: missing required key"
+bad wrong_type 's/^T = 2.0/T = "2"/'
+expect_bad wrong_type track wrong_type.toml "wrong_type.toml:11:5: controller.T: wrong type"
+bad wrong_dimension 's/^x0 = .*/x0 = [0.0, 0.0, 0.0]/'
+expect_bad wrong_dimension boundary wrong_dimension.toml "wrong_dimension.toml:16:6: simulation.x0: wrong dimension"
+bad syntax 's/^a = 1.0/a = = 1.0/'
+expect_bad syntax compare syntax.toml "syntax.toml:3:"
+bad bad_name 's/^type = "inverted-pendulum"/type = "pendulum"/'
+expect_bad bad_name track bad_name.toml "bad_name.toml:2:8: plant.type: \"pendulum\" is not one of"
+bad analytic_pendulum 's/^alpha = 1.0/derivative_method = "analytic"/'
+expect_bad analytic_pendulum track analytic_pendulum.toml "analytic_pendulum.toml:12:21: controller.derivative_method"
+# A varying target has no equilibrium: boundary refuses it at [reference].
+bad varying 's/^type = "constant"/type = "ramp"\nslope = [1.0]/; s/^value = /offset = /'
+expect_bad varying boundary varying.toml "varying.toml:6:1: reference: the equilibrium analysis needs a constant target"
+expect_bad missing_file track no-such-file.toml "no-such-file.toml: cannot read"
+# Flags over the file: named, never ignored.
+expect_bad flag_T track good.toml "Invalid command line: --T" --T -1
+expect_bad flag_analytic track good.toml "Invalid command line: --sensitivity analytic" --sensitivity analytic
+expect_bad flag_preview boundary good.toml "Invalid command line: --preview" --preview t
+expect_bad flag_quick track good.toml "Invalid command line: --quick" --quick
+"$bin/track" --out out-no-case > no_case.stdout 2> no_case.stderr
+[ $? -eq 2 ] || fail "no_case: a missing CASE.toml is not a usage error"
+[ -e out-no-case ] && fail "no_case: --out was created"
+
+if [ "$expressions" = ON ]; then
+  cat > expression.toml <<'TOML'
+[plant]
+type = "expression"
+states = ["x1", "x2"]
+inputs = ["u1"]
+f = ["x2", "a*sin(x1) - b*x2 + u1"]
+h = ["x1"]
+[plant.parameters]
+a = 1.0
+b = 0.2
+
+[reference]
+type = "constant"
+value = [0.5]
+
+[controller]
+T = 2.0
+
+[simulation]
+t_final = 2.0
+TOML
+  "$bin/track" expression.toml --out out-expression > /dev/null 2>&1 ||
+    fail "expression: track failed on the good expression file"
+  sed 's/- b\*x2/- w*x2/' expression.toml > undefined_symbol.toml
+  expect_bad undefined_symbol track undefined_symbol.toml "undefined_symbol.toml:5:12: plant.f[1]:"
+  grep -q "'w'" undefined_symbol.stderr || fail "undefined_symbol: the symbol w is not named"
+  sed 's/^h = .*/h = ["x1\/(x2 - x2)"]/' expression.toml > zero_division.toml
+  expect_bad zero_division compare zero_division.toml "zero_division.toml:6:6: plant.h[0]:"
+  sed 's/^value = .*/value = [0.5]\ntype_ = 1/' expression.toml > unknown_reference_key.toml
+  expect_bad unknown_reference_key track unknown_reference_key.toml "unknown_reference_key.toml:14:1: reference.type_: unknown key"
+fi
+
+[ $failures -eq 0 ] || { echo "$failures failure(s)"; exit 1; }
+echo "every bad case file and flag was refused with its position"

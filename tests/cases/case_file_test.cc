@@ -1,0 +1,338 @@
+// Case files: every section read into the ClosedLoopCase and CaseAnalysis it describes, and
+// every class of bad file refused with FILE:LINE:COLUMN and the key.
+#include "lookahead/cases/case_file.h"
+
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "lookahead/systems/lti_plant.h"
+
+namespace lookahead {
+namespace {
+
+// A complete, valid case: the paper's pendulum with every section given.
+const char* const kPendulum = R"(label = "pendulum"
+[plant]
+type = "inverted-pendulum"
+a = 1.5
+b = 0.25
+
+[reference]
+type = "sinusoid"
+offset = [0.5]
+amplitude = [0.25]
+omega = 2.0
+phase = 0.1
+
+[controller]
+T = 0.2
+alpha = 8
+preview = "t"
+derivative_method = "finite-difference"
+
+[loop]
+name = "rk4"
+step_size = 0.005
+
+[lookahead]
+name = "cvodes-bdf"
+rtol = 1e-9
+atol = 1e-11
+max_steps = 5000
+
+[simulation]
+t_final = 12.5
+x0 = [0.1, -0.2]
+u0 = [0.3]
+output_step = 0.02
+
+[analysis]
+error_window = [2.0, 12.5]
+target = [0.4]
+T_range = { min = 0.05, max = 4.0, points = 50, logarithmic = false }
+)";
+
+// The text with the first occurrence of `from` replaced by `to`.
+std::string Edit(std::string text, const std::string& from, const std::string& to) {
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+// The error of a bad text: its key and position, and that the message contains `words`.
+void ExpectError(const std::string& text, const std::string& key, int line, int column,
+                 const std::string& words) {
+  try {
+    ParseCaseText(text, "bad.toml");
+    ADD_FAILURE() << "accepted; expected an error at " << key;
+  } catch (const CaseFileError& error) {
+    EXPECT_EQ(error.key(), key) << error.what();
+    EXPECT_EQ(error.position().line, line) << error.what();
+    EXPECT_EQ(error.position().column, column) << error.what();
+    EXPECT_NE(error.message().find(words), std::string::npos) << error.what();
+    const std::string prefix = "bad.toml:" + std::to_string(line) + ":" +
+                               std::to_string(column) + ": " + (key.empty() ? "" : key + ": ");
+    EXPECT_EQ(std::string(error.what()).rfind(prefix, 0), 0u) << error.what();
+  }
+}
+
+TEST(CaseFileTest, EverySectionIsRead) {
+  const CaseFile file = ParseCaseText(kPendulum, "pendulum.toml");
+  const ClosedLoopCase& c = file.closed_loop;
+  EXPECT_EQ(c.label, "pendulum");
+  ASSERT_TRUE(c.plant);
+  EXPECT_EQ(c.plant->name(), "inverted-pendulum");
+  Vector xdot(2);
+  c.plant->Dynamics(0.0, Vector::Constant(2, 0.5), Vector::Constant(1, 0.1), xdot);
+  EXPECT_DOUBLE_EQ(xdot(1), 1.5 * std::sin(0.5) - 0.25 * 0.5 + 0.1);  // a = 1.5, b = 0.25
+  Vector r(1);
+  c.reference->Value(1.0, r);
+  EXPECT_DOUBLE_EQ(r(0), 0.5 + 0.25 * std::sin(2.0 + 0.1));
+  EXPECT_EQ(c.T, 0.2);
+  EXPECT_EQ(c.gain.final_alpha(), 8.0);
+  EXPECT_TRUE(c.gain.is_constant());
+  EXPECT_EQ(c.preview, ControllerConfig::ReferencePreview::kCurrent);
+  EXPECT_EQ(c.sensitivity, "finite-difference");
+  EXPECT_EQ(c.loop.name, "rk4");
+  EXPECT_EQ(c.loop.step_size, 0.005);
+  EXPECT_FALSE(c.loop.step_count);
+  EXPECT_EQ(c.lookahead.name, "cvodes-bdf");
+  EXPECT_FALSE(c.lookahead.step_count);  // the paper's 100 steps go with the fixed-step name
+  EXPECT_EQ(c.lookahead.rtol, 1e-9);
+  EXPECT_EQ(c.lookahead.atol, 1e-11);
+  EXPECT_EQ(c.lookahead.max_steps, 5000);
+  EXPECT_EQ(c.t_final, 12.5);
+  EXPECT_EQ(c.x0, (Vector(2) << 0.1, -0.2).finished());
+  EXPECT_EQ(c.u0, Vector::Constant(1, 0.3));
+  EXPECT_EQ(c.output_step, 0.02);
+  EXPECT_FALSE(c.sample_period);
+  EXPECT_EQ(c.error_window[0], 2.0);
+  EXPECT_EQ(c.error_window[1], 12.5);
+  ASSERT_TRUE(file.analysis.target);
+  EXPECT_EQ((*file.analysis.target)(0), 0.4);
+  EXPECT_EQ(file.analysis.T_range.min, 0.05);
+  EXPECT_EQ(file.analysis.T_range.points, 50);
+  EXPECT_FALSE(file.analysis.T_range.logarithmic);
+  EXPECT_EQ(CaseEquilibriumTarget(file), Vector::Constant(1, 0.4));
+  EXPECT_EQ(file.PositionOf("controller.T").line, 15);
+  EXPECT_EQ(file.PositionOf("controller.T").column, 5);
+}
+
+TEST(CaseFileTest, DefaultsAreThePapers) {
+  const CaseFile file = ParseCaseText(R"([plant]
+type = "position"
+a = -1
+[reference]
+type = "constant"
+value = [1]
+[controller]
+T = 1
+[simulation]
+t_final = 5
+)", "dir/minimal.toml");
+  const ClosedLoopCase& c = file.closed_loop;
+  EXPECT_EQ(c.label, "minimal");  // the file's stem
+  EXPECT_EQ(c.plant->name(), "position-with-drag");
+  EXPECT_EQ(c.gain.final_alpha(), 1.0);
+  EXPECT_EQ(c.preview, ControllerConfig::ReferencePreview::kAhead);
+  EXPECT_EQ(c.sensitivity, "integrator");
+  EXPECT_EQ(c.loop.name, "euler");
+  EXPECT_EQ(c.loop.step_size, 0.01);
+  EXPECT_EQ(c.lookahead.name, "euler");
+  EXPECT_EQ(c.lookahead.step_count, 100);
+  EXPECT_EQ(c.error_window[1], 5.0);
+  EXPECT_EQ(c.x0.size(), 0);
+  ASSERT_TRUE(file.constant_reference);
+  EXPECT_EQ(CaseEquilibriumTarget(file), Vector::Constant(1, 1.0));
+}
+
+TEST(CaseFileTest, LtiPlantReferencesAndSchedule) {
+  const CaseFile file = ParseCaseText(R"([plant]
+type = "lti"
+name = "two-mass"
+A = [[0, 1], [-2, -0.5]]
+B = [[0], [1]]
+C = [[1, 0]]
+d = [0.5, 0]
+[reference]
+type = "sum"
+[[reference.terms]]
+type = "ramp"
+offset = [1]
+slope = [0.5]
+[[reference.terms]]
+type = "sinusoid"
+offset = [0]
+amplitude = 2
+omega = [3]
+[controller]
+T = 1
+alpha_schedule = { initial = 1, final = 5, ramp_time = 2 }
+[lookahead]
+step_count = 40
+[simulation]
+t_final = 4
+sample_period = 0.05
+output_step = 0.1
+)", "lti.toml");
+  const auto* lti = dynamic_cast<const LtiPlant*>(file.closed_loop.plant.get());
+  ASSERT_NE(lti, nullptr);
+  EXPECT_EQ(lti->name(), "two-mass");
+  EXPECT_EQ(lti->A()(1, 0), -2.0);
+  EXPECT_EQ(lti->d()(0), 0.5);
+  Vector r(1), r_dot(1);
+  file.closed_loop.reference->Value(2.0, r);
+  file.closed_loop.reference->Derivative(2.0, r_dot);
+  EXPECT_DOUBLE_EQ(r(0), 1.0 + 0.5 * 2.0 + 2.0 * std::sin(6.0));
+  EXPECT_DOUBLE_EQ(r_dot(0), 0.5 + 6.0 * std::cos(6.0));
+  EXPECT_FALSE(file.constant_reference);
+  EXPECT_THROW(CaseEquilibriumTarget(file), CaseFileError);  // a varying target has none
+  const GainSchedule& gain = file.closed_loop.gain;
+  EXPECT_FALSE(gain.is_constant());
+  EXPECT_EQ(gain.initial_alpha(), 1.0);
+  EXPECT_EQ(gain.final_alpha(), 5.0);
+  EXPECT_EQ(gain.ramp_time(), 2.0);
+  EXPECT_EQ(file.closed_loop.lookahead.step_count, 40);
+  EXPECT_EQ(file.closed_loop.sample_period, 0.05);
+}
+
+TEST(CaseFileTest, MemorylessPlantRunsTheFlowOnly) {
+  const std::string text = R"([plant]
+type = "memoryless-cubic"
+c = 2
+[reference]
+type = "constant"
+value = [3]
+[controller]
+alpha = 5
+[simulation]
+t_final = 2
+[analysis]
+error_window = [1, 2]
+)";
+  const CaseFile file = ParseCaseText(text, "cubic.toml");
+  ASSERT_TRUE(file.memoryless_plant);
+  EXPECT_FALSE(file.closed_loop.plant);
+  const MemorylessFlowSettings settings = CaseMemorylessFlowSettings(file);
+  EXPECT_EQ(settings.gain.final_alpha(), 5.0);
+  EXPECT_EQ(settings.window_start, 1.0);
+  ExpectError(Edit(text, "alpha = 5", "T = 1"), "controller.T", 8, 5, "memoryless");
+  ExpectError(text + "[lookahead]\nname = \"rk4\"\n", "lookahead", 13, 1, "memoryless");
+}
+
+TEST(CaseFileTest, OverridesReplaceTheFilesSettings) {
+  CaseOverrides overrides;
+  overrides.T = 0.5;
+  overrides.alpha = 3.0;
+  overrides.lookahead_integrator = "rk4";
+  overrides.lookahead_steps = 7;
+  overrides.dt = 0.002;
+  overrides.preview = "t+T";
+  const CaseFile file = ApplyCaseOverrides(ParseCaseText(kPendulum, "p.toml"), overrides);
+  const ClosedLoopCase& c = file.closed_loop;
+  EXPECT_EQ(c.T, 0.5);
+  EXPECT_EQ(c.gain.final_alpha(), 3.0);
+  EXPECT_EQ(c.lookahead.name, "rk4");
+  EXPECT_EQ(c.lookahead.step_count, 7);
+  EXPECT_EQ(c.loop.step_size, 0.002);
+  EXPECT_EQ(c.preview, ControllerConfig::ReferencePreview::kAhead);
+  EXPECT_EQ(overrides.ToJson().size(), 6u);
+  EXPECT_EQ(overrides.ToJson().at("T"), 0.5);
+  EXPECT_TRUE(CaseOverrides{}.empty());
+}
+
+// Lines of kPendulum: 2 [plant], 3 type, 4 a, 7 [reference], 14 [controller], 15 T, 16 alpha,
+// 20 [loop], 21 name, 22 step_size, 30 [simulation], 31 t_final, 32 x0, 33 u0, 36 [analysis].
+TEST(CaseFileTest, UnknownKeysAreRefusedAtTheKey) {
+  ExpectError(Edit(kPendulum, "alpha = 8", "alhpa = 8"), "controller.alhpa", 16, 1,
+              "unknown key in [controller]");
+  ExpectError(Edit(kPendulum, "b = 0.25", "b = 0.25\nc = 1"), "plant.c", 6, 1, "unknown key");
+  ExpectError(Edit(kPendulum, "[loop]", "[loops]"), "loops", 20, 2, "unknown key at the top");
+  ExpectError(Edit(kPendulum, "max_steps = 5000", "steps = 5000"), "lookahead.steps", 28, 1,
+              "the keys are: name, step_size");
+  ExpectError(Edit(kPendulum, "points = 50", "point = 50"), "analysis.T_range.point", 39, 36,
+              "unknown key");
+}
+
+TEST(CaseFileTest, MissingRequiredKeysAreRefusedAtTheirTable) {
+  ExpectError(Edit(kPendulum, "T = 0.2\n", ""), "controller.T", 14, 1, "missing required key");
+  ExpectError(Edit(kPendulum, "type = \"inverted-pendulum\"\n", ""), "plant.type", 2, 1,
+              "missing required key in [plant]");
+  ExpectError(Edit(kPendulum, "t_final = 12.5\n", ""), "simulation.t_final", 30, 1, "missing");
+  ExpectError(Edit(kPendulum, "[reference]", "[reference_]"), "reference", 1, 1,
+              "missing required key in the file");
+}
+
+TEST(CaseFileTest, WrongTypesAreRefusedAtTheValue) {
+  ExpectError(Edit(kPendulum, "T = 0.2", "T = \"0.2\""), "controller.T", 15, 5,
+              "wrong type: string; must be a number");
+  ExpectError(Edit(kPendulum, "step_size = 0.005", "step_count = 1.5"), "loop.step_count", 22,
+              14, "must be an integer");
+  ExpectError(Edit(kPendulum, "x0 = [0.1, -0.2]", "x0 = [0.1, true]"), "simulation.x0[1]", 32,
+              12, "wrong type: boolean");
+  ExpectError(Edit(kPendulum, "preview = \"t\"", "preview = \"t+1\""), "controller.preview", 17,
+              11, "is not one of t+T, t");
+  ExpectError(Edit(kPendulum, "name = \"rk4\"", "name = \"rk5\""), "loop.name", 21, 8,
+              "is not one of euler, rk4");
+  ExpectError(Edit(kPendulum, "a = 1.5", "a = nan"), "plant.a", 4, 5, "not a finite number");
+  ExpectError(Edit(Edit(kPendulum, "[loop]", "[loop_]"), "label = \"pendulum\"",
+                   "label = \"pendulum\"\nloop = 3"),
+              "loop", 2, 8, "must be a table");
+}
+
+TEST(CaseFileTest, WrongDimensionsAreRefusedAtTheValue) {
+  ExpectError(Edit(kPendulum, "x0 = [0.1, -0.2]", "x0 = [0.1, -0.2, 0]"), "simulation.x0", 32,
+              6, "wrong dimension: 3 entries; must be 2");
+  ExpectError(Edit(kPendulum, "offset = [0.5]", "offset = [0.5, 1]"), "reference.offset", 9, 10,
+              "must be 1");
+  ExpectError(Edit(kPendulum, "target = [0.4]", "target = [0.4, 0]"), "analysis.target", 38, 10,
+              "must be 1");
+  const std::string lti = R"([plant]
+type = "lti"
+A = [[0, 1], [0, 0]]
+B = [[0], [1], [2]]
+C = [[1, 0]]
+[reference]
+type = "constant"
+value = [0]
+[controller]
+T = 1
+[simulation]
+t_final = 1
+)";
+  ExpectError(lti, "plant.B", 4, 5, "wrong dimension: 3 rows; must be 2");
+  ExpectError(Edit(lti, "[[0, 1], [0, 0]]", "[[0, 1], [0]]"), "plant.A[1]", 3, 14,
+              "wrong dimension: 1 entries; must be 2");
+}
+
+TEST(CaseFileTest, SemanticErrorsAreReportedAtTheirKey) {
+  // ValidateClosedLoopCase's findings, located: an adaptive scheme with a step setting, a
+  // lookahead step longer than the horizon, a window outside the run, analytic on a pendulum.
+  ExpectError(Edit(kPendulum, "rtol = 1e-9", "step_size = 0.1"), "lookahead.step_size", 26, 13,
+              "adaptive");
+  ExpectError(Edit(Edit(kPendulum, "name = \"cvodes-bdf\"", "name = \"euler\"\nstep_size = 0.5"),
+                   "rtol = 1e-9\n", ""),
+              "lookahead.step_size", 26, 13, "step_size");
+  ExpectError(Edit(kPendulum, "[2.0, 12.5]", "[2.0, 13]"), "analysis.error_window", 37, 16,
+              "error_window");
+  ExpectError(Edit(kPendulum, "\"finite-difference\"", "\"analytic\""),
+              "controller.derivative_method", 18, 21, "analytic");
+  ExpectError(Edit(kPendulum, "T = 0.2", "T = -1"), "controller.T", 15, 5, "must be > 0");
+}
+
+TEST(CaseFileTest, SyntaxErrorsAndUnreadableFiles) {
+  ExpectError(Edit(kPendulum, "a = 1.5", "a = = 1.5"), "", 4, 5, "TOML syntax error");
+  try {
+    LoadCaseFile("/nonexistent/case.toml");
+    ADD_FAILURE() << "accepted a missing file";
+  } catch (const CaseFileError& error) {
+    EXPECT_EQ(std::string(error.what()).rfind("/nonexistent/case.toml: ", 0), 0u) << error.what();
+  }
+}
+
+}  // namespace
+}  // namespace lookahead
