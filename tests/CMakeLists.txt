@@ -184,7 +184,7 @@ if(LOOKAHEAD_BUILD_STUDIES)
              COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cases/paper_case_files_test.sh
                      $<TARGET_FILE_DIR:track> ${PROJECT_SOURCE_DIR}/data/cases
                      $<TARGET_FILE:compare_case_summaries> ${CMAKE_BINARY_DIR}/case-tests/paper)
-    set_tests_properties(cases.paper_case_files PROPERTIES LABELS "cases;study" TIMEOUT 600)
+    set_tests_properties(cases.paper_case_files PROPERTIES LABELS cases TIMEOUT 600)
     if(TARGET lookahead_expression)
       set(case_expressions ON)
     else()
@@ -193,9 +193,9 @@ if(LOOKAHEAD_BUILD_STUDIES)
     add_test(NAME cases.bad_files
              COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cases/bad_case_files_test.sh
                      $<TARGET_FILE_DIR:track> ${CMAKE_BINARY_DIR}/case-tests/bad ${case_expressions})
-    set_tests_properties(cases.bad_files PROPERTIES LABELS "cases;study" TIMEOUT 600)
+    set_tests_properties(cases.bad_files PROPERTIES LABELS cases TIMEOUT 600)
     if(TARGET lookahead_expression)
-      lookahead_add_test(cases/own_plant_case_test LABELS cases study STANDALONE
+      lookahead_add_test(cases/own_plant_case_test LABELS cases STANDALONE
                          LINK lookahead_cases)
       set_source_files_properties(cases/own_plant_case_test.cc PROPERTIES COMPILE_DEFINITIONS
         "LOOKAHEAD_PROGRAM_DIR=\"$<TARGET_FILE_DIR:track>\";LOOKAHEAD_CASES_DIR=\"${PROJECT_SOURCE_DIR}/data/cases\";LOOKAHEAD_SCRATCH_DIR=\"${CMAKE_BINARY_DIR}/case-tests/own\"")
