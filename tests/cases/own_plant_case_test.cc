@@ -164,13 +164,15 @@ TEST(OwnPlantCaseTest, CompareAgreesWithTheCompiledPlant) {
   for (const nlohmann::json& json : summary.at("cases")) {
     ClosedLoopCase compiled = c;
     const nlohmann::json& lookahead = json.at("params").at("lookahead");
-    compiled.lookahead.name = lookahead.at("name");
+    compiled.lookahead.name = lookahead.at("name").get<std::string>();
     compiled.lookahead.step_size.reset();
     compiled.lookahead.step_count.reset();
-    if (!lookahead.at("step_count").is_null()) compiled.lookahead.step_count = lookahead.at("step_count");
+    if (lookahead.contains("step_count") && !lookahead.at("step_count").is_null()) {
+      compiled.lookahead.step_count = lookahead.at("step_count").get<int>();
+    }
     if (lookahead.contains("rtol")) {
-      compiled.lookahead.rtol = lookahead.at("rtol");
-      compiled.lookahead.atol = lookahead.at("atol");
+      compiled.lookahead.rtol = lookahead.at("rtol").get<double>();
+      compiled.lookahead.atol = lookahead.at("atol").get<double>();
     }
     // An adaptive lookahead's step sequence may differ by rounding between the two plants:
     // its closed loops then differ at the level of its tolerance (1e-8), not of rounding.
