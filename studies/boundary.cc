@@ -14,11 +14,13 @@
 // Writes: DIR/summary.json (equilibrium, boundaries in T and in alpha with their checks, the
 //         map's curves), DIR/boundaries.csv, DIR/stability_map.csv,
 //         DIR/stability_map.{png,svg}; a table on stdout.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
 
 #include "common/case_program.h"
+#include "common/closed_loop_study.h"
 #include "common/progress_reporter.h"
 #include "common/study_options.h"
 #include "lookahead/analysis/case_boundary.h"
@@ -220,8 +222,8 @@ int Run(const StudyOptions& options, const CaseProgram& program) {
                            {"continuous_alpha", map.continuous_alpha}};
   WriteBoundaries(rows, options.out / "boundaries.csv");
   RenderMap(map, file, spec, options.out);
-  summary.root()["outputs"] = {{"figures", {{{"png", "stability_map.png"}, {"svg", "stability_map.svg"}}}},
-                               {"csv", {"boundaries.csv", "stability_map.csv"}}};
+  summary.root()["outputs"] =
+      OutputFilesJson({"stability_map"}, {"boundaries.csv", "stability_map.csv"});
   summary.Write(options.out / "summary.json");
   return 0;
 }

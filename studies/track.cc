@@ -13,6 +13,7 @@
 //         DIR/track_error.{png,svg} (|r - y| on a log axis), DIR/track_input.{png,svg} (u),
 //         DIR/track_input_rate.{png,svg} (u'); a table on stdout.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>

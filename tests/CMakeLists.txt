@@ -198,7 +198,7 @@ if(LOOKAHEAD_BUILD_STUDIES)
       lookahead_add_test(cases/own_plant_case_test LABELS cases STANDALONE
                          LINK lookahead_cases)
       set_source_files_properties(cases/own_plant_case_test.cc PROPERTIES COMPILE_DEFINITIONS
-        "LOOKAHEAD_PROGRAM_DIR=\"$<TARGET_FILE_DIR:track>\";LOOKAHEAD_CASES_DIR=\"${PROJECT_SOURCE_DIR}/data/cases\";LOOKAHEAD_SCRATCH_DIR=\"${CMAKE_BINARY_DIR}/case-tests/own\"")
+        "LOOKAHEAD_PROGRAM_DIR=\"${CMAKE_BINARY_DIR}/studies\";LOOKAHEAD_CASES_DIR=\"${PROJECT_SOURCE_DIR}/data/cases\";LOOKAHEAD_SCRATCH_DIR=\"${CMAKE_BINARY_DIR}/case-tests/own\"")
     endif()
   endif()
 endif()

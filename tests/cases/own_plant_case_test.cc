@@ -6,6 +6,7 @@
 // eigenvalues of the closed-loop Jacobian on both sides of each continuous T*.
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <string>
 
@@ -54,7 +55,7 @@ nlohmann::json RunProgram(const std::string& program, const std::string& flags =
   const std::string command = std::string(LOOKAHEAD_PROGRAM_DIR) + "/" + program + " '" +
                               kCase + "' --out '" + out + "' " + flags + " > '" + out +
                               ".stdout' 2> '" + out + ".stderr'";
-  std::system(("mkdir -p '" + kScratch + "'").c_str());
+  std::filesystem::create_directories(kScratch);
   EXPECT_EQ(std::system(command.c_str()), 0) << command;
   nlohmann::json summary;
   std::ifstream(out + "/summary.json") >> summary;

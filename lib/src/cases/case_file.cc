@@ -1,5 +1,6 @@
 #include "lookahead/cases/case_file.h"
 
+#include <array>
 #include <fstream>
 #include <sstream>
 
@@ -37,17 +38,19 @@ void ReadController(SectionReader controller, ClosedLoopCase& c, bool memoryless
   if (controller.Has("alpha") && controller.Has("alpha_schedule")) {
     controller.FailAt("alpha_schedule", "give alpha or alpha_schedule, not both");
   }
+  const std::optional<double> alpha = controller.OptionalNumber("alpha");
+  std::optional<SectionReader> schedule = controller.OptionalTable("alpha_schedule");
+  std::optional<std::array<double, 3>> ramp;  // initial, final, ramp_time
+  if (schedule) {
+    ramp = std::array<double, 3>{schedule->Number("initial"), schedule->Number("final"),
+                                 schedule->Number("ramp_time")};
+    schedule->Finish({"initial", "final", "ramp_time"});
+  }
   try {
-    if (std::optional<double> alpha = controller.OptionalNumber("alpha")) {
-      c.gain = GainSchedule(*alpha);
-    } else if (std::optional<SectionReader> schedule = controller.OptionalTable("alpha_schedule")) {
-      const double initial = schedule->Number("initial");
-      const double final_alpha = schedule->Number("final");
-      c.gain = GainSchedule::Ramp(initial, final_alpha, schedule->Number("ramp_time"));
-      schedule->Finish({"initial", "final", "ramp_time"});
-    }
+    if (alpha) c.gain = GainSchedule(*alpha);
+    if (ramp) c.gain = GainSchedule::Ramp((*ramp)[0], (*ramp)[1], (*ramp)[2]);
   } catch (const std::invalid_argument& error) {
-    controller.FailAt(controller.Has("alpha") ? "alpha" : "alpha_schedule", error.what());
+    controller.FailAt(alpha ? "alpha" : "alpha_schedule", error.what());
   }
   controller.Finish({"T", "alpha", "alpha_schedule", "preview", "derivative_method"});
 }

@@ -31,8 +31,8 @@ std::shared_ptr<const Reference> ReadSinusoid(SectionReader& reference, int k) {
   Vector offset = reference.VectorOf("offset", k);
   Vector amplitude = reference.NumberOrVector("amplitude", k);
   Vector omega = reference.NumberOrVector("omega", k);
-  Vector phase = reference.Has("phase") ? reference.NumberOrVector("phase", k)
-                                        : Vector::Zero(k);
+  Vector phase = Vector::Zero(k);
+  if (reference.Has("phase")) phase = reference.NumberOrVector("phase", k);
   return std::make_shared<SinusoidReference>(std::move(offset), std::move(amplitude),
                                              std::move(omega), std::move(phase));
 }
