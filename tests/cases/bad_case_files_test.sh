@@ -89,6 +89,29 @@ expect_bad flag_quick track good.toml "Invalid command line: --quick" --quick
 [ $? -eq 2 ] || fail "no_case: a missing CASE.toml is not a usage error"
 [ -e out-no-case ] && fail "no_case: --out was created"
 
+# A memoryless plant: track runs the flow; boundary and compare need a state and a lookahead.
+cat > memoryless.toml <<'TOML'
+[plant]
+type = "memoryless-cubic"
+c = 1.0
+
+[reference]
+type = "constant"
+value = [2.0]
+
+[controller]
+alpha = 5.0
+
+[simulation]
+t_final = 4.0
+TOML
+"$bin/track" memoryless.toml --out out-memoryless > /dev/null 2>&1 ||
+  fail "memoryless: track failed on the memoryless file"
+grep -q '"limsup_error"' out-memoryless/summary.json 2>/dev/null ||
+  fail "memoryless: no limsup_error in the summary"
+expect_bad memoryless_boundary boundary memoryless.toml "memoryless.toml:2:8: plant.type: boundary needs a plant with state"
+expect_bad memoryless_T track memoryless.toml "Invalid command line: --T" --T 1
+
 if [ "$expressions" = ON ]; then
   cat > expression.toml <<'TOML'
 [plant]
