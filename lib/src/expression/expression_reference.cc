@@ -1,0 +1,102 @@
+#include "lookahead/expression/expression_reference.h"
+
+#include "bytecode_program.h"
+#include "evaluator_pool.h"
+#include "expression_names.h"
+#include "lookahead/core/validation.h"
+#include "symbolic_expression.h"
+
+namespace lookahead {
+namespace {
+
+using expression_internal::BytecodeEvaluator;
+using expression_internal::CompiledExpression;
+
+constexpr const char* kContext = "expression reference";
+
+enum Program : int {
+  kValue = 0,       // r(t) (k)
+  kDerivative = 1,  // r'(t) (k)
+};
+
+std::string QuotedList(const std::vector<std::string>& texts) {
+  std::string list = "[";
+  for (std::size_t i = 0; i < texts.size(); ++i) {
+    if (i > 0) list += ", ";
+    list += "\"" + texts[i] + "\"";
+  }
+  return list + "]";
+}
+
+}  // namespace
+
+struct ExpressionReference::Model {
+  ExpressionReferenceSpec spec;
+  std::vector<std::string> derivatives;
+  expression_internal::ProgramSet programs;
+  // Last: its evaluators refer to programs.
+  std::unique_ptr<expression_internal::EvaluatorPool<BytecodeEvaluator>> pool;
+};
+
+ExpressionReference::ExpressionReference(const ExpressionReferenceSpec& spec)
+    : model_(std::make_unique<Model>()) {
+  Model& model = *model_;
+  model.spec = spec;
+  {
+    expression_internal::SymbolicModel symbols(kContext, {{"t", {"t"}, false}},
+                                               spec.parameters);
+    if (spec.r.empty()) {
+      expression_internal::ThrowExpressionError(kContext, "r", -1, "",
+                                                "no expressions; must have at least one", "");
+    }
+    std::vector<std::vector<CompiledExpression>> programs(2);
+    for (std::size_t i = 0; i < spec.r.size(); ++i) {
+      const int id = symbols.Parse("r", static_cast<int>(i), spec.r[i], 1, "");
+      programs[kValue].push_back(symbols.Compile(id));
+      programs[kDerivative].push_back(symbols.Compile(symbols.Differentiate(id, 0)));
+      model.derivatives.push_back(programs[kDerivative].back().printed);
+    }
+    model.programs =
+        expression_internal::MakeProgramSet({"t"}, spec.parameters, symbols.numbers(), programs);
+  }
+  const expression_internal::ProgramSet* programs = &model.programs;
+  model.pool = std::make_unique<expression_internal::EvaluatorPool<BytecodeEvaluator>>(
+      [programs] { return std::make_unique<BytecodeEvaluator>(*programs); });
+}
+
+ExpressionReference::~ExpressionReference() = default;
+
+int ExpressionReference::dimension() const { return static_cast<int>(model_->spec.r.size()); }
+
+void ExpressionReference::Value(double t, VectorRef r) const {
+  const auto evaluator = model_->pool->Acquire();
+  evaluator->variables()[0] = t;
+  const double* results = evaluator->Run(kValue);
+  for (Eigen::Index i = 0; i < r.size(); ++i) r(i) = results[i];
+}
+
+void ExpressionReference::Derivative(double t, VectorRef r_dot) const {
+  const auto evaluator = model_->pool->Acquire();
+  evaluator->variables()[0] = t;
+  const double* results = evaluator->Run(kDerivative);
+  for (Eigen::Index i = 0; i < r_dot.size(); ++i) r_dot(i) = results[i];
+}
+
+std::string ExpressionReference::Describe() const {
+  std::string text = "expression(r = " + QuotedList(model_->spec.r) +
+                     ", r' = " + QuotedList(model_->derivatives);
+  for (const auto& [name, value] : model_->spec.parameters) {
+    text += ", " + name + " = " + FormatNumber(value);
+  }
+  return text + ")";
+}
+
+const std::vector<std::string>& ExpressionReference::derivative_expressions() const {
+  return model_->derivatives;
+}
+
+std::unique_ptr<Reference> MakeExpressionReference(const ExpressionReferenceSpec& spec) {
+  return std::make_unique<ExpressionReference>(spec);
+}
+
+}  // namespace lookahead
