@@ -124,6 +124,17 @@ if(TARGET lookahead_study_common)
                      LINK lookahead_benchmark_case)
 endif()
 
+# Expression plants and references (lookahead::expression), when that target is built.
+if(TARGET lookahead_expression)
+  lookahead_add_test(expression/expression_plant_test LABELS unit LINK lookahead::expression)
+  lookahead_add_test(expression/expression_reference_test LABELS unit LINK lookahead::expression)
+  lookahead_add_test(expression/expression_error_test LABELS unit LINK lookahead::expression)
+  if(NOT LOOKAHEAD_SANITIZE)  # replaces malloc, as performance/allocation_test
+    lookahead_add_test(expression/expression_allocation_test LABELS unit STANDALONE
+                       LINK lookahead::expression)
+  endif()
+endif()
+
 # Seeded property tests over random plants.
 lookahead_add_test(property/random_lti_property_test LABELS unit property)
 lookahead_add_test(property/random_memoryless_property_test LABELS unit property)

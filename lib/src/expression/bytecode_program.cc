@@ -42,14 +42,12 @@ struct BytecodeEvaluator::Parsers {
 
 ProgramSet MakeProgramSet(std::vector<std::string> variable_names,
                           const std::vector<std::pair<std::string, double>>& parameters,
-                          const std::vector<double>& numbers,
+                          const std::vector<std::pair<std::string, double>>& numbers,
                           const std::vector<std::vector<CompiledExpression>>& programs) {
   ProgramSet set;
   set.variable_names = std::move(variable_names);
   set.constants = parameters;
-  for (std::size_t i = 0; i < numbers.size(); ++i) {
-    set.constants.emplace_back("_k" + std::to_string(i), numbers[i]);
-  }
+  set.constants.insert(set.constants.end(), numbers.begin(), numbers.end());
   for (const std::vector<CompiledExpression>& entries : programs) {
     ProgramSet::Program program;
     program.size = static_cast<int>(entries.size());

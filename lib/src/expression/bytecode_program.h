@@ -23,7 +23,7 @@ struct ProgramSet {
     std::string bytecode_text;                       ///< "e1,e2,...", "" when none
   };
   std::vector<std::string> variable_names;
-  std::vector<std::pair<std::string, double>> constants;  ///< the parameters, then "_k<i>"
+  std::vector<std::pair<std::string, double>> constants;  ///< the parameters and the numbers
   std::vector<Program> programs;
 };
 
@@ -33,7 +33,7 @@ struct ProgramSet {
 ///   user's expressions, which GiNaC has accepted).
 ProgramSet MakeProgramSet(std::vector<std::string> variable_names,
                           const std::vector<std::pair<std::string, double>>& parameters,
-                          const std::vector<double>& numbers,
+                          const std::vector<std::pair<std::string, double>>& numbers,
                           const std::vector<std::vector<CompiledExpression>>& programs);
 
 /// Variables, one muParser parser per program (its bytecode compiled when made) and a result

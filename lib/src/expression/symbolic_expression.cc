@@ -1,7 +1,10 @@
 #include "symbolic_expression.h"
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
-#include <cstdlib>
+#include <cstdint>
+#include <cstdio>
 #include <map>
 #include <mutex>
 #include <sstream>
@@ -67,7 +70,7 @@ struct SymbolicModel::Impl {
   GiNaC::exmap parameter_values;
   GiNaC::prototype_table functions = SupportedReader();
   std::vector<StoredExpression> expressions;
-  std::vector<double> numbers;  // "_k<i>" of the compiled texts
+  std::map<std::string, double> numbers;  // the named numbers of the compiled texts
 
   [[noreturn]] void Fail(const StoredExpression& origin, const std::string& problem,
                          const std::string& symbol = "") const {
@@ -93,15 +96,15 @@ namespace {
 class MuParserPrinter {
  public:
   MuParserPrinter(const SymbolicModel::Impl& model, const StoredExpression& origin,
-                  std::vector<double>& numbers)
+                  std::map<std::string, double>& numbers)
       : model_(model), origin_(origin), numbers_(numbers) {}
 
   std::string Print(const GiNaC::ex& e) {
     if (GiNaC::is_a<GiNaC::numeric>(e)) return Number(GiNaC::ex_to<GiNaC::numeric>(e));
     if (GiNaC::is_a<GiNaC::symbol>(e)) return GiNaC::ex_to<GiNaC::symbol>(e).get_name();
     if (GiNaC::is_a<GiNaC::constant>(e)) return Number(GiNaC::ex_to<GiNaC::numeric>(e.evalf()));
-    if (GiNaC::is_a<GiNaC::add>(e)) return Join(e, "+");
-    if (GiNaC::is_a<GiNaC::mul>(e)) return Join(e, "*");
+    if (GiNaC::is_a<GiNaC::add>(e)) return Join(e, "+", false);
+    if (GiNaC::is_a<GiNaC::mul>(e)) return Join(e, "*", true);
     if (GiNaC::is_a<GiNaC::power>(e)) return Power(e.op(0), e.op(1));
     if (GiNaC::is_a<GiNaC::function>(e)) {
       const std::string name = GiNaC::ex_to<GiNaC::function>(e).get_name();
@@ -116,13 +119,28 @@ class MuParserPrinter {
   }
 
  private:
-  std::string Join(const GiNaC::ex& e, const char* operation) {
-    std::string text = "(";
+  // The operands of a sum (constants_first false) or a product (true), in the order of the
+  // variables they contain, constants first or last, ties by their text.
+  std::string Join(const GiNaC::ex& e, const char* operation, bool constants_first) {
+    std::vector<std::pair<int, std::string>> operands;
     for (std::size_t i = 0; i < e.nops(); ++i) {
+      operands.emplace_back(OrderKey(e.op(i), constants_first), Print(e.op(i)));
+    }
+    std::sort(operands.begin(), operands.end());
+    std::string text = "(";
+    for (std::size_t i = 0; i < operands.size(); ++i) {
       if (i > 0) text += operation;
-      text += Print(e.op(i));
+      text += operands[i].second;
     }
     return text + ")";
+  }
+
+  // The first variable in e, or before (after) every variable for a constant.
+  int OrderKey(const GiNaC::ex& e, bool constants_first) const {
+    for (std::size_t i = 0; i < model_.variables.size(); ++i) {
+      if (e.has(model_.variables[i])) return static_cast<int>(i);
+    }
+    return constants_first ? -1 : static_cast<int>(model_.variables.size());
   }
 
   std::string Power(const GiNaC::ex& base, const GiNaC::ex& exponent) {
@@ -146,17 +164,18 @@ class MuParserPrinter {
       const long value = q.to_long();
       return value < 0 ? "(" + std::to_string(value) + ")" : std::to_string(value);
     }
+    // Named by its bits: one name per value, the same in every model and every run.
     const double value = q.to_double();
-    for (std::size_t i = 0; i < numbers_.size(); ++i) {
-      if (numbers_[i] == value) return "_k" + std::to_string(i);
-    }
-    numbers_.push_back(value);
-    return "_k" + std::to_string(numbers_.size() - 1);
+    char name[24];
+    std::snprintf(name, sizeof name, "_k%016llx",
+                  static_cast<unsigned long long>(std::bit_cast<std::uint64_t>(value)));
+    numbers_.emplace(name, value);
+    return name;
   }
 
   const SymbolicModel::Impl& model_;
   const StoredExpression& origin_;
-  std::vector<double>& numbers_;
+  std::map<std::string, double>& numbers_;
 };
 
 }  // namespace
@@ -305,6 +324,8 @@ CompiledExpression SymbolicModel::Compile(int id) {
   return compiled;
 }
 
-const std::vector<double>& SymbolicModel::numbers() const { return impl_->numbers; }
+std::vector<std::pair<std::string, double>> SymbolicModel::numbers() const {
+  return {impl_->numbers.begin(), impl_->numbers.end()};
+}
 
 }  // namespace lookahead::expression_internal

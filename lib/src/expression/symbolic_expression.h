@@ -20,8 +20,10 @@ struct CompiledExpression {
   Kind kind = Kind::kConstant;
   int variable = -1;
   /// muParser text: fully parenthesised, parameters by name, every number that is not a small
-  /// integer by the name "_k<i>" of SymbolicModel::numbers()[i] (its double exact, not
-  /// printed and read again).
+  /// integer by a name of SymbolicModel::numbers() (its double exact, not printed and read
+  /// again). Sums are evaluated in the order of the variables their terms contain (states,
+  /// then inputs; terms without a variable last), products with their constant factors first,
+  /// ties by text: `a*sin(x1) - b*x2 + u1` is evaluated as written, whatever order GiNaC keeps.
   std::string text;
   /// GiNaC's own printing ("a*cos(x1)"), for summaries.
   std::string printed;
@@ -64,8 +66,9 @@ class SymbolicModel {
   /// @throws ExpressionError (its origin's field and index) for a number that is not real or
   ///   a function muParser cannot evaluate (e.g. a derivative GiNaC cannot simplify).
   CompiledExpression Compile(int id);
-  /// The numbers "_k<i>" of every compiled text stands for (grows with each Compile).
-  const std::vector<double>& numbers() const;
+  /// The named numbers of the compiled texts ("_k" and the hexadecimal bits of the double),
+  /// for muParser constants (grows with each Compile).
+  std::vector<std::pair<std::string, double>> numbers() const;
 
  struct Impl;  // GiNaC's objects (symbolic_expression.cc)
 
