@@ -81,7 +81,7 @@ bad varying 's/^type = "constant"/type = "ramp"\nslope = [1.0]/; s/^value = /off
 expect_bad varying boundary varying.toml "varying.toml:6:1: reference: the equilibrium analysis needs a constant target"
 expect_bad missing_file track no-such-file.toml "no-such-file.toml: cannot read"
 # Flags over the file: named, never ignored.
-expect_bad flag_T track good.toml "Invalid command line: --T" --T -1
+expect_bad flag_T track good.toml "Invalid command line: --T" --T 0
 expect_bad flag_analytic track good.toml "Invalid command line: --sensitivity analytic" --sensitivity analytic
 expect_bad flag_preview boundary good.toml "Invalid command line: --preview" --preview t
 expect_bad flag_quick track good.toml "Invalid command line: --quick" --quick

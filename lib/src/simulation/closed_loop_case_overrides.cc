@@ -1,5 +1,7 @@
 #include "lookahead/simulation/closed_loop_case_overrides.h"
 
+#include "lookahead/simulation/closed_loop_case.h"
+
 namespace lookahead {
 namespace {
 

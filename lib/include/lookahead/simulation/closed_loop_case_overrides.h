@@ -10,9 +10,12 @@
 #include <nlohmann/json.hpp>
 
 #include "lookahead/integrators/integrator_config.h"
-#include "lookahead/simulation/closed_loop_case.h"
 
 namespace lookahead {
+
+// Declared only: this header is included by every study's command line (study_options.h),
+// which need not parse the case's headers (Eigen, the controller).
+struct ClosedLoopCase;
 
 /// Each member, when set, replaces the case's setting; unset members leave it alone.
 struct CaseOverrides {
