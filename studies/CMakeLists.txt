@@ -8,6 +8,7 @@ add_library(lookahead_study_common
   common/closed_loop_case.cc
   common/closed_loop_study.cc
   common/paper_report.cc
+  common/child_jobs.cc
 )
 target_include_directories(lookahead_study_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lookahead_study_common PUBLIC lookahead::lookahead CLI11::CLI11)

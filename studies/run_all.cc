@@ -7,36 +7,32 @@
 // its stderr (progress) passed through. Progress on stderr: "[run_all] 3/8 pendulum_constant
 // ... done in 2.1 s". Then writes OUT/REPORT.md: every study's figures, its cases, and the
 // paper's values (data/paper_values.csv) beside ours with a generated comparison and a note.
-// Run:    run_all [--out DIR] [--quick] [--with-performance] [--studies a,b] [--bin-dir DIR]
-//         [--paper-values FILE]
+// Studies run --jobs at a time (default: the number of cores), performance alone at the end.
+// Run:    run_all [--out DIR] [--quick] [--with-performance] [--studies a,b] [--jobs N]
+//         [--bin-dir DIR] [--paper-values FILE]
 // Exit:   0 all studies ran; 1 a study is missing from the build directory or failed (the
 //         report is still written for the others); 2 usage error.
-#include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <cerrno>
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "common/child_jobs.h"
 #include "common/paper_report.h"
 #include "lookahead/io/atomic_file.h"
 #include "lookahead/io/json_summary.h"
 #include "lookahead/version.h"
-
-extern char** environ;
 
 namespace {
 
@@ -47,58 +43,6 @@ const std::vector<std::string> kStudies{"position_ramp",      "position_sine",
                                         "platoon",            "memoryless",
                                         "stability_boundary", "integrator_comparison",
                                         "performance"};
-
-// SIGINT / SIGTERM: forwarded to the running study, which removes its staged outputs and
-// exits; run_all waits for it and then stops with 128 + signal.
-volatile sig_atomic_t g_child = 0;
-volatile sig_atomic_t g_signal = 0;
-
-void OnSignal(int signal_number) {
-  g_signal = signal_number;
-  if (g_child > 0) kill(static_cast<pid_t>(g_child), signal_number);
-}
-
-void InstallSignalForwarding() {
-  struct sigaction action = {};
-  action.sa_handler = OnSignal;
-  sigemptyset(&action.sa_mask);
-  action.sa_flags = 0;  // no SA_RESTART: waitpid returns EINTR and loops
-  sigaction(SIGINT, &action, nullptr);
-  sigaction(SIGTERM, &action, nullptr);
-}
-
-// Runs `program args...` with stdout to `stdout_path`; returns the exit status (128 + signal
-// when killed, -1 when it could not be started). A signal to run_all meanwhile is forwarded
-// to the child, and the child is waited for.
-int RunChild(const std::filesystem::path& program, const std::vector<std::string>& args,
-             const std::filesystem::path& stdout_path) {
-  std::vector<std::string> storage{program.string()};
-  storage.insert(storage.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& arg : storage) argv.push_back(arg.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, stdout_path.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid = 0;
-  const int error = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (error != 0) return -1;
-  g_child = pid;
-  if (g_signal) kill(pid, g_signal);  // arrived between the spawn and g_child
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) {
-      g_child = 0;
-      return -1;
-    }
-  }
-  g_child = 0;
-  if (WIFEXITED(status)) return WEXITSTATUS(status);
-  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
-  return -1;
-}
 
 std::optional<nlohmann::json> ReadJson(const std::filesystem::path& path) {
   std::ifstream file(path);
@@ -150,6 +94,7 @@ struct RunnerOptions {
   bool with_performance = false;
   std::vector<std::string> only;
   std::string bin_dir;
+  int jobs = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   std::string paper_values_path = std::string(LOOKAHEAD_DATA_DIR) + "/paper_values.csv";
 };
 
@@ -168,6 +113,11 @@ std::optional<int> ParseArguments(int argc, char** argv, RunnerOptions& options)
   app.add_option("--studies", options.only, "run only these studies (comma separated)")
       ->delimiter(',')
       ->check(CLI::IsMember(kStudies));
+  app.add_option("--jobs", options.jobs,
+                 "studies run at once (default: the number of cores; performance always runs "
+                 "alone)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 64));
   app.add_option("--bin-dir", options.bin_dir, "where the study executables are (default: "
                                                "run_all's own directory)");
   app.add_option("--paper-values", options.paper_values_path, "the paper's values (CSV)")
@@ -210,84 +160,102 @@ std::vector<std::string> SelectStudies(const RunnerOptions& options) {
   return selected;
 }
 
-// Runs one study with --out OUT/<name> (and --quick), its stdout to OUT/<name>/stdout.txt;
-// `prefix` starts its progress lines. Sets `failed` when it is missing or fails.
-StudyRecord RunOneStudy(const std::string& name, const std::string& prefix,
-                        const std::filesystem::path& bin, const std::filesystem::path& out_dir,
-                        bool quick, bool& failed) {
-  StudyRecord record;
-  record.name = name;
-  record.directory = name;
-  const std::filesystem::path program = bin / name;
-  if (access(program.c_str(), X_OK) != 0) {
-    record.status = StudyRecord::Status::kMissing;
-    std::cerr << prefix << " missing (no " << program.string() << ")\n";
-    failed = true;
-    return record;
-  }
-  std::cerr << prefix << "\n" << std::flush;
-  const std::filesystem::path study_out = out_dir / name;
-  // The study replaces study_out whole when it finishes; its stdout waits beside it.
-  const std::filesystem::path stdout_staging = out_dir / ("." + name + ".stdout.tmp");
-  std::vector<std::string> args{"--out", study_out.string()};
-  if (quick) args.push_back("--quick");
-  const auto start = std::chrono::steady_clock::now();
-  record.exit_status = RunChild(program, args, stdout_staging);
+// The job of one study: --out OUT/<name> (and --quick), its stdout staged beside OUT/<name>
+// (the study replaces OUT/<name> whole when it finishes).
+lookahead::ChildJob StudyJob(const std::string& name, const std::filesystem::path& bin,
+                             const std::filesystem::path& out_dir, bool quick) {
+  lookahead::ChildJob job{bin / name, {"--out", (out_dir / name).string()},
+                          out_dir / ("." + name + ".stdout.tmp")};
+  if (quick) job.args.push_back("--quick");
+  return job;
+}
+
+// Fills `record` from a finished study: its status, stdout moved into its directory, its
+// summary and figures. Sets `failed` when it failed.
+void FinishStudy(StudyRecord& record, const lookahead::ChildJob& job, int exit_status,
+                 double seconds, const std::string& prefix, bool& failed) {
+  const std::filesystem::path study_out = job.stdout_path.parent_path() / record.name;
   std::error_code error;
-  if (g_signal || std::filesystem::is_directory(study_out / "summary.json", error) ||
+  if (lookahead::ReceivedChildSignal() ||
+      std::filesystem::is_directory(study_out / "summary.json", error) ||
       !std::filesystem::exists(study_out / "summary.json", error)) {
-    std::filesystem::remove(stdout_staging, error);
+    std::filesystem::remove(job.stdout_path, error);
   } else {
-    std::filesystem::rename(stdout_staging, study_out / "stdout.txt", error);
+    std::filesystem::rename(job.stdout_path, study_out / "stdout.txt", error);
   }
-  if (g_signal) {
-    std::cerr << "run_all: interrupted by " << (g_signal == SIGINT ? "SIGINT" : "SIGTERM")
-              << "; " << name << " was stopped (its outputs removed) and waited for\n";
-    return record;
+  if (const int signal_number = lookahead::ReceivedChildSignal()) {
+    std::cerr << "run_all: interrupted by " << (signal_number == SIGINT ? "SIGINT" : "SIGTERM")
+              << "; " << record.name << " was stopped (its outputs removed) and waited for\n";
+    return;
   }
-  record.seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (record.exit_status == 0) {
+  record.exit_status = exit_status;
+  record.seconds = seconds;
+  if (exit_status == 0) {
     record.status = StudyRecord::Status::kDone;
-    std::cerr << prefix << " done in " << Seconds(record.seconds) << " s\n";
+    std::cerr << prefix << " done in " << Seconds(seconds) << " s\n";
   } else {
     record.status = StudyRecord::Status::kFailed;
     failed = true;
-    std::cerr << prefix << " FAILED (exit status " << record.exit_status << ") after "
-              << Seconds(record.seconds) << " s\n";
+    std::cerr << prefix << " FAILED (exit status " << exit_status << ") after "
+              << Seconds(seconds) << " s\n";
   }
   record.summary = ReadJson(study_out / "summary.json");
   record.figures = FindFigures(record, study_out);
-  return record;
 }
 
-// A record for every study of kStudies: run when selected, else skipped with the reason.
+// Runs the studies at `indices` of `records`, at most `jobs` at once; `started` counts the
+// studies started so far, for the "[run_all] i/N name ..." progress lines.
+void RunStudyGroup(std::vector<StudyRecord>& records, const std::vector<std::size_t>& indices,
+                   int jobs, const std::filesystem::path& bin,
+                   const std::filesystem::path& out_dir, const RunnerOptions& options,
+                   std::size_t total, std::size_t& started, bool& failed) {
+  std::vector<lookahead::ChildJob> group;
+  std::vector<std::string> prefixes(indices.size());
+  for (const std::size_t index : indices) {
+    group.push_back(StudyJob(records[index].name, bin, out_dir, options.quick));
+  }
+  lookahead::RunChildJobs(
+      group, jobs,
+      [&](std::size_t i) {
+        prefixes[i] = "[run_all] " + std::to_string(++started) + "/" + std::to_string(total) +
+                      " " + records[indices[i]].name + " ...";
+        std::cerr << prefixes[i] << "\n" << std::flush;
+      },
+      [&](std::size_t i, int exit_status, double seconds) {
+        FinishStudy(records[indices[i]], group[i], exit_status, seconds, prefixes[i], failed);
+      });
+}
+
+// A record for every study of kStudies: run when selected (a missing executable is a failure),
+// else skipped with the reason. The selected studies run `--jobs` at a time; performance, whose
+// timings need a quiet machine, runs alone after them.
 std::vector<StudyRecord> RunStudies(const RunnerOptions& options,
                                     const std::filesystem::path& bin,
                                     const std::filesystem::path& out_dir, bool& failed) {
   const std::vector<std::string> selected = SelectStudies(options);
   std::vector<StudyRecord> records;
-  const std::size_t total = selected.size();
-  std::size_t started = 0;
+  std::vector<std::size_t> parallel, alone;
   for (const std::string& name : kStudies) {
+    StudyRecord& record = records.emplace_back();
+    record.name = name;
+    record.directory = name;
     if (std::find(selected.begin(), selected.end(), name) == selected.end()) {
-      StudyRecord record;
-      record.name = name;
-      record.directory = name;
       record.status = StudyRecord::Status::kSkipped;
       record.skip_reason = name == "performance" && options.only.empty()
                                ? "long: run_all --with-performance"
                                : "not selected by --studies";
-      records.push_back(record);
-      continue;
+    } else if (access((bin / name).c_str(), X_OK) != 0) {
+      record.status = StudyRecord::Status::kMissing;
+      std::cerr << "[run_all] " << name << " missing (no " << (bin / name).string() << ")\n";
+      failed = true;
+    } else {
+      (name == "performance" ? alone : parallel).push_back(records.size() - 1);
     }
-    const std::size_t index = ++started;
-    const std::string prefix = "[run_all] " + std::to_string(index) + "/" +
-                               std::to_string(total) + " " + name + " ...";
-    if (g_signal) break;
-    records.push_back(RunOneStudy(name, prefix, bin, out_dir, options.quick, failed));
-    if (g_signal) break;
   }
+  const std::size_t total = parallel.size() + alone.size();
+  std::size_t started = 0;
+  RunStudyGroup(records, parallel, options.jobs, bin, out_dir, options, total, started, failed);
+  RunStudyGroup(records, alone, 1, bin, out_dir, options, total, started, failed);
   return records;
 }
 
@@ -297,7 +265,7 @@ int main(int argc, char** argv) {
   RunnerOptions options;
   if (const std::optional<int> status = ParseArguments(argc, argv, options)) return *status;
 
-  InstallSignalForwarding();
+  lookahead::InstallChildSignalForwarding();
   const std::filesystem::path out_dir(options.out);
   try {
     lookahead::EnsureWritableDirectory(out_dir);
@@ -317,7 +285,7 @@ int main(int argc, char** argv) {
   }
 
   const std::vector<StudyRecord> records = RunStudies(options, bin, out_dir, failed);
-  if (g_signal) return 128 + g_signal;
+  if (const int signal_number = lookahead::ReceivedChildSignal()) return 128 + signal_number;
 
   lookahead::ReportContext context;
   context.version = LOOKAHEAD_VERSION;

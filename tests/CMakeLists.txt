@@ -12,6 +12,14 @@ add_library(lookahead_test_utilities
 target_include_directories(lookahead_test_utilities PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lookahead_test_utilities PUBLIC lookahead::lookahead GTest::gtest)
 lookahead_set_warnings(lookahead_test_utilities)
+# Test code compiles at -O1 in Release: it checks the library (built at -O3) and spends little
+# time in its own code, and -O1 compiles about 24 % faster than -O3 (measured on the two largest
+# test files, 13.6 s against 10.3 s of user CPU). Every target reusing the precompiled header
+# must have the same flags.
+function(lookahead_test_optimization target)
+  target_compile_options(${target} PRIVATE $<$<CONFIG:Release>:-O1>)
+endfunction()
+lookahead_test_optimization(lookahead_test_utilities)
 # GoogleTest and Eigen precompiled once and reused by every test executable: measured, the 44
 # test files compiled in 332 s of CPU instead of 535 s (the header itself takes 11 s).
 if(LOOKAHEAD_PRECOMPILED_HEADERS)
@@ -53,6 +61,7 @@ function(lookahead_create_test_executables)
     add_executable(${group} ${sources})
     target_link_libraries(${group} PRIVATE lookahead_test_utilities GTest::gtest_main ${link})
     lookahead_set_warnings(${group})
+    lookahead_test_optimization(${group})
     if(LOOKAHEAD_PRECOMPILED_HEADERS)
       target_precompile_headers(${group} REUSE_FROM lookahead_test_utilities)
     endif()
