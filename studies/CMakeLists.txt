@@ -14,11 +14,12 @@ target_include_directories(lookahead_study_common PUBLIC ${CMAKE_CURRENT_SOURCE_
 target_link_libraries(lookahead_study_common PUBLIC lookahead::lookahead CLI11::CLI11)
 lookahead_set_warnings(lookahead_study_common)
 # The studies are drivers (flags, files, figures); the numerical work is in the library, which
-# keeps -O3. At -O2 they compile in about 8 % less CPU (measured on the three largest study
-# files: 64.6 s at -O3, 59.1 s at -O2, user time), and their results do not change (the golden
-# tests compare them).
+# keeps -O3, so they compile at -O1: their run time does not change (run_all 39 s either way)
+# nor do their results (the golden tests compare them), and they compile in 13 % less CPU than
+# at -O2 (108 s against 125 s of user CPU, 73 s against 85 s on 2 cores). The performance study
+# times hand-written loops against the library and is compiled like the library instead.
 function(lookahead_study_optimization target)
-  target_compile_options(${target} PRIVATE $<$<CONFIG:Release>:-O2>)
+  target_compile_options(${target} PRIVATE $<$<CONFIG:Release>:-O1>)
 endfunction()
 lookahead_study_optimization(lookahead_study_common)
 
@@ -61,6 +62,7 @@ find_package(benchmark CONFIG)
 if(benchmark_FOUND)
   # Run by run_all only with --with-performance: not part of `studies`.
   lookahead_add_study(performance NOT_RUN_BY_RUN_ALL)
+  target_compile_options(performance PRIVATE $<$<CONFIG:Release>:-O3>)  # like the library
   target_link_libraries(performance PRIVATE lookahead_benchmark_case benchmark::benchmark
                         SUNDIALS::cvodes_shared
                         SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
