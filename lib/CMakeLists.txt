@@ -127,6 +127,8 @@ if(LOOKAHEAD_BUILD_EXPRESSIONS)
     src/expression/expression_names.cc
     src/expression/symbolic_expression.cc
     src/expression/bytecode_program.cc
+    src/expression/tape.cc
+    src/expression/model_evaluator.cc
     src/expression/expression_plant.cc
     src/expression/expression_reference.cc
   )

@@ -21,6 +21,10 @@
 //     per point one Predict of dg/du and dg/dx (Euler lookahead, 100 steps) and the eigenvalues
 //     of I + dt J, J = [[A, B], [-alpha (dg/du)^{-1} dg/dx, -alpha]]; one thread and std::thread
 //     over all cores; points per second.
+//   - expression: the same lookahead (g and dg/du, T = 0.15, 100 steps, Euler and RK4) on the
+//     pendulum written as an expression plant (lookahead::expression, when built);
+//     ratio_expression_to_compiled = its Euler median / the compiled InvertedPendulumPlant's
+//     (target <= 3).
 //   - cvodes: the cvodes-bdf lookahead of the pendulum at rtol 1e-6, 1e-8, 1e-10 (atol =
 //     rtol / 100), solver memory reused, beside a direct CVODES call written here with the same
 //     settings (forward sensitivity of dx/du alone, as Predict without dg/dx, staggered,
@@ -28,7 +32,8 @@
 //     ratio_to_raw_cvodes = toolkit median / raw median.
 // Run:    performance [--quick] [--out DIR] [--repetitions N] [--min-time SECONDS]
 // Writes: DIR/summary.json (machine, settings, every benchmark as a case, ratio_to_fused,
-//         ratio_to_fused_rk4, ratio_to_raw_cvodes, ratios_of_fastest_repetitions,
+//         ratio_to_fused_rk4, ratio_to_raw_cvodes, ratio_expression_to_compiled,
+//         ratios_of_fastest_repetitions,
 //         lookahead_timings, map_points_per_second,
 //         cvodes rows, targets, checks), DIR/lookahead_timings.csv, DIR/table.md (the README
 //         table) and the same table on stdout.
@@ -70,6 +75,9 @@
 #include "lookahead/simulation/closed_loop_system.h"
 #include "lookahead/systems/inverted_pendulum_plant.h"
 #include "lookahead/systems/lti_plant.h"
+#if LOOKAHEAD_HAVE_EXPRESSIONS
+#include "lookahead/expression/expression_plant.h"
+#endif
 
 namespace {
 
@@ -86,6 +94,7 @@ constexpr int kFixedSteps = 100;
 constexpr unsigned kLtiSeed = 7u;
 constexpr double kTargetRatioToFused = 1.25;
 constexpr double kTargetRatioToRawCvodes = 1.2;
+constexpr double kTargetRatioExpressionToCompiled = 3.0;
 constexpr std::array<double, 3> kCvodesTolerances{1e-6, 1e-8, 1e-10};
 // Position example of the stability map (paper Eq. 26 with the position_ramp drag a = -1).
 constexpr double kMapDrag = -1.0;
@@ -176,6 +185,17 @@ struct LookaheadBenchmark {
 
 std::shared_ptr<const lookahead::Plant> MakeBenchmarkPlant(const std::string& name) {
   if (name == "pendulum") return std::make_shared<lookahead::InvertedPendulumPlant>(1.0, 0.2);
+#if LOOKAHEAD_HAVE_EXPRESSIONS
+  if (name == "pendulum-expression") {  // the same pendulum as text (issue 14)
+    lookahead::ExpressionPlantSpec spec;
+    spec.states = {"x1", "x2"};
+    spec.inputs = {"u1"};
+    spec.parameters = {{"a", 1.0}, {"b", 0.2}};
+    spec.f = {"x2", "a*sin(x1) - b*x2 + u1"};
+    spec.h = {"x1"};
+    return lookahead::MakeExpressionPlant(spec);
+  }
+#endif
   return std::make_shared<lookahead::LtiPlant>(lookahead::MakeRandomStableLti(4, 2, kLtiSeed));
 }
 
@@ -640,6 +660,11 @@ std::vector<LookaheadBenchmark> LookaheadBenchmarks() {
     }
   }
   lookaheads.push_back({"lti4", "none", "analytic"});
+#if LOOKAHEAD_HAVE_EXPRESSIONS
+  for (const std::string integrator : {"euler", "rk4"}) {
+    lookaheads.push_back({"pendulum-expression", integrator, "integrator"});
+  }
+#endif
   return lookaheads;
 }
 
@@ -837,8 +862,43 @@ double AddCvodes(const Results& results, nlohmann::json& root,
   return worst_raw_ratio;
 }
 
+// The expression pendulum's lookahead against the compiled pendulum's (same settings); NaN
+// when lookahead::expression is not built.
+struct ExpressionRatio {
+  double euler = std::nan("");
+  double rk4 = std::nan("");
+};
+
+ExpressionRatio AddExpressionRatio(const Results& results, nlohmann::json& root) {
+  ExpressionRatio ratio;
+#if LOOKAHEAD_HAVE_EXPRESSIONS
+  const auto name = [](const std::string& plant, const std::string& integrator) {
+    return LookaheadBenchmark{plant, integrator, "integrator"}.Name();
+  };
+  ratio.euler = results.median(name("pendulum-expression", "euler")) /
+                results.median(name("pendulum", "euler"));
+  ratio.rk4 = results.median(name("pendulum-expression", "rk4")) /
+              results.median(name("pendulum", "rk4"));
+  root["ratio_expression_to_compiled"] = ratio.euler;
+  root["expression_plant"] = {
+      {"ratio_expression_to_compiled_euler", ratio.euler},
+      {"ratio_expression_to_compiled_rk4", ratio.rk4},
+      {"ratio_expression_to_compiled_fastest_repetitions",
+       results.minimum(name("pendulum-expression", "euler")) /
+           results.minimum(name("pendulum", "euler"))},
+      {"case",
+       "one Predict (g and dg/du) of the pendulum, T = 0.15, 100 steps: the plant written as "
+       "expressions (GiNaC Jacobians, muParser bytecode) against InvertedPendulumPlant"}};
+#else
+  root["ratio_expression_to_compiled"] = nullptr;
+  root["expression_plant"] = {{"note", "lookahead::expression was not built"}};
+#endif
+  return ratio;
+}
+
 void AddTargetsAndChecks(const WholeCase& w, const nlohmann::json& minimum_ratio_to_raw,
-                         double worst_raw_ratio, const Checks& checks, nlohmann::json& root) {
+                         double worst_raw_ratio, const ExpressionRatio& expression,
+                         const Checks& checks, nlohmann::json& root) {
   root["ratios_of_fastest_repetitions"] = {
       {"ratio_to_fused", w.minimum_ratio_to_fused},
       {"ratio_to_fused_rk4", w.minimum_ratio_to_fused_rk4},
@@ -851,7 +911,10 @@ void AddTargetsAndChecks(const WholeCase& w, const nlohmann::json& minimum_ratio
                      {"ratio_to_fused_met", w.ratio_to_fused <= kTargetRatioToFused},
                      {"ratio_to_fused_rk4_met", w.ratio_to_fused_rk4 <= kTargetRatioToFused},
                      {"ratio_to_raw_cvodes_max", kTargetRatioToRawCvodes},
-                     {"ratio_to_raw_cvodes_met", worst_raw_ratio <= kTargetRatioToRawCvodes}};
+                     {"ratio_to_raw_cvodes_met", worst_raw_ratio <= kTargetRatioToRawCvodes},
+                     {"ratio_expression_to_compiled_max", kTargetRatioExpressionToCompiled},
+                     {"ratio_expression_to_compiled_met",
+                      expression.euler <= kTargetRatioExpressionToCompiled}};
   root["checks"] = {
       {"trajectory_max_abs_difference_euler", checks.euler.max_abs_difference},
       {"trajectory_max_abs_difference_rk4", checks.rk4.max_abs_difference},
@@ -947,7 +1010,8 @@ int RunPerformance(const lookahead::StudyOptions& options, const Settings& reque
   const MapRates map = AddMap(results, grid, threads, root);
   nlohmann::json minimum_ratio_to_raw;
   const double worst_raw_ratio = AddCvodes(results, root, minimum_ratio_to_raw);
-  AddTargetsAndChecks(whole, minimum_ratio_to_raw, worst_raw_ratio, checks, root);
+  const ExpressionRatio expression = AddExpressionRatio(results, root);
+  AddTargetsAndChecks(whole, minimum_ratio_to_raw, worst_raw_ratio, expression, checks, root);
   summary.Write(options.out / "summary.json");
 
   // The table (stdout and table.md).
@@ -958,6 +1022,15 @@ int RunPerformance(const lookahead::StudyOptions& options, const Settings& reque
            "map: wall time).\n\n";
   WriteCaseTable(whole, map, checks, root["cvodes"], minimum_ratio_to_raw, threads, table);
   WriteLookaheadTable(results, table);
+  if (std::isfinite(expression.euler)) {
+    table << "\nThe pendulum as an expression plant (lookahead::expression), g and dg/du, "
+             "T = 0.15, 100 steps: Euler "
+          << FormatTime(results.median("lookahead/pendulum-expression/euler/integrator"))
+          << " (ratio_expression_to_compiled = " << FormatNumber(expression.euler)
+          << ", target <= 3), RK4 "
+          << FormatTime(results.median("lookahead/pendulum-expression/rk4/integrator"))
+          << " (ratio " << FormatNumber(expression.rk4) << ").\n";
+  }
   std::cout << table.str();
   lookahead::WriteFileAtomically(options.out / "table.md", table.str());
   return 0;

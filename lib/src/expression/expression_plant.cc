@@ -3,17 +3,16 @@
 #include <Eigen/Core>
 
 #include "../integrators/fixed_size_dispatch.h"
-#include "bytecode_program.h"
 #include "evaluator_pool.h"
 #include "expression_names.h"
 #include "lookahead/integrators/fixed_step_kernels.h"
+#include "model_evaluator.h"
 #include "symbolic_expression.h"
 
 namespace lookahead {
 namespace {
 
-using expression_internal::BytecodeEvaluator;
-using expression_internal::CompiledExpression;
+using expression_internal::ModelEvaluator;
 using expression_internal::ThrowExpressionError;
 
 constexpr const char* kContext = "expression plant";
@@ -45,7 +44,7 @@ void CheckCounts(const ExpressionPlantSpec& spec) {
 }
 
 template <class X, class U>
-void SetVariables(BytecodeEvaluator& evaluator, const X& x, const U& u) {
+void SetVariables(ModelEvaluator& evaluator, const X& x, const U& u) {
   double* variables = evaluator.variables();
   const Eigen::Index n = x.size();
   for (Eigen::Index i = 0; i < n; ++i) variables[i] = x.coeff(i);
@@ -53,7 +52,7 @@ void SetVariables(BytecodeEvaluator& evaluator, const X& x, const U& u) {
 }
 
 template <class X>
-void SetStates(BytecodeEvaluator& evaluator, const X& x) {
+void SetStates(ModelEvaluator& evaluator, const X& x) {
   double* variables = evaluator.variables();
   for (Eigen::Index i = 0; i < x.size(); ++i) variables[i] = x.coeff(i);
 }
@@ -75,7 +74,7 @@ void CopyVector(const double* results, Xdot& xdot) {
 // the kernel's own storage is passed straight through, no virtual call per stage.
 class KernelEvaluator {
  public:
-  explicit KernelEvaluator(BytecodeEvaluator& evaluator) : evaluator_(evaluator) {}
+  explicit KernelEvaluator(ModelEvaluator& evaluator) : evaluator_(evaluator) {}
 
   template <class V>
   const V& ReadView(const V& v) const { return v; }
@@ -100,24 +99,24 @@ class KernelEvaluator {
   }
 
  private:
-  BytecodeEvaluator& evaluator_;
+  ModelEvaluator& evaluator_;
 };
 
-// d(entries[i])/d(variable j) for i < rows, j < cols, column-major, compiled; the printed
-// forms row-major into printed.
-std::vector<CompiledExpression> Jacobian(expression_internal::SymbolicModel& symbols,
-                                         const std::vector<int>& entries, int first_variable,
-                                         int cols, std::vector<std::vector<std::string>>& printed) {
+// The ids of d(entries[i])/d(variable first_variable + j), i < rows, j < cols, column-major;
+// their printed forms row-major into printed.
+std::vector<int> Jacobian(expression_internal::SymbolicModel& symbols,
+                          const std::vector<int>& entries, int first_variable, int cols,
+                          std::vector<std::vector<std::string>>& printed) {
   const int rows = static_cast<int>(entries.size());
   printed.assign(static_cast<std::size_t>(rows), std::vector<std::string>(cols));
-  std::vector<CompiledExpression> compiled;
+  std::vector<int> ids;
   for (int j = 0; j < cols; ++j) {
     for (int i = 0; i < rows; ++i) {
-      compiled.push_back(symbols.Compile(symbols.Differentiate(entries[i], first_variable + j)));
-      printed[i][j] = compiled.back().printed;
+      ids.push_back(symbols.Differentiate(entries[i], first_variable + j));
+      printed[i][j] = symbols.Printed(ids.back());
     }
   }
-  return compiled;
+  return ids;
 }
 
 }  // namespace
@@ -128,9 +127,9 @@ struct ExpressionPlant::Model {
   int n = 0;
   int k = 0;
   int p = 0;
-  expression_internal::ProgramSet programs;
-  // Last: its evaluators refer to programs.
-  std::unique_ptr<expression_internal::EvaluatorPool<BytecodeEvaluator>> pool;
+  expression_internal::Evaluation evaluation;
+  // Last: its evaluators refer to evaluation.
+  std::unique_ptr<expression_internal::EvaluatorPool<ModelEvaluator>> pool;
 };
 
 ExpressionPlant::ExpressionPlant(const ExpressionPlantSpec& spec)
@@ -140,6 +139,11 @@ ExpressionPlant::ExpressionPlant(const ExpressionPlantSpec& spec)
   model.n = static_cast<int>(spec.states.size());
   model.k = static_cast<int>(spec.inputs.size());
   model.p = static_cast<int>(spec.h.size());
+  if (!expression_internal::IsEvaluatorName(spec.evaluator)) {
+    ThrowExpressionError(kContext, "evaluator", -1, "",
+                         "unknown evaluator '" + spec.evaluator + "'; must be tape or muparser",
+                         spec.evaluator);
+  }
   {
     expression_internal::SymbolicModel symbols(
         kContext, {{"states", spec.states}, {"inputs", spec.inputs}}, spec.parameters);
@@ -153,28 +157,26 @@ ExpressionPlant::ExpressionPlant(const ExpressionPlantSpec& spec)
       h.push_back(symbols.Parse("h", i, spec.h[i], model.n,
                                 "an input; h may use only states and parameters (y = h(x))"));
     }
-    std::vector<std::vector<CompiledExpression>> programs(4);
-    for (int id : f) programs[kDynamics].push_back(symbols.Compile(id));
-    for (int id : h) programs[kOutput].push_back(symbols.Compile(id));
-    std::vector<CompiledExpression>& with_jacobians = programs[kDynamicsAndJacobians];
-    with_jacobians = programs[kDynamics];
-    for (const CompiledExpression& entry :
-         Jacobian(symbols, f, 0, model.n, model.derivatives.dfdx)) {
-      with_jacobians.push_back(entry);
+    std::vector<std::vector<int>> programs(4);
+    programs[kDynamics] = f;
+    programs[kOutput] = h;
+    std::vector<int>& with_jacobians = programs[kDynamicsAndJacobians];
+    with_jacobians = f;
+    for (const int id : Jacobian(symbols, f, 0, model.n, model.derivatives.dfdx)) {
+      with_jacobians.push_back(id);
     }
-    for (const CompiledExpression& entry :
-         Jacobian(symbols, f, model.n, model.k, model.derivatives.dfdu)) {
-      with_jacobians.push_back(entry);
+    for (const int id : Jacobian(symbols, f, model.n, model.k, model.derivatives.dfdu)) {
+      with_jacobians.push_back(id);
     }
     programs[kOutputJacobian] = Jacobian(symbols, h, 0, model.n, model.derivatives.dhdx);
     std::vector<std::string> variables = spec.states;
     variables.insert(variables.end(), spec.inputs.begin(), spec.inputs.end());
-    model.programs = expression_internal::MakeProgramSet(std::move(variables), spec.parameters,
-                                                         symbols.numbers(), programs);
+    model.evaluation = expression_internal::MakeEvaluation(
+        symbols, programs, std::move(variables), spec.parameters, spec.evaluator);
   }
-  const expression_internal::ProgramSet* programs = &model.programs;
-  model.pool = std::make_unique<expression_internal::EvaluatorPool<BytecodeEvaluator>>(
-      [programs] { return std::make_unique<BytecodeEvaluator>(*programs); });
+  const expression_internal::Evaluation* evaluation = &model.evaluation;
+  model.pool = std::make_unique<expression_internal::EvaluatorPool<ModelEvaluator>>(
+      [evaluation] { return std::make_unique<ModelEvaluator>(*evaluation); });
 }
 
 ExpressionPlant::~ExpressionPlant() = default;

@@ -1,16 +1,15 @@
 #include "lookahead/expression/expression_reference.h"
 
-#include "bytecode_program.h"
 #include "evaluator_pool.h"
 #include "expression_names.h"
 #include "lookahead/core/validation.h"
+#include "model_evaluator.h"
 #include "symbolic_expression.h"
 
 namespace lookahead {
 namespace {
 
-using expression_internal::BytecodeEvaluator;
-using expression_internal::CompiledExpression;
+using expression_internal::ModelEvaluator;
 
 constexpr const char* kContext = "expression reference";
 
@@ -33,15 +32,20 @@ std::string QuotedList(const std::vector<std::string>& texts) {
 struct ExpressionReference::Model {
   ExpressionReferenceSpec spec;
   std::vector<std::string> derivatives;
-  expression_internal::ProgramSet programs;
-  // Last: its evaluators refer to programs.
-  std::unique_ptr<expression_internal::EvaluatorPool<BytecodeEvaluator>> pool;
+  expression_internal::Evaluation evaluation;
+  // Last: its evaluators refer to evaluation.
+  std::unique_ptr<expression_internal::EvaluatorPool<ModelEvaluator>> pool;
 };
 
 ExpressionReference::ExpressionReference(const ExpressionReferenceSpec& spec)
     : model_(std::make_unique<Model>()) {
   Model& model = *model_;
   model.spec = spec;
+  if (!expression_internal::IsEvaluatorName(spec.evaluator)) {
+    expression_internal::ThrowExpressionError(
+        kContext, "evaluator", -1, "",
+        "unknown evaluator '" + spec.evaluator + "'; must be tape or muparser", spec.evaluator);
+  }
   {
     expression_internal::SymbolicModel symbols(kContext, {{"t", {"t"}, false}},
                                                spec.parameters);
@@ -49,19 +53,19 @@ ExpressionReference::ExpressionReference(const ExpressionReferenceSpec& spec)
       expression_internal::ThrowExpressionError(kContext, "r", -1, "",
                                                 "no expressions; must have at least one", "");
     }
-    std::vector<std::vector<CompiledExpression>> programs(2);
+    std::vector<std::vector<int>> programs(2);
     for (std::size_t i = 0; i < spec.r.size(); ++i) {
       const int id = symbols.Parse("r", static_cast<int>(i), spec.r[i], 1, "");
-      programs[kValue].push_back(symbols.Compile(id));
-      programs[kDerivative].push_back(symbols.Compile(symbols.Differentiate(id, 0)));
-      model.derivatives.push_back(programs[kDerivative].back().printed);
+      programs[kValue].push_back(id);
+      programs[kDerivative].push_back(symbols.Differentiate(id, 0));
+      model.derivatives.push_back(symbols.Printed(programs[kDerivative].back()));
     }
-    model.programs =
-        expression_internal::MakeProgramSet({"t"}, spec.parameters, symbols.numbers(), programs);
+    model.evaluation = expression_internal::MakeEvaluation(symbols, programs, {"t"},
+                                                           spec.parameters, spec.evaluator);
   }
-  const expression_internal::ProgramSet* programs = &model.programs;
-  model.pool = std::make_unique<expression_internal::EvaluatorPool<BytecodeEvaluator>>(
-      [programs] { return std::make_unique<BytecodeEvaluator>(*programs); });
+  const expression_internal::Evaluation* evaluation = &model.evaluation;
+  model.pool = std::make_unique<expression_internal::EvaluatorPool<ModelEvaluator>>(
+      [evaluation] { return std::make_unique<ModelEvaluator>(*evaluation); });
 }
 
 ExpressionReference::~ExpressionReference() = default;

@@ -9,6 +9,7 @@
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 
 #include <ginac/ginac.h>
 
@@ -67,6 +68,7 @@ struct SymbolicModel::Impl {
   std::vector<std::string> variable_names;
   std::vector<GiNaC::realsymbol> parameters;
   std::vector<std::string> parameter_names;
+  std::vector<double> parameter_doubles;
   GiNaC::exmap parameter_values;
   GiNaC::prototype_table functions = SupportedReader();
   std::vector<StoredExpression> expressions;
@@ -118,6 +120,15 @@ class MuParserPrinter {
     model_.Fail(origin_, expression_internal::Print(e) + " cannot be evaluated numerically");
   }
 
+  // The first variable in e, or before (after) every variable for a constant: the sort key
+  // of an operand of a sum (constants last) or a product (constants first).
+  int OrderKey(const GiNaC::ex& e, bool constants_first) const {
+    for (std::size_t i = 0; i < model_.variables.size(); ++i) {
+      if (e.has(model_.variables[i])) return static_cast<int>(i);
+    }
+    return constants_first ? -1 : static_cast<int>(model_.variables.size());
+  }
+
  private:
   // The operands of a sum (constants_first false) or a product (true), in the order of the
   // variables they contain, constants first or last, ties by their text.
@@ -135,13 +146,6 @@ class MuParserPrinter {
     return text + ")";
   }
 
-  // The first variable in e, or before (after) every variable for a constant.
-  int OrderKey(const GiNaC::ex& e, bool constants_first) const {
-    for (std::size_t i = 0; i < model_.variables.size(); ++i) {
-      if (e.has(model_.variables[i])) return static_cast<int>(i);
-    }
-    return constants_first ? -1 : static_cast<int>(model_.variables.size());
-  }
 
   std::string Power(const GiNaC::ex& base, const GiNaC::ex& exponent) {
     if (!GiNaC::is_a<GiNaC::numeric>(exponent)) {
@@ -153,7 +157,7 @@ class MuParserPrinter {
     if (q.is_integer() && q.is_negative()) {  // 1/b^m: a division is exact where pow is not
       const GiNaC::numeric m = -q;
       return m == GiNaC::numeric(1) ? "(1/" + Print(base) + ")"
-                    : "(1/(" + Print(base) + "^" + Number(m) + "))";
+                                    : "(1/(" + Print(base) + "^" + Number(m) + "))";
     }
     return "(" + Print(base) + "^" + Number(q) + ")";
   }
@@ -264,6 +268,7 @@ SymbolicModel::SymbolicModel(std::string context, std::vector<VariableGroup> gro
                            "the value " + std::to_string(value) + " is not finite", name);
     }
     impl_->parameter_names.push_back(name);
+    impl_->parameter_doubles.push_back(value);
     impl_->parameters.emplace_back(name);
     impl_->parameter_values[impl_->parameters.back()] = GiNaC::numeric(value);
   }
@@ -305,6 +310,10 @@ int SymbolicModel::Differentiate(int id, int variable) {
   return static_cast<int>(impl_->expressions.size()) - 1;
 }
 
+std::string SymbolicModel::Printed(int id) const {
+  return Print(impl_->expressions.at(static_cast<std::size_t>(id)).expression);
+}
+
 CompiledExpression SymbolicModel::Compile(int id) {
   const StoredExpression& stored = impl_->expressions.at(static_cast<std::size_t>(id));
   CompiledExpression compiled;
@@ -322,6 +331,222 @@ CompiledExpression SymbolicModel::Compile(int id) {
   }
   compiled.text = MuParserPrinter(*impl_, stored, impl_->numbers).Print(stored.expression);
   return compiled;
+}
+
+namespace {
+
+// Builds a Tape from expressions: registers for variables, constants (one per value) and
+// results; within a program one register per distinct subexpression and per operation.
+class TapeBuilder {
+ public:
+  explicit TapeBuilder(const SymbolicModel::Impl& model) : model_(model) {
+    tape_.variables = static_cast<int>(model.variables.size());
+    tape_.registers = tape_.variables;
+    constant_.assign(static_cast<std::size_t>(tape_.registers), false);
+    values_.assign(static_cast<std::size_t>(tape_.registers), 0.0);
+  }
+
+  void BeginProgram() {
+    expressions_.clear();
+    operations_.clear();
+    tape_.programs.emplace_back();
+    tape_.outputs.emplace_back();
+  }
+
+  void Output(const StoredExpression& origin) {
+    origin_ = &origin;
+    tape_.outputs.back().push_back(Emit(origin.expression));
+  }
+
+  Tape Finish() { return std::move(tape_); }
+
+ private:
+  int Emit(const GiNaC::ex& e) {
+    const auto found = expressions_.find(e);
+    if (found != expressions_.end()) return found->second;
+    const int result = EmitNew(e);
+    expressions_.emplace(e, result);
+    return result;
+  }
+
+  int EmitNew(const GiNaC::ex& e) {
+    if (GiNaC::is_a<GiNaC::numeric>(e)) {
+      const GiNaC::numeric& q = GiNaC::ex_to<GiNaC::numeric>(e);
+      if (!q.is_real()) model_.Fail(*origin_, "complex numbers are not supported", "I");
+      return Constant(q.to_double());
+    }
+    if (GiNaC::is_a<GiNaC::symbol>(e)) {
+      for (std::size_t i = 0; i < model_.variables.size(); ++i) {
+        if (e.is_equal(model_.variables[i])) return static_cast<int>(i);
+      }
+      for (std::size_t i = 0; i < model_.parameters.size(); ++i) {
+        if (e.is_equal(model_.parameters[i])) return Constant(model_.parameter_doubles[i]);
+      }
+    }
+    if (GiNaC::is_a<GiNaC::constant>(e)) {
+      return Constant(GiNaC::ex_to<GiNaC::numeric>(e.evalf()).to_double());
+    }
+    if (GiNaC::is_a<GiNaC::add>(e)) return Sum(e);
+    if (GiNaC::is_a<GiNaC::mul>(e)) return Product(e);
+    if (GiNaC::is_a<GiNaC::power>(e)) return Power(e.op(0), e.op(1));
+    if (GiNaC::is_a<GiNaC::function>(e) && e.nops() == 1) {
+      return Function(GiNaC::ex_to<GiNaC::function>(e).get_name(), e);
+    }
+    model_.Fail(*origin_, Print(e) + " cannot be evaluated numerically");
+  }
+
+  // Operands in the evaluation order of CompiledExpression::text.
+  std::vector<GiNaC::ex> Ordered(std::vector<GiNaC::ex> operands, bool constants_first) const {
+    std::map<std::string, double> numbers;
+    MuParserPrinter printer(model_, *origin_, numbers);
+    std::vector<std::pair<std::pair<int, std::string>, GiNaC::ex>> keyed;
+    for (const GiNaC::ex& operand : operands) {
+      keyed.push_back({{printer.OrderKey(operand, constants_first), printer.Print(operand)},
+                       operand});
+    }
+    std::sort(keyed.begin(), keyed.end(),
+              [](const auto& x, const auto& y) { return x.first < y.first; });
+    std::vector<GiNaC::ex> ordered;
+    for (const auto& entry : keyed) ordered.push_back(entry.second);
+    return ordered;
+  }
+
+  int Sum(const GiNaC::ex& e) {
+    std::vector<GiNaC::ex> terms;
+    for (std::size_t i = 0; i < e.nops(); ++i) terms.push_back(e.op(i));
+    terms = Ordered(terms, false);
+    int result = Emit(terms[0]);
+    for (std::size_t i = 1; i < terms.size(); ++i) {
+      result = Operation(TapeCode::kAdd, result, Emit(terms[i]));
+    }
+    return result;
+  }
+
+  // The product of factors (constants first), -1 when there is none.
+  int Multiply(const std::vector<GiNaC::ex>& factors) {
+    int result = -1;
+    for (const GiNaC::ex& factor : Ordered(factors, true)) {
+      const int next = Emit(factor);
+      result = result < 0 ? next : Operation(TapeCode::kMultiply, result, next);
+    }
+    return result;
+  }
+
+  // numerator / denominator, the denominator the factors with negative numeric exponents.
+  int Product(const GiNaC::ex& e) {
+    std::vector<GiNaC::ex> numerator;
+    std::vector<GiNaC::ex> denominator;
+    for (std::size_t i = 0; i < e.nops(); ++i) {
+      const GiNaC::ex factor = e.op(i);
+      if (GiNaC::is_a<GiNaC::power>(factor) && GiNaC::is_a<GiNaC::numeric>(factor.op(1)) &&
+          GiNaC::ex_to<GiNaC::numeric>(factor.op(1)).is_negative()) {
+        denominator.push_back(GiNaC::pow(factor.op(0), -factor.op(1)));
+      } else {
+        numerator.push_back(factor);
+      }
+    }
+    const int top = numerator.empty() ? Constant(1.0) : Multiply(numerator);
+    return denominator.empty() ? top : Operation(TapeCode::kDivide, top, Multiply(denominator));
+  }
+
+  int Power(const GiNaC::ex& base, const GiNaC::ex& exponent) {
+    if (!GiNaC::is_a<GiNaC::numeric>(exponent)) {
+      return Operation(TapeCode::kPower, Emit(base), Emit(exponent));
+    }
+    const GiNaC::numeric q = GiNaC::ex_to<GiNaC::numeric>(exponent);
+    if (q.is_negative()) {
+      return Operation(TapeCode::kDivide, Constant(1.0), Emit(GiNaC::pow(base, -exponent)));
+    }
+    if (q == GiNaC::numeric(1, 2)) return Operation(TapeCode::kSqrt, Emit(base));
+    if (q == GiNaC::numeric(2)) return Operation(TapeCode::kSquare, Emit(base));
+    if (q.is_integer() && q < GiNaC::numeric(1L << 30)) {
+      return Operation(TapeCode::kPowerInteger, Emit(base), -1, static_cast<int>(q.to_long()));
+    }
+    return Operation(TapeCode::kPower, Emit(base), Constant(q.to_double()));
+  }
+
+  int Function(const std::string& name, const GiNaC::ex& e) {
+    static const std::map<std::string, TapeCode> kCodes = {
+        {"tan", TapeCode::kTan},     {"asin", TapeCode::kAsin},   {"acos", TapeCode::kAcos},
+        {"atan", TapeCode::kAtan},   {"sinh", TapeCode::kSinh},   {"cosh", TapeCode::kCosh},
+        {"tanh", TapeCode::kTanh},   {"asinh", TapeCode::kAsinh}, {"acosh", TapeCode::kAcosh},
+        {"atanh", TapeCode::kAtanh}, {"exp", TapeCode::kExp},     {"log", TapeCode::kLog},
+        {"abs", TapeCode::kAbs},     {"csgn", TapeCode::kSign}};
+    const int argument = Emit(e.op(0));
+    if (name == "sin" || name == "cos") {
+      const int sine = Operation(TapeCode::kSinCos, argument);
+      return name == "sin" ? sine : sine + 1;
+    }
+    const auto code = kCodes.find(name);
+    if (code == kCodes.end()) {
+      model_.Fail(*origin_, "the function " + name + " in " + Print(e) +
+                                " has no numeric evaluator", name);
+    }
+    return Operation(code->second, argument);
+  }
+
+  int NewRegisters(int count) {
+    const int first = tape_.registers;
+    tape_.registers += count;
+    constant_.resize(static_cast<std::size_t>(tape_.registers), false);
+    values_.resize(static_cast<std::size_t>(tape_.registers), 0.0);
+    return first;
+  }
+
+  int Constant(double value) {
+    const auto found = constants_.find(std::bit_cast<std::uint64_t>(value));
+    if (found != constants_.end()) return found->second;
+    const int index = NewRegisters(1);
+    constant_[static_cast<std::size_t>(index)] = true;
+    values_[static_cast<std::size_t>(index)] = value;
+    tape_.constants.emplace_back(index, value);
+    constants_.emplace(std::bit_cast<std::uint64_t>(value), index);
+    return index;
+  }
+
+  // One operation, computed now when its operands are constants (the result a constant; for
+  // sin/cos two adjacent ones), else appended to the program once per distinct operation.
+  int Operation(TapeCode code, int a, int b = -1, int n = 0) {
+    const auto key = std::make_tuple(static_cast<int>(code), a, b, n);
+    const auto found = operations_.find(key);
+    if (found != operations_.end()) return found->second;
+    const int outputs = code == TapeCode::kSinCos ? 2 : 1;
+    const bool constant = constant_[static_cast<std::size_t>(a)] &&
+                          (b < 0 || constant_[static_cast<std::size_t>(b)]);
+    const int out = NewRegisters(outputs);
+    const TapeOperation operation{code, out, a, b < 0 ? a : b, n};
+    if (constant) {
+      Execute(operation, values_.data());
+      for (int i = 0; i < outputs; ++i) {
+        constant_[static_cast<std::size_t>(out + i)] = true;
+        tape_.constants.emplace_back(out + i, values_[static_cast<std::size_t>(out + i)]);
+      }
+    } else {
+      tape_.programs.back().push_back(operation);
+    }
+    operations_.emplace(key, out);
+    return out;
+  }
+
+  const SymbolicModel::Impl& model_;
+  const StoredExpression* origin_ = nullptr;
+  Tape tape_;
+  std::vector<bool> constant_;
+  std::vector<double> values_;  // of the constant registers
+  std::map<std::uint64_t, int> constants_;
+  std::map<GiNaC::ex, int, GiNaC::ex_is_less> expressions_;        // this program's
+  std::map<std::tuple<int, int, int, int>, int> operations_;        // this program's
+};
+
+}  // namespace
+
+Tape SymbolicModel::BuildTape(const std::vector<std::vector<int>>& programs) const {
+  TapeBuilder builder(*impl_);
+  for (const std::vector<int>& program : programs) {
+    builder.BeginProgram();
+    for (const int id : program) builder.Output(impl_->expressions.at(static_cast<std::size_t>(id)));
+  }
+  return builder.Finish();
 }
 
 std::vector<std::pair<std::string, double>> SymbolicModel::numbers() const {

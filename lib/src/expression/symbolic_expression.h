@@ -8,6 +8,8 @@
 #include <utility>
 #include <vector>
 
+#include "tape.h"
+
 namespace lookahead::expression_internal {
 
 /// One expression ready for evaluation.
@@ -62,10 +64,19 @@ class SymbolicModel {
             const std::string& excluded_reason);
   /// d(expression id)/d(variable), a new id (reported as its origin's field and index).
   int Differentiate(int id, int variable);
-  /// The expression compiled for evaluation.
+  /// GiNaC's printing of expression id ("a*cos(x1)").
+  std::string Printed(int id) const;
+  /// The expression compiled for muParser.
   /// @throws ExpressionError (its origin's field and index) for a number that is not real or
   ///   a function muParser cannot evaluate (e.g. a derivative GiNaC cannot simplify).
   CompiledExpression Compile(int id);
+  /// The tape of programs (each a list of expression ids, its outputs in that order): within a
+  /// program each distinct subexpression is computed once, sin and cos of one argument by one
+  /// operation; constant subexpressions are folded; sums and products are evaluated in the
+  /// order CompiledExpression::text describes, a product with negative powers as one division
+  /// of two products.
+  /// @throws ExpressionError as Compile.
+  Tape BuildTape(const std::vector<std::vector<int>>& programs) const;
   /// The named numbers of the compiled texts ("_k" and the hexadecimal bits of the double),
   /// for muParser constants (grows with each Compile).
   std::vector<std::pair<std::string, double>> numbers() const;

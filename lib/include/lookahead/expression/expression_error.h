@@ -17,12 +17,12 @@ namespace lookahead {
 class ExpressionError : public std::invalid_argument {
  public:
   /// @param message the whole text of what()
-  /// @param field "f", "h", "states", "inputs", "parameters" or "r"
+  /// @param field "f", "h", "states", "inputs", "parameters", "r" or "evaluator"
   /// @param index the entry of that field (0-based), -1 if the error is not about one entry
   /// @param symbol the undefined or offending name, "" if none
   ExpressionError(const std::string& message, std::string field, int index, std::string symbol);
 
-  /// "f", "h", "states", "inputs", "parameters" or "r".
+  /// "f", "h", "states", "inputs", "parameters", "r" or "evaluator".
   const std::string& field() const { return field_; }
   /// The entry of field() (0-based), -1 if none.
   int index() const { return index_; }

@@ -2,8 +2,9 @@
 /// @file
 /// A plant written as expressions: x' = f(x, u), y = h(x) with states, inputs and parameters by
 /// name, exact Jacobians by symbolic differentiation (GiNaC) when the plant is made, and every
-/// expression then evaluated from compiled bytecode (muParser). In the library target
-/// lookahead::expression (GiNaC is GPL-2.0-or-later: a program linking it is bound by the GPL).
+/// expression then evaluated from a program compiled once (the toolkit's evaluation tape, or
+/// muParser's bytecode). In the library target lookahead::expression (GiNaC is
+/// GPL-2.0-or-later: a program linking it is bound by the GPL).
 
 #include <memory>
 #include <string>
@@ -33,6 +34,10 @@ struct ExpressionPlantSpec {
   std::vector<std::string> f;
   /// p >= 1 expressions in states and parameters (not inputs): y = h(x).
   std::vector<std::string> h;
+  /// How the expressions are evaluated: "tape" (default: the toolkit's evaluation tape, common
+  /// subexpressions once, constants folded) or "muparser" (muParser's bytecode; slower, an
+  /// independent second evaluator). Both give the same numbers to rounding.
+  std::string evaluator = "tape";
 };
 
 /// The derivatives of an ExpressionPlant as GiNaC printed them (row-major, "0" for a zero
@@ -46,22 +51,30 @@ struct ExpressionPlantDerivatives {
 /// A Plant from an ExpressionPlantSpec, with exact df/dx, df/du and dh/dx.
 ///
 /// At construction GiNaC parses every expression (strict: unknown names are errors) and
-/// differentiates it; each entry is then classified once as a constant (evaluated to a double,
-/// e.g. every zero), a bare state or input (copied), or a general expression, and the general
-/// ones of each call (f; f with df/dx and df/du; h; dh/dx) are compiled into one muParser
-/// bytecode with the parameters as constants. Evaluation allocates nothing.
+/// differentiates it. Each kind of call (f; f with df/dx and df/du; h; dh/dx) is then compiled
+/// once into a program: with the default evaluator "tape", a linear list of operations on a
+/// register file (each distinct subexpression once, sin and cos of one argument by one sincos,
+/// constant subexpressions folded, the parameters as constants); with "muparser", one muParser
+/// bytecode. Sums are evaluated in the order of the variables their terms contain (states,
+/// then inputs, constant terms last), products constant factors first, a product with
+/// negative powers as one division, so `a*sin(x1) - b*x2 + u1` is evaluated as written
+/// whatever order GiNaC keeps. Evaluation allocates nothing.
 ///
-/// Threads: muParser's evaluator keeps its variables and stack inside the parser object, so
-/// each evaluation needs one to itself. The plant keeps a pool of evaluators, each with its own
-/// variables and parsers; a call takes a free one with one atomic exchange and puts it back.
-/// A thread that finds every evaluator busy makes a new one (this allocates, once per level of
-/// concurrency, up to 64 evaluators; beyond that a call makes a temporary one). So one plant
-/// may be evaluated from any number of threads at once, as OdeSystem requires, with the
-/// results one thread gets. A fixed-step run (Euler, RK4) takes one evaluator for the whole
-/// run and compiles the kernels of fixed_step_kernels.h against it.
+/// Threads: an evaluator keeps its registers (and muParser its stack) inside, so each call
+/// needs one to itself. The plant keeps a pool of evaluators; a call takes a free one with one
+/// atomic exchange and puts it back. A thread that finds every evaluator busy makes a new one
+/// (this allocates, once per level of concurrency, up to 64 evaluators; beyond that a call
+/// makes a temporary one). So one plant may be evaluated from any number of threads at once,
+/// as OdeSystem requires, with the results one thread gets. A fixed-step run (Euler, RK4, for
+/// n <= 4, k <= 2) takes one evaluator for the whole run and compiles the kernels of
+/// fixed_step_kernels.h against it.
+///
+/// GiNaC is not thread-safe: plants and references are made one at a time (a process-wide
+/// lock inside); evaluating them needs no lock.
 class ExpressionPlant final : public Plant {
  public:
-  /// @throws ExpressionError naming field, index and symbol: a name that is not an identifier,
+  /// @throws ExpressionError naming field, index and symbol: an unknown evaluator; a name that
+  ///   is not an identifier,
   ///   used twice or reserved (`t`, a function, a GiNaC constant); a non-finite parameter;
   ///   no states or no inputs; f without n entries; h empty; a syntax error; an undefined
   ///   symbol; an input in h; a division by an expression that is identically zero.

@@ -1,7 +1,8 @@
 #pragma once
 /// @file
 /// A reference written as expressions in t: r(t) with its exact derivative r'(t) (symbolic, by
-/// GiNaC), evaluated from muParser bytecode. In the library target lookahead::expression.
+/// GiNaC), evaluated from a compiled program as ExpressionPlant's. In the library target
+/// lookahead::expression.
 
 #include <memory>
 #include <string>
@@ -20,6 +21,8 @@ struct ExpressionReferenceSpec {
   std::vector<std::string> r;
   /// name = value, in order; values finite.
   std::vector<std::pair<std::string, double>> parameters;
+  /// "tape" (default) or "muparser", as ExpressionPlantSpec::evaluator.
+  std::string evaluator = "tape";
 };
 
 /// A Reference r(t) from an ExpressionReferenceSpec with r'(t) by symbolic differentiation.

@@ -1,0 +1,37 @@
+#include "model_evaluator.h"
+
+namespace lookahead::expression_internal {
+
+bool IsEvaluatorName(const std::string& name) { return name == "tape" || name == "muparser"; }
+
+Evaluation MakeEvaluation(SymbolicModel& symbols, const std::vector<std::vector<int>>& programs,
+                          std::vector<std::string> variable_names,
+                          const std::vector<std::pair<std::string, double>>& parameters,
+                          const std::string& evaluator) {
+  Evaluation evaluation;
+  evaluation.use_tape = evaluator == "tape";
+  if (evaluation.use_tape) {
+    evaluation.tape = symbols.BuildTape(programs);
+    return evaluation;
+  }
+  std::vector<std::vector<CompiledExpression>> compiled;
+  for (const std::vector<int>& program : programs) {
+    std::vector<CompiledExpression>& entries = compiled.emplace_back();
+    for (const int id : program) entries.push_back(symbols.Compile(id));
+  }
+  evaluation.bytecode = MakeProgramSet(std::move(variable_names), parameters, symbols.numbers(),
+                                       compiled);
+  return evaluation;
+}
+
+ModelEvaluator::ModelEvaluator(const Evaluation& evaluation) {
+  if (evaluation.use_tape) {
+    tape_ = std::make_unique<TapeEvaluator>(evaluation.tape);
+    variables_ = tape_->variables();
+  } else {
+    bytecode_ = std::make_unique<BytecodeEvaluator>(evaluation.bytecode);
+    variables_ = bytecode_->variables();
+  }
+}
+
+}  // namespace lookahead::expression_internal

@@ -1,0 +1,51 @@
+#pragma once
+// Private to lookahead_expression: how a model is evaluated, by its tape (the default) or by
+// muParser's bytecode (the evaluator the issue names, kept as an independent second evaluator:
+// the tests check one against the other), and the per-caller evaluator of either.
+
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "bytecode_program.h"
+#include "symbolic_expression.h"
+#include "tape.h"
+
+namespace lookahead::expression_internal {
+
+/// The evaluators a spec may name ("tape", "muparser").
+bool IsEvaluatorName(const std::string& name);
+
+/// Everything a model's evaluators share, immutable.
+struct Evaluation {
+  bool use_tape = true;
+  Tape tape;
+  ProgramSet bytecode;
+};
+
+/// The programs (lists of expression ids of symbols) for evaluator "tape" or "muparser".
+/// @throws ExpressionError as SymbolicModel::Compile and BuildTape.
+Evaluation MakeEvaluation(SymbolicModel& symbols, const std::vector<std::vector<int>>& programs,
+                          std::vector<std::string> variable_names,
+                          const std::vector<std::pair<std::string, double>>& parameters,
+                          const std::string& evaluator);
+
+/// Variables and results of one caller: a TapeEvaluator or a BytecodeEvaluator.
+class ModelEvaluator {
+ public:
+  /// @param evaluation must outlive the evaluator
+  explicit ModelEvaluator(const Evaluation& evaluation);
+
+  /// The variables, written before Run.
+  double* variables() { return variables_; }
+  /// Runs program p and returns its results in order.
+  const double* Run(int p) { return tape_ ? tape_->Run(p) : bytecode_->Run(p); }
+
+ private:
+  std::unique_ptr<TapeEvaluator> tape_;
+  std::unique_ptr<BytecodeEvaluator> bytecode_;
+  double* variables_;
+};
+
+}  // namespace lookahead::expression_internal

@@ -1,0 +1,103 @@
+#pragma once
+// Private to lookahead_expression: the evaluation tape of a model, a linear list of operations
+// on a register file (the registers of the variables first, then constants and intermediate
+// results), one list per kind of call. Built once from the symbolic expressions (with common
+// subexpressions computed once and constant subexpressions folded, see symbolic_expression.cc);
+// evaluating it is a loop over the list, no tree walk and no allocation.
+
+#include <cmath>
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+namespace lookahead::expression_internal {
+
+enum class TapeCode : std::uint8_t {
+  kAdd, kSubtract, kMultiply, kDivide, kNegate, kSquare, kPowerInteger, kPower, kSqrt,
+  kExp, kLog, kSinCos, kTan, kAsin, kAcos, kAtan, kSinh, kCosh, kTanh, kAsinh, kAcosh, kAtanh,
+  kAbs, kSign,
+};
+
+/// r[out] = code(r[a], r[b]) (kPowerInteger: r[a]^n; kSinCos: r[out] = sin, r[out + 1] = cos).
+struct TapeOperation {
+  TapeCode code;
+  int out;
+  int a;
+  int b;
+  int n;
+};
+
+/// Executes one operation on the register file r.
+inline void Execute(const TapeOperation& op, double* r) {
+  const double x = r[op.a];
+  switch (op.code) {
+    case TapeCode::kAdd: r[op.out] = x + r[op.b]; break;
+    case TapeCode::kSubtract: r[op.out] = x - r[op.b]; break;
+    case TapeCode::kMultiply: r[op.out] = x * r[op.b]; break;
+    case TapeCode::kDivide: r[op.out] = x / r[op.b]; break;
+    case TapeCode::kNegate: r[op.out] = -x; break;
+    case TapeCode::kSquare: r[op.out] = x * x; break;
+    case TapeCode::kPowerInteger: r[op.out] = std::pow(x, static_cast<double>(op.n)); break;
+    case TapeCode::kPower: r[op.out] = std::pow(x, r[op.b]); break;
+    case TapeCode::kSqrt: r[op.out] = std::sqrt(x); break;
+    case TapeCode::kExp: r[op.out] = std::exp(x); break;
+    case TapeCode::kLog: r[op.out] = std::log(x); break;
+    case TapeCode::kSinCos: {
+      // Side by side, so the compiler forms one sincos call (as for InvertedPendulumPlant).
+      const double sine = std::sin(x);
+      const double cosine = std::cos(x);
+      r[op.out] = sine;
+      r[op.out + 1] = cosine;
+      break;
+    }
+    case TapeCode::kTan: r[op.out] = std::tan(x); break;
+    case TapeCode::kAsin: r[op.out] = std::asin(x); break;
+    case TapeCode::kAcos: r[op.out] = std::acos(x); break;
+    case TapeCode::kAtan: r[op.out] = std::atan(x); break;
+    case TapeCode::kSinh: r[op.out] = std::sinh(x); break;
+    case TapeCode::kCosh: r[op.out] = std::cosh(x); break;
+    case TapeCode::kTanh: r[op.out] = std::tanh(x); break;
+    case TapeCode::kAsinh: r[op.out] = std::asinh(x); break;
+    case TapeCode::kAcosh: r[op.out] = std::acosh(x); break;
+    case TapeCode::kAtanh: r[op.out] = std::atanh(x); break;
+    case TapeCode::kAbs: r[op.out] = std::abs(x); break;
+    case TapeCode::kSign: r[op.out] = x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); break;
+  }
+}
+
+/// The tape of one model: registers [0, variables) are its variables, constants hold their
+/// values from the start, each program computes its outputs' registers.
+struct Tape {
+  int variables = 0;
+  int registers = 0;
+  std::vector<std::pair<int, double>> constants;
+  std::vector<std::vector<TapeOperation>> programs;
+  std::vector<std::vector<int>> outputs;  ///< per program, the register of each result
+};
+
+/// A register file for one caller at a time (EvaluatorPool hands them out).
+class TapeEvaluator {
+ public:
+  /// @param tape must outlive the evaluator
+  explicit TapeEvaluator(const Tape& tape);
+
+  /// The variables' registers, written before Run.
+  double* variables() { return registers_.data(); }
+  /// Runs program p at the variables and returns its results in order (valid until the next
+  /// Run of p).
+  const double* Run(int p) {
+    double* r = registers_.data();
+    for (const TapeOperation& op : tape_.programs[static_cast<std::size_t>(p)]) Execute(op, r);
+    const std::vector<int>& outputs = tape_.outputs[static_cast<std::size_t>(p)];
+    double* results = results_[static_cast<std::size_t>(p)].data();
+    for (std::size_t i = 0; i < outputs.size(); ++i) results[i] = r[outputs[i]];
+    return results;
+  }
+
+ private:
+  const Tape& tape_;
+  std::vector<double> registers_;
+  std::vector<std::vector<double>> results_;
+};
+
+}  // namespace lookahead::expression_internal
