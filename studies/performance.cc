@@ -22,7 +22,8 @@
 //     of I + dt J, J = [[A, B], [-alpha (dg/du)^{-1} dg/dx, -alpha]]; one thread and std::thread
 //     over all cores; points per second.
 //   - expression: the same lookahead (g and dg/du, T = 0.15, 100 steps, Euler and RK4) on the
-//     pendulum written as an expression plant (lookahead::expression, when built);
+//     pendulum written as an expression plant (lookahead::expression, when built; the tape
+//     evaluator, and the muParser one with Euler);
 //     ratio_expression_to_compiled = its Euler median / the compiled InvertedPendulumPlant's
 //     (target <= 3).
 //   - cvodes: the cvodes-bdf lookahead of the pendulum at rtol 1e-6, 1e-8, 1e-10 (atol =
@@ -186,8 +187,9 @@ struct LookaheadBenchmark {
 std::shared_ptr<const lookahead::Plant> MakeBenchmarkPlant(const std::string& name) {
   if (name == "pendulum") return std::make_shared<lookahead::InvertedPendulumPlant>(1.0, 0.2);
 #if LOOKAHEAD_HAVE_EXPRESSIONS
-  if (name == "pendulum-expression") {  // the same pendulum as text (issue 14)
+  if (name == "pendulum-expression" || name == "pendulum-muparser") {  // as text (issue 14)
     lookahead::ExpressionPlantSpec spec;
+    spec.evaluator = name == "pendulum-expression" ? "tape" : "muparser";
     spec.states = {"x1", "x2"};
     spec.inputs = {"u1"};
     spec.parameters = {{"a", 1.0}, {"b", 0.2}};
@@ -664,6 +666,7 @@ std::vector<LookaheadBenchmark> LookaheadBenchmarks() {
   for (const std::string integrator : {"euler", "rk4"}) {
     lookaheads.push_back({"pendulum-expression", integrator, "integrator"});
   }
+  lookaheads.push_back({"pendulum-muparser", "euler", "integrator"});
 #endif
   return lookaheads;
 }
@@ -883,12 +886,16 @@ ExpressionRatio AddExpressionRatio(const Results& results, nlohmann::json& root)
   root["expression_plant"] = {
       {"ratio_expression_to_compiled_euler", ratio.euler},
       {"ratio_expression_to_compiled_rk4", ratio.rk4},
+      {"ratio_muparser_to_compiled_euler",
+       results.median(name("pendulum-muparser", "euler")) /
+           results.median(name("pendulum", "euler"))},
       {"ratio_expression_to_compiled_fastest_repetitions",
        results.minimum(name("pendulum-expression", "euler")) /
            results.minimum(name("pendulum", "euler"))},
       {"case",
        "one Predict (g and dg/du) of the pendulum, T = 0.15, 100 steps: the plant written as "
-       "expressions (GiNaC Jacobians, muParser bytecode) against InvertedPendulumPlant"}};
+       "expressions (GiNaC Jacobians; evaluated by the tape, or by muParser's bytecode for "
+       "the muparser ratio) against InvertedPendulumPlant"}};
 #else
   root["ratio_expression_to_compiled"] = nullptr;
   root["expression_plant"] = {{"note", "lookahead::expression was not built"}};
@@ -1029,7 +1036,9 @@ int RunPerformance(const lookahead::StudyOptions& options, const Settings& reque
           << " (ratio_expression_to_compiled = " << FormatNumber(expression.euler)
           << ", target <= 3), RK4 "
           << FormatTime(results.median("lookahead/pendulum-expression/rk4/integrator"))
-          << " (ratio " << FormatNumber(expression.rk4) << ").\n";
+          << " (ratio " << FormatNumber(expression.rk4) << "); evaluated by muParser instead, "
+          << "Euler " << FormatTime(results.median("lookahead/pendulum-muparser/euler/integrator"))
+          << ".\n";
   }
   std::cout << table.str();
   lookahead::WriteFileAtomically(options.out / "table.md", table.str());

@@ -90,6 +90,8 @@ std::vector<PlantRefusal> PlantRefusals() {
        "identically zero"},
       {"division_by_zero_with_the_parameter_values",
        [](S& s) { s.f[1] = "u1/(a - 1) + x2"; }, "f", 1, "", "identically zero"},
+      {"unknown_evaluator", [](S& s) { s.evaluator = "llvm"; }, "evaluator", -1, "llvm",
+       "unknown evaluator 'llvm'"},
       {"complex_number", [](S& s) { s.f[0] = "x2 + I*x1"; }, "f", 0, "I", "complex"},
   };
 }

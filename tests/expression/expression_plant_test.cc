@@ -23,8 +23,9 @@ namespace lookahead {
 namespace {
 
 // The pendulum of paper Sec. III.B as text: x1' = x2, x2' = a sin(x1) - b x2 + u, y = x1.
-ExpressionPlantSpec PendulumSpec(double a, double b) {
+ExpressionPlantSpec PendulumSpec(double a, double b, const std::string& evaluator = "tape") {
   ExpressionPlantSpec spec;
+  spec.evaluator = evaluator;
   spec.name = "expression-pendulum";
   spec.states = {"x1", "x2"};
   spec.inputs = {"u1"};
@@ -61,11 +62,14 @@ TEST(ExpressionPlantTest, DimensionsNameAndPrintedDerivatives) {
   EXPECT_EQ(expression.spec().f[1], "a*sin(x1) - b*x2 + u1");
 }
 
-TEST(ExpressionPlantTest, PendulumFunctionsEqualTheCompiledPlantBitForBit) {
+class ExpressionPendulumTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ExpressionPendulumTest, FunctionsEqualTheCompiledPlantBitForBit) {
   // Sums are evaluated in the order of their variables (x1 term, x2 term, u1), the order
-  // InvertedPendulumPlant writes, and every operation is the same IEEE operation: equal bits.
+  // InvertedPendulumPlant writes, and every operation is the same IEEE operation (-b x2 is
+  // (-b) x2, exactly -(b x2)): equal bits, with either evaluator.
   const InvertedPendulumPlant compiled(1.3, 0.25);
-  const auto expression = MakeExpressionPlant(PendulumSpec(1.3, 0.25));
+  const auto expression = MakeExpressionPlant(PendulumSpec(1.3, 0.25, GetParam()));
   std::mt19937 random(20261216u);
   std::uniform_real_distribution<double> value(-3.0, 3.0);
   for (int trial = 0; trial < 100; ++trial) {
@@ -95,16 +99,22 @@ TEST(ExpressionPlantTest, PendulumFunctionsEqualTheCompiledPlantBitForBit) {
   }
 }
 
+INSTANTIATE_TEST_SUITE_P(BothEvaluators, ExpressionPendulumTest,
+                         ::testing::Values("tape", "muparser"));
+
 struct LookaheadCase {
   std::string integrator;
   std::string method;
+  std::string evaluator;
 };
 
 std::vector<LookaheadCase> EveryIntegratorAndMethod() {
   std::vector<LookaheadCase> cases;
   for (const std::string& integrator : IntegratorNames()) {
     for (const std::string method : {"integrator", "finite-difference"}) {
-      cases.push_back({integrator, method});
+      for (const std::string evaluator : {"tape", "muparser"}) {
+        cases.push_back({integrator, method, evaluator});
+      }
     }
   }
   return cases;
@@ -120,7 +130,7 @@ TEST_P(ExpressionPendulumLookaheadTest, EqualsTheCompiledPendulumToOneInTenToThe
   // because it does not happen here).
   const LookaheadCase& c = GetParam();
   const InvertedPendulumPlant compiled(1.0, 0.2);
-  const auto expression = MakeExpressionPlant(PendulumSpec(1.0, 0.2));
+  const auto expression = MakeExpressionPlant(PendulumSpec(1.0, 0.2, c.evaluator));
   for (const double horizon : {0.15, 1.0}) {
     PredictorConfig config;
     config.horizon = horizon;
@@ -146,7 +156,8 @@ INSTANTIATE_TEST_SUITE_P(EveryIntegrator, ExpressionPendulumLookaheadTest,
                          ::testing::ValuesIn(EveryIntegratorAndMethod()),
                          [](const ::testing::TestParamInfo<LookaheadCase>& info) {
                            return test::GoogleTestName(info.param.integrator + "_" +
-                                                       info.param.method);
+                                                       info.param.method + "_" +
+                                                       info.param.evaluator);
                          });
 
 TEST(ExpressionPlantTest, AnalyticDerivativeMethodIsRefusedAsForTheCompiledPendulum) {
@@ -242,6 +253,44 @@ TEST_P(ExpressionJacobianTest, SymbolicJacobiansAgreeWithCentralDifferences) {
     // And the Jacobians are not trivially zero: each model depends on every state.
     EXPECT_GT(dfdx.lpNorm<Eigen::Infinity>(), 0.0);
     EXPECT_GT(dfdu.lpNorm<Eigen::Infinity>(), 0.0);
+  }
+}
+
+TEST_P(ExpressionJacobianTest, TapeAndMuParserAgree) {
+  // Two independent evaluators of the same expressions: the tape and muParser's bytecode of
+  // the printed text. They order sums and products alike but muParser multiplies by 1/b where
+  // the tape divides, and folds constants its own way: a few roundings apart, 1e-13 relative
+  // to max(1, |value|) (no entry here cancels badly at these points).
+  const JacobianModel& model = GetParam();
+  ExpressionPlantSpec with_muparser = model.spec;
+  with_muparser.evaluator = "muparser";
+  const auto tape = MakeExpressionPlant(model.spec);
+  const auto muparser = MakeExpressionPlant(with_muparser);
+  const int n = tape->state_dimension();
+  const int k = tape->input_dimension();
+  const int p = tape->output_dimension();
+  std::mt19937 random(777u);
+  std::uniform_real_distribution<double> value(model.low, model.high);
+  const auto close = [](const Matrix& a, const Matrix& b) {
+    return (a - b).lpNorm<Eigen::Infinity>() <= 1e-13 * std::max(1.0, b.lpNorm<Eigen::Infinity>());
+  };
+  for (int trial = 0; trial < 20; ++trial) {
+    Vector x(n), u(k);
+    for (int i = 0; i < n; ++i) x(i) = value(random);
+    for (int j = 0; j < k; ++j) u(j) = value(random);
+    Vector f1(n), f2(n), y1(p), y2(p);
+    Matrix a1(n, n), a2(n, n), b1(n, k), b2(n, k), c1(p, n), c2(p, n);
+    tape->DynamicsAndJacobians(0.0, x, u, f1, a1, b1);
+    muparser->DynamicsAndJacobians(0.0, x, u, f2, a2, b2);
+    tape->Output(x, y1);
+    muparser->Output(x, y2);
+    tape->OutputJacobian(x, c1);
+    muparser->OutputJacobian(x, c2);
+    EXPECT_TRUE(close(f1, f2)) << f1.transpose() << " / " << f2.transpose();
+    EXPECT_TRUE(close(a1, a2)) << a1 << "\n/\n" << a2;
+    EXPECT_TRUE(close(b1, b2)) << b1 << "\n/\n" << b2;
+    EXPECT_TRUE(close(y1, y2)) << y1 << " / " << y2;
+    EXPECT_TRUE(close(c1, c2)) << c1 << "\n/\n" << c2;
   }
 }
 
