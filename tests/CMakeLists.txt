@@ -209,6 +209,28 @@ if(LOOKAHEAD_INSTALL AND NOT LOOKAHEAD_SANITIZE)
     set_tests_properties(consumer.pkg_config PROPERTIES LABELS consumer
                          FIXTURES_REQUIRED lookahead_prefix TIMEOUT 600)
   endif()
+  # The same for lookahead::expression (tests/consumer_expression: an expression plant).
+  if(TARGET lookahead_expression)
+    set(expression_consumer_arguments
+        -DBUILD_DIR=${CMAKE_BINARY_DIR} -DPREFIX=${consumer_work}/prefix
+        -DWORK_DIR=${consumer_work}/expression
+        -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer_expression
+        -DBUILD_TYPE=${CMAKE_BUILD_TYPE} -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+        "-DCXX_COMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}")
+    add_test(NAME consumer.expression_find_package
+             COMMAND ${CMAKE_COMMAND} ${expression_consumer_arguments} -DSTEP=find_package
+                     -P ${consumer_script})
+    set_tests_properties(consumer.expression_find_package PROPERTIES LABELS consumer
+                         FIXTURES_REQUIRED lookahead_prefix TIMEOUT 600)
+    if(LOOKAHEAD_PKG_CONFIG)
+      add_test(NAME consumer.expression_pkg_config
+               COMMAND ${CMAKE_COMMAND} ${expression_consumer_arguments}
+                       -DPKG_CONFIG=${LOOKAHEAD_PKG_CONFIG} -DPKG_CONFIG_PACKAGE=lookahead-expression
+                       -DSTEP=pkg_config -P ${consumer_script})
+      set_tests_properties(consumer.expression_pkg_config PROPERTIES LABELS consumer
+                           FIXTURES_REQUIRED lookahead_prefix TIMEOUT 600)
+    endif()
+  endif()
 endif()
 # The README's copies of the consumer's files equal the files.
 add_test(NAME consumer.readme_copy

@@ -4,7 +4,8 @@
 #                 (-DCMAKE_PREFIX_PATH=PREFIX) in WORK_DIR/find_package
 #   pkg_config    compile CONSUMER_DIR/main.cc by hand with `pkg-config --cflags --libs lookahead`
 #                 (PKG_CONFIG_PATH=PREFIX/lib*/pkgconfig), then run it
-# Other variables: BUILD_TYPE, CXX_COMPILER, CXX_COMPILER_LAUNCHER (may be empty), PKG_CONFIG.
+# Other variables: BUILD_TYPE, CXX_COMPILER, CXX_COMPILER_LAUNCHER (may be empty), PKG_CONFIG,
+# PKG_CONFIG_PACKAGE (default lookahead; lookahead-expression for the expression consumer).
 cmake_minimum_required(VERSION 3.21)
 
 function(run_step)
@@ -30,17 +31,22 @@ elseif(STEP STREQUAL "find_package")
   run_step(${CMAKE_COMMAND} --build ${consumer_build})
   run_step(${consumer_build}/consumer)
 elseif(STEP STREQUAL "pkg_config")
+  if(NOT PKG_CONFIG_PACKAGE)
+    set(PKG_CONFIG_PACKAGE lookahead)
+  endif()
   file(GLOB pkgconfig_dirs ${PREFIX}/lib*/pkgconfig)
   if(NOT pkgconfig_dirs)
     message(FATAL_ERROR "consumer_test (pkg_config): no lib*/pkgconfig under ${PREFIX}")
   endif()
   set(ENV{PKG_CONFIG_PATH} "${pkgconfig_dirs}")
-  execute_process(COMMAND ${PKG_CONFIG} --cflags --libs lookahead RESULT_VARIABLE status
+  execute_process(COMMAND ${PKG_CONFIG} --cflags --libs ${PKG_CONFIG_PACKAGE}
+                  RESULT_VARIABLE status
                   OUTPUT_VARIABLE flags OUTPUT_STRIP_TRAILING_WHITESPACE)
   if(NOT status EQUAL 0)
-    message(FATAL_ERROR "consumer_test (pkg_config): pkg-config --cflags --libs lookahead failed")
+    message(FATAL_ERROR
+            "consumer_test (pkg_config): pkg-config --cflags --libs ${PKG_CONFIG_PACKAGE} failed")
   endif()
-  message(STATUS "pkg-config --cflags --libs lookahead: ${flags}")
+  message(STATUS "pkg-config --cflags --libs ${PKG_CONFIG_PACKAGE}: ${flags}")
   separate_arguments(flags UNIX_COMMAND "${flags}")
   set(work ${WORK_DIR}/pkg_config)
   file(REMOVE_RECURSE ${work})

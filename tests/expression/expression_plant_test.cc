@@ -340,8 +340,9 @@ TEST(ExpressionPlantTest, FiveStatesTakeTheIntegratorsVirtualRoute) {
 std::vector<double> Evaluate(const Plant& plant, int points, int offset) {
   std::vector<double> results;
   PredictorConfig euler;
+  euler.horizon = 0.2;
   euler.lookahead.name = "euler";
-  PredictorConfig rk4;
+  PredictorConfig rk4 = euler;
   rk4.lookahead.name = "rk4";
   Predictor euler_predictor(plant, euler);
   Predictor rk4_predictor(plant, rk4);

@@ -50,6 +50,8 @@ std::string Print(const GiNaC::ex& e) {
   return stream.str();
 }
 
+}  // namespace
+
 // One expression of the model: what it is and where it came from (for messages).
 struct StoredExpression {
   GiNaC::ex expression;
@@ -58,8 +60,6 @@ struct StoredExpression {
   std::string text;
   std::string what;  // "" for the entry itself, "its derivative by x1" for a derivative
 };
-
-}  // namespace
 
 struct SymbolicModel::Impl {
   std::unique_lock<std::mutex> lock{GinacMutex()};  // first: released after everything else

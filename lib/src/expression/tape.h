@@ -6,6 +6,7 @@
 // evaluating it is a loop over the list, no tree walk and no allocation.
 
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <utility>
 #include <vector>

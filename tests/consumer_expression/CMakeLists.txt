@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.21)
+project(lookahead_expression_consumer LANGUAGES CXX)
+find_package(lookahead 0.2 CONFIG REQUIRED)
+add_executable(consumer main.cc)
+target_link_libraries(consumer PRIVATE lookahead::expression)
