@@ -13,6 +13,8 @@
 
 namespace lookahead::cases_internal {
 
+struct TomlMember;
+
 /// One TOML value.
 struct TomlNode {
   enum class Kind { kTable, kArray, kString, kInteger, kFloat, kBoolean, kDateTime };
@@ -24,12 +26,15 @@ struct TomlNode {
   bool boolean = false;     ///< kBoolean
   std::vector<TomlNode> items;  ///< kArray
   /// kTable: the keys in the order they appear in the file, with the key's own position.
-  struct Member {
-    std::string key;
-    SourcePosition key_position;
-    TomlNode value;
-  };
-  std::vector<Member> members;
+  using Member = TomlMember;
+  std::vector<TomlMember> members;
+};
+
+/// One key of a table and its value.
+struct TomlMember {
+  std::string key;
+  SourcePosition key_position;
+  TomlNode value;
 };
 
 /// "table", "array", "string", "integer", "float", "boolean", "date/time".
