@@ -27,6 +27,7 @@
 #include "lookahead/analysis/closed_loop_stability.h"
 #include "lookahead/analysis/parameter_grid.h"
 #include "lookahead/analysis/stability_map.h"
+#include "lookahead/core/validation.h"
 #include "lookahead/io/csv_table.h"
 #include "lookahead/io/gnuplot_figure.h"
 #include "lookahead/io/json_summary.h"

@@ -165,8 +165,12 @@ int RunMemoryless(const StudyOptions& options, const CaseProgram& program) {
               run.diverged ? ", diverged" : "");
   const std::string csv = Slug(file.closed_loop.label) + ".csv";
   WriteMemorylessCsv(run, options.out / csv);
-  Figure error = LineFigure(file.closed_loop.label + ": tracking error", "|r(t) - y(t)| (log scale)",
-                            {Series{"|r - y|", run.time, run.error}});
+  Series error_series;
+  error_series.label = "|r - y|";
+  error_series.x = run.time;
+  error_series.y = run.error;
+  Figure error = LineFigure(file.closed_loop.label + ": tracking error",
+                            "|r(t) - y(t)| (log scale)", {error_series});
   error.log_y = true;
   for (double& e : error.series.front().y) e = e > 1e-12 ? e : std::nan("");
   RenderTrackFigures(file.closed_loop.label, run.time, run.outputs, run.references, run.inputs,
