@@ -5,7 +5,8 @@
 // crossing alpha* in [analysis] alpha_range at the case's T, of the continuous loop and of the
 // simulated loop (the case's loop integrator and step, its lookahead integrator and derivative
 // method), each confirmed by simulating the loop at 0.98 p* and 1.02 p* (envelope growth rates
-// of opposite sign; FindCaseBoundaries / FindCaseBoundariesInAlpha); and the (T, alpha) map
+// of opposite sign; FindCaseBoundaries / FindCaseBoundariesInAlpha; the continuous loop's
+// crossings by an RK4 loop of step 0.005, recorded as confirmation_loop); and the (T, alpha) map
 // of the simulated loop's growth rate per unit time with the discrete and continuous
 // boundaries drawn over it ([analysis] map_T, map_alpha).
 // Run:    boundary CASE.toml [--out DIR] [--quick] [--T T] [--alpha A] [--loop-integrator NAME]
@@ -38,6 +39,10 @@ using namespace lookahead;
 
 // A row is not simulated when its estimated cost (plant right-hand sides) exceeds this.
 constexpr double kSimulationBudget = 4e7;
+// The continuous loop has no step to simulate: its crossings are confirmed by an RK4 loop of
+// this step, whose crossings differ from the continuous ones by O((dt |lambda|)^4), far below
+// the 2 % offset of the confirming simulations.
+constexpr double kFineLoopStep = 0.005;
 
 // The loop step the case runs with (its step_size, or output_step / step_count).
 double LoopStep(const ClosedLoopCase& c) {
@@ -104,9 +109,9 @@ void ColumnCrossings(ClosedLoopStabilityAnalyzer& analyzer, const LoopDiscretiza
 }
 
 Matrix GrowthGrid(const ClosedLoopStabilityAnalyzer& prototype, const LoopDiscretization& loop,
-                  const StabilityMapResult& map, ProgressReporter& progress) {
+                  const StabilityMapResult& map, ProgressReporter& progress, long long offset) {
   StabilityMapOptions options;
-  options.progress = [&](long long done, long long) { progress.Update(done); };
+  options.progress = [&](long long done, long long) { progress.Update(offset + done); };
   return EvaluateOnGrid(map.T, map.alpha, [&]() -> GridFunction {
     std::shared_ptr<ClosedLoopStabilityAnalyzer> analyzer = prototype.Clone();
     return [analyzer, loop](double T, double alpha) {
@@ -133,8 +138,9 @@ StabilityMapResult StabilityMap(const CaseBoundarySpec& spec, const CaseFile& fi
                                 simulated.dt > 0.0 ? simulated.dt : 1.0};
   const LoopDiscretization continuous{LoopScheme::kContinuous, 1.0};
   ProgressReporter progress(study, "map rows (T x alpha)", 2 * static_cast<long long>(map.T.size()));
-  map.growth = GrowthGrid(analyzer, loop, map, progress);
-  const Matrix abscissa = GrowthGrid(analyzer, continuous, map, progress);
+  map.growth = GrowthGrid(analyzer, loop, map, progress, 0);
+  const Matrix abscissa =
+      GrowthGrid(analyzer, continuous, map, progress, static_cast<long long>(map.T.size()));
   progress.Finish();
   ColumnCrossings(analyzer, loop, map, map.growth, map.discrete_T, map.discrete_alpha);
   ColumnCrossings(analyzer, continuous, map, abscissa, map.continuous_T, map.continuous_alpha);
@@ -176,6 +182,26 @@ void RenderMap(const StabilityMapResult& map, const CaseFile& file, const CaseBo
   csv.WriteCsv(out / "stability_map.csv");
 }
 
+// The continuous rows' checks, from the same search on an RK4 loop of step kFineLoopStep (the
+// library simulates fixed-step loops only): each crossing takes the check of the fine loop's
+// crossing within 1 % of it.
+void ConfirmContinuousCrossings(const CaseBoundarySpec& spec, std::vector<CaseBoundaryRow>& rows) {
+  CaseBoundarySpec fine = spec;
+  fine.loops = {{"rk4", kFineLoopStep}};
+  const CaseBoundaryRow in_T = FindCaseBoundaries(fine).front();
+  const CaseBoundaryRow in_alpha = FindCaseBoundariesInAlpha(fine).front();
+  for (CaseBoundaryRow& row : rows) {
+    if (row.loop.integrator != "continuous") continue;
+    const CaseBoundaryRow& proxy = row.parameter == BoundaryParameter::kHorizon ? in_T : in_alpha;
+    for (std::size_t i = 0; i < row.crossings.size(); ++i) {
+      for (std::size_t j = 0; j < proxy.crossings.size(); ++j) {
+        const double p = row.crossings[i].location, q = proxy.crossings[j].location;
+        if (std::abs(p - q) <= 0.01 * p) row.checks[i] = proxy.checks[j];
+      }
+    }
+  }
+}
+
 // boundaries.csv and the stdout table: one line per crossing.
 void WriteBoundaries(const std::vector<CaseBoundaryRow>& rows, const std::filesystem::path& path) {
   CsvTable csv({"parameter", "loop", "dt", "p_star", "direction", "below", "growth_below",
@@ -205,6 +231,7 @@ int Run(const StudyOptions& options, const CaseProgram& program) {
   const CaseBoundarySpec spec = MakeSpec(file, options.quick);
   std::vector<CaseBoundaryRow> rows = FindCaseBoundaries(spec);
   for (CaseBoundaryRow& row : FindCaseBoundariesInAlpha(spec)) rows.push_back(std::move(row));
+  ConfirmContinuousCrossings(spec, rows);
   const StabilityMapResult map = StabilityMap(spec, file, options.quick, options.study);
 
   JsonSummary summary(options.study, options.command_line);
@@ -213,7 +240,13 @@ int Run(const StudyOptions& options, const CaseProgram& program) {
                                    {"x", VectorToJson(spec.equilibrium->x)},
                                    {"u", VectorToJson(spec.equilibrium->u)}};
   summary.root()["boundaries"] = nlohmann::json::array();
-  for (const CaseBoundaryRow& row : rows) summary.root()["boundaries"].push_back(CaseBoundaryRowToJson(row));
+  for (const CaseBoundaryRow& row : rows) {
+    nlohmann::json json = CaseBoundaryRowToJson(row);
+    if (row.loop.integrator == "continuous") {
+      json["confirmation_loop"] = "rk4 dt=" + FormatNumber(kFineLoopStep);
+    }
+    summary.root()["boundaries"].push_back(json);
+  }
   summary.root()["map"] = {{"T", map.T},
                            {"alpha", map.alpha},
                            {"simulated_loop", spec.loops.back().integrator},
