@@ -152,8 +152,8 @@ void RenderMap(const StabilityMapResult& map, const CaseFile& file, const CaseBo
   const double limit = std::max(1e-6, map.growth.cwiseAbs().maxCoeff());
   HeatMap heat;
   heat.title = file.closed_loop.label + ": growth rate per unit time of the simulated loop (" +
-               spec.loops.back().integrator + ")\nwhite line: continuous boundary, black points: "
-               "the simulated loop's (rate 0)";
+               spec.loops.back().integrator + ")\nwhite points: the continuous loop's boundary, "
+               "black points: the simulated loop's (rate 0)";
   heat.x_label = "lookahead horizon T (s)";
   heat.y_label = "speed-up alpha";
   heat.colorbar_label = "growth rate (1/s), clipped to +-" + FormatNumber(std::min(limit, 1.0));
