@@ -80,6 +80,8 @@ expect_usage_error tiny_dt pendulum_sine --quick --dt 1e-12
 expect_usage_error memoryless_tiny_dt memoryless --quick --dt 1e-12
 expect_usage_error huge_steps pendulum_sine --quick --lookahead-steps 2000000000
 expect_usage_error huge_platoon platoon --robots 2147483647
+expect_usage_error run_all_no_jobs run_all --quick --jobs 0
+expect_in run_all_no_jobs.stderr "--jobs" "run_all_no_jobs"
 
 # Item 13: seeds and convergence_table.
 expect_usage_error seed_negative platoon --quick --seed -1
