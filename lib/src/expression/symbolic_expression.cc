@@ -50,6 +50,16 @@ std::string Print(const GiNaC::ex& e) {
   return stream.str();
 }
 
+// GiNaC's parse error without its position (always line 0, column 0: the lexer does not count)
+// and the source location it appends: "expected ')' or ',' in argument list, got: EOF".
+std::string ParserMessage(const std::string& what) {
+  std::string message = what.substr(0, what.find('\n'));
+  const std::string position = "parse error at line 0, column 0: ";
+  const std::size_t at = message.find(position);
+  if (at != std::string::npos) message.erase(0, at + position.size());
+  return message;
+}
+
 }  // namespace
 
 // One expression of the model: what it is and where it came from (for messages).
@@ -86,7 +96,8 @@ struct SymbolicModel::Impl {
   GiNaC::symtab Symbols(int variable_limit) const;
   void ReportUnknownName(const StoredExpression& origin, const GiNaC::symtab& symbols,
                          const std::string& excluded_reason) const;
-  bool IdenticallyZero(const GiNaC::ex& e) const;
+  // "identically zero" (as a rational expression), "... with the parameters' values", or "".
+  std::string ZeroReason(const GiNaC::ex& e) const;
   void CheckValue(const StoredExpression& origin, const GiNaC::ex& e) const;
 };
 
@@ -230,9 +241,12 @@ void SymbolicModel::Impl::ReportUnknownName(const StoredExpression& origin,
   }
 }
 
-bool SymbolicModel::Impl::IdenticallyZero(const GiNaC::ex& e) const {
-  if (GiNaC::normal(GiNaC::expand(e)).is_zero()) return true;
-  return GiNaC::normal(GiNaC::expand(e.subs(parameter_values))).is_zero();
+std::string SymbolicModel::Impl::ZeroReason(const GiNaC::ex& e) const {
+  if (GiNaC::normal(GiNaC::expand(e)).is_zero()) return "identically zero";
+  if (GiNaC::normal(GiNaC::expand(e.subs(parameter_values))).is_zero()) {
+    return "identically zero with the parameters' values";
+  }
+  return "";
 }
 
 // Real numbers only, and no division by an expression that is identically zero.
@@ -241,9 +255,9 @@ void SymbolicModel::Impl::CheckValue(const StoredExpression& origin, const GiNaC
     Fail(origin, "complex numbers are not supported", "I");
   }
   if (GiNaC::is_a<GiNaC::power>(e) && GiNaC::is_a<GiNaC::numeric>(e.op(1)) &&
-      GiNaC::ex_to<GiNaC::numeric>(e.op(1)).is_negative() && IdenticallyZero(e.op(0))) {
-    Fail(origin, "a division by " + Print(e.op(0)) +
-                     ", which is identically zero (with the parameters' values)");
+      GiNaC::ex_to<GiNaC::numeric>(e.op(1)).is_negative()) {
+    const std::string zero = ZeroReason(e.op(0));
+    if (!zero.empty()) Fail(origin, "a division by " + Print(e.op(0)) + ", which is " + zero);
   }
   for (std::size_t i = 0; i < e.nops(); ++i) CheckValue(origin, e.op(i));
 }
@@ -293,7 +307,7 @@ int SymbolicModel::Parse(const std::string& field, int index, const std::string&
     impl_->Fail(origin, "a division by an expression that is identically zero");
   } catch (const std::exception& error) {  // unknown symbol or function, or the syntax
     impl_->ReportUnknownName(origin, symbols, excluded_reason);
-    impl_->Fail(origin, std::string("syntax error (") + error.what() + ")");
+    impl_->Fail(origin, "syntax error (" + ParserMessage(error.what()) + ")");
   }
   if (GiNaC::is_a<GiNaC::lst>(expression)) impl_->Fail(origin, "a list, not one expression");
   impl_->CheckValue(origin, expression);
