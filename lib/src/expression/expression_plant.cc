@@ -1,5 +1,7 @@
 #include "lookahead/expression/expression_plant.h"
 
+#include <cstdint>
+
 #include <Eigen/Core>
 
 #include "../integrators/fixed_size_dispatch.h"
@@ -57,24 +59,28 @@ void SetStates(ModelEvaluator& evaluator, const X& x) {
   for (Eigen::Index i = 0; i < x.size(); ++i) variables[i] = x.coeff(i);
 }
 
-// Copies column-major results into m.
+using expression_internal::ProgramResults;
+
+// Copies results first, first + 1, ... into m, column-major.
 template <class M>
-void CopyMatrix(const double* results, M& m) {
-  for (Eigen::Index j = 0; j < m.cols(); ++j) {
-    for (Eigen::Index i = 0; i < m.rows(); ++i) m.coeffRef(i, j) = results[i + j * m.rows()];
+void CopyMatrix(const ProgramResults& results, int first, M& m) {
+  const auto rows = static_cast<int>(m.rows());
+  for (int j = 0; j < static_cast<int>(m.cols()); ++j) {
+    for (int i = 0; i < rows; ++i) m.coeffRef(i, j) = results[first + i + j * rows];
   }
 }
 
 template <class Xdot>
-void CopyVector(const double* results, Xdot& xdot) {
-  for (Eigen::Index i = 0; i < xdot.size(); ++i) xdot.coeffRef(i) = results[i];
+void CopyVector(const ProgramResults& results, Xdot& xdot) {
+  for (int i = 0; i < static_cast<int>(xdot.size()); ++i) xdot.coeffRef(i) = results[i];
 }
 
 // The fixed-step kernels' evaluator over one leased bytecode evaluator (fixed_step_kernels.h):
 // the kernel's own storage is passed straight through, no virtual call per stage.
 class KernelEvaluator {
  public:
-  explicit KernelEvaluator(ModelEvaluator& evaluator) : evaluator_(evaluator) {}
+  KernelEvaluator(ModelEvaluator& evaluator, int state_count)
+      : evaluator_(evaluator), state_count_(state_count) {}
 
   template <class V>
   const V& ReadView(const V& v) const { return v; }
@@ -85,21 +91,53 @@ class KernelEvaluator {
 
   template <class X, class U, class Xdot>
   void Dynamics(double /*t*/, const X& x, const U& u, Xdot& xdot) const {
-    SetVariables(evaluator_, x, u);
+    SetStates(evaluator_, x);
+    SetHeldInput(u);
     CopyVector(evaluator_.Run(kDynamics), xdot);
   }
+  // The Jacobians' constant entries are written once per storage: the kernels pass the same
+  // dfdx and dfdu at every stage and only read them.
   template <class X, class U, class Xdot, class DfDx, class DfDu>
   void DynamicsAndJacobians(double /*t*/, const X& x, const U& u, Xdot& xdot, DfDx& dfdx,
                             DfDu& dfdu) const {
-    SetVariables(evaluator_, x, u);
-    const double* results = evaluator_.Run(kDynamicsAndJacobians);
+    SetStates(evaluator_, x);
+    SetHeldInput(u);
+    const ProgramResults results = evaluator_.Run(kDynamicsAndJacobians);
+    const auto n = static_cast<int>(xdot.size());
     CopyVector(results, xdot);
-    CopyMatrix(results + xdot.size(), dfdx);
-    CopyMatrix(results + xdot.size() + dfdx.size(), dfdu);
+    const auto storage = reinterpret_cast<std::uintptr_t>(&dfdx);
+    if (jacobian_storage_ != storage) {
+      CopyMatrix(results, n, dfdx);
+      CopyMatrix(results, n + n * n, dfdu);
+      jacobian_storage_ = storage;
+      return;
+    }
+    for (int v = 0; v < results.varying_count; ++v) {
+      const int slot = results.varying[v] - n;
+      if (slot < 0) continue;  // an entry of f, written above
+      if (slot < n * n) {
+        dfdx.coeffRef(slot % n, slot / n) = results[slot + n];
+      } else {
+        dfdu.coeffRef((slot - n * n) % n, (slot - n * n) / n) = results[slot + n];
+      }
+    }
   }
 
  private:
+  // The input is held over the run: its registers are written once per input storage.
+  template <class U>
+  void SetHeldInput(const U& u) const {
+    const auto storage = reinterpret_cast<std::uintptr_t>(&u);
+    if (input_storage_ == storage) return;
+    double* variables = evaluator_.variables() + state_count_;
+    for (Eigen::Index j = 0; j < u.size(); ++j) variables[j] = u.coeff(j);
+    input_storage_ = storage;
+  }
+
   ModelEvaluator& evaluator_;
+  int state_count_;
+  mutable std::uintptr_t jacobian_storage_ = 0;  // the dfdx whose constants are written
+  mutable std::uintptr_t input_storage_ = 0;     // the u whose values are written
 };
 
 // The ids of d(entries[i])/d(variable first_variable + j), i < rows, j < cols, column-major;
@@ -198,23 +236,24 @@ void ExpressionPlant::DynamicsJacobians(double /*t*/, const VectorConstRef& x,
                                         MatrixRef dfdu) const {
   const auto evaluator = model_->pool->Acquire();
   SetVariables(*evaluator, x, u);
-  const double* results = evaluator->Run(kDynamicsAndJacobians);
-  CopyMatrix(results + model_->n, dfdx);
-  CopyMatrix(results + model_->n + dfdx.size(), dfdu);
+  const ProgramResults results = evaluator->Run(kDynamicsAndJacobians);
+  const int n = model_->n;
+  CopyMatrix(results, n, dfdx);
+  CopyMatrix(results, n + n * n, dfdu);
 }
 
 void ExpressionPlant::DynamicsAndJacobians(double t, const VectorConstRef& x,
                                            const VectorConstRef& u, VectorRef xdot,
                                            MatrixRef dfdx, MatrixRef dfdu) const {
   const auto evaluator = model_->pool->Acquire();
-  KernelEvaluator(*evaluator).DynamicsAndJacobians(t, x, u, xdot, dfdx, dfdu);
+  KernelEvaluator(*evaluator, model_->n).DynamicsAndJacobians(t, x, u, xdot, dfdx, dfdu);
 }
 
 // One evaluator for the whole run, the kernels compiled against it with the sizes the
 // integrators use (n <= 4, k <= 2); other sizes take the integrators' virtual route.
 bool ExpressionPlant::RunFixedStepKernel(const FixedStepRun& run) const {
   const auto evaluator = model_->pool->Acquire();
-  const KernelEvaluator f(*evaluator);
+  const KernelEvaluator f(*evaluator, model_->n);
   const VectorConstRef& u = *run.u;
   if (run.dx_du == nullptr) {
     return internal::DispatchStateSize(run.x->size(), [&](auto state_size) {
@@ -238,7 +277,7 @@ void ExpressionPlant::Output(const VectorConstRef& x, VectorRef y) const {
 void ExpressionPlant::OutputJacobian(const VectorConstRef& x, MatrixRef dhdx) const {
   const auto evaluator = model_->pool->Acquire();
   SetStates(*evaluator, x);
-  CopyMatrix(evaluator->Run(kOutputJacobian), dhdx);
+  CopyMatrix(evaluator->Run(kOutputJacobian), 0, dhdx);
 }
 
 const ExpressionPlantSpec& ExpressionPlant::spec() const { return model_->spec; }

@@ -75,15 +75,15 @@ int ExpressionReference::dimension() const { return static_cast<int>(model_->spe
 void ExpressionReference::Value(double t, VectorRef r) const {
   const auto evaluator = model_->pool->Acquire();
   evaluator->variables()[0] = t;
-  const double* results = evaluator->Run(kValue);
-  for (Eigen::Index i = 0; i < r.size(); ++i) r(i) = results[i];
+  const expression_internal::ProgramResults results = evaluator->Run(kValue);
+  for (Eigen::Index i = 0; i < r.size(); ++i) r(i) = results[static_cast<int>(i)];
 }
 
 void ExpressionReference::Derivative(double t, VectorRef r_dot) const {
   const auto evaluator = model_->pool->Acquire();
   evaluator->variables()[0] = t;
-  const double* results = evaluator->Run(kDerivative);
-  for (Eigen::Index i = 0; i < r_dot.size(); ++i) r_dot(i) = results[i];
+  const expression_internal::ProgramResults results = evaluator->Run(kDerivative);
+  for (Eigen::Index i = 0; i < r_dot.size(); ++i) r_dot(i) = results[static_cast<int>(i)];
 }
 
 std::string ExpressionReference::Describe() const {

@@ -1,5 +1,7 @@
 #include "model_evaluator.h"
 
+#include <algorithm>
+
 namespace lookahead::expression_internal {
 
 bool IsEvaluatorName(const std::string& name) { return name == "tape" || name == "muparser"; }
@@ -31,6 +33,12 @@ ModelEvaluator::ModelEvaluator(const Evaluation& evaluation) {
   } else {
     bytecode_ = std::make_unique<BytecodeEvaluator>(evaluation.bytecode);
     variables_ = bytecode_->variables();
+    int size = 0;
+    for (const ProgramSet::Program& program : evaluation.bytecode.programs) {
+      size = std::max(size, program.size);
+      bytecode_sizes_.push_back(program.size);
+    }
+    for (int i = 0; i < size; ++i) identity_.push_back(i);
   }
 }
 

@@ -39,12 +39,18 @@ class ModelEvaluator {
 
   /// The variables, written before Run.
   double* variables() { return variables_; }
-  /// Runs program p and returns its results in order.
-  const double* Run(int p) { return tape_ ? tape_->Run(p) : bytecode_->Run(p); }
+  /// Runs program p; result i is Run(p)[i] (valid until the next Run).
+  LOOKAHEAD_TAPE_INLINE ProgramResults Run(int p) {
+    if (tape_) return tape_->Run(p);
+    return {bytecode_->Run(p), identity_.data(), identity_.data(),
+            bytecode_sizes_[static_cast<std::size_t>(p)]};
+  }
 
  private:
   std::unique_ptr<TapeEvaluator> tape_;
   std::unique_ptr<BytecodeEvaluator> bytecode_;
+  std::vector<int> identity_;  // 0, 1, ...: muParser's results are in order, all varying
+  std::vector<int> bytecode_sizes_;
   double* variables_;
 };
 

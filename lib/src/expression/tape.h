@@ -28,8 +28,14 @@ struct TapeOperation {
   int n;
 };
 
+#if defined(__GNUC__)
+#define LOOKAHEAD_TAPE_INLINE __attribute__((always_inline)) inline
+#else
+#define LOOKAHEAD_TAPE_INLINE inline
+#endif
+
 /// Executes one operation on the register file r.
-inline void Execute(const TapeOperation& op, double* r) {
+LOOKAHEAD_TAPE_INLINE void Execute(const TapeOperation& op, double* r) {
   const double x = r[op.a];
   switch (op.code) {
     case TapeCode::kAdd: r[op.out] = x + r[op.b]; break;
@@ -63,6 +69,7 @@ inline void Execute(const TapeOperation& op, double* r) {
     case TapeCode::kAtanh: r[op.out] = std::atanh(x); break;
     case TapeCode::kAbs: r[op.out] = std::abs(x); break;
     case TapeCode::kSign: r[op.out] = x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); break;
+    default: __builtin_unreachable();  // every code is a case: no range check in the loop
   }
 }
 
@@ -76,6 +83,17 @@ struct Tape {
   std::vector<std::vector<int>> outputs;  ///< per program, the register of each result
 };
 
+/// The results of one run of a program: result i is values[index[i]] (the registers and the
+/// program's outputs for a tape). The results that can change between runs are
+/// varying[0 .. varying_count): the others are constants, the same in every run.
+struct ProgramResults {
+  const double* values;
+  const int* index;
+  const int* varying;
+  int varying_count;
+  double operator[](int i) const { return values[index[i]]; }
+};
+
 /// A register file for one caller at a time (EvaluatorPool hands them out).
 class TapeEvaluator {
  public:
@@ -84,21 +102,26 @@ class TapeEvaluator {
 
   /// The variables' registers, written before Run.
   double* variables() { return registers_.data(); }
-  /// Runs program p at the variables and returns its results in order (valid until the next
-  /// Run of p).
-  const double* Run(int p) {
+  /// Runs program p at the variables; its results are read from the registers (valid until
+  /// the next Run).
+  LOOKAHEAD_TAPE_INLINE ProgramResults Run(int p) {
     double* r = registers_.data();
-    for (const TapeOperation& op : tape_.programs[static_cast<std::size_t>(p)]) Execute(op, r);
-    const std::vector<int>& outputs = tape_.outputs[static_cast<std::size_t>(p)];
-    double* results = results_[static_cast<std::size_t>(p)].data();
-    for (std::size_t i = 0; i < outputs.size(); ++i) results[i] = r[outputs[i]];
-    return results;
+    const Range& range = programs_[static_cast<std::size_t>(p)];
+    for (const TapeOperation* op = range.begin; op != range.end; ++op) Execute(*op, r);
+    return {r, range.outputs, range.varying, range.varying_count};
   }
 
  private:
-  const Tape& tape_;
+  struct Range {
+    const TapeOperation* begin;
+    const TapeOperation* end;
+    const int* outputs;
+    const int* varying;
+    int varying_count;
+  };
   std::vector<double> registers_;
-  std::vector<std::vector<double>> results_;
+  std::vector<std::vector<int>> varying_;  // per program, its results that are not constants
+  std::vector<Range> programs_;
 };
 
 }  // namespace lookahead::expression_internal
