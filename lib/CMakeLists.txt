@@ -33,6 +33,7 @@ add_library(lookahead
   src/analysis/envelope_growth_rate.cc
   src/analysis/line_fit.cc
   src/analysis/lookahead_comparison.cc
+  src/analysis/closed_loop_rest.cc
   src/prediction/derivative_method.cc
   src/prediction/predictor.cc
   src/control/reference.cc
@@ -46,6 +47,7 @@ add_library(lookahead
   src/control/memoryless_newton.cc
   src/simulation/closed_loop_system.cc
   src/simulation/simulation_config.cc
+  src/simulation/measurement_noise.cc
   src/simulation/closed_loop_simulator.cc
   src/simulation/closed_loop_case.cc
   src/simulation/memoryless_experiment.cc
@@ -59,6 +61,15 @@ add_library(lookahead
   src/io/csv_table.cc
   src/io/json_summary.cc
   src/io/gnuplot_figure.cc
+  src/sweep/sweep_grid.cc
+  src/sweep/sweep_row.cc
+  src/sweep/sweep_table.cc
+  src/sweep/sweep_checkpoint.cc
+  src/sweep/sweep_work_queue.cc
+  src/sweep/sweep_progress.cc
+  src/sweep/sweep_collector.cc
+  src/sweep/sweep_runner.cc
+  src/sweep/mpi_launch.cc
 )
 add_library(lookahead::lookahead ALIAS lookahead)
 include(GNUInstallDirs)
@@ -97,6 +108,35 @@ set_source_files_properties(
   src/integrators/cvodes_integrator.cc src/integrators/odeint_dopri5_integrator.cc
   src/integrators/odeint_runge_kutta4_integrator.cc
   PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+
+# Sweeps over MPI ranks (lookahead::sweep_mpi, sweep/mpi_sweep_runner.h): the MPI C API
+# (Debian libopenmpi-dev), in a target of its own so that the core never needs MPI. Built when
+# MPI is found, unless LOOKAHEAD_BUILD_MPI is set OFF.
+find_package(MPI COMPONENTS C QUIET)
+option(LOOKAHEAD_BUILD_MPI "Build lookahead::sweep_mpi (needs an MPI library)" ${MPI_C_FOUND})
+if(LOOKAHEAD_BUILD_MPI)
+  if(NOT MPI_C_FOUND)
+    message(FATAL_ERROR "LOOKAHEAD_BUILD_MPI is ON but no MPI was found: install "
+                        "libopenmpi-dev, or set it OFF")
+  endif()
+  add_library(lookahead_sweep_mpi src/sweep_mpi/mpi_sweep_runner.cc)
+  add_library(lookahead::sweep_mpi ALIAS lookahead_sweep_mpi)
+  target_link_libraries(lookahead_sweep_mpi PUBLIC lookahead PRIVATE MPI::MPI_C)
+  # The C API only: no C++ bindings pulled in by mpi.h.
+  target_compile_definitions(lookahead_sweep_mpi PRIVATE OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
+  lookahead_set_warnings(lookahead_sweep_mpi)
+endif()
+
+# A case file over a sweep grid (lookahead::sweep_cases, sweep/case_sweep.h): the points'
+# values written into the file's TOML table (toml++ in this one file) before the case loader
+# reads it.
+if(TARGET lookahead_cases)
+  add_library(lookahead_sweep_cases src/sweep_cases/case_sweep.cc)
+  add_library(lookahead::sweep_cases ALIAS lookahead_sweep_cases)
+  target_link_libraries(lookahead_sweep_cases PUBLIC lookahead_cases lookahead
+                        PRIVATE tomlplusplus::tomlplusplus)
+  lookahead_set_warnings(lookahead_sweep_cases)
+endif()
 
 if(LOOKAHEAD_INSTALL)
   include(cmake/install.cmake)

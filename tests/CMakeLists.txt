@@ -97,6 +97,7 @@ lookahead_add_test(analysis/envelope_growth_rate_test LABELS unit)
 lookahead_add_test(analysis/line_fit_test LABELS unit)
 lookahead_add_test(analysis/lookahead_comparison_test LABELS unit sensitivity)
 lookahead_add_test(analysis/closed_loop_stability_test LABELS unit)
+lookahead_add_test(analysis/closed_loop_rest_test LABELS unit)
 lookahead_add_test(prediction/predictor_test LABELS unit sensitivity)
 lookahead_add_test(control/reference_test LABELS unit)
 lookahead_add_test(control/gain_schedule_test LABELS unit)
@@ -106,6 +107,8 @@ lookahead_add_test(simulation/closed_loop_simulator_test LABELS unit)
 lookahead_add_test(simulation/metrics_test LABELS unit)
 lookahead_add_test(simulation/memoryless_experiment_test LABELS unit)
 lookahead_add_test(simulation/platoon_test LABELS unit)
+lookahead_add_test(simulation/measurement_noise_test LABELS unit)
+lookahead_add_test(simulation/loop_imperfections_test LABELS unit)
 # Counts every malloc to prove the hot paths allocate nothing; it replaces malloc, which a
 # sanitizer's allocator owns, so it is left out of the sanitizer build.
 if(NOT LOOKAHEAD_SANITIZE)
@@ -116,6 +119,37 @@ lookahead_add_test(io/staged_directory_test LABELS unit)
 lookahead_add_test(io/csv_table_test LABELS unit)
 lookahead_add_test(io/json_summary_test LABELS unit)
 lookahead_add_test(io/gnuplot_figure_test LABELS unit)
+lookahead_add_test(sweep/sweep_grid_test LABELS unit)
+lookahead_add_test(sweep/sweep_row_test LABELS unit)
+lookahead_add_test(sweep/sweep_table_test LABELS unit)
+lookahead_add_test(sweep/sweep_checkpoint_test LABELS unit)
+lookahead_add_test(sweep/sweep_runner_test LABELS unit)
+
+# The sweep engine across processes (issue 16): a driver sweeping a built-in pendulum case,
+# run on 1 and 2 MPI ranks, 1 and 2 threads, killed and resumed; the outputs must be equal
+# byte for byte. Each run takes a second or two.
+add_executable(sweep_engine_driver sweep/sweep_engine_driver.cc)
+target_link_libraries(sweep_engine_driver PRIVATE lookahead::lookahead)
+if(TARGET lookahead_sweep_mpi)
+  target_link_libraries(sweep_engine_driver PRIVATE lookahead_sweep_mpi)
+  target_compile_definitions(sweep_engine_driver PRIVATE LOOKAHEAD_SWEEP_WITH_MPI)
+endif()
+lookahead_set_warnings(sweep_engine_driver)
+set(sweep_test_script ${CMAKE_CURRENT_SOURCE_DIR}/sweep/sweep_engine_test.sh)
+set(sweep_test_work ${CMAKE_BINARY_DIR}/sweep-tests)
+add_test(NAME sweep.engine.threads
+         COMMAND sh ${sweep_test_script} threads $<TARGET_FILE:sweep_engine_driver> ${sweep_test_work}/threads)
+add_test(NAME sweep.engine.kill_resume
+         COMMAND sh ${sweep_test_script} kill_resume $<TARGET_FILE:sweep_engine_driver> ${sweep_test_work}/kill_resume)
+set_tests_properties(sweep.engine.threads sweep.engine.kill_resume PROPERTIES LABELS sweep TIMEOUT 120)
+find_program(LOOKAHEAD_MPIEXEC NAMES mpirun mpiexec)
+if(TARGET lookahead_sweep_mpi AND LOOKAHEAD_MPIEXEC)
+  add_test(NAME sweep.engine.mpi_ranks
+           COMMAND sh ${sweep_test_script} mpi_ranks $<TARGET_FILE:sweep_engine_driver> ${sweep_test_work}/mpi_ranks ${LOOKAHEAD_MPIEXEC})
+  add_test(NAME sweep.engine.mpi_kill_resume
+           COMMAND sh ${sweep_test_script} mpi_kill_resume $<TARGET_FILE:sweep_engine_driver> ${sweep_test_work}/mpi_kill_resume ${LOOKAHEAD_MPIEXEC})
+  set_tests_properties(sweep.engine.mpi_ranks sweep.engine.mpi_kill_resume PROPERTIES LABELS sweep TIMEOUT 120)
+endif()
 if(TARGET lookahead_study_common)
   lookahead_add_test(studies/study_options_test LABELS unit LINK lookahead_study_common)
   lookahead_add_test(studies/progress_reporter_test LABELS unit LINK lookahead_study_common)
@@ -161,6 +195,7 @@ if(LOOKAHEAD_BUILD_STUDIES)
            COMMAND sh -c "rm -rf '${CMAKE_BINARY_DIR}/study-tests/run_all' && '$<TARGET_FILE:run_all>' --quick --out '${CMAKE_BINARY_DIR}/study-tests/run_all' && grep -q 'pendulum_sine/pendulum_sine.png' '${CMAKE_BINARY_DIR}/study-tests/run_all/REPORT.md' && grep -q 'difference (ours - paper)' '${CMAKE_BINARY_DIR}/study-tests/run_all/REPORT.md'")
   set_tests_properties(study.run_all.quick PROPERTIES LABELS study TIMEOUT 600)
   lookahead_add_study_test(stability_boundary)
+  lookahead_add_study_test(robustness)
   # The study executables against issue 13's bad inputs, interrupted and concurrent runs.
   add_test(NAME study.contract
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/studies/study_contract_test.sh

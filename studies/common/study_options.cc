@@ -395,6 +395,20 @@ std::optional<int> ParseAndCheck(int argc, char** argv, const StudyDescription& 
   return std::nullopt;
 }
 
+// The body of a process that writes nothing, with RunStudy's mapping of exceptions.
+int RunWithoutOutput(const std::string& name, const StudyOptions& options,
+                     const std::function<int(const StudyOptions&)>& body) {
+  try {
+    return body(options);
+  } catch (const std::invalid_argument& error) {
+    std::cerr << name << ": " << OneLine(error.what()) << "\n";
+    return 2;
+  } catch (const std::exception& error) {
+    std::cerr << name << ": " << OneLine(error.what()) << "\n";
+    return 1;
+  }
+}
+
 }  // namespace
 
 int RunStudy(int argc, char** argv, const StudyDescription& description,
@@ -406,6 +420,7 @@ int RunStudy(int argc, char** argv, const StudyDescription& description,
   if (const std::optional<int> status = ParseAndCheck(argc, argv, description, options)) {
     return *status;
   }
+  if (!description.writes_output) return RunWithoutOutput(name, options, body);
   InstallInterruptCleanup(name);
   try {
     std::optional<StagedDirectory> stage;

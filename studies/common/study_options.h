@@ -103,6 +103,9 @@ struct StudyDescription {
   /// Optional: checks study-specific values after parsing, before anything is written;
   /// std::invalid_argument from it is a usage error (exit 2).
   std::function<void(const StudyOptions&)> validate;
+  /// False for a process that computes but writes nothing (an MPI rank other than 0): no
+  /// output directory is staged, locked or checked, and options.out is --out as given.
+  bool writes_output = true;
 };
 
 /// Parses and checks the command line, creates the output directory, runs `body` and maps

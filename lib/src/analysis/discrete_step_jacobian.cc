@@ -108,12 +108,12 @@ Matrix LoopStepJacobianByFiniteDifference(const ClosedLoopCase& spec, double t,
   predictor_config.horizon = spec.T;
   predictor_config.lookahead = spec.lookahead;
   predictor_config.derivative_method = spec.sensitivity;
-  Predictor predictor(*spec.plant, predictor_config);
+  Predictor predictor(spec.model ? *spec.model : *spec.plant, predictor_config);
   ControllerConfig controller_config;
   controller_config.gain = spec.gain;
   controller_config.preview = spec.preview;
   NewtonFlowController controller(predictor, *spec.reference, controller_config);
-  const ClosedLoopSystem system(controller);
+  const ClosedLoopSystem system(controller, *spec.plant);  // the model predicts, the plant moves
   const std::unique_ptr<Integrator> integrator = MakeIntegrator(spec.loop);
   return LoopStepJacobianByFiniteDifference(system, *integrator, t, *spec.loop.step_size, z,
                                             relative_step);

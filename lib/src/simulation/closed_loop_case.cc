@@ -43,12 +43,20 @@ PredictorConfig PredictorConfigOf(const ClosedLoopCase& spec) {
   return config;
 }
 
+// The plant the controller predicts with.
+const Plant& ModelOf(const ClosedLoopCase& spec) {
+  return spec.model ? *spec.model : *spec.plant;
+}
+
 SimulationConfig SimulationConfigOf(const ClosedLoopCase& spec) {
   SimulationConfig simulation;
   simulation.t_final = spec.t_final;
   simulation.output_step = spec.output_step;
   simulation.loop = spec.loop;
   simulation.sample_period = spec.sample_period;
+  simulation.measurement_noise = spec.measurement_noise;
+  simulation.input_delay_samples = spec.input_delay_samples;
+  simulation.allow_model_mismatch = spec.model != nullptr;
   return simulation;
 }
 
@@ -71,6 +79,12 @@ void ValidateClosedLoopCase(const ClosedLoopCase& spec) {
   CheckPart(ClosedLoopCasePart::kCase, [&] {
     if (!spec.plant) ThrowInvalidArgument(context, "plant", "null", "set");
     if (!spec.reference) ThrowInvalidArgument(context, "reference", "null", "set");
+    if (spec.model) {
+      RequireDimension(context, "model state dimension", spec.model->state_dimension(),
+                       spec.plant->state_dimension());
+      RequireDimension(context, "model input dimension", spec.model->input_dimension(),
+                       spec.plant->input_dimension());
+    }
     const auto& [a, b] = spec.error_window;
     if (!(std::isfinite(a) && std::isfinite(b) && 0.0 <= a && a < b && b <= spec.t_final)) {
       ThrowInvalidArgument(context, "error_window",
@@ -81,7 +95,7 @@ void ValidateClosedLoopCase(const ClosedLoopCase& spec) {
   CheckPart(ClosedLoopCasePart::kLoop, [&] { ValidateIntegratorConfig(spec.loop); });
   CheckPart(ClosedLoopCasePart::kLookahead, [&] { ValidateIntegratorConfig(spec.lookahead); });
   CheckPart(ClosedLoopCasePart::kPredictor,
-            [&] { Predictor predictor(*spec.plant, PredictorConfigOf(spec)); });
+            [&] { Predictor predictor(ModelOf(spec), PredictorConfigOf(spec)); });
   CheckPart(ClosedLoopCasePart::kSimulation,
             [&] { ResolveSimulationConfig(SimulationConfigOf(spec)); });
 }
@@ -89,7 +103,7 @@ void ValidateClosedLoopCase(const ClosedLoopCase& spec) {
 ClosedLoopCaseRun RunClosedLoopCase(const ClosedLoopCase& spec) {
   ValidateClosedLoopCase(spec);
   const auto start = std::chrono::steady_clock::now();
-  Predictor predictor(*spec.plant, PredictorConfigOf(spec));
+  Predictor predictor(ModelOf(spec), PredictorConfigOf(spec));
   ControllerConfig controller_config;
   controller_config.gain = spec.gain;
   controller_config.preview = spec.preview;
@@ -173,6 +187,12 @@ nlohmann::json ClosedLoopCaseToJson(const ClosedLoopCaseRun& run) {
   params["output_step"] = run.result.output_step;
   params["x0"] = VectorToJson(c.x0.size() ? c.x0 : Vector::Zero(c.plant->state_dimension()));
   params["u0"] = VectorToJson(c.u0.size() ? c.u0 : Vector::Zero(c.plant->input_dimension()));
+  if (c.model) params["model"] = c.model->name();
+  if (c.measurement_noise.enabled()) {
+    params["measurement_noise"] = {{"standard_deviation", c.measurement_noise.standard_deviation},
+                                   {"seed", c.measurement_noise.seed}};
+  }
+  if (c.input_delay_samples != 0) params["input_delay_samples"] = c.input_delay_samples;
 
   nlohmann::json metrics;
   metrics["error_integral"] = Number(m.error_integral);

@@ -194,7 +194,7 @@ void SimulatePlain(const Plant& plant, NewtonFlowController& controller,
                    SimulationResult& result) {
   const int n = plant.state_dimension();
   const int k = plant.input_dimension();
-  const ClosedLoopSystem closed_loop(controller);
+  const ClosedLoopSystem closed_loop(controller, plant);  // plant: the model unless mismatched
   RateCapturingSystem system(closed_loop, recorder, n, k);
   const FixedStepGrid grid(config.t_initial, config.t_final,
                            FixedStepSettings{config.output_step, std::nullopt});
@@ -245,6 +245,12 @@ void SimulateSampled(const Plant& plant, NewtonFlowController& controller,
   Vector x = x0;
   Vector u = u0;
   Vector rate(plant.input_dimension());
+  const MeasurementNoise& noise = config.measurement_noise;
+  Vector measured = noise.enabled() ? Vector(x.size()) : Vector();
+  // Input delay d: column j % (d + 1) holds u_j once sample j starts; the columns not yet
+  // written hold u0, the input before the start.
+  const int delay = config.input_delay_samples;
+  Matrix past_inputs = delay > 0 ? Matrix(u.replicate(1, delay + 1)) : Matrix();
   double t = config.t_initial;
   RunGuarded(result, t, [&] {
     for (std::int64_t j = 0;; ++j) {
@@ -252,11 +258,21 @@ void SimulateSampled(const Plant& plant, NewtonFlowController& controller,
       const bool record = j % stride == 0 || j == intervals;
       const Eigen::Index row = record ? recorder.Record(t, x, u) : -1;
       // The controller samples (t_j, x_j, u_j) once; u is held over [t_j, t_{j+1}].
-      controller.InputRate(t, x, u, rate);
+      if (noise.enabled()) {
+        AddMeasurementNoise(noise, static_cast<std::uint64_t>(j), x, measured);
+        controller.InputRate(t, measured, u, rate);
+      } else {
+        controller.InputRate(t, x, u, rate);
+      }
       if (record) recorder.SetInputRate(row, rate);
       if (j == intervals) break;
       const double t_next = grid.time(j + 1);
-      loop.For(j).Advance(plant, t, t_next, u, x);
+      if (delay > 0) {
+        past_inputs.col(j % (delay + 1)) = u;
+        loop.For(j).Advance(plant, t, t_next, past_inputs.col((j + 1) % (delay + 1)), x);
+      } else {
+        loop.For(j).Advance(plant, t, t_next, u, x);
+      }
       u += (t_next - t) * rate;
       if (auto reason = DivergenceReason(x, u, config.divergence_bound)) {
         MarkDiverged(result, t_next, *reason);
@@ -290,11 +306,16 @@ SimulationResult Simulate(const Plant& plant, NewtonFlowController& controller,
                           const VectorConstRef& u0, const SimulationConfig& config) {
   constexpr const char* kContext = "Simulate";
   ValidateSimulationConfig(config);
-  if (&controller.predictor().plant() != &plant) {
+  const Plant& model = controller.predictor().plant();
+  if (&model != &plant && !config.allow_model_mismatch) {
     ThrowInvalidArgument(kContext, "plant", plant.name(),
                          "the plant the controller's predictor was built with (" +
-                             controller.predictor().plant().name() + ")");
+                             model.name() + "), unless allow_model_mismatch is set");
   }
+  RequireDimension(kContext, "plant state dimension", plant.state_dimension(),
+                   model.state_dimension());
+  RequireDimension(kContext, "plant input dimension", plant.input_dimension(),
+                   model.input_dimension());
   if (&controller.reference() != &reference) {
     ThrowInvalidArgument(kContext, "reference", reference.Describe(),
                          "the reference the controller was built with (" +

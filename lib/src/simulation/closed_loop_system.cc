@@ -2,6 +2,8 @@
 
 #include <limits>
 
+#include "lookahead/core/validation.h"
+
 namespace lookahead {
 
 ClosedLoopSystem::ClosedLoopSystem(NewtonFlowController& controller)
@@ -9,6 +11,16 @@ ClosedLoopSystem::ClosedLoopSystem(NewtonFlowController& controller)
       plant_(controller.predictor().plant()),
       n_(plant_.state_dimension()),
       k_(plant_.input_dimension()) {}
+
+ClosedLoopSystem::ClosedLoopSystem(NewtonFlowController& controller, const Plant& plant)
+    : controller_(controller),
+      plant_(plant),
+      n_(plant.state_dimension()),
+      k_(plant.input_dimension()) {
+  const Plant& model = controller.predictor().plant();
+  RequireDimension("ClosedLoopSystem", "plant state dimension", n_, model.state_dimension());
+  RequireDimension("ClosedLoopSystem", "plant input dimension", k_, model.input_dimension());
+}
 
 void ClosedLoopSystem::Dynamics(double t, const VectorConstRef& z,
                                 const VectorConstRef& /*input*/, VectorRef zdot) const {

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <limits>
 #include <optional>
+#include <string>
 
 #include "lookahead/core/validation.h"
 
@@ -66,6 +67,22 @@ void ValidateSimulationConfig(const SimulationConfig& config) {
   if (!(config.divergence_bound > 0.0)) {
     ThrowInvalidArgument(kContext, "divergence_bound", FormatNumber(config.divergence_bound),
                          "> 0");
+  }
+  ValidateMeasurementNoise(kContext, config.measurement_noise);
+  if (config.input_delay_samples < 0 || config.input_delay_samples > kMaxInputDelaySamples) {
+    ThrowInvalidArgument(kContext, "input_delay_samples",
+                         std::to_string(config.input_delay_samples),
+                         ">= 0 and <= " + std::to_string(kMaxInputDelaySamples));
+  }
+  if (!config.sample_period && config.measurement_noise.enabled()) {
+    ThrowInvalidArgument(kContext, "measurement_noise.standard_deviation",
+                         FormatNumber(config.measurement_noise.standard_deviation),
+                         "0 unless sample_period is set (noise is on the sampled state)");
+  }
+  if (!config.sample_period && config.input_delay_samples != 0) {
+    ThrowInvalidArgument(kContext, "input_delay_samples",
+                         std::to_string(config.input_delay_samples),
+                         "0 unless sample_period is set (the delay counts sample periods)");
   }
   const double run_length = config.t_final - config.t_initial;
   const std::optional<double> h = LoopStepSize(config.loop);

@@ -61,7 +61,8 @@ Matrix LoopStepJacobianByFiniteDifference(const ClosedLoopSystem& system, Integr
                                           double relative_step = 1e-4);
 
 /// The same Jacobian for a tracking case: one step of its loop integrator (spec.loop, fixed
-/// step with a step_size dt) on the closed loop of its predictor, controller and reference.
+/// step with a step_size dt) on the closed loop of its predictor, controller and reference
+/// (the predictor of spec.model and the dynamics of spec.plant under model mismatch).
 /// For an LTI plant with a fixed-step lookahead, a constant alpha and a constant reference the
 /// step map is affine, so any step gives the exact Jacobian up to rounding (relative_step = 1 at
 /// z = 0 perturbs each coordinate by 1).

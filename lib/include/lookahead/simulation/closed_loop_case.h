@@ -17,6 +17,7 @@
 #include "lookahead/control/newton_flow_controller.h"
 #include "lookahead/control/reference.h"
 #include "lookahead/integrators/integrator_config.h"
+#include "lookahead/simulation/measurement_noise.h"
 #include "lookahead/simulation/metrics.h"
 #include "lookahead/simulation/simulation_config.h"
 #include "lookahead/simulation/simulation_result.h"
@@ -43,6 +44,15 @@ struct ClosedLoopCase {
   double output_step = 0.01;
   std::optional<double> sample_period;          ///< sampled-data mode
   std::array<double, 2> error_window{0.0, 10.0};  ///< for error_integral
+
+  // Robustness (all off by default; the run is then bit for bit the one without them).
+  /// The controller's model, predicted by the lookahead; empty: `plant` itself. A model other
+  /// than `plant` is model mismatch: `plant` is simulated, `model` predicted (same dimensions).
+  std::shared_ptr<const Plant> model;
+  /// Noise on the state the controller samples (sampled-data mode only, see SimulationConfig).
+  MeasurementNoise measurement_noise;
+  /// Input delay in sample periods (sampled-data mode only, see SimulationConfig).
+  int input_delay_samples = 0;
 
   /// The paper's lookahead: forward Euler with 100 steps (step 0.01 T).
   static IntegratorConfig PaperLookaheadIntegratorConfig();
@@ -74,7 +84,7 @@ class InvalidClosedLoopCase : public std::invalid_argument {
 };
 
 /// Checks everything RunClosedLoopCase would refuse, without running: plant and reference
-/// set, the loop IntegratorConfig, the lookahead IntegratorConfig, the predictor (horizon,
+/// set, a model of the plant's dimensions, the loop IntegratorConfig, the lookahead IntegratorConfig, the predictor (horizon,
 /// derivative method on this plant, by building it), the resolved SimulationConfig (loop step
 /// against the recording step, sizes) and error_window inside [0, t_final].
 /// @throws InvalidClosedLoopCase naming the part, the field and its value.
@@ -89,7 +99,8 @@ std::string DescribeIntegrator(const IntegratorConfig& config);
 
 /// {"label", "params": {...}, "metrics": {...}} with the keys: params plant, T, alpha
 /// (and alpha0, ramp_time for a ramp), preview, loop_integrator, lookahead_integrator, dt,
-/// lookahead_steps, sensitivity_method, rtol, atol, t_final; metrics error_integral,
+/// lookahead_steps, sensitivity_method, rtol, atol, t_final (and, only when set, model,
+/// measurement_noise {standard_deviation, seed}, input_delay_samples); metrics error_integral,
 /// error_window, mean_abs_error, max_abs_output, final_output, diverged, divergence_time,
 /// peak_abs_input, peak_abs_input_rate, plus statistics.
 nlohmann::json ClosedLoopCaseToJson(const ClosedLoopCaseRun& run);

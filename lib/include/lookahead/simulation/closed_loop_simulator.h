@@ -35,8 +35,13 @@ namespace lookahead {
 ///
 /// Lookahead statistics are reset at the start and copied into the result.
 ///
-/// @param plant, reference must be the ones the controller was built with (checked by
-///   address), so that the plant integrated is the plant predicted.
+/// Sampled-data mode also takes the loop imperfections of SimulationConfig: measurement noise
+/// on the state the controller samples, and an input delay of whole sample periods.
+///
+/// @param plant the plant integrated: the one the controller's predictor was built with
+///   (checked by address), so that the plant integrated is the plant predicted, unless
+///   config.allow_model_mismatch is set (model mismatch; the dimensions must agree).
+/// @param reference must be the one the controller was built with (checked by address).
 /// @throws std::invalid_argument on a bad config (ValidateSimulationConfig), x0 or u0 of the
 ///   wrong size or not finite, or a plant / reference other than the controller's.
 SimulationResult Simulate(const Plant& plant, NewtonFlowController& controller,

@@ -21,6 +21,11 @@ class ClosedLoopSystem final : public OdeSystem {
  public:
   /// @param controller referenced (with its predictor's plant): must outlive the system.
   explicit ClosedLoopSystem(NewtonFlowController& controller);
+  /// Model mismatch: x' = f(x, u) of `plant` while the controller predicts with its own model.
+  /// @param plant referenced: must outlive the system.
+  /// @throws std::invalid_argument when plant's state or input dimension differs from the
+  ///   model's.
+  ClosedLoopSystem(NewtonFlowController& controller, const Plant& plant);
 
   int state_dimension() const override { return n_ + k_; }
   int input_dimension() const override { return 0; }
@@ -29,6 +34,7 @@ class ClosedLoopSystem final : public OdeSystem {
   void Dynamics(double t, const VectorConstRef& z, const VectorConstRef& input,
                 VectorRef zdot) const override;
 
+  /// The plant simulated (the controller's model unless one was given).
   const Plant& plant() const { return plant_; }
   NewtonFlowController& controller() const { return controller_; }
   int plant_state_dimension() const { return n_; }

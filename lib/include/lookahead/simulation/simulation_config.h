@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "lookahead/integrators/integrator_config.h"
+#include "lookahead/simulation/measurement_noise.h"
 
 namespace lookahead {
 
@@ -48,7 +49,26 @@ struct SimulationConfig {
   std::optional<double> sample_period;
   /// A state with |z|_inf above this (or a non-finite entry) stops the run as diverged; > 0.
   double divergence_bound = 1e100;
+
+  // Imperfections of the loop for robustness experiments; all off by default, and then the
+  // run is bit for bit the run without them.
+
+  /// Sampled-data mode only: noise added to the state the controller samples at each t_j (the
+  /// plant, the output and the recording keep the true state). Sample j draws the noise of
+  /// counter j (MeasurementNoise).
+  MeasurementNoise measurement_noise;
+  /// Sampled-data mode only: the plant is driven over [t_j, t_{j+1}] by the controller's input
+  /// of sample j - d, d = input_delay_samples (u0 before the start), a transport delay of
+  /// d sample periods; 0 <= d <= kMaxInputDelaySamples. The recorded input is the controller's.
+  int input_delay_samples = 0;
+  /// Simulate refuses a plant other than the controller's model (the plant its predictor was
+  /// built with) unless this is set: model mismatch, the plant simulated differs from the
+  /// plant predicted. Their dimensions must still agree.
+  bool allow_model_mismatch = false;
 };
+
+/// The largest input_delay_samples (a delay is a few loop steps; the buffer holds d + 1 inputs).
+inline constexpr int kMaxInputDelaySamples = 1000000;
 
 /// @throws std::invalid_argument naming the bad field and its value, also when the run would
 ///   need more than kMaxLoopStepsPerInterval loop steps per recording (or sample) interval or

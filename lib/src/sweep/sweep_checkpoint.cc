@@ -1,0 +1,123 @@
+#include "lookahead/sweep/sweep_checkpoint.h"
+
+#include <cerrno>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <set>
+#include <utility>
+
+namespace lookahead {
+namespace {
+
+std::string OneLine(std::string text) {
+  for (char& ch : text) {
+    if (ch == '\n' || ch == '\r') ch = ' ';
+  }
+  return text;
+}
+
+std::runtime_error CheckpointIoError(const std::filesystem::path& path, const char* what) {
+  return std::runtime_error("sweep checkpoint " + path.string() + ": cannot " + what + " (" +
+                            std::strerror(errno) + ")");
+}
+
+// Reads the rows of an existing checkpoint; returns the length of its good part in bytes.
+std::size_t ReadCheckpoint(const std::filesystem::path& path, const std::string& header,
+                           std::size_t value_count, std::size_t point_count,
+                           std::vector<SweepRow>& rows) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw CheckpointIoError(path, "read");
+  const std::string content((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (content.compare(0, header.size(), header) != 0) {
+    throw SweepCheckpointMismatch(
+        "the checkpoint " + path.string() +
+        " belongs to another sweep (other case, grid or --what); delete it to start afresh, or "
+        "use another --out");
+  }
+  std::set<std::size_t> seen;
+  std::size_t good = header.size();
+  while (good < content.size()) {
+    const std::size_t stop = content.find('\n', good);
+    if (stop == std::string::npos) break;  // cut short by a kill: dropped
+    const std::string line = content.substr(good, stop - good);
+    SweepRow row;
+    try {
+      row = DecodeSweepRow(line, value_count);
+    } catch (const std::invalid_argument& error) {
+      throw SweepCheckpointMismatch("the checkpoint " + path.string() + " is damaged: " +
+                                    error.what());
+    }
+    if (row.index >= point_count) {
+      throw SweepCheckpointMismatch("the checkpoint " + path.string() + " holds point " +
+                                    std::to_string(row.index) + " of a grid of " +
+                                    std::to_string(point_count));
+    }
+    if (seen.insert(row.index).second) rows.push_back(std::move(row));
+    good = stop + 1;
+  }
+  return good;
+}
+
+}  // namespace
+
+std::string SweepTextDigest(const std::string& text) {
+  std::uint64_t hash = 0xcbf29ce484222325ULL;
+  for (unsigned char ch : text) {
+    hash ^= ch;
+    hash *= 0x100000001b3ULL;
+  }
+  char digits[17];
+  std::snprintf(digits, sizeof(digits), "%016llx", static_cast<unsigned long long>(hash));
+  return digits;
+}
+
+SweepCheckpoint::SweepCheckpoint(std::filesystem::path path, const std::string& fingerprint,
+                                 std::size_t value_count, std::size_t point_count)
+    : path_(std::move(path)) {
+  const std::string header =
+      std::string(kSweepCheckpointFormat) + "\n# " + OneLine(fingerprint) + "\n";
+  std::error_code error;
+  if (std::filesystem::exists(path_, error)) {
+    const std::size_t good = ReadCheckpoint(path_, header, value_count, point_count, resumed_);
+    std::filesystem::resize_file(path_, good, error);
+    if (error) throw std::runtime_error("sweep checkpoint " + path_.string() +
+                                        ": cannot cut its partial last line (" +
+                                        error.message() + ")");
+    file_ = std::fopen(path_.c_str(), "ab");
+    if (!file_) throw CheckpointIoError(path_, "open for appending");
+    return;
+  }
+  file_ = std::fopen(path_.c_str(), "wb");
+  if (!file_) throw CheckpointIoError(path_, "create");
+  if (std::fputs(header.c_str(), file_) < 0 || std::fflush(file_) != 0) {
+    throw CheckpointIoError(path_, "write");
+  }
+}
+
+SweepCheckpoint::~SweepCheckpoint() {
+  if (file_) std::fclose(file_);
+}
+
+SweepCheckpoint::SweepCheckpoint(SweepCheckpoint&& other) noexcept
+    : path_(std::move(other.path_)),
+      file_(std::exchange(other.file_, nullptr)),
+      resumed_(std::move(other.resumed_)) {}
+
+void SweepCheckpoint::Append(const SweepRow& row) {
+  const std::string line = EncodeSweepRow(row) + "\n";
+  if (!file_ || std::fwrite(line.data(), 1, line.size(), file_) != line.size() ||
+      std::fflush(file_) != 0) {
+    throw CheckpointIoError(path_, "append");
+  }
+}
+
+void SweepCheckpoint::Remove() {
+  if (file_) std::fclose(file_);
+  file_ = nullptr;
+  std::error_code error;
+  std::filesystem::remove(path_, error);
+}
+
+}  // namespace lookahead

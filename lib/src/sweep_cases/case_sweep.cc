@@ -1,0 +1,309 @@
+#include "lookahead/sweep/case_sweep.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <utility>
+
+#include <toml++/toml.h>
+
+#include "lookahead/analysis/case_boundary.h"
+#include "lookahead/analysis/equilibrium.h"
+#include "lookahead/simulation/closed_loop_case.h"
+#include "lookahead/simulation/simulation_config.h"
+
+namespace lookahead {
+namespace {
+
+constexpr double kNoValue = std::numeric_limits<double>::quiet_NaN();
+constexpr std::size_t kMaxValuesCheckedPerAxis = 1000;
+
+[[noreturn]] void ThrowFieldError(const std::string& field, const std::string& message) {
+  throw std::invalid_argument("Invalid grid field " + field + ": " + message);
+}
+
+bool StartsWith(const std::string& text, const std::string& prefix) {
+  return text.compare(0, prefix.size(), prefix) == 0;
+}
+
+// Keys whose values are TOML integers when the file does not set them.
+bool IsIntegerKey(const std::string& key) {
+  for (const char* suffix : {"step_count", "max_steps", "points", "seed"}) {
+    const std::string s = suffix;
+    if (key.size() >= s.size() && key.compare(key.size() - s.size(), s.size(), s) == 0) {
+      return true;
+    }
+  }
+  return false;
+}
+
+// Writes a grid value as table[name], typed like the value it replaces (existing; nullptr for a
+// key the file does not set): text, an integer, or a floating-point number.
+void PutValue(const std::string& field, const std::string& key, const SweepValue& value,
+              const toml::node* existing, toml::table& table, const std::string& name) {
+  if (!value.is_number()) {
+    if (existing && !existing->is_string()) {
+      ThrowFieldError(field, "\"" + value.text + "\" is a name; the file's value is not text");
+    }
+    table.insert_or_assign(name, value.text);
+    return;
+  }
+  const double number = *value.number;
+  const bool integral = std::floor(number) == number && std::abs(number) < 9.007199254740992e15;
+  const bool wants_integer = existing ? existing->is_integer() : IsIntegerKey(key);
+  if (wants_integer) {
+    if (!integral) ThrowFieldError(field, value.text + " is not an integer");
+    table.insert_or_assign(name, static_cast<std::int64_t>(number));
+  } else {
+    table.insert_or_assign(name, number);
+  }
+}
+
+// Writes value at the dotted key (segments, an optional [i] on the last) of the table.
+void SetKey(toml::table& root, const std::string& field, const std::string& key,
+            const SweepValue& value) {
+  toml::table* table = &root;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t dot = key.find('.', start);
+    std::string segment = key.substr(start, dot == std::string::npos ? std::string::npos
+                                                                     : dot - start);
+    if (dot == std::string::npos) {
+      const std::size_t bracket = segment.find('[');
+      if (bracket == std::string::npos) {
+        PutValue(field, key, value, table->get(segment), *table, segment);
+        return;
+      }
+      const std::size_t index = std::stoul(segment.substr(bracket + 1));
+      const std::string name = segment.substr(0, bracket);
+      toml::array* array = table->get_as<toml::array>(name);
+      if (!array) ThrowFieldError(field, name + " is not an array in the case file");
+      if (index >= array->size()) {
+        ThrowFieldError(field, "index " + std::to_string(index) + " beyond " + name + "'s " +
+                                   std::to_string(array->size()) + " entries (indices from 0)");
+      }
+      if (!value.is_number()) ThrowFieldError(field, "\"" + value.text + "\" is not a number");
+      const toml::node& old = *array->get(index);
+      array->erase(array->cbegin() + static_cast<std::ptrdiff_t>(index));
+      if (old.is_integer() && std::floor(*value.number) == *value.number) {
+        array->insert(array->cbegin() + static_cast<std::ptrdiff_t>(index),
+                      static_cast<std::int64_t>(*value.number));
+      } else {
+        array->insert(array->cbegin() + static_cast<std::ptrdiff_t>(index), *value.number);
+      }
+      return;
+    }
+    toml::node* next = table->get(segment);
+    if (!next) {
+      table->insert(segment, toml::table{});
+      next = table->get(segment);
+    }
+    if (!next->is_table()) ThrowFieldError(field, segment + " is not a table in the case file");
+    table = next->as_table();
+    start = dot + 1;
+  }
+}
+
+// The case file's key a field stands for ("lookahead.integrator" is lookahead.name).
+std::string FileKey(const std::string& field) {
+  if (field == "loop.integrator") return "loop.name";
+  if (field == "lookahead.integrator") return "lookahead.name";
+  return field;
+}
+
+bool IsCaseSetting(const std::string& field) {
+  return StartsWith(field, "noise.") || StartsWith(field, "delay.");
+}
+
+// Noise and delay go onto the loaded case.
+void ApplyCaseSetting(ClosedLoopCase& spec, const std::string& field, const SweepValue& value) {
+  if (!value.is_number()) ThrowFieldError(field, "\"" + value.text + "\" is not a number");
+  const double number = *value.number;
+  const auto integer = [&](double low) {
+    if (!(std::floor(number) == number && number >= low && number < 9.007199254740992e15)) {
+      ThrowFieldError(field, value.text + " is not an integer >= " + FormatSweepNumber(low));
+    }
+    return number;
+  };
+  if (field == "noise.standard_deviation") {
+    spec.measurement_noise.standard_deviation = number;
+  } else if (field == "noise.seed") {
+    spec.measurement_noise.seed = static_cast<std::uint64_t>(integer(0.0));
+  } else if (field == "delay.samples") {
+    spec.input_delay_samples = static_cast<int>(std::min(integer(0.0), 2147483647.0));
+  } else {
+    ThrowFieldError(field, "unknown setting (noise.standard_deviation, noise.seed, "
+                           "delay.samples)");
+  }
+}
+
+std::string Serialise(const toml::table& table) {
+  std::ostringstream text;
+  text << table;
+  return text.str();
+}
+
+// The point's case: the file with the point's keys; under mismatch its model is the same file
+// with the model.* keys as plant parameters.
+ClosedLoopCase BuildCase(const CaseFile& file, const CaseOverrides& overrides,
+                         const SweepPoint& point) {
+  toml::table plant_table = toml::parse(file.text, file.source);
+  bool mismatched = false;
+  for (const auto& [field, value] : point.values) {
+    if (IsCaseSetting(field)) continue;
+    if (StartsWith(field, "model.")) {
+      mismatched = true;
+      continue;
+    }
+    SetKey(plant_table, field, FileKey(field), value);
+  }
+  const std::string source = file.source + " at grid point " + std::to_string(point.index);
+  ClosedLoopCase spec;
+  try {
+    spec = ApplyCaseOverrides(ParseCaseText(Serialise(plant_table), source).closed_loop,
+                              overrides);
+    if (mismatched) {
+      toml::table model_table = plant_table;
+      for (const auto& [field, value] : point.values) {
+        if (StartsWith(field, "model.")) {
+          SetKey(model_table, field, "plant." + field.substr(6), value);
+        }
+      }
+      spec.model = ParseCaseText(Serialise(model_table), source + " (model)").closed_loop.plant;
+    }
+  } catch (const std::invalid_argument& error) {
+    const std::string message = error.what();
+    if (StartsWith(message, "Invalid grid field ")) throw;
+    throw std::invalid_argument("the case file refuses this point: " + message);
+  }
+  for (const auto& [field, value] : point.values) {
+    if (IsCaseSetting(field)) ApplyCaseSetting(spec, field, value);
+  }
+  return spec;
+}
+
+std::vector<std::string> ColumnsOf(CaseSweepWhat what) {
+  if (what == CaseSweepWhat::kMetrics) {
+    return {"error_integral", "mean_abs_error", "final_abs_error", "max_abs_output",
+            "peak_abs_input", "peak_abs_input_rate", "divergence_time", "lookahead_steps"};
+  }
+  std::vector<std::string> columns;
+  for (const char* loop : {"continuous", "loop"}) {
+    columns.push_back(std::string(loop) + "_crossings");
+    for (int i = 1; i <= kCaseSweepCrossings; ++i) {
+      columns.push_back(std::string(loop) + "_tstar_" + std::to_string(i));
+    }
+  }
+  return columns;
+}
+
+SweepRow MetricsRow(const ClosedLoopCase& spec) {
+  const ClosedLoopCaseRun run = RunClosedLoopCase(spec);
+  const TrackingMetrics& m = run.metrics;
+  const SimulationResult& r = run.result;
+  double final_error = kNoValue;
+  if (r.sample_count() > 0) {
+    const auto last = static_cast<Eigen::Index>(r.sample_count() - 1);
+    final_error = (r.references.row(last) - r.outputs.row(last)).norm();
+  }
+  SweepRow row;
+  row.values = {m.error_integral,     m.mean_abs_error, final_error,
+                m.max_abs_output,     m.peak_abs_input, m.peak_abs_input_rate,
+                m.divergence_time,    static_cast<double>(r.lookahead.steps)};
+  if (m.diverged) {
+    row.status = kSweepDiverged;
+    row.reason = r.divergence_reason;
+  }
+  return row;
+}
+
+SweepRow BoundaryRow(const CaseFile& file, const ClosedLoopCase& c) {
+  CaseBoundarySpec spec;
+  spec.plant = c.plant;
+  CaseFile loaded = file;
+  loaded.closed_loop = c;
+  spec.target = CaseEquilibriumTarget(loaded);
+  EquilibriumOptions start;
+  start.initial_x = c.x0;
+  start.initial_u = c.u0;
+  spec.equilibrium = FindEquilibrium(*c.plant, spec.target, start);
+  spec.alpha = c.gain.final_alpha();
+  spec.T = c.T;
+  const SimulationConfig resolved = ResolveSimulationConfig(
+      {0.0, c.t_final, c.output_step, c.loop, c.sample_period, 1e100});
+  const double dt = resolved.loop.step_size ? *resolved.loop.step_size
+                                            : resolved.output_step /
+                                                  resolved.loop.step_count.value_or(1);
+  spec.loops = {{"continuous", 0.0}, {c.loop.name, c.sample_period.value_or(dt)}};
+  spec.lookahead = {c.lookahead, c.sensitivity};
+  spec.T_range = file.analysis.T_range;
+  SweepRow row;
+  for (const CaseBoundaryRow& boundary : FindCaseBoundaries(spec)) {
+    row.values.push_back(static_cast<double>(boundary.crossings.size()));
+    for (int i = 0; i < kCaseSweepCrossings; ++i) {
+      const auto n = static_cast<std::size_t>(i);
+      row.values.push_back(n < boundary.crossings.size() ? boundary.crossings[n].location
+                                                         : kNoValue);
+    }
+  }
+  return row;
+}
+
+}  // namespace
+
+CaseSweepWhat ParseCaseSweepWhat(const std::string& name) {
+  if (name == "metrics") return CaseSweepWhat::kMetrics;
+  if (name == "boundary") return CaseSweepWhat::kBoundary;
+  throw std::invalid_argument("Invalid --what: \"" + name + "\"; must be one of metrics, boundary");
+}
+
+std::string CaseSweepWhatName(CaseSweepWhat what) {
+  return what == CaseSweepWhat::kMetrics ? "metrics" : "boundary";
+}
+
+CaseSweep::CaseSweep(CaseFile file, CaseSweepWhat what, CaseOverrides overrides)
+    : file_(std::move(file)), what_(what), overrides_(std::move(overrides)),
+      columns_(ColumnsOf(what)) {
+  if (!file_.closed_loop.plant) {
+    file_.Fail("plant.type", "sweep runs the closed loop of a plant with state; a memoryless "
+                             "plant has none");
+  }
+}
+
+ClosedLoopCase CaseSweep::CaseAt(const SweepPoint& point) const {
+  return BuildCase(file_, overrides_, point);
+}
+
+void CaseSweep::CheckGrid(const SweepGrid& grid) const {
+  const std::vector<SweepAxis>& axes = grid.axes();
+  for (std::size_t a = 0; a < axes.size(); ++a) {
+    const std::size_t count = axes[a].values.size();
+    std::vector<std::size_t> checked;
+    for (std::size_t v = 0; v < count; ++v) {
+      if (count <= kMaxValuesCheckedPerAxis || v == 0 || v + 1 == count) checked.push_back(v);
+    }
+    for (std::size_t v : checked) {
+      SweepPoint point;
+      for (std::size_t b = 0; b < axes.size(); ++b) {
+        point.values.emplace_back(axes[b].field, axes[b].values[b == a ? v : 0]);
+      }
+      try {
+        ValidateClosedLoopCase(BuildCase(file_, overrides_, point));
+      } catch (const std::invalid_argument& error) {
+        const std::string message = error.what();
+        if (StartsWith(message, "Invalid grid field ")) throw;
+        ThrowFieldError(axes[a].field, axes[a].values[v].text + ": " + message);
+      }
+    }
+  }
+}
+
+SweepRow CaseSweep::Evaluate(const SweepPoint& point) const {
+  const ClosedLoopCase spec = BuildCase(file_, overrides_, point);
+  return what_ == CaseSweepWhat::kMetrics ? MetricsRow(spec) : BoundaryRow(file_, spec);
+}
+
+}  // namespace lookahead

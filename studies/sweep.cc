@@ -1,0 +1,305 @@
+// A case file over a parameter grid, on all cores or over MPI ranks (issue 16).
+//
+// Question: how does a case's tracking error (or its stability boundary T*) change over a
+// grid of its settings: horizon, gain, steps, tolerances, plant parameters, initial state,
+// integrators, model mismatch, noise and delay (lookahead/sweep/case_sweep.h lists the fields)?
+// Run:    sweep CASE.toml --grid FIELD=VALUES [--grid ...] [--zip] [--what metrics|boundary]
+//           [--threads N] [--checkpoint FILE] [--out DIR] [shared flags override the file]
+//         mpirun -np N sweep CASE.toml --grid ...   (rank 0 hands out points and writes)
+//         VALUES: a,b,c | lin:FIRST:LAST:N | log:FIRST:LAST:N | seq:FIRST:LAST[:STEP]
+// Writes: DIR/sweep.csv (one row per point in grid order: index, the fields, status, the
+//         values, reason), DIR/summary.json (case file, grid, counts, ranks, threads), and for
+//         a one- or two-dimensional numeric grid DIR/sweep.{png,svg}. Rows are checkpointed to
+//         --checkpoint (default DIR.checkpoint) as they finish; the same command started again
+//         computes only the missing points; the checkpoint is deleted once DIR is written.
+#include <filesystem>
+#include <iostream>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "common/study_options.h"
+#include "lookahead/cases/case_file.h"
+#include "lookahead/io/gnuplot_figure.h"
+#include "lookahead/io/json_summary.h"
+#include "lookahead/sweep/case_sweep.h"
+#include "lookahead/sweep/mpi_launch.h"
+#include "lookahead/sweep/sweep_runner.h"
+#include "lookahead/sweep/sweep_table.h"
+#ifdef LOOKAHEAD_SWEEP_WITH_MPI
+#include "lookahead/sweep/mpi_sweep_runner.h"
+#endif
+
+namespace {
+
+using namespace lookahead;
+
+// The command line beyond the shared flags.
+struct SweepFlags {
+  std::string case_path;
+  std::vector<std::string> grids;
+  bool zip = false;
+  std::string what = "metrics";
+  int threads = 0;
+  std::string checkpoint;
+};
+
+// What validation built, for the body.
+struct SweepSetup {
+  std::optional<CaseSweep> sweep;
+  std::optional<SweepGrid> grid;
+  std::filesystem::path checkpoint;
+  std::string fingerprint;
+};
+
+void AddFlags(CLI::App& app, SweepFlags& flags) {
+  app.add_option("case", flags.case_path, "the case file (TOML)")->required();
+  app.add_option("--grid", flags.grids,
+                 "FIELD=VALUES, repeatable (a product of the axes, the first slowest); VALUES: "
+                 "a,b,c | lin:FIRST:LAST:N | log:FIRST:LAST:N | seq:FIRST:LAST[:STEP]")
+      ->required();
+  app.add_flag("--zip", flags.zip, "combine the axes element by element instead of a product");
+  app.add_option("--what", flags.what, "what each point computes: metrics or boundary")
+      ->capture_default_str();
+  app.add_option("--threads", flags.threads,
+                 "evaluation threads per process (0: all cores, under mpirun the cores over the "
+                 "ranks of the machine)")
+      ->capture_default_str();
+  app.add_option("--checkpoint", flags.checkpoint,
+                 "the checkpoint file (default: the --out directory's name + .checkpoint)");
+}
+
+// The shared flags a grid field would contradict (both would set the same setting).
+void RefuseContradictions(const SweepGrid& grid, const StudyOptions& options) {
+  const nlohmann::json given = options.Overrides().ToJson();
+  const std::vector<std::pair<std::string, std::vector<std::string>>> settings = {
+      {"T", {"controller.T"}},
+      {"alpha", {"controller.alpha", "controller.alpha_schedule"}},
+      {"loop_integrator", {"loop.name", "loop.integrator"}},
+      {"lookahead_integrator", {"lookahead.name", "lookahead.integrator"}},
+      {"dt", {"loop.step_size", "loop.step_count", "simulation.sample_period"}},
+      {"lookahead_steps", {"lookahead.step_count", "lookahead.step_size"}},
+      {"rtol", {"loop.rtol", "lookahead.rtol"}},
+      {"atol", {"loop.atol", "lookahead.atol"}},
+      {"sensitivity", {"controller.derivative_method"}},
+      {"preview", {"controller.preview"}}};
+  for (const auto& [flag, fields] : settings) {
+    if (!given.contains(flag)) continue;
+    for (const SweepAxis& axis : grid.axes()) {
+      for (const std::string& field : fields) {
+        if (axis.field.rfind(field, 0) == 0) {
+          throw std::invalid_argument("Invalid command line: --" + flag + " and --grid " +
+                                      axis.field + " set the same setting; give one");
+        }
+      }
+    }
+  }
+}
+
+void Validate(const StudyOptions& options, const SweepFlags& flags, SweepSetup& setup) {
+  if (options.quick) throw std::invalid_argument("Invalid command line: --quick: sweep has no quick mode");
+  if (options.seed) {
+    throw std::invalid_argument("Invalid command line: --seed: sweep seeds by the grid "
+                                "(--grid noise.seed=seq:1:10)");
+  }
+  if (flags.threads < 0) {
+    throw std::invalid_argument("Invalid command line: --threads = " +
+                                std::to_string(flags.threads) + "; must be >= 0");
+  }
+  std::vector<SweepAxis> axes;
+  for (const std::string& spec : flags.grids) axes.push_back(ParseSweepAxis(spec));
+  setup.grid.emplace(std::move(axes),
+                     flags.zip ? SweepCombination::kZip : SweepCombination::kProduct);
+  RefuseContradictions(*setup.grid, options);
+  const CaseSweepWhat what = ParseCaseSweepWhat(flags.what);
+  setup.sweep.emplace(LoadCaseFile(flags.case_path), what, options.Overrides());
+  setup.sweep->CheckGrid(*setup.grid);
+  setup.checkpoint = flags.checkpoint.empty()
+                         ? std::filesystem::path(options.out_requested.string() + ".checkpoint")
+                         : std::filesystem::path(flags.checkpoint);
+  setup.fingerprint = "case fnv1a64 " + SweepTextDigest(setup.sweep->file().text) + "; what " +
+                      flags.what + "; " + setup.grid->Describe() + "; overrides " +
+                      options.Overrides().ToJson().dump();
+}
+
+// The first numeric column of interest: the error integral, or the simulated loop's first T*.
+std::size_t FigureColumn(const CaseSweep& sweep) {
+  return sweep.what() == CaseSweepWhat::kMetrics ? 0 : 1 + kCaseSweepCrossings + 1;
+}
+
+bool NumericIncreasing(const SweepAxis& axis) {
+  for (std::size_t i = 0; i < axis.values.size(); ++i) {
+    if (!axis.values[i].is_number()) return false;
+    if (i > 0 && !(*axis.values[i].number > *axis.values[i - 1].number)) return false;
+  }
+  return axis.values.size() >= 2;
+}
+
+bool IsLogAxis(const SweepAxis& axis) { return axis.spec.rfind("log:", 0) == 0; }
+
+// A line chart for a one-dimensional grid, a heat map for a two-dimensional product; returns
+// false (no figure) for other grids or non-numeric axes.
+bool RenderSweepFigure(const SweepGrid& grid, const CaseSweep& sweep,
+                       const std::vector<SweepRow>& rows, const std::filesystem::path& stem) {
+  const std::size_t column = FigureColumn(sweep);
+  const std::string name = sweep.columns()[column];
+  const bool positive = sweep.what() == CaseSweepWhat::kMetrics;
+  if (grid.dimension() == 1) {
+    const SweepAxis& axis = grid.axes().front();
+    if (!NumericIncreasing(axis)) return false;
+    Figure figure;
+    figure.title = "sweep of " + sweep.file().source + ": " + name + " against " + axis.field;
+    figure.x_label = axis.field;
+    figure.y_label = name;
+    figure.log_x = IsLogAxis(axis);
+    figure.log_y = positive;
+    Series series;
+    series.label = name;
+    series.style = "linespoints";
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      series.x.push_back(*axis.values[i].number);
+      const double value = rows[i].values[column];
+      series.y.push_back(positive && !(value > 0.0) ? std::numeric_limits<double>::quiet_NaN()
+                                                    : value);
+    }
+    figure.series.push_back(series);
+    RenderFigure(figure, stem);
+    return true;
+  }
+  if (grid.dimension() != 2) return false;
+  const SweepAxis& first = grid.axes()[0];
+  const SweepAxis& second = grid.axes()[1];
+  if (!NumericIncreasing(first) || !NumericIncreasing(second)) return false;
+  HeatMap map;
+  map.title = "sweep of " + sweep.file().source + ": " + name;
+  map.x_label = first.field;
+  map.y_label = second.field;
+  map.colorbar_label = name;
+  map.log_x = IsLogAxis(first);
+  map.log_y = IsLogAxis(second);
+  map.log_z = positive;
+  for (const SweepValue& v : first.values) map.x.push_back(*v.number);
+  for (const SweepValue& v : second.values) map.y.push_back(*v.number);
+  map.z.resize(static_cast<Eigen::Index>(map.x.size()), static_cast<Eigen::Index>(map.y.size()));
+  for (std::size_t i = 0; i < map.x.size(); ++i) {
+    for (std::size_t j = 0; j < map.y.size(); ++j) {
+      map.z(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
+          rows[i * map.y.size() + j].values[column];
+    }
+  }
+  RenderFigure(map, stem);
+  return true;
+}
+
+nlohmann::json GridJson(const SweepGrid& grid) {
+  nlohmann::json axes = nlohmann::json::array();
+  for (const SweepAxis& axis : grid.axes()) {
+    nlohmann::json values = nlohmann::json::array();
+    for (const SweepValue& value : axis.values) values.push_back(value.text);
+    axes.push_back({{"field", axis.field}, {"spec", axis.spec}, {"values", values}});
+  }
+  return {{"description", grid.Describe()},
+          {"combination", grid.combination() == SweepCombination::kZip ? "zip" : "product"},
+          {"points", grid.size()},
+          {"axes", axes}};
+}
+
+nlohmann::json CountsJson(const SweepResult& result) {
+  std::size_t ok = 0, diverged = 0, failed = 0;
+  for (const SweepRow& row : result.rows) {
+    ok += row.status == kSweepOk;
+    diverged += row.status == kSweepDiverged;
+    failed += row.status == kSweepFailed;
+  }
+  return {{"ok", ok}, {"diverged", diverged}, {"failed", failed},
+          {"resumed", result.resumed}, {"computed", result.computed},
+          {"ranks", result.ranks}, {"threads_per_rank", result.threads}};
+}
+
+void WriteOutputs(const StudyOptions& options, const SweepSetup& setup,
+                  const SweepResult& result) {
+  const CaseSweep& sweep = *setup.sweep;
+  WriteSweepCsv(options.out / "sweep.csv", *setup.grid, sweep.columns(), result.rows);
+  const bool figure = RenderSweepFigure(*setup.grid, sweep, result.rows, options.out / "sweep");
+  JsonSummary summary(options.study, options.command_line);
+  summary.root()["options"] = options.ToJson();
+  summary.root()["case_file"] = CaseFileToJson(sweep.file());
+  summary.root()["overrides"] = options.Overrides().ToJson();
+  summary.root()["what"] = CaseSweepWhatName(sweep.what());
+  summary.root()["grid"] = GridJson(*setup.grid);
+  summary.root()["columns"] = sweep.columns();
+  summary.root()["counts"] = CountsJson(result);
+  summary.root()["figure"] = figure ? nlohmann::json("sweep")
+                                    : nlohmann::json("none: the grid is not a 1-D or 2-D grid of "
+                                                     "increasing numbers");
+  summary.Write(options.out / "summary.json");
+  std::cout << "sweep: " << result.rows.size() << " points (" << result.resumed
+            << " from the checkpoint), " << CountsJson(result).dump() << "\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  SweepFlags flags;
+  SweepSetup setup;
+  const int launched = MpiLaunchedWorldSize();
+#ifdef LOOKAHEAD_SWEEP_WITH_MPI
+  std::optional<MpiSession> session;
+  if (launched > 0) session.emplace(argc, argv);
+  const bool writer = !session || session->rank() == 0;
+#else
+  if (launched > 1) {
+    std::cerr << "sweep: started as one of " << launched
+              << " MPI ranks, but built without MPI (install libopenmpi-dev and rebuild)\n";
+    return 2;
+  }
+  const bool writer = true;
+#endif
+  bool validated = false;
+  bool started = false;
+  StudyDescription description{
+      "sweep",
+      "A case file over a parameter grid, on all cores or MPI ranks; resumable.",
+      [&](CLI::App& app) { AddFlags(app, flags); },
+      [&](const StudyOptions& options) {
+        Validate(options, flags, setup);
+        validated = true;
+      }};
+  description.writes_output = writer;
+  const int status = RunStudy(argc, argv, description, [&](const StudyOptions& options) {
+    SweepRunOptions run;
+    run.threads = flags.threads;
+    run.checkpoint = setup.checkpoint;
+    run.fingerprint = setup.fingerprint;
+    run.progress = &std::cerr;
+    const auto evaluate = [&](const SweepPoint& point) { return setup.sweep->Evaluate(point); };
+    const std::size_t values = setup.sweep->columns().size();
+    started = true;
+#ifdef LOOKAHEAD_SWEEP_WITH_MPI
+    if (session) {
+      SweepResult result;
+      try {
+        result = RunSweepMpi(*session, *setup.grid, values, evaluate, run);
+      } catch (const MpiSweepAborted& aborted) {
+        return aborted.status();
+      }
+      if (session->rank() == 0) WriteOutputs(options, setup, result);
+      return 0;
+    }
+#endif
+    WriteOutputs(options, setup, RunSweep(*setup.grid, values, evaluate, run));
+    return 0;
+  });
+#ifdef LOOKAHEAD_SWEEP_WITH_MPI
+  // Rank 0 stopped after the common checks but before the sweep (e.g. --out in use): the
+  // other ranks wait for its word.
+  if (session && session->rank() == 0 && session->size() > 1 && validated && !started) {
+    session->BroadcastStatus(status == 0 ? 1 : status);
+  }
+#endif
+  if (status == 0 && writer) std::filesystem::remove(setup.checkpoint);
+  return status;
+}

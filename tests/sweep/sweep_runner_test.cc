@@ -1,0 +1,107 @@
+// The threaded sweep: the same rows whatever the number of threads, failing points as rows,
+// and a resumed sweep equal to an uninterrupted one, computing only the missing points.
+
+#include "lookahead/sweep/sweep_runner.h"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+
+#include "io/test_directory.h"
+#include "lookahead/control/sinusoid_reference.h"
+#include "lookahead/simulation/closed_loop_case.h"
+#include "lookahead/sweep/sweep_table.h"
+#include "lookahead/systems/inverted_pendulum_plant.h"
+
+namespace lookahead {
+namespace {
+
+// The pendulum_sine case at (T, alpha), 3 s: the error integral and the final output.
+SweepRow PendulumRow(const SweepPoint& point) {
+  ClosedLoopCase c;
+  c.plant = std::make_shared<const InvertedPendulumPlant>(1.0, 0.2);
+  c.reference = std::make_shared<const SinusoidReference>(
+      Vector::Constant(1, M_PI / 6.0), Vector::Constant(1, M_PI / 8.0), 1.0);
+  c.T = *point.Find("T")->number;
+  c.gain = GainSchedule(*point.Find("alpha")->number);
+  c.t_final = 3.0;
+  c.error_window = {0.0, 3.0};
+  if (c.T > 0.95) throw std::runtime_error("refused on purpose");
+  const ClosedLoopCaseRun run = RunClosedLoopCase(c);
+  SweepRow row;
+  row.values = {run.metrics.error_integral, run.metrics.final_output(0)};
+  if (run.metrics.diverged) row.status = kSweepDiverged;
+  return row;
+}
+
+SweepGrid Grid() {
+  return SweepGrid({ParseSweepAxis("T=lin:0.1:1:7"), ParseSweepAxis("alpha=1,5,20")},
+                   SweepCombination::kProduct);
+}
+
+std::string Csv(const SweepResult& result) {
+  return SweepCsvText(Grid(), {"error_integral", "final_output"}, result.rows);
+}
+
+TEST(SweepRunnerTest, OneThreadOrSeveralGiveTheSameRows) {
+  SweepRunOptions one;
+  one.threads = 1;
+  SweepRunOptions three;
+  three.threads = 3;
+  std::ostringstream progress;
+  three.progress = &progress;
+  const SweepResult a = RunSweep(Grid(), 2, PendulumRow, one);
+  const SweepResult b = RunSweep(Grid(), 2, PendulumRow, three);
+  EXPECT_EQ(Csv(a), Csv(b));
+  EXPECT_EQ(a.computed, 21u);
+  EXPECT_NE(progress.str().find("21/21 points"), std::string::npos);
+  // T = 1 throws: a failed row with the message, the sweep goes on.
+  EXPECT_EQ(a.rows[20].status, kSweepFailed);
+  EXPECT_EQ(a.rows[20].reason, "refused on purpose");
+  EXPECT_TRUE(std::isnan(a.rows[20].values[0]));
+  EXPECT_EQ(a.rows[0].status, kSweepOk);
+}
+
+// A sweep stopped after some points (their rows in the checkpoint, as a kill leaves it)
+// and started again computes only the others and gives the uninterrupted rows.
+TEST(SweepRunnerTest, ResumedSweepEqualsUninterruptedAndComputesOnlyTheMissingPoints) {
+  testing::ScratchDirectory dir;
+  SweepRunOptions options;
+  options.threads = 2;
+  const SweepResult whole = RunSweep(Grid(), 2, PendulumRow, options);
+  options.checkpoint = dir.path() / "checkpoint";
+  options.fingerprint = "pendulum test grid";
+  {
+    SweepCheckpoint partial(*options.checkpoint, options.fingerprint, 2, 21);
+    for (std::size_t i : {0u, 5u, 6u, 13u}) partial.Append(whole.rows[i]);
+  }
+  std::atomic<int> calls{0};
+  const SweepResult resumed = RunSweep(Grid(), 2, [&](const SweepPoint& point) {
+    ++calls;
+    return PendulumRow(point);
+  }, options);
+  EXPECT_EQ(resumed.resumed, 4u);
+  EXPECT_EQ(resumed.computed, 17u);
+  EXPECT_EQ(calls.load(), 17);
+  EXPECT_EQ(Csv(resumed), Csv(whole));
+  options.fingerprint = "another grid";
+  EXPECT_THROW(RunSweep(Grid(), 2, PendulumRow, options), SweepCheckpointMismatch);
+}
+
+TEST(SweepRunnerTest, AnEvaluatorWithTheWrongNumberOfValuesGivesAFailedRow) {
+  const SweepPoint point = Grid().Point(3);
+  const SweepRow row = EvaluateSweepPoint([](const SweepPoint&) { return SweepRow{}; }, point, 2);
+  EXPECT_EQ(row.index, 3u);
+  EXPECT_EQ(row.status, kSweepFailed);
+  EXPECT_NE(row.reason.find("0 values instead of 2"), std::string::npos);
+  SweepRunOptions bad;
+  bad.threads = -1;
+  EXPECT_THROW(RunSweep(Grid(), 2, PendulumRow, bad), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace lookahead
