@@ -177,8 +177,9 @@ SweepRow BoundaryRow(const ClosedLoopCase& c, int points) {
   BoundarySearchOptions search;
   search.absolute_tolerance = 1e-10;
   SweepRow row;
-  for (const LoopDiscretization& loop :
-       {LoopDiscretization{LoopScheme::kEuler, kDt}, LoopDiscretization{LoopScheme::kContinuous, 0.0}}) {
+  const std::vector<LoopDiscretization> loops = {{LoopScheme::kEuler, kDt},
+                                                 {LoopScheme::kContinuous, 0.0}};
+  for (const LoopDiscretization& loop : loops) {
     const std::vector<Crossing> crossings =
         FindCrossings([&](double T) { return Indicator(c, T, loop); }, grid, search);
     row.values.push_back(crossings.empty() ? kNaN : crossings.front().location);
@@ -446,6 +447,30 @@ nlohmann::json HeadlineCase(const std::string& label, const ClosedLoopCase& c) {
   return ClosedLoopCaseToJson(RunClosedLoopCase(spec));
 }
 
+// The study runs its own grids with the paper's integrators: every shared flag that would set
+// one of its settings is refused (exit 2) rather than ignored.
+void RefuseSharedFlags(const StudyOptions& options) {
+  const std::vector<std::pair<std::string, bool>> flags = {
+      {"--T", options.T.has_value()},
+      {"--alpha", options.alpha.has_value()},
+      {"--dt", options.dt.has_value()},
+      {"--loop-integrator", options.loop_integrator.has_value()},
+      {"--lookahead-integrator", options.lookahead_integrator.has_value()},
+      {"--lookahead-steps", options.lookahead_steps.has_value()},
+      {"--rtol", options.rtol.has_value()},
+      {"--atol", options.atol.has_value()},
+      {"--sensitivity", options.sensitivity.has_value()},
+      {"--preview", options.preview.has_value()},
+      {"--seed", options.seed.has_value()}};
+  for (const auto& [flag, given] : flags) {
+    if (given) {
+      throw std::invalid_argument("Invalid command line: " + flag +
+                                  ": robustness runs its own grids of T and alpha with the "
+                                  "paper's integrators (use sweep for other settings)");
+    }
+  }
+}
+
 int Run(const StudyOptions& options, int threads) {
   const Grids g = GridsFor(options.quick);
   const std::vector<Experiment> experiments = RunExperiments(g, threads);
@@ -496,26 +521,6 @@ int main(int argc, char** argv) {
                          ->capture_default_str()
                          ->check(CLI::NonNegativeNumber);
                    },
-                   [](const StudyOptions& options) {
-                     for (const auto& [flag, given] :
-                          {std::pair{"--T", options.T.has_value()},
-                           {"--alpha", options.alpha.has_value()},
-                           {"--dt", options.dt.has_value()},
-                           {"--loop-integrator", options.loop_integrator.has_value()},
-                           {"--lookahead-integrator", options.lookahead_integrator.has_value()},
-                           {"--lookahead-steps", options.lookahead_steps.has_value()},
-                           {"--rtol", options.rtol.has_value()},
-                           {"--atol", options.atol.has_value()},
-                           {"--sensitivity", options.sensitivity.has_value()},
-                           {"--preview", options.preview.has_value()},
-                           {"--seed", options.seed.has_value()}}) {
-                       if (given) {
-                         throw std::invalid_argument(
-                             std::string("Invalid command line: ") + flag +
-                             ": robustness runs its own grids of T and alpha with the paper's "
-                             "integrators (use sweep for other settings)");
-                       }
-                     }
-                   }},
+                   RefuseSharedFlags},
                   [&](const StudyOptions& options) { return Run(options, threads); });
 }

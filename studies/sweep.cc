@@ -100,7 +100,9 @@ void RefuseContradictions(const SweepGrid& grid, const StudyOptions& options) {
 }
 
 void Validate(const StudyOptions& options, const SweepFlags& flags, SweepSetup& setup) {
-  if (options.quick) throw std::invalid_argument("Invalid command line: --quick: sweep has no quick mode");
+  if (options.quick) {
+    throw std::invalid_argument("Invalid command line: --quick: sweep has no quick mode");
+  }
   if (options.seed) {
     throw std::invalid_argument("Invalid command line: --seed: sweep seeds by the grid "
                                 "(--grid noise.seed=seq:1:10)");
@@ -117,9 +119,11 @@ void Validate(const StudyOptions& options, const SweepFlags& flags, SweepSetup& 
   const CaseSweepWhat what = ParseCaseSweepWhat(flags.what);
   setup.sweep.emplace(LoadCaseFile(flags.case_path), what, options.Overrides());
   setup.sweep->CheckGrid(*setup.grid);
-  setup.checkpoint = flags.checkpoint.empty()
-                         ? std::filesystem::path(options.out_requested.string() + ".checkpoint")
-                         : std::filesystem::path(flags.checkpoint);
+  // Beside --out, not inside it: --out is replaced whole when the run's outputs go in place.
+  std::filesystem::path out = options.out_requested.lexically_normal();
+  if (out.filename().empty()) out = out.parent_path();
+  setup.checkpoint = flags.checkpoint.empty() ? std::filesystem::path(out.string() + ".checkpoint")
+                                              : std::filesystem::path(flags.checkpoint);
   setup.fingerprint = "case fnv1a64 " + SweepTextDigest(setup.sweep->file().text) + "; what " +
                       flags.what + "; " + setup.grid->Describe() + "; overrides " +
                       options.Overrides().ToJson().dump();
@@ -299,6 +303,10 @@ int main(int argc, char** argv) {
   if (session && session->rank() == 0 && session->size() > 1 && validated && !started) {
     session->BroadcastStatus(status == 0 ? 1 : status);
   }
+#endif
+#ifndef LOOKAHEAD_SWEEP_WITH_MPI
+  (void)validated;
+  (void)started;
 #endif
   if (status == 0 && writer) std::filesystem::remove(setup.checkpoint);
   return status;

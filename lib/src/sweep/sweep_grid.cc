@@ -1,5 +1,6 @@
 #include "lookahead/sweep/sweep_grid.h"
 
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <limits>
@@ -98,8 +99,8 @@ std::size_t RangeCount(const std::string& field, const std::string& text) {
 }
 
 // lin:FIRST:LAST:COUNT and log:FIRST:LAST:COUNT.
-std::vector<SweepValue> SpacedValues(const std::string& field, const std::vector<std::string>& parts,
-                                     bool logarithmic) {
+std::vector<SweepValue> SpacedValues(const std::string& field,
+                                     const std::vector<std::string>& parts, bool logarithmic) {
   const std::string kind = logarithmic ? "log" : "lin";
   if (parts.size() != 4) {
     ThrowGridError(field, "\"" + parts[0] + ":...\" takes " + kind + ":FIRST:LAST:COUNT");
@@ -165,6 +166,11 @@ std::vector<SweepValue> ListValues(const std::string& field, const std::string& 
     }
     const bool numeric_start = std::isdigit(static_cast<unsigned char>(item[0])) ||
                                item[0] == '-' || item[0] == '.';
+    std::string lower;
+    for (char ch : item) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    if (lower == "nan" || lower == "inf" || lower == "infinity") {
+      ThrowGridError(field, "\"" + item + "\" is not a finite number");
+    }
     for (char ch : item) {
       if (!IsNameCharacter(ch) || numeric_start) {
         ThrowGridError(field, "\"" + item + "\" is neither a decimal number nor a name");
@@ -225,7 +231,9 @@ const SweepValue* SweepPoint::Find(const std::string& field) const {
 
 SweepGrid::SweepGrid(std::vector<SweepAxis> axes, SweepCombination combination)
     : axes_(std::move(axes)), combination_(combination) {
-  if (axes_.empty()) throw std::invalid_argument("Invalid grid: no axis (give --grid FIELD=VALUES)");
+  if (axes_.empty()) {
+    throw std::invalid_argument("Invalid grid: no axis (give --grid FIELD=VALUES)");
+  }
   std::set<std::string> fields;
   for (const SweepAxis& axis : axes_) {
     if (axis.values.empty()) ThrowGridError(axis.field, "no values");

@@ -86,9 +86,9 @@ void SetKey(toml::table& root, const std::string& field, const std::string& key,
                                    std::to_string(array->size()) + " entries (indices from 0)");
       }
       if (!value.is_number()) ThrowFieldError(field, "\"" + value.text + "\" is not a number");
-      const toml::node& old = *array->get(index);
+      const bool integer = array->get(index)->is_integer();
       array->erase(array->cbegin() + static_cast<std::ptrdiff_t>(index));
-      if (old.is_integer() && std::floor(*value.number) == *value.number) {
+      if (integer && std::floor(*value.number) == *value.number) {
         array->insert(array->cbegin() + static_cast<std::ptrdiff_t>(index),
                       static_cast<std::int64_t>(*value.number));
       } else {

@@ -10,6 +10,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "lookahead/sweep/sweep_checkpoint.h"
@@ -56,7 +57,7 @@ std::vector<std::size_t> ReceiveIndices(const MPI_Status& probed) {
   Check(MPI_Recv(message.data(), count, MPI_UINT64_T, probed.MPI_SOURCE, kTagWork, MPI_COMM_WORLD,
                  MPI_STATUS_IGNORE),
         "MPI_Recv(work)");
-  return {message.begin(), message.end()};
+  return std::vector<std::size_t>(message.begin(), message.end());
 }
 
 std::string ReceiveText(const MPI_Status& probed) {
