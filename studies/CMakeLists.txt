@@ -56,21 +56,6 @@ lookahead_add_study(stability_boundary)
 # Robustness under model mismatch, noise and delay (issue 16), on the sweep engine.
 lookahead_add_study(robustness)
 
-# `programs`: the programs on a user's case file (not run by run_all; the test command builds
-# them). sweep runs a case file over a grid, on threads or MPI ranks.
-if(NOT TARGET programs)
-  add_custom_target(programs)
-endif()
-if(TARGET lookahead_sweep_cases)
-  lookahead_add_study(sweep NOT_RUN_BY_RUN_ALL)
-  add_dependencies(programs sweep)
-  target_link_libraries(sweep PRIVATE lookahead_sweep_cases)
-  if(TARGET lookahead_sweep_mpi)
-    target_link_libraries(sweep PRIVATE lookahead_sweep_mpi)
-    target_compile_definitions(sweep PRIVATE LOOKAHEAD_SWEEP_WITH_MPI)
-  endif()
-endif()
-
 # The performance study (issue 7) times the toolkit with Google Benchmark and calls CVODES
 # directly for its raw baseline.
 find_package(benchmark CONFIG)
@@ -97,4 +82,15 @@ if(TARGET lookahead_cases)
     target_link_libraries(${program} PRIVATE lookahead_case_program)
     add_dependencies(programs ${program})
   endforeach()
+endif()
+
+# sweep (issue 16): a case file over a grid, on threads or MPI ranks; one of the `programs`.
+if(TARGET lookahead_sweep_cases)
+  lookahead_add_study(sweep NOT_RUN_BY_RUN_ALL)
+  add_dependencies(programs sweep)
+  target_link_libraries(sweep PRIVATE lookahead_sweep_cases)
+  if(TARGET lookahead_sweep_mpi)
+    target_link_libraries(sweep PRIVATE lookahead_sweep_mpi)
+    target_compile_definitions(sweep PRIVATE LOOKAHEAD_SWEEP_WITH_MPI)
+  endif()
 endif()

@@ -60,7 +60,8 @@ void AddFlags(CLI::App& app, SweepFlags& flags) {
   app.add_option("--grid", flags.grids,
                  "FIELD=VALUES, repeatable (a product of the axes, the first slowest); VALUES: "
                  "a,b,c | lin:FIRST:LAST:N | log:FIRST:LAST:N | seq:FIRST:LAST[:STEP]")
-      ->required();
+      ->required()
+      ->allow_extra_args(false);  // one spec per --grid, so CASE.toml may follow it
   app.add_flag("--zip", flags.zip, "combine the axes element by element instead of a product");
   app.add_option("--what", flags.what, "what each point computes: metrics or boundary")
       ->capture_default_str();

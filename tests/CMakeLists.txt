@@ -212,6 +212,25 @@ if(LOOKAHEAD_BUILD_STUDIES)
   set_tests_properties(study.run_all.quick PROPERTIES LABELS study TIMEOUT 600)
   lookahead_add_study_test(stability_boundary)
   lookahead_add_study_test(robustness)
+  # The sweep program on a paper case file: threads, MPI ranks, kill and resume, bad grids.
+  if(TARGET sweep)
+    set(sweep_program_script ${CMAKE_CURRENT_SOURCE_DIR}/studies/sweep_program_test.sh)
+    foreach(mode threads kill_resume bad_grid)
+      add_test(NAME study.sweep.${mode}
+               COMMAND sh ${sweep_program_script} ${mode} $<TARGET_FILE:sweep>
+                       ${PROJECT_SOURCE_DIR}/data/cases ${CMAKE_BINARY_DIR}/study-tests/sweep_${mode})
+    endforeach()
+    set_tests_properties(study.sweep.threads study.sweep.kill_resume study.sweep.bad_grid
+                         PROPERTIES LABELS "study;sweep" TIMEOUT 300)
+    find_program(LOOKAHEAD_MPIEXEC NAMES mpirun mpiexec)
+    if(TARGET lookahead_sweep_mpi AND LOOKAHEAD_MPIEXEC)
+      add_test(NAME study.sweep.mpi
+               COMMAND sh ${sweep_program_script} mpi $<TARGET_FILE:sweep>
+                       ${PROJECT_SOURCE_DIR}/data/cases ${CMAKE_BINARY_DIR}/study-tests/sweep_mpi
+                       ${LOOKAHEAD_MPIEXEC})
+      set_tests_properties(study.sweep.mpi PROPERTIES LABELS "study;sweep" TIMEOUT 300)
+    endif()
+  endif()
   # The study executables against issue 13's bad inputs, interrupted and concurrent runs.
   add_test(NAME study.contract
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/studies/study_contract_test.sh

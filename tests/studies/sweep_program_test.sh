@@ -1,0 +1,86 @@
+#!/bin/sh
+# sweep_program_test.sh MODE SWEEP CASE_DIR WORK_DIR [MPIRUN]
+# The sweep program on a paper case file (issue 16), outputs compared byte for byte:
+#   threads      --threads 1 and --threads 2 write the same sweep.csv
+#   mpi          mpirun --oversubscribe -np 2 writes the 1-process sweep.csv
+#   kill_resume  killed (SIGKILL) mid-sweep, the same command again computes only the missing
+#                points and writes the uninterrupted sweep.csv; the checkpoint is then removed
+#   bad_grid     bad grid specs exit 2 naming the field, with nothing written; a checkpoint of
+#                another grid is refused (exit 2)
+# OpenMPI refuses root without --allow-run-as-root: the test sets its environment variables.
+set -eu
+mode=$1
+sweep=$2
+cases=$3
+work=$4
+mpirun=${5:-}
+rm -rf "$work"
+mkdir -p "$work"
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+fail() { echo "FAIL: $*" >&2; exit 1; }
+case_file="$cases/pendulum_sine_T0.2_alpha8_preview_ahead.toml"
+grid="--grid controller.T=lin:0.15:0.6:4 --grid controller.alpha=4,8,20"
+
+case "$mode" in
+threads)
+  "$sweep" "$case_file" $grid --threads 1 --out "$work/one" > /dev/null 2>&1
+  "$sweep" "$case_file" $grid --threads 2 --out "$work/two" > /dev/null 2>&1
+  cmp "$work/one/sweep.csv" "$work/two/sweep.csv" || fail "1 and 2 threads differ"
+  [ "$(wc -l < "$work/one/sweep.csv")" -eq 13 ] || fail "expected 12 rows"
+  [ -e "$work/one/sweep.png" ] || fail "no figure of the 2-D grid"
+  [ ! -e "$work/one.checkpoint" ] || fail "checkpoint left behind"
+  ;;
+mpi)
+  "$sweep" "$case_file" $grid --threads 1 --out "$work/one" > /dev/null 2>&1
+  "$mpirun" --oversubscribe -np 2 "$sweep" "$case_file" $grid --threads 1 --out "$work/two" \
+    > "$work/two.stdout" 2> "$work/two.stderr" || fail "mpirun failed: $(cat "$work/two.stderr")"
+  grep -q '"ranks": 2' "$work/two/summary.json" || fail "not 2 ranks"
+  cmp "$work/one/sweep.csv" "$work/two/sweep.csv" || fail "1 rank and 2 ranks differ"
+  ;;
+kill_resume)
+  # 2000 lookahead steps: about 0.1 s per point, so that the kill lands mid-sweep.
+  slow="--lookahead-steps 2000 --threads 1"
+  "$sweep" "$case_file" $grid $slow --out "$work/whole" > /dev/null 2>&1
+  "$sweep" "$case_file" $grid $slow --out "$work/resumed" > /dev/null 2>&1 &
+  pid=$!
+  i=0
+  while [ "$(cat "$work/resumed.checkpoint" 2>/dev/null | wc -l)" -lt 5 ]; do
+    i=$((i + 1)); [ $i -lt 600 ] || fail "no checkpoint rows after 60 s"; sleep 0.1
+  done
+  kill -KILL $pid
+  wait $pid 2>/dev/null || true
+  [ ! -e "$work/resumed/sweep.csv" ] || fail "the killed run wrote its outputs"
+  rows=$(( $(wc -l < "$work/resumed.checkpoint") - 2 ))
+  [ "$rows" -lt 12 ] || fail "the kill came after the last point"
+  "$sweep" "$case_file" $grid $slow --out "$work/resumed" > "$work/resumed.stdout" 2>&1
+  grep -q "($rows from the checkpoint)" "$work/resumed.stdout" || fail "not resumed: $(cat "$work/resumed.stdout")"
+  cmp "$work/whole/sweep.csv" "$work/resumed/sweep.csv" || fail "resumed run differs"
+  [ ! -e "$work/resumed.checkpoint" ] || fail "checkpoint left behind"
+  ;;
+bad_grid)
+  for spec in "controller.T=lin:1:2" "controller.T=0,0.5" "plant.zzz=1" "controller.T=log:0:1:3" \
+              "simulation.x0[5]=1" "lookahead.step_count=2.5"; do
+    field=${spec%%=*}
+    status=0
+    "$sweep" "$case_file" --grid "$spec" --out "$work/bad" > /dev/null 2> "$work/stderr" || status=$?
+    [ $status -eq 2 ] || fail "--grid $spec: exit $status, expected 2"
+    grep -qF "$field" "$work/stderr" || fail "--grid $spec: $(cat "$work/stderr") does not name $field"
+    [ ! -e "$work/bad" ] || fail "--grid $spec: output written"
+  done
+  status=0
+  "$sweep" "$case_file" --grid controller.T=0.5 --zip --grid controller.alpha=1,2 \
+    --out "$work/bad" > /dev/null 2> "$work/stderr" || status=$?
+  [ $status -eq 2 ] && grep -q controller.alpha "$work/stderr" || fail "unequal zip accepted"
+  status=0
+  "$sweep" "$case_file" --grid controller.T=0.5 --T 1 --out "$work/bad" > /dev/null 2> "$work/stderr" || status=$?
+  [ $status -eq 2 ] || fail "--T with --grid controller.T accepted"
+  printf '# lookahead sweep checkpoint, format 1\n# another sweep\n' > "$work/other.checkpoint"
+  status=0
+  "$sweep" "$case_file" --grid controller.T=0.5 --out "$work/other" > /dev/null 2> "$work/stderr" || status=$?
+  [ $status -eq 2 ] && grep -q "another sweep" "$work/stderr" || fail "foreign checkpoint accepted: $status $(cat "$work/stderr")"
+  ;;
+*)
+  fail "unknown mode $mode"
+  ;;
+esac
+echo "PASS $mode"
