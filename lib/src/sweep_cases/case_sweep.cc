@@ -41,7 +41,7 @@ bool IsIntegerKey(const std::string& key) {
 }
 
 // Writes a grid value as table[name], typed like the value it replaces (existing; nullptr for a
-// key the file does not set): text, an integer, or a floating-point number.
+// key the file does not set): text, an integer or a floating-point number.
 void PutValue(const std::string& field, const std::string& key, const SweepValue& value,
               const toml::node* existing, toml::table& table, const std::string& name) {
   if (!value.is_number()) {
@@ -53,9 +53,10 @@ void PutValue(const std::string& field, const std::string& key, const SweepValue
   }
   const double number = *value.number;
   const bool integral = std::floor(number) == number && std::abs(number) < 9.007199254740992e15;
+  // An integer where the file has one (or the key counts something); otherwise, and for a
+  // fraction, a floating-point number: the loader refuses it by name where it needs an integer.
   const bool wants_integer = existing ? existing->is_integer() : IsIntegerKey(key);
-  if (wants_integer) {
-    if (!integral) ThrowFieldError(field, value.text + " is not an integer");
+  if (wants_integer && integral) {
     table.insert_or_assign(name, static_cast<std::int64_t>(number));
   } else {
     table.insert_or_assign(name, number);

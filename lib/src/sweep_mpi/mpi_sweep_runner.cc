@@ -107,6 +107,9 @@ void ServePoints(const MpiSession& session, const SweepGrid& grid, std::size_t v
   workers.Join();
 }
 
+void ExchangeWithRankZero(SweepWorkQueue& queue, const SweepWorkers& workers,
+                          std::mutex& outbox_mutex, std::vector<SweepRow>& outbox, int threads);
+
 // Another rank: asks for points while its queue runs low, evaluates them on its threads and
 // sends each row to rank 0; ends once rank 0 has no more work and every row is sent.
 void WorkOnPoints(const SweepGrid& grid, std::size_t value_count, const SweepEvaluator& evaluate,
@@ -118,6 +121,20 @@ void WorkOnPoints(const SweepGrid& grid, std::size_t value_count, const SweepEva
     std::lock_guard<std::mutex> lock(outbox_mutex);
     outbox.push_back(std::move(row));
   });
+  try {
+    ExchangeWithRankZero(queue, workers, outbox_mutex, outbox, threads);
+  } catch (...) {
+    if (!queue.closed()) queue.Close();  // lets the threads end, so that they can be joined
+    throw;
+  }
+  workers.Join();
+}
+
+// The worker rank's main loop (see WorkOnPoints): sends finished rows, asks for up to
+// 2 x threads points ahead when fewer than `threads` wait, and ends when rank 0 has no more
+// work, the threads are done and every row is sent.
+void ExchangeWithRankZero(SweepWorkQueue& queue, const SweepWorkers& workers,
+                          std::mutex& outbox_mutex, std::vector<SweepRow>& outbox, int threads) {
   bool requested = false;
   bool no_more_work = false;
   const auto wanted_ahead = static_cast<std::size_t>(2 * threads);
@@ -160,7 +177,6 @@ void WorkOnPoints(const SweepGrid& grid, std::size_t value_count, const SweepEva
     }
     if (!busy) std::this_thread::sleep_for(kPollSleep);
   }
-  workers.Join();
 }
 
 }  // namespace
