@@ -144,6 +144,7 @@ if(TARGET lookahead_sweep_mpi)
   target_compile_definitions(sweep_engine_driver PRIVATE LOOKAHEAD_SWEEP_WITH_MPI)
 endif()
 lookahead_set_warnings(sweep_engine_driver)
+lookahead_test_optimization(sweep_engine_driver)
 set(sweep_test_script ${CMAKE_CURRENT_SOURCE_DIR}/sweep/sweep_engine_test.sh)
 set(sweep_test_work ${CMAKE_BINARY_DIR}/sweep-tests)
 add_test(NAME sweep.engine.threads
