@@ -178,20 +178,22 @@ if(LOOKAHEAD_BUILD_CASES)
     target_compile_definitions(lookahead_cases PRIVATE LOOKAHEAD_CASES_WITH_EXPRESSIONS)
   endif()
   lookahead_set_warnings(lookahead_cases)
+endif()
 
-# Sweeps over MPI ranks (lookahead::sweep_mpi, sweep/mpi_sweep_runner.h): the MPI C API
+# Sweeps over MPI ranks (lookahead::sweep_mpi, sweep/mpi_sweep_runner.h): the MPI C API (found
+# through the CXX component: the project enables no C compiler)
 # (Debian libopenmpi-dev), in a target of its own so that the core never needs MPI. Built when
 # MPI is found, unless LOOKAHEAD_BUILD_MPI is set OFF.
-find_package(MPI COMPONENTS C QUIET)
-option(LOOKAHEAD_BUILD_MPI "Build lookahead::sweep_mpi (needs an MPI library)" ${MPI_C_FOUND})
+find_package(MPI COMPONENTS CXX QUIET)
+option(LOOKAHEAD_BUILD_MPI "Build lookahead::sweep_mpi (needs an MPI library)" ${MPI_CXX_FOUND})
 if(LOOKAHEAD_BUILD_MPI)
-  if(NOT MPI_C_FOUND)
+  if(NOT MPI_CXX_FOUND)
     message(FATAL_ERROR "LOOKAHEAD_BUILD_MPI is ON but no MPI was found: install "
                         "libopenmpi-dev, or set it OFF")
   endif()
   add_library(lookahead_sweep_mpi src/sweep_mpi/mpi_sweep_runner.cc)
   add_library(lookahead::sweep_mpi ALIAS lookahead_sweep_mpi)
-  target_link_libraries(lookahead_sweep_mpi PUBLIC lookahead PRIVATE MPI::MPI_C)
+  target_link_libraries(lookahead_sweep_mpi PUBLIC lookahead PRIVATE MPI::MPI_CXX)
   # The C API only: no C++ bindings pulled in by mpi.h.
   target_compile_definitions(lookahead_sweep_mpi PRIVATE OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
   lookahead_set_warnings(lookahead_sweep_mpi)

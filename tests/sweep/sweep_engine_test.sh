@@ -57,16 +57,17 @@ mpi_ranks)
   cmp "$work/one.csv" "$work/two.csv" || fail "1 rank and 2 ranks differ"
   ;;
 mpi_kill_resume)
-  "$driver" "$work/whole.csv" "$work/whole.ck" --threads 1 > /dev/null
+  # 60 points of 100 ms on 2 ranks: 3 s, so that the kill (forwarded by mpirun) lands mid-run.
+  "$driver" "$work/whole.csv" "$work/whole.ck" --threads 1 --points 60 > /dev/null
   "$mpirun" --oversubscribe -np 2 "$driver" "$work/resumed.csv" "$work/resumed.ck" --threads 1 \
-    --sleep-ms 40 > /dev/null 2>&1 &
+    --points 60 --sleep-ms 100 > /dev/null 2>&1 &
   pid=$!
   wait_for_rows "$work/resumed.ck" 8
   kill -TERM $pid
   wait $pid 2>/dev/null || true
   [ ! -e "$work/resumed.csv" ] || fail "the killed run wrote its CSV"
   "$mpirun" --oversubscribe -np 2 "$driver" "$work/resumed.csv" "$work/resumed.ck" --threads 1 \
-    > "$work/resumed.out"
+    --points 60 > "$work/resumed.out"
   grep -q "ranks 2" "$work/resumed.out" || fail "not 2 ranks"
   grep -q "resumed 0" "$work/resumed.out" && fail "nothing was resumed"
   cmp "$work/whole.csv" "$work/resumed.csv" || fail "resumed run differs"
