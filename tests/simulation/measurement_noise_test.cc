@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace lookahead {
@@ -54,7 +55,7 @@ TEST(MeasurementNoiseTest, AddsScaledSamplesPerComponent) {
 }
 
 TEST(MeasurementNoiseTest, BadStandardDeviationIsRefusedByName) {
-  for (double bad : {-1.0, std::nan(""), INFINITY}) {
+  for (double bad : {-1.0, std::nan(""), std::numeric_limits<double>::infinity()}) {
     try {
       ValidateMeasurementNoise("SimulationConfig", MeasurementNoise{bad, 0});
       FAIL() << bad;
