@@ -46,8 +46,12 @@ constexpr double kFineLoopStep = 0.005;
 
 // The loop step the case runs with (its step_size, or output_step / step_count).
 double LoopStep(const ClosedLoopCase& c) {
-  const SimulationConfig resolved = ResolveSimulationConfig(
-      {0.0, c.t_final, c.output_step, c.loop, c.sample_period, 1e100});
+  SimulationConfig config;
+  config.t_final = c.t_final;
+  config.output_step = c.output_step;
+  config.loop = c.loop;
+  config.sample_period = c.sample_period;
+  const SimulationConfig resolved = ResolveSimulationConfig(config);
   if (resolved.loop.step_size) return *resolved.loop.step_size;
   return resolved.output_step / resolved.loop.step_count.value_or(1);
 }

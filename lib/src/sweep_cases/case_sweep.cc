@@ -233,8 +233,12 @@ SweepRow BoundaryRow(const CaseFile& file, const ClosedLoopCase& c) {
   spec.equilibrium = FindEquilibrium(*c.plant, spec.target, start);
   spec.alpha = c.gain.final_alpha();
   spec.T = c.T;
-  const SimulationConfig resolved = ResolveSimulationConfig(
-      {0.0, c.t_final, c.output_step, c.loop, c.sample_period, 1e100});
+  SimulationConfig config;
+  config.t_final = c.t_final;
+  config.output_step = c.output_step;
+  config.loop = c.loop;
+  config.sample_period = c.sample_period;
+  const SimulationConfig resolved = ResolveSimulationConfig(config);
   const double dt = resolved.loop.step_size ? *resolved.loop.step_size
                                             : resolved.output_step /
                                                   resolved.loop.step_count.value_or(1);
