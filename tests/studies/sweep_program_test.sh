@@ -38,8 +38,8 @@ mpi)
   cmp "$work/one/sweep.csv" "$work/two/sweep.csv" || fail "1 rank and 2 ranks differ"
   ;;
 kill_resume)
-  # 2000 lookahead steps: about 0.1 s per point, so that the kill lands mid-sweep.
-  slow="--lookahead-steps 2000 --threads 1"
+  # 800 lookahead steps: about 0.05 s per point, so that the kill lands mid-sweep.
+  slow="--lookahead-steps 800 --threads 1"
   "$sweep" "$case_file" $grid $slow --out "$work/whole" > /dev/null 2>&1
   "$sweep" "$case_file" $grid $slow --out "$work/resumed" > /dev/null 2>&1 &
   pid=$!

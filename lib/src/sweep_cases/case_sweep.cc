@@ -161,7 +161,9 @@ ClosedLoopCase BuildCase(const CaseFile& file, const CaseOverrides& overrides,
     }
     SetKey(plant_table, field, FileKey(field), value);
   }
-  const std::string source = file.source + " at grid point " + std::to_string(point.index);
+  // Positions in messages are those of the file rewritten with the point's values.
+  std::string source = file.source + " with";
+  for (const auto& [field, value] : point.values) source += " " + field + "=" + value.text;
   ClosedLoopCase spec;
   try {
     spec = ApplyCaseOverrides(ParseCaseText(Serialise(plant_table), source).closed_loop,
