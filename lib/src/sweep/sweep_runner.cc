@@ -1,6 +1,7 @@
 #include "lookahead/sweep/sweep_runner.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <exception>
 #include <limits>
@@ -114,10 +115,27 @@ SweepResult RunSweep(const SweepGrid& grid, std::size_t value_count,
   const std::vector<std::size_t> missing = collector.Missing();
   result.computed = missing.size();
   SweepWorkQueue queue(missing);
+  // The threads hand their rows to this thread, which checkpoints them: a slow disk (each row
+  // is flushed) then never holds up the evaluations.
+  std::mutex outbox_mutex;
+  std::vector<SweepRow> outbox;
   SweepWorkers workers(grid, value_count, evaluate, queue,
                        std::min<int>(result.threads, static_cast<int>(std::max<std::size_t>(
                                                          missing.size(), 1))),
-                       [&collector](SweepRow row) { collector.Add(std::move(row)); });
+                       [&](SweepRow row) {
+                         std::lock_guard<std::mutex> lock(outbox_mutex);
+                         outbox.push_back(std::move(row));
+                       });
+  for (bool last = false; !last;) {
+    last = workers.finished();  // read before draining: rows delivered before it are taken
+    std::vector<SweepRow> rows;
+    {
+      std::lock_guard<std::mutex> lock(outbox_mutex);
+      rows.swap(outbox);
+    }
+    for (SweepRow& row : rows) collector.Add(std::move(row));
+    if (rows.empty() && !last) std::this_thread::sleep_for(std::chrono::microseconds(500));
+  }
   workers.Join();
   if (progress) progress->Finish();
   result.rows = collector.Rows();
