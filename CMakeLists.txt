@@ -29,6 +29,20 @@ find_package(SUNDIALS 6 REQUIRED CONFIG)
 find_package(Boost 1.74 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(nlohmann_json 3 CONFIG REQUIRED)
+# The Python module lookahead (lib/python, pybind11): ON when pybind11 and a Python 3 with NumPy
+# and its headers are found (Debian pybind11-dev, python3-dev, python3-numpy), for the top-level
+# project without sanitizers (an instrumented module would need the sanitizer runtime preloaded).
+include(lib/python/find_python.cmake)
+set(lookahead_python_default OFF)
+if(LOOKAHEAD_PYTHON_AVAILABLE AND PROJECT_IS_TOP_LEVEL AND NOT LOOKAHEAD_SANITIZE)
+  set(lookahead_python_default ON)
+endif()
+option(LOOKAHEAD_BUILD_PYTHON "Build the Python module lookahead (lib/python)"
+       ${lookahead_python_default})
+if(LOOKAHEAD_BUILD_PYTHON AND NOT LOOKAHEAD_PYTHON_AVAILABLE)
+  message(FATAL_ERROR "LOOKAHEAD_BUILD_PYTHON is ON but pybind11, or a Python 3 with NumPy and "
+                      "its development headers, was not found (bash .ci/install-deps installs them)")
+endif()
 
 # Warnings are set per target, on the project's own code only.
 function(lookahead_set_warnings target)
@@ -49,6 +63,9 @@ if(LOOKAHEAD_SANITIZE)
 endif()
 
 add_subdirectory(lib)
+if(LOOKAHEAD_BUILD_PYTHON)
+  add_subdirectory(lib/python)
+endif()
 if(LOOKAHEAD_BUILD_STUDIES)
   add_subdirectory(studies)
 endif()

@@ -1,0 +1,56 @@
+# The Python module `lookahead` (pybind11): a thin layer over the library's objects, one binding
+# file per area. Built into <build>/lib/python, so that PYTHONPATH=build/lib/python python3 -c
+# "import lookahead" works after the build, and installed into the prefix's site-packages
+# directory (LOOKAHEAD_PYTHON_INSTALL_DIR, relative to the install prefix).
+pybind11_add_module(lookahead_python MODULE NO_EXTRAS
+  module.cc
+  conversions.cc
+  errors.cc
+  plants.cc
+  python_plant.cc
+  prediction.cc
+  control.cc
+  simulation.cc
+  analysis.cc
+)
+set_target_properties(lookahead_python PROPERTIES
+  OUTPUT_NAME lookahead
+  LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib/python)
+target_include_directories(lookahead_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(lookahead_python PRIVATE lookahead::lookahead)
+lookahead_set_warnings(lookahead_python)
+# The bindings convert arguments and call the library, whose numerical code keeps -O3; at -O1
+# they compile in less CPU (see README, "From Python") and a call costs microseconds either way.
+target_compile_options(lookahead_python PRIVATE $<$<CONFIG:Release>:-O1>)
+# The library's symbols stay inside the module (no clash with another module linking it).
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND NOT APPLE)
+  target_link_options(lookahead_python PRIVATE -Wl,--exclude-libs,ALL)
+endif()
+
+# A static library linked into a shared module must be position-independent code. Without
+# semantic interposition the compiler still inlines and specialises the library's own
+# functions as it does for position-dependent code, so the C++ programs are not slowed.
+set_target_properties(lookahead PROPERTIES POSITION_INDEPENDENT_CODE ON)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(lookahead PRIVATE -fno-semantic-interposition)
+endif()
+
+if(LOOKAHEAD_INSTALL)
+  # Python3_SITEARCH relative to the install prefix when it lies inside it (Debian's python3 with
+  # the default prefix /usr/local: lib/python3.11/dist-packages); otherwise the platlib path of
+  # the posix_prefix scheme for a prefix (lib/python3.11/site-packages, the user site-packages
+  # directory for the prefix $HOME/.local).
+  file(RELATIVE_PATH lookahead_sitearch_relative "${CMAKE_INSTALL_PREFIX}" "${Python3_SITEARCH}")
+  if(NOT lookahead_sitearch_relative MATCHES "^\\.\\./" AND NOT IS_ABSOLUTE "${lookahead_sitearch_relative}")
+    set(lookahead_python_install_default "${lookahead_sitearch_relative}")
+  else()
+    execute_process(
+      COMMAND "${Python3_EXECUTABLE}" -c
+              "import sysconfig; print(sysconfig.get_path('platlib', 'posix_prefix', vars={'base': '', 'platbase': ''}).lstrip('/'))"
+      OUTPUT_VARIABLE lookahead_python_install_default OUTPUT_STRIP_TRAILING_WHITESPACE)
+  endif()
+  set(LOOKAHEAD_PYTHON_INSTALL_DIR "${lookahead_python_install_default}" CACHE STRING
+      "Where cmake --install puts the Python module, relative to the install prefix")
+  install(TARGETS lookahead_python COMPONENT python
+          LIBRARY DESTINATION ${LOOKAHEAD_PYTHON_INSTALL_DIR})
+endif()

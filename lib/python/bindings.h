@@ -1,0 +1,31 @@
+#pragma once
+/// @file
+/// The parts of the module `lookahead`, one per area of the library, each adding its classes and
+/// functions to the module (module.cc calls them in this order: later parts use earlier types).
+
+#include <pybind11/pybind11.h>
+
+#include "lookahead/prediction/predictor.h"
+
+namespace lookahead::python {
+
+namespace py = pybind11;
+
+/// SolverError and SingularJacobianError as Python exceptions with their attributes.
+void BindErrors(py::module_& module);
+/// Plant (subclassable in Python), the built-in plants and LtiPlant.
+void BindPlants(py::module_& module);
+/// IntegratorConfig, IntegratorStatistics, integrator_names, Prediction and Predictor.
+void BindPrediction(py::module_& module);
+/// References, GainSchedule and NewtonFlowController.
+void BindControl(py::module_& module);
+/// simulate() and its result.
+void BindSimulation(py::module_& module);
+/// The stability boundary of a case and the lookahead comparison.
+void BindAnalysis(py::module_& module);
+
+/// lookahead.Prediction(g, dg_du, dg_dx), a named tuple of new arrays (copies). BindPrediction
+/// must have run.
+py::object PredictionTuple(const Prediction& prediction);
+
+}  // namespace lookahead::python
