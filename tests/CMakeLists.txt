@@ -171,6 +171,11 @@ if(LOOKAHEAD_BUILD_STUDIES)
   endif()
 endif()
 
+# The Python module's pytest suite (tests/python, label python).
+if(TARGET lookahead_python)
+  add_subdirectory(python)
+endif()
+
 # The installed package, used by another project (tests/consumer): this build installed into a
 # prefix under the build directory, then the consumer configured, built and run against it
 # through find_package, and compiled by hand with pkg-config. Not in the sanitizer build: its

@@ -47,7 +47,7 @@ CaseBoundarySpec MakeBoundarySpec(const BoundaryArguments& arguments) {
   for (const auto& [integrator, dt] : arguments.loops) spec.loops.push_back({integrator, dt});
   spec.lookahead.integrator = IntegratorArgument(arguments.lookahead, "lookahead",
                                                  spec.lookahead.integrator);
-  spec.lookahead.derivative_method = arguments.sensitivity;
+  spec.lookahead.derivative_method = DerivativeMethodArgument(arguments.sensitivity, "sensitivity");
   if (!arguments.equilibrium.is_none()) {
     const auto pair = arguments.equilibrium.cast<std::pair<py::object, py::object>>();
     spec.equilibrium = Equilibrium{VectorArgument(pair.first, "equilibrium[0] (x*)").copy(),

@@ -50,7 +50,7 @@ std::unique_ptr<PythonController> MakeController(const ControllerArguments& argu
   settings.preview = ParseReferencePreview(arguments.preview);
   settings.lookahead = IntegratorArgument(arguments.lookahead, "lookahead",
                                           ClosedLoopCase::PaperLookaheadIntegratorConfig());
-  settings.sensitivity = arguments.sensitivity;
+  settings.sensitivity = DerivativeMethodArgument(arguments.sensitivity, "sensitivity");
   PredictorConfig predictor_config;
   predictor_config.horizon = settings.T;
   predictor_config.lookahead = settings.lookahead;

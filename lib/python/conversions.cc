@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "lookahead/core/validation.h"
+#include "lookahead/prediction/derivative_method.h"
 
 namespace lookahead::python {
 
@@ -120,6 +121,15 @@ IntegratorConfig IntegratorArgument(py::handle value, std::string_view name,
   if (py::isinstance<IntegratorConfig>(value)) return value.cast<IntegratorConfig>();
   throw py::value_error(std::string(name) + " must be an IntegratorConfig or a scheme name; got " +
                         std::string(py::str(py::type::handle_of(value).attr("__name__"))));
+}
+
+std::string DerivativeMethodArgument(const std::string& value, std::string_view name) {
+  try {
+    ParseDerivativeMethod(value);
+  } catch (const std::invalid_argument& error) {
+    throw py::value_error(std::string(name) + ": " + error.what());
+  }
+  return value;
 }
 
 }  // namespace lookahead::python

@@ -62,4 +62,8 @@ py::array MatrixCopy(const MatrixConstRef& matrix);
 IntegratorConfig IntegratorArgument(py::handle value, std::string_view name,
                                     const IntegratorConfig& fallback);
 
+/// value when it names a derivative method (integrator, finite-difference, analytic).
+/// @throws py::value_error "<name>: <the library's message listing the valid names>".
+std::string DerivativeMethodArgument(const std::string& value, std::string_view name);
+
 }  // namespace lookahead::python

@@ -117,7 +117,7 @@ std::unique_ptr<PythonPredictor> MakePredictor(py::object plant, double T, py::h
   PredictorConfig config;
   config.horizon = T;
   config.lookahead = IntegratorArgument(lookahead, "lookahead", config.lookahead);
-  config.derivative_method = std::move(derivative_method);
+  config.derivative_method = DerivativeMethodArgument(derivative_method, "derivative_method");
   config.finite_difference_step = finite_difference_step;
   result->predictor = std::make_unique<Predictor>(*result->plant, config);
   return result;
@@ -172,7 +172,8 @@ void BindPredictor(py::module_& module) {
           [](const PythonPredictor& self) { return self.predictor->lookahead_statistics(); },
           "The lookahead integrator's counters (a copy; zero for the analytic method).")
       .def("reset_lookahead_statistics",
-           [](PythonPredictor& self) { self.predictor->ResetLookaheadStatistics(); });
+           [](PythonPredictor& self) { self.predictor->ResetLookaheadStatistics(); },
+           "Sets the lookahead integrator's counters to zero.");
 }
 
 }  // namespace

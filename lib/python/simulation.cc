@@ -85,7 +85,7 @@ py::object SimulateCase(std::shared_ptr<Plant> plant, std::shared_ptr<Reference>
   spec.gain = GainArgument(alpha);
   spec.preview = ParseReferencePreview(preview);
   spec.lookahead = IntegratorArgument(lookahead, "lookahead", spec.lookahead);
-  spec.sensitivity = sensitivity;
+  spec.sensitivity = DerivativeMethodArgument(sensitivity, "sensitivity");
   ApplyRunArguments(arguments, spec);
   ClosedLoopCaseRun run;
   {

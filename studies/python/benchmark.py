@@ -1,0 +1,141 @@
+#!/usr/bin/env python3
+"""Speed of the module: simulate() from Python against the C++ run it makes, and the cost per
+lookahead of a Python-subclassed plant against the built-in (and expression) plant.
+
+1. The pendulum-sine case of the performance study (paper Fig. 5, T = 0.15, alpha = 20, Euler
+   loop dt = 0.01 to 35 s, Euler lookahead with 100 steps): per repetition, the wall time of the
+   Python call lookahead.simulate(...) and the C++ time inside it (result.wall_seconds: predictor
+   and controller built, Simulate, metrics, timed in C++ with the GIL released). The ratio is
+   Python / C++; reported: the median over repetitions and the ratio of the fastest ones.
+   Recorded every 35 s (two samples, as the performance study times it) and every 0.01 s (3501
+   samples: the result's arrays are views, so recording costs what it costs in C++).
+2. One lookahead (Predictor.predict, g and dg/du, Euler, 100 steps, T = 0.15) of the built-in
+   InvertedPendulumPlant, of the same pendulum as a Python subclass of Plant with Jacobians and
+   without them (central differences), and as an expression plant when the module has one:
+   median time per call over batches.
+
+Run:    PYTHONPATH=build/lib/python python3 studies/python/benchmark.py [--repetitions N]
+        [--quick] [--json FILE]
+Writes: a table on stdout; with --json, the numbers as JSON. Wall-clock times: run it on an
+        otherwise idle machine (the CPU time of the whole script is printed beside).
+"""
+import argparse
+import json
+import math
+import statistics
+import sys
+import time
+
+import lookahead
+
+
+class PythonPendulumWithoutJacobians(lookahead.Plant):
+    """InvertedPendulumPlant (a = 1, b = 0.2) as a Python plant with f and h only (the library
+    differences them)."""
+
+    def __init__(self):
+        super().__init__(2, 1, name="python-pendulum")
+
+    def f(self, t, x, u):
+        return [x[1], math.sin(x[0]) - 0.2 * x[1] + u[0]]
+
+    def h(self, x):
+        return [x[0]]
+
+
+class PythonPendulum(PythonPendulumWithoutJacobians):
+    """The same with exact Jacobians."""
+
+    def jacobians(self, t, x, u):
+        return [[0.0, 1.0], [math.cos(x[0]), -0.2]], [[0.0], [1.0]]
+
+    def output_jacobian(self, x):
+        return [[1.0, 0.0]]
+
+
+def expression_pendulum():
+    if not hasattr(lookahead, "ExpressionPlant"):
+        return None
+    return lookahead.ExpressionPlant(
+        states=["x1", "x2"], inputs=["u1"], parameters={"a": 1.0, "b": 0.2},
+        f=["x2", "a*sin(x1) - b*x2 + u1"], h=["x1"], name="expression-pendulum")
+
+
+def time_simulate(repetitions, output_step):
+    plant = lookahead.InvertedPendulumPlant(1.0, 0.2)
+    target = lookahead.SinusoidReference(math.pi / 6, math.pi / 8, 1.0)
+    ratios, python_times, cpp_times = [], [], []
+    for _ in range(repetitions):
+        start = time.perf_counter()
+        run = lookahead.simulate(plant, target, T=0.15, alpha=20, t_final=35.0,
+                                 output_step=output_step, error_window=(5.0, 35.0))
+        python_times.append(time.perf_counter() - start)
+        cpp_times.append(run.wall_seconds)
+        ratios.append(python_times[-1] / cpp_times[-1])
+    return {"output_step": output_step, "samples": len(run), "repetitions": repetitions,
+            "median_python_seconds": statistics.median(python_times),
+            "median_cpp_seconds": statistics.median(cpp_times),
+            "median_ratio": statistics.median(ratios),
+            "ratio_of_fastest": min(python_times) / min(cpp_times)}
+
+
+def time_predict(plant, batches, minimum_seconds):
+    predictor = lookahead.Predictor(plant, T=0.15, lookahead="euler")
+    x, u = [0.3, -0.2], [0.1]
+    predictor.predict(0.0, x, u, with_state_jacobian=False)  # warm-up
+    per_call = []
+    for _ in range(batches):
+        calls, start = 0, time.perf_counter()
+        while calls < 3 or time.perf_counter() - start < minimum_seconds:
+            predictor.predict(0.0, x, u, with_state_jacobian=False)
+            calls += 1
+        per_call.append((time.perf_counter() - start) / calls)
+    return statistics.median(per_call)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repetitions", type=int, default=31)
+    parser.add_argument("--quick", action="store_true", help="few repetitions (a smoke run)")
+    parser.add_argument("--json", help="write the numbers to this file")
+    arguments = parser.parse_args()
+    if arguments.repetitions < 1:
+        parser.error("--repetitions must be >= 1")
+    repetitions = 3 if arguments.quick else arguments.repetitions
+    batches, minimum = (1, 0.0) if arguments.quick else (7, 0.2)
+    cpu_start = time.process_time()
+
+    simulate = [time_simulate(repetitions, step) for step in (35.0, 0.01)]
+    plants = {"built-in InvertedPendulumPlant": lookahead.InvertedPendulumPlant(1.0, 0.2),
+              "Python plant with Jacobians": PythonPendulum(),
+              "Python plant, central differences": PythonPendulumWithoutJacobians()}
+    expression = expression_pendulum()
+    if expression is not None:
+        plants["expression plant"] = expression
+    lookaheads = {name: time_predict(plant, batches, minimum) for name, plant in plants.items()}
+
+    print("| simulate, pendulum-sine case | samples | Python | C++ inside | median ratio | "
+          "ratio of fastest |")
+    print("|---|---|---|---|---|---|")
+    for row in simulate:
+        print(f"| output_step = {row['output_step']:g} | {row['samples']} | "
+              f"{1e3 * row['median_python_seconds']:.3f} ms | "
+              f"{1e3 * row['median_cpp_seconds']:.3f} ms | {row['median_ratio']:.3f} | "
+              f"{row['ratio_of_fastest']:.3f} |")
+    print()
+    print("| one lookahead (Euler, 100 steps, g and dg/du) | time per call | vs built-in |")
+    print("|---|---|---|")
+    built_in = lookaheads["built-in InvertedPendulumPlant"]
+    for name, seconds in lookaheads.items():
+        print(f"| {name} | {1e6 * seconds:.2f} us | {seconds / built_in:.0f}x |")
+    if expression is not None:
+        factor = lookaheads["Python plant with Jacobians"] / lookaheads["expression plant"]
+        print(f"\nexpression plant: {factor:.0f} times faster than the Python plant")
+    print(f"CPU time of this script: {time.process_time() - cpu_start:.1f} s", file=sys.stderr)
+    if arguments.json:
+        with open(arguments.json, "w") as out:
+            json.dump({"simulate": simulate, "lookahead_seconds": lookaheads}, out, indent=2)
+
+
+if __name__ == "__main__":
+    main()
