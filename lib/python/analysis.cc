@@ -1,13 +1,13 @@
 // The stability boundary of a case (FindCaseBoundaries) and the lookahead comparison
 // (CompareLookaheads). Rows come back as dicts in the shapes the studies' summary.json use.
+#include <pybind11/stl.h>
+
 #include <limits>
 #include <memory>
 #include <optional>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <pybind11/stl.h>
 
 #include "bindings.h"
 #include "conversions.h"
@@ -45,8 +45,8 @@ CaseBoundarySpec MakeBoundarySpec(const BoundaryArguments& arguments) {
   spec.target = VectorArgument(arguments.target, "target").copy();
   spec.loops.clear();
   for (const auto& [integrator, dt] : arguments.loops) spec.loops.push_back({integrator, dt});
-  spec.lookahead.integrator = IntegratorArgument(arguments.lookahead, "lookahead",
-                                                 spec.lookahead.integrator);
+  spec.lookahead.integrator =
+      IntegratorArgument(arguments.lookahead, "lookahead", spec.lookahead.integrator);
   spec.lookahead.derivative_method = DerivativeMethodArgument(arguments.sensitivity, "sensitivity");
   if (!arguments.equilibrium.is_none()) {
     const auto pair = arguments.equilibrium.cast<std::pair<py::object, py::object>>();
@@ -105,12 +105,13 @@ void BindBoundaryTypes(py::module_& module) {
       .def(py::init([](bool enabled, double relative_offset, double t_final, double fit_start,
                        double perturbation, double output_step, int output, double max_cost,
                        bool simulate_exact_lookahead, int threads) {
-             return BoundaryConfirmation{enabled, relative_offset, t_final, fit_start,
-                                         perturbation, output_step, output, max_cost,
-                                         simulate_exact_lookahead, threads};
+             return BoundaryConfirmation{enabled,   relative_offset, t_final,
+                                         fit_start, perturbation,    output_step,
+                                         output,    max_cost,        simulate_exact_lookahead,
+                                         threads};
            }),
-           py::arg("enabled") = true, py::arg("relative_offset") = 0.02,
-           py::arg("t_final") = 60.0, py::arg("fit_start") = 20.0, py::arg("perturbation") = 1e-6,
+           py::arg("enabled") = true, py::arg("relative_offset") = 0.02, py::arg("t_final") = 60.0,
+           py::arg("fit_start") = 20.0, py::arg("perturbation") = 1e-6,
            py::arg("output_step") = 0.01, py::arg("output") = 0,
            py::arg("max_cost") = std::numeric_limits<double>::infinity(),
            py::arg("simulate_exact_lookahead") = false, py::arg("threads") = 0,
@@ -174,9 +175,10 @@ void BindBoundaries(py::module_& module) {
       py::arg("alpha_range") = BoundaryRange{0.1, 100.0, 240, true},
       py::arg("loops") = default_loops, py::arg("lookahead") = py::none(),
       py::arg("sensitivity") = "integrator", py::arg("equilibrium") = py::none(),
-      py::arg("analytic") = py::none(), py::arg("confirmation") = py::none(),
-      py::arg("label") = "", py::arg("search_tolerance") = 1e-12,
-      "As find_case_boundaries, in alpha over alpha_range at the horizon T (rows with alpha_star).");
+      py::arg("analytic") = py::none(), py::arg("confirmation") = py::none(), py::arg("label") = "",
+      py::arg("search_tolerance") = 1e-12,
+      "As find_case_boundaries, in alpha over alpha_range at the horizon T (rows with "
+      "alpha_star).");
 }
 
 // settings[i] = (name, steps) for a fixed-step scheme, (name, rtol) for an adaptive one.
@@ -212,14 +214,13 @@ ComparisonReference MakeComparisonReference(const std::shared_ptr<Plant>& plant,
   return IntegratorReference(*plant, IntegratorArgument(reference, "reference", {}));
 }
 
-py::dict ComparisonToPython(const LookaheadComparison& comparison,
-                            const std::string& description) {
+py::dict ComparisonToPython(const LookaheadComparison& comparison, const std::string& description) {
   py::dict result;
   result["reference"] = PredictionTuple(comparison.reference);
   result["reference_description"] = description;
   py::list work_precision, orders, agreement;
   for (const WorkPrecisionRow& row : comparison.work_precision) {
-    py::dict entry = JsonToPython(WorkPrecisionRowToJson(row));
+    py::dict entry(JsonToPython(WorkPrecisionRowToJson(row)));
     entry["prediction"] = PredictionTuple(row.prediction);
     work_precision.append(entry);
   }
@@ -275,11 +276,10 @@ void BindComparison(py::module_& module) {
         }
         return ComparisonToPython(comparison, comparison_reference.description);
       },
-      py::arg("plant"), py::arg("t"), py::arg("x"), py::arg("u"), py::arg("T"),
-      py::arg("settings"), py::kw_only(), py::arg("reference") = py::none(),
-      py::arg("agreement") = false, py::arg("agreement_horizons") = std::vector<double>{},
-      py::arg("timing_batches") = 5, py::arg("batch_seconds") = 0.020,
-      py::arg("problem") = "problem", kCompareDoc);
+      py::arg("plant"), py::arg("t"), py::arg("x"), py::arg("u"), py::arg("T"), py::arg("settings"),
+      py::kw_only(), py::arg("reference") = py::none(), py::arg("agreement") = false,
+      py::arg("agreement_horizons") = std::vector<double>{}, py::arg("timing_batches") = 5,
+      py::arg("batch_seconds") = 0.020, py::arg("problem") = "problem", kCompareDoc);
 }
 
 }  // namespace

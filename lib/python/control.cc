@@ -1,12 +1,12 @@
 // References r(t), the gain schedule alpha(t) and the Newton-Raphson flow controller.
+#include <pybind11/eigen.h>
+#include <pybind11/stl.h>
+
 #include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include <pybind11/eigen.h>
-#include <pybind11/stl.h>
 
 #include "bindings.h"
 #include "conversions.h"
@@ -31,11 +31,15 @@ std::unique_lock<std::mutex> LockForUse(std::mutex& busy, std::string_view what)
 
 GainSchedule GainArgument(py::handle alpha) {
   if (py::isinstance<GainSchedule>(alpha)) return alpha.cast<GainSchedule>();
-  if (!py::isinstance<py::float_>(alpha) && !py::isinstance<py::int_>(alpha)) {
+  double value = 0.0;
+  try {
+    if (py::isinstance<py::str>(alpha)) throw py::cast_error();
+    value = alpha.cast<double>();
+  } catch (const py::cast_error&) {
     throw py::value_error("alpha must be a number or a GainSchedule; got " +
                           std::string(py::str(py::type::handle_of(alpha).attr("__name__"))));
   }
-  return GainSchedule(alpha.cast<double>());
+  return GainSchedule(value);
 }
 
 std::unique_ptr<PythonController> MakeController(const ControllerArguments& arguments) {
@@ -111,23 +115,22 @@ void BindReferences(py::module_& module) {
       module, "SinusoidReference",
       "r_i(t) = offset_i + amplitude_i sin(omega_i t + phase_i), with its derivative; omega and\n"
       "phase are one number for every component or one per component.")
-      .def(py::init([](py::handle offset, py::handle amplitude, py::handle omega,
-                       py::handle phase) {
-             const Vector o = VectorArgument(offset, "offset").copy();
-             const Vector a = VectorArgument(amplitude, "amplitude").copy();
-             const Vector w = VectorArgument(omega, "omega").copy();
-             const Vector p = VectorArgument(phase, "phase").copy();
-             if (w.size() == 1 && p.size() == 1) {
-               return std::make_shared<SinusoidReference>(o, a, w(0), p(0));
-             }
-             return std::make_shared<SinusoidReference>(
-                 o, a, w.size() == 1 ? Vector::Constant(o.size(), w(0)) : w,
-                 p.size() == 1 ? Vector::Constant(o.size(), p(0)) : p);
-           }),
-           py::arg("offset"), py::arg("amplitude"), py::arg("omega") = 1.0,
-           py::arg("phase") = 0.0,
-           "ValueError when offset is empty, the sizes differ (the vector named) or a value is "
-           "not finite.");
+      .def(
+          py::init([](py::handle offset, py::handle amplitude, py::handle omega, py::handle phase) {
+            const Vector o = VectorArgument(offset, "offset").copy();
+            const Vector a = VectorArgument(amplitude, "amplitude").copy();
+            const Vector w = VectorArgument(omega, "omega").copy();
+            const Vector p = VectorArgument(phase, "phase").copy();
+            if (w.size() == 1 && p.size() == 1) {
+              return std::make_shared<SinusoidReference>(o, a, w(0), p(0));
+            }
+            const Vector omegas = w.size() == 1 ? Vector(Vector::Constant(o.size(), w(0))) : w;
+            const Vector phases = p.size() == 1 ? Vector(Vector::Constant(o.size(), p(0))) : p;
+            return std::make_shared<SinusoidReference>(o, a, omegas, phases);
+          }),
+          py::arg("offset"), py::arg("amplitude"), py::arg("omega") = 1.0, py::arg("phase") = 0.0,
+          "ValueError when offset is empty, the sizes differ (the vector named) or a value is "
+          "not finite.");
   py::class_<SumReference, Reference, std::shared_ptr<SumReference>>(
       module, "SumReference",
       "r = sum of the terms, r' = sum of their derivatives. Holds one scratch vector: not for "
@@ -187,8 +190,8 @@ py::array InputRate(PythonController& self, double t, py::handle x, py::handle u
 
 void BindController(py::module_& module) {
   py::class_<PythonController>(module, "NewtonFlowController", kControllerDoc)
-      .def(py::init([](std::shared_ptr<Plant> plant, std::shared_ptr<Reference> reference,
-                       double T, py::object alpha, std::string preview, py::object lookahead,
+      .def(py::init([](std::shared_ptr<Plant> plant, std::shared_ptr<Reference> reference, double T,
+                       py::object alpha, std::string preview, py::object lookahead,
                        std::string sensitivity, double min_reciprocal_condition,
                        std::optional<double> finite_difference_step) {
              return MakeController({std::move(plant), std::move(reference), T, alpha,
@@ -207,24 +210,28 @@ void BindController(py::module_& module) {
       .def("input_rate", &InputRate, py::arg("t"), py::arg("x"), py::arg("u"),
            "u' at (t, x, u), a new array. SingularJacobianError as described above; a lookahead\n"
            "SolverError has time = t, the loop time of the prediction. The GIL is released.")
-      .def("preview_time", [](const PythonController& self, double t) {
-             return self.controller->PreviewTime(t);
-           }, py::arg("t"), "The time at which the reference is read for a prediction at t.")
-      .def_property_readonly("last_reciprocal_condition", [](const PythonController& self) {
-        return self.controller->last_reciprocal_condition();
-      }, "The last prediction's reciprocal condition estimate of dg/du.")
-      .def_property_readonly("plant", [](const PythonController& self) { return self.plant_object; })
+      .def(
+          "preview_time",
+          [](const PythonController& self, double t) { return self.controller->PreviewTime(t); },
+          py::arg("t"), "The time at which the reference is read for a prediction at t.")
+      .def_property_readonly(
+          "last_reciprocal_condition",
+          [](const PythonController& self) { return self.controller->last_reciprocal_condition(); },
+          "The last prediction's reciprocal condition estimate of dg/du.")
+      .def_property_readonly("plant",
+                             [](const PythonController& self) { return self.plant_object; })
       .def_property_readonly("reference",
                              [](const PythonController& self) { return self.reference_object; })
       .def_property_readonly("T", [](const PythonController& self) { return self.settings.T; })
-      .def_property_readonly("alpha", [](const PythonController& self) { return self.settings.gain; })
-      .def_property_readonly("preview", [](const PythonController& self) {
-        return ReferencePreviewName(self.settings.preview);
-      })
+      .def_property_readonly("alpha",
+                             [](const PythonController& self) { return self.settings.gain; })
+      .def_property_readonly(
+          "preview",
+          [](const PythonController& self) { return ReferencePreviewName(self.settings.preview); })
       .def_property_readonly("lookahead",
                              [](const PythonController& self) { return self.settings.lookahead; })
-      .def_property_readonly("sensitivity",
-                             [](const PythonController& self) { return self.settings.sensitivity; });
+      .def_property_readonly(
+          "sensitivity", [](const PythonController& self) { return self.settings.sensitivity; });
 }
 
 }  // namespace

@@ -83,8 +83,8 @@ py::array MatrixView(const Matrix& matrix, py::handle owner) {
   const auto rows = static_cast<py::ssize_t>(matrix.rows());
   const auto cols = static_cast<py::ssize_t>(matrix.cols());
   const auto item = static_cast<py::ssize_t>(sizeof(double));
-  py::array array(py::dtype::of<double>(), {rows, cols}, {item, std::max<py::ssize_t>(rows, 1) * item},
-                  matrix.data(), owner);
+  py::array array(py::dtype::of<double>(), {rows, cols},
+                  {item, std::max<py::ssize_t>(rows, 1) * item}, matrix.data(), owner);
   MakeReadOnly(array);
   return array;
 }
@@ -92,17 +92,17 @@ py::array MatrixView(const Matrix& matrix, py::handle owner) {
 py::array VectorCopy(const VectorConstRef& values) {
   py::array_t<double> array(static_cast<py::ssize_t>(values.size()));
   std::copy(values.data(), values.data() + values.size(), array.mutable_data());
-  return std::move(array);
+  return array;
 }
 
 py::array MatrixCopy(const MatrixConstRef& matrix) {
-  py::array_t<double> array({static_cast<py::ssize_t>(matrix.rows()),
-                             static_cast<py::ssize_t>(matrix.cols())});
+  py::array_t<double> array(
+      {static_cast<py::ssize_t>(matrix.rows()), static_cast<py::ssize_t>(matrix.cols())});
   auto entries = array.mutable_unchecked<2>();
   for (Eigen::Index i = 0; i < matrix.rows(); ++i) {
     for (Eigen::Index j = 0; j < matrix.cols(); ++j) entries(i, j) = matrix(i, j);
   }
-  return std::move(array);
+  return array;
 }
 
 IntegratorConfig IntegratorArgument(py::handle value, std::string_view name,

@@ -6,12 +6,12 @@
 /// argument. Results: NumPy views of storage owned by a Python object (read-only, no copy), or
 /// new arrays where the C++ storage is overwritten by the next call (documented as copies).
 
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
 #include <optional>
 #include <string>
 #include <string_view>
-
-#include <pybind11/numpy.h>
-#include <pybind11/pybind11.h>
 
 #include "lookahead/core/types.h"
 #include "lookahead/integrators/integrator_config.h"

@@ -1,10 +1,11 @@
 // The library's numerical failures as Python exceptions. std::invalid_argument (a caller's
 // mistake: wrong shape, NaN, unknown name) needs nothing here: pybind11 raises it as ValueError
 // with the C++ message.
+#include "lookahead/core/errors.h"
+
 #include <exception>
 
 #include "bindings.h"
-#include "lookahead/core/errors.h"
 
 namespace lookahead::python {
 
@@ -65,9 +66,8 @@ void Translate(std::exception_ptr pending) {
 void BindErrors(py::module_& module) {
   solver_error_type = PyErr_NewExceptionWithDoc("lookahead.SolverError", kSolverErrorDoc,
                                                 PyExc_RuntimeError, nullptr);
-  singular_jacobian_error_type =
-      PyErr_NewExceptionWithDoc("lookahead.SingularJacobianError", kSingularJacobianErrorDoc,
-                                PyExc_RuntimeError, nullptr);
+  singular_jacobian_error_type = PyErr_NewExceptionWithDoc(
+      "lookahead.SingularJacobianError", kSingularJacobianErrorDoc, PyExc_RuntimeError, nullptr);
   if (!solver_error_type || !singular_jacobian_error_type) throw py::error_already_set();
   module.add_object("SolverError", py::handle(solver_error_type));
   module.add_object("SingularJacobianError", py::handle(singular_jacobian_error_type));

@@ -1,11 +1,11 @@
 // Plant (subclassable from Python), the built-in plants and LtiPlant.
+#include <pybind11/eigen.h>
+#include <pybind11/stl.h>
+
 #include <limits>
 #include <memory>
 #include <optional>
 #include <string>
-
-#include <pybind11/eigen.h>
-#include <pybind11/stl.h>
 
 #include "bindings.h"
 #include "conversions.h"
@@ -95,15 +95,16 @@ void BindPlantEvaluation(py::class_<Plant, PythonPlant, std::shared_ptr<Plant>>&
         self.OutputJacobian(state.view(), dhdx);
         return dhdx;
       },
-      py::arg("x"), "dh/dx (p x n) at x: exact when has_analytic_output_jacobian, else central "
-                    "differences.");
+      py::arg("x"),
+      "dh/dx (p x n) at x: exact when has_analytic_output_jacobian, else central "
+      "differences.");
 }
 
 void BindPlantBase(py::module_& module) {
   py::class_<Plant, PythonPlant, std::shared_ptr<Plant>> plant(module, "Plant", kPlantDoc);
-  plant.def(py::init_alias<int, int, std::optional<int>, std::string>(),
-            py::arg("state_dimension"), py::arg("input_dimension"),
-            py::arg("output_dimension") = py::none(), py::arg("name") = "python-plant",
+  plant.def(py::init_alias<int, int, std::optional<int>, std::string>(), py::arg("state_dimension"),
+            py::arg("input_dimension"), py::arg("output_dimension") = py::none(),
+            py::arg("name") = "python-plant",
             "A Python plant with n = state_dimension, k = input_dimension and p = "
             "output_dimension (default k). Raises ValueError when n < 1, k < 0 or p < 0.");
   plant.def_property_readonly("name", &Plant::name, "A short name for summaries.");
@@ -112,8 +113,7 @@ void BindPlantBase(py::module_& module) {
   plant.def_property_readonly("output_dimension", &Plant::output_dimension, "p.");
   plant.def_property_readonly("has_analytic_jacobians", &Plant::has_analytic_jacobians,
                               "True when jacobians() is exact (not central differences).");
-  plant.def_property_readonly("has_analytic_output_jacobian",
-                              &Plant::has_analytic_output_jacobian,
+  plant.def_property_readonly("has_analytic_output_jacobian", &Plant::has_analytic_output_jacobian,
                               "True when output_jacobian() is exact.");
   plant.def("__repr__", [](const Plant& self) {
     return "<lookahead plant '" + self.name() + "' n=" + std::to_string(self.state_dimension()) +

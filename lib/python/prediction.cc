@@ -1,10 +1,10 @@
 // Integrators by name with their config, their statistics, and the Predictor (g, dg/du, dg/dx).
+#include <pybind11/stl.h>
+
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
-
-#include <pybind11/stl.h>
 
 #include "bindings.h"
 #include "conversions.h"
@@ -41,8 +41,9 @@ void BindIntegratorConfig(py::module_& module) {
       .def(py::init([](std::string name, std::optional<double> step_size,
                        std::optional<int> step_count, double rtol, double atol, long max_steps,
                        bool sensitivity_error_control) {
-             IntegratorConfig config{std::move(name), step_size, step_count, rtol, atol,
-                                     max_steps, sensitivity_error_control};
+             IntegratorConfig config{
+                 std::move(name),          step_size, step_count, rtol, atol, max_steps,
+                 sensitivity_error_control};
              ValidateIntegratorConfig(config);
              return config;
            }),
@@ -78,7 +79,8 @@ void BindIntegratorConfig(py::module_& module) {
 void BindIntegratorStatistics(py::module_& module) {
   py::class_<IntegratorStatistics>(module, "IntegratorStatistics",
                                    "Work counters of an integrator, accumulated over calls.")
-      .def_readonly("calls", &IntegratorStatistics::calls, "Advance calls over a non-empty interval.")
+      .def_readonly("calls", &IntegratorStatistics::calls,
+                    "Advance calls over a non-empty interval.")
       .def_readonly("steps", &IntegratorStatistics::steps, "Accepted steps.")
       .def_readonly("rhs_evaluations", &IntegratorStatistics::rhs_evaluations,
                     "Evaluations of f (sensitivity right-hand sides counted apart).")
@@ -108,12 +110,12 @@ dg/du (the controller's) and dg/dx (the stability analysis'), by one of three me
 Holds scratch: one thread at a time (another thread's call raises RuntimeError).
 )doc";
 
-std::unique_ptr<PythonPredictor> MakePredictor(py::object plant, double T, py::handle lookahead,
-                                               std::string derivative_method,
+std::unique_ptr<PythonPredictor> MakePredictor(std::shared_ptr<Plant> plant, double T,
+                                               py::object lookahead, std::string derivative_method,
                                                std::optional<double> finite_difference_step) {
   auto result = std::make_unique<PythonPredictor>();
-  result->plant = plant.cast<std::shared_ptr<Plant>>();
-  result->plant_object = std::move(plant);
+  result->plant_object = py::cast(plant);
+  result->plant = std::move(plant);
   PredictorConfig config;
   config.horizon = T;
   config.lookahead = IntegratorArgument(lookahead, "lookahead", config.lookahead);
@@ -165,15 +167,17 @@ void BindPredictor(py::module_& module) {
            "float64 arrays. With with_state_jacobian=False dg_dx is not computed and holds NaN.\n"
            "ValueError naming x or u on a wrong size or a non-finite entry; SolverError when an\n"
            "adaptive lookahead fails. The GIL is released while it runs.")
-      .def_property_readonly("T", [](const PythonPredictor& self) { return self.predictor->horizon(); })
+      .def_property_readonly("T",
+                             [](const PythonPredictor& self) { return self.predictor->horizon(); })
       .def_property_readonly("plant", [](const PythonPredictor& self) { return self.plant_object; })
       .def_property_readonly(
           "lookahead_statistics",
           [](const PythonPredictor& self) { return self.predictor->lookahead_statistics(); },
           "The lookahead integrator's counters (a copy; zero for the analytic method).")
-      .def("reset_lookahead_statistics",
-           [](PythonPredictor& self) { self.predictor->ResetLookaheadStatistics(); },
-           "Sets the lookahead integrator's counters to zero.");
+      .def(
+          "reset_lookahead_statistics",
+          [](PythonPredictor& self) { self.predictor->ResetLookaheadStatistics(); },
+          "Sets the lookahead integrator's counters to zero.");
 }
 
 }  // namespace

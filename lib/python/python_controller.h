@@ -3,13 +3,13 @@
 /// What the Python NewtonFlowController holds: the C++ controller with its predictor, the plant
 /// and reference it references (kept alive as Python objects), and its settings as a case.
 
+#include <pybind11/pybind11.h>
+
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
 #include <string_view>
-
-#include <pybind11/pybind11.h>
 
 #include "lookahead/control/newton_flow_controller.h"
 #include "lookahead/prediction/predictor.h"
@@ -22,7 +22,7 @@ namespace py = pybind11;
 /// A NewtonFlowController and everything it references. `settings` holds plant, reference, T,
 /// gain, preview, lookahead and sensitivity (a ClosedLoopCase without the run's settings).
 struct PythonController {
-  py::object plant_object;      ///< keeps a Python plant's Python half alive
+  py::object plant_object;  ///< keeps a Python plant's Python half alive
   py::object reference_object;
   ClosedLoopCase settings;
   std::unique_ptr<Predictor> predictor;

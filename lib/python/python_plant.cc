@@ -23,9 +23,9 @@ py::array_t<double, py::array::forcecast> Result(const py::object& value, const 
                                                  Eigen::Index rows, Eigen::Index cols,
                                                  bool is_vector) {
   auto array = py::array_t<double, py::array::forcecast>::ensure(value);
-  const std::string expected = is_vector ? "(" + std::to_string(rows) + ",)"
-                                         : "(" + std::to_string(rows) + ", " +
-                                               std::to_string(cols) + ")";
+  const std::string expected = is_vector
+                                   ? "(" + std::to_string(rows) + ",)"
+                                   : "(" + std::to_string(rows) + ", " + std::to_string(cols) + ")";
   bool shape_ok = static_cast<bool>(array);
   if (shape_ok && is_vector) shape_ok = array.ndim() == 1 && array.shape(0) == rows;
   if (shape_ok && !is_vector) {
@@ -95,9 +95,7 @@ void PythonPlant::Dynamics(double t, const VectorConstRef& x, const VectorConstR
   CopyVector(f(t, VectorCopy(x), VectorCopy(u)), "f", xdot);
 }
 
-bool PythonPlant::has_analytic_jacobians() const {
-  return Overrides("jacobians", has_jacobians_);
-}
+bool PythonPlant::has_analytic_jacobians() const { return Overrides("jacobians", has_jacobians_); }
 
 void PythonPlant::DynamicsJacobians(double t, const VectorConstRef& x, const VectorConstRef& u,
                                     MatrixRef dfdx, MatrixRef dfdu) const {

@@ -2,11 +2,11 @@
 /// @file
 /// A Plant written in Python: the trampoline behind `class MyPlant(lookahead.Plant)`.
 
+#include <pybind11/pybind11.h>
+
 #include <atomic>
 #include <optional>
 #include <string>
-
-#include <pybind11/pybind11.h>
 
 #include "lookahead/systems/plant.h"
 
@@ -42,8 +42,8 @@ class PythonPlant : public Plant {
   void Dynamics(double t, const VectorConstRef& x, const VectorConstRef& u,
                 VectorRef xdot) const override;
   bool has_analytic_jacobians() const override;
-  void DynamicsJacobians(double t, const VectorConstRef& x, const VectorConstRef& u,
-                         MatrixRef dfdx, MatrixRef dfdu) const override;
+  void DynamicsJacobians(double t, const VectorConstRef& x, const VectorConstRef& u, MatrixRef dfdx,
+                         MatrixRef dfdu) const override;
   void Output(const VectorConstRef& x, VectorRef y) const override;
   bool has_analytic_output_jacobian() const override;
   void OutputJacobian(const VectorConstRef& x, MatrixRef dhdx) const override;

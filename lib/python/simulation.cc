@@ -1,18 +1,18 @@
 // simulate(): the closed loop of plant and controller, and its result with NumPy arrays.
+#include <pybind11/eigen.h>
+#include <pybind11/stl.h>
+
 #include <array>
 #include <chrono>
 #include <memory>
 #include <optional>
 #include <string>
 
-#include <pybind11/eigen.h>
-#include <pybind11/stl.h>
-
 #include "bindings.h"
 #include "conversions.h"
+#include "lookahead/core/validation.h"
 #include "lookahead/simulation/closed_loop_case.h"
 #include "lookahead/simulation/closed_loop_simulator.h"
-#include "lookahead/core/validation.h"
 #include "lookahead/simulation/metrics.h"
 #include "python_controller.h"
 
@@ -171,31 +171,29 @@ void BindSimulate(py::module_& module) {
          const std::string& sensitivity, py::object x0, py::object u0, double t_final,
          double output_step, py::object loop, std::optional<double> sample_period,
          py::object error_window, std::string label) {
-        return SimulateCase(std::move(plant), std::move(reference), T, alpha, preview, lookahead,
-                            sensitivity,
-                            {x0, u0, loop, error_window, sample_period, t_final, output_step,
-                             std::move(label)});
+        return SimulateCase(
+            std::move(plant), std::move(reference), T, alpha, preview, lookahead, sensitivity,
+            {x0, u0, loop, error_window, sample_period, t_final, output_step, std::move(label)});
       },
       py::arg("plant"), py::arg("reference"), py::arg("T") = 1.0, py::arg("alpha") = 1.0,
       py::kw_only(), py::arg("preview") = "t+T", py::arg("lookahead") = py::none(),
-      py::arg("sensitivity") = "integrator", py::arg("x0") = py::none(),
-      py::arg("u0") = py::none(), py::arg("t_final") = 10.0, py::arg("output_step") = 0.01,
-      py::arg("loop") = py::none(), py::arg("sample_period") = py::none(),
-      py::arg("error_window") = py::none(), py::arg("label") = "", kSimulateDoc);
+      py::arg("sensitivity") = "integrator", py::arg("x0") = py::none(), py::arg("u0") = py::none(),
+      py::arg("t_final") = 10.0, py::arg("output_step") = 0.01, py::arg("loop") = py::none(),
+      py::arg("sample_period") = py::none(), py::arg("error_window") = py::none(),
+      py::arg("label") = "", kSimulateDoc);
   module.def(
       "simulate",
       [](PythonController& controller, py::object x0, py::object u0, double t_final,
          double output_step, py::object loop, std::optional<double> sample_period,
          py::object error_window, double divergence_bound, std::string label) {
-        return SimulateController(controller, divergence_bound,
-                                  {x0, u0, loop, error_window, sample_period, t_final,
-                                   output_step, std::move(label)});
+        return SimulateController(
+            controller, divergence_bound,
+            {x0, u0, loop, error_window, sample_period, t_final, output_step, std::move(label)});
       },
-      py::arg("controller"), py::kw_only(), py::arg("x0") = py::none(),
-      py::arg("u0") = py::none(), py::arg("t_final") = 10.0, py::arg("output_step") = 0.01,
-      py::arg("loop") = py::none(), py::arg("sample_period") = py::none(),
-      py::arg("error_window") = py::none(), py::arg("divergence_bound") = 1e100,
-      py::arg("label") = "");
+      py::arg("controller"), py::kw_only(), py::arg("x0") = py::none(), py::arg("u0") = py::none(),
+      py::arg("t_final") = 10.0, py::arg("output_step") = 0.01, py::arg("loop") = py::none(),
+      py::arg("sample_period") = py::none(), py::arg("error_window") = py::none(),
+      py::arg("divergence_bound") = 1e100, py::arg("label") = "");
 }
 
 constexpr const char* kResultDoc = R"doc(
@@ -224,15 +222,14 @@ void BindArrays(py::class_<PythonSimulationRun>& result) {
                                "u at the samples (samples x k).");
   result.def_property_readonly("outputs", &ResultMatrix<&SimulationResult::outputs>,
                                "y = h(x) at the samples (samples x p).");
-  result.def_property_readonly(
-      "references", &ResultMatrix<&SimulationResult::references>,
-      "r(t) at the sample times (samples x k; not the preview r(t + T)).");
+  result.def_property_readonly("references", &ResultMatrix<&SimulationResult::references>,
+                               "r(t) at the sample times (samples x k; not the preview r(t + T)).");
   result.def_property_readonly(
       "input_rates", &ResultMatrix<&SimulationResult::input_rates>,
       "u' at the samples (samples x k): the loop's own evaluation at the interval's start (plain
-"
+      "
       "mode) or the rate the controller used (sampled-data mode); NaN where it could not be
-"
+      "
       "evaluated (the last sample before a failure).");
   result.def_property_readonly(
       "errors",
@@ -246,8 +243,9 @@ void BindArrays(py::class_<PythonSimulationRun>& result) {
 void BindRunInformation(py::class_<PythonSimulationRun>& result) {
   using Run = PythonSimulationRun;
   result.def_property_readonly("label", [](const Run& self) { return self.run.spec.label; })
-      .def_property_readonly("metrics", [](const Run& self) { return self.run.metrics; },
-                             "The TrackingMetrics over error_window (a copy).")
+      .def_property_readonly(
+          "metrics", [](const Run& self) { return self.run.metrics; },
+          "The TrackingMetrics over error_window (a copy).")
       .def_property_readonly("diverged", [](const Run& self) { return self.run.result.diverged; })
       .def_property_readonly(
           "divergence_time", [](const Run& self) { return self.run.result.divergence_time; },
@@ -255,40 +253,40 @@ void BindRunInformation(py::class_<PythonSimulationRun>& result) {
       .def_property_readonly(
           "divergence_reason", [](const Run& self) { return self.run.result.divergence_reason; },
           "'non-finite state', '|z|_inf = ... above divergence_bound = ...', or the message of
-"
+          "
           "the SolverError / SingularJacobianError caught; empty when not diverged.")
-      .def_property_readonly("output_step", [](const Run& self) { return self.run.result.output_step; },
-                             "The recording step that ran.")
+      .def_property_readonly(
+          "output_step", [](const Run& self) { return self.run.result.output_step; },
+          "The recording step that ran.")
       .def_property_readonly(
           "loop_step_size", [](const Run& self) { return self.run.result.loop_step_size; },
           "The fixed loop step that ran, NaN for a step count or an adaptive loop.")
-      .def_property_readonly("loop_statistics", [](const Run& self) { return self.run.result.loop; })
+      .def_property_readonly("loop_statistics",
+                             [](const Run& self) { return self.run.result.loop; })
       .def_property_readonly("lookahead_statistics",
                              [](const Run& self) { return self.run.result.lookahead; })
       .def_property_readonly(
           "wall_seconds", [](const Run& self) { return self.run.wall_seconds; },
           "Wall time of the C++ run (predictor and controller built, Simulate, metrics), the GIL
-"
+          "
           "released: what the same run costs from C++.")
       .def_property_readonly("plant", [](const Run& self) { return self.plant_object; })
       .def_property_readonly("reference", [](const Run& self) { return self.reference_object; })
       .def(
           "to_json",
           [](const Run& self) {
-            return py::module_::import("json").attr("loads")(
-                ClosedLoopCaseToJson(self.run).dump());
+            return py::module_::import("json").attr("loads")(ClosedLoopCaseToJson(self.run).dump());
           },
           "The case as the studies' summary.json writes it: {'label', 'params', 'metrics'}.")
       .def(
           "write_csv",
           [](const Run& self, const std::string& path) { WriteClosedLoopCaseCsv(self.run, path); },
-          py::arg("path"),
-          "The study CSV: t, x1..xn, u1..uk, y1..yp, r1..rk, error, udot1..udotk.")
+          py::arg("path"), "The study CSV: t, x1..xn, u1..uk, y1..yp, r1..rk, error, udot1..udotk.")
       .def("__len__", [](const Run& self) { return self.run.result.sample_count(); })
       .def("__repr__", [](const Run& self) {
-        return "<SimulationResult '" + self.run.spec.label + "': " +
-               std::to_string(self.run.result.sample_count()) + " samples, error_integral " +
-               FormatNumber(self.run.metrics.error_integral) +
+        return "<SimulationResult '" + self.run.spec.label +
+               "': " + std::to_string(self.run.result.sample_count()) +
+               " samples, error_integral " + FormatNumber(self.run.metrics.error_integral) +
                (self.run.result.diverged ? ", diverged>" : ">");
       });
 }
@@ -299,11 +297,10 @@ void BindMetrics(py::module_& module) {
       "Metrics of one run; the error is e(t) = |r(t) - y(t)|, the Euclidean norm over components.")
       .def_readonly("error_integral", &TrackingMetrics::error_integral,
                     "int_a^b e(t) dt by the trapezoid rule on the recorded grid (a and b added,
-"
+                    "
                     "e interpolated there); +inf when the run diverged before b.")
       .def_readonly("error_window", &TrackingMetrics::error_window, "(a, b).")
-      .def_readonly("mean_abs_error", &TrackingMetrics::mean_abs_error,
-                    "error_integral / (b - a).")
+      .def_readonly("mean_abs_error", &TrackingMetrics::mean_abs_error, "error_integral / (b - a).")
       .def_readonly("max_abs_output", &TrackingMetrics::max_abs_output,
                     "max over all samples of |y|_inf (the whole run).")
       .def_readonly("final_output", &TrackingMetrics::final_output, "y at the last sample.")
@@ -323,7 +320,8 @@ void BindSimulation(py::module_& module) {
   BindArrays(result);
   BindRunInformation(result);
   BindSimulate(module);
-}(py::module_& module) {
+}
+(py::module_& module) {
   BindSimulationResult(module);
   BindSimulate(module);
 }
