@@ -19,6 +19,18 @@ set_target_properties(lookahead_python PROPERTIES
 target_include_directories(lookahead_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lookahead_python PRIVATE lookahead::lookahead)
 lookahead_set_warnings(lookahead_python)
+# Expression plants (lookahead::expression, GiNaC and muParser) and case files
+# (lookahead::cases, toml++) when the build has them.
+if(TARGET lookahead_expression)
+  target_sources(lookahead_python PRIVATE expression.cc)
+  target_link_libraries(lookahead_python PRIVATE lookahead::expression)
+  target_compile_definitions(lookahead_python PRIVATE LOOKAHEAD_PYTHON_EXPRESSIONS)
+endif()
+if(TARGET lookahead_cases)
+  target_sources(lookahead_python PRIVATE cases.cc)
+  target_link_libraries(lookahead_python PRIVATE lookahead::cases)
+  target_compile_definitions(lookahead_python PRIVATE LOOKAHEAD_PYTHON_CASES)
+endif()
 # The bindings convert arguments and call the library, whose numerical code keeps -O3; at -O1
 # they compile in less CPU (see README, "From Python") and a call costs microseconds either way.
 target_compile_options(lookahead_python PRIVATE $<$<CONFIG:Release>:-O1>)
@@ -30,10 +42,14 @@ endif()
 # A static library linked into a shared module must be position-independent code. Without
 # semantic interposition the compiler still inlines and specialises the library's own
 # functions as it does for position-dependent code, so the C++ programs are not slowed.
-set_target_properties(lookahead PROPERTIES POSITION_INDEPENDENT_CODE ON)
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  target_compile_options(lookahead PRIVATE -fno-semantic-interposition)
-endif()
+foreach(library IN ITEMS lookahead lookahead_expression lookahead_cases)
+  if(TARGET ${library})
+    set_target_properties(${library} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+      target_compile_options(${library} PRIVATE -fno-semantic-interposition)
+    endif()
+  endif()
+endforeach()
 
 if(LOOKAHEAD_INSTALL)
   # Python3_SITEARCH relative to the install prefix when it lies inside it (Debian's python3 with

@@ -7,6 +7,10 @@
 
 #include "lookahead/prediction/predictor.h"
 
+namespace lookahead {
+struct ClosedLoopCaseRun;
+}  // namespace lookahead
+
 namespace lookahead::python {
 
 namespace py = pybind11;
@@ -23,9 +27,18 @@ void BindControl(py::module_& module);
 void BindSimulation(py::module_& module);
 /// The stability boundary of a case and the lookahead comparison.
 void BindAnalysis(py::module_& module);
+/// ExpressionPlant, ExpressionReference and ExpressionError (built with lookahead::expression).
+void BindExpressions(py::module_& module);
+/// load_case, run_case, Case and CaseFileError (built with lookahead::cases).
+void BindCases(py::module_& module);
 
 /// lookahead.Prediction(g, dg_du, dg_dx), a named tuple of new arrays (copies). BindPrediction
 /// must have run.
 py::object PredictionTuple(const Prediction& prediction);
+
+/// A lookahead.SimulationResult owning `run`, keeping plant and reference (the Python objects of
+/// run.spec's) alive. BindSimulation must have run.
+py::object WrapSimulationRun(ClosedLoopCaseRun&& run, py::object plant_object,
+                             py::object reference_object);
 
 }  // namespace lookahead::python

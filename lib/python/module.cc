@@ -39,6 +39,12 @@ PYBIND11_MODULE(lookahead, module) {
   BindPlants(module);
   BindPrediction(module);
   BindControl(module);
+#ifdef LOOKAHEAD_PYTHON_EXPRESSIONS
+  BindExpressions(module);
+#endif
   BindSimulation(module);
   BindAnalysis(module);
+#ifdef LOOKAHEAD_PYTHON_CASES
+  BindCases(module);
+#endif
 }

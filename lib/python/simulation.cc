@@ -314,6 +314,11 @@ void BindMetrics(py::module_& module) {
 
 }  // namespace
 
+py::object WrapSimulationRun(ClosedLoopCaseRun&& run, py::object plant_object,
+                             py::object reference_object) {
+  return Wrap(std::move(run), std::move(plant_object), std::move(reference_object));
+}
+
 void BindSimulation(py::module_& module) {
   BindMetrics(module);
   py::class_<PythonSimulationRun> result(module, "SimulationResult", kResultDoc);

@@ -1,0 +1,176 @@
+// Case files (lookahead::cases) from Python: load_case(path) and run_case(path).
+#include <pybind11/eigen.h>
+#include <pybind11/stl.h>
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+
+#include "bindings.h"
+#include "lookahead/cases/case_file.h"
+#include "lookahead/simulation/closed_loop_case.h"
+
+namespace lookahead::python {
+
+namespace {
+
+constexpr const char* kCaseFileErrorDoc =
+    "A bad case file (lookahead::CaseFileError), a ValueError whose message is\n"
+    "'FILE:LINE:COLUMN: key: message'. Attributes: source, line, column (1-based, 0 when\n"
+    "unknown), key (dotted, e.g. 'plant.f[1]'), message (without the location).";
+
+PyObject* case_file_error_type = nullptr;  // never destroyed (outlives the interpreter)
+
+void Translate(std::exception_ptr pending) {
+  try {
+    if (pending) std::rethrow_exception(pending);
+  } catch (const CaseFileError& error) {
+    py::object instance = py::reinterpret_borrow<py::object>(case_file_error_type)(error.what());
+    instance.attr("source") = error.source();
+    instance.attr("line") = error.position().line;
+    instance.attr("column") = error.position().column;
+    instance.attr("key") = error.key();
+    instance.attr("message") = error.message();
+    PyErr_SetObject(case_file_error_type, instance.ptr());
+  }
+}
+
+// A loaded case file with the Python objects of its plant and reference.
+struct PythonCase {
+  CaseFile file;
+  py::object plant_object;
+  py::object reference_object;
+};
+
+std::unique_ptr<PythonCase> Wrap(CaseFile file) {
+  auto result = std::make_unique<PythonCase>();
+  if (file.closed_loop.plant) {
+    result->plant_object = py::cast(std::const_pointer_cast<Plant>(file.closed_loop.plant));
+  }
+  if (file.closed_loop.reference) {
+    result->reference_object =
+        py::cast(std::const_pointer_cast<Reference>(file.closed_loop.reference));
+  }
+  result->file = std::move(file);
+  return result;
+}
+
+std::unique_ptr<PythonCase> LoadCase(py::handle path) {
+  const std::string name = py::module_::import("os").attr("fspath")(path).cast<std::string>();
+  return Wrap(LoadCaseFile(name));
+}
+
+// The settings run_case may replace, as the programs' flags do (CaseOverrides).
+struct OverrideArguments {
+  std::optional<double> T, alpha, dt, rtol, atol;
+  std::optional<std::string> preview, sensitivity, loop_integrator, lookahead_integrator;
+  std::optional<int> lookahead_steps;
+};
+
+CaseOverrides Overrides(const OverrideArguments& arguments) {
+  CaseOverrides overrides;
+  overrides.T = arguments.T;
+  overrides.alpha = arguments.alpha;
+  overrides.dt = arguments.dt;
+  overrides.rtol = arguments.rtol;
+  overrides.atol = arguments.atol;
+  overrides.preview = arguments.preview;
+  overrides.sensitivity = arguments.sensitivity;
+  overrides.loop_integrator = arguments.loop_integrator;
+  overrides.lookahead_integrator = arguments.lookahead_integrator;
+  overrides.lookahead_steps = arguments.lookahead_steps;
+  return overrides;
+}
+
+py::object RunCase(py::handle case_or_path, const OverrideArguments& arguments) {
+  std::unique_ptr<PythonCase> loaded;
+  if (py::isinstance<PythonCase>(case_or_path)) {
+    loaded = Wrap(case_or_path.cast<const PythonCase&>().file);
+  } else {
+    loaded = LoadCase(case_or_path);
+  }
+  const CaseOverrides overrides = Overrides(arguments);
+  if (!overrides.empty()) loaded = Wrap(ApplyCaseOverrides(std::move(loaded->file), overrides));
+  if (loaded->file.memoryless_plant) {
+    throw py::value_error(loaded->file.source +
+                          ": a memoryless plant has no closed loop of plant and lookahead; "
+                          "run_case runs tracking cases");
+  }
+  ClosedLoopCaseRun run;
+  {
+    py::gil_scoped_release release;
+    run = RunClosedLoopCase(loaded->file.closed_loop);
+  }
+  return WrapSimulationRun(std::move(run), loaded->plant_object, loaded->reference_object);
+}
+
+constexpr const char* kRunCaseDoc = R"doc(
+Runs the tracking case of a case file (TOML; README "Your own system from a case file") as the
+program `track` does: plant, reference, controller, loop and lookahead integrators and
+simulation from the file, then simulate() (RunClosedLoopCase); returns a SimulationResult.
+case: a path or a Case from load_case(). The keywords replace the file's settings as the
+programs' flags do (T, alpha, preview, sensitivity, loop_integrator, lookahead_integrator, dt,
+lookahead_steps, rtol, atol). Raises CaseFileError (a ValueError, 'FILE:LINE:COLUMN: key:
+message') on a bad file, ValueError on a setting the case cannot take. The GIL is released
+while it runs.
+)doc";
+
+void BindCase(py::module_& module) {
+  using Case = PythonCase;
+  py::class_<Case>(module, "Case", "A loaded case file (load_case): its tracking case's parts.")
+      .def_property_readonly("label", [](const Case& c) { return c.file.closed_loop.label; })
+      .def_property_readonly("source", [](const Case& c) { return c.file.source; })
+      .def_property_readonly(
+          "text", [](const Case& c) { return c.file.text; }, "The file's text, as read.")
+      .def_property_readonly(
+          "plant", [](const Case& c) { return c.plant_object; },
+          "The plant (None for a memoryless case).")
+      .def_property_readonly("reference", [](const Case& c) { return c.reference_object; })
+      .def_property_readonly("T", [](const Case& c) { return c.file.closed_loop.T; })
+      .def_property_readonly("alpha", [](const Case& c) { return c.file.closed_loop.gain; })
+      .def_property_readonly(
+          "preview", [](const Case& c) { return ReferencePreviewName(c.file.closed_loop.preview); })
+      .def_property_readonly("loop", [](const Case& c) { return c.file.closed_loop.loop; })
+      .def_property_readonly("lookahead",
+                             [](const Case& c) { return c.file.closed_loop.lookahead; })
+      .def_property_readonly("sensitivity",
+                             [](const Case& c) { return c.file.closed_loop.sensitivity; })
+      .def_property_readonly("t_final", [](const Case& c) { return c.file.closed_loop.t_final; })
+      .def_property_readonly("error_window",
+                             [](const Case& c) { return c.file.closed_loop.error_window; })
+      .def_property_readonly("is_memoryless",
+                             [](const Case& c) { return c.file.memoryless_plant != nullptr; });
+  module.def("load_case", &LoadCase, py::arg("path"),
+             "Reads and parses a case file (TOML). CaseFileError (a ValueError, "
+             "'FILE:LINE:COLUMN: key: message') on anything wrong.");
+  module.def(
+      "run_case",
+      [](py::object case_or_path, std::optional<double> T, std::optional<double> alpha,
+         std::optional<std::string> preview, std::optional<std::string> sensitivity,
+         std::optional<std::string> loop_integrator,
+         std::optional<std::string> lookahead_integrator, std::optional<double> dt,
+         std::optional<int> lookahead_steps, std::optional<double> rtol,
+         std::optional<double> atol) {
+        return RunCase(case_or_path, {T, alpha, dt, rtol, atol, preview, sensitivity,
+                                      loop_integrator, lookahead_integrator, lookahead_steps});
+      },
+      py::arg("case"), py::kw_only(), py::arg("T") = py::none(), py::arg("alpha") = py::none(),
+      py::arg("preview") = py::none(), py::arg("sensitivity") = py::none(),
+      py::arg("loop_integrator") = py::none(), py::arg("lookahead_integrator") = py::none(),
+      py::arg("dt") = py::none(), py::arg("lookahead_steps") = py::none(),
+      py::arg("rtol") = py::none(), py::arg("atol") = py::none(), kRunCaseDoc);
+}
+
+}  // namespace
+
+void BindCases(py::module_& module) {
+  case_file_error_type = PyErr_NewExceptionWithDoc("lookahead.CaseFileError", kCaseFileErrorDoc,
+                                                   PyExc_ValueError, nullptr);
+  if (!case_file_error_type) throw py::error_already_set();
+  module.add_object("CaseFileError", py::handle(case_file_error_type));
+  py::register_exception_translator(&Translate);
+  BindCase(module);
+}
+
+}  // namespace lookahead::python
