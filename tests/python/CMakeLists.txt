@@ -10,6 +10,12 @@ set(lookahead_python_environment
   "PYTHONDONTWRITEBYTECODE=1"
   "MPLBACKEND=Agg"
   "LOOKAHEAD_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+if(TARGET lookahead_expression)
+  list(APPEND lookahead_python_test_files test_expression)
+endif()
+if(TARGET lookahead_cases)
+  list(APPEND lookahead_python_test_files test_cases)
+endif()
 if(TARGET pendulum_sine)
   list(APPEND lookahead_python_environment "LOOKAHEAD_PENDULUM_SINE=$<TARGET_FILE:pendulum_sine>")
 endif()

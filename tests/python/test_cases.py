@@ -1,0 +1,80 @@
+"""Case files from Python (lookahead::cases): run_case gives simulate()'s numbers for the same
+case, its keywords override the file as the programs' flags do, an expression-plant case runs,
+and a bad file raises CaseFileError with its FILE:LINE:COLUMN."""
+import math
+import os
+
+import pytest
+
+import lookahead
+from conftest import PythonPendulum, relative_difference, source_dir
+
+CASES = os.path.join(source_dir(), "data", "cases")
+# The same library calls on the same settings: equal but for a changed evaluation order.
+SAME_COMPUTATION = 1e-12
+
+
+def test_run_case_equals_simulate(pendulum, target):
+    run = lookahead.run_case(os.path.join(CASES, "pendulum_sine_T0.15_alpha20_preview_ahead.toml"))
+    direct = lookahead.simulate(pendulum, target, T=0.15, alpha=20, t_final=35,
+                                error_window=(5, 35))
+    assert run.label == "T = 0.15, alpha = 20, preview t+T"
+    assert relative_difference(run.metrics.error_integral, direct.metrics.error_integral) <= \
+        SAME_COMPUTATION
+    assert relative_difference(run.states, direct.states) <= SAME_COMPUTATION
+
+
+def test_keywords_override_the_file(pendulum, target):
+    case = lookahead.load_case(os.path.join(CASES, "pendulum_sine_T0.15_alpha20_preview_ahead.toml"))
+    assert case.T == 0.15 and case.alpha.final_alpha == 20.0 and case.preview == "t+T"
+    run = lookahead.run_case(case, T=0.2, alpha=8.0, preview="t")
+    direct = lookahead.simulate(pendulum, target, T=0.2, alpha=8, preview="t", t_final=35,
+                                error_window=(5, 35))
+    assert relative_difference(run.metrics.error_integral, direct.metrics.error_integral) <= \
+        SAME_COMPUTATION
+
+
+def test_an_expression_plant_case_equals_a_python_plant_of_the_same_model():
+    class TwoTanks(lookahead.Plant):
+        c1, c2 = 0.5, 0.4
+
+        def __init__(self):
+            super().__init__(2, 1, name="python-two-tanks")
+
+        def f(self, t, x, u):
+            return [u[0] - self.c1 * math.sqrt(x[0]),
+                    self.c1 * math.sqrt(x[0]) - self.c2 * math.sqrt(x[1])]
+
+        def h(self, x):
+            return [x[1]]
+
+        def jacobians(self, t, x, u):
+            d1, d2 = 0.5 * self.c1 / math.sqrt(x[0]), 0.5 * self.c2 / math.sqrt(x[1])
+            return [[-d1, 0.0], [d1, -d2]], [[1.0], [0.0]]
+
+        def output_jacobian(self, x):
+            return [[0.0, 1.0]]
+
+    case = lookahead.load_case(os.path.join(CASES, "two_tanks.toml"))
+    assert isinstance(case.plant, lookahead.ExpressionPlant)
+    run = lookahead.run_case(case)
+    python = lookahead.simulate(TwoTanks(), case.reference, T=case.T, alpha=case.alpha,
+                                preview=case.preview, lookahead=case.lookahead, loop=case.loop,
+                                x0=[0.5, 0.5], u0=[0.3], t_final=case.t_final,
+                                error_window=case.error_window)
+    assert not run.diverged
+    # Sums may be evaluated in another order by the tape (states before inputs) and the
+    # derivative 0.5 c / sqrt(x) another way: rounding, amplified little by a stable loop.
+    assert relative_difference(run.states, python.states) <= 1e-10
+    assert abs(run.outputs[-1, 0] - 1.0) < 1e-3  # tank 2 settles at the target level
+
+
+def test_a_bad_file_raises_case_file_error_at_its_line(tmp_path):
+    path = tmp_path / "bad.toml"
+    path.write_text('[plant]\ntype = "inverted-pendulum"\nmass = 2.0\n')
+    with pytest.raises(lookahead.CaseFileError) as raised:
+        lookahead.run_case(path)
+    error = raised.value
+    assert isinstance(error, ValueError)
+    assert error.line == 3 and error.key == "plant.mass"
+    assert str(error).startswith(f"{path}:3:")

@@ -1,0 +1,67 @@
+"""Expression plants and references from strings (lookahead::expression): the expression
+pendulum gives the built-in plant's trajectory, a bad expression raises ExpressionError (a
+ValueError) with field, index and symbol."""
+import math
+
+import numpy as np
+import pytest
+
+import lookahead
+from conftest import relative_difference
+
+# The expression a*sin(x1) - b*x2 + u1 is evaluated as written (the tape keeps the order of
+# the sum's terms), the same operations as the C++ plant; 1e-12 is the issue's bound.
+SAME_ARITHMETIC = 1e-12
+
+
+def expression_pendulum(evaluator="tape"):
+    return lookahead.ExpressionPlant(
+        states=["x1", "x2"], inputs=["u1"], parameters={"a": 1.0, "b": 0.2},
+        f=["x2", "a*sin(x1) - b*x2 + u1"], h=["x1"], name="expression-pendulum",
+        evaluator=evaluator)
+
+
+@pytest.mark.parametrize("evaluator", ["tape", "muparser"])
+def test_expression_pendulum_tracks_as_the_built_in_plant(pendulum, target, evaluator):
+    plant = expression_pendulum(evaluator)
+    assert plant.has_analytic_jacobians and plant.name == "expression-pendulum"
+    expected = lookahead.simulate(pendulum, target, T=0.15, alpha=20, t_final=35,
+                                  error_window=(5, 35))
+    actual = lookahead.simulate(plant, target, T=0.15, alpha=20, t_final=35,
+                                error_window=(5, 35))
+    assert relative_difference(actual.states, expected.states) <= SAME_ARITHMETIC
+    assert relative_difference(actual.metrics.error_integral,
+                               expected.metrics.error_integral) <= SAME_ARITHMETIC
+
+
+def test_symbolic_jacobians(pendulum):
+    plant = expression_pendulum()
+    x, u = np.array([0.4, -0.1]), np.array([0.2])
+    for exact, symbolic in zip(pendulum.jacobians(0.0, x, u), plant.jacobians(0.0, x, u)):
+        assert relative_difference(symbolic, exact) <= SAME_ARITHMETIC
+    assert "cos(x1)" in plant.derivatives["dfdx"][1][0]
+
+
+def test_expression_reference_equals_the_sinusoid(pendulum, target):
+    reference = lookahead.ExpressionReference("r0 + amp*sin(t)",
+                                              parameters={"r0": math.pi / 6, "amp": math.pi / 8})
+    for t in (0.0, 0.7, 12.5):
+        assert abs(reference.value(t)[0] - target.value(t)[0]) <= 1e-15
+        # r'(t) = amp cos t, by symbolic differentiation.
+        assert abs(reference.derivative(t)[0] - math.pi / 8 * math.cos(t)) <= 1e-15
+    a = lookahead.simulate(pendulum, reference, T=0.15, alpha=20, t_final=10)
+    b = lookahead.simulate(pendulum, target, T=0.15, alpha=20, t_final=10)
+    assert relative_difference(a.states, b.states) <= SAME_ARITHMETIC
+
+
+def test_a_bad_expression_names_field_index_and_symbol():
+    with pytest.raises(lookahead.ExpressionError) as raised:
+        lookahead.ExpressionPlant(states=["x1", "x2"], inputs=["u1"], f=["x2", "sin(x1) + w"],
+                                  h=["x1"])
+    error = raised.value
+    assert isinstance(error, ValueError)
+    assert (error.field, error.index, error.symbol) == ("f", 1, "w")
+    assert "w" in str(error)
+    with pytest.raises(lookahead.ExpressionError) as raised:
+        lookahead.ExpressionPlant(states=["x1"], inputs=["u1"], f=["u1"], h=["x1 + u1"])
+    assert raised.value.field == "h"
