@@ -52,13 +52,18 @@ foreach(library IN ITEMS lookahead lookahead_expression lookahead_cases)
 endforeach()
 
 if(LOOKAHEAD_INSTALL)
-  # Python3_SITEARCH relative to the install prefix when it lies inside it (Debian's python3 with
-  # the default prefix /usr/local: lib/python3.11/dist-packages); otherwise the platlib path of
-  # the posix_prefix scheme for a prefix (lib/python3.11/site-packages, the user site-packages
-  # directory for the prefix $HOME/.local).
-  file(RELATIVE_PATH lookahead_sitearch_relative "${CMAKE_INSTALL_PREFIX}" "${Python3_SITEARCH}")
-  if(NOT lookahead_sitearch_relative MATCHES "^\\.\\./" AND NOT IS_ABSOLUTE "${lookahead_sitearch_relative}")
-    set(lookahead_python_install_default "${lookahead_sitearch_relative}")
+  # The interpreter's own platlib directory (its default sysconfig scheme, as Python3_SITEARCH
+  # but as Python itself reports it) relative to the install prefix when it lies inside it:
+  # Debian's python3 with the default prefix /usr/local gives lib/python3.11/dist-packages, a
+  # directory on its sys.path. Otherwise the platlib path of the posix_prefix scheme for a
+  # prefix, lib/python3.X/site-packages.
+  execute_process(
+    COMMAND "${Python3_EXECUTABLE}" -c
+            "import sysconfig; print(sysconfig.get_path('platlib'))"
+    OUTPUT_VARIABLE lookahead_platlib OUTPUT_STRIP_TRAILING_WHITESPACE)
+  file(RELATIVE_PATH lookahead_platlib_relative "${CMAKE_INSTALL_PREFIX}" "${lookahead_platlib}")
+  if(lookahead_platlib AND NOT lookahead_platlib_relative MATCHES "^\\.\\.")
+    set(lookahead_python_install_default "${lookahead_platlib_relative}")
   else()
     execute_process(
       COMMAND "${Python3_EXECUTABLE}" -c
