@@ -226,10 +226,8 @@ void BindArrays(py::class_<PythonSimulationRun>& result) {
                                "r(t) at the sample times (samples x k; not the preview r(t + T)).");
   result.def_property_readonly(
       "input_rates", &ResultMatrix<&SimulationResult::input_rates>,
-      "u' at the samples (samples x k): the loop's own evaluation at the interval's start (plain
-      "
-      "mode) or the rate the controller used (sampled-data mode); NaN where it could not be
-      "
+      "u' at the samples (samples x k): the loop's own evaluation at the interval's start (plain\n"
+      "mode) or the rate the controller used (sampled-data mode); NaN where it could not be\n"
       "evaluated (the last sample before a failure).");
   result.def_property_readonly(
       "errors",
@@ -252,8 +250,7 @@ void BindRunInformation(py::class_<PythonSimulationRun>& result) {
           "The time at which the run stopped (NaN when it did not diverge).")
       .def_property_readonly(
           "divergence_reason", [](const Run& self) { return self.run.result.divergence_reason; },
-          "'non-finite state', '|z|_inf = ... above divergence_bound = ...', or the message of
-          "
+          "'non-finite state', '|z|_inf = ... above divergence_bound = ...', or the message of\n"
           "the SolverError / SingularJacobianError caught; empty when not diverged.")
       .def_property_readonly(
           "output_step", [](const Run& self) { return self.run.result.output_step; },
@@ -267,8 +264,7 @@ void BindRunInformation(py::class_<PythonSimulationRun>& result) {
                              [](const Run& self) { return self.run.result.lookahead; })
       .def_property_readonly(
           "wall_seconds", [](const Run& self) { return self.run.wall_seconds; },
-          "Wall time of the C++ run (predictor and controller built, Simulate, metrics), the GIL
-          "
+          "Wall time of the C++ run (predictor and controller built, Simulate, metrics), the GIL\n"
           "released: what the same run costs from C++.")
       .def_property_readonly("plant", [](const Run& self) { return self.plant_object; })
       .def_property_readonly("reference", [](const Run& self) { return self.reference_object; })
@@ -296,8 +292,7 @@ void BindMetrics(py::module_& module) {
       module, "TrackingMetrics",
       "Metrics of one run; the error is e(t) = |r(t) - y(t)|, the Euclidean norm over components.")
       .def_readonly("error_integral", &TrackingMetrics::error_integral,
-                    "int_a^b e(t) dt by the trapezoid rule on the recorded grid (a and b added,
-                    "
+                    "int_a^b e(t) dt by the trapezoid rule on the recorded grid (a and b added,\n"
                     "e interpolated there); +inf when the run diverged before b.")
       .def_readonly("error_window", &TrackingMetrics::error_window, "(a, b).")
       .def_readonly("mean_abs_error", &TrackingMetrics::mean_abs_error, "error_integral / (b - a).")
@@ -324,10 +319,6 @@ void BindSimulation(py::module_& module) {
   py::class_<PythonSimulationRun> result(module, "SimulationResult", kResultDoc);
   BindArrays(result);
   BindRunInformation(result);
-  BindSimulate(module);
-}
-(py::module_& module) {
-  BindSimulationResult(module);
   BindSimulate(module);
 }
 
