@@ -61,7 +61,7 @@ void BindPlantEvaluation(py::class_<Plant, PythonPlant, std::shared_ptr<Plant>>&
         self.Dynamics(t, state.view(), input.view(), xdot);
         return xdot;
       },
-      py::arg("t"), py::arg("x"), py::arg("u"), "f(t, x, u), the state derivative (n).");
+      py::arg("t"), py::arg("x"), py::arg("u"), "The state derivative f(t, x, u) (n values, a new array).");
   plant.def(
       "h",
       [](const Plant& self, py::handle x) {
@@ -71,7 +71,7 @@ void BindPlantEvaluation(py::class_<Plant, PythonPlant, std::shared_ptr<Plant>>&
         self.Output(state.view(), y);
         return y;
       },
-      py::arg("x"), "h(x), the output (p).");
+      py::arg("x"), "The output h(x) (p values, a new array).");
   plant.def(
       "jacobians",
       [](const Plant& self, double t, py::handle x, py::handle u) {

@@ -140,8 +140,8 @@ lookahead with 100 steps, exact discrete sensitivities, alpha = 1, preview t+T.
 
 Plain mode: the loop integrator advances z' = F(t, z) over each recording interval, taking its
 own steps inside; a fixed-step loop with step_size dt takes m = interval / dt steps (rounded
-when the quotient is an integer to 64 eps, else its ceiling), so rounding never adds a sliver
-step. A fixed loop step longer than output_step, or one that does not divide it, is taken as
+when the quotient is an integer to 64 eps, else its ceiling), so rounding in the interval ends
+never adds a sliver step. A fixed loop step longer than output_step, or one that does not divide it, is taken as
 asked and the recording step becomes a whole multiple of it (result.output_step).
 Sampled-data mode (sample_period = h): at t_j = j h, u'_j = controller rate at (t_j, x_j, u_j);
 the plant is advanced over [t_j, t_{j+1}] with u_j held; u_{j+1} = u_j + h u'_j. Every m-th

@@ -55,7 +55,10 @@ def test_bad_boundary_settings_name_the_field(pendulum):
 
 def test_comparison_orders_on_an_lti_plant():
     plant = lookahead.make_random_stable_lti(4, 2, seed=7)
-    settings = [("euler", n) for n in (10, 20, 40, 80)] + [("rk4", n) for n in (10, 20, 40, 80)]
+    # h = T / N from 1/40 (h |lambda| <= 0.075: the asymptotic range, where the error's next
+    # term is small) down to 1/320, errors still far above the round-off floor.
+    steps = (40, 80, 160, 320)
+    settings = [("euler", n) for n in steps] + [("rk4", n) for n in steps]
     settings.append(("cvodes-bdf", 1e-8))
     result = lookahead.compare_lookaheads(plant, 0.0, np.ones(4), np.array([0.5, -0.5]), 1.0,
                                           settings, timing_batches=1, batch_seconds=0.0)
@@ -71,7 +74,8 @@ def test_comparison_orders_on_an_lti_plant():
     # The row's prediction is that setting's, and its error is measured against the reference.
     reference = result["reference"]
     row = result["work_precision"][3]
-    assert abs(relative_difference(row["prediction"].g, reference.g) - row["error_g"]) <= 1e-15
+    error_g = np.max(np.abs(row["prediction"].g - reference.g)) / np.max(np.abs(reference.g))
+    assert abs(error_g - row["error_g"]) <= 1e-15 * error_g  # the library's RelativeMaxNormError
 
 
 def test_comparison_of_a_nonlinear_plant_needs_a_reference(pendulum):

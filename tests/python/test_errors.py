@@ -23,7 +23,7 @@ import lookahead
     (dict(sensitivity="adjoint"), r"sensitivity: .*adjoint.*finite-difference"),
     (dict(sensitivity="analytic"), r"analytic"),  # the pendulum is not an LtiPlant
     (dict(preview="t+2T"), r"preview"),
-    (dict(T=-1.0), r"horizon = -1; must be > 0"),
+    (dict(T=-1.0), r"horizon = -1; must be finite and > 0"),
     (dict(alpha=0.0), r"alpha = 0"),
     (dict(alpha="fast"), r"alpha must be a number or a GainSchedule"),
     (dict(lookahead=lookahead.IntegratorConfig("euler", step_size=1.0), T=0.15),

@@ -117,8 +117,10 @@ def test_a_subclass_without_f_says_what_is_missing(target):
         def __init__(self):
             super().__init__(2, 1)
 
-    with pytest.raises(NotImplementedError, match=r"must define f\(t, x, u\)"):
+    with pytest.raises(NotImplementedError, match=r"must define (f\(t, x, u\)|h\(x\))"):
         lookahead.simulate(Empty(), target, t_final=0.1)
+    with pytest.raises(NotImplementedError, match=r"must define f\(t, x, u\)"):
+        Empty().f(0.0, [0.0, 0.0], [0.0])
 
     class NoState(lookahead.Plant):
         def __init__(self):

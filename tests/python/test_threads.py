@@ -13,7 +13,7 @@ CASES = [(2.0, 1.0), (0.15, 20.0), (0.2, 8.0), (0.15, 1.0)]
 
 def run_case(plant, target, T, alpha, t_final=35.0):
     return lookahead.simulate(plant, target, T=T, alpha=alpha, t_final=t_final,
-                              error_window=(5, t_final))
+                              error_window=(5 if t_final > 5 else 0, t_final))
 
 
 def run_in_two_threads(work):
