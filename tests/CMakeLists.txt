@@ -133,6 +133,17 @@ if(TARGET lookahead_study_common)
                      LINK lookahead_benchmark_case)
 endif()
 
+# Expression plants and references (lookahead::expression), when that target is built.
+if(TARGET lookahead_expression)
+  lookahead_add_test(expression/expression_plant_test LABELS unit LINK lookahead::expression)
+  lookahead_add_test(expression/expression_reference_test LABELS unit LINK lookahead::expression)
+  lookahead_add_test(expression/expression_error_test LABELS unit LINK lookahead::expression)
+  if(NOT LOOKAHEAD_SANITIZE)  # replaces malloc, as performance/allocation_test
+    lookahead_add_test(expression/expression_allocation_test LABELS unit STANDALONE
+                       LINK lookahead::expression)
+  endif()
+endif()
+
 # Seeded property tests over random plants.
 lookahead_add_test(property/random_lti_property_test LABELS unit property)
 lookahead_add_test(property/random_memoryless_property_test LABELS unit property)
@@ -211,6 +222,28 @@ if(LOOKAHEAD_INSTALL AND NOT LOOKAHEAD_SANITIZE)
                      -DSTEP=pkg_config -P ${consumer_script})
     set_tests_properties(consumer.pkg_config PROPERTIES LABELS consumer
                          FIXTURES_REQUIRED lookahead_prefix TIMEOUT 600)
+  endif()
+  # The same for lookahead::expression (tests/consumer_expression: an expression plant).
+  if(TARGET lookahead_expression)
+    set(expression_consumer_arguments
+        -DBUILD_DIR=${CMAKE_BINARY_DIR} -DPREFIX=${consumer_work}/prefix
+        -DWORK_DIR=${consumer_work}/expression
+        -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer_expression
+        -DBUILD_TYPE=${CMAKE_BUILD_TYPE} -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+        "-DCXX_COMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}")
+    add_test(NAME consumer.expression_find_package
+             COMMAND ${CMAKE_COMMAND} ${expression_consumer_arguments} -DSTEP=find_package
+                     -P ${consumer_script})
+    set_tests_properties(consumer.expression_find_package PROPERTIES LABELS consumer
+                         FIXTURES_REQUIRED lookahead_prefix TIMEOUT 600)
+    if(LOOKAHEAD_PKG_CONFIG)
+      add_test(NAME consumer.expression_pkg_config
+               COMMAND ${CMAKE_COMMAND} ${expression_consumer_arguments}
+                       -DPKG_CONFIG=${LOOKAHEAD_PKG_CONFIG} -DPKG_CONFIG_PACKAGE=lookahead-expression
+                       -DSTEP=pkg_config -P ${consumer_script})
+      set_tests_properties(consumer.expression_pkg_config PROPERTIES LABELS consumer
+                           FIXTURES_REQUIRED lookahead_prefix TIMEOUT 600)
+    endif()
   endif()
 endif()
 # The README's copies of the consumer's files equal the files.

@@ -1,0 +1,570 @@
+#include "symbolic_expression.h"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <map>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+#include <tuple>
+
+#include <ginac/ginac.h>
+
+#include "expression_names.h"
+
+namespace lookahead::expression_internal {
+namespace {
+
+// GiNaC's reference counts and caches are not thread-safe: every use of it in the process
+// (which is only here) holds this lock.
+std::mutex& GinacMutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
+bool IsGinacFunctionName(const std::string& name) {
+  for (const auto& entry : GiNaC::get_default_reader()) {
+    if (entry.first.first == name) return true;
+  }
+  return false;
+}
+
+// GiNaC's reader restricted to the functions muParser can evaluate: any other call is an
+// unknown function to the parser.
+GiNaC::prototype_table SupportedReader() {
+  GiNaC::prototype_table table;
+  for (const auto& entry : GiNaC::get_default_reader()) {
+    for (const SupportedFunction& function : SupportedFunctions()) {
+      if (entry.first.first == function.ginac_name) table.insert(entry);
+    }
+  }
+  return table;
+}
+
+std::string Print(const GiNaC::ex& e) {
+  std::ostringstream stream;
+  stream << e;
+  return stream.str();
+}
+
+// GiNaC's parse error without its position (always line 0, column 0: the lexer does not count)
+// and the source location it appends: "expected ')' or ',' in argument list, got: EOF".
+std::string ParserMessage(const std::string& what) {
+  std::string message = what.substr(0, what.find('\n'));
+  const std::string position = "parse error at line 0, column 0: ";
+  const std::size_t at = message.find(position);
+  if (at != std::string::npos) message.erase(0, at + position.size());
+  return message;
+}
+
+}  // namespace
+
+// One expression of the model: what it is and where it came from (for messages).
+struct StoredExpression {
+  GiNaC::ex expression;
+  std::string field;
+  int index;
+  std::string text;
+  std::string what;  // "" for the entry itself, "its derivative by x1" for a derivative
+};
+
+struct SymbolicModel::Impl {
+  std::unique_lock<std::mutex> lock{GinacMutex()};  // first: released after everything else
+  std::string context;
+  std::vector<GiNaC::realsymbol> variables;
+  std::vector<std::string> variable_names;
+  std::vector<GiNaC::realsymbol> parameters;
+  std::vector<std::string> parameter_names;
+  std::vector<double> parameter_doubles;
+  GiNaC::exmap parameter_values;
+  GiNaC::prototype_table functions = SupportedReader();
+  std::vector<StoredExpression> expressions;
+  std::map<std::string, double> numbers;  // the named numbers of the compiled texts
+
+  [[noreturn]] void Fail(const StoredExpression& origin, const std::string& problem,
+                         const std::string& symbol = "") const {
+    const std::string prefix = origin.what.empty() ? "" : origin.what + ": ";
+    ThrowExpressionError(context, origin.field, origin.index, origin.text, prefix + problem,
+                         symbol);
+  }
+
+  void CheckName(std::map<std::string, std::string>& seen, const std::string& field, int index,
+                 const std::string& name) const;
+  GiNaC::symtab Symbols(int variable_limit) const;
+  void ReportUnknownName(const StoredExpression& origin, const GiNaC::symtab& symbols,
+                         const std::string& excluded_reason) const;
+  // "identically zero" (as a rational expression), "... with the parameters' values", or "".
+  std::string ZeroReason(const GiNaC::ex& e) const;
+  void CheckValue(const StoredExpression& origin, const GiNaC::ex& e) const;
+};
+
+namespace {
+
+// Prints an expression as muParser text: every operation parenthesised (so muParser's
+// precedence of unary minus and ^ never matters), functions by their muParser names, numbers
+// other than small integers as named constants holding their exact double.
+class MuParserPrinter {
+ public:
+  MuParserPrinter(const SymbolicModel::Impl& model, const StoredExpression& origin,
+                  std::map<std::string, double>& numbers)
+      : model_(model), origin_(origin), numbers_(numbers) {}
+
+  std::string Print(const GiNaC::ex& e) {
+    if (GiNaC::is_a<GiNaC::numeric>(e)) return Number(GiNaC::ex_to<GiNaC::numeric>(e));
+    if (GiNaC::is_a<GiNaC::symbol>(e)) return GiNaC::ex_to<GiNaC::symbol>(e).get_name();
+    if (GiNaC::is_a<GiNaC::constant>(e)) return Number(GiNaC::ex_to<GiNaC::numeric>(e.evalf()));
+    if (GiNaC::is_a<GiNaC::add>(e)) return Join(e, "+", false);
+    if (GiNaC::is_a<GiNaC::mul>(e)) return Join(e, "*", true);
+    if (GiNaC::is_a<GiNaC::power>(e)) return Power(e.op(0), e.op(1));
+    if (GiNaC::is_a<GiNaC::function>(e)) {
+      const std::string name = GiNaC::ex_to<GiNaC::function>(e).get_name();
+      const char* muparser_name = MuParserFunctionName(name);
+      if (muparser_name == nullptr || e.nops() != 1) {
+        model_.Fail(origin_, "the function " + name + " in " + expression_internal::Print(e) +
+                                 " has no numeric evaluator", name);
+      }
+      return std::string(muparser_name) + "(" + Print(e.op(0)) + ")";
+    }
+    model_.Fail(origin_, expression_internal::Print(e) + " cannot be evaluated numerically");
+  }
+
+  // The first variable in e, or before (after) every variable for a constant: the sort key
+  // of an operand of a sum (constants last) or a product (constants first).
+  int OrderKey(const GiNaC::ex& e, bool constants_first) const {
+    for (std::size_t i = 0; i < model_.variables.size(); ++i) {
+      if (e.has(model_.variables[i])) return static_cast<int>(i);
+    }
+    return constants_first ? -1 : static_cast<int>(model_.variables.size());
+  }
+
+ private:
+  // The operands of a sum (constants_first false) or a product (true), in the order of the
+  // variables they contain, constants first or last, ties by their text.
+  std::string Join(const GiNaC::ex& e, const char* operation, bool constants_first) {
+    std::vector<std::pair<int, std::string>> operands;
+    for (std::size_t i = 0; i < e.nops(); ++i) {
+      operands.emplace_back(OrderKey(e.op(i), constants_first), Print(e.op(i)));
+    }
+    std::sort(operands.begin(), operands.end());
+    std::string text = "(";
+    for (std::size_t i = 0; i < operands.size(); ++i) {
+      if (i > 0) text += operation;
+      text += operands[i].second;
+    }
+    return text + ")";
+  }
+
+
+  std::string Power(const GiNaC::ex& base, const GiNaC::ex& exponent) {
+    if (!GiNaC::is_a<GiNaC::numeric>(exponent)) {
+      return "(" + Print(base) + "^" + Print(exponent) + ")";
+    }
+    const GiNaC::numeric q = GiNaC::ex_to<GiNaC::numeric>(exponent);
+    if (q == GiNaC::numeric(1, 2)) return "sqrt(" + Print(base) + ")";
+    if (q == GiNaC::numeric(-1, 2)) return "(1/sqrt(" + Print(base) + "))";
+    if (q.is_integer() && q.is_negative()) {  // 1/b^m: a division is exact where pow is not
+      const GiNaC::numeric m = -q;
+      return m == GiNaC::numeric(1) ? "(1/" + Print(base) + ")"
+                                    : "(1/(" + Print(base) + "^" + Number(m) + "))";
+    }
+    return "(" + Print(base) + "^" + Number(q) + ")";
+  }
+
+  std::string Number(const GiNaC::numeric& q) {
+    if (!q.is_real()) model_.Fail(origin_, "complex numbers are not supported", "I");
+    if (q.is_integer() && GiNaC::abs(q) < GiNaC::numeric(1L << 30)) {
+      const long value = q.to_long();
+      return value < 0 ? "(" + std::to_string(value) + ")" : std::to_string(value);
+    }
+    // Named by its bits: one name per value, the same in every model and every run.
+    const double value = q.to_double();
+    char name[24];
+    std::snprintf(name, sizeof name, "_k%016llx",
+                  static_cast<unsigned long long>(std::bit_cast<std::uint64_t>(value)));
+    numbers_.emplace(name, value);
+    return name;
+  }
+
+  const SymbolicModel::Impl& model_;
+  const StoredExpression& origin_;
+  std::map<std::string, double>& numbers_;
+};
+
+}  // namespace
+
+void SymbolicModel::Impl::CheckName(std::map<std::string, std::string>& seen,
+                                    const std::string& field, int index,
+                                    const std::string& name) const {
+  const auto fail = [&](const std::string& problem) {
+    ThrowExpressionError(context, field, index, name, problem, name);
+  };
+  if (!IsIdentifier(name)) fail("not a name (a letter, then letters, digits or '_')");
+  if (name == "t") fail("the name t is reserved for time");
+  if (IsGinacLiteral(name)) fail("the name collides with the constant " + name);
+  if (IsGinacFunctionName(name) || IsMuParserBuiltin(name)) {
+    fail("the name collides with the function " + name);
+  }
+  const std::string here = field + "[" + std::to_string(index) + "]";
+  const auto [where, inserted] = seen.emplace(name, here);
+  if (!inserted) fail("the name " + name + " is used twice (also " + where->second + ")");
+}
+
+GiNaC::symtab SymbolicModel::Impl::Symbols(int variable_limit) const {
+  GiNaC::symtab symbols;
+  for (int i = 0; i < variable_limit; ++i) symbols[variable_names[i]] = variables[i];
+  for (std::size_t i = 0; i < parameters.size(); ++i) symbols[parameter_names[i]] = parameters[i];
+  return symbols;
+}
+
+// After a failed parse: the first identifier that is neither a symbol of this expression, a
+// supported function nor a literal is the culprit.
+void SymbolicModel::Impl::ReportUnknownName(const StoredExpression& origin,
+                                            const GiNaC::symtab& symbols,
+                                            const std::string& excluded_reason) const {
+  for (const Identifier& identifier : IdentifiersOf(origin.text)) {
+    const std::string& name = identifier.name;
+    if (identifier.called) {
+      if (MuParserFunctionName(name) != nullptr || name == "pow") continue;
+      Fail(origin, "unknown function '" + name + "'", name);
+    }
+    if (symbols.count(name) != 0 || IsGinacLiteral(name)) continue;
+    for (const std::string& variable : variable_names) {
+      if (variable == name) Fail(origin, "'" + name + "' is " + excluded_reason, name);
+    }
+    if (name == "t") {
+      Fail(origin, "undefined symbol 't' (a plant is autonomous: no time in f or h)", name);
+    }
+    Fail(origin, "undefined symbol '" + name + "'", name);
+  }
+}
+
+std::string SymbolicModel::Impl::ZeroReason(const GiNaC::ex& e) const {
+  if (GiNaC::normal(GiNaC::expand(e)).is_zero()) return "identically zero";
+  if (GiNaC::normal(GiNaC::expand(e.subs(parameter_values))).is_zero()) {
+    return "identically zero with the parameters' values";
+  }
+  return "";
+}
+
+// Real numbers only, and no division by an expression that is identically zero.
+void SymbolicModel::Impl::CheckValue(const StoredExpression& origin, const GiNaC::ex& e) const {
+  if (GiNaC::is_a<GiNaC::numeric>(e) && !GiNaC::ex_to<GiNaC::numeric>(e).is_real()) {
+    Fail(origin, "complex numbers are not supported", "I");
+  }
+  if (GiNaC::is_a<GiNaC::power>(e) && GiNaC::is_a<GiNaC::numeric>(e.op(1)) &&
+      GiNaC::ex_to<GiNaC::numeric>(e.op(1)).is_negative()) {
+    const std::string zero = ZeroReason(e.op(0));
+    if (!zero.empty()) Fail(origin, "a division by " + Print(e.op(0)) + ", which is " + zero);
+  }
+  for (std::size_t i = 0; i < e.nops(); ++i) CheckValue(origin, e.op(i));
+}
+
+SymbolicModel::SymbolicModel(std::string context, std::vector<VariableGroup> groups,
+                             const std::vector<std::pair<std::string, double>>& parameters)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->context = std::move(context);
+  std::map<std::string, std::string> seen;
+  for (const VariableGroup& group : groups) {
+    for (std::size_t i = 0; i < group.names.size(); ++i) {
+      if (group.user_names) impl_->CheckName(seen, group.field, static_cast<int>(i), group.names[i]);
+      impl_->variable_names.push_back(group.names[i]);
+      impl_->variables.emplace_back(group.names[i]);
+    }
+  }
+  for (std::size_t i = 0; i < parameters.size(); ++i) {
+    const auto& [name, value] = parameters[i];
+    impl_->CheckName(seen, "parameters", static_cast<int>(i), name);
+    if (!std::isfinite(value)) {
+      ThrowExpressionError(impl_->context, "parameters", static_cast<int>(i), name,
+                           "the value " + std::to_string(value) + " is not finite", name);
+    }
+    impl_->parameter_names.push_back(name);
+    impl_->parameter_doubles.push_back(value);
+    impl_->parameters.emplace_back(name);
+    impl_->parameter_values[impl_->parameters.back()] = GiNaC::numeric(value);
+  }
+}
+
+SymbolicModel::~SymbolicModel() = default;
+
+int SymbolicModel::Parse(const std::string& field, int index, const std::string& text,
+                         int variable_limit, const std::string& excluded_reason) {
+  const StoredExpression origin{GiNaC::ex(), field, index, text, ""};
+  const GiNaC::symtab symbols = impl_->Symbols(variable_limit);
+  GiNaC::ex expression;
+  try {
+    GiNaC::parser reader(symbols, /*strict=*/true, impl_->functions);
+    expression = reader(text);
+  } catch (const std::domain_error& error) {  // GiNaC's pole_error: 1/0, x/(x - x), log(0)
+    const std::string what = error.what();
+    impl_->Fail(origin, what.find("division by zero") != std::string::npos
+                            ? "a division by an expression that is identically zero"
+                            : "undefined at parse time (" + what + ")");
+  } catch (const std::overflow_error&) {  // a numeric division by zero
+    impl_->Fail(origin, "a division by an expression that is identically zero");
+  } catch (const std::exception& error) {  // unknown symbol or function, or the syntax
+    impl_->ReportUnknownName(origin, symbols, excluded_reason);
+    impl_->Fail(origin, "syntax error (" + ParserMessage(error.what()) + ")");
+  }
+  if (GiNaC::is_a<GiNaC::lst>(expression)) impl_->Fail(origin, "a list, not one expression");
+  impl_->CheckValue(origin, expression);
+  impl_->expressions.push_back({expression, field, index, text, ""});
+  return static_cast<int>(impl_->expressions.size()) - 1;
+}
+
+int SymbolicModel::Differentiate(int id, int variable) {
+  const StoredExpression& origin = impl_->expressions.at(static_cast<std::size_t>(id));
+  StoredExpression derivative{origin.expression.diff(impl_->variables.at(variable)),
+                              origin.field, origin.index, origin.text,
+                              "its derivative by " + impl_->variable_names.at(variable)};
+  impl_->expressions.push_back(std::move(derivative));
+  return static_cast<int>(impl_->expressions.size()) - 1;
+}
+
+std::string SymbolicModel::Printed(int id) const {
+  return Print(impl_->expressions.at(static_cast<std::size_t>(id)).expression);
+}
+
+CompiledExpression SymbolicModel::Compile(int id) {
+  const StoredExpression& stored = impl_->expressions.at(static_cast<std::size_t>(id));
+  CompiledExpression compiled;
+  compiled.printed = Print(stored.expression);
+  for (std::size_t i = 0; i < impl_->variables.size(); ++i) {
+    if (stored.expression.is_equal(impl_->variables[i])) {
+      compiled.kind = CompiledExpression::Kind::kVariable;
+      compiled.variable = static_cast<int>(i);
+      compiled.text = impl_->variable_names[i];
+      return compiled;
+    }
+    if (stored.expression.has(impl_->variables[i])) {
+      compiled.kind = CompiledExpression::Kind::kBytecode;
+    }
+  }
+  compiled.text = MuParserPrinter(*impl_, stored, impl_->numbers).Print(stored.expression);
+  return compiled;
+}
+
+namespace {
+
+// Builds a Tape from expressions: registers for variables, constants (one per value) and
+// results; within a program one register per distinct subexpression and per operation.
+class TapeBuilder {
+ public:
+  explicit TapeBuilder(const SymbolicModel::Impl& model) : model_(model) {
+    tape_.variables = static_cast<int>(model.variables.size());
+    tape_.registers = tape_.variables;
+    constant_.assign(static_cast<std::size_t>(tape_.registers), false);
+    values_.assign(static_cast<std::size_t>(tape_.registers), 0.0);
+  }
+
+  void BeginProgram() {
+    expressions_.clear();
+    operations_.clear();
+    tape_.programs.emplace_back();
+    tape_.outputs.emplace_back();
+  }
+
+  void Output(const StoredExpression& origin) {
+    origin_ = &origin;
+    tape_.outputs.back().push_back(Emit(origin.expression));
+  }
+
+  Tape Finish() { return std::move(tape_); }
+
+ private:
+  int Emit(const GiNaC::ex& e) {
+    const auto found = expressions_.find(e);
+    if (found != expressions_.end()) return found->second;
+    const int result = EmitNew(e);
+    expressions_.emplace(e, result);
+    return result;
+  }
+
+  int EmitNew(const GiNaC::ex& e) {
+    if (GiNaC::is_a<GiNaC::numeric>(e)) {
+      const GiNaC::numeric& q = GiNaC::ex_to<GiNaC::numeric>(e);
+      if (!q.is_real()) model_.Fail(*origin_, "complex numbers are not supported", "I");
+      return Constant(q.to_double());
+    }
+    if (GiNaC::is_a<GiNaC::symbol>(e)) {
+      for (std::size_t i = 0; i < model_.variables.size(); ++i) {
+        if (e.is_equal(model_.variables[i])) return static_cast<int>(i);
+      }
+      for (std::size_t i = 0; i < model_.parameters.size(); ++i) {
+        if (e.is_equal(model_.parameters[i])) return Constant(model_.parameter_doubles[i]);
+      }
+    }
+    if (GiNaC::is_a<GiNaC::constant>(e)) {
+      return Constant(GiNaC::ex_to<GiNaC::numeric>(e.evalf()).to_double());
+    }
+    if (GiNaC::is_a<GiNaC::add>(e)) return Sum(e);
+    if (GiNaC::is_a<GiNaC::mul>(e)) return Product(e);
+    if (GiNaC::is_a<GiNaC::power>(e)) return Power(e.op(0), e.op(1));
+    if (GiNaC::is_a<GiNaC::function>(e) && e.nops() == 1) {
+      return Function(GiNaC::ex_to<GiNaC::function>(e).get_name(), e);
+    }
+    model_.Fail(*origin_, Print(e) + " cannot be evaluated numerically");
+  }
+
+  // Operands in the evaluation order of CompiledExpression::text.
+  std::vector<GiNaC::ex> Ordered(std::vector<GiNaC::ex> operands, bool constants_first) const {
+    std::map<std::string, double> numbers;
+    MuParserPrinter printer(model_, *origin_, numbers);
+    std::vector<std::pair<std::pair<int, std::string>, GiNaC::ex>> keyed;
+    for (const GiNaC::ex& operand : operands) {
+      keyed.push_back({{printer.OrderKey(operand, constants_first), printer.Print(operand)},
+                       operand});
+    }
+    std::sort(keyed.begin(), keyed.end(),
+              [](const auto& x, const auto& y) { return x.first < y.first; });
+    std::vector<GiNaC::ex> ordered;
+    for (const auto& entry : keyed) ordered.push_back(entry.second);
+    return ordered;
+  }
+
+  int Sum(const GiNaC::ex& e) {
+    std::vector<GiNaC::ex> terms;
+    for (std::size_t i = 0; i < e.nops(); ++i) terms.push_back(e.op(i));
+    terms = Ordered(terms, false);
+    int result = Emit(terms[0]);
+    for (std::size_t i = 1; i < terms.size(); ++i) {
+      result = Operation(TapeCode::kAdd, result, Emit(terms[i]));
+    }
+    return result;
+  }
+
+  // The product of factors (constants first), -1 when there is none.
+  int Multiply(const std::vector<GiNaC::ex>& factors) {
+    int result = -1;
+    for (const GiNaC::ex& factor : Ordered(factors, true)) {
+      const int next = Emit(factor);
+      result = result < 0 ? next : Operation(TapeCode::kMultiply, result, next);
+    }
+    return result;
+  }
+
+  // numerator / denominator, the denominator the factors with negative numeric exponents.
+  int Product(const GiNaC::ex& e) {
+    std::vector<GiNaC::ex> numerator;
+    std::vector<GiNaC::ex> denominator;
+    for (std::size_t i = 0; i < e.nops(); ++i) {
+      const GiNaC::ex factor = e.op(i);
+      if (GiNaC::is_a<GiNaC::power>(factor) && GiNaC::is_a<GiNaC::numeric>(factor.op(1)) &&
+          GiNaC::ex_to<GiNaC::numeric>(factor.op(1)).is_negative()) {
+        denominator.push_back(GiNaC::pow(factor.op(0), -factor.op(1)));
+      } else {
+        numerator.push_back(factor);
+      }
+    }
+    const int top = numerator.empty() ? Constant(1.0) : Multiply(numerator);
+    return denominator.empty() ? top : Operation(TapeCode::kDivide, top, Multiply(denominator));
+  }
+
+  int Power(const GiNaC::ex& base, const GiNaC::ex& exponent) {
+    if (!GiNaC::is_a<GiNaC::numeric>(exponent)) {
+      return Operation(TapeCode::kPower, Emit(base), Emit(exponent));
+    }
+    const GiNaC::numeric q = GiNaC::ex_to<GiNaC::numeric>(exponent);
+    if (q.is_negative()) {
+      return Operation(TapeCode::kDivide, Constant(1.0), Emit(GiNaC::pow(base, -exponent)));
+    }
+    if (q == GiNaC::numeric(1, 2)) return Operation(TapeCode::kSqrt, Emit(base));
+    if (q == GiNaC::numeric(2)) return Operation(TapeCode::kSquare, Emit(base));
+    if (q.is_integer() && q < GiNaC::numeric(1L << 30)) {
+      return Operation(TapeCode::kPowerInteger, Emit(base), -1, static_cast<int>(q.to_long()));
+    }
+    return Operation(TapeCode::kPower, Emit(base), Constant(q.to_double()));
+  }
+
+  int Function(const std::string& name, const GiNaC::ex& e) {
+    static const std::map<std::string, TapeCode> kCodes = {
+        {"tan", TapeCode::kTan},     {"asin", TapeCode::kAsin},   {"acos", TapeCode::kAcos},
+        {"atan", TapeCode::kAtan},   {"sinh", TapeCode::kSinh},   {"cosh", TapeCode::kCosh},
+        {"tanh", TapeCode::kTanh},   {"asinh", TapeCode::kAsinh}, {"acosh", TapeCode::kAcosh},
+        {"atanh", TapeCode::kAtanh}, {"exp", TapeCode::kExp},     {"log", TapeCode::kLog},
+        {"abs", TapeCode::kAbs},     {"csgn", TapeCode::kSign}};
+    const int argument = Emit(e.op(0));
+    if (name == "sin" || name == "cos") {
+      const int sine = Operation(TapeCode::kSinCos, argument);
+      return name == "sin" ? sine : sine + 1;
+    }
+    const auto code = kCodes.find(name);
+    if (code == kCodes.end()) {
+      model_.Fail(*origin_, "the function " + name + " in " + Print(e) +
+                                " has no numeric evaluator", name);
+    }
+    return Operation(code->second, argument);
+  }
+
+  int NewRegisters(int count) {
+    const int first = tape_.registers;
+    tape_.registers += count;
+    constant_.resize(static_cast<std::size_t>(tape_.registers), false);
+    values_.resize(static_cast<std::size_t>(tape_.registers), 0.0);
+    return first;
+  }
+
+  int Constant(double value) {
+    const auto found = constants_.find(std::bit_cast<std::uint64_t>(value));
+    if (found != constants_.end()) return found->second;
+    const int index = NewRegisters(1);
+    constant_[static_cast<std::size_t>(index)] = true;
+    values_[static_cast<std::size_t>(index)] = value;
+    tape_.constants.emplace_back(index, value);
+    constants_.emplace(std::bit_cast<std::uint64_t>(value), index);
+    return index;
+  }
+
+  // One operation, computed now when its operands are constants (the result a constant; for
+  // sin/cos two adjacent ones), else appended to the program once per distinct operation.
+  int Operation(TapeCode code, int a, int b = -1, int n = 0) {
+    const auto key = std::make_tuple(static_cast<int>(code), a, b, n);
+    const auto found = operations_.find(key);
+    if (found != operations_.end()) return found->second;
+    const int outputs = code == TapeCode::kSinCos ? 2 : 1;
+    const bool constant = constant_[static_cast<std::size_t>(a)] &&
+                          (b < 0 || constant_[static_cast<std::size_t>(b)]);
+    const int out = NewRegisters(outputs);
+    const TapeOperation operation{code, out, a, b < 0 ? a : b, n};
+    if (constant) {
+      Execute(operation, values_.data());
+      for (int i = 0; i < outputs; ++i) {
+        constant_[static_cast<std::size_t>(out + i)] = true;
+        tape_.constants.emplace_back(out + i, values_[static_cast<std::size_t>(out + i)]);
+      }
+    } else {
+      tape_.programs.back().push_back(operation);
+    }
+    operations_.emplace(key, out);
+    return out;
+  }
+
+  const SymbolicModel::Impl& model_;
+  const StoredExpression* origin_ = nullptr;
+  Tape tape_;
+  std::vector<bool> constant_;
+  std::vector<double> values_;  // of the constant registers
+  std::map<std::uint64_t, int> constants_;
+  std::map<GiNaC::ex, int, GiNaC::ex_is_less> expressions_;        // this program's
+  std::map<std::tuple<int, int, int, int>, int> operations_;        // this program's
+};
+
+}  // namespace
+
+Tape SymbolicModel::BuildTape(const std::vector<std::vector<int>>& programs) const {
+  TapeBuilder builder(*impl_);
+  for (const std::vector<int>& program : programs) {
+    builder.BeginProgram();
+    for (const int id : program) builder.Output(impl_->expressions.at(static_cast<std::size_t>(id)));
+  }
+  return builder.Finish();
+}
+
+std::vector<std::pair<std::string, double>> SymbolicModel::numbers() const {
+  return {impl_->numbers.begin(), impl_->numbers.end()};
+}
+
+}  // namespace lookahead::expression_internal
