@@ -52,7 +52,7 @@ def run_cases(previews, t_final):
 
 
 def draw(runs, previews, path):
-    figure, axes = plt.subplots(1, len(previews) + 1, figsize=(6 * (len(previews) + 1), 4.6))
+    figure, axes = plt.subplots(1, len(previews) + 1, figsize=(6 * (len(previews) + 1), 5.4))
     for axis, preview in zip(axes, previews):
         reference = runs[preview, 2.0, 1.0]
         axis.plot(reference.time, reference.references[:, 0], "k-.", lw=1.5, label="target r(t)")
@@ -64,16 +64,16 @@ def draw(runs, previews, path):
         axis.set(title=f"tracking cases, preview r({preview})", xlabel="time t (s)",
                  ylabel="angle x1(t) (rad)")
         axis.grid(alpha=0.3)
-        axis.legend(fontsize=8, loc="lower right")
+        axis.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.15), ncol=2)
     unstable = axes[-1]
-    for preview in previews:
+    for preview, style in zip(previews, ["-", "--"]):
         run = runs[preview, 0.15, 1.0]
-        unstable.semilogy(run.time, abs(run.outputs[:, 0]), lw=1.2,
+        unstable.semilogy(run.time, abs(run.outputs[:, 0]), style, lw=1.2,
                           label=f"T = 0.15, alpha = 1, preview {preview}")
     unstable.set(title="unstable T = 0.15, alpha = 1", xlabel="time t (s)",
                  ylabel="|x1(t)| (rad, log scale)")
     unstable.grid(alpha=0.3, which="both")
-    unstable.legend(fontsize=8, loc="lower right")
+    unstable.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.15), ncol=1)
     figure.suptitle("Fig. 5: inverted pendulum (a = 1, b = 0.2), "
                     "target r(t) = pi/6 + (pi/8) sin t")
     figure.tight_layout()
