@@ -12,12 +12,13 @@ lookahead of a Python-subclassed plant against the built-in (and expression) pla
 2. One lookahead (Predictor.predict, g and dg/du, Euler, 100 steps, T = 0.15) of the built-in
    InvertedPendulumPlant, of the same pendulum as a Python subclass of Plant with Jacobians and
    without them (central differences), and as an expression plant when the module has one:
-   median time per call over batches.
+   median CPU time per call over batches (process CPU time: the lookahead is single-threaded).
 
 Run:    PYTHONPATH=build/lib/python python3 studies/python/benchmark.py [--repetitions N]
         [--quick] [--json FILE]
-Writes: a table on stdout; with --json, the numbers as JSON. Wall-clock times: run it on an
-        otherwise idle machine (the CPU time of the whole script is printed beside).
+Writes: a table on stdout; with --json, the numbers as JSON. The simulate ratio compares two
+        wall-clock times of one call, the C++ one nested in the Python one, so a machine's load
+        stretches both alike; still, run it on an otherwise idle machine.
 """
 import argparse
 import json
@@ -84,12 +85,12 @@ def time_predict(plant, batches, minimum_seconds):
     x, u = [0.3, -0.2], [0.1]
     predictor.predict(0.0, x, u, with_state_jacobian=False)  # warm-up
     per_call = []
-    for _ in range(batches):
-        calls, start = 0, time.perf_counter()
-        while calls < 3 or time.perf_counter() - start < minimum_seconds:
+    for _ in range(batches):  # CPU time of this process: steadier than the wall on a shared machine
+        calls, start = 0, time.process_time()
+        while calls < 3 or time.process_time() - start < minimum_seconds:
             predictor.predict(0.0, x, u, with_state_jacobian=False)
             calls += 1
-        per_call.append((time.perf_counter() - start) / calls)
+        per_call.append((time.process_time() - start) / calls)
     return statistics.median(per_call)
 
 
@@ -123,7 +124,7 @@ def main():
               f"{1e3 * row['median_cpp_seconds']:.3f} ms | {row['median_ratio']:.3f} | "
               f"{row['ratio_of_fastest']:.3f} |")
     print()
-    print("| one lookahead (Euler, 100 steps, g and dg/du) | time per call | vs built-in |")
+    print("| one lookahead (Euler, 100 steps, g and dg/du) | CPU time per call | vs built-in |")
     print("|---|---|---|")
     built_in = lookaheads["built-in InvertedPendulumPlant"]
     for name, seconds in lookaheads.items():
