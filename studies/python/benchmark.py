@@ -27,6 +27,8 @@ import statistics
 import sys
 import time
 
+import numpy
+
 import lookahead
 
 
@@ -82,7 +84,7 @@ def time_simulate(repetitions, output_step):
 
 def time_predict(plant, batches, minimum_seconds):
     predictor = lookahead.Predictor(plant, T=0.15, lookahead="euler")
-    x, u = [0.3, -0.2], [0.1]
+    x, u = numpy.array([0.3, -0.2]), numpy.array([0.1])  # float64, read in place
     predictor.predict(0.0, x, u, with_state_jacobian=False)  # warm-up
     per_call = []
     for _ in range(batches):  # CPU time of this process: steadier than the wall on a shared machine
