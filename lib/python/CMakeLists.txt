@@ -19,6 +19,11 @@ set_target_properties(lookahead_python PROPERTIES
 target_include_directories(lookahead_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lookahead_python PRIVATE lookahead::lookahead)
 lookahead_set_warnings(lookahead_python)
+# Unity build in batches of 6 (two translation units, one per core): pybind11's and Eigen's
+# headers, about 8 s of CPU per file, are parsed once per batch instead of once per file. The
+# files' anonymous-namespace names are distinct for it.
+set_target_properties(lookahead_python PROPERTIES UNITY_BUILD ${LOOKAHEAD_UNITY_BUILD}
+                                                  UNITY_BUILD_BATCH_SIZE 6)
 # Expression plants (lookahead::expression, GiNaC and muParser) and case files
 # (lookahead::cases, toml++) when the build has them.
 if(TARGET lookahead_expression)

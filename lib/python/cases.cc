@@ -22,7 +22,7 @@ constexpr const char* kCaseFileErrorDoc =
 
 PyObject* case_file_error_type = nullptr;  // never destroyed (outlives the interpreter)
 
-void Translate(std::exception_ptr pending) {
+void TranslateCaseFileError(std::exception_ptr pending) {
   try {
     if (pending) std::rethrow_exception(pending);
   } catch (const CaseFileError& error) {
@@ -43,7 +43,7 @@ struct PythonCase {
   py::object reference_object;
 };
 
-std::unique_ptr<PythonCase> Wrap(CaseFile file) {
+std::unique_ptr<PythonCase> WrapCase(CaseFile file) {
   auto result = std::make_unique<PythonCase>();
   if (file.closed_loop.plant) {
     result->plant_object = py::cast(std::const_pointer_cast<Plant>(file.closed_loop.plant));
@@ -58,7 +58,7 @@ std::unique_ptr<PythonCase> Wrap(CaseFile file) {
 
 std::unique_ptr<PythonCase> LoadCase(py::handle path) {
   const std::string name = py::module_::import("os").attr("fspath")(path).cast<std::string>();
-  return Wrap(LoadCaseFile(name));
+  return WrapCase(LoadCaseFile(name));
 }
 
 // The settings run_case may replace, as the programs' flags do (CaseOverrides).
@@ -86,12 +86,12 @@ CaseOverrides Overrides(const OverrideArguments& arguments) {
 py::object RunCase(py::handle case_or_path, const OverrideArguments& arguments) {
   std::unique_ptr<PythonCase> loaded;
   if (py::isinstance<PythonCase>(case_or_path)) {
-    loaded = Wrap(case_or_path.cast<const PythonCase&>().file);
+    loaded = WrapCase(case_or_path.cast<const PythonCase&>().file);
   } else {
     loaded = LoadCase(case_or_path);
   }
   const CaseOverrides overrides = Overrides(arguments);
-  if (!overrides.empty()) loaded = Wrap(ApplyCaseOverrides(std::move(loaded->file), overrides));
+  if (!overrides.empty()) loaded = WrapCase(ApplyCaseOverrides(std::move(loaded->file), overrides));
   if (loaded->file.memoryless_plant) {
     throw py::value_error(loaded->file.source +
                           ": a memoryless plant has no closed loop of plant and lookahead; "
@@ -169,7 +169,7 @@ void BindCases(py::module_& module) {
                                                    PyExc_ValueError, nullptr);
   if (!case_file_error_type) throw py::error_already_set();
   module.add_object("CaseFileError", py::handle(case_file_error_type));
-  py::register_exception_translator(&Translate);
+  py::register_exception_translator(&TranslateCaseFileError);
   BindCase(module);
 }
 

@@ -39,7 +39,7 @@ void Raise(PyObject* type, const char* message, SetAttributes&& set_attributes) 
   PyErr_SetObject(type, instance.ptr());
 }
 
-void Translate(std::exception_ptr pending) {
+void TranslateLibraryErrors(std::exception_ptr pending) {
   try {
     if (pending) std::rethrow_exception(pending);
   } catch (const SolverError& error) {
@@ -71,7 +71,7 @@ void BindErrors(py::module_& module) {
   if (!solver_error_type || !singular_jacobian_error_type) throw py::error_already_set();
   module.add_object("SolverError", py::handle(solver_error_type));
   module.add_object("SingularJacobianError", py::handle(singular_jacobian_error_type));
-  py::register_exception_translator(&Translate);
+  py::register_exception_translator(&TranslateLibraryErrors);
 }
 
 }  // namespace lookahead::python

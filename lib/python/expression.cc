@@ -24,7 +24,7 @@ constexpr const char* kExpressionErrorDoc =
 
 PyObject* expression_error_type = nullptr;  // never destroyed (outlives the interpreter)
 
-void Translate(std::exception_ptr pending) {
+void TranslateExpressionError(std::exception_ptr pending) {
   try {
     if (pending) std::rethrow_exception(pending);
   } catch (const ExpressionError& error) {
@@ -133,7 +133,7 @@ void BindExpressions(py::module_& module) {
                                                     kExpressionErrorDoc, PyExc_ValueError, nullptr);
   if (!expression_error_type) throw py::error_already_set();
   module.add_object("ExpressionError", py::handle(expression_error_type));
-  py::register_exception_translator(&Translate);
+  py::register_exception_translator(&TranslateExpressionError);
   BindExpressionPlant(module);
   BindExpressionReference(module);
 }
