@@ -8,6 +8,7 @@ add_library(lookahead
   src/systems/lti_plant.cc
   src/systems/inverted_pendulum_plant.cc
   src/systems/unicycle_point_ahead_plant.cc
+  src/systems/quadrotor_plant.cc
   src/systems/memoryless_plant.cc
   src/integrators/integrator.cc
   src/integrators/integrator_statistics.cc
@@ -41,6 +42,12 @@ add_library(lookahead
   src/control/sinusoid_reference.cc
   src/control/sum_reference.cc
   src/control/gain_schedule.cc
+  src/control/control_law.cc
+  src/control/newton_step.cc
+  src/control/input_norm_constraint.cc
+  src/control/input_limits.cc
+  src/control/halfspace_projection.cc
+  src/control/integral_barrier_filter.cc
   src/control/newton_direction_solver.cc
   src/control/newton_flow_controller.cc
   src/control/memoryless_newton.cc

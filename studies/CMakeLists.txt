@@ -53,6 +53,7 @@ lookahead_add_study(pendulum_sine)
 lookahead_add_study(run_all)
 target_compile_definitions(run_all PRIVATE LOOKAHEAD_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 lookahead_add_study(stability_boundary)
+lookahead_add_study(variants)
 
 # The performance study (issue 7) times the toolkit with Google Benchmark and calls CVODES
 # directly for its raw baseline.

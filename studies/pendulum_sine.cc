@@ -150,6 +150,6 @@ int main(int argc, char** argv) {
                    "Paper Fig. 5: inverted pendulum tracking pi/6 + (pi/8) sin t with T = 2; "
                    "T = 0.15; T = 0.15, alpha = 20; T = 0.2, alpha = 8; each with the preview "
                    "r(t+T) and r(t); E = int_5^35 |r - x1| dt.",
-                   nullptr, Validate},
+                   nullptr, Validate, /*takes_controller_flags=*/true},
                   Run);
 }

@@ -2,7 +2,7 @@
 //
 // Runs, as child processes found next to this executable, position_ramp, position_sine,
 // pendulum_constant, pendulum_sine, platoon, memoryless, stability_boundary,
-// integrator_comparison (and performance with --with-performance: it is long), each with
+// integrator_comparison, variants (and performance with --with-performance: it is long), each with
 // --out OUT/<study> (plus --quick when given), its stdout saved to OUT/<study>/stdout.txt and
 // its stderr (progress) passed through. Progress on stderr: "[run_all] 3/8 pendulum_constant
 // ... done in 2.1 s". Then writes OUT/REPORT.md: every study's figures, its cases, and the
@@ -46,7 +46,7 @@ const std::vector<std::string> kStudies{"position_ramp",      "position_sine",
                                         "pendulum_constant",  "pendulum_sine",
                                         "platoon",            "memoryless",
                                         "stability_boundary", "integrator_comparison",
-                                        "performance"};
+                                        "variants",           "performance"};
 
 // SIGINT / SIGTERM: forwarded to the running study, which removes its staged outputs and
 // exits; run_all waits for it and then stops with 128 + signal.

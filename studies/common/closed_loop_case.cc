@@ -3,6 +3,7 @@
 #include <cctype>
 #include <cstdio>
 #include <stdexcept>
+#include <utility>
 
 #include "lookahead/core/validation.h"
 
@@ -24,6 +25,29 @@ ClosedLoopCase ApplyStudyOptions(ClosedLoopCase c, const StudyOptions& options) 
   if (options.preview) c.preview = ParseReferencePreview(*options.preview);
   if (options.T) c.T = *options.T;
   if (options.alpha) c.gain = GainSchedule(*options.alpha);
+  return ApplyControllerOptions(std::move(c), options);
+}
+
+ClosedLoopCase ApplyControllerOptions(ClosedLoopCase c, const StudyOptions& options) {
+  if (options.law) c.law = ParseControlLaw(*options.law);
+  if (options.newton) c.newton.method = ParseNewtonStepMethod(*options.newton);
+  if (options.newton_damping) c.newton.damping = *options.newton_damping;
+  if (options.newton_cutoff) c.newton.singular_value_cutoff = *options.newton_cutoff;
+  if (options.input_limits) {
+    // One entry for every input, else one per input (a count other than k is refused by the
+    // case's validation, naming --input-limits).
+    const std::vector<InputInterval> intervals = ParseInputLimitsText(*options.input_limits);
+    const auto k = static_cast<Eigen::Index>(
+        intervals.size() == 1 && c.plant ? c.plant->input_dimension() : intervals.size());
+    c.input_limits.lower.resize(k);
+    c.input_limits.upper.resize(k);
+    for (Eigen::Index i = 0; i < k; ++i) {
+      const InputInterval& interval = intervals[intervals.size() == 1 ? 0 : i];
+      c.input_limits.lower(i) = interval.lower;
+      c.input_limits.upper(i) = interval.upper;
+    }
+  }
+  if (options.barrier_gamma) c.input_limits.gamma = *options.barrier_gamma;
   return c;
 }
 
@@ -51,6 +75,10 @@ std::vector<SharedFlag> FlagsOf(ClosedLoopCasePart part) {
     case ClosedLoopCasePart::kPredictor:
       return {{"--sensitivity", "sensitivity"}, T, lookahead, steps};
     case ClosedLoopCasePart::kSimulation: return {dt, loop};
+    case ClosedLoopCasePart::kController:
+      return {{"--newton", "newton"},       {"--newton-damping", "newton_damping"},
+              {"--newton-cutoff", "newton_cutoff"}, {"--input-limits", "input_limits"},
+              {"--barrier-gamma", "barrier_gamma"}};
   }
   return {};
 }
@@ -105,9 +133,21 @@ void RequireToleranceFlagsUsed(const std::vector<ClosedLoopCase>& cases,
                               "--lookahead-integrator with it, or drop it");
 }
 
+void RequireBarrierGammaUsed(const std::vector<ClosedLoopCase>& cases,
+                             const StudyOptions& options) {
+  if (!options.barrier_gamma) return;
+  for (const ClosedLoopCase& c : cases) {
+    if (c.input_limits.active()) return;
+  }
+  throw std::invalid_argument("Invalid command line: --barrier-gamma " +
+                              FormatNumber(*options.barrier_gamma) +
+                              ": no case of this run has input limits (give --input-limits)");
+}
+
 void ValidateStudyCases(const std::vector<ClosedLoopCase>& cases, const StudyOptions& options) {
   ValidateCasesForFlags(cases, options);
   RequireToleranceFlagsUsed(cases, options);
+  RequireBarrierGammaUsed(cases, options);
 }
 
 std::string Slug(const std::string& label) {

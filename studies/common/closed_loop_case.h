@@ -14,7 +14,12 @@ namespace lookahead {
 /// Applies the shared flags to a paper case: --loop-integrator, --dt (loop step, or sample
 /// period in sampled-data mode), --lookahead-integrator, --lookahead-steps, --rtol, --atol,
 /// --sensitivity, --preview, --T, --alpha (a constant alpha replaces the case's schedule).
+/// Then the controller variants' flags (ApplyControllerOptions).
 ClosedLoopCase ApplyStudyOptions(ClosedLoopCase paper_case, const StudyOptions& options);
+
+/// Applies --law, --newton, --newton-damping, --newton-cutoff, --input-limits (replacing the
+/// case's box; one entry is expanded to every input of the case's plant) and --barrier-gamma.
+ClosedLoopCase ApplyControllerOptions(ClosedLoopCase c, const StudyOptions& options);
 
 /// Checks every case (ValidateClosedLoopCase) before anything runs or is written; a bad one
 /// is reported naming the shared flags the user gave for the part that is wrong:
@@ -28,8 +33,14 @@ void ValidateCasesForFlags(const std::vector<ClosedLoopCase>& cases, const Study
 void RequireToleranceFlagsUsed(const std::vector<ClosedLoopCase>& cases,
                                const StudyOptions& options);
 
+/// Refuses --barrier-gamma when no case has input limits (it would change nothing).
+/// @throws std::invalid_argument naming the flag (a usage error).
+void RequireBarrierGammaUsed(const std::vector<ClosedLoopCase>& cases,
+                             const StudyOptions& options);
+
 /// The usage checks of a study whose runs are exactly `cases`: ValidateCasesForFlags, then
-/// RequireToleranceFlagsUsed. @throws std::invalid_argument as they do.
+/// RequireToleranceFlagsUsed and RequireBarrierGammaUsed. @throws std::invalid_argument as
+/// they do.
 void ValidateStudyCases(const std::vector<ClosedLoopCase>& cases, const StudyOptions& options);
 
 /// A file-name-safe slug of a label: "T = 0.15, alpha = 20" -> "T0.15_alpha20".

@@ -58,6 +58,27 @@ void CheckOptions(const StudyOptions& options) {
   RequirePositiveOption("--atol", options.atol);
   RequirePositiveOption("--T", options.T);
   RequirePositiveOption("--alpha", options.alpha);
+  RequireName("--law", options.law, ControlLawNames());
+  RequireName("--newton", options.newton, NewtonStepNames());
+  RequirePositiveOption("--newton-damping", options.newton_damping);
+  RequirePositiveOption("--barrier-gamma", options.barrier_gamma);
+  if (options.newton_damping && options.newton.value_or("lu") != "damped") {
+    ThrowInvalidArgument(kContext, "--newton-damping", FormatNumber(*options.newton_damping),
+                         "given with --newton damped only (--newton " +
+                             options.newton.value_or("lu") + " has no damping)");
+  }
+  if (options.newton_cutoff) {
+    if (options.newton.value_or("lu") != "pinv") {
+      ThrowInvalidArgument(kContext, "--newton-cutoff", FormatNumber(*options.newton_cutoff),
+                           "given with --newton pinv only (--newton " +
+                               options.newton.value_or("lu") + " has no cut-off)");
+    }
+    if (!(*options.newton_cutoff > 0.0 && *options.newton_cutoff < 1.0)) {
+      ThrowInvalidArgument(kContext, "--newton-cutoff", FormatNumber(*options.newton_cutoff),
+                           "in (0, 1)");
+    }
+  }
+  if (options.input_limits) ParseInputLimitsText(*options.input_limits);
   if (options.lookahead_steps &&
       (*options.lookahead_steps < 1 || *options.lookahead_steps > kMaxLookaheadSteps)) {
     ThrowInvalidArgument(kContext, "--lookahead-steps", std::to_string(*options.lookahead_steps),
@@ -196,6 +217,77 @@ const std::vector<std::string>& PreviewModeNames() {
   return kNames;
 }
 
+const std::vector<std::string>& ControlLawNames() {
+  static const std::vector<std::string> kNames = {"paper", "feedforward"};
+  return kNames;
+}
+
+const std::vector<std::string>& NewtonStepNames() {
+  static const std::vector<std::string> kNames = {"lu", "damped", "pinv"};
+  return kNames;
+}
+
+namespace {
+
+// One number of an --input-limits entry, by the one parser's rules.
+double InputLimitNumber(const std::string& text, const std::string& entry) {
+  const std::string problem = CheckNumberText(text, NumberKind::kReal);
+  if (!problem.empty()) {
+    ThrowInvalidArgument(kContext, "--input-limits entry", "\"" + entry + "\"",
+                         "U or LO:HI with decimal numbers (" + problem + ")");
+  }
+  return std::strtod(text.c_str(), nullptr);
+}
+
+}  // namespace
+
+std::vector<InputInterval> ParseInputLimitsText(const std::string& text) {
+  std::vector<InputInterval> intervals;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', start);
+    const std::string entry = text.substr(start, comma == std::string::npos ? std::string::npos
+                                                                           : comma - start);
+    const std::size_t colon = entry.find(':');
+    InputInterval interval{};
+    if (colon == std::string::npos) {
+      const double bound = InputLimitNumber(entry, entry);
+      interval = {-bound, bound};
+    } else {
+      interval = {InputLimitNumber(entry.substr(0, colon), entry),
+                  InputLimitNumber(entry.substr(colon + 1), entry)};
+    }
+    if (!(interval.lower < interval.upper)) {
+      ThrowInvalidArgument(kContext, "--input-limits entry", "\"" + entry + "\"",
+                           "U > 0 or LO:HI with LO < HI");
+    }
+    intervals.push_back(interval);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return intervals;
+}
+
+std::string GivenControllerFlags(const StudyOptions& options) {
+  std::string text;
+  auto add = [&text](const char* flag, const std::string& value) {
+    if (!text.empty()) text += " ";
+    text += std::string(flag) + " " + value;
+  };
+  if (options.law) add("--law", *options.law);
+  if (options.newton) add("--newton", *options.newton);
+  if (options.newton_damping) add("--newton-damping", FormatNumber(*options.newton_damping));
+  if (options.newton_cutoff) add("--newton-cutoff", FormatNumber(*options.newton_cutoff));
+  if (options.input_limits) add("--input-limits", *options.input_limits);
+  if (options.barrier_gamma) add("--barrier-gamma", FormatNumber(*options.barrier_gamma));
+  return text;
+}
+
+bool HasControllerFlags(const StudyOptions& options) {
+  return options.law || options.newton || options.newton_damping || options.newton_cutoff ||
+         options.input_limits || options.barrier_gamma;
+}
+
 namespace {
 
 // An adaptive scheme reads no step setting: the paper's fixed-step one is dropped with the name.
@@ -240,6 +332,12 @@ nlohmann::json StudyOptions::ToJson() const {
           {"preview", OrNull(preview)},
           {"T", OrNull(T)},
           {"alpha", OrNull(alpha)},
+          {"law", OrNull(law)},
+          {"newton", OrNull(newton)},
+          {"newton_damping", OrNull(newton_damping)},
+          {"newton_cutoff", OrNull(newton_cutoff)},
+          {"input_limits", OrNull(input_limits)},
+          {"barrier_gamma", OrNull(barrier_gamma)},
           {"quick", quick},
           {"seed", OrNull(seed)}};
 }
@@ -348,6 +446,20 @@ void AddSharedFlags(CLI::App& app, StudyOptions& options, std::string& out) {
        "reference used by the controller: t+T (previewed) or t (current)");
   Bind(app, "--T", options.T, "lookahead horizon T in seconds (> 0); runs this one case");
   Bind(app, "--alpha", options.alpha, "controller gain alpha (> 0); runs this one case");
+  Bind(app, "--law", options.law,
+       "flow law of the controller: paper (Eq. 15) or feedforward (adds r'(t+T) - dg/dx f)");
+  Bind(app, "--newton", options.newton,
+       "Newton direction: lu (paper), damped (damped least squares) or pinv (pseudo-inverse)");
+  Bind(app, "--newton-damping", options.newton_damping,
+       "lambda of --newton damped (> 0, default 1e-3)");
+  Bind(app, "--newton-cutoff", options.newton_cutoff,
+       "relative singular-value cut-off of --newton pinv (in (0, 1), default 1e-8)");
+  Bind(app, "--input-limits", options.input_limits,
+       "input box kept by an integral control barrier function: U (|u_i| <= U), LO:HI, or one "
+       "entry per input, comma-separated (write --input-limits=-1:2 for a negative LO)");
+  Bind(app, "--barrier-gamma", options.barrier_gamma,
+       "gamma of the barrier (> 0, 1/s; default 20): forward Euler with gamma dt <= 1 never "
+       "leaves the box");
   app.add_flag("--quick", options.quick, "a reduced set of cases (smoke test)");
   Bind(app, "--seed", options.seed, "seed of the random number generator (0 to 2^64 - 1)");
 }
@@ -384,6 +496,11 @@ std::optional<int> ParseAndCheck(int argc, char** argv, const StudyDescription& 
     options.out = out;
     options.out_requested = out;
     CheckOptions(options);
+    if (!description.takes_controller_flags && HasControllerFlags(options)) {
+      throw std::invalid_argument("Invalid command line: " + GivenControllerFlags(options) +
+                                  ": " + name + " runs no tracking case that the controller "
+                                  "variants apply to; drop the flag");
+    }
     if (description.validate) description.validate(options);
   } catch (const std::invalid_argument& error) {
     std::cerr << name << ": " << OneLine(error.what()) << "\n";

@@ -51,6 +51,14 @@ struct StudyOptions {
   std::optional<std::string> preview;     ///< --preview, one of PreviewModeNames()
   std::optional<double> T;                ///< --T, the lookahead horizon, > 0
   std::optional<double> alpha;            ///< --alpha, the controller gain, > 0
+  std::optional<std::string> law;         ///< --law, one of ControlLawNames()
+  std::optional<std::string> newton;      ///< --newton, one of NewtonStepNames()
+  std::optional<double> newton_damping;   ///< --newton-damping lambda > 0 (--newton damped)
+  std::optional<double> newton_cutoff;    ///< --newton-cutoff in (0, 1) (--newton pinv)
+  /// --input-limits: a box kept by the barrier, as text "U" (|u_i| <= U), "LO:HI", or one
+  /// such entry per input separated by commas (see ParseInputLimitsText).
+  std::optional<std::string> input_limits;
+  std::optional<double> barrier_gamma;    ///< --barrier-gamma, the barrier's gamma > 0
   bool quick = false;                     ///< --quick: a reduced case set for smoke tests
   std::optional<std::uint64_t> seed;      ///< --seed for studies that randomise
   std::vector<std::string> command_line;  ///< argv, argv[0] first (for JsonSummary)
@@ -92,6 +100,27 @@ inline constexpr int kMaxLookaheadSteps = 1000000;
 const std::vector<std::string>& SensitivityMethodNames();
 /// The valid --preview names: "t+T" (reference previewed at the end of the horizon) and "t".
 const std::vector<std::string>& PreviewModeNames();
+/// The valid --law names: paper, feedforward.
+const std::vector<std::string>& ControlLawNames();
+/// The valid --newton names: lu, damped, pinv.
+const std::vector<std::string>& NewtonStepNames();
+
+/// One input's interval of --input-limits.
+struct InputInterval {
+  double lower;
+  double upper;
+};
+/// Parses --input-limits text: comma-separated entries, each "U" (the interval [-U, U], U > 0)
+/// or "LO:HI" (LO < HI), numbers by CheckNumberText's rules. One entry applies to every input,
+/// otherwise there is one per input (checked against the plant by the case's validation).
+/// @throws std::invalid_argument naming --input-limits and the bad entry.
+std::vector<InputInterval> ParseInputLimitsText(const std::string& text);
+
+/// True when a flag of the controller variants is given (--law, --newton, --newton-damping,
+/// --newton-cutoff, --input-limits, --barrier-gamma).
+bool HasControllerFlags(const StudyOptions& options);
+/// "--law feedforward --newton damped": the controller variants' flags given, with values.
+std::string GivenControllerFlags(const StudyOptions& options);
 
 /// What RunStudy needs to know about a study.
 struct StudyDescription {
@@ -100,6 +129,10 @@ struct StudyDescription {
   /// Optional: adds study-specific flags to the parser (bind them to the study's variables;
   /// CLI11 checks such as ->check(CLI::PositiveNumber) become usage errors, exit 2).
   std::function<void(CLI::App&)> add_flags;
+  /// True for a study whose closed-loop cases take the controller variants' flags (--law,
+  /// --newton, --newton-damping, --newton-cutoff, --input-limits, --barrier-gamma) through
+  /// ApplyStudyOptions; any other study refuses them (exit 2).
+  bool takes_controller_flags = false;
   /// Optional: checks study-specific values after parsing, before anything is written;
   /// std::invalid_argument from it is a usage error (exit 2).
   std::function<void(const StudyOptions&)> validate;

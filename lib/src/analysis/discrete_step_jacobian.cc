@@ -109,10 +109,7 @@ Matrix LoopStepJacobianByFiniteDifference(const ClosedLoopCase& spec, double t,
   predictor_config.lookahead = spec.lookahead;
   predictor_config.derivative_method = spec.sensitivity;
   Predictor predictor(*spec.plant, predictor_config);
-  ControllerConfig controller_config;
-  controller_config.gain = spec.gain;
-  controller_config.preview = spec.preview;
-  NewtonFlowController controller(predictor, *spec.reference, controller_config);
+  NewtonFlowController controller(predictor, *spec.reference, ControllerConfigOf(spec));
   const ClosedLoopSystem system(controller);
   const std::unique_ptr<Integrator> integrator = MakeIntegrator(spec.loop);
   return LoopStepJacobianByFiniteDifference(system, *integrator, t, *spec.loop.step_size, z,

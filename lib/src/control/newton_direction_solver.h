@@ -1,9 +1,12 @@
 #pragma once
-// Private: solves J d = b for the Newton-Raphson direction with a preallocated LU, refusing
-// J whose reciprocal condition number is below a threshold (SingularJacobianError).
+// Private: solves J d = b for the Newton-Raphson direction. kLu: a preallocated LU, refusing
+// J whose reciprocal condition number is below a threshold (SingularJacobianError); kDamped
+// and kPseudoInverse: from the SVD of J, never refusing a finite J (see NewtonStepConfig).
 
 #include <Eigen/LU>
+#include <Eigen/SVD>
 
+#include "lookahead/control/newton_step.h"
 #include "lookahead/core/types.h"
 
 namespace lookahead::internal {
@@ -15,14 +18,17 @@ class NewtonDirectionSolver {
   // beyond it a dynamic LU is used, which allocates in rcond.
   static constexpr int kMaxBoundedSize = 8;
 
-  NewtonDirectionSolver(Eigen::Index k, double min_reciprocal_condition);
+  NewtonDirectionSolver(Eigen::Index k, double min_reciprocal_condition,
+                        NewtonStepConfig step = {});
 
-  // direction = J^{-1} b. t is the time reported in the error.
-  // Throws SingularJacobianError when rcond(J) < threshold or is not finite.
+  // direction = J^{-1} b (or its regularised form). t is the time reported in the error.
+  // Throws SingularJacobianError when rcond(J) < threshold or is not finite (kLu), or when J is
+  // not finite (every method).
   void Solve(double t, const MatrixConstRef& jacobian, const VectorConstRef& b,
              VectorRef direction);
 
-  // The estimate of the last Solve (1 for a finite nonzero scalar, 0 for a zero one).
+  // The reciprocal condition number of the last Solve: kLu the LU's 1-norm estimate (1 for a
+  // finite nonzero scalar, 0 for a zero one); the SVD methods s_min / s_max (2-norm, exact).
   double last_reciprocal_condition() const { return last_reciprocal_condition_; }
 
  private:
@@ -34,10 +40,17 @@ class NewtonDirectionSolver {
   template <class Lu>
   void SolveWith(Lu& lu, double t, const MatrixConstRef& jacobian, const VectorConstRef& b,
                  VectorRef direction);
+  void SolveLu(double t, const MatrixConstRef& jacobian, const VectorConstRef& b,
+               VectorRef direction);
+  void SolveBySvd(double t, const MatrixConstRef& jacobian, const VectorConstRef& b,
+                  VectorRef direction);
 
   double min_reciprocal_condition_;
+  NewtonStepConfig step_;
   Eigen::PartialPivLU<BoundedMatrix> bounded_lu_;  // k <= kMaxBoundedSize
   Eigen::PartialPivLU<Matrix> lu_;                 // k > kMaxBoundedSize
+  Eigen::JacobiSVD<Matrix, Eigen::NoQRPreconditioner> svd_;  // kDamped, kPseudoInverse
+  Vector projected_;                                         // U^T b, k
   double last_reciprocal_condition_ = 0.0;
 };
 

@@ -19,6 +19,16 @@ IntegratorConfig ClosedLoopCase::PaperLookaheadIntegratorConfig() {
   return config;
 }
 
+ControllerConfig ControllerConfigOf(const ClosedLoopCase& spec) {
+  ControllerConfig config;
+  config.gain = spec.gain;
+  config.preview = spec.preview;
+  config.law = spec.law;
+  config.newton = spec.newton;
+  config.input_limits = spec.input_limits;
+  return config;
+}
+
 std::string ClosedLoopCasePartName(ClosedLoopCasePart part) {
   switch (part) {
     case ClosedLoopCasePart::kCase: return "case";
@@ -26,6 +36,7 @@ std::string ClosedLoopCasePartName(ClosedLoopCasePart part) {
     case ClosedLoopCasePart::kLookahead: return "lookahead";
     case ClosedLoopCasePart::kPredictor: return "predictor";
     case ClosedLoopCasePart::kSimulation: return "simulation";
+    case ClosedLoopCasePart::kController: return "controller";
   }
   return "case";
 }
@@ -84,16 +95,16 @@ void ValidateClosedLoopCase(const ClosedLoopCase& spec) {
             [&] { Predictor predictor(*spec.plant, PredictorConfigOf(spec)); });
   CheckPart(ClosedLoopCasePart::kSimulation,
             [&] { ResolveSimulationConfig(SimulationConfigOf(spec)); });
+  CheckPart(ClosedLoopCasePart::kController, [&] {
+    ValidateControllerConfig(ControllerConfigOf(spec), spec.plant->input_dimension());
+  });
 }
 
 ClosedLoopCaseRun RunClosedLoopCase(const ClosedLoopCase& spec) {
   ValidateClosedLoopCase(spec);
   const auto start = std::chrono::steady_clock::now();
   Predictor predictor(*spec.plant, PredictorConfigOf(spec));
-  ControllerConfig controller_config;
-  controller_config.gain = spec.gain;
-  controller_config.preview = spec.preview;
-  NewtonFlowController controller(predictor, *spec.reference, controller_config);
+  NewtonFlowController controller(predictor, *spec.reference, ControllerConfigOf(spec));
   const Vector x0 = spec.x0.size() ? spec.x0 : Vector::Zero(spec.plant->state_dimension());
   const Vector u0 = spec.u0.size() ? spec.u0 : Vector::Zero(spec.plant->input_dimension());
   ClosedLoopCaseRun run{spec, Simulate(*spec.plant, controller, *spec.reference, x0, u0,
@@ -157,6 +168,17 @@ nlohmann::json ClosedLoopCaseToJson(const ClosedLoopCaseRun& run) {
     params["ramp_time"] = c.gain.ramp_time();
   }
   params["preview"] = ReferencePreviewName(c.preview);
+  params["law"] = ControlLawName(c.law);
+  params["newton"] = NewtonStepMethodName(c.newton.method);
+  params["newton_damping"] = c.newton.method == NewtonStepConfig::Method::kDamped
+                                 ? nlohmann::json(c.newton.damping_or_default())
+                                 : nlohmann::json();
+  params["newton_cutoff"] = c.newton.method == NewtonStepConfig::Method::kPseudoInverse
+                                ? nlohmann::json(c.newton.cutoff_or_default())
+                                : nlohmann::json();
+  params["input_limits"] = DescribeInputLimits(c.input_limits);
+  params["barrier_gamma"] =
+      c.input_limits.active() ? nlohmann::json(c.input_limits.gamma) : nlohmann::json();
   params["loop_integrator"] = c.loop.name;
   // What ran (Simulate's resolved settings), not only what was asked.
   params["dt"] = c.sample_period ? nlohmann::json(*c.sample_period)
@@ -186,6 +208,9 @@ nlohmann::json ClosedLoopCaseToJson(const ClosedLoopCaseRun& run) {
   metrics["divergence_reason"] = run.result.divergence_reason;
   metrics["peak_abs_input"] = Number(m.peak_abs_input);
   metrics["peak_abs_input_rate"] = Number(m.peak_abs_input_rate);
+  metrics["input_limit_violation"] =
+      Number(MaxLimitViolation(c.input_limits, run.result.states, run.result.inputs));
+  metrics["min_reciprocal_condition"] = Number(m.min_reciprocal_condition);
 
   return {{"label", c.label},
           {"params", params},

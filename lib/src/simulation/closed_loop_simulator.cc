@@ -29,6 +29,7 @@ class Recorder {
     result_.outputs.resize(rows, plant.output_dimension());
     result_.references.resize(rows, reference.dimension());
     result_.input_rates.resize(rows, plant.input_dimension());
+    result_.reciprocal_conditions.resize(rows);
     output_.resize(plant.output_dimension());
     reference_value_.resize(reference.dimension());
   }
@@ -44,11 +45,14 @@ class Recorder {
     reference_.Value(t, reference_value_);
     result_.references.row(row) = reference_value_.transpose();
     result_.input_rates.row(row).setConstant(kNaN);
+    result_.reciprocal_conditions(row) = kNaN;
     return row;
   }
 
-  void SetInputRate(Eigen::Index row, const VectorConstRef& rate) {
+  // The rate of a row and the reciprocal condition number of the dg/du it was solved with.
+  void SetInputRate(Eigen::Index row, const VectorConstRef& rate, double reciprocal_condition) {
     result_.input_rates.row(row) = rate.transpose();
+    result_.reciprocal_conditions(row) = reciprocal_condition;
   }
 
   void Finish() {
@@ -58,6 +62,7 @@ class Recorder {
     result_.outputs.conservativeResize(rows, Eigen::NoChange);
     result_.references.conservativeResize(rows, Eigen::NoChange);
     result_.input_rates.conservativeResize(rows, Eigen::NoChange);
+    result_.reciprocal_conditions.conservativeResize(rows);
   }
 
  private:
@@ -162,7 +167,8 @@ class RateCapturingSystem final : public OdeSystem {
                 VectorRef zdot) const override {
     system_.Dynamics(t, z, input, zdot);
     if (armed_ && t == t_ && z == z_) {
-      recorder_.SetInputRate(row_, zdot.tail(k_));
+      recorder_.SetInputRate(row_, zdot.tail(k_),
+                             system_.controller().last_reciprocal_condition());
       armed_ = false;
     }
   }
@@ -212,7 +218,7 @@ void SimulatePlain(const Plant& plant, NewtonFlowController& controller,
       const Eigen::Index row = recorder.Record(t, z.head(n), z.tail(k));
       if (i == intervals) {  // the last sample: no step follows, one evaluation for its rate
         controller.InputRate(t, z.head(n), z.tail(k), rate);
-        recorder.SetInputRate(row, rate);
+        recorder.SetInputRate(row, rate, controller.last_reciprocal_condition());
         break;
       }
       const double t_next = grid.time(i + 1);
@@ -221,7 +227,7 @@ void SimulatePlain(const Plant& plant, NewtonFlowController& controller,
       loop.For(i).Advance(system, t, t_next, no_input, z);
       if (system.armed()) {  // a scheme whose first evaluation is elsewhere
         controller.InputRate(t, z_start.head(n), z_start.tail(k), rate);
-        recorder.SetInputRate(row, rate);
+        recorder.SetInputRate(row, rate, controller.last_reciprocal_condition());
       }
       if (auto reason = DivergenceReason(z.head(n), z.tail(k), config.divergence_bound)) {
         MarkDiverged(result, t_next, *reason);
@@ -253,7 +259,7 @@ void SimulateSampled(const Plant& plant, NewtonFlowController& controller,
       const Eigen::Index row = record ? recorder.Record(t, x, u) : -1;
       // The controller samples (t_j, x_j, u_j) once; u is held over [t_j, t_{j+1}].
       controller.InputRate(t, x, u, rate);
-      if (record) recorder.SetInputRate(row, rate);
+      if (record) recorder.SetInputRate(row, rate, controller.last_reciprocal_condition());
       if (j == intervals) break;
       const double t_next = grid.time(j + 1);
       loop.For(j).Advance(plant, t, t_next, u, x);

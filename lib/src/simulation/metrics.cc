@@ -46,6 +46,12 @@ TrackingMetrics ComputeMetrics(const SimulationResult& result, std::array<double
     if (!std::isnan(value)) peak_rate = std::max(peak_rate, value);
   }
   metrics.peak_abs_input_rate = peak_rate;
+  metrics.min_reciprocal_condition = std::numeric_limits<double>::quiet_NaN();
+  for (Eigen::Index i = 0; i < result.reciprocal_conditions.size(); ++i) {
+    const double value = result.reciprocal_conditions(i);
+    if (std::isnan(value)) continue;
+    if (!(metrics.min_reciprocal_condition <= value)) metrics.min_reciprocal_condition = value;
+  }
 
   const std::vector<double>& time = result.time;
   if (time.back() < b || time.front() > a) {

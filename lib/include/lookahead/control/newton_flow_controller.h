@@ -1,12 +1,16 @@
 #pragma once
 /// @file
 /// The Newton-Raphson flow controller of paper Eq. 15 with the speed-up alpha:
-/// u' = alpha(t) (dg/du)^{-1} (r(t + T) - g(u)).
+/// u' = alpha(t) (dg/du)^{-1} (r(t + T) - g(u)), and its variants (the feed-forward law,
+/// regularised Newton steps, input limits by an integral control barrier function).
 
 #include <memory>
 #include <string>
 
+#include "lookahead/control/control_law.h"
 #include "lookahead/control/gain_schedule.h"
+#include "lookahead/control/input_limits.h"
+#include "lookahead/control/newton_step.h"
 #include "lookahead/control/reference.h"
 #include "lookahead/core/types.h"
 #include "lookahead/prediction/predictor.h"
@@ -16,6 +20,7 @@ namespace lookahead {
 namespace internal {
 class NewtonDirectionSolver;
 }  // namespace internal
+class IntegralBarrierFilter;
 
 /// Settings of the controller.
 struct ControllerConfig {
@@ -27,9 +32,19 @@ struct ControllerConfig {
   GainSchedule gain;  ///< alpha(t), constant 1 by default
   ReferencePreview preview = ReferencePreview::kAhead;
   /// dg/du whose estimated reciprocal condition number is below this (or not finite) is
-  /// refused with SingularJacobianError; >= 0.
+  /// refused with SingularJacobianError; >= 0. Read by the LU step only.
   double min_reciprocal_condition = 1e-12;
+  /// The flow law (default: the paper's Eq. 15).
+  ControlLaw law = ControlLaw::kPaper;
+  /// How the Newton direction is solved (default: LU, the paper's).
+  NewtonStepConfig newton;
+  /// Input limits kept by the integral control barrier function filter (default: none).
+  InputLimits input_limits;
 };
+
+/// Checks min_reciprocal_condition, the Newton step settings and the input limits against k.
+/// @throws std::invalid_argument naming the field.
+void ValidateControllerConfig(const ControllerConfig& config, int input_dimension);
 
 /// Parses "t+T" (kAhead) or "t" (kCurrent). @throws std::invalid_argument otherwise.
 ControllerConfig::ReferencePreview ParseReferencePreview(const std::string& name);
@@ -41,14 +56,24 @@ std::string ReferencePreviewName(ControllerConfig::ReferencePreview preview);
 /// (PartialPivLU::rcond, an estimate in the 1-norm) and a value below the threshold, zero or not finite
 /// throws SingularJacobianError with the time and the estimate.
 ///
+/// Variants (ControllerConfig), with e = r(t + T) - g, G_u = dg/du, G_x = dg/dx:
+/// - law kFeedforward: u' = G_u^{-1} (alpha e + r'(t + T) - G_x f(x, u)) (predictions with
+///   dg/dx; r' from Reference::Derivative), so that e' = -alpha e in continuous time;
+/// - newton kDamped / kPseudoInverse: G_u^{-1} replaced by the damped least-squares or the
+///   cut-off pseudo-inverse (NewtonStepConfig), which never refuse a finite G_u; the
+///   reciprocal condition number s_min / s_max is recorded;
+/// - input_limits: the rate above (the nominal phi) replaced by IntegralBarrierFilter's closest
+///   rate keeping dc_i/du u' + dc_i/dx f >= -gamma c_i.
+/// The defaults run the paper's arithmetic unchanged.
+///
 /// Holds scratch (through the predictor too), so it is not thread-safe.
 class NewtonFlowController {
  public:
   /// @param predictor computes g and dg/du; referenced: must outlive the controller.
   /// @param reference r(t); referenced: must outlive the controller. Its dimension must equal
   ///   the plant's input dimension k.
-  /// @throws std::invalid_argument when the reference has the wrong dimension or
-  ///   min_reciprocal_condition is negative or not finite.
+  /// @throws std::invalid_argument when the reference has the wrong dimension or the config is
+  ///   refused by ValidateControllerConfig.
   NewtonFlowController(Predictor& predictor, const Reference& reference,
                        ControllerConfig config = {});
   ~NewtonFlowController();
@@ -56,7 +81,7 @@ class NewtonFlowController {
   NewtonFlowController& operator=(const NewtonFlowController&) = delete;
 
   /// Writes u' = alpha(t) (dg/du)^{-1} (r(t + T) - g(u)) at (t, x, u) into u_dot (size k)
-  /// (r(t) with ReferencePreview::kCurrent).
+  /// (r(t) with ReferencePreview::kCurrent), or the configured variant of it.
   /// @throws SingularJacobianError as described above; what Predictor::Predict throws, except
   ///   that a SolverError of the lookahead is rethrown with time() = t, the loop time of the
   ///   prediction (its message keeps where inside [t, t + T] the lookahead stopped).
@@ -72,14 +97,22 @@ class NewtonFlowController {
   double last_reciprocal_condition() const;
 
  private:
-  const Prediction& PredictAtLoopTime(double t, const VectorConstRef& x, const VectorConstRef& u);
+  const Prediction& PredictAtLoopTime(double t, const VectorConstRef& x, const VectorConstRef& u,
+                                      bool with_state_jacobian);
+  // The feed-forward right-hand side alpha e + r'(t + T) - G_x f into rhs_ (f_ evaluated).
+  void FeedforwardRightHandSide(double t, const VectorConstRef& x, const VectorConstRef& u,
+                                const Prediction& prediction);
 
   Predictor& predictor_;
   const Reference& reference_;
   ControllerConfig config_;
   Vector reference_value_;  // k
   Vector error_;            // k
+  Vector reference_rate_;   // k, feed-forward
+  Vector rhs_;              // k, feed-forward
+  Vector f_;                // n, f(x, u) for the feed-forward law and state constraints
   std::unique_ptr<internal::NewtonDirectionSolver> solver_;
+  std::unique_ptr<IntegralBarrierFilter> barrier_;  // null without input limits
 };
 
 }  // namespace lookahead

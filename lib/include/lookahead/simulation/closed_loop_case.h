@@ -34,6 +34,9 @@ struct ClosedLoopCase {
   double T = 1.0;                               ///< lookahead horizon
   GainSchedule gain;                            ///< alpha (constant 1 by default)
   ControllerConfig::ReferencePreview preview = ControllerConfig::ReferencePreview::kAhead;
+  ControlLaw law = ControlLaw::kPaper;          ///< the flow law (ControllerConfig::law)
+  NewtonStepConfig newton;                      ///< the Newton step (ControllerConfig::newton)
+  InputLimits input_limits;                     ///< barrier-kept limits (default none)
   IntegratorConfig loop = PaperLoopIntegratorConfig();  ///< euler, step_size 0.01
   IntegratorConfig lookahead = PaperLookaheadIntegratorConfig();
   std::string sensitivity = "integrator";       ///< derivative method name
@@ -48,6 +51,9 @@ struct ClosedLoopCase {
   static IntegratorConfig PaperLookaheadIntegratorConfig();
 };
 
+/// The controller settings of a case: gain, preview, law, Newton step and input limits.
+ControllerConfig ControllerConfigOf(const ClosedLoopCase& spec);
+
 /// A case after it ran.
 struct ClosedLoopCaseRun {
   ClosedLoopCase spec;
@@ -58,9 +64,9 @@ struct ClosedLoopCaseRun {
 
 /// The parts of a case ValidateClosedLoopCase checks, in order; a failure's message starts
 /// with the part's name and ": ".
-enum class ClosedLoopCasePart { kCase, kLoop, kLookahead, kPredictor, kSimulation };
+enum class ClosedLoopCasePart { kCase, kLoop, kLookahead, kPredictor, kSimulation, kController };
 
-/// "case", "loop", "lookahead", "predictor", "simulation".
+/// "case", "loop", "lookahead", "predictor", "simulation", "controller".
 std::string ClosedLoopCasePartName(ClosedLoopCasePart part);
 
 /// std::invalid_argument from ValidateClosedLoopCase: which part was wrong, and the message.
@@ -76,7 +82,8 @@ class InvalidClosedLoopCase : public std::invalid_argument {
 /// Checks everything RunClosedLoopCase would refuse, without running: plant and reference
 /// set, the loop IntegratorConfig, the lookahead IntegratorConfig, the predictor (horizon,
 /// derivative method on this plant, by building it), the resolved SimulationConfig (loop step
-/// against the recording step, sizes) and error_window inside [0, t_final].
+/// against the recording step, sizes), error_window inside [0, t_final], and the controller's
+/// variants (ValidateControllerConfig: Newton step settings, input limits against k).
 /// @throws InvalidClosedLoopCase naming the part, the field and its value.
 void ValidateClosedLoopCase(const ClosedLoopCase& spec);
 
@@ -89,9 +96,10 @@ std::string DescribeIntegrator(const IntegratorConfig& config);
 
 /// {"label", "params": {...}, "metrics": {...}} with the keys: params plant, T, alpha
 /// (and alpha0, ramp_time for a ramp), preview, loop_integrator, lookahead_integrator, dt,
-/// lookahead_steps, sensitivity_method, rtol, atol, t_final; metrics error_integral,
-/// error_window, mean_abs_error, max_abs_output, final_output, diverged, divergence_time,
-/// peak_abs_input, peak_abs_input_rate, plus statistics.
+/// lookahead_steps, sensitivity_method, rtol, atol, t_final, law, newton, newton_damping,
+/// newton_cutoff, input_limits, barrier_gamma; metrics error_integral, error_window,
+/// mean_abs_error, max_abs_output, final_output, diverged, divergence_time, peak_abs_input,
+/// peak_abs_input_rate, input_limit_violation, min_reciprocal_condition, plus statistics.
 nlohmann::json ClosedLoopCaseToJson(const ClosedLoopCaseRun& run);
 
 /// CSV with a header row: t, x1..xn, u1..uk, y1..yp, r1..rk, error (|r - y|), udot1..udotk.

@@ -25,6 +25,9 @@ struct TrackingMetrics {
   Vector final_state;   ///< x at the last sample
   double peak_abs_input = 0.0;       ///< max over all samples of |u|_inf
   double peak_abs_input_rate = 0.0;  ///< max over all samples of |u'|_inf (NaN rates skipped)
+  /// min over the samples of the controller's reciprocal condition number of dg/du (NaN
+  /// entries skipped; NaN when there is none).
+  double min_reciprocal_condition = 0.0;
   bool diverged = false;
   double divergence_time = 0.0;  ///< NaN when not diverged
 };

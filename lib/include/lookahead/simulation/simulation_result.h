@@ -28,6 +28,9 @@ struct SimulationResult {
   /// lookahead except at the last sample; sampled-data mode: the rate the controller used).
   /// NaN where it could not be evaluated (the last sample before a failure).
   Matrix input_rates;
+  /// samples: the controller's reciprocal condition number of dg/du at the evaluation that gave
+  /// the sample's input rate (NewtonFlowController::last_reciprocal_condition; NaN where none).
+  Vector reciprocal_conditions;
   bool diverged = false;
   /// The time at which the run stopped (NaN when it did not diverge).
   double divergence_time = 0.0;
