@@ -11,7 +11,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <algorithm>
 #include <memory>
+#include <utility>
+#include <vector>
 #include <stdexcept>
 
 #include "lookahead/control/ramp_reference.h"

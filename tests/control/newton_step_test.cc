@@ -146,7 +146,7 @@ TEST(NewtonStepTest, SingularJacobianStopsLuButNotDampedOrPseudoInverse) {
   const ClosedLoopCaseRun lu = RunClosedLoopCase(SingularCase(NewtonStepConfig::Method::kLu));
   EXPECT_TRUE(lu.metrics.diverged);
   EXPECT_EQ(lu.metrics.divergence_time, 0.0);
-  EXPECT_NE(lu.result.divergence_reason.find("singular"), std::string::npos)
+  EXPECT_NE(lu.result.divergence_reason.find("Singular"), std::string::npos)
       << lu.result.divergence_reason;
 
   for (auto method : {NewtonStepConfig::Method::kDamped, NewtonStepConfig::Method::kPseudoInverse}) {

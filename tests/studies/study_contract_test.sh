@@ -148,6 +148,32 @@ pgrep -f "$bin/stability_boundary --out all" > /dev/null && fail "run_all: the s
 ls -a all 2>/dev/null | grep -q 'staging\|lock\|stdout.tmp' && fail "run_all: temporaries left"
 [ -e all/stability_boundary ] && fail "run_all: the stopped study's outputs appeared"
 
+# Issue 17: the controller variants' flags, honoured (recorded in summary.json) or refused.
+"$bin/pendulum_sine" --quick --T 0.2 --alpha 8 --preview t+T --law feedforward --newton pinv \
+  --input-limits 2 --barrier-gamma 50 --out variants_flags > /dev/null 2>&1 ||
+  fail "variants_flags: pendulum_sine with --law, --newton, --input-limits failed"
+expect_in variants_flags/summary.json '"law": "feedforward"' "variants_flags"
+expect_in variants_flags/summary.json '"newton": "pinv"' "variants_flags"
+expect_in variants_flags/summary.json '"input_limits": "box \[-2, 2\], gamma = 50"' "variants_flags"
+expect_usage_error damping_with_lu pendulum_sine --quick --newton-damping 0.1
+expect_in damping_with_lu.stderr "--newton-damping" "damping_with_lu"
+expect_usage_error cutoff_with_damped pendulum_sine --quick --newton damped --newton-cutoff 0.5
+expect_in cutoff_with_damped.stderr "--newton-cutoff" "cutoff_with_damped"
+expect_usage_error bad_law pendulum_sine --quick --law enhanced
+expect_in bad_law.stderr "--law" "bad_law"
+expect_usage_error limits_per_input pendulum_sine --quick --input-limits 1,2
+expect_in limits_per_input.stderr "--input-limits" "limits_per_input"
+expect_usage_error limits_junk pendulum_sine --quick --input-limits 2:1
+expect_in limits_junk.stderr "--input-limits" "limits_junk"
+expect_usage_error gamma_without_limits pendulum_constant --quick --barrier-gamma 5
+expect_in gamma_without_limits.stderr "--barrier-gamma" "gamma_without_limits"
+expect_usage_error law_memoryless memoryless --law feedforward
+expect_in law_memoryless.stderr "--law feedforward" "law_memoryless"
+expect_usage_error law_platoon platoon --quick --newton damped
+expect_in law_platoon.stderr "--newton damped" "law_platoon"
+expect_usage_error law_variants variants --quick --law paper
+expect_in law_variants.stderr "--law" "law_variants"
+
 if [ $failures -ne 0 ]; then
   echo "$failures check(s) failed"
   exit 1

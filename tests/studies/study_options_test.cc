@@ -422,5 +422,69 @@ TEST(StudyOptionsDeathTest, SignalsRemoveTheStagedOutputsAndExit128PlusSignal) {
   EXPECT_TRUE(EntriesOf(dir.path()).empty()) << "no staging directory, lock or --out left";
 }
 
+TEST(StudyOptionsTest, InputLimitsTextIsSymmetricOrIntervalsPerInput) {
+  const std::vector<InputInterval> one = ParseInputLimitsText("2.5");
+  ASSERT_EQ(one.size(), 1u);
+  EXPECT_EQ(one[0].lower, -2.5);
+  EXPECT_EQ(one[0].upper, 2.5);
+  const std::vector<InputInterval> three = ParseInputLimitsText("5:13,1.5,-0.5:1e-1");
+  ASSERT_EQ(three.size(), 3u);
+  EXPECT_EQ(three[0].lower, 5.0);
+  EXPECT_EQ(three[0].upper, 13.0);
+  EXPECT_EQ(three[1].lower, -1.5);
+  EXPECT_EQ(three[2].lower, -0.5);
+  EXPECT_EQ(three[2].upper, 0.1);
+  for (const char* bad : {"", "0", "-1", "2:1", "1:1", "nan", "1,", "a:b", "1:2:3", "0x1"}) {
+    EXPECT_THROW(ParseInputLimitsText(bad), std::invalid_argument) << bad;
+  }
+}
+
+TEST(StudyOptionsTest, ControllerFlagsAreTakenByStudiesThatSayTheyAre) {
+  ScratchDirectory dir;
+  StudyDescription takes{"demo", "A demo study.", {}, {}};
+  takes.takes_controller_flags = true;
+  const StudyRun run =
+      RunWith({"--out", (dir.path() / "a").string(), "--law", "feedforward", "--newton",
+               "damped", "--newton-damping", "0.01", "--input-limits", "1:3", "--barrier-gamma",
+               "40"},
+              Succeed, takes);
+  ASSERT_EQ(run.status, 0) << run.stderr_text;
+  EXPECT_EQ(run.options.law, "feedforward");
+  EXPECT_EQ(run.options.newton, "damped");
+  EXPECT_EQ(run.options.newton_damping, 0.01);
+  EXPECT_EQ(run.options.input_limits, "1:3");
+  EXPECT_EQ(run.options.barrier_gamma, 40.0);
+  EXPECT_EQ(run.options.ToJson().at("law"), "feedforward");
+  EXPECT_EQ(GivenControllerFlags(run.options),
+            "--law feedforward --newton damped --newton-damping 0.01 --input-limits 1:3 "
+            "--barrier-gamma 40");
+  // The default description takes none of them: exit 2 before the body, naming the flag.
+  const StudyRun refused = RunWith({"--out", (dir.path() / "b").string(), "--law", "paper"},
+                                   Succeed);
+  EXPECT_EQ(refused.status, 2);
+  EXPECT_FALSE(refused.body_ran);
+  EXPECT_NE(refused.stderr_text.find("--law paper"), std::string::npos) << refused.stderr_text;
+}
+
+TEST(StudyOptionsTest, NewtonSettingsOfAnotherMethodAreUsageErrors) {
+  ScratchDirectory dir;
+  StudyDescription takes{"demo", "A demo study.", {}, {}};
+  takes.takes_controller_flags = true;
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"--newton-damping", "0.1"},
+        std::vector<std::string>{"--newton", "pinv", "--newton-damping", "0.1"},
+        std::vector<std::string>{"--newton", "damped", "--newton-cutoff", "0.1"},
+        std::vector<std::string>{"--newton", "pinv", "--newton-cutoff", "1"},
+        std::vector<std::string>{"--newton", "qr"}, std::vector<std::string>{"--law", "x"},
+        std::vector<std::string>{"--barrier-gamma", "0"},
+        std::vector<std::string>{"--input-limits", "3:2"}}) {
+    std::vector<std::string> full{"--out", (dir.path() / "c").string()};
+    full.insert(full.end(), args.begin(), args.end());
+    const StudyRun run = RunWith(full, Succeed, takes);
+    EXPECT_EQ(run.status, 2) << args.front() << " " << args.back();
+    EXPECT_FALSE(run.body_ran);
+  }
+}
+
 }  // namespace
 }  // namespace lookahead

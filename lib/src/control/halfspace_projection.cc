@@ -1,5 +1,6 @@
 #include "lookahead/control/halfspace_projection.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
