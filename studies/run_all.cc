@@ -2,9 +2,9 @@
 //
 // Runs, as child processes found next to this executable, position_ramp, position_sine,
 // pendulum_constant, pendulum_sine, platoon, memoryless, stability_boundary,
-// integrator_comparison, variants (and performance with --with-performance: it is long), each with
-// --out OUT/<study> (plus --quick when given), its stdout saved to OUT/<study>/stdout.txt and
-// its stderr (progress) passed through. Progress on stderr: "[run_all] 3/8 pendulum_constant
+// integrator_comparison, variants (and performance with --with-performance: it is long), each
+// with --out OUT/<study> (plus --quick when given), its stdout saved to OUT/<study>/stdout.txt
+// and its stderr (progress) passed through. Progress on stderr: "[run_all] 3/8 pendulum_constant
 // ... done in 2.1 s". Then writes OUT/REPORT.md: every study's figures, its cases, and the
 // paper's values (data/paper_values.csv) beside ours with a generated comparison and a note.
 // Studies run --jobs at a time (default: the number of cores), performance alone at the end.
