@@ -53,20 +53,20 @@ constexpr double kPi = std::numbers::pi;
 // Pendulum: the paper's tracking case of Fig. 5.
 constexpr double kPendulumT = 0.15;
 constexpr double kPendulumAlpha = 20.0;
-constexpr double kPendulumInputLimit = 1.0;  // below the unconstrained peak (see README)
+constexpr double kPendulumInputLimit = 2.0;  // the law peaks at 36 in the start-up, 1.19 after
 
 // Quadrotor flights.
-constexpr double kRadius = 1.0;       // m
+constexpr double kRadius = 2.0;       // m
 constexpr double kHeight = 1.0;       // m, the paths' centre height
 constexpr double kSlowSpeed = 1.0;    // m/s along the path
 constexpr double kFastSpeed = 2.0;    // m/s
-constexpr double kQuadT = 1.0;        // s, the follow-ups' lookahead
-constexpr double kQuadAlpha = 10.0;   // > 3 / T (stability of the paper law at hover)
+constexpr double kQuadT = 0.5;        // s
+constexpr double kQuadAlpha = 10.0;   // > 3 / T = 6 (stability of the paper law at hover)
 constexpr double kSamplePeriod = 0.01;  // s: 100 Hz
-constexpr double kThrustMin = 5.0;    // N (1 kg: hover 9.81 N)
-constexpr double kThrustMax = 13.0;   // N
-constexpr double kTiltRateLimit = 1.5;  // rad/s, roll and pitch rate
-constexpr double kYawRateLimit = 0.5;   // rad/s
+constexpr double kThrustMin = 7.5;    // N (1 kg: hover 9.81 N)
+constexpr double kThrustMax = 11.2;   // N
+constexpr double kTiltRateLimit = 0.8;  // rad/s, roll and pitch rate
+constexpr double kYawRateLimit = 0.1;   // rad/s
 constexpr double kBarrierGamma = 20.0;  // 1/s: gamma dt = 0.2 <= 1
 
 enum class Variant { kPaper, kFeedforward, kLimited };

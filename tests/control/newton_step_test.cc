@@ -126,8 +126,8 @@ TEST(NewtonStepTest, PseudoInverseRunEqualsTheLuRunOfAStableCase) {
   EXPECT_EQ(lu.metrics.min_reciprocal_condition, 1.0);  // k = 1: LU's estimate is 1
 }
 
-// x1' = u1 + u2, x2' = -x2, y = x: dg/du = [[T, T], [0, 0]] is singular everywhere, but the
-// target (1, 0) is reachable (x2 decays by itself).
+// x1' = u1 + u2, x2' = -x2, y = x: dg/du = [[T, T], [0, 0]] (T = 1) is singular everywhere,
+// but the target (1, 0) is reachable (x2 decays by itself).
 ClosedLoopCase SingularCase(NewtonStepConfig::Method method) {
   Matrix A(2, 2), B(2, 2), C = Matrix::Identity(2, 2);
   A << 0.0, 0.0, 0.0, -1.0;
@@ -142,6 +142,10 @@ ClosedLoopCase SingularCase(NewtonStepConfig::Method method) {
   return c;  // alpha = 1, Euler loop dt = 0.01, 10 s
 }
 
+// The known answer: G = s u v^T with s = sqrt(2), u = (1, 0), v = (1, 1) / sqrt(2), so both
+// regularised directions are kappa e1 (1, 1) / 2 with kappa = 1 (pseudo-inverse) or
+// s^2 / (s^2 + lambda^2) (damped); with w = u1 + u2 and e1 = 1 - x1 - w (g1 = x1 + T w) the
+// Euler loop is x1 <- x1 + h w, w <- w + h kappa (1 - x1 - w), and x2 <- (1 - h) x2.
 TEST(NewtonStepTest, SingularJacobianStopsLuButNotDampedOrPseudoInverse) {
   const ClosedLoopCaseRun lu = RunClosedLoopCase(SingularCase(NewtonStepConfig::Method::kLu));
   EXPECT_TRUE(lu.metrics.diverged);
@@ -153,9 +157,21 @@ TEST(NewtonStepTest, SingularJacobianStopsLuButNotDampedOrPseudoInverse) {
     const ClosedLoopCaseRun run = RunClosedLoopCase(SingularCase(method));
     const std::string name = NewtonStepMethodName(method);
     ASSERT_FALSE(run.metrics.diverged) << name << ": " << run.result.divergence_reason;
-    // The reachable error decays as exp(-t) (Euler: 0.99^1000 = 4.3e-5 of 1 after 10 s), the
-    // damped flow a little slower (lambda^2 / (2 T^2) = 5e-7 relative); 1e-4 bounds both.
-    EXPECT_NEAR(run.metrics.final_output(0), 1.0, 1e-4) << name;
+    const double lambda = kDefaultDamping;
+    const double kappa =
+        method == NewtonStepConfig::Method::kDamped ? 2.0 / (2.0 + lambda * lambda) : 1.0;
+    const double h = 0.01;
+    double x1 = 0.0, w = 0.0, x2 = 0.5;
+    for (Eigen::Index n = 0; n < run.result.states.rows(); ++n) {
+      // A few roundings per step on O(1) numbers, not amplified by this stable map: 1e-12.
+      ASSERT_NEAR(run.result.states(n, 0), x1, 1e-12) << name << " step " << n;
+      ASSERT_NEAR(run.result.states(n, 1), x2, 1e-12) << name << " step " << n;
+      const double e1 = 1.0 - x1 - w;
+      x1 += h * w;
+      w += h * kappa * e1;
+      x2 *= 1.0 - h;
+    }
+    EXPECT_NEAR(run.metrics.final_output(0), 1.0, 1e-2) << name;  // e^{-5} of the transient
     // Recorded: dg/du is singular to rounding at every sample.
     EXPECT_LE(run.metrics.min_reciprocal_condition, 1e-12) << name;
     // The minimum-norm direction splits the work equally between the two inputs.
