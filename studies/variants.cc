@@ -281,7 +281,11 @@ MultiPanelFigure PathsFigure(const std::vector<ClosedLoopCaseRun>& runs) {
       panel.title = PathName(path) + ", " + view;
       panel.x_label = "x (m)";
       panel.y_label = y == 1 ? "y (m)" : "z (m)";
+      // The same box for every panel, so flat paths show flat and sizes compare.
       panel.equal_aspect = true;
+      panel.x_range = AxisRange{-1.25 * kRadius, 1.25 * kRadius};
+      const double centre = y == 1 ? 0.0 : kHeight;
+      panel.y_range = AxisRange{centre - 1.25 * kRadius, centre + 1.25 * kRadius};
       panel.legend = LegendPosition::kBelow;
       for (const ClosedLoopCaseRun& run : runs) {
         if (CaseStem(run.spec.label) != stem) continue;
