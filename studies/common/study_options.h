@@ -129,13 +129,13 @@ struct StudyDescription {
   /// Optional: adds study-specific flags to the parser (bind them to the study's variables;
   /// CLI11 checks such as ->check(CLI::PositiveNumber) become usage errors, exit 2).
   std::function<void(CLI::App&)> add_flags;
+  /// Optional: checks study-specific values after parsing, before anything is written;
+  /// std::invalid_argument from it is a usage error (exit 2).
+  std::function<void(const StudyOptions&)> validate;
   /// True for a study whose closed-loop cases take the controller variants' flags (--law,
   /// --newton, --newton-damping, --newton-cutoff, --input-limits, --barrier-gamma) through
   /// ApplyStudyOptions; any other study refuses them (exit 2).
   bool takes_controller_flags = false;
-  /// Optional: checks study-specific values after parsing, before anything is written;
-  /// std::invalid_argument from it is a usage error (exit 2).
-  std::function<void(const StudyOptions&)> validate;
 };
 
 /// Parses and checks the command line, creates the output directory, runs `body` and maps
