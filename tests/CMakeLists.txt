@@ -140,6 +140,22 @@ if(TARGET lookahead_study_common)
                      LINK lookahead_benchmark_case)
 endif()
 
+# Expression plants and references (lookahead::expression), when that target is built.
+if(TARGET lookahead_expression)
+  lookahead_add_test(expression/expression_plant_test LABELS unit LINK lookahead::expression)
+  lookahead_add_test(expression/expression_reference_test LABELS unit LINK lookahead::expression)
+  lookahead_add_test(expression/expression_error_test LABELS unit LINK lookahead::expression)
+  if(NOT LOOKAHEAD_SANITIZE)  # replaces malloc, as performance/allocation_test
+    lookahead_add_test(expression/expression_allocation_test LABELS unit STANDALONE
+                       LINK lookahead::expression)
+  endif()
+endif()
+
+# Case files (issue 14): the parser, when lookahead::cases is built.
+if(TARGET lookahead_cases)
+  lookahead_add_test(cases/case_file_test LABELS unit LINK lookahead_cases)
+endif()
+
 # Seeded property tests over random plants.
 lookahead_add_test(property/random_lti_property_test LABELS unit property)
 lookahead_add_test(property/random_memoryless_property_test LABELS unit property)
@@ -186,6 +202,33 @@ if(LOOKAHEAD_BUILD_STUDIES)
   if(TARGET performance)
     lookahead_add_study_test(performance)
   endif()
+  # The case-file programs (issue 14): every paper case file against its study, the bad files
+  # and flags, and a plant the toolkit does not ship (expression plants) against a compiled one.
+  if(TARGET track)
+    add_executable(compare_case_summaries cases/compare_case_summaries.cc)
+    target_link_libraries(compare_case_summaries PRIVATE nlohmann_json::nlohmann_json)
+    lookahead_set_warnings(compare_case_summaries)
+    add_test(NAME cases.paper_case_files
+             COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cases/paper_case_files_test.sh
+                     $<TARGET_FILE_DIR:track> ${PROJECT_SOURCE_DIR}/data/cases
+                     $<TARGET_FILE:compare_case_summaries> ${CMAKE_BINARY_DIR}/case-tests/paper)
+    set_tests_properties(cases.paper_case_files PROPERTIES LABELS cases TIMEOUT 600)
+    if(TARGET lookahead_expression)
+      set(case_expressions ON)
+    else()
+      set(case_expressions OFF)
+    endif()
+    add_test(NAME cases.bad_files
+             COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cases/bad_case_files_test.sh
+                     $<TARGET_FILE_DIR:track> ${CMAKE_BINARY_DIR}/case-tests/bad ${case_expressions})
+    set_tests_properties(cases.bad_files PROPERTIES LABELS cases TIMEOUT 600)
+    if(TARGET lookahead_expression)
+      lookahead_add_test(cases/own_plant_case_test LABELS cases STANDALONE
+                         LINK lookahead_cases)
+      set_source_files_properties(cases/own_plant_case_test.cc PROPERTIES COMPILE_DEFINITIONS
+        "LOOKAHEAD_PROGRAM_DIR=\"${CMAKE_BINARY_DIR}/studies\";LOOKAHEAD_CASES_DIR=\"${PROJECT_SOURCE_DIR}/data/cases\";LOOKAHEAD_SCRATCH_DIR=\"${CMAKE_BINARY_DIR}/case-tests/own\"")
+    endif()
+  endif()
 endif()
 
 # The installed package, used by another project (tests/consumer): this build installed into a
@@ -214,6 +257,28 @@ if(LOOKAHEAD_INSTALL AND NOT LOOKAHEAD_SANITIZE)
                      -DSTEP=pkg_config -P ${consumer_script})
     set_tests_properties(consumer.pkg_config PROPERTIES LABELS consumer
                          FIXTURES_REQUIRED lookahead_prefix TIMEOUT 600)
+  endif()
+  # The same for lookahead::expression (tests/consumer_expression: an expression plant).
+  if(TARGET lookahead_expression)
+    set(expression_consumer_arguments
+        -DBUILD_DIR=${CMAKE_BINARY_DIR} -DPREFIX=${consumer_work}/prefix
+        -DWORK_DIR=${consumer_work}/expression
+        -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer_expression
+        -DBUILD_TYPE=${CMAKE_BUILD_TYPE} -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+        "-DCXX_COMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}")
+    add_test(NAME consumer.expression_find_package
+             COMMAND ${CMAKE_COMMAND} ${expression_consumer_arguments} -DSTEP=find_package
+                     -P ${consumer_script})
+    set_tests_properties(consumer.expression_find_package PROPERTIES LABELS consumer
+                         FIXTURES_REQUIRED lookahead_prefix TIMEOUT 600)
+    if(LOOKAHEAD_PKG_CONFIG)
+      add_test(NAME consumer.expression_pkg_config
+               COMMAND ${CMAKE_COMMAND} ${expression_consumer_arguments}
+                       -DPKG_CONFIG=${LOOKAHEAD_PKG_CONFIG} -DPKG_CONFIG_PACKAGE=lookahead-expression
+                       -DSTEP=pkg_config -P ${consumer_script})
+      set_tests_properties(consumer.expression_pkg_config PROPERTIES LABELS consumer
+                           FIXTURES_REQUIRED lookahead_prefix TIMEOUT 600)
+    endif()
   endif()
 endif()
 # The README's copies of the consumer's files equal the files.

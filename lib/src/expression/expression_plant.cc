@@ -1,0 +1,293 @@
+#include "lookahead/expression/expression_plant.h"
+
+#include <cstdint>
+
+#include <Eigen/Core>
+
+#include "../integrators/fixed_size_dispatch.h"
+#include "evaluator_pool.h"
+#include "expression_names.h"
+#include "lookahead/integrators/fixed_step_kernels.h"
+#include "model_evaluator.h"
+#include "symbolic_expression.h"
+
+namespace lookahead {
+namespace {
+
+using expression_internal::ModelEvaluator;
+using expression_internal::ThrowExpressionError;
+
+constexpr const char* kContext = "expression plant";
+
+// The programs of a plant; entries of a matrix are column-major.
+enum Program : int {
+  kDynamics = 0,              // f (n)
+  kDynamicsAndJacobians = 1,  // f (n), df/dx (n x n), df/du (n x k)
+  kOutput = 2,                // h (p)
+  kOutputJacobian = 3,        // dh/dx (p x n)
+};
+
+void CheckCounts(const ExpressionPlantSpec& spec) {
+  if (spec.states.empty()) {
+    ThrowExpressionError(kContext, "states", -1, "", "no states; must name at least one", "");
+  }
+  if (spec.inputs.empty()) {
+    ThrowExpressionError(kContext, "inputs", -1, "", "no inputs; must name at least one", "");
+  }
+  if (spec.f.size() != spec.states.size()) {
+    ThrowExpressionError(kContext, "f", -1, "",
+                         "has " + std::to_string(spec.f.size()) + " entries; must have " +
+                             std::to_string(spec.states.size()) + " (one per state)",
+                         "");
+  }
+  if (spec.h.empty()) {
+    ThrowExpressionError(kContext, "h", -1, "", "no entries; must have at least one", "");
+  }
+}
+
+template <class X, class U>
+void SetVariables(ModelEvaluator& evaluator, const X& x, const U& u) {
+  double* variables = evaluator.variables();
+  const Eigen::Index n = x.size();
+  for (Eigen::Index i = 0; i < n; ++i) variables[i] = x.coeff(i);
+  for (Eigen::Index j = 0; j < u.size(); ++j) variables[n + j] = u.coeff(j);
+}
+
+template <class X>
+void SetStates(ModelEvaluator& evaluator, const X& x) {
+  double* variables = evaluator.variables();
+  for (Eigen::Index i = 0; i < x.size(); ++i) variables[i] = x.coeff(i);
+}
+
+using expression_internal::ProgramResults;
+
+// Copies results first, first + 1, ... into m, column-major.
+template <class M>
+void CopyMatrix(const ProgramResults& results, int first, M& m) {
+  const auto rows = static_cast<int>(m.rows());
+  for (int j = 0; j < static_cast<int>(m.cols()); ++j) {
+    for (int i = 0; i < rows; ++i) m.coeffRef(i, j) = results[first + i + j * rows];
+  }
+}
+
+template <class Xdot>
+void CopyVector(const ProgramResults& results, Xdot& xdot) {
+  for (int i = 0; i < static_cast<int>(xdot.size()); ++i) xdot.coeffRef(i) = results[i];
+}
+
+// The fixed-step kernels' evaluator over one leased bytecode evaluator (fixed_step_kernels.h):
+// the kernel's own storage is passed straight through, no virtual call per stage.
+class KernelEvaluator {
+ public:
+  KernelEvaluator(ModelEvaluator& evaluator, int state_count)
+      : evaluator_(evaluator), state_count_(state_count) {}
+
+  template <class V>
+  const V& ReadView(const V& v) const { return v; }
+  template <class V>
+  V& WriteView(V& v) const { return v; }
+  template <class M>
+  M& WriteMatrixView(M& m) const { return m; }
+
+  template <class X, class U, class Xdot>
+  void Dynamics(double /*t*/, const X& x, const U& u, Xdot& xdot) const {
+    SetStates(evaluator_, x);
+    SetHeldInput(u);
+    CopyVector(evaluator_.Run(kDynamics), xdot);
+  }
+  // The Jacobians' constant entries are written once per storage: the kernels pass the same
+  // dfdx and dfdu at every stage and only read them.
+  template <class X, class U, class Xdot, class DfDx, class DfDu>
+  void DynamicsAndJacobians(double /*t*/, const X& x, const U& u, Xdot& xdot, DfDx& dfdx,
+                            DfDu& dfdu) const {
+    SetStates(evaluator_, x);
+    SetHeldInput(u);
+    const ProgramResults results = evaluator_.Run(kDynamicsAndJacobians);
+    const auto n = static_cast<int>(xdot.size());
+    CopyVector(results, xdot);
+    const auto storage = reinterpret_cast<std::uintptr_t>(&dfdx);
+    if (jacobian_storage_ != storage) {
+      CopyMatrix(results, n, dfdx);
+      CopyMatrix(results, n + n * n, dfdu);
+      jacobian_storage_ = storage;
+      return;
+    }
+    for (int v = 0; v < results.varying_count; ++v) {
+      const int slot = results.varying[v] - n;
+      if (slot < 0) continue;  // an entry of f, written above
+      if (slot < n * n) {
+        dfdx.coeffRef(slot % n, slot / n) = results[slot + n];
+      } else {
+        dfdu.coeffRef((slot - n * n) % n, (slot - n * n) / n) = results[slot + n];
+      }
+    }
+  }
+
+ private:
+  // The input is held over the run: its registers are written once per input storage.
+  template <class U>
+  void SetHeldInput(const U& u) const {
+    const auto storage = reinterpret_cast<std::uintptr_t>(&u);
+    if (input_storage_ == storage) return;
+    double* variables = evaluator_.variables() + state_count_;
+    for (Eigen::Index j = 0; j < u.size(); ++j) variables[j] = u.coeff(j);
+    input_storage_ = storage;
+  }
+
+  ModelEvaluator& evaluator_;
+  int state_count_;
+  mutable std::uintptr_t jacobian_storage_ = 0;  // the dfdx whose constants are written
+  mutable std::uintptr_t input_storage_ = 0;     // the u whose values are written
+};
+
+// The ids of d(entries[i])/d(variable first_variable + j), i < rows, j < cols, column-major;
+// their printed forms row-major into printed.
+std::vector<int> Jacobian(expression_internal::SymbolicModel& symbols,
+                          const std::vector<int>& entries, int first_variable, int cols,
+                          std::vector<std::vector<std::string>>& printed) {
+  const int rows = static_cast<int>(entries.size());
+  printed.assign(static_cast<std::size_t>(rows), std::vector<std::string>(cols));
+  std::vector<int> ids;
+  for (int j = 0; j < cols; ++j) {
+    for (int i = 0; i < rows; ++i) {
+      ids.push_back(symbols.Differentiate(entries[i], first_variable + j));
+      printed[i][j] = symbols.Printed(ids.back());
+    }
+  }
+  return ids;
+}
+
+}  // namespace
+
+struct ExpressionPlant::Model {
+  ExpressionPlantSpec spec;
+  ExpressionPlantDerivatives derivatives;
+  int n = 0;
+  int k = 0;
+  int p = 0;
+  expression_internal::Evaluation evaluation;
+  // Last: its evaluators refer to evaluation.
+  std::unique_ptr<expression_internal::EvaluatorPool<ModelEvaluator>> pool;
+};
+
+ExpressionPlant::ExpressionPlant(const ExpressionPlantSpec& spec)
+    : model_(std::make_unique<Model>()) {
+  Model& model = *model_;
+  model.spec = spec;
+  model.n = static_cast<int>(spec.states.size());
+  model.k = static_cast<int>(spec.inputs.size());
+  model.p = static_cast<int>(spec.h.size());
+  if (!expression_internal::IsEvaluatorName(spec.evaluator)) {
+    ThrowExpressionError(kContext, "evaluator", -1, "",
+                         "unknown evaluator '" + spec.evaluator + "'; must be tape or muparser",
+                         spec.evaluator);
+  }
+  {
+    expression_internal::SymbolicModel symbols(
+        kContext, {{"states", spec.states}, {"inputs", spec.inputs}}, spec.parameters);
+    CheckCounts(spec);
+    std::vector<int> f;
+    std::vector<int> h;
+    for (int i = 0; i < model.n; ++i) {
+      f.push_back(symbols.Parse("f", i, spec.f[i], model.n + model.k, ""));
+    }
+    for (int i = 0; i < model.p; ++i) {
+      h.push_back(symbols.Parse("h", i, spec.h[i], model.n,
+                                "an input; h may use only states and parameters (y = h(x))"));
+    }
+    std::vector<std::vector<int>> programs(4);
+    programs[kDynamics] = f;
+    programs[kOutput] = h;
+    std::vector<int>& with_jacobians = programs[kDynamicsAndJacobians];
+    with_jacobians = f;
+    for (const int id : Jacobian(symbols, f, 0, model.n, model.derivatives.dfdx)) {
+      with_jacobians.push_back(id);
+    }
+    for (const int id : Jacobian(symbols, f, model.n, model.k, model.derivatives.dfdu)) {
+      with_jacobians.push_back(id);
+    }
+    programs[kOutputJacobian] = Jacobian(symbols, h, 0, model.n, model.derivatives.dhdx);
+    std::vector<std::string> variables = spec.states;
+    variables.insert(variables.end(), spec.inputs.begin(), spec.inputs.end());
+    model.evaluation = expression_internal::MakeEvaluation(
+        symbols, programs, std::move(variables), spec.parameters, spec.evaluator);
+  }
+  const expression_internal::Evaluation* evaluation = &model.evaluation;
+  model.pool = std::make_unique<expression_internal::EvaluatorPool<ModelEvaluator>>(
+      [evaluation] { return std::make_unique<ModelEvaluator>(*evaluation); });
+}
+
+ExpressionPlant::~ExpressionPlant() = default;
+
+std::string ExpressionPlant::name() const { return model_->spec.name; }
+int ExpressionPlant::state_dimension() const { return model_->n; }
+int ExpressionPlant::input_dimension() const { return model_->k; }
+int ExpressionPlant::output_dimension() const { return model_->p; }
+
+void ExpressionPlant::Dynamics(double /*t*/, const VectorConstRef& x, const VectorConstRef& u,
+                               VectorRef xdot) const {
+  const auto evaluator = model_->pool->Acquire();
+  SetVariables(*evaluator, x, u);
+  CopyVector(evaluator->Run(kDynamics), xdot);
+}
+
+void ExpressionPlant::DynamicsJacobians(double /*t*/, const VectorConstRef& x,
+                                        const VectorConstRef& u, MatrixRef dfdx,
+                                        MatrixRef dfdu) const {
+  const auto evaluator = model_->pool->Acquire();
+  SetVariables(*evaluator, x, u);
+  const ProgramResults results = evaluator->Run(kDynamicsAndJacobians);
+  const int n = model_->n;
+  CopyMatrix(results, n, dfdx);
+  CopyMatrix(results, n + n * n, dfdu);
+}
+
+void ExpressionPlant::DynamicsAndJacobians(double t, const VectorConstRef& x,
+                                           const VectorConstRef& u, VectorRef xdot,
+                                           MatrixRef dfdx, MatrixRef dfdu) const {
+  const auto evaluator = model_->pool->Acquire();
+  KernelEvaluator(*evaluator, model_->n).DynamicsAndJacobians(t, x, u, xdot, dfdx, dfdu);
+}
+
+// One evaluator for the whole run, the kernels compiled against it with the sizes the
+// integrators use (n <= 4, k <= 2); other sizes take the integrators' virtual route.
+bool ExpressionPlant::RunFixedStepKernel(const FixedStepRun& run) const {
+  const auto evaluator = model_->pool->Acquire();
+  const KernelEvaluator f(*evaluator, model_->n);
+  const VectorConstRef& u = *run.u;
+  if (run.dx_du == nullptr) {
+    return internal::DispatchStateSize(run.x->size(), [&](auto state_size) {
+      fixed_step::RunStateFixedSize<decltype(state_size)::value>(f, run, u);
+    });
+  }
+  return internal::DispatchStateAndInputSize(
+      run.x->size(), u.size(), [&](auto state_size, auto input_size) {
+        constexpr int kK = decltype(input_size)::value;
+        const Eigen::Matrix<double, kK, 1> held = u;  // a local the loop can keep
+        fixed_step::RunFixedSize<decltype(state_size)::value, kK>(f, run, held);
+      });
+}
+
+void ExpressionPlant::Output(const VectorConstRef& x, VectorRef y) const {
+  const auto evaluator = model_->pool->Acquire();
+  SetStates(*evaluator, x);
+  CopyVector(evaluator->Run(kOutput), y);
+}
+
+void ExpressionPlant::OutputJacobian(const VectorConstRef& x, MatrixRef dhdx) const {
+  const auto evaluator = model_->pool->Acquire();
+  SetStates(*evaluator, x);
+  CopyMatrix(evaluator->Run(kOutputJacobian), 0, dhdx);
+}
+
+const ExpressionPlantSpec& ExpressionPlant::spec() const { return model_->spec; }
+
+const ExpressionPlantDerivatives& ExpressionPlant::derivatives() const {
+  return model_->derivatives;
+}
+
+std::unique_ptr<Plant> MakeExpressionPlant(const ExpressionPlantSpec& spec) {
+  return std::make_unique<ExpressionPlant>(spec);
+}
+
+}  // namespace lookahead
