@@ -57,6 +57,7 @@ target_compile_definitions(run_all PRIVATE LOOKAHEAD_DATA_DIR="${PROJECT_SOURCE_
 lookahead_add_study(stability_boundary)
 # Robustness under model mismatch, noise and delay (issue 16), on the sweep engine.
 lookahead_add_study(robustness)
+lookahead_add_study(variants)
 
 # The performance study (issue 7) times the toolkit with Google Benchmark and calls CVODES
 # directly for its raw baseline.

@@ -164,6 +164,7 @@ std::string KeyOfValidationError(ClosedLoopCasePart part, const std::string& fie
     case ClosedLoopCasePart::kSimulation:
       if (field.rfind("loop.", 0) == 0) return field;
       return field.empty() ? "simulation" : "simulation." + field;
+    case ClosedLoopCasePart::kController: return "controller";
   }
   return "";
 }
