@@ -136,13 +136,13 @@ struct StudyDescription {
   /// Optional: checks study-specific values after parsing, before anything is written;
   /// std::invalid_argument from it is a usage error (exit 2).
   std::function<void(const StudyOptions&)> validate;
-  /// False for a process that computes but writes nothing (an MPI rank other than 0): no
-  /// output directory is staged, locked or checked, and options.out is --out as given.
-  bool writes_output = true;
   /// True for a study whose closed-loop cases take the controller variants' flags (--law,
   /// --newton, --newton-damping, --newton-cutoff, --input-limits, --barrier-gamma) through
   /// ApplyStudyOptions; any other study refuses them (exit 2).
   bool takes_controller_flags = false;
+  /// False for a process that computes but writes nothing (an MPI rank other than 0): no
+  /// output directory is staged, locked or checked, and options.out is --out as given.
+  bool writes_output = true;
 };
 
 /// Parses and checks the command line, creates the output directory, runs `body` and maps
