@@ -64,15 +64,7 @@ BoundaryRange Quick(BoundaryRange range, int points, bool quick) {
 // The library call's settings: the case's plant, equilibrium, alpha, T, loops and lookahead.
 CaseBoundarySpec MakeSpec(const CaseFile& file, bool quick) {
   const ClosedLoopCase& c = file.closed_loop;
-  CaseBoundarySpec spec;
-  spec.plant = c.plant;
-  spec.target = CaseEquilibriumTarget(file);
-  EquilibriumOptions start;
-  start.initial_x = c.x0;
-  start.initial_u = c.u0;
-  spec.equilibrium = FindEquilibrium(*c.plant, spec.target, start);
-  spec.alpha = c.gain.final_alpha();
-  spec.T = c.T;
+  CaseBoundarySpec spec = CaseBoundarySpecAtEquilibrium(file);
   spec.loops = {{"continuous", 0.0}};
   if (LoopSchemeForIntegrator(c.loop.name) != LoopScheme::kContinuous) {
     spec.loops.push_back({c.loop.name, LoopStep(c)});

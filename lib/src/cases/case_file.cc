@@ -4,6 +4,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "lookahead/analysis/equilibrium.h"
 #include "lookahead/core/validation.h"
 #include "plant_section.h"
 #include "reference_section.h"
@@ -245,6 +246,20 @@ Vector CaseEquilibriumTarget(const CaseFile& file) {
   if (file.constant_reference) return *file.constant_reference;
   file.Fail("reference", "the equilibrium analysis needs a constant target: a reference of type "
                          "\"constant\", or [analysis] target = [...]");
+}
+
+CaseBoundarySpec CaseBoundarySpecAtEquilibrium(const CaseFile& file) {
+  const ClosedLoopCase& c = file.closed_loop;
+  CaseBoundarySpec spec;
+  spec.plant = c.plant;
+  spec.target = CaseEquilibriumTarget(file);
+  EquilibriumOptions start;
+  start.initial_x = c.x0;
+  start.initial_u = c.u0;
+  spec.equilibrium = FindEquilibrium(*c.plant, spec.target, start);
+  spec.alpha = c.gain.final_alpha();
+  spec.T = c.T;
+  return spec;
 }
 
 MemorylessFlowSettings CaseMemorylessFlowSettings(const CaseFile& file) {

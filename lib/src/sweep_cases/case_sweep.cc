@@ -224,17 +224,9 @@ SweepRow MetricsRow(const ClosedLoopCase& spec) {
 }
 
 SweepRow BoundaryRow(const CaseFile& file, const ClosedLoopCase& c) {
-  CaseBoundarySpec spec;
-  spec.plant = c.plant;
   CaseFile loaded = file;
   loaded.closed_loop = c;
-  spec.target = CaseEquilibriumTarget(loaded);
-  EquilibriumOptions start;
-  start.initial_x = c.x0;
-  start.initial_u = c.u0;
-  spec.equilibrium = FindEquilibrium(*c.plant, spec.target, start);
-  spec.alpha = c.gain.final_alpha();
-  spec.T = c.T;
+  CaseBoundarySpec spec = CaseBoundarySpecAtEquilibrium(loaded);
   SimulationConfig config;
   config.t_final = c.t_final;
   config.output_step = c.output_step;

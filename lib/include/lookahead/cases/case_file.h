@@ -89,6 +89,12 @@ CaseFile LoadCaseFile(const std::filesystem::path& path);
 /// has no equilibrium), or when the target has the wrong dimension.
 Vector CaseEquilibriumTarget(const CaseFile& file);
 
+/// The boundary search's settings that come from the case itself: its plant, the equilibrium
+/// target (CaseEquilibriumTarget), the equilibrium found from the case's x0 and u0, the final
+/// alpha and T. Loops, lookahead, ranges and confirmation are left to the caller.
+/// @throws CaseFileError as CaseEquilibriumTarget; std::runtime_error when no equilibrium is found.
+CaseBoundarySpec CaseBoundarySpecAtEquilibrium(const CaseFile& file);
+
 /// The flow settings of a memoryless case (alpha, loop, t_final, output_step, u0, the error
 /// window's start as window_start; its end must be t_final).
 /// @throws CaseFileError at the key when ValidateMemorylessFlowSettings refuses them, or when
