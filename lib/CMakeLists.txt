@@ -9,6 +9,7 @@ add_library(lookahead
   src/systems/inverted_pendulum_plant.cc
   src/systems/unicycle_point_ahead_plant.cc
   src/systems/memoryless_plant.cc
+  src/systems/extended_precision_models.cc
   src/integrators/integrator.cc
   src/integrators/integrator_statistics.cc
   src/integrators/integrator_config.cc
@@ -18,6 +19,9 @@ add_library(lookahead
   src/integrators/sundials_compat.h
   src/integrators/odeint_runge_kutta4_integrator.cc
   src/integrators/odeint_dopri5_integrator.cc
+  src/integrators/odeint_fehlberg78_integrator.cc
+  src/integrators/odeint_bulirsch_stoer_integrator.cc
+  src/integrators/reference_mp_integrator.cc
   src/analysis/lti_closed_form.cc
   src/analysis/position_example.cc
   src/analysis/platoon_steady_state.cc
@@ -33,6 +37,8 @@ add_library(lookahead
   src/analysis/envelope_growth_rate.cc
   src/analysis/line_fit.cc
   src/analysis/lookahead_comparison.cc
+  src/analysis/reference_mp_prediction.cc
+  src/analysis/tolerance_proportionality.cc
   src/prediction/derivative_method.cc
   src/prediction/predictor.cc
   src/control/reference.cc
@@ -83,7 +89,8 @@ lookahead_set_warnings(lookahead)
 # anonymous-namespace names would collide with another file's (a file-scope kContext;
 # kNaN and DivergenceReason in both simulators) and the CVODES and odeint integrators, whose
 # private workspaces hold anonymous-namespace types (GCC's -Wsubobject-linkage outside the
-# main file).
+# main file). The two files that instantiate Boost.Multiprecision (reference-mp and the plants'
+# extended-precision models) are compiled on their own too, so that no batch parses it.
 # A new file with such names goes in this list too.
 set_target_properties(lookahead PROPERTIES UNITY_BUILD ${LOOKAHEAD_UNITY_BUILD}
                                            UNITY_BUILD_BATCH_SIZE 8)
@@ -96,6 +103,8 @@ set_source_files_properties(
   src/simulation/memoryless_experiment.cc
   src/integrators/cvodes_integrator.cc src/integrators/odeint_dopri5_integrator.cc
   src/integrators/odeint_runge_kutta4_integrator.cc
+  src/integrators/odeint_fehlberg78_integrator.cc src/integrators/odeint_bulirsch_stoer_integrator.cc
+  src/integrators/reference_mp_integrator.cc src/systems/extended_precision_models.cc
   PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
 if(LOOKAHEAD_INSTALL)

@@ -6,40 +6,45 @@
 //
 // Problems (all predicted from t = 0 over the horizon T = 0.5 for the accuracy part):
 //   position    the position example with drag (Eq. 26), a = -1, ramp r = 2, x = (0.3, -0.7),
-//               u = 1.5; reference: the LTI closed form (block matrix exponential, PredictLti),
-//               cross-checked against Eqs. 28-29 (must agree to 1e-12 relative).
+//               u = 1.5.
 //   random_lti  MakeRandomStableLti(4, 2, seed) with x, u uniform in [-1, 1] drawn from
-//               std::mt19937(seed + 1) (portable: raw 32-bit draws, no std distribution);
-//               reference: PredictLti.
-//   pendulum    the inverted pendulum (a = 1, b = 0.2) at x = (pi/6 + 0.1, 0.2), u = 0.5;
-//               reference: cvodes-bdf at rtol 1e-12, atol 1e-14, cross-checked against
-//               odeint-dopri5 at the same tolerances at T in {0.15, 0.5, 2}: the two must agree
-//               to 1e-9 (relative max-norm of g, dg/du and dg/dx), else the study says so on
-//               stderr, still writes everything and exits 1.
+//               std::mt19937(seed + 1) (portable: raw 32-bit draws, no std distribution).
+//   pendulum    the inverted pendulum (a = 1, b = 0.2) at x = (pi/6 + 0.1, 0.2), u = 0.5.
+// Reference of every problem: reference-mp (Fehlberg 7(8) in cpp_bin_float_50) at rtol = atol =
+// 1e-26, with its own uncertainty: the difference of its result and its check run at 100 times
+// the tolerances, which must stay below 1e-20 at T in {0.15, 0.5, 2}. Cross-checks at those
+// horizons: the double LTI closed form (PredictLti, block matrix exponential) against
+// reference-mp to 1e-12 (the closed form's round-off), PredictLti against Eqs. 28-29 to 1e-12
+// (position), and cvodes-bdf at rtol 1e-12, atol 1e-14 against reference-mp to 1e-9
+// (pendulum). A failed check is said on stderr; the study still writes everything and exits 1.
 // The accuracy part is one CompareLookaheads call per problem (analysis/lookahead_comparison.h);
 // this file adds the problems, the reference checks, the closed loops, T*, figures and tables.
-// Errors are relative in the max-norm: max_ij |A_ij - R_ij| / max_ij |R_ij| (R the reference).
+// Errors are relative in the max-norm: max_ij |A_ij - R_ij| / max_ij |R_ij| (R the reference,
+// rounded to double from 50 digits: the errors are exact to ~1e-16 relative of R).
 // Cost: wall time per Predict call (steady_clock; warm-up call first; a batch repeats the call
 // until 20 ms have passed and at least 3 times; the median over 5 batches), and the integrator's
 // counters of one call: rhs_evals counts f only, sensitivity_rhs_evals the variational RHS
 // (counted apart), jacobian_evals the df/dx, df/du evaluations.
-// Settings: euler, rk4, odeint-rk4 with 5..5000 steps (dense at 10..30, where the pendulum's
-// rk4 error meets its reference's uncertainty); cvodes-bdf, cvodes-adams, odeint-dopri5
-// with rtol = atol = 1e-3..1e-12.
+// Settings: euler, rk4, odeint-rk4 with 5..5000 steps; cvodes-bdf, cvodes-adams with
+// rtol = atol = 1e-3..1e-12; odeint-dopri5, odeint-rk78, odeint-bulirsch-stoer with
+// rtol = atol = 1e-3..1e-14 (they reach 1e-15).
 // Observed orders: least-squares slope of log(error) against log(h) over the asymptotic range:
 // step counts N >= 10 (h <= T/10 = 0.05, so h ||df/dx|| <= 0.15 on these problems; coarser
 // steps are pre-asymptotic), up to (excluding) the first point whose error is below the floor
 // max(1e4 eps, 10 u_ref) or does not decrease: 1e4 eps because round-off accumulated over up to
-// 5000 steps reaches ~1e3 eps, u_ref the reference's own uncertainty (pendulum: the
-// cvodes-bdf/odeint-dopri5 difference at T = 0.5, ~1e-11 for dg/du; LTI: 0). At least 2
-// points, else the order is null.
+// 5000 steps reaches ~1e3 eps, u_ref the reference's own uncertainty (below 1e-20, so the floor
+// is 1e4 eps). At least 2 points, else the order is null.
 // Agreement of the derivative methods at T in {0.15, 0.5, 2}: integrator (rk4 1000 steps;
 // cvodes-bdf 1e-10), finite-difference (central differences of the rk4-1000 lookahead),
-// analytic (LTI only), and for the pendulum the cvodes-bdf 1e-12 reference; every pair, max
-// relative difference max |A - B| / max(max |A|, max |B|) over the entries of dg/du.
+// analytic (LTI only), and the reference-mp reference as the judge; every pair, max relative
+// difference max |A - B| / max(max |A|, max |B|) over the entries of dg/du.
+// Tolerance proportionality (every problem): the errors of g and dg/du of cvodes-bdf and
+// cvodes-adams at rtol = atol = 1e-4..1e-12, sensitivities under error control and without,
+// and the log-log slope of error against rtol.
 // Closed-loop effect: pendulum_sine at T = 0.15, alpha = 20 (Euler loop dt = 0.01, t_final 35,
 // E = int_5^35 |r - x1| dt, r = pi/6 + (pi/8) sin t), previews t+T and t, with the lookahead
-// integrators euler 100, rk4 100, cvodes-bdf 1e-8, odeint-dopri5 1e-8 (atol 1e-10); and T* of
+// integrators euler 100, rk4 100, cvodes-bdf 1e-8, odeint-dopri5, odeint-rk78 and
+// odeint-bulirsch-stoer 1e-8 (atol 1e-10); and T* of
 // the position example (a = -1, alpha = 1, Euler loop dt = 0.01) per lookahead integrator, the
 // horizon where the spectral radius of the loop step z -> (I + dt J) z + c crosses 1.
 //
@@ -47,11 +52,12 @@
 //         The shared flags --T, --alpha, --dt, --preview, --sensitivity, --loop-integrator and
 //         --lookahead-integrator (with --lookahead-steps, --rtol, --atol) change the closed-loop
 //         part only (--dt and the lookahead ones also T*); the accuracy part is fixed.
-//         --quick: step counts {10, 20, 40, 80, 160}, tolerances {1e-4, 1e-8}, 2 ms batches,
-//         closed loop to t = 7 (E over [5, 7]).
+//         --quick: step counts {10, 20, 40, 80, 160}, tolerances {1e-4, 1e-8} (proportionality:
+//         {1e-4, 1e-8, 1e-12}), 2 ms batches, closed loop to t = 7 (E over [5, 7]).
 // Writes: summary.json (cases: problems, closed-loop runs, T*; root keys orders, work_precision,
-//         sensitivity_agreement, reference_check, stability_horizon), work_precision.csv,
-//         orders.csv, sensitivity_agreement.csv, stability_horizon.csv, one closed-loop time
+//         sensitivity_agreement, tolerance_proportionality, tolerance_fits, reference_check,
+//         stability_horizon), work_precision.csv, orders.csv, sensitivity_agreement.csv,
+//         tolerance_proportionality.csv, stability_horizon.csv, one closed-loop time
 //         series CSV per case, figures work_precision_g, work_precision_dgdu, convergence,
 //         tolerance_convergence (PNG and SVG), and a short table on stdout.
 #include <algorithm>
@@ -73,12 +79,13 @@
 #include <nlohmann/json.hpp>
 
 #include "common/closed_loop_case.h"
-#include "common/closed_loop_case.h"
 #include "common/progress_reporter.h"
 #include "common/study_options.h"
 #include "lookahead/analysis/lookahead_comparison.h"
 #include "lookahead/analysis/lti_closed_form.h"
 #include "lookahead/analysis/position_example.h"
+#include "lookahead/analysis/reference_mp_prediction.h"
+#include "lookahead/analysis/tolerance_proportionality.h"
 #include "lookahead/control/sinusoid_reference.h"
 #include "lookahead/core/validation.h"
 #include "lookahead/integrators/integrator_config.h"
@@ -109,15 +116,21 @@ constexpr std::uint64_t kDefaultSeed = 20240501;
 constexpr double kAccuracyHorizon = 0.5;
 // Horizons of the reference check and the agreement table.
 const std::vector<double> kAgreementHorizons{0.15, 0.5, 2.0};
-// The pendulum reference (cvodes-bdf) and its cross-check (odeint-dopri5).
-constexpr double kReferenceRtol = 1e-12;
-constexpr double kReferenceAtol = 1e-14;
-// Both references carry a global error of a few times their tolerance 1e-12 (the flow over
-// T <= 2 is mildly unstable, growth e^{2} at most); 1e-9 leaves a factor ~100 for that.
+// The reference of every problem: reference-mp at rtol = atol = 1e-26. Its check run (100 times
+// looser) differs from it by about the check's own error, ~1e-24; the bar for a
+// reference's uncertainty is 1e-20.
+constexpr double kReferenceTolerance = 1e-26;
+constexpr double kReferenceUncertaintyLimit = 1e-20;
+// The pendulum's double-precision cross-check: cvodes-bdf at rtol 1e-12, atol 1e-14.
+constexpr double kCrossCheckRtol = 1e-12;
+constexpr double kCrossCheckAtol = 1e-14;
+// cvodes-bdf at 1e-12 carries a global error of a few times its tolerance (the flow over T <= 2
+// is mildly unstable, growth e^{2} at most); 1e-9 leaves a factor ~100 for that.
 // --reference-agreement overrides it (a tiny value exercises the failure path in a test).
 double reference_agreement = 1e-9;
-// PredictLti (block exponential, Pade) against Eqs. 28-29 (scalar formulas): both exact up to
-// round-off; (e^{aT} - 1 - aT) / a^2 loses ~2 digits to cancellation at T = 0.15, hence ~1e4 eps.
+// PredictLti (block exponential, Pade, in double) against Eqs. 28-29 (scalar formulas) and
+// against reference-mp: exact up to round-off; (e^{aT} - 1 - aT) / a^2 loses ~2 digits to
+// cancellation at T = 0.15, hence ~1e4 eps.
 constexpr double kClosedFormAgreement = 1e-12;
 // Orders: first step count of the asymptotic range, and the round-off floor of the errors.
 constexpr int kMinAsymptoticSteps = 10;
@@ -137,6 +150,8 @@ struct Problem {
   Vector u;
   bool is_lti = false;
   std::string reference_source;
+  // reference-mp at kAgreementHorizons (which hold kAccuracyHorizon), with their uncertainties.
+  lookahead::ReferenceMpHorizons reference;
   // Uncertainty of the reference's g and dg/du (relative max-norm) at kAccuracyHorizon.
   double uncertainty_g = 0.0;
   double uncertainty_dgdu = 0.0;
@@ -154,18 +169,29 @@ IntegratorConfig Adaptive(const std::string& name, double rtol, double atol) {
   return lookahead::ToleranceSetting(name, rtol, atol).config;
 }
 
-const IntegratorConfig kPendulumReference = Adaptive("cvodes-bdf", kReferenceRtol, kReferenceAtol);
+const IntegratorConfig kPendulumCrossCheck =
+    Adaptive("cvodes-bdf", kCrossCheckRtol, kCrossCheckAtol);
 
-// The reference of a problem: the closed form (LTI) or cvodes-bdf 1e-12 (pendulum), with the
-// uncertainty of the cross-check at kAccuracyHorizon.
+// reference-mp at every agreement horizon, once per problem; the uncertainties at
+// kAccuracyHorizon into the problem.
+void ComputeReferences(std::vector<Problem>& problems) {
+  for (Problem& p : problems) {
+    p.reference = lookahead::PredictWithReferenceMpAt(*p.plant, 0.0, p.x, p.u, kAgreementHorizons,
+                                                      kReferenceTolerance);
+    for (std::size_t i = 0; i < kAgreementHorizons.size(); ++i) {
+      if (kAgreementHorizons[i] != kAccuracyHorizon) continue;
+      p.uncertainty_g = p.reference.predictions[i].uncertainty_g;
+      p.uncertainty_dgdu = p.reference.predictions[i].uncertainty_dgdu;
+    }
+  }
+}
+
+// The reference of a problem: reference-mp, its predictions at the agreement horizons reused.
 lookahead::ComparisonReference ReferenceOf(const Problem& problem) {
+  const lookahead::LookaheadPoint point{problem.name, 0.0, problem.x, problem.u, kAccuracyHorizon};
   lookahead::ComparisonReference reference =
-      problem.is_lti ? lookahead::LtiClosedFormReference(
-                           static_cast<const lookahead::LtiPlant&>(*problem.plant))
-                     : lookahead::IntegratorReference(*problem.plant, kPendulumReference);
+      lookahead::ReferenceMpReference(*problem.plant, point, problem.reference);
   reference.description = problem.reference_source;
-  reference.uncertainty_g = problem.uncertainty_g;
-  reference.uncertainty_dgdu = problem.uncertainty_dgdu;
   return reference;
 }
 
@@ -185,7 +211,8 @@ std::vector<Problem> MakeProblems(unsigned seed) {
     p.x << 0.3, -0.7;
     p.u = Vector::Constant(1, 1.5);
     p.is_lti = true;
-    p.reference_source = "closed form (PredictLti), checked against Eqs. 28-29";
+    p.reference_source = lookahead::ReferenceMpLabel(kReferenceTolerance) +
+                         ", checked against PredictLti and Eqs. 28-29";
     problems.push_back(p);
   }
   {
@@ -199,7 +226,8 @@ std::vector<Problem> MakeProblems(unsigned seed) {
     p.u = Vector(2);
     for (int i = 0; i < 2; ++i) p.u(i) = UniformSigned(rng);
     p.is_lti = true;
-    p.reference_source = "closed form (PredictLti)";
+    p.reference_source =
+        lookahead::ReferenceMpLabel(kReferenceTolerance) + ", checked against PredictLti";
     problems.push_back(p);
   }
   {
@@ -210,7 +238,8 @@ std::vector<Problem> MakeProblems(unsigned seed) {
     p.x = Vector(2);
     p.x << kPi / 6.0 + 0.1, 0.2;
     p.u = Vector::Constant(1, 0.5);
-    p.reference_source = "cvodes-bdf rtol=1e-12 atol=1e-14, checked against odeint-dopri5";
+    p.reference_source = lookahead::ReferenceMpLabel(kReferenceTolerance) +
+                         ", checked against cvodes-bdf rtol=1e-12 atol=1e-14";
     problems.push_back(p);
   }
   return problems;
@@ -227,31 +256,49 @@ struct ReferenceCheck {
   bool passed() const { return difference.max() <= limit; }
 };
 
+// The position example's block exponential against the scalar formulas of Eqs. 28-29.
+ReferenceCheck CheckEquations28And29(const Problem& position, double T) {
+  const auto& plant = static_cast<const lookahead::LtiPlant&>(*position.plant);
+  const lookahead::LtiPrediction closed = lookahead::PredictLti(plant, position.x, position.u, T);
+  const Prediction exact{closed.g, closed.dg_du, closed.dg_dx};
+  const double a = -1.0;
+  const double ramp = 2.0;
+  Prediction eq28{Vector(1), Matrix(1, 1), Matrix(1, 2)};
+  eq28.g(0) = lookahead::PositionExamplePrediction(a, T, ramp, position.x(0), position.x(1),
+                                                   position.u(0));
+  eq28.dg_du(0, 0) = lookahead::PositionExampleInputDerivative(a, T);
+  // dg/dx of Eq. 28: (1, (e^{aT} - 1) / a).
+  eq28.dg_dx << 1.0, std::expm1(a * T) / a;
+  return {position.name, T, "PredictLti vs Eqs. 28-29",
+          lookahead::DifferenceOfPredictions(exact, eq28), kClosedFormAgreement};
+}
+
+// Per problem and horizon: reference-mp's own uncertainty, and its agreement with the double
+// closed form (LTI) or cvodes-bdf 1e-12 (pendulum); Eqs. 28-29 for the position example.
 std::vector<ReferenceCheck> CheckReferences(const std::vector<Problem>& problems) {
   std::vector<ReferenceCheck> checks;
-  const Problem& position = problems[0];
-  const Problem& pendulum = problems[2];
-  const auto& position_plant = static_cast<const lookahead::LtiPlant&>(*position.plant);
-  for (double T : kAgreementHorizons) {
-    // Position: the block exponential against the scalar formulas of Eqs. 28-29.
-    const Prediction exact =
-        lookahead::LtiClosedFormReference(position_plant).predict(0.0, position.x, position.u, T);
-    const double a = -1.0;
-    const double ramp = 2.0;
-    Prediction eq28{Vector(1), Matrix(1, 1), Matrix(1, 2)};
-    eq28.g(0) = lookahead::PositionExamplePrediction(a, T, ramp, position.x(0), position.x(1),
-                                                     position.u(0));
-    eq28.dg_du(0, 0) = lookahead::PositionExampleInputDerivative(a, T);
-    // dg/dx of Eq. 28: (1, (e^{aT} - 1) / a).
-    eq28.dg_dx << 1.0, std::expm1(a * T) / a;
-    checks.push_back({position.name, T, "PredictLti vs Eqs. 28-29",
-                      lookahead::DifferenceOfPredictions(exact, eq28), kClosedFormAgreement});
-    // Pendulum: cvodes-bdf against odeint-dopri5, both at 1e-12.
-    const Prediction bdf = PredictOnce(pendulum, T, kPendulumReference);
-    const Prediction dopri =
-        PredictOnce(pendulum, T, Adaptive("odeint-dopri5", kReferenceRtol, kReferenceAtol));
-    checks.push_back({pendulum.name, T, "cvodes-bdf vs odeint-dopri5 (rtol 1e-12, atol 1e-14)",
-                      lookahead::DifferenceOfPredictions(bdf, dopri), reference_agreement});
+  for (const Problem& p : problems) {
+    for (std::size_t i = 0; i < kAgreementHorizons.size(); ++i) {
+      const double T = kAgreementHorizons[i];
+      const lookahead::ReferenceMpPrediction& mp = p.reference.predictions[i];
+      checks.push_back({p.name, T, "reference-mp vs its check run (tolerances x 100)",
+                        {mp.uncertainty_g, mp.uncertainty_dgdu, mp.uncertainty_dgdx},
+                        kReferenceUncertaintyLimit});
+      if (p.is_lti) {
+        const lookahead::LtiPrediction closed = lookahead::PredictLti(
+            static_cast<const lookahead::LtiPlant&>(*p.plant), p.x, p.u, T);
+        checks.push_back({p.name, T, "PredictLti (double) vs reference-mp",
+                          lookahead::DifferenceOfPredictions(
+                              {closed.g, closed.dg_du, closed.dg_dx}, mp.prediction),
+                          kClosedFormAgreement});
+      } else {
+        checks.push_back({p.name, T, "cvodes-bdf (rtol 1e-12, atol 1e-14) vs reference-mp",
+                          lookahead::DifferenceOfPredictions(
+                              PredictOnce(p, T, kPendulumCrossCheck), mp.prediction),
+                          reference_agreement});
+      }
+      if (p.name == "position") checks.push_back(CheckEquations28And29(p, T));
+    }
   }
   return checks;
 }
@@ -270,23 +317,32 @@ json ReferenceCheckToJson(const ReferenceCheck& c) {
 // ----- the comparison of every problem -----
 
 const std::vector<std::string> kFixedStepNames{"euler", "rk4", "odeint-rk4"};
-const std::vector<std::string> kAdaptiveNames{"cvodes-bdf", "cvodes-adams", "odeint-dopri5"};
+const std::vector<std::string> kAdaptiveNames{"cvodes-bdf", "cvodes-adams", "odeint-dopri5",
+                                              "odeint-rk78", "odeint-bulirsch-stoer"};
+
+// The tightest tolerance of a scheme in the work-precision rows: CVODES to 1e-12, the odeint
+// schemes to 1e-14 (their errors reach 1e-15 there).
+int TightestToleranceExponent(const std::string& name) {
+  return name.rfind("cvodes", 0) == 0 ? 12 : 14;
+}
 
 std::vector<lookahead::ComparisonSetting> MakeSettings(bool quick) {
   const std::vector<int> steps = quick ? std::vector<int>{10, 20, 40, 80, 160}
                                        : std::vector<int>{5, 10, 15, 20, 30, 50, 100, 200, 500,
                                                           1000, 2000, 5000};
-  std::vector<double> tolerances;
-  if (quick) {
-    tolerances = {1e-4, 1e-8};
-  } else {
-    for (int e = 3; e <= 12; ++e) tolerances.push_back(std::pow(10.0, -e));
-  }
   std::vector<lookahead::ComparisonSetting> settings;
   for (const std::string& name : kFixedStepNames) {
     for (int n : steps) settings.push_back(lookahead::FixedStepSetting(name, n));
   }
   for (const std::string& name : kAdaptiveNames) {
+    std::vector<double> tolerances;
+    if (quick) {
+      tolerances = {1e-4, 1e-8};
+    } else {
+      for (int e = 3; e <= TightestToleranceExponent(name); ++e) {
+        tolerances.push_back(std::pow(10.0, -e));
+      }
+    }
     for (double tol : tolerances) settings.push_back(lookahead::ToleranceSetting(name, tol));
   }
   return settings;
@@ -298,7 +354,20 @@ struct Accuracy {
   std::vector<WorkPrecisionRow> measurements;
   std::vector<lookahead::OrderRow> orders;
   std::vector<lookahead::AgreementRow> agreement;
+  lookahead::ToleranceProportionality proportionality;  // every problem's rows and fits
 };
+
+// The CVODES tolerance-proportionality rows of one problem against its reference.
+void AddProportionality(const Problem& p, const Prediction& reference, bool quick,
+                        lookahead::ToleranceProportionality& all) {
+  lookahead::ToleranceProportionalitySpec spec;
+  if (quick) spec.rtols = {1e-4, 1e-8, 1e-12};
+  const lookahead::LookaheadPoint point{p.name, 0.0, p.x, p.u, kAccuracyHorizon};
+  lookahead::ToleranceProportionality one =
+      lookahead::MeasureToleranceProportionality(*p.plant, point, reference, spec);
+  for (auto& row : one.rows) all.rows.push_back(std::move(row));
+  for (auto& fit : one.fits) all.fits.push_back(std::move(fit));
+}
 
 Accuracy CompareAll(const std::vector<Problem>& problems, bool quick) {
   lookahead::LookaheadComparisonConfig config;
@@ -321,6 +390,7 @@ Accuracy CompareAll(const std::vector<Problem>& problems, bool quick) {
     for (auto& row : c.work_precision) all.measurements.push_back(std::move(row));
     for (auto& row : c.orders) all.orders.push_back(std::move(row));
     for (auto& row : c.agreement) all.agreement.push_back(std::move(row));
+    AddProportionality(p, c.reference, quick, all.proportionality);
   }
   return all;
 }
@@ -406,13 +476,13 @@ std::vector<std::string> AllIntegratorNames() {
   return names;
 }
 
-// odeint-rk4 is the same scheme as rk4: dashed with points so that both stay visible.
+// The odeint schemes dashed (odeint-rk4 is the same scheme as rk4: both stay visible).
 std::string StyleOf(const std::string& name) {
-  return name == "odeint-rk4" || name == "odeint-dopri5" ? "dashed" : "linespoints";
+  return name.rfind("odeint-", 0) == 0 ? "dashed" : "linespoints";
 }
 
-// A dotted grey horizontal line at the reference's uncertainty over [x0, x1] (nothing when the
-// reference is exact to round-off).
+// A dotted grey horizontal line at the reference's uncertainty over [x0, x1] (nothing when it
+// is below the axis, 1e-16: reference-mp's is below 1e-20, so no panel has a reference floor).
 void AddUncertaintyLine(const Problem& problem, bool sensitivity, double x0, double x1,
                         lookahead::Figure& panel) {
   const double level = sensitivity ? problem.uncertainty_dgdu : problem.uncertainty_g;
@@ -438,8 +508,8 @@ void RenderWorkPrecision(const std::vector<WorkPrecisionRow>& all, const std::ve
                          bool sensitivity, const std::filesystem::path& stem) {
   lookahead::MultiPanelFigure figure;
   figure.title = std::string("Work precision of ") + (sensitivity ? "dg/du" : "g") +
-                 " (T = 0.5; errors below 1e-16 drawn at 1e-16; "
-                 "dotted: the pendulum reference's uncertainty)";
+                 " (T = 0.5; reference reference-mp, uncertainty < 1e-20; errors below "
+                 "1e-16 drawn at 1e-16)";
   figure.columns = static_cast<int>(problems.size());
   for (const Problem& problem : problems) {
     lookahead::Figure panel;
@@ -481,10 +551,10 @@ void RenderWorkPrecision(const std::vector<WorkPrecisionRow>& all, const std::ve
 void RenderConvergence(const std::vector<WorkPrecisionRow>& all, const std::vector<Problem>& problems,
                        bool adaptive, const std::filesystem::path& stem) {
   lookahead::MultiPanelFigure figure;
-  figure.title = adaptive ? "Error against tolerance rtol = atol (T = 0.5; dotted: error = tol "
-                            "and the pendulum reference's uncertainty)"
+  figure.title = adaptive ? "Error against tolerance rtol = atol (T = 0.5; dotted: error = tol; "
+                            "reference reference-mp, uncertainty < 1e-20)"
                           : "Convergence of the fixed-step lookahead (T = 0.5; errors below "
-                            "1e-16 drawn at 1e-16; dotted: the pendulum reference's uncertainty)";
+                            "1e-16 drawn at 1e-16; reference reference-mp, uncertainty < 1e-20)";
   figure.columns = static_cast<int>(problems.size());
   for (bool sensitivity : {false, true}) {
     for (const Problem& problem : problems) {
@@ -577,9 +647,10 @@ lookahead::ClosedLoopCase PendulumSineCase(const IntegratorConfig& lookahead_con
 }
 
 std::vector<IntegratorConfig> ClosedLoopLookaheads(const lookahead::StudyOptions& options) {
-  std::vector<IntegratorConfig> configs{FixedStep("euler", 100), FixedStep("rk4", 100),
-                                        Adaptive("cvodes-bdf", 1e-8, 1e-10),
-                                        Adaptive("odeint-dopri5", 1e-8, 1e-10)};
+  std::vector<IntegratorConfig> configs{
+      FixedStep("euler", 100),         FixedStep("rk4", 100),
+      Adaptive("cvodes-bdf", 1e-8, 1e-10), Adaptive("odeint-dopri5", 1e-8, 1e-10),
+      Adaptive("odeint-rk78", 1e-8, 1e-10), Adaptive("odeint-bulirsch-stoer", 1e-8, 1e-10)};
   if (options.lookahead_integrator) {
     const std::string& name = *options.lookahead_integrator;
     configs = {lookahead::IsFixedStepIntegratorName(name) ? FixedStep(name, 100)
@@ -628,6 +699,17 @@ void AddAccuracy(const std::vector<Problem>& problems, const Accuracy& accuracy,
   for (const lookahead::AgreementRow& r : accuracy.agreement) {
     root["sensitivity_agreement"].push_back(lookahead::AgreementRowToJson(r));
   }
+  root["tolerance_proportionality"] = json::array();
+  for (const lookahead::ToleranceRow& r : accuracy.proportionality.rows) {
+    root["tolerance_proportionality"].push_back(lookahead::ToleranceRowToJson(r));
+  }
+  root["tolerance_fits"] = json::array();
+  for (const lookahead::ToleranceFit& f : accuracy.proportionality.fits) {
+    root["tolerance_fits"].push_back(lookahead::ToleranceFitToJson(f));
+  }
+  root["tolerance_fits_rule"] =
+      "least-squares slope of log(error) vs log(rtol), atol = rtol, over every rtol with a "
+      "positive error; 1 means an error proportional to the tolerance";
 }
 
 // Closed-loop effect: pendulum_sine per preview and lookahead integrator.
@@ -715,6 +797,13 @@ void PrintAccuracy(unsigned seed, const Accuracy& accuracy) {
                   f.quantity.c_str(), "n/a", f.step_counts.size());
     }
   }
+  std::printf("\nTolerance proportionality: slope of log error vs log rtol (1 = proportional)\n");
+  for (const lookahead::ToleranceFit& f : accuracy.proportionality.fits) {
+    std::printf("%-11s %-13s %-22s %-6s %7.3f (%d points)\n", f.problem.c_str(),
+                f.integrator.c_str(),
+                f.sensitivity_error_control ? "sensitivities in norm" : "state alone in norm",
+                f.quantity.c_str(), f.slope.value_or(std::nan("")), f.points);
+  }
   std::printf("\nAgreement of dg/du (max relative difference)\n");
   for (const lookahead::AgreementRow& r : accuracy.agreement) {
     std::printf("%-11s T=%-5g %-36s %-36s %10.2e\n", r.problem.c_str(), r.T, r.method_a.c_str(),
@@ -779,14 +868,11 @@ int Run(const lookahead::StudyOptions& options) {
 
   // Problems, the checks of their references, and the comparison against them.
   std::vector<Problem> problems = MakeProblems(seed);
+  ComputeReferences(problems);
   const std::vector<ReferenceCheck> checks = CheckReferences(problems);
   json checks_json = json::array();
   bool references_ok = true;
   for (const ReferenceCheck& c : checks) {
-    if (c.problem == "pendulum" && c.T == kAccuracyHorizon) {
-      problems[2].uncertainty_g = c.difference.g;
-      problems[2].uncertainty_dgdu = c.difference.dg_du;
-    }
     references_ok = references_ok && c.passed();
     checks_json.push_back(ReferenceCheckToJson(c));
   }
@@ -798,6 +884,8 @@ int Run(const lookahead::StudyOptions& options) {
   lookahead::OrdersTable(accuracy.orders).WriteCsv(options.out / "orders.csv");
   lookahead::AgreementTable(accuracy.agreement)
       .WriteCsv(options.out / "sensitivity_agreement.csv");
+  lookahead::ToleranceProportionalityTable(accuracy.proportionality.rows)
+      .WriteCsv(options.out / "tolerance_proportionality.csv");
 
   // Closed-loop effect and T* per lookahead integrator.
   const std::vector<IntegratorConfig> lookaheads = ClosedLoopLookaheads(options);
@@ -830,16 +918,18 @@ int main(int argc, char** argv) {
   lookahead::StudyDescription description;
   description.name = kStudy;
   description.summary =
-      "How accurate are g and dg/du? Error against closed forms (position example, random "
-      "4-state LTI) and a cvodes-bdf 1e-12 reference (pendulum) for every lookahead integrator, "
-      "work precision, observed orders, agreement of the derivative methods, and the closed-loop "
-      "effect (pendulum_sine E, position-example T*). The shared flags change the closed-loop "
+      "How accurate are g and dg/du? Error against a reference-mp reference (50 digits, own "
+      "uncertainty below 1e-20; position example, random 4-state LTI, pendulum) for every "
+      "lookahead integrator, work precision, observed orders, CVODES tolerance proportionality, "
+      "agreement of the derivative methods, and the closed-loop effect (pendulum_sine E, "
+      "position-example T*). The shared flags change the closed-loop "
       "part only; --seed picks the random LTI plant. Writes summary.json, CSV tables and "
       "work-precision / convergence figures.";
   description.add_flags = [](CLI::App& app) {
     app.add_option("--reference-agreement", reference_agreement,
-                   "required agreement of the cvodes-bdf and odeint-dopri5 pendulum references "
-                   "(relative max-norm, > 0); the study fails (exit 1) beyond it")
+                   "required agreement of the cvodes-bdf 1e-12 cross-check with the reference-mp "
+                   "pendulum reference (relative max-norm, > 0); the study fails (exit 1) beyond "
+                   "it")
         ->check(CLI::PositiveNumber)
         ->capture_default_str();
   };

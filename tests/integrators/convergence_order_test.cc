@@ -105,7 +105,8 @@ TEST_P(AdaptiveAccuracyTest, GlobalErrorIsASmallMultipleOfTheTolerance) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Adaptive, AdaptiveAccuracyTest,
-                         ::testing::Values("cvodes-bdf", "cvodes-adams", "odeint-dopri5"),
+                         ::testing::Values("cvodes-bdf", "cvodes-adams", "odeint-dopri5",
+                                           "odeint-rk78", "odeint-bulirsch-stoer"),
                          [](const auto& info) { return test::GoogleTestName(info.param); });
 
 }  // namespace

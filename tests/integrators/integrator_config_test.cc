@@ -26,7 +26,7 @@ TEST(IntegratorConfigTest, EveryNameMakesThatIntegrator) {
     EXPECT_EQ(integrator->is_fixed_step(), IsFixedStepIntegratorName(name));
     EXPECT_EQ(integrator->Clone()->name(), name);
   }
-  EXPECT_EQ(IntegratorNames().size(), 6u);
+  EXPECT_EQ(IntegratorNames().size(), 9u);
 }
 
 TEST(IntegratorConfigTest, UnknownNameListsTheValidOnes) {
@@ -63,7 +63,8 @@ TEST(IntegratorConfigTest, BadSettingsNameTheField) {
 // Issue 13, item 2: a setting the scheme does not read is refused, not ignored: an adaptive
 // scheme chooses its own steps.
 TEST(IntegratorConfigTest, StepSettingsOfAnAdaptiveSchemeAreRefused) {
-  for (const char* name : {"cvodes-bdf", "cvodes-adams", "odeint-dopri5"}) {
+  for (const char* name : {"cvodes-bdf", "cvodes-adams", "odeint-dopri5", "odeint-rk78",
+                           "odeint-bulirsch-stoer", "reference-mp"}) {
     IntegratorConfig config;
     config.name = name;
     config.step_size = 0.01;
@@ -77,6 +78,21 @@ TEST(IntegratorConfigTest, StepSettingsOfAnAdaptiveSchemeAreRefused) {
         << MessageOf(config);
     config.step_count.reset();
     EXPECT_NO_THROW(ValidateIntegratorConfig(config));
+  }
+}
+
+// odeint's bulirsch_stoer keeps its own error checker over the whole augmented state: turning
+// the sensitivities out of the norm is refused, not ignored.
+TEST(IntegratorConfigTest, BulirschStoerRefusesStateOnlyErrorControl) {
+  IntegratorConfig config;
+  config.name = "odeint-bulirsch-stoer";
+  config.sensitivity_error_control = false;
+  EXPECT_NE(MessageOf(config).find("sensitivity_error_control = false; must be true"),
+            std::string::npos)
+      << MessageOf(config);
+  for (const char* name : {"cvodes-bdf", "odeint-dopri5", "odeint-rk78", "reference-mp"}) {
+    config.name = name;
+    EXPECT_NO_THROW(ValidateIntegratorConfig(config)) << name;
   }
 }
 

@@ -3,6 +3,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -233,8 +234,19 @@ TEST_P(IntegratorContractTest, NonFiniteStateIsASolverErrorNotASilentNan) {
                SolverError);
 }
 
+// Every integrator in double precision; reference-mp needs a plant with an extended-precision
+// model (the test systems here are written for double only) and keeps this contract in
+// integrators/reference_mp_integrator_test.
+std::vector<std::string> DoublePrecisionIntegratorNames() {
+  std::vector<std::string> names;
+  for (const std::string& name : IntegratorNames()) {
+    if (name != "reference-mp") names.push_back(name);
+  }
+  return names;
+}
+
 INSTANTIATE_TEST_SUITE_P(AllIntegrators, IntegratorContractTest,
-                         ::testing::ValuesIn(IntegratorNames()),
+                         ::testing::ValuesIn(DoublePrecisionIntegratorNames()),
                          [](const auto& info) { return test::GoogleTestName(info.param); });
 
 }  // namespace

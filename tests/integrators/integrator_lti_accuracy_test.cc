@@ -80,7 +80,10 @@ INSTANTIATE_TEST_SUITE_P(
                       AccuracyCase{"odeint-rk4", 200, 4, 0.0},
                       AccuracyCase{"cvodes-bdf", 0, 0, 1e-8},
                       AccuracyCase{"cvodes-adams", 0, 0, 1e-8},
-                      AccuracyCase{"odeint-dopri5", 0, 0, 1e-8}),
+                      AccuracyCase{"odeint-dopri5", 0, 0, 1e-8},
+                      AccuracyCase{"odeint-rk78", 0, 0, 1e-8},
+                      AccuracyCase{"odeint-bulirsch-stoer", 0, 0, 1e-8},
+                      AccuracyCase{"reference-mp", 0, 0, 1e-8}),
     [](const auto& info) { return test::GoogleTestName(info.param.name); });
 
 }  // namespace

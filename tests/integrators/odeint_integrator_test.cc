@@ -1,4 +1,5 @@
-// Tests of the Boost.Odeint integrators odeint-rk4 and odeint-dopri5 against closed forms:
+// Tests of the Boost.Odeint integrators odeint-rk4, odeint-dopri5, odeint-rk78 and
+// odeint-bulirsch-stoer against closed forms:
 // accuracy of state and sensitivities, observed order, landing on t1, the position example
 // (paper Eqs. 28-29), failures, statistics, Clone and resizing between systems.
 
@@ -13,7 +14,9 @@
 #include <string>
 
 #include "lookahead/core/errors.h"
+#include "lookahead/integrators/odeint_bulirsch_stoer_integrator.h"
 #include "lookahead/integrators/odeint_dopri5_integrator.h"
+#include "lookahead/integrators/odeint_fehlberg78_integrator.h"
 #include "lookahead/integrators/odeint_runge_kutta4_integrator.h"
 #include "lookahead/systems/lti_plant.h"
 #include "test_utilities/analytic_systems.h"
@@ -558,6 +561,83 @@ TEST(OdeintDopri5Test, RejectsBadOptionsNamingThem) {
   options = {};
   options.max_steps = 0;
   expect_named(options, "max_steps");
+}
+
+// --- odeint-rk78 and odeint-bulirsch-stoer ---------------------------------------------------
+
+// As for dopri5: every local error below the tolerance, accumulated over the steps of a flow
+// that amplifies by at most e^{1.5}: 100 tolerances bound the global error.
+TEST(OdeintHighOrderTest, HarmonicOscillatorMatchesTheFlowWithinTheTolerance) {
+  const HarmonicOscillator oscillator(2.0);
+  const Vector x0 = Vec2(1.0, -0.5);
+  const auto exact = OscillatorExact(oscillator, 3.0, x0, 0.3);
+  for (const double tolerance : {1e-8, 1e-12}) {
+    const OdeintAdaptiveOptions options{tolerance, tolerance, 100000, true};
+    OdeintFehlberg78Integrator rk78(options);
+    OdeintBulirschStoerIntegrator bulirsch_stoer(options);
+    for (Integrator* integrator : {static_cast<Integrator*>(&rk78),
+                                   static_cast<Integrator*>(&bulirsch_stoer)}) {
+      const auto result = AdvanceAll(*integrator, oscillator, 0.0, 3.0, x0, Vec1(0.3));
+      const double bound = 100.0 * tolerance;
+      EXPECT_LT(RelativeError(result.x, exact.x), bound) << integrator->name() << tolerance;
+      EXPECT_LT(RelativeError(result.dx_dx0, exact.dx_dx0), bound) << integrator->name();
+      EXPECT_LT(RelativeError(result.dx_du, exact.dx_du), bound) << integrator->name();
+      Vector x = x0;
+      integrator->Advance(oscillator, 0.0, 3.0, Vec1(0.3), x);
+      EXPECT_LT(RelativeError(x, exact.x), bound) << integrator->name();
+    }
+  }
+}
+
+TEST(OdeintHighOrderTest, HighOrderTakesFewerStepsThanDopri5AtTightTolerance) {
+  // Order 8 (and Bulirsch-Stoer's extrapolation) against order 5 at rtol 1e-12: steps scale
+  // like tol^(-1/(p+1)), so both need fewer steps than dopri5; guards against a scheme that is
+  // silently another one.
+  const HarmonicOscillator oscillator(2.0);
+  const OdeintAdaptiveOptions options{1e-12, 1e-12, 100000, true};
+  OdeintDopri5Integrator dopri5(options);
+  OdeintFehlberg78Integrator rk78(options);
+  OdeintBulirschStoerIntegrator bulirsch_stoer(options);
+  for (Integrator* integrator : {static_cast<Integrator*>(&dopri5), static_cast<Integrator*>(&rk78),
+                                 static_cast<Integrator*>(&bulirsch_stoer)}) {
+    AdvanceAll(*integrator, oscillator, 0.0, 3.0, Vec2(1.0, -0.5), Vec1(0.3));
+  }
+  EXPECT_LT(rk78.statistics().steps, dopri5.statistics().steps / 2);
+  EXPECT_LT(bulirsch_stoer.statistics().steps, dopri5.statistics().steps / 2);
+}
+
+TEST(OdeintHighOrderTest, Rk78StateOnlyErrorControlIgnoresTheSensitivitiesInTheNorm) {
+  // As for dopri5: x = 0 throughout, dx/dx0 = e^{lambda t}.
+  const ScalarLinearSystem system(-0.7);
+  OdeintAdaptiveOptions options{1e-10, 1e-10, 100000, true};
+  OdeintFehlberg78Integrator controlled(options);
+  options.sensitivity_error_control = false;
+  OdeintFehlberg78Integrator uncontrolled(options);
+  const auto a = AdvanceAll(controlled, system, 0.0, 10.0, Vec1(0.0), Vec1(0.0));
+  AdvanceAll(uncontrolled, system, 0.0, 10.0, Vec1(0.0), Vec1(0.0));
+  EXPECT_LT(uncontrolled.statistics().steps, controlled.statistics().steps);
+  EXPECT_LT(RelativeError(a.dx_dx0, Vec1(system.FlowDx0(10.0))), 100.0 * 1e-10);
+}
+
+TEST(OdeintHighOrderTest, BadOptionsAreRefusedByName) {
+  OdeintAdaptiveOptions options;
+  options.rtol = 0.0;
+  EXPECT_THROW(OdeintFehlberg78Integrator{options}, std::invalid_argument);
+  EXPECT_THROW(OdeintBulirschStoerIntegrator{options}, std::invalid_argument);
+  options = {};
+  options.sensitivity_error_control = false;
+  try {
+    OdeintBulirschStoerIntegrator integrator(options);
+    FAIL() << "odeint-bulirsch-stoer has no state-only error control";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("sensitivity_error_control"), std::string::npos);
+  }
+  options.max_steps = 1;
+  options.sensitivity_error_control = true;
+  OdeintBulirschStoerIntegrator limited(options);
+  const HarmonicOscillator oscillator(2.0);
+  Vector x = Vec2(1.0, -0.5);
+  EXPECT_THROW(limited.Advance(oscillator, 0.0, 30.0, Vec1(0.3), x), SolverError);
 }
 
 // --- both -------------------------------------------------------------------------------------

@@ -1,5 +1,6 @@
 // The sensitivities of every integrator agree with central finite differences of its own map.
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -73,8 +74,18 @@ TEST_P(SensitivityFiniteDifferenceTest, UnicycleWithTwoInputs) {
   ExpectSensitivitiesMatchFiniteDifferences(GetParam(), UnicyclePointAheadPlant(0.03), x0, u, 0.6);
 }
 
+// reference-mp refuses the unicycle (written for double only); its sensitivities are checked
+// against the extended-precision LTI closed form in integrators/reference_mp_integrator_test.
+std::vector<std::string> DoublePrecisionIntegratorNames() {
+  std::vector<std::string> names;
+  for (const std::string& name : IntegratorNames()) {
+    if (name != "reference-mp") names.push_back(name);
+  }
+  return names;
+}
+
 INSTANTIATE_TEST_SUITE_P(AllIntegrators, SensitivityFiniteDifferenceTest,
-                         ::testing::ValuesIn(IntegratorNames()), [](const auto& info) { return test::GoogleTestName(info.param); });
+                         ::testing::ValuesIn(DoublePrecisionIntegratorNames()), [](const auto& info) { return test::GoogleTestName(info.param); });
 
 }  // namespace
 }  // namespace lookahead

@@ -5,8 +5,11 @@
 #include "lookahead/core/validation.h"
 #include "lookahead/integrators/cvodes_integrator.h"
 #include "lookahead/integrators/euler_integrator.h"
+#include "lookahead/integrators/odeint_bulirsch_stoer_integrator.h"
 #include "lookahead/integrators/odeint_dopri5_integrator.h"
+#include "lookahead/integrators/odeint_fehlberg78_integrator.h"
 #include "lookahead/integrators/odeint_runge_kutta4_integrator.h"
+#include "lookahead/integrators/reference_mp_integrator.h"
 #include "lookahead/integrators/runge_kutta4_integrator.h"
 
 namespace lookahead {
@@ -27,11 +30,39 @@ FixedStepSettings FixedStepFrom(const IntegratorConfig& config) {
   return FixedStepSettings{config.step_size, config.step_count};
 }
 
+OdeintAdaptiveOptions OdeintOptionsFrom(const IntegratorConfig& config) {
+  return OdeintAdaptiveOptions{config.rtol, config.atol, config.max_steps,
+                               config.sensitivity_error_control};
+}
+
+// The adaptive schemes of Boost.Odeint in double and reference-mp, or nullptr.
+std::unique_ptr<Integrator> MakeOdeintAdaptive(const IntegratorConfig& config) {
+  if (config.name == "odeint-dopri5") {
+    return std::make_unique<OdeintDopri5Integrator>(OdeintOptionsFrom(config));
+  }
+  if (config.name == "odeint-rk78") {
+    return std::make_unique<OdeintFehlberg78Integrator>(OdeintOptionsFrom(config));
+  }
+  if (config.name == "odeint-bulirsch-stoer") {
+    return std::make_unique<OdeintBulirschStoerIntegrator>(OdeintOptionsFrom(config));
+  }
+  if (config.name == "reference-mp") {
+    ReferenceMpIntegrator::Options options;
+    options.rtol = config.rtol;
+    options.atol = config.atol;
+    options.max_steps = config.max_steps;
+    options.sensitivity_error_control = config.sensitivity_error_control;
+    return std::make_unique<ReferenceMpIntegrator>(options);
+  }
+  return nullptr;
+}
+
 }  // namespace
 
 const std::vector<std::string>& IntegratorNames() {
-  static const std::vector<std::string> kNames = {"euler",        "rk4",        "cvodes-bdf",
-                                                  "cvodes-adams", "odeint-rk4", "odeint-dopri5"};
+  static const std::vector<std::string> kNames = {
+      "euler",         "rk4",         "cvodes-bdf",           "cvodes-adams", "odeint-rk4",
+      "odeint-dopri5", "odeint-rk78", "odeint-bulirsch-stoer", "reference-mp"};
   return kNames;
 }
 
@@ -63,6 +94,11 @@ void ValidateIntegratorConfig(const IntegratorConfig& config) {
     if (config.max_steps < 1) {
       ThrowInvalidArgument(kContext, "max_steps", std::to_string(config.max_steps), ">= 1");
     }
+    if (config.name == "odeint-bulirsch-stoer" && !config.sensitivity_error_control) {
+      ThrowInvalidArgument(kContext, "sensitivity_error_control", "false",
+                           "true for odeint-bulirsch-stoer (its error checker is odeint's own, "
+                           "over the whole augmented state)");
+    }
   }
 }
 
@@ -73,10 +109,7 @@ std::unique_ptr<Integrator> MakeIntegrator(const IntegratorConfig& config) {
   if (config.name == "odeint-rk4") {
     return std::make_unique<OdeintRungeKutta4Integrator>(FixedStepFrom(config));
   }
-  if (config.name == "odeint-dopri5") {
-    return std::make_unique<OdeintDopri5Integrator>(OdeintDopri5Integrator::Options{
-        config.rtol, config.atol, config.max_steps, config.sensitivity_error_control});
-  }
+  if (std::unique_ptr<Integrator> odeint = MakeOdeintAdaptive(config)) return odeint;
   CvodesIntegrator::Options options;
   options.method = config.name == "cvodes-bdf" ? CvodesIntegrator::Method::kBdf
                                                : CvodesIntegrator::Method::kAdams;

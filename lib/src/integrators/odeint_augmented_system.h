@@ -37,6 +37,22 @@ inline void InitializeAugmentedState(const VectorConstRef& x, Eigen::Index k, Ve
   sensitivities.leftCols(n).setIdentity();
 }
 
+// Writes z = (x, vec(0)) for the input sensitivity alone (W = dx/du, n x k), resizing z only
+// when its size differs.
+inline void InitializeInputAugmentedState(const VectorConstRef& x, Eigen::Index k, Vector& z) {
+  const Eigen::Index n = x.size();
+  if (z.size() != n + n * k) z.resize(n + n * k);
+  z.head(n) = x;
+  z.tail(n * k).setZero();
+}
+
+// Reads x and dx/du back out of z = (x, vec(dx/du)).
+inline void ExtractInputAugmentedState(const Vector& z, VectorRef x, MatrixRef dx_du) {
+  const Eigen::Index n = x.size();
+  x = z.head(n);
+  dx_du = Eigen::Map<const Matrix>(z.data() + n, n, dx_du.cols());
+}
+
 // Reads x, dx/dx0 and dx/du back out of z.
 inline void ExtractAugmentedState(const Vector& z, VectorRef x, MatrixRef dx_dx0, MatrixRef dx_du) {
   const Eigen::Index n = x.size();
@@ -78,24 +94,26 @@ struct JacobianScratch {
   }
 };
 
-// (x, W)' = (f, df/dx W + [0 | df/du]) in odeint's system signature. One call evaluates f and
-// the Jacobians once each and counts one rhs, one Jacobian and one sensitivity-rhs evaluation.
-// Works on Eigen::Map views of z and z', so it allocates nothing.
+// (x, W)' = (f, df/dx W + [0 | df/du]) in odeint's system signature, W = [dx/dx0 | dx/du]; with
+// input_only, W = dx/du and W' = df/dx W + df/du. One call evaluates f and the Jacobians once
+// (one DynamicsAndJacobians call) and counts one rhs, one Jacobian and one sensitivity-rhs
+// evaluation. Works on Eigen::Map views of z and z', so it allocates nothing.
 class AugmentedRightHandSide {
  public:
   /// @pre scratch.Resize(n, k) has been called for this system.
   AugmentedRightHandSide(const OdeSystem& system, const VectorConstRef& u, JacobianScratch& scratch,
-                         IntegratorStatistics& statistics)
-      : system_(&system), u_(&u), scratch_(&scratch), statistics_(&statistics) {}
+                         IntegratorStatistics& statistics, bool input_only = false)
+      : system_(&system), u_(&u), scratch_(&scratch), statistics_(&statistics),
+        input_only_(input_only) {}
 
   void operator()(const Vector& z, Vector& zdot, double t) const {
     const Eigen::Index n = scratch_->dfdx.rows();
     const Eigen::Index k = scratch_->dfdu.cols();
-    const auto x = z.head(n);
-    system_->Dynamics(t, x, *u_, zdot.head(n));
-    system_->DynamicsJacobians(t, x, *u_, scratch_->dfdx, scratch_->dfdu);
-    const Eigen::Map<const Matrix> sensitivities(z.data() + n, n, n + k);
-    Eigen::Map<Matrix> sensitivities_dot(zdot.data() + n, n, n + k);
+    const Eigen::Index columns = input_only_ ? k : n + k;
+    system_->DynamicsAndJacobians(t, z.head(n), *u_, zdot.head(n), scratch_->dfdx,
+                                  scratch_->dfdu);
+    const Eigen::Map<const Matrix> sensitivities(z.data() + n, n, columns);
+    Eigen::Map<Matrix> sensitivities_dot(zdot.data() + n, n, columns);
     // W' = df/dx W, then the forcing df/du on the dx/du block.
     sensitivities_dot.noalias() = scratch_->dfdx * sensitivities;
     sensitivities_dot.rightCols(k) += scratch_->dfdu;
@@ -109,6 +127,7 @@ class AugmentedRightHandSide {
   const VectorConstRef* u_;
   JacobianScratch* scratch_;
   IntegratorStatistics* statistics_;
+  bool input_only_;
 };
 
 }  // namespace lookahead::odeint_detail

@@ -9,11 +9,12 @@ InvertedPendulumPlant::InvertedPendulumPlant(double a, double b) : a_(a), b_(b) 
   RequireFinite("InvertedPendulumPlant", "b", b);
 }
 
-void InvertedPendulumPlant::Output(const VectorConstRef& x, VectorRef y) const { y[0] = x[0]; }
+void InvertedPendulumPlant::Output(const VectorConstRef& x, VectorRef y) const {
+  EvaluateOutput(x, y);
+}
 
-void InvertedPendulumPlant::OutputJacobian(const VectorConstRef& /*x*/, MatrixRef dhdx) const {
-  dhdx(0, 0) = 1.0;
-  dhdx(0, 1) = 0.0;
+void InvertedPendulumPlant::OutputJacobian(const VectorConstRef& x, MatrixRef dhdx) const {
+  EvaluateOutputJacobian(x, dhdx);
 }
 
 }  // namespace lookahead

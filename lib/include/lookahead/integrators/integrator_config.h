@@ -13,7 +13,9 @@ namespace lookahead {
 
 /// Settings for MakeIntegrator. Fixed-step schemes read step_size or step_count (at most one
 /// may be set; neither means step_count = 100, the paper's lookahead); adaptive schemes read
-/// rtol, atol, max_steps, sensitivity_error_control.
+/// rtol, atol, max_steps, sensitivity_error_control (odeint-bulirsch-stoer takes only true;
+/// reference-mp runs at rtol, atol and checks itself at 100 times both: give it 1e-26 or less
+/// for a reference).
 struct IntegratorConfig {
   std::string name = "rk4";
   /// Fixed step h > 0: steps at t0 + i h, the last one shortened to land on t1.
@@ -26,7 +28,8 @@ struct IntegratorConfig {
   bool sensitivity_error_control = true;  ///< sensitivities under error control (CVODES, odeint)
 };
 
-/// The valid names: euler, rk4, cvodes-bdf, cvodes-adams, odeint-rk4, odeint-dopri5.
+/// The valid names: euler, rk4, cvodes-bdf, cvodes-adams, odeint-rk4, odeint-dopri5,
+/// odeint-rk78, odeint-bulirsch-stoer, reference-mp.
 const std::vector<std::string>& IntegratorNames();
 
 /// True for the fixed-step names (euler, rk4, odeint-rk4).
@@ -34,7 +37,8 @@ bool IsFixedStepIntegratorName(const std::string& name);
 
 /// Checks the config; @throws std::invalid_argument naming the bad field and its value (an
 /// unknown name lists the valid ones). A setting the scheme does not read is refused, not
-/// ignored: step_size or step_count on an adaptive scheme.
+/// ignored: step_size or step_count on an adaptive scheme, sensitivity_error_control = false on
+/// odeint-bulirsch-stoer.
 void ValidateIntegratorConfig(const IntegratorConfig& config);
 
 /// Creates the integrator named by config.name.

@@ -1,6 +1,7 @@
 #pragma once
 /// @file
-/// Work counters every integrator keeps, accumulated over calls until reset.
+/// Work counters every integrator keeps, accumulated over calls until reset, and the error
+/// estimate of the schemes that make one.
 
 #include <cstdint>
 
@@ -13,6 +14,9 @@ struct IntegratorStatistics {
   std::int64_t sensitivity_rhs_evaluations = 0;  ///< evaluations of the variational RHS
   std::int64_t jacobian_evaluations = 0;  ///< evaluations of df/dx, df/du
   std::int64_t rejected_steps = 0;        ///< steps rejected by error control
+  /// reference-mp only: the largest relative max-norm difference of (x, dx/dx0, dx/du) between
+  /// its result and its check run over the calls (its error estimate); 0 for other schemes.
+  double error_estimate = 0.0;
 
   IntegratorStatistics& operator+=(const IntegratorStatistics& other);
 };

@@ -6,17 +6,13 @@
 /// components enter the error norm.
 
 #include "lookahead/integrators/integrator.h"
+#include "lookahead/integrators/odeint_adaptive_options.h"
 
 namespace lookahead {
 
 class OdeintDopri5Integrator final : public Integrator {
  public:
-  struct Options {
-    double rtol = 1e-8;   ///< > 0
-    double atol = 1e-10;  ///< > 0
-    long max_steps = 100000;  ///< accepted plus rejected steps per call, >= 1
-    bool sensitivity_error_control = true;
-  };
+  using Options = OdeintAdaptiveOptions;
 
   /// @throws std::invalid_argument on rtol, atol <= 0 or max_steps < 1.
   explicit OdeintDopri5Integrator(const Options& options);

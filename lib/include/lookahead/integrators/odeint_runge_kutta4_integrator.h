@@ -2,7 +2,10 @@
 /// @file
 /// Boost.Odeint's runge_kutta4 stepper (classical RK4, order 4, fixed step) on an Eigen state.
 /// Sensitivities by integrating the augmented system (x, vec(dx/dx0), vec(dx/du)) with the same
-/// stepper, which is the exact derivative of the discrete map.
+/// stepper, which is the exact derivative of the discrete map; dx/du alone (the lookahead's
+/// case) integrates (x, vec(dx/du)) only. For n <= 4 states and k <= 2 inputs the augmented
+/// state is a fixed-size Eigen vector (odeint's vector_space_algebra on it: unrolled stage
+/// arithmetic, no resizing); larger systems use a dynamic-size one.
 
 #include "lookahead/integrators/fixed_step_grid.h"
 #include "lookahead/integrators/integrator.h"
@@ -25,6 +28,9 @@ class OdeintRungeKutta4Integrator final : public Integrator {
   void DoAdvanceWithSensitivities(const OdeSystem& system, double t0, double t1,
                                   const VectorConstRef& u, VectorRef x, MatrixRef dx_dx0,
                                   MatrixRef dx_du) override;
+  void DoAdvanceWithInputSensitivity(const OdeSystem& system, double t0, double t1,
+                                     const VectorConstRef& u, VectorRef x,
+                                     MatrixRef dx_du) override;
 
  private:
   struct Workspace;  // the odeint stepper and its Eigen buffers; defined in the .cc

@@ -24,11 +24,27 @@ namespace lookahead {
 /// derives the OdeSystem functions from them (so every integrator sees the same f) and compiles
 /// the fixed-step loops of fixed_step_kernels.h against them (RunFixedStepKernel). P still
 /// provides name(), Output() and, if it has one, an analytic OutputJacobian().
+///
+/// Generic in the scalar type: the templates are called with double arguments by the
+/// integrators and with extended-precision ones (cpp_bin_float_50, ExtendedReal) by the
+/// reference-mp integrator, so they use the arguments' scalar type throughout (`using
+/// std::sin; sin(x[0])`, `auto` or `typename X::Scalar` locals, no `double` locals). A plant
+/// that also writes its output as templates,
+///
+///   template <class X, class Y> void EvaluateOutput(const X& x, Y& y) const;
+///   template <class X, class DhDx> void EvaluateOutputJacobian(const X& x, DhDx& dhdx) const;
+///
+/// gets its extended-precision model from MakeFixedSizeExtendedPrecisionModel(*this)
+/// (systems/extended_precision_model.h) in an override of extended_precision_model() defined in
+/// a .cc file (InvertedPendulumPlant does).
 template <class Derived, int kN, int kK>
 class FixedSizePlant : public Plant {
   static_assert(kN >= 1 && kK >= 1, "FixedSizePlant needs at least one state and one input");
 
  public:
+  static constexpr int kStateDimension = kN;
+  static constexpr int kInputDimension = kK;
+
   int state_dimension() const final { return kN; }
   int input_dimension() const final { return kK; }
 

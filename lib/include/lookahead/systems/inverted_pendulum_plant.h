@@ -11,7 +11,8 @@ namespace lookahead {
 
 /// x1 is the angle from the upper equilibrium, x2 the angular velocity; a, b > 0 in the paper
 /// (a = 1, b = 0.2). Analytic Jacobians: df/dx = [[0, 1], [a cos x1, -b]], df/du = [0; 1].
-/// A FixedSizePlant: the Euler and RK4 lookaheads run on the inline functions below.
+/// A FixedSizePlant: the Euler and RK4 lookaheads run on the inline functions below, and
+/// reference-mp on the same functions in extended precision.
 class InvertedPendulumPlant final : public FixedSizePlant<InvertedPendulumPlant, 2, 1> {
  public:
   /// @throws std::invalid_argument when a or b is not finite.
@@ -19,17 +20,21 @@ class InvertedPendulumPlant final : public FixedSizePlant<InvertedPendulumPlant,
 
   std::string name() const override { return "inverted-pendulum"; }
 
+  // Generic in the scalar type (double, and ExtendedReal for reference-mp).
   template <class X, class U, class Xdot>
   void EvaluateDynamics(double /*t*/, const X& x, const U& u, Xdot& xdot) const {
+    using std::sin;
     xdot[0] = x[1];
-    xdot[1] = a_ * std::sin(x[0]) - b_ * x[1] + u[0];
+    xdot[1] = a_ * sin(x[0]) - b_ * x[1] + u[0];
   }
   template <class X, class U, class Xdot, class DfDx, class DfDu>
   void EvaluateDynamicsAndJacobians(double /*t*/, const X& x, const U& u, Xdot& xdot,
                                     DfDx& dfdx, DfDu& dfdu) const {
+    using std::cos;
+    using std::sin;
     // sin and cos of the one angle side by side (the compiler forms one sincos call).
-    const double sine = std::sin(x[0]);
-    const double cosine = std::cos(x[0]);
+    const auto sine = sin(x[0]);
+    const auto cosine = cos(x[0]);
     xdot[0] = x[1];
     xdot[1] = a_ * sine - b_ * x[1] + u[0];
     dfdx(0, 0) = 0.0;
@@ -39,10 +44,22 @@ class InvertedPendulumPlant final : public FixedSizePlant<InvertedPendulumPlant,
     dfdu(0, 0) = 0.0;
     dfdu(1, 0) = 1.0;
   }
+  template <class X, class Y>
+  void EvaluateOutput(const X& x, Y& y) const {
+    y[0] = x[0];
+  }
+  template <class X, class DhDx>
+  void EvaluateOutputJacobian(const X& /*x*/, DhDx& dhdx) const {
+    dhdx(0, 0) = 1.0;
+    dhdx(0, 1) = 0.0;
+  }
 
   void Output(const VectorConstRef& x, VectorRef y) const override;
   bool has_analytic_output_jacobian() const override { return true; }
   void OutputJacobian(const VectorConstRef& x, MatrixRef dhdx) const override;
+  /// The model in cpp_bin_float_50 from the templates above (defined in
+  /// src/systems/extended_precision_models.cc).
+  std::shared_ptr<const ExtendedPrecisionModel> extended_precision_model() const override;
 
   double a() const { return a_; }
   double b() const { return b_; }

@@ -32,6 +32,9 @@ class LtiPlant : public Plant {
   void Output(const VectorConstRef& x, VectorRef y) const override;
   bool has_analytic_output_jacobian() const override { return true; }
   void OutputJacobian(const VectorConstRef& x, MatrixRef dhdx) const override;
+  /// The same plant in cpp_bin_float_50 (A, B, C, d converted exactly; defined in
+  /// src/systems/extended_precision_models.cc).
+  std::shared_ptr<const ExtendedPrecisionModel> extended_precision_model() const override;
 
   const Matrix& A() const { return A_; }
   const Matrix& B() const { return B_; }

@@ -3,10 +3,14 @@
 /// The system every integrator advances: x' = f(t, x, u) with the input u held constant over
 /// the interval. Plants are autonomous (they ignore t); the closed loop is not (r(t + T)).
 
+#include <memory>
+
 #include "lookahead/core/types.h"
 #include "lookahead/integrators/fixed_step_run.h"
 
 namespace lookahead {
+
+class ExtendedPrecisionModel;  // systems/extended_precision_model.h (Boost.Multiprecision)
 
 /// x' = f(t, x, u), x in R^n, u in R^k (k may be 0).
 ///
@@ -52,6 +56,16 @@ class OdeSystem {
   /// virtual call per stage, and returns true. The default returns false, and the integrator
   /// runs the same loop through the functions above. Must write what that loop writes.
   virtual bool RunFixedStepKernel(const FixedStepRun& /*run*/) const { return false; }
+
+  /// The same system in extended precision (f, df/dx, df/du and, for a plant, h and dh/dx in
+  /// cpp_bin_float_50), for the reference-mp integrator; nullptr (the default) for a system
+  /// written for double only, which reference-mp refuses by name. The built-in
+  /// InvertedPendulumPlant and LtiPlant provide one; a FixedSizePlant of one's own can return
+  /// MakeFixedSizeExtendedPrecisionModel(*this) from a .cc file that includes
+  /// systems/extended_precision_model.h.
+  virtual std::shared_ptr<const ExtendedPrecisionModel> extended_precision_model() const {
+    return nullptr;
+  }
 };
 
 }  // namespace lookahead
