@@ -83,7 +83,7 @@ int Run(const lookahead::StudyOptions& options) {
 
   std::printf("Position example a = %g, r = 2, T = %g: g = %.15g, dg/du = %.15g (closed form)\n\n",
               a, T, exact.g(0), exact.dg_du(0, 0));
-  std::printf("%-14s %10s %12s %12s %8s %8s %10s\n", "integrator", "steps", "error_g",
+  std::printf("%-21s %10s %12s %12s %8s %8s %10s\n", "integrator", "steps", "error_g",
               "error_dgdu", "order_g", "order_dg", "rhs_evals");
   for (const std::string name : {"euler", "rk4", "odeint-rk4"}) {
     Row previous{};
@@ -93,7 +93,7 @@ int Run(const lookahead::StudyOptions& options) {
       config.step_count = steps;
       const Row row = Evaluate(config, plant, x0, u, T, exact);
       const bool first = steps == 10;
-      std::printf("%-14s %10d %12.3e %12.3e %8s %8s %10lld\n", name.c_str(), steps, row.error_g,
+      std::printf("%-21s %10d %12.3e %12.3e %8s %8s %10lld\n", name.c_str(), steps, row.error_g,
                   row.error_dgdu, first ? "" : Order(previous.error_g, row.error_g).c_str(),
                   first ? "" : Order(previous.error_dgdu, row.error_dgdu).c_str(),
                   row.rhs_evaluations);
@@ -101,16 +101,17 @@ int Run(const lookahead::StudyOptions& options) {
       previous = row;
     }
   }
-  std::printf("\n%-14s %10s %12s %12s %10s\n", "integrator", "rtol=atol", "error_g",
+  std::printf("\n%-21s %10s %12s %12s %10s\n", "integrator", "rtol=atol", "error_g",
               "error_dgdu", "rhs_evals");
-  for (const std::string name : {"cvodes-bdf", "cvodes-adams", "odeint-dopri5"}) {
+  for (const std::string name : {"cvodes-bdf", "cvodes-adams", "odeint-dopri5", "odeint-rk78",
+                                 "odeint-bulirsch-stoer", "reference-mp"}) {
     for (double tolerance = 1e-3; tolerance >= min_tolerance; tolerance /= 100.0) {
       IntegratorConfig config;
       config.name = name;
       config.rtol = tolerance;
       config.atol = tolerance;
       const Row row = Evaluate(config, plant, x0, u, T, exact);
-      std::printf("%-14s %10.0e %12.3e %12.3e %10lld\n", name.c_str(), tolerance, row.error_g,
+      std::printf("%-21s %10.0e %12.3e %12.3e %10lld\n", name.c_str(), tolerance, row.error_g,
                   row.error_dgdu, row.rhs_evaluations);
       rows.push_back(RowJson(config, row));
     }
