@@ -22,7 +22,8 @@
 // Errors are relative in the max-norm: max_ij |A_ij - R_ij| / max_ij |R_ij| (R the reference,
 // rounded to double from 50 digits: the errors are exact to ~1e-16 relative of R).
 // Cost: wall time per Predict call (steady_clock; warm-up call first; a batch repeats the call
-// until 20 ms have passed and at least 3 times; the median over 5 batches), and the integrator's
+// until 12 ms have passed and at least 3 times; the median over 5 batches: 12 ms, not 20, keeps
+// the study's run time with the two new schemes' 26 settings per problem), and the integrator's
 // counters of one call: rhs_evals counts f only, sensitivity_rhs_evals the variational RHS
 // (counted apart), jacobian_evals the df/dx, df/du evaluations.
 // Settings: euler, rk4, odeint-rk4 with 5..5000 steps; cvodes-bdf, cvodes-adams with
@@ -372,7 +373,7 @@ void AddProportionality(const Problem& p, const Prediction& reference, bool quic
 Accuracy CompareAll(const std::vector<Problem>& problems, bool quick) {
   lookahead::LookaheadComparisonConfig config;
   config.settings = MakeSettings(quick);
-  config.batch_seconds = quick ? 0.002 : 0.020;
+  config.batch_seconds = quick ? 0.002 : 0.012;
   config.min_asymptotic_steps = kMinAsymptoticSteps;
   config.round_off_floor = kRoundOffFloor;
   config.reference_uncertainty_factor = kReferenceUncertaintyFactor;
@@ -834,6 +835,18 @@ void PrintClosedLoopAndHorizons(const std::vector<lookahead::ClosedLoopCaseRun>&
   }
 }
 
+// The references' own uncertainties and cross-checks, one line each.
+void PrintReferenceChecks(const std::vector<ReferenceCheck>& checks) {
+  std::printf("References (reference-mp %.0e) and their checks (relative max-norm g / dg/du / "
+              "dg/dx)\n", kReferenceTolerance);
+  for (const ReferenceCheck& c : checks) {
+    std::printf("%-11s T=%-5g %-52s %9.2e %9.2e %9.2e (limit %.0e)%s\n", c.problem.c_str(), c.T,
+                c.compared.c_str(), c.difference.g, c.difference.dg_du, c.difference.dg_dx,
+                c.limit, c.passed() ? "" : " FAILED");
+  }
+  std::printf("\n");
+}
+
 // One line on stderr per failed reference check; true when all passed.
 bool ReportReferenceChecks(const std::vector<ReferenceCheck>& checks) {
   bool ok = true;
@@ -907,6 +920,7 @@ int Run(const lookahead::StudyOptions& options) {
   RenderConvergence(all, problems, false, options.out / "convergence");
   RenderConvergence(all, problems, true, options.out / "tolerance_convergence");
   summary.Write(options.out / "summary.json");
+  PrintReferenceChecks(checks);
   PrintAccuracy(seed, accuracy);
   PrintClosedLoopAndHorizons(runs, horizons, dt);
   return ReportReferenceChecks(checks) ? 0 : 1;

@@ -8,7 +8,6 @@
 #include <string>
 #include <vector>
 
-#include <boost/math/special_functions/fpclassify.hpp>
 #include <boost/numeric/odeint.hpp>
 
 #include "lookahead/core/errors.h"
@@ -48,7 +47,7 @@ class PrefixErrorChecker {
     for (std::size_t i = 0; i < error_components_; ++i) {
       const ExtendedReal scale = atol_ + rtol_ * (abs(x_old[i]) + abs_dt * abs(dxdt_old[i]));
       const ExtendedReal error = abs(x_err[i]) / scale;
-      if ((boost::math::isnan)(error)) return error;
+      if ((boost::multiprecision::isnan)(error)) return error;
       max_error = std::max(max_error, error);
     }
     return max_error;
@@ -164,7 +163,7 @@ std::string IntervalDetail(const ExtendedReal& t0, const ExtendedReal& t1) {
 
 bool AllFinite(const State& z) {
   return std::all_of(z.begin(), z.end(),
-                     [](const ExtendedReal& v) { return (boost::math::isfinite)(v); });
+                     [](const ExtendedReal& v) { return (boost::multiprecision::isfinite)(v); });
 }
 
 // Controlled steps from t0 to t1 on z, the last one clipped onto t1 exactly.
