@@ -75,40 +75,28 @@ class FixedSizeAugmentedRhs {
   IntegratorStatistics* statistics_;
 };
 
-// The fixed-size route for n <= 4, k <= 2 (false otherwise): the augmented state
-// (x, vec(W)) on the stack, odeint's runge_kutta4 on it, W(t0) = [I | 0] (full) or 0.
-bool AdvanceFixedSize(const OdeSystem& system, double t0, double t1, const VectorConstRef& u,
-                      VectorRef x, MatrixRef* dx_dx0, MatrixRef dx_du,
-                      const FixedStepSettings& settings, IntegratorStatistics& statistics) {
-  const bool full = dx_dx0 != nullptr;
+// The fixed-size route of dx/du alone (the lookahead's case) for n <= 4, k <= 2 (false
+// otherwise): the augmented state (x, vec(dx/du)) on the stack, odeint's runge_kutta4 on it,
+// dx/du(t0) = 0. Only this path is compiled for fixed sizes: each size pair is an instantiation
+// of the stepper (about 3 s of compile time apiece), and dg/dx requests take the dynamic path.
+bool AdvanceInputSensitivityFixedSize(const OdeSystem& system, double t0, double t1,
+                                      const VectorConstRef& u, VectorRef x, MatrixRef dx_du,
+                                      const FixedStepSettings& settings,
+                                      IntegratorStatistics& statistics) {
   return internal::DispatchStateAndInputSize(x.size(), u.size(), [&](auto n_size, auto k_size) {
     constexpr int kN = decltype(n_size)::value;
     constexpr int kK = decltype(k_size)::value;
-    const auto run = [&](auto columns) {
-      constexpr int kM = decltype(columns)::value;
-      using Rhs = FixedSizeAugmentedRhs<kN, kK, kM>;
-      using State = typename Rhs::State;
-      using FixedStepper =
-          odeint::runge_kutta4<State, double, State, double, odeint::vector_space_algebra,
-                               odeint::default_operations, odeint::never_resizer>;
-      State z;
-      z.template head<kN>() = x;
-      Eigen::Map<Eigen::Matrix<double, kN, kM>> w(z.data() + kN);
-      w.setZero();
-      if constexpr (kM == kN + kK) w.template leftCols<kN>().setIdentity();
-      FixedStepper stepper;
-      StepOverGrid(stepper, Rhs(system, u, statistics), t0, t1, settings, z, statistics);
-      x = z.template head<kN>();
-      if constexpr (kM == kN + kK) {
-        *dx_dx0 = w.template leftCols<kN>();
-      }
-      dx_du = w.template rightCols<kK>();
-    };
-    if (full) {
-      run(internal::SizeConstant<kN + kK>{});
-    } else {
-      run(internal::SizeConstant<kK>{});
-    }
+    using Rhs = FixedSizeAugmentedRhs<kN, kK, kK>;
+    using State = typename Rhs::State;
+    using FixedStepper =
+        odeint::runge_kutta4<State, double, State, double, odeint::vector_space_algebra,
+                             odeint::default_operations, odeint::never_resizer>;
+    State z = State::Zero();
+    z.template head<kN>() = x;
+    FixedStepper stepper;
+    StepOverGrid(stepper, Rhs(system, u, statistics), t0, t1, settings, z, statistics);
+    x = z.template head<kN>();
+    dx_du = Eigen::Map<const Eigen::Matrix<double, kN, kK>>(z.data() + kN);
   });
 }
 
@@ -116,7 +104,7 @@ bool AdvanceFixedSize(const OdeSystem& system, double t0, double t1, const Vecto
 
 struct OdeintRungeKutta4Integrator::Workspace {
   // One stepper per path, so alternating the calls does not resize odeint's stage buffers
-  // back and forth (the dynamic-size route, n > 4 or k > 2 or k = 0).
+  // back and forth (the dynamic-size routes).
   Stepper state_stepper;
   Stepper augmented_stepper;
   Stepper input_augmented_stepper;
@@ -153,9 +141,6 @@ void OdeintRungeKutta4Integrator::DoAdvanceWithSensitivities(const OdeSystem& sy
                                                              double t1, const VectorConstRef& u,
                                                              VectorRef x, MatrixRef dx_dx0,
                                                              MatrixRef dx_du) {
-  if (AdvanceFixedSize(system, t0, t1, u, x, &dx_dx0, dx_du, settings_, mutable_statistics())) {
-    return;
-  }
   Workspace& workspace = *workspace_;
   const Eigen::Index k = u.size();
   workspace.jacobians.Resize(x.size(), k);
@@ -173,7 +158,8 @@ void OdeintRungeKutta4Integrator::DoAdvanceWithInputSensitivity(const OdeSystem&
                                                                 double t0, double t1,
                                                                 const VectorConstRef& u,
                                                                 VectorRef x, MatrixRef dx_du) {
-  if (AdvanceFixedSize(system, t0, t1, u, x, nullptr, dx_du, settings_, mutable_statistics())) {
+  if (AdvanceInputSensitivityFixedSize(system, t0, t1, u, x, dx_du, settings_,
+                                       mutable_statistics())) {
     return;
   }
   Workspace& workspace = *workspace_;

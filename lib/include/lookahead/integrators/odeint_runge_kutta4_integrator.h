@@ -3,9 +3,9 @@
 /// Boost.Odeint's runge_kutta4 stepper (classical RK4, order 4, fixed step) on an Eigen state.
 /// Sensitivities by integrating the augmented system (x, vec(dx/dx0), vec(dx/du)) with the same
 /// stepper, which is the exact derivative of the discrete map; dx/du alone (the lookahead's
-/// case) integrates (x, vec(dx/du)) only. For n <= 4 states and k <= 2 inputs the augmented
-/// state is a fixed-size Eigen vector (odeint's vector_space_algebra on it: unrolled stage
-/// arithmetic, no resizing); larger systems use a dynamic-size one.
+/// case) integrates (x, vec(dx/du)) only, and for n <= 4 states and k <= 2 inputs on a
+/// fixed-size Eigen state (odeint's vector_space_algebra on it: unrolled stage arithmetic, no
+/// resizing); everything else on dynamic-size Eigen vectors.
 
 #include "lookahead/integrators/fixed_step_grid.h"
 #include "lookahead/integrators/integrator.h"
