@@ -39,7 +39,8 @@ ExtendedEvaluation Evaluate(const ExtendedPrecisionModel& model, const Vector& x
 }
 
 // The double functions of the plant against the model rounded to double: the double ones
-// round a few times (sin, a product, two sums), hence a few eps.
+// round once per term (sin, products, up to n + k + 1 = 7 sums for the LTI plant), hence a
+// few eps of the largest entry (8 eps).
 void ExpectSameFunctions(const Plant& plant, const Vector& x, const Vector& u) {
   const std::shared_ptr<const ExtendedPrecisionModel> model = plant.extended_precision_model();
   ASSERT_NE(model, nullptr) << plant.name();
@@ -54,10 +55,10 @@ void ExpectSameFunctions(const Plant& plant, const Vector& x, const Vector& u) {
   plant.DynamicsAndJacobians(0.0, x, u, xdot, dfdx, dfdu);
   plant.Output(x, y);
   plant.OutputJacobian(x, dhdx);
-  EXPECT_LE(test::RelativeError(ToDoubleVector(e.xdot), xdot), 4 * kEps) << plant.name();
-  EXPECT_LE(test::RelativeError(ToDoubleMatrix(e.dfdx), dfdx), 4 * kEps) << plant.name();
+  EXPECT_LE(test::RelativeError(ToDoubleVector(e.xdot), xdot), 8 * kEps) << plant.name();
+  EXPECT_LE(test::RelativeError(ToDoubleMatrix(e.dfdx), dfdx), 8 * kEps) << plant.name();
   EXPECT_EQ(ToDoubleMatrix(e.dfdu), dfdu) << plant.name();
-  EXPECT_EQ(ToDoubleVector(e.y), y) << plant.name();
+  EXPECT_LE(test::RelativeError(ToDoubleVector(e.y), y), 8 * kEps) << plant.name();
   EXPECT_EQ(ToDoubleMatrix(e.dhdx), dhdx) << plant.name();
 }
 
