@@ -7,6 +7,7 @@
 #include <cmath>
 #include <memory>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -111,6 +112,9 @@ struct LookaheadCase {
 std::vector<LookaheadCase> EveryIntegratorAndMethod() {
   std::vector<LookaheadCase> cases;
   for (const std::string& integrator : IntegratorNames()) {
+    // reference-mp needs an extended-precision model, which expression plants do not have
+    // (refused by name: ReferenceMpIsRefusedByName below).
+    if (integrator == "reference-mp") continue;
     for (const std::string method : {"integrator", "finite-difference"}) {
       for (const std::string evaluator : {"tape", "muparser"}) {
         cases.push_back({integrator, method, evaluator});
@@ -168,6 +172,28 @@ TEST(ExpressionPlantTest, AnalyticDerivativeMethodIsRefusedAsForTheCompiledPendu
   const InvertedPendulumPlant compiled;
   EXPECT_THROW({ Predictor predictor(*expression, config); }, std::invalid_argument);
   EXPECT_THROW({ Predictor predictor(compiled, config); }, std::invalid_argument);
+}
+
+TEST(ExpressionPlantTest, ReferenceMpIsRefusedByName) {
+  // Expression plants are evaluated in double only: reference-mp refuses them, naming the plant,
+  // while the compiled pendulum (which has an extended-precision model) is accepted.
+  PredictorConfig config;
+  config.horizon = 0.15;
+  config.lookahead.name = "reference-mp";
+  const auto expression = MakeExpressionPlant(PendulumSpec(1.0, 0.2));
+  Predictor on_expression(*expression, config);
+  try {
+    on_expression.Predict(0.0, Vector{{0.3, -0.2}}, Vector{{0.4}}, true);
+    ADD_FAILURE() << "reference-mp accepted an expression plant";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("written for double only"), std::string::npos)
+        << error.what();
+    EXPECT_NE(std::string(error.what()).find(expression->name()), std::string::npos)
+        << error.what();
+  }
+  const InvertedPendulumPlant compiled(1.0, 0.2);
+  Predictor on_compiled(compiled, config);
+  EXPECT_NO_THROW(on_compiled.Predict(0.0, Vector{{0.3, -0.2}}, Vector{{0.4}}, true));
 }
 
 // A model for the Jacobian checks, with the box its random points come from.
