@@ -37,6 +37,7 @@ add_library(lookahead
   src/analysis/stability_map.cc
   src/analysis/envelope_growth_rate.cc
   src/analysis/line_fit.cc
+  src/analysis/leading_order_fit.cc
   src/analysis/lookahead_comparison.cc
   src/analysis/closed_loop_rest.cc
   src/analysis/reference_mp_prediction.cc

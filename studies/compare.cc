@@ -1,9 +1,11 @@
 // compare CASE.toml: which lookahead integrator for this case, at what cost (issue 14).
 //
 // At the case's initial point (t = 0, x0, u0, horizon T): g and dg/du of every integrator
-// (euler, rk4, odeint-rk4 at 5..2000 steps; cvodes-bdf, cvodes-adams, odeint-dopri5 at rtol =
-// atol = 1e-3..1e-10) against a reference (the closed form for an LTI plant, else cvodes-bdf at
-// rtol 1e-12, atol 1e-14, whose uncertainty is its difference from odeint-dopri5 at the same
+// (euler, rk4, odeint-rk4 at 5..2000 steps; cvodes-bdf, cvodes-adams, odeint-dopri5,
+// odeint-rk78, odeint-bulirsch-stoer at rtol = atol = 1e-3..1e-10) against a reference (the
+// closed form for an LTI plant; reference-mp at 1e-26, 50 digits, for a plant with an
+// extended-precision model, its uncertainty the difference from its check run; else cvodes-bdf
+// at rtol 1e-12, atol 1e-14, whose uncertainty is its difference from odeint-dopri5 at the same
 // tolerance), their cost per evaluation, the fitted orders of the fixed-step schemes, the
 // agreement of the derivative methods at T (CompareLookaheads); and the closed-loop effect of
 // the lookahead integrator: the case run with its own lookahead and with euler 100 steps, rk4
@@ -25,6 +27,7 @@
 #include "common/progress_reporter.h"
 #include "common/study_options.h"
 #include "lookahead/analysis/lookahead_comparison.h"
+#include "lookahead/analysis/reference_mp_prediction.h"
 #include "lookahead/io/gnuplot_figure.h"
 #include "lookahead/io/json_summary.h"
 
@@ -33,7 +36,10 @@ namespace {
 using namespace lookahead;
 
 const std::vector<std::string> kFixedStepNames{"euler", "rk4", "odeint-rk4"};
-const std::vector<std::string> kAdaptiveNames{"cvodes-bdf", "cvodes-adams", "odeint-dopri5"};
+const std::vector<std::string> kAdaptiveNames{"cvodes-bdf", "cvodes-adams", "odeint-dopri5",
+                                              "odeint-rk78", "odeint-bulirsch-stoer"};
+// reference-mp's tolerance: its own uncertainty is then below 1e-20 (integrator_comparison).
+constexpr double kReferenceMpTolerance = 1e-26;
 
 LookaheadComparisonConfig MakeConfig(const Plant& plant, double T, bool quick) {
   LookaheadComparisonConfig config;
@@ -54,10 +60,16 @@ LookaheadComparisonConfig MakeConfig(const Plant& plant, double T, bool quick) {
   return config;
 }
 
-// The closed form for an LTI plant; else cvodes-bdf at 1e-12 / 1e-14, its uncertainty the
-// difference from odeint-dopri5 at the same tolerances.
+// The closed form for an LTI plant; reference-mp for a plant with an extended-precision
+// model; else cvodes-bdf at 1e-12 / 1e-14, its uncertainty the difference from odeint-dopri5 at
+// the same tolerances.
 ComparisonReference MakeReference(const Plant& plant, const LookaheadPoint& point) {
   if (const auto* lti = dynamic_cast<const LtiPlant*>(&plant)) return LtiClosedFormReference(*lti);
+  if (plant.extended_precision_model()) {
+    const ReferenceMpHorizons known = PredictWithReferenceMpAt(
+        plant, point.t, point.x, point.u, {point.T}, kReferenceMpTolerance);
+    return ReferenceMpReference(plant, point, known);
+  }
   const IntegratorConfig bdf = ToleranceSetting("cvodes-bdf", 1e-12, 1e-14).config;
   const IntegratorConfig dopri = ToleranceSetting("odeint-dopri5", 1e-12, 1e-14).config;
   ComparisonReference reference = IntegratorReference(plant, bdf);

@@ -695,7 +695,10 @@ void AddAccuracy(const std::vector<Problem>& problems, const Accuracy& accuracy,
   root["orders_rule"] =
       "least-squares slope of log(error) vs log(h = T/N) over N >= 10, stopping before the "
       "first error below max(1e4 eps, 10 x the reference's uncertainty) or not below the "
-      "previous one; null with fewer than 2 points";
+      "previous one; null with fewer than 2 points. order_with_next_term: p of the least-squares "
+      "fit of log|e| = log|C| + p log h + log(1 + d h) over the same points (the next term of "
+      "the error expansion, d = next_term_coefficient in 1/s, taken out); null with fewer than "
+      "4 points";
   root["sensitivity_agreement"] = json::array();
   for (const lookahead::AgreementRow& r : accuracy.agreement) {
     root["sensitivity_agreement"].push_back(lookahead::AgreementRowToJson(r));
@@ -778,6 +781,13 @@ void AddStabilityHorizons(const std::vector<HorizonRow>& horizons, double dt,
           lookahead::PositionExampleCriticalHorizon(kHorizonDrag, kHorizonAlpha));
 }
 
+std::string FormatOrder(const std::optional<double>& order) {
+  if (!order) return "n/a";
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3f", *order);
+  return text;
+}
+
 void PrintAccuracy(unsigned seed, const Accuracy& accuracy) {
   std::printf("%s (seed %u, T = %g; relative max-norm errors)\n", kStudy, seed, kAccuracyHorizon);
   std::printf("%-11s %-14s %-12s %11s %11s %11s %8s %8s\n", "problem", "integrator", "setting",
@@ -788,15 +798,11 @@ void PrintAccuracy(unsigned seed, const Accuracy& accuracy) {
                 m.seconds_per_eval, static_cast<long long>(m.statistics.rhs_evaluations),
                 static_cast<long long>(m.statistics.sensitivity_rhs_evaluations));
   }
-  std::printf("\nObserved orders (expected: euler 1, rk4 4)\n");
+  std::printf("\nObserved orders (expected: euler 1, rk4 4): slope, and p of e = C h^p (1 + d h)\n");
   for (const lookahead::OrderRow& f : accuracy.orders) {
-    if (f.order) {
-      std::printf("%-11s %-11s %-6s %7.3f (%zu points)\n", f.problem.c_str(), f.integrator.c_str(),
-                  f.quantity.c_str(), *f.order, f.step_counts.size());
-    } else {
-      std::printf("%-11s %-11s %-6s %7s (%zu points)\n", f.problem.c_str(), f.integrator.c_str(),
-                  f.quantity.c_str(), "n/a", f.step_counts.size());
-    }
+    std::printf("%-11s %-11s %-6s %7s %7s (%zu points)\n", f.problem.c_str(),
+                f.integrator.c_str(), f.quantity.c_str(), FormatOrder(f.order).c_str(),
+                FormatOrder(f.order_with_next_term).c_str(), f.step_counts.size());
   }
   std::printf("\nTolerance proportionality: slope of log error vs log rtol (1 = proportional)\n");
   for (const lookahead::ToleranceFit& f : accuracy.proportionality.fits) {

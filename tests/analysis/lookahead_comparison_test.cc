@@ -3,6 +3,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <numbers>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -10,6 +11,8 @@
 #include <gtest/gtest.h>
 
 #include "lookahead/analysis/lti_closed_form.h"
+#include "lookahead/analysis/reference_mp_prediction.h"
+#include "lookahead/systems/inverted_pendulum_plant.h"
 #include "lookahead/systems/lti_plant.h"
 
 namespace lookahead {
@@ -195,6 +198,13 @@ TEST(LookaheadComparisonTest, APlantThatIsNotBuiltInGetsOrdersAndCvodesAgreesWit
         << quantity << ": " << ErrorsOf(c, "euler", dgdu);
     EXPECT_NEAR(*FindOrder(c, "rk4", quantity).order, 4.0, kOrderTolerance)
         << quantity << ": " << ErrorsOf(c, "rk4", dgdu);
+    // With the next term of the expansion fitted too, within the 0.05.
+    ASSERT_TRUE(FindOrder(c, "rk4", quantity).order_with_next_term);
+    EXPECT_NEAR(*FindOrder(c, "rk4", quantity).order_with_next_term, 4.0, 0.05)
+        << quantity << ": " << ErrorsOf(c, "rk4", dgdu);
+    ASSERT_TRUE(FindOrder(c, "euler", quantity).order_with_next_term);
+    EXPECT_NEAR(*FindOrder(c, "euler", quantity).order_with_next_term, 1.0, 0.05)
+        << quantity << ": " << ErrorsOf(c, "euler", dgdu);
   }
   // The reference is confirmed by a second, independent scheme: odeint-dopri5 at 1e-13 agrees
   // with it to ~1e-14 (1e-12 leaves a factor 100).
@@ -219,6 +229,33 @@ TEST(LookaheadComparisonTest, APlantThatIsNotBuiltInGetsOrdersAndCvodesAgreesWit
     EXPECT_LT(row.difference, 1e-7) << row.method_a << " vs " << row.method_b;
   }
   EXPECT_EQ(c.agreement.back().method_b, "reference (rk4 5000 steps)");
+}
+
+TEST(LookaheadComparisonTest, PendulumRk4OrdersAreFourOnceTheNextTermIsFitted) {
+  // integrator_comparison's pendulum point against reference-mp (1e-26): rk4's errors of g are
+  // pre-asymptotic over N = 10..50 (exact-arithmetic local slopes 3.45, 3.81, 3.92 up to
+  // N = 100; below 1e4 eps they meet round-off), so the straight line reads about 3.67; with
+  // e = C h^p (1 + d h) the same points give p within 0.05 of 4 for g and dg/du.
+  const InvertedPendulumPlant plant(1.0, 0.2);
+  Vector x(2);
+  x << std::numbers::pi / 6 + 0.1, 0.2;
+  const LookaheadPoint point = PointOf("pendulum", x, Vector::Constant(1, 0.5), 0.5);
+  LookaheadComparisonConfig config;
+  for (int n : {10, 15, 20, 30, 50, 100, 200}) {
+    config.settings.push_back(FixedStepSetting("rk4", n));
+  }
+  config.timing_batches = 0;
+  const ReferenceMpHorizons known = PredictWithReferenceMpAt(plant, 0.0, x, point.u, {0.5}, 1e-26);
+  const LookaheadComparison c =
+      CompareLookaheads(plant, point, ReferenceMpReference(plant, point, known), config);
+  for (const std::string quantity : {"g", "dg/du"}) {
+    const OrderRow& rk4 = FindOrder(c, "rk4", quantity);
+    ASSERT_TRUE(rk4.order_with_next_term && rk4.next_term_coefficient) << quantity;
+    EXPECT_NEAR(*rk4.order_with_next_term, 4.0, 0.05)
+        << quantity << ": " << ErrorsOf(c, "rk4", quantity == "dg/du");
+  }
+  // The straight line over the same points is below 3.75 for g: the case the fit is for.
+  EXPECT_LT(*FindOrder(c, "rk4", "g").order, 3.75);
 }
 
 TEST(LookaheadComparisonTest, TheReferenceUncertaintyRaisesTheOrderFloor) {
@@ -262,7 +299,9 @@ TEST(LookaheadComparisonTest, RowsConvertToTheStudyShapes) {
   EXPECT_EQ(adaptive["setting"], "tol=1e-09");
   EXPECT_TRUE(adaptive["step_count"].is_null());
   const nlohmann::json order = OrderRowToJson(c.orders.front());
-  EXPECT_EQ(order.size(), 7u);
+  EXPECT_EQ(order.size(), 9u);
+  EXPECT_TRUE(order.contains("order_with_next_term"));
+  EXPECT_TRUE(order.contains("next_term_coefficient"));
   EXPECT_EQ(order["expected_order"], 1);
   EXPECT_EQ(order["quantity"], "g");
   EXPECT_EQ(AgreementRowToJson(c.agreement.front()).size(), 5u);

@@ -10,7 +10,8 @@ the file has always used; check_golden compares within max(abs_tol, rel_tol |val
 - fixed-step work-precision errors: deterministic arithmetic, rel_tol = max(1e-9,
   1e3 eps / error, 10 u_ref / error) (round-off of the scheme and of the double-rounded
   reference, and the reference's own uncertainty u_ref);
-- observed orders: least-squares slopes of those errors, abs_tol 1e-3;
+- observed orders: least-squares slopes of those errors, and the orders with the next term
+  of the expansion fitted (e = C h^p (1 + d h)), abs_tol 1e-3;
 - the references' own uncertainties (reference-mp against its check run): abs_tol 1e-20, i.e.
   they must stay below about 1e-20;
 - agreement of the derivative methods: order of magnitude only (within 10x, or 1e-13);
@@ -71,6 +72,12 @@ def main(path):
                          why="least-squares slope of deterministic fixed-step errors against "
                              "the reference-mp reference (no reference floor); expected euler "
                              "1, rk4 4"))
+        if row.get("order_with_next_term") is not None:
+            out.append(value("", f"orders.{i}.order_with_next_term", row["order_with_next_term"],
+                             abs_=1e-3,
+                             why="p of the least-squares fit e = C h^p (1 + d h) over the same "
+                                 "points: deterministic; expected euler 1, rk4 4 (+- 0.05 on "
+                                 "the pendulum, issue 18)"))
     for i, row in enumerate(summary["sensitivity_agreement"]):
         out += identities(f"sensitivity_agreement.{i}", row, ["problem", "method_a", "method_b"],
                           why="row identity of the next value")

@@ -9,6 +9,7 @@
 #include <string>
 #include <utility>
 
+#include "lookahead/analysis/leading_order_fit.h"
 #include "lookahead/analysis/line_fit.h"
 #include "lookahead/analysis/lti_closed_form.h"
 #include "lookahead/core/validation.h"
@@ -363,6 +364,10 @@ OrderRow FitObservedOrder(const std::vector<const WorkPrecisionRow*>& rows, doub
   }
   // Every error kept is > 0 and finite, so FitLogLogLine (floor 0) keeps every point.
   if (const std::optional<LineFit> line = FitLogLogLine(steps, errors)) fit.order = line->slope;
+  if (const std::optional<LeadingOrderFit> two_term = FitLeadingOrderWithNextTerm(steps, errors)) {
+    fit.order_with_next_term = two_term->order;
+    fit.next_term_coefficient = two_term->next_term_coefficient;
+  }
   return fit;
 }
 
@@ -407,6 +412,12 @@ nlohmann::json OrderRowToJson(const OrderRow& row) {
           {"integrator", row.integrator},
           {"quantity", row.quantity},
           {"order", row.order ? nlohmann::json(*row.order) : nlohmann::json()},
+          {"order_with_next_term", row.order_with_next_term
+                                       ? nlohmann::json(*row.order_with_next_term)
+                                       : nlohmann::json()},
+          {"next_term_coefficient", row.next_term_coefficient
+                                        ? nlohmann::json(*row.next_term_coefficient)
+                                        : nlohmann::json()},
           {"expected_order", row.expected},
           {"step_counts_used", row.step_counts},
           {"error_floor", row.floor}};
@@ -438,10 +449,13 @@ CsvTable WorkPrecisionTable(const std::vector<WorkPrecisionRow>& rows) {
 
 CsvTable OrdersTable(const std::vector<OrderRow>& rows) {
   CsvTable table(
-      {"problem", "integrator", "quantity", "observed_order", "expected_order", "points"});
+      {"problem", "integrator", "quantity", "observed_order", "order_with_next_term",
+       "next_term_coefficient", "expected_order", "points"});
   for (const OrderRow& f : rows) {
     table.AddMixedRow({f.problem, f.integrator, f.quantity, f.order.value_or(kNan),
-                       double(f.expected), double(f.step_counts.size())});
+                       f.order_with_next_term.value_or(kNan),
+                       f.next_term_coefficient.value_or(kNan), double(f.expected),
+                       double(f.step_counts.size())});
   }
   return table;
 }

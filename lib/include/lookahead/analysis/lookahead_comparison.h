@@ -155,6 +155,10 @@ struct OrderRow {
   std::string quantity;            ///< "g" or "dg/du"
   int expected = 0;                ///< nominal order (euler 1, rk4 and odeint-rk4 4)
   std::optional<double> order;     ///< least-squares slope; empty with fewer than 2 points
+  /// p of |e| ~ |C| h^p (1 + d h) over the same points (FitLeadingOrderWithNextTerm): the
+  /// order with the first pre-asymptotic term taken out; empty with fewer than 4 points.
+  std::optional<double> order_with_next_term;
+  std::optional<double> next_term_coefficient;  ///< that fit's d, in 1 / seconds (h = T / N)
   std::vector<int> step_counts;    ///< the points used
   double floor = 0.0;              ///< errors below it were not used
 };
@@ -183,7 +187,8 @@ int NominalOrder(const std::string& fixed_step_name);
 
 /// The fit of OrderRow over work-precision rows of one fixed-step scheme, in increasing step
 /// count (see LookaheadComparisonConfig for the rule; an error that is not finite and > 0 ends
-/// the range too): FitLogLogLine of the errors against h = T / N.
+/// the range too): FitLogLogLine of the errors against h = T / N, and
+/// FitLeadingOrderWithNextTerm over the same points.
 /// @param floor the error floor used. @throws std::invalid_argument on a row without step count.
 OrderRow FitObservedOrder(const std::vector<const WorkPrecisionRow*>& rows, double T,
                           bool sensitivity, int min_asymptotic_steps, double floor);
