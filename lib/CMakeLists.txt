@@ -149,13 +149,15 @@ if(LOOKAHEAD_BUILD_EXPRESSIONS)
                         "muParser (pkg-config muparser) was not found: install libginac-dev "
                         "and libmuparser-dev, or set it OFF")
   endif()
-  # GiNaC is included only by symbolic_expression.cc, muParser only by bytecode_program.cc.
+  # GiNaC is included only by symbolic_expression.cc, muParser only by bytecode_program.cc,
+  # Boost.Multiprecision only by extended_precision_tape.cc.
   add_library(lookahead_expression
     src/expression/expression_error.cc
     src/expression/expression_names.cc
     src/expression/symbolic_expression.cc
     src/expression/bytecode_program.cc
     src/expression/tape.cc
+    src/expression/extended_precision_tape.cc
     src/expression/model_evaluator.cc
     src/expression/expression_plant.cc
     src/expression/expression_reference.cc

@@ -7,8 +7,10 @@
 #include "../integrators/fixed_size_dispatch.h"
 #include "evaluator_pool.h"
 #include "expression_names.h"
+#include "extended_precision_tape.h"
 #include "lookahead/integrators/fixed_step_kernels.h"
 #include "model_evaluator.h"
+#include "plant_programs.h"
 #include "symbolic_expression.h"
 
 namespace lookahead {
@@ -19,13 +21,10 @@ using expression_internal::ThrowExpressionError;
 
 constexpr const char* kContext = "expression plant";
 
-// The programs of a plant; entries of a matrix are column-major.
-enum Program : int {
-  kDynamics = 0,              // f (n)
-  kDynamicsAndJacobians = 1,  // f (n), df/dx (n x n), df/du (n x k)
-  kOutput = 2,                // h (p)
-  kOutputJacobian = 3,        // dh/dx (p x n)
-};
+using expression_internal::kDynamics;
+using expression_internal::kDynamicsAndJacobians;
+using expression_internal::kOutput;
+using expression_internal::kOutputJacobian;
 
 void CheckCounts(const ExpressionPlantSpec& spec) {
   if (spec.states.empty()) {
@@ -166,6 +165,7 @@ struct ExpressionPlant::Model {
   int k = 0;
   int p = 0;
   expression_internal::Evaluation evaluation;
+  std::shared_ptr<const ExtendedPrecisionModel> extended;  // holds the tape itself
   // Last: its evaluators refer to evaluation.
   std::unique_ptr<expression_internal::EvaluatorPool<ModelEvaluator>> pool;
 };
@@ -212,6 +212,8 @@ ExpressionPlant::ExpressionPlant(const ExpressionPlantSpec& spec)
     model.evaluation = expression_internal::MakeEvaluation(
         symbols, programs, std::move(variables), spec.parameters, spec.evaluator);
   }
+  model.extended = expression_internal::MakeExtendedPrecisionTapeModel(
+      model.evaluation.tape, model.n, model.k, model.p);
   const expression_internal::Evaluation* evaluation = &model.evaluation;
   model.pool = std::make_unique<expression_internal::EvaluatorPool<ModelEvaluator>>(
       [evaluation] { return std::make_unique<ModelEvaluator>(*evaluation); });
@@ -278,6 +280,10 @@ void ExpressionPlant::OutputJacobian(const VectorConstRef& x, MatrixRef dhdx) co
   const auto evaluator = model_->pool->Acquire();
   SetStates(*evaluator, x);
   CopyMatrix(evaluator->Run(kOutputJacobian), 0, dhdx);
+}
+
+std::shared_ptr<const ExtendedPrecisionModel> ExpressionPlant::extended_precision_model() const {
+  return model_->extended;
 }
 
 const ExpressionPlantSpec& ExpressionPlant::spec() const { return model_->spec; }

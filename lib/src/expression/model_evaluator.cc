@@ -12,10 +12,8 @@ Evaluation MakeEvaluation(SymbolicModel& symbols, const std::vector<std::vector<
                           const std::string& evaluator) {
   Evaluation evaluation;
   evaluation.use_tape = evaluator == "tape";
-  if (evaluation.use_tape) {
-    evaluation.tape = symbols.BuildTape(programs);
-    return evaluation;
-  }
+  evaluation.tape = std::make_shared<const Tape>(symbols.BuildTape(programs));
+  if (evaluation.use_tape) return evaluation;
   std::vector<std::vector<CompiledExpression>> compiled;
   for (const std::vector<int>& program : programs) {
     std::vector<CompiledExpression>& entries = compiled.emplace_back();
@@ -28,7 +26,7 @@ Evaluation MakeEvaluation(SymbolicModel& symbols, const std::vector<std::vector<
 
 ModelEvaluator::ModelEvaluator(const Evaluation& evaluation) {
   if (evaluation.use_tape) {
-    tape_ = std::make_unique<TapeEvaluator>(evaluation.tape);
+    tape_ = std::make_unique<TapeEvaluator>(*evaluation.tape);
     variables_ = tape_->variables();
   } else {
     bytecode_ = std::make_unique<BytecodeEvaluator>(evaluation.bytecode);

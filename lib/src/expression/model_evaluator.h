@@ -17,14 +17,17 @@ namespace lookahead::expression_internal {
 /// The evaluators a spec may name ("tape", "muparser").
 bool IsEvaluatorName(const std::string& name);
 
-/// Everything a model's evaluators share, immutable.
+/// Everything a model's evaluators share, immutable. The tape is built for either evaluator:
+/// the extended-precision model (extended_precision_tape.h) evaluates it whatever evaluator
+/// the double calls use (muParser computes in double only).
 struct Evaluation {
   bool use_tape = true;
-  Tape tape;
+  std::shared_ptr<const Tape> tape;
   ProgramSet bytecode;
 };
 
-/// The programs (lists of expression ids of symbols) for evaluator "tape" or "muparser".
+/// The programs (lists of expression ids of symbols) for evaluator "tape" or "muparser", and
+/// their tape in either case.
 /// @throws ExpressionError as SymbolicModel::Compile and BuildTape.
 Evaluation MakeEvaluation(SymbolicModel& symbols, const std::vector<std::vector<int>>& programs,
                           std::vector<std::string> variable_names,

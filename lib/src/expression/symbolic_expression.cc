@@ -71,8 +71,27 @@ struct StoredExpression {
   std::string what;  // "" for the entry itself, "its derivative by x1" for a derivative
 };
 
+// GiNaC's working precision while a model lives: decimal literals are read, and Pi, Euler and
+// Catalan evaluated, to kDigits decimal digits (GiNaC's default of 17 reads 0.1 as a 64-bit
+// float, 1e-21 off), so the extended-precision model's constants are exact to its 50 digits
+// and every double is the correctly rounded value.
+constexpr int kDigits = 60;
+
+// Sets GiNaC::Digits for its life (under the lock), then restores it.
+class DigitsScope {
+ public:
+  DigitsScope() : saved_(GiNaC::Digits) { GiNaC::Digits = kDigits; }
+  ~DigitsScope() { GiNaC::Digits = saved_; }
+  DigitsScope(const DigitsScope&) = delete;
+  DigitsScope& operator=(const DigitsScope&) = delete;
+
+ private:
+  long saved_;
+};
+
 struct SymbolicModel::Impl {
   std::unique_lock<std::mutex> lock{GinacMutex()};  // first: released after everything else
+  DigitsScope digits;                               // second: under the lock
   std::string context;
   std::vector<GiNaC::realsymbol> variables;
   std::vector<std::string> variable_names;
@@ -387,7 +406,7 @@ class TapeBuilder {
     if (GiNaC::is_a<GiNaC::numeric>(e)) {
       const GiNaC::numeric& q = GiNaC::ex_to<GiNaC::numeric>(e);
       if (!q.is_real()) model_.Fail(*origin_, "complex numbers are not supported", "I");
-      return Constant(q.to_double());
+      return Number(q);
     }
     if (GiNaC::is_a<GiNaC::symbol>(e)) {
       for (std::size_t i = 0; i < model_.variables.size(); ++i) {
@@ -397,9 +416,7 @@ class TapeBuilder {
         if (e.is_equal(model_.parameters[i])) return Constant(model_.parameter_doubles[i]);
       }
     }
-    if (GiNaC::is_a<GiNaC::constant>(e)) {
-      return Constant(GiNaC::ex_to<GiNaC::numeric>(e.evalf()).to_double());
-    }
+    if (GiNaC::is_a<GiNaC::constant>(e)) return Number(GiNaC::ex_to<GiNaC::numeric>(e.evalf()));
     if (GiNaC::is_a<GiNaC::add>(e)) return Sum(e);
     if (GiNaC::is_a<GiNaC::mul>(e)) return Product(e);
     if (GiNaC::is_a<GiNaC::power>(e)) return Power(e.op(0), e.op(1));
@@ -476,7 +493,7 @@ class TapeBuilder {
     if (q.is_integer() && q < GiNaC::numeric(1L << 30)) {
       return Operation(TapeCode::kPowerInteger, Emit(base), -1, static_cast<int>(q.to_long()));
     }
-    return Operation(TapeCode::kPower, Emit(base), Constant(q.to_double()));
+    return Operation(TapeCode::kPower, Emit(base), Number(q));
   }
 
   int Function(const std::string& name, const GiNaC::ex& e) {
@@ -507,14 +524,28 @@ class TapeBuilder {
     return first;
   }
 
-  int Constant(double value) {
-    const auto found = constants_.find(std::bit_cast<std::uint64_t>(value));
+  // A real number of the expression: its double and its exact text (TapeConstant::exact:
+  // "P/Q" for a rational that is not a double exactly, GiNaC's kDigits-digit decimal for a
+  // float).
+  int Number(const GiNaC::numeric& q) {
+    if (q.is_rational()) {
+      const double value = q.to_double();
+      if (q.is_integer() && std::abs(value) <= 0x1p53) return Constant(value);
+      return Constant(value, Print(q.numer()) + "/" + Print(q.denom()));
+    }
+    return Constant(q.to_double(), Print(q));
+  }
+
+  // The register of a constant (one per value and exact text); exact empty: value is exact.
+  int Constant(double value, const std::string& exact = "") {
+    const auto key = std::make_pair(std::bit_cast<std::uint64_t>(value), exact);
+    const auto found = constants_.find(key);
     if (found != constants_.end()) return found->second;
     const int index = NewRegisters(1);
     constant_[static_cast<std::size_t>(index)] = true;
     values_[static_cast<std::size_t>(index)] = value;
-    tape_.constants.emplace_back(index, value);
-    constants_.emplace(std::bit_cast<std::uint64_t>(value), index);
+    tape_.constants.push_back({index, value, exact});
+    constants_.emplace(key, index);
     return index;
   }
 
@@ -531,9 +562,10 @@ class TapeBuilder {
     const TapeOperation operation{code, out, a, b < 0 ? a : b, n};
     if (constant) {
       Execute(operation, values_.data());
+      tape_.folded.push_back(operation);
       for (int i = 0; i < outputs; ++i) {
         constant_[static_cast<std::size_t>(out + i)] = true;
-        tape_.constants.emplace_back(out + i, values_[static_cast<std::size_t>(out + i)]);
+        tape_.constants.push_back({out + i, values_[static_cast<std::size_t>(out + i)], ""});
       }
     } else {
       tape_.programs.back().push_back(operation);
@@ -547,7 +579,7 @@ class TapeBuilder {
   Tape tape_;
   std::vector<bool> constant_;
   std::vector<double> values_;  // of the constant registers
-  std::map<std::uint64_t, int> constants_;
+  std::map<std::pair<std::uint64_t, std::string>, int> constants_;
   std::map<GiNaC::ex, int, GiNaC::ex_is_less> expressions_;        // this program's
   std::map<std::tuple<int, int, int, int>, int> operations_;        // this program's
 };

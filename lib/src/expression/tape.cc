@@ -4,11 +4,13 @@ namespace lookahead::expression_internal {
 
 TapeEvaluator::TapeEvaluator(const Tape& tape)
     : registers_(static_cast<std::size_t>(tape.registers), 0.0) {
-  for (const auto& [index, value] : tape.constants) {
-    registers_[static_cast<std::size_t>(index)] = value;
+  for (const TapeConstant& constant : tape.constants) {
+    registers_[static_cast<std::size_t>(constant.index)] = constant.value;
   }
   std::vector<bool> constant(registers_.size(), false);
-  for (const auto& entry : tape.constants) constant[static_cast<std::size_t>(entry.first)] = true;
+  for (const TapeConstant& entry : tape.constants) {
+    constant[static_cast<std::size_t>(entry.index)] = true;
+  }
   for (const std::vector<int>& outputs : tape.outputs) {
     std::vector<int>& varying = varying_.emplace_back();
     for (std::size_t i = 0; i < outputs.size(); ++i) {

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -34,9 +35,16 @@ struct TapeOperation {
 #define LOOKAHEAD_TAPE_INLINE inline
 #endif
 
-/// Executes one operation on the register file r.
-LOOKAHEAD_TAPE_INLINE void Execute(const TapeOperation& op, double* r) {
-  const double x = r[op.a];
+/// Executes one operation on the register file r, in the scalar type T: double (the plants'
+/// evaluators) or ExtendedReal (the extended-precision model, extended_precision_tape.cc, the
+/// one file that instantiates it for that type). The functions are found by argument-dependent
+/// lookup (`using std::sin; sin(x)`), so Boost.Multiprecision's are taken for its numbers.
+template <class T>
+LOOKAHEAD_TAPE_INLINE void Execute(const TapeOperation& op, T* r) {
+  using std::abs, std::acos, std::acosh, std::asin, std::asinh, std::atan, std::atanh,
+      std::cos, std::cosh, std::exp, std::log, std::pow, std::sin, std::sinh, std::sqrt,
+      std::tan, std::tanh;
+  const T x = r[op.a];
   switch (op.code) {
     case TapeCode::kAdd: r[op.out] = x + r[op.b]; break;
     case TapeCode::kSubtract: r[op.out] = x - r[op.b]; break;
@@ -44,41 +52,55 @@ LOOKAHEAD_TAPE_INLINE void Execute(const TapeOperation& op, double* r) {
     case TapeCode::kDivide: r[op.out] = x / r[op.b]; break;
     case TapeCode::kNegate: r[op.out] = -x; break;
     case TapeCode::kSquare: r[op.out] = x * x; break;
-    case TapeCode::kPowerInteger: r[op.out] = std::pow(x, static_cast<double>(op.n)); break;
-    case TapeCode::kPower: r[op.out] = std::pow(x, r[op.b]); break;
-    case TapeCode::kSqrt: r[op.out] = std::sqrt(x); break;
-    case TapeCode::kExp: r[op.out] = std::exp(x); break;
-    case TapeCode::kLog: r[op.out] = std::log(x); break;
+    case TapeCode::kPowerInteger: r[op.out] = pow(x, static_cast<T>(op.n)); break;
+    case TapeCode::kPower: r[op.out] = pow(x, r[op.b]); break;
+    case TapeCode::kSqrt: r[op.out] = sqrt(x); break;
+    case TapeCode::kExp: r[op.out] = exp(x); break;
+    case TapeCode::kLog: r[op.out] = log(x); break;
     case TapeCode::kSinCos: {
       // Side by side, so the compiler forms one sincos call (as for InvertedPendulumPlant).
-      const double sine = std::sin(x);
-      const double cosine = std::cos(x);
+      const T sine = sin(x);
+      const T cosine = cos(x);
       r[op.out] = sine;
       r[op.out + 1] = cosine;
       break;
     }
-    case TapeCode::kTan: r[op.out] = std::tan(x); break;
-    case TapeCode::kAsin: r[op.out] = std::asin(x); break;
-    case TapeCode::kAcos: r[op.out] = std::acos(x); break;
-    case TapeCode::kAtan: r[op.out] = std::atan(x); break;
-    case TapeCode::kSinh: r[op.out] = std::sinh(x); break;
-    case TapeCode::kCosh: r[op.out] = std::cosh(x); break;
-    case TapeCode::kTanh: r[op.out] = std::tanh(x); break;
-    case TapeCode::kAsinh: r[op.out] = std::asinh(x); break;
-    case TapeCode::kAcosh: r[op.out] = std::acosh(x); break;
-    case TapeCode::kAtanh: r[op.out] = std::atanh(x); break;
-    case TapeCode::kAbs: r[op.out] = std::abs(x); break;
-    case TapeCode::kSign: r[op.out] = x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); break;
+    case TapeCode::kTan: r[op.out] = tan(x); break;
+    case TapeCode::kAsin: r[op.out] = asin(x); break;
+    case TapeCode::kAcos: r[op.out] = acos(x); break;
+    case TapeCode::kAtan: r[op.out] = atan(x); break;
+    case TapeCode::kSinh: r[op.out] = sinh(x); break;
+    case TapeCode::kCosh: r[op.out] = cosh(x); break;
+    case TapeCode::kTanh: r[op.out] = tanh(x); break;
+    case TapeCode::kAsinh: r[op.out] = asinh(x); break;
+    case TapeCode::kAcosh: r[op.out] = acosh(x); break;
+    case TapeCode::kAtanh: r[op.out] = atanh(x); break;
+    case TapeCode::kAbs: r[op.out] = abs(x); break;
+    case TapeCode::kSign: r[op.out] = x > 0 ? T(1) : (x < 0 ? T(-1) : T(0)); break;
     default: __builtin_unreachable();  // every code is a case: no range check in the loop
   }
 }
+
+/// A constant register: its double, and for a number of the text its exact value for the
+/// extended-precision model ("P/Q" for a rational, a decimal of at least 60 digits for a
+/// decimal literal or GiNaC's constants Pi, Euler, Catalan; empty when the double is the exact
+/// value: a parameter, which the user gives as a double, or a small integer).
+struct TapeConstant {
+  int index;
+  double value;
+  std::string exact;
+};
 
 /// The tape of one model: registers [0, variables) are its variables, constants hold their
 /// values from the start, each program computes its outputs' registers.
 struct Tape {
   int variables = 0;
   int registers = 0;
-  std::vector<std::pair<int, double>> constants;
+  std::vector<TapeConstant> constants;
+  /// The constant subexpressions folded while building, in order (each operand a constant
+  /// register set before it): their doubles are in constants; the extended-precision model
+  /// runs them again in its own precision.
+  std::vector<TapeOperation> folded;
   std::vector<std::vector<TapeOperation>> programs;
   std::vector<std::vector<int>> outputs;  ///< per program, the register of each result
 };

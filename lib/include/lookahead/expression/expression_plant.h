@@ -71,6 +71,15 @@ struct ExpressionPlantDerivatives {
 ///
 /// GiNaC is not thread-safe: plants and references are made one at a time (a process-wide
 /// lock inside); evaluating them needs no lock.
+///
+/// Extended precision: extended_precision_model() runs the same tape in cpp_bin_float_50 (for
+/// the reference-mp integrator), whatever `evaluator` the double calls use (muParser computes
+/// in double only; the tape is built for either). Constants of the text are exact to its 50
+/// digits: GiNaC reads decimals and evaluates Pi, Euler and Catalan to 60 digits, rationals
+/// stay rationals, and the constant subexpressions the double tape folds are computed again in
+/// extended precision. Parameters are doubles (what the spec gives): a parameter 0.1 is the
+/// double nearest to 0.1, while 0.1 written in f is 1/10. Its threads and allocations are the
+/// double evaluation's (a pool of register files).
 class ExpressionPlant final : public Plant {
  public:
   /// @throws ExpressionError naming field, index and symbol: an unknown evaluator; a name that
@@ -100,6 +109,10 @@ class ExpressionPlant final : public Plant {
   void Output(const VectorConstRef& x, VectorRef y) const override;
   bool has_analytic_output_jacobian() const override { return true; }
   void OutputJacobian(const VectorConstRef& x, MatrixRef dhdx) const override;
+
+  /// f, df/dx, df/du, h and dh/dx in cpp_bin_float_50 (see above); holds what it needs, so it
+  /// stays valid after the plant is gone.
+  std::shared_ptr<const ExtendedPrecisionModel> extended_precision_model() const override;
 
   /// The spec the plant was made from.
   const ExpressionPlantSpec& spec() const;
