@@ -186,6 +186,8 @@ endif()
 # Expression plants and references (lookahead::expression), when that target is built.
 if(TARGET lookahead_expression)
   lookahead_add_test(expression/expression_plant_test LABELS unit LINK lookahead::expression)
+  lookahead_add_test(expression/extended_precision_tape_test LABELS unit sensitivity
+                     LINK lookahead::expression)
   lookahead_add_test(expression/expression_reference_test LABELS unit LINK lookahead::expression)
   lookahead_add_test(expression/expression_error_test LABELS unit LINK lookahead::expression)
   if(NOT LOOKAHEAD_SANITIZE)  # replaces malloc, as performance/allocation_test

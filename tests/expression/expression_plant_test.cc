@@ -112,9 +112,6 @@ struct LookaheadCase {
 std::vector<LookaheadCase> EveryIntegratorAndMethod() {
   std::vector<LookaheadCase> cases;
   for (const std::string& integrator : IntegratorNames()) {
-    // reference-mp needs an extended-precision model, which expression plants do not have
-    // (refused by name: ReferenceMpIsRefusedByName below).
-    if (integrator == "reference-mp") continue;
     for (const std::string method : {"integrator", "finite-difference"}) {
       for (const std::string evaluator : {"tape", "muparser"}) {
         cases.push_back({integrator, method, evaluator});
@@ -131,7 +128,11 @@ TEST_P(ExpressionPendulumLookaheadTest, EqualsTheCompiledPendulumToOneInTenToThe
   // arithmetic on both plants; 1e-14 relative is the bound, left for a libm that
   // rounded a fused sincos differently from sin and cos (one ulp, amplified through the
   // differences of finite-difference dg/du by about 1 / step ~ 1e5: still below 1e-14 only
-  // because it does not happen here).
+  // because it does not happen here). reference-mp runs both plants' models in
+  // cpp_bin_float_50 at 1e-26 (a reference's tolerance) and rounds to double: the two models
+  // agree to ~1e-50 (ExtendedPrecisionTapeTest), so the doubles are equal unless a value lies
+  // within that of a rounding boundary; with the same doubles for g, finite differences agree
+  // too, and 1e-14 is the same bound.
   const LookaheadCase& c = GetParam();
   const InvertedPendulumPlant compiled(1.0, 0.2);
   const auto expression = MakeExpressionPlant(PendulumSpec(1.0, 0.2, c.evaluator));
@@ -140,8 +141,8 @@ TEST_P(ExpressionPendulumLookaheadTest, EqualsTheCompiledPendulumToOneInTenToThe
     config.horizon = horizon;
     config.lookahead.name = c.integrator;
     if (IsFixedStepIntegratorName(c.integrator)) config.lookahead.step_count = 100;
-    config.lookahead.rtol = 1e-9;
-    config.lookahead.atol = 1e-11;
+    config.lookahead.rtol = c.integrator == "reference-mp" ? 1e-26 : 1e-9;
+    config.lookahead.atol = c.integrator == "reference-mp" ? 1e-26 : 1e-11;
     config.derivative_method = c.method;
     Predictor on_compiled(compiled, config);
     Predictor on_expression(*expression, config);
@@ -174,26 +175,50 @@ TEST(ExpressionPlantTest, AnalyticDerivativeMethodIsRefusedAsForTheCompiledPendu
   EXPECT_THROW({ Predictor predictor(compiled, config); }, std::invalid_argument);
 }
 
-TEST(ExpressionPlantTest, ReferenceMpIsRefusedByName) {
-  // Expression plants are evaluated in double only: reference-mp refuses them, naming the plant,
-  // while the compiled pendulum (which has an extended-precision model) is accepted.
+// A plant written for double only: the pendulum's f and h through the virtual functions, no
+// extended-precision model.
+class DoubleOnlyPendulum final : public Plant {
+ public:
+  std::string name() const override { return "double-only-pendulum"; }
+  int state_dimension() const override { return 2; }
+  int input_dimension() const override { return 1; }
+  int output_dimension() const override { return 1; }
+  void Dynamics(double t, const VectorConstRef& x, const VectorConstRef& u,
+                VectorRef xdot) const override {
+    pendulum_.Dynamics(t, x, u, xdot);
+  }
+  void Output(const VectorConstRef& x, VectorRef y) const override { pendulum_.Output(x, y); }
+
+ private:
+  InvertedPendulumPlant pendulum_{1.0, 0.2};
+};
+
+TEST(ExpressionPlantTest, ReferenceMpAcceptsExpressionPlantsAndRefusesDoubleOnlyPlantsByName) {
+  // Expression plants have an extended-precision model (the tape in cpp_bin_float_50, with
+  // either evaluator); a Plant written for double only is still refused, naming the plant.
   PredictorConfig config;
   config.horizon = 0.15;
   config.lookahead.name = "reference-mp";
-  const auto expression = MakeExpressionPlant(PendulumSpec(1.0, 0.2));
-  Predictor on_expression(*expression, config);
+  config.lookahead.rtol = 1e-20;
+  config.lookahead.atol = 1e-20;
+  for (const std::string evaluator : {"tape", "muparser"}) {
+    const auto expression = MakeExpressionPlant(PendulumSpec(1.0, 0.2, evaluator));
+    EXPECT_NE(expression->extended_precision_model(), nullptr) << evaluator;
+    Predictor on_expression(*expression, config);
+    EXPECT_NO_THROW(on_expression.Predict(0.0, Vector{{0.3, -0.2}}, Vector{{0.4}}, true));
+  }
+  const DoubleOnlyPendulum double_only;
+  EXPECT_EQ(double_only.extended_precision_model(), nullptr);
+  Predictor on_double_only(double_only, config);
   try {
-    on_expression.Predict(0.0, Vector{{0.3, -0.2}}, Vector{{0.4}}, true);
-    ADD_FAILURE() << "reference-mp accepted an expression plant";
+    on_double_only.Predict(0.0, Vector{{0.3, -0.2}}, Vector{{0.4}}, true);
+    ADD_FAILURE() << "reference-mp accepted a plant written for double only";
   } catch (const std::invalid_argument& error) {
     EXPECT_NE(std::string(error.what()).find("written for double only"), std::string::npos)
         << error.what();
-    EXPECT_NE(std::string(error.what()).find(expression->name()), std::string::npos)
+    EXPECT_NE(std::string(error.what()).find(double_only.name()), std::string::npos)
         << error.what();
   }
-  const InvertedPendulumPlant compiled(1.0, 0.2);
-  Predictor on_compiled(compiled, config);
-  EXPECT_NO_THROW(on_compiled.Predict(0.0, Vector{{0.3, -0.2}}, Vector{{0.4}}, true));
 }
 
 // A model for the Jacobian checks, with the box its random points come from.

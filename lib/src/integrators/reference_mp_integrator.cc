@@ -230,7 +230,7 @@ std::shared_ptr<const ExtendedPrecisionModel> RequireModel(const OdeSystem& syst
         plant ? "plant \"" + plant->name() + "\" (written for double only)"
               : std::string("a system written for double only"),
         "a system with an extended-precision model (OdeSystem::extended_precision_model(): "
-        "InvertedPendulumPlant, LtiPlant, or a FixedSizePlant returning "
+        "InvertedPendulumPlant, LtiPlant, an ExpressionPlant, or a FixedSizePlant returning "
         "MakeFixedSizeExtendedPrecisionModel)");
   }
   return model;

@@ -8,12 +8,13 @@
 /// double, is the result's error estimate (statistics().error_estimate, last_difference()).
 ///
 /// The system must provide its model in extended precision
-/// (OdeSystem::extended_precision_model(): InvertedPendulumPlant, LtiPlant, a FixedSizePlant
-/// that returns MakeFixedSizeExtendedPrecisionModel); a system written for double only is
-/// refused by name (std::invalid_argument). Results are rounded to double on return; the
-/// extended-precision values are available from AdvanceReferenceMp
-/// (integrators/extended_precision_flow.h). For a reference use rtol = atol <= 1e-26 (the
-/// check's difference is then about 1e-24 or below); cost grows like tolerance^(-1/8).
+/// (OdeSystem::extended_precision_model(): InvertedPendulumPlant, LtiPlant, an ExpressionPlant
+/// of lookahead::expression, a FixedSizePlant that returns MakeFixedSizeExtendedPrecisionModel);
+/// a system written for double only is refused by name (std::invalid_argument). Results are
+/// rounded to double on return; the extended-precision values are available from
+/// AdvanceReferenceMp (integrators/extended_precision_flow.h). For a reference use
+/// rtol = atol <= 1e-26 (the check's difference is then about 1e-24 or below); cost grows like
+/// tolerance^(-1/8).
 
 #include "lookahead/integrators/integrator.h"
 
