@@ -49,11 +49,17 @@ class TwoTanksPlant final : public Plant {
 const std::string kCase = std::string(LOOKAHEAD_CASES_DIR) + "/two_tanks.toml";
 const std::string kScratch = LOOKAHEAD_SCRATCH_DIR;
 
+// The same tanks with the reference lookahead (reference-mp on the expression plant's
+// extended-precision model), sampled every 0.1 s.
+const std::string kReferenceMpCase =
+    std::string(LOOKAHEAD_CASES_DIR) + "/two_tanks_reference_mp.toml";
+
 // Runs `program CASE --out DIR [flags]` and reads DIR/summary.json.
-nlohmann::json RunProgram(const std::string& program, const std::string& flags = "") {
-  const std::string out = kScratch + "/" + program;
+nlohmann::json RunProgram(const std::string& program, const std::string& flags = "",
+                          const std::string& case_file = kCase) {
+  const std::string out = kScratch + "/" + program + (case_file == kCase ? "" : "_other");
   const std::string command = std::string(LOOKAHEAD_PROGRAM_DIR) + "/" + program + " '" +
-                              kCase + "' --out '" + out + "' " + flags + " > '" + out +
+                              case_file + "' --out '" + out + "' " + flags + " > '" + out +
                               ".stdout' 2> '" + out + ".stderr'";
   std::filesystem::create_directories(kScratch);
   EXPECT_EQ(std::system(command.c_str()), 0) << command;
@@ -103,6 +109,30 @@ TEST(OwnPlantCaseTest, TrackAgreesWithTheCompiledPlant) {
   ExpectClose(metrics.at("peak_abs_input_rate"), run.metrics.peak_abs_input_rate,
               kLoopTolerance, "|u'|");
   EXPECT_LT(std::abs(run.metrics.final_output(0) - 1.0), 1e-3);  // it does track the level
+}
+
+TEST(OwnPlantCaseTest, TrackWithTheReferenceMpLookaheadAgreesWithTheCompiledPlant) {
+  // The compiled plant is written for double only (reference-mp refuses it), so its loop
+  // takes CVODES at rtol 1e-12 as the lookahead: g and dg/du within ~1e-11 of reference-mp's
+  // (which is exact to its 1e-20), and the stable sampled loop of 200 samples keeps the
+  // metrics' difference near that: 1e-9 relative leaves a factor ~100.
+  ClosedLoopCase c = LoadCaseFile(kReferenceMpCase).closed_loop;
+  EXPECT_EQ(c.lookahead.name, "reference-mp");
+  EXPECT_EQ(c.lookahead.rtol, 1e-20);
+  ASSERT_TRUE(c.sample_period.has_value());
+  ASSERT_NE(c.plant->extended_precision_model(), nullptr);
+  const nlohmann::json summary = RunProgram("track", "", kReferenceMpCase);
+  const nlohmann::json& json = summary.at("cases").at(0);
+  EXPECT_EQ(json.at("params").at("lookahead").at("name"), "reference-mp") << json.dump();
+  c.plant = std::make_shared<TwoTanksPlant>();
+  c.lookahead = ToleranceSetting("cvodes-bdf", 1e-12, 1e-14).config;
+  const ClosedLoopCaseRun run = RunClosedLoopCase(c);
+  ASSERT_FALSE(run.metrics.diverged);
+  const nlohmann::json& metrics = json.at("metrics");
+  EXPECT_EQ(metrics.at("diverged"), false);
+  ExpectClose(metrics.at("error_integral"), run.metrics.error_integral, 1e-9, "E");
+  ExpectClose(metrics.at("final_output").at(0), run.metrics.final_output(0), 1e-9, "final y");
+  ExpectClose(metrics.at("peak_abs_input"), run.metrics.peak_abs_input, 1e-9, "|u|");
 }
 
 TEST(OwnPlantCaseTest, BoundaryAgreesWithTheCompiledPlantAndTheEigenvalues) {
