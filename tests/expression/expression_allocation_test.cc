@@ -1,5 +1,6 @@
-// No heap allocation per evaluation of an expression plant or reference, nor per lookahead on
-// one, once its evaluators exist. Like tests/performance/allocation_test.cc, this executable
+// No heap allocation per evaluation of an expression plant (in double and in extended
+// precision) or reference, nor per lookahead on one, once its evaluators exist. Like
+// tests/performance/allocation_test.cc, this executable
 // replaces malloc, calloc and realloc to count every allocation (operator new calls malloc).
 #include <gtest/gtest.h>
 
@@ -10,6 +11,7 @@
 #include "lookahead/expression/expression_plant.h"
 #include "lookahead/expression/expression_reference.h"
 #include "lookahead/prediction/predictor.h"
+#include "lookahead/systems/extended_precision_model.h"
 
 extern "C" {
 void* __libc_malloc(std::size_t size);
@@ -73,6 +75,28 @@ TEST(ExpressionAllocationTest, PlantFunctionsDoNotAllocate) {
     plant->Output(x, y);
     plant->OutputJacobian(x, dhdx);
   }
+  EXPECT_EQ(allocations.load() - before, 0);
+}
+
+TEST(ExpressionAllocationTest, ExtendedPrecisionModelDoesNotAllocate) {
+  // cpp_bin_float_50 keeps its digits inline; the first call may set up Boost's constants.
+  const auto plant = MakeExpressionPlant(ArmSpec());
+  const std::shared_ptr<const ExtendedPrecisionModel> model = plant->extended_precision_model();
+  ASSERT_NE(model, nullptr);
+  const ExtendedVector x = ExtendedVector::Constant(3, ExtendedReal(0.2));
+  const ExtendedVector u = ExtendedVector::Constant(1, ExtendedReal(0.5));
+  ExtendedVector f(3), y(1);
+  ExtendedMatrix dfdx(3, 3), dfdu(3, 1), dhdx(1, 3);
+  const ExtendedReal t = 0;
+  const auto evaluate = [&] {
+    model->Dynamics(t, x, u, f);
+    model->DynamicsAndJacobians(t, x, u, f, dfdx, dfdu);
+    model->Output(x, y);
+    model->OutputJacobian(x, dhdx);
+  };
+  evaluate();
+  const long before = allocations.load();
+  for (int i = 0; i < kEvaluations; ++i) evaluate();
   EXPECT_EQ(allocations.load() - before, 0);
 }
 

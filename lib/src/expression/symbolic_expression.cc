@@ -73,8 +73,8 @@ struct StoredExpression {
 
 // GiNaC's working precision while a model lives: decimal literals are read, and Pi, Euler and
 // Catalan evaluated, to kDigits decimal digits (GiNaC's default of 17 reads 0.1 as a 64-bit
-// float, 1e-21 off), so the extended-precision model's constants are exact to its 50 digits
-// and every double is the correctly rounded value.
+// float, 1.4e-20 relative off), so the extended-precision model's constants are exact to its
+// 50 digits and every double is the correctly rounded value.
 constexpr int kDigits = 60;
 
 // Sets GiNaC::Digits for its life (under the lock), then restores it.
