@@ -245,6 +245,12 @@ void WriteOutputs(const StudyOptions& options, const SweepSetup& setup,
             << " from the checkpoint), " << CountsJson(result).dump() << "\n";
 }
 
+// The load-balance line of this process's threads on stderr (for the speed measurements).
+void PrintWorkers(int rank, const SweepResult& result) {
+  const std::string line = SweepWorkersLine("sweep", rank, result.workers);
+  if (!line.empty()) std::cerr << line << "\n";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -291,11 +297,14 @@ int main(int argc, char** argv) {
       } catch (const MpiSweepAborted& aborted) {
         return aborted.status();
       }
+      PrintWorkers(session->rank(), result);
       if (session->rank() == 0) WriteOutputs(options, setup, result);
       return 0;
     }
 #endif
-    WriteOutputs(options, setup, RunSweep(*setup.grid, values, evaluate, run));
+    const SweepResult result = RunSweep(*setup.grid, values, evaluate, run);
+    PrintWorkers(0, result);
+    WriteOutputs(options, setup, result);
     return 0;
   });
 #ifdef LOOKAHEAD_SWEEP_WITH_MPI

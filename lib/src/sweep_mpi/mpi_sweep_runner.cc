@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
+#include <cstdlib>
 #include <iostream>
 #include <mutex>
 #include <optional>
@@ -72,8 +73,10 @@ std::string ReceiveText(const MPI_Status& probed) {
 
 // Rank 0: local threads and remote requests share the queue of pending points; the loop ends
 // when every row is in and every other rank has been told that no work is left.
-void ServePoints(const MpiSession& session, const SweepGrid& grid, std::size_t value_count,
-                 const SweepEvaluator& evaluate, int threads, SweepCollector& collector) {
+std::vector<SweepWorkerStats> ServePoints(const MpiSession& session, const SweepGrid& grid,
+                                          std::size_t value_count,
+                                          const SweepEvaluator& evaluate, int threads,
+                                          SweepCollector& collector) {
   SweepWorkQueue queue(collector.Missing());
   SweepWorkers workers(grid, value_count, evaluate, queue, threads,
                        [&collector](SweepRow row) { collector.Add(std::move(row)); });
@@ -105,6 +108,7 @@ void ServePoints(const MpiSession& session, const SweepGrid& grid, std::size_t v
     }
   }
   workers.Join();
+  return workers.stats();
 }
 
 void ExchangeWithRankZero(SweepWorkQueue& queue, const SweepWorkers& workers,
@@ -112,8 +116,8 @@ void ExchangeWithRankZero(SweepWorkQueue& queue, const SweepWorkers& workers,
 
 // Another rank: asks for points while its queue runs low, evaluates them on its threads and
 // sends each row to rank 0; ends once rank 0 has no more work and every row is sent.
-void WorkOnPoints(const SweepGrid& grid, std::size_t value_count, const SweepEvaluator& evaluate,
-                  int threads) {
+std::vector<SweepWorkerStats> WorkOnPoints(const SweepGrid& grid, std::size_t value_count,
+                                           const SweepEvaluator& evaluate, int threads) {
   SweepWorkQueue queue;
   std::mutex outbox_mutex;
   std::vector<SweepRow> outbox;
@@ -128,6 +132,7 @@ void WorkOnPoints(const SweepGrid& grid, std::size_t value_count, const SweepEva
     throw;
   }
   workers.Join();
+  return workers.stats();
 }
 
 // The worker rank's main loop (see WorkOnPoints): sends finished rows, asks for up to
@@ -179,9 +184,23 @@ void ExchangeWithRankZero(SweepWorkQueue& queue, const SweepWorkers& workers,
   }
 }
 
+// OpenMPI with every rank on this machine: the ob1 layer over shared memory instead of UCX,
+// whose start costs about 0.25 s of wall time per run on the 2-core machine (MPI_Init of two
+// ranks 0.52-0.58 s -> 0.28-0.36 s, measured) and which adds nothing within one machine. Only
+// when the launcher says so (OMPI_COMM_WORLD_LOCAL_SIZE == OMPI_COMM_WORLD_SIZE) and the
+// user chose no PML in the environment (OMPI_MCA_pml set is kept). Before MPI_Init, which
+// reads it, and before any thread exists.
+void PreferSharedMemoryOnOneMachine() {
+  const char* world = std::getenv("OMPI_COMM_WORLD_SIZE");
+  const char* local = std::getenv("OMPI_COMM_WORLD_LOCAL_SIZE");
+  if (!world || !local || std::string(world) != local) return;
+  setenv("OMPI_MCA_pml", "ob1", 0);
+}
+
 }  // namespace
 
 MpiSession::MpiSession(int& argc, char**& argv) {
+  PreferSharedMemoryOnOneMachine();
   int provided = 0;
   Check(MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided), "MPI_Init_thread");
   if (provided < MPI_THREAD_FUNNELED) {
@@ -217,12 +236,16 @@ SweepResult RunSweepMpi(const MpiSession& session, const SweepGrid& grid,
   }
   SweepResult result;
   result.ranks = session.size();
-  result.threads = options.threads > 0
-                       ? options.threads
-                       : std::max(1, DefaultSweepThreads() / std::max(1, session.local_size()));
+  // By default the machine's cores over its ranks, and no more than this rank may run on:
+  // OpenMPI binds each of up to 2 ranks to one core, where a second thread would only share it.
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  result.threads =
+      options.threads > 0
+          ? options.threads
+          : std::max(1, std::min(DefaultSweepThreads(), cores / std::max(1, session.local_size())));
   if (session.rank() != 0) {
     if (const int status = session.BroadcastStatus(0); status != 0) throw MpiSweepAborted(status);
-    WorkOnPoints(grid, value_count, evaluate, result.threads);
+    result.workers = WorkOnPoints(grid, value_count, evaluate, result.threads);
     return result;
   }
   std::optional<SweepCheckpoint> checkpoint;
@@ -247,7 +270,8 @@ SweepResult RunSweepMpi(const MpiSession& session, const SweepGrid& grid,
                            progress ? &*progress : nullptr);
   result.computed = grid.size() - collector.done();
   try {
-    ServePoints(session, grid, value_count, evaluate, result.threads, collector);
+    result.workers =
+        ServePoints(session, grid, value_count, evaluate, result.threads, collector);
   } catch (const std::exception& error) {
     std::cerr << options.label << ": " << error.what() << " (aborting every rank)\n";
     MPI_Abort(MPI_COMM_WORLD, 1);

@@ -22,6 +22,9 @@ namespace lookahead {
 /// Create one, in main, only when MpiLaunchedWorldSize() > 0.
 class MpiSession {
  public:
+  /// Initialises MPI. Under OpenMPI with every rank on this machine it first sets
+  /// OMPI_MCA_pml=ob1 unless the environment sets OMPI_MCA_pml (shared memory instead of UCX,
+  /// whose start-up costs a quarter second and brings nothing on one machine).
   /// @throws std::runtime_error when MPI cannot be initialised at the needed thread level.
   MpiSession(int& argc, char**& argv);
   ~MpiSession();

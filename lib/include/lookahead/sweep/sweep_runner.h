@@ -6,6 +6,7 @@
 /// arrive and a restart computes only the missing points. The MPI runner
 /// (lookahead/sweep/mpi_sweep_runner.h, target lookahead::sweep_mpi) shares these pieces.
 
+#include <chrono>
 #include <cstddef>
 #include <filesystem>
 #include <exception>
@@ -36,6 +37,14 @@ using SweepEvaluator = std::function<SweepRow(const SweepPoint&)>;
 SweepRow EvaluateSweepPoint(const SweepEvaluator& evaluate, const SweepPoint& point,
                             std::size_t value_count);
 
+/// What one evaluation thread did (for load balance: per-thread busy time and the tail).
+struct SweepWorkerStats {
+  std::size_t points = 0;      ///< points evaluated
+  double busy_seconds = 0.0;   ///< wall time inside the evaluator
+  double cpu_seconds = 0.0;    ///< the thread's CPU time (CLOCK_THREAD_CPUTIME_ID), all of it
+  double end_seconds = 0.0;    ///< when the thread found no more work, from the threads' start
+};
+
 /// Threads that take indices from a queue until it is closed and empty, evaluate them and
 /// hand each row to `deliver` (called from the worker threads; it must be thread-safe).
 class SweepWorkers {
@@ -54,15 +63,25 @@ class SweepWorkers {
   void Join();
   /// True when every thread has returned.
   bool finished() const;
+  /// Each thread's figures (complete once Join() returned).
+  std::vector<SweepWorkerStats> stats() const;
 
  private:
+  void Work(std::size_t t, const SweepGrid& grid, std::size_t value_count,
+            const SweepEvaluator& evaluate, SweepWorkQueue& queue,
+            const std::function<void(SweepRow)>& deliver);
+
   std::vector<std::thread> threads_;
   std::vector<std::exception_ptr> errors_;
   std::vector<char> done_;
+  std::vector<SweepWorkerStats> stats_;
+  std::chrono::steady_clock::time_point start_;
   mutable std::mutex mutex_;
 };
 
-/// The default number of threads: all cores (std::thread::hardware_concurrency, at least 1).
+/// The default number of threads: the cores this process may run on (its CPU affinity mask,
+/// which `taskset` or an MPI launcher's binding narrows; std::thread::hardware_concurrency
+/// where the mask cannot be read), at least 1.
 int DefaultSweepThreads();
 
 /// Settings of RunSweep.
@@ -83,7 +102,15 @@ struct SweepResult {
   std::size_t computed = 0;    ///< rows computed by this run
   int threads = 0;             ///< threads used
   int ranks = 1;               ///< MPI ranks used (1 here)
+  /// This process's evaluation threads (under MPI: this rank's), for the load-balance line.
+  std::vector<SweepWorkerStats> workers;
 };
+
+/// "[sweep] rank 0: 2 threads, 1000 + 1000 points, busy 6.81 + 6.79 s (CPU 6.80 + 6.78 s),
+/// first idle at 6.90 s, last at 6.91 s": what each thread did, and the tail (the time the
+/// busiest thread ran on after the first one found no more work). Empty without workers.
+std::string SweepWorkersLine(const std::string& label, int rank,
+                             const std::vector<SweepWorkerStats>& workers);
 
 /// Evaluates every grid point missing from the checkpoint on options.threads threads. The
 /// checkpoint file is kept: the caller deletes it once its outputs are written.
