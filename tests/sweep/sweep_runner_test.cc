@@ -4,6 +4,7 @@
 #include "lookahead/sweep/sweep_runner.h"
 
 #include <gtest/gtest.h>
+#include <sched.h>
 
 #include <atomic>
 #include <cmath>
@@ -101,6 +102,50 @@ TEST(SweepRunnerTest, AnEvaluatorWithTheWrongNumberOfValuesGivesAFailedRow) {
   SweepRunOptions bad;
   bad.threads = -1;
   EXPECT_THROW(RunSweep(Grid(), 2, PendulumRow, bad), std::invalid_argument);
+}
+
+// Each thread's figures add up to the run: every computed point counted once, busy time within
+// the thread's life, and the line names them all.
+TEST(SweepRunnerTest, WorkerFiguresAccountForEveryComputedPoint) {
+  SweepRunOptions options;
+  options.threads = 2;
+  const SweepResult result = RunSweep(Grid(), 2, PendulumRow, options);
+  ASSERT_EQ(result.workers.size(), 2u);
+  std::size_t points = 0;
+  for (const SweepWorkerStats& worker : result.workers) {
+    points += worker.points;
+    EXPECT_GE(worker.busy_seconds, 0.0);
+    EXPECT_LE(worker.busy_seconds, worker.end_seconds);
+    EXPECT_GT(worker.cpu_seconds, 0.0);
+  }
+  EXPECT_EQ(points, result.computed);
+  const std::string line = SweepWorkersLine("sweep", 0, result.workers);
+  EXPECT_EQ(line.rfind("[sweep] rank 0: 2 threads, " + std::to_string(result.workers[0].points) +
+                           " + " + std::to_string(result.workers[1].points) + " points, busy ",
+                       0),
+            0u)
+      << line;
+  EXPECT_NE(line.find("first idle at "), std::string::npos) << line;
+  EXPECT_EQ(SweepWorkersLine("sweep", 0, {}), "");
+}
+
+// The default follows the CPUs this thread may run on (what taskset or an MPI binding leaves).
+TEST(SweepRunnerTest, DefaultThreadsFollowTheAffinityMask) {
+  cpu_set_t saved;
+  ASSERT_EQ(sched_getaffinity(0, sizeof(saved), &saved), 0);
+  int first = -1;
+  for (int cpu = 0; cpu < CPU_SETSIZE && first < 0; ++cpu) {
+    if (CPU_ISSET(cpu, &saved)) first = cpu;
+  }
+  ASSERT_GE(first, 0);
+  cpu_set_t one;
+  CPU_ZERO(&one);
+  CPU_SET(first, &one);
+  ASSERT_EQ(sched_setaffinity(0, sizeof(one), &one), 0);
+  const int bound = DefaultSweepThreads();
+  ASSERT_EQ(sched_setaffinity(0, sizeof(saved), &saved), 0);
+  EXPECT_EQ(bound, 1);
+  EXPECT_EQ(DefaultSweepThreads(), CPU_COUNT(&saved));
 }
 
 }  // namespace
