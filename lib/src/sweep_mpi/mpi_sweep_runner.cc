@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <iostream>
@@ -28,9 +29,30 @@ constexpr int kTagRequest = 1;
 constexpr int kTagWork = 2;
 constexpr int kTagRow = 3;
 
-// The main threads poll MPI and their queues; between polls that find nothing they sleep this
-// long (a message waits at most this long; the points fetched ahead keep the threads busy).
-constexpr auto kPollSleep = std::chrono::microseconds(500);
+// The main threads poll MPI and their queues. After a poll that finds nothing they sleep, each
+// time twice as long, from kPollSleepMin up to kPollSleepMax; a message starts again from the
+// shortest. While the threads compute that is about one wake-up per millisecond instead of two
+// (a fixed half millisecond; measured on 2 ranks x 400 pendulum points: the CPU time beside the
+// evaluations 0.80 s -> 0.71-0.74 s, the wall time no longer), and bursts of messages are still
+// answered at once. (A longer top sleep, 4 ms, left the worker rank waiting for points.)
+constexpr auto kPollSleepMin = std::chrono::microseconds(100);
+constexpr auto kPollSleepMax = std::chrono::microseconds(1000);
+// A worker rank keeps this much work per thread queued (at least 2 points): the round trip of a
+// request, up to a top sleep of each main thread and two more, then never leaves a thread idle.
+constexpr double kAheadSeconds = 4e-6 * static_cast<double>(kPollSleepMax.count());
+constexpr std::size_t kMaxAheadPerThread = 256;
+
+class PollPause {
+ public:
+  void Reset() { pause_ = kPollSleepMin; }
+  void Wait() {
+    std::this_thread::sleep_for(pause_);
+    pause_ = std::min(2 * pause_, std::chrono::microseconds(kPollSleepMax));
+  }
+
+ private:
+  std::chrono::microseconds pause_ = kPollSleepMin;
+};
 
 void Check(int code, const char* call) {
   if (code != MPI_SUCCESS) throw std::runtime_error(std::string("MPI call failed: ") + call);
@@ -82,12 +104,14 @@ std::vector<SweepWorkerStats> ServePoints(const MpiSession& session, const Sweep
                        [&collector](SweepRow row) { collector.Add(std::move(row)); });
   std::vector<char> told_done(static_cast<std::size_t>(session.size()), 0);
   int ranks_told = 0;
+  PollPause pause;
   while (!(collector.complete() && ranks_told == session.size() - 1)) {
     const std::optional<MPI_Status> probed = Probe(MPI_ANY_SOURCE, MPI_ANY_TAG);
     if (!probed) {
-      std::this_thread::sleep_for(kPollSleep);
+      pause.Wait();
       continue;
     }
+    pause.Reset();
     const int source = probed->MPI_SOURCE;
     if (probed->MPI_TAG == kTagRequest) {
       int wanted = 0;
@@ -135,14 +159,27 @@ std::vector<SweepWorkerStats> WorkOnPoints(const SweepGrid& grid, std::size_t va
   return workers.stats();
 }
 
-// The worker rank's main loop (see WorkOnPoints): sends finished rows, asks for up to
-// 2 x threads points ahead when fewer than `threads` wait, and ends when rank 0 has no more
-// work, the threads are done and every row is sent.
+// The points per thread a worker rank keeps queued: kAheadSeconds of work at the mean time
+// per point so far (`sent` rows in `seconds` on `threads` threads), at least 2.
+std::size_t AheadPerThread(std::size_t sent, double seconds, int threads) {
+  if (sent == 0 || seconds <= 0.0) return 2;
+  const double per_point = seconds * threads / static_cast<double>(sent);
+  const double wanted = std::ceil(kAheadSeconds / per_point);
+  return std::clamp<std::size_t>(
+      static_cast<std::size_t>(std::min(wanted, static_cast<double>(kMaxAheadPerThread))), 2,
+      kMaxAheadPerThread);
+}
+
+// The worker rank's main loop (see WorkOnPoints): sends finished rows, asks for points when
+// fewer than AheadPerThread x threads wait (up to one point per thread more), and ends when
+// rank 0 has no more work, the threads are done and every row is sent.
 void ExchangeWithRankZero(SweepWorkQueue& queue, const SweepWorkers& workers,
                           std::mutex& outbox_mutex, std::vector<SweepRow>& outbox, int threads) {
   bool requested = false;
   bool no_more_work = false;
-  const auto wanted_ahead = static_cast<std::size_t>(2 * threads);
+  std::size_t sent = 0;
+  const auto start = std::chrono::steady_clock::now();
+  PollPause pause;
   for (;;) {
     bool busy = false;
     std::vector<SweepRow> finished;
@@ -155,12 +192,20 @@ void ExchangeWithRankZero(SweepWorkQueue& queue, const SweepWorkers& workers,
       Check(MPI_Send(text.data(), static_cast<int>(text.size()), MPI_CHAR, 0, kTagRow,
                      MPI_COMM_WORLD),
             "MPI_Send(row)");
+      ++sent;
       busy = true;
     }
-    if (!no_more_work && !requested && queue.size() < static_cast<std::size_t>(threads)) {
-      const int count = static_cast<int>(wanted_ahead - queue.size());
+    const std::size_t ahead =
+        static_cast<std::size_t>(threads) *
+        AheadPerThread(sent, std::chrono::duration<double>(std::chrono::steady_clock::now() -
+                                                           start).count(),
+                       threads);
+    if (!no_more_work && !requested && queue.size() < ahead) {
+      const int count = static_cast<int>(ahead + static_cast<std::size_t>(threads) -
+                                         queue.size());
       Check(MPI_Send(&count, 1, MPI_INT, 0, kTagRequest, MPI_COMM_WORLD), "MPI_Send(request)");
       requested = true;
+      busy = true;  // the answer comes soon: poll for it from the shortest sleep
     }
     if (requested) {
       if (const std::optional<MPI_Status> probed = Probe(0, kTagWork)) {
@@ -180,7 +225,11 @@ void ExchangeWithRankZero(SweepWorkQueue& queue, const SweepWorkers& workers,
       if (outbox.empty()) break;
       continue;
     }
-    if (!busy) std::this_thread::sleep_for(kPollSleep);
+    if (busy) {
+      pause.Reset();
+    } else {
+      pause.Wait();
+    }
   }
 }
 
