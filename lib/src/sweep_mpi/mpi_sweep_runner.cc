@@ -37,8 +37,9 @@ constexpr int kTagRow = 3;
 // answered at once. (A longer top sleep, 4 ms, left the worker rank waiting for points.)
 constexpr auto kPollSleepMin = std::chrono::microseconds(100);
 constexpr auto kPollSleepMax = std::chrono::microseconds(1000);
-// A worker rank keeps this much work per thread queued (at least 2 points): the round trip of a
-// request, up to a top sleep of each main thread and two more, then never leaves a thread idle.
+// A worker rank keeps this much work per thread queued (at least 1 point; more queued makes a
+// longer tail when points cost much more than others): the round trip of a request, up to a
+// top sleep of each main thread and two more, then never leaves a thread idle.
 constexpr double kAheadSeconds = 4e-6 * static_cast<double>(kPollSleepMax.count());
 constexpr std::size_t kMaxAheadPerThread = 256;
 
@@ -160,19 +161,20 @@ std::vector<SweepWorkerStats> WorkOnPoints(const SweepGrid& grid, std::size_t va
 }
 
 // The points per thread a worker rank keeps queued: kAheadSeconds of work at the mean time
-// per point so far (`sent` rows in `seconds` on `threads` threads), at least 2.
+// per point so far (`sent` rows in `seconds` on `threads` threads), at least 1.
 std::size_t AheadPerThread(std::size_t sent, double seconds, int threads) {
-  if (sent == 0 || seconds <= 0.0) return 2;
+  if (sent == 0 || seconds <= 0.0) return 1;
   const double per_point = seconds * threads / static_cast<double>(sent);
   const double wanted = std::ceil(kAheadSeconds / per_point);
   return std::clamp<std::size_t>(
-      static_cast<std::size_t>(std::min(wanted, static_cast<double>(kMaxAheadPerThread))), 2,
+      static_cast<std::size_t>(std::min(wanted, static_cast<double>(kMaxAheadPerThread))), 1,
       kMaxAheadPerThread);
 }
 
 // The worker rank's main loop (see WorkOnPoints): sends finished rows, asks for points when
-// fewer than AheadPerThread x threads wait (up to one point per thread more), and ends when
-// rank 0 has no more work, the threads are done and every row is sent.
+// fewer than AheadPerThread x threads wait (for one point per thread more than that; with
+// points of 4 ms or more: below `threads`, for 2 x threads), and ends when rank 0 has no more
+// work, the threads are done and every row is sent.
 void ExchangeWithRankZero(SweepWorkQueue& queue, const SweepWorkers& workers,
                           std::mutex& outbox_mutex, std::vector<SweepRow>& outbox, int threads) {
   bool requested = false;
