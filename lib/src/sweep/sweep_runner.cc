@@ -155,7 +155,8 @@ std::string SweepWorkersLine(const std::string& label, int rank,
                 last_idle);
   return "[" + label + "] rank " + std::to_string(rank) + ": " +
          std::to_string(workers.size()) + (workers.size() == 1 ? " thread, " : " threads, ") +
-         points + " points, busy " + busy + " s (CPU " + cpu + " s)" + text;
+         points + (points == "1" ? " point, busy " : " points, busy ") + busy + " s (CPU " +
+         cpu + " s)" + text;
 }
 
 SweepResult RunSweep(const SweepGrid& grid, std::size_t value_count,
