@@ -181,7 +181,11 @@ TEST(OwnPlantCaseTest, CompareAgreesWithTheCompiledPlant) {
   const ClosedLoopCase c = CompiledCase();
   const Prediction reference = PredictOnce(*c.plant, 0.0, c.x0, c.u0, c.T,
                                            ToleranceSetting("cvodes-bdf", 1e-12, 1e-14).config);
-  // Both references are CVODES at rtol 1e-12: they agree to about that tolerance.
+  // compare's reference is reference-mp (the expression plant has an extended-precision
+  // model), recorded as such; CVODES at rtol 1e-12 on the compiled plant agrees with it to
+  // about that tolerance: 1e-9 leaves a factor 1000.
+  EXPECT_NE(summary.at("reference").at("description").get<std::string>().find("reference-mp"),
+            std::string::npos);
   ExpectClose(summary.at("reference").at("g").at(0), reference.g(0), 1e-9, "g");
   ExpectClose(summary.at("reference").at("dg_du").at(0).at(0), reference.dg_du(0, 0), 1e-9,
               "dg/du");
