@@ -187,9 +187,11 @@ if(LOOKAHEAD_BUILD_CASES)
     src/cases/section_reader.cc
     src/cases/plant_section.cc
     src/cases/reference_section.cc
+    src/cases/controller_variants_section.cc
     src/cases/case_file.cc
   )
   add_library(lookahead::cases ALIAS lookahead_cases)
+  set_target_properties(lookahead_cases PROPERTIES EXPORT_NAME cases)
   target_link_libraries(lookahead_cases PUBLIC lookahead PRIVATE tomlplusplus::tomlplusplus)
   if(TARGET lookahead_expression)
     target_link_libraries(lookahead_cases PRIVATE lookahead_expression)
@@ -211,6 +213,7 @@ if(LOOKAHEAD_BUILD_MPI)
   endif()
   add_library(lookahead_sweep_mpi src/sweep_mpi/mpi_sweep_runner.cc)
   add_library(lookahead::sweep_mpi ALIAS lookahead_sweep_mpi)
+  set_target_properties(lookahead_sweep_mpi PROPERTIES EXPORT_NAME sweep_mpi)
   target_link_libraries(lookahead_sweep_mpi PUBLIC lookahead PRIVATE MPI::MPI_CXX)
   # The C API only: no C++ bindings pulled in by mpi.h.
   target_compile_definitions(lookahead_sweep_mpi PRIVATE OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
@@ -223,6 +226,7 @@ endif()
 if(TARGET lookahead_cases)
   add_library(lookahead_sweep_cases src/sweep_cases/case_sweep.cc)
   add_library(lookahead::sweep_cases ALIAS lookahead_sweep_cases)
+  set_target_properties(lookahead_sweep_cases PROPERTIES EXPORT_NAME sweep_cases)
   target_link_libraries(lookahead_sweep_cases PUBLIC lookahead_cases lookahead
                         PRIVATE tomlplusplus::tomlplusplus)
   lookahead_set_warnings(lookahead_sweep_cases)

@@ -260,12 +260,38 @@ int Run(const StudyOptions& options, const CaseProgram& program) {
 
 }  // namespace
 
+// The stability analysis linearises the paper's law u' = alpha G_u^{-1} e solved by LU, without
+// input limits (closed_loop_stability.h): any other controller variant is refused, by the flag
+// that set it or else by the file's key, rather than analysed as the paper's loop.
+void RefuseControllerVariants(const CaseFile& file, const StudyOptions& options) {
+  const ClosedLoopCase& c = file.closed_loop;
+  const char* const kWhy = "boundary's stability analysis (the closed-loop Jacobian at the "
+                           "equilibrium, and its confirming simulations) models the paper's law "
+                           "u' = alpha (dg/du)^{-1} e with the LU step and no input limits";
+  auto refuse = [&](bool differs, bool by_flag, const std::string& flag, const std::string& key,
+                    const std::string& value) {
+    if (!differs) return;
+    if (by_flag) {
+      throw std::invalid_argument("Invalid command line: " + flag + " " + value + ": " + kWhy +
+                                  "; drop the flag");
+    }
+    file.Fail(key, value + ": " + kWhy + "; remove the key to analyse the paper's loop");
+  };
+  refuse(c.law != ControlLaw::kPaper, options.law.has_value(), "--law", "controller.law",
+         ControlLawName(c.law));
+  refuse(c.newton.method != NewtonStepConfig::Method::kLu, options.newton.has_value(),
+         "--newton", "controller.newton", NewtonStepMethodName(c.newton.method));
+  refuse(c.input_limits.active(), options.input_limits.has_value(), "--input-limits",
+         "controller.input_limits", DescribeInputLimits(c.input_limits));
+}
+
 int main(int argc, char** argv) {
   CaseProgram program({{"--preview", "the target of an equilibrium is constant"},
                        {"--seed", "nothing in boundary is random"}});
   auto validate = [&](const StudyOptions& options) {
     program.Load(options);
     const CaseFile& file = program.file();
+    if (!file.memoryless_plant) RefuseControllerVariants(file, options);
     if (file.memoryless_plant) {
       file.Fail("plant.type", "boundary needs a plant with state and a lookahead");
     }
@@ -277,10 +303,13 @@ int main(int argc, char** argv) {
   };
   return RunStudy(
       argc, argv,
-      {"boundary",
-       "boundary CASE.toml: every stability crossing T* (and alpha*) of the continuous and the "
-       "simulated loop at the equilibrium of the case's constant target, confirmed by "
-       "simulation, and the (T, alpha) map with both boundaries (issue 14).",
-       [&](CLI::App& app) { program.AddArgument(app); }, validate},
+      program.Description(
+          "boundary",
+          "boundary CASE.toml: every stability crossing T* (and alpha*) of the continuous and "
+          "the simulated loop at the equilibrium of the case's constant target, confirmed by "
+          "simulation, and the (T, alpha) map with both boundaries (issue 14). The analysis "
+          "models the paper's law: the controller variants (law, newton, input limits) are "
+          "refused.",
+          validate),
       [&](const StudyOptions& options) { return Run(options, program); });
 }

@@ -203,10 +203,12 @@ int main(int argc, char** argv) {
   };
   return RunStudy(
       argc, argv,
-      {"compare",
-       "compare CASE.toml: work-precision of g and dg/du at the case's initial point for every "
-       "integrator, fitted orders, derivative-method agreement, and the closed-loop effect of "
-       "the lookahead integrator on the case's error integral (issue 14).",
-       [&](CLI::App& app) { program.AddArgument(app); }, validate},
+      program.Description(
+          "compare",
+          "compare CASE.toml: work-precision of g and dg/du at the case's initial point for "
+          "every integrator, fitted orders, derivative-method agreement, and the closed-loop "
+          "effect of the lookahead integrator on the case's error integral (issue 14; the "
+          "closed loops run with the case's controller variants).",
+          validate),
       [&](const StudyOptions& options) { return Run(options, program); });
 }

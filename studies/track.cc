@@ -7,7 +7,9 @@
 // u' = alpha (dg/du)^{-1} (r - g(u)) instead (RunMemorylessFlow).
 // Run:    track CASE.toml [--out DIR] [--T T] [--alpha A] [--loop-integrator NAME] [--dt DT]
 //         [--lookahead-integrator NAME] [--lookahead-steps N] [--rtol R] [--atol A]
-//         [--sensitivity NAME] [--preview t+T|t]
+//         [--sensitivity NAME] [--preview t+T|t] [--law paper|feedforward]
+//         [--newton lu|damped|pinv] [--newton-damping L] [--newton-cutoff C]
+//         [--input-limits U|LO:HI[,...]] [--barrier-gamma G]
 // Writes: DIR/summary.json (the case file, the overrides, the case's params and metrics),
 //         DIR/<label>.csv (t, x, u, y, r, error, u'), DIR/track_output.{png,svg} (y and r),
 //         DIR/track_error.{png,svg} (|r - y| on a log axis), DIR/track_input.{png,svg} (u),
@@ -189,12 +191,14 @@ int main(int argc, char** argv) {
                        {"--seed", "nothing in track is random"}});
   return RunStudy(
       argc, argv,
-      {"track",
-       "track CASE.toml: the closed loop of a case file (issue 14), its metrics (error integral "
-       "over the window, mean and max error, peak |u| and |u'|, divergence) and figures of y "
-       "against r, the error on a log axis, u and u'. Shared flags override the file.",
-       [&](CLI::App& app) { program.AddArgument(app); },
-       [&](const StudyOptions& options) { program.Load(options); }},
+      program.Description(
+          "track",
+          "track CASE.toml: the closed loop of a case file (issue 14), its metrics (error "
+          "integral over the window, mean and max error, peak |u| and |u'|, divergence) and "
+          "figures of y against r, the error on a log axis, u and u'. Shared flags override the "
+          "file, the controller variants' flags (--law, --newton, --input-limits, ...) its "
+          "[controller] keys.",
+          [&](const StudyOptions& options) { program.Load(options); }),
       [&](const StudyOptions& options) {
         return program.file().memoryless_plant ? RunMemoryless(options, program)
                                                : RunClosedLoop(options, program);

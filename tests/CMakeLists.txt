@@ -194,9 +194,13 @@ if(TARGET lookahead_expression)
   endif()
 endif()
 
-# Case files (issue 14): the parser, when lookahead::cases is built.
+# Case files (issue 14): the parser, when lookahead::cases is built; a case file over a grid.
 if(TARGET lookahead_cases)
   lookahead_add_test(cases/case_file_test LABELS unit LINK lookahead_cases)
+  lookahead_add_test(sweep_cases/case_sweep_test LABELS sweep STANDALONE
+                     LINK lookahead_sweep_cases)
+  set_source_files_properties(sweep_cases/case_sweep_test.cc PROPERTIES COMPILE_DEFINITIONS
+                              "LOOKAHEAD_CASES_DIR=\"${PROJECT_SOURCE_DIR}/data/cases\"")
 endif()
 
 # Seeded property tests over random plants.
@@ -285,6 +289,15 @@ if(LOOKAHEAD_BUILD_STUDIES)
              COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cases/bad_case_files_test.sh
                      $<TARGET_FILE_DIR:track> ${CMAKE_BINARY_DIR}/case-tests/bad ${case_expressions})
     set_tests_properties(cases.bad_files PROPERTIES LABELS cases TIMEOUT 600)
+    # The controller variants of case files against the library (issue 17).
+    lookahead_add_test(cases/case_controller_variants_test LABELS cases STANDALONE
+                       LINK lookahead_cases)
+    set(case_variant_definitions "LOOKAHEAD_CASES_DIR=\"${PROJECT_SOURCE_DIR}/data/cases\"")
+    if(TARGET lookahead_expression)
+      list(APPEND case_variant_definitions LOOKAHEAD_TEST_WITH_EXPRESSIONS)
+    endif()
+    set_source_files_properties(cases/case_controller_variants_test.cc PROPERTIES
+                                COMPILE_DEFINITIONS "${case_variant_definitions}")
     if(TARGET lookahead_expression)
       lookahead_add_test(cases/own_plant_case_test LABELS cases STANDALONE
                          LINK lookahead_cases)

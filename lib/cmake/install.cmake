@@ -22,6 +22,18 @@ if(TARGET lookahead_expression)
 else()
   set(LOOKAHEAD_EXPRESSION_HEADERS_EXCLUDE PATTERN expression EXCLUDE)
 endif()
+# lookahead::cases, lookahead::sweep_cases and lookahead::sweep_mpi (when built) join it too:
+# their static libraries name toml++ and MPI as link-only dependencies, which the config finds
+# again; lookahead::cases also names lookahead::expression when it was built with it.
+foreach(component cases sweep_cases sweep_mpi)
+  if(TARGET lookahead_${component})
+    install(TARGETS lookahead_${component} EXPORT lookaheadTargets
+            ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+            LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+            RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+            INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  endif()
+endforeach()
 install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/lookahead
                   ${CMAKE_CURRENT_BINARY_DIR}/include/lookahead
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
@@ -35,6 +47,23 @@ if(TARGET lookahead_expression)
   set(LOOKAHEAD_CONFIG_WITH_EXPRESSION ON)
 else()
   set(LOOKAHEAD_CONFIG_WITH_EXPRESSION OFF)
+endif()
+# The components this package has, for find_package(lookahead COMPONENTS ...).
+set(LOOKAHEAD_CONFIG_COMPONENTS "")
+foreach(component expression cases sweep_cases sweep_mpi)
+  if(TARGET lookahead_${component})
+    list(APPEND LOOKAHEAD_CONFIG_COMPONENTS ${component})
+  endif()
+endforeach()
+if(TARGET lookahead_sweep_mpi)
+  set(LOOKAHEAD_CONFIG_WITH_MPI ON)
+else()
+  set(LOOKAHEAD_CONFIG_WITH_MPI OFF)
+endif()
+if(TARGET lookahead_cases)
+  set(LOOKAHEAD_CONFIG_WITH_CASES ON)
+else()
+  set(LOOKAHEAD_CONFIG_WITH_CASES OFF)
 endif()
 configure_package_config_file(cmake/lookaheadConfig.cmake.in
                               ${CMAKE_CURRENT_BINARY_DIR}/lookaheadConfig.cmake

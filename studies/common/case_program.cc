@@ -21,6 +21,58 @@ void RefuseLookaheadFlags(const StudyOptions& options) {
   }
 }
 
+// The controller variants' flags given, by their StudyOptions::ToJson() keys.
+nlohmann::json ControllerFlagsJson(const StudyOptions& options) {
+  const nlohmann::json given = options.ToJson();
+  nlohmann::json json = nlohmann::json::object();
+  for (const char* key :
+       {"law", "newton", "newton_damping", "newton_cutoff", "input_limits", "barrier_gamma"}) {
+    if (!given.at(key).is_null()) json[key] = given.at(key);
+  }
+  return json;
+}
+
+// "FILE:LINE:COLUMN" of a key of the file.
+std::string Where(const CaseFile& file, const std::string& key) {
+  const SourcePosition at = file.PositionOf(key);
+  return file.source + ":" + std::to_string(at.line) + ":" + std::to_string(at.column);
+}
+
+// The Newton flags against the file's Newton step `c` (before the flags are applied): a damping
+// or cut-off must meet the method that reads it, whichever of file and flags gives each.
+void RequireNewtonFlagsFit(const CaseFile& file, const StudyOptions& options) {
+  const NewtonStepConfig& newton = file.closed_loop.newton;
+  const std::string method =
+      options.newton.value_or(NewtonStepMethodName(newton.method));
+  struct Setting {
+    const char* flag;
+    const char* key;
+    const char* method;
+    bool in_file;
+    bool in_flags;
+  };
+  for (const Setting& s :
+       {Setting{"--newton-damping", "controller.newton_damping", "damped",
+                newton.damping.has_value(), options.newton_damping.has_value()},
+        Setting{"--newton-cutoff", "controller.newton_cutoff", "pinv",
+                newton.singular_value_cutoff.has_value(), options.newton_cutoff.has_value()}}) {
+    if (method == s.method) continue;
+    if (s.in_flags) {
+      throw std::invalid_argument(
+          "Invalid command line: " + GivenControllerFlags(options) + ": " + s.flag +
+          " is read with the Newton step \"" + s.method + "\" only, and this case's is \"" +
+          method + "\" (" + (options.newton ? "--newton" : "controller.newton of " + file.source) +
+          "); give --newton " + s.method);
+    }
+    if (s.in_file) {
+      throw std::invalid_argument("Invalid command line: --newton " + method + ": the case file "
+                                  "sets " + s.key + " (" + Where(file, s.key) + "), which the "
+                                  "Newton step \"" + s.method + "\" only reads; drop it from "
+                                  "the file or give --newton " + s.method);
+    }
+  }
+}
+
 }  // namespace
 
 CaseProgram::CaseProgram(std::vector<UnusedFlag> unused) : unused_(std::move(unused)) {}
@@ -29,6 +81,15 @@ void CaseProgram::AddArgument(CLI::App& app) {
   app.add_option("case", path_, "the case file (TOML): plant, reference, controller, "
                                 "integrators, simulation, analysis (see README)")
       ->required();
+}
+
+StudyDescription CaseProgram::Description(std::string name, std::string summary,
+                                          std::function<void(const StudyOptions&)> validate) {
+  StudyDescription description{std::move(name), std::move(summary),
+                               [this](CLI::App& app) { AddArgument(app); }, std::move(validate)};
+  description.takes_controller_flags = true;
+  description.controller_flags_over_case_file = true;
+  return description;
 }
 
 void CaseProgram::Load(const StudyOptions& options) {
@@ -42,8 +103,14 @@ void CaseProgram::Load(const StudyOptions& options) {
   CaseFile file = ApplyCaseOverrides(LoadCaseFile(path_), options.Overrides());
   if (file.memoryless_plant) {
     RefuseLookaheadFlags(options);
+    if (HasControllerFlags(options)) {
+      throw std::invalid_argument("Invalid command line: " + GivenControllerFlags(options) +
+                                  ": a memoryless plant y = g(u) runs the paper's flow only");
+    }
     CaseMemorylessFlowSettings(file);
   } else {
+    RequireNewtonFlagsFit(file, options);
+    file.closed_loop = ApplyControllerOptions(std::move(file.closed_loop), options);
     ValidateStudyCases({file.closed_loop}, options);
   }
   file_ = std::move(file);
@@ -51,7 +118,9 @@ void CaseProgram::Load(const StudyOptions& options) {
 
 void CaseProgram::Describe(JsonSummary& summary, const StudyOptions& options) const {
   summary.root()["case_file"] = CaseFileToJson(*file_);
-  summary.root()["overrides"] = options.Overrides().ToJson();
+  nlohmann::json overrides = options.Overrides().ToJson();
+  overrides.update(ControllerFlagsJson(options));
+  summary.root()["overrides"] = overrides;
   summary.root()["options"] = options.ToJson();
 }
 

@@ -4,6 +4,7 @@
 /// CASE.toml, loading it with the shared flags applied over the file's settings (each override
 /// recorded in summary.json), and the usage checks before anything is written.
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -29,17 +30,29 @@ class CaseProgram {
   /// Adds the required positional argument CASE.toml to the parser.
   void AddArgument(CLI::App& app);
 
-  /// Loads the file, applies the shared flags (CaseOverrides) and checks the result as the
-  /// studies do (ValidateStudyCases, naming the flags given); a memoryless case accepts only
-  /// --alpha, --loop-integrator, --dt, --rtol and --atol. Keeps the result for file().
+  /// A program's description for RunStudy: `name`, `summary`, the argument CASE.toml, and
+  /// `validate` (which calls Load); the controller variants' flags are taken and checked
+  /// against the case file's settings (takes_controller_flags, controller_flags_over_case_file).
+  StudyDescription Description(std::string name, std::string summary,
+                               std::function<void(const StudyOptions&)> validate);
+
+  /// Loads the file, applies the shared flags (CaseOverrides, then the controller variants'
+  /// flags --law, --newton, --newton-damping, --newton-cutoff, --input-limits, --barrier-gamma
+  /// over the file's [controller] keys) and checks the result as the studies do
+  /// (ValidateStudyCases, naming the flags given). A flag that leaves a key of the file without
+  /// meaning is refused (--newton lu over a file's controller.newton_damping), as is a
+  /// --newton-damping or --newton-cutoff that the case's Newton step does not read. A
+  /// memoryless case accepts only --alpha, --loop-integrator, --dt, --rtol and --atol. Keeps the
+  /// result for file().
   /// @throws CaseFileError or std::invalid_argument (usage errors, exit status 2).
   void Load(const StudyOptions& options);
 
   /// The loaded case (after Load).
   const CaseFile& file() const { return *file_; }
 
-  /// Adds "case_file" ({path, text}), "overrides" (the flags that replaced a setting of the
-  /// file, by name, e.g. {"T": 0.5}) and "options" to the summary's root.
+  /// Adds "case_file" (CaseFileToJson: path, text, the controller variants that ran),
+  /// "overrides" (the flags that replaced a setting of the file, by name, e.g. {"T": 0.5,
+  /// "law": "feedforward"}) and "options" to the summary's root.
   void Describe(JsonSummary& summary, const StudyOptions& options) const;
 
  private:

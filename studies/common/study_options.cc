@@ -48,7 +48,9 @@ void RequirePositiveOption(const char* flag, const std::optional<double>& value)
   if (value) RequirePositive(kContext, flag, *value);
 }
 
-void CheckOptions(const StudyOptions& options) {
+// `newton_with_case`: the case file's Newton step decides whether --newton-damping and
+// --newton-cutoff apply (StudyDescription::controller_flags_over_case_file), not --newton alone.
+void CheckOptions(const StudyOptions& options, bool newton_with_case) {
   RequireName("--loop-integrator", options.loop_integrator, IntegratorNames());
   RequireName("--lookahead-integrator", options.lookahead_integrator, IntegratorNames());
   RequireName("--sensitivity", options.sensitivity, SensitivityMethodNames());
@@ -62,13 +64,13 @@ void CheckOptions(const StudyOptions& options) {
   RequireName("--newton", options.newton, NewtonStepNames());
   RequirePositiveOption("--newton-damping", options.newton_damping);
   RequirePositiveOption("--barrier-gamma", options.barrier_gamma);
-  if (options.newton_damping && options.newton.value_or("lu") != "damped") {
+  if (options.newton_damping && !newton_with_case && options.newton.value_or("lu") != "damped") {
     ThrowInvalidArgument(kContext, "--newton-damping", FormatNumber(*options.newton_damping),
                          "given with --newton damped only (--newton " +
                              options.newton.value_or("lu") + " has no damping)");
   }
   if (options.newton_cutoff) {
-    if (options.newton.value_or("lu") != "pinv") {
+    if (!newton_with_case && options.newton.value_or("lu") != "pinv") {
       ThrowInvalidArgument(kContext, "--newton-cutoff", FormatNumber(*options.newton_cutoff),
                            "given with --newton pinv only (--newton " +
                                options.newton.value_or("lu") + " has no cut-off)");
@@ -486,7 +488,7 @@ std::optional<int> ParseAndCheck(int argc, char** argv, const StudyDescription& 
   try {
     options.out = out;
     options.out_requested = out;
-    CheckOptions(options);
+    CheckOptions(options, description.controller_flags_over_case_file);
     if (!description.takes_controller_flags && HasControllerFlags(options)) {
       throw std::invalid_argument("Invalid command line: " + GivenControllerFlags(options) +
                                   ": " + name + " runs no tracking case that the controller "

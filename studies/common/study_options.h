@@ -143,6 +143,11 @@ struct StudyDescription {
   /// False for a process that computes but writes nothing (an MPI rank other than 0): no
   /// output directory is staged, locked or checked, and options.out is --out as given.
   bool writes_output = true;
+  /// True for a program whose case file sets the controller variants (track, compare, ...):
+  /// --newton-damping and --newton-cutoff are then checked against the case's Newton step
+  /// (the file's controller.newton, or --newton) by the program (CaseProgram::Load), not
+  /// refused here for want of --newton.
+  bool controller_flags_over_case_file = false;
 };
 
 /// Parses and checks the command line, creates the output directory, runs `body` and maps

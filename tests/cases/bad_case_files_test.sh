@@ -85,6 +85,27 @@ expect_bad flag_T track good.toml "Invalid command line: --T" --T 0
 expect_bad flag_analytic track good.toml "Invalid command line: --sensitivity analytic" --sensitivity analytic
 expect_bad flag_preview boundary good.toml "Invalid command line: --preview" --preview t
 expect_bad flag_quick track good.toml "Invalid command line: --quick" --quick
+# The controller variants (issue 17): bad [controller] keys at their position, flags checked
+# against the file's keys, and boundary refusing what its analysis does not model.
+bad bad_law 's/^alpha = 1.0/alpha = 1.0\nlaw = "enhanced"/'
+expect_bad bad_law track bad_law.toml "bad_law.toml:13:7: controller.law: \"enhanced\" is not one of paper, feedforward"
+bad damping_with_lu 's/^alpha = 1.0/alpha = 1.0\nnewton_damping = 0.1/'
+expect_bad damping_with_lu track damping_with_lu.toml "damping_with_lu.toml:13:18: controller.newton_damping: given with newton = \"damped\" only"
+bad bad_box 's/^alpha = 1.0/alpha = 1.0\n[controller.input_limits]\nlower = 1\nupper = -1/'
+expect_bad bad_box compare bad_box.toml "bad_box.toml:15:9: controller.input_limits.upper: upper[0] = -1 must be > lower[0] = 1"
+bad damped 's/^alpha = 1.0/alpha = 1.0\nnewton = "damped"\nnewton_damping = 0.1/'
+"$bin/track" damped.toml --out out-damped --newton-damping 0.05 > /dev/null 2>&1 ||
+  fail "damped: --newton-damping over a file's newton = \"damped\" was refused"
+grep -q '"newton_damping": 0.05' out-damped/summary.json 2>/dev/null ||
+  fail "damped: the flag's damping is not in the summary"
+expect_bad newton_over_damping track damped.toml "Invalid command line: --newton lu: the case file sets controller.newton_damping (damped.toml:14:18)" --newton lu
+expect_bad cutoff_with_damped track damped.toml "Invalid command line: --newton-cutoff 0.1: --newton-cutoff is read with the Newton step \"pinv\" only" --newton-cutoff 0.1
+expect_bad flag_gamma_without_limits track good.toml "Invalid command line: --barrier-gamma 5: no case of this run has input limits" --barrier-gamma 5
+bad feedforward 's/^alpha = 1.0/alpha = 1.0\nlaw = "feedforward"/'
+expect_bad boundary_feedforward boundary feedforward.toml "feedforward.toml:13:7: controller.law: feedforward: boundary's stability analysis"
+expect_bad boundary_law_flag boundary good.toml "Invalid command line: --law feedforward: boundary's stability analysis" --law feedforward
+expect_bad boundary_limits_flag boundary good.toml "Invalid command line: --input-limits box [-3, 3], gamma = 20: boundary's" --input-limits 3
+expect_bad bad_law_flag track good.toml "Invalid command line: --law" --law x
 "$bin/track" --out out-no-case > no_case.stdout 2> no_case.stderr
 [ $? -eq 2 ] || fail "no_case: a missing CASE.toml is not a usage error"
 [ -e out-no-case ] && fail "no_case: --out was created"
@@ -111,6 +132,7 @@ grep -q '"limsup_error"' out-memoryless/summary.json 2>/dev/null ||
   fail "memoryless: no limsup_error in the summary"
 expect_bad memoryless_boundary boundary memoryless.toml "memoryless.toml:2:8: plant.type: boundary needs a plant with state"
 expect_bad memoryless_T track memoryless.toml "Invalid command line: --T" --T 1
+expect_bad memoryless_law track memoryless.toml "Invalid command line: --law feedforward: a memoryless plant" --law feedforward
 
 if [ "$expressions" = ON ]; then
   cat > expression.toml <<'TOML'

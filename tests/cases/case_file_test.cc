@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "lookahead/control/input_limits.h"
 #include "lookahead/systems/lti_plant.h"
 
 namespace lookahead {
@@ -332,6 +333,142 @@ TEST(CaseFileTest, SyntaxErrorsAndUnreadableFiles) {
   } catch (const CaseFileError& error) {
     EXPECT_EQ(std::string(error.what()).rfind("/nonexistent/case.toml: ", 0), 0u) << error.what();
   }
+}
+
+// Lines of kPendulum with kVariants after "derivative_method = ..." (line 18): 19 law,
+// 20 newton, 21 newton_damping, 22 [controller.input_limits], 23 lower, 24 upper, 25 gamma.
+const char* const kVariants = R"(law = "feedforward"
+newton = "damped"
+newton_damping = 0.01
+[controller.input_limits]
+lower = [-2.5]
+upper = 1.5
+gamma = 40
+)";
+
+std::string WithVariants(const std::string& variants = kVariants) {
+  return Edit(kPendulum, "derivative_method = \"finite-difference\"\n",
+              "derivative_method = \"finite-difference\"\n" + variants);
+}
+
+TEST(CaseFileTest, ControllerVariantsAreRead) {
+  const ClosedLoopCase c = ParseCaseText(WithVariants(), "v.toml").closed_loop;
+  EXPECT_EQ(c.law, ControlLaw::kFeedforward);
+  EXPECT_EQ(c.newton.method, NewtonStepConfig::Method::kDamped);
+  EXPECT_EQ(c.newton.damping, 0.01);
+  EXPECT_FALSE(c.newton.singular_value_cutoff);
+  ASSERT_TRUE(c.input_limits.has_box());
+  EXPECT_EQ(c.input_limits.lower, Vector::Constant(1, -2.5));
+  EXPECT_EQ(c.input_limits.upper, Vector::Constant(1, 1.5));  // a number: every input
+  EXPECT_EQ(c.input_limits.gamma, 40.0);
+  EXPECT_TRUE(c.input_limits.constraints.empty());
+
+  const ClosedLoopCase pinv =
+      ParseCaseText(WithVariants("newton = \"pinv\"\nnewton_cutoff = 1e-6\n"), "p.toml")
+          .closed_loop;
+  EXPECT_EQ(pinv.law, ControlLaw::kPaper);
+  EXPECT_EQ(pinv.newton.method, NewtonStepConfig::Method::kPseudoInverse);
+  EXPECT_EQ(pinv.newton.singular_value_cutoff, 1e-6);
+  EXPECT_FALSE(pinv.newton.damping);
+  EXPECT_FALSE(pinv.input_limits.active());
+
+  // Defaults: the paper's law, the LU step, no limits; gamma as --barrier-gamma's default.
+  const ClosedLoopCase paper = ParseCaseText(kPendulum, "p.toml").closed_loop;
+  EXPECT_EQ(paper.law, ControlLaw::kPaper);
+  EXPECT_EQ(paper.newton.method, NewtonStepConfig::Method::kLu);
+  EXPECT_FALSE(paper.newton.damping);
+  EXPECT_FALSE(paper.input_limits.active());
+  const ClosedLoopCase box = ParseCaseText(
+      WithVariants("[controller.input_limits]\nlower = -1\nupper = [1]\n"), "b.toml")
+                                 .closed_loop;
+  EXPECT_EQ(box.input_limits.gamma, InputLimits{}.gamma);
+  EXPECT_EQ(box.input_limits.lower, Vector::Constant(1, -1.0));
+}
+
+TEST(CaseFileTest, ControllerVariantsAreWrittenBackAndReadAsTheSame) {
+  const CaseFile file = ParseCaseText(WithVariants(), "v.toml");
+  const nlohmann::json json = CaseFileToJson(file);
+  EXPECT_EQ(json.at("text"), file.text);
+  const nlohmann::json& controller = json.at("controller");
+  EXPECT_EQ(controller.at("law"), "feedforward");
+  EXPECT_EQ(controller.at("newton"), "damped");
+  EXPECT_EQ(controller.at("newton_damping"), 0.01);
+  EXPECT_FALSE(controller.contains("newton_cutoff"));
+  EXPECT_EQ(controller.at("input_limits").at("lower"), nlohmann::json::array({-2.5}));
+  EXPECT_EQ(controller.at("input_limits").at("upper"), nlohmann::json::array({1.5}));
+  EXPECT_EQ(controller.at("input_limits").at("gamma"), 40.0);
+
+  // The JSON written as [controller] keys (numbers printed to round-trip) reads back as the
+  // same settings.
+  std::string keys;
+  for (const auto& [key, value] : controller.items()) {
+    if (key != "input_limits") keys += key + " = " + value.dump() + "\n";
+  }
+  const nlohmann::json& box = controller.at("input_limits");
+  keys += "[controller.input_limits]\nlower = " + box.at("lower").dump() + "\nupper = " +
+          box.at("upper").dump() + "\ngamma = " + box.at("gamma").dump() + "\n";
+  const ClosedLoopCase again = ParseCaseText(WithVariants(keys), "again.toml").closed_loop;
+  EXPECT_EQ(CaseFileToJson(ParseCaseText(WithVariants(keys), "again.toml")).at("controller"),
+            controller);
+  EXPECT_EQ(again.law, file.closed_loop.law);
+  EXPECT_EQ(again.newton.method, file.closed_loop.newton.method);
+  EXPECT_EQ(again.newton.damping, file.closed_loop.newton.damping);
+  EXPECT_EQ(again.input_limits.lower, file.closed_loop.input_limits.lower);
+  EXPECT_EQ(again.input_limits.upper, file.closed_loop.input_limits.upper);
+  EXPECT_EQ(again.input_limits.gamma, file.closed_loop.input_limits.gamma);
+
+  // The paper's case writes the defaults only.
+  EXPECT_EQ(CaseFileToJson(ParseCaseText(kPendulum, "p.toml")).at("controller"),
+            (nlohmann::json{{"law", "paper"}, {"newton", "lu"}}));
+}
+
+TEST(CaseFileTest, BadControllerVariantsAreRefusedAtTheirKey) {
+  ExpectError(WithVariants("law = \"enhanced\"\n"), "controller.law", 19, 7,
+              "is not one of paper, feedforward");
+  ExpectError(WithVariants("newton = \"qr\"\n"), "controller.newton", 19, 10,
+              "is not one of lu, damped, pinv");
+  ExpectError(WithVariants("law = 1\n"), "controller.law", 19, 7, "wrong type");
+  // A damping or cut-off the Newton step does not read: refused, never ignored.
+  ExpectError(WithVariants("newton_damping = 0.1\n"), "controller.newton_damping", 19, 18,
+              "given with newton = \"damped\" only (newton = \"lu\" has no damping)");
+  ExpectError(WithVariants("newton = \"pinv\"\nnewton_damping = 0.1\n"),
+              "controller.newton_damping", 20, 18, "newton = \"pinv\" has no damping");
+  ExpectError(WithVariants("newton = \"damped\"\nnewton_cutoff = 0.1\n"),
+              "controller.newton_cutoff", 20, 17, "given with newton = \"pinv\" only");
+  ExpectError(Edit(WithVariants(), "newton_damping = 0.01", "newton_damping = 0"),
+              "controller.newton_damping", 21, 18, "must be > 0");
+  ExpectError(WithVariants("newton = \"pinv\"\nnewton_cutoff = 1\n"),
+              "controller.newton_cutoff", 20, 17, "must be in (0, 1)");
+  // Input limits: dimension, order, gamma, unknown and missing keys.
+  ExpectError(Edit(WithVariants(), "lower = [-2.5]", "lower = [-2.5, 0]"),
+              "controller.input_limits.lower", 23, 9, "wrong dimension: 2 entries; must be 1");
+  ExpectError(Edit(WithVariants(), "upper = 1.5", "upper = -3"),
+              "controller.input_limits.upper", 24, 9, "upper[0] = -3 must be > lower[0] = -2.5");
+  ExpectError(Edit(WithVariants(), "gamma = 40", "gamma = -1"),
+              "controller.input_limits.gamma", 25, 9, "gamma must be > 0");
+  ExpectError(Edit(WithVariants(), "gamma = 40", "gama = 40"), "controller.input_limits.gama",
+              25, 1, "the keys are: lower, upper, gamma");
+  ExpectError(Edit(WithVariants(), "upper = 1.5\n", ""), "controller.input_limits.upper", 22, 1,
+              "missing required key");
+  ExpectError(Edit(WithVariants(), "lower = [-2.5]", "lower = [nan]"),
+              "controller.input_limits.lower[0]", 23, 10, "not a finite number");
+}
+
+TEST(CaseFileTest, MemorylessPlantsRefuseTheControllerVariants) {
+  const std::string memoryless = R"([plant]
+type = "memoryless-cubic"
+[reference]
+type = "constant"
+value = [1]
+[controller]
+alpha = 2
+law = "feedforward"
+[simulation]
+t_final = 1
+)";
+  ExpectError(memoryless, "controller.law", 8, 7, "no lookahead");
+  ExpectError(Edit(memoryless, "law = \"feedforward\"", "[controller.input_limits]\nlower = -1\nupper = 1"),
+              "controller.input_limits", 8, 1, "not a setting of this case");
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 
 #include "lookahead/analysis/equilibrium.h"
 #include "lookahead/core/validation.h"
+#include "controller_variants_section.h"
 #include "plant_section.h"
 #include "reference_section.h"
 #include "section_reader.h"
@@ -24,11 +25,14 @@ const std::vector<std::string>& DerivativeMethodNames() {
   return kNames;
 }
 
-// [controller]: T, alpha or alpha_schedule, preview, derivative_method.
-void ReadController(SectionReader controller, ClosedLoopCase& c, bool memoryless) {
+// [controller]: T, alpha or alpha_schedule, preview, derivative_method and the controller
+// variants (controller_variants_section.h) for a plant with k inputs.
+void ReadController(SectionReader controller, ClosedLoopCase& c, int k, bool memoryless) {
   if (memoryless) {
     for (const char* key : {"T", "preview", "derivative_method"}) controller.Refuse(key, kMemoryless);
+    cases_internal::RefuseControllerVariants(controller, kMemoryless);
   } else {
+    cases_internal::ReadControllerVariants(controller, c, k);
     c.T = controller.Number("T");
     if (!(c.T > 0.0)) controller.FailAt("T", FormatNumber(c.T) + "; the horizon must be > 0");
     c.preview = ParseReferencePreview(
@@ -53,7 +57,9 @@ void ReadController(SectionReader controller, ClosedLoopCase& c, bool memoryless
   } catch (const std::invalid_argument& error) {
     controller.FailAt(alpha ? "alpha" : "alpha_schedule", error.what());
   }
-  controller.Finish({"T", "alpha", "alpha_schedule", "preview", "derivative_method"});
+  std::vector<std::string> known = {"T", "alpha", "alpha_schedule", "preview", "derivative_method"};
+  for (const std::string& key : cases_internal::ControllerVariantKeys()) known.push_back(key);
+  controller.Finish(known);
 }
 
 // [loop] / [lookahead]: the IntegratorConfig fields over the paper's settings `config`.
@@ -165,7 +171,13 @@ std::string KeyOfValidationError(ClosedLoopCasePart part, const std::string& fie
     case ClosedLoopCasePart::kSimulation:
       if (field.rfind("loop.", 0) == 0) return field;
       return field.empty() ? "simulation" : "simulation." + field;
-    case ClosedLoopCasePart::kController: return "controller";
+    case ClosedLoopCasePart::kController:
+      if (field == "damping") return "controller.newton_damping";
+      if (field == "singular_value_cutoff") return "controller.newton_cutoff";
+      if (field == "gamma" || field == "lower" || field == "upper") {
+        return "controller.input_limits." + field;
+      }
+      return field.rfind("[lower, upper]", 0) == 0 ? "controller.input_limits" : "controller";
   }
   return "";
 }
@@ -218,7 +230,7 @@ CaseFile ParseCaseText(const std::string& text, const std::string& source_name) 
       cases_internal::ReadReferenceSection(root.Table("reference"), k);
   c.reference = reference.reference;
   file.constant_reference = reference.constant_value;
-  ReadController(root.Table("controller"), c, memoryless);
+  ReadController(root.Table("controller"), c, k, memoryless);
   if (memoryless) root.Refuse("lookahead", kMemoryless);
   ReadIntegrator(root.OptionalTable("loop"), c.loop);
   ReadIntegrator(root.OptionalTable("lookahead"), c.lookahead);
@@ -296,7 +308,11 @@ CaseFile ApplyCaseOverrides(CaseFile file, const CaseOverrides& overrides) {
 }
 
 nlohmann::json CaseFileToJson(const CaseFile& file) {
-  return {{"path", file.source}, {"text", file.text}};
+  nlohmann::json json = {{"path", file.source}, {"text", file.text}};
+  if (!file.memoryless_plant) {
+    json["controller"] = cases_internal::ControllerVariantsToJson(file.closed_loop);
+  }
+  return json;
 }
 
 }  // namespace lookahead

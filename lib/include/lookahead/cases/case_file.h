@@ -11,7 +11,10 @@
 ///                  memoryless-coupled | expression, and the type's parameters
 ///   [reference]    type = constant | ramp | sinusoid | sum | expression, and its parameters
 ///   [controller]   T, alpha or alpha_schedule = {initial, final, ramp_time}, preview
-///                  ("t+T" | "t"), derivative_method
+///                  ("t+T" | "t"), derivative_method; the variants (issue 17) law ("paper" |
+///                  "feedforward"), newton ("lu" | "damped" | "pinv"), newton_damping (damped
+///                  only), newton_cutoff (pinv only), [controller.input_limits] lower, upper,
+///                  gamma (a box kept by the integral control barrier function)
 ///   [loop], [lookahead]  exactly the IntegratorConfig fields: name, step_size, step_count,
 ///                  rtol, atol, max_steps, sensitivity_error_control
 ///   [simulation]   t_final, x0, u0, output_step, sample_period
@@ -104,7 +107,11 @@ MemorylessFlowSettings CaseMemorylessFlowSettings(const CaseFile& file);
 /// The case file with `overrides` applied to its tracking case (ApplyCaseOverrides).
 CaseFile ApplyCaseOverrides(CaseFile file, const CaseOverrides& overrides);
 
-/// {"path": source, "text": text}: the file as it was read, for a summary.
+/// {"path": source, "text": text, "controller": {...}}: the file as it was read, and (for a
+/// plant with state) the controller variants of its tracking case under their [controller]
+/// keys (law, newton, newton_damping, newton_cutoff, input_limits {lower, upper, gamma}; see
+/// the README), with any overrides applied; written back into [controller] they read as the
+/// same settings.
 nlohmann::json CaseFileToJson(const CaseFile& file);
 
 }  // namespace lookahead
