@@ -19,6 +19,8 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
+#include <string>
 
 #include "common/case_program.h"
 #include "common/closed_loop_study.h"
@@ -268,20 +270,21 @@ void RefuseControllerVariants(const CaseFile& file, const StudyOptions& options)
   const char* const kWhy = "boundary's stability analysis (the closed-loop Jacobian at the "
                            "equilibrium, and its confirming simulations) models the paper's law "
                            "u' = alpha (dg/du)^{-1} e with the LU step and no input limits";
-  auto refuse = [&](bool differs, bool by_flag, const std::string& flag, const std::string& key,
-                    const std::string& value) {
+  // `given`: the flag's text when the flag set it, else the setting comes from the file's key.
+  auto refuse = [&](bool differs, const std::optional<std::string>& given, const std::string& flag,
+                    const std::string& key, const std::string& value) {
     if (!differs) return;
-    if (by_flag) {
-      throw std::invalid_argument("Invalid command line: " + flag + " " + value + ": " + kWhy +
+    if (given) {
+      throw std::invalid_argument("Invalid command line: " + flag + " " + *given + ": " + kWhy +
                                   "; drop the flag");
     }
     file.Fail(key, value + ": " + kWhy + "; remove the key to analyse the paper's loop");
   };
-  refuse(c.law != ControlLaw::kPaper, options.law.has_value(), "--law", "controller.law",
+  refuse(c.law != ControlLaw::kPaper, options.law, "--law", "controller.law",
          ControlLawName(c.law));
-  refuse(c.newton.method != NewtonStepConfig::Method::kLu, options.newton.has_value(),
-         "--newton", "controller.newton", NewtonStepMethodName(c.newton.method));
-  refuse(c.input_limits.active(), options.input_limits.has_value(), "--input-limits",
+  refuse(c.newton.method != NewtonStepConfig::Method::kLu, options.newton, "--newton",
+         "controller.newton", NewtonStepMethodName(c.newton.method));
+  refuse(c.input_limits.active(), options.input_limits, "--input-limits",
          "controller.input_limits", DescribeInputLimits(c.input_limits));
 }
 

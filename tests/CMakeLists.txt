@@ -361,6 +361,21 @@ if(LOOKAHEAD_INSTALL AND NOT LOOKAHEAD_SANITIZE)
                            FIXTURES_REQUIRED lookahead_prefix TIMEOUT 600)
     endif()
   endif()
+  # lookahead::cases and lookahead::sweep_cases (tests/consumer_cases: a case file read and
+  # swept by a program of one's own).
+  if(TARGET lookahead_sweep_cases)
+    set(cases_consumer_arguments
+        -DBUILD_DIR=${CMAKE_BINARY_DIR} -DPREFIX=${consumer_work}/prefix
+        -DWORK_DIR=${consumer_work}/cases
+        -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer_cases
+        -DBUILD_TYPE=${CMAKE_BUILD_TYPE} -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+        "-DCXX_COMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}")
+    add_test(NAME consumer.cases_find_package
+             COMMAND ${CMAKE_COMMAND} ${cases_consumer_arguments} -DSTEP=find_package
+                     -P ${consumer_script})
+    set_tests_properties(consumer.cases_find_package PROPERTIES LABELS consumer
+                         FIXTURES_REQUIRED lookahead_prefix TIMEOUT 600)
+  endif()
 endif()
 # The README's copies of the consumer's files equal the files.
 add_test(NAME consumer.readme_copy

@@ -104,7 +104,7 @@ expect_bad flag_gamma_without_limits track good.toml "Invalid command line: --ba
 bad feedforward 's/^alpha = 1.0/alpha = 1.0\nlaw = "feedforward"/'
 expect_bad boundary_feedforward boundary feedforward.toml "feedforward.toml:13:7: controller.law: feedforward: boundary's stability analysis"
 expect_bad boundary_law_flag boundary good.toml "Invalid command line: --law feedforward: boundary's stability analysis" --law feedforward
-expect_bad boundary_limits_flag boundary good.toml "Invalid command line: --input-limits box [-3, 3], gamma = 20: boundary's" --input-limits 3
+expect_bad boundary_limits_flag boundary good.toml "Invalid command line: --input-limits 3: boundary's stability analysis" --input-limits 3
 expect_bad bad_law_flag track good.toml "Invalid command line: --law" --law x
 "$bin/track" --out out-no-case > no_case.stdout 2> no_case.stderr
 [ $? -eq 2 ] || fail "no_case: a missing CASE.toml is not a usage error"

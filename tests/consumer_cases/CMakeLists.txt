@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.21)
+project(lookahead_cases_consumer LANGUAGES CXX)
+find_package(lookahead 0.2 CONFIG REQUIRED COMPONENTS cases sweep_cases)
+add_executable(consumer main.cc)
+target_link_libraries(consumer PRIVATE lookahead::cases lookahead::sweep_cases)
