@@ -38,8 +38,16 @@ std::string Where(const CaseFile& file, const std::string& key) {
   return file.source + ":" + std::to_string(at.line) + ":" + std::to_string(at.column);
 }
 
-// The Newton flags against the file's Newton step `c` (before the flags are applied): a damping
-// or cut-off must meet the method that reads it, whichever of file and flags gives each.
+// Where the file's Newton step comes from: its key, or the default.
+std::string FileNewton(const CaseFile& file) {
+  if (file.positions.count("controller.newton")) {
+    return "controller.newton at " + Where(file, "controller.newton");
+  }
+  return "the default of " + file.source + ", which sets no controller.newton";
+}
+
+// The Newton flags against the file's Newton step (before the flags are applied): a damping or
+// a cut-off must meet the method that reads it, whichever of file and flags gives each.
 void RequireNewtonFlagsFit(const CaseFile& file, const StudyOptions& options) {
   const NewtonStepConfig& newton = file.closed_loop.newton;
   const std::string method =
@@ -61,13 +69,13 @@ void RequireNewtonFlagsFit(const CaseFile& file, const StudyOptions& options) {
       throw std::invalid_argument(
           "Invalid command line: " + GivenControllerFlags(options) + ": " + s.flag +
           " is read with the Newton step \"" + s.method + "\" only, and this case's is \"" +
-          method + "\" (" + (options.newton ? "--newton" : "controller.newton of " + file.source) +
+          method + "\" (" + (options.newton ? std::string("--newton") : FileNewton(file)) +
           "); give --newton " + s.method);
     }
     if (s.in_file) {
       throw std::invalid_argument("Invalid command line: --newton " + method + ": the case file "
-                                  "sets " + s.key + " (" + Where(file, s.key) + "), which the "
-                                  "Newton step \"" + s.method + "\" only reads; drop it from "
+                                  "sets " + s.key + " (" + Where(file, s.key) + "), which only "
+                                  "the Newton step \"" + s.method + "\" reads; drop it from "
                                   "the file or give --newton " + s.method);
     }
   }

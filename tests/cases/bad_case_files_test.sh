@@ -98,8 +98,9 @@ bad damped 's/^alpha = 1.0/alpha = 1.0\nnewton = "damped"\nnewton_damping = 0.1/
   fail "damped: --newton-damping over a file's newton = \"damped\" was refused"
 grep -q '"newton_damping": 0.05' out-damped/summary.json 2>/dev/null ||
   fail "damped: the flag's damping is not in the summary"
-expect_bad newton_over_damping track damped.toml "Invalid command line: --newton lu: the case file sets controller.newton_damping (damped.toml:14:18)" --newton lu
-expect_bad cutoff_with_damped track damped.toml "Invalid command line: --newton-cutoff 0.1: --newton-cutoff is read with the Newton step \"pinv\" only" --newton-cutoff 0.1
+expect_bad newton_over_damping track damped.toml "Invalid command line: --newton lu: the case file sets controller.newton_damping (damped.toml:14:18), which only the Newton step \"damped\" reads" --newton lu
+expect_bad cutoff_with_damped track damped.toml "Invalid command line: --newton-cutoff 0.1: --newton-cutoff is read with the Newton step \"pinv\" only, and this case's is \"damped\" (controller.newton at damped.toml:13:10)" --newton-cutoff 0.1
+expect_bad damping_over_default_lu track good.toml "Invalid command line: --newton-damping 0.1: --newton-damping is read with the Newton step \"damped\" only, and this case's is \"lu\" (the default of good.toml" --newton-damping 0.1
 expect_bad flag_gamma_without_limits track good.toml "Invalid command line: --barrier-gamma 5: no case of this run has input limits" --barrier-gamma 5
 bad feedforward 's/^alpha = 1.0/alpha = 1.0\nlaw = "feedforward"/'
 expect_bad boundary_feedforward boundary feedforward.toml "feedforward.toml:13:7: controller.law: feedforward: boundary's stability analysis"

@@ -84,7 +84,7 @@ TEST(CaseControllerVariantsTest, FeedforwardFromTheFileIsTheLibrarysFeedforward)
 }
 
 TEST(CaseControllerVariantsTest, ExampleFileRunsTheLibrarysVariantsInsideItsBox) {
-  const CaseFile file = LoadCaseFile(kCases + "/pendulum_sine_feedforward_limits.toml");
+  const CaseFile file = LoadCaseFile(kCases + "/pendulum_feedforward_limits.toml");
   const ClosedLoopCaseRun from_file = RunClosedLoopCase(file.closed_loop);
   ClosedLoopCase library = PaperPendulumSine();
   library.law = ControlLaw::kFeedforward;

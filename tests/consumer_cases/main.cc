@@ -1,9 +1,10 @@
 // A program of one's own that reads a case file through the installed lookahead::cases: a
 // first-order plant x' = -x + u, y = x written in the file as an LTI plant, tracking r = 1 with
-// the feed-forward law and the input kept in [0, 1.5] by the barrier; then the same file over a
+// the feed-forward law and the input kept in [0, 1.2] by the barrier; then the same file over a
 // two-point grid of the horizon through lookahead::sweep_cases. Exit status 0 when every result
 // is sane, 1 otherwise.
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <string>
@@ -13,7 +14,7 @@
 
 namespace {
 
-const char* const kCase = R"(label = "first order, feed-forward, 0 <= u <= 1.5"
+const char* const kCase = R"(label = "first order, feed-forward, 0 <= u <= 1.2"
 [plant]
 type = "lti"
 A = [[-1.0]]
@@ -31,7 +32,7 @@ law = "feedforward"
 
 [controller.input_limits]
 lower = 0.0
-upper = 1.5
+upper = 1.2
 
 [simulation]
 t_final = 10.0
@@ -41,18 +42,21 @@ t_final = 10.0
 
 int main() {
   using namespace lookahead;
-  const std::string path = "first_order.toml";
+  const std::filesystem::path path =
+      std::filesystem::temp_directory_path() / "lookahead_consumer_first_order.toml";
   std::ofstream(path) << kCase;
   const CaseFile file = LoadCaseFile(path);
+  std::filesystem::remove(path);
   const ClosedLoopCaseRun run = RunClosedLoopCase(file.closed_loop);
-  // At rest y = x = u: the target r = 1 needs u* = 1, inside the box; from x0 = 0 the law asks
-  // for more than 1.5 at first, which the barrier refuses (forward Euler, gamma dt = 0.2 <= 1).
+  // At rest y = x = u: the target r = 1 needs u* = 1, inside the box; from x0 = 0 the law
+  // without limits rises to u = 1.49 first, which the barrier holds below 1.2 (forward Euler,
+  // gamma dt = 0.2 <= 1: never beyond the bound but for the rounding of u + dt u'), approaching
+  // it.
   const double final_error = std::abs(run.metrics.final_output(0) - 1.0);
   const double peak = run.metrics.peak_abs_input;
   std::cout << file.closed_loop.label << ": final |r - y| " << final_error << ", peak u "
             << peak << ", controller " << CaseFileToJson(file).at("controller").dump() << "\n";
-  bool sane = !run.metrics.diverged && final_error < 1e-6 && peak <= 1.5 + 1e-12 &&
-              peak > 1.5 - 1e-3;
+  bool sane = !run.metrics.diverged && final_error < 1e-6 && peak <= 1.2 + 1e-15 && peak > 1.1;
 
   const CaseSweep sweep(file, CaseSweepWhat::kMetrics);
   const SweepGrid grid({ParseSweepAxis("controller.T=0.25,1")}, SweepCombination::kProduct);

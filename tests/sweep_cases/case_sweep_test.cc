@@ -15,7 +15,7 @@ namespace lookahead {
 namespace {
 
 const std::string kExample =
-    std::string(LOOKAHEAD_CASES_DIR) + "/pendulum_sine_feedforward_limits.toml";
+    std::string(LOOKAHEAD_CASES_DIR) + "/pendulum_feedforward_limits.toml";
 
 SweepGrid Grid(const std::vector<std::string>& specs) {
   std::vector<SweepAxis> axes;
