@@ -111,6 +111,7 @@ lookahead_add_test(analysis/case_boundary_test LABELS unit)
 lookahead_add_test(analysis/stability_map_test LABELS unit)
 lookahead_add_test(analysis/envelope_growth_rate_test LABELS unit)
 lookahead_add_test(analysis/line_fit_test LABELS unit)
+lookahead_add_test(analysis/leading_order_fit_test LABELS unit)
 lookahead_add_test(analysis/lookahead_comparison_test LABELS unit sensitivity)
 lookahead_add_test(analysis/reference_mp_prediction_test LABELS unit sensitivity)
 lookahead_add_test(analysis/tolerance_proportionality_test LABELS unit sensitivity)
@@ -186,6 +187,8 @@ endif()
 # Expression plants and references (lookahead::expression), when that target is built.
 if(TARGET lookahead_expression)
   lookahead_add_test(expression/expression_plant_test LABELS unit LINK lookahead::expression)
+  lookahead_add_test(expression/extended_precision_tape_test LABELS unit sensitivity
+                     LINK lookahead::expression)
   lookahead_add_test(expression/expression_reference_test LABELS unit LINK lookahead::expression)
   lookahead_add_test(expression/expression_error_test LABELS unit LINK lookahead::expression)
   if(NOT LOOKAHEAD_SANITIZE)  # replaces malloc, as performance/allocation_test

@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <iostream>
 #include <mutex>
 #include <optional>
@@ -27,9 +29,31 @@ constexpr int kTagRequest = 1;
 constexpr int kTagWork = 2;
 constexpr int kTagRow = 3;
 
-// The main threads poll MPI and their queues; between polls that find nothing they sleep this
-// long (a message waits at most this long; the points fetched ahead keep the threads busy).
-constexpr auto kPollSleep = std::chrono::microseconds(500);
+// The main threads poll MPI and their queues. After a poll that finds nothing they sleep, each
+// time twice as long, from kPollSleepMin up to kPollSleepMax; a message starts again from the
+// shortest. While the threads compute that is about one wake-up per millisecond instead of two
+// (a fixed half millisecond; measured on 2 ranks x 400 pendulum points: the CPU time beside the
+// evaluations 0.80 s -> 0.71-0.74 s, the wall time no longer), and bursts of messages are still
+// answered at once. (A longer top sleep, 4 ms, left the worker rank waiting for points.)
+constexpr auto kPollSleepMin = std::chrono::microseconds(100);
+constexpr auto kPollSleepMax = std::chrono::microseconds(1000);
+// A worker rank keeps this much work per thread queued (at least 1 point; more queued makes a
+// longer tail when points cost much more than others): the round trip of a request, up to a
+// top sleep of each main thread and two more, then never leaves a thread idle.
+constexpr double kAheadSeconds = 4e-6 * static_cast<double>(kPollSleepMax.count());
+constexpr std::size_t kMaxAheadPerThread = 256;
+
+class PollPause {
+ public:
+  void Reset() { pause_ = kPollSleepMin; }
+  void Wait() {
+    std::this_thread::sleep_for(pause_);
+    pause_ = std::min(2 * pause_, std::chrono::microseconds(kPollSleepMax));
+  }
+
+ private:
+  std::chrono::microseconds pause_ = kPollSleepMin;
+};
 
 void Check(int code, const char* call) {
   if (code != MPI_SUCCESS) throw std::runtime_error(std::string("MPI call failed: ") + call);
@@ -72,19 +96,23 @@ std::string ReceiveText(const MPI_Status& probed) {
 
 // Rank 0: local threads and remote requests share the queue of pending points; the loop ends
 // when every row is in and every other rank has been told that no work is left.
-void ServePoints(const MpiSession& session, const SweepGrid& grid, std::size_t value_count,
-                 const SweepEvaluator& evaluate, int threads, SweepCollector& collector) {
+std::vector<SweepWorkerStats> ServePoints(const MpiSession& session, const SweepGrid& grid,
+                                          std::size_t value_count,
+                                          const SweepEvaluator& evaluate, int threads,
+                                          SweepCollector& collector) {
   SweepWorkQueue queue(collector.Missing());
   SweepWorkers workers(grid, value_count, evaluate, queue, threads,
                        [&collector](SweepRow row) { collector.Add(std::move(row)); });
   std::vector<char> told_done(static_cast<std::size_t>(session.size()), 0);
   int ranks_told = 0;
+  PollPause pause;
   while (!(collector.complete() && ranks_told == session.size() - 1)) {
     const std::optional<MPI_Status> probed = Probe(MPI_ANY_SOURCE, MPI_ANY_TAG);
     if (!probed) {
-      std::this_thread::sleep_for(kPollSleep);
+      pause.Wait();
       continue;
     }
+    pause.Reset();
     const int source = probed->MPI_SOURCE;
     if (probed->MPI_TAG == kTagRequest) {
       int wanted = 0;
@@ -105,6 +133,7 @@ void ServePoints(const MpiSession& session, const SweepGrid& grid, std::size_t v
     }
   }
   workers.Join();
+  return workers.stats();
 }
 
 void ExchangeWithRankZero(SweepWorkQueue& queue, const SweepWorkers& workers,
@@ -112,8 +141,8 @@ void ExchangeWithRankZero(SweepWorkQueue& queue, const SweepWorkers& workers,
 
 // Another rank: asks for points while its queue runs low, evaluates them on its threads and
 // sends each row to rank 0; ends once rank 0 has no more work and every row is sent.
-void WorkOnPoints(const SweepGrid& grid, std::size_t value_count, const SweepEvaluator& evaluate,
-                  int threads) {
+std::vector<SweepWorkerStats> WorkOnPoints(const SweepGrid& grid, std::size_t value_count,
+                                           const SweepEvaluator& evaluate, int threads) {
   SweepWorkQueue queue;
   std::mutex outbox_mutex;
   std::vector<SweepRow> outbox;
@@ -128,16 +157,31 @@ void WorkOnPoints(const SweepGrid& grid, std::size_t value_count, const SweepEva
     throw;
   }
   workers.Join();
+  return workers.stats();
 }
 
-// The worker rank's main loop (see WorkOnPoints): sends finished rows, asks for up to
-// 2 x threads points ahead when fewer than `threads` wait, and ends when rank 0 has no more
+// The points per thread a worker rank keeps queued: kAheadSeconds of work at the mean time
+// per point so far (`sent` rows in `seconds` on `threads` threads), at least 1.
+std::size_t AheadPerThread(std::size_t sent, double seconds, int threads) {
+  if (sent == 0 || seconds <= 0.0) return 1;
+  const double per_point = seconds * threads / static_cast<double>(sent);
+  const double wanted = std::ceil(kAheadSeconds / per_point);
+  return std::clamp<std::size_t>(
+      static_cast<std::size_t>(std::min(wanted, static_cast<double>(kMaxAheadPerThread))), 1,
+      kMaxAheadPerThread);
+}
+
+// The worker rank's main loop (see WorkOnPoints): sends finished rows, asks for points when
+// fewer than AheadPerThread x threads wait (for one point per thread more than that; with
+// points of 4 ms or more: below `threads`, for 2 x threads), and ends when rank 0 has no more
 // work, the threads are done and every row is sent.
 void ExchangeWithRankZero(SweepWorkQueue& queue, const SweepWorkers& workers,
                           std::mutex& outbox_mutex, std::vector<SweepRow>& outbox, int threads) {
   bool requested = false;
   bool no_more_work = false;
-  const auto wanted_ahead = static_cast<std::size_t>(2 * threads);
+  std::size_t sent = 0;
+  const auto start = std::chrono::steady_clock::now();
+  PollPause pause;
   for (;;) {
     bool busy = false;
     std::vector<SweepRow> finished;
@@ -150,12 +194,20 @@ void ExchangeWithRankZero(SweepWorkQueue& queue, const SweepWorkers& workers,
       Check(MPI_Send(text.data(), static_cast<int>(text.size()), MPI_CHAR, 0, kTagRow,
                      MPI_COMM_WORLD),
             "MPI_Send(row)");
+      ++sent;
       busy = true;
     }
-    if (!no_more_work && !requested && queue.size() < static_cast<std::size_t>(threads)) {
-      const int count = static_cast<int>(wanted_ahead - queue.size());
+    const std::size_t ahead =
+        static_cast<std::size_t>(threads) *
+        AheadPerThread(sent, std::chrono::duration<double>(std::chrono::steady_clock::now() -
+                                                           start).count(),
+                       threads);
+    if (!no_more_work && !requested && queue.size() < ahead) {
+      const int count = static_cast<int>(ahead + static_cast<std::size_t>(threads) -
+                                         queue.size());
       Check(MPI_Send(&count, 1, MPI_INT, 0, kTagRequest, MPI_COMM_WORLD), "MPI_Send(request)");
       requested = true;
+      busy = true;  // the answer comes soon: poll for it from the shortest sleep
     }
     if (requested) {
       if (const std::optional<MPI_Status> probed = Probe(0, kTagWork)) {
@@ -175,13 +227,31 @@ void ExchangeWithRankZero(SweepWorkQueue& queue, const SweepWorkers& workers,
       if (outbox.empty()) break;
       continue;
     }
-    if (!busy) std::this_thread::sleep_for(kPollSleep);
+    if (busy) {
+      pause.Reset();
+    } else {
+      pause.Wait();
+    }
   }
+}
+
+// OpenMPI with every rank on this machine: the ob1 layer over shared memory instead of UCX,
+// whose start costs about 0.25 s of wall time per run on the 2-core machine (MPI_Init of two
+// ranks 0.52-0.58 s -> 0.28-0.36 s, measured) and which adds nothing within one machine. Only
+// when the launcher says so (OMPI_COMM_WORLD_LOCAL_SIZE == OMPI_COMM_WORLD_SIZE) and the
+// user chose no PML in the environment (OMPI_MCA_pml set is kept). Before MPI_Init, which
+// reads it, and before any thread exists.
+void PreferSharedMemoryOnOneMachine() {
+  const char* world = std::getenv("OMPI_COMM_WORLD_SIZE");
+  const char* local = std::getenv("OMPI_COMM_WORLD_LOCAL_SIZE");
+  if (!world || !local || std::string(world) != local) return;
+  setenv("OMPI_MCA_pml", "ob1", 0);
 }
 
 }  // namespace
 
 MpiSession::MpiSession(int& argc, char**& argv) {
+  PreferSharedMemoryOnOneMachine();
   int provided = 0;
   Check(MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided), "MPI_Init_thread");
   if (provided < MPI_THREAD_FUNNELED) {
@@ -217,12 +287,16 @@ SweepResult RunSweepMpi(const MpiSession& session, const SweepGrid& grid,
   }
   SweepResult result;
   result.ranks = session.size();
-  result.threads = options.threads > 0
-                       ? options.threads
-                       : std::max(1, DefaultSweepThreads() / std::max(1, session.local_size()));
+  // By default the machine's cores over its ranks, and no more than this rank may run on:
+  // OpenMPI binds each of up to 2 ranks to one core, where a second thread would only share it.
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  result.threads =
+      options.threads > 0
+          ? options.threads
+          : std::max(1, std::min(DefaultSweepThreads(), cores / std::max(1, session.local_size())));
   if (session.rank() != 0) {
     if (const int status = session.BroadcastStatus(0); status != 0) throw MpiSweepAborted(status);
-    WorkOnPoints(grid, value_count, evaluate, result.threads);
+    result.workers = WorkOnPoints(grid, value_count, evaluate, result.threads);
     return result;
   }
   std::optional<SweepCheckpoint> checkpoint;
@@ -247,7 +321,8 @@ SweepResult RunSweepMpi(const MpiSession& session, const SweepGrid& grid,
                            progress ? &*progress : nullptr);
   result.computed = grid.size() - collector.done();
   try {
-    ServePoints(session, grid, value_count, evaluate, result.threads, collector);
+    result.workers =
+        ServePoints(session, grid, value_count, evaluate, result.threads, collector);
   } catch (const std::exception& error) {
     std::cerr << options.label << ": " << error.what() << " (aborting every rank)\n";
     MPI_Abort(MPI_COMM_WORLD, 1);
