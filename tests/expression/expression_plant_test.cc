@@ -18,23 +18,13 @@
 #include "lookahead/prediction/predictor.h"
 #include "lookahead/systems/inverted_pendulum_plant.h"
 #include "lookahead/systems/lti_plant.h"
+#include "test_utilities/expression_pendulum_spec.h"
 #include "test_utilities/test_names.h"
 
 namespace lookahead {
 namespace {
 
-// The pendulum of paper Sec. III.B as text: x1' = x2, x2' = a sin(x1) - b x2 + u, y = x1.
-ExpressionPlantSpec PendulumSpec(double a, double b, const std::string& evaluator = "tape") {
-  ExpressionPlantSpec spec;
-  spec.evaluator = evaluator;
-  spec.name = "expression-pendulum";
-  spec.states = {"x1", "x2"};
-  spec.inputs = {"u1"};
-  spec.parameters = {{"a", a}, {"b", b}};
-  spec.f = {"x2", "a*sin(x1) - b*x2 + u1"};
-  spec.h = {"x1"};
-  return spec;
-}
+using test::PendulumSpec;
 
 // max |actual - expected| / max |expected| (max-norm relative difference).
 double RelativeDifference(const Matrix& actual, const Matrix& expected) {

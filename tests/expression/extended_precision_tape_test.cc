@@ -19,6 +19,7 @@
 #include "lookahead/systems/extended_precision_model.h"
 #include "lookahead/systems/inverted_pendulum_plant.h"
 #include "lookahead/systems/lti_plant.h"
+#include "test_utilities/expression_pendulum_spec.h"
 #include "test_utilities/extended_lti_closed_form.h"
 
 namespace lookahead {
@@ -34,17 +35,7 @@ ReferenceMpIntegrator::Options TightOptions() {
   return options;
 }
 
-ExpressionPlantSpec PendulumSpec(double a, double b, const std::string& evaluator = "tape") {
-  ExpressionPlantSpec spec;
-  spec.evaluator = evaluator;
-  spec.name = "expression-pendulum";
-  spec.states = {"x1", "x2"};
-  spec.inputs = {"u1"};
-  spec.parameters = {{"a", a}, {"b", b}};
-  spec.f = {"x2", "a*sin(x1) - b*x2 + u1"};
-  spec.h = {"x1"};
-  return spec;
-}
+using test::PendulumSpec;
 
 std::shared_ptr<const ExtendedPrecisionModel> ModelOf(const Plant& plant) {
   std::shared_ptr<const ExtendedPrecisionModel> model = plant.extended_precision_model();
