@@ -34,7 +34,7 @@ endif()
 # this directory), linked with the LINK targets. STANDALONE: an executable of its own, named
 # <name> (for a test that must not share a process, e.g. one that replaces malloc).
 function(lookahead_add_test source)
-  cmake_parse_arguments(ARG "STANDALONE" "" "LABELS;LINK" ${ARGN})
+  cmake_parse_arguments(ARG "STANDALONE" "" "LABELS;LINK;SOURCES" ${ARGN})
   if(ARG_STANDALONE)
     get_filename_component(group ${source} NAME)
   else()
@@ -49,6 +49,11 @@ function(lookahead_add_test source)
   endif()
   set_property(GLOBAL APPEND PROPERTY LOOKAHEAD_TEST_GROUP_${group}_SOURCES
                ${CMAKE_CURRENT_SOURCE_DIR}/${source}.cc)
+  # Extra sources (tests/ relative, without .cc), e.g. test_utilities/allocation_counter.
+  foreach(extra IN LISTS ARG_SOURCES)
+    set_property(GLOBAL APPEND PROPERTY LOOKAHEAD_TEST_GROUP_${group}_SOURCES
+                 ${CMAKE_CURRENT_SOURCE_DIR}/${extra}.cc)
+  endforeach()
   set_property(GLOBAL APPEND PROPERTY LOOKAHEAD_TEST_GROUP_${group}_LINK ${ARG_LINK})
 endfunction()
 
@@ -137,7 +142,8 @@ lookahead_add_test(simulation/loop_imperfections_test LABELS unit)
 # Counts every malloc to prove the hot paths allocate nothing; it replaces malloc, which a
 # sanitizer's allocator owns, so it is left out of the sanitizer build.
 if(NOT LOOKAHEAD_SANITIZE)
-  lookahead_add_test(performance/allocation_test LABELS unit STANDALONE)
+  lookahead_add_test(performance/allocation_test LABELS unit STANDALONE
+                     SOURCES test_utilities/allocation_counter)
 endif()
 lookahead_add_test(io/atomic_file_test LABELS unit)
 lookahead_add_test(io/staged_directory_test LABELS unit)
@@ -193,6 +199,7 @@ if(TARGET lookahead_expression)
   lookahead_add_test(expression/expression_error_test LABELS unit LINK lookahead::expression)
   if(NOT LOOKAHEAD_SANITIZE)  # replaces malloc, as performance/allocation_test
     lookahead_add_test(expression/expression_allocation_test LABELS unit STANDALONE
+                       SOURCES test_utilities/allocation_counter
                        LINK lookahead::expression)
   endif()
 endif()

@@ -1,44 +1,16 @@
 // No heap allocation per evaluation of an expression plant (in double and in extended
 // precision) or reference, nor per lookahead on one, once its evaluators exist. Like
-// tests/performance/allocation_test.cc, this executable
-// replaces malloc, calloc and realloc to count every allocation (operator new calls malloc).
+// tests/performance/allocation_test.cc, this executable links test_utilities/allocation_counter,
+// which replaces malloc, calloc and realloc to count every allocation.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstddef>
 #include <string>
 
 #include "lookahead/expression/expression_plant.h"
 #include "lookahead/expression/expression_reference.h"
 #include "lookahead/prediction/predictor.h"
 #include "lookahead/systems/extended_precision_model.h"
-
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t count, std::size_t size);
-void* __libc_realloc(void* pointer, std::size_t size);
-void __libc_free(void* pointer);
-}
-
-namespace {
-std::atomic<long> allocations{0};
-}  // namespace
-
-extern "C" {
-void* malloc(std::size_t size) noexcept {
-  allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t count, std::size_t size) noexcept {
-  allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(count, size);
-}
-void* realloc(void* pointer, std::size_t size) noexcept {
-  allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(pointer, size);
-}
-void free(void* pointer) noexcept { __libc_free(pointer); }
-}
+#include "test_utilities/allocation_counter.h"
 
 namespace lookahead {
 namespace {
@@ -56,9 +28,9 @@ ExpressionPlantSpec ArmSpec() {  // n = 3, k = 1, p = 1, with a rational and an 
 }
 
 TEST(ExpressionAllocationTest, CounterSeesOperatorNew) {
-  const long before = allocations.load();
+  const long before = test::AllocationCount();
   { const std::string s(100, 'x'); EXPECT_EQ(s.size(), 100u); }
-  EXPECT_GE(allocations.load() - before, 1);
+  EXPECT_GE(test::AllocationCount() - before, 1);
 }
 
 TEST(ExpressionAllocationTest, PlantFunctionsDoNotAllocate) {
@@ -67,7 +39,7 @@ TEST(ExpressionAllocationTest, PlantFunctionsDoNotAllocate) {
   const Vector u = Vector::Constant(1, 0.5);
   Vector f(3), y(1);
   Matrix dfdx(3, 3), dfdu(3, 1), dhdx(1, 3);
-  const long before = allocations.load();
+  const long before = test::AllocationCount();
   for (int i = 0; i < kEvaluations; ++i) {
     plant->Dynamics(0.0, x, u, f);
     plant->DynamicsJacobians(0.0, x, u, dfdx, dfdu);
@@ -75,7 +47,7 @@ TEST(ExpressionAllocationTest, PlantFunctionsDoNotAllocate) {
     plant->Output(x, y);
     plant->OutputJacobian(x, dhdx);
   }
-  EXPECT_EQ(allocations.load() - before, 0);
+  EXPECT_EQ(test::AllocationCount() - before, 0);
 }
 
 TEST(ExpressionAllocationTest, ExtendedPrecisionModelDoesNotAllocate) {
@@ -95,9 +67,9 @@ TEST(ExpressionAllocationTest, ExtendedPrecisionModelDoesNotAllocate) {
     model->OutputJacobian(x, dhdx);
   };
   evaluate();
-  const long before = allocations.load();
+  const long before = test::AllocationCount();
   for (int i = 0; i < kEvaluations; ++i) evaluate();
-  EXPECT_EQ(allocations.load() - before, 0);
+  EXPECT_EQ(test::AllocationCount() - before, 0);
 }
 
 TEST(ExpressionAllocationTest, LookaheadsDoNotAllocate) {
@@ -112,9 +84,9 @@ TEST(ExpressionAllocationTest, LookaheadsDoNotAllocate) {
       const Vector x = Vector::Constant(3, 0.1);
       const Vector u = Vector::Constant(1, 0.2);
       predictor.Predict(0.0, x, u, with_state_jacobian);  // first use may size scratch
-      const long before = allocations.load();
+      const long before = test::AllocationCount();
       for (int i = 0; i < kEvaluations; ++i) predictor.Predict(0.01 * i, x, u, with_state_jacobian);
-      EXPECT_EQ(allocations.load() - before, 0) << integrator << " dg/dx " << with_state_jacobian;
+      EXPECT_EQ(test::AllocationCount() - before, 0) << integrator << " dg/dx " << with_state_jacobian;
     }
   }
 }
@@ -125,12 +97,12 @@ TEST(ExpressionAllocationTest, ReferenceDoesNotAllocate) {
   spec.parameters = {{"c", 0.5}};
   const auto reference = MakeExpressionReference(spec);
   Vector r(2), r_dot(2);
-  const long before = allocations.load();
+  const long before = test::AllocationCount();
   for (int i = 0; i < kEvaluations; ++i) {
     reference->Value(0.1 * i, r);
     reference->Derivative(0.1 * i, r_dot);
   }
-  EXPECT_EQ(allocations.load() - before, 0);
+  EXPECT_EQ(test::AllocationCount() - before, 0);
 }
 
 }  // namespace

@@ -1,13 +1,11 @@
 // No heap allocation per lookahead evaluation or per loop step with the fixed-step integrators
-// (issue 7). This executable replaces malloc, calloc, realloc and free (glibc's __libc_*
-// functions do the work), so it counts every allocation: operator new (which calls malloc) as
+// (issue 7). This executable links test_utilities/allocation_counter, which replaces malloc,
+// calloc, realloc and free, so it counts every allocation: operator new (which calls malloc) as
 // well as Eigen's dynamic matrices (which call malloc directly). Each test warms up once (first
 // use may size scratch), then requires zero allocations over N more evaluations or steps.
 
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstddef>
 #include <string>
 
 #include "lookahead/control/gain_schedule.h"
@@ -19,33 +17,7 @@
 #include "lookahead/simulation/closed_loop_system.h"
 #include "lookahead/systems/inverted_pendulum_plant.h"
 #include "lookahead/systems/lti_plant.h"
-
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t count, std::size_t size);
-void* __libc_realloc(void* pointer, std::size_t size);
-void __libc_free(void* pointer);
-}
-
-namespace {
-std::atomic<long> allocations{0};
-}  // namespace
-
-extern "C" {
-void* malloc(std::size_t size) noexcept {
-  allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t count, std::size_t size) noexcept {
-  allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(count, size);
-}
-void* realloc(void* pointer, std::size_t size) noexcept {
-  allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(pointer, size);
-}
-void free(void* pointer) noexcept { __libc_free(pointer); }
-}
+#include "test_utilities/allocation_counter.h"
 
 namespace lookahead {
 namespace {
@@ -54,14 +26,14 @@ constexpr int kEvaluations = 50;
 
 // Self-check of the counter: a dynamic Eigen vector and a std::string must be seen.
 TEST(AllocationTest, CounterSeesEigenAndOperatorNew) {
-  const long before = allocations.load();
+  const long before = test::AllocationCount();
   {
     Vector v(1000);
     v.setZero();
     std::string s(100, 'x');
     EXPECT_EQ(v.size() + static_cast<Eigen::Index>(s.size()), 1100);
   }
-  EXPECT_GE(allocations.load() - before, 2);
+  EXPECT_GE(test::AllocationCount() - before, 2);
 }
 
 PredictorConfig LookaheadConfig(const std::string& integrator, const std::string& method) {
@@ -80,9 +52,9 @@ long PredictionAllocations(const Plant& plant, const PredictorConfig& config,
   const Vector x = Vector::Constant(plant.state_dimension(), 0.1);
   const Vector u = Vector::Constant(plant.input_dimension(), 0.2);
   predictor.Predict(0.0, x, u, with_state_jacobian);
-  const long before = allocations.load();
+  const long before = test::AllocationCount();
   for (int i = 0; i < kEvaluations; ++i) predictor.Predict(0.01 * i, x, u, with_state_jacobian);
-  return allocations.load() - before;
+  return test::AllocationCount() - before;
 }
 
 class LookaheadAllocationTest : public ::testing::TestWithParam<std::string> {};
@@ -124,11 +96,11 @@ TEST(AllocationTest, ClosedLoopEulerStepsDoNotAllocate) {
     Vector z = Vector::Zero(3);
     const Vector no_input(0);
     loop.Advance(system, 0.0, 0.01, no_input, z);
-    const long before = allocations.load();
+    const long before = test::AllocationCount();
     for (int i = 1; i <= kEvaluations; ++i) {
       loop.Advance(system, 0.01 * i, 0.01 * (i + 1), no_input, z);
     }
-    EXPECT_EQ(allocations.load() - before, 0) << integrator;
+    EXPECT_EQ(test::AllocationCount() - before, 0) << integrator;
     EXPECT_TRUE(z.allFinite()) << integrator;
   }
 }
@@ -146,9 +118,9 @@ TEST(AllocationTest, ClosedLoopLongAdvanceDoesNotAllocate) {
   Vector z = Vector::Zero(6);
   const Vector no_input(0);
   loop.Advance(system, 0.0, 0.01, no_input, z);
-  const long before = allocations.load();
+  const long before = test::AllocationCount();
   loop.Advance(system, 0.01, 0.01 * (kEvaluations + 1), no_input, z);
-  EXPECT_EQ(allocations.load() - before, 0);
+  EXPECT_EQ(test::AllocationCount() - before, 0);
   EXPECT_TRUE(z.allFinite());
 }
 
