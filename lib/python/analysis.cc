@@ -123,6 +123,18 @@ void BindBoundaryTypes(py::module_& module) {
       .def_readwrite("threads", &BoundaryConfirmation::threads);
 }
 
+// Runs a boundary search with the GIL released (it may run for seconds, on threads of its
+// own), then converts its rows.
+py::list SearchWithoutGil(const CaseBoundarySpec& spec,
+                          std::vector<CaseBoundaryRow> (*search)(const CaseBoundarySpec&)) {
+  std::vector<CaseBoundaryRow> rows;
+  {
+    py::gil_scoped_release release;
+    rows = search(spec);
+  }
+  return RowsToPython(rows);
+}
+
 void BindBoundaries(py::module_& module) {
   BindBoundaryTypes(module);
   const std::vector<std::pair<std::string, double>> default_loops = {{"continuous", 0.0},
@@ -139,12 +151,7 @@ void BindBoundaries(py::module_& module) {
              equilibrium, analytic, confirmation, std::move(label), search_tolerance});
         spec.alpha = alpha;
         spec.T_range = T_range;
-        std::vector<CaseBoundaryRow> rows;
-        {
-          py::gil_scoped_release release;
-          rows = FindCaseBoundaries(spec);
-        }
-        return RowsToPython(rows);
+        return SearchWithoutGil(spec, FindCaseBoundaries);
       },
       py::arg("plant"), py::arg("target"), py::kw_only(), py::arg("alpha") = 1.0,
       py::arg("T_range") = BoundaryRange{}, py::arg("loops") = default_loops,
@@ -164,12 +171,7 @@ void BindBoundaries(py::module_& module) {
              equilibrium, analytic, confirmation, std::move(label), search_tolerance});
         spec.T = T;
         spec.alpha_range = alpha_range;
-        std::vector<CaseBoundaryRow> rows;
-        {
-          py::gil_scoped_release release;
-          rows = FindCaseBoundariesInAlpha(spec);
-        }
-        return RowsToPython(rows);
+        return SearchWithoutGil(spec, FindCaseBoundariesInAlpha);
       },
       py::arg("plant"), py::arg("target"), py::kw_only(), py::arg("T") = 1.0,
       py::arg("alpha_range") = BoundaryRange{0.1, 100.0, 240, true},
