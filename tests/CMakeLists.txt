@@ -3,11 +3,13 @@
 # 18 executables instead of 48 to link and list, sharing one precompiled header; CTest still
 # sees every test by its GoogleTest name.
 find_package(GTest REQUIRED)
+find_package(Python3 COMPONENTS Interpreter)
 include(GoogleTest)
 
 add_library(lookahead_test_utilities
   test_utilities/analytic_systems.cc
   test_utilities/discrete_lti_flow.cc
+  test_utilities/expect_invalid_argument.cc
   test_utilities/extended_lti_closed_form.cc
 )
 target_include_directories(lookahead_test_utilities PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -49,9 +51,10 @@ function(lookahead_add_test source)
   endif()
   set_property(GLOBAL APPEND PROPERTY LOOKAHEAD_TEST_GROUP_${group}_SOURCES
                ${CMAKE_CURRENT_SOURCE_DIR}/${source}.cc)
-  # Extra sources (tests/ relative, without .cc), e.g. test_utilities/allocation_counter.
+  # Extra sources (tests/ relative, without .cc), e.g. test_utilities/allocation_counter: each
+  # compiled on its own, outside the unity batches (the allocation counter replaces malloc).
   foreach(extra IN LISTS ARG_SOURCES)
-    set_property(GLOBAL APPEND PROPERTY LOOKAHEAD_TEST_GROUP_${group}_SOURCES
+    set_property(GLOBAL APPEND PROPERTY LOOKAHEAD_TEST_GROUP_${group}_EXTRA_SOURCES
                  ${CMAKE_CURRENT_SOURCE_DIR}/${extra}.cc)
   endforeach()
   set_property(GLOBAL APPEND PROPERTY LOOKAHEAD_TEST_GROUP_${group}_LINK ${ARG_LINK})
@@ -60,17 +63,28 @@ endfunction()
 # One executable per group, its tests discovered with the group's labels.
 function(lookahead_create_test_executables)
   get_property(groups GLOBAL PROPERTY LOOKAHEAD_TEST_GROUPS)
+  set(unity_groups "")
   foreach(group IN LISTS groups)
     get_property(sources GLOBAL PROPERTY LOOKAHEAD_TEST_GROUP_${group}_SOURCES)
+    string(APPEND unity_groups "${group} ${sources}\n")
     get_property(labels GLOBAL PROPERTY LOOKAHEAD_TEST_GROUP_${group}_LABELS)
     get_property(link GLOBAL PROPERTY LOOKAHEAD_TEST_GROUP_${group}_LINK)
-    add_executable(${group} ${sources})
+    get_property(extra_sources GLOBAL PROPERTY LOOKAHEAD_TEST_GROUP_${group}_EXTRA_SOURCES)
+    add_executable(${group} ${sources} ${extra_sources})
+    set_source_files_properties(${extra_sources} TARGET_DIRECTORY ${group}
+                                PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
     if(LOOKAHEAD_SANITIZE)
       target_sources(${group} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test_utilities/leak_suppressions.cc)
     endif()
     target_link_libraries(${group} PRIVATE lookahead_test_utilities GTest::gtest_main ${link})
     lookahead_set_warnings(${group})
     lookahead_test_optimization(${group})
+    # Unity build: a group's files compile in batches, so the Eigen and GoogleTest
+    # instantiations they share are generated once per batch. File-scope names in a test's
+    # anonymous namespace must therefore be unique within its group; shared helpers live in
+    # test_utilities/.
+    set_target_properties(${group} PROPERTIES UNITY_BUILD ${LOOKAHEAD_UNITY_BUILD}
+                                              UNITY_BUILD_BATCH_SIZE 8)
     if(LOOKAHEAD_PRECOMPILED_HEADERS)
       target_precompile_headers(${group} REUSE_FROM lookahead_test_utilities)
     endif()
@@ -81,6 +95,15 @@ function(lookahead_create_test_executables)
          "set_tests_properties(\${${group}_TESTS} PROPERTIES LABELS \"${labels}\")\n")
     set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${label_script})
   endforeach()
+  # The unity build's guard: no file-scope name of one test file is used by another file of
+  # the same executable (tests/unity_name_clashes.py says why).
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/unity_groups.txt "${unity_groups}")
+  if(Python3_Interpreter_FOUND)
+    add_test(NAME tests.unity_name_clashes
+             COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/unity_name_clashes.py
+                     ${CMAKE_CURRENT_BINARY_DIR}/unity_groups.txt)
+    set_tests_properties(tests.unity_name_clashes PROPERTIES LABELS unit)
+  endif()
 endfunction()
 # Deferred to the end of this directory, so a lookahead_add_test line may go anywhere below.
 cmake_language(DEFER CALL lookahead_create_test_executables)

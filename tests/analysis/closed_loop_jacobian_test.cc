@@ -14,14 +14,15 @@
 #include "lookahead/systems/lti_plant.h"
 #include "test_utilities/analytic_systems.h"
 #include "test_utilities/discrete_lti_flow.h"
+#include "test_utilities/numeric_constants.h"
 
 namespace lookahead {
 namespace {
 
-constexpr double kEps = std::numeric_limits<double>::epsilon();
+using test::kEps;
 
-PredictorConfig Lookahead(double T, const std::string& name, int steps,
-                          const std::string& method = "integrator") {
+PredictorConfig PredictorWith(double T, const std::string& name, int steps,
+                              const std::string& method = "integrator") {
   PredictorConfig config;
   config.horizon = T;
   config.lookahead.name = name;
@@ -35,7 +36,7 @@ TEST(ClosedLoopJacobianTest, AnalyticLtiIsPhiT) {
     for (const double alpha : {1.0, 5.0}) {
       const LtiPlant plant = MakePositionWithDrag(a, 2.0);
       const Equilibrium point = FindEquilibrium(plant, Vector::Zero(1));
-      Predictor predictor(plant, Lookahead(0.7, "rk4", 100, "analytic"));
+      Predictor predictor(plant, PredictorWith(0.7, "rk4", 100, "analytic"));
       const Matrix J = ClosedLoopJacobian(predictor, point, alpha);
       const Matrix phi = LtiClosedLoopMatrix(plant, 0.7, alpha);
       // Same closed form, the inverse of C Gamma_T taken by LU instead of Psi_T: a few eps of
@@ -51,7 +52,7 @@ TEST(ClosedLoopJacobianTest, EulerLookaheadMatchesTheDiscreteClosedForm) {
   const int steps = 37;
   const LtiPlant plant = MakePositionWithDrag(a, 2.0);
   const Equilibrium point = FindEquilibrium(plant, Vector::Zero(1));
-  Predictor predictor(plant, Lookahead(T, "euler", steps));
+  Predictor predictor(plant, PredictorWith(T, "euler", steps));
   const Matrix J = ClosedLoopJacobian(predictor, point, alpha);
   const Matrix P = test::DiscreteLtiPropagator(plant, T, steps, 1);
   const double dg_du = (plant.C() * P.block(0, 2, 2, 1))(0, 0);
@@ -70,8 +71,8 @@ TEST(ClosedLoopJacobianTest, ConvergesToPhiTWithTheLookaheadOrder) {
   const Matrix phi = LtiClosedLoopMatrix(plant, T, alpha);
   for (const auto& [name, order] : {std::pair{std::string("euler"), 1.0},
                                     std::pair{std::string("rk4"), 4.0}}) {
-    Predictor coarse(plant, Lookahead(T, name, 20));
-    Predictor fine(plant, Lookahead(T, name, 40));
+    Predictor coarse(plant, PredictorWith(T, name, 20));
+    Predictor fine(plant, PredictorWith(T, name, 40));
     const double error_coarse = test::RelativeError(ClosedLoopJacobian(coarse, point, alpha), phi);
     const double error_fine = test::RelativeError(ClosedLoopJacobian(fine, point, alpha), phi);
     // Observed order by step halving within 0.1 of the scheme's order.
@@ -86,7 +87,7 @@ TEST(ClosedLoopJacobianTest, PendulumMatchesFiniteDifferencesOfTheClosedLoopRhs)
   const InvertedPendulumPlant plant(1.0, 0.2);
   const double r = std::numbers::pi / 6.0, alpha = 8.0, T = 0.4;
   const Equilibrium point = FindEquilibrium(plant, Vector::Constant(1, r));
-  Predictor predictor(plant, Lookahead(T, "rk4", 50));
+  Predictor predictor(plant, PredictorWith(T, "rk4", 50));
   const Matrix J = ClosedLoopJacobian(predictor, point, alpha);
   const ConstantReference reference(Vector::Constant(1, r));
   ControllerConfig controller_config;
@@ -115,7 +116,7 @@ TEST(ClosedLoopJacobianTest, PendulumMatchesFiniteDifferencesOfTheClosedLoopRhs)
 
 TEST(ClosedLoopJacobianTest, RejectsBadInput) {
   const LtiPlant plant = MakePositionWithDrag(-1.0, 2.0);
-  Predictor predictor(plant, Lookahead(1.0, "euler", 10));
+  Predictor predictor(plant, PredictorWith(1.0, "euler", 10));
   const Equilibrium wrong{Vector::Zero(3), Vector::Zero(1)};
   EXPECT_THROW(ClosedLoopJacobian(predictor, wrong, 1.0), std::invalid_argument);
   const Equilibrium point = FindEquilibrium(plant, Vector::Zero(1));

@@ -15,8 +15,8 @@
 namespace lookahead {
 namespace {
 
-LookaheadSettings Lookahead(const std::string& name, int steps,
-                            const std::string& method = "integrator") {
+LookaheadSettings LookaheadWith(const std::string& name, int steps,
+                                const std::string& method = "integrator") {
   LookaheadSettings settings;
   settings.integrator.name = name;
   settings.integrator.step_count = steps;
@@ -46,7 +46,7 @@ TEST(ClosedLoopStabilityTest, ContinuousAnalyticBoundaryIsProposition2) {
                                  std::pair{-2.0, 3.0}}) {
     const LtiPlant plant = MakePositionWithDrag(a, 2.0);
     ClosedLoopStabilityAnalyzer analyzer(plant, FindEquilibrium(plant, Vector::Zero(1)),
-                                         Lookahead("rk4", 100, "analytic"));
+                                         LookaheadWith("rk4", 100, "analytic"));
     const std::vector<Crossing> crossings = CrossingsInT(analyzer, continuous, alpha);
     ASSERT_EQ(crossings.size(), 1u) << "a = " << a << ", alpha = " << alpha;
     // Root-finder tolerance 1e-12 plus the eigenvalues' rounding, ~ 100 eps |J| over a slope
@@ -57,7 +57,7 @@ TEST(ClosedLoopStabilityTest, ContinuousAnalyticBoundaryIsProposition2) {
 }
 
 TEST(ClosedLoopStabilityTest, DiscreteBoundaryConvergesWithFirstOrderInTheEulerLoopStep) {
-  const LookaheadSettings exact = Lookahead("rk4", 100, "analytic");
+  const LookaheadSettings exact = LookaheadWith("rk4", 100, "analytic");
   const double analytic = PositionExampleCriticalHorizon(-1.0, 1.0);
   const double coarse =
       CriticalHorizon(exact, {LoopScheme::kEuler, 0.01}, -1.0, 1.0) - analytic;
@@ -78,7 +78,7 @@ TEST(ClosedLoopStabilityTest, PositionExampleContinuousBoundaryIgnoresTheLookahe
                                     std::pair{std::string("rk4"), 2}}) {
     for (const auto& [a, alpha] : {std::pair{-1.0, 1.0}, std::pair{0.5, 5.0}}) {
       // Root tolerance 1e-12 plus eigenvalue rounding (see above).
-      EXPECT_NEAR(CriticalHorizon(Lookahead(name, steps), continuous, a, alpha),
+      EXPECT_NEAR(CriticalHorizon(LookaheadWith(name, steps), continuous, a, alpha),
                   1.0 / (alpha - a), 1e-10)
           << name << " " << steps << " a = " << a;
     }
@@ -102,11 +102,11 @@ TEST(ClosedLoopStabilityTest, ContinuousBoundaryConvergesWithTheLookaheadOrder) 
     EXPECT_FALSE(crossings.empty());
     return crossings.empty() ? std::nan("") : crossings.back().location;
   };
-  const double exact = boundary(Lookahead("rk4", 100, "analytic"));
+  const double exact = boundary(LookaheadWith("rk4", 100, "analytic"));
   for (const auto& [name, order, steps] :
        {std::tuple{std::string("euler"), 1.0, 100}, std::tuple{std::string("rk4"), 4.0, 10}}) {
-    const double coarse = boundary(Lookahead(name, steps)) - exact;
-    const double fine = boundary(Lookahead(name, 2 * steps)) - exact;
+    const double coarse = boundary(LookaheadWith(name, steps)) - exact;
+    const double fine = boundary(LookaheadWith(name, 2 * steps)) - exact;
     // Observed order by halving the lookahead step, within 0.15 of the scheme's order.
     EXPECT_NEAR(std::log2(coarse / fine), order, 0.15) << name << " " << coarse << " " << fine;
   }
@@ -137,7 +137,7 @@ double SimulatedGrowthRate(double T) {
 TEST(ClosedLoopStabilityTest, SpectralRadiusCrossingIsWhereTheSimulatedEnvelopeTurns) {
   const LtiPlant plant = MakePositionWithDrag(-1.0, 2.0);
   ClosedLoopStabilityAnalyzer analyzer(plant, FindEquilibrium(plant, Vector::Zero(1)),
-                                       Lookahead("euler", 100));
+                                       LookaheadWith("euler", 100));
   const LoopDiscretization paper{LoopScheme::kEuler, 0.01};
   const std::vector<Crossing> crossings = CrossingsInT(analyzer, paper, 1.0);
   ASSERT_EQ(crossings.size(), 1u);
@@ -155,16 +155,16 @@ TEST(ClosedLoopStabilityTest, SpectralRadiusCrossingIsWhereTheSimulatedEnvelopeT
 TEST(ClosedLoopStabilityTest, CloneAndBadInput) {
   const LtiPlant plant = MakePositionWithDrag(-1.0, 2.0);
   ClosedLoopStabilityAnalyzer analyzer(plant, FindEquilibrium(plant, Vector::Zero(1)),
-                                       Lookahead("euler", 50));
+                                       LookaheadWith("euler", 50));
   auto clone = analyzer.Clone();
   const LoopDiscretization loop{LoopScheme::kRungeKutta4, 0.05};
   EXPECT_EQ(clone->SpectralRadius(loop, 0.7, 2.0), analyzer.SpectralRadius(loop, 0.7, 2.0));
   EXPECT_THROW(analyzer.Indicator(loop, 0.0, 1.0), std::invalid_argument);
   EXPECT_THROW(analyzer.Indicator(loop, 1.0, -1.0), std::invalid_argument);
   EXPECT_THROW(ClosedLoopStabilityAnalyzer(plant, Equilibrium{Vector::Zero(1), Vector::Zero(1)},
-                                           Lookahead("euler", 50)),
+                                           LookaheadWith("euler", 50)),
                std::invalid_argument);
-  LookaheadSettings bad = Lookahead("euler", 50);
+  LookaheadSettings bad = LookaheadWith("euler", 50);
   bad.derivative_method = "guess";
   EXPECT_THROW(ClosedLoopStabilityAnalyzer(plant, FindEquilibrium(plant, Vector::Zero(1)), bad),
                std::invalid_argument);

@@ -6,10 +6,12 @@
 
 #include <gtest/gtest.h>
 
+#include "test_utilities/numeric_constants.h"
+
 namespace lookahead {
 namespace {
 
-constexpr double kEps = std::numeric_limits<double>::epsilon();
+using test::kEps;
 
 TEST(FitLine, RecoversAnExactLine) {
   const std::vector<double> x{-1.0, 0.5, 2.0, 3.0};

@@ -14,11 +14,12 @@
 #include "lookahead/analysis/reference_mp_prediction.h"
 #include "lookahead/systems/inverted_pendulum_plant.h"
 #include "lookahead/systems/lti_plant.h"
+#include "test_utilities/numeric_constants.h"
 
 namespace lookahead {
 namespace {
 
-constexpr double kEps = std::numeric_limits<double>::epsilon();
+using test::kEps;
 
 // A plant the toolkit does not ship: a damped Duffing oscillator driven through a saturating
 // input, x1' = x2, x2' = -x1 - x1^3 - 0.4 x2 + tanh(u), y = x1 + 0.5 x2, with exact Jacobians.

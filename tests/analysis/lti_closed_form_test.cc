@@ -16,13 +16,15 @@
 
 #include "lookahead/systems/lti_plant.h"
 #include "test_utilities/analytic_systems.h"
+#include "test_utilities/expect_invalid_argument.h"
+#include "test_utilities/numeric_constants.h"
 
 namespace lookahead {
 namespace {
 
+using test::ExpectInvalidArgument;
+using test::kEps;
 using test::RelativeError;
-
-constexpr double kEps = std::numeric_limits<double>::epsilon();
 
 LtiPlant MakeScalarPlant(double lambda, double offset) {
   return LtiPlant(Matrix::Constant(1, 1, lambda), Matrix::Constant(1, 1, 1.0),
@@ -81,17 +83,6 @@ double ConditionNumber(const MatrixType& M) {
   const Eigen::JacobiSVD<MatrixType> svd(M);
   const Vector sigma = svd.singularValues();
   return sigma[0] / sigma[sigma.size() - 1];
-}
-
-// Expects std::invalid_argument whose what() contains `fragment` (the argument's name).
-void ExpectInvalidArgument(const std::function<void()>& call, const std::string& fragment) {
-  try {
-    call();
-    ADD_FAILURE() << "no std::invalid_argument thrown; expected one naming '" << fragment << "'";
-  } catch (const std::invalid_argument& error) {
-    EXPECT_NE(std::string(error.what()).find(fragment), std::string::npos)
-        << "what() = '" << error.what() << "' does not name '" << fragment << "'";
-  }
 }
 
 // Scaling and squaring with a degree-13 Pade approximant has backward error <= eps on the

@@ -16,28 +16,21 @@
 
 #include "lookahead/analysis/lti_closed_form.h"
 #include "lookahead/systems/lti_plant.h"
+#include "test_utilities/expect_invalid_argument.h"
+#include "test_utilities/numeric_constants.h"
 
 namespace lookahead {
 namespace {
 
-constexpr double kEps = std::numeric_limits<double>::epsilon();
+using test::ExpectInvalidArgument;
+using test::kEps;
+
 constexpr double kRamp = 2.0;  // r = 2 as in the paper's Fig. 2
 
 // The relative condition number of e^x is |x|, and the block exponential's scaling and squaring
 // adds a few eps per unit of |x| (squarings) on top of its Pade backward error: 8 (1 + |aT|) eps
 // bounds the disagreement between the closed forms and the general route, entry by entry.
 double ClosedFormTolerance(double a, double T) { return 8.0 * (1.0 + std::abs(a * T)) * kEps; }
-
-// Expects std::invalid_argument whose what() contains `fragment`.
-void ExpectInvalidArgument(const std::function<void()>& call, const std::string& fragment) {
-  try {
-    call();
-    ADD_FAILURE() << "no std::invalid_argument thrown; expected one naming '" << fragment << "'";
-  } catch (const std::invalid_argument& error) {
-    EXPECT_NE(std::string(error.what()).find(fragment), std::string::npos)
-        << "what() = '" << error.what() << "' does not name '" << fragment << "'";
-  }
-}
 
 // e^x - 1 - x from its Taylor series in long double (64-bit mantissa), summed term by term until
 // the terms stop mattering; for |x| <= 3 the terms' absolute sum is at most 8 times the sum, so
@@ -53,7 +46,7 @@ long double ExpRemainderReference(long double x) {
   return sum;
 }
 
-std::vector<double> LogGrid(double first, double last, int points) {
+std::vector<double> LogSpacedPoints(double first, double last, int points) {
   std::vector<double> grid;
   for (int i = 0; i < points; ++i) {
     grid.push_back(first * std::pow(last / first, static_cast<double>(i) / (points - 1)));
@@ -61,7 +54,7 @@ std::vector<double> LogGrid(double first, double last, int points) {
   return grid;
 }
 
-Eigen::VectorXcd Eigenvalues(const Matrix& M) {
+Eigen::VectorXcd EigenvaluesOf(const Matrix& M) {
   return Eigen::EigenSolver<Matrix>(M, /*computeEigenvectors=*/false).eigenvalues();
 }
 
@@ -154,7 +147,7 @@ TEST(PositionExample, CharacteristicPolynomialMatchesEigenvaluesOfPhi) {
         const std::array<double, 4> c = PositionExampleCharacteristicPolynomial(a, T, alpha);
         // Eigenvalues of the general route's Phi_T (not of the closed form's Eq. 30).
         const Matrix phi = LtiClosedLoopMatrix(plant, T, alpha);
-        const Eigen::VectorXcd lambda = Eigenvalues(phi);
+        const Eigen::VectorXcd lambda = EigenvaluesOf(phi);
         ASSERT_EQ(lambda.size(), 3);
         // (z - l0)(z - l1)(z - l2) = z^3 - e1 z^2 + e2 z - e3.
         const std::complex<double> e1 = lambda[0] + lambda[1] + lambda[2];
@@ -199,7 +192,7 @@ TEST(PositionExample, Proposition2AgreesWithEigenvaluesOverAGrid) {
   int stable = 0;
   for (double a : {-2.0, -1.0, -0.5, 0.3, 0.5, 0.9, 2.0}) {
     const LtiPlant plant = MakePositionWithDrag(a, kRamp);
-    for (double T : LogGrid(0.05, 10.0, 29)) {
+    for (double T : LogSpacedPoints(0.05, 10.0, 29)) {
       for (double alpha : {1.0, 2.0, 5.0, 20.0}) {
         if (a < alpha) {
           const double boundary = 1.0 / (alpha - a);
@@ -216,7 +209,7 @@ TEST(PositionExample, Proposition2AgreesWithEigenvaluesOverAGrid) {
             << "a = " << a << ", T = " << T << ", alpha = " << alpha
             << ", abscissa = " << SpectralAbscissa(phi);
         // Routh: the number of sign changes is the number of eigenvalues in Re > 0.
-        const Eigen::VectorXcd lambda = Eigenvalues(phi);
+        const Eigen::VectorXcd lambda = EigenvaluesOf(phi);
         int unstable_roots = 0;
         for (Eigen::Index i = 0; i < lambda.size(); ++i) unstable_roots += lambda[i].real() > 0.0;
         const std::array<double, 4> column = PositionExampleRouthColumn(a, T, alpha);

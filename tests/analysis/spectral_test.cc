@@ -5,10 +5,12 @@
 
 #include <gtest/gtest.h>
 
+#include "test_utilities/numeric_constants.h"
+
 namespace lookahead {
 namespace {
 
-constexpr double kEps = std::numeric_limits<double>::epsilon();
+using test::kEps;
 
 // A real matrix with eigenvalues -0.5 +- 2i and -3 (block diagonal, rotated).
 Matrix KnownSpectrum() {

@@ -17,11 +17,12 @@
 #include "lookahead/core/errors.h"
 #include "lookahead/simulation/closed_loop_case.h"
 #include "lookahead/systems/inverted_pendulum_plant.h"
+#include "test_utilities/numeric_constants.h"
 
 namespace lookahead {
 namespace {
 
-constexpr double kEpsilon = std::numeric_limits<double>::epsilon();
+using test::kEps;
 
 // c(x, u) = 1 - x1 - u1 - u2: depends on the state (dc/dx f enters the condition).
 class StateInputConstraint final : public InputConstraint {
@@ -45,8 +46,8 @@ TEST(IntegralBarrierFilterTest, BoxClipsEachRateIntoItsBarrierInterval) {
   Vector rate = (Vector(2) << 5.0, -20.0).finished();
   filter.Apply(0.0, x, u, f, rate);
   // v_1 <= gamma (1 - 0.9) = 1; v_2 >= -gamma (-1.5 + 2) = -5.
-  EXPECT_NEAR(rate(0), 1.0, 4 * kEpsilon);
-  EXPECT_NEAR(rate(1), -5.0, 16 * kEpsilon);
+  EXPECT_NEAR(rate(0), 1.0, 4 * kEps);
+  EXPECT_NEAR(rate(1), -5.0, 16 * kEps);
   EXPECT_EQ(filter.last_active_count(), 2);
   Vector inside = (Vector(2) << 0.5, 1.0).finished();
   filter.Apply(0.0, x, u, f, inside);
@@ -121,7 +122,7 @@ TEST(IntegralBarrierFilterTest, EulerLoopNeverLeavesTheBoxWhenGammaDtIsAtMostOne
     const ClosedLoopCaseRun run = RunClosedLoopCase(c);
     ASSERT_FALSE(run.metrics.diverged) << run.result.divergence_reason;
     // u + h gamma (u_max - u) <= u_max in exact arithmetic; 2 roundings of u_max at most.
-    EXPECT_LE(run.metrics.peak_abs_input, u_max * (1.0 + 2.0 * kEpsilon)) << gamma;
+    EXPECT_LE(run.metrics.peak_abs_input, u_max * (1.0 + 2.0 * kEps)) << gamma;
     EXPECT_GT(run.metrics.peak_abs_input, 0.99 * u_max) << gamma;  // the limit is reached
   }
 }
@@ -142,7 +143,7 @@ TEST(IntegralBarrierFilterTest, Rk4LoopStaysWithinItsErrorOfTheBox) {
   ASSERT_FALSE(coarse.metrics.diverged);
   const double error_estimate =
       2.0 * (coarse.result.inputs - fine.result.inputs).cwiseAbs().maxCoeff();
-  EXPECT_LE(coarse.metrics.peak_abs_input - u_max, error_estimate + 4.0 * kEpsilon);
+  EXPECT_LE(coarse.metrics.peak_abs_input - u_max, error_estimate + 4.0 * kEps);
 }
 
 TEST(IntegralBarrierFilterTest, InactiveLimitsLeaveTheLawBitForBit) {

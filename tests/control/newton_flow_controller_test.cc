@@ -18,9 +18,12 @@
 #include "lookahead/systems/inverted_pendulum_plant.h"
 #include "lookahead/systems/lti_plant.h"
 #include "test_utilities/analytic_systems.h"
+#include "test_utilities/vector_literal.h"
 
 namespace lookahead {
 namespace {
+
+using test::V;
 
 PredictorConfig Config(const std::string& method, double horizon) {
   PredictorConfig config;
@@ -29,13 +32,6 @@ PredictorConfig Config(const std::string& method, double horizon) {
   config.lookahead.step_count = 50;
   config.derivative_method = method;
   return config;
-}
-
-Vector V(std::initializer_list<double> values) {
-  Vector v(static_cast<Eigen::Index>(values.size()));
-  Eigen::Index i = 0;
-  for (double value : values) v(i++) = value;
-  return v;
 }
 
 // u' = alpha (r(t + T) - g) / (dg/du) with g, dg/du from Eqs. 28-29, written independently of

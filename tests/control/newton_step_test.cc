@@ -20,11 +20,12 @@
 #include "lookahead/simulation/closed_loop_case.h"
 #include "lookahead/systems/inverted_pendulum_plant.h"
 #include "lookahead/systems/lti_plant.h"
+#include "test_utilities/numeric_constants.h"
 
 namespace lookahead {
 namespace {
 
-constexpr double kEpsilon = std::numeric_limits<double>::epsilon();
+using test::kEps;
 
 TEST(NewtonStepTest, NamesRoundTripAndUnknownOnesAreRefused) {
   for (const char* name : {"lu", "damped", "pinv"}) {
@@ -104,7 +105,7 @@ TEST(NewtonStepTest, DampedAndPseudoInverseEqualLuOnAWellConditionedJacobian) {
   NewtonStepConfig pinv;
   pinv.method = NewtonStepConfig::Method::kPseudoInverse;
   // No singular value is cut: both are exact solves, equal to rounding (100 eps cond).
-  EXPECT_LE((RateWith(*plant, pinv, x, u) - lu).norm(), 100.0 * kEpsilon * condition * lu.norm());
+  EXPECT_LE((RateWith(*plant, pinv, x, u) - lu).norm(), 100.0 * kEps * condition * lu.norm());
 }
 
 // The paper's pendulum-sine tracking case (T = 0.2, alpha = 8, 10 s): with k = 1 the

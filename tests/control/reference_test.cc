@@ -12,16 +12,12 @@
 #include "lookahead/control/ramp_reference.h"
 #include "lookahead/control/sinusoid_reference.h"
 #include "lookahead/control/sum_reference.h"
+#include "test_utilities/vector_literal.h"
 
 namespace lookahead {
 namespace {
 
-Vector V(std::initializer_list<double> values) {
-  Vector v(static_cast<Eigen::Index>(values.size()));
-  Eigen::Index i = 0;
-  for (double value : values) v(i++) = value;
-  return v;
-}
+using test::V;
 
 // Central difference with h = 1e-5 on signals with |r'''| <= ~1: truncation h^2 / 6 ~ 2e-11,
 // rounding eps / h ~ 2e-11; 1e-9 is a safe bound.

@@ -12,19 +12,10 @@
 
 #include "lookahead/expression/expression_plant.h"
 #include "lookahead/expression/expression_reference.h"
+#include "test_utilities/expression_pendulum_spec.h"
 
 namespace lookahead {
 namespace {
-
-ExpressionPlantSpec PendulumSpec() {
-  ExpressionPlantSpec spec;
-  spec.states = {"x1", "x2"};
-  spec.inputs = {"u1"};
-  spec.parameters = {{"a", 1.0}, {"b", 0.2}};
-  spec.f = {"x2", "a*sin(x1) - b*x2 + u1"};
-  spec.h = {"x1"};
-  return spec;
-}
 
 // One bad spec: the change to the pendulum and what the error must name.
 struct PlantRefusal {
@@ -100,7 +91,7 @@ class ExpressionPlantRefusalTest : public ::testing::TestWithParam<PlantRefusal>
 
 TEST_P(ExpressionPlantRefusalTest, NamesFieldIndexAndSymbol) {
   const PlantRefusal& refusal = GetParam();
-  ExpressionPlantSpec spec = PendulumSpec();
+  ExpressionPlantSpec spec = test::PendulumSpec(1.0, 0.2);
   refusal.change(spec);
   try {
     MakeExpressionPlant(spec);
@@ -129,7 +120,7 @@ INSTANTIATE_TEST_SUITE_P(EveryRefusal, ExpressionPlantRefusalTest,
                          });
 
 TEST(ExpressionErrorTest, IsAnInvalidArgumentSoEveryHandlerMapsItToExitTwo) {
-  ExpressionPlantSpec spec = PendulumSpec();
+  ExpressionPlantSpec spec = test::PendulumSpec(1.0, 0.2);
   spec.f[0] = "x2 + w";
   EXPECT_THROW(MakeExpressionPlant(spec), std::invalid_argument);
   const ExpressionError error("message", "f", 0, "w");
@@ -139,7 +130,7 @@ TEST(ExpressionErrorTest, IsAnInvalidArgumentSoEveryHandlerMapsItToExitTwo) {
 TEST(ExpressionErrorTest, AcceptedSpecsAreNotRefused) {
   // The near misses of the refusals above: a division that is not identically zero, a name
   // that only starts like a function, numbers with exponents, comments, Pi.
-  ExpressionPlantSpec spec = PendulumSpec();
+  ExpressionPlantSpec spec = test::PendulumSpec(1.0, 0.2);
   spec.parameters.emplace_back("sinus", 2.0);
   spec.f[1] = "u1/(x1 - x2 + 1e-3) + sinus*1.5E+2*Pi # a comment";
   spec.h[0] = "x1/(a - 2)";

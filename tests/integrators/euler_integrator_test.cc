@@ -9,11 +9,12 @@
 #include "lookahead/systems/lti_plant.h"
 #include "test_utilities/analytic_systems.h"
 #include "test_utilities/discrete_lti_flow.h"
+#include "test_utilities/numeric_constants.h"
 
 namespace lookahead {
 namespace {
 
-constexpr double kEps = std::numeric_limits<double>::epsilon();
+using test::kEps;
 
 TEST(EulerIntegratorTest, ThreeStepsComputedByHand) {
   // x' = -2 x + u, x0 = 1, u = 1, h = 0.1: x = 0.9, 0.82, 0.756;

@@ -13,12 +13,14 @@
 #include "lookahead/systems/lti_plant.h"
 #include "test_utilities/analytic_systems.h"
 #include "test_utilities/discrete_lti_flow.h"
+#include "test_utilities/numeric_constants.h"
 
 namespace lookahead {
 namespace {
 
-constexpr double kEps = std::numeric_limits<double>::epsilon();
-constexpr int kSteps = 50;
+using test::kEps;
+
+constexpr int kKernelSteps = 50;
 
 /// The pendulum seen only through the OdeSystem virtual functions: no compiled fast path, so
 /// the integrators run their own copy of the loop on it.
@@ -46,7 +48,7 @@ class VirtualOnlySystem final : public OdeSystem {
 };
 
 std::unique_ptr<Integrator> MakeScheme(const std::string& scheme) {
-  const FixedStepSettings settings{std::nullopt, kSteps};
+  const FixedStepSettings settings{std::nullopt, kKernelSteps};
   if (scheme == "euler") return std::make_unique<EulerIntegrator>(settings);
   return std::make_unique<RungeKutta4Integrator>(settings);
 }
@@ -96,7 +98,7 @@ TEST_P(FixedStepKernelsTest, CompiledPathMatchesTheVirtualPath) {
   auto integrator = MakeScheme(GetParam());
   const Result compiled = RunAllRoutes(*integrator, pendulum, x0, u, 1.5);
   const Result virtual_path = RunAllRoutes(*integrator, wrapped, x0, u, 1.5);
-  const double tolerance = 8.0 * kSteps * kEps;
+  const double tolerance = 8.0 * kKernelSteps * kEps;
   EXPECT_LT(test::RelativeError(compiled.x, virtual_path.x), tolerance);
   EXPECT_LT(test::RelativeError(compiled.x_plain, virtual_path.x_plain), tolerance);
   EXPECT_LT(test::RelativeError(compiled.dx_dx0, virtual_path.dx_dx0), tolerance);
@@ -135,7 +137,7 @@ TEST_P(FixedStepKernelsTest, EveryRouteGivesTheExactDiscreteMapOnLtiPlants) {
     const Vector u = Vector::LinSpaced(k, 1.0, 2.0);
     auto integrator = MakeScheme(GetParam());
     const Result r = RunAllRoutes(*integrator, plant, x0, u, T);
-    const Matrix P = test::DiscreteLtiPropagator(plant, T, kSteps, order);
+    const Matrix P = test::DiscreteLtiPropagator(plant, T, kKernelSteps, order);
     Vector w(n + k + 1);
     w << x0, u, 1.0;
     const double tolerance = 1e3 * kEps;  // N = 50 steps times a few roundings, with margin

@@ -11,12 +11,13 @@
 #include "lookahead/integrators/integrator_config.h"
 #include "lookahead/systems/inverted_pendulum_plant.h"
 #include "test_utilities/analytic_systems.h"
+#include "test_utilities/numeric_constants.h"
 #include "test_utilities/test_names.h"
 
 namespace lookahead {
 namespace {
 
-constexpr double kEps = std::numeric_limits<double>::epsilon();
+using test::kEps;
 
 IntegratorConfig ConfigFor(const std::string& name) {
   IntegratorConfig config;

@@ -20,16 +20,16 @@
 #include "lookahead/integrators/odeint_runge_kutta4_integrator.h"
 #include "lookahead/systems/lti_plant.h"
 #include "test_utilities/analytic_systems.h"
+#include "test_utilities/numeric_constants.h"
 
 namespace lookahead {
 namespace {
 
 using test::HarmonicOscillator;
+using test::kEps;
 using test::PolynomialInTime;
 using test::RelativeError;
 using test::ScalarLinearSystem;
-
-constexpr double kEps = std::numeric_limits<double>::epsilon();
 
 // x' = 1 before t = 0.5 and NaN after: the state turns non-finite mid-interval.
 class NanAfterHalfSystem : public OdeSystem {
@@ -343,7 +343,7 @@ TEST(OdeintRungeKutta4Test, NonFiniteStateThrowsSolverError) {
 
 // --- odeint-dopri5 ----------------------------------------------------------------------------
 
-OdeintDopri5Integrator::Options TightOptions() {
+OdeintDopri5Integrator::Options TightDopri5Options() {
   OdeintDopri5Integrator::Options options;
   options.rtol = 1e-10;
   options.atol = 1e-10;
@@ -360,7 +360,7 @@ constexpr double kDopri5ToleranceMultiple = 100.0;
 
 TEST(OdeintDopri5Test, ScalarLinearMatchesTheFlowWithinTheTolerance) {
   const ScalarLinearSystem system(kLambda);
-  OdeintDopri5Integrator integrator(TightOptions());
+  OdeintDopri5Integrator integrator(TightDopri5Options());
   const auto result = AdvanceAll(integrator, system, 0.5, 2.5, Vec1(kScalarX0), Vec1(kScalarU));
   const double bound = kDopri5ToleranceMultiple * 1e-10;
   EXPECT_LT(RelativeError(result.x, Vec1(system.Flow(2.0, kScalarX0, kScalarU))), bound);
@@ -375,7 +375,7 @@ TEST(OdeintDopri5Test, HarmonicOscillatorMatchesTheFlowWithinTheTolerance) {
   const Vector x0 = Vec2(1.0, -0.5);
   constexpr double kU = 0.3;
   constexpr double kDuration = 3.0;
-  OdeintDopri5Integrator integrator(TightOptions());
+  OdeintDopri5Integrator integrator(TightDopri5Options());
   const auto result = AdvanceAll(integrator, oscillator, 0.0, kDuration, x0, Vec1(kU));
   const auto exact = OscillatorExact(oscillator, kDuration, x0, kU);
   const double bound = kDopri5ToleranceMultiple * 1e-10;
@@ -394,7 +394,7 @@ TEST(OdeintDopri5Test, LooserToleranceGivesLargerErrorAndFewerSteps) {
   const HarmonicOscillator oscillator(kOmega);
   const Vector x0 = Vec2(1.0, -0.5);
   const auto exact = OscillatorExact(oscillator, 5.0, x0, 0.3);
-  OdeintDopri5Integrator tight(TightOptions());
+  OdeintDopri5Integrator tight(TightDopri5Options());
   OdeintDopri5Integrator::Options loose_options;
   loose_options.rtol = 1e-5;
   loose_options.atol = 1e-5;
@@ -410,7 +410,7 @@ TEST(OdeintDopri5Test, QuarticInTimeIsExactAndChainedCallsLandOnEachT1) {
   // dopri5 is order 5: its quadrature is exact for t^4, so any error comes from rounding or from
   // not ending on t1 (an overshoot by d changes x by ~ t1^4 d).
   const PolynomialInTime quartic(4);
-  OdeintDopri5Integrator integrator(TightOptions());
+  OdeintDopri5Integrator integrator(TightDopri5Options());
   const double times[] = {0.3, 0.75, 1.2, 1.7};
   Vector x = Vec1(-1.0);
   for (int i = 0; i + 1 < 4; ++i) {
@@ -428,7 +428,7 @@ TEST(OdeintDopri5Test, StatisticsCountSixEvaluationsPerAttemptPlusTwoPerCall) {
   // step: 6 new stages (7-stage FSAL scheme, the first stage reused).
   constexpr double kOmega = 2.0;
   const HarmonicOscillator oscillator(kOmega);
-  OdeintDopri5Integrator integrator(TightOptions());
+  OdeintDopri5Integrator integrator(TightDopri5Options());
   Vector x = Vec2(1.0, 0.0);
   integrator.Advance(oscillator, 0.0, 2.0, Vec1(0.1), x);
   const auto& stats = integrator.statistics();
@@ -448,7 +448,7 @@ TEST(OdeintDopri5Test, RejectedStepsAreCountedOnAFastOscillation) {
   // A fast oscillation with a long interval: the controller rejects at least once somewhere
   // while adapting (the error estimate exceeds 1 after a growth step).
   const HarmonicOscillator fast(40.0);
-  OdeintDopri5Integrator integrator(TightOptions());
+  OdeintDopri5Integrator integrator(TightDopri5Options());
   Vector x = Vec2(1.0, 0.0);
   integrator.Advance(fast, 0.0, 5.0, Vec1(0.0), x);
   EXPECT_GT(integrator.statistics().rejected_steps, 0);
@@ -459,9 +459,9 @@ TEST(OdeintDopri5Test, StateOnlyErrorControlIgnoresTheSensitivitiesInTheNorm) {
   // sensitivities out of the error norm the controller sees zero error and grows the step;
   // with them in, it must resolve e^{lambda t}.
   const ScalarLinearSystem system(-0.7);
-  OdeintDopri5Integrator::Options without_options = TightOptions();
+  OdeintDopri5Integrator::Options without_options = TightDopri5Options();
   without_options.sensitivity_error_control = false;
-  OdeintDopri5Integrator controlled(TightOptions());
+  OdeintDopri5Integrator controlled(TightDopri5Options());
   OdeintDopri5Integrator uncontrolled(without_options);
   const auto a = AdvanceAll(controlled, system, 0.0, 10.0, Vec1(0.0), Vec1(0.0));
   const auto b = AdvanceAll(uncontrolled, system, 0.0, 10.0, Vec1(0.0), Vec1(0.0));
@@ -476,7 +476,7 @@ TEST(OdeintDopri5Test, StateOnlyErrorControlTakesTheStepsOfThePlainState) {
   // alone, so it takes the same steps; the sensitivities follow those steps. For x0 = 1, u = 0,
   // dx/dx0 = x = e^{lambda t}, so dx/dx0 is as accurate as x.
   const ScalarLinearSystem system(kLambda);
-  OdeintDopri5Integrator::Options options = TightOptions();
+  OdeintDopri5Integrator::Options options = TightDopri5Options();
   options.sensitivity_error_control = false;
   OdeintDopri5Integrator augmented(options);
   OdeintDopri5Integrator plain(options);
@@ -492,7 +492,7 @@ TEST(OdeintDopri5Test, StateOnlyErrorControlTakesTheStepsOfThePlainState) {
 }
 
 TEST(OdeintDopri5Test, MaxStepsExceededThrowsSolverError) {
-  OdeintDopri5Integrator::Options options = TightOptions();
+  OdeintDopri5Integrator::Options options = TightDopri5Options();
   options.max_steps = 1;
   OdeintDopri5Integrator integrator(options);
   const HarmonicOscillator oscillator(2.0);
@@ -513,7 +513,7 @@ TEST(OdeintDopri5Test, FiniteTimeBlowUpThrowsStepSizeUnderflow) {
   // x' = x^2 from x = 1 blows up at t = 1: the steps shrink towards 1 until they fall below
   // 1e-14 * max(1, |t|).
   const BlowUpSystem system;
-  OdeintDopri5Integrator::Options options = TightOptions();
+  OdeintDopri5Integrator::Options options = TightDopri5Options();
   OdeintDopri5Integrator integrator(options);
   Vector x = Vec1(1.0);
   try {
@@ -528,7 +528,7 @@ TEST(OdeintDopri5Test, FiniteTimeBlowUpThrowsStepSizeUnderflow) {
 
 TEST(OdeintDopri5Test, NonFiniteStateThrowsSolverError) {
   const NanAfterHalfSystem system;
-  OdeintDopri5Integrator integrator(TightOptions());
+  OdeintDopri5Integrator integrator(TightDopri5Options());
   Vector x = Vec1(0.0);
   try {
     integrator.Advance(system, 0.0, 1.0, Vector(0), x);
@@ -657,7 +657,7 @@ TEST(OdeintIntegratorsTest, PositionExampleMatchesPaperEquations28And29) {
       const double dg_du = (growth - a * horizon) / (a * a);
 
       OdeintRungeKutta4Integrator rk4;  // 100 steps
-      OdeintDopri5Integrator dopri5(TightOptions());
+      OdeintDopri5Integrator dopri5(TightDopri5Options());
       const auto rk4_result = AdvanceAll(rk4, plant, 0.0, horizon, x0, Vec1(kU));
       const auto dopri5_result = AdvanceAll(dopri5, plant, 0.0, horizon, x0, Vec1(kU));
       const double rk4_g = (plant.C() * rk4_result.x)(0);
@@ -689,7 +689,7 @@ TEST(OdeintIntegratorsTest, CloneHasTheSameSettingsAndGivesTheSameResult) {
   const HarmonicOscillator oscillator(2.0);
   const Vector x0 = Vec2(1.0, -0.5);
   OdeintRungeKutta4Integrator rk4(Steps(13));
-  OdeintDopri5Integrator::Options options = TightOptions();
+  OdeintDopri5Integrator::Options options = TightDopri5Options();
   options.max_steps = 500;
   options.sensitivity_error_control = false;
   OdeintDopri5Integrator dopri5(options);
@@ -728,7 +728,7 @@ TEST(OdeintIntegratorsTest, ScratchResizesBetweenSystemsOfDifferentDimension) {
   const Vector x0 = Vec2(1.0, -0.5);
   std::unique_ptr<Integrator> reused_list[] = {
       std::make_unique<OdeintRungeKutta4Integrator>(Steps(9)),
-      std::make_unique<OdeintDopri5Integrator>(TightOptions())};
+      std::make_unique<OdeintDopri5Integrator>(TightDopri5Options())};
   for (auto& reused : reused_list) {
     const auto first = AdvanceAll(*reused, scalar, 0.0, 1.0, Vec1(kScalarX0), Vec1(kScalarU));
     Vector plain = x0;
@@ -757,7 +757,7 @@ TEST(OdeintIntegratorsTest, ScratchResizesBetweenSystemsOfDifferentDimension) {
 TEST(OdeintIntegratorsTest, ZeroInputDimensionGivesEmptyInputSensitivity) {
   const PolynomialInTime quadratic(2);
   OdeintRungeKutta4Integrator rk4(Steps(4));
-  OdeintDopri5Integrator dopri5(TightOptions());
+  OdeintDopri5Integrator dopri5(TightDopri5Options());
   for (Integrator* integrator :
        {static_cast<Integrator*>(&rk4), static_cast<Integrator*>(&dopri5)}) {
     const auto result = AdvanceAll(*integrator, quadratic, 0.0, 1.5, Vec1(1.0), Vector(0));

@@ -19,16 +19,17 @@
 #include "lookahead/systems/unicycle_point_ahead_plant.h"
 #include "test_utilities/analytic_systems.h"
 #include "test_utilities/extended_lti_closed_form.h"
+#include "test_utilities/numeric_constants.h"
 
 namespace lookahead {
 namespace {
 
-constexpr double kEps = std::numeric_limits<double>::epsilon();
+using test::kEps;
 
 // Tolerance of the runs checked to 1e-30: the global error of a controlled run is a modest
 // multiple of its tolerance (the step controller keeps each local error below it; over the
 // horizon they add up with the flow's growth, e^{0.5 |A|} here), so 1e-33 leaves a factor ~30.
-ReferenceMpIntegrator::Options TightOptions() {
+ReferenceMpIntegrator::Options TightReferenceMpOptions() {
   ReferenceMpIntegrator::Options options;
   options.rtol = 1e-33;
   options.atol = 1e-33;
@@ -48,7 +49,7 @@ void ExpectClosedFormTo1e30(const LtiPlant& plant, const Vector& x0, const Vecto
   ASSERT_NE(model, nullptr);
   const ExtendedPrecisionFlow flow =
       AdvanceReferenceMp(*model, 0, ExtendedReal(T), ToExtendedVector(x0), ToExtendedVector(u),
-                         FlowSensitivities::kFull, TightOptions())
+                         FlowSensitivities::kFull, TightReferenceMpOptions())
           .result;
   const test::ExtendedLtiPrediction exact = test::PredictLtiExtended(plant, x0, u, T);
   const ExtendedMatrix C = ToExtendedMatrix(plant.C());
@@ -81,7 +82,7 @@ TEST(ReferenceMpIntegratorTest, ExtendedClosedFormIsTheDoubleClosedFormToRoundin
   x0 << 0.3, -0.7;
   u << 1.5;
   const test::ExtendedLtiPrediction exact = test::PredictLtiExtended(plant, x0, u, 0.5);
-  ReferenceMpIntegrator integrator(TightOptions());
+  ReferenceMpIntegrator integrator(TightReferenceMpOptions());
   Vector x = x0;
   Matrix dx_dx0(2, 2), dx_du(2, 1);
   integrator.AdvanceWithSensitivities(plant, 0.0, 0.5, u, x, dx_dx0, dx_du);

@@ -9,11 +9,12 @@
 #include "lookahead/systems/lti_plant.h"
 #include "test_utilities/analytic_systems.h"
 #include "test_utilities/discrete_lti_flow.h"
+#include "test_utilities/numeric_constants.h"
 
 namespace lookahead {
 namespace {
 
-constexpr double kEps = std::numeric_limits<double>::epsilon();
+using test::kEps;
 
 TEST(RungeKutta4IntegratorTest, OneStepIsTheDegreeFourTaylorPolynomial) {
   // On x' = lambda x one step multiplies by R(z) = 1 + z + z^2/2 + z^3/6 + z^4/24, z = h lambda.

@@ -8,16 +8,13 @@
 #include <gtest/gtest.h>
 
 #include "io/test_directory.h"
+#include "test_utilities/file_contents.h"
 
 namespace lookahead {
 namespace {
 
 using ::lookahead::testing::ScratchDirectory;
-
-std::string ReadFile(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
+using test::ReadFile;
 
 void WriteRegularFile(const std::filesystem::path& path, const std::string& content) {
   std::ofstream out(path, std::ios::binary);

@@ -20,7 +20,7 @@ namespace {
 
 using ::lookahead::testing::ScratchDirectory;
 
-std::vector<std::string> Entries(const std::filesystem::path& dir) {
+std::vector<std::string> DirectoryEntries(const std::filesystem::path& dir) {
   std::vector<std::string> names;
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
     names.push_back(entry.path().filename().string());
@@ -40,13 +40,13 @@ TEST(StagedDirectoryTest, CommitReplacesTheTargetWholeAndLeavesNothingBeside) {
     EXPECT_NE(stage.path(), target);
     EXPECT_EQ(stage.path().parent_path(), target.parent_path());
     std::ofstream(stage.path() / "summary.json") << "new";
-    EXPECT_EQ(Entries(target), (std::vector<std::string>{"stale.csv", "summary.json"}))
+    EXPECT_EQ(DirectoryEntries(target), (std::vector<std::string>{"stale.csv", "summary.json"}))
         << "the target is untouched until Commit";
     stage.Commit();
     EXPECT_EQ(stage.path(), target);
   }
-  EXPECT_EQ(Entries(target), std::vector<std::string>{"summary.json"});
-  EXPECT_EQ(Entries(dir.path()), std::vector<std::string>{"out"});
+  EXPECT_EQ(DirectoryEntries(target), std::vector<std::string>{"summary.json"});
+  EXPECT_EQ(DirectoryEntries(dir.path()), std::vector<std::string>{"out"});
 }
 
 TEST(StagedDirectoryTest, WithoutCommitTheTargetStaysAndTheStagingGoes) {
@@ -56,7 +56,7 @@ TEST(StagedDirectoryTest, WithoutCommitTheTargetStaysAndTheStagingGoes) {
     StagedDirectory stage(target, "summary.json");
     std::ofstream(stage.path() / "partial.csv") << "x";
   }
-  EXPECT_TRUE(Entries(dir.path()).empty()) << "no target, staging or lock";
+  EXPECT_TRUE(DirectoryEntries(dir.path()).empty()) << "no target, staging or lock";
 }
 
 TEST(StagedDirectoryTest, LiveLockRefusesDeadLockIsTakenOver) {
@@ -77,7 +77,7 @@ TEST(StagedDirectoryTest, LiveLockRefusesDeadLockIsTakenOver) {
   std::ofstream(dir.path() / ".out.lock") << "2147483646\n";
   std::filesystem::create_directory(dir.path() / ".out.staging.2147483646");
   EXPECT_NO_THROW(StagedDirectory(target, "summary.json"));
-  EXPECT_TRUE(Entries(dir.path()).empty());
+  EXPECT_TRUE(DirectoryEntries(dir.path()).empty());
 }
 
 TEST(StagedDirectoryTest, DirectoryOfOtherFilesOrAFileIsRefused) {
@@ -93,7 +93,7 @@ TEST(StagedDirectoryTest, RemoveAllStagedDirectoriesCleansUpLiveStages) {
   StagedDirectory stage(dir.path() / "out", "summary.json");
   std::ofstream(stage.path() / ".figure.gp.tmp.1.1") << "partial";
   RemoveAllStagedDirectories();
-  EXPECT_TRUE(Entries(dir.path()).empty());
+  EXPECT_TRUE(DirectoryEntries(dir.path()).empty());
 }
 
 }  // namespace

@@ -16,11 +16,12 @@
 #include "lookahead/systems/lti_plant.h"
 #include "test_utilities/analytic_systems.h"
 #include "test_utilities/discrete_lti_flow.h"
+#include "test_utilities/numeric_constants.h"
 
 namespace lookahead {
 namespace {
 
-constexpr double kEps = std::numeric_limits<double>::epsilon();
+using test::kEps;
 
 PredictorConfig Config(const std::string& method, const std::string& integrator, int steps,
                        double horizon) {

@@ -20,11 +20,12 @@
 #include "lookahead/simulation/metrics.h"
 #include "lookahead/systems/inverted_pendulum_plant.h"
 #include "lookahead/systems/lti_plant.h"
+#include "test_utilities/numeric_constants.h"
 
 namespace lookahead {
 namespace {
 
-constexpr double kEps = std::numeric_limits<double>::epsilon();
+using test::kEps;
 
 PredictorConfig Lookahead(const std::string& integrator, int steps, double T,
                           const std::string& method = "integrator") {

@@ -15,12 +15,13 @@
 #include "lookahead/analysis/platoon_steady_state.h"
 #include "lookahead/simulation/platoon_geometry.h"
 #include "lookahead/simulation/platoon_metrics.h"
+#include "test_utilities/numeric_constants.h"
 
 namespace lookahead {
 namespace {
 
-constexpr double kEps = std::numeric_limits<double>::epsilon();
-constexpr double kPi = 3.14159265358979323846;
+using test::kEps;
+using test::kPi;
 
 PlatoonConfig WithRk4Lookahead(PlatoonConfig config) {
   config.lookahead.name = "rk4";

@@ -12,19 +12,20 @@
 #include "lookahead/systems/lti_plant.h"
 #include "lookahead/systems/unicycle_point_ahead_plant.h"
 #include "test_utilities/analytic_systems.h"
+#include "test_utilities/numeric_constants.h"
 
 namespace lookahead {
 namespace {
 
-constexpr double kEps = std::numeric_limits<double>::epsilon();
+using test::kEps;
 
 struct ExtendedEvaluation {
   ExtendedVector xdot, y;
   ExtendedMatrix dfdx, dfdu, dhdx;
 };
 
-ExtendedEvaluation Evaluate(const ExtendedPrecisionModel& model, const Vector& x,
-                            const Vector& u) {
+ExtendedEvaluation EvaluateExtended(const ExtendedPrecisionModel& model, const Vector& x,
+                                    const Vector& u) {
   const int n = model.state_dimension(), k = model.input_dimension();
   const int p = model.output_dimension();
   ExtendedEvaluation e{ExtendedVector(n), ExtendedVector(p), ExtendedMatrix(n, n),
@@ -47,7 +48,7 @@ void ExpectSameFunctions(const Plant& plant, const Vector& x, const Vector& u) {
   EXPECT_EQ(model->state_dimension(), plant.state_dimension());
   EXPECT_EQ(model->input_dimension(), plant.input_dimension());
   EXPECT_EQ(model->output_dimension(), plant.output_dimension());
-  const ExtendedEvaluation e = Evaluate(*model, x, u);
+  const ExtendedEvaluation e = EvaluateExtended(*model, x, u);
   const int n = plant.state_dimension(), k = plant.input_dimension();
   const int p = plant.output_dimension();
   Vector xdot(n), y(p);
@@ -76,7 +77,7 @@ TEST(ExtendedPrecisionModelTest, PendulumModelIsAccurateBeyondDouble) {
   Vector x(2), u(1);
   x << 0.7, 0.5;
   u << 0.0;
-  const ExtendedEvaluation e = Evaluate(*plant.extended_precision_model(), x, u);
+  const ExtendedEvaluation e = EvaluateExtended(*plant.extended_precision_model(), x, u);
   const ExtendedReal sine = e.xdot[1] + ExtendedReal(0.25) * ExtendedReal(0.5);
   const ExtendedReal cosine = e.dfdx(1, 0);
   EXPECT_LT(static_cast<double>(abs(sine * sine + cosine * cosine - 1)), 1e-45);

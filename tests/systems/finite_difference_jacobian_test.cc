@@ -9,31 +9,33 @@
 #include "lookahead/systems/ode_system.h"
 #include "lookahead/systems/plant.h"
 #include "test_utilities/analytic_systems.h"
+#include "test_utilities/numeric_constants.h"
 
 namespace lookahead {
 namespace {
 
-constexpr double kEpsilon = std::numeric_limits<double>::epsilon();
+using test::kEps;
+
 // eps^(2/3) ~ 3.7e-11: the error of a central difference with the cbrt(eps) step, relative to
 // the scale of the function and its third derivative.
-const double kCentralDifferenceError = std::pow(kEpsilon, 2.0 / 3.0);
+const double kCentralDifferenceError = std::pow(kEps, 2.0 / 3.0);
 
 TEST(CentralDifferenceStepTest, IsCubeRootOfEpsilonForSmallCoordinates) {
   // Computed independently with pow; cbrt and pow agree to a couple of ulps.
-  const double cube_root_epsilon = std::pow(kEpsilon, 1.0 / 3.0);
+  const double cube_root_epsilon = std::pow(kEps, 1.0 / 3.0);
   for (const double z : {0.0, 0.25, -0.5, 1.0, -1.0}) {
-    EXPECT_NEAR(CentralDifferenceStep(z), cube_root_epsilon, 4 * kEpsilon * cube_root_epsilon)
+    EXPECT_NEAR(CentralDifferenceStep(z), cube_root_epsilon, 4 * kEps * cube_root_epsilon)
         << "z = " << z;
   }
   EXPECT_NEAR(cube_root_epsilon, 6.055454452393344e-06, 1e-20);  // 2^(-52/3), a few ulps
 }
 
 TEST(CentralDifferenceStepTest, ScalesWithLargeCoordinates) {
-  const double cube_root_epsilon = std::pow(kEpsilon, 1.0 / 3.0);
+  const double cube_root_epsilon = std::pow(kEps, 1.0 / 3.0);
   for (const double z : {2.0, -4.0, 1e6, -3500.0}) {
     const double expected = cube_root_epsilon * std::abs(z);
     // A couple of ulps from cbrt versus pow and the product.
-    EXPECT_NEAR(CentralDifferenceStep(z), expected, 4 * kEpsilon * expected) << "z = " << z;
+    EXPECT_NEAR(CentralDifferenceStep(z), expected, 4 * kEps * expected) << "z = " << z;
   }
 }
 

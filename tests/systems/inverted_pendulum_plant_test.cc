@@ -9,12 +9,13 @@
 #include <gtest/gtest.h>
 
 #include "lookahead/systems/finite_difference_jacobian.h"
+#include "test_utilities/numeric_constants.h"
 
 namespace lookahead {
 namespace {
 
-constexpr double kEpsilon = std::numeric_limits<double>::epsilon();
-constexpr double kPi = std::numbers::pi;
+using test::kEps;
+using test::kPi;
 
 Vector PendulumDynamics(const InvertedPendulumPlant& plant, const Vector& x, double u) {
   Vector xdot(2);
@@ -39,7 +40,7 @@ TEST(InvertedPendulumPlantTest, DynamicsMatchPaperEquation32AtKnownStates) {
   // out by hand from exact sines (sin(pi/6) = 1/2, sin(pi/2) = 1); the tolerance covers
   // the rounding of pi and of a few O(1) sums: 8 eps.
   const InvertedPendulumPlant plant;
-  const double tolerance = 8 * kEpsilon;
+  const double tolerance = 8 * kEps;
 
   // The upper equilibrium with no torque stays put.
   Vector xdot = PendulumDynamics(plant, Vector{{0.0, 0.0}}, 0.0);
@@ -66,8 +67,8 @@ TEST(InvertedPendulumPlantTest, DynamicsUseTheGivenParameters) {
   // a = 3, b = 0.5 at x = (-pi/2, 1), u = 0.25: -3 - 0.5 + 0.25 = -3.25.
   const InvertedPendulumPlant plant(3.0, 0.5);
   const Vector xdot = PendulumDynamics(plant, Vector{{-kPi / 2, 1.0}}, 0.25);
-  EXPECT_NEAR(xdot[0], 1.0, 8 * kEpsilon);
-  EXPECT_NEAR(xdot[1], -3.25, 8 * 4 * kEpsilon);  // terms of size 3: 8 eps of 4
+  EXPECT_NEAR(xdot[0], 1.0, 8 * kEps);
+  EXPECT_NEAR(xdot[1], -3.25, 8 * 4 * kEps);  // terms of size 3: 8 eps of 4
 }
 
 TEST(InvertedPendulumPlantTest, AnalyticJacobiansAgreeWithFiniteDifferences) {
@@ -96,7 +97,7 @@ TEST(InvertedPendulumPlantTest, AnalyticJacobiansAgreeWithFiniteDifferences) {
       // And the analytic form itself: [[0, 1], [a cos x1, -b]], [0; 1].
       EXPECT_EQ(dfdx(0, 0), 0.0);
       EXPECT_EQ(dfdx(0, 1), 1.0);
-      EXPECT_NEAR(dfdx(1, 0), 1.5 * std::cos(x[0]), 2 * kEpsilon);
+      EXPECT_NEAR(dfdx(1, 0), 1.5 * std::cos(x[0]), 2 * kEps);
       EXPECT_EQ(dfdx(1, 1), -0.3);
       EXPECT_EQ(dfdu(0, 0), 0.0);
       EXPECT_EQ(dfdu(1, 0), 1.0);

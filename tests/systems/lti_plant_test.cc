@@ -1,4 +1,6 @@
 #include "lookahead/systems/lti_plant.h"
+#include "test_utilities/numeric_constants.h"
+#include "test_utilities/expect_invalid_argument.h"
 
 #include <algorithm>
 #include <cmath>
@@ -13,20 +15,11 @@
 namespace lookahead {
 namespace {
 
-constexpr double kEpsilon = std::numeric_limits<double>::epsilon();
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kInfinity = std::numeric_limits<double>::infinity();
+using test::ExpectInvalidArgument;
+using test::kEps;
+using test::kInfinity;
 
-// Expects std::invalid_argument whose message contains `expected` (the argument's name).
-void ExpectInvalidArgument(const std::function<void()>& call, const std::string& expected) {
-  try {
-    call();
-    ADD_FAILURE() << "no exception; expected one mentioning \"" << expected << "\"";
-  } catch (const std::invalid_argument& error) {
-    EXPECT_NE(std::string(error.what()).find(expected), std::string::npos)
-        << "message \"" << error.what() << "\" does not contain \"" << expected << "\"";
-  }
-}
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 struct ThreeStateExample {
   Matrix A{{-1.0, 2.0, 0.5}, {0.0, -3.0, 1.0}, {4.0, 0.25, -2.0}};
@@ -51,7 +44,7 @@ TEST(LtiPlantTest, DynamicsIsAxPlusBuPlusD) {
     for (int j = 0; j < 3; ++j) expected += example.A(i, j) * example.x[j];
     for (int j = 0; j < 2; ++j) expected += example.B(i, j) * example.u[j];
     // Sums of six products of O(1) terms, evaluated in another order: a few eps of |terms| ~ 10.
-    EXPECT_NEAR(xdot[i], expected, 16 * 10 * kEpsilon) << "row " << i;
+    EXPECT_NEAR(xdot[i], expected, 16 * 10 * kEps) << "row " << i;
   }
 }
 
@@ -96,8 +89,8 @@ TEST(LtiPlantTest, OutputIsCx) {
   Vector y(2);
   plant.Output(example.x, y);
   // C x by hand: (0.7 + 1.1 + 4.6, -0.55 + 2.3); a few eps of the terms' size ~ 5.
-  EXPECT_NEAR(y[0], 6.4, 8 * 5 * kEpsilon);
-  EXPECT_NEAR(y[1], 1.75, 8 * 5 * kEpsilon);
+  EXPECT_NEAR(y[0], 6.4, 8 * 5 * kEps);
+  EXPECT_NEAR(y[1], 1.75, 8 * 5 * kEps);
 }
 
 TEST(LtiPlantTest, AcceptsZeroInputs) {
@@ -124,8 +117,8 @@ TEST(MakePositionWithDragTest, MatchesPaperEquation26) {
       Vector xdot(2);
       plant.Dynamics(0.0, x, Vector{{u}}, xdot);
       // Two or three O(5) terms summed: a few eps of 10.
-      EXPECT_NEAR(xdot[0], x[1] - r, 4 * 10 * kEpsilon);
-      EXPECT_NEAR(xdot[1], a * x[1] + u, 4 * 10 * kEpsilon);
+      EXPECT_NEAR(xdot[0], x[1] - r, 4 * 10 * kEps);
+      EXPECT_NEAR(xdot[1], a * x[1] + u, 4 * 10 * kEps);
       Vector y(1);
       plant.Output(x, y);
       EXPECT_EQ(y[0], x[0]);
@@ -189,7 +182,7 @@ TEST(MakeRandomStableLtiTest, IsHurwitzWithRealPartsInRange) {
         ASSERT_EQ(solver.info(), Eigen::Success);
         // A is normal (orthogonal similarity of a normal block-diagonal matrix), so its
         // eigenvalues are perfectly conditioned: errors ~ n eps ||A||; 100x margin.
-        const double tolerance = 100 * n * kEpsilon * std::max(1.0, plant.A().norm());
+        const double tolerance = 100 * n * kEps * std::max(1.0, plant.A().norm());
         for (const auto& eigenvalue : solver.eigenvalues()) {
           EXPECT_GE(eigenvalue.real(), -3.0 - tolerance) << "n " << n << " seed " << seed;
           EXPECT_LE(eigenvalue.real(), -0.5 + tolerance) << "n " << n << " seed " << seed;

@@ -10,21 +10,14 @@
 #include <gtest/gtest.h>
 
 #include "lookahead/systems/finite_difference_jacobian.h"
+#include "test_utilities/expect_invalid_argument.h"
+#include "test_utilities/numeric_constants.h"
 
 namespace lookahead {
 namespace {
 
-constexpr double kEpsilon = std::numeric_limits<double>::epsilon();
-
-void ExpectInvalidArgument(const std::function<void()>& call, const std::string& expected) {
-  try {
-    call();
-    ADD_FAILURE() << "no exception; expected one mentioning \"" << expected << "\"";
-  } catch (const std::invalid_argument& error) {
-    EXPECT_NE(std::string(error.what()).find(expected), std::string::npos)
-        << "message \"" << error.what() << "\" does not contain \"" << expected << "\"";
-  }
-}
+using test::ExpectInvalidArgument;
+using test::kEps;
 
 double EvaluateScalar(const MemorylessPlant& plant, double u) {
   Vector y(1);
@@ -74,10 +67,9 @@ TEST(MakeTanhMemorylessPlantTest, ValuesAndDerivative) {
   for (const double u : {-3.0, -0.4, 0.7, 5.0}) {
     // tanh(u) + 0.5 u and 1 - tanh^2(u) + 0.5 = sech^2(u) + 0.5, written via cosh here; libm
     // tanh/cosh are within an ulp or two, so 8 eps of the value's size.
-    EXPECT_NEAR(EvaluateScalar(plant, u), std::tanh(u) + 0.5 * u,
-                8 * kEpsilon * (1 + std::abs(u)));
+    EXPECT_NEAR(EvaluateScalar(plant, u), std::tanh(u) + 0.5 * u, 8 * kEps * (1 + std::abs(u)));
     const double sech = 1.0 / std::cosh(u);
-    EXPECT_NEAR(ScalarJacobian(plant, u), sech * sech + 0.5, 8 * kEpsilon);
+    EXPECT_NEAR(ScalarJacobian(plant, u), sech * sech + 0.5, 8 * kEps);
   }
 }
 
@@ -90,15 +82,15 @@ TEST(MakeCoupledMemorylessPlantTest, ValuesAndJacobian) {
   EXPECT_EQ(y, Vector::Zero(2));
   // u = (1, -2): M u = (2 - 2, 0.5 - 3) = (0, -2.5), plus 0.1 (sin 1, sin(-2)).
   plant.Evaluate(Vector{{1.0, -2.0}}, y);
-  EXPECT_NEAR(y[0], 0.1 * std::sin(1.0), 8 * kEpsilon);   // a few roundings of O(2) terms
-  EXPECT_NEAR(y[1], -2.5 + 0.1 * std::sin(-2.0), 8 * 3 * kEpsilon);
+  EXPECT_NEAR(y[0], 0.1 * std::sin(1.0), 8 * kEps);  // a few roundings of O(2) terms
+  EXPECT_NEAR(y[1], -2.5 + 0.1 * std::sin(-2.0), 8 * 3 * kEps);
   Matrix jacobian(2, 2);
   plant.Jacobian(Vector{{0.0, std::numbers::pi / 2}}, jacobian);
   // M + 0.1 diag(cos 0, cos(pi/2)) = [[2.1, 1], [0.5, 1.5 + ~6e-18]].
-  EXPECT_NEAR(jacobian(0, 0), 2.1, 2 * kEpsilon * 2.1);
+  EXPECT_NEAR(jacobian(0, 0), 2.1, 2 * kEps * 2.1);
   EXPECT_EQ(jacobian(0, 1), 1.0);
   EXPECT_EQ(jacobian(1, 0), 0.5);
-  EXPECT_NEAR(jacobian(1, 1), 1.5, 2 * kEpsilon * 1.5);
+  EXPECT_NEAR(jacobian(1, 1), 1.5, 2 * kEps * 1.5);
 }
 
 TEST(MemorylessPlantFactoriesTest, JacobiansAgreeWithFiniteDifferences) {
@@ -127,13 +119,13 @@ TEST(MemorylessPlantFactoriesTest, JacobiansAreNonsingularOnAGrid) {
   const FunctionMemorylessPlant coupled = MakeCoupledMemorylessPlant();
   for (double u = -10.0; u <= 10.0; u += 0.125) {
     // g' = 3 u^2 + c >= c and g' = sech^2 u + c >= c (a little rounding at c).
-    EXPECT_GE(ScalarJacobian(cubic, u), c_cubic * (1 - 4 * kEpsilon)) << "u = " << u;
-    EXPECT_GE(ScalarJacobian(tanh_plant, u), c_tanh * (1 - 4 * kEpsilon)) << "u = " << u;
+    EXPECT_GE(ScalarJacobian(cubic, u), c_cubic * (1 - 4 * kEps)) << "u = " << u;
+    EXPECT_GE(ScalarJacobian(tanh_plant, u), c_tanh * (1 - 4 * kEps)) << "u = " << u;
     for (double v = -10.0; v <= 10.0; v += 0.125) {
       Matrix jacobian(2, 2);
       coupled.Jacobian(Vector{{u, v}}, jacobian);
       // det = (2 + 0.1 cos u)(1.5 + 0.1 cos v) - 0.5 >= 1.9 * 1.4 - 0.5 = 2.16.
-      EXPECT_GE(jacobian.determinant(), 2.16 - 16 * kEpsilon) << "u = (" << u << ", " << v << ")";
+      EXPECT_GE(jacobian.determinant(), 2.16 - 16 * kEps) << "u = (" << u << ", " << v << ")";
     }
   }
 }

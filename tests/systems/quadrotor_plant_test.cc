@@ -12,13 +12,14 @@
 #include <gtest/gtest.h>
 
 #include "lookahead/systems/finite_difference_jacobian.h"
+#include "test_utilities/numeric_constants.h"
 
 namespace lookahead {
 namespace {
 
-constexpr double kEpsilon = std::numeric_limits<double>::epsilon();
+using test::kEps;
 
-Vector Dynamics(const QuadrotorPlant& plant, const Vector& x, const Vector& u) {
+Vector QuadrotorDynamics(const QuadrotorPlant& plant, const Vector& x, const Vector& u) {
   Vector xdot(9);
   plant.Dynamics(0.0, x, u, xdot);
   return xdot;
@@ -41,7 +42,7 @@ TEST(QuadrotorPlantTest, HoverIsAnEquilibriumAtAnyPositionAndYaw) {
     Vector x = Vector::Zero(9);
     x << 0.4, -1.2, 2.0, 0.0, 0.0, 0.0, 0.0, 0.0, yaw;
     const Vector u = (Vector(4) << plant.hover_thrust(), 0.0, 0.0, 0.0).finished();
-    EXPECT_LE(Dynamics(plant, x, u).lpNorm<Eigen::Infinity>(), 4.0 * kEpsilon * 9.81)
+    EXPECT_LE(QuadrotorDynamics(plant, x, u).lpNorm<Eigen::Infinity>(), 4.0 * kEps * 9.81)
         << "yaw " << yaw;
   }
 }
@@ -56,8 +57,8 @@ TEST(QuadrotorPlantTest, TiltedThrustAndEulerRatesAtAKnownAttitude) {
   x(3) = 1.0;  // vx
   x(7) = theta;
   const Vector u = (Vector(4) << 8.0, 0.1, 0.2, 0.3).finished();
-  const Vector xdot = Dynamics(plant, x, u);
-  const double tolerance = 16.0 * kEpsilon * 10.0;
+  const Vector xdot = QuadrotorDynamics(plant, x, u);
+  const double tolerance = 16.0 * kEps * 10.0;
   EXPECT_NEAR(xdot(0), 1.0, tolerance);
   EXPECT_NEAR(xdot(3), 4.0 * 0.5, tolerance);
   EXPECT_NEAR(xdot(4), 0.0, tolerance);
@@ -94,7 +95,7 @@ TEST(QuadrotorPlantTest, AnalyticJacobiansMatchCentralDifferencesAtRandomStates)
     // DynamicsAndJacobians writes the same f as Dynamics.
     Vector xdot(9);
     plant.DynamicsAndJacobians(0.0, x, u, xdot, dfdx, dfdu);
-    EXPECT_EQ(xdot, Dynamics(plant, x, u));
+    EXPECT_EQ(xdot, QuadrotorDynamics(plant, x, u));
   }
 }
 

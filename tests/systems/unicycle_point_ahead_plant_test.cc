@@ -11,13 +11,15 @@
 #include <gtest/gtest.h>
 
 #include "lookahead/systems/finite_difference_jacobian.h"
+#include "test_utilities/numeric_constants.h"
 
 namespace lookahead {
 namespace {
 
-constexpr double kEpsilon = std::numeric_limits<double>::epsilon();
-constexpr double kPi = std::numbers::pi;
-constexpr double kInfinity = std::numeric_limits<double>::infinity();
+using test::kEps;
+using test::kInfinity;
+using test::kPi;
+
 constexpr unsigned kSeed = 20240611;
 constexpr int kSamples = 500;
 
@@ -67,11 +69,11 @@ TEST(UnicyclePointAheadPlantTest, OutputIsThePointAhead) {
   const UnicyclePointAheadPlant plant(0.5);
   Vector y(2);
   plant.Output(Vector{{1.0, 2.0, kPi / 2}}, y);  // facing +y: the point is 0.5 above
-  EXPECT_NEAR(y[0], 1.0, 4 * kEpsilon);          // cos(pi/2) ~ 6e-17 times 0.5
-  EXPECT_NEAR(y[1], 2.5, 4 * kEpsilon);
+  EXPECT_NEAR(y[0], 1.0, 4 * kEps);              // cos(pi/2) ~ 6e-17 times 0.5
+  EXPECT_NEAR(y[1], 2.5, 4 * kEps);
   plant.Output(Vector{{-1.0, 0.0, kPi}}, y);  // facing -x
-  EXPECT_NEAR(y[0], -1.5, 4 * kEpsilon);
-  EXPECT_NEAR(y[1], 0.0, 4 * kEpsilon);
+  EXPECT_NEAR(y[0], -1.5, 4 * kEps);
+  EXPECT_NEAR(y[1], 0.0, 4 * kEps);
 }
 
 TEST(UnicyclePointAheadPlantTest, UnicycleKinematicsAtAKnownState) {
@@ -82,7 +84,7 @@ TEST(UnicyclePointAheadPlantTest, UnicycleKinematicsAtAKnownState) {
   plant.Dynamics(0.0, Vector{{3.0, -1.0, 0.0}}, Vector{{0.4, 0.06}}, xdot);
   EXPECT_EQ(xdot[0], 0.4);
   EXPECT_EQ(xdot[1], 0.0);
-  EXPECT_NEAR(xdot[2], 2.0, 2 * kEpsilon * 2.0);  // 0.06 / 0.03 rounds twice
+  EXPECT_NEAR(xdot[2], 2.0, 2 * kEps * 2.0);  // 0.06 / 0.03 rounds twice
 }
 
 TEST(UnicyclePointAheadPlantTest, PointAheadMovesWithTheCommandedVelocity) {
@@ -96,7 +98,7 @@ TEST(UnicyclePointAheadPlantTest, PointAheadMovesWithTheCommandedVelocity) {
       const Vector velocity = PointVelocity(plant, x, u);
       // Each component is a sum of products c^2 ux + s c uy + s^2 ux - s c uy, with a division
       // and multiplication by l in between: a few roundings of |u|_1 <= 4. 16 eps of |u|_1.
-      const double tolerance = 16 * kEpsilon * std::max(1.0, u.lpNorm<1>());
+      const double tolerance = 16 * kEps * std::max(1.0, u.lpNorm<1>());
       EXPECT_NEAR(velocity[0], u[0], tolerance) << "x = " << x.transpose() << ", l = " << l;
       EXPECT_NEAR(velocity[1], u[1], tolerance) << "x = " << x.transpose() << ", l = " << l;
     }
@@ -118,7 +120,7 @@ TEST(UnicyclePointAheadPlantTest, SpeedLimitBoundsTheForwardSpeed) {
     limited.Dynamics(0.0, x, u, xdot);
     // |(px', py')| = |v|, the forward speed; one rounding in each product and the hypot.
     const double speed = std::hypot(xdot[0], xdot[1]);
-    EXPECT_LE(speed, v_max * (1 + 4 * kEpsilon)) << "u = " << u.transpose();
+    EXPECT_LE(speed, v_max * (1 + 4 * kEps)) << "u = " << u.transpose();
 
     const double raw_speed = std::cos(x[2]) * u[0] + std::sin(x[2]) * u[1];
     Vector free_xdot(3);
@@ -133,7 +135,7 @@ TEST(UnicyclePointAheadPlantTest, SpeedLimitBoundsTheForwardSpeed) {
       ++clipped_samples;
       // Beyond it the robot drives at the limit in the commanded direction (signed speed).
       const double signed_speed = std::cos(x[2]) * xdot[0] + std::sin(x[2]) * xdot[1];
-      EXPECT_NEAR(signed_speed, std::copysign(v_max, raw_speed), 4 * kEpsilon * v_max);
+      EXPECT_NEAR(signed_speed, std::copysign(v_max, raw_speed), 4 * kEps * v_max);
     }
   }
   // Both regimes were exercised (|u| up to 2.1 against v_max = 0.5).
