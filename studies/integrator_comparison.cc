@@ -75,7 +75,6 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Eigenvalues>
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -86,6 +85,7 @@
 #include "lookahead/analysis/lti_closed_form.h"
 #include "lookahead/analysis/position_example.h"
 #include "lookahead/analysis/reference_mp_prediction.h"
+#include "lookahead/analysis/spectral.h"
 #include "lookahead/analysis/tolerance_proportionality.h"
 #include "lookahead/control/sinusoid_reference.h"
 #include "lookahead/core/validation.h"
@@ -423,7 +423,7 @@ double LoopSpectralRadius(const lookahead::LtiPlant& plant,
     J = lookahead::LtiClosedLoopMatrix(plant, T, alpha);
   }
   const Matrix M = Matrix::Identity(n + k, n + k) + dt * J;
-  return M.eigenvalues().cwiseAbs().maxCoeff();
+  return lookahead::SpectralRadius(M);
 }
 
 struct HorizonRow {

@@ -22,8 +22,6 @@
 #include <memory>
 #include <vector>
 
-#include <Eigen/Eigenvalues>
-
 #include "common/closed_loop_case.h"
 #include "common/closed_loop_study.h"
 #include "common/study_options.h"
@@ -75,8 +73,7 @@ StabilityMeasures Measure(const ClosedLoopCaseRun& run) {
     measures.envelope_growth_rate = growth->rate;
   }
   const Matrix phi = PositionExampleClosedLoopMatrix(kDrag, c.T, c.gain.final_alpha());
-  Eigen::EigenSolver<Matrix> solver(phi, false);
-  measures.continuous_max_real_eigenvalue = solver.eigenvalues().real().maxCoeff();
+  measures.continuous_max_real_eigenvalue = lookahead::Eigenvalues(phi).real().maxCoeff();
   return measures;
 }
 

@@ -7,6 +7,7 @@
 
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "lookahead/analysis/spectral.h"
 #include "lookahead/core/errors.h"
 #include "lookahead/core/validation.h"
 
@@ -113,13 +114,7 @@ double SpectralAbscissa(const MatrixConstRef& M) {
   if (M.rows() < 1) ThrowInvalidArgument(kContext, "M rows", std::to_string(M.rows()), ">= 1");
   RequireShape(kContext, "M", M, M.rows(), M.rows());
   RequireFinite(kContext, "M", M);
-  // Real Schur form of a general real matrix (no symmetry assumed); eigenvectors not needed.
-  const Eigen::EigenSolver<Matrix> solver(M, /*computeEigenvectors=*/false);
-  if (solver.info() != Eigen::Success) {
-    throw SolverError("eigen-real-schur", "NoConvergence", static_cast<int>(solver.info()), 0.0,
-                      0.0, "SpectralAbscissa: the QR iteration did not converge");
-  }
-  return solver.eigenvalues().real().maxCoeff();
+  return Eigenvalues(M).real().maxCoeff();  // real Schur form; one EigenSolver instance
 }
 
 bool IsHurwitz(const MatrixConstRef& M, double margin) {
