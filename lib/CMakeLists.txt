@@ -169,14 +169,21 @@ if(LOOKAHEAD_BUILD_EXPRESSIONS)
     PUBLIC lookahead
     PRIVATE PkgConfig::LOOKAHEAD_GINAC PkgConfig::LOOKAHEAD_MUPARSER)
   lookahead_set_warnings(lookahead_expression)
+  # A unity build like the core, except the file that includes GiNaC and the one that
+  # instantiates the tape in Boost.Multiprecision (no other batch parses either).
+  set_target_properties(lookahead_expression PROPERTIES UNITY_BUILD ${LOOKAHEAD_UNITY_BUILD}
+                                                        UNITY_BUILD_BATCH_SIZE 8)
+  set_source_files_properties(src/expression/symbolic_expression.cc
+                              src/expression/extended_precision_tape.cc
+                              PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 endif()
 
 # Case files (lookahead::cases): a tracking case, its integrators and its analysis settings from
 # one TOML file (cases/case_file.h). toml++ (Debian libtomlplusplus-dev: a compiled shared
 # library, libtomlplusplus.so.3, with a CMake package) is included only by
 # src/cases/toml_document.cc. With lookahead::expression built, case files take expression
-# plants and references too (a program linking both is then bound by GiNaC's GPL). Not a unity
-# build: the section readers share anonymous-namespace names (KeysOf, ReadExpression).
+# plants and references too (a program linking both is then bound by GiNaC's GPL). A unity
+# build like the core, except the one file that includes toml++.
 find_package(tomlplusplus 3 CONFIG QUIET)
 option(LOOKAHEAD_BUILD_CASES "Build lookahead::cases (needs toml++)" ${tomlplusplus_FOUND})
 if(LOOKAHEAD_BUILD_CASES)
@@ -201,6 +208,9 @@ if(LOOKAHEAD_BUILD_CASES)
     target_compile_definitions(lookahead_cases PRIVATE LOOKAHEAD_CASES_WITH_EXPRESSIONS)
   endif()
   lookahead_set_warnings(lookahead_cases)
+  set_target_properties(lookahead_cases PROPERTIES UNITY_BUILD ${LOOKAHEAD_UNITY_BUILD}
+                                                   UNITY_BUILD_BATCH_SIZE 8)
+  set_source_files_properties(src/cases/toml_document.cc PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 endif()
 
 # Sweeps over MPI ranks (lookahead::sweep_mpi, sweep/mpi_sweep_runner.h): the MPI C API (found

@@ -14,7 +14,7 @@ namespace lookahead::cases_internal {
 namespace {
 
 // The keys of each type (for the "unknown key" message).
-std::vector<std::string> KeysOf(const std::string& type) {
+std::vector<std::string> PlantKeysOf(const std::string& type) {
   if (type == "lti") return {"type", "name", "A", "B", "C", "d"};
   if (type == "position") return {"type", "a", "ramp_slope"};
   if (type == "inverted-pendulum") return {"type", "a", "b"};
@@ -64,7 +64,7 @@ std::shared_ptr<const Plant> ReadUnicycle(SectionReader& plant) {
 }
 
 #ifdef LOOKAHEAD_CASES_WITH_EXPRESSIONS
-std::shared_ptr<const Plant> ReadExpression(SectionReader& plant) {
+std::shared_ptr<const Plant> ReadExpressionPlant(SectionReader& plant) {
   ExpressionPlantSpec spec;
   spec.name = plant.OptionalString("name").value_or("expression");
   spec.states = plant.Strings("states");
@@ -105,7 +105,7 @@ std::shared_ptr<const Plant> ReadPlantWithState(SectionReader& plant, const std:
         MakeSingleIntegrator(plant.OptionalInteger("dimension", 1, 1000).value_or(1)));
   }
 #ifdef LOOKAHEAD_CASES_WITH_EXPRESSIONS
-  return ReadExpression(plant);
+  return ReadExpressionPlant(plant);
 #else
   plant.FailAt("type", "expression plants are not built in this toolkit (the target "
                        "lookahead_expression needs GiNaC and muParser: apt-get install "
@@ -130,7 +130,7 @@ PlantSection ReadPlantSection(SectionReader plant) {
   } else {
     section.plant = ReadPlantWithState(plant, section.type);
   }
-  plant.Finish(KeysOf(section.type));
+  plant.Finish(PlantKeysOf(section.type));
   return section;
 }
 

@@ -18,7 +18,7 @@ const std::vector<std::string>& ReferenceTypes() {
   return kTypes;
 }
 
-std::vector<std::string> KeysOf(const std::string& type) {
+std::vector<std::string> ReferenceKeysOf(const std::string& type) {
   if (type == "constant") return {"type", "value"};
   if (type == "ramp") return {"type", "offset", "slope"};
   if (type == "sinusoid") return {"type", "offset", "amplitude", "omega", "phase"};
@@ -46,7 +46,7 @@ std::shared_ptr<const Reference> ReadSum(SectionReader& reference, int k) {
 }
 
 #ifdef LOOKAHEAD_CASES_WITH_EXPRESSIONS
-std::shared_ptr<const Reference> ReadExpression(SectionReader& reference, int k) {
+std::shared_ptr<const Reference> ReadExpressionReference(SectionReader& reference, int k) {
   ExpressionReferenceSpec spec;
   spec.r = reference.Strings("r");
   const TomlNode* r_node = reference.Find("r");
@@ -90,13 +90,13 @@ ReferenceSection ReadReferenceSection(SectionReader reference, int k) {
     section.reference = ReadSum(reference, k);
   } else {
 #ifdef LOOKAHEAD_CASES_WITH_EXPRESSIONS
-    section.reference = ReadExpression(reference, k);
+    section.reference = ReadExpressionReference(reference, k);
 #else
     reference.FailAt("type", "expression references are not built in this toolkit (the target "
                              "lookahead_expression needs GiNaC and muParser)");
 #endif
   }
-  reference.Finish(KeysOf(type));
+  reference.Finish(ReferenceKeysOf(type));
   return section;
 }
 

@@ -19,7 +19,7 @@ namespace {
 using expression_internal::ModelEvaluator;
 using expression_internal::ThrowExpressionError;
 
-constexpr const char* kContext = "expression plant";
+constexpr const char* kPlantContext = "expression plant";
 
 using expression_internal::kDynamics;
 using expression_internal::kDynamicsAndJacobians;
@@ -28,19 +28,19 @@ using expression_internal::kOutputJacobian;
 
 void CheckCounts(const ExpressionPlantSpec& spec) {
   if (spec.states.empty()) {
-    ThrowExpressionError(kContext, "states", -1, "", "no states; must name at least one", "");
+    ThrowExpressionError(kPlantContext, "states", -1, "", "no states; must name at least one", "");
   }
   if (spec.inputs.empty()) {
-    ThrowExpressionError(kContext, "inputs", -1, "", "no inputs; must name at least one", "");
+    ThrowExpressionError(kPlantContext, "inputs", -1, "", "no inputs; must name at least one", "");
   }
   if (spec.f.size() != spec.states.size()) {
-    ThrowExpressionError(kContext, "f", -1, "",
+    ThrowExpressionError(kPlantContext, "f", -1, "",
                          "has " + std::to_string(spec.f.size()) + " entries; must have " +
                              std::to_string(spec.states.size()) + " (one per state)",
                          "");
   }
   if (spec.h.empty()) {
-    ThrowExpressionError(kContext, "h", -1, "", "no entries; must have at least one", "");
+    ThrowExpressionError(kPlantContext, "h", -1, "", "no entries; must have at least one", "");
   }
 }
 
@@ -178,13 +178,13 @@ ExpressionPlant::ExpressionPlant(const ExpressionPlantSpec& spec)
   model.k = static_cast<int>(spec.inputs.size());
   model.p = static_cast<int>(spec.h.size());
   if (!expression_internal::IsEvaluatorName(spec.evaluator)) {
-    ThrowExpressionError(kContext, "evaluator", -1, "",
+    ThrowExpressionError(kPlantContext, "evaluator", -1, "",
                          "unknown evaluator '" + spec.evaluator + "'; must be tape or muparser",
                          spec.evaluator);
   }
   {
     expression_internal::SymbolicModel symbols(
-        kContext, {{"states", spec.states}, {"inputs", spec.inputs}}, spec.parameters);
+        kPlantContext, {{"states", spec.states}, {"inputs", spec.inputs}}, spec.parameters);
     CheckCounts(spec);
     std::vector<int> f;
     std::vector<int> h;

@@ -11,7 +11,7 @@ namespace {
 
 using expression_internal::ModelEvaluator;
 
-constexpr const char* kContext = "expression reference";
+constexpr const char* kReferenceContext = "expression reference";
 
 enum Program : int {
   kValue = 0,       // r(t) (k)
@@ -43,14 +43,14 @@ ExpressionReference::ExpressionReference(const ExpressionReferenceSpec& spec)
   model.spec = spec;
   if (!expression_internal::IsEvaluatorName(spec.evaluator)) {
     expression_internal::ThrowExpressionError(
-        kContext, "evaluator", -1, "",
+        kReferenceContext, "evaluator", -1, "",
         "unknown evaluator '" + spec.evaluator + "'; must be tape or muparser", spec.evaluator);
   }
   {
-    expression_internal::SymbolicModel symbols(kContext, {{"t", {"t"}, false}},
+    expression_internal::SymbolicModel symbols(kReferenceContext, {{"t", {"t"}, false}},
                                                spec.parameters);
     if (spec.r.empty()) {
-      expression_internal::ThrowExpressionError(kContext, "r", -1, "",
+      expression_internal::ThrowExpressionError(kReferenceContext, "r", -1, "",
                                                 "no expressions; must have at least one", "");
     }
     std::vector<std::vector<int>> programs(2);
