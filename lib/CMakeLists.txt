@@ -103,29 +103,41 @@ target_link_libraries(lookahead
           SUNDIALS::sunlinsoldense_shared SUNDIALS::sunnonlinsolnewton_shared
           SUNDIALS::sunnonlinsolfixedpoint_shared)
 lookahead_set_warnings(lookahead)
+# Records the files of a unity-built target for the test tests.unity_name_clashes (a line
+# "<target> <file>;<file>..." in the global property LOOKAHEAD_UNITY_GROUPS; files compiled on
+# their own are left out).
+function(lookahead_record_unity_sources target)
+  get_target_property(sources ${target} SOURCES)
+  get_target_property(source_dir ${target} SOURCE_DIR)
+  set(files "")
+  foreach(source IN LISTS sources)
+    get_source_file_property(alone ${source} TARGET_DIRECTORY ${target} SKIP_UNITY_BUILD_INCLUSION)
+    if(source MATCHES "\\.cc$" AND NOT alone)
+      get_filename_component(path ${source} ABSOLUTE BASE_DIR ${source_dir})
+      list(APPEND files ${path})
+    endif()
+  endforeach()
+  set_property(GLOBAL APPEND_STRING PROPERTY LOOKAHEAD_UNITY_GROUPS "${target} ${files}\n")
+endfunction()
+
 # Unity build: the files are compiled in batches of 8, so Eigen's headers are parsed and their
 # common instantiations generated once per batch instead of once per file (measured: a batch of
-# 8 small files takes about half their separate CPU time). Compiled on their own: files whose
-# anonymous-namespace names would collide with another file's (a file-scope kContext;
-# kNaN and DivergenceReason in both simulators) and the CVODES and odeint integrators, whose
-# private workspaces hold anonymous-namespace types (GCC's -Wsubobject-linkage outside the
-# main file). The two files that instantiate Boost.Multiprecision (reference-mp and the plants'
-# extended-precision models) are compiled on their own too, so that no batch parses it.
-# A new file with such names goes in this list too.
+# 8 small files takes about half their separate CPU time). Names in a file's anonymous namespace
+# must therefore be unique across the library (e.g. kBoundarySearchContext, not kContext), or a
+# helper of one file could be picked by overload resolution in another. Compiled on their own:
+# the CVODES and odeint integrators, whose private workspaces hold anonymous-namespace types
+# (GCC's -Wsubobject-linkage outside the main file), and the two files that instantiate
+# Boost.Multiprecision (reference-mp and the plants' extended-precision models), so that no
+# batch parses it.
 set_target_properties(lookahead PROPERTIES UNITY_BUILD ${LOOKAHEAD_UNITY_BUILD}
                                            UNITY_BUILD_BATCH_SIZE 8)
 set_source_files_properties(
-  src/analysis/boundary_search.cc src/analysis/equilibrium.cc src/io/csv_table.cc
-  src/integrators/integrator_config.cc src/prediction/predictor.cc
-  src/simulation/platoon_simulator.cc src/analysis/case_boundary.cc
-  src/analysis/envelope_growth_rate.cc src/analysis/closed_loop_stability.cc
-  src/analysis/lookahead_comparison.cc src/simulation/simulation_config.cc
-  src/simulation/memoryless_experiment.cc
   src/integrators/cvodes_integrator.cc src/integrators/odeint_dopri5_integrator.cc
   src/integrators/odeint_runge_kutta4_integrator.cc
   src/integrators/odeint_fehlberg78_integrator.cc src/integrators/odeint_bulirsch_stoer_integrator.cc
   src/integrators/reference_mp_integrator.cc src/systems/extended_precision_models.cc
   PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+lookahead_record_unity_sources(lookahead)
 
 # Expression plants and references (lookahead::expression): f, h and r(t) as text, parsed and
 # differentiated by GiNaC, evaluated by muParser. A target of its own because GiNaC is
@@ -176,6 +188,7 @@ if(LOOKAHEAD_BUILD_EXPRESSIONS)
   set_source_files_properties(src/expression/symbolic_expression.cc
                               src/expression/extended_precision_tape.cc
                               PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+  lookahead_record_unity_sources(lookahead_expression)
 endif()
 
 # Case files (lookahead::cases): a tracking case, its integrators and its analysis settings from
@@ -211,6 +224,7 @@ if(LOOKAHEAD_BUILD_CASES)
   set_target_properties(lookahead_cases PROPERTIES UNITY_BUILD ${LOOKAHEAD_UNITY_BUILD}
                                                    UNITY_BUILD_BATCH_SIZE 8)
   set_source_files_properties(src/cases/toml_document.cc PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+  lookahead_record_unity_sources(lookahead_cases)
 endif()
 
 # Sweeps over MPI ranks (lookahead::sweep_mpi, sweep/mpi_sweep_runner.h): the MPI C API (found

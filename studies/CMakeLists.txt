@@ -14,6 +14,7 @@ target_include_directories(lookahead_study_common PUBLIC ${CMAKE_CURRENT_SOURCE_
 target_link_libraries(lookahead_study_common PUBLIC lookahead::lookahead CLI11::CLI11)
 lookahead_set_warnings(lookahead_study_common)
 set_target_properties(lookahead_study_common PROPERTIES UNITY_BUILD ${LOOKAHEAD_UNITY_BUILD})
+lookahead_record_unity_sources(lookahead_study_common)
 # The studies are drivers (flags, files, figures); the numerical work is in the library, which
 # keeps -O3, so they compile at -O1: their run time does not change (run_all 39 s either way)
 # nor do their results (the golden tests compare them), and they compile in 13 % less CPU than

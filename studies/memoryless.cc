@@ -41,6 +41,7 @@
 namespace {
 
 using lookahead::Matrix;
+using lookahead::NumberOrNull;
 using lookahead::Vector;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -82,10 +83,6 @@ std::vector<PlantSetup> Plants() {
     plants.push_back(p);
   }
   return plants;
-}
-
-nlohmann::json Number(double value) {
-  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json();
 }
 
 // One flow case of a plant: alpha, the continuous-time limit of |r - y| and the run.
@@ -133,7 +130,7 @@ nlohmann::json NewtonCaseJson(const PlantSetup& setup, const lookahead::NewtonRa
             {"final_residual", n.residuals.back()},
             {"final_input", lookahead::VectorToJson(n.final_input)},
             {"iterations_to_1e-12", n.iterations_to_tolerance},
-            {"observed_order", Number(n.observed_order)}}}};
+            {"observed_order", NumberOrNull(n.observed_order)}}}};
 }
 
 nlohmann::json FlowCaseJson(const PlantSetup& setup, const FlowCase& c,
@@ -153,15 +150,15 @@ nlohmann::json FlowCaseJson(const PlantSetup& setup, const FlowCase& c,
             {"limsup_window", {2.0 * t_final / 3.0, t_final}},
             {"u0", lookahead::VectorToJson(Vector::Zero(setup.plant->dimension()))}}},
           {"metrics",
-           {{"limsup_error", Number(f.limsup_error)},
+           {{"limsup_error", NumberOrNull(f.limsup_error)},
             {"bound", f.bound},
             {"bound_holds", f.bound_holds},
             {"continuous_limsup", c.continuous_limsup},
-            {"mean_abs_error", Number(f.mean_abs_error)},
+            {"mean_abs_error", NumberOrNull(f.mean_abs_error)},
             {"max_abs_output", f.max_abs_output},
             {"final_output", lookahead::VectorToJson(f.final_output)},
             {"diverged", f.diverged},
-            {"divergence_time", Number(f.divergence_time)},
+            {"divergence_time", NumberOrNull(f.divergence_time)},
             {"divergence_reason", f.divergence_reason},
             {"peak_abs_input", f.peak_abs_input},
             {"peak_abs_input_rate", f.peak_abs_input_rate}}},

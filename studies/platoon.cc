@@ -42,6 +42,7 @@
 namespace {
 
 using lookahead::ControllerConfig;
+using lookahead::NumberOrNull;
 using lookahead::PlatoonConfig;
 using lookahead::PlatoonMetrics;
 using lookahead::PlatoonResult;
@@ -64,10 +65,6 @@ struct PlatoonCase {
   PlatoonMetrics metrics;
   PlatoonSteadyState steady;
 };
-
-nlohmann::json Number(double value) {
-  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json();
-}
 
 nlohmann::json IntegratorJson(const lookahead::IntegratorConfig& config) {
   nlohmann::json j{{"name", config.name}, {"description", lookahead::DescribeIntegrator(config)}};
@@ -105,32 +102,31 @@ nlohmann::json CaseToJson(const PlatoonCase& c) {
       {"sampled_data", true},
       {"loop_integrator", p.loop.name},
       {"lookahead_integrator", p.lookahead.name},
-      {"lookahead_steps", lookahead::IsFixedStepIntegratorName(p.lookahead.name) &&
-                                  !p.lookahead.step_size
-                              ? nlohmann::json(p.lookahead.step_count.value_or(100))
-                              : nlohmann::json()},
+      {"lookahead_steps",
+       lookahead::IsFixedStepIntegratorName(p.lookahead.name) && !p.lookahead.step_size
+           ? nlohmann::json(p.lookahead.step_count.value_or(100))
+           : nlohmann::json()},
       {"sensitivity_method", "integrator"},
       {"loop", IntegratorJson(p.loop)},
       {"lookahead", IntegratorJson(p.lookahead)},
-      {"speed_limit", Number(p.speed_limit)},
+      {"speed_limit", NumberOrNull(p.speed_limit)},
       {"seed", p.seed},
       {"position_offset_stddev", p.position_offset_stddev},
       {"heading_stddev_deg", p.heading_stddev * 180.0 / kPi},
       {"t_final", p.t_final}};
-  nlohmann::json metrics{
-      {"window", {m.window[0], m.window[1]}},
-      {"spacing_error_max", Number(m.spacing_error_max)},
-      {"radial_error_max", Number(m.radial_error_max)},
-      {"leader_mean_speed", Number(m.leader_mean_speed)},
-      {"leader_speed_error", Number(m.leader_speed_error)},
-      {"leader_position_error_max", Number(m.leader_position_error_max)},
-      {"min_pair_distance", Number(m.min_pair_distance)},
-      {"final_pair_distances", lookahead::VectorToJson(m.final_pair_distances)},
-      {"diverged", m.diverged},
-      {"divergence_time", Number(m.divergence_time)},
-      {"divergence_reason", c.result.divergence_reason},
-      {"peak_abs_input", Number(m.peak_abs_input)},
-      {"peak_abs_input_rate", Number(m.peak_abs_input_rate)}};
+  nlohmann::json metrics{{"window", {m.window[0], m.window[1]}},
+                         {"spacing_error_max", NumberOrNull(m.spacing_error_max)},
+                         {"radial_error_max", NumberOrNull(m.radial_error_max)},
+                         {"leader_mean_speed", NumberOrNull(m.leader_mean_speed)},
+                         {"leader_speed_error", NumberOrNull(m.leader_speed_error)},
+                         {"leader_position_error_max", NumberOrNull(m.leader_position_error_max)},
+                         {"min_pair_distance", NumberOrNull(m.min_pair_distance)},
+                         {"final_pair_distances", lookahead::VectorToJson(m.final_pair_distances)},
+                         {"diverged", m.diverged},
+                         {"divergence_time", NumberOrNull(m.divergence_time)},
+                         {"divergence_reason", c.result.divergence_reason},
+                         {"peak_abs_input", NumberOrNull(m.peak_abs_input)},
+                         {"peak_abs_input_rate", NumberOrNull(m.peak_abs_input_rate)}};
   const PlatoonSteadyState& s = c.steady;
   nlohmann::json closed_form{
       {"note", "steady state of the sampled loop with an exact lookahead, no speed limit"},

@@ -95,9 +95,10 @@ function(lookahead_create_test_executables)
          "set_tests_properties(\${${group}_TESTS} PROPERTIES LABELS \"${labels}\")\n")
     set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${label_script})
   endforeach()
-  # The unity build's guard: no file-scope name of one test file is used by another file of
-  # the same executable (tests/unity_name_clashes.py says why).
-  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/unity_groups.txt "${unity_groups}")
+  # The unity builds' guard: no file-scope name of one file is used by another file of the
+  # same executable or library (tests/unity_name_clashes.py says why).
+  get_property(library_groups GLOBAL PROPERTY LOOKAHEAD_UNITY_GROUPS)
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/unity_groups.txt "${unity_groups}${library_groups}")
   if(Python3_Interpreter_FOUND)
     add_test(NAME tests.unity_name_clashes
              COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/unity_name_clashes.py

@@ -1,13 +1,14 @@
 #!/usr/bin/env python3
-"""Guards the unity build of the test executables.
+"""Guards the unity builds (the test executables, the libraries).
 
-The files of one test executable compile as one translation unit, so their anonymous
+The files of one target compile in batches, each one translation unit, so their anonymous
 namespaces merge: a file-scope helper of one file is visible in the others. A name declared at
 file scope in one file and used in another file of the same executable is reported, because it
 either fails to compile or, worse, silently wins overload resolution over the function the other
-file meant (e.g. a local LogGrid(double, double, int) over lookahead::LogGrid).
+file meant (e.g. a local LogGrid(double, double, int) over lookahead::LogGrid). Every file of
+a target is checked against every other, whatever batch CMake puts it in.
 
-Usage: unity_name_clashes.py GROUPS_FILE, where each line is "<executable> <source>;<source>...".
+Usage: unity_name_clashes.py GROUPS_FILE..., where each line is "<target> <source>;<source>...".
 Exit status 1 and one line per clash if any; 0 otherwise.
 """
 import re
@@ -24,9 +25,23 @@ DECLARATION = re.compile(
     re.M)
 
 
+def anonymous_namespace_text(text):
+    """The lines inside the file's column-0 `namespace {` ... `}  // namespace` blocks."""
+    inside, lines = False, []
+    for line in text.split("\n"):
+        if line.startswith("namespace {"):
+            inside = True
+        elif inside and line.startswith("}  // namespace") and line.strip() == "}  // namespace":
+            inside = False
+        elif inside:
+            lines.append(line)
+    return "\n".join(lines)
+
+
 def file_scope_names(text):
+    """Names declared at file scope in the anonymous namespace (only those merge)."""
     names = set()
-    for match in DECLARATION.finditer(text):
+    for match in DECLARATION.finditer(anonymous_namespace_text(text)):
         name = match.group(1) or match.group(2) or match.group(3)
         if name and name not in ("main", "operator"):
             names.add(name)
@@ -45,14 +60,15 @@ def clashes(sources):
 
 
 def main(argv):
-    if len(argv) != 2:
+    if len(argv) < 2:
         print(__doc__.strip().splitlines()[-2], file=sys.stderr)
         return 2
     found = []
-    for line in open(argv[1], encoding="utf-8"):
-        group, _, sources = line.strip().partition(" ")
-        files = [s for s in sources.split(";") if s]
-        found += [f"{group}: {clash}" for clash in clashes(files)]
+    for groups_file in argv[1:]:
+        for line in open(groups_file, encoding="utf-8"):
+            group, _, sources = line.strip().partition(" ")
+            files = [s for s in sources.split(";") if s]
+            found += [f"{group}: {clash}" for clash in clashes(files)]
     for clash in found:
         print(clash)
     return 1 if found else 0

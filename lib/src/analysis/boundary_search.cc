@@ -12,29 +12,30 @@
 namespace lookahead {
 namespace {
 
-constexpr const char* kContext = "FindCrossings";
+constexpr const char* kBoundarySearchContext = "FindCrossings";
 
 void ValidateSearch(const std::vector<double>& grid, const BoundarySearchOptions& options) {
   if (grid.size() < 2) {
-    ThrowInvalidArgument(kContext, "grid size", std::to_string(grid.size()), ">= 2");
+    ThrowInvalidArgument(kBoundarySearchContext, "grid size", std::to_string(grid.size()), ">= 2");
   }
   for (std::size_t i = 0; i < grid.size(); ++i) {
-    RequireFinite(kContext, "grid point", grid[i]);
+    RequireFinite(kBoundarySearchContext, "grid point", grid[i]);
     if (i > 0 && !(grid[i] > grid[i - 1])) {
-      ThrowInvalidArgument(kContext, "grid[" + std::to_string(i) + "]", FormatNumber(grid[i]),
-                           "> grid[" + std::to_string(i - 1) + "] = " +
-                               FormatNumber(grid[i - 1]) + " (strictly increasing)");
+      ThrowInvalidArgument(kBoundarySearchContext, "grid[" + std::to_string(i) + "]",
+                           FormatNumber(grid[i]),
+                           "> grid[" + std::to_string(i - 1) + "] = " + FormatNumber(grid[i - 1]) +
+                               " (strictly increasing)");
     }
   }
-  RequireNonNegative(kContext, "absolute_tolerance", options.absolute_tolerance);
-  RequireNonNegative(kContext, "relative_tolerance", options.relative_tolerance);
+  RequireNonNegative(kBoundarySearchContext, "absolute_tolerance", options.absolute_tolerance);
+  RequireNonNegative(kBoundarySearchContext, "relative_tolerance", options.relative_tolerance);
   if (options.absolute_tolerance == 0.0 && options.relative_tolerance == 0.0) {
-    ThrowInvalidArgument(kContext, "absolute_tolerance", "0",
+    ThrowInvalidArgument(kBoundarySearchContext, "absolute_tolerance", "0",
                          "> 0 when relative_tolerance = 0");
   }
   if (options.max_iterations < 1) {
-    ThrowInvalidArgument(kContext, "max_iterations", std::to_string(options.max_iterations),
-                         ">= 1");
+    ThrowInvalidArgument(kBoundarySearchContext, "max_iterations",
+                         std::to_string(options.max_iterations), ">= 1");
   }
 }
 
@@ -71,7 +72,7 @@ std::vector<Crossing> FindCrossingsFromSamples(const std::function<double(double
                                                const BoundarySearchOptions& options) {
   ValidateSearch(grid, options);
   if (values.size() != grid.size()) {
-    ThrowInvalidArgument(kContext, "values size", std::to_string(values.size()),
+    ThrowInvalidArgument(kBoundarySearchContext, "values size", std::to_string(values.size()),
                          "equal to the grid size " + std::to_string(grid.size()));
   }
   std::vector<Crossing> crossings;

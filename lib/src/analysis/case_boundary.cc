@@ -14,11 +14,12 @@
 #include "lookahead/control/constant_reference.h"
 #include "lookahead/core/validation.h"
 #include "lookahead/integrators/integrator_config.h"
+#include "lookahead/io/json_summary.h"
 
 namespace lookahead {
 namespace {
 
-constexpr const char* kContext = "CaseBoundarySpec";
+constexpr const char* kCaseBoundaryContext = "CaseBoundarySpec";
 
 bool IsIntegratorName(const std::string& name) {
   const auto& names = IntegratorNames();
@@ -37,52 +38,56 @@ LoopDiscretization Discretize(const BoundaryLoop& loop) {
 }
 
 void ValidateRange(const std::string& field, const BoundaryRange& range) {
-  RequirePositive(kContext, field + ".min", range.min);
-  RequireFinite(kContext, field + ".max", range.max);
+  RequirePositive(kCaseBoundaryContext, field + ".min", range.min);
+  RequireFinite(kCaseBoundaryContext, field + ".max", range.max);
   if (!(range.max > range.min)) {
-    ThrowInvalidArgument(kContext, field + ".max", FormatNumber(range.max),
+    ThrowInvalidArgument(kCaseBoundaryContext, field + ".max", FormatNumber(range.max),
                          "> " + field + ".min = " + FormatNumber(range.min) + " (a range)");
   }
   if (range.points < 2) {
-    ThrowInvalidArgument(kContext, field + ".points", std::to_string(range.points), ">= 2");
+    ThrowInvalidArgument(kCaseBoundaryContext, field + ".points", std::to_string(range.points),
+                         ">= 2");
   }
 }
 
 void ValidateConfirmation(const BoundaryConfirmation& c, int k) {
   if (!c.enabled) return;
   const std::string p = "confirmation.";
-  RequirePositive(kContext, p + "relative_offset", c.relative_offset);
+  RequirePositive(kCaseBoundaryContext, p + "relative_offset", c.relative_offset);
   if (!(c.relative_offset < 1.0)) {
-    ThrowInvalidArgument(kContext, p + "relative_offset", FormatNumber(c.relative_offset), "< 1");
+    ThrowInvalidArgument(kCaseBoundaryContext, p + "relative_offset",
+                         FormatNumber(c.relative_offset), "< 1");
   }
-  RequirePositive(kContext, p + "t_final", c.t_final);
-  RequireNonNegative(kContext, p + "fit_start", c.fit_start);
+  RequirePositive(kCaseBoundaryContext, p + "t_final", c.t_final);
+  RequireNonNegative(kCaseBoundaryContext, p + "fit_start", c.fit_start);
   if (!(c.fit_start < c.t_final)) {
-    ThrowInvalidArgument(kContext, p + "fit_start", FormatNumber(c.fit_start), "< t_final");
+    ThrowInvalidArgument(kCaseBoundaryContext, p + "fit_start", FormatNumber(c.fit_start),
+                         "< t_final");
   }
-  RequireFinite(kContext, p + "perturbation", c.perturbation);
-  if (c.perturbation == 0.0) ThrowInvalidArgument(kContext, p + "perturbation", "0", "!= 0");
-  RequirePositive(kContext, p + "output_step", c.output_step);
+  RequireFinite(kCaseBoundaryContext, p + "perturbation", c.perturbation);
+  if (c.perturbation == 0.0)
+    ThrowInvalidArgument(kCaseBoundaryContext, p + "perturbation", "0", "!= 0");
+  RequirePositive(kCaseBoundaryContext, p + "output_step", c.output_step);
   if (c.output < 0 || c.output >= k) {
-    ThrowInvalidArgument(kContext, p + "output", std::to_string(c.output),
+    ThrowInvalidArgument(kCaseBoundaryContext, p + "output", std::to_string(c.output),
                          "in [0, " + std::to_string(k) + ")");
   }
   if (!(c.max_cost > 0.0)) {
-    ThrowInvalidArgument(kContext, p + "max_cost", FormatNumber(c.max_cost), "> 0");
+    ThrowInvalidArgument(kCaseBoundaryContext, p + "max_cost", FormatNumber(c.max_cost), "> 0");
   }
   if (c.threads < 0) {
-    ThrowInvalidArgument(kContext, p + "threads", std::to_string(c.threads), ">= 0");
+    ThrowInvalidArgument(kCaseBoundaryContext, p + "threads", std::to_string(c.threads), ">= 0");
   }
 }
 
 // What a confirming simulation needs: plant, target, lookahead, confirmation settings.
 void ValidateCase(const CaseBoundarySpec& spec) {
-  if (!spec.plant) ThrowInvalidArgument(kContext, "plant", "null", "set");
+  if (!spec.plant) ThrowInvalidArgument(kCaseBoundaryContext, "plant", "null", "set");
   const int k = spec.plant->input_dimension();
-  RequireDimension(kContext, "target", spec.target.size(), k);
-  RequireFinite(kContext, "target", spec.target);
+  RequireDimension(kCaseBoundaryContext, "target", spec.target.size(), k);
+  RequireFinite(kCaseBoundaryContext, "target", spec.target);
   if (!IsIntegratorName(spec.lookahead.integrator.name)) {
-    ThrowInvalidArgument(kContext, "lookahead.integrator.name",
+    ThrowInvalidArgument(kCaseBoundaryContext, "lookahead.integrator.name",
                          "\"" + spec.lookahead.integrator.name + "\"",
                          "one of " + JoinedIntegratorNames());
   }
@@ -92,22 +97,24 @@ void ValidateCase(const CaseBoundarySpec& spec) {
 void ValidateSpec(const CaseBoundarySpec& spec, BoundaryParameter parameter) {
   ValidateCase(spec);
   if (parameter == BoundaryParameter::kHorizon) {
-    RequirePositive(kContext, "alpha", spec.alpha);
+    RequirePositive(kCaseBoundaryContext, "alpha", spec.alpha);
     ValidateRange("T_range", spec.T_range);
   } else {
-    RequirePositive(kContext, "T", spec.T);
+    RequirePositive(kCaseBoundaryContext, "T", spec.T);
     ValidateRange("alpha_range", spec.alpha_range);
   }
-  if (spec.loops.empty()) ThrowInvalidArgument(kContext, "loops", "empty", "at least one loop");
+  if (spec.loops.empty())
+    ThrowInvalidArgument(kCaseBoundaryContext, "loops", "empty", "at least one loop");
   for (std::size_t i = 0; i < spec.loops.size(); ++i) {
     const std::string field = "loops[" + std::to_string(i) + "]";
     const BoundaryLoop& loop = spec.loops[i];
     if (loop.integrator != "continuous" && !IsIntegratorName(loop.integrator)) {
-      ThrowInvalidArgument(kContext, field + ".integrator", "\"" + loop.integrator + "\"",
+      ThrowInvalidArgument(kCaseBoundaryContext, field + ".integrator",
+                           "\"" + loop.integrator + "\"",
                            "continuous or one of " + JoinedIntegratorNames());
     }
     if (IsFixedStepIntegratorName(loop.integrator)) {
-      RequirePositive(kContext, field + ".dt", loop.dt);
+      RequirePositive(kCaseBoundaryContext, field + ".dt", loop.dt);
     }
   }
 }
@@ -122,7 +129,7 @@ bool IsExactLookahead(const LookaheadSettings& lookahead) {
 }
 
 // Stages (right-hand sides) per step of a fixed-step scheme.
-double StagesPerStep(const std::string& fixed_step_name) {
+double StagesPerFixedStep(const std::string& fixed_step_name) {
   return fixed_step_name == "euler" ? 1.0 : 4.0;
 }
 
@@ -132,8 +139,8 @@ double EstimatedCost(const CaseBoundaryRow& row, double T, double t_final) {
   const double steps = lookahead.step_size
                            ? std::ceil(T / *lookahead.step_size)
                            : static_cast<double>(lookahead.step_count.value_or(100));
-  return t_final / row.loop.dt * StagesPerStep(row.loop.integrator) * steps *
-         StagesPerStep(lookahead.name);
+  return t_final / row.loop.dt * StagesPerFixedStep(row.loop.integrator) * steps *
+         StagesPerFixedStep(lookahead.name);
 }
 
 // The (T, alpha) of a row at parameter value p.
@@ -270,18 +277,14 @@ std::vector<CaseBoundaryRow> Search(const CaseBoundarySpec& spec, BoundaryParame
   return rows;
 }
 
-nlohmann::json Number(double value) {
-  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json();
-}
-
 nlohmann::json CheckJson(const CrossingCheck& c, const std::string& p) {
   if (!c.simulated) return {{"note", c.note}};
-  return {{p + "_below", Number(c.below)},
-          {"growth_rate_below", Number(c.growth_rate_below)},
-          {"predicted_below", Number(c.predicted_below)},
-          {p + "_above", Number(c.above)},
-          {"growth_rate_above", Number(c.growth_rate_above)},
-          {"predicted_above", Number(c.predicted_above)},
+  return {{p + "_below", NumberOrNull(c.below)},
+          {"growth_rate_below", NumberOrNull(c.growth_rate_below)},
+          {"predicted_below", NumberOrNull(c.predicted_below)},
+          {p + "_above", NumberOrNull(c.above)},
+          {"growth_rate_above", NumberOrNull(c.growth_rate_above)},
+          {"predicted_above", NumberOrNull(c.predicted_above)},
           {"confirmed", c.confirmed}};
 }
 
@@ -303,10 +306,10 @@ ClosedLoopCase BoundaryCheckCase(const CaseBoundarySpec& spec, const BoundaryLoo
                                  double T, double alpha) {
   ValidateCase(spec);
   if (!IsFixedStepIntegratorName(loop.integrator)) {
-    ThrowInvalidArgument(kContext, "loop.integrator", "\"" + loop.integrator + "\"",
+    ThrowInvalidArgument(kCaseBoundaryContext, "loop.integrator", "\"" + loop.integrator + "\"",
                          "a fixed-step loop integrator (euler, rk4, odeint-rk4)");
   }
-  RequirePositive(kContext, "loop.dt", loop.dt);
+  RequirePositive(kCaseBoundaryContext, "loop.dt", loop.dt);
   const BoundaryConfirmation& c = spec.confirmation;
   const Equilibrium point =
       spec.equilibrium ? *spec.equilibrium : FindEquilibrium(*spec.plant, spec.target);
@@ -363,9 +366,9 @@ nlohmann::json CaseBoundaryRowToJson(const CaseBoundaryRow& row) {
   }
   j[p + "_star"] = locations;
   j["crossing_directions"] = directions;
-  j[p + "_star_analytic"] = row.analytic ? Number(*row.analytic) : nlohmann::json();
+  j[p + "_star_analytic"] = row.analytic ? NumberOrNull(*row.analytic) : nlohmann::json();
   j[p + "_star_minus_analytic"] = row.analytic && !row.crossings.empty()
-                                      ? Number(row.crossings.back().location - *row.analytic)
+                                      ? NumberOrNull(row.crossings.back().location - *row.analytic)
                                       : nlohmann::json();
   nlohmann::json checks = nlohmann::json::array();
   for (const CrossingCheck& c : row.checks) checks.push_back(CheckJson(c, p));

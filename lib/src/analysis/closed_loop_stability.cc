@@ -8,7 +8,7 @@
 namespace lookahead {
 namespace {
 
-constexpr const char* kContext = "ClosedLoopStabilityAnalyzer";
+constexpr const char* kStabilityAnalyzerContext = "ClosedLoopStabilityAnalyzer";
 
 }  // namespace
 
@@ -18,10 +18,10 @@ ClosedLoopStabilityAnalyzer::ClosedLoopStabilityAnalyzer(const Plant& plant,
     : plant_(plant), equilibrium_(std::move(equilibrium)), lookahead_(std::move(lookahead)) {
   const int n = plant_.state_dimension();
   const int k = plant_.input_dimension();
-  RequireDimension(kContext, "equilibrium.x", equilibrium_.x.size(), n);
-  RequireDimension(kContext, "equilibrium.u", equilibrium_.u.size(), k);
-  RequireFinite(kContext, "equilibrium.x", equilibrium_.x);
-  RequireFinite(kContext, "equilibrium.u", equilibrium_.u);
+  RequireDimension(kStabilityAnalyzerContext, "equilibrium.x", equilibrium_.x.size(), n);
+  RequireDimension(kStabilityAnalyzerContext, "equilibrium.u", equilibrium_.u.size(), k);
+  RequireFinite(kStabilityAnalyzerContext, "equilibrium.x", equilibrium_.x);
+  RequireFinite(kStabilityAnalyzerContext, "equilibrium.u", equilibrium_.u);
   // Validate the lookahead once, with a placeholder horizon.
   PredictorConfig probe;
   probe.lookahead = lookahead_.integrator;
@@ -36,8 +36,8 @@ std::unique_ptr<ClosedLoopStabilityAnalyzer> ClosedLoopStabilityAnalyzer::Clone(
 }
 
 void ClosedLoopStabilityAnalyzer::Update(double T, double alpha) {
-  RequirePositive(kContext, "T", T);
-  RequirePositive(kContext, "alpha", alpha);
+  RequirePositive(kStabilityAnalyzerContext, "T", T);
+  RequirePositive(kStabilityAnalyzerContext, "alpha", alpha);
   if (T != cached_T_) {
     // A new horizon: a new predictor (the horizon is part of its configuration) and one
     // lookahead with sensitivities at the equilibrium.

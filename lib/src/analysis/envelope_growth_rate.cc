@@ -10,16 +10,16 @@ namespace lookahead {
 
 namespace {
 
-constexpr const char* kContext = "FitEnvelopeGrowth";
+constexpr const char* kEnvelopeGrowthContext = "FitEnvelopeGrowth";
 
 // The fit over the peaks after t_start; rate and the peak times are set only with >= 2 peaks.
 EnvelopeGrowth FitPeaks(const std::vector<double>& time, const std::vector<double>& e,
                         double t_start) {
   if (time.size() != e.size()) {
-    ThrowInvalidArgument(kContext, "e size", std::to_string(e.size()),
+    ThrowInvalidArgument(kEnvelopeGrowthContext, "e size", std::to_string(e.size()),
                          "equal to the time size " + std::to_string(time.size()));
   }
-  RequireFinite(kContext, "t_start", t_start);
+  RequireFinite(kEnvelopeGrowthContext, "t_start", t_start);
   std::size_t end = e.size();
   for (std::size_t i = 0; i < e.size(); ++i) {
     if (!std::isfinite(e[i]) || !std::isfinite(time[i])) {
@@ -27,8 +27,8 @@ EnvelopeGrowth FitPeaks(const std::vector<double>& time, const std::vector<doubl
       break;
     }
     if (i > 0 && !(time[i] > time[i - 1])) {
-      ThrowInvalidArgument(kContext, "time[" + std::to_string(i) + "]", FormatNumber(time[i]),
-                           "> the previous sample time (increasing)");
+      ThrowInvalidArgument(kEnvelopeGrowthContext, "time[" + std::to_string(i) + "]",
+                           FormatNumber(time[i]), "> the previous sample time (increasing)");
     }
   }
   // ln|e_peak| = c + rate t over the strict local maxima after t_start.
@@ -61,7 +61,8 @@ EnvelopeGrowth FitPeaks(const std::vector<double>& time, const std::vector<doubl
 std::optional<EnvelopeGrowth> TryFitEnvelopeGrowth(const std::vector<double>& time,
                                                    const std::vector<double>& e, double t_start,
                                                    int min_peaks) {
-  if (min_peaks < 2) ThrowInvalidArgument(kContext, "min_peaks", std::to_string(min_peaks), ">= 2");
+  if (min_peaks < 2)
+    ThrowInvalidArgument(kEnvelopeGrowthContext, "min_peaks", std::to_string(min_peaks), ">= 2");
   const EnvelopeGrowth growth = FitPeaks(time, e, t_start);
   if (growth.peaks < min_peaks) return std::nullopt;
   return growth;
@@ -71,7 +72,8 @@ EnvelopeGrowth FitEnvelopeGrowth(const std::vector<double>& time, const std::vec
                                  double t_start) {
   const EnvelopeGrowth growth = FitPeaks(time, e, t_start);
   if (growth.peaks < 2) {
-    ThrowInvalidArgument(kContext, "peaks after t_start", std::to_string(growth.peaks),
+    ThrowInvalidArgument(kEnvelopeGrowthContext, "peaks after t_start",
+                         std::to_string(growth.peaks),
                          ">= 2 (an oscillation over the fitted window)");
   }
   return growth;
@@ -79,9 +81,9 @@ EnvelopeGrowth FitEnvelopeGrowth(const std::vector<double>& time, const std::vec
 
 double DeviationGrowthRate(const SimulationResult& result, double target_output, double t_start,
                            int output) {
-  constexpr const char* kContext = "DeviationGrowthRate";
+  constexpr const char* kEnvelopeGrowthContext = "DeviationGrowthRate";
   if (output < 0 || output >= result.outputs.cols()) {
-    ThrowInvalidArgument(kContext, "output", std::to_string(output),
+    ThrowInvalidArgument(kEnvelopeGrowthContext, "output", std::to_string(output),
                          "in [0, " + std::to_string(result.outputs.cols()) + ")");
   }
   std::vector<double> e(result.sample_count());
@@ -97,7 +99,7 @@ double DeviationGrowthRate(const SimulationResult& result, double target_output,
   }
   const std::optional<LineFit> fit = FitLine(t, log_e);
   if (!fit) {
-    ThrowInvalidArgument(kContext, "samples after t_start", std::to_string(t.size()),
+    ThrowInvalidArgument(kEnvelopeGrowthContext, "samples after t_start", std::to_string(t.size()),
                          ">= 2 finite, nonzero deviations");
   }
   return fit->slope;

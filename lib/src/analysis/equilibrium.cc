@@ -10,7 +10,7 @@
 namespace lookahead {
 namespace {
 
-constexpr const char* kContext = "FindEquilibrium";
+constexpr const char* kEquilibriumContext = "FindEquilibrium";
 
 // F(x, u) = [f(x, u); h(x) - r] into residual.
 void Residual(const Plant& plant, const VectorConstRef& target, const Vector& x, const Vector& u,
@@ -29,25 +29,25 @@ Equilibrium FindEquilibrium(const Plant& plant, const VectorConstRef& target,
   const int k = plant.input_dimension();
   const int p = plant.output_dimension();
   if (p != k || k < 1) {
-    ThrowInvalidArgument(kContext, "plant output dimension p", std::to_string(p),
+    ThrowInvalidArgument(kEquilibriumContext, "plant output dimension p", std::to_string(p),
                          "equal to the input dimension k = " + std::to_string(k) + " >= 1");
   }
-  RequireDimension(kContext, "target", target.size(), p);
-  RequireFinite(kContext, "target", target);
-  RequirePositive(kContext, "tolerance", options.tolerance);
+  RequireDimension(kEquilibriumContext, "target", target.size(), p);
+  RequireFinite(kEquilibriumContext, "target", target);
+  RequirePositive(kEquilibriumContext, "tolerance", options.tolerance);
   if (options.max_iterations < 1) {
-    ThrowInvalidArgument(kContext, "max_iterations", std::to_string(options.max_iterations),
-                         ">= 1");
+    ThrowInvalidArgument(kEquilibriumContext, "max_iterations",
+                         std::to_string(options.max_iterations), ">= 1");
   }
   Equilibrium point{Vector::Zero(n), Vector::Zero(k)};
   if (options.initial_x.size() > 0) {
-    RequireDimension(kContext, "initial_x", options.initial_x.size(), n);
-    RequireFinite(kContext, "initial_x", options.initial_x);
+    RequireDimension(kEquilibriumContext, "initial_x", options.initial_x.size(), n);
+    RequireFinite(kEquilibriumContext, "initial_x", options.initial_x);
     point.x = options.initial_x;
   }
   if (options.initial_u.size() > 0) {
-    RequireDimension(kContext, "initial_u", options.initial_u.size(), k);
-    RequireFinite(kContext, "initial_u", options.initial_u);
+    RequireDimension(kEquilibriumContext, "initial_u", options.initial_u.size(), k);
+    RequireFinite(kEquilibriumContext, "initial_u", options.initial_u);
     point.u = options.initial_u;
   }
   const double scale = std::max(1.0, target.lpNorm<Eigen::Infinity>());

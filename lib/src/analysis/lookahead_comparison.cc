@@ -21,15 +21,11 @@ namespace lookahead {
 
 namespace {
 
-constexpr char kContext[] = "LookaheadComparisonConfig";
+constexpr char kComparisonContext[] = "LookaheadComparisonConfig";
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 
 void RequireSameShape(const char* context, const MatrixConstRef& a, const MatrixConstRef& b) {
   RequireShape(context, "second matrix", b, a.rows(), a.cols());
-}
-
-nlohmann::json Number(double value) {
-  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json();
 }
 
 // Median over `batches` batches of the wall time per Predict call (g and dg/du); a batch repeats
@@ -145,7 +141,8 @@ void ValidateIntegratorConfigAt(const std::string& field, const IntegratorConfig
   try {
     ValidateIntegratorConfig(config);
   } catch (const std::invalid_argument& error) {
-    throw std::invalid_argument(std::string(kContext) + " " + field + ": " + error.what());
+    throw std::invalid_argument(std::string(kComparisonContext) + " " + field + ": " +
+                                error.what());
   }
 }
 
@@ -153,7 +150,8 @@ void ParseDerivativeMethodAt(const std::string& field, const std::string& name) 
   try {
     ParseDerivativeMethod(name);
   } catch (const std::invalid_argument& error) {
-    throw std::invalid_argument(std::string(kContext) + " " + field + ": " + error.what());
+    throw std::invalid_argument(std::string(kComparisonContext) + " " + field + ": " +
+                                error.what());
   }
 }
 
@@ -276,37 +274,38 @@ std::vector<DerivativeMethodSetting> DefaultAgreementMethods(const Plant& plant)
 }
 
 void ValidateLookaheadComparisonConfig(const LookaheadComparisonConfig& config) {
-  if (config.settings.empty()) ThrowInvalidArgument(kContext, "settings", "empty", "non-empty");
+  if (config.settings.empty())
+    ThrowInvalidArgument(kComparisonContext, "settings", "empty", "non-empty");
   for (std::size_t i = 0; i < config.settings.size(); ++i) {
     const ComparisonSetting& s = config.settings[i];
     const std::string field = "settings[" + std::to_string(i) + "]";
     ValidateIntegratorConfigAt(field + ".config", s.config);
     if (IsFixedStepIntegratorName(s.config.name) && !s.step_count) {
-      ThrowInvalidArgument(kContext, field + ".step_count", "absent",
+      ThrowInvalidArgument(kComparisonContext, field + ".step_count", "absent",
                            "given for the fixed-step scheme " + s.config.name);
     }
     if (s.step_count && *s.step_count < 1) {
-      ThrowInvalidArgument(kContext, field + ".step_count", std::to_string(*s.step_count),
+      ThrowInvalidArgument(kComparisonContext, field + ".step_count", std::to_string(*s.step_count),
                            ">= 1");
     }
     // The order fit reads step_count as the scheme's N: it must be the config's.
     if (IsFixedStepIntegratorName(s.config.name) && s.config.step_count != s.step_count) {
-      ThrowInvalidArgument(kContext, field + ".step_count", std::to_string(*s.step_count),
+      ThrowInvalidArgument(kComparisonContext, field + ".step_count", std::to_string(*s.step_count),
                            "equal to config.step_count (use FixedStepSetting)");
     }
   }
   if (config.timing_batches < 0 ||
       (config.timing_batches > 0 && config.timing_batches % 2 == 0)) {
-    ThrowInvalidArgument(kContext, "timing_batches", std::to_string(config.timing_batches),
-                         "odd and >= 1, or 0 (no timing)");
+    ThrowInvalidArgument(kComparisonContext, "timing_batches",
+                         std::to_string(config.timing_batches), "odd and >= 1, or 0 (no timing)");
   }
-  RequireNonNegative(kContext, "batch_seconds", config.batch_seconds);
+  RequireNonNegative(kComparisonContext, "batch_seconds", config.batch_seconds);
   if (config.min_asymptotic_steps < 1) {
-    ThrowInvalidArgument(kContext, "min_asymptotic_steps",
+    ThrowInvalidArgument(kComparisonContext, "min_asymptotic_steps",
                          std::to_string(config.min_asymptotic_steps), ">= 1");
   }
-  RequireNonNegative(kContext, "round_off_floor", config.round_off_floor);
-  RequireNonNegative(kContext, "reference_uncertainty_factor",
+  RequireNonNegative(kComparisonContext, "round_off_floor", config.round_off_floor);
+  RequireNonNegative(kComparisonContext, "reference_uncertainty_factor",
                      config.reference_uncertainty_factor);
   for (std::size_t i = 0; i < config.agreement_methods.size(); ++i) {
     const DerivativeMethodSetting& m = config.agreement_methods[i];
@@ -315,7 +314,7 @@ void ValidateLookaheadComparisonConfig(const LookaheadComparisonConfig& config) 
     ValidateIntegratorConfigAt(field + ".lookahead", m.lookahead);
   }
   for (std::size_t i = 0; i < config.agreement_horizons.size(); ++i) {
-    RequirePositive(kContext, "agreement_horizons[" + std::to_string(i) + "]",
+    RequirePositive(kComparisonContext, "agreement_horizons[" + std::to_string(i) + "]",
                     config.agreement_horizons[i]);
   }
 }
@@ -396,10 +395,10 @@ nlohmann::json WorkPrecisionRowToJson(const WorkPrecisionRow& row) {
           {"setting", s.label},
           {"step_count", s.step_count ? nlohmann::json(*s.step_count) : nlohmann::json()},
           {"tolerance", s.tolerance ? nlohmann::json(*s.tolerance) : nlohmann::json()},
-          {"error_g", Number(row.error_g)},
-          {"error_dgdu", Number(row.error_dgdu)},
-          {"error_dgdx", Number(row.error_dgdx)},
-          {"seconds_per_eval", Number(row.seconds_per_eval)},
+          {"error_g", NumberOrNull(row.error_g)},
+          {"error_dgdu", NumberOrNull(row.error_dgdu)},
+          {"error_dgdx", NumberOrNull(row.error_dgdx)},
+          {"seconds_per_eval", NumberOrNull(row.seconds_per_eval)},
           {"rhs_evals", row.statistics.rhs_evaluations},
           {"sensitivity_rhs_evals", row.statistics.sensitivity_rhs_evaluations},
           {"jacobian_evals", row.statistics.jacobian_evaluations},

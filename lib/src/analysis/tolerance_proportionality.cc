@@ -5,6 +5,7 @@
 #include "lookahead/analysis/line_fit.h"
 #include "lookahead/core/validation.h"
 #include "lookahead/integrators/integrator_config.h"
+#include "lookahead/io/json_summary.h"
 
 namespace lookahead {
 namespace {
@@ -42,10 +43,6 @@ ToleranceFit FitTolerance(const std::vector<const ToleranceRow*>& rows, bool sen
     fit.points = line->points;
   }
   return fit;
-}
-
-nlohmann::json ToleranceJsonNumber(double value) {
-  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json();
 }
 
 }  // namespace
@@ -87,8 +84,8 @@ nlohmann::json ToleranceRowToJson(const ToleranceRow& row) {
           {"sensitivity_error_control", row.sensitivity_error_control},
           {"rtol", row.rtol},
           {"atol", row.atol},
-          {"error_g", ToleranceJsonNumber(row.error_g)},
-          {"error_dgdu", ToleranceJsonNumber(row.error_dgdu)},
+          {"error_g", NumberOrNull(row.error_g)},
+          {"error_dgdu", NumberOrNull(row.error_dgdu)},
           {"steps", row.statistics.steps}};
 }
 

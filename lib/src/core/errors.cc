@@ -7,8 +7,8 @@
 
 namespace lookahead {
 namespace {
-std::string Describe(const std::string& scheme, const std::string& flag_name, int flag,
-                     double time, double step, const std::string& detail) {
+std::string DescribeSolverError(const std::string& scheme, const std::string& flag_name, int flag,
+                                double time, double step, const std::string& detail) {
   std::ostringstream out;
   out << scheme << " failed: " << flag_name << " (flag " << flag << ") at t = "
       << FormatNumber(time) << ", step = " << FormatNumber(step);
@@ -19,7 +19,7 @@ std::string Describe(const std::string& scheme, const std::string& flag_name, in
 
 SolverError::SolverError(std::string scheme, std::string flag_name, int flag, double time,
                          double step, const std::string& detail)
-    : std::runtime_error(Describe(scheme, flag_name, flag, time, step, detail)),
+    : std::runtime_error(DescribeSolverError(scheme, flag_name, flag, time, step, detail)),
       scheme_(std::move(scheme)),
       flag_name_(std::move(flag_name)),
       flag_(flag),

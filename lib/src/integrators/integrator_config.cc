@@ -15,7 +15,7 @@
 namespace lookahead {
 namespace {
 
-constexpr const char* kContext = "IntegratorConfig";
+constexpr const char* kIntegratorConfigContext = "IntegratorConfig";
 
 std::string JoinNames() {
   std::string joined;
@@ -73,29 +73,32 @@ bool IsFixedStepIntegratorName(const std::string& name) {
 void ValidateIntegratorConfig(const IntegratorConfig& config) {
   const auto& names = IntegratorNames();
   if (std::find(names.begin(), names.end(), config.name) == names.end()) {
-    ThrowInvalidArgument(kContext, "name", "\"" + config.name + "\"", "one of " + JoinNames());
+    ThrowInvalidArgument(kIntegratorConfigContext, "name", "\"" + config.name + "\"",
+                         "one of " + JoinNames());
   }
   if (IsFixedStepIntegratorName(config.name)) {
     ValidateFixedStepSettings(FixedStepFrom(config));
   } else {
     // An adaptive scheme chooses its own steps: a step setting would be silently ignored.
     if (config.step_size) {
-      ThrowInvalidArgument(kContext, "step_size", FormatNumber(*config.step_size),
+      ThrowInvalidArgument(kIntegratorConfigContext, "step_size", FormatNumber(*config.step_size),
                            "unset for the adaptive integrator " + config.name +
                                " (it chooses its own steps; set rtol and atol)");
     }
     if (config.step_count) {
-      ThrowInvalidArgument(kContext, "step_count", std::to_string(*config.step_count),
+      ThrowInvalidArgument(kIntegratorConfigContext, "step_count",
+                           std::to_string(*config.step_count),
                            "unset for the adaptive integrator " + config.name +
                                " (it chooses its own steps; set rtol and atol)");
     }
-    RequirePositive(kContext, "rtol", config.rtol);
-    RequirePositive(kContext, "atol", config.atol);
+    RequirePositive(kIntegratorConfigContext, "rtol", config.rtol);
+    RequirePositive(kIntegratorConfigContext, "atol", config.atol);
     if (config.max_steps < 1) {
-      ThrowInvalidArgument(kContext, "max_steps", std::to_string(config.max_steps), ">= 1");
+      ThrowInvalidArgument(kIntegratorConfigContext, "max_steps", std::to_string(config.max_steps),
+                           ">= 1");
     }
     if (config.name == "odeint-bulirsch-stoer" && !config.sensitivity_error_control) {
-      ThrowInvalidArgument(kContext, "sensitivity_error_control", "false",
+      ThrowInvalidArgument(kIntegratorConfigContext, "sensitivity_error_control", "false",
                            "true for odeint-bulirsch-stoer (its error checker is odeint's own, "
                            "over the whole augmented state)");
     }

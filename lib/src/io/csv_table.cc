@@ -11,7 +11,7 @@
 namespace lookahead {
 namespace {
 
-constexpr const char* kContext = "CsvTable";
+constexpr const char* kCsvTableContext = "CsvTable";
 
 bool NeedsQuoting(const std::string& text) {
   if (text.empty()) return false;
@@ -46,14 +46,15 @@ std::string FormatCsvNumber(double value) {
 }
 
 CsvTable::CsvTable(std::vector<std::string> header) : header_(std::move(header)) {
-  if (header_.empty()) ThrowInvalidArgument(kContext, "header size", "0", ">= 1");
+  if (header_.empty()) ThrowInvalidArgument(kCsvTableContext, "header size", "0", ">= 1");
   std::unordered_set<std::string> seen;
   for (std::size_t i = 0; i < header_.size(); ++i) {
     if (header_[i].empty()) {
-      ThrowInvalidArgument(kContext, "header[" + std::to_string(i) + "]", "\"\"", "non-empty");
+      ThrowInvalidArgument(kCsvTableContext, "header[" + std::to_string(i) + "]", "\"\"",
+                           "non-empty");
     }
     if (!seen.insert(header_[i]).second) {
-      ThrowInvalidArgument(kContext, "header[" + std::to_string(i) + "]",
+      ThrowInvalidArgument(kCsvTableContext, "header[" + std::to_string(i) + "]",
                            "\"" + header_[i] + "\"", "unique (repeated column name)");
     }
   }
@@ -62,11 +63,11 @@ CsvTable::CsvTable(std::vector<std::string> header) : header_(std::move(header))
 CsvTable CsvTable::FromColumns(std::vector<std::string> header,
                                const std::vector<std::vector<double>>& columns) {
   CsvTable table(std::move(header));
-  RequireDimension(kContext, "columns", static_cast<Eigen::Index>(columns.size()),
+  RequireDimension(kCsvTableContext, "columns", static_cast<Eigen::Index>(columns.size()),
                    static_cast<Eigen::Index>(table.columns()));
   const std::size_t length = columns.front().size();
   for (std::size_t j = 1; j < columns.size(); ++j) {
-    RequireDimension(kContext, "column " + table.header_[j],
+    RequireDimension(kCsvTableContext, "column " + table.header_[j],
                      static_cast<Eigen::Index>(columns[j].size()),
                      static_cast<Eigen::Index>(length));
   }
@@ -80,7 +81,7 @@ CsvTable CsvTable::FromColumns(std::vector<std::string> header,
 }
 
 void CsvTable::CheckRowSize(std::size_t size) const {
-  RequireDimension(kContext, "row", static_cast<Eigen::Index>(size),
+  RequireDimension(kCsvTableContext, "row", static_cast<Eigen::Index>(size),
                    static_cast<Eigen::Index>(header_.size()));
 }
 

@@ -127,7 +127,9 @@ void CheckOptions(const RenderOptions& options) {
 
 // ------------------------------------------------------------------------------- script text
 
-std::string Number(double value) { return std::isfinite(value) ? FormatCsvNumber(value) : "NaN"; }
+std::string PlotNumber(double value) {
+  return std::isfinite(value) ? FormatCsvNumber(value) : "NaN";
+}
 
 // Collects the inline data blocks $D0, $D1, ... of one script.
 class DataBlocks {
@@ -136,7 +138,7 @@ class DataBlocks {
     const std::string name = NextName();
     text_ += name + " << EOD\n";
     for (std::size_t i = 0; i < series.x.size(); ++i) {
-      text_ += Number(series.x[i]) + ' ' + Number(series.y[i]) + '\n';
+      text_ += PlotNumber(series.x[i]) + ' ' + PlotNumber(series.y[i]) + '\n';
     }
     text_ += "EOD\n";
     return name;
@@ -148,8 +150,8 @@ class DataBlocks {
     text_ += name + " << EOD\n";
     for (std::size_t i = 0; i < map.x.size(); ++i) {
       for (std::size_t j = 0; j < map.y.size(); ++j) {
-        text_ += Number(map.x[i]) + ' ' + Number(map.y[j]) + ' ' + Number(CellValue(map, i, j)) +
-                 '\n';
+        text_ += PlotNumber(map.x[i]) + ' ' + PlotNumber(map.y[j]) + ' ' +
+                 PlotNumber(CellValue(map, i, j)) + '\n';
       }
       text_ += '\n';
     }
@@ -169,9 +171,9 @@ class DataBlocks {
       for (std::size_t j = 0; j < map.y.size(); ++j) {
         const double z = CellValue(map, i, j);
         if (std::isnan(z)) continue;
-        text_ += Number(map.x[i]) + ' ' + Number(map.y[j]) + ' ' + Number(x_edges[i]) + ' ' +
-                 Number(x_high[i]) + ' ' + Number(y_edges[j]) + ' ' + Number(y_high[j]) +
-                 ' ' + Number(z) + '\n';
+        text_ += PlotNumber(map.x[i]) + ' ' + PlotNumber(map.y[j]) + ' ' + PlotNumber(x_edges[i]) +
+                 ' ' + PlotNumber(x_high[i]) + ' ' + PlotNumber(y_edges[j]) + ' ' +
+                 PlotNumber(y_high[j]) + ' ' + PlotNumber(z) + '\n';
       }
     }
     text_ += "EOD\n";
@@ -221,8 +223,8 @@ std::string AxisCommands(const char* axis, bool log_axis, const std::optional<Ax
                         " \"%.0e\"\n"
                   : std::string("unset logscale ") + axis + "\n";
   if (range) {
-    out += std::string("set ") + axis + "range [" + Number(range->min) + ":" + Number(range->max) +
-           "]\n";
+    out += std::string("set ") + axis + "range [" + PlotNumber(range->min) + ":" +
+           PlotNumber(range->max) + "]\n";
   } else {
     out += std::string("set autoscale ") + axis + "\n";
   }
@@ -253,7 +255,7 @@ std::string SeriesClause(const std::string& block, const Series& series, std::si
       : overlay             ? kOverlayColors[index % kOverlayColors.size()]
                             : kLineColors[index % kLineColors.size()];
   const int point = kPointTypes[index % kPointTypes.size()];
-  const std::string width = Number(series.line_width);
+  const std::string width = PlotNumber(series.line_width);
   std::string with;
   if (series.style == "points") {
     with = "points pt " + std::to_string(point) + " ps 1.3";
@@ -320,7 +322,7 @@ std::string FigureCommands(const Figure& figure, LegendPosition legend, DataBloc
   if (empty) {
     const double middle = figure.log_y ? std::sqrt(y_empty.min * y_empty.max)
                                        : 0.5 * (y_empty.min + y_empty.max);
-    clauses.push_back(Number(middle) + " with lines lc rgb \"#ffffff\" notitle");
+    clauses.push_back(PlotNumber(middle) + " with lines lc rgb \"#ffffff\" notitle");
   }
   out += "plot ";
   for (std::size_t i = 0; i < clauses.size(); ++i) {
@@ -387,8 +389,8 @@ std::string HeatMapCommands(const HeatMap& map, const RenderOptions& options,
   out += AxisCommands("x", map.log_x, AxisRange{x_edges.front(), x_edges.back()});
   out += AxisCommands("y", map.log_y, AxisRange{y_edges.front(), y_edges.back()});
   out += map.log_z ? "set logscale cb 10\nset format cb \"%.0e\"\n" : "unset logscale cb\n";
-  out += map.z_range ? "set cbrange [" + Number(map.z_range->min) + ":" +
-                           Number(map.z_range->max) + "]\n"
+  out += map.z_range ? "set cbrange [" + PlotNumber(map.z_range->min) + ":" +
+                           PlotNumber(map.z_range->max) + "]\n"
                      : std::string("set autoscale cb\n");
   out += LegendCommand(map.legend == LegendPosition::kAuto ? LegendPosition::kBelow : map.legend);
   // The plot area is at least ~60% of the canvas (margins, colour box): 1.5 px of overlap at
@@ -413,7 +415,7 @@ std::string HeatMapCommands(const HeatMap& map, const RenderOptions& options,
 
 // -------------------------------------------------------------------------------- running
 
-struct Output {
+struct FigureOutput {
   std::filesystem::path final_path;
   std::filesystem::path temporary_path;
   std::string terminal;
@@ -467,10 +469,10 @@ int RunGnuplot(const std::string& gnuplot, const std::vector<std::string>& argum
 }
 
 std::string Script(const std::string& data, const std::string& commands,
-                   const std::vector<Output>& outputs, bool temporary) {
+                   const std::vector<FigureOutput>& outputs, bool temporary) {
   std::string script = "# Made by lookahead (gnuplot_figure.cc); data inline.\nset encoding utf8\n";
   script += data;
-  for (const Output& output : outputs) {
+  for (const FigureOutput& output : outputs) {
     script += "set terminal " + output.terminal + "\n";
     script += "set output " +
               QuoteGnuplotString((temporary ? output.temporary_path : output.final_path).string()) +
@@ -502,7 +504,7 @@ void Render(const std::string& data, const std::string& commands, const std::fil
   const std::string font = "font \"sans," + std::to_string(options.font_size) + "\"";
   const std::string size = "size " + std::to_string(options.width) + "," +
                            std::to_string(options.height);
-  std::vector<Output> outputs;
+  std::vector<FigureOutput> outputs;
   if (options.write_png) {
     const auto path = WithSuffix(stem, ".png");
     outputs.push_back({path, MakeTemporaryPath(path),
@@ -520,7 +522,7 @@ void Render(const std::string& data, const std::string& commands, const std::fil
   auto cleanup = [&]() {
     RemoveQuietly(script_path);
     RemoveQuietly(log_path);
-    for (const Output& output : outputs) RemoveQuietly(output.temporary_path);
+    for (const FigureOutput& output : outputs) RemoveQuietly(output.temporary_path);
   };
   try {
     WriteFileAtomically(script_path, Script(data, commands, outputs, true));
@@ -533,7 +535,7 @@ void Render(const std::string& data, const std::string& commands, const std::fil
       throw std::runtime_error("gnuplot failed rendering " + stem.string() + " (" + how +
                                "): " + messages);
     }
-    for (const Output& output : outputs) {
+    for (const FigureOutput& output : outputs) {
       std::error_code error;
       const auto bytes = std::filesystem::file_size(output.temporary_path, error);
       if (error || bytes == 0) {
@@ -541,7 +543,7 @@ void Render(const std::string& data, const std::string& commands, const std::fil
                                  messages);
       }
     }
-    for (const Output& output : outputs) {
+    for (const FigureOutput& output : outputs) {
       std::error_code error;
       std::filesystem::rename(output.temporary_path, output.final_path, error);
       if (error) {

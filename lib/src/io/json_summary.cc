@@ -1,6 +1,7 @@
 #include "lookahead/io/json_summary.h"
 
 #include <chrono>
+#include <cmath>
 #include <ctime>
 #include <stdexcept>
 
@@ -8,6 +9,10 @@
 #include "lookahead/version.h"
 
 namespace lookahead {
+
+nlohmann::json NumberOrNull(double value) {
+  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json();
+}
 
 nlohmann::json VectorToJson(const VectorConstRef& vector) {
   nlohmann::json array = nlohmann::json::array();

@@ -12,7 +12,7 @@
 namespace lookahead {
 namespace {
 
-constexpr const char* kContext = "PredictorConfig";
+constexpr const char* kPredictorContext = "PredictorConfig";
 
 // A fixed-step lookahead given a step size h runs N = T / h steps per prediction (the nearest
 // integer when the quotient is one to 64 eps, else its ceiling), set as a step count: over
@@ -34,23 +34,24 @@ IntegratorConfig LookaheadWithStepCount(const IntegratorConfig& lookahead, doubl
 }  // namespace
 
 void ValidatePredictorConfig(const PredictorConfig& config) {
-  RequirePositive(kContext, "horizon", config.horizon);
+  RequirePositive(kPredictorContext, "horizon", config.horizon);
   ValidateIntegratorConfig(config.lookahead);
   // A step longer than the horizon would silently become one step of T.
   if (IsFixedStepIntegratorName(config.lookahead.name) && config.lookahead.step_size &&
       *config.lookahead.step_size > config.horizon) {
-    ThrowInvalidArgument(kContext, "lookahead.step_size", FormatNumber(*config.lookahead.step_size),
+    ThrowInvalidArgument(kPredictorContext, "lookahead.step_size",
+                         FormatNumber(*config.lookahead.step_size),
                          "<= horizon = " + FormatNumber(config.horizon));
   }
   const DerivativeMethod method = ParseDerivativeMethod(config.derivative_method);
   if (config.finite_difference_step) {
     if (method != DerivativeMethod::kFiniteDifference) {
-      ThrowInvalidArgument(kContext, "finite_difference_step",
+      ThrowInvalidArgument(kPredictorContext, "finite_difference_step",
                            FormatNumber(*config.finite_difference_step),
                            "unset with derivative_method = " + config.derivative_method +
                                " (only finite-difference reads it)");
     }
-    RequirePositive(kContext, "finite_difference_step", *config.finite_difference_step);
+    RequirePositive(kPredictorContext, "finite_difference_step", *config.finite_difference_step);
   }
 }
 
@@ -61,14 +62,14 @@ Predictor::Predictor(const Plant& plant, const PredictorConfig& config)
   const int k = plant_.input_dimension();
   const int p = plant_.output_dimension();
   if (k < 1) {
-    ThrowInvalidArgument(kContext, "plant input dimension k", std::to_string(k),
+    ThrowInvalidArgument(kPredictorContext, "plant input dimension k", std::to_string(k),
                          ">= 1 (plant = " + plant_.name() + ")");
   }
   if (p != k) {
-    ThrowInvalidArgument(kContext, "plant output dimension p", std::to_string(p),
+    ThrowInvalidArgument(kPredictorContext, "plant output dimension p", std::to_string(p),
                          "equal to the input dimension k = " + std::to_string(k) +
-                             " (the controller inverts a square dg/du; plant = " +
-                             plant_.name() + ")");
+                             " (the controller inverts a square dg/du; plant = " + plant_.name() +
+                             ")");
   }
   integrator_ = MakeIntegrator(LookaheadWithStepCount(config_.lookahead, config_.horizon));
   prediction_.g.resize(p);
@@ -85,7 +86,7 @@ Predictor::Predictor(const Plant& plant, const PredictorConfig& config)
   if (method_ == DerivativeMethod::kAnalytic) {
     const auto* lti = dynamic_cast<const LtiPlant*>(&plant_);
     if (lti == nullptr) {
-      ThrowInvalidArgument(kContext, "derivative_method", "analytic",
+      ThrowInvalidArgument(kPredictorContext, "derivative_method", "analytic",
                            "used with an LTI plant (plant = " + plant_.name() + ")");
     }
     const LtiFlow flow = ComputeLtiFlow(*lti, config_.horizon);

@@ -162,11 +162,6 @@ nlohmann::json StatisticsJson(const IntegratorStatistics& s) {
           {"rejected_steps", s.rejected_steps}};
 }
 
-// JSON has no NaN or infinity: null stands for them.
-nlohmann::json Number(double value) {
-  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json();
-}
-
 }  // namespace
 
 nlohmann::json ClosedLoopCaseToJson(const ClosedLoopCaseRun& run) {
@@ -195,8 +190,8 @@ nlohmann::json ClosedLoopCaseToJson(const ClosedLoopCaseRun& run) {
       c.input_limits.active() ? nlohmann::json(c.input_limits.gamma) : nlohmann::json();
   params["loop_integrator"] = c.loop.name;
   // What ran (Simulate's resolved settings), not only what was asked.
-  params["dt"] = c.sample_period ? nlohmann::json(*c.sample_period)
-                                 : Number(run.result.loop_step_size);
+  params["dt"] =
+      c.sample_period ? nlohmann::json(*c.sample_period) : NumberOrNull(run.result.loop_step_size);
   params["sampled_data"] = c.sample_period.has_value();
   params["lookahead_integrator"] = c.lookahead.name;
   params["lookahead_steps"] = IsFixedStepIntegratorName(c.lookahead.name) && !c.lookahead.step_size
@@ -217,20 +212,20 @@ nlohmann::json ClosedLoopCaseToJson(const ClosedLoopCaseRun& run) {
   if (c.input_delay_samples != 0) params["input_delay_samples"] = c.input_delay_samples;
 
   nlohmann::json metrics;
-  metrics["error_integral"] = Number(m.error_integral);
+  metrics["error_integral"] = NumberOrNull(m.error_integral);
   metrics["error_window"] = {m.error_window[0], m.error_window[1]};
-  metrics["mean_abs_error"] = Number(m.mean_abs_error);
-  metrics["max_abs_output"] = Number(m.max_abs_output);
+  metrics["mean_abs_error"] = NumberOrNull(m.mean_abs_error);
+  metrics["max_abs_output"] = NumberOrNull(m.max_abs_output);
   metrics["final_output"] = VectorToJson(m.final_output);
   metrics["final_state"] = VectorToJson(m.final_state);
   metrics["diverged"] = m.diverged;
-  metrics["divergence_time"] = Number(m.divergence_time);
+  metrics["divergence_time"] = NumberOrNull(m.divergence_time);
   metrics["divergence_reason"] = run.result.divergence_reason;
-  metrics["peak_abs_input"] = Number(m.peak_abs_input);
-  metrics["peak_abs_input_rate"] = Number(m.peak_abs_input_rate);
+  metrics["peak_abs_input"] = NumberOrNull(m.peak_abs_input);
+  metrics["peak_abs_input_rate"] = NumberOrNull(m.peak_abs_input_rate);
   metrics["input_limit_violation"] =
-      Number(MaxLimitViolation(c.input_limits, run.result.states, run.result.inputs));
-  metrics["min_reciprocal_condition"] = Number(m.min_reciprocal_condition);
+      NumberOrNull(MaxLimitViolation(c.input_limits, run.result.states, run.result.inputs));
+  metrics["min_reciprocal_condition"] = NumberOrNull(m.min_reciprocal_condition);
 
   return {{"label", c.label},
           {"params", params},

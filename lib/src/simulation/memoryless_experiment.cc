@@ -13,7 +13,7 @@ namespace lookahead {
 
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kMemorylessNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Records sample `row` at time t: u, y = g(u), r(t), |r - y| and the flow's rate u'.
 void RecordSample(const MemorylessPlant& plant, const Reference& reference,
@@ -31,7 +31,7 @@ void RecordSample(const MemorylessPlant& plant, const Reference& reference,
 }
 
 // The peaks over the recorded samples, and limsup and mean of |r - y| over the window.
-void ComputeMetrics(const MemorylessFlowSettings& settings, MemorylessFlowRun& run) {
+void ComputeMemorylessMetrics(const MemorylessFlowSettings& settings, MemorylessFlowRun& run) {
   const Eigen::Index samples = run.inputs.rows();
   run.final_output = samples > 0 ? Vector(run.outputs.bottomRows(1).transpose()) : Vector();
   for (Eigen::Index i = 0; i < samples; ++i) {
@@ -42,8 +42,8 @@ void ComputeMetrics(const MemorylessFlowSettings& settings, MemorylessFlowRun& r
           std::max(run.peak_abs_input_rate, run.rates.row(i).cwiseAbs().maxCoeff());
     }
   }
-  run.limsup_error = kNaN;
-  run.mean_abs_error = kNaN;
+  run.limsup_error = kMemorylessNaN;
+  run.mean_abs_error = kMemorylessNaN;
   if (!run.diverged) {
     double maximum = 0.0, sum = 0.0;
     int count = 0;
@@ -58,7 +58,7 @@ void ComputeMetrics(const MemorylessFlowSettings& settings, MemorylessFlowRun& r
   }
   run.bound = settings.sup_reference_rate
                   ? *settings.sup_reference_rate / settings.gain.final_alpha()
-                  : kNaN;
+                  : kMemorylessNaN;
   run.bound_holds = !run.diverged && run.limsup_error <= run.bound;
 }
 
@@ -84,7 +84,7 @@ NewtonRaphsonRun RunNewtonRaphson(const MemorylessPlant& plant, const VectorCons
       break;
     }
   }
-  run.observed_order = kNaN;
+  run.observed_order = kMemorylessNaN;
   for (std::size_t n = 1; n + 1 < run.residuals.size(); ++n) {
     const double e0 = run.residuals[n - 1];
     const double e1 = run.residuals[n];
@@ -137,8 +137,8 @@ MemorylessFlowRun RunMemorylessFlow(const MemorylessPlant& plant, const Referenc
   run.inputs.resize(samples, k);
   run.outputs.resize(samples, k);
   run.references.resize(samples, k);
-  run.rates = Matrix::Constant(samples, k, kNaN);
-  run.divergence_time = kNaN;
+  run.rates = Matrix::Constant(samples, k, kMemorylessNaN);
+  run.divergence_time = kMemorylessNaN;
   Vector y(k), r(k), rate(k);
   Eigen::Index row = 0;
   try {
@@ -165,7 +165,7 @@ MemorylessFlowRun RunMemorylessFlow(const MemorylessPlant& plant, const Referenc
   run.time.resize(static_cast<std::size_t>(row));
   run.error.resize(static_cast<std::size_t>(row));
   run.loop = integrator->statistics();
-  ComputeMetrics(settings, run);
+  ComputeMemorylessMetrics(settings, run);
   return run;
 }
 

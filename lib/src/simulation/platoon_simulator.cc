@@ -21,8 +21,8 @@
 namespace lookahead {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kPlatoonPi = 3.14159265358979323846;
+constexpr double kPlatoonNaN = std::numeric_limits<double>::quiet_NaN();
 
 // A reference the platoon sets at every sample from the robots' states (it is not a function
 // of time alone); Value ignores t. The controller never reads the derivative.
@@ -55,11 +55,11 @@ double OpenUniform(std::mt19937_64& engine) {
 double StandardNormal(std::mt19937_64& engine) {
   const double u1 = OpenUniform(engine);
   const double u2 = OpenUniform(engine);
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * kPi * u2);
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * kPlatoonPi * u2);
 }
 
-std::optional<std::string> DivergenceReason(const Vector& states, const Vector& inputs,
-                                            double bound) {
+std::optional<std::string> PlatoonDivergenceReason(const Vector& states, const Vector& inputs,
+                                                   double bound) {
   if (!states.allFinite()) return "non-finite state";
   if (!inputs.allFinite()) return "non-finite input";
   const double size = states.lpNorm<Eigen::Infinity>();
@@ -82,7 +82,7 @@ Vector PlatoonInitialStates(const PlatoonConfig& config) {
     Eigen::Vector2d point = CirclePoint(config.circle_center, config.circle_radius, phi);
     point.x() += config.position_offset_stddev * StandardNormal(engine);
     point.y() += config.position_offset_stddev * StandardNormal(engine);
-    const double heading = phi + 0.5 * kPi + config.heading_stddev * StandardNormal(engine);
+    const double heading = phi + 0.5 * kPlatoonPi + config.heading_stddev * StandardNormal(engine);
     // The body sits l behind its steered point along the heading.
     states[3 * i] = point.x() - config.lookahead_distance * std::cos(heading);
     states[3 * i + 1] = point.y() - config.lookahead_distance * std::sin(heading);
@@ -141,13 +141,13 @@ PlatoonResult SimulatePlatoon(const PlatoonConfig& config, const VectorConstRef&
   PlatoonResult result;
   result.robot_count = n;
   result.t_final = config.t_final;
-  result.divergence_time = kNaN;
+  result.divergence_time = kPlatoonNaN;
   result.time.reserve(static_cast<std::size_t>(capacity));
   result.states.resize(capacity, 3 * n);
   result.points.resize(capacity, 2 * n);
   result.inputs.resize(capacity, 2 * n);
   result.references.resize(capacity, 2 * n);
-  result.input_rates = Matrix::Constant(capacity, 2 * n, kNaN);
+  result.input_rates = Matrix::Constant(capacity, 2 * n, kPlatoonNaN);
   result.leader_targets.resize(capacity, 2);
   result.pair_distances.resize(capacity, n - 1);
   result.radial_errors.resize(capacity, n);
@@ -206,7 +206,7 @@ PlatoonResult SimulatePlatoon(const PlatoonConfig& config, const VectorConstRef&
         loop->Advance(plant, t, t_next, inputs.segment<2>(2 * i), states.segment<3>(3 * i));
       }
       inputs += (t_next - t) * rates;
-      if (auto reason = DivergenceReason(states, inputs, config.divergence_bound)) {
+      if (auto reason = PlatoonDivergenceReason(states, inputs, config.divergence_bound)) {
         result.diverged = true;
         result.divergence_time = t_next;
         result.divergence_reason = *reason;

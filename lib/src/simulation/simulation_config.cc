@@ -11,7 +11,7 @@
 namespace lookahead {
 namespace {
 
-constexpr const char* kContext = "SimulationConfig";
+constexpr const char* kSimulationConfigContext = "SimulationConfig";
 
 // The step size a fixed-step loop takes (nullopt for a step count or an adaptive loop).
 std::optional<double> LoopStepSize(const IntegratorConfig& loop) {
@@ -33,54 +33,55 @@ double StepsIn(double interval, double h) {
 void RequireLoopStepsPerInterval(double steps, double h, const char* interval_name,
                                  double interval) {
   if (steps > kMaxLoopStepsPerInterval) {
-    ThrowInvalidArgument(kContext, "loop.step_size", FormatNumber(h),
-                         "at most " + FormatNumber(kMaxLoopStepsPerInterval) +
-                             " steps per " + interval_name + " = " + FormatNumber(interval) +
-                             " (it would take " + FormatNumber(steps) + ")");
+    ThrowInvalidArgument(kSimulationConfigContext, "loop.step_size", FormatNumber(h),
+                         "at most " + FormatNumber(kMaxLoopStepsPerInterval) + " steps per " +
+                             interval_name + " = " + FormatNumber(interval) + " (it would take " +
+                             FormatNumber(steps) + ")");
   }
 }
 
 }  // namespace
 
 void ValidateSimulationConfig(const SimulationConfig& config) {
-  RequireFinite(kContext, "t_initial", config.t_initial);
-  RequireFinite(kContext, "t_final", config.t_final);
+  RequireFinite(kSimulationConfigContext, "t_initial", config.t_initial);
+  RequireFinite(kSimulationConfigContext, "t_final", config.t_final);
   if (!(config.t_final > config.t_initial)) {
-    ThrowInvalidArgument(kContext, "t_final", FormatNumber(config.t_final),
+    ThrowInvalidArgument(kSimulationConfigContext, "t_final", FormatNumber(config.t_final),
                          "> t_initial = " + FormatNumber(config.t_initial));
   }
-  RequirePositive(kContext, "output_step", config.output_step);
+  RequirePositive(kSimulationConfigContext, "output_step", config.output_step);
   ValidateIntegratorConfig(config.loop);
   if (config.sample_period) {
     const double h = *config.sample_period;
-    RequirePositive(kContext, "sample_period", h);
+    RequirePositive(kSimulationConfigContext, "sample_period", h);
     // output_step = m h for an integer m >= 1, up to the rounding of the quotient (64 eps, the
     // slack FixedStepGrid allows).
     const double quotient = config.output_step / h;
     const double nearest = std::round(quotient);
     if (nearest < 1.0 ||
         std::abs(quotient - nearest) > 64.0 * std::numeric_limits<double>::epsilon() * quotient) {
-      ThrowInvalidArgument(kContext, "output_step", FormatNumber(config.output_step),
+      ThrowInvalidArgument(kSimulationConfigContext, "output_step",
+                           FormatNumber(config.output_step),
                            "an integer multiple of sample_period = " + FormatNumber(h));
     }
   }
   if (!(config.divergence_bound > 0.0)) {
-    ThrowInvalidArgument(kContext, "divergence_bound", FormatNumber(config.divergence_bound),
-                         "> 0");
+    ThrowInvalidArgument(kSimulationConfigContext, "divergence_bound",
+                         FormatNumber(config.divergence_bound), "> 0");
   }
-  ValidateMeasurementNoise(kContext, config.measurement_noise);
+  ValidateMeasurementNoise(kSimulationConfigContext, config.measurement_noise);
   if (config.input_delay_samples < 0 || config.input_delay_samples > kMaxInputDelaySamples) {
-    ThrowInvalidArgument(kContext, "input_delay_samples",
+    ThrowInvalidArgument(kSimulationConfigContext, "input_delay_samples",
                          std::to_string(config.input_delay_samples),
                          ">= 0 and <= " + std::to_string(kMaxInputDelaySamples));
   }
   if (!config.sample_period && config.measurement_noise.enabled()) {
-    ThrowInvalidArgument(kContext, "measurement_noise.standard_deviation",
+    ThrowInvalidArgument(kSimulationConfigContext, "measurement_noise.standard_deviation",
                          FormatNumber(config.measurement_noise.standard_deviation),
                          "0 unless sample_period is set (noise is on the sampled state)");
   }
   if (!config.sample_period && config.input_delay_samples != 0) {
-    ThrowInvalidArgument(kContext, "input_delay_samples",
+    ThrowInvalidArgument(kSimulationConfigContext, "input_delay_samples",
                          std::to_string(config.input_delay_samples),
                          "0 unless sample_period is set (the delay counts sample periods)");
   }
@@ -88,11 +89,12 @@ void ValidateSimulationConfig(const SimulationConfig& config) {
   const std::optional<double> h = LoopStepSize(config.loop);
   // A step longer than the run would silently become one step of the run's length.
   if (h && *h > run_length) {
-    ThrowInvalidArgument(kContext, "loop.step_size", FormatNumber(*h),
+    ThrowInvalidArgument(kSimulationConfigContext, "loop.step_size", FormatNumber(*h),
                          "<= t_final - t_initial = " + FormatNumber(run_length));
   }
   if (config.sample_period && *config.sample_period > run_length) {
-    ThrowInvalidArgument(kContext, "sample_period", FormatNumber(*config.sample_period),
+    ThrowInvalidArgument(kSimulationConfigContext, "sample_period",
+                         FormatNumber(*config.sample_period),
                          "<= t_final - t_initial = " + FormatNumber(run_length));
   }
   if (h) {
@@ -104,11 +106,10 @@ void ValidateSimulationConfig(const SimulationConfig& config) {
   }
   const double samples = (config.t_final - config.t_initial) / config.output_step;
   if (samples > kMaxRecordedSamples) {
-    ThrowInvalidArgument(kContext, "output_step", FormatNumber(config.output_step),
+    ThrowInvalidArgument(kSimulationConfigContext, "output_step", FormatNumber(config.output_step),
                          "at most " + FormatNumber(kMaxRecordedSamples) + " samples over [" +
-                             FormatNumber(config.t_initial) + ", " +
-                             FormatNumber(config.t_final) + "] (it would record " +
-                             FormatNumber(samples) + ")");
+                             FormatNumber(config.t_initial) + ", " + FormatNumber(config.t_final) +
+                             "] (it would record " + FormatNumber(samples) + ")");
   }
 }
 

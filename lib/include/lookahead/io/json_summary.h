@@ -12,6 +12,9 @@
 
 namespace lookahead {
 
+/// value as a JSON number, or null when it is not finite (JSON has no NaN or infinity).
+nlohmann::json NumberOrNull(double value);
+
 /// A vector as a JSON array of numbers. Non-finite entries become null (JSON has no NaN or
 /// infinity; nlohmann::json serialises a non-finite double as null).
 nlohmann::json VectorToJson(const VectorConstRef& vector);
