@@ -5,15 +5,17 @@ find_package(CLI11 CONFIG REQUIRED)
 add_library(lookahead_study_common
   common/study_options.cc
   common/progress_reporter.cc
+  common/child_jobs.cc
   common/closed_loop_case.cc
   common/closed_loop_study.cc
   common/paper_report.cc
-  common/child_jobs.cc
 )
 target_include_directories(lookahead_study_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lookahead_study_common PUBLIC lookahead::lookahead CLI11::CLI11)
 lookahead_set_warnings(lookahead_study_common)
-set_target_properties(lookahead_study_common PROPERTIES UNITY_BUILD ${LOOKAHEAD_UNITY_BUILD})
+# Unity build in two batches, one per core: every study waits for this library.
+set_target_properties(lookahead_study_common PROPERTIES UNITY_BUILD ${LOOKAHEAD_UNITY_BUILD}
+                                                        UNITY_BUILD_BATCH_SIZE 3)
 lookahead_record_unity_sources(lookahead_study_common)
 # The studies are drivers (flags, files, figures); the numerical work is in the library, which
 # keeps -O3, so they compile at -O1: their run time does not change (run_all 39 s either way)

@@ -7,7 +7,8 @@
 // OUT/<study>/stdout.txt and its stderr (progress) passed through. Progress on stderr: "[run_all] 3/8 pendulum_constant
 // ... done in 2.1 s". Then writes OUT/REPORT.md: every study's figures, its cases, and the
 // paper's values (data/paper_values.csv) beside ours with a generated comparison and a note.
-// Studies run --jobs at a time (default: the number of cores), performance alone at the end.
+// Studies run --jobs at a time (default: the number of cores), the two longest started first,
+// performance alone at the end. REPORT.md lists them in the order above.
 // Run:    run_all [--out DIR] [--quick] [--with-performance] [--studies a,b] [--jobs N]
 //         [--bin-dir DIR] [--paper-values FILE]
 // Exit:   0 all studies ran; 1 a study is missing from the build directory or failed (the
@@ -44,6 +45,10 @@ const std::vector<std::string> kStudies{"position_ramp",      "position_sine",
                                         "stability_boundary", "integrator_comparison",
                                         "robustness",         "variants",
                                         "performance"};
+
+// Started first, because they take longest (34 s and 22 s of the 40 s run_all takes on 2
+// cores): the short studies then fill the other core while they run.
+const std::vector<std::string> kLongestStudies{"stability_boundary", "integrator_comparison"};
 
 std::optional<nlohmann::json> ReadJson(const std::filesystem::path& path) {
   std::ifstream file(path);
@@ -253,6 +258,10 @@ std::vector<StudyRecord> RunStudies(const RunnerOptions& options,
       (name == "performance" ? alone : parallel).push_back(records.size() - 1);
     }
   }
+  std::stable_partition(parallel.begin(), parallel.end(), [&](std::size_t index) {
+    return std::find(kLongestStudies.begin(), kLongestStudies.end(), records[index].name) !=
+           kLongestStudies.end();
+  });
   const std::size_t total = parallel.size() + alone.size();
   std::size_t started = 0;
   RunStudyGroup(records, parallel, options.jobs, bin, out_dir, options, total, started, failed);
