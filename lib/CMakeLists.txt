@@ -19,9 +19,7 @@ add_library(lookahead
   src/integrators/cvodes_integrator.cc
   src/integrators/sundials_compat.h
   src/integrators/odeint_runge_kutta4_integrator.cc
-  src/integrators/odeint_dopri5_integrator.cc
-  src/integrators/odeint_fehlberg78_integrator.cc
-  src/integrators/odeint_bulirsch_stoer_integrator.cc
+  src/integrators/odeint_adaptive_integrators.cc
   src/integrators/reference_mp_integrator.cc
   src/analysis/lti_closed_form.cc
   src/analysis/position_example.cc
@@ -132,9 +130,8 @@ endfunction()
 set_target_properties(lookahead PROPERTIES UNITY_BUILD ${LOOKAHEAD_UNITY_BUILD}
                                            UNITY_BUILD_BATCH_SIZE 8)
 set_source_files_properties(
-  src/integrators/cvodes_integrator.cc src/integrators/odeint_dopri5_integrator.cc
-  src/integrators/odeint_runge_kutta4_integrator.cc
-  src/integrators/odeint_fehlberg78_integrator.cc src/integrators/odeint_bulirsch_stoer_integrator.cc
+  src/integrators/cvodes_integrator.cc src/integrators/odeint_runge_kutta4_integrator.cc
+  src/integrators/odeint_adaptive_integrators.cc
   src/integrators/reference_mp_integrator.cc src/systems/extended_precision_models.cc
   PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 lookahead_record_unity_sources(lookahead)
