@@ -21,7 +21,7 @@ option(LOOKAHEAD_INSTALL "Generate the install rules (library, headers, CMake pa
 # loading it costs as much CPU as parsing them. With ccache, set
 # CCACHE_SLOPPINESS=pch_defines,time_macros to keep cache hits.
 option(LOOKAHEAD_PRECOMPILED_HEADERS "Precompile GoogleTest and Eigen for the tests" ON)
-option(LOOKAHEAD_UNITY_BUILD "Compile the library's files in batches (faster full builds)" ON)
+option(LOOKAHEAD_UNITY_BUILD "Compile the libraries' and tests' files in batches (faster full builds)" ON)
 option(LOOKAHEAD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 find_package(Eigen3 3.4 REQUIRED CONFIG)
