@@ -31,6 +31,8 @@ TEST(AllocationTest, CounterSeesEigenAndOperatorNew) {
     Vector v(1000);
     v.setZero();
     std::string s(100, 'x');
+    test::Escape(v.data());
+    test::Escape(s.data());
     EXPECT_EQ(v.size() + static_cast<Eigen::Index>(s.size()), 1100);
   }
   EXPECT_GE(test::AllocationCount() - before, 2);

@@ -1,4 +1,5 @@
 #include "lookahead/systems/lti_plant.h"
+#include "lookahead/analysis/spectral.h"
 #include "test_utilities/numeric_constants.h"
 #include "test_utilities/expect_invalid_argument.h"
 
@@ -6,10 +7,10 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <random>
 #include <stdexcept>
 #include <string>
 
-#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
 namespace lookahead {
@@ -178,12 +179,10 @@ TEST(MakeRandomStableLtiTest, IsHurwitzWithRealPartsInRange) {
         ASSERT_EQ(plant.C().rows(), k);
         ASSERT_EQ(plant.C().cols(), n);
         EXPECT_EQ(plant.d(), Vector::Zero(n));
-        const Eigen::EigenSolver<Matrix> solver(plant.A(), /*computeEigenvectors=*/false);
-        ASSERT_EQ(solver.info(), Eigen::Success);
         // A is normal (orthogonal similarity of a normal block-diagonal matrix), so its
         // eigenvalues are perfectly conditioned: errors ~ n eps ||A||; 100x margin.
         const double tolerance = 100 * n * kEps * std::max(1.0, plant.A().norm());
-        for (const auto& eigenvalue : solver.eigenvalues()) {
+        for (const auto& eigenvalue : Eigenvalues(plant.A())) {
           EXPECT_GE(eigenvalue.real(), -3.0 - tolerance) << "n " << n << " seed " << seed;
           EXPECT_LE(eigenvalue.real(), -0.5 + tolerance) << "n " << n << " seed " << seed;
         }
@@ -206,6 +205,34 @@ TEST(MakeRandomStableLtiTest, IsReproducibleForASeed) {
   EXPECT_EQ(first.A(), second.A());
   EXPECT_EQ(first.B(), second.B());
   EXPECT_EQ(first.C(), second.C());
+}
+
+// The draws come in the documented order (D, the matrix whose QR gives Q, then C, then B, each
+// column by column), whatever order a compiler evaluates a call's arguments in: C and B equal,
+// bit for bit, the draws of the same seed replayed here.
+TEST(MakeRandomStableLtiTest, DrawsCBeforeBInTheDocumentedOrder) {
+  for (const int n : {3, 4}) {
+    const int k = 2;
+    const unsigned seed = 7;
+    std::mt19937 generator(seed);
+    std::normal_distribution<double> normal(0.0, 1.0);
+    std::uniform_real_distribution<double> decay(0.5, 3.0);
+    for (int i = 0; i + 1 < n; i += 2) {
+      decay(generator);
+      normal(generator);
+    }
+    if (n % 2 == 1) decay(generator);
+    for (int i = 0; i < n * n; ++i) normal(generator);
+    Matrix C(k, n);
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < k; ++i) C(i, j) = normal(generator);
+    Matrix B(n, k);
+    for (int j = 0; j < k; ++j)
+      for (int i = 0; i < n; ++i) B(i, j) = normal(generator);
+    const LtiPlant plant = MakeRandomStableLti(n, k, seed);
+    EXPECT_EQ(plant.C(), C) << "n " << n;
+    EXPECT_EQ(plant.B(), B) << "n " << n;
+  }
 }
 
 TEST(MakeRandomStableLtiTest, DiffersAcrossSeeds) {

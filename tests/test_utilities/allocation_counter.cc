@@ -12,6 +12,7 @@ void __libc_free(void* pointer);
 
 namespace {
 std::atomic<long> allocations{0};
+const void* volatile escaped = nullptr;  // written by Escape, read by nobody
 }  // namespace
 
 extern "C" {
@@ -33,5 +34,7 @@ void free(void* pointer) noexcept { __libc_free(pointer); }
 namespace lookahead::test {
 
 long AllocationCount() { return allocations.load(std::memory_order_relaxed); }
+
+void Escape(const void* pointer) { escaped = pointer; }
 
 }  // namespace lookahead::test

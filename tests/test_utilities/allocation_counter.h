@@ -12,4 +12,9 @@ namespace lookahead::test {
 /// Allocations (malloc, calloc, realloc calls) since the program started.
 long AllocationCount();
 
+/// Makes `pointer` escape into another translation unit, so that the compiler cannot elide the
+/// allocation behind it (C++14 lets it drop a new / delete pair whose memory it can see unused;
+/// Clang does, for a short std::string).
+void Escape(const void* pointer);
+
 }  // namespace lookahead::test

@@ -105,8 +105,11 @@ LtiPlant MakeRandomStableLti(int n, int k, unsigned seed) {
   const Eigen::HouseholderQR<Matrix> qr(random_matrix(n, n));
   const Matrix Q = qr.householderQ();
   const Matrix A = Q * D * Q.transpose();
-  return LtiPlant(A, random_matrix(n, k), random_matrix(k, n), Vector::Zero(n),
-                  "random-stable-lti");
+  // C is drawn before B, in two statements: the order of a call's arguments is unspecified, and
+  // this is the order every published result of a seed was computed with (GCC's).
+  const Matrix C = random_matrix(k, n);
+  const Matrix B = random_matrix(n, k);
+  return LtiPlant(A, B, C, Vector::Zero(n), "random-stable-lti");
 }
 
 }  // namespace lookahead

@@ -62,6 +62,9 @@ LtiPlant MakeSingleIntegrator(int dimension);
 /// A seeded random stable LTI plant: A = Q D Q^T (Q orthogonal, D real block-diagonal, so A is
 /// normal) with eigenvalues' real parts in
 /// [-3, -0.5], B and C with standard normal entries. Used as the "random 4-state, 2-input" case.
+/// Drawn from std::mt19937(seed) in this order, the same with every compiler: D's 2 x 2 blocks
+/// (decay in [0.5, 3], then rotation, each block), the last 1 x 1 block when n is odd, the n x n
+/// normal matrix whose QR gives Q, then C, then B (matrices column by column).
 /// @throws std::invalid_argument when n < 1 or k < 1 or k > n.
 LtiPlant MakeRandomStableLti(int n, int k, unsigned seed);
 
