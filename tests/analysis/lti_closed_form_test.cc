@@ -78,12 +78,16 @@ Vector Rk4Flow(const LtiPlant& plant, const Vector& x0, const Vector& u, double 
   return x;
 }
 
-template <typename MatrixType>
-double ConditionNumber(const MatrixType& M) {
-  const Eigen::JacobiSVD<MatrixType> svd(M);
-  const Vector sigma = svd.singularValues();
+// One SVD type for every norm and condition number of the file (Eigen's operatorNorm would
+// instantiate a self-adjoint eigensolver per argument type; a complex SVD another SVD).
+Vector SingularValues(const Matrix& M) { return Eigen::JacobiSVD<Matrix>(M).singularValues(); }
+
+double ConditionNumber(const Matrix& M) {
+  const Vector sigma = SingularValues(M);
   return sigma[0] / sigma[sigma.size() - 1];
 }
+
+double SpectralNorm(const Matrix& M) { return SingularValues(M)[0]; }
 
 // Scaling and squaring with a degree-13 Pade approximant has backward error <= eps on the
 // scaled matrix; the s squarings (s <= 3 for the norms <= 7 here) and the condition number
@@ -174,8 +178,10 @@ TEST(ComputeLtiFlow, RandomStablePlantsMatchQuadratureAndEigendecomposition) {
     const Eigen::EigenSolver<Matrix> eigen(A);
     const Eigen::MatrixXcd V = eigen.eigenvectors();
     const Eigen::VectorXcd exp_lambda = (eigen.eigenvalues() * T).array().exp().matrix();
-    const Matrix transition = (V * exp_lambda.asDiagonal() * V.inverse()).real();
-    const double cond_v = ConditionNumber(V);
+    const Eigen::MatrixXcd V_inverse = V.inverse();
+    const Matrix transition = (V * exp_lambda.asDiagonal() * V_inverse).real();
+    // cond_2(V) <= |V|_F |V^{-1}|_F (the Frobenius norm bounds the 2-norm).
+    const double cond_v = V.norm() * V_inverse.norm();
     EXPECT_LE(RelativeError(flow.transition, transition), 64.0 * cond_v * kEps)
         << "seed " << seed;
 
@@ -188,11 +194,12 @@ TEST(ComputeLtiFlow, RandomStablePlantsMatchQuadratureAndEigendecomposition) {
     const double h = T / intervals;
     double max_exponential = 0.0;
     for (int i = 0; i <= intervals; ++i) {
-      max_exponential = std::max(max_exponential, (A * (i * h)).exp().operatorNorm());
+      const Matrix exponential = (A * (i * h)).exp();
+      max_exponential = std::max(max_exponential, SpectralNorm(exponential));
     }
-    const double norm_a = A.operatorNorm();
+    const double norm_a = SpectralNorm(A);
     const double simpson_bound = T * std::pow(h, 4) / 180.0 * std::pow(norm_a, 4) * 2.0 *
-                                 max_exponential * columns.operatorNorm();
+                                 max_exponential * SpectralNorm(columns);
     const double tolerance = simpson_bound + 64.0 * kEps * quadrature.cwiseAbs().maxCoeff();
     EXPECT_LE((flow.input_gain - quadrature.leftCols(2)).cwiseAbs().maxCoeff(), tolerance)
         << "seed " << seed;
@@ -276,8 +283,8 @@ TEST(LtiClosedLoopMatrix, InvertibleAMatchesEquation20) {
       // The two routes differ by cond(A) eps (the solve) amplified by cond(C Gamma_T) (the
       // inverse) and the norms of the factors; 64 covers the roundings of the products.
       const double tolerance = 64.0 * kEps * ConditionNumber(A) * ConditionNumber(output_gain) *
-                               (1.0 + exponential.operatorNorm()) *
-                               (1.0 + plant.C().operatorNorm());
+                               (1.0 + SpectralNorm(exponential)) *
+                               (1.0 + SpectralNorm(plant.C()));
       EXPECT_LE(RelativeError(LtiReferenceGain(plant, T), psi), tolerance)
           << "seed " << seed << ", T = " << T;
       for (double alpha : {1.0, 2.5}) {
