@@ -295,6 +295,12 @@ if(LOOKAHEAD_BUILD_STUDIES)
     endif()
   endif()
   lookahead_add_study_test(variants)
+  # The set-up time script (README, "Findings and measurements") on bad arguments.
+  add_test(NAME study.setup_time.usage
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/studies/setup_time_usage_test.sh
+                   ${PROJECT_SOURCE_DIR}/studies/setup_time.sh
+                   ${CMAKE_BINARY_DIR}/study-tests/setup_time_usage)
+  set_tests_properties(study.setup_time.usage PROPERTIES LABELS study TIMEOUT 60)
   # The study executables against issue 13's bad inputs, interrupted and concurrent runs.
   add_test(NAME study.contract
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/studies/study_contract_test.sh
