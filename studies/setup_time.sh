@@ -61,7 +61,7 @@ readme_command() {
   awk -v marker="<!-- $1 -->" '$0 == marker {getline; getline; print; exit}' "$out/clone/README.md"
 }
 
-# Runs README command $1 in the clone; records wall seconds and exit status.
+# Runs README command $1 in the clone; prints {"wall_s", "compiler_cpu_s", "exit_status"}.
 run_command() {
   name=$1
   command=$(readme_command "$name")
@@ -80,11 +80,11 @@ run_command() {
   wall=$(awk -v a="$start" -v b="$end" 'BEGIN {printf "%.1f", b - a}')
   cpu=$(awk -F '\t' '{s += $1 + $2} END {printf "%.1f", s}' "$log")
   echo "[setup_time] $name: $wall s wall, $cpu s compiler CPU, exit status $status" >&2
-  eval "${name%-command}_json='{\"wall_s\": $wall, \"compiler_cpu_s\": $cpu, \"exit_status\": $status}'"
+  printf '{"wall_s": %s, "compiler_cpu_s": %s, "exit_status": %s}' "$wall" "$cpu" "$status"
 }
 
-run_command main-command
-run_command test-command
+main_json=$(run_command main-command)
+test_json=$(run_command test-command)
 
 largest=$(cat "$out/compile_main.tsv" "$out/compile_test.tsv" |
   awk -F '\t' '{printf "%.1f\t%s\n", $1 + $2, $4}' | sort -rn | head -n 10 |
