@@ -2,8 +2,8 @@
 
 #include <fstream>
 #include <limits>
-#include <regex>
 #include <stdexcept>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -12,6 +12,17 @@
 
 namespace lookahead {
 namespace {
+
+// True when text has pattern's length and, position by position, a decimal digit where pattern
+// has 'd' and pattern's character elsewhere (std::regex would cost 4 s of compile time here).
+bool MatchesDigitPattern(const std::string& text, const std::string& pattern) {
+  if (text.size() != pattern.size()) return false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const bool digit = text[i] >= '0' && text[i] <= '9';
+    if (pattern[i] == 'd' ? !digit : text[i] != pattern[i]) return false;
+  }
+  return true;
+}
 
 TEST(JsonSummaryTest, RootHasTheContractKeys) {
   JsonSummary summary("figure2", {"figure2", "--quick"});
@@ -23,8 +34,7 @@ TEST(JsonSummaryTest, RootHasTheContractKeys) {
   EXPECT_TRUE(root.at("cases").is_array());
   EXPECT_TRUE(root.at("cases").empty());
   const std::string created = root.at("created_utc");
-  EXPECT_TRUE(std::regex_match(created, std::regex(R"(\d{4}-\d{2}-\d{2}T\d{2}:\d{2}:\d{2}Z)")))
-      << created;
+  EXPECT_TRUE(MatchesDigitPattern(created, "dddd-dd-ddTdd:dd:ddZ")) << created;
 }
 
 TEST(JsonSummaryTest, CasesAreAppendedInOrderAndMustBeObjects) {
