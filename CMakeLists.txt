@@ -59,9 +59,9 @@ endfunction()
 
 # GCC collects its own garbage while it compiles; the toolkit's files (Eigen's instantiations)
 # peak below 2.5 GB of compiler memory, so collecting only above 4 GB saves the collections
-# (measured in two rounds over four library batches: 3.5-6 % less compiler CPU, peak memory 2.2 GB instead of
-# 1.8 GB for the largest test file). Only for the toolkit's own build, never for a project
-# that includes it with add_subdirectory.
+# (measured in two rounds over four library batches: 3.5-6 % less compiler CPU; peak memory
+# 2.2 GB instead of 1.8 GB for the largest test file). Only for the toolkit's own build, never
+# for a project that includes it with add_subdirectory.
 if(PROJECT_IS_TOP_LEVEL AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   add_compile_options(--param=ggc-min-expand=1000 --param=ggc-min-heapsize=4194304)
 endif()
