@@ -59,12 +59,12 @@
 #include <thread>
 #include <vector>
 
-#include <Eigen/Eigenvalues>
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include "common/pendulum_sine_benchmark_case.h"
 #include "common/study_options.h"
+#include "lookahead/analysis/spectral.h"
 #include "lookahead/control/newton_flow_controller.h"
 #include "lookahead/control/sinusoid_reference.h"
 #include "lookahead/integrators/euler_integrator.h"
@@ -371,8 +371,7 @@ long MapRows(const lookahead::LtiPlant& plant, const MapGrid& grid, std::size_t 
       J.bottomLeftCorner<1, 2>() = (-alpha / prediction.dg_du(0, 0)) * prediction.dg_dx;
       J(2, 2) = -alpha;
       const Eigen::Matrix3d M = Eigen::Matrix3d::Identity() + kMapLoopStep * J;
-      const Eigen::EigenSolver<Eigen::Matrix3d> eigen(M, /*computeEigenvectors=*/false);
-      if (eigen.eigenvalues().cwiseAbs().maxCoeff() < 1.0) ++stable;
+      if (lookahead::SpectralRadius(M) < 1.0) ++stable;
     }
   }
   return stable;

@@ -11,6 +11,7 @@ add_library(lookahead_test_utilities
   test_utilities/discrete_lti_flow.cc
   test_utilities/expect_invalid_argument.cc
   test_utilities/extended_lti_closed_form.cc
+  test_utilities/singular_values.cc
 )
 target_include_directories(lookahead_test_utilities PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lookahead_test_utilities PUBLIC lookahead::lookahead GTest::gtest)

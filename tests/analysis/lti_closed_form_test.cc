@@ -18,13 +18,16 @@
 #include "test_utilities/analytic_systems.h"
 #include "test_utilities/expect_invalid_argument.h"
 #include "test_utilities/numeric_constants.h"
+#include "test_utilities/singular_values.h"
 
 namespace lookahead {
 namespace {
 
+using test::ConditionNumber;
 using test::ExpectInvalidArgument;
 using test::kEps;
 using test::RelativeError;
+using test::SpectralNorm;
 
 LtiPlant MakeScalarPlant(double lambda, double offset) {
   return LtiPlant(Matrix::Constant(1, 1, lambda), Matrix::Constant(1, 1, 1.0),
@@ -77,17 +80,6 @@ Vector Rk4Flow(const LtiPlant& plant, const Vector& x0, const Vector& u, double 
   }
   return x;
 }
-
-// One SVD type for every norm and condition number of the file (Eigen's operatorNorm would
-// instantiate a self-adjoint eigensolver per argument type; a complex SVD another SVD).
-Vector SingularValues(const Matrix& M) { return Eigen::JacobiSVD<Matrix>(M).singularValues(); }
-
-double ConditionNumber(const Matrix& M) {
-  const Vector sigma = SingularValues(M);
-  return sigma[0] / sigma[sigma.size() - 1];
-}
-
-double SpectralNorm(const Matrix& M) { return SingularValues(M)[0]; }
 
 // Scaling and squaring with a degree-13 Pade approximant has backward error <= eps on the
 // scaled matrix; the s squarings (s <= 3 for the norms <= 7 here) and the condition number

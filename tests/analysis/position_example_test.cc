@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include "lookahead/analysis/lti_closed_form.h"
+#include "lookahead/analysis/spectral.h"
 #include "lookahead/systems/lti_plant.h"
 #include "test_utilities/expect_invalid_argument.h"
 #include "test_utilities/numeric_constants.h"
@@ -52,10 +53,6 @@ std::vector<double> LogSpacedPoints(double first, double last, int points) {
     grid.push_back(first * std::pow(last / first, static_cast<double>(i) / (points - 1)));
   }
   return grid;
-}
-
-Eigen::VectorXcd EigenvaluesOf(const Matrix& M) {
-  return Eigen::EigenSolver<Matrix>(M, /*computeEigenvectors=*/false).eigenvalues();
 }
 
 // Sign changes down the Routh column, with a zero counted as +0 (the epsilon method).
@@ -147,7 +144,7 @@ TEST(PositionExample, CharacteristicPolynomialMatchesEigenvaluesOfPhi) {
         const std::array<double, 4> c = PositionExampleCharacteristicPolynomial(a, T, alpha);
         // Eigenvalues of the general route's Phi_T (not of the closed form's Eq. 30).
         const Matrix phi = LtiClosedLoopMatrix(plant, T, alpha);
-        const Eigen::VectorXcd lambda = EigenvaluesOf(phi);
+        const Eigen::VectorXcd lambda = Eigenvalues(phi);
         ASSERT_EQ(lambda.size(), 3);
         // (z - l0)(z - l1)(z - l2) = z^3 - e1 z^2 + e2 z - e3.
         const std::complex<double> e1 = lambda[0] + lambda[1] + lambda[2];
@@ -209,7 +206,7 @@ TEST(PositionExample, Proposition2AgreesWithEigenvaluesOverAGrid) {
             << "a = " << a << ", T = " << T << ", alpha = " << alpha
             << ", abscissa = " << SpectralAbscissa(phi);
         // Routh: the number of sign changes is the number of eigenvalues in Re > 0.
-        const Eigen::VectorXcd lambda = EigenvaluesOf(phi);
+        const Eigen::VectorXcd lambda = Eigenvalues(phi);
         int unstable_roots = 0;
         for (Eigen::Index i = 0; i < lambda.size(); ++i) unstable_roots += lambda[i].real() > 0.0;
         const std::array<double, 4> column = PositionExampleRouthColumn(a, T, alpha);

@@ -12,8 +12,6 @@
 #include <memory>
 #include <stdexcept>
 
-#include <Eigen/SVD>
-
 #include "lookahead/control/constant_reference.h"
 #include "lookahead/control/newton_flow_controller.h"
 #include "lookahead/control/sinusoid_reference.h"
@@ -21,6 +19,7 @@
 #include "lookahead/systems/inverted_pendulum_plant.h"
 #include "lookahead/systems/lti_plant.h"
 #include "test_utilities/numeric_constants.h"
+#include "test_utilities/singular_values.h"
 
 namespace lookahead {
 namespace {
@@ -89,9 +88,9 @@ TEST(NewtonStepTest, DampedAndPseudoInverseEqualLuOnAWellConditionedJacobian) {
   const Vector u = (Vector(2) << 0.05, 0.3).finished();
   Matrix dg_du;
   const Vector lu = RateWith(*plant, {}, x, u, &dg_du);
-  const Eigen::JacobiSVD<Matrix> svd(dg_du);
-  const double s_min = svd.singularValues().minCoeff();
-  const double condition = svd.singularValues().maxCoeff() / s_min;
+  const Vector singular_values = test::SingularValues(dg_du);
+  const double s_min = singular_values.minCoeff();
+  const double condition = singular_values.maxCoeff() / s_min;
 
   NewtonStepConfig damped;
   damped.method = NewtonStepConfig::Method::kDamped;

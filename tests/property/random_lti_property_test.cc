@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "lookahead/analysis/lti_closed_form.h"
+#include "lookahead/analysis/spectral.h"
 #include "lookahead/control/constant_reference.h"
 #include "lookahead/control/newton_flow_controller.h"
 #include "lookahead/integrators/integrator_config.h"
@@ -71,7 +72,7 @@ TEST(RandomLtiPropertyTest, LemmaTwoConstantTargetIsTrackedWhenPhiIsHurwitz) {
       simulation.output_step = simulation.t_final / 10.0;
       simulation.loop.name = "rk4";
       // rk4 is stable on the loop for dt |lambda| < 2.78; the fastest modes are ~ -3 and -1.
-      const double fastest = phi.eigenvalues().cwiseAbs().maxCoeff();
+      const double fastest = SpectralRadius(phi);
       simulation.loop.step_size = std::min(0.05, 1.0 / fastest);
       const SimulationResult result =
           Simulate(c.plant, controller, reference, c.x0, Vector::Zero(c.u.size()), simulation);
