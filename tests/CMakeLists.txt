@@ -16,12 +16,15 @@ add_library(lookahead_test_utilities
 target_include_directories(lookahead_test_utilities PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lookahead_test_utilities PUBLIC lookahead::lookahead GTest::gtest)
 lookahead_set_warnings(lookahead_test_utilities)
-# Test code compiles at -O1 in Release: it checks the library (built at -O3) and spends little
-# time in its own code, and -O1 compiles about 24 % faster than -O3 (measured on the two largest
-# test files, 13.6 s against 10.3 s of user CPU). Every target reusing the precompiled header
-# must have the same flags.
+# Test code compiles at -Og in Release: it checks the library (built at -O3) and spends little
+# time in its own code (the suite's test times do not change). -O1 compiled the two largest test
+# files in 24 % less CPU than -O3 (10.3 s against 13.6 s); -Og compiles three test batches in
+# 7-31 % less than -O1 (two alternating rounds), where for the study drivers and the Python
+# bindings it makes no difference (they stay at -O1). -O0 is slower than both: nothing inlines
+# Eigen's expression templates. Every target reusing the precompiled header must have the same
+# flags.
 function(lookahead_test_optimization target)
-  target_compile_options(${target} PRIVATE $<$<CONFIG:Release>:-O1>)
+  target_compile_options(${target} PRIVATE $<$<CONFIG:Release>:-Og>)
 endfunction()
 lookahead_test_optimization(lookahead_test_utilities)
 # GoogleTest and Eigen precompiled once and reused by every test executable: measured, the 44
@@ -247,6 +250,7 @@ if(LOOKAHEAD_BUILD_STUDIES)
   add_executable(check_golden studies/check_golden.cc)
   target_link_libraries(check_golden PRIVATE nlohmann_json::nlohmann_json)
   lookahead_set_warnings(check_golden)
+  lookahead_test_optimization(check_golden)
 
   # lookahead_add_study_test(<study>): runs `<study> --quick --out <build>/study-tests/<study>` and
   # compares its summary.json with data/golden/<study>.json.
@@ -316,6 +320,7 @@ if(LOOKAHEAD_BUILD_STUDIES)
     add_executable(compare_case_summaries cases/compare_case_summaries.cc)
     target_link_libraries(compare_case_summaries PRIVATE nlohmann_json::nlohmann_json)
     lookahead_set_warnings(compare_case_summaries)
+    lookahead_test_optimization(compare_case_summaries)
     add_test(NAME cases.paper_case_files
              COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cases/paper_case_files_test.sh
                      $<TARGET_FILE_DIR:track> ${PROJECT_SOURCE_DIR}/data/cases
