@@ -12,7 +12,6 @@
 #include <string>
 
 #include <gtest/gtest.h>
-#include <unsupported/Eigen/MatrixFunctions>
 
 #include "lookahead/systems/lti_plant.h"
 #include "test_utilities/analytic_systems.h"
@@ -52,15 +51,19 @@ Vector RandomVector(int size, unsigned seed) {
   return v;
 }
 
+// e^{As}: the transition of ComputeLtiFlow at horizon s, which the test of the transition
+// checks against an eigendecomposition (no second matrix-exponential code in this file).
+Matrix Exponential(const LtiPlant& plant, double s) { return ComputeLtiFlow(plant, s).transition; }
+
 // Composite Simpson of s -> e^{As} [B, d] on [0, T] with `intervals` (even) sub-intervals,
-// each node's exponential from Eigen's .exp() on its own (no recursion e^{A(s+h)} = e^{As}e^{Ah}).
-Matrix SimpsonGain(const Matrix& A, const Matrix& integrand_columns, double T, int intervals) {
+// each node's exponential on its own (no recursion e^{A(s+h)} = e^{As}e^{Ah}).
+Matrix SimpsonGain(const LtiPlant& plant, const Matrix& integrand_columns, double T,
+                   int intervals) {
   const double h = T / intervals;
-  Matrix sum = Matrix::Zero(A.rows(), integrand_columns.cols());
+  Matrix sum = Matrix::Zero(plant.A().rows(), integrand_columns.cols());
   for (int i = 0; i <= intervals; ++i) {
     const double weight = (i == 0 || i == intervals) ? 1.0 : (i % 2 == 1 ? 4.0 : 2.0);
-    const Matrix exponential = (A * (i * h)).exp();
-    sum += weight * exponential * integrand_columns;
+    sum += weight * Exponential(plant, i * h) * integrand_columns;
   }
   return sum * (h / 3.0);
 }
@@ -182,12 +185,11 @@ TEST(ComputeLtiFlow, RandomStablePlantsMatchQuadratureAndEigendecomposition) {
     // with max_s |e^{As}| taken over the nodes and doubled; plus 64 eps per unit for rounding.
     Matrix columns(4, 3);
     columns << plant.B(), plant.d();
-    const Matrix quadrature = SimpsonGain(A, columns, T, intervals);
+    const Matrix quadrature = SimpsonGain(plant, columns, T, intervals);
     const double h = T / intervals;
     double max_exponential = 0.0;
     for (int i = 0; i <= intervals; ++i) {
-      const Matrix exponential = (A * (i * h)).exp();
-      max_exponential = std::max(max_exponential, SpectralNorm(exponential));
+      max_exponential = std::max(max_exponential, SpectralNorm(Exponential(plant, i * h)));
     }
     const double norm_a = SpectralNorm(A);
     const double simpson_bound = T * std::pow(h, 4) / 180.0 * std::pow(norm_a, 4) * 2.0 *
@@ -267,7 +269,7 @@ TEST(LtiClosedLoopMatrix, InvertibleAMatchesEquation20) {
     const Matrix& A = plant.A();
     for (double T : {0.3, 1.0, 4.0}) {
       // Eq. 20/21 literally: Gamma_T = A^{-1}(e^{AT} - I) B, Psi_T = (C Gamma_T)^{-1}.
-      const Matrix exponential = (A * T).exp();
+      const Matrix exponential = Exponential(plant, T);
       const Matrix gain =
           A.fullPivLu().solve((exponential - Matrix::Identity(4, 4)) * plant.B());
       const Matrix output_gain = plant.C() * gain;
