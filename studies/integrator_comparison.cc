@@ -81,6 +81,7 @@
 #include "common/closed_loop_case.h"
 #include "common/progress_reporter.h"
 #include "common/study_options.h"
+#include "lookahead/analysis/closed_loop_jacobian.h"
 #include "lookahead/analysis/lookahead_comparison.h"
 #include "lookahead/analysis/lti_closed_form.h"
 #include "lookahead/analysis/position_example.h"
@@ -399,8 +400,9 @@ Accuracy CompareAll(const std::vector<Problem>& problems, bool quick) {
 // ----- T* of the position example per lookahead integrator -----
 
 // Spectral radius of the Euler loop step M = I + dt J of the position example's closed loop
-// z = (x, u), J = [[A, B], [-alpha (dg/du)^{-1} dg/dx, -alpha I]], with dg/dx and dg/du from the
-// Predictor (the loop is LTI: the Jacobians do not depend on the point; predicted at z = 0).
+// z = (x, u), J = [[A, B], [-alpha (dg/du)^{-1} dg/dx, -alpha I]] from the library's
+// ClosedLoopJacobian, dg/dx and dg/du from the Predictor (the loop is LTI: the Jacobians do not
+// depend on the point; linearised at z = 0).
 // With lookahead == nullopt, J is the closed form Phi_T (LtiClosedLoopMatrix).
 double LoopSpectralRadius(const lookahead::LtiPlant& plant,
                           const std::optional<IntegratorConfig>& lookahead, double T,
@@ -413,12 +415,7 @@ double LoopSpectralRadius(const lookahead::LtiPlant& plant,
     config.horizon = T;
     config.lookahead = *lookahead;
     Predictor predictor(plant, config);
-    const Prediction& p = predictor.Predict(0.0, Vector::Zero(n), Vector::Zero(k), true);
-    J = Matrix::Zero(n + k, n + k);
-    J.topLeftCorner(n, n) = plant.A();
-    J.topRightCorner(n, k) = plant.B();
-    J.bottomLeftCorner(k, n) = -alpha * p.dg_du.partialPivLu().solve(p.dg_dx);
-    J.bottomRightCorner(k, k) = -alpha * Matrix::Identity(k, k);
+    J = lookahead::ClosedLoopJacobian(predictor, {Vector::Zero(n), Vector::Zero(k)}, alpha);
   } else {
     J = lookahead::LtiClosedLoopMatrix(plant, T, alpha);
   }
