@@ -22,6 +22,7 @@ option(LOOKAHEAD_INSTALL "Generate the install rules (library, headers, CMake pa
 # CCACHE_SLOPPINESS=pch_defines,time_macros to keep cache hits.
 option(LOOKAHEAD_PRECOMPILED_HEADERS "Precompile GoogleTest and Eigen for the tests" ON)
 option(LOOKAHEAD_UNITY_BUILD "Compile the libraries' and tests' files in batches (faster full builds)" ON)
+option(LOOKAHEAD_HEAVY_TESTS "Register the heavy tests (label heavy: fresh builds of their own), which CI runs apart" OFF)
 option(LOOKAHEAD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 find_package(Eigen3 3.4 REQUIRED CONFIG)
@@ -74,6 +75,19 @@ endif()
 add_subdirectory(lib)
 if(LOOKAHEAD_BUILD_PYTHON)
   add_subdirectory(lib/python)
+endif()
+# `installable`: every target that `cmake --install` installs (the library, its optional
+# components and the Python module, each when configured), so that
+# `cmake --build build --target installable && cmake --install build` works on a fresh build
+# directory; the target `lookahead` alone builds the core library only.
+if(LOOKAHEAD_INSTALL)
+  add_custom_target(installable)
+  foreach(installed IN ITEMS lookahead lookahead_expression lookahead_cases lookahead_sweep_cases
+                             lookahead_sweep_mpi lookahead_python)
+    if(TARGET ${installed})
+      add_dependencies(installable ${installed})
+    endif()
+  endforeach()
 endif()
 if(LOOKAHEAD_BUILD_STUDIES)
   add_subdirectory(studies)

@@ -59,11 +59,11 @@ lookahead_add_study(pendulum_sine)
 lookahead_add_study(run_all)
 target_compile_definitions(run_all PRIVATE LOOKAHEAD_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 lookahead_add_study(stability_boundary)
-# Robustness under model mismatch, noise and delay (issue 16), on the sweep engine.
+# Robustness under model mismatch, noise and delay, on the sweep engine.
 lookahead_add_study(robustness)
 lookahead_add_study(variants)
 
-# The performance study (issue 7) times the toolkit with Google Benchmark and calls CVODES
+# The performance study times the toolkit with Google Benchmark and calls CVODES
 # directly for its raw baseline.
 find_package(benchmark CONFIG)
 if(benchmark_FOUND)
@@ -81,7 +81,7 @@ if(benchmark_FOUND)
   endif()
 endif()
 
-# The case-file programs (issue 14): track, boundary and compare, each on one case file. In the
+# The case-file programs: track, boundary and compare, each on one case file. In the
 # target `programs`, not in `studies` (run_all does not run them; the README's main command does
 # not build them); the test command builds everything. Built when lookahead::cases is.
 if(TARGET lookahead_cases)
@@ -97,7 +97,7 @@ if(TARGET lookahead_cases)
   endforeach()
 endif()
 
-# sweep (issue 16): a case file over a grid, on threads or MPI ranks; one of the `programs`.
+# sweep: a case file over a grid, on threads or MPI ranks; one of the `programs`.
 if(TARGET lookahead_sweep_cases)
   lookahead_add_study(sweep NOT_RUN_BY_RUN_ALL)
   add_dependencies(programs sweep)

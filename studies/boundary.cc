@@ -1,4 +1,4 @@
-// boundary CASE.toml: where does the case's closed loop turn stable or unstable (issue 14).
+// boundary CASE.toml: where does the case's closed loop turn stable or unstable.
 //
 // At the equilibrium (x*, u*) of the case's constant target (its constant [reference], or
 // [analysis] target), every crossing T* in [analysis] T_range at the case's alpha, and every
@@ -310,7 +310,7 @@ int main(int argc, char** argv) {
           "boundary",
           "boundary CASE.toml: every stability crossing T* (and alpha*) of the continuous and "
           "the simulated loop at the equilibrium of the case's constant target, confirmed by "
-          "simulation, and the (T, alpha) map with both boundaries (issue 14). The analysis "
+          "simulation, and the (T, alpha) map with both boundaries. The analysis "
           "models the paper's law: the controller variants (law, newton, input limits) are "
           "refused.",
           validate),

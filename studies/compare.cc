@@ -1,4 +1,4 @@
-// compare CASE.toml: which lookahead integrator for this case, at what cost (issue 14).
+// compare CASE.toml: which lookahead integrator for this case, at what cost.
 //
 // At the case's initial point (t = 0, x0, u0, horizon T): g and dg/du of every integrator
 // (euler, rk4, odeint-rk4 at 5..2000 steps; cvodes-bdf, cvodes-adams, odeint-dopri5,
@@ -219,7 +219,7 @@ int main(int argc, char** argv) {
           "compare",
           "compare CASE.toml: work-precision of g and dg/du at the case's initial point for "
           "every integrator, fitted orders, derivative-method agreement, and the closed-loop "
-          "effect of the lookahead integrator on the case's error integral (issue 14; the "
+          "effect of the lookahead integrator on the case's error integral (the "
           "closed loops run with the case's controller variants).",
           validate),
       [&](const StudyOptions& options) { return Run(options, program); });

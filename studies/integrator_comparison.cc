@@ -1,4 +1,4 @@
-// Study integrator_comparison (SPEC "Beyond the paper", item 2): how accurate are g and dg/du?
+// Study integrator_comparison: how accurate are g and dg/du?
 //
 // Question: for each lookahead integrator, how fast do the prediction g(u) = h(xi(t + T)) and
 // its Jacobian dg/du converge, what do they cost, how well do the derivative methods agree,
@@ -119,7 +119,7 @@ constexpr double kAccuracyHorizon = 0.5;
 // Horizons of the reference check and the agreement table.
 const std::vector<double> kAgreementHorizons{0.15, 0.5, 2.0};
 // The reference of every problem: reference-mp at rtol = atol = 1e-26. Its check run (100 times
-// looser) differs from it by about the check's own error, ~1e-24; the bar for a
+// looser) differs from it by about the check's own error, ~1e-24; the bar for a
 // reference's uncertainty is 1e-20.
 constexpr double kReferenceTolerance = 1e-26;
 constexpr double kReferenceUncertaintyLimit = 1e-20;

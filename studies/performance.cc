@@ -1,4 +1,4 @@
-// Performance study (issue 7): is the toolkit far faster than the paper's MATLAB scripts and as
+// Performance study: is the toolkit far faster than the paper's MATLAB scripts and as
 // fast as hand-written C++?
 //
 // Measured with Google Benchmark, each benchmark repeated (--repetitions, default 7) with the
@@ -187,7 +187,7 @@ struct LookaheadBenchmark {
 std::shared_ptr<const lookahead::Plant> MakeBenchmarkPlant(const std::string& name) {
   if (name == "pendulum") return std::make_shared<lookahead::InvertedPendulumPlant>(1.0, 0.2);
 #if LOOKAHEAD_HAVE_EXPRESSIONS
-  if (name == "pendulum-expression" || name == "pendulum-muparser") {  // as text (issue 14)
+  if (name == "pendulum-expression" || name == "pendulum-muparser") {  // as text
     lookahead::ExpressionPlantSpec spec;
     spec.evaluator = name == "pendulum-expression" ? "tape" : "muparser";
     spec.states = {"x1", "x2"};
@@ -1051,7 +1051,7 @@ int main(int argc, char** argv) {
   lookahead::StudyDescription description;
   description.name = kStudy;
   description.summary =
-      "Timing of the toolkit (issue 7): lookahead evaluations for every integrator and "
+      "Timing of the toolkit: lookahead evaluations for every integrator and "
       "derivative method, the whole pendulum_sine case against a hand-fused baseline, the "
       "stability-map kernel and CVODES against a direct CVODES call. Writes summary.json, "
       "lookahead_timings.csv and table.md.";
@@ -1065,7 +1065,7 @@ int main(int argc, char** argv) {
         ->check(CLI::PositiveNumber)
         ->capture_default_str();
   };
-  // The benchmarks time fixed, named settings (the issue's cases); a shared override would
+  // The benchmarks time fixed, named settings (the cases of the performance targets); a shared override would
   // silently not apply, so it is refused as a usage error.
   description.validate = [](const lookahead::StudyOptions& options) {
     const bool overridden = options.loop_integrator || options.lookahead_integrator ||

@@ -1,5 +1,5 @@
 // Paper Fig. 3: the unstable position plant (a = 0.5) tracking r(t) = 2 + sin t (Sec. III.A),
-// plus the start-up jerk remedy the paper leaves for future work (SPEC "Beyond the paper" 4).
+// plus the start-up jerk remedy the paper leaves for future work.
 //
 // Plant y' = v, v' = a v + u with a = 0.5 (untransformed, y = position), x0 = 0, u0 = 0.
 // Cases: T = 3 (stable by Prop. 2, T > 1 / (alpha - a) = 2, but lags the target); T = 0.4 with

@@ -1,4 +1,4 @@
-// Robustness of the lookahead controller (issue 16): model mismatch, measurement noise and
+// Robustness of the lookahead controller: model mismatch, measurement noise and
 // input delay, measured with the sweep engine (lookahead/sweep) underneath.
 //
 // Questions: how do the tracking error E = int_5^tf |r - y| dt and the steady-state error

@@ -1,5 +1,5 @@
 #!/bin/sh
-# Fresh set-up time (issue 12): clones a commit into a new folder and runs the README's main
+# Fresh set-up time: clones a commit into a new folder and runs the README's main
 # command, then its test command, exactly as written there (with bash, as .ci/run does), timing
 # each command and every compiler run (CMAKE_CXX_COMPILER_LAUNCHER, also inherited by the
 # consumer projects that CTest builds).
@@ -12,7 +12,7 @@
 #            "test_command": {...}, "largest_compiles": [[cpu_s, output], ...]}
 #   COMMIT  what to clone from this checkout (default HEAD)
 # No compiler cache is used (CCACHE_DISABLE=1); run it on a machine that is otherwise idle.
-# The figures in the README ("Findings and measurements") come from this script.
+# The figures in studies/FINDINGS.md ("Set-up time") come from this script.
 set -eu
 if [ $# -lt 1 ] || [ $# -gt 2 ]; then
   echo "usage: sh studies/setup_time.sh OUTDIR [COMMIT]" >&2

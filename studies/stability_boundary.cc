@@ -1,4 +1,4 @@
-// Stability boundary of the simulated loop (SPEC "Beyond the paper" item 1; paper Sec. II.D,
+// Stability boundary of the simulated loop (paper Sec. II.D,
 // Proposition 2, and Sec. III.A: "T = 0.5 ... undamped oscillations ... obtained for T = 0.53").
 //
 // Question: how do the loop integrator and its step dt, and the lookahead integrator and its

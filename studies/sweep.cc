@@ -1,4 +1,4 @@
-// A case file over a parameter grid, on all cores or over MPI ranks (issue 16).
+// A case file over a parameter grid, on all cores or over MPI ranks.
 //
 // Question: how does a case's tracking error (or its stability boundary T*) change over a
 // grid of its settings: horizon, gain, steps, tolerances, plant parameters, initial state,

@@ -1,6 +1,6 @@
 #!/bin/sh
 # sweep_benchmark.sh BUILD_DIR [OUT_DIR [ROUNDS]]
-# The speed of the sweep program (issue 16): the paper's pendulum_sine case (T = 0.2, alpha = 8,
+# The speed of the sweep program: the paper's pendulum_sine case (T = 0.2, alpha = 8,
 # Euler loop dt = 0.01 and Euler lookahead with 100 steps, 35 s) over a 2000-point grid
 # (controller.T = lin:0.15:1:40 x controller.alpha = lin:1:20:50), run as 1 process with
 # 1 thread, 1 process with 2 threads and 2 MPI ranks of 1 thread each, ROUNDS times (default 1)

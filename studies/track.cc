@@ -1,4 +1,4 @@
-// track CASE.toml: does the case's closed loop track its target, and how well (issue 14).
+// track CASE.toml: does the case's closed loop track its target, and how well.
 //
 // Runs the tracking case of a case file (plant, reference, controller, loop and lookahead
 // integrators, simulation; the shared flags override the file) and reports the metrics: the
@@ -193,7 +193,7 @@ int main(int argc, char** argv) {
       argc, argv,
       program.Description(
           "track",
-          "track CASE.toml: the closed loop of a case file (issue 14), its metrics (error "
+          "track CASE.toml: the closed loop of a case file, its metrics (error "
           "integral over the window, mean and max error, peak |u| and |u'|, divergence) and "
           "figures of y against r, the error on a log axis, u and u'. Shared flags override the "
           "file, the controller variants' flags (--law, --newton, --input-limits, ...) its "

@@ -1,4 +1,4 @@
-// Issue 17: the controller variants of the follow-up literature against the paper's law: the
+// The controller variants of the follow-up literature against the paper's law: the
 // feed-forward law, input limits kept by an integral control barrier function, on the
 // pendulum-sine case of Fig. 5 and on a quadrotor flying three paths at two speeds.
 //
@@ -431,7 +431,7 @@ int main(int argc, char** argv) {
   StudyDescription description;
   description.name = "variants";
   description.summary =
-      "Issue 17: the paper's law against the feed-forward law and input limits kept by an "
+      "The paper's law against the feed-forward law and input limits kept by an "
       "integral control barrier function, on the pendulum-sine case and a quadrotor flying a "
       "horizontal circle, a vertical circle and a figure-eight at two speeds (100 Hz).";
   description.validate = Validate;

@@ -184,7 +184,7 @@ lookahead_add_test(sweep/sweep_table_test LABELS unit)
 lookahead_add_test(sweep/sweep_checkpoint_test LABELS unit)
 lookahead_add_test(sweep/sweep_runner_test LABELS unit)
 
-# The sweep engine across processes (issue 16): a driver sweeping a built-in pendulum case,
+# The sweep engine across processes: a driver sweeping a built-in pendulum case,
 # run on 1 and 2 MPI ranks, 1 and 2 threads, killed and resumed; the outputs must be equal
 # byte for byte. Each run takes a second or two.
 add_executable(sweep_engine_driver sweep/sweep_engine_driver.cc)
@@ -232,7 +232,7 @@ if(TARGET lookahead_expression)
   endif()
 endif()
 
-# Case files (issue 14): the parser, when lookahead::cases is built; a case file over a grid.
+# Case files: the parser, when lookahead::cases is built; a case file over a grid.
 if(TARGET lookahead_cases)
   lookahead_add_test(cases/case_file_test LABELS unit LINK lookahead_cases)
   lookahead_add_test(sweep_cases/case_sweep_test LABELS sweep STANDALONE
@@ -300,13 +300,13 @@ if(LOOKAHEAD_BUILD_STUDIES)
     endif()
   endif()
   lookahead_add_study_test(variants)
-  # The set-up time script (README, "Findings and measurements") on bad arguments.
+  # The set-up time script (studies/FINDINGS.md) on bad arguments.
   add_test(NAME study.setup_time.usage
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/studies/setup_time_usage_test.sh
                    ${PROJECT_SOURCE_DIR}/studies/setup_time.sh
                    ${CMAKE_BINARY_DIR}/study-tests/setup_time_usage)
   set_tests_properties(study.setup_time.usage PROPERTIES LABELS study TIMEOUT 60)
-  # The study executables against issue 13's bad inputs, interrupted and concurrent runs.
+  # The study executables against bad inputs, interrupted and concurrent runs.
   add_test(NAME study.contract
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/studies/study_contract_test.sh
                    $<TARGET_FILE_DIR:pendulum_sine> ${CMAKE_BINARY_DIR}/study-tests/contract)
@@ -314,7 +314,7 @@ if(LOOKAHEAD_BUILD_STUDIES)
   if(TARGET performance)
     lookahead_add_study_test(performance)
   endif()
-  # The case-file programs (issue 14): every paper case file against its study, the bad files
+  # The case-file programs: every paper case file against its study, the bad files
   # and flags, and a plant the toolkit does not ship (expression plants) against a compiled one.
   if(TARGET track)
     add_executable(compare_case_summaries cases/compare_case_summaries.cc)
@@ -335,7 +335,7 @@ if(LOOKAHEAD_BUILD_STUDIES)
              COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cases/bad_case_files_test.sh
                      $<TARGET_FILE_DIR:track> ${CMAKE_BINARY_DIR}/case-tests/bad ${case_expressions})
     set_tests_properties(cases.bad_files PROPERTIES LABELS cases TIMEOUT 600)
-    # The controller variants of case files against the library (issue 17).
+    # The controller variants of case files against the library.
     lookahead_add_test(cases/case_controller_variants_test LABELS cases STANDALONE
                        LINK lookahead_cases)
     set(case_variant_definitions "LOOKAHEAD_CASES_DIR=\"${PROJECT_SOURCE_DIR}/data/cases\"")
@@ -423,8 +423,32 @@ if(LOOKAHEAD_INSTALL AND NOT LOOKAHEAD_SANITIZE)
                          FIXTURES_REQUIRED lookahead_prefix TIMEOUT 600)
   endif()
 endif()
-# The README's copies of the consumer's files equal the files.
+# The README's copies of the consumer's files equal the files, and so do the reference pages'
+# copies (the consumer programs, the two-tank case file).
 add_test(NAME consumer.readme_copy
          COMMAND ${CMAKE_COMMAND} -DREADME=${PROJECT_SOURCE_DIR}/README.md
                  -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/readme_copy_test.cmake)
 set_tests_properties(consumer.readme_copy PROPERTIES LABELS consumer)
+# Every relative link of the Markdown pages names a file and heading that exist, and the README
+# links to every reference page.
+if(Python3_Interpreter_FOUND)
+  add_test(NAME docs.links
+           COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/markdown_links.py
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(docs.links PROPERTIES LABELS docs)
+endif()
+# Heavy checks (a fresh build of their own), registered with LOOKAHEAD_HEAVY_TESTS: the README's
+# install command verbatim on a fresh build directory.
+if(LOOKAHEAD_HEAVY_TESTS)
+  add_test(NAME docs.install_command
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/docs/install_command_test.sh ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_BINARY_DIR}/install-command-test)
+  set_tests_properties(docs.install_command PROPERTIES LABELS "heavy;docs" TIMEOUT 1800)
+endif()
+foreach(page IN ITEMS lib data/cases)
+  string(REPLACE "/" "_" page_name "${page}")
+  add_test(NAME docs.copies.${page_name}
+           COMMAND ${CMAKE_COMMAND} -DREADME=${PROJECT_SOURCE_DIR}/${page}/README.md
+                   -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/readme_copy_test.cmake)
+  set_tests_properties(docs.copies.${page_name} PROPERTIES LABELS docs)
+endforeach()

@@ -37,7 +37,7 @@ if(TARGET lookahead_cases)
   target_compile_definitions(lookahead_python PRIVATE LOOKAHEAD_PYTHON_CASES)
 endif()
 # The bindings convert arguments and call the library, whose numerical code keeps -O3; at -O1
-# they compile in less CPU (see README, "From Python") and a call costs microseconds either way.
+# they compile in less CPU (see lib/python/README.md) and a call costs microseconds either way.
 target_compile_options(lookahead_python PRIVATE $<$<CONFIG:Release>:-O1>)
 # The library's symbols stay inside the module (no clash with another module linking it).
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND NOT APPLE)

@@ -106,7 +106,7 @@ py::object RunCase(py::handle case_or_path, const OverrideArguments& arguments) 
 }
 
 constexpr const char* kRunCaseDoc = R"doc(
-Runs the tracking case of a case file (TOML; README "Your own system from a case file") as the
+Runs the tracking case of a case file (TOML; data/cases/README.md) as the
 program `track` does: plant, reference, controller, loop and lookahead integrators and
 simulation from the file, then simulate() (RunClosedLoopCase); returns a SimulationResult.
 case: a path or a Case from load_case(). The keywords replace the file's settings as the

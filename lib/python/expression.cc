@@ -59,7 +59,7 @@ A plant written as expressions: x' = f(x, u), y = h(x) with states, inputs and p
 name, exact Jacobians by symbolic differentiation (GiNaC) when the plant is made, and every
 expression then evaluated from a program compiled once (the toolkit's evaluation tape, or
 muParser's bytecode). As fast as a few times a compiled C++ plant, far faster than a Python
-subclass of Plant (README, "From Python").
+subclass of Plant (lib/python/README.md).
 
     lookahead.ExpressionPlant(states=["x1", "x2"], inputs=["u1"],
                               parameters={"a": 1.0, "b": 0.2},

@@ -43,7 +43,7 @@ df/du n x k), output_jacobian(x) dh/dx (p x n); a wrong shape raises ValueError 
 method. x and u arrive as new NumPy arrays (copies of the integrator's scratch). Each call takes
 the GIL, so such a plant works inside simulate() and the analyses (which release it), but it is
 slow: one Python call per right-hand side, microseconds each, against nanoseconds for a C++
-plant (README, "From Python", gives the cost per lookahead).
+plant (lib/python/README.md gives the cost per lookahead).
 
 The methods f, h, jacobians and output_jacobian can be called on every plant (they call the C++
 plant for the built-in ones) and return new arrays.

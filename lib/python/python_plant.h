@@ -26,7 +26,7 @@ namespace py = pybind11;
 /// views of their scratch, which the next stage overwrites, so a view kept by the method would
 /// change under it. Results are checked for shape and copied into the library's storage.
 ///
-/// Slow by nature: a Python call per right-hand side (see README "From Python" for the cost
+/// Slow by nature: a Python call per right-hand side (see lib/python/README.md for the cost
 /// per lookahead); meant for prototyping a model, then an expression plant or a C++ Plant.
 class PythonPlant : public Plant {
  public:

@@ -135,7 +135,7 @@ Two forms:
 Run settings (keywords): x0, u0 (default 0), t_final (10), output_step (the recording step,
 0.01), loop (the loop integrator: an IntegratorConfig or a name; default forward Euler with
 dt = 0.01, the paper's), sample_period (sampled-data mode), error_window ((a, b), default
-(0, t_final)), label. Defaults are the paper's (SPEC, Section III): Euler loop dt = 0.01, Euler
+(0, t_final)), label. Defaults are the paper's (its Section III): Euler loop dt = 0.01, Euler
 lookahead with 100 steps, exact discrete sensitivities, alpha = 1, preview t+T.
 
 Plain mode: the loop integrator advances z' = F(t, z) over each recording interval, taking its

@@ -87,7 +87,7 @@ CaseProgram::CaseProgram(std::vector<UnusedFlag> unused) : unused_(std::move(unu
 
 void CaseProgram::AddArgument(CLI::App& app) {
   app.add_option("case", path_, "the case file (TOML): plant, reference, controller, "
-                                "integrators, simulation, analysis (see README)")
+                                "integrators, simulation, analysis (see data/cases/README.md)")
       ->required();
 }
 

@@ -21,7 +21,7 @@ std::string CaseLabel(double T, double alpha);
 
 /// The cases a study runs: each paper case with ApplyStudyOptions, or, when --T or --alpha is
 /// given, one case (the first paper case with the overrides) relabelled with its T and alpha
-/// (SPEC: "--T, --alpha to run one case instead of the paper's set").
+/// (--T, --alpha run one case instead of the paper's set).
 std::vector<ClosedLoopCase> ResolveCases(const std::vector<ClosedLoopCase>& paper_cases,
                                          const StudyOptions& options);
 

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The command line shared by every study executable (SPEC "Contract of a study executable")
+/// The command line shared by every study executable (the contract every study keeps)
 /// and RunStudy, which turns flags and exceptions into the contract's exit statuses:
 ///   0  success (or --help),
 ///   2  usage error: unknown flag, missing or malformed value, bad number or name, an output

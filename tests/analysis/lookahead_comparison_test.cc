@@ -199,7 +199,7 @@ TEST(LookaheadComparisonTest, APlantThatIsNotBuiltInGetsOrdersAndCvodesAgreesWit
         << quantity << ": " << ErrorsOf(c, "euler", dgdu);
     EXPECT_NEAR(*FindOrder(c, "rk4", quantity).order, 4.0, kOrderTolerance)
         << quantity << ": " << ErrorsOf(c, "rk4", dgdu);
-    // With the next term of the expansion fitted too, within the 0.05.
+    // With the next term of the expansion fitted too, within 0.05.
     ASSERT_TRUE(FindOrder(c, "rk4", quantity).order_with_next_term);
     EXPECT_NEAR(*FindOrder(c, "rk4", quantity).order_with_next_term, 4.0, 0.05)
         << quantity << ": " << ErrorsOf(c, "rk4", dgdu);

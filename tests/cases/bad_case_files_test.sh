@@ -1,7 +1,7 @@
 #!/bin/sh
 # bad_case_files_test.sh BIN_DIR SCRATCH_DIR WITH_EXPRESSIONS(ON|OFF)
 #
-# The case-file programs on bad case files and bad flags, one per class of issue 14 (unknown
+# The case-file programs on bad case files and bad flags, one per class of bad input (unknown
 # key, missing key, wrong type, wrong dimension, TOML syntax, a setting the case cannot take,
 # and with expression plants an undefined symbol and a division by zero): each must exit with
 # status 2, print one line on stderr that starts with FILE:LINE:COLUMN of the offending value
@@ -85,7 +85,7 @@ expect_bad flag_T track good.toml "Invalid command line: --T" --T 0
 expect_bad flag_analytic track good.toml "Invalid command line: --sensitivity analytic" --sensitivity analytic
 expect_bad flag_preview boundary good.toml "Invalid command line: --preview" --preview t
 expect_bad flag_quick track good.toml "Invalid command line: --quick" --quick
-# The controller variants (issue 17): bad [controller] keys at their position, flags checked
+# The controller variants: bad [controller] keys at their position, flags checked
 # against the file's keys, and boundary refusing what its analysis does not model.
 bad bad_law 's/^alpha = 1.0/alpha = 1.0\nlaw = "enhanced"/'
 expect_bad bad_law track bad_law.toml "bad_law.toml:13:7: controller.law: \"enhanced\" is not one of paper, feedforward"

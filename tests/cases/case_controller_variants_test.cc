@@ -1,4 +1,4 @@
-// The controller variants of a case file (issue 17) run as the library runs them: the paper's
+// The controller variants of a case file run as the library runs them: the paper's
 // pendulum-sine case with law = "feedforward" (and with the example file's damped Newton step
 // and input limits) against the ClosedLoopCase built in C++ with the same options, metric for
 // metric; the input limits respected in the run, on the pendulum and on an expression plant

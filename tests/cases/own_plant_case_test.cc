@@ -1,4 +1,4 @@
-// A plant the toolkit does not ship, from a case file (issue 14, "Done when"): the two tanks of
+// A plant the toolkit does not ship, from a case file: the two tanks of
 // data/cases/two_tanks.toml, an expression plant, run through the programs track, boundary and
 // compare as a user would, and their numbers checked against an independent computation: the
 // same model written as a compiled Plant with hand-derived Jacobians, run through the library

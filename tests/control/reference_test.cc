@@ -80,7 +80,7 @@ TEST(ReferenceTest, SumIsTheSumOfItsTerms) {
   EXPECT_NE(sum.Describe().find(" + "), std::string::npos);
 }
 
-// Issue 13, item 14: each component has its own amplitude, frequency and phase, so
+// Each component has its own amplitude, frequency and phase, so
 // (sin t, cos t) is one SinusoidReference (it needed a SumReference); the one-phase
 // constructor gives the same values as before.
 TEST(ReferenceTest, SinusoidComponentsHaveTheirOwnFrequencyAndPhase) {

@@ -115,7 +115,7 @@ class ExpressionPendulumLookaheadTest : public ::testing::TestWithParam<Lookahea
 
 TEST_P(ExpressionPendulumLookaheadTest, EqualsTheCompiledPendulumToOneInTenToTheFourteen) {
   // The right-hand sides are equal bit for bit (test above), so each integrator does the same
-  // arithmetic on both plants; 1e-14 relative is the bound, left for a libm that
+  // arithmetic on both plants; 1e-14 relative is the required bound, left for a libm that
   // rounded a fused sincos differently from sin and cos (one ulp, amplified through the
   // differences of finite-difference dg/du by about 1 / step ~ 1e5: still below 1e-14 only
   // because it does not happen here). reference-mp runs both plants' models in

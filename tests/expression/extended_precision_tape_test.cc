@@ -61,7 +61,7 @@ ExtendedLookahead RunReferenceMp(const ExtendedPrecisionModel& model, const Exte
 
 TEST(ExtendedPrecisionTapeTest, PendulumUnderReferenceMpEqualsTheCompiledPendulumTo1e30) {
   // The same model (a sin x1 - b x2 + u with the same double a, b) in cpp_bin_float_50 on
-  // both sides; their arithmetic order may differ, so not bit for bit: 1e-30 is the issue's
+  // both sides; their arithmetic order may differ, so not bit for bit: 1e-30 is the required
   // bar, and 1e-33 runs leave a factor ~30 for the two runs' own errors. (The model is the
   // tape's with either evaluator: the next test checks muparser's against the compiled one.)
   const InvertedPendulumPlant compiled(1.0, 0.2);

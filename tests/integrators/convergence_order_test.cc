@@ -72,7 +72,7 @@ TEST_P(FixedStepOrderTest, ObservedOrderByStepHalvingIsNominal) {
     errors.push_back(ErrorsOf(Solve(config)));
   }
   for (std::size_t i = 0; i + 1 < errors.size(); ++i) {
-    // order = log2(e(h) / e(h/2)); within 0.1 of nominal, as the issue asks.
+    // order = log2(e(h) / e(h/2)); within 0.1 of nominal, as required.
     EXPECT_NEAR(std::log2(errors[i].state / errors[i + 1].state), c.nominal_order, 0.1)
         << c.name << " state, pair " << i;
     EXPECT_NEAR(std::log2(errors[i].dx_dx0 / errors[i + 1].dx_dx0), c.nominal_order, 0.1)

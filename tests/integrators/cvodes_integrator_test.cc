@@ -39,7 +39,7 @@ constexpr double kAtol = 1e-12;
 // 100 rtol relative.
 constexpr double kGlobalErrorFactor = 100.0;
 constexpr double kStateTolerance = kGlobalErrorFactor * kRtol;
-// The acceptance criterion for dg/du of the position example at rtol = 1e-10.
+// The acceptance criterion for dg/du of the position example at rtol = 1e-10.
 constexpr double kInputDerivativeTolerance = 1e-8;
 
 CvodesIntegrator::Options TightOptions(Method method) {

@@ -60,7 +60,7 @@ TEST(IntegratorConfigTest, BadSettingsNameTheField) {
   EXPECT_NE(MessageOf(adaptive).find("max_steps = 0"), std::string::npos);
 }
 
-// Issue 13, item 2: a setting the scheme does not read is refused, not ignored: an adaptive
+// A setting the scheme does not read is refused, not ignored: an adaptive
 // scheme chooses its own steps.
 TEST(IntegratorConfigTest, StepSettingsOfAnAdaptiveSchemeAreRefused) {
   for (const char* name : {"cvodes-bdf", "cvodes-adams", "odeint-dopri5", "odeint-rk78",

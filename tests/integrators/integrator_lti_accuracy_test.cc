@@ -73,7 +73,7 @@ TEST_P(IntegratorLtiAccuracyTest, RandomStableFourStateTwoInputPlant) {
   for (double T : {0.5, 1.0, 3.0}) ExpectPredictionMatchesClosedForm(GetParam(), plant, x0, u, T);
 }
 
-// Adaptive at rtol 1e-10: 1e-8, the acceptance bound for CVODES dg/du.
+// Adaptive at rtol 1e-10: 1e-8, the acceptance bound for CVODES dg/du.
 INSTANTIATE_TEST_SUITE_P(
     AllIntegrators, IntegratorLtiAccuracyTest,
     ::testing::Values(AccuracyCase{"euler", 10000, 1, 0.0}, AccuracyCase{"rk4", 200, 4, 0.0},

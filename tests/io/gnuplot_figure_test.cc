@@ -141,7 +141,7 @@ TEST_F(GnuplotFigureTest, MultiPanelFigureRenders) {
   ExpectSvg(dir_.path() / "panels.svg");
 }
 
-// Issue 13, item 12: a run that stopped at its start has one sample and NaN rates, and its
+// A run that stopped at its start has one sample and NaN rates, and its
 // unstable case's |y| is zero: a chart with no plottable point renders (empty, with a note)
 // instead of failing with gnuplot's "all points y value undefined".
 TEST_F(GnuplotFigureTest, ChartWithNothingToPlotRendersEmpty) {

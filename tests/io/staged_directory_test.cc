@@ -1,5 +1,5 @@
 // StagedDirectory: a run's outputs appear whole or not at all, stale files go, a live run's
-// lock refuses a second one, a dead run's lock is taken over (issue 13, items 5-7).
+// lock refuses a second one, a dead run's lock is taken over.
 
 #include "lookahead/io/staged_directory.h"
 

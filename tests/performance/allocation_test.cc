@@ -1,5 +1,5 @@
-// No heap allocation per lookahead evaluation or per loop step with the fixed-step integrators
-// (issue 7). This executable links test_utilities/allocation_counter, which replaces malloc,
+// No heap allocation per lookahead evaluation or per loop step with the fixed-step integrators.
+// This executable links test_utilities/allocation_counter, which replaces malloc,
 // calloc, realloc and free, so it counts every allocation: operator new (which calls malloc) as
 // well as Eigen's dynamic matrices (which call malloc directly). Each test warms up once (first
 // use may size scratch), then requires zero allocations over N more evaluations or steps.

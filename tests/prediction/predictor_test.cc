@@ -191,7 +191,7 @@ TEST(PredictorTest, RejectsBadConfigurations) {
   EXPECT_NE(not_square.find("output dimension"), std::string::npos) << not_square;
 }
 
-// Issue 13, item 2: a fixed lookahead step longer than T was silently one step of T.
+// A fixed lookahead step longer than T was silently one step of T.
 TEST(PredictorTest, LookaheadStepLongerThanTheHorizonIsRefused) {
   const InvertedPendulumPlant pendulum;
   PredictorConfig config;
@@ -206,7 +206,7 @@ TEST(PredictorTest, LookaheadStepLongerThanTheHorizonIsRefused) {
   EXPECT_NO_THROW(Predictor(pendulum, config));
 }
 
-// Issue 13, item 15: the finite-difference step is a setting, and it is the step used: on the
+// The finite-difference step is a setting, and it is the step used: on the
 // pendulum with an Euler lookahead (g exact to rounding) the central difference with step r
 // is the quotient of two predictions at u +- r max(1, |u|), and its truncation error grows
 // like r^2 (r = 1e-2 is far worse than the default cbrt(eps)). The setting is refused where

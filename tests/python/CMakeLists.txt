@@ -27,6 +27,16 @@ foreach(name IN LISTS lookahead_python_test_files)
                        ENVIRONMENT "${lookahead_python_environment}")
 endforeach()
 
+# The tutorial notebook (studies/python/tutorial.ipynb, outputs stripped in git) executed cell by
+# cell with nbclient, when the case files are built (it runs one).
+if(TARGET lookahead_cases)
+  add_test(NAME python.tutorial_notebook
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_notebook.py
+                   ${PROJECT_SOURCE_DIR}/studies/python/tutorial.ipynb)
+  set_tests_properties(python.tutorial_notebook PROPERTIES LABELS python TIMEOUT 600
+                       ENVIRONMENT "${lookahead_python_environment};PYDEVD_DISABLE_FILE_VALIDATION=1")
+endif()
+
 # cmake --install puts the module into the prefix's site-packages directory: installed into a
 # prefix under the build directory (the python component alone) and imported from there, from
 # another working directory.
@@ -36,4 +46,13 @@ if(LOOKAHEAD_INSTALL)
   add_test(NAME python.install
            COMMAND sh -c "rm -rf '${prefix}' && '${CMAKE_COMMAND}' --install '${PROJECT_BINARY_DIR}' --component python --prefix '${prefix}' > /dev/null && cd / && PYTHONPATH='${site}' '${Python3_EXECUTABLE}' -c \"import lookahead, sys; print(lookahead.__file__); sys.exit(0 if lookahead.__file__.startswith('${site}/') else 1)\"")
   set_tests_properties(python.install PROPERTIES LABELS python TIMEOUT 300)
+endif()
+
+# `pip install .` into a fresh virtual environment (heavy: the in-tree backend builds the library
+# and the module anew under build/pip-<tag> of the source tree).
+if(LOOKAHEAD_HEAVY_TESTS)
+  add_test(NAME python.pip_install
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/pip_install_test.sh ${Python3_EXECUTABLE}
+                   ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/pip-install-test)
+  set_tests_properties(python.pip_install PROPERTIES LABELS "heavy;python" TIMEOUT 1800)
 endif()

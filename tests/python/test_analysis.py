@@ -65,7 +65,7 @@ def test_comparison_orders_on_an_lti_plant():
     assert result["reference_description"].startswith("closed form")
     assert len(result["work_precision"]) == len(settings)
     orders = {(row["integrator"], row["quantity"]): row["order"] for row in result["orders"]}
-    # Step halving in the asymptotic range: within 0.1 of the nominal order (STYLE.md).
+    # Step halving in the asymptotic range: within 0.1 of the nominal order (the rule of the C++ convergence tests).
     for quantity in ("g", "dg/du"):
         assert abs(orders[("euler", quantity)] - 1.0) <= 0.1
         assert abs(orders[("rk4", quantity)] - 4.0) <= 0.1

@@ -10,7 +10,7 @@ import lookahead
 from conftest import relative_difference
 
 # The expression a*sin(x1) - b*x2 + u1 is evaluated as written (the tape keeps the order of
-# the sum's terms), the same operations as the C++ plant; 1e-12 is the bound.
+# the sum's terms), the same operations as the C++ plant; 1e-12 is the required bound.
 SAME_ARITHMETIC = 1e-12
 
 

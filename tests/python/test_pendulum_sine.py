@@ -12,7 +12,7 @@ import lookahead
 from conftest import relative_difference, source_dir
 
 # The same C++ calls on the same inputs (RunClosedLoopCase with the study's case): the numbers
-# can differ only if the module computed something else. 1e-12 relative is the bound and
+# can differ only if the module computed something else. 1e-12 relative is the required bound and
 # leaves room for nothing but a changed evaluation order.
 SAME_COMPUTATION = 1e-12
 

@@ -299,7 +299,7 @@ TEST(ClosedLoopSimulatorTest, NaNFromThePlantIsReportedAsDivergence) {
   }
 }
 
-// Issue 13, item 4: a lookahead that fails inside [t, t + T] stops the run at the loop time t
+// A lookahead that fails inside [t, t + T] stops the run at the loop time t
 // of the prediction, not at the lookahead's internal time (which was reported as t + T).
 TEST(ClosedLoopSimulatorTest, LookaheadSolverErrorIsReportedAtTheLoopTime) {
   const PoisonedIntegrator plant;
@@ -317,7 +317,7 @@ TEST(ClosedLoopSimulatorTest, LookaheadSolverErrorIsReportedAtTheLoopTime) {
   EXPECT_LT(result.divergence_time, 5.0 - 0.5);
 }
 
-// Issue 13, item 1: a loop step longer than the recording step is taken as asked (it was one
+// A loop step longer than the recording step is taken as asked (it was one
 // step of output_step); the recording step becomes that step, and the result says so.
 TEST(ClosedLoopSimulatorTest, LoopStepLongerThanTheRecordingStepIsTaken) {
   const LtiPlant plant = MakePositionWithDrag(-1.0, 0.0);
@@ -343,7 +343,7 @@ TEST(ClosedLoopSimulatorTest, LoopStepLongerThanTheRecordingStepIsTaken) {
   EXPECT_EQ(fine.sample_count(), 101u);
 }
 
-// Issue 13, items 1 and 11: steps longer than the run, and steps so small that their count
+// Steps longer than the run, and steps so small that their count
 // overflows (it was cast to int: "step_count = -2147483648"), are refused by name.
 TEST(ClosedLoopSimulatorTest, LoopStepsOutOfRangeAreRefusedByName) {
   const LtiPlant plant = MakePositionWithDrag(-1.0, 0.0);
@@ -365,7 +365,7 @@ TEST(ClosedLoopSimulatorTest, LoopStepsOutOfRangeAreRefusedByName) {
             std::string::npos);
 }
 
-// Issue 13, item 3: the default loop (Euler, dt = 0.01) does not collide with the other way of
+// The default loop (Euler, dt = 0.01) does not collide with the other way of
 // saying its step: setting only step_count is accepted (it threw "step_size must be unset").
 TEST(ClosedLoopSimulatorTest, LoopStepCountAloneIsAcceptedAndDefaultIsThePaperStep) {
   const LtiPlant plant = MakePositionWithDrag(-1.0, 0.0);
@@ -392,7 +392,7 @@ TEST(ClosedLoopSimulatorTest, LoopStepCountAloneIsAcceptedAndDefaultIsThePaperSt
   EXPECT_EQ(defaulted.states, explicit_paper.states);
 }
 
-// Issue 13, item 16: plain mode records the input rate from the loop's own evaluation at the
+// Plain mode records the input rate from the loop's own evaluation at the
 // sample (Euler's only stage, RK4's k1) instead of one more lookahead per sample (it ran
 // 15001 lookaheads for 3000 RK4 steps); the rates are the same numbers, bit for bit.
 TEST(ClosedLoopSimulatorTest, InputRateComesFromTheLoopsOwnEvaluations) {

@@ -52,7 +52,7 @@ def main(path):
             out.append(value(label, f"metrics.reference_uncertainty_{quantity}",
                              c["metrics"][f"reference_uncertainty_{quantity}"], abs_=1e-20,
                              why="reference-mp minus its check run (tolerances x 100), relative "
-                                 "max-norm: must stay below ~1e-20 (issue 18)"))
+                                 "max-norm: must stay below ~1e-20"))
     for i, row in enumerate(summary["work_precision"]):
         if row["integrator"] not in FIXED_STEP:
             continue
@@ -77,7 +77,7 @@ def main(path):
                              abs_=1e-3,
                              why="p of the least-squares fit e = C h^p (1 + d h) over the same "
                                  "points: deterministic; expected euler 1, rk4 4 (+- 0.05 on "
-                                 "the pendulum, issue 18)"))
+                                 "the pendulum)"))
     for i, row in enumerate(summary["sensitivity_agreement"]):
         out += identities(f"sensitivity_agreement.{i}", row, ["problem", "method_a", "method_b"],
                           why="row identity of the next value")

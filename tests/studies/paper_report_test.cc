@@ -81,7 +81,7 @@ TEST(PaperReportTest, ReportHasFiguresTablesAndMarksMissingStudies) {
   EXPECT_NE(report.find("no run (MISSING"), std::string::npos);
 }
 
-// Issue 13, item 17: a paper row whose case or quantity is not in the summary of a study that
+// A paper row whose case or quantity is not in the summary of a study that
 // ran compares nothing (REPORT.md said "case not in our summary" for 9 rows); run_all fails
 // on such rows, listed here. Rows of studies that did not run are not counted.
 TEST(PaperReportTest, UnmatchedPaperRowsAreListed) {

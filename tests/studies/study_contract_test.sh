@@ -1,7 +1,7 @@
 #!/bin/sh
 # study_contract_test.sh BIN_DIR SCRATCH_DIR
 #
-# The study executables against the inputs of issue 13 ("What new users broke"): each check
+# The study executables against the inputs new users broke: each check
 # runs a study as a user would and fails (exit 1, naming the check) when a setting is not
 # honoured, a usage error is found after output exists, outputs mix or stay stale, or a signal
 # leaves temporaries or an orphaned child.
@@ -150,7 +150,7 @@ pgrep -f "$bin/stability_boundary --out all" > /dev/null && fail "run_all: the s
 ls -a all 2>/dev/null | grep -q 'staging\|lock\|stdout.tmp' && fail "run_all: temporaries left"
 [ -e all/stability_boundary ] && fail "run_all: the stopped study's outputs appeared"
 
-# Issue 17: the controller variants' flags, honoured (recorded in summary.json) or refused.
+# The controller variants' flags, honoured (recorded in summary.json) or refused.
 "$bin/pendulum_sine" --quick --T 0.2 --alpha 8 --preview t+T --law feedforward --newton pinv \
   --input-limits 2 --barrier-gamma 50 --out variants_flags > /dev/null 2>&1 ||
   fail "variants_flags: pendulum_sine with --law, --newton, --input-limits failed"

@@ -250,7 +250,7 @@ TEST(StudyOptionsTest, StudySpecificFlagsAndValidation) {
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 
-// Issue 13, item 10: one parser for every numeric flag, shared or the study's own.
+// One parser for every numeric flag, shared or the study's own.
 TEST(StudyOptionsTest, CheckNumberTextAcceptsDecimalsOnly) {
   for (const char* good : {"1", "-2.5e-3", ".5", "5.", "+3", "1E6", "0"}) {
     EXPECT_EQ(CheckNumberText(good, NumberKind::kReal), "") << good;
@@ -301,7 +301,7 @@ TEST(StudyOptionsTest, EveryNumericFlagRefusesNanInfEmptyJunkHexAndOutOfRange) {
       EXPECT_NE(run.stderr_text.find(flag), std::string::npos) << run.stderr_text;
     }
   }
-  // Issue 13, item 13: --seed -1 was 18446744073709551615, --seed "" was 0.
+  // --seed -1 was 18446744073709551615, --seed "" was 0.
   for (const std::string value : {"-1", ""}) {
     const StudyRun run = RunWith({"--out", out, "--seed", value}, Succeed, description);
     EXPECT_EQ(run.status, 2) << value;
@@ -309,7 +309,7 @@ TEST(StudyOptionsTest, EveryNumericFlagRefusesNanInfEmptyJunkHexAndOutOfRange) {
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 
-// Issue 13, item 11: sizes are range-checked before use.
+// Sizes are range-checked before use.
 TEST(StudyOptionsTest, LookaheadStepsAreRangeChecked) {
   ScratchDirectory dir;
   const std::string out = (dir.path() / "out").string();
@@ -345,7 +345,7 @@ nlohmann::json ReadSummary(const std::filesystem::path& dir) {
   return json;
 }
 
-// Issue 13, items 5 and 6: a run's outputs appear together or not at all, the directory holds
+// A run's outputs appear together or not at all, the directory holds
 // exactly that run's outputs, each listed in summary.json's "outputs".
 TEST(StudyOptionsTest, OutputsAppearTogetherWithoutStaleFilesAndAreListed) {
   ScratchDirectory dir;
@@ -374,7 +374,7 @@ TEST(StudyOptionsTest, OutputsAppearTogetherWithoutStaleFilesAndAreListed) {
   EXPECT_EQ(EntriesOf(dir.path()), std::vector<std::string>{"out"}) << "no staging left";
 }
 
-// Issue 13, item 5: a second run into a directory that a live run is writing is refused.
+// A second run into a directory that a live run is writing is refused.
 TEST(StudyOptionsTest, ConcurrentRunIntoTheSameOutIsRefused) {
   ScratchDirectory dir;
   const std::filesystem::path out = dir.path() / "out";
@@ -403,7 +403,7 @@ TEST(StudyOptionsTest, OutHoldingOtherFilesIsRefusedAndKept) {
   EXPECT_TRUE(std::filesystem::exists(dir.path() / "notes.txt"));
 }
 
-// Issue 13, item 7: SIGINT / SIGTERM remove the run's temporaries and exit 130 / 143.
+// SIGINT / SIGTERM remove the run's temporaries and exit 130 / 143.
 void WriteThenRaise(const std::filesystem::path& out, int signal_number) {
   RunWith({"--out", out.string()}, [signal_number](const StudyOptions& options) -> int {
     std::ofstream(options.out / ".figure.gp.tmp.1.1") << "partial";

@@ -1,6 +1,6 @@
 #!/bin/sh
 # sweep_program_test.sh MODE SWEEP CASE_DIR WORK_DIR [MPIRUN]
-# The sweep program on a paper case file (issue 16), outputs compared byte for byte:
+# The sweep program on a paper case file, outputs compared byte for byte:
 #   threads      --threads 1 and --threads 2 write the same sweep.csv
 #   mpi          mpirun --oversubscribe -np 2 writes the 1-process sweep.csv
 #   kill_resume  killed (SIGKILL) mid-sweep, the same command again computes only the missing

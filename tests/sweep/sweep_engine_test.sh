@@ -1,6 +1,6 @@
 #!/bin/sh
 # sweep_engine_test.sh MODE DRIVER WORK_DIR [MPIRUN]
-# The sweep engine across processes, byte for byte (issue 16):
+# The sweep engine across processes, byte for byte:
 #   threads          1 thread and 2 threads write the same CSV
 #   kill_resume      a run killed (SIGKILL) mid-sweep and started again equals an uninterrupted
 #                    run, and the second start computes only the missing points

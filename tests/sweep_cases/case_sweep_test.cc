@@ -1,5 +1,5 @@
 // A case file over a sweep grid (lookahead::sweep_cases): the controller variants' keys of
-// issue 17 swept like any other key, numbers (controller.newton_damping,
+// the controller variants swept like any other key, numbers (controller.newton_damping,
 // controller.input_limits.gamma, .upper) and names (controller.law = paper, feedforward), each
 // point's case carrying its value and its row the metrics of that case; bad values refused by
 // CheckGrid naming the field.

@@ -1,5 +1,5 @@
 #pragma once
-// The controller variants of a case file's [controller] table (issue 17): the flow law, the
+// The controller variants of a case file's [controller] table: the flow law, the
 // Newton step and the input limits kept by the integral control barrier function.
 //   law             "paper" | "feedforward" (default paper)
 //   newton          "lu" | "damped" | "pinv" (default lu)

@@ -1,6 +1,6 @@
 #pragma once
 // Private to lookahead_expression: how a model is evaluated, by its tape (the default) or by
-// muParser's bytecode (the evaluator the issue names, kept as an independent second evaluator:
+// muParser's bytecode (the evaluator first planned, kept as an independent second evaluator:
 // the tests check one against the other), and the per-caller evaluator of either.
 
 #include <memory>

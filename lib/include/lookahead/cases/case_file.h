@@ -4,14 +4,14 @@
 /// and lookahead integrators, simulation) and the settings of its analyses, so that a user runs
 /// the toolkit's questions (track, boundary, compare) on a system without writing C++.
 ///
-/// Sections and keys (README "Your own system from a case file" has the full table):
+/// Sections and keys (data/cases/README.md has the full table):
 ///   label                      optional, the case's label (default: the file's stem)
 ///   [plant]        type = lti | position | inverted-pendulum | unicycle-point-ahead |
 ///                  single-integrator | memoryless-cubic | memoryless-tanh |
 ///                  memoryless-coupled | expression, and the type's parameters
 ///   [reference]    type = constant | ramp | sinusoid | sum | expression, and its parameters
 ///   [controller]   T, alpha or alpha_schedule = {initial, final, ramp_time}, preview
-///                  ("t+T" | "t"), derivative_method; the variants (issue 17) law ("paper" |
+///                  ("t+T" | "t"), derivative_method; the variants: law ("paper" |
 ///                  "feedforward"), newton ("lu" | "damped" | "pinv"), newton_damping (damped
 ///                  only), newton_cutoff (pinv only), [controller.input_limits] lower, upper,
 ///                  gamma (a box kept by the integral control barrier function)

@@ -29,7 +29,7 @@ struct PredictorConfig {
   /// r max(1, |z_j|); unset: r = cbrt(eps) ~ 6e-6, right for a g exact to rounding (a
   /// fixed-step lookahead). On an adaptive lookahead g carries its tolerance's error, which
   /// can jump with the steps the solver picks, so the quotient's error can reach rtol / r
-  /// (issue 13 measured dg/du 40-200 times worse than the solver's own sensitivities). There,
+  /// (measured: dg/du 40-200 times worse than the solver's own sensitivities). There,
   /// prefer "integrator"; if differences are wanted, a step near sqrt(rtol) balances that noise
   /// against the O(r^2) truncation error.
   /// Must be finite and > 0, and is refused with another method (it would not be read).

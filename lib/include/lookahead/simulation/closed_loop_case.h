@@ -25,7 +25,7 @@
 
 namespace lookahead {
 
-/// Everything that defines a closed-loop case. Defaults are the paper's (SPEC, Section III):
+/// Everything that defines a closed-loop case. Defaults are the paper's (its Section III):
 /// Euler loop dt = 0.01, Euler lookahead with 100 steps, exact discrete sensitivities,
 /// alpha = 1, preview t+T, x0 = 0, u0 = 0.
 struct ClosedLoopCase {
@@ -104,7 +104,7 @@ ClosedLoopCaseRun RunClosedLoopCase(const ClosedLoopCase& spec);
 /// "euler dt=0.01" / "rk4 100 steps" / "cvodes-bdf rtol=1e-08 atol=1e-10".
 std::string DescribeIntegrator(const IntegratorConfig& config);
 
-/// {"label", "params": {...}, "metrics": {...}} with the keys: params plant, T, alpha
+/// {"label", "params": {...}, "metrics": {...}} with the keys: params plant, T, alpha
 /// (and alpha0, ramp_time for a ramp), preview, loop_integrator, lookahead_integrator, dt,
 /// lookahead_steps, sensitivity_method, rtol, atol, t_final, law, newton, newton_damping,
 /// newton_cutoff, input_limits, barrier_gamma (and, only when set, model, measurement_noise

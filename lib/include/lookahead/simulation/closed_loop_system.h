@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The closed loop as one ODE (SPEC "The closed loop as one ODE"): z = (x, u),
+/// The closed loop as one ODE: z = (x, u),
 /// z' = F(t, z) = (f(x, u), alpha (dg/du)^{-1} (r(t + T) - g(u))), every evaluation of F
 /// running one lookahead.
 

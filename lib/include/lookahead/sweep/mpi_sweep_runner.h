@@ -10,7 +10,7 @@
 /// What travels per point: one request and a reply of 8-byte indices (a few points per
 /// message, fetched ahead so that no thread waits), and the row back as text (index, status,
 /// the values as shortest decimals, the reason: about 20 bytes per value). Rank 0 does all
-/// the bookkeeping; see the README ("Sweeps") for where that becomes the limit.
+/// the bookkeeping; see studies/README.md ("Sweeps") for where that becomes the limit.
 
 #include <stdexcept>
 
