@@ -23,15 +23,15 @@ py::array_t<double, py::array::forcecast> Result(const py::object& value, const 
                                                  Eigen::Index rows, Eigen::Index cols,
                                                  bool is_vector) {
   auto array = py::array_t<double, py::array::forcecast>::ensure(value);
-  const std::string expected = is_vector
-                                   ? "(" + std::to_string(rows) + ",)"
-                                   : "(" + std::to_string(rows) + ", " + std::to_string(cols) + ")";
   bool shape_ok = static_cast<bool>(array);
   if (shape_ok && is_vector) shape_ok = array.ndim() == 1 && array.shape(0) == rows;
   if (shape_ok && !is_vector) {
     shape_ok = array.ndim() == 2 && array.shape(0) == rows && array.shape(1) == cols;
   }
-  if (!shape_ok) {
+  if (!shape_ok) {  // the message is built only here: this runs once per right-hand side
+    const std::string expected =
+        is_vector ? "(" + std::to_string(rows) + ",)"
+                  : "(" + std::to_string(rows) + ", " + std::to_string(cols) + ")";
     std::string got = "a " + std::string(py::str(py::type::handle_of(value).attr("__name__")));
     if (array) got = "shape " + std::string(py::str(array.attr("shape")));
     throw py::value_error(std::string("Plant.") + method + " returned " + got + "; must be " +

@@ -35,6 +35,11 @@ def test_benchmark_measures_both_quantities(tmp_path):
         assert row["median_cpp_seconds"] > 0 and row["median_ratio"] >= 1.0
     assert result["lookahead_seconds"]["Python plant with Jacobians"] > \
         result["lookahead_seconds"]["built-in InvertedPendulumPlant"]
+    # The library's closed loop of a Python plant and the same algorithm by hand in NumPy do the
+    # same arithmetic: their final states agree to rounding (a few eps of |x| ~ 1).
+    loop = result["python_plant_closed_loop"]
+    assert loop["median_library_seconds"] > 0 and loop["median_plain_numpy_seconds"] > 0
+    assert loop["final_state_difference"] <= 1e-13
 
 
 def test_readme_example_runs_as_shown(tmp_path, monkeypatch):
