@@ -31,7 +31,8 @@ struct PythonPredictor {
 constexpr const char* kIntegratorConfigDoc = R"doc(
 Settings of an integrator, chosen by name (integrator_names()): euler, rk4, cvodes-bdf,
 cvodes-adams, odeint-rk4, odeint-dopri5, odeint-rk78, odeint-bulirsch-stoer, and reference-mp
-(50 digits, for plants with an extended-precision model, not for expression plants). Fixed-step schemes read step_size or step_count (at most
+(50 digits, for plants with an extended-precision model: InvertedPendulumPlant, LtiPlant and
+expression plants; a Python plant is refused when the Predictor is built). Fixed-step schemes read step_size or step_count (at most
 one may be set; for a lookahead neither means step_count = 100, the paper's; for the loop of
 simulate(), steps of 0.01); adaptive schemes read rtol, atol, max_steps,
 sensitivity_error_control. A setting the scheme does not read is refused, not ignored.

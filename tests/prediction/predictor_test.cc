@@ -14,6 +14,7 @@
 #include "lookahead/analysis/position_example.h"
 #include "lookahead/systems/inverted_pendulum_plant.h"
 #include "lookahead/systems/lti_plant.h"
+#include "lookahead/systems/unicycle_point_ahead_plant.h"
 #include "test_utilities/analytic_systems.h"
 #include "test_utilities/discrete_lti_flow.h"
 #include "test_utilities/numeric_constants.h"
@@ -250,6 +251,21 @@ TEST(PredictorTest, RejectsWrongSizes) {
   const std::string message = MessageOf([&] { predictor.Predict(0.0, x3, u1); });
   EXPECT_NE(message.find("x"), std::string::npos) << message;
   EXPECT_THROW(predictor.Predict(0.0, Vector::Zero(2), Vector::Zero(2)), std::invalid_argument);
+}
+
+// reference-mp needs the plant's extended-precision model: a plant written for double only is
+// refused when the predictor is built (naming the setting and the plant), not at the first
+// prediction; a plant with a model is taken.
+TEST(PredictorTest, RefusesReferenceMpForAPlantWithoutAnExtendedPrecisionModel) {
+  PredictorConfig config = Config("integrator", "reference-mp", 1, 0.5);
+  config.lookahead.step_count.reset();
+  config.lookahead.rtol = config.lookahead.atol = 1e-20;
+  const UnicyclePointAheadPlant double_only;
+  const std::string message = MessageOf([&] { Predictor predictor(double_only, config); });
+  EXPECT_NE(message.find("lookahead.name = \"reference-mp\""), std::string::npos) << message;
+  EXPECT_NE(message.find(double_only.name()), std::string::npos) << message;
+  const InvertedPendulumPlant with_model;
+  EXPECT_NO_THROW(Predictor(with_model, config));
 }
 
 }  // namespace

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 import lookahead
+from conftest import PythonPendulum
 
 
 @pytest.mark.parametrize("kwargs, message", [
@@ -50,6 +51,12 @@ def test_predictor_refuses_bad_arguments_by_name(pendulum):
         lookahead.IntegratorConfig("cvodes-bdf", rtol=-1.0)
     with pytest.raises(ValueError, match=r"step_count.*adaptive"):
         lookahead.IntegratorConfig("cvodes-bdf", step_count=10)
+
+
+def test_a_python_plant_with_reference_mp_is_refused_when_the_predictor_is_built():
+    reference = lookahead.IntegratorConfig("reference-mp", rtol=1e-20, atol=1e-20)
+    with pytest.raises(ValueError, match=r"lookahead.name = \"reference-mp\".*extended-precision"):
+        lookahead.Predictor(PythonPendulum(), T=0.15, lookahead=reference)
 
 
 def test_constructors_refuse_bad_arguments_by_name():

@@ -71,6 +71,14 @@ Predictor::Predictor(const Plant& plant, const PredictorConfig& config)
                              " (the controller inverts a square dg/du; plant = " + plant_.name() +
                              ")");
   }
+  // The reference integrator computes in 50 digits on the plant's extended-precision model: a
+  // plant written for double only is refused here, not at the first prediction.
+  if (config_.lookahead.name == "reference-mp" && !plant_.extended_precision_model()) {
+    ThrowInvalidArgument(kPredictorContext, "lookahead.name", "\"reference-mp\"",
+                         "an integrator for double arithmetic: plant \"" + plant_.name() +
+                             "\" has no extended-precision model (InvertedPendulumPlant, "
+                             "LtiPlant and expression plants have one)");
+  }
   integrator_ = MakeIntegrator(LookaheadWithStepCount(config_.lookahead, config_.horizon));
   prediction_.g.resize(p);
   prediction_.dg_du.resize(p, k);

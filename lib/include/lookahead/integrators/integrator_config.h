@@ -12,7 +12,7 @@
 namespace lookahead {
 
 /// Settings for MakeIntegrator. Fixed-step schemes read step_size or step_count (at most one
-/// may be set; neither means step_count = 100, the paper's lookahead); adaptive schemes read
+/// may be set; neither means step_count = 100, the paper's step count); adaptive schemes read
 /// rtol, atol, max_steps, sensitivity_error_control (odeint-bulirsch-stoer takes only true;
 /// reference-mp runs at rtol, atol and checks itself at 100 times both: give it 1e-26 or less
 /// for a reference).
