@@ -428,3 +428,9 @@ add_test(NAME consumer.readme_copy
          COMMAND ${CMAKE_COMMAND} -DREADME=${PROJECT_SOURCE_DIR}/README.md
                  -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/readme_copy_test.cmake)
 set_tests_properties(consumer.readme_copy PROPERTIES LABELS consumer)
+# The API reference (lib/cmake/docs.cmake): Doxygen over the public headers with the target
+# docs' settings fails on any warning, an undocumented public declaration or a doc error.
+if(TARGET docs)
+  add_test(NAME docs.doxygen COMMAND ${DOXYGEN_EXECUTABLE} ${CMAKE_BINARY_DIR}/docs/Doxyfile.check)
+  set_tests_properties(docs.doxygen PROPERTIES LABELS docs TIMEOUT 120)
+endif()
