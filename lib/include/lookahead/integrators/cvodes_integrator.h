@@ -14,11 +14,17 @@
 
 namespace lookahead {
 
+/// SUNDIALS CVODES as an Integrator, `cvodes-bdf` or `cvodes-adams` (see the file's description);
+/// move-only.
 class CvodesIntegrator final : public Integrator {
  public:
+  /// CVODES's linear multistep family: BDF (stiff, Newton iteration) or Adams-Moulton (non-stiff,
+  /// fixed-point iteration).
   enum class Method { kBdf, kAdams };
 
+  /// The settings of one CVODES solver; each is checked by the constructor.
   struct Options {
+    /// The multistep family (BDF by default).
     Method method = Method::kBdf;
     double rtol = 1e-8;   ///< > 0
     double atol = 1e-10;  ///< > 0
@@ -33,11 +39,14 @@ class CvodesIntegrator final : public Integrator {
   ///   max_convergence_failures < 1, or initial_step < 0.
   explicit CvodesIntegrator(const Options& options);
   ~CvodesIntegrator() override;
+  /// Takes over the solver workspaces of another integrator.
   CvodesIntegrator(CvodesIntegrator&&) noexcept;
+  /// Takes over the solver workspaces of another integrator, freeing its own.
   CvodesIntegrator& operator=(CvodesIntegrator&&) noexcept;
 
   std::unique_ptr<Integrator> Clone() const override;
   bool is_fixed_step() const override { return false; }
+  /// The settings it was created with.
   const Options& options() const { return options_; }
 
  protected:

@@ -10,6 +10,7 @@
 
 namespace lookahead {
 
+/// Forward Euler (`euler`), the paper's scheme, with the exact sensitivities of its map.
 class EulerIntegrator final : public FixedStepIntegrator {
  public:
   /// @throws std::invalid_argument as ValidateFixedStepSettings.

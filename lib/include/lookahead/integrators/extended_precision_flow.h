@@ -21,9 +21,13 @@ enum class FlowSensitivities { kNone, kInputOnly, kFull };
 /// The state and sensitivities at t1 of one run (dx_dx0, dx_du empty when not carried) and its
 /// counters (calls = 1).
 struct ExtendedPrecisionFlow {
+  /// x(t1), n entries.
   ExtendedVector x;
+  /// dx(t1)/dx(t0), n x n (empty unless kFull).
   ExtendedMatrix dx_dx0;
+  /// dx(t1)/du, n x k (empty for kNone).
   ExtendedMatrix dx_du;
+  /// The run's work: steps, rejected steps, evaluations (calls = 1).
   IntegratorStatistics statistics;
 };
 
@@ -42,8 +46,12 @@ ExtendedPrecisionFlow IntegrateExtendedPrecision(const ExtendedPrecisionModel& m
 /// What one reference-mp Advance computes: the result at rtol, atol, the check at check_factor
 /// times both, and the relative max-norm difference of (x, dx/dx0, dx/du) between them.
 struct ReferenceMpRuns {
+  /// The run at rtol, atol: the values returned.
   ExtendedPrecisionFlow result;
+  /// The run at check_factor times rtol and atol.
   ExtendedPrecisionFlow check;
+  /// Max-norm of result minus check over (x, dx/dx0, dx/du), relative to the result's; the error
+  /// estimate.
   double relative_difference = 0.0;
 };
 

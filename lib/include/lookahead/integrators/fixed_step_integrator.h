@@ -15,10 +15,14 @@
 
 namespace lookahead {
 
+/// Base of EulerIntegrator and RungeKutta4Integrator: the grid, the kernels of fixed_step_kernels.h
+/// and the counters (see the file's description).
 class FixedStepIntegrator : public Integrator {
  public:
   bool is_fixed_step() const final { return true; }
+  /// The step size or step count it was created with.
   const FixedStepSettings& settings() const { return settings_; }
+  /// Which loop it runs: forward Euler or classical RK4.
   FixedStepScheme scheme() const { return scheme_; }
 
  protected:

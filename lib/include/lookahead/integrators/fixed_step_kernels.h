@@ -25,8 +25,11 @@
 // either way (GCC inlines it anyway), the virtual route's RK4 step takes 113 ns instead of about
 // 140 ns.
 #if defined(__GNUC__)
+/// Forces a kernel inline into its caller (GCC, Clang); undefined at the end of this header.
 #define LOOKAHEAD_KERNEL_INLINE __attribute__((always_inline)) inline
 #else
+/// A kernel declared inline (other compilers than GCC and Clang); undefined at the end of this
+/// header.
 #define LOOKAHEAD_KERNEL_INLINE inline
 #endif
 
@@ -41,9 +44,14 @@ constexpr int SumOfSizes(int a, int b) {
 /// Eigen::Dynamic (resized once, then reused).
 template <int kN>
 struct StateStages {
+  /// A state-sized vector: kN entries, or dynamic.
   using StateVector = Eigen::Matrix<double, kN, 1>;
+  /// The state x, the stage argument (x + a h k_j) and the four stage slopes k1..k4 of f.
+  ///@{
   StateVector x, stage, k1, k2, k3, k4;
+  ///@}
 
+  /// Sizes every vector to n entries (for kN = Eigen::Dynamic).
   void Resize(Eigen::Index n) {
     for (StateVector* v : {&x, &stage, &k1, &k2, &k3, &k4}) v->resize(n);
   }
@@ -52,11 +60,19 @@ struct StateStages {
 /// Sensitivity storage with kM columns (kK for dx/du alone, kN + kK with dx/dx0).
 template <int kN, int kK, int kM>
 struct SensitivityStages {
+  /// An n x M sensitivity matrix, M = kM columns.
   using SensitivityMatrix = Eigen::Matrix<double, kN, kM>;
+  /// df/dx at the current stage, n x n.
   Eigen::Matrix<double, kN, kN> dfdx;
+  /// df/du at the current stage, n x k.
   Eigen::Matrix<double, kN, kK> dfdu;
+  /// The sensitivity W, the stage argument (W + a h K_j) and the four stage slopes K1..K4 of the
+  /// variational equation.
+  ///@{
   SensitivityMatrix W, stage_W, K1, K2, K3, K4;
+  ///@}
 
+  /// Sizes the Jacobians to n x n and n x k and every sensitivity matrix to n x m.
   void Resize(Eigen::Index n, Eigen::Index k, Eigen::Index m) {
     dfdx.resize(n, n);
     dfdu.resize(n, k);
@@ -69,19 +85,25 @@ struct SensitivityStages {
 template <class Model>
 class InlineEvaluator {
  public:
+  /// Evaluates model, which must outlive the evaluator.
   explicit InlineEvaluator(const Model& model) : model_(model) {}
 
+  /// The vector itself: the model's functions take the kernel's storage as it is.
   template <class V>
   const V& ReadView(const V& v) const { return v; }
+  /// The vector itself, to be written.
   template <class V>
   V& WriteView(V& v) const { return v; }
+  /// The matrix itself, to be written.
   template <class M>
   M& WriteMatrixView(M& m) const { return m; }
 
+  /// xdot = f(t, x, u) by the model's EvaluateDynamics.
   template <class X, class U, class Xdot>
   void Dynamics(double t, const X& x, const U& u, Xdot& xdot) const {
     model_.EvaluateDynamics(t, x, u, xdot);
   }
+  /// xdot = f(t, x, u), dfdx = df/dx and dfdu = df/du by the model's EvaluateDynamicsAndJacobians.
   template <class X, class U, class Xdot, class DfDx, class DfDu>
   void DynamicsAndJacobians(double t, const X& x, const U& u, Xdot& xdot, DfDx& dfdx,
                             DfDu& dfdu) const {

@@ -19,7 +19,9 @@ enum class FixedStepScheme {
 /// dx_du alone (dx_dx0 null: the lookahead without dg/dx), both, or none (both null). All
 /// pointers except dx_dx0 and dx_du are non-null; arguments are already validated.
 struct FixedStepRun {
+  /// The scheme whose loop runs.
   FixedStepScheme scheme;
+  /// The time grid over [t0, t1].
   const FixedStepGrid* grid;
   const VectorConstRef* u;  ///< k
   VectorRef* x;             ///< n, in and out

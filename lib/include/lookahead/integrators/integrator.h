@@ -53,6 +53,7 @@ class Integrator {
 
   /// Counters accumulated since construction or the last ResetStatistics().
   const IntegratorStatistics& statistics() const { return statistics_; }
+  /// Sets every counter of statistics() back to zero.
   void ResetStatistics() { statistics_ = IntegratorStatistics{}; }
 
   /// A fresh integrator with the same settings (own scratch, zero statistics).
@@ -62,15 +63,19 @@ class Integrator {
   virtual bool is_fixed_step() const = 0;
 
  protected:
+  /// For a scheme: name is the one name() returns, e.g. "rk4".
   explicit Integrator(std::string name) : name_(std::move(name)) {}
   /// Move-only schemes (e.g. CvodesIntegrator) move the name and the counters along; protected
   /// so that an Integrator is never moved out of a derived object (slicing).
   Integrator(Integrator&&) noexcept = default;
+  /// Moves the name and the counters, as the move constructor.
   Integrator& operator=(Integrator&&) noexcept = default;
 
   /// Hooks called with validated arguments and t1 > t0.
   virtual void DoAdvance(const OdeSystem& system, double t0, double t1, const VectorConstRef& u,
                          VectorRef x) = 0;
+  /// AdvanceWithSensitivities' hook: x, dx_dx0 (n x n) and dx_du (n x k) at t1, with validated
+  /// arguments and t1 > t0.
   virtual void DoAdvanceWithSensitivities(const OdeSystem& system, double t0, double t1,
                                           const VectorConstRef& u, VectorRef x,
                                           MatrixRef dx_dx0, MatrixRef dx_du) = 0;
@@ -79,6 +84,7 @@ class Integrator {
                                              const VectorConstRef& u, VectorRef x,
                                              MatrixRef dx_du);
 
+  /// The counters, for a scheme to add its work to (calls, steps, evaluations).
   IntegratorStatistics& mutable_statistics() { return statistics_; }
 
  private:

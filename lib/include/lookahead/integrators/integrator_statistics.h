@@ -7,6 +7,7 @@
 
 namespace lookahead {
 
+/// Work counters of an integrator (Integrator::statistics()), summed over Advance calls.
 struct IntegratorStatistics {
   std::int64_t calls = 0;                 ///< Advance calls over a non-empty interval.
   std::int64_t steps = 0;                 ///< accepted steps
@@ -18,6 +19,7 @@ struct IntegratorStatistics {
   /// its result and its check run over the calls (its error estimate); 0 for other schemes.
   double error_estimate = 0.0;
 
+  /// Adds other's counters to these; error_estimate becomes the larger of the two.
   IntegratorStatistics& operator+=(const IntegratorStatistics& other);
 };
 

@@ -9,6 +9,8 @@
 
 namespace lookahead {
 
+/// The settings of odeint-dopri5, odeint-rk78 and odeint-bulirsch-stoer (checked by
+/// ValidateOdeintAdaptiveOptions).
 struct OdeintAdaptiveOptions {
   double rtol = 1e-8;   ///< > 0
   double atol = 1e-10;  ///< > 0

@@ -10,8 +10,11 @@
 
 namespace lookahead {
 
+/// Boost.Odeint's Bulirsch-Stoer extrapolation as an Integrator, `odeint-bulirsch-stoer` (see the
+/// file's description).
 class OdeintBulirschStoerIntegrator final : public Integrator {
  public:
+  /// Its settings: tolerances and step limit.
   using Options = OdeintAdaptiveOptions;
 
   /// @throws std::invalid_argument on rtol, atol <= 0 or max_steps < 1, or
@@ -21,6 +24,7 @@ class OdeintBulirschStoerIntegrator final : public Integrator {
 
   std::unique_ptr<Integrator> Clone() const override;
   bool is_fixed_step() const override { return false; }
+  /// The settings it was created with.
   const Options& options() const { return options_; }
 
  protected:

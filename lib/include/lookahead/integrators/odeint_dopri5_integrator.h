@@ -10,8 +10,11 @@
 
 namespace lookahead {
 
+/// Boost.Odeint's Dormand-Prince 5(4) as an Integrator, `odeint-dopri5` (see the file's
+/// description).
 class OdeintDopri5Integrator final : public Integrator {
  public:
+  /// Its settings: tolerances, step limit, sensitivities in the error norm.
   using Options = OdeintAdaptiveOptions;
 
   /// @throws std::invalid_argument on rtol, atol <= 0 or max_steps < 1.
@@ -20,6 +23,7 @@ class OdeintDopri5Integrator final : public Integrator {
 
   std::unique_ptr<Integrator> Clone() const override;
   bool is_fixed_step() const override { return false; }
+  /// The settings it was created with.
   const Options& options() const { return options_; }
 
  protected:

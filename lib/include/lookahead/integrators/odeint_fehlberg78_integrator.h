@@ -10,8 +10,10 @@
 
 namespace lookahead {
 
+/// Boost.Odeint's Fehlberg 7(8) as an Integrator, `odeint-rk78` (see the file's description).
 class OdeintFehlberg78Integrator final : public Integrator {
  public:
+  /// Its settings: tolerances, step limit, sensitivities in the error norm.
   using Options = OdeintAdaptiveOptions;
 
   /// @throws std::invalid_argument on rtol, atol <= 0 or max_steps < 1.
@@ -20,6 +22,7 @@ class OdeintFehlberg78Integrator final : public Integrator {
 
   std::unique_ptr<Integrator> Clone() const override;
   bool is_fixed_step() const override { return false; }
+  /// The settings it was created with.
   const Options& options() const { return options_; }
 
  protected:

@@ -12,6 +12,7 @@
 
 namespace lookahead {
 
+/// Boost.Odeint's classical RK4 as an Integrator, `odeint-rk4` (see the file's description).
 class OdeintRungeKutta4Integrator final : public Integrator {
  public:
   /// @throws std::invalid_argument as ValidateFixedStepSettings.
@@ -20,6 +21,7 @@ class OdeintRungeKutta4Integrator final : public Integrator {
 
   std::unique_ptr<Integrator> Clone() const override;
   bool is_fixed_step() const override { return true; }
+  /// The step size or step count it was created with.
   const FixedStepSettings& settings() const { return settings_; }
 
  protected:

@@ -20,8 +20,11 @@
 
 namespace lookahead {
 
+/// The 50-digit Fehlberg 7(8) reference integrator `reference-mp`, checked against a looser run on
+/// every call (see the file's description).
 class ReferenceMpIntegrator final : public Integrator {
  public:
+  /// The settings of reference-mp; each is checked by the constructor.
   struct Options {
     double rtol = 1e-30;  ///< > 0, relative tolerance of the result
     double atol = 1e-30;  ///< > 0, absolute tolerance of the result
@@ -34,8 +37,11 @@ class ReferenceMpIntegrator final : public Integrator {
   /// and rounded to double: x (n), dx/dx0 (n x n) and dx/du (n x k), the sensitivities empty
   /// when the call did not ask for them.
   struct Difference {
+    /// The difference in x(t1), n entries.
     Vector x;
+    /// The difference in dx(t1)/dx(t0), n x n (empty when not asked for).
     Matrix dx_dx0;
+    /// The difference in dx(t1)/du, n x k (empty when not asked for).
     Matrix dx_du;
   };
 
@@ -44,7 +50,9 @@ class ReferenceMpIntegrator final : public Integrator {
 
   std::unique_ptr<Integrator> Clone() const override;
   bool is_fixed_step() const override { return false; }
+  /// The settings it was created with.
   const Options& options() const { return options_; }
+  /// The result minus the check of the last Advance call (its error, rounded to double).
   const Difference& last_difference() const { return difference_; }
 
  protected:

@@ -11,6 +11,7 @@
 
 namespace lookahead {
 
+/// Classical Runge-Kutta of order 4 (`rk4`) with the exact sensitivities of its map.
 class RungeKutta4Integrator final : public FixedStepIntegrator {
  public:
   /// @throws std::invalid_argument as ValidateFixedStepSettings.
