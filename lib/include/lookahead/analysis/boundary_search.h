@@ -13,6 +13,7 @@ namespace lookahead {
 struct Crossing {
   double location = 0.0;  ///< the root, the midpoint of the final bracket
   double lower = 0.0;     ///< final bracket [lower, upper], upper - lower <= tolerance
+  /// The final bracket's upper end.
   double upper = 0.0;
   /// +1 when s goes from negative (stable) to positive (unstable) as p increases, -1 otherwise.
   int direction = 0;
@@ -25,6 +26,7 @@ struct BoundarySearchOptions {
   /// The bracket is refined until upper - lower <= absolute_tolerance + relative_tolerance
   /// |lower|; both >= 0, not both 0.
   double absolute_tolerance = 1e-12;
+  /// The tolerance relative to |lower|, >= 0 (see absolute_tolerance).
   double relative_tolerance = 0.0;
   int max_iterations = 200;  ///< per crossing, >= 1
   /// A sign change through a pole (s -> +-infinity, e.g. where dg/du changes sign and K blows

@@ -53,6 +53,7 @@ struct BoundaryRange {
 /// recorded every max(dt, output_step) and fitted over t >= fit_start (DeviationGrowthRate of
 /// output `output`).
 struct BoundaryConfirmation {
+  /// Simulate each crossing's two sides (off by default: the rows then carry the analysis alone).
   bool enabled = false;
   double relative_offset = 0.02;  ///< in (0, 1)
   double t_final = 60.0;          ///< > 0
@@ -89,6 +90,7 @@ struct CaseBoundarySpec {
   BoundarySearchOptions search;  ///< the refinement (default: 1e-12 absolute)
   /// A known value of the boundary (e.g. a closed form) reported beside the rows.
   std::optional<double> analytic;
+  /// The simulations that confirm each crossing (off by default).
   BoundaryConfirmation confirmation;
 };
 
@@ -100,10 +102,20 @@ std::string BoundaryParameterName(BoundaryParameter parameter);
 
 /// The confirming simulations of one crossing p*.
 struct CrossingCheck {
+  /// The two sides were simulated (false: see note).
   bool simulated = false;
   std::string note;  ///< why not, when not simulated
+  /// Below the crossing: the parameter p* (1 - relative_offset), the envelope growth rate simulated
+  /// there (DeviationGrowthRate, 1/s) and the one the linearisation predicts
+  /// (ClosedLoopStabilityAnalyzer::GrowthRate).
+  ///@{
   double below = 0.0, growth_rate_below = 0.0, predicted_below = 0.0;  ///< at p* (1 - offset)
+  ///@}
+  /// Above the crossing: the parameter p* (1 + relative_offset), the envelope growth rate simulated
+  /// there (1/s) and the one the linearisation predicts.
+  ///@{
   double above = 0.0, growth_rate_above = 0.0, predicted_above = 0.0;  ///< at p* (1 + offset)
+  ///@}
   /// The simulated rates have the signs the crossing's direction implies (unstable side > 0).
   bool confirmed = false;
 };
@@ -111,11 +123,14 @@ struct CrossingCheck {
 /// The boundary of one loop.
 struct CaseBoundaryRow {
   std::string plant;  ///< CaseBoundarySpec::label or the plant's name
+  /// The parameter searched: the horizon T or the gain alpha.
   BoundaryParameter parameter = BoundaryParameter::kHorizon;
   double alpha = 1.0;  ///< fixed in a search in T
   double T = 1.0;      ///< fixed in a search in alpha
+  /// The loop of CaseBoundarySpec::loops this row is for.
   BoundaryLoop loop;
   LoopDiscretization discretization;  ///< how the loop is analysed
+  /// The controller's lookahead (CaseBoundarySpec::lookahead).
   LookaheadSettings lookahead;
   std::vector<Crossing> crossings;   ///< increasing
   std::optional<double> analytic;    ///< CaseBoundarySpec::analytic

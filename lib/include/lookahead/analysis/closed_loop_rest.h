@@ -28,6 +28,7 @@ struct ClosedLoopRest {
   Matrix jacobian;  ///< DF(z*), (n + k) x (n + k), by central differences
   Vector output;    ///< h(x*) of the simulated plant
   double residual = 0.0;  ///< |F(z*)|_inf
+  /// Newton iterations spent.
   int iterations = 0;
 };
 

@@ -60,8 +60,11 @@ class ClosedLoopStabilityAnalyzer {
   /// GrowthRatePerUnitTime(loop, eigenvalues of J(T, alpha)).
   double GrowthRate(const LoopDiscretization& loop, double T, double alpha);
 
+  /// The plant analysed.
   const Plant& plant() const { return plant_; }
+  /// The equilibrium the loop is linearised at.
   const Equilibrium& equilibrium() const { return equilibrium_; }
+  /// The controller's lookahead.
   const LookaheadSettings& lookahead() const { return lookahead_; }
   /// Number of lookahead linearisations computed (one per new T).
   long long linearizations() const { return linearizations_; }

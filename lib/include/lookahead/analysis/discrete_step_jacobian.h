@@ -37,6 +37,7 @@ LoopScheme LoopSchemeForIntegrator(const std::string& integrator_name);
 
 /// A loop scheme with its step: the discretisation whose stability is analysed.
 struct LoopDiscretization {
+  /// The loop's scheme (forward Euler by default, the paper's loop).
   LoopScheme scheme = LoopScheme::kEuler;
   double dt = 0.01;  ///< > 0; ignored for kContinuous
 };
@@ -69,6 +70,9 @@ Matrix LoopStepJacobianByFiniteDifference(const ClosedLoopSystem& system, Integr
 /// @param z the point (x, u), size n + k.
 /// @throws std::invalid_argument when the case has no plant or reference, its loop integrator
 ///   is not fixed-step with a step_size, it is sampled-data, z has the wrong size; as above.
+/// @param spec the case: plant, reference, controller and loop integrator.
+/// @param t the time the step starts at.
+/// @param relative_step the difference step relative to max(1, |z_j|), > 0.
 Matrix LoopStepJacobianByFiniteDifference(const ClosedLoopCase& spec, double t,
                                           const VectorConstRef& z, double relative_step = 1e-4);
 

@@ -15,7 +15,9 @@ struct EnvelopeGrowth {
   /// sigma of |e| ~ c exp(sigma t): the least-squares slope of ln(peak) against peak time, 1/s.
   double rate = 0.0;
   int peaks = 0;  ///< local maxima of |e| used in the fit
+  /// Time of the first peak used, s.
   double first_peak_time = 0.0;
+  /// Time of the last peak used, s.
   double last_peak_time = 0.0;
   /// The last peak over the first (exp(rate (last - first)) for a clean exponential).
   double amplitude_ratio = 0.0;

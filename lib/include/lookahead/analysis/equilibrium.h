@@ -31,6 +31,8 @@ struct EquilibriumOptions {
 /// @throws std::invalid_argument when p != k, the target or a start has the wrong size or is not
 ///   finite, or an option is out of range; SolverError (flag NO_CONVERGENCE or
 ///   SINGULAR_JACOBIAN) when Newton does not converge.
+/// @param plant the plant, with p = k outputs and inputs.
+/// @param options the start and the convergence settings.
 Equilibrium FindEquilibrium(const Plant& plant, const VectorConstRef& target,
                             const EquilibriumOptions& options = {});
 

@@ -17,6 +17,7 @@ struct LeadingOrderFit {
   double log_coefficient = 0.0;        ///< log |C|
   double next_term_coefficient = 0.0;  ///< d = D / C, in the units of 1 / h
   double residual = 0.0;               ///< root mean square of the log residuals
+  /// The points the fit used.
   int points = 0;
 };
 

@@ -11,7 +11,9 @@ namespace lookahead {
 
 /// y ~ intercept + slope x.
 struct LineFit {
+  /// The slope, in units of y per unit of x.
   double slope = 0.0;
+  /// y at x = 0.
   double intercept = 0.0;
   int points = 0;  ///< the points the fit used
 };

@@ -35,9 +35,13 @@ double RelativeMaxNormDifference(const MatrixConstRef& a, const MatrixConstRef& 
 
 /// RelativeMaxNormDifference of g, dg/du and dg/dx of two predictions.
 struct PredictionDifference {
+  /// The relative max-norm difference of g.
   double g = 0.0;
+  /// The relative max-norm difference of dg/du.
   double dg_du = 0.0;
+  /// The relative max-norm difference of dg/dx.
   double dg_dx = 0.0;
+  /// The largest of the three.
   double max() const;
 };
 /// @throws std::invalid_argument when the shapes differ.
@@ -52,6 +56,7 @@ Prediction PredictOnce(const Plant& plant, double t, const VectorConstRef& x,
 /// One integrator setting of a comparison: a fixed-step scheme with a step count, or an
 /// adaptive one with a tolerance.
 struct ComparisonSetting {
+  /// The integrator and its settings (step count or tolerances).
   IntegratorConfig config;
   std::optional<int> step_count;   ///< fixed-step schemes (required for them)
   std::optional<double> tolerance; ///< adaptive schemes: the rtol reported
@@ -77,6 +82,7 @@ struct ComparisonReference {
   /// horizon, >= 0: an error must exceed reference_uncertainty_factor times it to enter an
   /// order fit. 0 for a closed form.
   double uncertainty_g = 0.0;
+  /// The same for dg/du, >= 0.
   double uncertainty_dgdu = 0.0;
   /// When set, the reference's dg/du takes part in the agreement table under this label.
   std::optional<std::string> agreement_label;
@@ -87,6 +93,7 @@ struct ComparisonReference {
 ComparisonReference LtiClosedFormReference(const LtiPlant& plant);
 /// An integrator setting as the reference, in the agreement table as "reference (<short
 /// label>)". @param plant referenced: must outlive the returned reference.
+/// @param config the reference's integrator setting (tight tolerances or many steps).
 ComparisonReference IntegratorReference(const Plant& plant, const IntegratorConfig& config);
 
 /// One derivative method of the agreement table.
@@ -109,16 +116,20 @@ struct LookaheadComparisonConfig {
   /// timing: seconds_per_eval is NaN); a batch repeats the call until batch_seconds (>= 0) have
   /// passed and at least 3 times; one warm-up call first.
   int timing_batches = 5;
+  /// The least wall time of a timing batch, s, >= 0.
   double batch_seconds = 0.020;
   /// Order fits: step counts N >= min_asymptotic_steps (>= 1) up to, excluding, the first
   /// error below max(round_off_floor, reference_uncertainty_factor * the reference's
   /// uncertainty) or not below the previous error.
   int min_asymptotic_steps = 10;
+  /// Errors below this are round-off and end an order fit's range (relative).
   double round_off_floor = 1e4 * std::numeric_limits<double>::epsilon();
+  /// An error must exceed this times the reference's uncertainty to enter an order fit.
   double reference_uncertainty_factor = 10.0;
   /// The agreement table: every pair of these methods (and the reference, when it has an
   /// agreement_label), at each horizon (> 0; empty: the comparison's horizon alone).
   std::vector<DerivativeMethodSetting> agreement_methods;
+  /// The horizons T of the agreement table, each > 0 (empty: the comparison's horizon).
   std::vector<double> agreement_horizons;
   /// Called after each setting is measured (progress display); may be empty.
   std::function<void()> on_setting_measured;
@@ -130,19 +141,27 @@ void ValidateLookaheadComparisonConfig(const LookaheadComparisonConfig& config);
 /// The point compared: the prediction from (t, x, u) over the horizon T.
 struct LookaheadPoint {
   std::string problem = "problem";  ///< row identity in the tables
+  /// The time the prediction starts at.
   double t = 0.0;
+  /// The state, size n.
   Vector x;
+  /// The held input, size k.
   Vector u;
+  /// The horizon, > 0.
   double T = 1.0;
 };
 
 /// One setting's prediction, errors and cost (a `work_precision` row).
 struct WorkPrecisionRow {
+  /// The problem's name (LookaheadPoint::problem).
   std::string problem;
+  /// The integrator setting measured.
   ComparisonSetting setting;
   Prediction prediction;        ///< g, dg/du, dg/dx of this setting
   double error_g = 0.0;         ///< relative max-norm errors against the reference
+  /// The relative max-norm error of dg/du.
   double error_dgdu = 0.0;
+  /// The relative max-norm error of dg/dx.
   double error_dgdx = 0.0;
   double seconds_per_eval = 0.0;  ///< wall time of Predict(g, dg/du) without dg/dx
   IntegratorStatistics statistics;  ///< of one Predict call with dg/dx
@@ -150,7 +169,9 @@ struct WorkPrecisionRow {
 
 /// The observed order of one fixed-step scheme and quantity (an `orders` row).
 struct OrderRow {
+  /// The problem's name (LookaheadPoint::problem).
   std::string problem;
+  /// The fixed-step scheme's name (euler, rk4, odeint-rk4).
   std::string integrator;
   std::string quantity;            ///< "g" or "dg/du"
   int expected = 0;                ///< nominal order (euler 1, rk4 and odeint-rk4 4)
@@ -166,10 +187,15 @@ struct OrderRow {
 /// Max relative difference of dg/du between two derivative methods (a `sensitivity_agreement`
 /// row).
 struct AgreementRow {
+  /// The problem's name (LookaheadPoint::problem).
   std::string problem;
+  /// The horizon compared at.
   double T = 0.0;
+  /// The first method's label (DerivativeMethodSetting::label).
   std::string method_a;
+  /// The second method's label.
   std::string method_b;
+  /// RelativeMaxNormDifference of their dg/du.
   double difference = 0.0;
 };
 
@@ -190,6 +216,10 @@ int NominalOrder(const std::string& fixed_step_name);
 /// the range too): FitLogLogLine of the errors against h = T / N, and
 /// FitLeadingOrderWithNextTerm over the same points.
 /// @param floor the error floor used. @throws std::invalid_argument on a row without step count.
+/// @param rows the work-precision rows of one fixed-step scheme, each with a step count.
+/// @param T the horizon, for the steps h = T / N.
+/// @param sensitivity fit the errors of dg/du (true) or of g (false).
+/// @param min_asymptotic_steps the least step count N used.
 OrderRow FitObservedOrder(const std::vector<const WorkPrecisionRow*>& rows, double T,
                           bool sensitivity, int min_asymptotic_steps, double floor);
 
@@ -215,8 +245,10 @@ nlohmann::json AgreementRowToJson(const AgreementRow& row);
 /// sensitivity_rhs_evals, jacobian_evals, steps), orders.csv (problem, integrator, quantity,
 /// observed_order, expected_order, points), sensitivity_agreement.csv (problem, T, method_a,
 /// method_b, max_rel_diff).
+///@{
 CsvTable WorkPrecisionTable(const std::vector<WorkPrecisionRow>& rows);
 CsvTable OrdersTable(const std::vector<OrderRow>& rows);
 CsvTable AgreementTable(const std::vector<AgreementRow>& rows);
+///@}
 
 }  // namespace lookahead

@@ -18,9 +18,13 @@ namespace lookahead {
 
 /// A reference-mp prediction and its uncertainties (relative max-norm, >= 0).
 struct ReferenceMpPrediction {
+  /// g, dg/du and dg/dx of the result run, rounded to double.
   Prediction prediction;
+  /// The relative max-norm difference of g between result and check.
   double uncertainty_g = 0.0;
+  /// The same for dg/du.
   double uncertainty_dgdu = 0.0;
+  /// The same for dg/dx.
   double uncertainty_dgdx = 0.0;
   IntegratorStatistics statistics;  ///< of both runs
 };
@@ -37,7 +41,9 @@ std::string ReferenceMpLabel(double tolerance);
 
 /// reference-mp predictions from one (t, x, u) at several horizons, kept for reuse.
 struct ReferenceMpHorizons {
+  /// rtol = atol of every prediction, > 0.
   double tolerance = 0.0;
+  /// The horizons T, each > 0.
   std::vector<double> horizons;
   std::vector<ReferenceMpPrediction> predictions;  ///< one per horizon
 };
@@ -53,6 +59,8 @@ ReferenceMpHorizons PredictWithReferenceMpAt(const Plant& plant, double t,
 /// from point.t, point.x, point.u) are reused when asked for again; any other is computed.
 /// @param plant referenced: must outlive the returned reference.
 /// @throws as PredictWithReferenceMp.
+/// @param point the point compared (t, x, u and the horizon T).
+/// @param known predictions already made from point's (t, x, u), reused.
 ComparisonReference ReferenceMpReference(const Plant& plant, const LookaheadPoint& point,
                                          const ReferenceMpHorizons& known);
 

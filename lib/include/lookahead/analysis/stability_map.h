@@ -25,13 +25,17 @@ struct StabilityMapOptions {
   /// Called on the calling thread with (rows done, rows total) at most every progress_interval
   /// and once at the end; may be empty.
   std::function<void(long long done, long long total)> progress;
+  /// The least time between two progress calls.
   std::chrono::milliseconds progress_interval{200};
 };
 
 /// What EvaluateOnGrid measured.
 struct StabilityMapStatistics {
+  /// The worker threads used.
   int threads = 0;
+  /// Wall time of the evaluation, s.
   double wall_seconds = 0.0;
+  /// Points evaluated, x.size() times y.size().
   long long points = 0;
 };
 

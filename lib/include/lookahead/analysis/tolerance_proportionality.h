@@ -28,12 +28,19 @@ struct ToleranceProportionalitySpec {
 
 /// One prediction: its setting and its relative max-norm errors against the reference.
 struct ToleranceRow {
+  /// The problem's name (LookaheadPoint::problem).
   std::string problem;
+  /// The adaptive integrator's name.
   std::string integrator;
+  /// The sensitivities were under error control.
   bool sensitivity_error_control = true;
+  /// The relative tolerance, > 0.
   double rtol = 0.0;
+  /// The absolute tolerance, atol_ratio rtol.
   double atol = 0.0;
+  /// The relative max-norm error of g.
   double error_g = 0.0;
+  /// The relative max-norm error of dg/du.
   double error_dgdu = 0.0;
   IntegratorStatistics statistics;  ///< of the one Predict call (g, dg/du, dg/dx)
 };
@@ -41,14 +48,21 @@ struct ToleranceRow {
 /// The slope of log error against log rtol over one integrator, error control and quantity
 /// ("g" or "dg/du"); empty with fewer than 2 positive errors.
 struct ToleranceFit {
+  /// The problem's name (LookaheadPoint::problem).
   std::string problem;
+  /// The adaptive integrator's name.
   std::string integrator;
+  /// The sensitivities were under error control.
   bool sensitivity_error_control = true;
+  /// "g" or "dg/du".
   std::string quantity;
+  /// The least-squares slope of log error against log rtol.
   std::optional<double> slope;
+  /// The rows the fit used (positive errors).
   int points = 0;
 };
 
+/// Everything MeasureToleranceProportionality returns.
 struct ToleranceProportionality {
   std::vector<ToleranceRow> rows;  ///< per integrator, error control (true, false), rtol
   std::vector<ToleranceFit> fits;  ///< per integrator, error control, g then dg/du
