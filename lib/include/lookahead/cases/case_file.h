@@ -67,6 +67,7 @@ struct CaseFile {
   std::shared_ptr<const MemorylessPlant> memoryless_plant;
   /// The reference's value when it is constant (type = "constant"), else empty.
   std::optional<Vector> constant_reference;
+  /// The [analysis] table: the target, the crossings' ranges and the stability map of `boundary`.
   CaseAnalysis analysis;
   /// Each key read from the file (dotted, e.g. "controller.T", "plant.f[1]") and each table
   /// ("plant") with the position of its value.

@@ -12,7 +12,9 @@ namespace lookahead {
 /// A place in a case file: 1-based line and column (0 when unknown, e.g. a key that is missing
 /// from a file without any table).
 struct SourcePosition {
+  /// The line, 1-based; 0 when unknown.
   int line = 0;
+  /// The column, 1-based; 0 when unknown.
   int column = 0;
 };
 
@@ -25,7 +27,9 @@ class CaseFileError : public std::invalid_argument {
   CaseFileError(std::string source, SourcePosition position, std::string key,
                 const std::string& message);
 
+  /// The file name as given (CaseFile::source).
   const std::string& source() const { return source_; }
+  /// Where in the file: the value's, else the key's or the table's position.
   SourcePosition position() const { return position_; }
   /// The dotted key, e.g. "plant.f[1]", "loop.step_size"; "" for a syntax error.
   const std::string& key() const { return key_; }

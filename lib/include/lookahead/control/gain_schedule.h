@@ -22,9 +22,13 @@ class GainSchedule {
   /// alpha(t) > 0.
   double Value(double t) const;
 
+  /// True for a constant alpha (no ramp).
   bool is_constant() const { return ramp_time_ == 0.0; }
+  /// alpha: the constant, or the value the ramp ends at.
   double final_alpha() const { return alpha_; }
+  /// alpha0 of a ramp (for a constant gain, the constant).
   double initial_alpha() const { return alpha0_; }
+  /// The ramp's duration in s; 0 for a constant gain.
   double ramp_time() const { return ramp_time_; }
   /// "alpha = 5" or "alpha ramp 1 -> 5 over 2 s".
   std::string Describe() const;

@@ -22,7 +22,9 @@ struct InputLimits {
   /// to it; forward Euler with gamma dt <= 1 then never leaves the box.
   double gamma = 20.0;
 
+  /// True when lower and upper bounds are given (size k).
   bool has_box() const { return lower.size() > 0; }
+  /// True when there is a box or a constraint: the barrier filter then runs.
   bool active() const { return has_box() || !constraints.empty(); }
 };
 

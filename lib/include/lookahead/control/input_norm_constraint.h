@@ -24,7 +24,9 @@ class InputNormConstraint final : public InputConstraint {
   /// "norm(u[1], u[2]) <= rho" with 0-based indices.
   std::string Describe() const override;
 
+  /// S, the 0-based input indices in the norm.
   const std::vector<int>& components() const { return components_; }
+  /// rho, the bound on the norm.
   double limit() const { return limit_; }
 
  private:

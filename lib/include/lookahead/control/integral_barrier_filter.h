@@ -31,6 +31,7 @@ class IntegralBarrierFilter {
   void Apply(double t, const VectorConstRef& x, const VectorConstRef& u,
              const VectorConstRef& f, VectorRef rate);
 
+  /// The limits kept.
   const InputLimits& limits() const { return limits_; }
   /// True when f(x, u) is read (a general constraint depends on x); box limits do not need it.
   bool needs_dynamics() const { return !limits_.constraints.empty(); }

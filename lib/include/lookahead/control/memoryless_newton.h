@@ -27,6 +27,10 @@ class NewtonDirectionSolver;
 /// @throws std::invalid_argument on sizes of r or u0 other than k, non-finite entries,
 ///   iterations < 0; SingularJacobianError (time = the iteration index n) when dg/du(u_{n-1})
 ///   has reciprocal condition below min_reciprocal_condition.
+/// @param plant g and dg/du.
+/// @param r the target r, size k.
+/// @param u0 the start u_0, size k.
+/// @param min_reciprocal_condition the least reciprocal condition number of dg/du accepted, >= 0.
 std::vector<Vector> NewtonRaphsonIterates(const MemorylessPlant& plant, const VectorConstRef& r,
                                           const VectorConstRef& u0, int iterations,
                                           double min_reciprocal_condition = 1e-12);
@@ -41,6 +45,9 @@ class MemorylessNewtonFlow final : public OdeSystem {
  public:
   /// @param plant, reference referenced: must outlive the flow.
   /// @throws std::invalid_argument when the dimensions differ or min_reciprocal_condition < 0.
+  /// @param gain alpha(t) (constant 1 by default).
+  /// @param min_reciprocal_condition the least reciprocal condition number of dg/du accepted, >= 0
+  /// (SingularJacobianError below it).
   MemorylessNewtonFlow(const MemorylessPlant& plant, const Reference& reference,
                        GainSchedule gain = {}, double min_reciprocal_condition = 1e-12);
   ~MemorylessNewtonFlow() override;

@@ -30,6 +30,7 @@ struct ControllerConfig {
     kCurrent,  ///< r(t), the memoryless law Eq. 4 applied to the lookahead
   };
   GainSchedule gain;  ///< alpha(t), constant 1 by default
+  /// Which reference value g(u) is matched to (default r(t + T)).
   ReferencePreview preview = ReferencePreview::kAhead;
   /// dg/du whose estimated reciprocal condition number is below this (or not finite) is
   /// refused with SingularJacobianError; >= 0. Read by the LU step only.
@@ -74,6 +75,7 @@ class NewtonFlowController {
   ///   the plant's input dimension k.
   /// @throws std::invalid_argument when the reference has the wrong dimension or the config is
   ///   refused by ValidateControllerConfig.
+  /// @param config gain, preview, law, Newton step and input limits (ValidateControllerConfig).
   NewtonFlowController(Predictor& predictor, const Reference& reference,
                        ControllerConfig config = {});
   ~NewtonFlowController();
@@ -87,9 +89,13 @@ class NewtonFlowController {
   ///   prediction (its message keeps where inside [t, t + T] the lookahead stopped).
   void InputRate(double t, const VectorConstRef& x, const VectorConstRef& u, VectorRef u_dot);
 
+  /// The predictor it was built with.
   Predictor& predictor() { return predictor_; }
+  /// The predictor it was built with.
   const Predictor& predictor() const { return predictor_; }
+  /// The reference r(t) tracked.
   const Reference& reference() const { return reference_; }
+  /// The settings it was built with.
   const ControllerConfig& config() const { return config_; }
   /// The time at which the reference is read for a prediction made at t.
   double PreviewTime(double t) const;

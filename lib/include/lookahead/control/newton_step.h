@@ -10,6 +10,7 @@ namespace lookahead {
 
 /// Settings of the Newton direction d from G = dg/du (k x k) and b (k).
 struct NewtonStepConfig {
+  /// How the direction is solved.
   enum class Method {
     /// d = G^{-1} b by a partial-pivot LU (default, the paper's); a G whose estimated
     /// reciprocal condition number is below ControllerConfig::min_reciprocal_condition stops
@@ -25,6 +26,7 @@ struct NewtonStepConfig {
     /// rounding when no singular value is cut.
     kPseudoInverse,
   };
+  /// The method (default kLu, the paper's).
   Method method = Method::kLu;
   /// lambda > 0, kDamped only (unset: kDefaultDamping); set with another method it is refused.
   std::optional<double> damping;

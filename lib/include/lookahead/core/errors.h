@@ -20,10 +20,15 @@ class SolverError : public std::runtime_error {
   SolverError(std::string scheme, std::string flag_name, int flag, double time, double step,
               const std::string& detail);
 
+  /// The integrator's name, e.g. "cvodes-bdf".
   const std::string& scheme() const { return scheme_; }
+  /// The solver's name for the failure, e.g. "CV_TOO_MUCH_WORK".
   const std::string& flag_name() const { return flag_name_; }
+  /// The solver's numeric return flag (0 when not a solver flag).
   int flag() const { return flag_; }
+  /// The time the solver had reached.
   double time() const { return time_; }
+  /// The last step size tried (0 when unknown).
   double step() const { return step_; }
 
  private:
@@ -44,8 +49,11 @@ class SingularJacobianError : public std::runtime_error {
   /// @param threshold the minimum the controller accepts.
   SingularJacobianError(double time, double reciprocal_condition, double threshold);
 
+  /// The time t at which dg/du was evaluated.
   double time() const { return time_; }
+  /// The estimate of 1 / cond(dg/du) (0 for an exact zero, NaN kept).
   double reciprocal_condition() const { return reciprocal_condition_; }
+  /// The least reciprocal condition number the controller accepts.
   double threshold() const { return threshold_; }
 
  private:

@@ -23,11 +23,14 @@ namespace lookahead {
 /// so that `auto` always holds a number, never an expression.
 using ExtendedReal = boost::multiprecision::number<boost::multiprecision::cpp_bin_float<50>,
                                                    boost::multiprecision::et_off>;
+/// A dynamic-size vector of ExtendedReal.
 using ExtendedVector = Eigen::Matrix<ExtendedReal, Eigen::Dynamic, 1>;
+/// A dynamic-size matrix of ExtendedReal.
 using ExtendedMatrix = Eigen::Matrix<ExtendedReal, Eigen::Dynamic, Eigen::Dynamic>;
 
 /// Exact conversions from double (every double is a cpp_bin_float_50).
 inline ExtendedVector ToExtendedVector(const VectorConstRef& v) { return v.cast<ExtendedReal>(); }
+/// The same for a matrix.
 inline ExtendedMatrix ToExtendedMatrix(const MatrixConstRef& m) { return m.cast<ExtendedReal>(); }
 
 /// Rounding to the nearest double.
@@ -36,6 +39,7 @@ inline Vector ToDoubleVector(const ExtendedVector& v) {
   for (Eigen::Index i = 0; i < v.size(); ++i) out[i] = static_cast<double>(v[i]);
   return out;
 }
+/// The same for a matrix.
 inline Matrix ToDoubleMatrix(const ExtendedMatrix& m) {
   Matrix out(m.rows(), m.cols());
   for (Eigen::Index j = 0; j < m.cols(); ++j) {

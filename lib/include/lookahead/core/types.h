@@ -6,7 +6,9 @@
 
 namespace lookahead {
 
+/// A dynamic-size column vector of doubles (states x, inputs u, outputs y).
 using Vector = Eigen::VectorXd;
+/// A dynamic-size matrix of doubles (Jacobians, sensitivities).
 using Matrix = Eigen::MatrixXd;
 
 /// Read-only view of a vector or a contiguous vector block (no copy).

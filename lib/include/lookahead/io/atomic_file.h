@@ -23,8 +23,8 @@ void WriteFileAtomically(const std::filesystem::path& path, std::string_view con
 
 /// Creates `dir` (and its parents) if missing and checks that a file can be created in it, by
 /// creating and removing a probe file.
-/// @throws std::invalid_argument("Invalid output directory: out = <dir>; must be a writable
-///         directory (<reason>)") when it cannot be created, is not a directory, or is not
+/// @throws std::invalid_argument("Invalid output directory: out = `<dir>`; must be a writable
+///         directory (`<reason>`)") when it cannot be created, is not a directory, or is not
 ///         writable.
 void EnsureWritableDirectory(const std::filesystem::path& dir);
 

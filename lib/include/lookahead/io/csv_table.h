@@ -39,8 +39,11 @@ class CsvTable {
   /// @throws std::invalid_argument unless row.size() == columns().
   void AddMixedRow(std::vector<CsvCell> row);
 
+  /// The column names.
   const std::vector<std::string>& header() const { return header_; }
+  /// The number of columns.
   std::size_t columns() const { return header_.size(); }
+  /// The number of rows after the header.
   std::size_t rows() const { return rows_.size(); }
   /// The cell at (row, column); @throws std::out_of_range.
   const CsvCell& cell(std::size_t row, std::size_t column) const;

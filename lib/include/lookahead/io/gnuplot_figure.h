@@ -35,13 +35,16 @@ enum class LegendPosition {
 
 /// A closed axis interval [min, max], min < max (both > 0 on a log axis).
 struct AxisRange {
+  /// The lower end.
   double min = 0.0;
+  /// The upper end, > min.
   double max = 1.0;
 };
 
 /// One curve: y against x.
 struct Series {
   std::string label;  ///< legend entry; empty: no entry
+  /// The abscissae.
   std::vector<double> x;
   std::vector<double> y;  ///< same length as x, at least one point
   /// "lines" (solid, or a dash type per series index when Figure::vary_dash_types), "dashed",
@@ -54,15 +57,22 @@ struct Series {
 
 /// A line chart.
 struct Figure {
+  /// The chart's title; may be empty.
   std::string title;
+  /// The x axis label.
   std::string x_label;
+  /// The y axis label.
   std::string y_label;
   std::vector<Series> series;  ///< at least one
+  /// Logarithmic x axis (points with x <= 0 are not drawn).
   bool log_x = false;
+  /// Logarithmic y axis (points with y <= 0 are not drawn).
   bool log_y = false;
   std::optional<AxisRange> x_range;  ///< absent: autoscale
   std::optional<AxisRange> y_range;  ///< absent: autoscale
+  /// Where the legend goes (kAuto: a free corner, else outside).
   LegendPosition legend = LegendPosition::kAuto;
+  /// Draw grid lines.
   bool grid = true;
   /// Series drawn with style "lines" get dash types 1 (solid), 2, 3, ... by index, so that
   /// cases are told apart in black-and-white print as well as by colour.
@@ -78,14 +88,20 @@ struct Figure {
 /// exactly. A uniform grid on linear axes is drawn "with image", any other as one filled box per
 /// cell. A cell whose z is not finite (or not > 0 with log_z) is left blank (white).
 struct HeatMap {
+  /// The map's title; may be empty.
   std::string title;
+  /// The x axis label.
   std::string x_label;
+  /// The y axis label.
   std::string y_label;
+  /// The colour bar's label (z).
   std::string colorbar_label;
   std::vector<double> x;  ///< strictly increasing, at least 2 (> 0 on a log axis)
   std::vector<double> y;  ///< strictly increasing, at least 2 (> 0 on a log axis)
   Matrix z;               ///< z(i, j) is the value at (x[i], y[j]): x.size() x y.size()
+  /// Logarithmic x axis.
   bool log_x = false;
+  /// Logarithmic y axis.
   bool log_y = false;
   bool log_z = false;  ///< logarithmic colour scale (non-positive z left blank)
   std::optional<AxisRange> z_range;  ///< colour range; absent: autoscale
@@ -106,19 +122,21 @@ struct RenderOptions {
   int width = 1000;   ///< pixels (PNG) / points (SVG), > 0
   int height = 650;   ///< pixels (PNG) / points (SVG), > 0
   int font_size = 14;  ///< points, > 0
+  /// Write `<stem>.png`.
   bool write_png = true;
+  /// Write `<stem>.svg`.
   bool write_svg = true;
   /// The gnuplot executable, looked up on PATH unless it contains a '/'.
   std::string gnuplot = "gnuplot";
-  /// Also write <stem>.gp: the script that made the figure, to edit and re-run by hand.
+  /// Also write `<stem>.gp`: the script that made the figure, to edit and re-run by hand.
   bool keep_script = false;
 };
 
 /// True if `gnuplot` can be started (runs "gnuplot --version").
 bool GnuplotAvailable(const std::string& gnuplot = "gnuplot");
 
-/// Renders a line chart to <stem>.png and <stem>.svg (as selected in `options`). The directory
-/// of `stem` must exist; existing files are replaced atomically.
+/// Renders a line chart to `<stem>.png` and `<stem>.svg` (as selected in `options`). The
+/// directory of `stem` must exist; existing files are replaced atomically.
 /// @throws std::invalid_argument for an invalid description (empty series, length mismatch,
 ///         bad range, unknown style or colour);
 ///         std::runtime_error "gnuplot not found: apt-get install gnuplot-nox" when gnuplot

@@ -26,8 +26,8 @@ nlohmann::json MatrixToJson(const MatrixConstRef& matrix);
 std::string CurrentUtcTimestamp();
 
 /// The root object of a study's summary.json:
-///   {"study": <name>, "tool": "lookahead", "version": LOOKAHEAD_VERSION (version.h),
-///    "created_utc": <ISO 8601>, "command_line": [<argv...>], "cases": [<case objects>]}
+///   {"study": `<name>`, "tool": "lookahead", "version": LOOKAHEAD_VERSION (version.h),
+///    "created_utc": <ISO 8601>, "command_line": [<argv...>], "cases": [`<case objects>`]}
 /// plus any keys a study adds through root(). Non-finite doubles anywhere in the tree are
 /// written as null (JSON has no NaN or infinity), so a reader must treat null metrics as
 /// "not a number"; a study that needs to tell NaN from infinity stores a label beside it.
@@ -43,6 +43,7 @@ class JsonSummary {
 
   /// The whole tree, for extra keys (e.g. root()["reference"] = ...).
   nlohmann::json& root() { return root_; }
+  /// The whole tree, read-only.
   const nlohmann::json& root() const { return root_; }
   /// The cases so far.
   const nlohmann::json& cases() const { return root_.at("cases"); }

@@ -28,7 +28,7 @@ class StagedDirectory {
   /// directory. An existing target must be a directory that is empty or holds `marker` (the
   /// file every run of this kind writes, e.g. "summary.json"): it will be replaced whole, so
   /// a directory of other files is never deleted.
-  /// @throws std::invalid_argument("Invalid output directory: out = <target>; must be ...")
+  /// @throws std::invalid_argument("Invalid output directory: out = `<target>`; must be ...")
   ///   when the target is not such a directory, its parent cannot be written, or another live
   ///   run (its pid named) holds the lock.
   StagedDirectory(std::filesystem::path target, std::string marker);
@@ -42,6 +42,7 @@ class StagedDirectory {
 
   /// The directory to write into (the staging directory until Commit(), then the target).
   const std::filesystem::path& path() const { return staging_; }
+  /// The directory the run's outputs end up in.
   const std::filesystem::path& target() const { return target_; }
 
   /// Puts the staged directory in the target's place (an atomic exchange where the system
