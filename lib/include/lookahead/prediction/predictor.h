@@ -43,8 +43,11 @@ void ValidatePredictorConfig(const PredictorConfig& config);
 
 /// One prediction: g (p), dg/du (p x k), dg/dx (p x n).
 struct Prediction {
+  /// g(u), the output predicted at t + T, size p.
   Vector g;
+  /// dg/du, p x k.
   Matrix dg_du;
+  /// dg/dx, p x n (NaN when not asked for).
   Matrix dg_dx;
 };
 
@@ -75,16 +78,24 @@ class Predictor {
   ///   lookaheads for finite-difference; the controller does not need it).
   /// @throws std::invalid_argument when x or u has the wrong size or is not finite (through the
   ///   lookahead integrator); SolverError when an adaptive lookahead fails.
+  /// @param t the time the lookahead starts at (the loop time).
+  /// @param x the state, size n.
+  /// @param u the input held over [t, t + T], size k.
   const Prediction& Predict(double t, const VectorConstRef& x, const VectorConstRef& u,
                             bool with_state_jacobian = true);
 
+  /// The plant model it predicts.
   const Plant& plant() const { return plant_; }
+  /// The horizon T, > 0.
   double horizon() const { return config_.horizon; }
+  /// How dg/du and dg/dx are computed.
   DerivativeMethod derivative_method() const { return method_; }
+  /// The settings it was built with.
   const PredictorConfig& config() const { return config_; }
 
   /// The lookahead integrator's counters (zero for the analytic method, which does not use it).
   const IntegratorStatistics& lookahead_statistics() const { return integrator_->statistics(); }
+  /// Sets the lookahead integrator's counters back to zero.
   void ResetLookaheadStatistics() { integrator_->ResetStatistics(); }
 
  private:

@@ -34,16 +34,20 @@ struct ClosedLoopCase {
   std::shared_ptr<const Reference> reference;   ///< required, dimension k
   double T = 1.0;                               ///< lookahead horizon
   GainSchedule gain;                            ///< alpha (constant 1 by default)
+  /// Which reference value g(u) is matched to: r(t + T) (default) or r(t).
   ControllerConfig::ReferencePreview preview = ControllerConfig::ReferencePreview::kAhead;
   ControlLaw law = ControlLaw::kPaper;          ///< the flow law (ControllerConfig::law)
   NewtonStepConfig newton;                      ///< the Newton step (ControllerConfig::newton)
   InputLimits input_limits;                     ///< barrier-kept limits (default none)
   IntegratorConfig loop = PaperLoopIntegratorConfig();  ///< euler, step_size 0.01
+  /// The lookahead integrator (default the paper's: euler, 100 steps).
   IntegratorConfig lookahead = PaperLookaheadIntegratorConfig();
   std::string sensitivity = "integrator";       ///< derivative method name
   Vector x0;                                    ///< empty: zero of size n
   Vector u0;                                    ///< empty: zero of size k
+  /// The run's end, s, > 0 (the run starts at 0).
   double t_final = 10.0;
+  /// The recording step, s, > 0.
   double output_step = 0.01;
   std::optional<double> sample_period;          ///< sampled-data mode
   std::array<double, 2> error_window{0.0, 10.0};  ///< for error_integral
@@ -66,9 +70,13 @@ ControllerConfig ControllerConfigOf(const ClosedLoopCase& spec);
 
 /// A case after it ran.
 struct ClosedLoopCaseRun {
+  /// The case as it was run.
   ClosedLoopCase spec;
+  /// The recorded run.
   SimulationResult result;
+  /// Its metrics over error_window.
   TrackingMetrics metrics;
+  /// Wall time of the run, s.
   double wall_seconds = 0.0;
 };
 
@@ -82,7 +90,9 @@ std::string ClosedLoopCasePartName(ClosedLoopCasePart part);
 /// std::invalid_argument from ValidateClosedLoopCase: which part was wrong, and the message.
 class InvalidClosedLoopCase : public std::invalid_argument {
  public:
+  /// The error of part; what() is the part's name, ": " and message.
   InvalidClosedLoopCase(ClosedLoopCasePart part, const std::string& message);
+  /// The part that was wrong.
   ClosedLoopCasePart part() const { return part_; }
 
  private:

@@ -44,6 +44,10 @@ namespace lookahead {
 /// @param reference must be the one the controller was built with (checked by address).
 /// @throws std::invalid_argument on a bad config (ValidateSimulationConfig), x0 or u0 of the
 ///   wrong size or not finite, or a plant / reference other than the controller's.
+/// @param controller the Newton-flow controller, the u' of the loop.
+/// @param x0 the initial state, size n.
+/// @param u0 the initial input, size k.
+/// @param config the run interval, recording step, loop integrator and the sampled-data settings.
 SimulationResult Simulate(const Plant& plant, NewtonFlowController& controller,
                           const Reference& reference, const VectorConstRef& x0,
                           const VectorConstRef& u0, const SimulationConfig& config);

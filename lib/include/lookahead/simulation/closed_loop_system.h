@@ -25,6 +25,7 @@ class ClosedLoopSystem final : public OdeSystem {
   /// @param plant referenced: must outlive the system.
   /// @throws std::invalid_argument when plant's state or input dimension differs from the
   ///   model's.
+  /// @param controller referenced (with its predictor's model): must outlive the system.
   ClosedLoopSystem(NewtonFlowController& controller, const Plant& plant);
 
   int state_dimension() const override { return n_ + k_; }
@@ -36,8 +37,11 @@ class ClosedLoopSystem final : public OdeSystem {
 
   /// The plant simulated (the controller's model unless one was given).
   const Plant& plant() const { return plant_; }
+  /// The controller whose InputRate is u'.
   NewtonFlowController& controller() const { return controller_; }
+  /// n, the plant's state dimension (z has n + k entries).
   int plant_state_dimension() const { return n_; }
+  /// k, the plant's input dimension.
   int plant_input_dimension() const { return k_; }
 
  private:

@@ -16,6 +16,7 @@ struct MeasurementNoise {
   double standard_deviation = 0.0;  ///< >= 0, finite; 0 switches the noise off
   std::uint64_t seed = 0;           ///< selects the sequence
 
+  /// True when standard_deviation > 0.
   bool enabled() const { return standard_deviation > 0.0; }
 };
 

@@ -38,6 +38,10 @@ struct NewtonRaphsonRun {
 ///   (default 1e-13: the residual of a double u near the root is ~eps |r| times the condition).
 /// @throws as NewtonRaphsonIterates (std::invalid_argument on sizes, iterations < 0;
 ///   SingularJacobianError); std::invalid_argument naming tolerance / order_floor when < 0.
+/// @param plant g and dg/du.
+/// @param target the constant r, size k.
+/// @param u0 the start u_0, size k.
+/// @param iterations the number N >= 0 of updates.
 NewtonRaphsonRun RunNewtonRaphson(const MemorylessPlant& plant, const VectorConstRef& target,
                                   const VectorConstRef& u0, int iterations,
                                   double tolerance = 1e-12, double order_floor = 1e-13);
@@ -64,21 +68,30 @@ void ValidateMemorylessFlowSettings(const MemorylessFlowSettings& settings);
 /// The recorded flow and its metrics.
 struct MemorylessFlowRun {
   std::vector<double> time;                   ///< output samples t_i = i output_step
+  /// Samples x k each: the inputs u, outputs y = g(u), references r and rates u'.
+  ///@{
   Matrix inputs, outputs, references, rates;  ///< samples x k: u, y = g(u), r, u'
+  ///@}
   std::vector<double> error;                  ///< |r - y| (2-norm) per sample
+  /// The window's start used (MemorylessFlowSettings::window_start or 2 t_final / 3).
   double window_start = 0.0;
   double limsup_error = 0.0;    ///< max |r - y| over [window_start, t_final]; NaN if diverged
   double mean_abs_error = 0.0;  ///< mean |r - y| over the samples there; NaN if diverged
   /// sup |r'| / final alpha (Eq. 10) when sup_reference_rate is given, else NaN.
   double bound = 0.0;
   bool bound_holds = false;     ///< not diverged and limsup_error <= bound
+  /// max over the samples of |y|_inf.
   double max_abs_output = 0.0;
+  /// max over the samples of |u|_inf.
   double peak_abs_input = 0.0;
   double peak_abs_input_rate = 0.0;  ///< over the finite rates
+  /// y at the last sample.
   Vector final_output;
   bool diverged = false;        ///< a SolverError or SingularJacobianError stopped the run
   double divergence_time = 0.0; ///< NaN when not diverged
+  /// The message of the error that stopped the run; empty when not diverged.
   std::string divergence_reason;
+  /// The loop integrator's counters.
   IntegratorStatistics loop;
 };
 
@@ -88,6 +101,8 @@ struct MemorylessFlowRun {
 /// @param plant, reference referenced during the call only.
 /// @throws std::invalid_argument on bad settings (ValidateMemorylessFlowSettings), a reference
 ///   or u0 of a dimension other than k.
+/// @param settings gain, loop integrator, run length, recording step and window
+/// (ValidateMemorylessFlowSettings).
 MemorylessFlowRun RunMemorylessFlow(const MemorylessPlant& plant, const Reference& reference,
                                     const MemorylessFlowSettings& settings);
 

@@ -28,6 +28,7 @@ struct TrackingMetrics {
   /// min over the samples of the controller's reciprocal condition number of dg/du (NaN
   /// entries skipped; NaN when there is none).
   double min_reciprocal_condition = 0.0;
+  /// The run stopped early (SimulationResult::diverged).
   bool diverged = false;
   double divergence_time = 0.0;  ///< NaN when not diverged
 };

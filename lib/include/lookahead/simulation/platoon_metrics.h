@@ -33,6 +33,7 @@ struct PlatoonMetrics {
   Vector final_pair_distances;
   double peak_abs_input = 0.0;       ///< max over all samples and robots of |u_i|_inf
   double peak_abs_input_rate = 0.0;  ///< max of |u_i'|_inf (NaN rates skipped)
+  /// The run stopped early (PlatoonResult::diverged).
   bool diverged = false;
   double divergence_time = 0.0;  ///< NaN when not diverged
 };

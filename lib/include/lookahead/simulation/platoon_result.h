@@ -15,8 +15,10 @@ namespace lookahead {
 /// Samples of a platoon run; row j belongs to time[j], robot i (0-based, 0 = leader) owns
 /// columns 3i..3i+2 of states and 2i..2i+1 of the two-column quantities.
 struct PlatoonResult {
+  /// N, the robots (leader included).
   int robot_count = 0;
   double t_final = 0.0;  ///< the configured end (samples may stop early)
+  /// The sample times.
   std::vector<double> time;
   Matrix states;       ///< samples x 3N: (px, py, theta) of the robot bodies
   Matrix points;       ///< samples x 2N: the steered points p_i = h(x_i)
@@ -30,12 +32,14 @@ struct PlatoonResult {
   Matrix leader_targets;
   Matrix pair_distances;  ///< samples x (N - 1): |p_i - p_{i-1}|, i = 1..N-1
   Matrix radial_errors;   ///< samples x N: |p_i - C| - R (signed: < 0 inside the circle)
+  /// The run stopped early: a non-finite state or input, the divergence bound, or an error caught.
   bool diverged = false;
   double divergence_time = 0.0;  ///< NaN when not diverged
   std::string divergence_reason;  ///< empty when not diverged
   IntegratorStatistics loop;       ///< summed over the robots' plant integrations
   IntegratorStatistics lookahead;  ///< summed over the robots' predictors
 
+  /// The number of samples.
   std::size_t sample_count() const { return time.size(); }
   /// p_i at sample j.
   Eigen::Vector2d Point(std::size_t sample, int robot) const {

@@ -32,6 +32,7 @@ inline IntegratorConfig DefaultLoopIntegratorConfig() {
 
 /// A closed-loop run over [t_initial, t_final].
 struct SimulationConfig {
+  /// The run's start, s.
   double t_initial = 0.0;
   double t_final = 10.0;  ///< > t_initial
   /// Recording step > 0: samples at t_initial + i output_step (computed, not accumulated), the

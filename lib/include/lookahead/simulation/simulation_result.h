@@ -13,11 +13,13 @@ namespace lookahead {
 /// Samples on the output grid; row i of each matrix belongs to time[i].
 struct SimulationResult {
   double t_initial = 0.0;  ///< the configured run interval (samples may stop early)
+  /// The configured end, s.
   double t_final = 0.0;
   /// The recording step that ran (ResolveSimulationConfig: a multiple of a fixed loop step).
   double output_step = 0.0;
   /// The fixed loop step that ran, NaN for a step count or an adaptive loop.
   double loop_step_size = 0.0;
+  /// The sample times.
   std::vector<double> time;
   Matrix states;       ///< samples x n
   Matrix inputs;       ///< samples x k
@@ -31,6 +33,7 @@ struct SimulationResult {
   /// samples: the controller's reciprocal condition number of dg/du at the evaluation that gave
   /// the sample's input rate (NewtonFlowController::last_reciprocal_condition; NaN where none).
   Vector reciprocal_conditions;
+  /// The run stopped early: a non-finite state, the divergence bound, or an error caught.
   bool diverged = false;
   /// The time at which the run stopped (NaN when it did not diverge).
   double divergence_time = 0.0;
@@ -40,6 +43,7 @@ struct SimulationResult {
   IntegratorStatistics loop;       ///< the loop integrator's counters
   IntegratorStatistics lookahead;  ///< the predictor's lookahead integrator's counters
 
+  /// The number of samples.
   std::size_t sample_count() const { return time.size(); }
 };
 
