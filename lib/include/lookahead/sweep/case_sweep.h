@@ -31,6 +31,7 @@ enum class CaseSweepWhat { kMetrics, kBoundary };
 
 /// "metrics" / "boundary". @throws std::invalid_argument for another name (ParseCaseSweepWhat).
 CaseSweepWhat ParseCaseSweepWhat(const std::string& name);
+/// "metrics" or "boundary", the name ParseCaseSweepWhat reads.
 std::string CaseSweepWhatName(CaseSweepWhat what);
 
 /// Crossings reported per loop in a boundary sweep (the first ones in T).
@@ -45,13 +46,16 @@ class CaseSweep {
   ///   shared flags, ApplyCaseOverrides); a grid field must not set what they set.
   /// @throws std::invalid_argument when the case has no plant with state (a memoryless plant:
   ///   sweeps run the closed loop).
+  /// @param what the row each point computes: the run's metrics or the stability boundaries.
   CaseSweep(CaseFile file, CaseSweepWhat what, CaseOverrides overrides = {});
 
   /// The values of a row, in order: kMetrics error_integral, mean_abs_error, final_abs_error,
   /// max_abs_output, peak_abs_input, peak_abs_input_rate, divergence_time, lookahead_steps;
   /// kBoundary continuous_crossings, continuous_tstar_1..3, loop_crossings, loop_tstar_1..3.
   const std::vector<std::string>& columns() const { return columns_; }
+  /// What each point computes.
   CaseSweepWhat what() const { return what_; }
+  /// The case file the points modify.
   const CaseFile& file() const { return file_; }
 
   /// Refuses a grid any of whose values the case cannot take, before anything runs: every

@@ -31,7 +31,9 @@ class MpiSession {
   MpiSession(const MpiSession&) = delete;
   MpiSession& operator=(const MpiSession&) = delete;
 
+  /// This process's rank in MPI_COMM_WORLD, 0 .. size() - 1.
   int rank() const { return rank_; }
+  /// The number of ranks.
   int size() const { return size_; }
   /// The ranks on this machine (a shared-memory communicator): the default threads per rank
   /// are the cores divided by it.
@@ -51,7 +53,9 @@ class MpiSession {
 /// output directory in use): status() is rank 0's exit status.
 class MpiSweepAborted : public std::runtime_error {
  public:
+  /// The error for rank 0's exit status.
   explicit MpiSweepAborted(int status);
+  /// Rank 0's exit status.
   int status() const { return status_; }
 
  private:

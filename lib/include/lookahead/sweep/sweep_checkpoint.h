@@ -34,9 +34,11 @@ class SweepCheckpoint {
   /// @throws SweepCheckpointMismatch when the file's header differs from this sweep's, or a
   ///   complete line is not a row of this grid; std::runtime_error when it cannot be read or
   ///   written.
+  /// @param path the checkpoint file.
   SweepCheckpoint(std::filesystem::path path, const std::string& fingerprint,
                   std::size_t value_count, std::size_t point_count);
   ~SweepCheckpoint();
+  /// Takes over other's open file.
   SweepCheckpoint(SweepCheckpoint&& other) noexcept;
   SweepCheckpoint& operator=(SweepCheckpoint&&) = delete;
   SweepCheckpoint(const SweepCheckpoint&) = delete;
@@ -51,6 +53,7 @@ class SweepCheckpoint {
   /// Closes and deletes the file (the sweep is complete and its outputs are written).
   void Remove();
 
+  /// The checkpoint file.
   const std::filesystem::path& path() const { return path_; }
 
  private:

@@ -20,6 +20,8 @@ class SweepCollector {
  public:
   /// @param checkpoint, progress optional (nullptr: none); referenced, must outlive this.
   ///   The checkpoint's resumed rows are taken in at once (not appended again).
+  /// @param point_count the grid's size.
+  /// @param value_count values per row.
   SweepCollector(std::size_t point_count, std::size_t value_count, SweepCheckpoint* checkpoint,
                  SweepProgress* progress);
 
@@ -29,7 +31,9 @@ class SweepCollector {
   void Add(SweepRow row);
   /// The indices without a row, in increasing order.
   std::vector<std::size_t> Missing() const;
+  /// The number of rows kept, resumed ones included.
   std::size_t done() const;
+  /// True when every point has its row.
   bool complete() const;
   /// The rows in grid order. @throws std::logic_error unless complete().
   std::vector<SweepRow> Rows() const;

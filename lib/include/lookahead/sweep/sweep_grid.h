@@ -28,6 +28,7 @@ struct SweepValue {
   std::string text;
   std::optional<double> number;  ///< set for a number
 
+  /// True for a number, false for a name.
   bool is_number() const { return number.has_value(); }
 };
 
@@ -44,6 +45,7 @@ struct SweepAxis {
 
 /// The largest number of values of one axis, and of points of a grid.
 inline constexpr std::size_t kMaxSweepAxisValues = 1000000;
+/// The largest number of points of a grid (10^8).
 inline constexpr std::size_t kMaxSweepPoints = 100000000;
 
 /// Parses "FIELD=VALUES" (syntax in this file's header).
@@ -74,8 +76,11 @@ class SweepGrid {
   ///   differ in length (naming the field), or the product exceeds kMaxSweepPoints.
   SweepGrid(std::vector<SweepAxis> axes, SweepCombination combination);
 
+  /// The axes, in the order given.
   const std::vector<SweepAxis>& axes() const { return axes_; }
+  /// How the axes combine: product or zip.
   SweepCombination combination() const { return combination_; }
+  /// The number of points.
   std::size_t size() const { return size_; }
   /// The point of `index` (< size()). @throws std::out_of_range otherwise.
   SweepPoint Point(std::size_t index) const;

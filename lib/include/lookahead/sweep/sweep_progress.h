@@ -15,6 +15,9 @@ namespace lookahead {
 class SweepProgress {
  public:
   /// @param out must outlive this object; @param resumed points already done from a checkpoint.
+  /// @param label the name in the line's "[label]" prefix, e.g. "sweep".
+  /// @param total the grid's size.
+  /// @param interval the least time between two lines.
   SweepProgress(std::ostream& out, std::string label, std::size_t total, std::size_t resumed,
                 std::chrono::milliseconds interval = std::chrono::milliseconds(2000));
 

@@ -19,8 +19,11 @@ inline constexpr const char* kSweepFailed = "failed";      ///< an error: no val
 /// One point's row: status, the evaluator's values (one per column, NaN where none) and why
 /// a point diverged or failed.
 struct SweepRow {
+  /// The point's index in the grid.
   std::size_t index = 0;
+  /// kSweepOk, kSweepDiverged or kSweepFailed.
   std::string status = kSweepOk;
+  /// One value per column (NaN where none: all of them for a failed point).
   std::vector<double> values;
   std::string reason;  ///< empty for "ok"; one line (line breaks and tabs become spaces)
 };

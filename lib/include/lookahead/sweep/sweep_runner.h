@@ -117,6 +117,9 @@ std::string SweepWorkersLine(const std::string& label, int rank,
 /// @param value_count the number of values every row has (the evaluator's columns).
 /// @throws std::invalid_argument when threads < 0; SweepCheckpointMismatch; std::runtime_error
 ///   when the checkpoint cannot be written.
+/// @param grid the points.
+/// @param evaluate the row of a point, called on several threads at once.
+/// @param options threads, checkpoint and progress.
 SweepResult RunSweep(const SweepGrid& grid, std::size_t value_count,
                      const SweepEvaluator& evaluate, const SweepRunOptions& options);
 

@@ -18,6 +18,8 @@ namespace lookahead {
 /// @param rows one per grid point, rows[i].index == i.
 /// @throws std::invalid_argument when rows do not cover the grid in order or a row has a
 ///   number of values other than columns.size().
+/// @param grid the axes, whose fields head the point columns.
+/// @param columns the names of the values, in order.
 std::string SweepCsvText(const SweepGrid& grid, const std::vector<std::string>& columns,
                          const std::vector<SweepRow>& rows);
 

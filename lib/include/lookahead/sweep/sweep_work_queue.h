@@ -29,7 +29,9 @@ class SweepWorkQueue {
   /// Up to `count` indices from the front without blocking (for another rank).
   std::vector<std::size_t> TryTake(std::size_t count);
 
+  /// The number of indices waiting.
   std::size_t size() const;
+  /// True after Close().
   bool closed() const;
 
  private:

@@ -20,8 +20,11 @@ namespace lookahead {
 class ExtendedPrecisionModel {
  public:
   virtual ~ExtendedPrecisionModel() = default;
+  /// n, the state dimension.
   virtual int state_dimension() const = 0;
+  /// k, the input dimension.
   virtual int input_dimension() const = 0;
+  /// p, the output dimension.
   virtual int output_dimension() const = 0;
 
   /// Writes f(t, x, u).
@@ -45,10 +48,14 @@ class ExtendedPrecisionModel {
 template <class P>
 class FixedSizeExtendedPrecisionModel final : public ExtendedPrecisionModel {
  public:
+  /// The model of plant, which must outlive it.
   explicit FixedSizeExtendedPrecisionModel(const P& plant) : plant_(plant) {}
 
+  /// P's compile-time state count kN.
   int state_dimension() const override { return P::kStateDimension; }
+  /// P's compile-time input count kK.
   int input_dimension() const override { return P::kInputDimension; }
+  /// The plant's output dimension p.
   int output_dimension() const override { return plant_.output_dimension(); }
 
   void Dynamics(const ExtendedReal& t, const ExtendedVector& x, const ExtendedVector& u,

@@ -42,27 +42,37 @@ class FixedSizePlant : public Plant {
   static_assert(kN >= 1 && kK >= 1, "FixedSizePlant needs at least one state and one input");
 
  public:
+  /// n, the number of states, known at compile time.
   static constexpr int kStateDimension = kN;
+  /// k, the number of inputs, known at compile time.
   static constexpr int kInputDimension = kK;
 
+  /// n = kN.
   int state_dimension() const final { return kN; }
+  /// k = kK.
   int input_dimension() const final { return kK; }
 
+  /// f(t, x, u) by Derived::EvaluateDynamics.
   void Dynamics(double t, const VectorConstRef& x, const VectorConstRef& u,
                 VectorRef xdot) const final {
     derived().EvaluateDynamics(t, x, u, xdot);
   }
+  /// True: the Jacobians come from Derived::EvaluateDynamicsAndJacobians.
   bool has_analytic_jacobians() const final { return true; }
+  /// df/dx and df/du by Derived::EvaluateDynamicsAndJacobians (f computed and dropped).
   void DynamicsJacobians(double t, const VectorConstRef& x, const VectorConstRef& u,
                          MatrixRef dfdx, MatrixRef dfdu) const final {
     Eigen::Matrix<double, kN, 1> xdot;
     derived().EvaluateDynamicsAndJacobians(t, x, u, xdot, dfdx, dfdu);
   }
+  /// f, df/dx and df/du in one call of Derived::EvaluateDynamicsAndJacobians.
   void DynamicsAndJacobians(double t, const VectorConstRef& x, const VectorConstRef& u,
                             VectorRef xdot, MatrixRef dfdx, MatrixRef dfdu) const final {
     derived().EvaluateDynamicsAndJacobians(t, x, u, xdot, dfdx, dfdu);
   }
 
+  /// Runs the Euler or RK4 loop of run on Derived's inline templates, with kN x kK storage on the
+  /// stack; always true.
   bool RunFixedStepKernel(const FixedStepRun& run) const final {
     const Eigen::Matrix<double, kK, 1> u = *run.u;  // held input, a local the loop can keep
     fixed_step::RunFixedSize<kN, kK>(fixed_step::InlineEvaluator<Derived>(derived()), run, u);

@@ -21,12 +21,14 @@ class InvertedPendulumPlant final : public FixedSizePlant<InvertedPendulumPlant,
   std::string name() const override { return "inverted-pendulum"; }
 
   // Generic in the scalar type (double, and ExtendedReal for reference-mp).
+  /// f: x1' = x2, x2' = a sin x1 - b x2 + u (see FixedSizePlant).
   template <class X, class U, class Xdot>
   void EvaluateDynamics(double /*t*/, const X& x, const U& u, Xdot& xdot) const {
     using std::sin;
     xdot[0] = x[1];
     xdot[1] = a_ * sin(x[0]) - b_ * x[1] + u[0];
   }
+  /// f with df/dx = [[0, 1], [a cos x1, -b]] and df/du = [0; 1], from one sine and cosine.
   template <class X, class U, class Xdot, class DfDx, class DfDu>
   void EvaluateDynamicsAndJacobians(double /*t*/, const X& x, const U& u, Xdot& xdot,
                                     DfDx& dfdx, DfDu& dfdu) const {
@@ -44,10 +46,12 @@ class InvertedPendulumPlant final : public FixedSizePlant<InvertedPendulumPlant,
     dfdu(0, 0) = 0.0;
     dfdu(1, 0) = 1.0;
   }
+  /// h: y = x1, the angle.
   template <class X, class Y>
   void EvaluateOutput(const X& x, Y& y) const {
     y[0] = x[0];
   }
+  /// dh/dx = [1, 0].
   template <class X, class DhDx>
   void EvaluateOutputJacobian(const X& /*x*/, DhDx& dhdx) const {
     dhdx(0, 0) = 1.0;
@@ -61,7 +65,9 @@ class InvertedPendulumPlant final : public FixedSizePlant<InvertedPendulumPlant,
   /// src/systems/extended_precision_models.cc).
   std::shared_ptr<const ExtendedPrecisionModel> extended_precision_model() const override;
 
+  /// a, the gravity coefficient of sin x1 (1 in the paper).
   double a() const { return a_; }
+  /// b, the damping coefficient of x2 (0.2 in the paper).
   double b() const { return b_; }
 
  private:

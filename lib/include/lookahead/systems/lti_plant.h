@@ -36,9 +36,13 @@ class LtiPlant : public Plant {
   /// src/systems/extended_precision_models.cc).
   std::shared_ptr<const ExtendedPrecisionModel> extended_precision_model() const override;
 
+  /// A, n x n.
   const Matrix& A() const { return A_; }
+  /// B, n x k.
   const Matrix& B() const { return B_; }
+  /// C, p x n.
   const Matrix& C() const { return C_; }
+  /// d, size n (zero unless given).
   const Vector& d() const { return d_; }
 
  private:

@@ -13,6 +13,7 @@ namespace lookahead {
 class MemorylessPlant {
  public:
   virtual ~MemorylessPlant() = default;
+  /// A short name for summaries, e.g. "cubic".
   virtual std::string name() const = 0;
   /// k, the input (and output) dimension.
   virtual int dimension() const = 0;
@@ -25,11 +26,14 @@ class MemorylessPlant {
 /// A memoryless plant from two callables (g and its Jacobian).
 class FunctionMemorylessPlant : public MemorylessPlant {
  public:
+  /// Writes g(u) into its second argument (size k).
   using Function = std::function<void(const VectorConstRef&, VectorRef)>;
+  /// Writes dg/du (k x k) into its second argument.
   using JacobianFunction = std::function<void(const VectorConstRef&, MatrixRef)>;
   /// @throws std::invalid_argument when dimension < 1 or a callable is empty.
   FunctionMemorylessPlant(std::string name, int dimension, Function g, JacobianFunction dg_du);
 
+  /// The name it was created with.
   std::string name() const override { return name_; }
   int dimension() const override { return dimension_; }
   void Evaluate(const VectorConstRef& u, VectorRef y) const override;

@@ -31,6 +31,7 @@ class QuadrotorPlant final : public FixedSizePlant<QuadrotorPlant, 9, 4> {
 
   std::string name() const override { return "quadrotor"; }
 
+  /// f of the quadrotor (the model in the file's description; see FixedSizePlant).
   template <class X, class U, class Xdot>
   void EvaluateDynamics(double /*t*/, const X& x, const U& u, Xdot& xdot) const {
     const Trig a = Angles(x[6], x[7], x[8]);
@@ -45,6 +46,7 @@ class QuadrotorPlant final : public FixedSizePlant<QuadrotorPlant, 9, 4> {
     xdot[8] = turn / a.ctheta;
   }
 
+  /// f with its exact Jacobians df/dx (9 x 9) and df/du (9 x 4).
   template <class X, class U, class Xdot, class DfDx, class DfDu>
   void EvaluateDynamicsAndJacobians(double t, const X& x, const U& u, Xdot& xdot, DfDx& dfdx,
                                     DfDu& dfdu) const {
@@ -93,8 +95,11 @@ class QuadrotorPlant final : public FixedSizePlant<QuadrotorPlant, 9, 4> {
   bool has_analytic_output_jacobian() const override { return true; }
   void OutputJacobian(const VectorConstRef& x, MatrixRef dhdx) const override;
 
+  /// m, the mass (kg), > 0.
   double mass() const { return mass_; }
+  /// g, the gravitational acceleration (m/s^2), >= 0.
   double gravity() const { return gravity_; }
+  /// The linear drag coefficient on the velocities (1/s), >= 0.
   double drag() const { return drag_; }
   /// The hover thrust m g.
   double hover_thrust() const { return mass_ * gravity_; }

@@ -36,7 +36,9 @@ class UnicyclePointAheadPlant : public Plant {
   bool has_analytic_output_jacobian() const override { return true; }
   void OutputJacobian(const VectorConstRef& x, MatrixRef dhdx) const override;
 
+  /// l, the distance of the steered point ahead of the axle (m).
   double lookahead_distance() const { return lookahead_distance_; }
+  /// v_max, the bound on the forward speed (m/s); +infinity for none.
   double speed_limit() const { return speed_limit_; }
 
  private:
