@@ -20,7 +20,7 @@ namespace lookahead {
 struct ReferenceMpPrediction {
   /// g, dg/du and dg/dx of the result run, rounded to double.
   Prediction prediction;
-  /// The relative max-norm difference of g between result and check.
+  /// The result-minus-check difference of g (dh/dx times that of x), relative max-norm.
   double uncertainty_g = 0.0;
   /// The same for dg/du.
   double uncertainty_dgdu = 0.0;

@@ -4,6 +4,8 @@
 
 #include <Eigen/Dense>
 
+/// The toolkit: plants, integrators, the predictor, the Newton-flow controller, closed-loop runs,
+/// analyses, input and output, sweeps (the main page lists the concepts).
 namespace lookahead {
 
 /// A dynamic-size column vector of doubles (states x, inputs u, outputs y).

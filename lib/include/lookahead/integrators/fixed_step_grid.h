@@ -30,7 +30,7 @@ class FixedStepGrid {
 
   /// N, the number of steps, >= 1.
   std::int64_t step_count() const { return count_; }
-  /// h = (t1 - t0) / N, the step of every i < N (the last one lands on t1).
+  /// h: the step size given, or (t1 - t0) / N for a step count (the last step ends on t1).
   double step_size() const { return h_; }
   /// t_i for 0 <= i <= N (t_N == t1 exactly).
   double time(std::int64_t i) const { return i >= count_ ? t1_ : t0_ + static_cast<double>(i) * h_; }

@@ -33,6 +33,8 @@
 #define LOOKAHEAD_KERNEL_INLINE inline
 #endif
 
+/// The loops of forward Euler and classical RK4 with their sensitivities, templates over an
+/// evaluator (see the file's description).
 namespace lookahead::fixed_step {
 
 /// a + b, or Eigen::Dynamic when either is.
