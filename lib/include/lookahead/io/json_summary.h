@@ -27,7 +27,7 @@ std::string CurrentUtcTimestamp();
 
 /// The root object of a study's summary.json:
 ///   {"study": `<name>`, "tool": "lookahead", "version": LOOKAHEAD_VERSION (version.h),
-///    "created_utc": <ISO 8601>, "command_line": [<argv...>], "cases": [`<case objects>`]}
+///    "created_utc": `<ISO 8601>`, "command_line": [`<argv...>`], "cases": [`<case objects>`]}
 /// plus any keys a study adds through root(). Non-finite doubles anywhere in the tree are
 /// written as null (JSON has no NaN or infinity), so a reader must treat null metrics as
 /// "not a number"; a study that needs to tell NaN from infinity stores a label beside it.

@@ -43,7 +43,7 @@ struct SweepAxis {
   std::vector<SweepValue> values;   ///< at least one
 };
 
-/// The largest number of values of one axis, and of points of a grid.
+/// The largest number of values of one axis (10^6).
 inline constexpr std::size_t kMaxSweepAxisValues = 1000000;
 /// The largest number of points of a grid (10^8).
 inline constexpr std::size_t kMaxSweepPoints = 100000000;
