@@ -4,9 +4,13 @@
 
 #include <Eigen/Dense>
 
+/// The toolkit: plants, integrators, the predictor, the Newton-flow controller, closed-loop runs,
+/// analyses, input and output, sweeps (the main page lists the concepts).
 namespace lookahead {
 
+/// A dynamic-size column vector of doubles (states x, inputs u, outputs y).
 using Vector = Eigen::VectorXd;
+/// A dynamic-size matrix of doubles (Jacobians, sensitivities).
 using Matrix = Eigen::MatrixXd;
 
 /// Read-only view of a vector or a contiguous vector block (no copy).
