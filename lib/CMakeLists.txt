@@ -71,6 +71,7 @@ add_library(lookahead
   src/simulation/platoon_metrics.cc
   src/io/atomic_file.cc
   src/io/staged_directory.cc
+  src/io/output_listing.cc
   src/io/csv_table.cc
   src/io/json_summary.cc
   src/io/gnuplot_figure.cc

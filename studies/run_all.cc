@@ -33,6 +33,7 @@
 #include "common/paper_report.h"
 #include "lookahead/io/atomic_file.h"
 #include "lookahead/io/json_summary.h"
+#include "lookahead/io/output_listing.h"
 #include "lookahead/version.h"
 
 namespace {
@@ -188,6 +189,14 @@ void FinishStudy(StudyRecord& record, const lookahead::ChildJob& job, int exit_s
     std::filesystem::remove(job.stdout_path, error);
   } else {
     std::filesystem::rename(job.stdout_path, study_out / "stdout.txt", error);
+    // Listed beside the study's own files, so that the next run may replace the directory.
+    if (!error) {
+      try {
+        lookahead::ListOutputFile(study_out, "stdout.txt");
+      } catch (const std::exception& listing_error) {
+        std::cerr << "run_all: " << listing_error.what() << "\n";
+      }
+    }
   }
   if (const int signal_number = lookahead::ReceivedChildSignal()) {
     std::cerr << "run_all: interrupted by " << (signal_number == SIGINT ? "SIGINT" : "SIGTERM")

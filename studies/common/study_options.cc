@@ -20,6 +20,7 @@
 
 #include "lookahead/core/validation.h"
 #include "lookahead/io/atomic_file.h"
+#include "lookahead/io/output_listing.h"
 #include "lookahead/io/staged_directory.h"
 
 namespace lookahead {
@@ -377,18 +378,6 @@ void InstallInterruptCleanup(const std::string& study) {
 
 // ---- the outputs list ----------------------------------------------------------------------
 
-// Every file under `dir`, as paths relative to it, sorted.
-std::vector<std::string> FilesUnder(const std::filesystem::path& dir) {
-  std::vector<std::string> files;
-  for (const auto& entry : std::filesystem::recursive_directory_iterator(dir)) {
-    if (entry.is_regular_file()) {
-      files.push_back(std::filesystem::relative(entry.path(), dir).generic_string());
-    }
-  }
-  std::sort(files.begin(), files.end());
-  return files;
-}
-
 // Completes summary.json's "outputs" with "files" (every file the run wrote, itself included)
 // and, when the study gave none, "figures" (every PNG with its SVG), so a reader such as
 // run_all never has to look at the directory.
@@ -420,8 +409,10 @@ void ListOutputs(const std::filesystem::path& dir) {
 // ---- the steps of RunStudy -----------------------------------------------------------------
 
 void AddSharedFlags(CLI::App& app, StudyOptions& options, std::string& out) {
-  app.add_option("--out", out, "output directory (created if missing; replaced whole by each "
-                               "run, so it holds exactly that run's outputs)")
+  app.add_option("--out", out, "output directory (created if missing; an earlier output of this "
+                               "program is replaced whole, so it holds exactly that run's "
+                               "outputs; a directory holding other files is refused; a "
+                               "symbolic link is followed)")
       ->capture_default_str();
   Bind(app, "--loop-integrator", options.loop_integrator,
        "integrator of the closed loop: one of " + Join(IntegratorNames()));
@@ -535,7 +526,7 @@ int RunStudy(int argc, char** argv, const StudyDescription& description,
   try {
     std::optional<StagedDirectory> stage;
     try {
-      stage.emplace(options.out_requested, "summary.json");
+      stage.emplace(options.out_requested, name, "--out");
       options.out = stage->path();
     } catch (const std::invalid_argument& error) {
       std::cerr << name << ": " << OneLine(error.what()) << "\n";

@@ -101,15 +101,25 @@ for figure in position_sine position_sine_input_rate position_sine_error; do
   [ -f "stop/$figure.png" ] || fail "stop: $figure.png not rendered"
 done
 
-# Item 6: exactly this run's outputs, each listed in summary.json.
+# Item 6: exactly this run's outputs, each listed in summary.json: a rerun with fewer cases
+# leaves none of the earlier run's files.
 "$bin/pendulum_constant" --quick --out stale > /dev/null 2>&1 || fail "stale: first run failed"
-touch stale/tstar_vs_dt.png stale/old_case.csv
-"$bin/pendulum_constant" --quick --out stale > /dev/null 2>&1 || fail "stale: second run failed"
-[ -e stale/tstar_vs_dt.png ] && fail "stale: an earlier run's figure survived"
-[ -e stale/old_case.csv ] && fail "stale: an earlier run's CSV survived"
+first_files=$(ls stale | wc -l)
+"$bin/pendulum_constant" --quick --T 2 --alpha 1 --out stale > /dev/null 2>&1 ||
+  fail "stale: second run failed"
+[ "$(ls stale | wc -l)" -lt "$first_files" ] || fail "stale: an earlier run's files survived"
 for file in $(ls stale); do
   grep -q "\"$file\"" stale/summary.json || fail "stale: $file not listed in summary.json"
 done
+# A file of the user's put into an earlier output: the folder is no longer ours, it is kept.
+echo mine > stale/mine.txt
+"$bin/pendulum_constant" --quick --out stale > /dev/null 2> stale_mine.stderr
+status=$?
+[ $status -eq 2 ] || fail "stale_mine: exit status $status, want 2"
+expect_in stale_mine.stderr "mine.txt, which its summary.json does not list" "stale_mine"
+[ -e stale/mine.txt ] || fail "stale_mine: the user's file was deleted"
+rm -f stale/mine.txt
+"$bin/pendulum_constant" --quick --out stale > /dev/null 2>&1 || fail "stale: third run failed"
 
 # Items 5 and 7: a concurrent run is refused; SIGTERM and SIGINT leave the previous outputs
 # whole and no temporaries. The slow run: a million lookahead steps per prediction.
@@ -175,6 +185,80 @@ expect_usage_error law_platoon platoon --quick --newton damped
 expect_in law_platoon.stderr "--newton damped" "law_platoon"
 expect_usage_error law_variants variants --quick --law paper
 expect_in law_variants.stderr "--law" "law_variants"
+
+# --out a folder that is not ours: important.txt beside a summary.json that is not this
+# program's ("{}", not JSON, another program's): exit 2 naming --out, the folder as it was,
+# before anything is computed. Every program with --out, by the one mechanism.
+cat > case.toml <<'TOML'
+[plant]
+type = "inverted-pendulum"
+a = 1.0
+b = 0.2
+
+[reference]
+type = "constant"
+value = [0.5]
+
+[controller]
+T = 2.0
+alpha = 1.0
+
+[simulation]
+t_final = 1.0
+x0 = [0.0, 0.0]
+TOML
+"$bin/position_ramp" --quick --T 1 --out theirs > /dev/null 2>&1 || fail "theirs: position_ramp failed"
+cp theirs/summary.json theirs.json
+# program_args PROGRAM: the arguments a program needs besides --out.
+program_args() {
+  case $1 in
+    track | boundary | compare) echo "case.toml" ;;
+    sweep) echo "case.toml --grid controller.T=1,2" ;;
+    *) echo "--quick" ;;
+  esac
+}
+for program in position_ramp position_sine pendulum_constant pendulum_sine platoon memoryless \
+               stability_boundary integrator_comparison robustness variants convergence_table \
+               performance track boundary compare sweep; do
+  [ -x "$bin/$program" ] || continue
+  n=0
+  for summary in '{}' 'not json' theirs; do
+    n=$((n + 1))
+    dir="foreign-$program-$n"
+    mkdir "$dir"
+    echo mine > "$dir/important.txt"
+    if [ "$summary" = theirs ]; then cp theirs.json "$dir/summary.json"; else printf '%s' "$summary" > "$dir/summary.json"; fi
+    cp "$dir/summary.json" "$dir.expected"
+    # shellcheck disable=SC2046
+    "$bin/$program" $(program_args $program) --out "$dir" > "$dir.stdout" 2> "$dir.stderr"
+    status=$?
+    [ $status -eq 2 ] || fail "$dir ($summary): exit status $status, want 2 ($(cat "$dir.stderr"))"
+    expect_in "$dir.stderr" "Invalid output directory: --out = .*/$dir; must be new, empty or the output of an earlier run of $program" "$dir"
+    grep -q '^\[' "$dir.stderr" && fail "$dir: progress printed before the refusal"
+    [ "$(cat "$dir/important.txt" 2>/dev/null)" = mine ] || fail "$dir: important.txt is gone"
+    cmp -s "$dir/summary.json" "$dir.expected" || fail "$dir: summary.json changed"
+    [ "$(ls -A "$dir" | wc -l)" -eq 2 ] || fail "$dir: the folder changed ($(ls -A "$dir"))"
+    ls -a | grep -q "^\.$dir\." && fail "$dir: lock or staging left beside it"
+  done
+done
+
+# A symbolic link as --out is followed: the outputs land in the directory it names, the link
+# stays (it was replaced by a real folder, its target left empty).
+mkdir linked_target
+ln -s linked_target linked
+"$bin/pendulum_constant" --quick --T 2 --alpha 1 --out linked > /dev/null 2> linked.stderr ||
+  fail "linked: pendulum_constant --out LINK failed ($(cat linked.stderr))"
+[ -L linked ] || fail "linked: the symbolic link was replaced"
+[ -f linked_target/summary.json ] || fail "linked: nothing written into the link's target"
+"$bin/pendulum_constant" --quick --T 2 --alpha 1 --out linked > /dev/null 2>&1 ||
+  fail "linked: a rerun into the link failed"
+[ -L linked ] && [ -f linked_target/summary.json ] || fail "linked: the rerun replaced the link"
+ln -s nowhere dangling
+"$bin/pendulum_constant" --quick --out dangling > /dev/null 2> dangling.stderr
+status=$?
+[ $status -eq 2 ] || fail "dangling: exit status $status, want 2"
+expect_in dangling.stderr "--out = .*dangling; must be a directory or a symbolic link to one" "dangling"
+[ -L dangling ] && [ ! -e nowhere ] || fail "dangling: the link or its target changed"
 
 if [ $failures -ne 0 ]; then
   echo "$failures check(s) failed"

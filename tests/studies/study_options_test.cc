@@ -189,7 +189,7 @@ TEST(StudyOptionsTest, OutUnderARegularFileExitsTwo) {
     const StudyRun run = RunWith({"--out", out.string()}, Succeed);
     EXPECT_EQ(run.status, 2);
     EXPECT_FALSE(run.body_ran);
-    EXPECT_NE(run.stderr_text.find("Invalid output directory: out = " + out.string()),
+    EXPECT_NE(run.stderr_text.find("Invalid output directory: --out = " + out.string()),
               std::string::npos)
         << run.stderr_text;
   }
@@ -325,7 +325,7 @@ TEST(StudyOptionsTest, LookaheadStepsAreRangeChecked) {
 std::function<int(const StudyOptions&)> Writes(std::vector<std::string> files) {
   return [files](const StudyOptions& options) {
     for (const std::string& file : files) std::ofstream(options.out / file) << file;
-    std::ofstream(options.out / "summary.json") << "{\"study\": \"demo\"}";
+    std::ofstream(options.out / "summary.json") << "{\"tool\": \"lookahead\", \"study\": \"demo\"}";
     return 0;
   };
 }
@@ -391,16 +391,23 @@ TEST(StudyOptionsTest, ConcurrentRunIntoTheSameOutIsRefused) {
   EXPECT_EQ(EntriesOf(dir.path()), std::vector<std::string>{"out"}) << "lock released";
 }
 
-// The run replaces --out whole, so a directory of someone's other files is refused, not wiped.
+// The run replaces --out whole, so a directory of someone's other files is refused, not wiped,
+// also beside a summary.json that is not one of this program's ("{}", not JSON).
 TEST(StudyOptionsTest, OutHoldingOtherFilesIsRefusedAndKept) {
-  ScratchDirectory dir;
-  std::ofstream(dir.path() / "notes.txt") << "mine";
-  const StudyRun run = RunWith({"--out", dir.path().string()}, Succeed);
-  EXPECT_EQ(run.status, 2);
-  EXPECT_FALSE(run.body_ran);
-  EXPECT_NE(run.stderr_text.find("holds other files but no summary.json"), std::string::npos)
-      << run.stderr_text;
-  EXPECT_TRUE(std::filesystem::exists(dir.path() / "notes.txt"));
+  for (const char* summary : {"", "{}", "not json"}) {
+    ScratchDirectory dir;
+    std::ofstream(dir.path() / "notes.txt") << "mine";
+    if (*summary != '\0') std::ofstream(dir.path() / "summary.json") << summary;
+    const StudyRun run = RunWith({"--out", dir.path().string()}, Succeed);
+    EXPECT_EQ(run.status, 2) << summary;
+    EXPECT_FALSE(run.body_ran) << summary;
+    EXPECT_NE(run.stderr_text.find("demo: Invalid output directory: --out = " + dir.path().string() +
+                                   "; must be new, empty or the output of an earlier run of demo"),
+              std::string::npos)
+        << run.stderr_text;
+    EXPECT_TRUE(std::filesystem::exists(dir.path() / "notes.txt")) << summary;
+    EXPECT_EQ(EntriesOf(dir.path()).size(), *summary != '\0' ? 2u : 1u) << summary;
+  }
 }
 
 // Issue 13, item 7: SIGINT / SIGTERM remove the run's temporaries and exit 130 / 143.

@@ -15,6 +15,8 @@
 #include <system_error>
 #include <vector>
 
+#include "lookahead/io/output_listing.h"
+
 namespace lookahead {
 namespace {
 
@@ -28,8 +30,9 @@ std::vector<StagedDirectory*>& Registry() {
   return registry;
 }
 
-[[noreturn]] void ThrowInvalidTarget(const std::filesystem::path& target, const std::string& why) {
-  throw std::invalid_argument("Invalid output directory: out = " + target.string() +
+[[noreturn]] void ThrowInvalidTarget(const std::string& argument,
+                                     const std::filesystem::path& target, const std::string& why) {
+  throw std::invalid_argument("Invalid output directory: " + argument + " = " + target.string() +
                               "; must be " + why);
 }
 
@@ -38,23 +41,36 @@ std::filesystem::path Beside(const std::filesystem::path& target, const std::str
 }
 
 // The target made absolute and without a trailing separator, so that its file name is its
-// last component ("out/" -> ".../out").
-std::filesystem::path Normalised(const std::filesystem::path& target) {
+// last component ("out/" -> ".../out"); a symbolic link is followed to the directory it names,
+// so that the run replaces that directory, never the link.
+std::filesystem::path Normalised(const std::filesystem::path& target, const std::string& argument) {
+  if (target.empty()) ThrowInvalidTarget(argument, "\"\"", "a directory path (it is empty)");
   std::filesystem::path path = std::filesystem::absolute(target).lexically_normal();
   if (path.filename().empty()) path = path.parent_path();
-  return path;
+  std::error_code error;
+  if (!std::filesystem::is_symlink(std::filesystem::symlink_status(path, error))) return path;
+  const std::filesystem::path resolved = std::filesystem::canonical(path, error);
+  if (error) {
+    ThrowInvalidTarget(argument, path, "a directory or a symbolic link to one (it is a link to " +
+                                           std::filesystem::read_symlink(path, error).string() +
+                                           ", which does not exist)");
+  }
+  return resolved;
 }
 
-void CheckTarget(const std::filesystem::path& target, const std::string& marker) {
+void CheckTarget(const std::string& argument, const std::filesystem::path& target,
+                 const std::string& program) {
   std::error_code error;
   const auto status = std::filesystem::status(target, error);
   if (!std::filesystem::exists(status)) return;
   if (!std::filesystem::is_directory(status)) {
-    ThrowInvalidTarget(target, "a directory (it is a file)");
+    ThrowInvalidTarget(argument, target, "a directory (it is a file)");
   }
-  if (std::filesystem::is_empty(target, error) || std::filesystem::exists(target / marker)) return;
-  ThrowInvalidTarget(target, "new, empty or the output of an earlier run (it holds other files "
-                             "but no " + marker + "; the run replaces the whole directory)");
+  const std::string why = WhyNotReplaceableOutput(target, program);
+  if (why.empty()) return;
+  ThrowInvalidTarget(argument, target,
+                     "new, empty or the output of an earlier run of " + program + " (" + why +
+                         "; the run replaces the whole directory, so it is left as it is)");
 }
 
 // The pid in a lock file, or 0.
@@ -68,7 +84,8 @@ pid_t LockOwner(const std::filesystem::path& lock) {
 bool IsRunning(pid_t pid) { return pid > 0 && (kill(pid, 0) == 0 || errno == EPERM); }
 
 // Creates the lock holding our pid; a lock of a process that is gone is taken over.
-void TakeLock(const std::filesystem::path& lock, const std::filesystem::path& target) {
+void TakeLock(const std::string& argument, const std::filesystem::path& lock,
+              const std::filesystem::path& target) {
   for (int attempt = 0; attempt < 2; ++attempt) {
     const int fd = open(lock.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0644);
     if (fd >= 0) {
@@ -77,16 +94,18 @@ void TakeLock(const std::filesystem::path& lock, const std::filesystem::path& ta
       close(fd);
       if (written) return;
       std::filesystem::remove(lock);
-      ThrowInvalidTarget(target, "in a writable directory (cannot write " + lock.string() + ")");
+      ThrowInvalidTarget(argument, target,
+                         "in a writable directory (cannot write " + lock.string() + ")");
     }
     if (errno != EEXIST) {
-      ThrowInvalidTarget(target, "in a writable directory (cannot create " + lock.string() +
-                                     ": " + std::strerror(errno) + ")");
+      ThrowInvalidTarget(argument, target, "in a writable directory (cannot create " +
+                                               lock.string() + ": " + std::strerror(errno) + ")");
     }
     const pid_t owner = LockOwner(lock);
     if (IsRunning(owner)) {
-      ThrowInvalidTarget(target, "free: another run (pid " + std::to_string(owner) +
-                                     ") is writing it; wait for it or choose another --out");
+      ThrowInvalidTarget(argument, target, "free: another run (pid " + std::to_string(owner) +
+                                               ") is writing it; wait for it or choose another " +
+                                               argument);
     }
     // Stale: its run was killed (SIGKILL), so its staging directory is garbage too.
     std::error_code ignored;
@@ -95,7 +114,7 @@ void TakeLock(const std::filesystem::path& lock, const std::filesystem::path& ta
     }
     std::filesystem::remove(lock, ignored);
   }
-  ThrowInvalidTarget(target, "free (cannot take the lock " + lock.string() + ")");
+  ThrowInvalidTarget(argument, target, "free (cannot take the lock " + lock.string() + ")");
 }
 
 // Exchanges two existing directories atomically; false when the system cannot.
@@ -120,23 +139,25 @@ void Rename(const std::filesystem::path& from, const std::filesystem::path& to) 
 
 }  // namespace
 
-StagedDirectory::StagedDirectory(std::filesystem::path target, std::string marker)
-    : target_(Normalised(target)),
+StagedDirectory::StagedDirectory(std::filesystem::path target, std::string program,
+                                 std::string argument)
+    : target_(Normalised(target, argument)),
       lock_(Beside(target_, ".lock")),
       staging_(Beside(target_, ".staging." + std::to_string(getpid()))) {
   std::error_code error;
   std::filesystem::create_directories(target_.parent_path(), error);
   if (error || !std::filesystem::is_directory(target_.parent_path())) {
-    ThrowInvalidTarget(target_, "in a directory that can be created (" +
-                                    target_.parent_path().string() + ": " +
-                                    (error ? error.message() : "not a directory") + ")");
+    ThrowInvalidTarget(argument, target_, "in a directory that can be created (" +
+                                              target_.parent_path().string() + ": " +
+                                              (error ? error.message() : "not a directory") + ")");
   }
-  CheckTarget(target_, marker);
-  TakeLock(lock_, target_);
+  CheckTarget(argument, target_, program);
+  TakeLock(argument, lock_, target_);
   std::filesystem::remove_all(staging_, error);
   if (!std::filesystem::create_directory(staging_, error) || error) {
     std::filesystem::remove(lock_, error);
-    ThrowInvalidTarget(target_, "in a writable directory (cannot create " + staging_.string() + ")");
+    ThrowInvalidTarget(argument, target_,
+                       "in a writable directory (cannot create " + staging_.string() + ")");
   }
   std::lock_guard<std::mutex> guard(RegistryMutex());
   Registry().push_back(this);

@@ -18,20 +18,25 @@ namespace lookahead {
 ///   ".<name>.staging.<pid>"    the directory the run writes into (path()),
 ///   ".<name>.old.<pid>"        the previous target while it is being removed by Commit().
 /// A lock whose pid is no longer running (a run killed with SIGKILL) is taken over, and that
-/// run's staging directory removed.
+/// run's staging directory removed. A target that is a symbolic link is resolved first, so
+/// these sit beside the directory the link names.
 ///
 /// Not copyable or movable. Every live StagedDirectory of the process is registered so that
 /// RemoveAllStagedDirectories() (called from a signal-handling thread) can clean up.
 class StagedDirectory {
  public:
   /// Creates the parent of `target` if missing, takes the lock and creates the staging
-  /// directory. An existing target must be a directory that is empty or holds `marker` (the
-  /// file every run of this kind writes, e.g. "summary.json"): it will be replaced whole, so
-  /// a directory of other files is never deleted.
-  /// @throws std::invalid_argument("Invalid output directory: out = <target>; must be ...")
-  ///   when the target is not such a directory, its parent cannot be written, or another live
-  ///   run (its pid named) holds the lock.
-  StagedDirectory(std::filesystem::path target, std::string marker);
+  /// directory. An existing target must be a directory that is empty or an earlier output of
+  /// `program` (WhyNotReplaceableOutput: its summary.json names `program` and lists every file
+  /// in it): it will be replaced whole, so a directory holding anything else is never deleted.
+  /// A target that is a symbolic link is followed: the directory it names is the target (the
+  /// link stays); a link to nothing is refused. `argument` names the target in messages (the
+  /// flag, e.g. "--out").
+  /// @throws std::invalid_argument("Invalid output directory: <argument> = <target>; must be
+  ///   ...") when the target is empty, not such a directory, its parent cannot be written, or
+  ///   another live run (its pid named) holds the lock.
+  StagedDirectory(std::filesystem::path target, std::string program,
+                  std::string argument = "out");
   /// Without Commit(): removes the staging directory and the lock; the target is untouched.
   ~StagedDirectory();
 
