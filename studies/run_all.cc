@@ -13,6 +13,7 @@
 //         [--bin-dir DIR] [--paper-values FILE]
 // Exit:   0 all studies ran; 1 a study is missing from the build directory or failed (the
 //         report is still written for the others); 2 usage error.
+// Each study runs as a child that dies with run_all (RunChildJobs), even of SIGKILL.
 #include <signal.h>
 #include <unistd.h>
 

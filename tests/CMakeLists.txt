@@ -212,6 +212,7 @@ if(TARGET lookahead_sweep_mpi AND LOOKAHEAD_MPIEXEC)
 endif()
 if(TARGET lookahead_study_common)
   lookahead_add_test(studies/study_options_test LABELS unit LINK lookahead_study_common)
+  lookahead_add_test(studies/child_jobs_test LABELS unit LINK lookahead_study_common)
   lookahead_add_test(studies/progress_reporter_test LABELS unit LINK lookahead_study_common)
   lookahead_add_test(studies/paper_report_test LABELS unit LINK lookahead_study_common)
   lookahead_add_test(performance/pendulum_sine_benchmark_case_test LABELS unit

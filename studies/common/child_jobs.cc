@@ -2,7 +2,9 @@
 
 #include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
+#ifdef __linux__
+#include <sys/prctl.h>
+#endif
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -29,21 +31,33 @@ void ForwardSignal(int signal_number) {
   }
 }
 
-// Spawns the job; its pid, or -1 when it could not be started.
+// In the child between fork and exec (async-signal-safe calls only): dies with its parent,
+// since the kernel sends SIGKILL to it when the parent dies (a SIGKILL to run_all, which no
+// handler sees, would otherwise leave the study running, holding its --out lock); the parent
+// may have died before prctl, hence the getppid check. Then stdout to the file, and exec.
+[[noreturn]] void ExecChild(pid_t parent, const char* stdout_path, char* const* argv) {
+#ifdef __linux__
+  if (prctl(PR_SET_PDEATHSIG, SIGKILL) != 0 || getppid() != parent) _exit(127);
+#endif
+  const int fd = open(stdout_path, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0 || dup2(fd, STDOUT_FILENO) < 0) _exit(127);
+  execve(argv[0], argv, environ);
+  _exit(127);
+}
+
+// Starts the job; its pid, or -1 when it could not be started (the program not executable).
 pid_t Spawn(const ChildJob& job) {
   std::vector<std::string> storage{job.program.string()};
   storage.insert(storage.end(), job.args.begin(), job.args.end());
   std::vector<char*> argv;
   for (std::string& arg : storage) argv.push_back(arg.data());
   argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, job.stdout_path.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid = 0;
-  const int error = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  return error == 0 ? pid : -1;
+  if (access(argv[0], X_OK) != 0) return -1;
+  const std::string stdout_path = job.stdout_path.string();
+  const pid_t parent = getpid();
+  const pid_t pid = fork();
+  if (pid == 0) ExecChild(parent, stdout_path.c_str(), argv.data());
+  return pid;
 }
 
 void Track(pid_t pid, bool running) {

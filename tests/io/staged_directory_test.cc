@@ -7,12 +7,15 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
+#include <thread>
 #include <fstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <nlohmann/json.hpp>
 
@@ -165,6 +168,18 @@ TEST(StagedDirectoryTest, ASymbolicLinkIsFollowedAndAnEmptyPathRefused) {
   EXPECT_TRUE(std::filesystem::is_symlink(dir.path() / "dangling"));
   EXPECT_NE(RefusalOf("", "demo").find("--out = \"\"; must be a directory path (it is empty)"),
             std::string::npos);
+}
+
+// A run killed a moment ago is a zombie until its parent reaps it: its lock is stale.
+TEST(StagedDirectoryTest, LockOfAZombieIsTakenOver) {
+  ScratchDirectory dir;
+  const pid_t zombie = fork();
+  if (zombie == 0) _exit(0);
+  ASSERT_GT(zombie, 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // it has exited, not reaped
+  std::ofstream(dir.path() / ".out.lock") << zombie << "\n";
+  EXPECT_EQ(RefusalOf(dir.path() / "out", "demo"), "");
+  waitpid(zombie, nullptr, 0);
 }
 
 TEST(StagedDirectoryTest, RemoveAllStagedDirectoriesCleansUpLiveStages) {

@@ -260,6 +260,29 @@ status=$?
 expect_in dangling.stderr "--out = .*dangling; must be a directory or a symbolic link to one" "dangling"
 [ -L dangling ] && [ ! -e nowhere ] || fail "dangling: the link or its target changed"
 
+# SIGKILL to run_all (no handler can forward it): its study dies with it (it was left running,
+# reparented, holding the lock, and wrote its folder later), and an immediate rerun is not
+# refused by the dead study's lock.
+"$bin/run_all" --studies stability_boundary --bin-dir "$bin" --out killed > /dev/null 2>&1 &
+driver=$!
+sleep 2
+pgrep -f "$bin/stability_boundary --out killed" > /dev/null || fail "killed: the study did not start"
+kill -KILL $driver
+wait $driver
+waited=0
+while pgrep -f "$bin/stability_boundary --out killed" > /dev/null && [ $waited -lt 20 ]; do
+  sleep 0.1
+  waited=$((waited + 1))
+done
+# A zombie (state Z) waiting for init to reap it has stopped: only a live one counts.
+for pid in $(pgrep -f "$bin/stability_boundary --out killed"); do
+  state=$(sed 's/.*) //' "/proc/$pid/stat" 2>/dev/null | cut -c1)
+  [ "$state" = Z ] || [ -z "$state" ] || fail "killed: the study outlived run_all by 2 s (pid $pid)"
+done
+"$bin/stability_boundary" --quick --T 1 --out killed/stability_boundary > /dev/null 2> rerun.stderr ||
+  fail "killed: the rerun was refused ($(cat rerun.stderr))"
+ls -a killed | grep -q 'staging\|lock' && fail "killed: the dead study's lock or staging left"
+
 if [ $failures -ne 0 ]; then
   echo "$failures check(s) failed"
   exit 1

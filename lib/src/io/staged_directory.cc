@@ -7,12 +7,14 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cstring>
 #include <fstream>
 #include <mutex>
 #include <stdexcept>
 #include <string>
 #include <system_error>
+#include <thread>
 #include <vector>
 
 #include "lookahead/io/output_listing.h"
@@ -81,7 +83,28 @@ pid_t LockOwner(const std::filesystem::path& lock) {
   return file ? static_cast<pid_t>(pid) : 0;
 }
 
-bool IsRunning(pid_t pid) { return pid > 0 && (kill(pid, 0) == 0 || errno == EPERM); }
+// True while `pid` runs: it exists and is not a zombie (state Z in /proc/<pid>/stat on
+// Linux), since a run killed a moment ago stays a zombie until its parent reaps it.
+bool IsRunning(pid_t pid) {
+  if (pid <= 0 || (kill(pid, 0) != 0 && errno != EPERM)) return false;
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  std::getline(stat, line);
+  const std::size_t name_end = line.rfind(')');  // "pid (name) state ..."
+  return name_end == std::string::npos || name_end + 2 >= line.size() || line[name_end + 2] != 'Z';
+}
+
+// Whether the lock's owner still runs after a short wait: a run being killed (its driver got
+// SIGKILL, so it did too) releases the lock a moment later; a live run keeps it.
+bool StillRunningAfterAWhile(pid_t owner) {
+  constexpr auto kWait = std::chrono::seconds(1);
+  const auto deadline = std::chrono::steady_clock::now() + kWait;
+  while (IsRunning(owner)) {
+    if (owner == getpid() || std::chrono::steady_clock::now() >= deadline) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return false;
+}
 
 // Creates the lock holding our pid; a lock of a process that is gone is taken over.
 void TakeLock(const std::string& argument, const std::filesystem::path& lock,
@@ -102,10 +125,11 @@ void TakeLock(const std::string& argument, const std::filesystem::path& lock,
                                                lock.string() + ": " + std::strerror(errno) + ")");
     }
     const pid_t owner = LockOwner(lock);
-    if (IsRunning(owner)) {
-      ThrowInvalidTarget(argument, target, "free: another run (pid " + std::to_string(owner) +
-                                               ") is writing it; wait for it or choose another " +
-                                               argument);
+    if (StillRunningAfterAWhile(owner)) {
+      ThrowInvalidTarget(argument, target,
+                         "free: another run (pid " + std::to_string(owner) +
+                             ") is writing it and holds the lock " + lock.string() +
+                             "; wait for it to finish or choose another " + argument);
     }
     // Stale: its run was killed (SIGKILL), so its staging directory is garbage too.
     std::error_code ignored;

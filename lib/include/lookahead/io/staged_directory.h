@@ -31,10 +31,11 @@ class StagedDirectory {
   /// in it): it will be replaced whole, so a directory holding anything else is never deleted.
   /// A target that is a symbolic link is followed: the directory it names is the target (the
   /// link stays); a link to nothing is refused. `argument` names the target in messages (the
-  /// flag, e.g. "--out").
+  /// flag, e.g. "--out"). A lock whose owner is still running after a short wait (a run being
+  /// killed releases it a moment later) refuses the run.
   /// @throws std::invalid_argument("Invalid output directory: <argument> = <target>; must be
   ///   ...") when the target is empty, not such a directory, its parent cannot be written, or
-  ///   another live run (its pid named) holds the lock.
+  ///   another live run (its pid and the lock file named) holds the lock.
   StagedDirectory(std::filesystem::path target, std::string program,
                   std::string argument = "out");
   /// Without Commit(): removes the staging directory and the lock; the target is untouched.
