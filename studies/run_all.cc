@@ -32,6 +32,7 @@
 
 #include "common/child_jobs.h"
 #include "common/paper_report.h"
+#include "common/study_options.h"
 #include "lookahead/io/atomic_file.h"
 #include "lookahead/io/json_summary.h"
 #include "lookahead/io/output_listing.h"
@@ -133,7 +134,7 @@ std::optional<int> ParseArguments(int argc, char** argv, RunnerOptions& options)
   app.footer("Exit status: 0 every study ran, 1 a study is missing or failed (the report is "
              "still written), 2 usage error.");
   try {
-    app.parse(argc, argv);
+    lookahead::ParseRefusingEmptyValues(app, argc, argv);
   } catch (const CLI::CallForHelp&) {
     std::cout << app.help();
     return 0;

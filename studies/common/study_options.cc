@@ -170,6 +170,40 @@ void CheckEveryNumericOption(CLI::App& app) {
   }
 }
 
+// What is wrong with an empty value of `option`: numbers by CheckNumberText, else the option's
+// help text says what it takes.
+std::string EmptyValueProblem(const CLI::Option& option) {
+  if (const std::optional<NumberKind> kind = KindOfOption(option)) return CheckNumberText("", *kind);
+  return "empty value; expected " + option.get_description();
+}
+
+bool TakesValue(const CLI::Option& option) { return option.get_items_expected_max() > 0; }
+
+// "" as the value of any option that takes one (numbers have CheckNumberText already).
+void CheckEveryValueIsNotEmpty(CLI::App& app) {
+  for (CLI::Option* option : app.get_options()) {
+    if (!TakesValue(*option) || KindOfOption(*option)) continue;
+    const std::string problem = EmptyValueProblem(*option);
+    option->check(CLI::Validator(
+        [problem](std::string& text) { return text.empty() ? problem : std::string(); }, ""));
+  }
+}
+
+// "--name=" with nothing after "=": CLI11 takes it as "--name" without its value and then takes
+// the next argument as the value ("--loop-integrator= --out D" ends in "argument not expected:
+// D"), so it is refused here, naming the option.
+void RefuseEmptyValuesAfterEquals(const CLI::App& app, int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--") return;
+    if (arg.size() < 4 || arg.rfind("--", 0) != 0 || arg.back() != '=') continue;
+    const CLI::Option* option = app.get_option_no_throw(arg.substr(0, arg.size() - 1));
+    if (option != nullptr && TakesValue(*option)) {
+      throw CLI::ValidationError(option->get_name(), EmptyValueProblem(*option));
+    }
+  }
+}
+
 template <typename T>
 void Bind(CLI::App& app, const char* flag, std::optional<T>& target, const std::string& help) {
   // CLI11 2.1 fills std::optional only with CLI11_STD_OPTIONAL; a callback works everywhere.
@@ -208,6 +242,12 @@ std::string CheckNumberText(const std::string& text, NumberKind kind) {
            (kind == NumberKind::kInteger ? "64-bit integer" : "64-bit unsigned integer");
   }
   return "";
+}
+
+void ParseRefusingEmptyValues(CLI::App& app, int argc, char** argv) {
+  CheckEveryValueIsNotEmpty(app);
+  RefuseEmptyValuesAfterEquals(app, argc, argv);
+  app.parse(argc, argv);
 }
 
 const std::vector<std::string>& SensitivityMethodNames() {
@@ -465,7 +505,7 @@ std::optional<int> ParseAndCheck(int argc, char** argv, const StudyDescription& 
   app.footer("Exit status: 0 success, 2 usage error (nothing written), 1 failure, 130 / 143 "
              "interrupted by SIGINT / SIGTERM (nothing written).");
   try {
-    app.parse(argc, argv);
+    ParseRefusingEmptyValues(app, argc, argv);
   } catch (const CLI::CallForHelp&) {
     std::cout << EndWithNewline(app.help());
     return 0;

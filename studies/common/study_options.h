@@ -96,6 +96,14 @@ enum class NumberKind {
 /// number" (long text is shortened to 40 characters).
 std::string CheckNumberText(const std::string& text, NumberKind kind);
 
+/// Parses the command line with `app` (CLI11), refusing an empty value of every option that
+/// takes one, named with what it takes: "--out ''" (CLI11 would take it) and "--name=" (CLI11
+/// would take the next argument as the value). Numbers get CheckNumberText's message, the
+/// others "<flag>: empty value; expected <the option's help text>". Used by RunStudy and by
+/// run_all, so that every program refuses them alike.
+/// @throws CLI::ParseError as CLI::App::parse does (CLI::ValidationError for an empty value).
+void ParseRefusingEmptyValues(CLI::App& app, int argc, char** argv);
+
 /// The largest --lookahead-steps: a million steps per lookahead (a run makes thousands of
 /// lookaheads; RK4's error at h = 1e-6 T is far below round-off already).
 inline constexpr int kMaxLookaheadSteps = 1000000;

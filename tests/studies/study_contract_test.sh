@@ -240,7 +240,17 @@ for program in position_ramp position_sine pendulum_constant pendulum_sine plato
     [ "$(ls -A "$dir" | wc -l)" -eq 2 ] || fail "$dir: the folder changed ($(ls -A "$dir"))"
     ls -a | grep -q "^\.$dir\." && fail "$dir: lock or staging left beside it"
   done
+  # An empty --out, and an empty value after "=", are refused naming the flag.
+  # shellcheck disable=SC2046
+  "$bin/$program" $(program_args $program) --out "" > /dev/null 2> "empty-$program.stderr"
+  status=$?
+  [ $status -eq 2 ] || fail "empty --out: $program exit status $status, want 2 ($(cat "empty-$program.stderr"))"
+  expect_in "empty-$program.stderr" "--out: empty value" "empty --out $program"
 done
+expect_usage_error empty_after_equals pendulum_sine --quick --loop-integrator=
+expect_in empty_after_equals.stderr "--loop-integrator: empty value; expected integrator of the closed loop: one of euler" "empty_after_equals"
+expect_usage_error empty_after_equals_first pendulum_sine --loop-integrator= --quick
+expect_in empty_after_equals_first.stderr "--loop-integrator: empty value" "empty_after_equals_first"
 
 # A symbolic link as --out is followed: the outputs land in the directory it names, the link
 # stays (it was replaced by a real folder, its target left empty).

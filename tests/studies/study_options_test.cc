@@ -410,6 +410,30 @@ TEST(StudyOptionsTest, OutHoldingOtherFilesIsRefusedAndKept) {
   }
 }
 
+// An empty value is refused naming the flag, as "--flag ''" and as "--flag=" (which CLI11 alone
+// takes as the flag without its value, then takes the next argument).
+TEST(StudyOptionsTest, EmptyValuesAreRefusedNamingTheFlag) {
+  ScratchDirectory dir;
+  const std::string out = (dir.path() / "out").string();
+  const std::vector<BadCase> cases = {
+      {{"--out", ""}, "--out: empty value; expected output directory"},
+      {{"--loop-integrator=", "--out", out}, "--loop-integrator: empty value; expected integrator"},
+      {{"--out", out, "--loop-integrator", ""}, "--loop-integrator: empty value; expected"},
+      {{"--out", out, "--preview="}, "--preview: empty value; expected reference used"},
+      {{"--out", out, "--input-limits", ""}, "--input-limits: empty value; expected input box"},
+      {{"--dt=", "--out", out}, "--dt: empty value; must be a finite decimal number"},
+      {{"--out=", "--T", "1"}, "--out: empty value"},
+  };
+  for (const BadCase& bad : cases) {
+    const StudyRun run = RunWith(bad.args, Succeed);
+    EXPECT_EQ(run.status, 2) << bad.expected_in_message;
+    EXPECT_FALSE(run.body_ran) << bad.expected_in_message;
+    EXPECT_NE(run.stderr_text.find(bad.expected_in_message), std::string::npos)
+        << "message: " << run.stderr_text;
+    EXPECT_FALSE(std::filesystem::exists(out)) << bad.expected_in_message;
+  }
+}
+
 // Issue 13, item 7: SIGINT / SIGTERM remove the run's temporaries and exit 130 / 143.
 void WriteThenRaise(const std::filesystem::path& out, int signal_number) {
   RunWith({"--out", out.string()}, [signal_number](const StudyOptions& options) -> int {
