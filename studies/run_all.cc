@@ -12,7 +12,8 @@
 // Run:    run_all [--out DIR] [--quick] [--with-performance] [--studies a,b] [--jobs N]
 //         [--bin-dir DIR] [--paper-values FILE]
 // Exit:   0 all studies ran; 1 a study is missing from the build directory or failed (the
-//         report is still written for the others); 2 usage error.
+//         report is still written for the others); 2 usage error (also a --paper-values file
+//         that is missing or does not parse, found before any study runs).
 // Each study runs as a child that dies with run_all (RunChildJobs), even of SIGKILL.
 #include <signal.h>
 #include <unistd.h>
@@ -286,6 +287,16 @@ int main(int argc, char** argv) {
   RunnerOptions options;
   if (const std::optional<int> status = ParseArguments(argc, argv, options)) return *status;
 
+  // The paper's values are read first: a file that is missing or does not parse is a usage
+  // error before any study runs or anything is written.
+  std::vector<lookahead::PaperValue> paper_values;
+  try {
+    paper_values = lookahead::ReadPaperValues(options.paper_values_path);
+  } catch (const std::exception& error) {
+    std::cerr << "run_all: --paper-values " << options.paper_values_path << ": " << error.what()
+              << "\n";
+    return 2;
+  }
   lookahead::InstallChildSignalForwarding();
   const std::filesystem::path out_dir(options.out);
   try {
@@ -297,13 +308,6 @@ int main(int argc, char** argv) {
   const std::filesystem::path bin = StudyDirectory(options, argv[0]);
 
   bool failed = false;
-  std::vector<lookahead::PaperValue> paper_values;
-  try {
-    paper_values = lookahead::ReadPaperValues(options.paper_values_path);
-  } catch (const std::exception& error) {
-    std::cerr << "run_all: paper values: " << error.what() << "\n";
-    failed = true;
-  }
 
   const std::vector<StudyRecord> records = RunStudies(options, bin, out_dir, failed);
   if (const int signal_number = lookahead::ReceivedChildSignal()) return 128 + signal_number;

@@ -293,6 +293,15 @@ done
   fail "killed: the rerun was refused ($(cat rerun.stderr))"
 ls -a killed | grep -q 'staging\|lock' && fail "killed: the dead study's lock or staging left"
 
+# run_all: a --paper-values file that is missing is a usage error before any study runs.
+"$bin/run_all" --studies position_ramp --bin-dir "$bin" --paper-values missing.csv --out paper \
+  > /dev/null 2> paper.stderr
+status=$?
+[ $status -eq 2 ] || fail "paper: exit status $status, want 2"
+expect_in paper.stderr "--paper-values missing.csv" "paper"
+grep -q '^\[run_all\]' paper.stderr && fail "paper: a study ran before the refusal"
+[ -e paper ] && fail "paper: --out was created"
+
 if [ $failures -ne 0 ]; then
   echo "$failures check(s) failed"
   exit 1
