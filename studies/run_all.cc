@@ -12,7 +12,9 @@
 // Run:    run_all [--out DIR] [--quick] [--with-performance] [--studies a,b] [--jobs N]
 //         [--bin-dir DIR] [--paper-values FILE]
 // Exit:   0 all studies ran; 1 a study is missing from the build directory or failed (the
-//         report is still written for the others); 2 usage error.
+//         report is still written for the others); 2 usage error (also a --paper-values file
+//         that is missing or does not parse, found before any study runs).
+// Each study runs as a child that dies with run_all (RunChildJobs), even of SIGKILL.
 #include <signal.h>
 #include <unistd.h>
 
@@ -31,8 +33,10 @@
 
 #include "common/child_jobs.h"
 #include "common/paper_report.h"
+#include "common/study_options.h"
 #include "lookahead/io/atomic_file.h"
 #include "lookahead/io/json_summary.h"
+#include "lookahead/io/output_listing.h"
 #include "lookahead/version.h"
 
 namespace {
@@ -131,7 +135,7 @@ std::optional<int> ParseArguments(int argc, char** argv, RunnerOptions& options)
   app.footer("Exit status: 0 every study ran, 1 a study is missing or failed (the report is "
              "still written), 2 usage error.");
   try {
-    app.parse(argc, argv);
+    lookahead::ParseRefusingEmptyValues(app, argc, argv);
   } catch (const CLI::CallForHelp&) {
     std::cout << app.help();
     return 0;
@@ -188,6 +192,14 @@ void FinishStudy(StudyRecord& record, const lookahead::ChildJob& job, int exit_s
     std::filesystem::remove(job.stdout_path, error);
   } else {
     std::filesystem::rename(job.stdout_path, study_out / "stdout.txt", error);
+    // Listed beside the study's own files, so that the next run may replace the directory.
+    if (!error) {
+      try {
+        lookahead::ListOutputFile(study_out, "stdout.txt");
+      } catch (const std::exception& listing_error) {
+        std::cerr << "run_all: " << listing_error.what() << "\n";
+      }
+    }
   }
   if (const int signal_number = lookahead::ReceivedChildSignal()) {
     std::cerr << "run_all: interrupted by " << (signal_number == SIGINT ? "SIGINT" : "SIGTERM")
@@ -275,6 +287,16 @@ int main(int argc, char** argv) {
   RunnerOptions options;
   if (const std::optional<int> status = ParseArguments(argc, argv, options)) return *status;
 
+  // The paper's values are read first: a file that is missing or does not parse is a usage
+  // error before any study runs or anything is written.
+  std::vector<lookahead::PaperValue> paper_values;
+  try {
+    paper_values = lookahead::ReadPaperValues(options.paper_values_path);
+  } catch (const std::exception& error) {
+    std::cerr << "run_all: --paper-values " << options.paper_values_path << ": " << error.what()
+              << "\n";
+    return 2;
+  }
   lookahead::InstallChildSignalForwarding();
   const std::filesystem::path out_dir(options.out);
   try {
@@ -286,13 +308,6 @@ int main(int argc, char** argv) {
   const std::filesystem::path bin = StudyDirectory(options, argv[0]);
 
   bool failed = false;
-  std::vector<lookahead::PaperValue> paper_values;
-  try {
-    paper_values = lookahead::ReadPaperValues(options.paper_values_path);
-  } catch (const std::exception& error) {
-    std::cerr << "run_all: paper values: " << error.what() << "\n";
-    failed = true;
-  }
 
   const std::vector<StudyRecord> records = RunStudies(options, bin, out_dir, failed);
   if (const int signal_number = lookahead::ReceivedChildSignal()) return 128 + signal_number;

@@ -20,6 +20,7 @@
 
 #include "lookahead/core/validation.h"
 #include "lookahead/io/atomic_file.h"
+#include "lookahead/io/output_listing.h"
 #include "lookahead/io/staged_directory.h"
 
 namespace lookahead {
@@ -169,6 +170,40 @@ void CheckEveryNumericOption(CLI::App& app) {
   }
 }
 
+// What is wrong with an empty value of `option`: numbers by CheckNumberText, else the option's
+// help text says what it takes.
+std::string EmptyValueProblem(const CLI::Option& option) {
+  if (const std::optional<NumberKind> kind = KindOfOption(option)) return CheckNumberText("", *kind);
+  return "empty value; expected " + option.get_description();
+}
+
+bool TakesValue(const CLI::Option& option) { return option.get_items_expected_max() > 0; }
+
+// "" as the value of any option that takes one (numbers have CheckNumberText already).
+void CheckEveryValueIsNotEmpty(CLI::App& app) {
+  for (CLI::Option* option : app.get_options()) {
+    if (!TakesValue(*option) || KindOfOption(*option)) continue;
+    const std::string problem = EmptyValueProblem(*option);
+    option->check(CLI::Validator(
+        [problem](std::string& text) { return text.empty() ? problem : std::string(); }, ""));
+  }
+}
+
+// "--name=" with nothing after "=": CLI11 takes it as "--name" without its value and then takes
+// the next argument as the value ("--loop-integrator= --out D" ends in "argument not expected:
+// D"), so it is refused here, naming the option.
+void RefuseEmptyValuesAfterEquals(const CLI::App& app, int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--") return;
+    if (arg.size() < 4 || arg.rfind("--", 0) != 0 || arg.back() != '=') continue;
+    const CLI::Option* option = app.get_option_no_throw(arg.substr(0, arg.size() - 1));
+    if (option != nullptr && TakesValue(*option)) {
+      throw CLI::ValidationError(option->get_name(), EmptyValueProblem(*option));
+    }
+  }
+}
+
 template <typename T>
 void Bind(CLI::App& app, const char* flag, std::optional<T>& target, const std::string& help) {
   // CLI11 2.1 fills std::optional only with CLI11_STD_OPTIONAL; a callback works everywhere.
@@ -207,6 +242,12 @@ std::string CheckNumberText(const std::string& text, NumberKind kind) {
            (kind == NumberKind::kInteger ? "64-bit integer" : "64-bit unsigned integer");
   }
   return "";
+}
+
+void ParseRefusingEmptyValues(CLI::App& app, int argc, char** argv) {
+  CheckEveryValueIsNotEmpty(app);
+  RefuseEmptyValuesAfterEquals(app, argc, argv);
+  app.parse(argc, argv);
 }
 
 const std::vector<std::string>& SensitivityMethodNames() {
@@ -377,18 +418,6 @@ void InstallInterruptCleanup(const std::string& study) {
 
 // ---- the outputs list ----------------------------------------------------------------------
 
-// Every file under `dir`, as paths relative to it, sorted.
-std::vector<std::string> FilesUnder(const std::filesystem::path& dir) {
-  std::vector<std::string> files;
-  for (const auto& entry : std::filesystem::recursive_directory_iterator(dir)) {
-    if (entry.is_regular_file()) {
-      files.push_back(std::filesystem::relative(entry.path(), dir).generic_string());
-    }
-  }
-  std::sort(files.begin(), files.end());
-  return files;
-}
-
 // Completes summary.json's "outputs" with "files" (every file the run wrote, itself included)
 // and, when the study gave none, "figures" (every PNG with its SVG), so a reader such as
 // run_all never has to look at the directory.
@@ -420,8 +449,10 @@ void ListOutputs(const std::filesystem::path& dir) {
 // ---- the steps of RunStudy -----------------------------------------------------------------
 
 void AddSharedFlags(CLI::App& app, StudyOptions& options, std::string& out) {
-  app.add_option("--out", out, "output directory (created if missing; replaced whole by each "
-                               "run, so it holds exactly that run's outputs)")
+  app.add_option("--out", out, "output directory (created if missing; an earlier output of this "
+                               "program is replaced whole, so it holds exactly that run's "
+                               "outputs; a directory holding other files is refused; a "
+                               "symbolic link is followed)")
       ->capture_default_str();
   Bind(app, "--loop-integrator", options.loop_integrator,
        "integrator of the closed loop: one of " + Join(IntegratorNames()));
@@ -474,7 +505,7 @@ std::optional<int> ParseAndCheck(int argc, char** argv, const StudyDescription& 
   app.footer("Exit status: 0 success, 2 usage error (nothing written), 1 failure, 130 / 143 "
              "interrupted by SIGINT / SIGTERM (nothing written).");
   try {
-    app.parse(argc, argv);
+    ParseRefusingEmptyValues(app, argc, argv);
   } catch (const CLI::CallForHelp&) {
     std::cout << EndWithNewline(app.help());
     return 0;
@@ -535,7 +566,7 @@ int RunStudy(int argc, char** argv, const StudyDescription& description,
   try {
     std::optional<StagedDirectory> stage;
     try {
-      stage.emplace(options.out_requested, "summary.json");
+      stage.emplace(options.out_requested, name, "--out");
       options.out = stage->path();
     } catch (const std::invalid_argument& error) {
       std::cerr << name << ": " << OneLine(error.what()) << "\n";

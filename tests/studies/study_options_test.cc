@@ -189,7 +189,7 @@ TEST(StudyOptionsTest, OutUnderARegularFileExitsTwo) {
     const StudyRun run = RunWith({"--out", out.string()}, Succeed);
     EXPECT_EQ(run.status, 2);
     EXPECT_FALSE(run.body_ran);
-    EXPECT_NE(run.stderr_text.find("Invalid output directory: out = " + out.string()),
+    EXPECT_NE(run.stderr_text.find("Invalid output directory: --out = " + out.string()),
               std::string::npos)
         << run.stderr_text;
   }
@@ -325,7 +325,7 @@ TEST(StudyOptionsTest, LookaheadStepsAreRangeChecked) {
 std::function<int(const StudyOptions&)> Writes(std::vector<std::string> files) {
   return [files](const StudyOptions& options) {
     for (const std::string& file : files) std::ofstream(options.out / file) << file;
-    std::ofstream(options.out / "summary.json") << "{\"study\": \"demo\"}";
+    std::ofstream(options.out / "summary.json") << "{\"tool\": \"lookahead\", \"study\": \"demo\"}";
     return 0;
   };
 }
@@ -391,16 +391,47 @@ TEST(StudyOptionsTest, ConcurrentRunIntoTheSameOutIsRefused) {
   EXPECT_EQ(EntriesOf(dir.path()), std::vector<std::string>{"out"}) << "lock released";
 }
 
-// The run replaces --out whole, so a directory of someone's other files is refused, not wiped.
+// The run replaces --out whole, so a directory of someone's other files is refused, not wiped,
+// also beside a summary.json that is not one of this program's ("{}", not JSON).
 TEST(StudyOptionsTest, OutHoldingOtherFilesIsRefusedAndKept) {
+  for (const char* summary : {"", "{}", "not json"}) {
+    ScratchDirectory dir;
+    std::ofstream(dir.path() / "notes.txt") << "mine";
+    if (*summary != '\0') std::ofstream(dir.path() / "summary.json") << summary;
+    const StudyRun run = RunWith({"--out", dir.path().string()}, Succeed);
+    EXPECT_EQ(run.status, 2) << summary;
+    EXPECT_FALSE(run.body_ran) << summary;
+    EXPECT_NE(run.stderr_text.find("demo: Invalid output directory: --out = " + dir.path().string() +
+                                   "; must be new, empty or the output of an earlier run of demo"),
+              std::string::npos)
+        << run.stderr_text;
+    EXPECT_TRUE(std::filesystem::exists(dir.path() / "notes.txt")) << summary;
+    EXPECT_EQ(EntriesOf(dir.path()).size(), *summary != '\0' ? 2u : 1u) << summary;
+  }
+}
+
+// An empty value is refused naming the flag, as "--flag ''" and as "--flag=" (which CLI11 alone
+// takes as the flag without its value, then takes the next argument).
+TEST(StudyOptionsTest, EmptyValuesAreRefusedNamingTheFlag) {
   ScratchDirectory dir;
-  std::ofstream(dir.path() / "notes.txt") << "mine";
-  const StudyRun run = RunWith({"--out", dir.path().string()}, Succeed);
-  EXPECT_EQ(run.status, 2);
-  EXPECT_FALSE(run.body_ran);
-  EXPECT_NE(run.stderr_text.find("holds other files but no summary.json"), std::string::npos)
-      << run.stderr_text;
-  EXPECT_TRUE(std::filesystem::exists(dir.path() / "notes.txt"));
+  const std::string out = (dir.path() / "out").string();
+  const std::vector<BadCase> cases = {
+      {{"--out", ""}, "--out: empty value; expected output directory"},
+      {{"--loop-integrator=", "--out", out}, "--loop-integrator: empty value; expected integrator"},
+      {{"--out", out, "--loop-integrator", ""}, "--loop-integrator: empty value; expected"},
+      {{"--out", out, "--preview="}, "--preview: empty value; expected reference used"},
+      {{"--out", out, "--input-limits", ""}, "--input-limits: empty value; expected input box"},
+      {{"--dt=", "--out", out}, "--dt: empty value; must be a finite decimal number"},
+      {{"--out=", "--T", "1"}, "--out: empty value"},
+  };
+  for (const BadCase& bad : cases) {
+    const StudyRun run = RunWith(bad.args, Succeed);
+    EXPECT_EQ(run.status, 2) << bad.expected_in_message;
+    EXPECT_FALSE(run.body_ran) << bad.expected_in_message;
+    EXPECT_NE(run.stderr_text.find(bad.expected_in_message), std::string::npos)
+        << "message: " << run.stderr_text;
+    EXPECT_FALSE(std::filesystem::exists(out)) << bad.expected_in_message;
+  }
 }
 
 // SIGINT / SIGTERM remove the run's temporaries and exit 130 / 143.
