@@ -49,7 +49,7 @@ void BindIntegratorConfig(py::module_& module) {
              ValidateIntegratorConfig(config);
              return config;
            }),
-           py::arg("name") = "rk4", py::arg("step_size") = py::none(),
+           py::arg("name") = "euler", py::arg("step_size") = py::none(),
            py::arg("step_count") = py::none(), py::arg("rtol") = 1e-8, py::arg("atol") = 1e-10,
            py::arg("max_steps") = 100000, py::arg("sensitivity_error_control") = true,
            "Checked at once: ValueError naming the bad field and its value (an unknown name "
@@ -158,7 +158,7 @@ void BindPredictor(py::module_& module) {
            py::arg("lookahead") = py::none(), py::arg("derivative_method") = "integrator",
            py::arg("finite_difference_step") = py::none(),
            "plant: any Plant (kept alive by the predictor); T: the horizon > 0; lookahead: an\n"
-           "IntegratorConfig or a scheme name (default rk4, 100 steps; a fixed step_size h\n"
+           "IntegratorConfig or a scheme name (default euler, 100 steps, the paper's; a fixed step_size h\n"
            "becomes the step count T / h); derivative_method: integrator, finite-difference or\n"
            "analytic. ValueError naming the bad field: T <= 0, an unknown name, analytic on a\n"
            "plant that is not an LtiPlant, a plant with p != k or k = 0.")

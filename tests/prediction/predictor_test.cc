@@ -10,8 +10,10 @@
 #include <stdexcept>
 #include <string>
 
+#include "lookahead/analysis/case_boundary.h"
 #include "lookahead/analysis/lti_closed_form.h"
 #include "lookahead/analysis/position_example.h"
+#include "lookahead/simulation/closed_loop_case.h"
 #include "lookahead/systems/inverted_pendulum_plant.h"
 #include "lookahead/systems/lti_plant.h"
 #include "lookahead/systems/unicycle_point_ahead_plant.h"
@@ -266,6 +268,21 @@ TEST(PredictorTest, RefusesReferenceMpForAPlantWithoutAnExtendedPrecisionModel) 
   EXPECT_NE(message.find(double_only.name()), std::string::npos) << message;
   const InvertedPendulumPlant with_model;
   EXPECT_NO_THROW(Predictor(with_model, config));
+}
+
+// One default lookahead everywhere a lookahead is defaulted: the paper's Euler with 100 steps,
+// in the integrator's and the predictor's configs as in the tracking case and the boundary spec.
+TEST(PredictorTest, EveryDefaultLookaheadIsThePapers) {
+  const IntegratorConfig paper = ClosedLoopCase::PaperLookaheadIntegratorConfig();
+  EXPECT_EQ(paper.name, "euler");
+  EXPECT_EQ(paper.step_count.value_or(100), 100);
+  for (const IntegratorConfig& config :
+       {IntegratorConfig{}, PredictorConfig{}.lookahead, ClosedLoopCase{}.lookahead,
+        CaseBoundarySpec{}.lookahead.integrator, LookaheadSettings{}.integrator}) {
+    EXPECT_EQ(config.name, paper.name);
+    EXPECT_EQ(config.step_count.value_or(100), paper.step_count.value_or(100));
+    EXPECT_FALSE(config.step_size.has_value());
+  }
 }
 
 }  // namespace

@@ -53,6 +53,10 @@ def test_predictor_refuses_bad_arguments_by_name(pendulum):
         lookahead.IntegratorConfig("cvodes-bdf", step_count=10)
 
 
+def test_the_default_lookahead_is_the_papers():
+    assert lookahead.IntegratorConfig().name == "euler"
+
+
 def test_a_python_plant_with_reference_mp_is_refused_when_the_predictor_is_built():
     reference = lookahead.IntegratorConfig("reference-mp", rtol=1e-20, atol=1e-20)
     with pytest.raises(ValueError, match=r"lookahead.name = \"reference-mp\".*extended-precision"):

@@ -21,7 +21,7 @@ namespace lookahead {
 
 /// The lookahead of the controller whose loop is analysed.
 struct LookaheadSettings {
-  IntegratorConfig integrator;  ///< as PredictorConfig::lookahead (default rk4, 100 steps)
+  IntegratorConfig integrator;  ///< as PredictorConfig::lookahead (default Euler, 100 steps: the paper's)
   /// "integrator", "finite-difference" or "analytic" (PredictorConfig::derivative_method).
   std::string derivative_method = "integrator";
 };

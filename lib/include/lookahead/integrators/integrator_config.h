@@ -17,8 +17,8 @@ namespace lookahead {
 /// reference-mp runs at rtol, atol and checks itself at 100 times both: give it 1e-26 or less
 /// for a reference).
 struct IntegratorConfig {
-  /// The scheme, one of IntegratorNames() (default rk4).
-  std::string name = "rk4";
+  /// The scheme, one of IntegratorNames() (default euler: the paper's lookahead with 100 steps).
+  std::string name = "euler";
   /// Fixed step h > 0: steps at t0 + i h, the last one shortened to land on t1.
   std::optional<double> step_size;
   /// Fixed step count N >= 1 per Advance call: h = (t1 - t0) / N.

@@ -19,7 +19,7 @@ namespace lookahead {
 /// Settings of a Predictor.
 struct PredictorConfig {
   double horizon = 1.0;           ///< the lookahead horizon T > 0
-  /// The lookahead integrator (default rk4, 100 steps). A fixed-step step_size h becomes the
+  /// The lookahead integrator (default Euler, 100 steps: the paper's). A fixed-step step_size h becomes the
   /// step count T / h (rounded to the nearest integer within 64 eps, else up), so that every
   /// prediction over [t, t + T] takes the same steps whatever the rounding of t + T.
   IntegratorConfig lookahead;
