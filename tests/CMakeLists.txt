@@ -283,12 +283,13 @@ if(LOOKAHEAD_BUILD_STUDIES)
   # The sweep program on a paper case file: threads, MPI ranks, kill and resume, bad grids.
   if(TARGET sweep)
     set(sweep_program_script ${CMAKE_CURRENT_SOURCE_DIR}/studies/sweep_program_test.sh)
-    foreach(mode threads kill_resume bad_grid)
+    foreach(mode threads kill_resume tampered bad_grid)
       add_test(NAME study.sweep.${mode}
                COMMAND sh ${sweep_program_script} ${mode} $<TARGET_FILE:sweep>
                        ${PROJECT_SOURCE_DIR}/data/cases ${CMAKE_BINARY_DIR}/study-tests/sweep_${mode})
     endforeach()
-    set_tests_properties(study.sweep.threads study.sweep.kill_resume study.sweep.bad_grid
+    set_tests_properties(study.sweep.threads study.sweep.kill_resume study.sweep.tampered
+                         study.sweep.bad_grid
                          PROPERTIES LABELS "study;sweep" TIMEOUT 300)
     find_program(LOOKAHEAD_MPIEXEC NAMES mpirun mpiexec)
     if(TARGET lookahead_sweep_mpi AND LOOKAHEAD_MPIEXEC)

@@ -5,6 +5,9 @@
 #   mpi          mpirun --oversubscribe -np 2 writes the 1-process sweep.csv
 #   kill_resume  killed (SIGKILL) mid-sweep, the same command again computes only the missing
 #                points and writes the uninterrupted sweep.csv; the checkpoint is then removed
+#   tampered     a checkpoint row edited to a plausible wrong number (its checksum no longer
+#                matching) is refused on resume: exit 2 naming the file and the line, the
+#                checkpoint left as it was, no output written
 #   bad_grid     bad grid specs exit 2 naming the field, with nothing written; a checkpoint of
 #                another grid is refused (exit 2)
 # OpenMPI refuses root without --allow-run-as-root: the test sets its environment variables.
@@ -56,6 +59,29 @@ kill_resume)
   grep -q "($rows from the checkpoint)" "$work/resumed.stdout" || fail "not resumed: $(cat "$work/resumed.stdout")"
   cmp "$work/whole/sweep.csv" "$work/resumed/sweep.csv" || fail "resumed run differs"
   [ ! -e "$work/resumed.checkpoint" ] || fail "checkpoint left behind"
+  ;;
+tampered)
+  slow="--lookahead-steps 800 --threads 1"
+  "$sweep" "$case_file" $grid $slow --out "$work/run" > /dev/null 2>&1 &
+  pid=$!
+  i=0
+  while [ "$(cat "$work/run.checkpoint" 2>/dev/null | wc -l)" -lt 4 ]; do
+    i=$((i + 1)); [ $i -lt 600 ] || fail "no checkpoint rows after 60 s"; sleep 0.1
+  done
+  kill -KILL $pid
+  wait $pid 2>/dev/null || true
+  # Line 3 is the first row: its first value times 1.01, the rest of the line (checksum) kept.
+  awk 'BEGIN { FS = OFS = "\t" } NR == 3 { $3 = sprintf("%.17g", $3 * 1.01) } { print }' \
+    "$work/run.checkpoint" > "$work/edited"
+  cmp -s "$work/run.checkpoint" "$work/edited" && fail "the edit changed nothing"
+  cp "$work/edited" "$work/run.checkpoint"
+  status=0
+  "$sweep" "$case_file" $grid $slow --out "$work/run" > /dev/null 2> "$work/stderr" || status=$?
+  [ $status -eq 2 ] || fail "edited checkpoint: exit $status, expected 2: $(cat "$work/stderr")"
+  grep -qF "$work/run.checkpoint line 3" "$work/stderr" || fail "file and line not named: $(cat "$work/stderr")"
+  grep -q "checksum" "$work/stderr" || fail "no reason given: $(cat "$work/stderr")"
+  cmp "$work/edited" "$work/run.checkpoint" || fail "the checkpoint was changed"
+  [ ! -e "$work/run/sweep.csv" ] || fail "outputs written from an edited checkpoint"
   ;;
 bad_grid)
   for spec in "controller.T=lin:1:2" "controller.T=0,0.5" "plant.zzz=1" "controller.T=log:0:1:3" \

@@ -1,5 +1,6 @@
 // The sweep checkpoint: rows appended are read back, a partial last line (a kill during a
-// write) is dropped and cut off, and a checkpoint of another sweep is refused.
+// write) is dropped and cut off, and a checkpoint of another sweep, or with a row edited or
+// corrupted after it was written (its checksum no longer matching), is refused.
 
 #include "lookahead/sweep/sweep_checkpoint.h"
 
@@ -59,6 +60,52 @@ TEST(SweepCheckpointTest, AnotherSweepsCheckpointIsRefused) {
   EXPECT_THROW(SweepCheckpoint(dir.path() / "other.txt", "grid", 1, 3), SweepCheckpointMismatch);
   EXPECT_NE(SweepTextDigest("a"), SweepTextDigest("b"));
   EXPECT_EQ(SweepTextDigest("").size(), 16u);
+}
+
+// The text of path with the first occurrence of `from` replaced by `to`.
+void ReplaceInFile(const std::filesystem::path& path, const std::string& from,
+                   const std::string& to) {
+  std::string text = Read(path);
+  const std::size_t at = text.find(from);
+  ASSERT_NE(at, std::string::npos) << from;
+  text.replace(at, from.size(), to);
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << text;
+}
+
+// The message of the SweepCheckpointMismatch that opening path throws, or "" when none.
+std::string MismatchMessage(const std::filesystem::path& path) {
+  try {
+    SweepCheckpoint checkpoint(path, "grid a=1,2,3", 1, 3);
+  } catch (const SweepCheckpointMismatch& error) {
+    return error.what();
+  }
+  return "";
+}
+
+TEST(SweepCheckpointTest, ARowEditedToAPlausibleNumberOrCorruptedIsRefusedNamingTheLine) {
+  testing::ScratchDirectory dir;
+  const auto path = dir.path() / "sweep.checkpoint";
+  {
+    SweepCheckpoint checkpoint(path, "grid a=1,2,3", 1, 3);
+    checkpoint.Append(Row(2, 0.5));
+    checkpoint.Append(Row(0, 0.25));
+  }
+  const std::string written = Read(path);
+  ReplaceInFile(path, "\t0.25\t", "\t0.26\t");  // a plausible wrong number on line 4
+  const std::string edited = Read(path);
+  std::string message = MismatchMessage(path);
+  EXPECT_NE(message.find(path.string() + " line 4"), std::string::npos) << message;
+  EXPECT_NE(message.find("checksum"), std::string::npos) << message;
+  EXPECT_EQ(Read(path), edited);  // the file left alone
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << written;
+  ReplaceInFile(path, "2\tok", "1\tok");  // the index of line 3 changed
+  message = MismatchMessage(path);
+  EXPECT_NE(message.find(path.string() + " line 3"), std::string::npos) << message;
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << written;
+  ReplaceInFile(path, "\t0.25\t\t", "\t0.25\t");  // a byte lost: the checksum field moves
+  EXPECT_NE(MismatchMessage(path).find(" line 4"), std::string::npos);
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << written;
+  EXPECT_EQ(MismatchMessage(path), "");  // the untouched file resumes
 }
 
 }  // namespace

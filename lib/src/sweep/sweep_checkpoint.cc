@@ -23,6 +23,28 @@ std::runtime_error CheckpointIoError(const std::filesystem::path& path, const ch
                             std::strerror(errno) + ")");
 }
 
+// A checkpoint line: the row's text, a tab and SweepTextDigest of that text.
+std::string ChecksummedLine(const std::string& row_text) {
+  return row_text + "\t" + SweepTextDigest(row_text) + "\n";
+}
+
+// The row text of a checkpoint line whose checksum matches it.
+// @throws std::invalid_argument when the checksum is missing or does not match (the row was
+//   edited or corrupted after it was written).
+std::string CheckedRowText(const std::string& line) {
+  const std::size_t tab = line.rfind('\t');
+  if (tab == std::string::npos) throw std::invalid_argument("no row checksum");
+  const std::string text = line.substr(0, tab);
+  const std::string stored = line.substr(tab + 1);
+  const std::string computed = SweepTextDigest(text);
+  if (stored != computed) {
+    throw std::invalid_argument("the row's checksum " + stored.substr(0, 32) +
+                                " does not match its text (checksum " + computed +
+                                "): the row was edited or corrupted after it was written");
+  }
+  return text;
+}
+
 // Reads the rows of an existing checkpoint; returns the length of its good part in bytes.
 std::size_t ReadCheckpoint(const std::filesystem::path& path, const std::string& header,
                            std::size_t value_count, std::size_t point_count,
@@ -38,21 +60,23 @@ std::size_t ReadCheckpoint(const std::filesystem::path& path, const std::string&
   }
   std::set<std::size_t> seen;
   std::size_t good = header.size();
+  std::size_t line_number = 2;  // the header's two lines
   while (good < content.size()) {
     const std::size_t stop = content.find('\n', good);
     if (stop == std::string::npos) break;  // cut short by a kill: dropped
-    const std::string line = content.substr(good, stop - good);
+    ++line_number;
+    const std::string where = "the checkpoint " + path.string() + " line " +
+                              std::to_string(line_number);
     SweepRow row;
     try {
-      row = DecodeSweepRow(line, value_count);
+      row = DecodeSweepRow(CheckedRowText(content.substr(good, stop - good)), value_count);
     } catch (const std::invalid_argument& error) {
-      throw SweepCheckpointMismatch("the checkpoint " + path.string() + " is damaged: " +
-                                    error.what());
+      throw SweepCheckpointMismatch(where + " is damaged: " + error.what() +
+                                    "; delete the checkpoint to start afresh");
     }
     if (row.index >= point_count) {
-      throw SweepCheckpointMismatch("the checkpoint " + path.string() + " holds point " +
-                                    std::to_string(row.index) + " of a grid of " +
-                                    std::to_string(point_count));
+      throw SweepCheckpointMismatch(where + " holds point " + std::to_string(row.index) +
+                                    " of a grid of " + std::to_string(point_count));
     }
     if (seen.insert(row.index).second) rows.push_back(std::move(row));
     good = stop + 1;
@@ -106,7 +130,7 @@ SweepCheckpoint::SweepCheckpoint(SweepCheckpoint&& other) noexcept
       resumed_(std::move(other.resumed_)) {}
 
 void SweepCheckpoint::Append(const SweepRow& row) {
-  const std::string line = EncodeSweepRow(row) + "\n";
+  const std::string line = ChecksummedLine(EncodeSweepRow(row));
   if (!file_ || std::fwrite(line.data(), 1, line.size(), file_) != line.size() ||
       std::fflush(file_) != 0) {
     throw CheckpointIoError(path_, "append");

@@ -4,7 +4,10 @@
 /// as it arrives, read back when the same sweep starts again, so that a sweep killed at any
 /// moment loses no finished point. The first two lines identify the sweep (a format line and
 /// the caller's fingerprint: the case, the grid, what is computed); a checkpoint of another
-/// sweep is refused. A last line cut short by a kill (no line break) is dropped.
+/// sweep is refused. Every row line ends in a tab and the SweepTextDigest of the row's text
+/// before it, checked when the file is read back: a row edited (to a plausible wrong number,
+/// say) or corrupted after it was written is refused with its line, never resumed. A last line
+/// cut short by a kill (no line break) is dropped.
 
 #include <cstddef>
 #include <cstdio>
@@ -32,7 +35,8 @@ class SweepCheckpoint {
   /// @param fingerprint one line (line breaks become spaces) that identifies the sweep.
   /// @param value_count values per row; @param point_count the grid's size.
   /// @throws SweepCheckpointMismatch when the file's header differs from this sweep's, or a
-  ///   complete line is not a row of this grid; std::runtime_error when it cannot be read or
+  ///   complete line is not a row of this grid or its checksum does not match its row (the
+  ///   message names the file and the line); std::runtime_error when it cannot be read or
   ///   written.
   SweepCheckpoint(std::filesystem::path path, const std::string& fingerprint,
                   std::size_t value_count, std::size_t point_count);
@@ -60,10 +64,12 @@ class SweepCheckpoint {
 };
 
 /// The FNV-1a 64-bit hash of `text` as 16 hexadecimal digits: a short digest of a case file
-/// for a fingerprint (not a cryptographic hash: it tells sweeps apart, it does not guard them).
+/// for a fingerprint and a checkpoint row's checksum (not a cryptographic hash: it tells sweeps
+/// apart and finds edited or corrupted rows, it does not stand up to a forger).
 std::string SweepTextDigest(const std::string& text);
 
-/// The checkpoint's first line.
-inline constexpr const char* kSweepCheckpointFormat = "# lookahead sweep checkpoint, format 1";
+/// The checkpoint's first line (format 2: rows with a checksum; a format-1 file is another
+/// sweep's).
+inline constexpr const char* kSweepCheckpointFormat = "# lookahead sweep checkpoint, format 2";
 
 }  // namespace lookahead
