@@ -1,6 +1,7 @@
 # The lookahead library: plants, integrators, prediction, control, analysis, io.
 add_library(lookahead
   src/core/errors.cc
+  src/core/interruption.cc
   src/core/validation.cc
   src/systems/ode_system.cc
   src/systems/plant.cc

@@ -113,6 +113,7 @@ endfunction()
 # Deferred to the end of this directory, so a lookahead_add_test line may go anywhere below.
 cmake_language(DEFER CALL lookahead_create_test_executables)
 
+lookahead_add_test(core/interruption_test LABELS unit)
 lookahead_add_test(core/validation_test LABELS unit)
 lookahead_add_test(systems/finite_difference_jacobian_test LABELS unit)
 lookahead_add_test(systems/lti_plant_test LABELS unit)

@@ -5,6 +5,7 @@
 pybind11_add_module(lookahead_python MODULE NO_EXTRAS
   module.cc
   conversions.cc
+  interruption.cc
   errors.cc
   plants.cc
   python_plant.cc

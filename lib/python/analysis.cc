@@ -11,6 +11,7 @@
 
 #include "bindings.h"
 #include "conversions.h"
+#include "interruption.h"
 #include "lookahead/analysis/case_boundary.h"
 #include "lookahead/analysis/lookahead_comparison.h"
 #include "lookahead/core/validation.h"
@@ -80,7 +81,8 @@ controller's (default the paper's Euler, 100 steps, exact discrete derivative; "
 exact LTI lookahead). equilibrium: (x*, u*), default found by Newton's method. analytic: a known
 value reported beside the rows. confirmation: a BoundaryConfirmation (enabled=True) simulates
 each crossing at T*(1 -+ offset): confirmed when the fitted envelope growth rates have opposite
-signs. The GIL is released while it runs. ValueError naming the field (T_range.min,
+signs. The GIL is released while it runs; Ctrl-C stops it within a fraction of a second
+(KeyboardInterrupt). ValueError naming the field (T_range.min,
 loops[1].integrator, lookahead.integrator.name, ...) on a bad spec.
 )doc";
 
@@ -124,15 +126,10 @@ void BindBoundaryTypes(py::module_& module) {
 }
 
 // Runs a boundary search with the GIL released (it may run for seconds, on threads of its
-// own), then converts its rows.
+// own) and Ctrl-C polled, then converts its rows.
 py::list SearchWithoutGil(const CaseBoundarySpec& spec,
                           std::vector<CaseBoundaryRow> (*search)(const CaseBoundarySpec&)) {
-  std::vector<CaseBoundaryRow> rows;
-  {
-    py::gil_scoped_release release;
-    rows = search(spec);
-  }
-  return RowsToPython(rows);
+  return RowsToPython(RunInterruptible([&] { return search(spec); }));
 }
 
 void BindBoundaries(py::module_& module) {
@@ -251,7 +248,8 @@ problem, integrator, setting, step_count, tolerance, error_g, error_dgdu, error_
 seconds_per_eval, rhs_evals, ..., and prediction), orders (observed order of each fixed-step
 scheme: least-squares slope of log error against log h over N >= 10, up to the error floor),
 agreement (problem, T, method_a, method_b, max_rel_diff_dgdu): the integrator_comparison
-study's shapes. The GIL is released while it runs. ValueError naming the field
+study's shapes. The GIL is released while it runs; Ctrl-C stops it within a fraction of a
+second (KeyboardInterrupt). ValueError naming the field
 (settings[0].step_count, ...) on a bad setting; SolverError when an integrator fails.
 )doc";
 
@@ -271,11 +269,8 @@ void BindComparison(py::module_& module) {
         if (agreement) config.agreement_methods = DefaultAgreementMethods(*plant);
         config.agreement_horizons = std::move(agreement_horizons);
         const ComparisonReference comparison_reference = MakeComparisonReference(plant, reference);
-        LookaheadComparison comparison;
-        {
-          py::gil_scoped_release release;
-          comparison = CompareLookaheads(*plant, point, comparison_reference, config);
-        }
+        const LookaheadComparison comparison = RunInterruptible(
+            [&] { return CompareLookaheads(*plant, point, comparison_reference, config); });
         return ComparisonToPython(comparison, comparison_reference.description);
       },
       py::arg("plant"), py::arg("t"), py::arg("x"), py::arg("u"), py::arg("T"), py::arg("settings"),

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "bindings.h"
+#include "interruption.h"
 #include "lookahead/cases/case_file.h"
 #include "lookahead/simulation/closed_loop_case.h"
 
@@ -97,11 +98,8 @@ py::object RunCase(py::handle case_or_path, const OverrideArguments& arguments) 
                           ": a memoryless plant has no closed loop of plant and lookahead; "
                           "run_case runs tracking cases");
   }
-  ClosedLoopCaseRun run;
-  {
-    py::gil_scoped_release release;
-    run = RunClosedLoopCase(loaded->file.closed_loop);
-  }
+  ClosedLoopCaseRun run =
+      RunInterruptible([&] { return RunClosedLoopCase(loaded->file.closed_loop); });
   return WrapSimulationRun(std::move(run), loaded->plant_object, loaded->reference_object);
 }
 
@@ -113,7 +111,7 @@ case: a path or a Case from load_case(). The keywords replace the file's setting
 programs' flags do (T, alpha, preview, sensitivity, loop_integrator, lookahead_integrator, dt,
 lookahead_steps, rtol, atol). Raises CaseFileError (a ValueError, 'FILE:LINE:COLUMN: key:
 message') on a bad file, ValueError on a setting the case cannot take. The GIL is released
-while it runs.
+while it runs; Ctrl-C stops it within a fraction of a second (KeyboardInterrupt).
 )doc";
 
 void BindCase(py::module_& module) {

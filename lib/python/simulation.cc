@@ -10,6 +10,7 @@
 
 #include "bindings.h"
 #include "conversions.h"
+#include "interruption.h"
 #include "lookahead/core/validation.h"
 #include "lookahead/simulation/closed_loop_case.h"
 #include "lookahead/simulation/closed_loop_simulator.h"
@@ -87,11 +88,7 @@ py::object SimulateCase(std::shared_ptr<Plant> plant, std::shared_ptr<Reference>
   spec.lookahead = IntegratorArgument(lookahead, "lookahead", spec.lookahead);
   spec.sensitivity = DerivativeMethodArgument(sensitivity, "sensitivity");
   ApplyRunArguments(arguments, spec);
-  ClosedLoopCaseRun run;
-  {
-    py::gil_scoped_release release;
-    run = RunClosedLoopCase(spec);
-  }
+  ClosedLoopCaseRun run = RunInterruptible([&] { return RunClosedLoopCase(spec); });
   return Wrap(std::move(run), py::cast(plant), py::cast(reference));
 }
 
@@ -110,14 +107,13 @@ py::object SimulateController(PythonController& controller, double divergence_bo
   const Vector u0 = spec.u0.size() ? spec.u0 : Vector::Zero(spec.plant->input_dimension());
   const auto lock = LockForUse(controller.busy, "this NewtonFlowController");
   ClosedLoopCaseRun run{spec, {}, {}, 0.0};
-  {
-    py::gil_scoped_release release;
+  RunInterruptible([&] {
     const auto start = std::chrono::steady_clock::now();
     run.result = Simulate(*spec.plant, *controller.controller, *spec.reference, x0, u0, config);
     run.metrics = ComputeMetrics(run.result, spec.error_window);
     run.wall_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  }
+  });
   return Wrap(std::move(run), controller.plant_object, controller.reference_object);
 }
 
@@ -154,7 +150,10 @@ stops as diverged at the error's time with the message in divergence_reason, so 
 never crash on an unstable case. Lookahead statistics are reset at the start.
 
 The GIL is released while the C++ loop runs (a Python plant takes it back for its callbacks), so
-simulations in several Python threads run side by side. Arrays are read in place when they are
+simulations in several Python threads run side by side. Ctrl-C stops the run within a fraction
+of a second: about every 50 ms the loop takes the GIL briefly to run Python's signal handlers
+(PyErr_CheckSignals), and the exception a handler raises (KeyboardInterrupt) is raised here; an
+interrupted run is never returned as diverged. Arrays are read in place when they are
 contiguous float64 ones; the result's arrays are views of the C++ result (no copy).
 
 Raises ValueError (the C++ message, naming the argument or field) on a bad setting, before

@@ -4,7 +4,7 @@
 # LOOKAHEAD_PENDULUM_SINE (set when the studies are built).
 set(lookahead_python_test_files
   test_pendulum_sine test_lti test_python_plant test_errors test_threads test_analysis
-  test_docstrings test_scripts)
+  test_docstrings test_scripts test_interruption)
 set(lookahead_python_environment
   "PYTHONPATH=${PROJECT_BINARY_DIR}/lib/python"
   "PYTHONDONTWRITEBYTECODE=1"

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -16,6 +17,7 @@
 #include "lookahead/control/constant_reference.h"
 #include "lookahead/control/sinusoid_reference.h"
 #include "lookahead/core/errors.h"
+#include "lookahead/core/interruption.h"
 #include "lookahead/simulation/closed_loop_system.h"
 #include "lookahead/simulation/metrics.h"
 #include "lookahead/systems/inverted_pendulum_plant.h"
@@ -315,6 +317,30 @@ TEST(ClosedLoopSimulatorTest, LookaheadSolverErrorIsReportedAtTheLoopTime) {
   EXPECT_EQ(result.divergence_time, result.time.back());
   EXPECT_TRUE(std::isnan(result.input_rates(result.input_rates.rows() - 1, 0)));
   EXPECT_LT(result.divergence_time, 5.0 - 0.5);
+}
+
+// An installed interruption check that asks to stop ends the run with InterruptedError at the
+// time reached, in plain and sampled-data mode; it is never reported as a divergence.
+TEST(ClosedLoopSimulatorTest, AnInterruptionStopsTheRunAsInterruptedNotDiverged) {
+  const InvertedPendulumPlant plant(1.0, 0.2);
+  Predictor predictor(plant, Lookahead("euler", 10, 0.2));
+  const ConstantReference reference(Vector::Constant(1, 0.3));
+  NewtonFlowController controller(predictor, reference, Gain(5.0));
+  for (const bool sampled : {false, true}) {
+    SimulationConfig config = RunConfig("euler", 0.01, 1000.0, 0.01);
+    if (sampled) config.sample_period = 0.01;
+    int calls = 0;
+    const ScopedInterruptionCheck scope([&] { return ++calls == 20; },
+                                        std::chrono::nanoseconds(0));
+    try {
+      Simulate(plant, controller, reference, Vector::Zero(2), Vector::Zero(1), config);
+      ADD_FAILURE() << "the run was not interrupted";
+    } catch (const InterruptedError& error) {
+      EXPECT_EQ(std::string(error.what()).rfind("Simulate: interrupted at t = 0.19", 0), 0)
+          << error.what();
+    }
+    EXPECT_EQ(calls, 20);  // one poll per interval, none after the stop
+  }
 }
 
 // Issue 13, item 1: a loop step longer than the recording step is taken as asked (it was one

@@ -12,6 +12,7 @@
 #include "lookahead/analysis/envelope_growth_rate.h"
 #include "lookahead/analysis/parameter_grid.h"
 #include "lookahead/control/constant_reference.h"
+#include "lookahead/core/interruption.h"
 #include "lookahead/core/validation.h"
 #include "lookahead/integrators/integrator_config.h"
 #include "lookahead/io/json_summary.h"
@@ -213,7 +214,9 @@ void ConfirmAll(const CaseBoundarySpec& spec, const ClosedLoopStabilityAnalyzer&
   std::atomic<std::size_t> next{0};
   std::exception_ptr error;
   std::mutex mutex;
+  const auto interruption = CurrentInterruption();  // the workers see the caller's stop
   auto worker = [&]() {
+    const ForwardedInterruption forwarded(interruption);
     const std::unique_ptr<ClosedLoopStabilityAnalyzer> analyzer = prototype.Clone();
     for (std::size_t i = next++; i < tasks.size(); i = next++) {
       try {
@@ -247,6 +250,7 @@ std::vector<CaseBoundaryRow> Search(const CaseBoundarySpec& spec, BoundaryParame
   // The eigenvalues of J on the grid once; every loop's indicator follows from them.
   std::vector<ComplexVector> eigenvalues(grid.size());
   for (std::size_t i = 0; i < grid.size(); ++i) {
+    PollInterruption(kCaseBoundaryContext);
     const auto [T, alpha] = at(grid[i]);
     eigenvalues[i] = analyzer.JacobianEigenvalues(T, alpha);
   }
@@ -267,6 +271,7 @@ std::vector<CaseBoundaryRow> Search(const CaseBoundarySpec& spec, BoundaryParame
     }
     row.crossings = FindCrossingsFromSamples(
         [&](double p) {
+          PollInterruption(kCaseBoundaryContext);
           const auto [T, alpha] = at(p);
           return analyzer.Indicator(row.discretization, T, alpha);
         },

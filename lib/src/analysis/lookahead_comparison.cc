@@ -12,6 +12,7 @@
 #include "lookahead/analysis/leading_order_fit.h"
 #include "lookahead/analysis/line_fit.h"
 #include "lookahead/analysis/lti_closed_form.h"
+#include "lookahead/core/interruption.h"
 #include "lookahead/core/validation.h"
 #include "lookahead/io/json_summary.h"
 #include "lookahead/prediction/derivative_method.h"
@@ -22,6 +23,7 @@ namespace lookahead {
 namespace {
 
 constexpr char kComparisonContext[] = "LookaheadComparisonConfig";
+constexpr char kCompareLookaheads[] = "CompareLookaheads";
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 
 void RequireSameShape(const char* context, const MatrixConstRef& a, const MatrixConstRef& b) {
@@ -41,6 +43,7 @@ double SecondsPerEvaluation(Predictor& predictor, const LookaheadPoint& point, i
     long reps = 0;
     double elapsed = 0.0;
     do {
+      PollInterruption(kCompareLookaheads);
       predictor.Predict(point.t, point.x, point.u, false);
       ++reps;
       elapsed = std::chrono::duration<double>(Clock::now() - start).count();
@@ -118,6 +121,7 @@ std::vector<AgreementRow> Agreement(const Plant& plant, const LookaheadPoint& po
   for (double T : horizons) {
     std::vector<std::pair<std::string, Matrix>> methods;
     for (const DerivativeMethodSetting& m : config.agreement_methods) {
+      PollInterruption(kCompareLookaheads);
       methods.emplace_back(m.label, PredictOnce(plant, point.t, point.x, point.u, T, m.lookahead,
                                                 m.derivative_method)
                                         .dg_du);
@@ -379,6 +383,7 @@ LookaheadComparison CompareLookaheads(const Plant& plant, const LookaheadPoint& 
   LookaheadComparison comparison;
   comparison.reference = reference.predict(point.t, point.x, point.u, point.T);
   for (const ComparisonSetting& setting : config.settings) {
+    PollInterruption(kCompareLookaheads);
     comparison.work_precision.push_back(
         Measure(plant, point, comparison.reference, setting, config));
     if (config.on_setting_measured) config.on_setting_measured();

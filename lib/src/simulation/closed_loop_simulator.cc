@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "lookahead/core/errors.h"
+#include "lookahead/core/interruption.h"
 #include "lookahead/core/validation.h"
 #include "lookahead/integrators/fixed_step_grid.h"
 #include "lookahead/simulation/closed_loop_system.h"
@@ -132,6 +133,14 @@ class IntervalIntegrators {
   std::unique_ptr<Integrator> last_;
 };
 
+// Stops the run with InterruptedError at t when the installed interruption check asks to
+// (polled once per interval; see interruption.h).
+void StopIfInterrupted(double t) {
+  if (InterruptionRequested()) {
+    throw InterruptedError("Simulate: interrupted at t = " + FormatNumber(t));
+  }
+}
+
 void MarkDiverged(SimulationResult& result, double t, std::string reason) {
   result.diverged = true;
   result.divergence_time = t;
@@ -215,6 +224,7 @@ void SimulatePlain(const Plant& plant, NewtonFlowController& controller,
   RunGuarded(result, t, [&] {
     for (std::int64_t i = 0;; ++i) {
       t = grid.time(i);
+      StopIfInterrupted(t);
       const Eigen::Index row = recorder.Record(t, z.head(n), z.tail(k));
       if (i == intervals) {  // the last sample: no step follows, one evaluation for its rate
         controller.InputRate(t, z.head(n), z.tail(k), rate);
@@ -261,6 +271,7 @@ void SimulateSampled(const Plant& plant, NewtonFlowController& controller,
   RunGuarded(result, t, [&] {
     for (std::int64_t j = 0;; ++j) {
       t = grid.time(j);
+      StopIfInterrupted(t);
       const bool record = j % stride == 0 || j == intervals;
       const Eigen::Index row = record ? recorder.Record(t, x, u) : -1;
       // The controller samples (t_j, x_j, u_j) once; u is held over [t_j, t_{j+1}].

@@ -124,10 +124,12 @@ struct CaseBoundaryRow {
 
 /// Every crossing in T over spec.T_range at alpha = spec.alpha, one row per loop of spec.loops,
 /// each crossing confirmed by simulation when spec.confirmation.enabled. The eigenvalues of J on
-/// the grid are computed once for all loops.
+/// the grid are computed once for all loops. The grid, the refinement and the confirming
+/// simulations poll the interruption check installed on the calling thread (interruption.h;
+/// the confirmation's worker threads see its stop, the calling thread calls it).
 /// @throws std::invalid_argument naming the field (e.g. "T_range.min", "loops[1].integrator",
 ///   "lookahead.integrator.name") on a bad spec; what FindEquilibrium, the analysis or the
-///   simulations throw.
+///   simulations throw; InterruptedError when the installed interruption check asks to stop.
 std::vector<CaseBoundaryRow> FindCaseBoundaries(const CaseBoundarySpec& spec);
 
 /// As FindCaseBoundaries, in alpha over spec.alpha_range at T = spec.T.

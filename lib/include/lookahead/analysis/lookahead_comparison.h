@@ -193,9 +193,12 @@ int NominalOrder(const std::string& fixed_step_name);
 OrderRow FitObservedOrder(const std::vector<const WorkPrecisionRow*>& rows, double T,
                           bool sensitivity, int min_asymptotic_steps, double floor);
 
-/// Runs the comparison at `point` for every setting of `config` against `reference`.
+/// Runs the comparison at `point` for every setting of `config` against `reference`. Polls the
+/// interruption check installed on the calling thread before each setting, timing repetition
+/// and agreement method (interruption.h).
 /// @throws std::invalid_argument naming the field on a bad config, point (x, u sizes, T) or
-///   reference; SolverError when an integrator fails.
+///   reference; SolverError when an integrator fails; InterruptedError when the installed
+///   interruption check asks to stop.
 LookaheadComparison CompareLookaheads(const Plant& plant, const LookaheadPoint& point,
                                       const ComparisonReference& reference,
                                       const LookaheadComparisonConfig& config);

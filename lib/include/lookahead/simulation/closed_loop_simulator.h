@@ -35,6 +35,10 @@ namespace lookahead {
 ///
 /// Lookahead statistics are reset at the start and copied into the result.
 ///
+/// Interruption: each interval polls the interruption check installed on the calling thread
+/// (interruption.h); when it asks to stop, InterruptedError "Simulate: interrupted at t = ..."
+/// propagates (never caught as a divergence; no result is returned).
+///
 /// Sampled-data mode also takes the loop imperfections of SimulationConfig: measurement noise
 /// on the state the controller samples, and an input delay of whole sample periods.
 ///
@@ -43,7 +47,8 @@ namespace lookahead {
 ///   config.allow_model_mismatch is set (model mismatch; the dimensions must agree).
 /// @param reference must be the one the controller was built with (checked by address).
 /// @throws std::invalid_argument on a bad config (ValidateSimulationConfig), x0 or u0 of the
-///   wrong size or not finite, or a plant / reference other than the controller's.
+///   wrong size or not finite, or a plant / reference other than the controller's;
+///   InterruptedError when the installed interruption check asks to stop.
 SimulationResult Simulate(const Plant& plant, NewtonFlowController& controller,
                           const Reference& reference, const VectorConstRef& x0,
                           const VectorConstRef& u0, const SimulationConfig& config);
