@@ -90,8 +90,9 @@ void BindBoundaryTypes(py::module_& module) {
   py::class_<BoundaryRange>(module, "BoundaryRange",
                             "An interval of the searched parameter and its grid (crossings "
                             "closer together than the grid spacing are not seen).")
-      .def(py::init([](double min, double max, int points, bool logarithmic) {
-             return BoundaryRange{min, max, points, logarithmic};
+      .def(py::init([](Real min, Real max, Integer points, bool logarithmic) {
+             return BoundaryRange{RealArgument(min, "min"), RealArgument(max, "max"),
+                                  IntArgument(points, "points", 2), logarithmic};
            }),
            py::arg("min") = 0.02, py::arg("max") = 10.0, py::arg("points") = 240,
            py::arg("logarithmic") = true)
@@ -104,13 +105,19 @@ void BindBoundaryTypes(py::module_& module) {
       "The simulations that confirm each crossing p*: the closed loop at p* (1 -+\n"
       "relative_offset) from the equilibrium with x_1 moved by perturbation, recorded every\n"
       "max(dt, output_step), the deviation's envelope fitted over t >= fit_start.")
-      .def(py::init([](bool enabled, double relative_offset, double t_final, double fit_start,
-                       double perturbation, double output_step, int output, double max_cost,
-                       bool simulate_exact_lookahead, int threads) {
-             return BoundaryConfirmation{enabled,   relative_offset, t_final,
-                                         fit_start, perturbation,    output_step,
-                                         output,    max_cost,        simulate_exact_lookahead,
-                                         threads};
+      .def(py::init([](bool enabled, Real relative_offset, Real t_final, Real fit_start,
+                       Real perturbation, Real output_step, Integer output, Real max_cost,
+                       bool simulate_exact_lookahead, Integer threads) {
+             return BoundaryConfirmation{enabled,
+                                         RealArgument(relative_offset, "relative_offset"),
+                                         RealArgument(t_final, "t_final"),
+                                         RealArgument(fit_start, "fit_start"),
+                                         RealArgument(perturbation, "perturbation"),
+                                         RealArgument(output_step, "output_step"),
+                                         IntArgument(output, "output", 0),
+                                         RealArgument(max_cost, "max_cost"),
+                                         simulate_exact_lookahead,
+                                         IntArgument(threads, "threads", 0)};
            }),
            py::arg("enabled") = true, py::arg("relative_offset") = 0.02, py::arg("t_final") = 60.0,
            py::arg("fit_start") = 20.0, py::arg("perturbation") = 1e-6,
@@ -138,15 +145,16 @@ void BindBoundaries(py::module_& module) {
                                                                      {"euler", 0.01}};
   module.def(
       "find_case_boundaries",
-      [](std::shared_ptr<Plant> plant, py::object target, double alpha, BoundaryRange T_range,
+      [](std::shared_ptr<Plant> plant, py::object target, Real alpha, BoundaryRange T_range,
          std::vector<std::pair<std::string, double>> loops, py::object lookahead,
-         std::string sensitivity, py::object equilibrium, std::optional<double> analytic,
+         std::string sensitivity, py::object equilibrium, std::optional<Real> analytic,
          std::optional<BoundaryConfirmation> confirmation, std::string label,
-         double search_tolerance) {
+         Real search_tolerance) {
         CaseBoundarySpec spec = MakeBoundarySpec(
             {std::move(plant), target, std::move(loops), lookahead, std::move(sensitivity),
-             equilibrium, analytic, confirmation, std::move(label), search_tolerance});
-        spec.alpha = alpha;
+             equilibrium, OptionalRealArgument(analytic, "analytic"), confirmation,
+             std::move(label), RealArgument(search_tolerance, "search_tolerance")});
+        spec.alpha = RealArgument(alpha, "alpha");
         spec.T_range = T_range;
         return SearchWithoutGil(spec, FindCaseBoundaries);
       },
@@ -158,15 +166,16 @@ void BindBoundaries(py::module_& module) {
       py::arg("search_tolerance") = 1e-12, kBoundaryDoc);
   module.def(
       "find_case_boundaries_in_alpha",
-      [](std::shared_ptr<Plant> plant, py::object target, double T, BoundaryRange alpha_range,
+      [](std::shared_ptr<Plant> plant, py::object target, Real T, BoundaryRange alpha_range,
          std::vector<std::pair<std::string, double>> loops, py::object lookahead,
-         std::string sensitivity, py::object equilibrium, std::optional<double> analytic,
+         std::string sensitivity, py::object equilibrium, std::optional<Real> analytic,
          std::optional<BoundaryConfirmation> confirmation, std::string label,
-         double search_tolerance) {
+         Real search_tolerance) {
         CaseBoundarySpec spec = MakeBoundarySpec(
             {std::move(plant), target, std::move(loops), lookahead, std::move(sensitivity),
-             equilibrium, analytic, confirmation, std::move(label), search_tolerance});
-        spec.T = T;
+             equilibrium, OptionalRealArgument(analytic, "analytic"), confirmation,
+             std::move(label), RealArgument(search_tolerance, "search_tolerance")});
+        spec.T = RealArgument(T, "T");
         spec.alpha_range = alpha_range;
         return SearchWithoutGil(spec, FindCaseBoundariesInAlpha);
       },
@@ -191,9 +200,11 @@ std::vector<ComparisonSetting> ComparisonSettings(const py::sequence& settings) 
         throw py::value_error(field + ": the fixed-step scheme " + pair.first +
                               " takes a whole step count, e.g. (\"" + pair.first + "\", 100)");
       }
-      result.push_back(FixedStepSetting(pair.first, pair.second.cast<int>()));
+      result.push_back(FixedStepSetting(
+          pair.first, static_cast<int>(IntegerArgument(pair.second, field + ".step_count", 1,
+                                                       std::numeric_limits<int>::max()))));
     } else {
-      result.push_back(ToleranceSetting(pair.first, pair.second.cast<double>()));
+      result.push_back(ToleranceSetting(pair.first, RealArgument(pair.second, field + ".tolerance")));
     }
   }
   return result;
@@ -256,16 +267,17 @@ second (KeyboardInterrupt). ValueError naming the field
 void BindComparison(py::module_& module) {
   module.def(
       "compare_lookaheads",
-      [](std::shared_ptr<Plant> plant, double t, py::object x, py::object u, double T,
+      [](std::shared_ptr<Plant> plant, Real t, py::object x, py::object u, Real T,
          py::sequence settings, py::object reference, bool agreement,
-         std::vector<double> agreement_horizons, int timing_batches, double batch_seconds,
+         std::vector<double> agreement_horizons, Integer timing_batches, Real batch_seconds,
          std::string problem) {
-        LookaheadPoint point{std::move(problem), t, VectorArgument(x, "x").copy(),
-                             VectorArgument(u, "u").copy(), T};
+        LookaheadPoint point{std::move(problem), RealArgument(t, "t"),
+                             VectorArgument(x, "x").copy(), VectorArgument(u, "u").copy(),
+                             RealArgument(T, "T")};
         LookaheadComparisonConfig config;
         config.settings = ComparisonSettings(settings);
-        config.timing_batches = timing_batches;
-        config.batch_seconds = batch_seconds;
+        config.timing_batches = IntArgument(timing_batches, "timing_batches", 0);
+        config.batch_seconds = RealArgument(batch_seconds, "batch_seconds");
         if (agreement) config.agreement_methods = DefaultAgreementMethods(*plant);
         config.agreement_horizons = std::move(agreement_horizons);
         const ComparisonReference comparison_reference = MakeComparisonReference(plant, reference);

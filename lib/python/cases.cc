@@ -144,14 +144,18 @@ void BindCase(py::module_& module) {
              "'FILE:LINE:COLUMN: key: message') on anything wrong.");
   module.def(
       "run_case",
-      [](py::object case_or_path, std::optional<double> T, std::optional<double> alpha,
+      [](py::object case_or_path, std::optional<Real> T, std::optional<Real> alpha,
          std::optional<std::string> preview, std::optional<std::string> sensitivity,
          std::optional<std::string> loop_integrator,
-         std::optional<std::string> lookahead_integrator, std::optional<double> dt,
-         std::optional<int> lookahead_steps, std::optional<double> rtol,
-         std::optional<double> atol) {
-        return RunCase(case_or_path, {T, alpha, dt, rtol, atol, preview, sensitivity,
-                                      loop_integrator, lookahead_integrator, lookahead_steps});
+         std::optional<std::string> lookahead_integrator, std::optional<Real> dt,
+         std::optional<Integer> lookahead_steps, std::optional<Real> rtol,
+         std::optional<Real> atol) {
+        return RunCase(case_or_path,
+                       {OptionalRealArgument(T, "T"), OptionalRealArgument(alpha, "alpha"),
+                        OptionalRealArgument(dt, "dt"), OptionalRealArgument(rtol, "rtol"),
+                        OptionalRealArgument(atol, "atol"), preview, sensitivity,
+                        loop_integrator, lookahead_integrator,
+                        OptionalIntArgument(lookahead_steps, "lookahead_steps", 1)});
       },
       py::arg("case"), py::kw_only(), py::arg("T") = py::none(), py::arg("alpha") = py::none(),
       py::arg("preview") = py::none(), py::arg("sensitivity") = py::none(),

@@ -31,15 +31,11 @@ std::unique_lock<std::mutex> LockForUse(std::mutex& busy, std::string_view what)
 
 GainSchedule GainArgument(py::handle alpha) {
   if (py::isinstance<GainSchedule>(alpha)) return alpha.cast<GainSchedule>();
-  double value = 0.0;
-  try {
-    if (py::isinstance<py::str>(alpha)) throw py::cast_error();
-    value = alpha.cast<double>();
-  } catch (const py::cast_error&) {
+  if (py::isinstance<py::str>(alpha) || !PyNumber_Check(alpha.ptr())) {
     throw py::value_error("alpha must be a number or a GainSchedule; got " +
                           std::string(py::str(py::type::handle_of(alpha).attr("__name__"))));
   }
-  return GainSchedule(value);
+  return GainSchedule(RealArgument(alpha, "alpha"));
 }
 
 std::unique_ptr<PythonController> MakeController(const ControllerArguments& arguments) {
@@ -190,13 +186,15 @@ py::array InputRate(PythonController& self, double t, py::handle x, py::handle u
 
 void BindController(py::module_& module) {
   py::class_<PythonController>(module, "NewtonFlowController", kControllerDoc)
-      .def(py::init([](std::shared_ptr<Plant> plant, std::shared_ptr<Reference> reference, double T,
+      .def(py::init([](std::shared_ptr<Plant> plant, std::shared_ptr<Reference> reference, Real T,
                        py::object alpha, std::string preview, py::object lookahead,
-                       std::string sensitivity, double min_reciprocal_condition,
-                       std::optional<double> finite_difference_step) {
-             return MakeController({std::move(plant), std::move(reference), T, alpha,
-                                    std::move(preview), lookahead, std::move(sensitivity),
-                                    min_reciprocal_condition, finite_difference_step});
+                       std::string sensitivity, Real min_reciprocal_condition,
+                       std::optional<Real> finite_difference_step) {
+             return MakeController(
+                 {std::move(plant), std::move(reference), RealArgument(T, "T"), alpha,
+                  std::move(preview), lookahead, std::move(sensitivity),
+                  RealArgument(min_reciprocal_condition, "min_reciprocal_condition"),
+                  OptionalRealArgument(finite_difference_step, "finite_difference_step")});
            }),
            py::arg("plant"), py::arg("reference"), py::arg("T") = 1.0, py::arg("alpha") = 1.0,
            py::arg("preview") = "t+T", py::arg("lookahead") = py::none(),

@@ -1,6 +1,7 @@
 #include "conversions.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "lookahead/core/validation.h"
 #include "lookahead/prediction/derivative_method.h"
@@ -21,11 +22,88 @@ std::string ShapeText(const py::array& array) {
   return text + ")";
 }
 
+// repr(value), shortened for a message.
+std::string ShortRepr(py::handle value) {
+  std::string text = py::repr(value).cast<std::string>();
+  if (text.size() > 40) text = text.substr(0, 37) + "...";
+  return text;
+}
+
+std::string TypeName(py::handle value) {
+  return py::str(py::type::handle_of(value).attr("__name__")).cast<std::string>();
+}
+
+[[noreturn]] void ThrowBadNumber(std::string_view name, py::handle value, const std::string& why) {
+  throw py::value_error(std::string(name) + " = " + ShortRepr(value) + " " + why);
+}
+
+bool IsComplexNumber(py::handle value) {
+  if (PyComplex_Check(value.ptr())) return true;
+  return py::module_::import("numpy").attr("iscomplexobj")(value).cast<bool>();
+}
+
+// Refuses what is not a real number (None, bool, complex, str, other objects); NaN passes.
+void RequireRealNumber(py::handle value, std::string_view name) {
+  if (value.is_none()) throw py::value_error(std::string(name) + " is None; must be a number");
+  if (PyFloat_Check(value.ptr()) || (PyLong_Check(value.ptr()) && !PyBool_Check(value.ptr()))) {
+    return;
+  }
+  if (PyBool_Check(value.ptr()) || py::isinstance(value, py::module_::import("numpy").attr("bool_"))) {
+    ThrowBadNumber(name, value, "is a bool; must be a number");
+  }
+  if (IsComplexNumber(value)) ThrowBadNumber(name, value, "is complex; must be a real number");
+  if (py::isinstance<py::str>(value) || py::isinstance<py::bytes>(value) ||
+      !PyNumber_Check(value.ptr())) {
+    ThrowBadNumber(name, value, "is a " + TypeName(value) + "; must be a number");
+  }
+}
+
+// "[i]" or "[i, j]" of the flat index i of an array of `shape` ("" for a 0-d one).
+std::string EntryIndex(const py::array& array, py::ssize_t flat) {
+  if (array.ndim() == 0) return "";
+  std::vector<py::ssize_t> index(static_cast<std::size_t>(array.ndim()));
+  for (py::ssize_t d = array.ndim() - 1; d >= 0; --d) {
+    index[static_cast<std::size_t>(d)] = flat % array.shape(d);
+    flat /= array.shape(d);
+  }
+  std::string text = "[";
+  for (std::size_t d = 0; d < index.size(); ++d) {
+    text += (d ? ", " : "") + std::to_string(index[d]);
+  }
+  return text + "]";
+}
+
+// Every entry of value, as NumPy reads it, a real number: complex, bool, str and object arrays
+// (None inside a list) are refused naming the first bad entry.
+void RequireRealEntries(py::handle value, std::string_view name) {
+  const py::array raw = py::array::ensure(value);
+  if (!raw) return;  // NumPy cannot read it: ToDoubleArray's message
+  const char kind = raw.dtype().kind();
+  if (kind == 'f' || kind == 'i' || kind == 'u') return;
+  const py::list entries = raw.attr("ravel")().attr("tolist")();
+  if (kind == 'c') {  // the first entry with an imaginary part is named (else the first)
+    for (std::size_t i = 0; i < entries.size(); ++i) {
+      if (entries[i].attr("imag").cast<double>() != 0.0) {
+        RequireRealNumber(entries[i], std::string(name) +
+                                          EntryIndex(raw, static_cast<py::ssize_t>(i)));
+      }
+    }
+  }
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    RequireRealNumber(entries[i], std::string(name) +
+                                      EntryIndex(raw, static_cast<py::ssize_t>(i)));
+  }
+}
+
 // float64 conversion of value; ValueError naming the argument when NumPy cannot make one.
 DoubleArray ToDoubleArray(py::handle value, std::string_view name, const char* expected) {
   if (value.is_none()) {
     throw py::value_error(std::string(name) + " must be " + expected + "; got None");
   }
+  if (py::isinstance<py::str>(value)) {
+    throw py::value_error(std::string(name) + " must be " + expected + " of numbers; got str");
+  }
+  RequireRealEntries(value, name);
   DoubleArray array = DoubleArray::ensure(value);
   if (!array) {
     throw py::value_error(std::string(name) + " must be " + expected + " of numbers; got " +
@@ -39,6 +117,56 @@ void MakeReadOnly(py::array& array) {
 }
 
 }  // namespace
+
+double RealArgument(py::handle value, std::string_view name) {
+  RequireRealNumber(value, name);
+  const double number = PyFloat_AsDouble(value.ptr());
+  if (number == -1.0 && PyErr_Occurred()) {
+    PyErr_Clear();
+    ThrowBadNumber(name, value, "is out of the double range");
+  }
+  if (std::isnan(number)) {
+    throw py::value_error(std::string(name) + " = nan; must be a number, not NaN");
+  }
+  return number;
+}
+
+double RealArgument(const Real& value, std::string_view name) {
+  return RealArgument(value.value, name);
+}
+
+std::optional<double> OptionalRealArgument(const std::optional<Real>& value,
+                                           std::string_view name) {
+  if (!value || value->value.is_none()) return std::nullopt;
+  return RealArgument(*value, name);
+}
+
+std::int64_t IntegerArgument(py::handle value, std::string_view name, std::int64_t min,
+                             std::int64_t max) {
+  const std::string range = "an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]";
+  RequireRealNumber(value, name);
+  if (!PyIndex_Check(value.ptr())) {
+    ThrowBadNumber(name, value, "is a " + TypeName(value) + "; must be " + range);
+  }
+  const py::object index = py::reinterpret_steal<py::object>(PyNumber_Index(value.ptr()));
+  if (!index) throw py::error_already_set();
+  int overflow = 0;
+  const long long number = PyLong_AsLongLongAndOverflow(index.ptr(), &overflow);
+  if (overflow != 0 || number < min || number > max) {
+    ThrowBadNumber(name, value, "is out of range; must be " + range);
+  }
+  return number;
+}
+
+int IntArgument(const Integer& value, std::string_view name, int min, int max) {
+  return static_cast<int>(IntegerArgument(value.value, name, min, max));
+}
+
+std::optional<int> OptionalIntArgument(const std::optional<Integer>& value, std::string_view name,
+                                       int min, int max) {
+  if (!value || value->value.is_none()) return std::nullopt;
+  return IntArgument(*value, name, min, max);
+}
 
 VectorArgument::VectorArgument(py::handle value, std::string_view name)
     : array_(ToDoubleArray(value, name, "a 1-D array")) {

@@ -9,6 +9,8 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -20,8 +22,45 @@ namespace lookahead::python {
 
 namespace py = pybind11;
 
+/// A real-number argument as the caller passed it (any object; help() shows `float`), converted
+/// in the binding by RealArgument with its name, so that a bad value is refused naming it.
+struct Real {
+  py::object value;
+};
+/// An integer argument as the caller passed it (help() shows `int`), converted by
+/// IntegerArgument with its name and accepted range.
+struct Integer {
+  py::object value;
+};
+
+/// The one conversion of a number argument: a Python int or float, or anything with
+/// __float__ / __index__ (NumPy scalars). Refused with ValueError naming `name` and the value:
+/// None, a bool, a complex number (also with a zero imaginary part), a str or other non-number,
+/// an int beyond the double range, and NaN ("t_final = nan; must be a number, not NaN"); inf is
+/// passed on to the library's own checks.
+double RealArgument(py::handle value, std::string_view name);
+double RealArgument(const Real& value, std::string_view name);
+/// None as nullopt, anything else as RealArgument.
+std::optional<double> OptionalRealArgument(const std::optional<Real>& value, std::string_view name);
+
+/// The one conversion of an integer argument: a Python int or an object with __index__ (NumPy
+/// integers) in [min, max]. Refused with ValueError naming `name`, the value and the range:
+/// None, a bool, a float (also 100.0), a complex number, a str, a value out of the range
+/// ("step_count = 1000000000000; must be an integer in [1, 2147483647]").
+std::int64_t IntegerArgument(py::handle value, std::string_view name, std::int64_t min,
+                             std::int64_t max);
+/// IntegerArgument in [min, max] (default the range of int), as an int.
+int IntArgument(const Integer& value, std::string_view name,
+                int min = std::numeric_limits<int>::min(), int max = std::numeric_limits<int>::max());
+/// None as nullopt, anything else as IntArgument.
+std::optional<int> OptionalIntArgument(const std::optional<Integer>& value, std::string_view name,
+                                       int min = std::numeric_limits<int>::min(),
+                                       int max = std::numeric_limits<int>::max());
+
 /// A 1-D argument (a number counts as a vector of size 1), held without a copy when the caller
-/// passed a contiguous float64 array.
+/// passed a contiguous float64 array. Entries must be real numbers (float, int or NumPy real
+/// dtypes): a complex array, None, a bool or a str inside is refused naming the entry
+/// ("x0[1] is None; must be a number"), never converted with a warning.
 class VectorArgument {
  public:
   /// @throws py::value_error naming `name` when value is not a number or a 1-D array of numbers.
@@ -67,3 +106,32 @@ IntegratorConfig IntegratorArgument(py::handle value, std::string_view name,
 std::string DerivativeMethodArgument(const std::string& value, std::string_view name);
 
 }  // namespace lookahead::python
+
+namespace pybind11::detail {
+
+// Real and Integer take any object; the binding converts it with the argument's name.
+template <>
+struct type_caster<lookahead::python::Real> {
+  PYBIND11_TYPE_CASTER(lookahead::python::Real, const_name("float"));
+  bool load(handle source, bool) {
+    value.value = reinterpret_borrow<object>(source);
+    return true;
+  }
+  static handle cast(const lookahead::python::Real& source, return_value_policy, handle) {
+    return source.value.inc_ref();
+  }
+};
+
+template <>
+struct type_caster<lookahead::python::Integer> {
+  PYBIND11_TYPE_CASTER(lookahead::python::Integer, const_name("int"));
+  bool load(handle source, bool) {
+    value.value = reinterpret_borrow<object>(source);
+    return true;
+  }
+  static handle cast(const lookahead::python::Integer& source, return_value_policy, handle) {
+    return source.value.inc_ref();
+  }
+};
+
+}  // namespace pybind11::detail

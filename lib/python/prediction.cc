@@ -4,6 +4,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <limits>
 #include <string>
 
 #include "bindings.h"
@@ -39,11 +40,17 @@ sensitivity_error_control. A setting the scheme does not read is refused, not ig
 
 void BindIntegratorConfig(py::module_& module) {
   py::class_<IntegratorConfig>(module, "IntegratorConfig", kIntegratorConfigDoc)
-      .def(py::init([](std::string name, std::optional<double> step_size,
-                       std::optional<int> step_count, double rtol, double atol, long max_steps,
+      .def(py::init([](std::string name, std::optional<Real> step_size,
+                       std::optional<Integer> step_count, Real rtol, Real atol, Integer max_steps,
                        bool sensitivity_error_control) {
              IntegratorConfig config{
-                 std::move(name),          step_size, step_count, rtol, atol, max_steps,
+                 std::move(name),
+                 OptionalRealArgument(step_size, "step_size"),
+                 OptionalIntArgument(step_count, "step_count", 1),
+                 RealArgument(rtol, "rtol"),
+                 RealArgument(atol, "atol"),
+                 static_cast<long>(IntegerArgument(max_steps.value, "max_steps", 1,
+                                                   std::numeric_limits<long>::max())),
                  sensitivity_error_control};
              ValidateIntegratorConfig(config);
              return config;
@@ -111,17 +118,18 @@ dg/du (the controller's) and dg/dx (the stability analysis'), by one of three me
 Holds scratch: one thread at a time (another thread's call raises RuntimeError).
 )doc";
 
-std::unique_ptr<PythonPredictor> MakePredictor(std::shared_ptr<Plant> plant, double T,
+std::unique_ptr<PythonPredictor> MakePredictor(std::shared_ptr<Plant> plant, Real T,
                                                py::object lookahead, std::string derivative_method,
-                                               std::optional<double> finite_difference_step) {
+                                               std::optional<Real> finite_difference_step) {
   auto result = std::make_unique<PythonPredictor>();
   result->plant_object = py::cast(plant);
   result->plant = std::move(plant);
   PredictorConfig config;
-  config.horizon = T;
+  config.horizon = RealArgument(T, "T");
   config.lookahead = IntegratorArgument(lookahead, "lookahead", config.lookahead);
   config.derivative_method = DerivativeMethodArgument(derivative_method, "derivative_method");
-  config.finite_difference_step = finite_difference_step;
+  config.finite_difference_step =
+      OptionalRealArgument(finite_difference_step, "finite_difference_step");
   result->predictor = std::make_unique<Predictor>(*result->plant, config);
   return result;
 }

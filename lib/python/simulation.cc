@@ -39,6 +39,20 @@ struct RunArguments {
   std::string label;
 };
 
+// The run settings, each number converted by name (RealArgument).
+RunArguments RunSettings(py::handle x0, py::handle u0, py::handle loop, py::handle error_window,
+                         const std::optional<Real>& sample_period, const Real& t_final,
+                         const Real& output_step, std::string label) {
+  return {x0,
+          u0,
+          loop,
+          error_window,
+          OptionalRealArgument(sample_period, "sample_period"),
+          RealArgument(t_final, "t_final"),
+          RealArgument(output_step, "output_step"),
+          std::move(label)};
+}
+
 // Copies the run settings into spec; x0, u0 and error_window are checked by name.
 void ApplyRunArguments(const RunArguments& arguments, ClosedLoopCase& spec) {
   const Plant& plant = *spec.plant;
@@ -165,14 +179,15 @@ the run.
 void BindSimulate(py::module_& module) {
   module.def(
       "simulate",
-      [](std::shared_ptr<Plant> plant, std::shared_ptr<Reference> reference, double T,
+      [](std::shared_ptr<Plant> plant, std::shared_ptr<Reference> reference, Real T,
          py::object alpha, const std::string& preview, py::object lookahead,
-         const std::string& sensitivity, py::object x0, py::object u0, double t_final,
-         double output_step, py::object loop, std::optional<double> sample_period,
+         const std::string& sensitivity, py::object x0, py::object u0, Real t_final,
+         Real output_step, py::object loop, std::optional<Real> sample_period,
          py::object error_window, std::string label) {
-        return SimulateCase(
-            std::move(plant), std::move(reference), T, alpha, preview, lookahead, sensitivity,
-            {x0, u0, loop, error_window, sample_period, t_final, output_step, std::move(label)});
+        return SimulateCase(std::move(plant), std::move(reference), RealArgument(T, "T"), alpha,
+                            preview, lookahead, sensitivity,
+                            RunSettings(x0, u0, loop, error_window, sample_period, t_final,
+                                        output_step, std::move(label)));
       },
       py::arg("plant"), py::arg("reference"), py::arg("T") = 1.0, py::arg("alpha") = 1.0,
       py::kw_only(), py::arg("preview") = "t+T", py::arg("lookahead") = py::none(),
@@ -182,12 +197,12 @@ void BindSimulate(py::module_& module) {
       py::arg("label") = "", kSimulateDoc);
   module.def(
       "simulate",
-      [](PythonController& controller, py::object x0, py::object u0, double t_final,
-         double output_step, py::object loop, std::optional<double> sample_period,
-         py::object error_window, double divergence_bound, std::string label) {
-        return SimulateController(
-            controller, divergence_bound,
-            {x0, u0, loop, error_window, sample_period, t_final, output_step, std::move(label)});
+      [](PythonController& controller, py::object x0, py::object u0, Real t_final,
+         Real output_step, py::object loop, std::optional<Real> sample_period,
+         py::object error_window, Real divergence_bound, std::string label) {
+        return SimulateController(controller, RealArgument(divergence_bound, "divergence_bound"),
+                                  RunSettings(x0, u0, loop, error_window, sample_period, t_final,
+                                              output_step, std::move(label)));
       },
       py::arg("controller"), py::kw_only(), py::arg("x0") = py::none(), py::arg("u0") = py::none(),
       py::arg("t_final") = 10.0, py::arg("output_step") = 0.01, py::arg("loop") = py::none(),

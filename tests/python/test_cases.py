@@ -78,3 +78,17 @@ def test_a_bad_file_raises_case_file_error_at_its_line(tmp_path):
     assert isinstance(error, ValueError)
     assert error.line == 3 and error.key == "plant.mass"
     assert str(error).startswith(f"{path}:3:")
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    (dict(lookahead_steps=10**12), r"^lookahead_steps = 1000000000000 is out of range; must be an "
+                                   r"integer in \[1, 2147483647\]$"),
+    (dict(lookahead_steps=2.5), r"^lookahead_steps = 2.5 is a float"),
+    (dict(T=math.nan), r"^T = nan; must be a number, not NaN$"),
+    (dict(alpha=1j), r"^alpha = 1j is complex"),
+    (dict(dt=True), r"^dt = True is a bool"),
+])
+def test_run_case_number_keywords_are_refused_by_name(kwargs, message):
+    case = os.path.join(CASES, "pendulum_sine_T0.15_alpha20_preview_ahead.toml")
+    with pytest.raises(ValueError, match=message):
+        lookahead.run_case(case, **kwargs)

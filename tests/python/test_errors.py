@@ -2,6 +2,7 @@
 message); numerical failures raise SolverError / SingularJacobianError with time and flag; a
 diverging run returns diverged = True with its time."""
 import math
+import warnings
 
 import numpy as np
 import pytest
@@ -34,6 +35,87 @@ def test_simulate_refuses_bad_arguments_by_name(pendulum, target, kwargs, messag
     settings.update(kwargs)
     with pytest.raises(ValueError, match=message):
         lookahead.simulate(pendulum, target, **settings)
+
+
+def run_short(pendulum, target, **kwargs):
+    settings = dict(T=0.15, alpha=20.0, t_final=1.0)
+    settings.update(kwargs)
+    return lookahead.simulate(pendulum, target, **settings)
+
+
+def test_a_complex_x0_is_refused_naming_x0_without_a_warning(pendulum, target):
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no ComplexWarning: nothing is dropped
+        for x0 in ([0.1 + 0.2j, 0.0], np.array([0.1, 0.0], dtype=complex), [0.1, 1j]):
+            with pytest.raises(ValueError, match=r"x0\[\d\] = .*j.* is complex; must be a real"):
+                run_short(pendulum, target, x0=x0)
+
+
+def test_none_inside_x0_is_reported_as_none_not_nan(pendulum, target):
+    with pytest.raises(ValueError, match=r"x0\[1\] is None; must be a number") as raised:
+        run_short(pendulum, target, x0=[0.1, None])
+    assert "nan" not in str(raised.value)
+    with pytest.raises(ValueError, match=r"u0\[0\] = 'a' is a str; must be a number"):
+        run_short(pendulum, target, u0=["a"])
+
+
+def test_nan_t_final_is_blamed_on_t_final_not_error_window(pendulum, target):
+    with pytest.raises(ValueError, match=r"^t_final = nan; must be a number, not NaN$"):
+        run_short(pendulum, target, t_final=math.nan)
+
+
+def test_a_step_count_beyond_int_is_a_value_error_naming_it_its_value_and_range():
+    with pytest.raises(ValueError, match=r"^step_count = 1000000000000 is out of range; must be "
+                                         r"an integer in \[1, 2147483647\]$"):
+        lookahead.IntegratorConfig("euler", step_count=10**12)
+
+
+@pytest.mark.parametrize("call, message", [
+    (lambda p, r: run_short(p, r, T=math.nan), r"^T = nan"),
+    (lambda p, r: run_short(p, r, T=1 + 2j), r"^T = \(1\+2j\) is complex"),
+    (lambda p, r: run_short(p, r, output_step=None), r"^output_step is None"),
+    (lambda p, r: run_short(p, r, t_final=True), r"^t_final = True is a bool"),
+    (lambda p, r: run_short(p, r, sample_period=math.nan), r"^sample_period = nan"),
+    (lambda p, r: run_short(p, r, alpha=math.nan), r"^alpha = nan"),
+    (lambda p, r: run_short(p, r, alpha=2j), r"^alpha = 2j is complex"),
+    (lambda p, r: run_short(p, r, t_final=10**400), r"^t_final = 1000.* is out of the double range"),
+    (lambda p, r: lookahead.simulate(lookahead.NewtonFlowController(p, r, T=0.15),
+                                     divergence_bound=math.nan), r"^divergence_bound = nan"),
+    (lambda p, r: lookahead.NewtonFlowController(p, r, T=np.complex128(0.15)), r"^T = .* is complex"),
+    (lambda p, r: lookahead.Predictor(p, T=math.nan), r"^T = nan"),
+    (lambda p, r: lookahead.Predictor(p, T=0.5, derivative_method="finite-difference",
+                                      finite_difference_step=1j), r"^finite_difference_step = 1j"),
+    (lambda p, r: lookahead.IntegratorConfig("euler", step_count=2.0), r"^step_count = 2.0 is a float"),
+    (lambda p, r: lookahead.IntegratorConfig("euler", step_count=-(2**70)), r"^step_count = -1180.* out of range"),
+    (lambda p, r: lookahead.IntegratorConfig("euler", step_size=math.nan), r"^step_size = nan"),
+    (lambda p, r: lookahead.IntegratorConfig("cvodes-bdf", rtol=None), r"^rtol is None"),
+    (lambda p, r: lookahead.IntegratorConfig("cvodes-bdf", max_steps=2**64), r"^max_steps = 18446744073709551616 is out of range"),
+    (lambda p, r: lookahead.BoundaryRange(0.1, 2.0, 2**40), r"^points = 1099511627776 is out of range; must be an integer in \[2, "),
+    (lambda p, r: lookahead.BoundaryRange(math.nan, 2.0), r"^min = nan"),
+    (lambda p, r: lookahead.BoundaryConfirmation(threads=2**31), r"^threads = 2147483648 is out of range"),
+    (lambda p, r: lookahead.BoundaryConfirmation(t_final=1j), r"^t_final = 1j is complex"),
+    (lambda p, r: lookahead.find_case_boundaries(p, [0.5], alpha=math.nan), r"^alpha = nan"),
+    (lambda p, r: lookahead.find_case_boundaries(p, [0.5], analytic=math.nan), r"^analytic = nan"),
+    (lambda p, r: lookahead.find_case_boundaries_in_alpha(p, [0.5], T=None), r"^T is None"),
+    (lambda p, r: lookahead.find_case_boundaries(p, [None]), r"^target\[0\] is None"),
+    (lambda p, r: lookahead.compare_lookaheads(p, math.nan, [0.3, 0.0], [0.0], 0.5, [("rk4", 10)]),
+     r"^t = nan"),
+    (lambda p, r: lookahead.compare_lookaheads(p, 0.0, [0.3, 0.0], [0.0], 0.5, [("rk4", 10**12)]),
+     r"^settings\[0\].step_count = 1000000000000 is out of range"),
+    (lambda p, r: lookahead.compare_lookaheads(p, 0.0, [0.3, 0.0], [0.0], 0.5,
+                                               [("cvodes-bdf", 1e-6j)]),
+     r"^settings\[0\].tolerance = 1e-06j is complex"),
+    (lambda p, r: lookahead.compare_lookaheads(p, 0.0, [0.3, 0.0], [0.0], 0.5, [("rk4", 10)],
+                                               timing_batches=2**40),
+     r"^timing_batches = 1099511627776 is out of range"),
+    (lambda p, r: lookahead.LtiPlant([[1.0, 1j]], [[1.0]], [[1.0]]), r"^A\[0, 1\] = 1j is complex"),
+])
+def test_every_number_keyword_refuses_nan_complex_none_and_out_of_range_by_name(
+        pendulum, target, call, message):
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(ValueError, match=message):
+            call(pendulum, target)
 
 
 def test_predictor_refuses_bad_arguments_by_name(pendulum):
