@@ -76,7 +76,8 @@ void BindReferences(py::module_& module) {
       .def_property_readonly("dimension", &Reference::dimension, "k.")
       .def(
           "value",
-          [](const Reference& self, double t) {
+          [](const Reference& self, Real time) {
+            const double t = RealArgument(time, "t");
             Vector r(self.dimension());
             self.Value(t, r);
             return r;
@@ -84,7 +85,8 @@ void BindReferences(py::module_& module) {
           py::arg("t"), "r(t), a new array.")
       .def(
           "derivative",
-          [](const Reference& self, double t) {
+          [](const Reference& self, Real time) {
+            const double t = RealArgument(time, "t");
             Vector r_dot(self.dimension());
             self.Derivative(t, r_dot);
             return r_dot;
@@ -145,11 +147,21 @@ void BindGainSchedule(py::module_& module) {
       "a linear ramp alpha0 + (alpha - alpha0) t / ramp_time for 0 <= t <= ramp_time, alpha\n"
       "after, that softens the start-up jerk. Wherever alpha is asked for, a number means the\n"
       "constant schedule.")
-      .def(py::init<double>(), py::arg("alpha") = 1.0, "The constant alpha > 0 (ValueError).")
-      .def_static("ramp", &GainSchedule::Ramp, py::arg("alpha0"), py::arg("alpha"),
+      .def(py::init([](Real alpha) { return GainSchedule(RealArgument(alpha, "alpha")); }),
+           py::arg("alpha") = 1.0, "The constant alpha > 0 (ValueError).")
+      .def_static(
+          "ramp",
+          [](Real alpha0, Real alpha, Real ramp_time) {
+            return GainSchedule::Ramp(RealArgument(alpha0, "alpha0"), RealArgument(alpha, "alpha"),
+                                      RealArgument(ramp_time, "ramp_time"));
+          },
+          py::arg("alpha0"), py::arg("alpha"),
                   py::arg("ramp_time"),
                   "The ramp from alpha0 at t = 0 to alpha at t = ramp_time (all > 0).")
-      .def("value", &GainSchedule::Value, py::arg("t"), "alpha(t).")
+      .def(
+          "value",
+          [](const GainSchedule& self, Real t) { return self.Value(RealArgument(t, "t")); },
+          py::arg("t"), "alpha(t).")
       .def_property_readonly("is_constant", &GainSchedule::is_constant)
       .def_property_readonly("final_alpha", &GainSchedule::final_alpha)
       .def_property_readonly("initial_alpha", &GainSchedule::initial_alpha)
@@ -169,7 +181,8 @@ scratch: one thread at a time (another thread's call raises RuntimeError); simul
 runs the closed loop with it.
 )doc";
 
-py::array InputRate(PythonController& self, double t, py::handle x, py::handle u) {
+py::array InputRate(PythonController& self, Real time, py::handle x, py::handle u) {
+  const double t = RealArgument(time, "t");
   const VectorArgument state(x, "x"), input(u, "u");
   RequireVector("NewtonFlowController.input_rate", "x", state,
                 self.settings.plant->state_dimension());
@@ -210,7 +223,9 @@ void BindController(py::module_& module) {
            "SolverError has time = t, the loop time of the prediction. The GIL is released.")
       .def(
           "preview_time",
-          [](const PythonController& self, double t) { return self.controller->PreviewTime(t); },
+          [](const PythonController& self, Real t) {
+            return self.controller->PreviewTime(RealArgument(t, "t"));
+          },
           py::arg("t"), "The time at which the reference is read for a prediction at t.")
       .def_property_readonly(
           "last_reciprocal_condition",

@@ -53,7 +53,8 @@ plant for the built-in ones) and return new arrays.
 void BindPlantEvaluation(py::class_<Plant, PythonPlant, std::shared_ptr<Plant>>& plant) {
   plant.def(
       "f",
-      [](const Plant& self, double t, py::handle x, py::handle u) {
+      [](const Plant& self, Real time, py::handle x, py::handle u) {
+        const double t = RealArgument(time, "t");
         const VectorArgument state(x, "x"), input(u, "u");
         RequireVector("Plant.f", "x", state, self.state_dimension());
         RequireVector("Plant.f", "u", input, self.input_dimension());
@@ -74,7 +75,8 @@ void BindPlantEvaluation(py::class_<Plant, PythonPlant, std::shared_ptr<Plant>>&
       py::arg("x"), "The output h(x) (p values, a new array).");
   plant.def(
       "jacobians",
-      [](const Plant& self, double t, py::handle x, py::handle u) {
+      [](const Plant& self, Real time, py::handle x, py::handle u) {
+        const double t = RealArgument(time, "t");
         const VectorArgument state(x, "x"), input(u, "u");
         RequireVector("Plant.jacobians", "x", state, self.state_dimension());
         RequireVector("Plant.jacobians", "u", input, self.input_dimension());
@@ -102,7 +104,12 @@ void BindPlantEvaluation(py::class_<Plant, PythonPlant, std::shared_ptr<Plant>>&
 
 void BindPlantBase(py::module_& module) {
   py::class_<Plant, PythonPlant, std::shared_ptr<Plant>> plant(module, "Plant", kPlantDoc);
-  plant.def(py::init_alias<int, int, std::optional<int>, std::string>(), py::arg("state_dimension"),
+  plant.def(py::init([](Integer n, Integer k, std::optional<Integer> p, std::string name) {
+              return new PythonPlant(IntArgument(n, "state_dimension"),
+                                     IntArgument(k, "input_dimension"),
+                                     OptionalIntArgument(p, "output_dimension"), std::move(name));
+            }),
+            py::arg("state_dimension"),
             py::arg("input_dimension"), py::arg("output_dimension") = py::none(),
             py::arg("name") = "python-plant",
             "A Python plant with n = state_dimension, k = input_dimension and p = "
@@ -151,8 +158,9 @@ void BindLtiPlant(py::module_& module) {
 
   module.def(
       "make_position_with_drag",
-      [](double a, double ramp_slope) {
-        return std::make_shared<LtiPlant>(MakePositionWithDrag(a, ramp_slope));
+      [](Real a, Real ramp_slope) {
+        return std::make_shared<LtiPlant>(
+            MakePositionWithDrag(RealArgument(a, "a"), RealArgument(ramp_slope, "ramp_slope")));
       },
       py::arg("a"), py::arg("ramp_slope") = 0.0,
       "Position control with drag in the paper's ramp coordinates (Eq. 26): x1' = x2 - r,\n"
@@ -161,14 +169,19 @@ void BindLtiPlant(py::module_& module) {
       "is not finite.");
   module.def(
       "make_single_integrator",
-      [](int dimension) { return std::make_shared<LtiPlant>(MakeSingleIntegrator(dimension)); },
+      [](Integer dimension) {
+        return std::make_shared<LtiPlant>(MakeSingleIntegrator(IntArgument(dimension, "dimension")));
+      },
       py::arg("dimension"),
       "Single integrator p' = u, y = p in R^dimension (the platoon's point-ahead model, Eq. 33).\n"
       "An LtiPlant. ValueError when dimension < 1.");
   module.def(
       "make_random_stable_lti",
-      [](int n, int k, unsigned seed) {
-        return std::make_shared<LtiPlant>(MakeRandomStableLti(n, k, seed));
+      [](Integer n, Integer k, Integer seed) {
+        return std::make_shared<LtiPlant>(MakeRandomStableLti(
+            IntArgument(n, "n"), IntArgument(k, "k"),
+            static_cast<unsigned>(
+                IntegerArgument(seed.value, "seed", 0, std::numeric_limits<unsigned>::max()))));
       },
       py::arg("n"), py::arg("k"), py::arg("seed"),
       "A seeded random stable LtiPlant: A = Q D Q^T (Q orthogonal, D real block-diagonal) with\n"
@@ -183,7 +196,11 @@ void BindNonlinearPlants(py::module_& module) {
       "x1 is the angle from the upper equilibrium, x2 the angular velocity (paper: a = 1,\n"
       "b = 0.2). Analytic Jacobians; a compiled fixed-size plant (the Euler and RK4 lookaheads\n"
       "run without a virtual call per stage).")
-      .def(py::init<double, double>(), py::arg("a") = 1.0, py::arg("b") = 0.2,
+      .def(py::init([](Real a, Real b) {
+             return std::make_shared<InvertedPendulumPlant>(RealArgument(a, "a"),
+                                                            RealArgument(b, "b"));
+           }),
+           py::arg("a") = 1.0, py::arg("b") = 0.2,
            "ValueError when a or b is not finite.")
       .def_property_readonly("a", &InvertedPendulumPlant::a)
       .def_property_readonly("b", &InvertedPendulumPlant::b);
@@ -194,7 +211,12 @@ void BindNonlinearPlants(py::module_& module) {
       "State (px, py, theta); input u = (ux, uy), the commanded velocity of the point\n"
       "p = (px + l cos theta, py + l sin theta) a distance l ahead; output y = p. With a speed\n"
       "limit, v is clipped to [-v_max, v_max].")
-      .def(py::init<double, double>(), py::arg("lookahead_distance") = 0.03,
+      .def(py::init([](Real distance, Real speed_limit) {
+             return std::make_shared<UnicyclePointAheadPlant>(
+                 RealArgument(distance, "lookahead_distance"),
+                 RealArgument(speed_limit, "speed_limit"));
+           }),
+           py::arg("lookahead_distance") = 0.03,
            py::arg("speed_limit") = std::numeric_limits<double>::infinity(),
            "l > 0 in metres (0.03 in the paper), v_max > 0 in m/s or inf. ValueError otherwise.")
       .def_property_readonly("lookahead_distance", &UnicyclePointAheadPlant::lookahead_distance)

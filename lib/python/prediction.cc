@@ -134,8 +134,9 @@ std::unique_ptr<PythonPredictor> MakePredictor(std::shared_ptr<Plant> plant, Rea
   return result;
 }
 
-py::object Predict(PythonPredictor& self, double t, py::handle x, py::handle u,
+py::object Predict(PythonPredictor& self, Real time, py::handle x, py::handle u,
                    bool with_state_jacobian) {
+  const double t = RealArgument(time, "t");
   const VectorArgument state(x, "x"), input(u, "u");
   const Plant& plant = *self.plant;
   RequireVector("Predictor.predict", "x", state, plant.state_dimension());

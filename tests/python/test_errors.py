@@ -109,6 +109,23 @@ def test_a_step_count_beyond_int_is_a_value_error_naming_it_its_value_and_range(
                                                timing_batches=2**40),
      r"^timing_batches = 1099511627776 is out of range"),
     (lambda p, r: lookahead.LtiPlant([[1.0, 1j]], [[1.0]], [[1.0]]), r"^A\[0, 1\] = 1j is complex"),
+    (lambda p, r: lookahead.InvertedPendulumPlant(a=1j), r"^a = 1j is complex"),
+    (lambda p, r: lookahead.InvertedPendulumPlant(b=None), r"^b is None"),
+    (lambda p, r: lookahead.UnicyclePointAheadPlant(lookahead_distance=math.nan),
+     r"^lookahead_distance = nan"),
+    (lambda p, r: lookahead.make_position_with_drag(1j), r"^a = 1j is complex"),
+    (lambda p, r: lookahead.make_single_integrator(10**12), r"^dimension = 1000000000000 is out of range"),
+    (lambda p, r: lookahead.make_random_stable_lti(3, 1, seed=-1),
+     r"^seed = -1 is out of range; must be an integer in \[0, 4294967295\]"),
+    (lambda p, r: lookahead.Plant(10**12, 1), r"^state_dimension = 1000000000000 is out of range"),
+    (lambda p, r: lookahead.GainSchedule(math.nan), r"^alpha = nan"),
+    (lambda p, r: lookahead.GainSchedule.ramp(1.0, 2.0, 1j), r"^ramp_time = 1j is complex"),
+    (lambda p, r: lookahead.GainSchedule(2.0).value(None), r"^t is None"),
+    (lambda p, r: r.value(1j), r"^t = 1j is complex"),
+    (lambda p, r: p.f(math.nan, [0.0, 0.0], [0.0]), r"^t = nan"),
+    (lambda p, r: lookahead.Predictor(p, T=0.5).predict(1j, [0.0, 0.0], [0.0]), r"^t = 1j is complex"),
+    (lambda p, r: lookahead.NewtonFlowController(p, r, T=0.15).input_rate(None, [0.0, 0.0], [0.0]),
+     r"^t is None"),
 ])
 def test_every_number_keyword_refuses_nan_complex_none_and_out_of_range_by_name(
         pendulum, target, call, message):
