@@ -39,6 +39,17 @@ struct BoundaryArguments {
   double search_tolerance = 1e-12;
 };
 
+// loops[i] = (integrator, dt), each dt converted by name.
+std::vector<std::pair<std::string, double>> LoopArguments(
+    const std::vector<std::pair<std::string, Real>>& loops) {
+  std::vector<std::pair<std::string, double>> result;
+  for (std::size_t i = 0; i < loops.size(); ++i) {
+    result.emplace_back(loops[i].first,
+                        RealArgument(loops[i].second, "loops[" + std::to_string(i) + "].dt"));
+  }
+  return result;
+}
+
 CaseBoundarySpec MakeBoundarySpec(const BoundaryArguments& arguments) {
   CaseBoundarySpec spec;
   spec.label = arguments.label;
@@ -87,24 +98,26 @@ loops[1].integrator, lookahead.integrator.name, ...) on a bad spec.
 )doc";
 
 void BindBoundaryTypes(py::module_& module) {
-  py::class_<BoundaryRange>(module, "BoundaryRange",
-                            "An interval of the searched parameter and its grid (crossings "
-                            "closer together than the grid spacing are not seen).")
+  py::class_<BoundaryRange> range(module, "BoundaryRange",
+                                  "An interval of the searched parameter and its grid (crossings "
+                                  "closer together than the grid spacing are not seen).");
+  range
       .def(py::init([](Real min, Real max, Integer points, bool logarithmic) {
              return BoundaryRange{RealArgument(min, "min"), RealArgument(max, "max"),
                                   IntArgument(points, "points", 2), logarithmic};
            }),
            py::arg("min") = 0.02, py::arg("max") = 10.0, py::arg("points") = 240,
            py::arg("logarithmic") = true)
-      .def_readwrite("min", &BoundaryRange::min, "> 0.")
-      .def_readwrite("max", &BoundaryRange::max, "> min.")
-      .def_readwrite("points", &BoundaryRange::points, ">= 2.")
       .def_readwrite("logarithmic", &BoundaryRange::logarithmic, "Log grid, else linear.");
-  py::class_<BoundaryConfirmation>(
+  DefNumberField(range, "min", &BoundaryRange::min, "> 0.");
+  DefNumberField(range, "max", &BoundaryRange::max, "> min.");
+  DefNumberField(range, "points", &BoundaryRange::points, ">= 2.");
+  py::class_<BoundaryConfirmation> confirmation(
       module, "BoundaryConfirmation",
       "The simulations that confirm each crossing p*: the closed loop at p* (1 -+\n"
       "relative_offset) from the equilibrium with x_1 moved by perturbation, recorded every\n"
-      "max(dt, output_step), the deviation's envelope fitted over t >= fit_start.")
+      "max(dt, output_step), the deviation's envelope fitted over t >= fit_start.");
+  confirmation
       .def(py::init([](bool enabled, Real relative_offset, Real t_final, Real fit_start,
                        Real perturbation, Real output_step, Integer output, Real max_cost,
                        bool simulate_exact_lookahead, Integer threads) {
@@ -125,11 +138,11 @@ void BindBoundaryTypes(py::module_& module) {
            py::arg("max_cost") = std::numeric_limits<double>::infinity(),
            py::arg("simulate_exact_lookahead") = false, py::arg("threads") = 0,
            "threads: simulations side by side (0: all cores).")
-      .def_readwrite("enabled", &BoundaryConfirmation::enabled)
-      .def_readwrite("relative_offset", &BoundaryConfirmation::relative_offset)
-      .def_readwrite("t_final", &BoundaryConfirmation::t_final)
-      .def_readwrite("fit_start", &BoundaryConfirmation::fit_start)
-      .def_readwrite("threads", &BoundaryConfirmation::threads);
+      .def_readwrite("enabled", &BoundaryConfirmation::enabled);
+  DefNumberField(confirmation, "relative_offset", &BoundaryConfirmation::relative_offset);
+  DefNumberField(confirmation, "t_final", &BoundaryConfirmation::t_final);
+  DefNumberField(confirmation, "fit_start", &BoundaryConfirmation::fit_start);
+  DefNumberField(confirmation, "threads", &BoundaryConfirmation::threads);
 }
 
 // Runs a boundary search with the GIL released (it may run for seconds, on threads of its
@@ -146,12 +159,12 @@ void BindBoundaries(py::module_& module) {
   module.def(
       "find_case_boundaries",
       [](std::shared_ptr<Plant> plant, py::object target, Real alpha, BoundaryRange T_range,
-         std::vector<std::pair<std::string, double>> loops, py::object lookahead,
+         const std::vector<std::pair<std::string, Real>>& loops, py::object lookahead,
          std::string sensitivity, py::object equilibrium, std::optional<Real> analytic,
          std::optional<BoundaryConfirmation> confirmation, std::string label,
          Real search_tolerance) {
         CaseBoundarySpec spec = MakeBoundarySpec(
-            {std::move(plant), target, std::move(loops), lookahead, std::move(sensitivity),
+            {std::move(plant), target, LoopArguments(loops), lookahead, std::move(sensitivity),
              equilibrium, OptionalRealArgument(analytic, "analytic"), confirmation,
              std::move(label), RealArgument(search_tolerance, "search_tolerance")});
         spec.alpha = RealArgument(alpha, "alpha");
@@ -167,12 +180,12 @@ void BindBoundaries(py::module_& module) {
   module.def(
       "find_case_boundaries_in_alpha",
       [](std::shared_ptr<Plant> plant, py::object target, Real T, BoundaryRange alpha_range,
-         std::vector<std::pair<std::string, double>> loops, py::object lookahead,
+         const std::vector<std::pair<std::string, Real>>& loops, py::object lookahead,
          std::string sensitivity, py::object equilibrium, std::optional<Real> analytic,
          std::optional<BoundaryConfirmation> confirmation, std::string label,
          Real search_tolerance) {
         CaseBoundarySpec spec = MakeBoundarySpec(
-            {std::move(plant), target, std::move(loops), lookahead, std::move(sensitivity),
+            {std::move(plant), target, LoopArguments(loops), lookahead, std::move(sensitivity),
              equilibrium, OptionalRealArgument(analytic, "analytic"), confirmation,
              std::move(label), RealArgument(search_tolerance, "search_tolerance")});
         spec.T = RealArgument(T, "T");
@@ -269,7 +282,7 @@ void BindComparison(py::module_& module) {
       "compare_lookaheads",
       [](std::shared_ptr<Plant> plant, Real t, py::object x, py::object u, Real T,
          py::sequence settings, py::object reference, bool agreement,
-         std::vector<double> agreement_horizons, Integer timing_batches, Real batch_seconds,
+         const std::vector<Real>& agreement_horizons, Integer timing_batches, Real batch_seconds,
          std::string problem) {
         LookaheadPoint point{std::move(problem), RealArgument(t, "t"),
                              VectorArgument(x, "x").copy(), VectorArgument(u, "u").copy(),
@@ -279,7 +292,10 @@ void BindComparison(py::module_& module) {
         config.timing_batches = IntArgument(timing_batches, "timing_batches", 0);
         config.batch_seconds = RealArgument(batch_seconds, "batch_seconds");
         if (agreement) config.agreement_methods = DefaultAgreementMethods(*plant);
-        config.agreement_horizons = std::move(agreement_horizons);
+        for (std::size_t i = 0; i < agreement_horizons.size(); ++i) {
+          config.agreement_horizons.push_back(RealArgument(
+              agreement_horizons[i], "agreement_horizons[" + std::to_string(i) + "]"));
+        }
         const ComparisonReference comparison_reference = MakeComparisonReference(plant, reference);
         const LookaheadComparison comparison = RunInterruptible(
             [&] { return CompareLookaheads(*plant, point, comparison_reference, config); });

@@ -14,6 +14,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <type_traits>
 
 #include "lookahead/core/types.h"
 #include "lookahead/integrators/integrator_config.h"
@@ -56,6 +57,39 @@ int IntArgument(const Integer& value, std::string_view name,
 std::optional<int> OptionalIntArgument(const std::optional<Integer>& value, std::string_view name,
                                        int min = std::numeric_limits<int>::min(),
                                        int max = std::numeric_limits<int>::max());
+
+template <typename T>
+struct IsOptional : std::false_type {};
+template <typename T>
+struct IsOptional<std::optional<T>> : std::true_type {};
+
+/// RealArgument or IntegerArgument (in the range of T) for a value of type T: double, int,
+/// long or an optional of one (None as nullopt).
+template <typename T>
+T NumberArgument(py::handle value, std::string_view name) {
+  if constexpr (IsOptional<T>::value) {
+    if (value.is_none()) return std::nullopt;
+    return NumberArgument<typename T::value_type>(value, name);
+  } else if constexpr (std::is_floating_point_v<T>) {
+    return RealArgument(value, name);
+  } else {
+    return static_cast<T>(IntegerArgument(value, name, std::numeric_limits<T>::min(),
+                                          std::numeric_limits<T>::max()));
+  }
+}
+
+/// def_readwrite of a number field whose setter goes through NumberArgument, so that
+/// `config.step_count = 10**12` is a ValueError naming the field, not a bare TypeError.
+template <typename Class, typename T, typename... Options>
+void DefNumberField(py::class_<Class, Options...>& type, const char* name, T Class::*member,
+                    const char* doc = "") {
+  type.def_property(
+      name, [member](const Class& self) { return self.*member; },
+      [member, name](Class& self, py::handle value) {
+        self.*member = NumberArgument<T>(value, name);
+      },
+      doc);
+}
 
 /// A 1-D argument (a number counts as a vector of size 1), held without a copy when the caller
 /// passed a contiguous float64 array. Entries must be real numbers (float, int or NumPy real

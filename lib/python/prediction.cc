@@ -39,7 +39,8 @@ sensitivity_error_control. A setting the scheme does not read is refused, not ig
 )doc";
 
 void BindIntegratorConfig(py::module_& module) {
-  py::class_<IntegratorConfig>(module, "IntegratorConfig", kIntegratorConfigDoc)
+  py::class_<IntegratorConfig> type(module, "IntegratorConfig", kIntegratorConfigDoc);
+  type
       .def(py::init([](std::string name, std::optional<Real> step_size,
                        std::optional<Integer> step_count, Real rtol, Real atol, Integer max_steps,
                        bool sensitivity_error_control) {
@@ -61,20 +62,20 @@ void BindIntegratorConfig(py::module_& module) {
            "Checked at once: ValueError naming the bad field and its value (an unknown name "
            "lists the valid ones; step_size or step_count on an adaptive scheme is refused).")
       .def_readwrite("name", &IntegratorConfig::name)
-      .def_readwrite("step_size", &IntegratorConfig::step_size,
-                     "Fixed step h > 0: steps at t0 + i h, the last one shortened to land on t1.")
-      .def_readwrite("step_count", &IntegratorConfig::step_count,
-                     "Fixed step count N >= 1 per advance: h = (t1 - t0) / N.")
-      .def_readwrite("rtol", &IntegratorConfig::rtol, "Relative tolerance, > 0.")
-      .def_readwrite("atol", &IntegratorConfig::atol, "Absolute tolerance, > 0.")
-      .def_readwrite("max_steps", &IntegratorConfig::max_steps,
-                     "Internal step limit per advance, >= 1.")
       .def_readwrite("sensitivity_error_control", &IntegratorConfig::sensitivity_error_control,
                      "Sensitivities under error control (CVODES, odeint).")
       .def("validate", &ValidateIntegratorConfig, "ValueError naming the bad field, if any.")
       .def("__repr__", [](const IntegratorConfig& config) {
         return "IntegratorConfig(" + DescribeIntegrator(config) + ")";
       });
+  DefNumberField(type, "step_size", &IntegratorConfig::step_size,
+                 "Fixed step h > 0: steps at t0 + i h, the last one shortened to land on t1.");
+  DefNumberField(type, "step_count", &IntegratorConfig::step_count,
+                 "Fixed step count N >= 1 per advance: h = (t1 - t0) / N.");
+  DefNumberField(type, "rtol", &IntegratorConfig::rtol, "Relative tolerance, > 0.");
+  DefNumberField(type, "atol", &IntegratorConfig::atol, "Absolute tolerance, > 0.");
+  DefNumberField(type, "max_steps", &IntegratorConfig::max_steps,
+                 "Internal step limit per advance, >= 1.");
   module.def("integrator_names", &IntegratorNames,
              "The valid integrator names: euler, rk4, cvodes-bdf, cvodes-adams, odeint-rk4, "
              "odeint-dopri5.");

@@ -126,6 +126,11 @@ def test_a_step_count_beyond_int_is_a_value_error_naming_it_its_value_and_range(
     (lambda p, r: lookahead.Predictor(p, T=0.5).predict(1j, [0.0, 0.0], [0.0]), r"^t = 1j is complex"),
     (lambda p, r: lookahead.NewtonFlowController(p, r, T=0.15).input_rate(None, [0.0, 0.0], [0.0]),
      r"^t is None"),
+    (lambda p, r: lookahead.find_case_boundaries(p, [0.5], loops=[("euler", 1j)]),
+     r"^loops\[0\].dt = 1j is complex"),
+    (lambda p, r: lookahead.compare_lookaheads(p, 0.0, [0.3, 0.0], [0.0], 0.5, [("rk4", 10)],
+                                               agreement=True, agreement_horizons=[0.5, math.nan]),
+     r"^agreement_horizons\[1\] = nan"),
 ])
 def test_every_number_keyword_refuses_nan_complex_none_and_out_of_range_by_name(
         pendulum, target, call, message):
@@ -133,6 +138,24 @@ def test_every_number_keyword_refuses_nan_complex_none_and_out_of_range_by_name(
         warnings.simplefilter("error")
         with pytest.raises(ValueError, match=message):
             call(pendulum, target)
+
+
+@pytest.mark.parametrize("make, field, value, message", [
+    (lambda: lookahead.IntegratorConfig("euler"), "step_count", 10**12,
+     r"^step_count = 1000000000000 is out of range; must be an integer in \[-2147483648, "),
+    (lambda: lookahead.IntegratorConfig("euler"), "step_size", 1j, r"^step_size = 1j is complex"),
+    (lambda: lookahead.IntegratorConfig("cvodes-bdf"), "rtol", math.nan, r"^rtol = nan"),
+    (lambda: lookahead.IntegratorConfig("cvodes-bdf"), "max_steps", 2.5, r"^max_steps = 2.5 is a float"),
+    (lambda: lookahead.BoundaryRange(), "points", 10**12, r"^points = 1000000000000 is out of range"),
+    (lambda: lookahead.BoundaryRange(), "min", None, r"^min is None"),
+    (lambda: lookahead.BoundaryConfirmation(), "threads", 1.5, r"^threads = 1.5 is a float"),
+    (lambda: lookahead.BoundaryConfirmation(), "t_final", math.nan, r"^t_final = nan"),
+])
+def test_number_attributes_refuse_what_their_constructors_refuse(make, field, value, message):
+    settings = make()
+    with pytest.raises(ValueError, match=message):
+        setattr(settings, field, value)
+    setattr(settings, field, None if field == "step_size" else getattr(settings, field))
 
 
 def test_predictor_refuses_bad_arguments_by_name(pendulum):
