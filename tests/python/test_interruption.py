@@ -1,7 +1,9 @@
 """Ctrl-C during a long C++ call: SIGINT sent to a process inside simulate (both forms),
 run_case, find_case_boundaries (its grid, and its confirming simulations on two threads) or
 compare_lookaheads ends it with KeyboardInterrupt within 2 s of the signal. Each call would run
-for minutes, so without the library polling Python's signal handlers the bound cannot be met."""
+for minutes, so without the library polling Python's signal handlers the bound cannot be met.
+With a Python plant the callbacks run Python's own signal check: there the KeyboardInterrupt
+raised inside a callback must reach the caller through the library."""
 import os
 import signal
 import subprocess
@@ -17,6 +19,8 @@ SETUP = """
 import math, os, sys, lookahead
 plant = lookahead.InvertedPendulumPlant(a=1.0, b=0.2)
 target = lookahead.SinusoidReference(offset=math.pi / 6, amplitude=math.pi / 8, omega=1.0)
+sys.path.insert(0, TESTS)
+from conftest import PythonPendulum
 """
 
 # Each a call of minutes; output_step keeps the recorded samples few.
@@ -26,6 +30,8 @@ LONG_CALLS = {
     "simulate_controller": "lookahead.simulate(lookahead.NewtonFlowController(plant, target, "
                            "T=0.15, alpha=20), t_final=1e6, output_step=10.0)",
     "run_case": "lookahead.run_case(CASE)",
+    "simulate_python_plant": "lookahead.simulate(PythonPendulum(), target, T=0.15, alpha=20, "
+                             "t_final=1e6, output_step=10.0)",
     "boundary_grid": "lookahead.find_case_boundaries(plant, [math.pi / 6], "
                      "T_range=lookahead.BoundaryRange(0.2, 3.0, 10**6, True), "
                      "loops=[('continuous', 0.0)])",
@@ -58,7 +64,7 @@ def long_case_file(directory):
 def test_sigint_during_a_long_call_raises_keyboard_interrupt_within_two_seconds(call, tmp_path):
     if call == "run_case" and not hasattr(__import__("lookahead"), "run_case"):
         pytest.skip("built without case files")
-    script = SETUP + textwrap.dedent(f"""
+    script = f"TESTS = {os.path.dirname(os.path.abspath(__file__))!r}\n" + SETUP + textwrap.dedent(f"""
         CASE = {str(long_case_file(tmp_path)) if call == "run_case" else ""!r}
         print("started", flush=True)
         try:
