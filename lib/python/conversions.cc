@@ -73,10 +73,24 @@ std::string EntryIndex(const py::array& array, py::ssize_t flat) {
   return text + "]";
 }
 
+}  // namespace
+
+py::array EnsureArray(py::handle value, const std::optional<py::dtype>& dtype, int flags) {
+  PyObject* descriptor = dtype ? py::dtype(*dtype).release().ptr() : nullptr;  // stolen
+  PyObject* result = py::detail::npy_api::get().PyArray_FromAny_(
+      value.ptr(), descriptor, 0, 0, py::detail::npy_api::NPY_ARRAY_ENSUREARRAY_ | flags, nullptr);
+  if (result) return py::reinterpret_steal<py::array>(result);
+  if (!PyErr_ExceptionMatches(PyExc_Exception)) throw py::error_already_set();
+  PyErr_Clear();
+  return {};
+}
+
+namespace {
+
 // Every entry of value, as NumPy reads it, a real number: complex, bool, str and object arrays
 // (None inside a list) are refused naming the first bad entry.
 void RequireRealEntries(py::handle value, std::string_view name) {
-  const py::array raw = py::array::ensure(value);
+  const py::array raw = EnsureArray(value, std::nullopt, 0);
   if (!raw) return;  // NumPy cannot read it: ToDoubleArray's message
   const char kind = raw.dtype().kind();
   if (kind == 'f' || kind == 'i' || kind == 'u') return;
@@ -104,7 +118,10 @@ DoubleArray ToDoubleArray(py::handle value, std::string_view name, const char* e
     throw py::value_error(std::string(name) + " must be " + expected + " of numbers; got str");
   }
   RequireRealEntries(value, name);
-  DoubleArray array = DoubleArray::ensure(value);
+  const py::array converted =
+      EnsureArray(value, py::dtype::of<double>(), py::array::c_style | py::array::forcecast);
+  DoubleArray array = converted ? DoubleArray::ensure(converted)
+                                : py::reinterpret_steal<DoubleArray>(py::handle());  // none
   if (!array) {
     throw py::value_error(std::string(name) + " must be " + expected + " of numbers; got " +
                           std::string(py::str(py::type::handle_of(value).attr("__name__"))));

@@ -91,6 +91,13 @@ void DefNumberField(py::class_<Class, Options...>& type, const char* name, T Cla
       doc);
 }
 
+/// NumPy's conversion of value to an array (PyArray_FromAny with `dtype`, e.g.
+/// py::dtype::of<double>(), or the dtype NumPy infers when None, and pybind11's array flags):
+/// empty when NumPy cannot convert it (an Exception, cleared), as pybind11's ensure() does;
+/// unlike ensure(), an exception that is not an Exception (the KeyboardInterrupt of a signal
+/// handler that ran during the conversion) is raised, not swallowed.
+py::array EnsureArray(py::handle value, const std::optional<py::dtype>& dtype, int flags);
+
 /// A 1-D argument (a number counts as a vector of size 1), held without a copy when the caller
 /// passed a contiguous float64 array. Entries must be real numbers (float, int or NumPy real
 /// dtypes): a complex array, None, a bool or a str inside is refused naming the entry

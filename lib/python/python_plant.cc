@@ -22,7 +22,10 @@ constexpr const char* kContext = "Plant";
 py::array_t<double, py::array::forcecast> Result(const py::object& value, const char* method,
                                                  Eigen::Index rows, Eigen::Index cols,
                                                  bool is_vector) {
-  auto array = py::array_t<double, py::array::forcecast>::ensure(value);
+  const py::array converted = EnsureArray(value, py::dtype::of<double>(), py::array::forcecast);
+  using ResultArray = py::array_t<double, py::array::forcecast>;
+  auto array = converted ? ResultArray::ensure(converted)
+                         : py::reinterpret_steal<ResultArray>(py::handle());  // none
   const std::string expected = is_vector
                                    ? "(" + std::to_string(rows) + ",)"
                                    : "(" + std::to_string(rows) + ", " + std::to_string(cols) + ")";

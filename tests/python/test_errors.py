@@ -59,6 +59,16 @@ def test_none_inside_x0_is_reported_as_none_not_nan(pendulum, target):
         run_short(pendulum, target, u0=["a"])
 
 
+def test_a_keyboard_interrupt_while_converting_x0_is_raised_not_reported_as_a_bad_type(
+        pendulum, target):
+    class InterruptedOnConversion:
+        def __float__(self):
+            raise KeyboardInterrupt  # as a Ctrl-C handler running inside NumPy's conversion
+
+    with pytest.raises(KeyboardInterrupt):
+        run_short(pendulum, target, x0=[0.1, InterruptedOnConversion()])
+
+
 def test_nan_t_final_is_blamed_on_t_final_not_error_window(pendulum, target):
     with pytest.raises(ValueError, match=r"^t_final = nan; must be a number, not NaN$"):
         run_short(pendulum, target, t_final=math.nan)

@@ -112,6 +112,26 @@ def test_an_exception_in_a_callback_reaches_the_caller(target):
         lookahead.Predictor(Failing(), T=1.0, lookahead="cvodes-bdf").predict(0.0, [0, 0], [0])
 
 
+class InterruptedOnConversion:
+    """A number whose conversion to float raises KeyboardInterrupt, as a Ctrl-C does when its
+    handler runs while NumPy converts a callback's result."""
+
+    def __float__(self):
+        raise KeyboardInterrupt
+
+
+def test_a_keyboard_interrupt_while_converting_a_result_reaches_the_caller(target):
+    class Interrupted(PythonPendulum):
+        def f(self, t, x, u):
+            return [x[1], InterruptedOnConversion()]
+
+    # Not swallowed into "Plant.f returned a list; must be (2,)".
+    with pytest.raises(KeyboardInterrupt):
+        lookahead.simulate(Interrupted(), target, T=0.15, t_final=1.0)
+    with pytest.raises(KeyboardInterrupt):
+        lookahead.Predictor(Interrupted(), T=0.5).predict(0.0, [0.0, 0.0], [0.0])
+
+
 def test_a_subclass_without_f_says_what_is_missing(target):
     class Empty(lookahead.Plant):
         def __init__(self):
