@@ -11,6 +11,7 @@
 
 #include "bindings.h"
 #include "conversions.h"
+#include "interruption.h"
 #include "lookahead/analysis/case_boundary.h"
 #include "lookahead/analysis/lookahead_comparison.h"
 #include "lookahead/core/validation.h"
@@ -37,6 +38,17 @@ struct BoundaryArguments {
   std::string label;
   double search_tolerance = 1e-12;
 };
+
+// loops[i] = (integrator, dt), each dt converted by name.
+std::vector<std::pair<std::string, double>> LoopArguments(
+    const std::vector<std::pair<std::string, Real>>& loops) {
+  std::vector<std::pair<std::string, double>> result;
+  for (std::size_t i = 0; i < loops.size(); ++i) {
+    result.emplace_back(loops[i].first,
+                        RealArgument(loops[i].second, "loops[" + std::to_string(i) + "].dt"));
+  }
+  return result;
+}
 
 CaseBoundarySpec MakeBoundarySpec(const BoundaryArguments& arguments) {
   CaseBoundarySpec spec;
@@ -80,35 +92,45 @@ controller's (default the paper's Euler, 100 steps, exact discrete derivative; "
 exact LTI lookahead). equilibrium: (x*, u*), default found by Newton's method. analytic: a known
 value reported beside the rows. confirmation: a BoundaryConfirmation (enabled=True) simulates
 each crossing at T*(1 -+ offset): confirmed when the fitted envelope growth rates have opposite
-signs. The GIL is released while it runs. ValueError naming the field (T_range.min,
+signs. The GIL is released while it runs; Ctrl-C stops it within a fraction of a second
+(KeyboardInterrupt). ValueError naming the field (T_range.min,
 loops[1].integrator, lookahead.integrator.name, ...) on a bad spec.
 )doc";
 
 void BindBoundaryTypes(py::module_& module) {
-  py::class_<BoundaryRange>(module, "BoundaryRange",
-                            "An interval of the searched parameter and its grid (crossings "
-                            "closer together than the grid spacing are not seen).")
-      .def(py::init([](double min, double max, int points, bool logarithmic) {
-             return BoundaryRange{min, max, points, logarithmic};
+  py::class_<BoundaryRange> range(module, "BoundaryRange",
+                                  "An interval of the searched parameter and its grid (crossings "
+                                  "closer together than the grid spacing are not seen).");
+  range
+      .def(py::init([](Real min, Real max, Integer points, bool logarithmic) {
+             return BoundaryRange{RealArgument(min, "min"), RealArgument(max, "max"),
+                                  IntArgument(points, "points", 2), logarithmic};
            }),
            py::arg("min") = 0.02, py::arg("max") = 10.0, py::arg("points") = 240,
            py::arg("logarithmic") = true)
-      .def_readwrite("min", &BoundaryRange::min, "> 0.")
-      .def_readwrite("max", &BoundaryRange::max, "> min.")
-      .def_readwrite("points", &BoundaryRange::points, ">= 2.")
       .def_readwrite("logarithmic", &BoundaryRange::logarithmic, "Log grid, else linear.");
-  py::class_<BoundaryConfirmation>(
+  DefNumberField(range, "min", &BoundaryRange::min, "> 0.");
+  DefNumberField(range, "max", &BoundaryRange::max, "> min.");
+  DefNumberField(range, "points", &BoundaryRange::points, ">= 2.");
+  py::class_<BoundaryConfirmation> confirmation(
       module, "BoundaryConfirmation",
       "The simulations that confirm each crossing p*: the closed loop at p* (1 -+\n"
       "relative_offset) from the equilibrium with x_1 moved by perturbation, recorded every\n"
-      "max(dt, output_step), the deviation's envelope fitted over t >= fit_start.")
-      .def(py::init([](bool enabled, double relative_offset, double t_final, double fit_start,
-                       double perturbation, double output_step, int output, double max_cost,
-                       bool simulate_exact_lookahead, int threads) {
-             return BoundaryConfirmation{enabled,   relative_offset, t_final,
-                                         fit_start, perturbation,    output_step,
-                                         output,    max_cost,        simulate_exact_lookahead,
-                                         threads};
+      "max(dt, output_step), the deviation's envelope fitted over t >= fit_start.");
+  confirmation
+      .def(py::init([](bool enabled, Real relative_offset, Real t_final, Real fit_start,
+                       Real perturbation, Real output_step, Integer output, Real max_cost,
+                       bool simulate_exact_lookahead, Integer threads) {
+             return BoundaryConfirmation{enabled,
+                                         RealArgument(relative_offset, "relative_offset"),
+                                         RealArgument(t_final, "t_final"),
+                                         RealArgument(fit_start, "fit_start"),
+                                         RealArgument(perturbation, "perturbation"),
+                                         RealArgument(output_step, "output_step"),
+                                         IntArgument(output, "output", 0),
+                                         RealArgument(max_cost, "max_cost"),
+                                         simulate_exact_lookahead,
+                                         IntArgument(threads, "threads", 0)};
            }),
            py::arg("enabled") = true, py::arg("relative_offset") = 0.02, py::arg("t_final") = 60.0,
            py::arg("fit_start") = 20.0, py::arg("perturbation") = 1e-6,
@@ -116,23 +138,18 @@ void BindBoundaryTypes(py::module_& module) {
            py::arg("max_cost") = std::numeric_limits<double>::infinity(),
            py::arg("simulate_exact_lookahead") = false, py::arg("threads") = 0,
            "threads: simulations side by side (0: all cores).")
-      .def_readwrite("enabled", &BoundaryConfirmation::enabled)
-      .def_readwrite("relative_offset", &BoundaryConfirmation::relative_offset)
-      .def_readwrite("t_final", &BoundaryConfirmation::t_final)
-      .def_readwrite("fit_start", &BoundaryConfirmation::fit_start)
-      .def_readwrite("threads", &BoundaryConfirmation::threads);
+      .def_readwrite("enabled", &BoundaryConfirmation::enabled);
+  DefNumberField(confirmation, "relative_offset", &BoundaryConfirmation::relative_offset);
+  DefNumberField(confirmation, "t_final", &BoundaryConfirmation::t_final);
+  DefNumberField(confirmation, "fit_start", &BoundaryConfirmation::fit_start);
+  DefNumberField(confirmation, "threads", &BoundaryConfirmation::threads);
 }
 
 // Runs a boundary search with the GIL released (it may run for seconds, on threads of its
-// own), then converts its rows.
+// own) and Ctrl-C polled, then converts its rows.
 py::list SearchWithoutGil(const CaseBoundarySpec& spec,
                           std::vector<CaseBoundaryRow> (*search)(const CaseBoundarySpec&)) {
-  std::vector<CaseBoundaryRow> rows;
-  {
-    py::gil_scoped_release release;
-    rows = search(spec);
-  }
-  return RowsToPython(rows);
+  return RowsToPython(RunInterruptible([&] { return search(spec); }));
 }
 
 void BindBoundaries(py::module_& module) {
@@ -141,15 +158,16 @@ void BindBoundaries(py::module_& module) {
                                                                      {"euler", 0.01}};
   module.def(
       "find_case_boundaries",
-      [](std::shared_ptr<Plant> plant, py::object target, double alpha, BoundaryRange T_range,
-         std::vector<std::pair<std::string, double>> loops, py::object lookahead,
-         std::string sensitivity, py::object equilibrium, std::optional<double> analytic,
+      [](std::shared_ptr<Plant> plant, py::object target, Real alpha, BoundaryRange T_range,
+         const std::vector<std::pair<std::string, Real>>& loops, py::object lookahead,
+         std::string sensitivity, py::object equilibrium, std::optional<Real> analytic,
          std::optional<BoundaryConfirmation> confirmation, std::string label,
-         double search_tolerance) {
+         Real search_tolerance) {
         CaseBoundarySpec spec = MakeBoundarySpec(
-            {std::move(plant), target, std::move(loops), lookahead, std::move(sensitivity),
-             equilibrium, analytic, confirmation, std::move(label), search_tolerance});
-        spec.alpha = alpha;
+            {std::move(plant), target, LoopArguments(loops), lookahead, std::move(sensitivity),
+             equilibrium, OptionalRealArgument(analytic, "analytic"), confirmation,
+             std::move(label), RealArgument(search_tolerance, "search_tolerance")});
+        spec.alpha = RealArgument(alpha, "alpha");
         spec.T_range = T_range;
         return SearchWithoutGil(spec, FindCaseBoundaries);
       },
@@ -161,15 +179,16 @@ void BindBoundaries(py::module_& module) {
       py::arg("search_tolerance") = 1e-12, kBoundaryDoc);
   module.def(
       "find_case_boundaries_in_alpha",
-      [](std::shared_ptr<Plant> plant, py::object target, double T, BoundaryRange alpha_range,
-         std::vector<std::pair<std::string, double>> loops, py::object lookahead,
-         std::string sensitivity, py::object equilibrium, std::optional<double> analytic,
+      [](std::shared_ptr<Plant> plant, py::object target, Real T, BoundaryRange alpha_range,
+         const std::vector<std::pair<std::string, Real>>& loops, py::object lookahead,
+         std::string sensitivity, py::object equilibrium, std::optional<Real> analytic,
          std::optional<BoundaryConfirmation> confirmation, std::string label,
-         double search_tolerance) {
+         Real search_tolerance) {
         CaseBoundarySpec spec = MakeBoundarySpec(
-            {std::move(plant), target, std::move(loops), lookahead, std::move(sensitivity),
-             equilibrium, analytic, confirmation, std::move(label), search_tolerance});
-        spec.T = T;
+            {std::move(plant), target, LoopArguments(loops), lookahead, std::move(sensitivity),
+             equilibrium, OptionalRealArgument(analytic, "analytic"), confirmation,
+             std::move(label), RealArgument(search_tolerance, "search_tolerance")});
+        spec.T = RealArgument(T, "T");
         spec.alpha_range = alpha_range;
         return SearchWithoutGil(spec, FindCaseBoundariesInAlpha);
       },
@@ -194,9 +213,11 @@ std::vector<ComparisonSetting> ComparisonSettings(const py::sequence& settings) 
         throw py::value_error(field + ": the fixed-step scheme " + pair.first +
                               " takes a whole step count, e.g. (\"" + pair.first + "\", 100)");
       }
-      result.push_back(FixedStepSetting(pair.first, pair.second.cast<int>()));
+      result.push_back(FixedStepSetting(
+          pair.first, static_cast<int>(IntegerArgument(pair.second, field + ".step_count", 1,
+                                                       std::numeric_limits<int>::max()))));
     } else {
-      result.push_back(ToleranceSetting(pair.first, pair.second.cast<double>()));
+      result.push_back(ToleranceSetting(pair.first, RealArgument(pair.second, field + ".tolerance")));
     }
   }
   return result;
@@ -251,31 +272,33 @@ problem, integrator, setting, step_count, tolerance, error_g, error_dgdu, error_
 seconds_per_eval, rhs_evals, ..., and prediction), orders (observed order of each fixed-step
 scheme: least-squares slope of log error against log h over N >= 10, up to the error floor),
 agreement (problem, T, method_a, method_b, max_rel_diff_dgdu): the integrator_comparison
-study's shapes. The GIL is released while it runs. ValueError naming the field
+study's shapes. The GIL is released while it runs; Ctrl-C stops it within a fraction of a
+second (KeyboardInterrupt). ValueError naming the field
 (settings[0].step_count, ...) on a bad setting; SolverError when an integrator fails.
 )doc";
 
 void BindComparison(py::module_& module) {
   module.def(
       "compare_lookaheads",
-      [](std::shared_ptr<Plant> plant, double t, py::object x, py::object u, double T,
+      [](std::shared_ptr<Plant> plant, Real t, py::object x, py::object u, Real T,
          py::sequence settings, py::object reference, bool agreement,
-         std::vector<double> agreement_horizons, int timing_batches, double batch_seconds,
+         const std::vector<Real>& agreement_horizons, Integer timing_batches, Real batch_seconds,
          std::string problem) {
-        LookaheadPoint point{std::move(problem), t, VectorArgument(x, "x").copy(),
-                             VectorArgument(u, "u").copy(), T};
+        LookaheadPoint point{std::move(problem), RealArgument(t, "t"),
+                             VectorArgument(x, "x").copy(), VectorArgument(u, "u").copy(),
+                             RealArgument(T, "T")};
         LookaheadComparisonConfig config;
         config.settings = ComparisonSettings(settings);
-        config.timing_batches = timing_batches;
-        config.batch_seconds = batch_seconds;
+        config.timing_batches = IntArgument(timing_batches, "timing_batches", 0);
+        config.batch_seconds = RealArgument(batch_seconds, "batch_seconds");
         if (agreement) config.agreement_methods = DefaultAgreementMethods(*plant);
-        config.agreement_horizons = std::move(agreement_horizons);
-        const ComparisonReference comparison_reference = MakeComparisonReference(plant, reference);
-        LookaheadComparison comparison;
-        {
-          py::gil_scoped_release release;
-          comparison = CompareLookaheads(*plant, point, comparison_reference, config);
+        for (std::size_t i = 0; i < agreement_horizons.size(); ++i) {
+          config.agreement_horizons.push_back(RealArgument(
+              agreement_horizons[i], "agreement_horizons[" + std::to_string(i) + "]"));
         }
+        const ComparisonReference comparison_reference = MakeComparisonReference(plant, reference);
+        const LookaheadComparison comparison = RunInterruptible(
+            [&] { return CompareLookaheads(*plant, point, comparison_reference, config); });
         return ComparisonToPython(comparison, comparison_reference.description);
       },
       py::arg("plant"), py::arg("t"), py::arg("x"), py::arg("u"), py::arg("T"), py::arg("settings"),

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "bindings.h"
+#include "interruption.h"
 #include "lookahead/cases/case_file.h"
 #include "lookahead/simulation/closed_loop_case.h"
 
@@ -97,11 +98,8 @@ py::object RunCase(py::handle case_or_path, const OverrideArguments& arguments) 
                           ": a memoryless plant has no closed loop of plant and lookahead; "
                           "run_case runs tracking cases");
   }
-  ClosedLoopCaseRun run;
-  {
-    py::gil_scoped_release release;
-    run = RunClosedLoopCase(loaded->file.closed_loop);
-  }
+  ClosedLoopCaseRun run =
+      RunInterruptible([&] { return RunClosedLoopCase(loaded->file.closed_loop); });
   return WrapSimulationRun(std::move(run), loaded->plant_object, loaded->reference_object);
 }
 
@@ -113,7 +111,7 @@ case: a path or a Case from load_case(). The keywords replace the file's setting
 programs' flags do (T, alpha, preview, sensitivity, loop_integrator, lookahead_integrator, dt,
 lookahead_steps, rtol, atol). Raises CaseFileError (a ValueError, 'FILE:LINE:COLUMN: key:
 message') on a bad file, ValueError on a setting the case cannot take. The GIL is released
-while it runs.
+while it runs; Ctrl-C stops it within a fraction of a second (KeyboardInterrupt).
 )doc";
 
 void BindCase(py::module_& module) {
@@ -146,14 +144,18 @@ void BindCase(py::module_& module) {
              "'FILE:LINE:COLUMN: key: message') on anything wrong.");
   module.def(
       "run_case",
-      [](py::object case_or_path, std::optional<double> T, std::optional<double> alpha,
+      [](py::object case_or_path, std::optional<Real> T, std::optional<Real> alpha,
          std::optional<std::string> preview, std::optional<std::string> sensitivity,
          std::optional<std::string> loop_integrator,
-         std::optional<std::string> lookahead_integrator, std::optional<double> dt,
-         std::optional<int> lookahead_steps, std::optional<double> rtol,
-         std::optional<double> atol) {
-        return RunCase(case_or_path, {T, alpha, dt, rtol, atol, preview, sensitivity,
-                                      loop_integrator, lookahead_integrator, lookahead_steps});
+         std::optional<std::string> lookahead_integrator, std::optional<Real> dt,
+         std::optional<Integer> lookahead_steps, std::optional<Real> rtol,
+         std::optional<Real> atol) {
+        return RunCase(case_or_path,
+                       {OptionalRealArgument(T, "T"), OptionalRealArgument(alpha, "alpha"),
+                        OptionalRealArgument(dt, "dt"), OptionalRealArgument(rtol, "rtol"),
+                        OptionalRealArgument(atol, "atol"), preview, sensitivity,
+                        loop_integrator, lookahead_integrator,
+                        OptionalIntArgument(lookahead_steps, "lookahead_steps", 1)});
       },
       py::arg("case"), py::kw_only(), py::arg("T") = py::none(), py::arg("alpha") = py::none(),
       py::arg("preview") = py::none(), py::arg("sensitivity") = py::none(),

@@ -31,15 +31,11 @@ std::unique_lock<std::mutex> LockForUse(std::mutex& busy, std::string_view what)
 
 GainSchedule GainArgument(py::handle alpha) {
   if (py::isinstance<GainSchedule>(alpha)) return alpha.cast<GainSchedule>();
-  double value = 0.0;
-  try {
-    if (py::isinstance<py::str>(alpha)) throw py::cast_error();
-    value = alpha.cast<double>();
-  } catch (const py::cast_error&) {
+  if (py::isinstance<py::str>(alpha) || !PyNumber_Check(alpha.ptr())) {
     throw py::value_error("alpha must be a number or a GainSchedule; got " +
                           std::string(py::str(py::type::handle_of(alpha).attr("__name__"))));
   }
-  return GainSchedule(value);
+  return GainSchedule(RealArgument(alpha, "alpha"));
 }
 
 std::unique_ptr<PythonController> MakeController(const ControllerArguments& arguments) {
@@ -80,7 +76,8 @@ void BindReferences(py::module_& module) {
       .def_property_readonly("dimension", &Reference::dimension, "k.")
       .def(
           "value",
-          [](const Reference& self, double t) {
+          [](const Reference& self, Real time) {
+            const double t = RealArgument(time, "t");
             Vector r(self.dimension());
             self.Value(t, r);
             return r;
@@ -88,7 +85,8 @@ void BindReferences(py::module_& module) {
           py::arg("t"), "r(t), a new array.")
       .def(
           "derivative",
-          [](const Reference& self, double t) {
+          [](const Reference& self, Real time) {
+            const double t = RealArgument(time, "t");
             Vector r_dot(self.dimension());
             self.Derivative(t, r_dot);
             return r_dot;
@@ -149,11 +147,21 @@ void BindGainSchedule(py::module_& module) {
       "a linear ramp alpha0 + (alpha - alpha0) t / ramp_time for 0 <= t <= ramp_time, alpha\n"
       "after, that softens the start-up jerk. Wherever alpha is asked for, a number means the\n"
       "constant schedule.")
-      .def(py::init<double>(), py::arg("alpha") = 1.0, "The constant alpha > 0 (ValueError).")
-      .def_static("ramp", &GainSchedule::Ramp, py::arg("alpha0"), py::arg("alpha"),
+      .def(py::init([](Real alpha) { return GainSchedule(RealArgument(alpha, "alpha")); }),
+           py::arg("alpha") = 1.0, "The constant alpha > 0 (ValueError).")
+      .def_static(
+          "ramp",
+          [](Real alpha0, Real alpha, Real ramp_time) {
+            return GainSchedule::Ramp(RealArgument(alpha0, "alpha0"), RealArgument(alpha, "alpha"),
+                                      RealArgument(ramp_time, "ramp_time"));
+          },
+          py::arg("alpha0"), py::arg("alpha"),
                   py::arg("ramp_time"),
                   "The ramp from alpha0 at t = 0 to alpha at t = ramp_time (all > 0).")
-      .def("value", &GainSchedule::Value, py::arg("t"), "alpha(t).")
+      .def(
+          "value",
+          [](const GainSchedule& self, Real t) { return self.Value(RealArgument(t, "t")); },
+          py::arg("t"), "alpha(t).")
       .def_property_readonly("is_constant", &GainSchedule::is_constant)
       .def_property_readonly("final_alpha", &GainSchedule::final_alpha)
       .def_property_readonly("initial_alpha", &GainSchedule::initial_alpha)
@@ -173,7 +181,8 @@ scratch: one thread at a time (another thread's call raises RuntimeError); simul
 runs the closed loop with it.
 )doc";
 
-py::array InputRate(PythonController& self, double t, py::handle x, py::handle u) {
+py::array InputRate(PythonController& self, Real time, py::handle x, py::handle u) {
+  const double t = RealArgument(time, "t");
   const VectorArgument state(x, "x"), input(u, "u");
   RequireVector("NewtonFlowController.input_rate", "x", state,
                 self.settings.plant->state_dimension());
@@ -190,13 +199,15 @@ py::array InputRate(PythonController& self, double t, py::handle x, py::handle u
 
 void BindController(py::module_& module) {
   py::class_<PythonController>(module, "NewtonFlowController", kControllerDoc)
-      .def(py::init([](std::shared_ptr<Plant> plant, std::shared_ptr<Reference> reference, double T,
+      .def(py::init([](std::shared_ptr<Plant> plant, std::shared_ptr<Reference> reference, Real T,
                        py::object alpha, std::string preview, py::object lookahead,
-                       std::string sensitivity, double min_reciprocal_condition,
-                       std::optional<double> finite_difference_step) {
-             return MakeController({std::move(plant), std::move(reference), T, alpha,
-                                    std::move(preview), lookahead, std::move(sensitivity),
-                                    min_reciprocal_condition, finite_difference_step});
+                       std::string sensitivity, Real min_reciprocal_condition,
+                       std::optional<Real> finite_difference_step) {
+             return MakeController(
+                 {std::move(plant), std::move(reference), RealArgument(T, "T"), alpha,
+                  std::move(preview), lookahead, std::move(sensitivity),
+                  RealArgument(min_reciprocal_condition, "min_reciprocal_condition"),
+                  OptionalRealArgument(finite_difference_step, "finite_difference_step")});
            }),
            py::arg("plant"), py::arg("reference"), py::arg("T") = 1.0, py::arg("alpha") = 1.0,
            py::arg("preview") = "t+T", py::arg("lookahead") = py::none(),
@@ -212,7 +223,9 @@ void BindController(py::module_& module) {
            "SolverError has time = t, the loop time of the prediction. The GIL is released.")
       .def(
           "preview_time",
-          [](const PythonController& self, double t) { return self.controller->PreviewTime(t); },
+          [](const PythonController& self, Real t) {
+            return self.controller->PreviewTime(RealArgument(t, "t"));
+          },
           py::arg("t"), "The time at which the reference is read for a prediction at t.")
       .def_property_readonly(
           "last_reciprocal_condition",

@@ -4,6 +4,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <limits>
 #include <string>
 
 #include "bindings.h"
@@ -39,12 +40,19 @@ sensitivity_error_control. A setting the scheme does not read is refused, not ig
 )doc";
 
 void BindIntegratorConfig(py::module_& module) {
-  py::class_<IntegratorConfig>(module, "IntegratorConfig", kIntegratorConfigDoc)
-      .def(py::init([](std::string name, std::optional<double> step_size,
-                       std::optional<int> step_count, double rtol, double atol, long max_steps,
+  py::class_<IntegratorConfig> type(module, "IntegratorConfig", kIntegratorConfigDoc);
+  type
+      .def(py::init([](std::string name, std::optional<Real> step_size,
+                       std::optional<Integer> step_count, Real rtol, Real atol, Integer max_steps,
                        bool sensitivity_error_control) {
              IntegratorConfig config{
-                 std::move(name),          step_size, step_count, rtol, atol, max_steps,
+                 std::move(name),
+                 OptionalRealArgument(step_size, "step_size"),
+                 OptionalIntArgument(step_count, "step_count", 1),
+                 RealArgument(rtol, "rtol"),
+                 RealArgument(atol, "atol"),
+                 static_cast<long>(IntegerArgument(max_steps.value, "max_steps", 1,
+                                                   std::numeric_limits<long>::max())),
                  sensitivity_error_control};
              ValidateIntegratorConfig(config);
              return config;
@@ -55,20 +63,20 @@ void BindIntegratorConfig(py::module_& module) {
            "Checked at once: ValueError naming the bad field and its value (an unknown name "
            "lists the valid ones; step_size or step_count on an adaptive scheme is refused).")
       .def_readwrite("name", &IntegratorConfig::name)
-      .def_readwrite("step_size", &IntegratorConfig::step_size,
-                     "Fixed step h > 0: steps at t0 + i h, the last one shortened to land on t1.")
-      .def_readwrite("step_count", &IntegratorConfig::step_count,
-                     "Fixed step count N >= 1 per advance: h = (t1 - t0) / N.")
-      .def_readwrite("rtol", &IntegratorConfig::rtol, "Relative tolerance, > 0.")
-      .def_readwrite("atol", &IntegratorConfig::atol, "Absolute tolerance, > 0.")
-      .def_readwrite("max_steps", &IntegratorConfig::max_steps,
-                     "Internal step limit per advance, >= 1.")
       .def_readwrite("sensitivity_error_control", &IntegratorConfig::sensitivity_error_control,
                      "Sensitivities under error control (CVODES, odeint).")
       .def("validate", &ValidateIntegratorConfig, "ValueError naming the bad field, if any.")
       .def("__repr__", [](const IntegratorConfig& config) {
         return "IntegratorConfig(" + DescribeIntegrator(config) + ")";
       });
+  DefNumberField(type, "step_size", &IntegratorConfig::step_size,
+                 "Fixed step h > 0: steps at t0 + i h, the last one shortened to land on t1.");
+  DefNumberField(type, "step_count", &IntegratorConfig::step_count,
+                 "Fixed step count N >= 1 per advance: h = (t1 - t0) / N.");
+  DefNumberField(type, "rtol", &IntegratorConfig::rtol, "Relative tolerance, > 0.");
+  DefNumberField(type, "atol", &IntegratorConfig::atol, "Absolute tolerance, > 0.");
+  DefNumberField(type, "max_steps", &IntegratorConfig::max_steps,
+                 "Internal step limit per advance, >= 1.");
   module.def("integrator_names", &IntegratorNames,
              "The valid integrator names: euler, rk4, cvodes-bdf, cvodes-adams, odeint-rk4, "
              "odeint-dopri5.");
@@ -112,23 +120,25 @@ dg/du (the controller's) and dg/dx (the stability analysis'), by one of three me
 Holds scratch: one thread at a time (another thread's call raises RuntimeError).
 )doc";
 
-std::unique_ptr<PythonPredictor> MakePredictor(std::shared_ptr<Plant> plant, double T,
+std::unique_ptr<PythonPredictor> MakePredictor(std::shared_ptr<Plant> plant, Real T,
                                                py::object lookahead, std::string derivative_method,
-                                               std::optional<double> finite_difference_step) {
+                                               std::optional<Real> finite_difference_step) {
   auto result = std::make_unique<PythonPredictor>();
   result->plant_object = py::cast(plant);
   result->plant = std::move(plant);
   PredictorConfig config;
-  config.horizon = T;
+  config.horizon = RealArgument(T, "T");
   config.lookahead = IntegratorArgument(lookahead, "lookahead", config.lookahead);
   config.derivative_method = DerivativeMethodArgument(derivative_method, "derivative_method");
-  config.finite_difference_step = finite_difference_step;
+  config.finite_difference_step =
+      OptionalRealArgument(finite_difference_step, "finite_difference_step");
   result->predictor = std::make_unique<Predictor>(*result->plant, config);
   return result;
 }
 
-py::object Predict(PythonPredictor& self, double t, py::handle x, py::handle u,
+py::object Predict(PythonPredictor& self, Real time, py::handle x, py::handle u,
                    bool with_state_jacobian) {
+  const double t = RealArgument(time, "t");
   const VectorArgument state(x, "x"), input(u, "u");
   const Plant& plant = *self.plant;
   RequireVector("Predictor.predict", "x", state, plant.state_dimension());

@@ -10,6 +10,7 @@
 
 #include "bindings.h"
 #include "conversions.h"
+#include "interruption.h"
 #include "lookahead/core/validation.h"
 #include "lookahead/simulation/closed_loop_case.h"
 #include "lookahead/simulation/closed_loop_simulator.h"
@@ -37,6 +38,20 @@ struct RunArguments {
   double output_step = 0.01;
   std::string label;
 };
+
+// The run settings, each number converted by name (RealArgument).
+RunArguments RunSettings(py::handle x0, py::handle u0, py::handle loop, py::handle error_window,
+                         const std::optional<Real>& sample_period, const Real& t_final,
+                         const Real& output_step, std::string label) {
+  return {x0,
+          u0,
+          loop,
+          error_window,
+          OptionalRealArgument(sample_period, "sample_period"),
+          RealArgument(t_final, "t_final"),
+          RealArgument(output_step, "output_step"),
+          std::move(label)};
+}
 
 // Copies the run settings into spec; x0, u0 and error_window are checked by name.
 void ApplyRunArguments(const RunArguments& arguments, ClosedLoopCase& spec) {
@@ -87,11 +102,7 @@ py::object SimulateCase(std::shared_ptr<Plant> plant, std::shared_ptr<Reference>
   spec.lookahead = IntegratorArgument(lookahead, "lookahead", spec.lookahead);
   spec.sensitivity = DerivativeMethodArgument(sensitivity, "sensitivity");
   ApplyRunArguments(arguments, spec);
-  ClosedLoopCaseRun run;
-  {
-    py::gil_scoped_release release;
-    run = RunClosedLoopCase(spec);
-  }
+  ClosedLoopCaseRun run = RunInterruptible([&] { return RunClosedLoopCase(spec); });
   return Wrap(std::move(run), py::cast(plant), py::cast(reference));
 }
 
@@ -110,14 +121,13 @@ py::object SimulateController(PythonController& controller, double divergence_bo
   const Vector u0 = spec.u0.size() ? spec.u0 : Vector::Zero(spec.plant->input_dimension());
   const auto lock = LockForUse(controller.busy, "this NewtonFlowController");
   ClosedLoopCaseRun run{spec, {}, {}, 0.0};
-  {
-    py::gil_scoped_release release;
+  RunInterruptible([&] {
     const auto start = std::chrono::steady_clock::now();
     run.result = Simulate(*spec.plant, *controller.controller, *spec.reference, x0, u0, config);
     run.metrics = ComputeMetrics(run.result, spec.error_window);
     run.wall_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  }
+  });
   return Wrap(std::move(run), controller.plant_object, controller.reference_object);
 }
 
@@ -154,7 +164,10 @@ stops as diverged at the error's time with the message in divergence_reason, so 
 never crash on an unstable case. Lookahead statistics are reset at the start.
 
 The GIL is released while the C++ loop runs (a Python plant takes it back for its callbacks), so
-simulations in several Python threads run side by side. Arrays are read in place when they are
+simulations in several Python threads run side by side. Ctrl-C stops the run within a fraction
+of a second: about every 50 ms the loop takes the GIL briefly to run Python's signal handlers
+(PyErr_CheckSignals), and the exception a handler raises (KeyboardInterrupt) is raised here; an
+interrupted run is never returned as diverged. Arrays are read in place when they are
 contiguous float64 ones; the result's arrays are views of the C++ result (no copy).
 
 Raises ValueError (the C++ message, naming the argument or field) on a bad setting, before
@@ -166,14 +179,15 @@ the run.
 void BindSimulate(py::module_& module) {
   module.def(
       "simulate",
-      [](std::shared_ptr<Plant> plant, std::shared_ptr<Reference> reference, double T,
+      [](std::shared_ptr<Plant> plant, std::shared_ptr<Reference> reference, Real T,
          py::object alpha, const std::string& preview, py::object lookahead,
-         const std::string& sensitivity, py::object x0, py::object u0, double t_final,
-         double output_step, py::object loop, std::optional<double> sample_period,
+         const std::string& sensitivity, py::object x0, py::object u0, Real t_final,
+         Real output_step, py::object loop, std::optional<Real> sample_period,
          py::object error_window, std::string label) {
-        return SimulateCase(
-            std::move(plant), std::move(reference), T, alpha, preview, lookahead, sensitivity,
-            {x0, u0, loop, error_window, sample_period, t_final, output_step, std::move(label)});
+        return SimulateCase(std::move(plant), std::move(reference), RealArgument(T, "T"), alpha,
+                            preview, lookahead, sensitivity,
+                            RunSettings(x0, u0, loop, error_window, sample_period, t_final,
+                                        output_step, std::move(label)));
       },
       py::arg("plant"), py::arg("reference"), py::arg("T") = 1.0, py::arg("alpha") = 1.0,
       py::kw_only(), py::arg("preview") = "t+T", py::arg("lookahead") = py::none(),
@@ -183,12 +197,12 @@ void BindSimulate(py::module_& module) {
       py::arg("label") = "", kSimulateDoc);
   module.def(
       "simulate",
-      [](PythonController& controller, py::object x0, py::object u0, double t_final,
-         double output_step, py::object loop, std::optional<double> sample_period,
-         py::object error_window, double divergence_bound, std::string label) {
-        return SimulateController(
-            controller, divergence_bound,
-            {x0, u0, loop, error_window, sample_period, t_final, output_step, std::move(label)});
+      [](PythonController& controller, py::object x0, py::object u0, Real t_final,
+         Real output_step, py::object loop, std::optional<Real> sample_period,
+         py::object error_window, Real divergence_bound, std::string label) {
+        return SimulateController(controller, RealArgument(divergence_bound, "divergence_bound"),
+                                  RunSettings(x0, u0, loop, error_window, sample_period, t_final,
+                                              output_step, std::move(label)));
       },
       py::arg("controller"), py::kw_only(), py::arg("x0") = py::none(), py::arg("u0") = py::none(),
       py::arg("t_final") = 10.0, py::arg("output_step") = 0.01, py::arg("loop") = py::none(),
