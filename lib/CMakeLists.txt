@@ -37,6 +37,7 @@ add_library(lookahead
   src/analysis/line_fit.cc
   src/analysis/leading_order_fit.cc
   src/analysis/lookahead_comparison.cc
+  src/analysis/comparison_point.cc
   src/analysis/closed_loop_rest.cc
   src/analysis/reference_mp_prediction.cc
   src/analysis/tolerance_proportionality.cc
@@ -74,6 +75,7 @@ add_library(lookahead
   src/io/csv_table.cc
   src/io/json_summary.cc
   src/io/gnuplot_figure.cc
+  src/io/file_name_slug.cc
   src/sweep/sweep_grid.cc
   src/sweep/sweep_row.cc
   src/sweep/sweep_table.cc

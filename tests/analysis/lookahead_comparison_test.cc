@@ -7,6 +7,7 @@
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -290,10 +291,12 @@ TEST(LookaheadComparisonTest, RowsConvertToTheStudyShapes) {
   const nlohmann::json wp = WorkPrecisionRowToJson(c.work_precision.front());
   for (const char* key : {"problem", "integrator", "setting", "step_count", "tolerance",
                           "error_g", "error_dgdu", "error_dgdx", "seconds_per_eval", "rhs_evals",
-                          "sensitivity_rhs_evals", "jacobian_evals", "steps", "rejected_steps"}) {
+                          "sensitivity_rhs_evals", "jacobian_evals", "steps", "rejected_steps",
+                          "status", "reason"}) {
     EXPECT_TRUE(wp.contains(key)) << key;
   }
-  EXPECT_EQ(wp.size(), 14u);
+  EXPECT_EQ(wp.size(), 16u);
+  EXPECT_EQ(wp["status"], "ok");
   EXPECT_EQ(wp["setting"], "10 steps");
   EXPECT_TRUE(wp["tolerance"].is_null());
   const nlohmann::json adaptive = WorkPrecisionRowToJson(c.work_precision.back());
@@ -309,6 +312,64 @@ TEST(LookaheadComparisonTest, RowsConvertToTheStudyShapes) {
   EXPECT_EQ(WorkPrecisionTable(c.work_precision).rows(), c.work_precision.size());
   EXPECT_EQ(OrdersTable(c.orders).header().at(3), "observed_order");
   EXPECT_EQ(AgreementTable(c.agreement).header().back(), "max_rel_diff");
+}
+
+// x' = -x^3 + u, y = x: from x = 10 over T = 1, forward Euler with h >= 0.025 overshoots into
+// a double-exponential blow-up (10 -> -90 -> 72810 -> ...) and leaves the floating-point range;
+// h = 0.0125 and below converge (h = 0.001 and below in Euler's asymptotic range). Such
+// settings are diverged rows, the comparison goes on.
+class CubicDecayPlant final : public Plant {
+ public:
+  std::string name() const override { return "cubic-decay"; }
+  int state_dimension() const override { return 1; }
+  int input_dimension() const override { return 1; }
+  void Dynamics(double /*t*/, const VectorConstRef& x, const VectorConstRef& u,
+                VectorRef xdot) const override {
+    xdot(0) = -x(0) * x(0) * x(0) + u(0);
+  }
+  bool has_analytic_jacobians() const override { return true; }
+  void DynamicsJacobians(double /*t*/, const VectorConstRef& x, const VectorConstRef& /*u*/,
+                         MatrixRef dfdx, MatrixRef dfdu) const override {
+    dfdx(0, 0) = -3.0 * x(0) * x(0);
+    dfdu(0, 0) = 1.0;
+  }
+  void Output(const VectorConstRef& x, VectorRef y) const override { y(0) = x(0); }
+};
+
+TEST(LookaheadComparisonTest, ASettingThatGoesNonFiniteIsADivergedRowAndTheRestIsMeasured) {
+  const CubicDecayPlant plant;
+  LookaheadComparisonConfig config;
+  for (int n : {10, 20, 40, 1000, 2000, 4000}) {
+    config.settings.push_back(FixedStepSetting("euler", n));
+  }
+  config.settings.push_back(ToleranceSetting("cvodes-bdf", 1e-8));
+  config.timing_batches = 1;
+  config.batch_seconds = 0.0;
+  const LookaheadPoint point =
+      PointOf("cubic", Vector::Constant(1, 10.0), Vector::Constant(1, 0.0), 1.0);
+  const ComparisonReference reference =
+      IntegratorReference(plant, ToleranceSetting("cvodes-bdf", 1e-12, 1e-14).config);
+  const LookaheadComparison c = CompareLookaheads(plant, point, reference, config);
+  ASSERT_EQ(c.work_precision.size(), config.settings.size());
+  for (std::size_t i = 0; i < c.work_precision.size(); ++i) {
+    const WorkPrecisionRow& row = c.work_precision[i];
+    const bool coarse = i < 3;  // h = 0.1, 0.05, 0.025
+    EXPECT_EQ(row.diverged, coarse) << row.setting.label << ": " << row.reason;
+    EXPECT_EQ(std::isnan(row.error_g), coarse) << row.setting.label;
+    EXPECT_EQ(std::isnan(row.seconds_per_eval), coarse) << row.setting.label;
+    EXPECT_EQ(WorkPrecisionRowToJson(row)["status"], coarse ? "diverged" : "ok");
+    if (coarse) {
+      EXPECT_NE(row.reason.find("NON_FINITE"), std::string::npos) << row.reason;
+    } else {
+      EXPECT_LT(row.error_g, 0.1) << row.setting.label;
+    }
+  }
+  // The order of Euler from the steps after the last diverged one.
+  const OrderRow& order = FindOrder(c, "euler", "g");
+  EXPECT_EQ(order.step_counts, (std::vector<int>{1000, 2000, 4000}));
+  ASSERT_TRUE(order.order.has_value());
+  EXPECT_NEAR(*order.order, 1.0, 0.2);
+  EXPECT_EQ(WorkPrecisionTable(c.work_precision).header().back(), "status");
 }
 
 TEST(LookaheadComparisonTest, RelativeNormsAreRelativeToTheReference) {

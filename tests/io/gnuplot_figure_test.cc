@@ -168,6 +168,24 @@ TEST_F(GnuplotFigureTest, ChartWithNothingToPlotRendersEmpty) {
   ExpectPng(dir_.path() / "panels_empty.png");
 }
 
+// A run with alpha = 1e308 stops at its first sample with an input rate near the top of the
+// double range: gnuplot takes such numbers for undefined ("all points y value undefined").
+// They are drawn as missing: the chart renders, empty with its note, or with the other points.
+TEST_F(GnuplotFigureTest, NumbersBeyondWhatGnuplotScalesAreMissingNotAnError) {
+  Figure figure;
+  Series rate;
+  rate.label = "u'1";
+  rate.x = {0.0};
+  rate.y = {1.7e308};
+  figure.series = {rate};
+  RenderFigure(figure, dir_.path() / "huge");
+  ExpectPng(dir_.path() / "huge.png");
+  figure.series.front().x = {0.0, 0.01, 0.02};
+  figure.series.front().y = {1.0, 2.0, -1.7e308};
+  RenderFigure(figure, dir_.path() / "huge_and_finite");
+  ExpectPng(dir_.path() / "huge_and_finite.png");
+}
+
 TEST_F(GnuplotFigureTest, ReplacesExistingOutputs) {
   std::ofstream(dir_.path() / "figure.png") << "old";
   Figure figure;
@@ -268,6 +286,82 @@ TEST(ChooseLegendPositionTest, HiddenWithoutLabelsAndExplicitPositionsKept) {
   EXPECT_EQ(ChooseLegendPosition(figure), LegendPosition::kHidden);
   figure.legend = LegendPosition::kBottomRight;
   EXPECT_EQ(ChooseLegendPosition(figure), LegendPosition::kBottomRight);
+}
+
+// A long case label: the title is wrapped to the canvas in at most kMaxTitleLines lines, a long
+// first line shortened in its middle so that its end (what the figure shows) and the notes
+// after it stay; a legend entry is cut in its middle; both are what the script draws.
+TEST(FitTitleTest, LongTitlesWrapToTheCanvasAndKeepTheirEndsAndNotes) {
+  EXPECT_EQ(FitTitle("short title", 1000, 14), "short title");
+  const std::string label(200, 'w');
+  const std::string words = [] {
+    std::string text;
+    for (int i = 0; i < 40; ++i) text += "word" + std::to_string(i) + " ";
+    return text;
+  }();
+  for (const std::string& title :
+       {label + ": tracking error", words + ": tracking error", std::string(5000, 'z') + ": g"}) {
+    const std::string fitted = FitTitle(title + "\nnote one", 1000, 14);
+    std::size_t lines = 1;
+    std::size_t start = 0;
+    for (std::size_t end; (end = fitted.find('\n', start)) != std::string::npos; start = end + 1) {
+      EXPECT_LE(end - start, 0.9 * 1000 / (0.72 * 14) + 3) << fitted;  // "…" is 3 bytes
+      ++lines;
+    }
+    EXPECT_LE(lines, static_cast<std::size_t>(kMaxTitleLines)) << fitted;
+    EXPECT_NE(fitted.find("note one"), std::string::npos) << fitted;
+    EXPECT_EQ(fitted.substr(0, 3), title.substr(0, 3)) << fitted;
+  }
+  EXPECT_NE(FitTitle(std::string(5000, 'z') + ": work-precision of g", 1000, 14)
+                .find(": work-precision of g"),
+            std::string::npos);
+}
+
+TEST(FitTitleTest, LegendLabelsAreCutInTheirMiddle) {
+  EXPECT_EQ(ShortenLegendLabel("lookahead rk4 100 steps"), "lookahead rk4 100 steps");
+  const std::string label = std::string(5000, 'c') + " | lookahead rk4 100 steps";
+  const std::string shortened = ShortenLegendLabel(label);
+  EXPECT_LE(shortened.size(), kMaxLegendLabelLength + 2);  // "…" is 3 bytes, one character
+  EXPECT_NE(shortened.find("\u2026"), std::string::npos);
+  EXPECT_EQ(shortened.substr(shortened.size() - 10), label.substr(label.size() - 10));
+  // UTF-8 is cut between characters, never inside one.
+  const std::string alphas = ShortenLegendLabel(std::string(100, 'a') + "\u03b1\u03b1\u03b1", 8);
+  EXPECT_EQ(alphas, "aaa\u2026a\u03b1\u03b1\u03b1");
+}
+
+// Long legend entries beside the plot would squeeze it into a strip: an explicit
+// kOutsideRight goes below instead; short ones stay beside it.
+TEST(ChooseLegendPositionTest, ALegendTooWideToGoBesideThePlotGoesBelow) {
+  Figure figure;
+  figure.legend = LegendPosition::kOutsideRight;
+  figure.series.push_back(Line("short", 1.0, 0.0));
+  EXPECT_EQ(ChooseLegendPosition(figure), LegendPosition::kOutsideRight);
+  figure.series.push_back(Line(std::string(200, 'l'), 1.0, 0.0));
+  EXPECT_EQ(ChooseLegendPosition(figure), LegendPosition::kBelow);
+}
+
+// The script of a chart with nothing to draw shows the figure's own note, wrapped, and the
+// fitted title.
+TEST_F(GnuplotFigureTest, AnEmptyChartShowsItsNoteAndAFittedTitle) {
+  Figure figure;
+  figure.title = std::string(300, 't') + ": tracking error";
+  figure.log_y = true;
+  figure.empty_note = "every error is 0";
+  Series zero;
+  zero.label = std::string(300, 'l');
+  zero.x = {0.0, 1.0};
+  zero.y = {0.0, 0.0};
+  figure.series = {zero};
+  RenderOptions options;
+  options.keep_script = true;
+  RenderFigure(figure, dir_.path() / "zero", options);
+  ExpectPng(dir_.path() / "zero.png");
+  const std::string script = ReadFile(dir_.path() / "zero.gp");
+  EXPECT_NE(script.find("set label 1 \"every error is 0\""), std::string::npos) << script;
+  EXPECT_NE(script.find("set title \"" + FitTitle(figure.title, 1000, 14).substr(0, 20)),
+            std::string::npos);
+  EXPECT_EQ(script.find(std::string(120, 't')), std::string::npos) << "title not wrapped";
+  EXPECT_EQ(script.find(std::string(100, 'l')), std::string::npos) << "legend entry not cut";
 }
 
 TEST(QuoteGnuplotStringTest, EscapesQuotesBackslashesAndLineBreaks) {

@@ -92,6 +92,31 @@ TEST(MetricsTest, PeaksAndFinalValues) {
   EXPECT_DOUBLE_EQ(m.error_integral, 0.25 * (0.5 + 4.0 + 0.0 + 0.5 + 0.05));
 }
 
+// A run that diverged at t = 6 of [0, 10]: the samples stop there. ComputeMetrics has no
+// integral over [2, 8] (+inf); up to the divergence it is int_2^6 t dt = 16 exactly (e = t is
+// linear, so the trapezoid rule is exact), the mean 16 / 4, the window [2, 6].
+TEST(MetricsTest, UpToTheDivergenceTheWindowEndsAtTheLastSample) {
+  SimulationResult run = SyntheticRun(10.0, 100, 1, [](double t, int) { return t; });
+  const int kept = 61;  // samples at 0, 0.1, ..., 6
+  run.time.resize(kept);
+  for (Matrix* m : {&run.states, &run.inputs, &run.outputs, &run.references, &run.input_rates}) {
+    m->conservativeResize(kept, Eigen::NoChange);
+  }
+  run.diverged = true;
+  run.divergence_time = 6.0;
+  EXPECT_TRUE(std::isinf(ComputeMetrics(run, {2.0, 8.0}).error_integral));
+  const TrackingMetrics m = ComputeMetricsUpToDivergence(run, {2.0, 8.0});
+  EXPECT_NEAR(m.error_integral, 16.0, 1e-12);
+  EXPECT_NEAR(m.mean_abs_error, 4.0, 1e-12);
+  EXPECT_EQ(m.error_window[1], run.time.back());
+  EXPECT_TRUE(m.diverged);
+  // Stopped before the window: nothing of it was run.
+  EXPECT_TRUE(std::isnan(ComputeMetricsUpToDivergence(run, {7.0, 8.0}).error_integral));
+  // A run that covers the window: the same as ComputeMetrics.
+  EXPECT_EQ(ComputeMetricsUpToDivergence(run, {1.0, 5.0}).error_integral,
+            ComputeMetrics(run, {1.0, 5.0}).error_integral);
+}
+
 TEST(MetricsTest, RejectsWindowOutsideTheRun) {
   const SimulationResult run = SyntheticRun(10.0, 100, 1, [](double, int) { return 1.0; });
   for (const std::array<double, 2> window : {std::array<double, 2>{-1.0, 5.0},

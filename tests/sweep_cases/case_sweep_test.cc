@@ -5,11 +5,13 @@
 // CheckGrid naming the field.
 #include "lookahead/sweep/case_sweep.h"
 
+#include <cmath>
 #include <string>
 
 #include <gtest/gtest.h>
 
 #include "lookahead/cases/case_file.h"
+#include "lookahead/simulation/metrics.h"
 
 namespace lookahead {
 namespace {
@@ -85,6 +87,41 @@ TEST(CaseSweepTest, BadControllerVariantValuesAreRefusedByField) {
             std::string::npos);
   EXPECT_NE(Refusal(sweep, "controller.law=1").find("controller.law"), std::string::npos);
   EXPECT_EQ(Refusal(sweep, "controller.newton=damped"), "");
+}
+
+const std::string kSinusoid =
+    std::string(LOOKAHEAD_CASES_DIR) + "/pendulum_sine_T0.15_preview_ahead.toml";
+
+// boundary's analysis needs a constant target: a sinusoid case is refused when the sweep is
+// made, with boundary's own reason, not as a failed row at every point.
+TEST(CaseSweepTest, ABoundarySweepOfAVaryingTargetIsRefusedUpFront) {
+  try {
+    const CaseSweep sweep(LoadCaseFile(kSinusoid), CaseSweepWhat::kBoundary);
+    ADD_FAILURE() << "a boundary sweep of a sinusoid target was accepted";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("reference: the equilibrium analysis needs a "
+                                             "constant target"),
+              std::string::npos)
+        << error.what();
+  }
+  EXPECT_NO_THROW(CaseSweep(LoadCaseFile(kSinusoid), CaseSweepWhat::kMetrics));
+}
+
+// A point whose loop diverges (T = 0.01: at t = 16.2 s, inside the window [5, 35]): its row
+// is "diverged" with the error integral over the window up to the divergence (finite, and
+// equal to the library's ComputeMetricsUpToDivergence of the point's run), not +inf.
+TEST(CaseSweepTest, ADivergedRowHasTheMetricsUpToTheDivergence) {
+  const CaseSweep sweep(LoadCaseFile(kSinusoid), CaseSweepWhat::kMetrics);
+  const SweepGrid grid = Grid({"controller.T=0.01"});
+  const SweepRow row = sweep.Evaluate(grid.Point(0));
+  ASSERT_EQ(row.status, kSweepDiverged) << row.reason;
+  const ClosedLoopCaseRun run = RunClosedLoopCase(sweep.CaseAt(grid.Point(0)));
+  ASSERT_TRUE(run.metrics.diverged);
+  EXPECT_TRUE(std::isinf(run.metrics.error_integral));
+  const TrackingMetrics up_to = ComputeMetricsUpToDivergence(run.result, run.spec.error_window);
+  EXPECT_TRUE(std::isfinite(row.values.at(0))) << row.values.at(0);
+  EXPECT_EQ(row.values.at(0), up_to.error_integral);
+  EXPECT_EQ(row.values.at(1), up_to.mean_abs_error);
 }
 
 }  // namespace

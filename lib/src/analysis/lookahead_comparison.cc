@@ -12,6 +12,7 @@
 #include "lookahead/analysis/leading_order_fit.h"
 #include "lookahead/analysis/line_fit.h"
 #include "lookahead/analysis/lti_closed_form.h"
+#include "lookahead/core/errors.h"
 #include "lookahead/core/validation.h"
 #include "lookahead/io/json_summary.h"
 #include "lookahead/prediction/derivative_method.h"
@@ -51,6 +52,17 @@ double SecondsPerEvaluation(Predictor& predictor, const LookaheadPoint& point, i
   return per_call[per_call.size() / 2];
 }
 
+// A setting whose lookahead left the floating-point range (a coarse step on a long horizon):
+// its errors and cost are NaN, the comparison goes on.
+WorkPrecisionRow DivergedRow(WorkPrecisionRow row, const Predictor& predictor,
+                             const std::string& reason) {
+  row.diverged = true;
+  row.reason = reason;
+  row.statistics = predictor.lookahead_statistics();
+  row.error_g = row.error_dgdu = row.error_dgdx = row.seconds_per_eval = kNan;
+  return row;
+}
+
 WorkPrecisionRow Measure(const Plant& plant, const LookaheadPoint& point,
                          const Prediction& reference, const ComparisonSetting& setting,
                          const LookaheadComparisonConfig& config) {
@@ -62,8 +74,15 @@ WorkPrecisionRow Measure(const Plant& plant, const LookaheadPoint& point,
   row.problem = point.problem;
   row.setting = setting;
   predictor.ResetLookaheadStatistics();
-  row.prediction = predictor.Predict(point.t, point.x, point.u, true);
+  try {
+    row.prediction = predictor.Predict(point.t, point.x, point.u, true);
+  } catch (const SolverError& error) {
+    return DivergedRow(std::move(row), predictor, error.what());
+  }
   row.statistics = predictor.lookahead_statistics();
+  if (!row.prediction.g.allFinite() || !row.prediction.dg_du.allFinite()) {
+    return DivergedRow(std::move(row), predictor, "the prediction is not finite");
+  }
   row.error_g = RelativeMaxNormError(row.prediction.g, reference.g);
   row.error_dgdu = RelativeMaxNormError(row.prediction.dg_du, reference.dg_du);
   row.error_dgdx = RelativeMaxNormError(row.prediction.dg_dx, reference.dg_dx);
@@ -351,6 +370,14 @@ OrderRow FitObservedOrder(const std::vector<const WorkPrecisionRow*>& rows, doub
   for (const WorkPrecisionRow* row : sorted) {
     const int n = *row->setting.step_count;
     const double error = sensitivity ? row->error_dgdu : row->error_g;
+    if (row->diverged) {
+      // Coarser steps than a diverged one are not in the asymptotic range either.
+      steps.clear();
+      errors.clear();
+      fit.step_counts.clear();
+      previous = std::numeric_limits<double>::infinity();
+      continue;
+    }
     if (n < min_asymptotic_steps) {
       previous = error;
       continue;
@@ -403,7 +430,9 @@ nlohmann::json WorkPrecisionRowToJson(const WorkPrecisionRow& row) {
           {"sensitivity_rhs_evals", row.statistics.sensitivity_rhs_evaluations},
           {"jacobian_evals", row.statistics.jacobian_evaluations},
           {"steps", row.statistics.steps},
-          {"rejected_steps", row.statistics.rejected_steps}};
+          {"rejected_steps", row.statistics.rejected_steps},
+          {"status", row.diverged ? "diverged" : "ok"},
+          {"reason", row.reason}};
 }
 
 nlohmann::json OrderRowToJson(const OrderRow& row) {
@@ -433,7 +462,7 @@ nlohmann::json AgreementRowToJson(const AgreementRow& row) {
 CsvTable WorkPrecisionTable(const std::vector<WorkPrecisionRow>& rows) {
   CsvTable table({"problem", "integrator", "setting", "step_count", "tolerance", "error_g",
                   "error_dgdu", "error_dgdx", "seconds_per_eval", "rhs_evals",
-                  "sensitivity_rhs_evals", "jacobian_evals", "steps"});
+                  "sensitivity_rhs_evals", "jacobian_evals", "steps", "status"});
   for (const WorkPrecisionRow& m : rows) {
     const auto count = [](std::int64_t value) { return static_cast<double>(value); };
     table.AddMixedRow({m.problem, m.setting.config.name, m.setting.label,
@@ -441,7 +470,8 @@ CsvTable WorkPrecisionTable(const std::vector<WorkPrecisionRow>& rows) {
                        m.setting.tolerance.value_or(kNan), m.error_g, m.error_dgdu, m.error_dgdx,
                        m.seconds_per_eval, count(m.statistics.rhs_evaluations),
                        count(m.statistics.sensitivity_rhs_evaluations),
-                       count(m.statistics.jacobian_evaluations), count(m.statistics.steps)});
+                       count(m.statistics.jacobian_evaluations), count(m.statistics.steps),
+                       std::string(m.diverged ? "diverged" : "ok")});
   }
   return table;
 }

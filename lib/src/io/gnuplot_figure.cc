@@ -15,6 +15,7 @@
 #include <iterator>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "lookahead/core/validation.h"
 #include "lookahead/io/atomic_file.h"
@@ -125,11 +126,78 @@ void CheckOptions(const RenderOptions& options) {
   if (options.gnuplot.empty()) ThrowInvalidArgument(kContext, "gnuplot", "\"\"", "non-empty");
 }
 
+// ------------------------------------------------------------------------------ text fitting
+
+constexpr const char* kEllipsis = "\u2026";
+
+// The byte offsets where the UTF-8 code points of `text` start, and text.size() at the end.
+std::vector<std::size_t> CodePointStarts(std::string_view text) {
+  std::vector<std::size_t> starts;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if ((static_cast<unsigned char>(text[i]) & 0xC0) != 0x80) starts.push_back(i);
+  }
+  starts.push_back(text.size());
+  return starts;
+}
+
+std::size_t CodePointCount(std::string_view text) { return CodePointStarts(text).size() - 1; }
+
+// Greedy wrapping at spaces into lines of at most `width` code points; a longer word is broken.
+std::vector<std::string> WrapLine(std::string_view text, std::size_t width) {
+  std::vector<std::string> lines;
+  std::string line;
+  std::size_t line_length = 0;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    std::size_t end = text.find(' ', start);
+    if (end == std::string_view::npos) end = text.size();
+    std::string_view word = text.substr(start, end - start);
+    start = end + 1;
+    if (word.empty()) continue;
+    while (CodePointCount(word) > width) {  // a word longer than a line: broken
+      if (line_length > 0) lines.push_back(std::exchange(line, std::string()));
+      line_length = 0;
+      const std::size_t cut = CodePointStarts(word)[width];
+      lines.emplace_back(word.substr(0, cut));
+      word = word.substr(cut);
+    }
+    const std::size_t length = CodePointCount(word);
+    if (line_length > 0 && line_length + 1 + length > width) {
+      lines.push_back(std::exchange(line, std::string()));
+      line_length = 0;
+    }
+    if (line_length > 0) {
+      line += ' ';
+      ++line_length;
+    }
+    line += word;
+    line_length += length;
+  }
+  if (line_length > 0 || lines.empty()) lines.push_back(line);
+  return lines;
+}
+
+// `text` cut in its middle to `length` code points, "…" standing for the cut.
+std::string ShortenInTheMiddle(std::string_view text, std::size_t length) {
+  const std::vector<std::size_t> starts = CodePointStarts(text);
+  const std::size_t count = starts.size() - 1;
+  if (count <= length) return std::string(text);
+  if (length <= 1) return kEllipsis;
+  const std::size_t head = (length - 1) / 2;
+  const std::size_t tail = length - 1 - head;
+  return std::string(text.substr(0, starts[head])) + kEllipsis +
+         std::string(text.substr(starts[count - tail]));
+}
+
 // ------------------------------------------------------------------------------- script text
 
-std::string PlotNumber(double value) {
-  return std::isfinite(value) ? FormatCsvNumber(value) : "NaN";
-}
+// gnuplot treats numbers near the top of the double range as undefined (its VERYLARGE is
+// DBL_MAX / 2) and cannot autoscale an axis to them: beyond this they are drawn as missing.
+constexpr double kMaxDrawable = 1e300;
+
+bool Drawable(double value) { return std::isfinite(value) && std::abs(value) <= kMaxDrawable; }
+
+std::string PlotNumber(double value) { return Drawable(value) ? FormatCsvNumber(value) : "NaN"; }
 
 // Collects the inline data blocks $D0, $D1, ... of one script.
 class DataBlocks {
@@ -188,7 +256,7 @@ class DataBlocks {
   // The value to colour, NaN when the cell is left blank (non-finite, or <= 0 on a log scale).
   static double CellValue(const HeatMap& map, std::size_t i, std::size_t j) {
     const double z = map.z(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
-    if (!std::isfinite(z) || (map.log_z && !(z > 0.0))) return std::nan("");
+    if (!Drawable(z) || (map.log_z && !(z > 0.0))) return std::nan("");
     return z;
   }
 
@@ -231,10 +299,11 @@ std::string AxisCommands(const char* axis, bool log_axis, const std::optional<Ax
   return out;
 }
 
+// Title (fitted to a canvas `width` pixels wide) and axis labels.
 std::string Labels(const std::string& title, const std::string& x_label,
-                   const std::string& y_label) {
-  return "set title " + QuoteGnuplotString(title) + "\nset xlabel " + QuoteGnuplotString(x_label) +
-         "\nset ylabel " + QuoteGnuplotString(y_label) + "\n";
+                   const std::string& y_label, int width, int font_size) {
+  return "set title " + QuoteGnuplotString(FitTitle(title, width, font_size)) + "\nset xlabel " +
+         QuoteGnuplotString(x_label) + "\nset ylabel " + QuoteGnuplotString(y_label) + "\n";
 }
 
 // The dash type of a series: fixed by its style, or the next one in turn for an automatic style
@@ -267,16 +336,17 @@ std::string SeriesClause(const std::string& block, const Series& series, std::si
   } else {
     with = "lines lw " + width + " dt " + std::to_string(dash);
   }
-  const std::string title =
-      series.label.empty() ? std::string("notitle") : "title " + QuoteGnuplotString(series.label);
+  const std::string title = series.label.empty()
+                                ? std::string("notitle")
+                                : "title " + QuoteGnuplotString(ShortenLegendLabel(series.label));
   return block + " using 1:2 with " + with + " lc rgb \"" + color + "\" " + title;
 }
 
-// True when some point of some series is finite (and > 0 on a log axis): gnuplot refuses a
-// plot without one ("all points y value undefined").
+// True when some point of some series is drawable (finite, within kMaxDrawable, and > 0 on a
+// log axis): gnuplot refuses a plot without one ("all points y value undefined").
 bool HasPlottablePoint(const Figure& figure) {
   auto valid = [](double value, bool log_axis) {
-    return std::isfinite(value) && (!log_axis || value > 0.0);
+    return Drawable(value) && (!log_axis || value > 0.0);
   };
   for (const Series& series : figure.series) {
     for (std::size_t i = 0; i < series.x.size(); ++i) {
@@ -293,19 +363,44 @@ AxisRange EmptyChartRange(const std::optional<AxisRange>& range, bool log_axis) 
   return log_axis ? AxisRange{1.0, 10.0} : AxisRange{0.0, 1.0};
 }
 
+// The x range of a chart with nothing to plot: the given one, else the span of the drawable x
+// values (the run's time axis), else EmptyChartRange.
+AxisRange EmptyChartXRange(const Figure& figure) {
+  if (figure.x_range) return *figure.x_range;
+  double low = INFINITY;
+  double high = -INFINITY;
+  for (const Series& series : figure.series) {
+    for (const double x : series.x) {
+      if (!Drawable(x) || (figure.log_x && !(x > 0.0))) continue;
+      low = std::min(low, x);
+      high = std::max(high, x);
+    }
+  }
+  if (low < high) return {low, high};
+  return EmptyChartRange(std::nullopt, figure.log_x);
+}
+
 // Self-contained commands for one line chart: every setting a previous panel may have changed
 // is set again, so panels of a multiplot do not inherit each other's axes. A chart with no
 // plottable point (a run that stopped at its start) is drawn empty, with its legend and the
 // note "no finite values to plot", instead of failing.
-std::string FigureCommands(const Figure& figure, LegendPosition legend, DataBlocks& blocks) {
+std::string FigureCommands(const Figure& figure, LegendPosition legend,
+                           const RenderOptions& options, DataBlocks& blocks) {
   const bool empty = !HasPlottablePoint(figure);
-  std::string out = Labels(figure.title, figure.x_label, figure.y_label);
+  std::string out =
+      Labels(figure.title, figure.x_label, figure.y_label, options.width, options.font_size);
   out += "unset colorbox\nset tics in\nset format x \"% h\"\nset format y \"% h\"\n";
-  const AxisRange x_empty = EmptyChartRange(figure.x_range, figure.log_x);
+  const AxisRange x_empty = EmptyChartXRange(figure);
   const AxisRange y_empty = EmptyChartRange(figure.y_range, figure.log_y);
   out += AxisCommands("x", figure.log_x, empty ? std::optional<AxisRange>(x_empty) : figure.x_range);
   out += AxisCommands("y", figure.log_y, empty ? std::optional<AxisRange>(y_empty) : figure.y_range);
-  out += empty ? "set label 1 \"no finite values to plot\" at graph 0.5, 0.5 center\n"
+  const std::string note = figure.empty_note.empty()
+                               ? "no finite values to plot (or none within 1e300)"
+                               : figure.empty_note;
+  // The note wrapped to about 80% of the canvas.
+  out += empty ? "set label 1 " + QuoteGnuplotString(FitTitle(note, options.width * 4 / 5,
+                                                              options.font_size)) +
+                     " at graph 0.5, 0.5 center front\n"
                : "unset label 1\n";
   out += figure.grid ? "set grid xtics ytics lc rgb \"#cccccc\" lw 1 dt 1\n" : "unset grid\n";
   out += figure.equal_aspect ? "set size ratio -1\n" : "set size noratio\n";
@@ -376,7 +471,7 @@ std::vector<double> ExtendedHighEdges(const std::vector<double>& edges, bool log
 std::string HeatMapCommands(const HeatMap& map, const RenderOptions& options,
                             DataBlocks& blocks) {
   const bool image = !map.log_x && !map.log_y && IsUniform(map.x) && IsUniform(map.y);
-  std::string out = Labels(map.title, map.x_label, map.y_label);
+  std::string out = Labels(map.title, map.x_label, map.y_label, options.width, options.font_size);
   out += "set cblabel " + QuoteGnuplotString(map.colorbar_label) + "\n";
   out += "set colorbox\nset tics out\nunset grid\n";
   out += "set format x \"% h\"\nset format y \"% h\"\nset format cb \"% h\"\n";
@@ -571,6 +666,46 @@ struct Unit {
 
 }  // namespace
 
+std::string ShortenLegendLabel(std::string_view label, std::size_t max_length) {
+  return ShortenInTheMiddle(label, max_length);
+}
+
+std::string FitTitle(std::string_view title, int width, int font_size) {
+  const auto chars = static_cast<std::size_t>(
+      std::max(20.0, 0.9 * width / (0.72 * std::max(1, font_size))));
+  std::vector<std::string_view> paragraphs;
+  for (std::size_t start = 0;;) {
+    const std::size_t end = title.find('\n', start);
+    paragraphs.push_back(title.substr(start, end == std::string_view::npos ? end : end - start));
+    if (end == std::string_view::npos) break;
+    start = end + 1;
+  }
+  // The lines after the first paragraph (notes), at most kMaxTitleLines - 1 of them.
+  std::vector<std::string> rest;
+  for (std::size_t p = 1; p < paragraphs.size(); ++p) {
+    for (std::string& line : WrapLine(paragraphs[p], chars)) rest.push_back(std::move(line));
+  }
+  const auto max_rest = static_cast<std::size_t>(kMaxTitleLines - 1);
+  if (rest.size() > max_rest) {
+    rest.resize(max_rest);
+    rest.back() = ShortenInTheMiddle(rest.back() + kEllipsis, chars);
+  }
+  // The first paragraph in the lines left, shortened in its middle until it wraps into them.
+  const std::size_t budget = static_cast<std::size_t>(kMaxTitleLines) - rest.size();
+  std::string first(paragraphs.front());
+  std::vector<std::string> lines = WrapLine(first, chars);
+  for (std::size_t length = budget * chars; lines.size() > budget && length > 1;) {
+    first = ShortenInTheMiddle(paragraphs.front(), length);
+    lines = WrapLine(first, chars);
+    length -= std::max<std::size_t>(1, chars / 8);
+  }
+  std::string out;
+  for (const std::vector<std::string>* part : {&lines, &rest}) {
+    for (const std::string& line : *part) out += (out.empty() ? "" : "\n") + line;
+  }
+  return out;
+}
+
 std::string QuoteGnuplotString(std::string_view text) {
   std::string out = "\"";
   for (const char c : text) {
@@ -593,19 +728,32 @@ std::string QuoteGnuplotString(std::string_view text) {
 }
 
 LegendPosition ChooseLegendPosition(const Figure& figure, const RenderOptions& options) {
-  if (figure.legend != LegendPosition::kAuto) return figure.legend;
   std::size_t entries = 0;
   std::size_t longest_label = 0;
   for (const Series& series : figure.series) {
     if (series.label.empty()) continue;
     ++entries;
-    longest_label = std::max(longest_label, series.label.size());
+    longest_label = std::max(longest_label, CodePointCount(ShortenLegendLabel(series.label)));
   }
+  // Legend box as a fraction of the plot area: the plot area is the canvas less the margins
+  // for tick labels, axis labels and title (about 10 and 8 font heights); a character is about
+  // 0.55 font sizes wide, a legend line 1.3 font sizes high, the sample line 4 characters.
+  const double font = options.font_size;
+  const double plot_width = std::max(1.0, options.width - 10.0 * font);
+  const double plot_height = std::max(1.0, options.height - 8.0 * font);
+  const double box_width =
+      std::min(1.0, (static_cast<double>(longest_label) + 7.0) * 0.55 * font / plot_width + 0.02);
+  const double box_height =
+      std::min(1.0, (static_cast<double>(entries) * 1.3 + 0.6) * font / plot_height + 0.02);
+  if (figure.legend == LegendPosition::kOutsideRight && entries > 0 && box_width >= 0.3) {
+    return LegendPosition::kBelow;  // beside the plot it would squeeze it into a strip
+  }
+  if (figure.legend != LegendPosition::kAuto) return figure.legend;
   if (entries == 0) return LegendPosition::kHidden;
 
   // Axis coordinates (log10 on a log axis); invalid points are skipped as gnuplot does.
   auto axis_value = [](double value, bool log_axis) {
-    if (!std::isfinite(value) || (log_axis && !(value > 0.0))) return std::nan("");
+    if (!Drawable(value) || (log_axis && !(value > 0.0))) return std::nan("");
     return log_axis ? std::log10(value) : value;
   };
   auto extent = [&](bool is_x) {
@@ -629,16 +777,6 @@ LegendPosition ChooseLegendPosition(const Figure& figure, const RenderOptions& o
   const auto [x_low, x_high] = extent(true);
   const auto [y_low, y_high] = extent(false);
 
-  // Legend box as a fraction of the plot area: the plot area is the canvas less the margins
-  // for tick labels, axis labels and title (about 10 and 8 font heights); a character is about
-  // 0.55 font sizes wide, a legend line 1.3 font sizes high, the sample line 4 characters.
-  const double font = options.font_size;
-  const double plot_width = std::max(1.0, options.width - 10.0 * font);
-  const double plot_height = std::max(1.0, options.height - 8.0 * font);
-  const double box_width =
-      std::min(1.0, (static_cast<double>(longest_label) + 7.0) * 0.55 * font / plot_width + 0.02);
-  const double box_height =
-      std::min(1.0, (static_cast<double>(entries) * 1.3 + 0.6) * font / plot_height + 0.02);
 
   struct Corner {
     LegendPosition position;
@@ -710,7 +848,7 @@ void RenderFigure(const Figure& figure, const std::filesystem::path& stem,
   CheckFigure(figure, "Figure");
   DataBlocks blocks;
   const std::string commands =
-      FigureCommands(figure, ChooseLegendPosition(figure, options), blocks);
+      FigureCommands(figure, ChooseLegendPosition(figure, options), options, blocks);
   Render(blocks.text(), commands, stem, options);
 }
 
@@ -748,7 +886,10 @@ void RenderFigure(const MultiPanelFigure& figure, const std::filesystem::path& s
   DataBlocks blocks;
   std::string commands = "set multiplot layout " + std::to_string(rows) + "," +
                          std::to_string(columns) + " rowsfirst";
-  if (!figure.title.empty()) commands += " title " + QuoteGnuplotString(figure.title);
+  if (!figure.title.empty()) {
+    commands += " title " + QuoteGnuplotString(FitTitle(figure.title, options.width,
+                                                        options.font_size));
+  }
   commands += "\n";
   // Legends are placed per panel at the panel's size; if one automatic legend has to go outside,
   // all automatic ones go there, so that the panels' plot areas line up.
@@ -767,7 +908,7 @@ void RenderFigure(const MultiPanelFigure& figure, const std::filesystem::path& s
     const bool automatic = figure.panels[i].legend == LegendPosition::kAuto &&
                            legends[i] != LegendPosition::kHidden;
     commands += FigureCommands(figure.panels[i], automatic && outside ? *outside : legends[i],
-                               blocks);
+                               panel_options, blocks);
   }
   commands += "unset multiplot\n";
   Render(blocks.text(), commands, stem, options);

@@ -16,6 +16,25 @@ double SampleError(const SimulationResult& result, Eigen::Index i) {
   return (result.references.row(i) - result.outputs.row(i)).norm();
 }
 
+// int_a^b e(t) dt: the trapezoid rule over [a, b] on the grid with a and b inserted; e is
+// linear between samples. The samples must cover [a, b].
+double ErrorIntegral(const SimulationResult& result, double a, double b) {
+  const std::vector<double>& time = result.time;
+  double integral = 0.0;
+  for (std::size_t i = 0; i + 1 < time.size(); ++i) {
+    const double left = std::max(time[i], a);
+    const double right = std::min(time[i + 1], b);
+    if (!(right > left)) continue;
+    const double width = time[i + 1] - time[i];
+    const double e0 = SampleError(result, static_cast<Eigen::Index>(i));
+    const double e1 = SampleError(result, static_cast<Eigen::Index>(i + 1));
+    const double e_left = e0 + (e1 - e0) * ((left - time[i]) / width);
+    const double e_right = e0 + (e1 - e0) * ((right - time[i]) / width);
+    integral += 0.5 * (right - left) * (e_left + e_right);
+  }
+  return integral;
+}
+
 }  // namespace
 
 TrackingMetrics ComputeMetrics(const SimulationResult& result, std::array<double, 2> window) {
@@ -60,21 +79,22 @@ TrackingMetrics ComputeMetrics(const SimulationResult& result, std::array<double
     metrics.mean_abs_error = kInfinity;
     return metrics;
   }
-  // Trapezoid rule over [a, b] on the grid with a and b inserted; e is linear between samples.
-  double integral = 0.0;
-  for (std::size_t i = 0; i + 1 < time.size(); ++i) {
-    const double left = std::max(time[i], a);
-    const double right = std::min(time[i + 1], b);
-    if (!(right > left)) continue;
-    const double width = time[i + 1] - time[i];
-    const double e0 = SampleError(result, static_cast<Eigen::Index>(i));
-    const double e1 = SampleError(result, static_cast<Eigen::Index>(i + 1));
-    const double e_left = e0 + (e1 - e0) * ((left - time[i]) / width);
-    const double e_right = e0 + (e1 - e0) * ((right - time[i]) / width);
-    integral += 0.5 * (right - left) * (e_left + e_right);
-  }
-  metrics.error_integral = integral;
-  metrics.mean_abs_error = integral / (b - a);
+  metrics.error_integral = ErrorIntegral(result, a, b);
+  metrics.mean_abs_error = metrics.error_integral / (b - a);
+  return metrics;
+}
+
+TrackingMetrics ComputeMetricsUpToDivergence(const SimulationResult& result,
+                                             std::array<double, 2> window) {
+  TrackingMetrics metrics = ComputeMetrics(result, window);
+  const double a = window[0];
+  const double last = result.time.back();
+  if (!(last < window[1]) || !(result.time.front() <= a)) return metrics;
+  // The run stopped inside or before the window: the window ends at its last sample.
+  constexpr double kNothingRun = std::numeric_limits<double>::quiet_NaN();
+  metrics.error_window = {a, last};
+  metrics.error_integral = last > a ? ErrorIntegral(result, a, last) : kNothingRun;
+  metrics.mean_abs_error = last > a ? metrics.error_integral / (last - a) : kNothingRun;
   return metrics;
 }
 

@@ -13,6 +13,7 @@
 #include "lookahead/analysis/case_boundary.h"
 #include "lookahead/analysis/equilibrium.h"
 #include "lookahead/simulation/closed_loop_case.h"
+#include "lookahead/simulation/metrics.h"
 #include "lookahead/simulation/simulation_config.h"
 
 namespace lookahead {
@@ -205,7 +206,8 @@ std::vector<std::string> ColumnsOf(CaseSweepWhat what) {
 
 SweepRow MetricsRow(const ClosedLoopCase& spec) {
   const ClosedLoopCaseRun run = RunClosedLoopCase(spec);
-  const TrackingMetrics& m = run.metrics;
+  // A diverged row gets the metrics up to its divergence (the window cut at the last sample).
+  const TrackingMetrics m = ComputeMetricsUpToDivergence(run.result, spec.error_window);
   const SimulationResult& r = run.result;
   double final_error = kNoValue;
   if (r.sample_count() > 0) {
@@ -270,6 +272,9 @@ CaseSweep::CaseSweep(CaseFile file, CaseSweepWhat what, CaseOverrides overrides)
     file_.Fail("plant.type", "sweep runs the closed loop of a plant with state; a memoryless "
                              "plant has none");
   }
+  // A boundary row analyses the equilibrium of the case's constant target: refused up front,
+  // as the boundary program refuses it, rather than as a failed row at every point.
+  if (what_ == CaseSweepWhat::kBoundary) CaseEquilibriumTarget(file_);
 }
 
 ClosedLoopCase CaseSweep::CaseAt(const SweepPoint& point) const {

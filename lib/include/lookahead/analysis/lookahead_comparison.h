@@ -146,6 +146,10 @@ struct WorkPrecisionRow {
   double error_dgdx = 0.0;
   double seconds_per_eval = 0.0;  ///< wall time of Predict(g, dg/du) without dg/dx
   IntegratorStatistics statistics;  ///< of one Predict call with dg/dx
+  /// The lookahead left the floating-point range (SolverError, or a non-finite g or dg/du):
+  /// the errors and seconds_per_eval are NaN, `reason` says why; the comparison goes on.
+  bool diverged = false;
+  std::string reason;
 };
 
 /// The observed order of one fixed-step scheme and quantity (an `orders` row).
@@ -188,21 +192,23 @@ int NominalOrder(const std::string& fixed_step_name);
 /// The fit of OrderRow over work-precision rows of one fixed-step scheme, in increasing step
 /// count (see LookaheadComparisonConfig for the rule; an error that is not finite and > 0 ends
 /// the range too): FitLogLogLine of the errors against h = T / N, and
-/// FitLeadingOrderWithNextTerm over the same points.
+/// FitLeadingOrderWithNextTerm over the same points. A diverged row drops the points of
+/// coarser steps (they are not in the asymptotic range either).
 /// @param floor the error floor used. @throws std::invalid_argument on a row without step count.
 OrderRow FitObservedOrder(const std::vector<const WorkPrecisionRow*>& rows, double T,
                           bool sensitivity, int min_asymptotic_steps, double floor);
 
 /// Runs the comparison at `point` for every setting of `config` against `reference`.
+/// A setting whose lookahead goes non-finite is a diverged row (WorkPrecisionRow::diverged).
 /// @throws std::invalid_argument naming the field on a bad config, point (x, u sizes, T) or
-///   reference; SolverError when an integrator fails.
+///   reference; SolverError when the reference or an agreement method fails.
 LookaheadComparison CompareLookaheads(const Plant& plant, const LookaheadPoint& point,
                                       const ComparisonReference& reference,
                                       const LookaheadComparisonConfig& config);
 
 /// The `work_precision` row: problem, integrator, setting, step_count, tolerance, error_g,
 /// error_dgdu, error_dgdx, seconds_per_eval, rhs_evals, sensitivity_rhs_evals, jacobian_evals,
-/// steps, rejected_steps (non-finite numbers as null).
+/// steps, rejected_steps, status ("ok" or "diverged"), reason (non-finite numbers as null).
 nlohmann::json WorkPrecisionRowToJson(const WorkPrecisionRow& row);
 /// The `orders` row: problem, integrator, quantity, order (null when absent), expected_order,
 /// step_counts_used, error_floor.
@@ -212,7 +218,7 @@ nlohmann::json AgreementRowToJson(const AgreementRow& row);
 
 /// CSV tables with the study's columns: work_precision.csv (problem, integrator, setting,
 /// step_count, tolerance, error_g, error_dgdu, error_dgdx, seconds_per_eval, rhs_evals,
-/// sensitivity_rhs_evals, jacobian_evals, steps), orders.csv (problem, integrator, quantity,
+/// sensitivity_rhs_evals, jacobian_evals, steps, status), orders.csv (problem, integrator, quantity,
 /// observed_order, expected_order, points), sensitivity_agreement.csv (problem, T, method_a,
 /// method_b, max_rel_diff).
 CsvTable WorkPrecisionTable(const std::vector<WorkPrecisionRow>& rows);

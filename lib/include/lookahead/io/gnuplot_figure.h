@@ -7,7 +7,12 @@
 /// written through temporary names and renamed on success, so a failed render leaves no
 /// partial image. Texts are rendered literally (gnuplot's "noenhanced" mode: "x_1" is not a
 /// subscript); use UTF-8 for symbols ("α", "Δt", "²"). Non-finite values are passed as NaN,
-/// which gnuplot treats as missing: a line is interrupted there; a heat-map cell is left blank.
+/// which gnuplot treats as missing: a line is interrupted there; a heat-map cell is left blank;
+/// so are numbers beyond +-1e300 (gnuplot takes them for undefined and cannot scale an axis to
+/// them), and a chart with nothing left to draw is drawn empty with a note.
+/// Long texts are fitted to the canvas (FitTitle, ShortenLegendLabel): a title is wrapped at
+/// spaces to the canvas width, at most kMaxTitleLines lines (a long first line shortened in
+/// its middle), a legend entry cut in its middle to kMaxLegendLabelLength characters.
 
 #include <filesystem>
 #include <optional>
@@ -70,6 +75,9 @@ struct Figure {
   /// One unit on x is as long as one unit on y (gnuplot "set size ratio -1"), e.g. for
   /// positions in the plane; the plot area shrinks in one direction to keep it.
   bool equal_aspect = false;
+  /// The text in the middle of a chart with no point to draw; empty: "no finite values to
+  /// plot (or none within 1e300)".
+  std::string empty_note;
 };
 
 /// A colour map of z over an (x, y) grid, with optional curves on top (e.g. a stability
@@ -136,8 +144,28 @@ void RenderFigure(const MultiPanelFigure& figure, const std::filesystem::path& s
 /// top right, top left, bottom right, bottom left whose estimated legend box no curve crosses,
 /// else kOutsideRight when the plot area is wide (>= 600 px) and the legend narrow (< 30% of
 /// it), else kBelow; kHidden when no series has a label.
+/// kOutsideRight asked for explicitly becomes kBelow when the legend would take 30% of the
+/// plot's width or more (long labels would squeeze the plot into a strip).
 /// Any other position is returned unchanged.
 LegendPosition ChooseLegendPosition(const Figure& figure, const RenderOptions& options = {});
+
+/// The most lines a title keeps (FitTitle).
+inline constexpr int kMaxTitleLines = 4;
+/// The longest legend entry drawn, in characters (ShortenLegendLabel).
+inline constexpr std::size_t kMaxLegendLabelLength = 64;
+
+/// `title` fitted to a canvas `width` pixels wide at `font_size` points: each of its lines
+/// (split at '\n') wrapped at spaces to the characters that fit (90% of the width, a
+/// character taken as 0.72 font sizes wide, with margin; a word longer than a line is
+/// broken), then, beyond kMaxTitleLines lines in all, the first line's text shortened in its
+/// middle ("…") until the lines fit. Lines joined by '\n'.
+std::string FitTitle(std::string_view title, int width, int font_size);
+
+/// `label` itself when at most `max_length` characters (UTF-8 code points), else its first
+/// and last characters around "…", `max_length` in all: the start says what, the end what
+/// differs.
+std::string ShortenLegendLabel(std::string_view label,
+                               std::size_t max_length = kMaxLegendLabelLength);
 
 /// `text` as a double-quoted gnuplot string literal: backslash and double quote escaped, a line
 /// break as "\n", other control characters dropped.

@@ -37,4 +37,11 @@ struct TrackingMetrics {
 ///   the run (or a, b not finite), or when the result has no samples.
 TrackingMetrics ComputeMetrics(const SimulationResult& result, std::array<double, 2> window);
 
+/// ComputeMetrics, except for a run that stopped before b (it diverged): error_integral and
+/// mean_abs_error are taken over [a, t_last], the window up to the last sample, and
+/// error_window is {a, t_last}; both are NaN when the run stopped at or before a.
+/// @throws as ComputeMetrics.
+TrackingMetrics ComputeMetricsUpToDivergence(const SimulationResult& result,
+                                             std::array<double, 2> window);
+
 }  // namespace lookahead

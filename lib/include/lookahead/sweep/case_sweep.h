@@ -44,11 +44,14 @@ class CaseSweep {
   /// @param overrides applied to every point's case after the file is read (the programs'
   ///   shared flags, ApplyCaseOverrides); a grid field must not set what they set.
   /// @throws std::invalid_argument when the case has no plant with state (a memoryless plant:
-  ///   sweeps run the closed loop).
+  ///   sweeps run the closed loop); CaseFileError at [reference] for kBoundary on a case
+  ///   without a constant target (CaseEquilibriumTarget, as the boundary program).
   CaseSweep(CaseFile file, CaseSweepWhat what, CaseOverrides overrides = {});
 
   /// The values of a row, in order: kMetrics error_integral, mean_abs_error, final_abs_error,
-  /// max_abs_output, peak_abs_input, peak_abs_input_rate, divergence_time, lookahead_steps;
+  /// max_abs_output, peak_abs_input, peak_abs_input_rate, divergence_time, lookahead_steps
+  /// (on a diverged row error_integral and mean_abs_error are over the error window up to
+  /// the last sample, ComputeMetricsUpToDivergence);
   /// kBoundary continuous_crossings, continuous_tstar_1..3, loop_crossings, loop_tstar_1..3.
   const std::vector<std::string>& columns() const { return columns_; }
   CaseSweepWhat what() const { return what_; }
