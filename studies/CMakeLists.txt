@@ -8,6 +8,7 @@ add_library(lookahead_study_common
   common/child_jobs.cc
   common/closed_loop_case.cc
   common/closed_loop_study.cc
+  common/figure_outputs.cc
   common/paper_report.cc
 )
 target_include_directories(lookahead_study_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -15,7 +16,7 @@ target_link_libraries(lookahead_study_common PUBLIC lookahead::lookahead CLI11::
 lookahead_set_warnings(lookahead_study_common)
 # Unity build in two batches, one per core: every study waits for this library.
 set_target_properties(lookahead_study_common PROPERTIES UNITY_BUILD ${LOOKAHEAD_UNITY_BUILD}
-                                                        UNITY_BUILD_BATCH_SIZE 3)
+                                                        UNITY_BUILD_BATCH_SIZE 4)
 lookahead_record_unity_sources(lookahead_study_common)
 # The studies are drivers (flags, files, figures); the numerical work is in the library, which
 # keeps -O3, so they compile at -O1: their run time does not change (run_all 39 s either way)

@@ -24,6 +24,7 @@
 
 #include "common/case_program.h"
 #include "common/closed_loop_study.h"
+#include "common/figure_outputs.h"
 #include "common/progress_reporter.h"
 #include "common/study_options.h"
 #include "lookahead/analysis/case_boundary.h"
@@ -146,7 +147,7 @@ StabilityMapResult StabilityMap(const CaseBoundarySpec& spec, const CaseFile& fi
 }
 
 void RenderMap(const StabilityMapResult& map, const CaseFile& file, const CaseBoundarySpec& spec,
-               const std::filesystem::path& out) {
+               const std::filesystem::path& out, FigureOutputs& figures) {
   const double limit = std::max(1e-6, map.growth.cwiseAbs().maxCoeff());
   HeatMap heat;
   heat.title = file.closed_loop.label + ": growth rate per unit time of the simulated loop (" +
@@ -170,7 +171,7 @@ void RenderMap(const StabilityMapResult& map, const CaseFile& file, const CaseBo
     heat.overlays.push_back({"simulated loop T*(alpha)", map.discrete_T, map.discrete_alpha,
                              "points", "#000000", 1.0});
   }
-  RenderFigure(heat, out / "stability_map");
+  figures.Render(heat, "stability_map");
   CsvTable csv({"T", "alpha", "growth_rate"});
   for (std::size_t i = 0; i < map.T.size(); ++i) {
     for (std::size_t j = 0; j < map.alpha.size(); ++j) {
@@ -253,9 +254,11 @@ int Run(const StudyOptions& options, const CaseProgram& program) {
                            {"continuous_T_star", map.continuous_T},
                            {"continuous_alpha", map.continuous_alpha}};
   WriteBoundaries(rows, options.out / "boundaries.csv");
-  RenderMap(map, file, spec, options.out);
+  FigureOutputs figures(options.study, options.out);
+  RenderMap(map, file, spec, options.out, figures);
   summary.root()["outputs"] =
-      OutputFilesJson({"stability_map"}, {"boundaries.csv", "stability_map.csv"});
+      OutputFilesJson(figures.drawn(), {"boundaries.csv", "stability_map.csv"});
+  summary.root()["figures_not_drawn"] = figures.NotDrawnJson();
   summary.Write(options.out / "summary.json");
   return 0;
 }

@@ -1,6 +1,8 @@
 // compare CASE.toml: which lookahead integrator for this case, at what cost (issue 14).
 //
-// At the case's initial point (t = 0, x0, u0, horizon T): g and dg/du of every integrator
+// At the case's initial point (t = 0, x0, u0, horizon T), or where the state moves when that
+// is a rest point of the plant (ChooseComparisonPoint: the first moving sample of the case's
+// closed loop, else u0 moved; recorded as comparison_point): g and dg/du of every integrator
 // (euler, rk4, odeint-rk4 at 5..2000 steps; cvodes-bdf, cvodes-adams, odeint-dopri5,
 // odeint-rk78, odeint-bulirsch-stoer at rtol = atol = 1e-3..1e-10) against a reference (the
 // closed form for an LTI plant; reference-mp at 1e-26, 50 digits, for a plant with an
@@ -9,11 +11,13 @@
 // tolerance), their cost per evaluation, the fitted orders of the fixed-step schemes, the
 // agreement of the derivative methods at T (CompareLookaheads); and the closed-loop effect of
 // the lookahead integrator: the case run with its own lookahead and with euler 100 steps, rk4
-// 100 steps, cvodes-bdf and odeint-dopri5 at 1e-8 / 1e-10, its error integral each time.
+// 100 steps, cvodes-bdf and odeint-dopri5 at 1e-8 / 1e-10, its error integral each time. A
+// setting whose lookahead goes non-finite is a diverged row; a figure that cannot be drawn is
+// listed in figures_not_drawn, the results written all the same.
 // Run:    compare CASE.toml [--out DIR] [--quick] [shared flags, see --help]
 //         (--quick: step counts 10..160, tolerances 1e-4 and 1e-8, 2 ms timing batches)
-// Writes: DIR/summary.json (reference, work_precision, orders, sensitivity_agreement,
-//         closed_loop cases), DIR/work_precision.csv, DIR/orders.csv,
+// Writes: DIR/summary.json (reference, comparison_point, work_precision, orders,
+//         sensitivity_agreement, closed_loop cases, figures_not_drawn), DIR/work_precision.csv, DIR/orders.csv,
 //         DIR/sensitivity_agreement.csv, DIR/<closed-loop case>.csv,
 //         DIR/work_precision_g.{png,svg}, DIR/work_precision_dgdu.{png,svg},
 //         DIR/closed_loop_error.{png,svg}; tables on stdout.
@@ -24,10 +28,13 @@
 #include "common/case_program.h"
 #include "common/closed_loop_case.h"
 #include "common/closed_loop_study.h"
+#include "common/figure_outputs.h"
 #include "common/progress_reporter.h"
 #include "common/study_options.h"
+#include "lookahead/analysis/comparison_point.h"
 #include "lookahead/analysis/lookahead_comparison.h"
 #include "lookahead/analysis/reference_mp_prediction.h"
+#include "lookahead/core/validation.h"
 #include "lookahead/io/gnuplot_figure.h"
 #include "lookahead/io/json_summary.h"
 
@@ -82,6 +89,24 @@ ComparisonReference MakeReference(const Plant& plant, const LookaheadPoint& poin
   return reference;
 }
 
+// MakeReference with a progress line on stderr first, naming the reference: on a long horizon
+// (--T 1e12) it may take long, reference-mp above all.
+ComparisonReference MakeReferenceShowingProgress(const Plant& plant, const LookaheadPoint& point,
+                                                 const std::string& study) {
+  const std::string kind = dynamic_cast<const LtiPlant*>(&plant) ? "closed form"
+                           : plant.extended_precision_model()
+                               ? "reference-mp tol=" + FormatNumber(kReferenceMpTolerance) +
+                                     ", 50 digits"
+                               : "cvodes-bdf rtol=1e-12 and odeint-dopri5";
+  ProgressReporter progress(study, "reference (" + kind + ", T = " + FormatNumber(point.T) + ")",
+                            1);
+  progress.Update(0);
+  ComparisonReference reference = MakeReference(plant, point);
+  progress.Advance();
+  progress.Finish();
+  return reference;
+}
+
 // The case's own lookahead first, then the others of the list that differ from it.
 std::vector<IntegratorConfig> ClosedLoopLookaheads(const ClosedLoopCase& c) {
   std::vector<IntegratorConfig> configs{c.lookahead};
@@ -106,9 +131,22 @@ std::vector<ClosedLoopCaseRun> RunClosedLoops(const ClosedLoopCase& base,
   return RunCases(study, cases);
 }
 
-// Error against seconds per evaluation, one series per integrator (log-log).
+// Where the comparison was made, for the figures' titles: "" at the case's initial point.
+std::string PointNote(const ComparisonPointChoice& choice, bool rounding_level) {
+  std::string note;
+  if (choice.initial_at_rest) {
+    note += "\nthe initial point is a rest point (nothing moves): compared at t = " +
+            FormatNumber(choice.point.t) + ", x = " + VectorToJson(choice.point.x).dump() +
+            ", u = " + VectorToJson(choice.point.u).dump() + " (" + choice.source + ")";
+  }
+  if (rounding_level) note += "\nevery error of g is at rounding level: nothing tells the integrators apart";
+  return note;
+}
+
+// Error against seconds per evaluation, one series per integrator (log-log); a diverged
+// setting (NaN) is left out, an error of 0 drawn at the 1e-17 floor.
 Figure WorkPrecisionFigure(const std::vector<WorkPrecisionRow>& rows, bool sensitivity,
-                           const std::string& label) {
+                           const std::string& label, const std::string& note) {
   std::map<std::string, Series> by_integrator;
   std::vector<std::string> order;
   for (const WorkPrecisionRow& row : rows) {
@@ -120,17 +158,53 @@ Figure WorkPrecisionFigure(const std::vector<WorkPrecisionRow>& rows, bool sensi
     }
     const double error = sensitivity ? row.error_dgdu : row.error_g;
     by_integrator[name].x.push_back(row.seconds_per_eval);
-    by_integrator[name].y.push_back(error > 0.0 ? std::max(error, 1e-17) : 1e-17);
+    by_integrator[name].y.push_back(std::isnan(error) ? error : std::max(error, 1e-17));
   }
   Figure figure;
   figure.title = label + ": work-precision of " + (sensitivity ? "dg/du" : "g") +
-                 " (errors below 1e-17 drawn at 1e-17)";
+                 " (errors below 1e-17 drawn at 1e-17)" + note;
   figure.x_label = "seconds per evaluation of g and dg/du";
   figure.y_label = std::string("relative max-norm error of ") + (sensitivity ? "dg/du" : "g");
   figure.log_x = figure.log_y = true;
   figure.legend = LegendPosition::kOutsideRight;
   for (const std::string& name : order) figure.series.push_back(by_integrator[name]);
   return figure;
+}
+
+// |r - y| per lookahead integrator; the legend names the lookahead (what differs), the case's
+// own first.
+Figure ClosedLoopErrorFigure(const std::string& label, const std::vector<ClosedLoopCaseRun>& runs) {
+  Figure figure = TrackingErrorFigure(label + ": tracking error per lookahead integrator", runs);
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    figure.series[i].label = "lookahead " + DescribeIntegrator(runs[i].spec.lookahead) +
+                             (i == 0 ? " (the case's)" : "");
+  }
+  figure.legend = LegendPosition::kBelow;
+  return figure;
+}
+
+nlohmann::json ComparisonPointJson(const ComparisonPointChoice& choice, bool rounding_level) {
+  return {{"t", choice.point.t},
+          {"x", VectorToJson(choice.point.x)},
+          {"u", VectorToJson(choice.point.u)},
+          {"T", choice.point.T},
+          {"source", choice.source},
+          {"initial_point_at_rest", choice.initial_at_rest},
+          {"initial_relative_motion", choice.initial_motion},
+          {"relative_motion", choice.motion},
+          {"rest_motion_threshold", kRestPointMotion},
+          {"errors_of_g_at_rounding_level", rounding_level},
+          {"note", choice.note}};
+}
+
+// One stderr line per setting whose lookahead diverged.
+void ReportDivergedSettings(const std::string& study, const std::vector<WorkPrecisionRow>& rows) {
+  for (const WorkPrecisionRow& row : rows) {
+    if (!row.diverged) continue;
+    std::fprintf(stderr, "%s: %s %s diverged (non-finite; row marked diverged): %s\n",
+                 study.c_str(), row.setting.config.name.c_str(), row.setting.label.c_str(),
+                 row.reason.c_str());
+  }
 }
 
 void AddComparison(JsonSummary& summary, const LookaheadComparison& c,
@@ -167,20 +241,36 @@ void PrintOrders(const LookaheadComparison& c) {
 
 int Run(const StudyOptions& options, const CaseProgram& program) {
   const ClosedLoopCase& c = program.file().closed_loop;
-  const LookaheadPoint point{c.plant->name(), 0.0,
-                             c.x0.size() ? c.x0 : Vector::Zero(c.plant->state_dimension()),
-                             c.u0.size() ? c.u0 : Vector::Zero(c.plant->input_dimension()), c.T};
+  const LookaheadPoint initial{c.plant->name(), 0.0,
+                               c.x0.size() ? c.x0 : Vector::Zero(c.plant->state_dimension()),
+                               c.u0.size() ? c.u0 : Vector::Zero(c.plant->input_dimension()),
+                               c.T};
+  // The closed loops first: a rest point is compared at the first moving sample of the case's.
+  const std::vector<ClosedLoopCaseRun> runs = RunClosedLoops(c, options.study);
+  const ComparisonPointChoice choice =
+      ChooseComparisonPoint(*c.plant, initial, &runs.front().result);
+  if (!choice.note.empty()) std::fprintf(stderr, "%s: %s\n", options.study.c_str(), choice.note.c_str());
+  const LookaheadPoint& point = choice.point;
   LookaheadComparisonConfig config = MakeConfig(*c.plant, c.T, options.quick);
-  ProgressReporter progress(options.study, "settings", static_cast<long long>(config.settings.size()));
+  const ComparisonReference reference = MakeReferenceShowingProgress(*c.plant, point, options.study);
+  ProgressReporter progress(options.study, "settings",
+                            static_cast<long long>(config.settings.size()));
+  progress.Update(0);
   config.on_setting_measured = [&progress] { progress.Advance(); };
-  const ComparisonReference reference = MakeReference(*c.plant, point);
   const LookaheadComparison comparison = CompareLookaheads(*c.plant, point, reference, config);
   progress.Finish();
-  const std::vector<ClosedLoopCaseRun> runs = RunClosedLoops(c, options.study);
+  ReportDivergedSettings(options.study, comparison.work_precision);
+  const bool rounding_level = ErrorsOfGAtRoundingLevel(comparison);
+  if (rounding_level) {
+    std::fprintf(stderr, "%s: every error of g is at rounding level (<= %g): the comparison "
+                         "cannot tell the integrators apart\n",
+                 options.study.c_str(), LookaheadComparisonConfig{}.round_off_floor);
+  }
 
   JsonSummary summary(options.study, options.command_line);
   program.Describe(summary, options);
   AddComparison(summary, comparison, reference);
+  summary.root()["comparison_point"] = ComparisonPointJson(choice, rounding_level);
   for (const ClosedLoopCaseRun& run : runs) summary.AddCase(ClosedLoopCaseToJson(run));
   PrintOrders(comparison);
   PrintClosedLoopTable(options.study, runs);
@@ -191,14 +281,15 @@ int Run(const StudyOptions& options, const CaseProgram& program) {
   for (const char* name : {"work_precision.csv", "orders.csv", "sensitivity_agreement.csv"}) {
     csv.push_back(name);
   }
-  RenderFigure(WorkPrecisionFigure(comparison.work_precision, false, c.label),
-               options.out / "work_precision_g", WideFigureOptions());
-  RenderFigure(WorkPrecisionFigure(comparison.work_precision, true, c.label),
-               options.out / "work_precision_dgdu", WideFigureOptions());
-  RenderFigure(TrackingErrorFigure(c.label + ": tracking error per lookahead integrator", runs),
-               options.out / "closed_loop_error", WideFigureOptions());
-  summary.root()["outputs"] = OutputFilesJson(
-      {"work_precision_g", "work_precision_dgdu", "closed_loop_error"}, csv);
+  const std::string note = PointNote(choice, rounding_level);
+  FigureOutputs figures(options.study, options.out);
+  figures.Render(WorkPrecisionFigure(comparison.work_precision, false, c.label, note),
+                 "work_precision_g", WideFigureOptions());
+  figures.Render(WorkPrecisionFigure(comparison.work_precision, true, c.label, note),
+                 "work_precision_dgdu", WideFigureOptions());
+  figures.Render(ClosedLoopErrorFigure(c.label, runs), "closed_loop_error", WideFigureOptions());
+  summary.root()["outputs"] = OutputFilesJson(figures.drawn(), csv);
+  summary.root()["figures_not_drawn"] = figures.NotDrawnJson();
   summary.Write(options.out / "summary.json");
   return 0;
 }

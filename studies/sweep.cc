@@ -21,6 +21,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "common/closed_loop_case.h"
+#include "common/figure_outputs.h"
 #include "common/study_options.h"
 #include "lookahead/cases/case_file.h"
 #include "lookahead/io/gnuplot_figure.h"
@@ -119,6 +121,11 @@ void Validate(const StudyOptions& options, const SweepFlags& flags, SweepSetup& 
   RefuseContradictions(*setup.grid, options);
   const CaseSweepWhat what = ParseCaseSweepWhat(flags.what);
   setup.sweep.emplace(LoadCaseFile(flags.case_path), what, options.Overrides());
+  // The file was checked when loaded: a case it gives that the shared flags make invalid is
+  // the flags' fault, named as such ("--dt 1e+12"), before any grid field is blamed.
+  if (!options.Overrides().ToJson().empty()) {
+    ValidateCasesForFlags({ApplyStudyOptions(setup.sweep->file().closed_loop, options)}, options);
+  }
   setup.sweep->CheckGrid(*setup.grid);
   // Beside --out, not inside it: --out is replaced whole when the run's outputs go in place.
   std::filesystem::path out = options.out_requested.lexically_normal();
@@ -145,41 +152,60 @@ bool NumericIncreasing(const SweepAxis& axis) {
 
 bool IsLogAxis(const SweepAxis& axis) { return axis.spec.rfind("log:", 0) == 0; }
 
+std::size_t CountOf(const std::vector<SweepRow>& rows, const std::string& status) {
+  std::size_t count = 0;
+  for (const SweepRow& row : rows) count += row.status == status;
+  return count;
+}
+
 // A line chart for a one-dimensional grid, a heat map for a two-dimensional product; returns
-// false (no figure) for other grids or non-numeric axes.
-bool RenderSweepFigure(const SweepGrid& grid, const CaseSweep& sweep,
-                       const std::vector<SweepRow>& rows, const std::filesystem::path& stem) {
+// the reason there is none ("" when drawn): other grids, non-numeric axes, or a figure that
+// could not be drawn (the rows are written all the same).
+std::string RenderSweepFigure(const SweepGrid& grid, const CaseSweep& sweep,
+                              const std::vector<SweepRow>& rows, FigureOutputs& figures) {
+  const std::string kNotAGrid = "the grid is not a 1-D or 2-D grid of increasing numbers";
+  const auto drawn = [&](bool ok) {
+    return ok ? std::string() : "not drawn: " + figures.NotDrawnJson().at("sweep").get<std::string>();
+  };
   const std::size_t column = FigureColumn(sweep);
   const std::string name = sweep.columns()[column];
   const bool positive = sweep.what() == CaseSweepWhat::kMetrics;
   if (grid.dimension() == 1) {
     const SweepAxis& axis = grid.axes().front();
-    if (!NumericIncreasing(axis)) return false;
+    if (!NumericIncreasing(axis)) return kNotAGrid;
     Figure figure;
     figure.title = "sweep of " + sweep.file().source + ": " + name + " against " + axis.field;
     figure.x_label = axis.field;
     figure.y_label = name;
     figure.log_x = IsLogAxis(axis);
     figure.log_y = positive;
-    Series series;
+    // Diverged points (metrics up to the divergence) apart, as points: not on the line.
+    Series series, diverged;
     series.label = name;
     series.style = "linespoints";
+    diverged.label = name + " of diverged points (up to the divergence)";
+    diverged.style = "points";
+    constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
     for (std::size_t i = 0; i < rows.size(); ++i) {
-      series.x.push_back(*axis.values[i].number);
       const double value = rows[i].values[column];
-      series.y.push_back(positive && !(value > 0.0) ? std::numeric_limits<double>::quiet_NaN()
-                                                    : value);
+      const double shown = positive && !(value > 0.0) ? kNaN : value;
+      const bool is_diverged = rows[i].status == kSweepDiverged;
+      series.x.push_back(*axis.values[i].number);
+      series.y.push_back(is_diverged ? kNaN : shown);
+      diverged.x.push_back(*axis.values[i].number);
+      diverged.y.push_back(is_diverged ? shown : kNaN);
     }
     figure.series.push_back(series);
-    RenderFigure(figure, stem);
-    return true;
+    if (positive && CountOf(rows, kSweepDiverged) > 0) figure.series.push_back(diverged);
+    return drawn(figures.Render(figure, "sweep"));
   }
-  if (grid.dimension() != 2) return false;
+  if (grid.dimension() != 2) return kNotAGrid;
   const SweepAxis& first = grid.axes()[0];
   const SweepAxis& second = grid.axes()[1];
-  if (!NumericIncreasing(first) || !NumericIncreasing(second)) return false;
+  if (!NumericIncreasing(first) || !NumericIncreasing(second)) return kNotAGrid;
   HeatMap map;
-  map.title = "sweep of " + sweep.file().source + ": " + name;
+  map.title = "sweep of " + sweep.file().source + ": " + name +
+              (positive ? "\nblank: diverged or failed points" : "");
   map.x_label = first.field;
   map.y_label = second.field;
   map.colorbar_label = name;
@@ -191,12 +217,13 @@ bool RenderSweepFigure(const SweepGrid& grid, const CaseSweep& sweep,
   map.z.resize(static_cast<Eigen::Index>(map.x.size()), static_cast<Eigen::Index>(map.y.size()));
   for (std::size_t i = 0; i < map.x.size(); ++i) {
     for (std::size_t j = 0; j < map.y.size(); ++j) {
+      const SweepRow& row = rows[i * map.y.size() + j];
+      const bool blank = positive && row.status == kSweepDiverged;
       map.z(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
-          rows[i * map.y.size() + j].values[column];
+          blank ? std::numeric_limits<double>::quiet_NaN() : row.values[column];
     }
   }
-  RenderFigure(map, stem);
-  return true;
+  return drawn(figures.Render(map, "sweep"));
 }
 
 nlohmann::json GridJson(const SweepGrid& grid) {
@@ -228,7 +255,8 @@ void WriteOutputs(const StudyOptions& options, const SweepSetup& setup,
                   const SweepResult& result) {
   const CaseSweep& sweep = *setup.sweep;
   WriteSweepCsv(options.out / "sweep.csv", *setup.grid, sweep.columns(), result.rows);
-  const bool figure = RenderSweepFigure(*setup.grid, sweep, result.rows, options.out / "sweep");
+  FigureOutputs figures(options.study, options.out);
+  const std::string no_figure = RenderSweepFigure(*setup.grid, sweep, result.rows, figures);
   JsonSummary summary(options.study, options.command_line);
   summary.root()["options"] = options.ToJson();
   summary.root()["case_file"] = CaseFileToJson(sweep.file());
@@ -237,9 +265,8 @@ void WriteOutputs(const StudyOptions& options, const SweepSetup& setup,
   summary.root()["grid"] = GridJson(*setup.grid);
   summary.root()["columns"] = sweep.columns();
   summary.root()["counts"] = CountsJson(result);
-  summary.root()["figure"] = figure ? nlohmann::json("sweep")
-                                    : nlohmann::json("none: the grid is not a 1-D or 2-D grid of "
-                                                     "increasing numbers");
+  summary.root()["figure"] = no_figure.empty() ? nlohmann::json("sweep")
+                                               : nlohmann::json("none: " + no_figure);
   summary.Write(options.out / "summary.json");
   std::cout << "sweep: " << result.rows.size() << " points (" << result.resumed
             << " from the checkpoint), " << CountsJson(result).dump() << "\n";

@@ -23,6 +23,7 @@
 #include "common/case_program.h"
 #include "common/closed_loop_case.h"
 #include "common/closed_loop_study.h"
+#include "common/figure_outputs.h"
 #include "common/study_options.h"
 #include "lookahead/io/csv_table.h"
 #include "lookahead/io/gnuplot_figure.h"
@@ -75,16 +76,21 @@ Figure LineFigure(const std::string& title, const std::string& y_label, std::vec
 // The figures of a run: y and r, |r - y| (log), u, u'.
 void RenderTrackFigures(const std::string& label, const std::vector<double>& time,
                         const Matrix& y, const Matrix& r, const Matrix& u, const Matrix& rate,
-                        const Figure& error, const std::filesystem::path& out) {
+                        const Figure& error, FigureOutputs& figures) {
   std::vector<Series> outputs = ColumnSeries(time, r, "target r", "dashed");
   for (Series& s : ColumnSeries(time, y, "output y")) outputs.push_back(s);
-  RenderFigure(LineFigure(label + ": output y and target r", "y, r", outputs),
-               out / "track_output");
-  RenderFigure(error, out / "track_error", WideFigureOptions());
-  RenderFigure(LineFigure(label + ": input u", "u", ColumnSeries(time, u, "u")),
-               out / "track_input");
-  RenderFigure(LineFigure(label + ": input rate u'", "u'", ColumnSeries(time, rate, "u'")),
-               out / "track_input_rate");
+  figures.Render(LineFigure(label + ": output y and target r", "y, r", outputs), "track_output");
+  figures.Render(error, "track_error", WideFigureOptions());
+  figures.Render(LineFigure(label + ": input u", "u", ColumnSeries(time, u, "u")), "track_input");
+  figures.Render(LineFigure(label + ": input rate u'", "u'", ColumnSeries(time, rate, "u'")),
+                 "track_input_rate");
+}
+
+// The summary's outputs: the figures drawn, the CSV files, and the figures not drawn.
+void AddOutputs(JsonSummary& summary, const FigureOutputs& figures,
+                const std::vector<std::string>& csv) {
+  summary.root()["outputs"] = OutputFilesJson(figures.drawn(), csv);
+  summary.root()["figures_not_drawn"] = figures.NotDrawnJson();
 }
 
 int RunClosedLoop(const StudyOptions& options, const CaseProgram& program) {
@@ -98,11 +104,10 @@ int RunClosedLoop(const StudyOptions& options, const CaseProgram& program) {
   summary.AddCase(json);
   PrintClosedLoopTable(options.study, {run});
   const std::vector<std::string> csv = WriteCaseCsvFiles({run}, options.out);
+  FigureOutputs figures(options.study, options.out);
   RenderTrackFigures(run.spec.label, r.time, r.outputs, r.references, r.inputs, r.input_rates,
-                     TrackingErrorFigure(run.spec.label + ": tracking error", {run}),
-                     options.out);
-  summary.root()["outputs"] = OutputFilesJson(
-      {"track_output", "track_error", "track_input", "track_input_rate"}, csv);
+                     TrackingErrorFigure(run.spec.label + ": tracking error", {run}), figures);
+  AddOutputs(summary, figures, csv);
   summary.Write(options.out / "summary.json");
   return 0;
 }
@@ -175,10 +180,10 @@ int RunMemoryless(const StudyOptions& options, const CaseProgram& program) {
                             "|r(t) - y(t)| (log scale)", {error_series});
   error.log_y = true;
   for (double& e : error.series.front().y) e = e > 1e-12 ? e : std::nan("");
+  FigureOutputs figures(options.study, options.out);
   RenderTrackFigures(file.closed_loop.label, run.time, run.outputs, run.references, run.inputs,
-                     run.rates, error, options.out);
-  summary.root()["outputs"] = OutputFilesJson(
-      {"track_output", "track_error", "track_input", "track_input_rate"}, {csv});
+                     run.rates, error, figures);
+  AddOutputs(summary, figures, {csv});
   summary.Write(options.out / "summary.json");
   return 0;
 }

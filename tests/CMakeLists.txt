@@ -346,6 +346,15 @@ if(LOOKAHEAD_BUILD_STUDIES)
     endif()
     set_source_files_properties(cases/case_controller_variants_test.cc PROPERTIES
                                 COMPILE_DEFINITIONS "${case_variant_definitions}")
+    # Inputs that failed late (after computing) or said nothing: refused up front, or the run
+    # written whole with the degenerate part said (expression case files, and sweep).
+    if(TARGET lookahead_expression AND TARGET sweep)
+      add_test(NAME cases.late_failures
+               COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cases/late_failures_test.sh
+                       $<TARGET_FILE_DIR:track> ${PROJECT_SOURCE_DIR}/data/cases
+                       ${CMAKE_BINARY_DIR}/case-tests/late)
+      set_tests_properties(cases.late_failures PROPERTIES LABELS cases TIMEOUT 600)
+    endif()
     if(TARGET lookahead_expression)
       lookahead_add_test(cases/own_plant_case_test LABELS cases STANDALONE
                          LINK lookahead_cases)

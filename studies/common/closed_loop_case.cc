@@ -1,11 +1,11 @@
 #include "common/closed_loop_case.h"
 
-#include <cctype>
 #include <cstdio>
 #include <stdexcept>
 #include <utility>
 
 #include "lookahead/core/validation.h"
+#include "lookahead/io/file_name_slug.h"
 
 namespace lookahead {
 
@@ -77,7 +77,9 @@ std::string GivenFlags(ClosedLoopCasePart part, const StudyOptions& options) {
     if (value.is_null()) continue;
     if (!text.empty()) text += " ";
     text += std::string(flag.flag) + " " +
-            (value.is_string() ? value.get<std::string>() : value.dump());
+            (value.is_string()         ? value.get<std::string>()
+             : value.is_number_float() ? FormatNumber(value.get<double>())  // "1e+12"
+                                       : value.dump());
   }
   return text;
 }
@@ -135,18 +137,7 @@ void ValidateStudyCases(const std::vector<ClosedLoopCase>& cases, const StudyOpt
   RequireBarrierGammaUsed(cases, options);
 }
 
-std::string Slug(const std::string& label) {
-  std::string slug;
-  for (char ch : label) {
-    if (std::isalnum(static_cast<unsigned char>(ch)) || ch == '.' || ch == '-') {
-      slug += ch;
-    } else if (ch == ',' || ch == ';' || ch == '(' || ch == ')') {
-      if (!slug.empty() && slug.back() != '_') slug += '_';
-    }
-  }
-  while (!slug.empty() && slug.back() == '_') slug.pop_back();
-  return slug.empty() ? "case" : slug;
-}
+std::string Slug(const std::string& label) { return FileNameSlug(label); }
 
 void PrintClosedLoopTable(const std::string& study, const std::vector<ClosedLoopCaseRun>& runs) {
   if (runs.empty()) return;

@@ -43,7 +43,8 @@ void RequireBarrierGammaUsed(const std::vector<ClosedLoopCase>& cases,
 /// they do.
 void ValidateStudyCases(const std::vector<ClosedLoopCase>& cases, const StudyOptions& options);
 
-/// A file-name-safe slug of a label: "T = 0.15, alpha = 20" -> "T0.15_alpha20".
+/// A file-name-safe slug of a label: "T = 0.15, alpha = 20" -> "T0.15_alpha20", at most
+/// kMaxFileNameSlugLength characters (FileNameSlug: a long label is cut, with a hash).
 std::string Slug(const std::string& label);
 
 /// Prints a fixed-width table of the cases (label, E over the window, mean |e|, max |y|,

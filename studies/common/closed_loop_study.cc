@@ -48,6 +48,7 @@ std::vector<ClosedLoopCaseRun> RunCases(const std::string& study,
                                         const std::vector<ClosedLoopCase>& cases) {
   std::vector<ClosedLoopCaseRun> runs;
   ProgressReporter progress(study, "cases", static_cast<long long>(cases.size()));
+  progress.Update(0);  // shown before the first case, which may take long
   for (const ClosedLoopCase& c : cases) {
     runs.push_back(RunClosedLoopCase(c));
     progress.Advance();
@@ -107,8 +108,17 @@ Figure TrackingErrorFigure(const std::string& title, const std::vector<ClosedLoo
   figure.log_y = true;
   // Errors below 1e-12 are round-off of outputs of order 1 and would stretch the log axis.
   constexpr double kRoundOffFloor = 1e-12;
+  bool all_at_round_off = true;  // every error finite and at or below the floor
   for (const ClosedLoopCaseRun& run : runs) {
     figure.series.push_back(TrackingErrorSeries(run, run.spec.label, kRoundOffFloor));
+    for (Eigen::Index i = 0; i < run.result.outputs.rows(); ++i) {
+      const double error = (run.result.references.row(i) - run.result.outputs.row(i)).norm();
+      if (!(error <= kRoundOffFloor)) all_at_round_off = false;
+    }
+  }
+  if (all_at_round_off) {
+    figure.empty_note = "every error |r - y| is at or below 1e-12 (rounding level): the loop "
+                        "tracks exactly, nothing to draw on a log axis";
   }
   figure.legend = LegendPosition::kOutsideRight;
   return figure;

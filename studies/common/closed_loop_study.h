@@ -52,7 +52,8 @@ Series InputRateSeries(const ClosedLoopCaseRun& run, const std::string& label,
 
 /// The tracking-error-over-time figure of a study: |r - y| of every run on a log axis, the
 /// legend to the right (render it with WideFigureOptions()). Values at or below 1e-12 (the
-/// round-off level of these runs' outputs) are left out.
+/// round-off level of these runs' outputs) are left out; when that leaves nothing (every error
+/// at or below it), the figure's empty note says so.
 Figure TrackingErrorFigure(const std::string& title, const std::vector<ClosedLoopCaseRun>& runs);
 
 /// 1400 x 650: room for a legend of long case labels beside the plot.

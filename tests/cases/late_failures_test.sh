@@ -1,0 +1,113 @@
+#!/bin/sh
+# late_failures_test.sh BIN_DIR CASES_DIR SCRATCH_DIR
+#
+# The case-file programs on inputs that used to fail late, after computing, or to say nothing:
+# each run must either be refused up front (exit 2, the argument named, nothing written) or
+# finish with every output written and the degenerate part said in summary.json and on stderr.
+#   compare --T 100      euler at coarse steps goes non-finite: those rows are "diverged"
+#   track --alpha 1e308  a run stopped at its first sample: the figures cannot fail the run
+#   a 5000-character label: the file names derived from it are bounded
+#   compare at a rest point (Van der Pol at the equilibrium of its target): detected, said,
+#                        and the comparison made where the state moves
+#   sweep --what boundary on a sinusoid target; sweep --dt 1e12: refused, naming the reason
+#   sweep, a diverged point: its error integral up to the divergence, not inf
+set -u
+bin=$1
+cases=$2
+scratch=$3
+rm -rf "$scratch"
+mkdir -p "$scratch"
+cd "$scratch" || exit 1
+failures=0
+fail() {
+  echo "FAIL: $*"
+  failures=$((failures + 1))
+}
+# expect_ok NAME PROGRAM ARGS...: exit 0 and a summary.json at out-NAME.
+expect_ok() {
+  name=$1
+  shift
+  "$bin/$@" --out "out-$name" > "$name.stdout" 2> "$name.stderr"
+  status=$?
+  [ $status -eq 0 ] || fail "$name: exit status $status ($(tail -c 400 "$name.stderr"))"
+  [ -f "out-$name/summary.json" ] || fail "$name: no summary.json"
+}
+# expect_refused NAME TEXT PROGRAM ARGS...: exit 2, TEXT on stderr, nothing at out-NAME.
+expect_refused() {
+  name=$1 text=$2
+  shift 2
+  "$bin/$@" --out "out-$name" > "$name.stdout" 2> "$name.stderr"
+  status=$?
+  [ $status -eq 2 ] || fail "$name: exit status $status, want 2 ($(cat "$name.stderr"))"
+  grep -qF -- "$text" "$name.stderr" || fail "$name: stderr '$(cat "$name.stderr")' lacks '$text'"
+  [ -e "out-$name" ] && fail "$name: --out was created"
+}
+
+tanks="$cases/two_tanks.toml"
+expect_ok compare_T100 compare "$tanks" --quick --T 100
+grep -q '"status": "diverged"' out-compare_T100/summary.json 2>/dev/null ||
+  fail "compare_T100: no work-precision row marked diverged"
+grep -q 'diverged (non-finite' compare_T100.stderr || fail "compare_T100: stderr does not say diverged"
+[ -f out-compare_T100/work_precision.csv ] || fail "compare_T100: no work_precision.csv"
+
+expect_ok track_alpha track "$tanks" --alpha 1e308
+grep -q '"alpha": 1e+308' out-track_alpha/summary.json 2>/dev/null ||
+  grep -q '"alpha": 1e308' out-track_alpha/summary.json 2>/dev/null ||
+  fail "track_alpha: alpha 1e308 not recorded"
+
+label=$(awk 'BEGIN { for (i = 0; i < 250; i++) printf "a long label, "; }')
+sed "s/^label = .*/label = \"$label\"/" "$tanks" > long_label.toml
+expect_ok long_label track long_label.toml
+longest=$(ls out-long_label | awk '{ if (length($0) > m) m = length($0) } END { print m }')
+[ "$longest" -le 110 ] || fail "long_label: a file name of $longest characters"
+
+cat > van_der_pol.toml <<'TOML'
+# Van der Pol with an input, started at the rest point of its constant target r = 0.5:
+# x = (0.5, 0) with u = 0.5, where f(x, u) = 0 and nothing moves.
+label = "van der pol at rest"
+[plant]
+type = "expression"
+states = ["x1", "x2"]
+inputs = ["u1"]
+f = ["x2", "mu*(1 - x1^2)*x2 - x1 + u1"]
+h = ["x1"]
+[plant.parameters]
+mu = 1.0
+[reference]
+type = "constant"
+value = [0.5]
+[controller]
+T = 1.5
+[simulation]
+t_final = 2.0
+x0 = [0.5, 0.0]
+u0 = [0.5]
+TOML
+expect_ok rest_point compare van_der_pol.toml --quick
+summary=out-rest_point/summary.json
+grep -q '"initial_point_at_rest": true' "$summary" 2>/dev/null || fail "rest_point: not detected"
+grep -q '"source": "initial state with the input moved"' "$summary" 2>/dev/null ||
+  fail "rest_point: the point used is not recorded"
+grep -q 'is a rest point' rest_point.stderr || fail "rest_point: stderr does not say so"
+python3 - "$summary" <<'PY' || fail "rest_point: every error of g is still at the floor"
+import json, sys
+rows = json.load(open(sys.argv[1]))["work_precision"]
+sys.exit(0 if any((r["error_g"] or 0) > 1e-10 for r in rows) else 1)
+PY
+
+sine="$cases/pendulum_sine_T0.15_preview_ahead.toml"
+expect_refused sweep_boundary "reference: the equilibrium analysis needs a constant target" \
+  sweep "$sine" --what boundary --grid controller.T=0.5,1
+expect_refused sweep_dt "--dt 1e+12" sweep "$tanks" --dt 1e12 --grid controller.alpha=1,2
+grep -q 'grid field' sweep_dt.stderr && fail "sweep_dt: a grid field is blamed: $(cat sweep_dt.stderr)"
+
+expect_ok sweep_diverged sweep "$sine" --grid controller.T=0.01 --threads 1
+row=$(sed -n 2p out-sweep_diverged/sweep.csv)
+case "$row" in
+  0,0.01,diverged,inf*) fail "sweep_diverged: error integral inf: $row" ;;
+  0,0.01,diverged,*) ;;
+  *) fail "sweep_diverged: not a diverged row: $row" ;;
+esac
+
+[ $failures -eq 0 ] || { echo "$failures failure(s)"; exit 1; }
+echo "every late failure is refused up front or its run written whole"
