@@ -58,8 +58,8 @@ grep -q '"alpha": 1e+308' out-track_alpha/summary.json 2>/dev/null ||
 label=$(awk 'BEGIN { for (i = 0; i < 250; i++) printf "a long label, "; }')
 sed "s/^label = .*/label = \"$label\"/" "$tanks" > long_label.toml
 expect_ok long_label track long_label.toml
-longest=$(ls out-long_label | awk '{ if (length($0) > m) m = length($0) } END { print m }')
-[ "$longest" -le 110 ] || fail "long_label: a file name of $longest characters"
+longest=$(ls out-long_label 2>/dev/null | awk '{ if (length($0) > m) m = length($0) } END { print m }')
+[ "${longest:-999}" -le 110 ] || fail "long_label: a file name of $longest characters"
 
 cat > van_der_pol.toml <<'TOML'
 # Van der Pol with an input, started at the rest point of its constant target r = 0.5:
