@@ -281,7 +281,13 @@ int Run(const StudyOptions& options, const CaseProgram& program) {
   for (const char* name : {"work_precision.csv", "orders.csv", "sensitivity_agreement.csv"}) {
     csv.push_back(name);
   }
-  const std::string note = PointNote(choice, rounding_level);
+  std::string note = PointNote(choice, rounding_level);
+  std::size_t diverged = 0;
+  for (const WorkPrecisionRow& row : comparison.work_precision) diverged += row.diverged;
+  if (diverged > 0) {
+    note += "\n" + std::to_string(diverged) + " setting(s) diverged (non-finite): left out, "
+            "marked diverged in work_precision.csv";
+  }
   FigureOutputs figures(options.study, options.out);
   figures.Render(WorkPrecisionFigure(comparison.work_precision, false, c.label, note),
                  "work_precision_g", WideFigureOptions());
