@@ -147,6 +147,7 @@ lookahead_add_test(analysis/envelope_growth_rate_test LABELS unit)
 lookahead_add_test(analysis/line_fit_test LABELS unit)
 lookahead_add_test(analysis/leading_order_fit_test LABELS unit)
 lookahead_add_test(analysis/lookahead_comparison_test LABELS unit sensitivity)
+lookahead_add_test(analysis/comparison_point_test LABELS unit)
 lookahead_add_test(analysis/reference_mp_prediction_test LABELS unit sensitivity)
 lookahead_add_test(analysis/tolerance_proportionality_test LABELS unit sensitivity)
 lookahead_add_test(analysis/closed_loop_stability_test LABELS unit)
@@ -179,6 +180,7 @@ lookahead_add_test(io/staged_directory_test LABELS unit)
 lookahead_add_test(io/csv_table_test LABELS unit)
 lookahead_add_test(io/json_summary_test LABELS unit)
 lookahead_add_test(io/gnuplot_figure_test LABELS unit)
+lookahead_add_test(io/file_name_slug_test LABELS unit)
 lookahead_add_test(sweep/sweep_grid_test LABELS unit)
 lookahead_add_test(sweep/sweep_row_test LABELS unit)
 lookahead_add_test(sweep/sweep_table_test LABELS unit)
@@ -347,6 +349,15 @@ if(LOOKAHEAD_BUILD_STUDIES)
     endif()
     set_source_files_properties(cases/case_controller_variants_test.cc PROPERTIES
                                 COMPILE_DEFINITIONS "${case_variant_definitions}")
+    # Inputs that failed late (after computing) or said nothing: refused up front, or the run
+    # written whole with the degenerate part said (expression case files, and sweep).
+    if(TARGET lookahead_expression AND TARGET sweep)
+      add_test(NAME cases.late_failures
+               COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cases/late_failures_test.sh
+                       $<TARGET_FILE_DIR:track> ${PROJECT_SOURCE_DIR}/data/cases
+                       ${CMAKE_BINARY_DIR}/case-tests/late)
+      set_tests_properties(cases.late_failures PROPERTIES LABELS cases TIMEOUT 600)
+    endif()
     if(TARGET lookahead_expression)
       lookahead_add_test(cases/own_plant_case_test LABELS cases STANDALONE
                          LINK lookahead_cases)
