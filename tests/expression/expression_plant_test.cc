@@ -185,7 +185,8 @@ class DoubleOnlyPendulum final : public Plant {
 
 TEST(ExpressionPlantTest, ReferenceMpAcceptsExpressionPlantsAndRefusesDoubleOnlyPlantsByName) {
   // Expression plants have an extended-precision model (the tape in cpp_bin_float_50, with
-  // either evaluator); a Plant written for double only is still refused, naming the plant.
+  // either evaluator); a Plant written for double only is refused when the predictor is built,
+  // naming the plant.
   PredictorConfig config;
   config.horizon = 0.15;
   config.lookahead.name = "reference-mp";
@@ -199,9 +200,8 @@ TEST(ExpressionPlantTest, ReferenceMpAcceptsExpressionPlantsAndRefusesDoubleOnly
   }
   const DoubleOnlyPendulum double_only;
   EXPECT_EQ(double_only.extended_precision_model(), nullptr);
-  Predictor on_double_only(double_only, config);
   try {
-    on_double_only.Predict(0.0, Vector{{0.3, -0.2}}, Vector{{0.4}}, true);
+    Predictor on_double_only(double_only, config);
     ADD_FAILURE() << "reference-mp accepted a plant written for double only";
   } catch (const std::invalid_argument& error) {
     EXPECT_NE(std::string(error.what()).find("written for double only"), std::string::npos)

@@ -75,9 +75,9 @@ Predictor::Predictor(const Plant& plant, const PredictorConfig& config)
   // plant written for double only is refused here, not at the first prediction.
   if (config_.lookahead.name == "reference-mp" && !plant_.extended_precision_model()) {
     ThrowInvalidArgument(kPredictorContext, "lookahead.name", "\"reference-mp\"",
-                         "an integrator for double arithmetic: plant \"" + plant_.name() +
-                             "\" has no extended-precision model (InvertedPendulumPlant, "
-                             "LtiPlant and expression plants have one)");
+                         "a double-precision integrator for plant \"" + plant_.name() +
+                             "\" (written for double only: it has no extended-precision model; "
+                             "InvertedPendulumPlant, LtiPlant and expression plants have one)");
   }
   integrator_ = MakeIntegrator(LookaheadWithStepCount(config_.lookahead, config_.horizon));
   prediction_.g.resize(p);
