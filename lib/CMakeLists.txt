@@ -2,6 +2,7 @@
 add_library(lookahead
   src/core/errors.cc
   src/core/validation.cc
+  src/core/thread_cpu_time.cc
   src/systems/ode_system.cc
   src/systems/plant.cc
   src/systems/finite_difference_jacobian.cc
@@ -60,6 +61,7 @@ add_library(lookahead
   src/simulation/closed_loop_system.cc
   src/simulation/simulation_config.cc
   src/simulation/measurement_noise.cc
+  src/simulation/interval_integrators.cc
   src/simulation/closed_loop_simulator.cc
   src/simulation/closed_loop_case.cc
   src/simulation/closed_loop_case_overrides.cc
@@ -254,6 +256,32 @@ if(TARGET lookahead_cases)
   target_link_libraries(lookahead_sweep_cases PUBLIC lookahead_cases lookahead
                         PRIVATE tomlplusplus::tomlplusplus)
   lookahead_set_warnings(lookahead_sweep_cases)
+endif()
+
+# The tracking NMPC baseline (lookahead::nmpc, nmpc/nmpc_controller.h): multiple shooting over
+# the lookahead integrator, solved by IPOPT (Debian coinor-libipopt-dev, pkg-config ipopt),
+# included only by src/nmpc/nmpc_controller.cc. A target of its own so that the core never
+# needs IPOPT. Built when IPOPT is found, unless LOOKAHEAD_BUILD_NMPC is set OFF.
+if(PkgConfig_FOUND)
+  pkg_check_modules(LOOKAHEAD_IPOPT QUIET IMPORTED_TARGET ipopt)
+endif()
+option(LOOKAHEAD_BUILD_NMPC "Build lookahead::nmpc (needs IPOPT)" ${LOOKAHEAD_IPOPT_FOUND})
+if(LOOKAHEAD_BUILD_NMPC)
+  if(NOT LOOKAHEAD_IPOPT_FOUND)
+    message(FATAL_ERROR "LOOKAHEAD_BUILD_NMPC is ON but IPOPT (pkg-config ipopt) was not "
+                        "found: install coinor-libipopt-dev, or set it OFF")
+  endif()
+  add_library(lookahead_nmpc
+    src/nmpc/nmpc_options.cc
+    src/nmpc/multiple_shooting_problem.cc
+    src/nmpc/nmpc_controller.cc
+    src/nmpc/nmpc_compute_statistics.cc
+    src/nmpc/nmpc_closed_loop.cc
+  )
+  add_library(lookahead::nmpc ALIAS lookahead_nmpc)
+  set_target_properties(lookahead_nmpc PROPERTIES EXPORT_NAME nmpc)
+  target_link_libraries(lookahead_nmpc PUBLIC lookahead PRIVATE PkgConfig::LOOKAHEAD_IPOPT)
+  lookahead_set_warnings(lookahead_nmpc)
 endif()
 
 if(LOOKAHEAD_INSTALL)

@@ -9,6 +9,7 @@ include(GoogleTest)
 add_library(lookahead_test_utilities
   test_utilities/analytic_systems.cc
   test_utilities/discrete_lti_flow.cc
+  test_utilities/duffing_plant.cc
   test_utilities/expect_invalid_argument.cc
   test_utilities/extended_lti_closed_form.cc
   test_utilities/singular_values.cc
@@ -230,6 +231,15 @@ if(TARGET lookahead_expression)
                        SOURCES test_utilities/allocation_counter
                        LINK lookahead::expression)
   endif()
+endif()
+
+# The NMPC baseline (lookahead::nmpc), when that target is built.
+if(TARGET lookahead_nmpc)
+  lookahead_add_test(nmpc/nmpc_options_test LABELS unit nmpc LINK lookahead::nmpc)
+  lookahead_add_test(nmpc/multiple_shooting_problem_test LABELS unit nmpc LINK lookahead::nmpc)
+  lookahead_add_test(nmpc/nmpc_controller_test LABELS unit nmpc LINK lookahead::nmpc)
+  lookahead_add_test(nmpc/nmpc_compute_statistics_test LABELS unit nmpc LINK lookahead::nmpc)
+  lookahead_add_test(nmpc/nmpc_closed_loop_test LABELS unit nmpc LINK lookahead::nmpc)
 endif()
 
 # Case files (issue 14): the parser, when lookahead::cases is built; a case file over a grid.

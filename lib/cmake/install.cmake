@@ -22,10 +22,11 @@ if(TARGET lookahead_expression)
 else()
   set(LOOKAHEAD_EXPRESSION_HEADERS_EXCLUDE PATTERN expression EXCLUDE)
 endif()
-# lookahead::cases, lookahead::sweep_cases and lookahead::sweep_mpi (when built) join it too:
-# their static libraries name toml++ and MPI as link-only dependencies, which the config finds
-# again; lookahead::cases also names lookahead::expression when it was built with it.
-foreach(component cases sweep_cases sweep_mpi)
+# lookahead::cases, lookahead::sweep_cases, lookahead::sweep_mpi and lookahead::nmpc (when
+# built) join it too: their static libraries name toml++, MPI and IPOPT as link-only
+# dependencies, which the config finds again; lookahead::cases also names lookahead::expression
+# when it was built with it.
+foreach(component cases sweep_cases sweep_mpi nmpc)
   if(TARGET lookahead_${component})
     install(TARGETS lookahead_${component} EXPORT lookaheadTargets
             ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
@@ -50,7 +51,7 @@ else()
 endif()
 # The components this package has, for find_package(lookahead COMPONENTS ...).
 set(LOOKAHEAD_CONFIG_COMPONENTS "")
-foreach(component expression cases sweep_cases sweep_mpi)
+foreach(component expression cases sweep_cases sweep_mpi nmpc)
   if(TARGET lookahead_${component})
     list(APPEND LOOKAHEAD_CONFIG_COMPONENTS ${component})
   endif()
@@ -59,6 +60,11 @@ if(TARGET lookahead_sweep_mpi)
   set(LOOKAHEAD_CONFIG_WITH_MPI ON)
 else()
   set(LOOKAHEAD_CONFIG_WITH_MPI OFF)
+endif()
+if(TARGET lookahead_nmpc)
+  set(LOOKAHEAD_CONFIG_WITH_NMPC ON)
+else()
+  set(LOOKAHEAD_CONFIG_WITH_NMPC OFF)
 endif()
 if(TARGET lookahead_cases)
   set(LOOKAHEAD_CONFIG_WITH_CASES ON)

@@ -10,6 +10,7 @@
 #include "lookahead/core/validation.h"
 #include "lookahead/integrators/fixed_step_grid.h"
 #include "lookahead/simulation/closed_loop_system.h"
+#include "lookahead/simulation/interval_integrators.h"
 
 namespace lookahead {
 namespace {
@@ -84,53 +85,6 @@ std::optional<std::string> DivergenceReason(const VectorConstRef& x, const Vecto
   }
   return std::nullopt;
 }
-
-// The loop integrator for intervals of the given length. A fixed-step loop configured by
-// step_size gets step_count = the number of such steps in the interval instead (the nearest
-// integer when the quotient is one up to 64 eps, otherwise its ceiling): the interval ends are
-// differences of times t0 + i * interval whose rounding grows with t, and with a step size the
-// grid would add a sliver step whenever that rounding exceeds its slack.
-std::unique_ptr<Integrator> MakeIntervalIntegrator(const IntegratorConfig& loop, double interval) {
-  IntegratorConfig config = loop;
-  if (IsFixedStepIntegratorName(config.name) && config.step_size) {
-    const double quotient = interval / *config.step_size;
-    const double nearest = std::round(quotient);
-    const double slack = 64.0 * std::numeric_limits<double>::epsilon() * std::max(1.0, quotient);
-    const double count = std::abs(quotient - nearest) <= slack ? nearest : std::ceil(quotient);
-    config.step_size.reset();
-    config.step_count = static_cast<int>(std::max(1.0, count));
-  }
-  return MakeIntegrator(config);
-}
-
-// The loop integrators of a grid: one for the nominal interval and one for a shorter last one.
-class IntervalIntegrators {
- public:
-  IntervalIntegrators(const IntegratorConfig& loop, const FixedStepGrid& grid)
-      : intervals_(grid.step_count()),
-        nominal_(MakeIntervalIntegrator(loop, grid.step_size())) {
-    const double last = grid.time(intervals_) - grid.time(intervals_ - 1);
-    if (std::abs(last - grid.step_size()) >
-        64.0 * std::numeric_limits<double>::epsilon() * std::abs(grid.time(intervals_))) {
-      last_ = MakeIntervalIntegrator(loop, last);
-    }
-  }
-
-  Integrator& For(std::int64_t interval) {
-    return (interval + 1 == intervals_ && last_) ? *last_ : *nominal_;
-  }
-
-  IntegratorStatistics statistics() const {
-    IntegratorStatistics total = nominal_->statistics();
-    if (last_) total += last_->statistics();
-    return total;
-  }
-
- private:
-  std::int64_t intervals_;
-  std::unique_ptr<Integrator> nominal_;
-  std::unique_ptr<Integrator> last_;
-};
 
 void MarkDiverged(SimulationResult& result, double t, std::string reason) {
   result.diverged = true;

@@ -14,18 +14,12 @@
 #include <stdexcept>
 #include <utility>
 
+#include "lookahead/core/thread_cpu_time.h"
 #include "lookahead/sweep/sweep_checkpoint.h"
 #include "lookahead/sweep/sweep_progress.h"
 
 namespace lookahead {
 namespace {
-
-// The calling thread's CPU time so far (0 where the clock is missing).
-double ThreadCpuSeconds() {
-  timespec now{};
-  if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now) != 0) return 0.0;
-  return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
-}
 
 SweepRow FailedRow(std::size_t index, std::size_t value_count, std::string reason) {
   SweepRow row;

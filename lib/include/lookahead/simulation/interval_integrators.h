@@ -1,0 +1,41 @@
+#pragma once
+/// @file
+/// The loop integrators of a time grid: one for its nominal interval, one for a shorter last
+/// interval, each taking a whole number of fixed steps per interval (no sliver steps).
+
+#include <cstdint>
+#include <memory>
+
+#include "lookahead/integrators/fixed_step_grid.h"
+#include "lookahead/integrators/integrator_config.h"
+
+namespace lookahead {
+
+/// The loop integrator for intervals of the given length. A fixed-step loop configured by
+/// step_size gets step_count = the number of such steps in the interval instead (the nearest
+/// integer when the quotient is one up to 64 eps, otherwise its ceiling): the interval ends are
+/// differences of times t0 + i * interval whose rounding grows with t, and with a step size the
+/// grid would add a sliver step whenever that rounding exceeds its slack.
+/// @throws std::invalid_argument as MakeIntegrator.
+std::unique_ptr<Integrator> MakeIntervalIntegrator(const IntegratorConfig& loop, double interval);
+
+/// The integrators of MakeIntervalIntegrator for the intervals of a grid: For(i) is the one
+/// for interval i (the last one's own when it is shorter than the others).
+class IntervalIntegrators {
+ public:
+  IntervalIntegrators(const IntegratorConfig& loop, const FixedStepGrid& grid);
+
+  Integrator& For(std::int64_t interval) {
+    return (interval + 1 == intervals_ && last_) ? *last_ : *nominal_;
+  }
+
+  /// The counters of both, summed.
+  IntegratorStatistics statistics() const;
+
+ private:
+  std::int64_t intervals_;
+  std::unique_ptr<Integrator> nominal_;
+  std::unique_ptr<Integrator> last_;
+};
+
+}  // namespace lookahead
