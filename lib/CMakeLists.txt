@@ -85,6 +85,8 @@ add_library(lookahead
   src/sweep/sweep_collector.cc
   src/sweep/sweep_runner.cc
   src/sweep/mpi_launch.cc
+  src/nmpc/nmpc_options.cc
+  src/simulation/step_compute_statistics.cc
 )
 add_library(lookahead::lookahead ALIAS lookahead)
 include(GNUInstallDirs)
@@ -211,6 +213,7 @@ if(LOOKAHEAD_BUILD_CASES)
     src/cases/reference_section.cc
     src/cases/controller_variants_section.cc
     src/cases/case_file.cc
+    src/cases/nmpc_section.cc
   )
   add_library(lookahead::cases ALIAS lookahead_cases)
   set_target_properties(lookahead_cases PROPERTIES EXPORT_NAME cases)
@@ -261,7 +264,8 @@ endif()
 # The tracking NMPC baseline (lookahead::nmpc, nmpc/nmpc_controller.h): multiple shooting over
 # the lookahead integrator, solved by IPOPT (Debian coinor-libipopt-dev, pkg-config ipopt),
 # included only by src/nmpc/nmpc_controller.cc. A target of its own so that the core never
-# needs IPOPT. Built when IPOPT is found, unless LOOKAHEAD_BUILD_NMPC is set OFF.
+# needs IPOPT; NmpcOptions and its validation are in the core, so that case files read an
+# [nmpc] section without it. Built when IPOPT is found, unless LOOKAHEAD_BUILD_NMPC is set OFF.
 if(PkgConfig_FOUND)
   pkg_check_modules(LOOKAHEAD_IPOPT QUIET IMPORTED_TARGET ipopt)
 endif()
@@ -272,11 +276,11 @@ if(LOOKAHEAD_BUILD_NMPC)
                         "found: install coinor-libipopt-dev, or set it OFF")
   endif()
   add_library(lookahead_nmpc
-    src/nmpc/nmpc_options.cc
     src/nmpc/multiple_shooting_problem.cc
     src/nmpc/nmpc_controller.cc
     src/nmpc/nmpc_compute_statistics.cc
     src/nmpc/nmpc_closed_loop.cc
+    src/nmpc/nmpc_case.cc
   )
   add_library(lookahead::nmpc ALIAS lookahead_nmpc)
   set_target_properties(lookahead_nmpc PROPERTIES EXPORT_NAME nmpc)

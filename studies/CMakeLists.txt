@@ -95,6 +95,11 @@ if(TARGET lookahead_cases)
     target_link_libraries(${program} PRIVATE lookahead_case_program)
     add_dependencies(programs ${program})
   endforeach()
+  # track runs a case of controller.kind = "nmpc" when the NMPC baseline is built.
+  if(TARGET lookahead_nmpc)
+    target_link_libraries(track PRIVATE lookahead::nmpc)
+    target_compile_definitions(track PRIVATE LOOKAHEAD_TRACK_WITH_NMPC)
+  endif()
 endif()
 
 # sweep (issue 16): a case file over a grid, on threads or MPI ranks; one of the `programs`.

@@ -4,7 +4,9 @@
 // integrators, simulation; the shared flags override the file) and reports the metrics: the
 // error integral over [analysis] error_window, mean and max |r - y| there, peak |u| and |u'|,
 // divergence with its time and reason. A memoryless plant y = g(u) runs the flow
-// u' = alpha (dg/du)^{-1} (r - g(u)) instead (RunMemorylessFlow).
+// u' = alpha (dg/du)^{-1} (r - g(u)) instead (RunMemorylessFlow); a case of controller.kind =
+// "nmpc" runs the NMPC baseline (RunNmpcCase, built with lookahead::nmpc) and reports its
+// compute per control step as well.
 // Run:    track CASE.toml [--out DIR] [--T T] [--alpha A] [--loop-integrator NAME] [--dt DT]
 //         [--lookahead-integrator NAME] [--lookahead-steps N] [--rtol R] [--atol A]
 //         [--sensitivity NAME] [--preview t+T|t] [--law paper|feedforward]
@@ -28,6 +30,9 @@
 #include "lookahead/io/gnuplot_figure.h"
 #include "lookahead/io/json_summary.h"
 #include "lookahead/simulation/memoryless_experiment.h"
+#ifdef LOOKAHEAD_TRACK_WITH_NMPC
+#include "lookahead/nmpc/nmpc_case.h"
+#endif
 
 namespace {
 
@@ -106,6 +111,40 @@ int RunClosedLoop(const StudyOptions& options, const CaseProgram& program) {
   summary.Write(options.out / "summary.json");
   return 0;
 }
+
+#ifdef LOOKAHEAD_TRACK_WITH_NMPC
+// controller.kind = "nmpc": the NMPC in the sampled-data loop (RunNmpcCase), its metrics and
+// compute per step, the same CSV and figures (u' is NaN: the NMPC has no input rate).
+int RunNmpc(const StudyOptions& options, const CaseProgram& program) {
+  const CaseFile& file = program.file();
+  const NmpcCaseRun nmpc = RunNmpcCase(file.closed_loop, file.nmpc);
+  const ClosedLoopCaseRun run = AsClosedLoopCaseRun(nmpc);
+  JsonSummary summary(options.study, options.command_line);
+  program.Describe(summary, options);
+  nlohmann::json json = NmpcCaseRunToJson(nmpc);
+  const SimulationResult& r = run.result;
+  json["metrics"]["max_abs_error"] =
+      MaxErrorInWindow(r.time, r.references, r.outputs, run.metrics.error_window);
+  summary.AddCase(json);
+  const NmpcComputeStatistics& compute = nmpc.run.compute;
+  std::printf("%s: %s (nmpc, N = %d), error integral %.6g over [%g, %g], peak |u| %.6g, "
+              "CPU per step median %.0f us, p99 %.0f us, max %.0f us, %.2f IPOPT iterations "
+              "per step, %d failures of %d solves%s\n",
+              options.study.c_str(), run.spec.label.c_str(), file.nmpc.horizon_steps,
+              run.metrics.error_integral, run.metrics.error_window[0],
+              run.metrics.error_window[1], run.metrics.peak_abs_input, compute.median_cpu_us,
+              compute.p99_cpu_us, compute.max_cpu_us, compute.mean_iterations, compute.failures,
+              compute.solves, run.metrics.diverged ? ", diverged" : "");
+  const std::vector<std::string> csv = WriteCaseCsvFiles({run}, options.out);
+  RenderTrackFigures(run.spec.label, r.time, r.outputs, r.references, r.inputs, r.input_rates,
+                     TrackingErrorFigure(run.spec.label + ": tracking error", {run}),
+                     options.out);
+  summary.root()["outputs"] = OutputFilesJson(
+      {"track_output", "track_error", "track_input", "track_input_rate"}, csv);
+  summary.Write(options.out / "summary.json");
+  return 0;
+}
+#endif
 
 // The memoryless flow's metrics and CSV (t, u.., y.., r.., error, udot..).
 nlohmann::json MemorylessJson(const CaseFile& file, const MemorylessFlowRun& run) {
@@ -189,6 +228,7 @@ int main(int argc, char** argv) {
   CaseProgram program({{"--quick", "track runs the case as its file gives it (shorten "
                                    "[simulation] t_final instead)"},
                        {"--seed", "nothing in track is random"}});
+  program.AcceptNmpcCases();
   return RunStudy(
       argc, argv,
       program.Description(
@@ -198,8 +238,20 @@ int main(int argc, char** argv) {
           "figures of y against r, the error on a log axis, u and u'. Shared flags override the "
           "file, the controller variants' flags (--law, --newton, --input-limits, ...) its "
           "[controller] keys.",
-          [&](const StudyOptions& options) { program.Load(options); }),
+          [&](const StudyOptions& options) {
+            program.Load(options);
+#ifndef LOOKAHEAD_TRACK_WITH_NMPC
+            if (program.file().is_nmpc()) {
+              program.file().Fail("controller.kind",
+                                  "\"nmpc\": this build has no lookahead::nmpc (IPOPT was not "
+                                  "found: install coinor-libipopt-dev and rebuild)");
+            }
+#endif
+          }),
       [&](const StudyOptions& options) {
+#ifdef LOOKAHEAD_TRACK_WITH_NMPC
+        if (program.file().is_nmpc()) return RunNmpc(options, program);
+#endif
         return program.file().memoryless_plant ? RunMemoryless(options, program)
                                                : RunClosedLoop(options, program);
       });

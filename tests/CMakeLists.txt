@@ -245,6 +245,7 @@ endif()
 # Case files (issue 14): the parser, when lookahead::cases is built; a case file over a grid.
 if(TARGET lookahead_cases)
   lookahead_add_test(cases/case_file_test LABELS unit LINK lookahead_cases)
+  lookahead_add_test(cases/nmpc_section_test LABELS unit LINK lookahead_cases)
   lookahead_add_test(sweep_cases/case_sweep_test LABELS sweep STANDALONE
                      LINK lookahead_sweep_cases)
   set_source_files_properties(sweep_cases/case_sweep_test.cc PROPERTIES COMPILE_DEFINITIONS
@@ -345,6 +346,14 @@ if(LOOKAHEAD_BUILD_STUDIES)
              COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cases/bad_case_files_test.sh
                      $<TARGET_FILE_DIR:track> ${CMAKE_BINARY_DIR}/case-tests/bad ${case_expressions})
     set_tests_properties(cases.bad_files PROPERTIES LABELS cases TIMEOUT 600)
+    # track on the NMPC case file, and the flags and programs an NMPC case refuses.
+    if(TARGET lookahead_nmpc)
+      add_test(NAME cases.nmpc_track
+               COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cases/nmpc_case_test.sh
+                       $<TARGET_FILE_DIR:track> ${PROJECT_SOURCE_DIR}/data/cases
+                       ${CMAKE_BINARY_DIR}/case-tests/nmpc)
+      set_tests_properties(cases.nmpc_track PROPERTIES LABELS "cases;nmpc" TIMEOUT 300)
+    endif()
     # The controller variants of case files against the library (issue 17).
     lookahead_add_test(cases/case_controller_variants_test LABELS cases STANDALONE
                        LINK lookahead_cases)

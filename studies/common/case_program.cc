@@ -81,6 +81,25 @@ void RequireNewtonFlagsFit(const CaseFile& file, const StudyOptions& options) {
   }
 }
 
+// An NMPC case takes the loop's and the lookahead's flags (the lookahead integrator advances
+// its shooting intervals); the Newton-flow controller's flags have nothing to set.
+void RefuseNewtonFlowFlags(const StudyOptions& options) {
+  const nlohmann::json given = options.ToJson();
+  for (const char* key : {"T", "alpha", "preview", "sensitivity"}) {
+    if (given.at(key).is_null()) continue;
+    std::string flag = std::string("--") + key;
+    for (char& ch : flag) ch = ch == '_' ? '-' : ch;
+    throw std::invalid_argument("Invalid command line: " + flag +
+                                ": controller.kind = \"nmpc\" has no Newton-flow controller "
+                                "(set the NMPC in [nmpc])");
+  }
+  if (HasControllerFlags(options)) {
+    throw std::invalid_argument("Invalid command line: " + GivenControllerFlags(options) +
+                                ": controller.kind = \"nmpc\" has no Newton-flow controller "
+                                "(its box is [controller.input_limits])");
+  }
+}
+
 }  // namespace
 
 CaseProgram::CaseProgram(std::vector<UnusedFlag> unused) : unused_(std::move(unused)) {}
@@ -108,7 +127,19 @@ void CaseProgram::Load(const StudyOptions& options) {
     const bool set = key == "quick" ? options.quick : !given.at(key).is_null();
     if (set) throw std::invalid_argument("Invalid command line: " + unused.flag + ": " + unused.why);
   }
-  CaseFile file = ApplyCaseOverrides(LoadCaseFile(path_), options.Overrides());
+  CaseFile file = LoadCaseFile(path_);
+  if (file.is_nmpc()) {
+    if (!accepts_nmpc_) {
+      file.Fail("controller.kind", "\"nmpc\": this program analyses the Newton-flow loop; "
+                                   "track runs the NMPC");
+    }
+    RefuseNewtonFlowFlags(options);
+    file = ApplyCaseOverrides(std::move(file), options.Overrides());
+    ValidateNmpcCase(file);
+    file_ = std::move(file);
+    return;
+  }
+  file = ApplyCaseOverrides(std::move(file), options.Overrides());
   if (file.memoryless_plant) {
     RefuseLookaheadFlags(options);
     if (HasControllerFlags(options)) {

@@ -47,6 +47,10 @@ class CaseProgram {
   /// @throws CaseFileError or std::invalid_argument (usage errors, exit status 2).
   void Load(const StudyOptions& options);
 
+  /// Lets Load take a case of controller.kind = "nmpc" (track runs it); other programs refuse
+  /// one (exit 2), as they analyse the Newton-flow loop.
+  void AcceptNmpcCases() { accepts_nmpc_ = true; }
+
   /// The loaded case (after Load).
   const CaseFile& file() const { return *file_; }
 
@@ -59,6 +63,7 @@ class CaseProgram {
   std::vector<UnusedFlag> unused_;
   std::string path_;
   std::optional<CaseFile> file_;
+  bool accepts_nmpc_ = false;
 };
 
 }  // namespace lookahead

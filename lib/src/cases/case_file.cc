@@ -7,6 +7,7 @@
 #include "lookahead/analysis/equilibrium.h"
 #include "lookahead/core/validation.h"
 #include "controller_variants_section.h"
+#include "nmpc_section.h"
 #include "plant_section.h"
 #include "reference_section.h"
 #include "section_reader.h"
@@ -57,7 +58,9 @@ void ReadController(SectionReader controller, ClosedLoopCase& c, int k, bool mem
   } catch (const std::invalid_argument& error) {
     controller.FailAt(alpha ? "alpha" : "alpha_schedule", error.what());
   }
-  std::vector<std::string> known = {"T", "alpha", "alpha_schedule", "preview", "derivative_method"};
+  controller.OptionalChoice("kind", cases_internal::ControllerKindNames());
+  std::vector<std::string> known = {"kind", "T", "alpha", "alpha_schedule", "preview",
+                                    "derivative_method"};
   for (const std::string& key : cases_internal::ControllerVariantKeys()) known.push_back(key);
   controller.Finish(known);
 }
@@ -182,6 +185,47 @@ std::string KeyOfValidationError(ClosedLoopCasePart part, const std::string& fie
   return "";
 }
 
+// What an NMPC case needs beyond its [nmpc] keys: a sample period (the shooting interval), a
+// fixed-step lookahead (exact discrete sensitivities), valid integrators and loop settings,
+// the error window inside the run.
+}  // namespace
+
+void ValidateNmpcCase(const CaseFile& file) {
+  const ClosedLoopCase& c = file.closed_loop;
+  if (!c.sample_period) {
+    file.Fail("simulation.sample_period",
+              "missing required key: controller.kind = \"nmpc\" solves once per sample period, "
+              "its shooting interval");
+  }
+  if (!IsFixedStepIntegratorName(c.lookahead.name)) {
+    file.Fail("lookahead.name", "\"" + c.lookahead.name +
+                                    "\": the NMPC's shooting intervals need a fixed-step scheme "
+                                    "(euler, rk4, odeint-rk4), whose discrete sensitivities are "
+                                    "exact");
+  }
+  const auto check = [&](const std::string& prefix, const auto& body) {
+    try {
+      body();
+    } catch (const std::invalid_argument& error) {
+      const std::string field = FieldOfMessage(error.what());
+      file.Fail(field.empty() ? prefix : prefix + "." + field, error.what());
+    }
+  };
+  check("loop", [&] { ValidateIntegratorConfig(c.loop); });
+  check("lookahead", [&] { ValidateIntegratorConfig(c.lookahead); });
+  check("simulation", [&] { ResolveSimulationConfig(SimulationConfigOf(c)); });
+  const auto& [a, b] = c.error_window;
+  if (!(0.0 <= a && a < b && b <= c.t_final)) {
+    file.Fail("analysis.error_window", "must be inside [0, t_final = " +
+                                           FormatNumber(c.t_final) + "], a < b");
+  }
+  check("nmpc", [&] {
+    ValidateNmpcOptions(file.nmpc, c.plant->input_dimension(), c.plant->output_dimension());
+  });
+}
+
+namespace {
+
 void ValidateAtKeys(const CaseFile& file) {
   try {
     ValidateClosedLoopCase(file.closed_loop);
@@ -230,15 +274,32 @@ CaseFile ParseCaseText(const std::string& text, const std::string& source_name) 
       cases_internal::ReadReferenceSection(root.Table("reference"), k);
   c.reference = reference.reference;
   file.constant_reference = reference.constant_value;
-  ReadController(root.Table("controller"), c, k, memoryless);
+  const SectionReader controller = root.Table("controller");
+  file.controller_kind = SectionReader(controller)
+                             .OptionalChoice("kind", cases_internal::ControllerKindNames())
+                             .value_or("newton-flow");
+  if (file.is_nmpc()) {
+    if (memoryless) controller.FailAt("kind", kMemoryless);
+    cases_internal::ReadNmpcController(controller, file.nmpc, k);
+    cases_internal::ReadNmpcSection(root.OptionalTable("nmpc"), file.nmpc, k,
+                                    plant.plant->output_dimension());
+  } else {
+    root.Refuse("nmpc", "controller.kind = \"newton-flow\" (set kind = \"nmpc\" to run the "
+                        "NMPC)");
+    ReadController(controller, c, k, memoryless);
+  }
   if (memoryless) root.Refuse("lookahead", kMemoryless);
   ReadIntegrator(root.OptionalTable("loop"), c.loop);
   ReadIntegrator(root.OptionalTable("lookahead"), c.lookahead);
   ReadSimulation(root.Table("simulation"), c, n, k, memoryless);
   ReadAnalysis(root.OptionalTable("analysis"), file, k, memoryless);
   root.Finish({"label", "plant", "reference", "controller", "loop", "lookahead", "simulation",
-               "analysis"});
-  if (!memoryless) ValidateAtKeys(file);
+               "analysis", "nmpc"});
+  if (file.is_nmpc()) {
+    ValidateNmpcCase(file);
+  } else if (!memoryless) {
+    ValidateAtKeys(file);
+  }
   return file;
 }
 
@@ -309,7 +370,10 @@ CaseFile ApplyCaseOverrides(CaseFile file, const CaseOverrides& overrides) {
 
 nlohmann::json CaseFileToJson(const CaseFile& file) {
   nlohmann::json json = {{"path", file.source}, {"text", file.text}};
-  if (!file.memoryless_plant) {
+  if (file.is_nmpc()) {
+    json["controller"] = {{"kind", "nmpc"}};
+    json["nmpc"] = NmpcOptionsToJson(file.nmpc);
+  } else if (!file.memoryless_plant) {
     json["controller"] = cases_internal::ControllerVariantsToJson(file.closed_loop);
   }
   return json;

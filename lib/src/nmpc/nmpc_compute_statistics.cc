@@ -1,28 +1,21 @@
 #include "lookahead/nmpc/nmpc_compute_statistics.h"
 
 #include <algorithm>
-#include <cmath>
+#include <utility>
+
+#include "lookahead/simulation/step_compute_statistics.h"
 
 namespace lookahead {
-namespace {
-
-// The p-th percentile by nearest rank of sorted values (size >= 1), 0 < p <= 1.
-double NearestRank(const std::vector<double>& sorted, double p) {
-  const auto rank = static_cast<std::size_t>(std::ceil(p * static_cast<double>(sorted.size())));
-  return sorted[std::clamp<std::size_t>(rank, 1, sorted.size()) - 1];
-}
-
-}  // namespace
 
 NmpcComputeStatistics SummarizeNmpcSolves(const std::vector<NmpcSolveRecord>& solves) {
   NmpcComputeStatistics statistics;
   statistics.solves = static_cast<int>(solves.size());
   if (solves.empty()) return statistics;
-  std::vector<double> micros;
-  micros.reserve(solves.size());
+  std::vector<double> seconds;
+  seconds.reserve(solves.size());
   double iterations = 0.0;
   for (const NmpcSolveRecord& solve : solves) {
-    micros.push_back(1e6 * solve.cpu_seconds);
+    seconds.push_back(solve.cpu_seconds);
     iterations += solve.iterations;
     statistics.max_iterations = std::max(statistics.max_iterations, solve.iterations);
     if (!solve.applied) ++statistics.failures;
@@ -36,13 +29,11 @@ NmpcComputeStatistics SummarizeNmpcSolves(const std::vector<NmpcSolveRecord>& so
       ++known->second;
     }
   }
-  std::sort(micros.begin(), micros.end());
-  const std::size_t middle = micros.size() / 2;
-  statistics.median_cpu_us = micros.size() % 2 == 1 ? micros[middle]
-                                                    : 0.5 * (micros[middle - 1] + micros[middle]);
-  statistics.p95_cpu_us = NearestRank(micros, 0.95);
-  statistics.p99_cpu_us = NearestRank(micros, 0.99);
-  statistics.max_cpu_us = micros.back();
+  const StepComputeStatistics cpu = SummarizeStepCpu(std::move(seconds));
+  statistics.median_cpu_us = cpu.median_cpu_us;
+  statistics.p95_cpu_us = cpu.p95_cpu_us;
+  statistics.p99_cpu_us = cpu.p99_cpu_us;
+  statistics.max_cpu_us = cpu.max_cpu_us;
   statistics.mean_iterations = iterations / static_cast<double>(solves.size());
   return statistics;
 }

@@ -59,18 +59,6 @@ const Plant& ModelOf(const ClosedLoopCase& spec) {
   return spec.model ? *spec.model : *spec.plant;
 }
 
-SimulationConfig SimulationConfigOf(const ClosedLoopCase& spec) {
-  SimulationConfig simulation;
-  simulation.t_final = spec.t_final;
-  simulation.output_step = spec.output_step;
-  simulation.loop = spec.loop;
-  simulation.sample_period = spec.sample_period;
-  simulation.measurement_noise = spec.measurement_noise;
-  simulation.input_delay_samples = spec.input_delay_samples;
-  simulation.allow_model_mismatch = spec.model != nullptr;
-  return simulation;
-}
-
 // Runs check(); a std::invalid_argument from it becomes InvalidClosedLoopCase(part).
 template <typename Check>
 void CheckPart(ClosedLoopCasePart part, Check&& check) {
@@ -84,6 +72,18 @@ void CheckPart(ClosedLoopCasePart part, Check&& check) {
 }
 
 }  // namespace
+
+SimulationConfig SimulationConfigOf(const ClosedLoopCase& spec) {
+  SimulationConfig simulation;
+  simulation.t_final = spec.t_final;
+  simulation.output_step = spec.output_step;
+  simulation.loop = spec.loop;
+  simulation.sample_period = spec.sample_period;
+  simulation.measurement_noise = spec.measurement_noise;
+  simulation.input_delay_samples = spec.input_delay_samples;
+  simulation.allow_model_mismatch = spec.model != nullptr;
+  return simulation;
+}
 
 void ValidateClosedLoopCase(const ClosedLoopCase& spec) {
   const std::string context = "ClosedLoopCase " + spec.label;

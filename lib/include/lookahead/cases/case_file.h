@@ -20,6 +20,13 @@
 ///   [simulation]   t_final, x0, u0, output_step, sample_period
 ///   [analysis]     error_window, target, T_range, alpha_range, map_T, map_alpha,
 ///                  confirmation_t_final
+///   controller.kind  "newton-flow" (default) or "nmpc": the NMPC baseline (nmpc_section.h)
+///                  with the [nmpc] table (horizon_steps, Q, R, terminal_weight,
+///                  max_iterations, tolerance, time_budget, hessian, warm_start,
+///                  accept_iteration_limit), the box of [controller.input_limits] (lower,
+///                  upper), [lookahead] as the shooting intervals' integrator (fixed-step) and
+///                  [simulation] sample_period (required) as their length; the Newton-flow
+///                  keys of [controller] are then refused
 /// Every unknown key, missing required key, value of the wrong type or dimension, and every
 /// setting the case cannot take is refused with a CaseFileError "FILE:LINE:COLUMN: key:
 /// message"; the semantic checks are ValidateClosedLoopCase's, reported at the key they concern.
@@ -37,6 +44,7 @@
 
 #include "lookahead/analysis/case_boundary.h"
 #include "lookahead/cases/case_file_error.h"
+#include "lookahead/nmpc/nmpc_options.h"
 #include "lookahead/simulation/closed_loop_case.h"
 #include "lookahead/simulation/closed_loop_case_overrides.h"
 #include "lookahead/simulation/memoryless_experiment.h"
@@ -68,6 +76,11 @@ struct CaseFile {
   /// The reference's value when it is constant (type = "constant"), else empty.
   std::optional<Vector> constant_reference;
   CaseAnalysis analysis;
+  /// controller.kind: "newton-flow" (closed_loop's controller) or "nmpc".
+  std::string controller_kind = "newton-flow";
+  /// kind "nmpc": the NMPC's options, its box from [controller.input_limits].
+  NmpcOptions nmpc;
+  bool is_nmpc() const { return controller_kind == "nmpc"; }
   /// Each key read from the file (dotted, e.g. "controller.T", "plant.f[1]") and each table
   /// ("plant") with the position of its value.
   std::map<std::string, SourcePosition> positions;
@@ -86,6 +99,13 @@ CaseFile ParseCaseText(const std::string& text, const std::string& source_name);
 /// Reads and parses the file at `path` (named by the path as given).
 /// @throws CaseFileError also when the file cannot be read (position 0:0).
 CaseFile LoadCaseFile(const std::filesystem::path& path);
+
+/// The checks of a case of controller.kind = "nmpc" beyond its keys' own (ParseCaseText runs
+/// them; run them again after overrides): [simulation] sample_period set, a fixed-step
+/// [lookahead], valid [loop] and [lookahead] settings and loop steps, the error window inside
+/// the run, the NMPC options (ValidateNmpcOptions).
+/// @throws CaseFileError at the key concerned.
+void ValidateNmpcCase(const CaseFile& file);
 
 /// The target of the equilibrium analyses: [analysis] target, else a constant reference's
 /// value. @throws CaseFileError at [reference] when there is neither (a reference that varies

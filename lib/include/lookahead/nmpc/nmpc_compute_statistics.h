@@ -8,8 +8,7 @@
 
 namespace lookahead {
 
-/// Over the solves of a run. Percentiles by nearest rank on the sorted CPU times: the p-th is
-/// the ceil(p s)-th smallest of s solves (the median the mean of the two middle ones for even s).
+/// Over the solves of a run; the CPU percentiles are SummarizeStepCpu's (nearest rank).
 struct NmpcComputeStatistics {
   int solves = 0;
   double median_cpu_us = 0.0;  ///< CPU microseconds per solve (NmpcSolveReport::cpu_seconds)

@@ -64,6 +64,10 @@ struct ClosedLoopCase {
 /// The controller settings of a case: gain, preview, law, Newton step and input limits.
 ControllerConfig ControllerConfigOf(const ClosedLoopCase& spec);
 
+/// The loop settings of a case: t_final, output_step, loop, sample_period, measurement noise,
+/// input delay, and allow_model_mismatch when it has a model.
+SimulationConfig SimulationConfigOf(const ClosedLoopCase& spec);
+
 /// A case after it ran.
 struct ClosedLoopCaseRun {
   ClosedLoopCase spec;
