@@ -62,6 +62,12 @@ lookahead_add_study(stability_boundary)
 # Robustness under model mismatch, noise and delay (issue 16), on the sweep engine.
 lookahead_add_study(robustness)
 lookahead_add_study(variants)
+# NR against the NMPC baseline (lookahead::nmpc), when IPOPT is found.
+if(TARGET lookahead_nmpc)
+  lookahead_add_study(nmpc_comparison)
+  target_link_libraries(nmpc_comparison PRIVATE lookahead::nmpc)
+  target_compile_definitions(run_all PRIVATE LOOKAHEAD_RUN_ALL_WITH_NMPC)
+endif()
 
 # The performance study (issue 7) times the toolkit with Google Benchmark and calls CVODES
 # directly for its raw baseline.

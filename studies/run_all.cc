@@ -2,7 +2,8 @@
 //
 // Runs, as child processes found next to this executable, position_ramp, position_sine,
 // pendulum_constant, pendulum_sine, platoon, memoryless, stability_boundary,
-// integrator_comparison, robustness, variants (and performance with --with-performance: it is
+// integrator_comparison, robustness, variants, nmpc_comparison (built with lookahead::nmpc)
+// (and performance with --with-performance: it is
 // long), each with --out OUT/<study> (plus --quick when given), its stdout saved to
 // OUT/<study>/stdout.txt and its stderr (progress) passed through. Progress on stderr: "[run_all] 3/8 pendulum_constant
 // ... done in 2.1 s". Then writes OUT/REPORT.md: every study's figures, its cases, and the
@@ -44,6 +45,9 @@ const std::vector<std::string> kStudies{"position_ramp",      "position_sine",
                                         "platoon",            "memoryless",
                                         "stability_boundary", "integrator_comparison",
                                         "robustness",         "variants",
+#ifdef LOOKAHEAD_RUN_ALL_WITH_NMPC
+                                        "nmpc_comparison",
+#endif
                                         "performance"};
 
 // Started first, because they take longest (34 s and 22 s of the 40 s run_all takes on 2

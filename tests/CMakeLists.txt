@@ -168,6 +168,7 @@ lookahead_add_test(simulation/memoryless_experiment_test LABELS unit)
 lookahead_add_test(simulation/platoon_test LABELS unit)
 lookahead_add_test(simulation/measurement_noise_test LABELS unit)
 lookahead_add_test(simulation/loop_imperfections_test LABELS unit)
+lookahead_add_test(simulation/step_compute_statistics_test LABELS unit)
 # Counts every malloc to prove the hot paths allocate nothing; it replaces malloc, which a
 # sanitizer's allocator owns, so it is left out of the sanitizer build.
 if(NOT LOOKAHEAD_SANITIZE)
@@ -311,6 +312,9 @@ if(LOOKAHEAD_BUILD_STUDIES)
     endif()
   endif()
   lookahead_add_study_test(variants)
+  if(TARGET nmpc_comparison)
+    lookahead_add_study_test(nmpc_comparison)
+  endif()
   # The set-up time script (README, "Findings and measurements") on bad arguments.
   add_test(NAME study.setup_time.usage
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/studies/setup_time_usage_test.sh

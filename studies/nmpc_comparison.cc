@@ -1,0 +1,325 @@
+// NR against NMPC: the Newton-Raphson flow controller and the tracking NMPC baseline
+// (lookahead::nmpc over IPOPT) in one process, on the same plant, the same lookahead
+// integrator and the same sampled-data loop, measured the same way (this thread's CPU time of
+// each control step).
+//
+// Case: the pendulum-sine case of paper Fig. 5 (a = 1, b = 0.2, r = pi/6 + (pi/8) sin t,
+// t to 35 s, E = int_5^35 |r - x1| dt), controller sampled at 100 Hz (h = 0.01, the paper's
+// Euler loop step; the plant advanced by one Euler step per sample, which is the paper's loop).
+// NR: T = 0.15, alpha = 20, the paper's Euler lookahead of 100 steps (step 0.0015): the paper
+// law and the feed-forward law, each without and with the box |u| <= 2 kept by the integral
+// control barrier function (gamma = 20). NMPC: Q = 100, R = 1e-4 (on u_i - u_{i-1}),
+// terminal weight 1, Gauss-Newton Hessian, each interval h integrated by Euler steps of
+// 0.0015 (7 steps, the NR lookahead's step), the same box where set; horizons N = 10, 20, 40
+// at tolerance 1e-6, N = 20 at 1e-3 and 1e-9 and without the box, and the RTI-like
+// max_iterations = 1, 2, 3 warm-started (the iterate applied; 1 also without the box). Per controller: E, mean |e|,
+// peak |u|, box violation, CPU per control step (median, p95, p99, max us), IPOPT iterations,
+// failures. The published acados and NR figures of the follow-up papers are listed beside
+// ours, labelled as published (they come from other plants and machines).
+// Run:    nmpc_comparison [--out DIR] [--quick]  (quick: t to 3 s, NR paper law and NMPC
+//         N = 10 without the box, converged and RTI-like with one iteration)
+// Writes: DIR/summary.json, DIR/<controller>.csv, DIR/nmpc_comparison_error_compute.{png,svg}
+//         (E against median CPU per step, one point per controller and setting),
+//         DIR/nmpc_comparison_trajectories.{png,svg} (x1 against r, and u); a table on stdout.
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "common/closed_loop_case.h"
+#include "common/closed_loop_study.h"
+#include "common/study_options.h"
+#include "lookahead/control/input_limits.h"
+#include "lookahead/control/newton_flow_controller.h"
+#include "lookahead/control/sinusoid_reference.h"
+#include "lookahead/core/validation.h"
+#include "lookahead/io/gnuplot_figure.h"
+#include "lookahead/io/json_summary.h"
+#include "lookahead/nmpc/nmpc_case.h"
+#include "lookahead/prediction/predictor.h"
+#include "lookahead/simulation/step_compute_statistics.h"
+#include "lookahead/systems/inverted_pendulum_plant.h"
+
+namespace {
+
+using namespace lookahead;
+
+constexpr double kFullRun = 35.0;     // s, the paper's
+constexpr double kQuickRun = 3.0;     // s
+constexpr double kWindowStart = 5.0;  // s, the paper's E starts at t = 5
+constexpr double kQuickWindowStart = 1.0;
+constexpr double kSamplePeriod = 0.01;  // s: 100 Hz, the paper's loop step
+constexpr double kHorizonT = 0.15;      // the NR lookahead horizon of Fig. 5
+constexpr double kAlpha = 20.0;
+constexpr double kLookaheadStep = kHorizonT / 100.0;  // the paper's 100 Euler steps
+constexpr double kInputBound = 2.0;     // |u| <= 2, as the variants study
+constexpr double kBarrierGamma = 20.0;  // gamma dt = 0.2 <= 1
+
+struct NrSetting {
+  std::string name;
+  ControlLaw law;
+  bool box;
+};
+
+struct NmpcSetting {
+  int horizon;
+  double tolerance;
+  int max_iterations;  // < 100: RTI-like, the iterate applied
+  bool box;
+};
+
+// A controller's run in the comparison's shape.
+struct ComparisonRow {
+  std::string controller;  // "NR" or "NMPC"
+  std::string setting;
+  ClosedLoopCaseRun run;
+  StepComputeStatistics compute;
+  double mean_iterations = 0.0;
+  int failures = 0;
+  double box_violation = 0.0;
+  nlohmann::json json;
+};
+
+ClosedLoopCase PendulumCase(bool quick) {
+  const double t_final = quick ? kQuickRun : kFullRun;
+  ClosedLoopCase c;
+  c.plant = std::make_shared<const InvertedPendulumPlant>(1.0, 0.2);
+  c.reference = std::make_shared<const SinusoidReference>(
+      Vector::Constant(1, std::numbers::pi / 6), Vector::Constant(1, std::numbers::pi / 8), 1.0);
+  c.T = kHorizonT;
+  c.gain = GainSchedule(kAlpha);
+  c.loop.name = "euler";
+  c.loop.step_size = kSamplePeriod;
+  c.lookahead.name = "euler";
+  c.lookahead.step_count.reset();
+  c.lookahead.step_size = kLookaheadStep;
+  c.sample_period = kSamplePeriod;
+  c.output_step = kSamplePeriod;  // every sample recorded: every control step is timed
+  c.t_final = t_final;
+  c.error_window = {quick ? kQuickWindowStart : kWindowStart, t_final};
+  return c;
+}
+
+std::vector<NrSetting> NrSettings(bool quick) {
+  if (quick) return {{"paper law", ControlLaw::kPaper, false}};
+  return {{"paper law", ControlLaw::kPaper, false},
+          {"paper law + box", ControlLaw::kPaper, true},
+          {"feed-forward law", ControlLaw::kFeedforward, false},
+          {"feed-forward law + box", ControlLaw::kFeedforward, true}};
+}
+
+std::vector<NmpcSetting> NmpcSettings(bool quick) {
+  if (quick) return {{10, 1e-6, 100, false}, {10, 1e-6, 1, false}};
+  return {{10, 1e-6, 100, true}, {20, 1e-6, 100, true}, {40, 1e-6, 100, true},
+          {20, 1e-3, 100, true}, {20, 1e-9, 100, true}, {20, 1e-6, 100, false},
+          {20, 1e-6, 1, true},   {20, 1e-6, 2, true},   {20, 1e-6, 3, true},
+          {20, 1e-6, 1, false}};
+}
+
+std::string NmpcSettingName(const NmpcSetting& s) {
+  std::string name = "N = " + std::to_string(s.horizon);
+  name += s.max_iterations < 100 ? ", " + std::to_string(s.max_iterations) + " it. (RTI-like)"
+                                  : ", tol " + FormatNumber(s.tolerance);
+  return name + (s.box ? " + box" : "");
+}
+
+InputLimits PendulumBox() { return SymmetricBox(Vector::Constant(1, kInputBound), kBarrierGamma); }
+
+// The NR run, then each of its control steps replayed and timed on a controller built alike.
+ComparisonRow RunNr(const ClosedLoopCase& base, const NrSetting& setting) {
+  ClosedLoopCase c = base;
+  c.label = "NR, " + setting.name;
+  c.law = setting.law;
+  if (setting.box) c.input_limits = PendulumBox();
+  ComparisonRow row{"NR", setting.name, RunClosedLoopCase(c), {}, 0.0, 0, 0.0, {}};
+  PredictorConfig predictor_config;
+  predictor_config.horizon = c.T;
+  predictor_config.lookahead = c.lookahead;
+  Predictor predictor(*c.plant, predictor_config);
+  NewtonFlowController controller(predictor, *c.reference, ControllerConfigOf(c));
+  row.compute = SummarizeStepCpu(TimeControllerSteps(controller, row.run.result));
+  row.box_violation = MaxLimitViolation(PendulumBox(), row.run.result.states, row.run.result.inputs);
+  row.json = ClosedLoopCaseToJson(row.run);
+  return row;
+}
+
+ComparisonRow RunNmpc(const ClosedLoopCase& base, const NmpcSetting& setting) {
+  ClosedLoopCase c = base;
+  c.label = "NMPC, " + NmpcSettingName(setting);
+  NmpcOptions options;
+  options.horizon_steps = setting.horizon;
+  options.output_weight = Vector::Constant(1, 100.0);
+  options.input_change_weight = Vector::Constant(1, 1e-4);
+  options.tolerance = setting.tolerance;
+  options.max_iterations = setting.max_iterations;
+  options.accept_iteration_limit = setting.max_iterations < 100;
+  options.hessian = "gauss-newton";
+  if (setting.box) {
+    options.input_lower = Vector::Constant(1, -kInputBound);
+    options.input_upper = Vector::Constant(1, kInputBound);
+  }
+  const NmpcCaseRun nmpc = RunNmpcCase(c, options);
+  ComparisonRow row{"NMPC", NmpcSettingName(setting), AsClosedLoopCaseRun(nmpc), {}, 0.0, 0,
+                    0.0, NmpcCaseRunToJson(nmpc)};
+  std::vector<double> cpu;
+  for (const NmpcSolveRecord& solve : nmpc.run.solves) cpu.push_back(solve.cpu_seconds);
+  row.compute = SummarizeStepCpu(cpu);
+  row.mean_iterations = nmpc.run.compute.mean_iterations;
+  row.failures = nmpc.run.compute.failures;
+  row.box_violation = MaxLimitViolation(PendulumBox(), row.run.result.states, row.run.result.inputs);
+  return row;
+}
+
+nlohmann::json ComputeJson(const StepComputeStatistics& compute) {
+  return {{"steps", compute.steps},
+          {"median_cpu_us", compute.median_cpu_us},
+          {"p95_cpu_us", compute.p95_cpu_us},
+          {"p99_cpu_us", compute.p99_cpu_us},
+          {"max_cpu_us", compute.max_cpu_us}};
+}
+
+// The follow-up papers' figures (other plants, machines and loops), for the report.
+nlohmann::json PublishedFigures() {
+  return nlohmann::json::array(
+      {{{"source", "published"}, {"plant", "quadrotor (flights, x86)"},
+        {"nr_ms_per_step", "0.5-0.9"}, {"nmpc", "acados NMPC"}, {"nmpc_ms_per_step", "2.2-2.4"},
+        {"nr_position_rmse_m", "0.18-0.29"}, {"nmpc_position_rmse_m", "0.41-0.75"}},
+       {{"source", "published"}, {"plant", "blimp"}, {"nr_ms_per_step", "1.3-1.5"},
+        {"nmpc", "NMPC"}, {"nmpc_ms_per_step", "20-34"}}});
+}
+
+void PrintTable(const std::string& study, const std::vector<ComparisonRow>& rows) {
+  std::printf("%s: pendulum sine (Fig. 5), E over the window, CPU us per control step\n",
+              study.c_str());
+  std::printf("%-6s %-32s %12s %9s %9s %9s %9s %9s %7s %6s\n", "ctrl", "setting", "E",
+              "peak|u|", "median", "p95", "p99", "max", "iter", "fail");
+  for (const ComparisonRow& row : rows) {
+    std::printf("%-6s %-32s %12.6g %9.4g %9.1f %9.1f %9.1f %9.1f %7.2f %6d\n",
+                row.controller.c_str(), row.setting.c_str(), row.run.metrics.error_integral,
+                row.run.metrics.peak_abs_input, row.compute.median_cpu_us,
+                row.compute.p95_cpu_us, row.compute.p99_cpu_us, row.compute.max_cpu_us,
+                row.mean_iterations, row.failures);
+  }
+}
+
+// E against the median CPU per step: one point per controller and setting.
+Figure ErrorComputeFigure(const std::vector<ComparisonRow>& rows) {
+  Figure figure;
+  figure.title = "Pendulum sine (Fig. 5): tracking error E against CPU per control step";
+  figure.x_label = "median CPU per control step (us, log scale)";
+  figure.y_label = "E = int |r - x1| dt over the window (log scale)";
+  figure.log_x = true;
+  figure.log_y = true;
+  figure.legend = LegendPosition::kBelow;
+  for (const ComparisonRow& row : rows) {
+    Series point;
+    point.label = row.controller + ", " + row.setting;
+    point.x = {row.compute.median_cpu_us};
+    point.y = {row.run.metrics.error_integral > 0.0 ? row.run.metrics.error_integral
+                                                    : std::nan("")};
+    point.style = "points";
+    point.color = row.controller == "NR" ? "#0072b2" : "#d55e00";  // blue NR, vermilion NMPC
+    figure.series.push_back(point);
+  }
+  return figure;
+}
+
+MultiPanelFigure TrajectoryFigure(const std::vector<ComparisonRow>& rows) {
+  MultiPanelFigure figure;
+  figure.title = "Pendulum sine (Fig. 5): NR against NMPC, 100 Hz";
+  Figure angle, input;
+  angle.title = "angle x1 and target r";
+  angle.x_label = input.x_label = "time t (s)";
+  angle.y_label = "x1 (rad)";
+  input.title = "input u (axis clipped to [-5, 5]: the free laws peak at 36 and 390)";
+  input.y_range = AxisRange{-5.0, 5.0};
+  input.y_label = "u";
+  angle.legend = input.legend = LegendPosition::kBelow;
+  Series reference = ReferenceSeries(rows.front().run, "target r(t)");
+  reference.style = "dashdot";
+  reference.color = "#000000";
+  angle.series.push_back(reference);
+  for (const ComparisonRow& row : rows) {
+    const bool shown = row.setting == "paper law" || row.setting == "feed-forward law + box" ||
+                       row.setting.rfind("N = 20, tol 1e-06 + box", 0) == 0 ||
+                       row.setting == "N = 20, 1 it. (RTI-like) + box" ||
+                       row.setting.rfind("N = 10", 0) == 0;
+    if (!shown) continue;
+    const std::string label = row.controller + ", " + row.setting;
+    angle.series.push_back(OutputSeries(row.run, label));
+    Series u;
+    u.label = label;
+    u.x = row.run.result.time;
+    u.y.assign(row.run.result.inputs.col(0).data(),
+               row.run.result.inputs.col(0).data() + row.run.result.inputs.rows());
+    input.series.push_back(u);
+  }
+  figure.panels = {angle, input};
+  return figure;
+}
+
+// Every shared flag would change one side of the comparison only, or the case both share.
+void Validate(const StudyOptions& options) {
+  const nlohmann::json given = options.ToJson();
+  for (const auto& [key, value] : given.items()) {
+    if (key == "quick" || key == "out" || value.is_null() || value.is_boolean()) continue;
+    std::string flag = "--" + key;
+    for (char& ch : flag) ch = ch == '_' ? '-' : ch;
+    throw std::invalid_argument("Invalid command line: " + flag +
+                                ": nmpc_comparison runs its fixed settings (the NR and the NMPC "
+                                "on the same loop and lookahead; see --help)");
+  }
+}
+
+int Run(const StudyOptions& options) {
+  const ClosedLoopCase base = PendulumCase(options.quick);
+  std::vector<ComparisonRow> rows;
+  for (const NrSetting& setting : NrSettings(options.quick)) rows.push_back(RunNr(base, setting));
+  for (const NmpcSetting& setting : NmpcSettings(options.quick)) {
+    std::fprintf(stderr, "[%s] NMPC %s\n", options.study.c_str(), NmpcSettingName(setting).c_str());
+    rows.push_back(RunNmpc(base, setting));
+  }
+  JsonSummary summary(options.study, options.command_line);
+  summary.root()["options"] = options.ToJson();
+  summary.root()["published"] = PublishedFigures();
+  std::vector<ClosedLoopCaseRun> runs;
+  for (ComparisonRow& row : rows) {
+    nlohmann::json json = row.json;
+    json["params"]["controller"] = row.controller;
+    json["params"]["setting"] = row.setting;
+    json["metrics"]["compute_per_step"] = ComputeJson(row.compute);
+    json["metrics"]["mean_ipopt_iterations"] = row.mean_iterations;
+    json["metrics"]["failures"] = row.failures;
+    json["metrics"]["box_violation"] = row.box_violation;
+    summary.AddCase(json);
+    runs.push_back(row.run);
+  }
+  PrintTable(options.study, rows);
+  const std::vector<std::string> csv = WriteCaseCsvFiles(runs, options.out);
+  RenderFigure(ErrorComputeFigure(rows), options.out / "nmpc_comparison_error_compute",
+               WideFigureOptions());
+  RenderOptions wide;
+  wide.width = 1600;
+  wide.height = 700;
+  RenderFigure(TrajectoryFigure(rows), options.out / "nmpc_comparison_trajectories", wide);
+  summary.root()["outputs"] = OutputFilesJson(
+      {"nmpc_comparison_error_compute", "nmpc_comparison_trajectories"}, csv);
+  summary.Write(options.out / "summary.json");
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return RunStudy(argc, argv,
+                  {"nmpc_comparison",
+                   "NR against NMPC: the Newton-Raphson flow controller (paper and feed-forward "
+                   "laws, with and without the barrier-kept box) and the tracking NMPC over "
+                   "IPOPT (horizons, tolerances, RTI-like iteration limits) on the pendulum-sine "
+                   "case of Fig. 5, the same plant, lookahead integrator and 100 Hz loop; E, "
+                   "peak |u|, box violation and CPU per control step.",
+                   nullptr, Validate},
+                  Run);
+}
