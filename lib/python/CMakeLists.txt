@@ -36,6 +36,11 @@ if(TARGET lookahead_cases)
   target_link_libraries(lookahead_python PRIVATE lookahead::cases)
   target_compile_definitions(lookahead_python PRIVATE LOOKAHEAD_PYTHON_CASES)
 endif()
+if(TARGET lookahead_nmpc)
+  target_sources(lookahead_python PRIVATE nmpc.cc)
+  target_link_libraries(lookahead_python PRIVATE lookahead::nmpc)
+  target_compile_definitions(lookahead_python PRIVATE LOOKAHEAD_PYTHON_NMPC)
+endif()
 # The bindings convert arguments and call the library, whose numerical code keeps -O3; at -O1
 # they compile in less CPU (see README, "From Python") and a call costs microseconds either way.
 target_compile_options(lookahead_python PRIVATE $<$<CONFIG:Release>:-O1>)
@@ -47,7 +52,7 @@ endif()
 # A static library linked into a shared module must be position-independent code. Without
 # semantic interposition the compiler still inlines and specialises the library's own
 # functions as it does for position-dependent code, so the C++ programs are not slowed.
-foreach(library IN ITEMS lookahead lookahead_expression lookahead_cases)
+foreach(library IN ITEMS lookahead lookahead_expression lookahead_cases lookahead_nmpc)
   if(TARGET ${library})
     set_target_properties(${library} PROPERTIES POSITION_INDEPENDENT_CODE ON)
     if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")

@@ -9,6 +9,7 @@
 
 namespace lookahead {
 struct ClosedLoopCaseRun;
+struct CaseFile;
 }  // namespace lookahead
 
 namespace lookahead::python {
@@ -31,6 +32,13 @@ void BindAnalysis(py::module_& module);
 void BindExpressions(py::module_& module);
 /// load_case, run_case, Case and CaseFileError (built with lookahead::cases).
 void BindCases(py::module_& module);
+
+/// NmpcController and NmpcRun (built with lookahead::nmpc).
+void BindNmpc(py::module_& module);
+/// Runs a case file of controller.kind = "nmpc" (RunNmpcCase) into a lookahead.NmpcRun, the GIL
+/// released while it runs. BindNmpc and BindSimulation must have run.
+py::object RunNmpcCaseObject(const CaseFile& file, py::object plant_object,
+                             py::object reference_object);
 
 /// lookahead.Prediction(g, dg_du, dg_dx), a named tuple of new arrays (copies). BindPrediction
 /// must have run.

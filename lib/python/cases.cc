@@ -91,7 +91,29 @@ py::object RunCase(py::handle case_or_path, const OverrideArguments& arguments) 
     loaded = LoadCase(case_or_path);
   }
   const CaseOverrides overrides = Overrides(arguments);
+  if (loaded->file.is_nmpc()) {
+    for (const auto& [name, given] :
+         {std::pair<const char*, bool>{"T", overrides.T.has_value()},
+          {"alpha", overrides.alpha.has_value()},
+          {"preview", overrides.preview.has_value()},
+          {"sensitivity", overrides.sensitivity.has_value()}}) {
+      if (given) {
+        throw py::value_error(loaded->file.source + ": " + name +
+                              ": controller.kind = \"nmpc\" has no Newton-flow controller "
+                              "(set the NMPC in [nmpc])");
+      }
+    }
+  }
   if (!overrides.empty()) loaded = WrapCase(ApplyCaseOverrides(std::move(loaded->file), overrides));
+  if (loaded->file.is_nmpc()) {
+#ifdef LOOKAHEAD_PYTHON_NMPC
+    ValidateNmpcCase(loaded->file);
+    return RunNmpcCaseObject(loaded->file, loaded->plant_object, loaded->reference_object);
+#else
+    throw py::value_error(loaded->file.source + ": controller.kind = \"nmpc\": this module was "
+                          "built without lookahead::nmpc (IPOPT)");
+#endif
+  }
   if (loaded->file.memoryless_plant) {
     throw py::value_error(loaded->file.source +
                           ": a memoryless plant has no closed loop of plant and lookahead; "
@@ -108,7 +130,9 @@ py::object RunCase(py::handle case_or_path, const OverrideArguments& arguments) 
 constexpr const char* kRunCaseDoc = R"doc(
 Runs the tracking case of a case file (TOML; README "Your own system from a case file") as the
 program `track` does: plant, reference, controller, loop and lookahead integrators and
-simulation from the file, then simulate() (RunClosedLoopCase); returns a SimulationResult.
+simulation from the file, then simulate() (RunClosedLoopCase); returns a SimulationResult, or
+for a case of controller.kind = "nmpc" the NMPC's NmpcRun (RunNmpcCase; T, alpha, preview and
+sensitivity are refused there).
 case: a path or a Case from load_case(). The keywords replace the file's settings as the
 programs' flags do (T, alpha, preview, sensitivity, loop_integrator, lookahead_integrator, dt,
 lookahead_steps, rtol, atol). Raises CaseFileError (a ValueError, 'FILE:LINE:COLUMN: key:

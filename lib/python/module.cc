@@ -43,6 +43,9 @@ PYBIND11_MODULE(lookahead, module) {
   BindExpressions(module);
 #endif
   BindSimulation(module);
+#ifdef LOOKAHEAD_PYTHON_NMPC
+  BindNmpc(module);
+#endif
   BindAnalysis(module);
 #ifdef LOOKAHEAD_PYTHON_CASES
   BindCases(module);
