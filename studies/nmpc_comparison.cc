@@ -3,7 +3,7 @@
 // integrator and the same sampled-data loop, measured the same way (this thread's CPU time of
 // each control step).
 //
-// Case: the pendulum-sine case of paper Fig. 5 (a = 1, b = 0.2, r = pi/6 + (pi/8) sin t,
+// Cases: the pendulum-sine case of paper Fig. 5 (a = 1, b = 0.2, r = pi/6 + (pi/8) sin t,
 // t to 35 s, E = int_5^35 |r - x1| dt), controller sampled at 100 Hz (h = 0.01, the paper's
 // Euler loop step; the plant advanced by one Euler step per sample, which is the paper's loop).
 // NR: T = 0.15, alpha = 20, the paper's Euler lookahead of 100 steps (step 0.0015): the paper
@@ -14,13 +14,20 @@
 // at tolerance 1e-6, N = 20 at 1e-3 and 1e-9 and without the box, and the RTI-like
 // max_iterations = 1, 2, 3 warm-started (the iterate applied; 1 also without the box). Per controller: E, mean |e|,
 // peak |u|, box violation, CPU per control step (median, p95, p99, max us), IPOPT iterations,
-// failures. The published acados and NR figures of the follow-up papers are listed beside
+// failures. Second case (full run only): the two tanks of data/cases/two_tanks.toml, a plant the
+// toolkit does not ship (x1' = u - c1 sqrt(x1), x2' = c1 sqrt(x1) - c2 sqrt(x2), y = x2,
+// c1 = 0.5, c2 = 0.4, written here as a Plant with exact Jacobians), level 1 from half-full
+// tanks, 40 s, E over [0, 40], sampled at 10 Hz (h = 0.1, Euler loop steps of 0.01); NR T = 1.5,
+// alpha = 1, RK4 lookahead steps of 0.03 (the case's 50), box 0.1 <= u <= 0.6; NMPC Q = 100,
+// R = 0.01, the same RK4 steps (4 per interval), N = 10, 20, 40 and RTI-like, the same box.
+// The published acados and NR figures of the follow-up papers are listed beside
 // ours, labelled as published (they come from other plants and machines).
 // Run:    nmpc_comparison [--out DIR] [--quick]  (quick: t to 3 s, NR paper law and NMPC
 //         N = 10 without the box, converged and RTI-like with one iteration)
 // Writes: DIR/summary.json, DIR/<controller>.csv, DIR/nmpc_comparison_error_compute.{png,svg}
-//         (E against median CPU per step, one point per controller and setting),
-//         DIR/nmpc_comparison_trajectories.{png,svg} (x1 against r, and u); a table on stdout.
+//         (E against median CPU per step, one point per controller and setting, a panel per
+//         case), DIR/nmpc_comparison_trajectories.{png,svg} (pendulum x1 against r, and u),
+//         DIR/nmpc_comparison_two_tanks.{png,svg} (level and pump, full run); a table on stdout.
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -31,6 +38,7 @@
 #include "common/closed_loop_case.h"
 #include "common/closed_loop_study.h"
 #include "common/study_options.h"
+#include "lookahead/control/constant_reference.h"
 #include "lookahead/control/input_limits.h"
 #include "lookahead/control/newton_flow_controller.h"
 #include "lookahead/control/sinusoid_reference.h"
@@ -57,6 +65,43 @@ constexpr double kLookaheadStep = kHorizonT / 100.0;  // the paper's 100 Euler s
 constexpr double kInputBound = 2.0;     // |u| <= 2, as the variants study
 constexpr double kBarrierGamma = 20.0;  // gamma dt = 0.2 <= 1
 
+// The two tanks (full run).
+constexpr double kTanksRun = 40.0;            // s
+constexpr double kTanksSamplePeriod = 0.1;    // s: 10 Hz
+constexpr double kTanksLoopStep = 0.01;       // s, the case file's Euler loop step
+constexpr double kTanksT = 1.5;
+constexpr double kTanksLookaheadStep = kTanksT / 50.0;  // the case file's 50 RK4 steps
+constexpr double kTanksPumpMin = 0.1;
+constexpr double kTanksPumpMax = 0.6;
+
+// x1' = u - c1 sqrt(x1), x2' = c1 sqrt(x1) - c2 sqrt(x2), y = x2 (levels > 0).
+class TwoTanksPlant final : public Plant {
+ public:
+  std::string name() const override { return "two-tanks"; }
+  int state_dimension() const override { return 2; }
+  int input_dimension() const override { return 1; }
+  void Dynamics(double, const VectorConstRef& x, const VectorConstRef& u,
+                VectorRef xdot) const override {
+    xdot(0) = u(0) - kC1 * std::sqrt(x(0));
+    xdot(1) = kC1 * std::sqrt(x(0)) - kC2 * std::sqrt(x(1));
+  }
+  bool has_analytic_jacobians() const override { return true; }
+  void DynamicsJacobians(double, const VectorConstRef& x, const VectorConstRef&, MatrixRef dfdx,
+                         MatrixRef dfdu) const override {
+    const double d1 = 0.5 * kC1 / std::sqrt(x(0));  // d(c1 sqrt(x1))/dx1
+    const double d2 = 0.5 * kC2 / std::sqrt(x(1));
+    dfdx << -d1, 0.0, d1, -d2;
+    dfdu << 1.0, 0.0;
+  }
+  void Output(const VectorConstRef& x, VectorRef y) const override { y(0) = x(1); }
+  bool has_analytic_output_jacobian() const override { return true; }
+  void OutputJacobian(const VectorConstRef&, MatrixRef dhdx) const override { dhdx << 0.0, 1.0; }
+
+ private:
+  static constexpr double kC1 = 0.5;
+  static constexpr double kC2 = 0.4;
+};
+
 struct NrSetting {
   std::string name;
   ControlLaw law;
@@ -70,8 +115,19 @@ struct NmpcSetting {
   bool box;
 };
 
+// One plant of the comparison: its case (plant, target, loop, lookahead, NR horizon and gain),
+// the box both controllers keep, and the NMPC's weights.
+struct PlantCase {
+  std::string name;  // "pendulum" or "two tanks"
+  ClosedLoopCase base;
+  InputLimits box;
+  double output_weight;
+  double input_change_weight;
+};
+
 // A controller's run in the comparison's shape.
 struct ComparisonRow {
+  std::string plant;       // PlantCase::name
   std::string controller;  // "NR" or "NMPC"
   std::string setting;
   ClosedLoopCaseRun run;
@@ -82,7 +138,7 @@ struct ComparisonRow {
   nlohmann::json json;
 };
 
-ClosedLoopCase PendulumCase(bool quick) {
+ClosedLoopCase PendulumBase(bool quick) {
   const double t_final = quick ? kQuickRun : kFullRun;
   ClosedLoopCase c;
   c.plant = std::make_shared<const InvertedPendulumPlant>(1.0, 0.2);
@@ -100,6 +156,42 @@ ClosedLoopCase PendulumCase(bool quick) {
   c.t_final = t_final;
   c.error_window = {quick ? kQuickWindowStart : kWindowStart, t_final};
   return c;
+}
+
+InputLimits PendulumBox() { return SymmetricBox(Vector::Constant(1, kInputBound), kBarrierGamma); }
+
+ClosedLoopCase TanksBase() {
+  ClosedLoopCase c;
+  c.plant = std::make_shared<const TwoTanksPlant>();
+  c.reference = std::make_shared<const ConstantReference>(Vector::Constant(1, 1.0));
+  c.T = kTanksT;
+  c.gain = GainSchedule(1.0);
+  c.loop.name = "euler";
+  c.loop.step_size = kTanksLoopStep;
+  c.lookahead.name = "rk4";
+  c.lookahead.step_count.reset();
+  c.lookahead.step_size = kTanksLookaheadStep;
+  c.sample_period = kTanksSamplePeriod;
+  c.output_step = kTanksSamplePeriod;
+  c.x0 = Vector::Constant(2, 0.5);
+  c.u0 = Vector::Constant(1, 0.3);
+  c.t_final = kTanksRun;
+  c.error_window = {0.0, kTanksRun};
+  return c;
+}
+
+InputLimits TanksBox() {
+  InputLimits box;
+  box.lower = Vector::Constant(1, kTanksPumpMin);
+  box.upper = Vector::Constant(1, kTanksPumpMax);
+  box.gamma = kBarrierGamma / 2.0;  // gamma h = 1 at 10 Hz: the barrier's Euler bound
+  return box;
+}
+
+std::vector<PlantCase> PlantCases(bool quick) {
+  std::vector<PlantCase> cases{{"pendulum", PendulumBase(quick), PendulumBox(), 100.0, 1e-4}};
+  if (!quick) cases.push_back({"two tanks", TanksBase(), TanksBox(), 100.0, 0.01});
+  return cases;
 }
 
 std::vector<NrSetting> NrSettings(bool quick) {
@@ -125,50 +217,52 @@ std::string NmpcSettingName(const NmpcSetting& s) {
   return name + (s.box ? " + box" : "");
 }
 
-InputLimits PendulumBox() { return SymmetricBox(Vector::Constant(1, kInputBound), kBarrierGamma); }
-
 // The NR run, then each of its control steps replayed and timed on a controller built alike.
-ComparisonRow RunNr(const ClosedLoopCase& base, const NrSetting& setting) {
-  ClosedLoopCase c = base;
-  c.label = "NR, " + setting.name;
+ComparisonRow RunNr(const PlantCase& plant_case, const NrSetting& setting) {
+  ClosedLoopCase c = plant_case.base;
+  c.label = plant_case.name + ", NR, " + setting.name;
   c.law = setting.law;
-  if (setting.box) c.input_limits = PendulumBox();
-  ComparisonRow row{"NR", setting.name, RunClosedLoopCase(c), {}, 0.0, 0, 0.0, {}};
+  if (setting.box) c.input_limits = plant_case.box;
+  ComparisonRow row{plant_case.name, "NR", setting.name, RunClosedLoopCase(c), {}, 0.0, 0, 0.0,
+                    {}};
   PredictorConfig predictor_config;
   predictor_config.horizon = c.T;
   predictor_config.lookahead = c.lookahead;
   Predictor predictor(*c.plant, predictor_config);
   NewtonFlowController controller(predictor, *c.reference, ControllerConfigOf(c));
   row.compute = SummarizeStepCpu(TimeControllerSteps(controller, row.run.result));
-  row.box_violation = MaxLimitViolation(PendulumBox(), row.run.result.states, row.run.result.inputs);
+  row.box_violation =
+      MaxLimitViolation(plant_case.box, row.run.result.states, row.run.result.inputs);
   row.json = ClosedLoopCaseToJson(row.run);
   return row;
 }
 
-ComparisonRow RunNmpc(const ClosedLoopCase& base, const NmpcSetting& setting) {
-  ClosedLoopCase c = base;
-  c.label = "NMPC, " + NmpcSettingName(setting);
+ComparisonRow RunNmpc(const PlantCase& plant_case, const NmpcSetting& setting) {
+  ClosedLoopCase c = plant_case.base;
+  c.label = plant_case.name + ", NMPC, " + NmpcSettingName(setting);
   NmpcOptions options;
   options.horizon_steps = setting.horizon;
-  options.output_weight = Vector::Constant(1, 100.0);
-  options.input_change_weight = Vector::Constant(1, 1e-4);
+  options.output_weight = Vector::Constant(1, plant_case.output_weight);
+  options.input_change_weight = Vector::Constant(1, plant_case.input_change_weight);
   options.tolerance = setting.tolerance;
   options.max_iterations = setting.max_iterations;
   options.accept_iteration_limit = setting.max_iterations < 100;
   options.hessian = "gauss-newton";
   if (setting.box) {
-    options.input_lower = Vector::Constant(1, -kInputBound);
-    options.input_upper = Vector::Constant(1, kInputBound);
+    options.input_lower = plant_case.box.lower;
+    options.input_upper = plant_case.box.upper;
   }
   const NmpcCaseRun nmpc = RunNmpcCase(c, options);
-  ComparisonRow row{"NMPC", NmpcSettingName(setting), AsClosedLoopCaseRun(nmpc), {}, 0.0, 0,
-                    0.0, NmpcCaseRunToJson(nmpc)};
+  ComparisonRow row{plant_case.name,          "NMPC", NmpcSettingName(setting),
+                    AsClosedLoopCaseRun(nmpc), {},     0.0,
+                    0,                        0.0,    NmpcCaseRunToJson(nmpc)};
   std::vector<double> cpu;
   for (const NmpcSolveRecord& solve : nmpc.run.solves) cpu.push_back(solve.cpu_seconds);
   row.compute = SummarizeStepCpu(cpu);
   row.mean_iterations = nmpc.run.compute.mean_iterations;
   row.failures = nmpc.run.compute.failures;
-  row.box_violation = MaxLimitViolation(PendulumBox(), row.run.result.states, row.run.result.inputs);
+  row.box_violation =
+      MaxLimitViolation(plant_case.box, row.run.result.states, row.run.result.inputs);
   return row;
 }
 
@@ -191,13 +285,12 @@ nlohmann::json PublishedFigures() {
 }
 
 void PrintTable(const std::string& study, const std::vector<ComparisonRow>& rows) {
-  std::printf("%s: pendulum sine (Fig. 5), E over the window, CPU us per control step\n",
-              study.c_str());
-  std::printf("%-6s %-32s %12s %9s %9s %9s %9s %9s %7s %6s\n", "ctrl", "setting", "E",
+  std::printf("%s: E over the window, CPU us per control step\n", study.c_str());
+  std::printf("%-10s %-6s %-32s %12s %9s %9s %9s %9s %9s %7s %6s\n", "plant", "ctrl", "setting", "E",
               "peak|u|", "median", "p95", "p99", "max", "iter", "fail");
   for (const ComparisonRow& row : rows) {
-    std::printf("%-6s %-32s %12.6g %9.4g %9.1f %9.1f %9.1f %9.1f %7.2f %6d\n",
-                row.controller.c_str(), row.setting.c_str(), row.run.metrics.error_integral,
+    std::printf("%-10s %-6s %-32s %12.6g %9.4g %9.1f %9.1f %9.1f %9.1f %7.2f %6d\n",
+                row.plant.c_str(), row.controller.c_str(), row.setting.c_str(), row.run.metrics.error_integral,
                 row.run.metrics.peak_abs_input, row.compute.median_cpu_us,
                 row.compute.p95_cpu_us, row.compute.p99_cpu_us, row.compute.max_cpu_us,
                 row.mean_iterations, row.failures);
@@ -205,15 +298,16 @@ void PrintTable(const std::string& study, const std::vector<ComparisonRow>& rows
 }
 
 // E against the median CPU per step: one point per controller and setting.
-Figure ErrorComputeFigure(const std::vector<ComparisonRow>& rows) {
+Figure ErrorComputePanel(const std::vector<ComparisonRow>& rows, const std::string& plant) {
   Figure figure;
-  figure.title = "Pendulum sine (Fig. 5): tracking error E against CPU per control step";
+  figure.title = plant + ": E against CPU per control step";
   figure.x_label = "median CPU per control step (us, log scale)";
   figure.y_label = "E = int |r - x1| dt over the window (log scale)";
   figure.log_x = true;
   figure.log_y = true;
   figure.legend = LegendPosition::kBelow;
   for (const ComparisonRow& row : rows) {
+    if (row.plant != plant) continue;
     Series point;
     point.label = row.controller + ", " + row.setting;
     point.x = {row.compute.median_cpu_us};
@@ -226,7 +320,20 @@ Figure ErrorComputeFigure(const std::vector<ComparisonRow>& rows) {
   return figure;
 }
 
-MultiPanelFigure TrajectoryFigure(const std::vector<ComparisonRow>& rows) {
+MultiPanelFigure ErrorComputeFigure(const std::vector<ComparisonRow>& rows,
+                                    const std::vector<PlantCase>& plants) {
+  MultiPanelFigure figure;
+  figure.title = "NR (blue) against NMPC (vermilion): tracking error against compute per step";
+  for (const PlantCase& plant : plants) figure.panels.push_back(ErrorComputePanel(rows, plant.name));
+  return figure;
+}
+
+// The pendulum's angle and input, the selected settings.
+MultiPanelFigure TrajectoryFigure(const std::vector<ComparisonRow>& all_rows) {
+  std::vector<ComparisonRow> rows;
+  for (const ComparisonRow& row : all_rows) {
+    if (row.plant == "pendulum") rows.push_back(row);
+  }
   MultiPanelFigure figure;
   figure.title = "Pendulum sine (Fig. 5): NR against NMPC, 100 Hz";
   Figure angle, input;
@@ -260,6 +367,32 @@ MultiPanelFigure TrajectoryFigure(const std::vector<ComparisonRow>& rows) {
   return figure;
 }
 
+// The tanks' level and pump, every setting.
+MultiPanelFigure TanksFigure(const std::vector<ComparisonRow>& rows) {
+  MultiPanelFigure figure;
+  figure.title = "Two tanks: NR against NMPC, 10 Hz, pump in [0.1, 0.6] where boxed";
+  Figure level, pump;
+  level.title = "level of tank 2 (target 1)";
+  pump.title = "pump u";
+  level.x_label = pump.x_label = "time t (s)";
+  level.y_label = "x2";
+  pump.y_label = "u";
+  level.legend = pump.legend = LegendPosition::kBelow;
+  for (const ComparisonRow& row : rows) {
+    if (row.plant != "two tanks") continue;
+    const std::string label = row.controller + ", " + row.setting;
+    level.series.push_back(OutputSeries(row.run, label));
+    Series u;
+    u.label = label;
+    u.x = row.run.result.time;
+    u.y.assign(row.run.result.inputs.col(0).data(),
+               row.run.result.inputs.col(0).data() + row.run.result.inputs.rows());
+    pump.series.push_back(u);
+  }
+  figure.panels = {level, pump};
+  return figure;
+}
+
 // Every shared flag would change one side of the comparison only, or the case both share.
 void Validate(const StudyOptions& options) {
   const nlohmann::json given = options.ToJson();
@@ -274,12 +407,21 @@ void Validate(const StudyOptions& options) {
 }
 
 int Run(const StudyOptions& options) {
-  const ClosedLoopCase base = PendulumCase(options.quick);
+  const std::vector<PlantCase> plants = PlantCases(options.quick);
   std::vector<ComparisonRow> rows;
-  for (const NrSetting& setting : NrSettings(options.quick)) rows.push_back(RunNr(base, setting));
-  for (const NmpcSetting& setting : NmpcSettings(options.quick)) {
-    std::fprintf(stderr, "[%s] NMPC %s\n", options.study.c_str(), NmpcSettingName(setting).c_str());
-    rows.push_back(RunNmpc(base, setting));
+  for (const PlantCase& plant : plants) {
+    for (const NrSetting& setting : NrSettings(options.quick)) {
+      rows.push_back(RunNr(plant, setting));
+    }
+    for (const NmpcSetting& setting : NmpcSettings(options.quick)) {
+      if (plant.name == "two tanks" && (setting.tolerance != 1e-6 || setting.max_iterations == 2 ||
+                                        setting.max_iterations == 3)) {
+        continue;  // the tanks: horizons, RTI-like with one iteration, and without the box
+      }
+      std::fprintf(stderr, "[%s] %s: NMPC %s\n", options.study.c_str(), plant.name.c_str(),
+                   NmpcSettingName(setting).c_str());
+      rows.push_back(RunNmpc(plant, setting));
+    }
   }
   JsonSummary summary(options.study, options.command_line);
   summary.root()["options"] = options.ToJson();
@@ -288,6 +430,7 @@ int Run(const StudyOptions& options) {
   for (ComparisonRow& row : rows) {
     nlohmann::json json = row.json;
     json["params"]["controller"] = row.controller;
+    json["params"]["case"] = row.plant;
     json["params"]["setting"] = row.setting;
     json["metrics"]["compute_per_step"] = ComputeJson(row.compute);
     json["metrics"]["mean_ipopt_iterations"] = row.mean_iterations;
@@ -298,14 +441,19 @@ int Run(const StudyOptions& options) {
   }
   PrintTable(options.study, rows);
   const std::vector<std::string> csv = WriteCaseCsvFiles(runs, options.out);
-  RenderFigure(ErrorComputeFigure(rows), options.out / "nmpc_comparison_error_compute",
-               WideFigureOptions());
   RenderOptions wide;
   wide.width = 1600;
   wide.height = 700;
+  RenderFigure(ErrorComputeFigure(rows, plants), options.out / "nmpc_comparison_error_compute",
+               wide);
   RenderFigure(TrajectoryFigure(rows), options.out / "nmpc_comparison_trajectories", wide);
-  summary.root()["outputs"] = OutputFilesJson(
-      {"nmpc_comparison_error_compute", "nmpc_comparison_trajectories"}, csv);
+  std::vector<std::string> figures{"nmpc_comparison_error_compute",
+                                   "nmpc_comparison_trajectories"};
+  if (plants.size() > 1) {
+    RenderFigure(TanksFigure(rows), options.out / "nmpc_comparison_two_tanks", wide);
+    figures.push_back("nmpc_comparison_two_tanks");
+  }
+  summary.root()["outputs"] = OutputFilesJson(figures, csv);
   summary.Write(options.out / "summary.json");
   return 0;
 }

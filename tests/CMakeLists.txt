@@ -288,7 +288,7 @@ if(LOOKAHEAD_BUILD_STUDIES)
   # The driver on every study but performance in --quick mode: it must write a report with their
   # figures and the paper's values beside ours, and it fails when a paper row matches nothing.
   add_test(NAME study.run_all.quick
-           COMMAND sh -c "rm -rf '${CMAKE_BINARY_DIR}/study-tests/run_all' && '$<TARGET_FILE:run_all>' --quick --out '${CMAKE_BINARY_DIR}/study-tests/run_all' && grep -q 'pendulum_sine/pendulum_sine.png' '${CMAKE_BINARY_DIR}/study-tests/run_all/REPORT.md' && grep -q 'difference (ours - paper)' '${CMAKE_BINARY_DIR}/study-tests/run_all/REPORT.md'")
+           COMMAND sh -c "rm -rf '${CMAKE_BINARY_DIR}/study-tests/run_all' && '$<TARGET_FILE:run_all>' --quick --out '${CMAKE_BINARY_DIR}/study-tests/run_all' && grep -q 'pendulum_sine/pendulum_sine.png' '${CMAKE_BINARY_DIR}/study-tests/run_all/REPORT.md' && grep -q 'difference (ours - paper)' '${CMAKE_BINARY_DIR}/study-tests/run_all/REPORT.md' && { test ! -x '$<TARGET_FILE_DIR:run_all>/nmpc_comparison' || grep -q 'CPU per step median (us)' '${CMAKE_BINARY_DIR}/study-tests/run_all/REPORT.md'; }")
   set_tests_properties(study.run_all.quick PROPERTIES LABELS study TIMEOUT 600)
   lookahead_add_study_test(stability_boundary)
   lookahead_add_study_test(robustness)

@@ -100,7 +100,14 @@ void AppendCaseTable(std::ostringstream& out, const nlohmann::json& summary) {
       {"metrics.peak_abs_input_rate", "peak abs u'"},
       {"metrics.spectral_radius", "spectral radius"},
       {"metrics.implied_growth_rate", "ln(radius)/dt (1/s)"},
-      {"metrics.envelope_growth_rate", "envelope rate (1/s)"}};
+      {"metrics.envelope_growth_rate", "envelope rate (1/s)"},
+      {"metrics.box_violation", "box violation"},
+      {"metrics.compute_per_step.median_cpu_us", "CPU per step median (us)"},
+      {"metrics.compute_per_step.p95_cpu_us", "p95 (us)"},
+      {"metrics.compute_per_step.p99_cpu_us", "p99 (us)"},
+      {"metrics.compute_per_step.max_cpu_us", "max (us)"},
+      {"metrics.mean_ipopt_iterations", "IPOPT iterations per step"},
+      {"metrics.failures", "failed solves"}};
   std::vector<std::pair<std::string, std::string>> shown;
   for (const auto& column : columns) {
     for (const nlohmann::json* c : cases) {
