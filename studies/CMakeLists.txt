@@ -63,6 +63,12 @@ lookahead_add_study(stability_boundary)
 # Robustness under model mismatch, noise and delay, on the sweep engine.
 lookahead_add_study(robustness)
 lookahead_add_study(variants)
+# NR against the NMPC baseline (lookahead::nmpc), when IPOPT is found.
+if(TARGET lookahead_nmpc)
+  lookahead_add_study(nmpc_comparison)
+  target_link_libraries(nmpc_comparison PRIVATE lookahead::nmpc)
+  target_compile_definitions(run_all PRIVATE LOOKAHEAD_RUN_ALL_WITH_NMPC)
+endif()
 
 # The performance study times the toolkit with Google Benchmark and calls CVODES
 # directly for its raw baseline.
@@ -96,6 +102,11 @@ if(TARGET lookahead_cases)
     target_link_libraries(${program} PRIVATE lookahead_case_program)
     add_dependencies(programs ${program})
   endforeach()
+  # track runs a case of controller.kind = "nmpc" when the NMPC baseline is built.
+  if(TARGET lookahead_nmpc)
+    target_link_libraries(track PRIVATE lookahead::nmpc)
+    target_compile_definitions(track PRIVATE LOOKAHEAD_TRACK_WITH_NMPC)
+  endif()
 endif()
 
 # sweep: a case file over a grid, on threads or MPI ranks; one of the `programs`.

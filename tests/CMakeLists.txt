@@ -9,6 +9,7 @@ include(GoogleTest)
 add_library(lookahead_test_utilities
   test_utilities/analytic_systems.cc
   test_utilities/discrete_lti_flow.cc
+  test_utilities/duffing_plant.cc
   test_utilities/expect_invalid_argument.cc
   test_utilities/extended_lti_closed_form.cc
   test_utilities/singular_values.cc
@@ -169,6 +170,7 @@ lookahead_add_test(simulation/memoryless_experiment_test LABELS unit)
 lookahead_add_test(simulation/platoon_test LABELS unit)
 lookahead_add_test(simulation/measurement_noise_test LABELS unit)
 lookahead_add_test(simulation/loop_imperfections_test LABELS unit)
+lookahead_add_test(simulation/step_compute_statistics_test LABELS unit)
 # Counts every malloc to prove the hot paths allocate nothing; it replaces malloc, which a
 # sanitizer's allocator owns, so it is left out of the sanitizer build.
 if(NOT LOOKAHEAD_SANITIZE)
@@ -236,9 +238,19 @@ if(TARGET lookahead_expression)
   endif()
 endif()
 
+# The NMPC baseline (lookahead::nmpc), when that target is built.
+if(TARGET lookahead_nmpc)
+  lookahead_add_test(nmpc/nmpc_options_test LABELS unit nmpc LINK lookahead::nmpc)
+  lookahead_add_test(nmpc/multiple_shooting_problem_test LABELS unit nmpc LINK lookahead::nmpc)
+  lookahead_add_test(nmpc/nmpc_controller_test LABELS unit nmpc LINK lookahead::nmpc)
+  lookahead_add_test(nmpc/nmpc_compute_statistics_test LABELS unit nmpc LINK lookahead::nmpc)
+  lookahead_add_test(nmpc/nmpc_closed_loop_test LABELS unit nmpc LINK lookahead::nmpc)
+endif()
+
 # Case files: the parser, when lookahead::cases is built; a case file over a grid.
 if(TARGET lookahead_cases)
   lookahead_add_test(cases/case_file_test LABELS unit LINK lookahead_cases)
+  lookahead_add_test(cases/nmpc_section_test LABELS unit LINK lookahead_cases)
   lookahead_add_test(sweep_cases/case_sweep_test LABELS sweep STANDALONE
                      LINK lookahead_sweep_cases)
   set_source_files_properties(sweep_cases/case_sweep_test.cc PROPERTIES COMPILE_DEFINITIONS
@@ -280,7 +292,7 @@ if(LOOKAHEAD_BUILD_STUDIES)
   # The driver on every study but performance in --quick mode: it must write a report with their
   # figures and the paper's values beside ours, and it fails when a paper row matches nothing.
   add_test(NAME study.run_all.quick
-           COMMAND sh -c "rm -rf '${CMAKE_BINARY_DIR}/study-tests/run_all' && '$<TARGET_FILE:run_all>' --quick --out '${CMAKE_BINARY_DIR}/study-tests/run_all' && grep -q 'pendulum_sine/pendulum_sine.png' '${CMAKE_BINARY_DIR}/study-tests/run_all/REPORT.md' && grep -q 'difference (ours - paper)' '${CMAKE_BINARY_DIR}/study-tests/run_all/REPORT.md'")
+           COMMAND sh -c "rm -rf '${CMAKE_BINARY_DIR}/study-tests/run_all' && '$<TARGET_FILE:run_all>' --quick --out '${CMAKE_BINARY_DIR}/study-tests/run_all' && grep -q 'pendulum_sine/pendulum_sine.png' '${CMAKE_BINARY_DIR}/study-tests/run_all/REPORT.md' && grep -q 'difference (ours - paper)' '${CMAKE_BINARY_DIR}/study-tests/run_all/REPORT.md' && { test ! -x '$<TARGET_FILE_DIR:run_all>/nmpc_comparison' || grep -q 'CPU per step median (us)' '${CMAKE_BINARY_DIR}/study-tests/run_all/REPORT.md'; }")
   set_tests_properties(study.run_all.quick PROPERTIES LABELS study TIMEOUT 600)
   lookahead_add_study_test(stability_boundary)
   lookahead_add_study_test(robustness)
@@ -305,6 +317,9 @@ if(LOOKAHEAD_BUILD_STUDIES)
     endif()
   endif()
   lookahead_add_study_test(variants)
+  if(TARGET nmpc_comparison)
+    lookahead_add_study_test(nmpc_comparison)
+  endif()
   # The set-up time script (studies/FINDINGS.md) on bad arguments.
   add_test(NAME study.setup_time.usage
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/studies/setup_time_usage_test.sh
@@ -340,6 +355,14 @@ if(LOOKAHEAD_BUILD_STUDIES)
              COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cases/bad_case_files_test.sh
                      $<TARGET_FILE_DIR:track> ${CMAKE_BINARY_DIR}/case-tests/bad ${case_expressions})
     set_tests_properties(cases.bad_files PROPERTIES LABELS cases TIMEOUT 600)
+    # track on the NMPC case file, and the flags and programs an NMPC case refuses.
+    if(TARGET lookahead_nmpc)
+      add_test(NAME cases.nmpc_track
+               COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cases/nmpc_case_test.sh
+                       $<TARGET_FILE_DIR:track> ${PROJECT_SOURCE_DIR}/data/cases
+                       ${CMAKE_BINARY_DIR}/case-tests/nmpc)
+      set_tests_properties(cases.nmpc_track PROPERTIES LABELS "cases;nmpc" TIMEOUT 300)
+    endif()
     # The controller variants of case files against the library.
     lookahead_add_test(cases/case_controller_variants_test LABELS cases STANDALONE
                        LINK lookahead_cases)
