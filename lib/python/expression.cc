@@ -69,7 +69,10 @@ Expressions use + - * / ^, parentheses, decimal numbers and sin cos tan asin aco
 cosh tanh asinh acosh atanh exp log sqrt abs. A bad spec raises ExpressionError (a ValueError)
 naming field, index and symbol: an undefined symbol, a name used twice or reserved (t, a
 function), an input in h, f without n entries, a syntax error, a division by an expression that
-is identically zero, a non-finite parameter. Thread-safe (a pool of evaluators).
+is identically zero, a non-finite parameter, a number beyond the normal doubles (1e400, 1e-320
+in the text; a subnormal parameter is used as given), and the input limits: an expression
+nested more than 100 deep (parentheses, calls and unary signs), more than 1000 states, inputs
+or entries of h. Thread-safe (a pool of evaluators).
 )doc";
 
 void BindExpressionPlant(py::module_& module) {

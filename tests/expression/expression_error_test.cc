@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "lookahead/expression/expression_limits.h"
 #include "lookahead/expression/expression_plant.h"
 #include "lookahead/expression/expression_reference.h"
 #include "test_utilities/expression_pendulum_spec.h"
@@ -26,6 +27,23 @@ struct PlantRefusal {
   std::string symbol;
   std::string message_part;  // besides field[index] and the symbol
 };
+
+// "x1 + u1" inside `depth` parentheses.
+std::string NestedText(int depth) {
+  return std::string(static_cast<std::size_t>(depth), '(') + "x1 + u1" +
+         std::string(static_cast<std::size_t>(depth), ')');
+}
+
+// A spec of `count` states x0, x1, ... (x_i' = x_{i+1} - x_i + u1, y = x0).
+void SetStates(ExpressionPlantSpec& spec, int count) {
+  spec.states.clear();
+  spec.f.clear();
+  for (int i = 0; i < count; ++i) {
+    spec.states.push_back("x" + std::to_string(i));
+    spec.f.push_back("x" + std::to_string((i + 1) % count) + " - x" + std::to_string(i) + " + u1");
+  }
+  spec.h = {"x0"};
+}
 
 std::vector<PlantRefusal> PlantRefusals() {
   using S = ExpressionPlantSpec;
@@ -84,6 +102,35 @@ std::vector<PlantRefusal> PlantRefusals() {
       {"unknown_evaluator", [](S& s) { s.evaluator = "llvm"; }, "evaluator", -1, "llvm",
        "unknown evaluator 'llvm'"},
       {"complex_number", [](S& s) { s.f[0] = "x2 + I*x1"; }, "f", 0, "I", "complex"},
+      // Input limits, checked before GiNaC's recursive parser sees the text (10,000 deep
+      // crashed the process with a stack overflow) or a Jacobian of n^2 entries is made.
+      {"nested_one_beyond_the_limit",
+       [](S& s) { s.f[1] = NestedText(kMaxExpressionNesting + 1); }, "f", 1, "",
+       "the limit is " + std::to_string(kMaxExpressionNesting)},
+      {"nested_ten_thousand_deep", [](S& s) { s.f[1] = NestedText(10000); }, "f", 1, "",
+       "nested 10000 deep"},
+      {"unary_signs_nested", [](S& s) { s.h[0] = std::string(10000, '-') + "x1"; }, "h", 0, "",
+       "nested 10000 deep"},
+      {"calls_nested", [](S& s) {
+         s.f[0] = "";
+         for (int i = 0; i < 10000; ++i) s.f[0] += "sin(";
+         s.f[0] += "x1" + std::string(10000, ')');
+       }, "f", 0, "", "nested 10000 deep"},
+      {"states_beyond_the_limit", [](S& s) { SetStates(s, kMaxExpressionDimension + 1); },
+       "states", -1, "", "the limit is " + std::to_string(kMaxExpressionDimension)},
+      {"inputs_beyond_the_limit",
+       [](S& s) {
+         s.inputs.clear();
+         for (int j = 0; j <= kMaxExpressionDimension; ++j) s.inputs.push_back("u" + std::to_string(j + 1));
+       },
+       "inputs", -1, "", "the limit is " + std::to_string(kMaxExpressionDimension)},
+      {"outputs_beyond_the_limit",
+       [](S& s) { s.h.assign(static_cast<std::size_t>(kMaxExpressionDimension) + 1, "x1"); },
+       "h", -1, "", "the limit is " + std::to_string(kMaxExpressionDimension)},
+      {"number_beyond_the_doubles", [](S& s) { s.f[0] = "x2 + 1e400*x1"; }, "f", 0, "",
+       "beyond the range of doubles"},
+      {"number_below_the_normal_doubles", [](S& s) { s.f[1] = "1e-320*sin(x1) + u1"; }, "f", 1,
+       "", "below the normal doubles"},
   };
 }
 
@@ -137,6 +184,28 @@ TEST(ExpressionErrorTest, AcceptedSpecsAreNotRefused) {
   EXPECT_NO_THROW(MakeExpressionPlant(spec));
 }
 
+TEST(ExpressionErrorTest, NestingAtTheLimitAndTheLimitsItselfAreAccepted) {
+  ExpressionPlantSpec spec = test::PendulumSpec(1.0, 0.2);
+  spec.f[1] = NestedText(kMaxExpressionNesting);
+  EXPECT_NO_THROW(MakeExpressionPlant(spec));
+  SetStates(spec, 50);
+  EXPECT_NO_THROW(MakeExpressionPlant(spec));
+}
+
+TEST(ExpressionErrorTest, SubnormalParametersAreUsedExactly) {
+  // CLN's floats have no subnormals: GiNaC gets the parameter's exact rational, and the
+  // evaluators its double, as given.
+  const double a = 7.0 * std::numeric_limits<double>::denorm_min();
+  ExpressionPlantSpec spec = test::PendulumSpec(a, 0.2);
+  spec.f[1] = "a*x1 + u1";
+  const auto plant = MakeExpressionPlant(spec);
+  Vector xdot(2);
+  plant->Dynamics(0.0, Vector::Constant(2, 1.0), Vector::Zero(1), xdot);
+  EXPECT_EQ(xdot(1), a);
+  spec.f[1] = "u1/(a - b)";  // not identically zero with the parameters' values
+  EXPECT_NO_THROW(MakeExpressionPlant(spec));
+}
+
 struct ReferenceRefusal {
   std::string label;
   ExpressionReferenceSpec spec;
@@ -159,6 +228,11 @@ std::vector<ReferenceRefusal> ReferenceRefusals() {
        "parameters", 0, "c", "not finite"},
       {"syntax_error", {{"sin(t"}, {}}, "r", 0, "", "syntax error"},
       {"division_by_zero", {{"1/(t - t)"}, {}}, "r", 0, "", "division"},
+      {"nested_too_deep", {{std::string(10000, '(') + "t" + std::string(10000, ')')}, {}}, "r",
+       0, "", "nested 10000 deep"},
+      {"entries_beyond_the_limit",
+       {std::vector<std::string>(static_cast<std::size_t>(kMaxExpressionDimension) + 1, "t"), {}},
+       "r", -1, "", "the limit is " + std::to_string(kMaxExpressionDimension)},
   };
 }
 

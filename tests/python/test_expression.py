@@ -65,3 +65,28 @@ def test_a_bad_expression_names_field_index_and_symbol():
     with pytest.raises(lookahead.ExpressionError) as raised:
         lookahead.ExpressionPlant(states=["x1"], inputs=["u1"], f=["u1"], h=["x1 + u1"])
     assert raised.value.field == "h"
+
+
+def test_a_deeply_nested_expression_is_a_value_error_not_a_crash():
+    # GiNaC's parser recursed once per level: 10,000 parentheses overflowed the stack and
+    # killed the interpreter. The nesting is checked before GiNaC sees the text.
+    deep = "(" * 10000 + "x1" + ")" * 10000
+    with pytest.raises(lookahead.ExpressionError) as raised:
+        lookahead.ExpressionPlant(states=["x1"], inputs=["u1"], f=["u1 + " + deep], h=["x1"])
+    assert isinstance(raised.value, ValueError)
+    assert (raised.value.field, raised.value.index) == ("f", 0)
+    assert "nested 10000 deep" in str(raised.value)
+    with pytest.raises(lookahead.ExpressionError) as raised:
+        lookahead.ExpressionReference(r=[deep.replace("x1", "t")])
+    assert (raised.value.field, raised.value.index) == ("r", 0)
+
+
+def test_a_subnormal_parameter_is_used_as_given():
+    # It raised RuntimeError "floating point underflow." (CLN's floats have no subnormals).
+    a = 5e-324 * 7
+    plant = lookahead.ExpressionPlant(states=["x1"], inputs=["u1"], parameters={"a": a},
+                                      f=["a*x1 + u1"], h=["x1"])
+    assert plant.f(0.0, np.array([1.0]), np.array([0.0]))[0] == a
+    with pytest.raises(lookahead.ExpressionError) as raised:
+        lookahead.ExpressionPlant(states=["x1"], inputs=["u1"], f=["1e-320*x1 + u1"], h=["x1"])
+    assert raised.value.field == "f" and "below the normal doubles" in str(raised.value)

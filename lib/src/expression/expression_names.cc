@@ -41,13 +41,21 @@ std::size_t SkipNumber(const std::string& text, std::size_t i) {
   return i;
 }
 
+// The text, or for a long one its start, "...", its end and its length: a message stays a line.
+std::string Shortened(const std::string& text) {
+  constexpr std::size_t kShown = 40;
+  if (text.size() <= 2 * kShown + 20) return text;
+  return text.substr(0, kShown) + "..." + text.substr(text.size() - kShown) + " (" +
+         std::to_string(text.size()) + " characters)";
+}
+
 }  // namespace
 
 void ThrowExpressionError(std::string_view context, const std::string& field, int index,
                           const std::string& text, const std::string& problem,
                           const std::string& symbol) {
   std::string message = "Invalid " + std::string(context) + ": " + field;
-  if (index >= 0) message += "[" + std::to_string(index) + "] = \"" + text + "\"";
+  if (index >= 0) message += "[" + std::to_string(index) + "] = \"" + Shortened(text) + "\"";
   message += ": " + problem;
   throw ExpressionError(message, field, index, symbol);
 }
@@ -101,6 +109,54 @@ std::vector<Identifier> IdentifiersOf(const std::string& text) {
     }
   }
   return identifiers;
+}
+
+int NestingDepth(const std::string& text) {
+  std::vector<int> signs = {0};  // the unary signs open in each open bracket (and the text)
+  int depth = 0;
+  int deepest = 0;
+  bool operand_expected = true;  // a sign here is unary
+  std::size_t i = 0;
+  while (i < text.size()) {
+    const char c = text[i];
+    if (c == '#') {
+      while (i < text.size() && text[i] != '\n') ++i;
+      continue;
+    }
+    if (IsNumberStart(text, i)) {
+      i = SkipNumber(text, i);
+      operand_expected = false;
+      continue;
+    }
+    if (std::isalpha(static_cast<unsigned char>(c))) {
+      while (i < text.size() &&
+             (std::isalnum(static_cast<unsigned char>(text[i])) || text[i] == '_'))
+        ++i;
+      operand_expected = false;
+      continue;
+    }
+    if (c == '(' || c == '[' || c == '{') {
+      signs.push_back(0);
+      ++depth;
+      operand_expected = true;
+    } else if ((c == ')' || c == ']' || c == '}' || c == ',') && signs.size() > 1) {
+      depth -= signs.back();  // the argument's or bracket's signs end here
+      signs.back() = 0;
+      if (c != ',') {
+        signs.pop_back();
+        --depth;
+      }
+      operand_expected = c == ',';
+    } else if ((c == '+' || c == '-') && operand_expected) {
+      ++signs.back();
+      ++depth;
+    } else if (c == '+' || c == '-' || c == '*' || c == '/' || c == '^') {
+      operand_expected = true;
+    }
+    deepest = std::max(deepest, depth);
+    ++i;
+  }
+  return deepest;
 }
 
 }  // namespace lookahead::expression_internal

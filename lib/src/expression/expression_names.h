@@ -14,6 +14,7 @@ namespace lookahead::expression_internal {
 /// Throws ExpressionError with the message
 ///   "Invalid <context>: <field>[<index>] = \"<text>\": <problem>"   (index >= 0)
 ///   "Invalid <context>: <field>: <problem>"                          (index < 0)
+/// the text shortened to its first and last 40 characters when it is longer than 100.
 [[noreturn]] void ThrowExpressionError(std::string_view context, const std::string& field,
                                        int index, const std::string& text,
                                        const std::string& problem, const std::string& symbol);
@@ -47,5 +48,10 @@ struct Identifier {
 /// The identifiers of text in order, numbers (with their exponents) and '#' comments skipped,
 /// the way GiNaC's lexer splits it.
 std::vector<Identifier> IdentifiersOf(const std::string& text);
+
+/// How deep GiNaC's parser recurses on text: the most open brackets ( [ { plus the unary signs
+/// inside each open one (a sign's recursion lasts to the end of its bracket or argument), read
+/// the way GiNaC's lexer splits it. Counted without recursion, on any text.
+int NestingDepth(const std::string& text);
 
 }  // namespace lookahead::expression_internal

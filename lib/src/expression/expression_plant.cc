@@ -26,6 +26,16 @@ using expression_internal::kDynamicsAndJacobians;
 using expression_internal::kOutput;
 using expression_internal::kOutputJacobian;
 
+// At most kMaxExpressionDimension entries of field (checked before any is parsed).
+void CheckDimension(const char* field, std::size_t size) {
+  if (size > static_cast<std::size_t>(kMaxExpressionDimension)) {
+    ThrowExpressionError(kPlantContext, field, -1, "",
+                         "has " + std::to_string(size) + " entries; the limit is " +
+                             std::to_string(kMaxExpressionDimension),
+                         "");
+  }
+}
+
 void CheckCounts(const ExpressionPlantSpec& spec) {
   if (spec.states.empty()) {
     ThrowExpressionError(kPlantContext, "states", -1, "", "no states; must name at least one", "");
@@ -33,6 +43,7 @@ void CheckCounts(const ExpressionPlantSpec& spec) {
   if (spec.inputs.empty()) {
     ThrowExpressionError(kPlantContext, "inputs", -1, "", "no inputs; must name at least one", "");
   }
+  CheckDimension("h", spec.h.size());
   if (spec.f.size() != spec.states.size()) {
     ThrowExpressionError(kPlantContext, "f", -1, "",
                          "has " + std::to_string(spec.f.size()) + " entries; must have " +
@@ -182,6 +193,8 @@ ExpressionPlant::ExpressionPlant(const ExpressionPlantSpec& spec)
                          "unknown evaluator '" + spec.evaluator + "'; must be tape or muparser",
                          spec.evaluator);
   }
+  CheckDimension("states", spec.states.size());  // before the names are checked
+  CheckDimension("inputs", spec.inputs.size());
   {
     expression_internal::SymbolicModel symbols(
         kPlantContext, {{"states", spec.states}, {"inputs", spec.inputs}}, spec.parameters);

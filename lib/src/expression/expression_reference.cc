@@ -53,6 +53,13 @@ ExpressionReference::ExpressionReference(const ExpressionReferenceSpec& spec)
       expression_internal::ThrowExpressionError(kReferenceContext, "r", -1, "",
                                                 "no expressions; must have at least one", "");
     }
+    if (spec.r.size() > static_cast<std::size_t>(kMaxExpressionDimension)) {
+      expression_internal::ThrowExpressionError(
+          kReferenceContext, "r", -1, "",
+          "has " + std::to_string(spec.r.size()) + " entries; the limit is " +
+              std::to_string(kMaxExpressionDimension),
+          "");
+    }
     std::vector<std::vector<int>> programs(2);
     for (std::size_t i = 0; i < spec.r.size(); ++i) {
       const int id = symbols.Parse("r", static_cast<int>(i), spec.r[i], 1, "");

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <sstream>
@@ -14,6 +15,7 @@
 #include <ginac/ginac.h>
 
 #include "expression_names.h"
+#include "lookahead/expression/expression_limits.h"
 
 namespace lookahead::expression_internal {
 namespace {
@@ -58,6 +60,14 @@ std::string ParserMessage(const std::string& what) {
   const std::size_t at = message.find(position);
   if (at != std::string::npos) message.erase(0, at + position.size());
   return message;
+}
+
+// The double as a GiNaC number. CLN's floats have no subnormals (it throws "floating point
+// underflow"), so a subnormal is given exactly, as the rational m 2^-1074 it is.
+GiNaC::numeric ExactNumeric(double value) {
+  if (value == 0.0 || std::isnormal(value)) return GiNaC::numeric(value);
+  const double m = std::ldexp(value, 1074);  // an integer below 2^52 in magnitude, exact
+  return GiNaC::numeric(static_cast<long>(m)) / GiNaC::numeric(2).power(1074);
 }
 
 }  // namespace
@@ -118,6 +128,21 @@ struct SymbolicModel::Impl {
   // "identically zero" (as a rational expression), "... with the parameters' values", or "".
   std::string ZeroReason(const GiNaC::ex& e) const;
   void CheckValue(const StoredExpression& origin, const GiNaC::ex& e) const;
+  // The double of a real number of an expression; refused beyond the normal doubles, where
+  // CLN's conversion would give inf, or 0 for a subnormal.
+  double DoubleOf(const StoredExpression& origin, const GiNaC::numeric& q) const {
+    const GiNaC::numeric magnitude = GiNaC::abs(q);
+    if (magnitude > GiNaC::numeric(std::numeric_limits<double>::max())) {
+      Fail(origin, "the number " + Print(q) + " is beyond the range of doubles (above " +
+                       "1.7976931348623157e308 in magnitude)");
+    }
+    if (!q.is_zero() && magnitude < GiNaC::numeric(std::numeric_limits<double>::min())) {
+      Fail(origin, "the number " + Print(q) + " is below the normal doubles (nonzero, under " +
+                       "2.2250738585072014e-308 in magnitude): its double would be subnormal "
+                       "or 0; give it as a parameter, whose double is used as it is");
+    }
+    return q.to_double();
+  }
 };
 
 namespace {
@@ -199,7 +224,7 @@ class MuParserPrinter {
       return value < 0 ? "(" + std::to_string(value) + ")" : std::to_string(value);
     }
     // Named by its bits: one name per value, the same in every model and every run.
-    const double value = q.to_double();
+    const double value = model_.DoubleOf(origin_, q);
     char name[24];
     std::snprintf(name, sizeof name, "_k%016llx",
                   static_cast<unsigned long long>(std::bit_cast<std::uint64_t>(value)));
@@ -303,7 +328,7 @@ SymbolicModel::SymbolicModel(std::string context, std::vector<VariableGroup> gro
     impl_->parameter_names.push_back(name);
     impl_->parameter_doubles.push_back(value);
     impl_->parameters.emplace_back(name);
-    impl_->parameter_values[impl_->parameters.back()] = GiNaC::numeric(value);
+    impl_->parameter_values[impl_->parameters.back()] = ExactNumeric(value);
   }
 }
 
@@ -312,6 +337,11 @@ SymbolicModel::~SymbolicModel() = default;
 int SymbolicModel::Parse(const std::string& field, int index, const std::string& text,
                          int variable_limit, const std::string& excluded_reason) {
   const StoredExpression origin{GiNaC::ex(), field, index, text, ""};
+  const int depth = NestingDepth(text);
+  if (depth > kMaxExpressionNesting) {  // before GiNaC's parser recurses that deep
+    impl_->Fail(origin, "nested " + std::to_string(depth) + " deep (brackets and unary signs); "
+                        "the limit is " + std::to_string(kMaxExpressionNesting));
+  }
   const GiNaC::symtab symbols = impl_->Symbols(variable_limit);
   GiNaC::ex expression;
   try {
@@ -528,12 +558,12 @@ class TapeBuilder {
   // "P/Q" for a rational that is not a double exactly, GiNaC's kDigits-digit decimal for a
   // float).
   int Number(const GiNaC::numeric& q) {
+    const double value = model_.DoubleOf(*origin_, q);
     if (q.is_rational()) {
-      const double value = q.to_double();
       if (q.is_integer() && std::abs(value) <= 0x1p53) return Constant(value);
       return Constant(value, Print(q.numer()) + "/" + Print(q.denom()));
     }
-    return Constant(q.to_double(), Print(q));
+    return Constant(value, Print(q));
   }
 
   // The register of a constant (one per value and exact text); exact empty: value is exact.

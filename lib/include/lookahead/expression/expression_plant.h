@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "lookahead/expression/expression_error.h"
+#include "lookahead/expression/expression_limits.h"
 #include "lookahead/systems/plant.h"
 
 namespace lookahead {
@@ -24,15 +25,16 @@ namespace lookahead {
 struct ExpressionPlantSpec {
   /// A short name for summaries (Plant::name()).
   std::string name = "expression";
-  /// x names, n >= 1.
+  /// x names, 1 <= n <= kMaxExpressionDimension.
   std::vector<std::string> states;
-  /// u names, k >= 1.
+  /// u names, 1 <= k <= kMaxExpressionDimension.
   std::vector<std::string> inputs;
   /// name = value, in order; values finite.
   std::vector<std::pair<std::string, double>> parameters;
   /// n expressions in states, inputs and parameters: f[i] is x_i'.
   std::vector<std::string> f;
-  /// p >= 1 expressions in states and parameters (not inputs): y = h(x).
+  /// 1 <= p <= kMaxExpressionDimension expressions in states and parameters (not inputs):
+  /// y = h(x).
   std::vector<std::string> h;
   /// How the expressions are evaluated: "tape" (default: the toolkit's evaluation tape, common
   /// subexpressions once, constants folded) or "muparser" (muParser's bytecode; slower, an
@@ -85,8 +87,11 @@ class ExpressionPlant final : public Plant {
   /// @throws ExpressionError naming field, index and symbol: an unknown evaluator; a name that
   ///   is not an identifier,
   ///   used twice or reserved (`t`, a function, a GiNaC constant); a non-finite parameter;
-  ///   no states or no inputs; f without n entries; h empty; a syntax error; an undefined
-  ///   symbol; an input in h; a division by an expression that is identically zero.
+  ///   no states or no inputs; more than kMaxExpressionDimension states, inputs or entries
+  ///   of h; f without n entries; h empty; an expression nested deeper than
+  ///   kMaxExpressionNesting; a syntax error; an undefined symbol; an input in h; a division
+  ///   by an expression that is identically zero; a number beyond the range of normal doubles
+  ///   (its double would be infinite, zero or subnormal: "1e400", "1e-320").
   explicit ExpressionPlant(const ExpressionPlantSpec& spec);
   ~ExpressionPlant() override;
   ExpressionPlant(const ExpressionPlant&) = delete;

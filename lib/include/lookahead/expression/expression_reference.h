@@ -11,6 +11,7 @@
 
 #include "lookahead/control/reference.h"
 #include "lookahead/expression/expression_error.h"
+#include "lookahead/expression/expression_limits.h"
 
 namespace lookahead {
 
@@ -31,8 +32,10 @@ struct ExpressionReferenceSpec {
 class ExpressionReference final : public Reference {
  public:
   /// @throws ExpressionError (field "r" or "parameters", with index and symbol): no
-  ///   expression, a syntax error, an undefined symbol, a reserved or repeated parameter
-  ///   name, a non-finite parameter value, a division by an identically zero expression.
+  ///   expression or more than kMaxExpressionDimension, one nested deeper than
+  ///   kMaxExpressionNesting, a syntax error, an undefined symbol, a reserved or repeated
+  ///   parameter name, a non-finite parameter value, a division by an identically zero
+  ///   expression, a number beyond the range of normal doubles.
   explicit ExpressionReference(const ExpressionReferenceSpec& spec);
   ~ExpressionReference() override;
   ExpressionReference(const ExpressionReference&) = delete;

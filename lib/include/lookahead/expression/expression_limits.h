@@ -1,0 +1,21 @@
+#pragma once
+/// @file
+/// The limits every expression plant and expression reference is checked against before GiNaC
+/// sees its text (ExpressionError naming the field, the entry and the limit).
+
+namespace lookahead {
+
+/// The deepest nesting an expression may have: open parentheses (a call's too) plus the unary
+/// signs inside them, e.g. "-(x1*(1 + sin(x2)))" is 4 deep. GiNaC's parser, and its
+/// differentiation, expansion and printing after it, recurse once per level (about 1 KiB of
+/// stack each: 6,000 levels overflow the default 8 MiB stack and crash the process); the
+/// derivative of a nested product grows with the square of its depth, so 100 levels already
+/// take a second to differentiate and compile. Models nest a dozen deep.
+inline constexpr int kMaxExpressionNesting = 100;
+
+/// The most states, inputs, outputs (entries of h) or reference entries (r): a plant's
+/// Jacobians have n (n + k) + p n entries, each differentiated and compiled when the plant is
+/// made (1,000 states take 5 s and 0.3 GB; 10,000 would take hours and 30 GB).
+inline constexpr int kMaxExpressionDimension = 1000;
+
+}  // namespace lookahead
