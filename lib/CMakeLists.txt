@@ -203,6 +203,7 @@ if(LOOKAHEAD_BUILD_CASES)
   endif()
   add_library(lookahead_cases
     src/cases/case_file_error.cc
+    src/cases/case_file_text.cc
     src/cases/toml_document.cc
     src/cases/section_reader.cc
     src/cases/plant_section.cc

@@ -72,6 +72,20 @@ TEST(StabilityMapTest, RejectsBadInput) {
   auto factory = []() -> GridFunction { return [](double x, double y) { return x + y; }; };
   EXPECT_THROW(EvaluateOnGrid({}, {1.0}, factory), std::invalid_argument);
   EXPECT_THROW(EvaluateOnGrid({1.0}, {}, factory), std::invalid_argument);
+  // More than kMaxGridPoints points: refused before the matrix is allocated or f called.
+  const std::vector<double> wide(1000, 1.0);
+  const std::vector<double> tall(static_cast<std::size_t>(kMaxGridPoints / 1000 + 1), 1.0);
+  bool called = false;
+  try {
+    EvaluateOnGrid(wide, tall, [&called]() -> GridFunction {
+      called = true;
+      return [](double, double) { return 0.0; };
+    });
+    ADD_FAILURE() << "a grid beyond kMaxGridPoints was accepted";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("x size * y size"), std::string::npos) << error.what();
+  }
+  EXPECT_FALSE(called);
   StabilityMapOptions options;
   options.threads = -1;
   EXPECT_THROW(EvaluateOnGrid({1.0}, {1.0}, factory, options), std::invalid_argument);

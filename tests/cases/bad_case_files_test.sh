@@ -80,6 +80,17 @@ expect_bad analytic_pendulum track analytic_pendulum.toml "analytic_pendulum.tom
 bad varying 's/^type = "constant"/type = "ramp"\nslope = [1.0]/; s/^value = /offset = /'
 expect_bad varying boundary varying.toml "varying.toml:6:1: reference: the equilibrium analysis needs a constant target"
 expect_bad missing_file track no-such-file.toml "no-such-file.toml: cannot read"
+# Input limits: only a regular file within the size limit is read (/dev/zero was read until
+# bad_alloc; a directory read as an empty file), a (T, alpha) map within its points.
+expect_bad dev_zero track /dev/zero "/dev/zero: not a regular file"
+[ -x "$bin/sweep" ] &&
+  expect_bad dev_zero_sweep sweep /dev/zero "/dev/zero: not a regular file" --grid controller.T=1,2
+mkdir -p directory.toml
+expect_bad directory boundary directory.toml "directory.toml: a directory, not a case file"
+{ cat good.toml; printf '#'; head -c 1048576 /dev/zero | tr '\0' ' '; echo; } > large.toml
+expect_bad large compare large.toml "large.toml: the case file is larger than the limit of 1048576 bytes"
+{ cat good.toml; printf '[analysis]\nmap_T = { min = 0.1, max = 1, points = 100000 }\nmap_alpha = { min = 0.1, max = 1, points = 100000 }\n'; } > large_map.toml
+expect_bad large_map boundary large_map.toml "large_map.toml:19:13: analysis.map_alpha: the (T, alpha) map would have 100000 x 100000 points; the limit is 1000000"
 # Flags over the file: named, never ignored.
 expect_bad flag_T track good.toml "Invalid command line: --T" --T 0
 expect_bad flag_analytic track good.toml "Invalid command line: --sensitivity analytic" --sensitivity analytic
@@ -164,6 +175,29 @@ TOML
   grep -q "'w'" undefined_symbol.stderr || fail "undefined_symbol: the symbol w is not named"
   sed 's/^h = .*/h = ["x1\/(x2 - x2)"]/' expression.toml > zero_division.toml
   expect_bad zero_division compare zero_division.toml "zero_division.toml:6:6: plant.h[0]:"
+  # Input limits of expression plants: the nesting (10,000 deep crashed with a stack overflow,
+  # exit 139), the dimension; a subnormal parameter is used as given ("floating point
+  # underflow." before), a number in the text beyond the normal doubles is refused.
+  deep=$(awk 'BEGIN { for (i = 0; i < 10000; i++) printf "("; printf "u1"; for (i = 0; i < 10000; i++) printf ")" }')
+  sed "s/^f = .*/f = [\"x2\", \"$deep\"]/" expression.toml > deep.toml
+  for program in track boundary compare; do
+    expect_bad "deep_$program" "$program" deep.toml "deep.toml:5:12: plant.f[1]: Invalid expression plant: f[1] = "
+    grep -q "nested 10000 deep (brackets and unary signs); the limit is 100" "deep_$program.stderr" ||
+      fail "deep_$program: the depth and its limit are not named"
+  done
+  [ -x "$bin/sweep" ] &&
+    expect_bad deep_sweep sweep deep.toml "deep.toml:5:12: plant.f[1]:" --grid controller.T=1,2
+  states=$(awk 'BEGIN { for (i = 0; i <= 1000; i++) printf "%s\"x%d\"", (i ? ", " : ""), i }')
+  rates=$(awk 'BEGIN { for (i = 0; i <= 1000; i++) printf "%s\"u1 - x%d\"", (i ? ", " : ""), i }')
+  sed "s/^states = .*/states = [$states]/; s/^f = .*/f = [$rates]/; s/^h = .*/h = [\"x0\"]/" expression.toml > many_states.toml
+  expect_bad many_states track many_states.toml "many_states.toml:3:10: plant.states: Invalid expression plant: states: has 1001 entries; the limit is 1000"
+  sed 's/^a = 1.0/a = 1e-320/' expression.toml > subnormal.toml
+  "$bin/track" subnormal.toml --out out-subnormal > subnormal.stdout 2> subnormal.stderr ||
+    fail "subnormal: a subnormal parameter was refused ($(cat subnormal.stderr))"
+  sed 's/- b\*x2/- 1e-320*x2/' expression.toml > subnormal_text.toml
+  expect_bad subnormal_text track subnormal_text.toml "subnormal_text.toml:5:12: plant.f[1]:"
+  grep -q "below the normal doubles" subnormal_text.stderr ||
+    fail "subnormal_text: the number is not named as below the normal doubles"
   sed 's/^value = .*/value = [0.5]\ntype_ = 1/' expression.toml > unknown_reference_key.toml
   expect_bad unknown_reference_key track unknown_reference_key.toml "unknown_reference_key.toml:14:1: reference.type_: unknown key"
 fi

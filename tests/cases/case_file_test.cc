@@ -3,11 +3,14 @@
 #include "lookahead/cases/case_file.h"
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <numbers>
 #include <string>
 
 #include <gtest/gtest.h>
 
+#include "lookahead/analysis/stability_map.h"
 #include "lookahead/control/input_limits.h"
 #include "lookahead/systems/lti_plant.h"
 
@@ -333,6 +336,55 @@ TEST(CaseFileTest, SyntaxErrorsAndUnreadableFiles) {
   } catch (const CaseFileError& error) {
     EXPECT_EQ(std::string(error.what()).rfind("/nonexistent/case.toml: ", 0), 0u) << error.what();
   }
+}
+
+// The limits checked before anything is read or allocated beyond them.
+TEST(CaseFileTest, InputLimitsAreCheckedFirst) {
+  // A (T, alpha) map beyond kMaxGridPoints (100,000 x 100,000 failed later with bad_alloc).
+  ExpectError(std::string(kPendulum) + "map_T = { min = 0.1, max = 1, points = 100000 }\n" +
+                  "map_alpha = { min = 0.1, max = 1, points = 100000 }\n",
+              "analysis.map_alpha", 41, 13, "the limit is " + std::to_string(kMaxGridPoints));
+  // A text beyond kMaxCaseFileBytes.
+  const std::string large = std::string(kPendulum) + "#" + std::string(kMaxCaseFileBytes, ' ');
+  try {
+    ParseCaseText(large, "large.toml");
+    ADD_FAILURE() << "a text beyond kMaxCaseFileBytes was accepted";
+  } catch (const CaseFileError& error) {
+    EXPECT_NE(error.message().find("larger than the limit of " +
+                                   std::to_string(kMaxCaseFileBytes) + " bytes"),
+              std::string::npos)
+        << error.what();
+  }
+}
+
+// The file's message of LoadCaseFile(path).
+std::string LoadError(const std::filesystem::path& path) {
+  try {
+    LoadCaseFile(path);
+  } catch (const CaseFileError& error) {
+    EXPECT_EQ(std::string(error.what()).rfind(path.string() + ": ", 0), 0u) << error.what();
+    return error.message();
+  }
+  ADD_FAILURE() << path << " was accepted";
+  return "";
+}
+
+TEST(CaseFileTest, OnlyARegularFileWithinTheLimitIsRead) {
+  // /dev/zero was read until bad_alloc (2.1 GB, 10 s); a directory read as an empty file.
+  EXPECT_NE(LoadError("/dev/zero").find("not a regular file"), std::string::npos);
+  const std::filesystem::path directory =
+      std::filesystem::temp_directory_path() / "lookahead_case_file_test_directory.toml";
+  std::filesystem::create_directories(directory);
+  EXPECT_NE(LoadError(directory).find("a directory, not a case file"), std::string::npos);
+  std::filesystem::remove(directory);
+  const std::filesystem::path large =
+      std::filesystem::temp_directory_path() / "lookahead_case_file_test_large.toml";
+  {
+    std::ofstream out(large, std::ios::binary);
+    out << kPendulum << '#' << std::string(kMaxCaseFileBytes, ' ');
+  }
+  EXPECT_NE(LoadError(large).find("larger than the limit"), std::string::npos);
+  std::filesystem::remove(large);
 }
 
 // Lines of kPendulum with kVariants after "derivative_method = ..." (line 18): 19 law,

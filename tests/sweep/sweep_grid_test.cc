@@ -120,6 +120,21 @@ TEST(SweepGridTest, BadGridsAreRefusedNamingTheField) {
   EXPECT_THROW(SweepGrid({ParseSweepAxis("a=seq:1:100000"), ParseSweepAxis("b=seq:1:100000")},
                          SweepCombination::kProduct),
                std::invalid_argument);
+  // One point beyond kMaxSweepPoints (10^8 points were accepted and held 10 GB before the
+  // first ran).
+  EXPECT_THROW(SweepGrid({ParseSweepAxis("a=seq:1:10000"), ParseSweepAxis("b=seq:1:10000")},
+                         SweepCombination::kProduct),
+               std::invalid_argument);
+  const std::string last = std::to_string(kMaxSweepPoints / 1000 + 1);
+  try {
+    SweepGrid({ParseSweepAxis("a=seq:1:1000"), ParseSweepAxis("b=seq:1:" + last)},
+              SweepCombination::kProduct);
+    ADD_FAILURE() << "a grid beyond kMaxSweepPoints was accepted";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find(std::to_string(kMaxSweepPoints) + " points"),
+              std::string::npos)
+        << error.what();
+  }
 }
 
 }  // namespace

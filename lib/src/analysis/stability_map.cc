@@ -17,6 +17,12 @@ Matrix EvaluateOnGrid(const std::vector<double>& x, const std::vector<double>& y
   constexpr const char* kContext = "EvaluateOnGrid";
   if (x.empty()) ThrowInvalidArgument(kContext, "x size", "0", ">= 1");
   if (y.empty()) ThrowInvalidArgument(kContext, "y size", "0", ">= 1");
+  if (static_cast<double>(x.size()) * static_cast<double>(y.size()) >
+      static_cast<double>(kMaxGridPoints)) {
+    ThrowInvalidArgument(kContext, "x size * y size",
+                         std::to_string(x.size()) + " * " + std::to_string(y.size()),
+                         "<= " + std::to_string(kMaxGridPoints));
+  }
   if (options.threads < 0) {
     ThrowInvalidArgument(kContext, "threads", std::to_string(options.threads), ">= 0");
   }

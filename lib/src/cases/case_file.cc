@@ -1,11 +1,11 @@
 #include "lookahead/cases/case_file.h"
 
 #include <array>
-#include <fstream>
-#include <sstream>
 
 #include "lookahead/analysis/equilibrium.h"
+#include "lookahead/analysis/stability_map.h"
 #include "lookahead/core/validation.h"
+#include "case_file_text.h"
 #include "controller_variants_section.h"
 #include "plant_section.h"
 #include "reference_section.h"
@@ -139,6 +139,12 @@ void ReadAnalysis(std::optional<SectionReader> analysis, CaseFile& file, int k, 
   a.alpha_range = ReadRange(analysis->OptionalTable("alpha_range"), a.alpha_range);
   a.map_T = ReadRange(analysis->OptionalTable("map_T"), a.map_T);
   a.map_alpha = ReadRange(analysis->OptionalTable("map_alpha"), a.map_alpha);
+  if (static_cast<long long>(a.map_T.points) * a.map_alpha.points > kMaxGridPoints) {
+    analysis->FailAt(analysis->Has("map_alpha") ? "map_alpha" : "map_T",
+                     "the (T, alpha) map would have " + std::to_string(a.map_T.points) + " x " +
+                         std::to_string(a.map_alpha.points) + " points; the limit is " +
+                         std::to_string(kMaxGridPoints) + " (map_T.points x map_alpha.points)");
+  }
   a.confirmation_t_final = analysis->Number("confirmation_t_final", a.confirmation_t_final);
   if (!(a.confirmation_t_final > 0.0)) analysis->FailAt("confirmation_t_final", "must be > 0");
   analysis->Finish({"error_window", "target", "T_range", "alpha_range", "map_T", "map_alpha",
@@ -213,6 +219,7 @@ void CaseFile::Fail(const std::string& key, const std::string& message) const {
 }
 
 CaseFile ParseCaseText(const std::string& text, const std::string& source_name) {
+  cases_internal::CheckCaseTextSize(text.size(), source_name);
   const cases_internal::TomlNode document = cases_internal::ParseTomlDocument(text, source_name);
   CaseFile file;
   file.source = source_name;
@@ -243,14 +250,7 @@ CaseFile ParseCaseText(const std::string& text, const std::string& source_name) 
 }
 
 CaseFile LoadCaseFile(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw CaseFileError(path.string(), {}, "", "cannot read the case file (missing or not "
-                                               "readable)");
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  return ParseCaseText(text.str(), path.string());
+  return ParseCaseText(cases_internal::ReadCaseFileText(path), path.string());
 }
 
 Vector CaseEquilibriumTarget(const CaseFile& file) {

@@ -11,6 +11,10 @@
 
 namespace lookahead {
 
+/// The most points of a grid, x.size() * y.size(): 10^6 values are 8 MB, and at the 10-100 us
+/// of one closed-loop stability point (ClosedLoopStabilityAnalyzer) 10 s to minutes per core.
+inline constexpr long long kMaxGridPoints = 1000000;
+
 /// f(x, y) for one worker thread.
 using GridFunction = std::function<double(double x, double y)>;
 /// Makes one GridFunction per worker (e.g. a lambda owning a Clone() of an analyzer); called
@@ -39,7 +43,8 @@ struct StabilityMapStatistics {
 /// a shared counter, so a function that caches per x (ClosedLoopStabilityAnalyzer caches the
 /// lookahead per T) computes it once per row. The first exception thrown by any worker stops
 /// the others (after their current row) and is rethrown here.
-/// @throws std::invalid_argument when x or y is empty or threads < 0; what f throws.
+/// @throws std::invalid_argument when x or y is empty, the grid has more than kMaxGridPoints
+///   points, or threads < 0; what f throws.
 Matrix EvaluateOnGrid(const std::vector<double>& x, const std::vector<double>& y,
                       const GridFunctionFactory& factory, const StabilityMapOptions& options = {},
                       StabilityMapStatistics* statistics = nullptr);

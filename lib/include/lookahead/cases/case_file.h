@@ -27,6 +27,7 @@
 /// The parser (toml++) and the expression plants (GiNaC, muParser) are compiled into this
 /// target's sources only; this header includes neither.
 
+#include <cstddef>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -43,6 +44,11 @@
 #include "lookahead/systems/memoryless_plant.h"
 
 namespace lookahead {
+
+/// The largest case file read, in bytes (1 MiB: 700 times the largest shipped case, room for
+/// an LTI plant of 300 states written out). LoadCaseFile checks the size before reading and
+/// reads no more; ParseCaseText checks the text.
+inline constexpr std::size_t kMaxCaseFileBytes = std::size_t{1} << 20;
 
 /// The [analysis] settings of a case file: what `boundary` searches and maps.
 struct CaseAnalysis {
@@ -80,11 +86,13 @@ struct CaseFile {
 };
 
 /// Parses a case file's text. `source_name` names it in messages (e.g. the path).
-/// @throws CaseFileError (a std::invalid_argument) on anything wrong, located in the text.
+/// @throws CaseFileError (a std::invalid_argument) on anything wrong, located in the text, and
+///   when the text is larger than kMaxCaseFileBytes.
 CaseFile ParseCaseText(const std::string& text, const std::string& source_name);
 
 /// Reads and parses the file at `path` (named by the path as given).
-/// @throws CaseFileError also when the file cannot be read (position 0:0).
+/// @throws CaseFileError also when the file cannot be read, is a directory or no regular file
+///   (a device such as /dev/zero, a FIFO), or is larger than kMaxCaseFileBytes (position 0:0).
 CaseFile LoadCaseFile(const std::filesystem::path& path);
 
 /// The target of the equilibrium analyses: [analysis] target, else a constant reference's

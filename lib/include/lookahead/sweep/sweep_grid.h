@@ -42,9 +42,11 @@ struct SweepAxis {
   std::vector<SweepValue> values;   ///< at least one
 };
 
-/// The largest number of values of one axis, and of points of a grid.
+/// The largest number of values of one axis, and of points of a grid. A sweep holds about
+/// 120 bytes per point before it starts (10^7 points: 1.2 GB; 10^8 took 10 GB and was still
+/// growing), and computes at most a few thousand points per second and core.
 inline constexpr std::size_t kMaxSweepAxisValues = 1000000;
-inline constexpr std::size_t kMaxSweepPoints = 100000000;
+inline constexpr std::size_t kMaxSweepPoints = 10000000;
 
 /// Parses "FIELD=VALUES" (syntax in this file's header).
 /// @throws std::invalid_argument naming the field (or the spec when it has none), e.g.
