@@ -78,3 +78,13 @@ def test_a_bad_file_raises_case_file_error_at_its_line(tmp_path):
     assert isinstance(error, ValueError)
     assert error.line == 3 and error.key == "plant.mass"
     assert str(error).startswith(f"{path}:3:")
+
+
+def test_a_device_or_a_directory_is_refused_as_the_case_file(tmp_path):
+    # /dev/zero was read until bad_alloc (2.1 GB); a directory read as an empty file.
+    with pytest.raises(lookahead.CaseFileError) as raised:
+        lookahead.load_case("/dev/zero")
+    assert "not a regular file" in str(raised.value)
+    with pytest.raises(lookahead.CaseFileError) as raised:
+        lookahead.load_case(str(tmp_path))
+    assert "a directory, not a case file" in str(raised.value)

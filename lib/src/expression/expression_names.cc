@@ -41,6 +41,20 @@ std::size_t SkipNumber(const std::string& text, std::size_t i) {
   return i;
 }
 
+// The index after the '#' comment, number or identifier at i; i when there is none.
+std::size_t SkipCommentOrOperand(const std::string& text, std::size_t i) {
+  if (text[i] == '#') {
+    while (i < text.size() && text[i] != '\n') ++i;
+    return i;
+  }
+  if (IsNumberStart(text, i)) return SkipNumber(text, i);
+  if (!std::isalpha(static_cast<unsigned char>(text[i]))) return i;
+  while (i < text.size() &&
+         (std::isalnum(static_cast<unsigned char>(text[i])) || text[i] == '_'))
+    ++i;
+  return i;
+}
+
 // The text, or for a long one its start, "...", its end and its length: a message stays a line.
 std::string Shortened(const std::string& text) {
   constexpr std::size_t kShown = 40;
@@ -119,20 +133,10 @@ int NestingDepth(const std::string& text) {
   std::size_t i = 0;
   while (i < text.size()) {
     const char c = text[i];
-    if (c == '#') {
-      while (i < text.size() && text[i] != '\n') ++i;
-      continue;
-    }
-    if (IsNumberStart(text, i)) {
-      i = SkipNumber(text, i);
-      operand_expected = false;
-      continue;
-    }
-    if (std::isalpha(static_cast<unsigned char>(c))) {
-      while (i < text.size() &&
-             (std::isalnum(static_cast<unsigned char>(text[i])) || text[i] == '_'))
-        ++i;
-      operand_expected = false;
+    const std::size_t next = SkipCommentOrOperand(text, i);
+    if (next != i) {
+      operand_expected = operand_expected && c == '#';
+      i = next;
       continue;
     }
     if (c == '(' || c == '[' || c == '{') {
