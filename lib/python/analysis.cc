@@ -95,7 +95,7 @@ void BindBoundaryTypes(py::module_& module) {
            py::arg("logarithmic") = true)
       .def_readwrite("min", &BoundaryRange::min, "> 0.")
       .def_readwrite("max", &BoundaryRange::max, "> min.")
-      .def_readwrite("points", &BoundaryRange::points, ">= 2.")
+      .def_readwrite("points", &BoundaryRange::points, ">= 2, <= 100000.")
       .def_readwrite("logarithmic", &BoundaryRange::logarithmic, "Log grid, else linear.");
   py::class_<BoundaryConfirmation>(
       module, "BoundaryConfirmation",

@@ -234,6 +234,9 @@ TEST(CaseBoundaryTest, BadArgumentsAreRefusedByName) {
   bad = spec;
   bad.T_range.points = 1;
   ExpectRefusedNaming(bad, "T_range.points");
+  bad = spec;  // beyond the limit: refused before its grid is made or searched
+  bad.T_range.points = kMaxBoundaryRangePoints + 1;
+  ExpectRefusedNaming(bad, "T_range.points");
   bad = spec;
   bad.loops = {{"continuous", 0.0}, {"leapfrog", 0.01}};
   ExpectRefusedNaming(bad, "loops[1].integrator");

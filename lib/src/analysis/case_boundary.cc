@@ -44,9 +44,9 @@ void ValidateRange(const std::string& field, const BoundaryRange& range) {
     ThrowInvalidArgument(kCaseBoundaryContext, field + ".max", FormatNumber(range.max),
                          "> " + field + ".min = " + FormatNumber(range.min) + " (a range)");
   }
-  if (range.points < 2) {
+  if (range.points < 2 || range.points > kMaxBoundaryRangePoints) {
     ThrowInvalidArgument(kCaseBoundaryContext, field + ".points", std::to_string(range.points),
-                         ">= 2");
+                         ">= 2 and <= " + std::to_string(kMaxBoundaryRangePoints));
   }
 }
 

@@ -110,7 +110,8 @@ BoundaryRange ReadRange(std::optional<SectionReader> range, BoundaryRange value)
   if (!range) return value;
   value.min = range->Number("min", value.min);
   value.max = range->Number("max", value.max);
-  value.points = range->OptionalInteger("points", 2, 100000).value_or(value.points);
+  value.points =
+      range->OptionalInteger("points", 2, kMaxBoundaryRangePoints).value_or(value.points);
   value.logarithmic = range->OptionalBoolean("logarithmic").value_or(value.logarithmic);
   if (!(value.min > 0.0)) range->FailAt("min", "must be > 0");
   if (!(value.max > value.min)) range->FailAt("max", "must be > min = " + FormatNumber(value.min));

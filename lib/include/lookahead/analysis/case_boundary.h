@@ -39,12 +39,16 @@ struct BoundaryLoop {
   double dt = 0.01;  ///< the loop step, > 0 for a fixed-step integrator; ignored otherwise
 };
 
+/// The most points of a BoundaryRange: each is one closed-loop stability evaluation, and
+/// 100,000 resolve crossings 10^-5 of the range apart (a case file's limit too).
+inline constexpr int kMaxBoundaryRangePoints = 100000;
+
 /// An interval of the searched parameter and its grid. Crossings closer together than the
 /// grid spacing are not seen (FindCrossings): choose points accordingly.
 struct BoundaryRange {
   double min = 0.02;        ///< > 0
   double max = 10.0;        ///< > min
-  int points = 240;         ///< >= 2
+  int points = 240;         ///< >= 2, <= kMaxBoundaryRangePoints
   bool logarithmic = true;  ///< LogGrid, else LinearGrid (parameter_grid.h)
 };
 
