@@ -111,7 +111,7 @@ void BindBoundaryTypes(py::module_& module) {
       .def_readwrite("logarithmic", &BoundaryRange::logarithmic, "Log grid, else linear.");
   DefNumberField(range, "min", &BoundaryRange::min, "> 0.");
   DefNumberField(range, "max", &BoundaryRange::max, "> min.");
-  DefNumberField(range, "points", &BoundaryRange::points, ">= 2.");
+  DefNumberField(range, "points", &BoundaryRange::points, ">= 2, <= 100000.");
   py::class_<BoundaryConfirmation> confirmation(
       module, "BoundaryConfirmation",
       "The simulations that confirm each crossing p*: the closed loop at p* (1 -+\n"

@@ -92,3 +92,13 @@ def test_run_case_number_keywords_are_refused_by_name(kwargs, message):
     case = os.path.join(CASES, "pendulum_sine_T0.15_alpha20_preview_ahead.toml")
     with pytest.raises(ValueError, match=message):
         lookahead.run_case(case, **kwargs)
+
+
+def test_a_device_or_a_directory_is_refused_as_the_case_file(tmp_path):
+    # /dev/zero was read until bad_alloc (2.1 GB); a directory read as an empty file.
+    with pytest.raises(lookahead.CaseFileError) as raised:
+        lookahead.load_case("/dev/zero")
+    assert "not a regular file" in str(raised.value)
+    with pytest.raises(lookahead.CaseFileError) as raised:
+        lookahead.load_case(str(tmp_path))
+    assert "a directory, not a case file" in str(raised.value)
