@@ -141,11 +141,10 @@ int RunNmpc(const StudyOptions& options, const CaseProgram& program) {
               compute.p99_cpu_us, compute.max_cpu_us, compute.mean_iterations, compute.failures,
               compute.solves, run.metrics.diverged ? ", diverged" : "");
   const std::vector<std::string> csv = WriteCaseCsvFiles({run}, options.out);
+  FigureOutputs figures(options.study, options.out);
   RenderTrackFigures(run.spec.label, r.time, r.outputs, r.references, r.inputs, r.input_rates,
-                     TrackingErrorFigure(run.spec.label + ": tracking error", {run}),
-                     options.out);
-  summary.root()["outputs"] = OutputFilesJson(
-      {"track_output", "track_error", "track_input", "track_input_rate"}, csv);
+                     TrackingErrorFigure(run.spec.label + ": tracking error", {run}), figures);
+  AddOutputs(summary, figures, csv);
   summary.Write(options.out / "summary.json");
   return 0;
 }

@@ -12,6 +12,8 @@
 
 #include "bindings.h"
 #include "conversions.h"
+#include "lookahead/cases/case_file.h"
+#include "lookahead/core/validation.h"
 #include "lookahead/nmpc/nmpc_case.h"
 #include "lookahead/nmpc/nmpc_controller.h"
 #include "python_controller.h"
