@@ -33,8 +33,9 @@ LONG_CALLS = {
     "simulate_python_plant": "lookahead.simulate(PythonPendulum(), target, T=0.15, alpha=20, "
                              "t_final=1e6, output_step=10.0)",
     "boundary_grid": "lookahead.find_case_boundaries(plant, [math.pi / 6], "
-                     "T_range=lookahead.BoundaryRange(0.2, 3.0, 10**6, True), "
-                     "loops=[('continuous', 0.0)])",
+                     "T_range=lookahead.BoundaryRange(0.2, 3.0, 10**5, True), "
+                     "loops=[('continuous', 0.0)], "
+                     "lookahead=lookahead.IntegratorConfig('euler', step_count=10**4))",
     "boundary_confirmation": "lookahead.find_case_boundaries(plant, [math.pi / 6], "
                              "T_range=lookahead.BoundaryRange(0.2, 3.0, 40, True), "
                              "loops=[('euler', 0.01)], "
