@@ -168,6 +168,8 @@ struct WorkPrecisionRow {
   /// The lookahead left the floating-point range (SolverError, or a non-finite g or dg/du):
   /// the errors and seconds_per_eval are NaN, `reason` says why; the comparison goes on.
   bool diverged = false;
+  /// Why it diverged: the SolverError's message, or "the prediction is not finite"; empty when
+  /// it did not.
   std::string reason;
 };
 

@@ -87,6 +87,8 @@ struct CaseFile {
   std::string controller_kind = "newton-flow";
   /// kind "nmpc": the NMPC's options, its box from [controller.input_limits].
   NmpcOptions nmpc;
+  /// True for controller.kind = "nmpc": the case runs the NMPC with `nmpc` (RunNmpcCase) rather
+  /// than closed_loop's Newton-flow controller.
   bool is_nmpc() const { return controller_kind == "nmpc"; }
   /// Each key read from the file (dotted, e.g. "controller.T", "plant.f[1]") and each table
   /// ("plant") with the position of its value.

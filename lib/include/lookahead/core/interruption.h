@@ -38,6 +38,12 @@ struct InterruptionState;
 /// (ForwardedInterruption) but never call the check.
 class ScopedInterruptionCheck {
  public:
+  /// Installs check on the calling thread, in place of the one installed before (which is not
+  /// called while this one lives).
+  /// @param check non-empty; once it returns true, InterruptionRequested stays true for this
+  ///   scope and the polling calls stop. First called once `interval` has passed since
+  ///   construction.
+  /// @param interval the least time between two calls of check (default 50 ms).
   explicit ScopedInterruptionCheck(
       InterruptionCheck check,
       std::chrono::steady_clock::duration interval = kDefaultInterruptionInterval);
@@ -61,6 +67,9 @@ std::shared_ptr<InterruptionState> CurrentInterruption();
 /// lives: the worker's polls see the parent's stop.
 class ForwardedInterruption {
  public:
+  /// Installs state on the calling thread; the thread's previous interruption comes back at
+  /// destruction.
+  /// @param state the parent's CurrentInterruption(); null installs none (polls return false).
   explicit ForwardedInterruption(std::shared_ptr<InterruptionState> state);
   ~ForwardedInterruption();
   ForwardedInterruption(const ForwardedInterruption&) = delete;

@@ -12,12 +12,18 @@
 
 namespace lookahead {
 
+/// A case after it ran with the NMPC (RunNmpcCase).
 struct NmpcCaseRun {
+  /// The case as it was run (its Newton-flow settings unread).
   ClosedLoopCase spec;
+  /// The NMPC options it was run with.
   NmpcOptions options;
+  /// The closed-loop run: the trajectory, one record per solve and their statistics.
   NmpcSimulationResult run;
   TrackingMetrics metrics;  ///< ComputeMetrics over spec.error_window
   double input_limit_violation = 0.0;  ///< the largest excess of u over the options' box
+  /// Wall time of RunNmpcCase, s: the controller's construction (IPOPT's set-up), the run and
+  /// the metrics.
   double wall_seconds = 0.0;
 };
 

@@ -21,6 +21,7 @@ struct NmpcSimulationResult {
   /// has neither); lookahead counts nothing (the NMPC's integrator is inside the solver).
   SimulationResult trajectory;
   std::vector<NmpcSolveRecord> solves;  ///< one per sample t_j, in order
+  /// The statistics of `solves` (SummarizeNmpcSolves): CPU percentiles, iterations, failures.
   NmpcComputeStatistics compute;
 };
 
@@ -32,6 +33,15 @@ struct NmpcSimulationResult {
 /// diverged (Simulate's rule).
 /// @param plant the plant integrated: the controller's model (checked by address) unless
 ///   config.allow_model_mismatch is set (then of the same dimensions).
+/// @param controller the NMPC, Reset first (the run's first solve starts cold), then solved at
+///   every sample t_j including the last (its input is recorded at t_final).
+/// @param reference the reference recorded with the trajectory: the controller's own (checked
+///   by address).
+/// @param x0 the state at t_initial, size n, finite.
+/// @param u0 u_{-1}, the input held before t_initial, size k, finite: the first solve's
+///   previous input, kept when that solve fails.
+/// @param config t_initial, t_final, output_step, the loop integrator and divergence_bound;
+///   sample_period must be set and equal the controller's (to 64 eps relative).
 /// @throws std::invalid_argument on a bad config (ValidateSimulationConfig), no sample_period
 ///   or one other than the controller's, measurement noise or input delay (not supported
 ///   here), a reference other than the controller's, x0 or u0 of the wrong size or not finite.

@@ -36,14 +36,30 @@ struct NmpcSolveReport {
 /// (its own options, quiet). Move-only, not thread-safe: one controller per thread.
 class NmpcController {
  public:
+  /// Builds the MultipleShootingProblem and an initialised IPOPT application with the options'
+  /// tol, max_iter, max_cpu_time (the time budget) and hessian (IPOPT's exact Hessian, which is
+  /// then the problem's Gauss-Newton one, or its L-BFGS), and the box as hard bounds (no bound
+  /// relaxation).
+  /// @param plant the controller's model, predicted over the horizon; referenced, not copied:
+  ///   it must outlive the controller.
+  /// @param reference r, dimension p (the plant's output dimension), tracked at the samples of
+  ///   the horizon; referenced, not copied: it must outlive the controller.
   /// @param interval_integrator the lookahead integrator, a fixed-step scheme, advancing each
   ///   interval [t_i, t_i + sample_period] (its step_size or step_count per interval).
+  /// @param sample_period h, s, finite and > 0: the shooting interval, and the sample period of
+  ///   the loop the controller runs in (SimulateNmpc requires the same).
+  /// @param options horizon, weights, box and IPOPT settings (copied).
   /// @throws std::invalid_argument as MultipleShootingProblem and ValidateNmpcOptions.
+  /// @throws std::runtime_error when IPOPT fails to initialise.
   NmpcController(const Plant& plant, const Reference& reference,
                  const IntegratorConfig& interval_integrator, double sample_period,
                  const NmpcOptions& options);
   ~NmpcController();
+  /// Takes over the problem, the IPOPT application and the warm start; the moved-from
+  /// controller may only be destroyed or assigned to.
   NmpcController(NmpcController&&) noexcept;
+  /// Moves as the move constructor; the target's own problem and IPOPT application are
+  /// destroyed.
   NmpcController& operator=(NmpcController&&) noexcept;
 
   /// Solves the problem from x(t) with u_{-1} = previous_input (the input held before t) and
@@ -56,9 +72,13 @@ class NmpcController {
   /// initial guess).
   void Reset();
 
+  /// The plant model it predicts (the one given to the constructor).
   const Plant& plant() const;
+  /// The reference it tracks (the one given to the constructor).
   const Reference& reference() const;
+  /// The options it was built with.
   const NmpcOptions& options() const;
+  /// h, the shooting interval and sample period, s (> 0).
   double sample_period() const;
   /// The last solution w (MultipleShootingProblem's layout); empty before the first Solve.
   const Vector& last_solution() const;

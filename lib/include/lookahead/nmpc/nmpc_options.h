@@ -29,8 +29,11 @@ struct NmpcOptions {
   /// diag(R), size k (the input dimension), entries finite and >= 0; empty: all 0.01.
   Vector input_change_weight;
   double terminal_weight = 1.0;  ///< w_N, finite and >= 0
-  /// The input box, lower_i <= u_i <= upper_i (entries may be -inf / +inf); empty: no box.
+  /// The input box, lower_i <= u_i <= upper_i: its lower bounds, size k, each a number or
+  /// -inf; empty: no box (input_upper empty too).
   Vector input_lower;
+  /// The box's upper bounds, size k, each a number or +inf and > input_lower_i; empty exactly
+  /// when input_lower is.
   Vector input_upper;
   double tolerance = 1e-8;  ///< IPOPT's tol, finite and > 0
   int max_iterations = 100;  ///< IPOPT's max_iter, >= 1 (1..3 warm-started: RTI-like)

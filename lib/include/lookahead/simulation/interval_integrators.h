@@ -23,8 +23,18 @@ std::unique_ptr<Integrator> MakeIntervalIntegrator(const IntegratorConfig& loop,
 /// for interval i (the last one's own when it is shorter than the others).
 class IntervalIntegrators {
  public:
+  /// MakeIntervalIntegrator(loop, grid.step_size()) for every interval, and one of its own for
+  /// the last interval when its length differs from the step size by more than 64 eps |t_N| (a
+  /// grid by step size over a span that is no whole number of steps).
+  /// @param loop the loop integrator's settings (any scheme; fixed-step ones get a whole number
+  ///   of steps per interval).
+  /// @param grid the sampling grid, read here only (not referenced: it need not outlive this).
+  /// @throws std::invalid_argument as MakeIntegrator.
   IntervalIntegrators(const IntegratorConfig& loop, const FixedStepGrid& grid);
 
+  /// The integrator of interval i, [t_i, t_{i+1}]: the last interval's own for i = N - 1 when
+  /// it has one, else the nominal one. Not range-checked.
+  /// @param interval i, 0 <= i < N (the grid's step count).
   Integrator& For(std::int64_t interval) {
     return (interval + 1 == intervals_ && last_) ? *last_ : *nominal_;
   }

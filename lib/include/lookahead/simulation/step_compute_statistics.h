@@ -14,10 +14,14 @@ namespace lookahead {
 /// ceil(p s)-th smallest of s steps; the median is the middle one (the mean of the two middle
 /// ones for even s). All zero for no steps.
 struct StepComputeStatistics {
+  /// s, the number of steps (of CPU times given).
   int steps = 0;
   double median_cpu_us = 0.0;  ///< CPU microseconds per step
+  /// The 95th percentile, CPU microseconds.
   double p95_cpu_us = 0.0;
+  /// The 99th percentile, CPU microseconds.
   double p99_cpu_us = 0.0;
+  /// The longest step, CPU microseconds.
   double max_cpu_us = 0.0;
 };
 
