@@ -54,9 +54,10 @@ const std::vector<std::string> kStudies{"position_ramp",      "position_sine",
 #endif
                                         "performance"};
 
-// Started first, because they take longest (34 s and 22 s of the 40 s run_all takes on 2
-// cores): the short studies then fill the other core while they run.
-const std::vector<std::string> kLongestStudies{"stability_boundary", "integrator_comparison"};
+// Started first, because they take longest (in a fresh clone's run on 2 cores: 95 s, 33 s and
+// 21 s): the others then fill the second core while nmpc_comparison runs.
+const std::vector<std::string> kLongestStudies{"nmpc_comparison", "stability_boundary",
+                                               "integrator_comparison"};
 
 std::optional<nlohmann::json> ReadJson(const std::filesystem::path& path) {
   std::ifstream file(path);
