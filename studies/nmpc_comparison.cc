@@ -444,8 +444,12 @@ int Run(const StudyOptions& options) {
   RenderOptions wide;
   wide.width = 1600;
   wide.height = 700;
+  // Its legends (one entry per controller and setting) go below the plots: a taller canvas
+  // keeps the plots their height.
+  RenderOptions tall = wide;
+  tall.height = 1150;
   RenderFigure(ErrorComputeFigure(rows, plants), options.out / "nmpc_comparison_error_compute",
-               wide);
+               tall);
   RenderFigure(TrajectoryFigure(rows), options.out / "nmpc_comparison_trajectories", wide);
   std::vector<std::string> figures{"nmpc_comparison_error_compute",
                                    "nmpc_comparison_trajectories"};
