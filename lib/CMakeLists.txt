@@ -65,6 +65,7 @@ add_library(lookahead
   src/simulation/measurement_noise.cc
   src/simulation/interval_integrators.cc
   src/simulation/closed_loop_simulator.cc
+  src/simulation/sample_recorder.cc
   src/simulation/closed_loop_case.cc
   src/simulation/closed_loop_case_overrides.cc
   src/simulation/memoryless_experiment.cc

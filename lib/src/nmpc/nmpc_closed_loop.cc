@@ -10,6 +10,7 @@
 #include "lookahead/core/validation.h"
 #include "lookahead/integrators/fixed_step_grid.h"
 #include "lookahead/simulation/interval_integrators.h"
+#include "lookahead/simulation/sample_recorder.h"
 
 namespace lookahead {
 namespace {
@@ -64,50 +65,6 @@ void CheckNmpcLoop(const Plant& plant, const NmpcController& controller,
   RequireFinite(kSimulateNmpcContext, "u0", u0);
 }
 
-// Appends the sample (t, x, u, h(x), r(t)) to the trajectory's rows.
-class NmpcRecorder {
- public:
-  NmpcRecorder(const Plant& plant, const Reference& reference, std::int64_t capacity,
-               SimulationResult& result)
-      : plant_(plant), reference_(reference), result_(result) {
-    const auto rows = static_cast<Eigen::Index>(capacity);
-    result_.states.resize(rows, plant.state_dimension());
-    result_.inputs.resize(rows, plant.input_dimension());
-    result_.outputs.resize(rows, plant.output_dimension());
-    result_.references.resize(rows, reference.dimension());
-    output_.resize(plant.output_dimension());
-    reference_value_.resize(reference.dimension());
-  }
-
-  void Record(double t, const VectorConstRef& x, const VectorConstRef& u) {
-    const auto row = static_cast<Eigen::Index>(result_.time.size());
-    result_.time.push_back(t);
-    result_.states.row(row) = x.transpose();
-    result_.inputs.row(row) = u.transpose();
-    plant_.Output(x, output_);
-    result_.outputs.row(row) = output_.transpose();
-    reference_.Value(t, reference_value_);
-    result_.references.row(row) = reference_value_.transpose();
-  }
-
-  void Finish(int k) {
-    const auto rows = static_cast<Eigen::Index>(result_.time.size());
-    result_.states.conservativeResize(rows, Eigen::NoChange);
-    result_.inputs.conservativeResize(rows, Eigen::NoChange);
-    result_.outputs.conservativeResize(rows, Eigen::NoChange);
-    result_.references.conservativeResize(rows, Eigen::NoChange);
-    result_.input_rates = Matrix::Constant(rows, k, kLoopNaN);
-    result_.reciprocal_conditions = Vector::Constant(rows, kLoopNaN);
-  }
-
- private:
-  const Plant& plant_;
-  const Reference& reference_;
-  SimulationResult& result_;
-  Vector output_;
-  Vector reference_value_;
-};
-
 void MarkNmpcDiverged(SimulationResult& result, double t, std::string reason) {
   result.diverged = true;
   result.divergence_time = t;
@@ -149,7 +106,7 @@ NmpcSimulationResult SimulateNmpc(const Plant& plant, NmpcController& controller
   result.output_step = resolved.output_step;
   result.loop_step_size = resolved.loop.step_size ? *resolved.loop.step_size : kLoopNaN;
   result.divergence_time = kLoopNaN;
-  NmpcRecorder recorder(plant, reference, intervals / stride + 2, result);
+  SampleRecorder recorder(plant, reference, intervals / stride + 2, result);
   IntervalIntegrators loop(resolved.loop, grid);
   run.solves.reserve(static_cast<std::size_t>(intervals + 1));
 
@@ -178,7 +135,7 @@ NmpcSimulationResult SimulateNmpc(const Plant& plant, NmpcController& controller
       break;
     }
   }
-  recorder.Finish(plant.input_dimension());
+  recorder.Finish();
   result.loop = loop.statistics();
   run.compute = SummarizeNmpcSolves(run.solves);
   return run;

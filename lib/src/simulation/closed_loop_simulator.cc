@@ -12,68 +12,12 @@
 #include "lookahead/integrators/fixed_step_grid.h"
 #include "lookahead/simulation/closed_loop_system.h"
 #include "lookahead/simulation/interval_integrators.h"
+#include "lookahead/simulation/sample_recorder.h"
 
 namespace lookahead {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-// Fills the result's sample rows; all storage is sized once for the largest sample count.
-class Recorder {
- public:
-  Recorder(const Plant& plant, const Reference& reference, std::int64_t capacity,
-           SimulationResult& result)
-      : plant_(plant), reference_(reference), result_(result) {
-    const auto rows = static_cast<Eigen::Index>(capacity);
-    result_.time.reserve(static_cast<std::size_t>(capacity));
-    result_.states.resize(rows, plant.state_dimension());
-    result_.inputs.resize(rows, plant.input_dimension());
-    result_.outputs.resize(rows, plant.output_dimension());
-    result_.references.resize(rows, reference.dimension());
-    result_.input_rates.resize(rows, plant.input_dimension());
-    result_.reciprocal_conditions.resize(rows);
-    output_.resize(plant.output_dimension());
-    reference_value_.resize(reference.dimension());
-  }
-
-  // Records (t, x, u, h(x), r(t)) with a NaN input rate; returns the row.
-  Eigen::Index Record(double t, const VectorConstRef& x, const VectorConstRef& u) {
-    const auto row = static_cast<Eigen::Index>(result_.time.size());
-    result_.time.push_back(t);
-    result_.states.row(row) = x.transpose();
-    result_.inputs.row(row) = u.transpose();
-    plant_.Output(x, output_);
-    result_.outputs.row(row) = output_.transpose();
-    reference_.Value(t, reference_value_);
-    result_.references.row(row) = reference_value_.transpose();
-    result_.input_rates.row(row).setConstant(kNaN);
-    result_.reciprocal_conditions(row) = kNaN;
-    return row;
-  }
-
-  // The rate of a row and the reciprocal condition number of the dg/du it was solved with.
-  void SetInputRate(Eigen::Index row, const VectorConstRef& rate, double reciprocal_condition) {
-    result_.input_rates.row(row) = rate.transpose();
-    result_.reciprocal_conditions(row) = reciprocal_condition;
-  }
-
-  void Finish() {
-    const auto rows = static_cast<Eigen::Index>(result_.time.size());
-    result_.states.conservativeResize(rows, Eigen::NoChange);
-    result_.inputs.conservativeResize(rows, Eigen::NoChange);
-    result_.outputs.conservativeResize(rows, Eigen::NoChange);
-    result_.references.conservativeResize(rows, Eigen::NoChange);
-    result_.input_rates.conservativeResize(rows, Eigen::NoChange);
-    result_.reciprocal_conditions.conservativeResize(rows);
-  }
-
- private:
-  const Plant& plant_;
-  const Reference& reference_;
-  SimulationResult& result_;
-  Vector output_;
-  Vector reference_value_;
-};
 
 // The reason the state (x, u) at t stops the run, or nothing.
 std::optional<std::string> DivergenceReason(const VectorConstRef& x, const VectorConstRef& u,
@@ -121,7 +65,7 @@ void RunGuarded(SimulationResult& result, const double& fallback_time, Body&& bo
 // for it.
 class RateCapturingSystem final : public OdeSystem {
  public:
-  RateCapturingSystem(const ClosedLoopSystem& system, Recorder& recorder, int n, int k)
+  RateCapturingSystem(const ClosedLoopSystem& system, SampleRecorder& recorder, int n, int k)
       : system_(system), recorder_(recorder), k_(k), z_(n + k) {}
 
   int state_dimension() const override { return system_.state_dimension(); }
@@ -148,7 +92,7 @@ class RateCapturingSystem final : public OdeSystem {
 
  private:
   const ClosedLoopSystem& system_;
-  Recorder& recorder_;
+  SampleRecorder& recorder_;
   int k_;
   Vector z_;
   double t_ = 0.0;
@@ -159,7 +103,7 @@ class RateCapturingSystem final : public OdeSystem {
 void SimulatePlain(const Plant& plant, NewtonFlowController& controller,
                    const IntegratorConfig& loop_config,
                    const VectorConstRef& x0, const VectorConstRef& u0,
-                   const SimulationConfig& config, Recorder& recorder,
+                   const SimulationConfig& config, SampleRecorder& recorder,
                    SimulationResult& result) {
   const int n = plant.state_dimension();
   const int k = plant.input_dimension();
@@ -205,7 +149,7 @@ void SimulatePlain(const Plant& plant, NewtonFlowController& controller,
 void SimulateSampled(const Plant& plant, NewtonFlowController& controller,
                      const IntegratorConfig& loop_config,
                      const VectorConstRef& x0, const VectorConstRef& u0,
-                     const SimulationConfig& config, Recorder& recorder,
+                     const SimulationConfig& config, SampleRecorder& recorder,
                      SimulationResult& result) {
   const double h = *config.sample_period;
   const FixedStepGrid grid(config.t_initial, config.t_final, FixedStepSettings{h, std::nullopt});
@@ -305,7 +249,7 @@ SimulationResult Simulate(const Plant& plant, NewtonFlowController& controller,
   result.t_final = config.t_final;
   result.divergence_time = kNaN;
   controller.predictor().ResetLookaheadStatistics();
-  Recorder recorder(plant, reference, SampleCapacity(resolved), result);
+  SampleRecorder recorder(plant, reference, SampleCapacity(resolved), result);
   if (resolved.sample_period) {
     SimulateSampled(plant, controller, resolved.loop, x0, u0, resolved, recorder, result);
   } else {
