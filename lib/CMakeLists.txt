@@ -16,7 +16,7 @@ add_library(lookahead
   src/integrators/integrator.cc
   src/integrators/integrator_statistics.cc
   src/integrators/integrator_config.cc
-  src/integrators/fixed_step_grid.cc
+  src/kernels/fixed_step_grid.cc
   src/integrators/fixed_step_integrator.cc
   src/integrators/cvodes_integrator.cc
   src/integrators/sundials_compat.h

@@ -1,4 +1,4 @@
-#include "lookahead/integrators/fixed_step_grid.h"
+#include "lookahead/kernels/fixed_step_grid.h"
 
 #include <stdexcept>
 

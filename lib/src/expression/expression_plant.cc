@@ -8,7 +8,7 @@
 #include "evaluator_pool.h"
 #include "expression_names.h"
 #include "extended_precision_tape.h"
-#include "lookahead/integrators/fixed_step_kernels.h"
+#include "lookahead/kernels/fixed_step_kernels.h"
 #include "model_evaluator.h"
 #include "plant_programs.h"
 #include "symbolic_expression.h"

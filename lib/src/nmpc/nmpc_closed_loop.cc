@@ -8,7 +8,7 @@
 
 #include "lookahead/core/errors.h"
 #include "lookahead/core/validation.h"
-#include "lookahead/integrators/fixed_step_grid.h"
+#include "lookahead/kernels/fixed_step_grid.h"
 #include "lookahead/simulation/interval_integrators.h"
 #include "lookahead/simulation/sample_recorder.h"
 

@@ -7,7 +7,7 @@
 #include "lookahead/control/memoryless_newton.h"
 #include "lookahead/core/errors.h"
 #include "lookahead/core/validation.h"
-#include "lookahead/integrators/fixed_step_grid.h"
+#include "lookahead/kernels/fixed_step_grid.h"
 
 namespace lookahead {
 

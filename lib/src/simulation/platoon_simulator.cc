@@ -13,7 +13,7 @@
 #include "lookahead/control/reference.h"
 #include "lookahead/core/errors.h"
 #include "lookahead/core/validation.h"
-#include "lookahead/integrators/fixed_step_grid.h"
+#include "lookahead/kernels/fixed_step_grid.h"
 #include "lookahead/prediction/predictor.h"
 #include "lookahead/simulation/platoon_geometry.h"
 #include "lookahead/systems/unicycle_point_ahead_plant.h"

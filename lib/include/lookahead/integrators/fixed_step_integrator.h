@@ -8,9 +8,9 @@
 
 #include <string>
 
-#include "lookahead/integrators/fixed_step_grid.h"
-#include "lookahead/integrators/fixed_step_kernels.h"
-#include "lookahead/integrators/fixed_step_run.h"
+#include "lookahead/kernels/fixed_step_grid.h"
+#include "lookahead/kernels/fixed_step_kernels.h"
+#include "lookahead/kernels/fixed_step_run.h"
 #include "lookahead/integrators/integrator.h"
 
 namespace lookahead {

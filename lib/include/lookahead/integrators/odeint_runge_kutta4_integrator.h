@@ -7,7 +7,7 @@
 /// fixed-size Eigen state (odeint's vector_space_algebra on it: unrolled stage arithmetic, no
 /// resizing); everything else on dynamic-size Eigen vectors.
 
-#include "lookahead/integrators/fixed_step_grid.h"
+#include "lookahead/kernels/fixed_step_grid.h"
 #include "lookahead/integrators/integrator.h"
 
 namespace lookahead {

@@ -17,8 +17,8 @@
 
 #include <Eigen/Core>
 
-#include "lookahead/integrators/fixed_step_grid.h"
-#include "lookahead/integrators/fixed_step_run.h"
+#include "lookahead/kernels/fixed_step_grid.h"
+#include "lookahead/kernels/fixed_step_run.h"
 
 // The kernels are inlined into the function that owns their storage (RunFixedSize), so that
 // fixed-size storage is local there. Measured on the pendulum: the compiled route is as fast

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <memory>
 
-#include "lookahead/integrators/fixed_step_grid.h"
+#include "lookahead/kernels/fixed_step_grid.h"
 #include "lookahead/integrators/integrator_config.h"
 
 namespace lookahead {

@@ -6,7 +6,7 @@
 
 #include <Eigen/Core>
 
-#include "lookahead/integrators/fixed_step_kernels.h"
+#include "lookahead/kernels/fixed_step_kernels.h"
 #include "lookahead/systems/plant.h"
 
 namespace lookahead {

@@ -6,7 +6,7 @@
 #include <memory>
 
 #include "lookahead/core/types.h"
-#include "lookahead/integrators/fixed_step_run.h"
+#include "lookahead/kernels/fixed_step_run.h"
 
 namespace lookahead {
 
