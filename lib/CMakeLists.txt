@@ -8,6 +8,7 @@ add_library(lookahead
   src/systems/plant.cc
   src/systems/finite_difference_jacobian.cc
   src/systems/lti_plant.cc
+  src/systems/lti_flow.cc
   src/systems/inverted_pendulum_plant.cc
   src/systems/unicycle_point_ahead_plant.cc
   src/systems/quadrotor_plant.cc

@@ -4,9 +4,9 @@
 #include <cmath>
 #include <limits>
 
-#include "lookahead/analysis/lti_closed_form.h"
 #include "lookahead/core/validation.h"
 #include "lookahead/systems/finite_difference_jacobian.h"
+#include "lookahead/systems/lti_flow.h"
 #include "lookahead/systems/lti_plant.h"
 
 namespace lookahead {

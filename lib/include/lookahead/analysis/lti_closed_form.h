@@ -3,23 +3,14 @@
 /// Closed forms of the lookahead for LTI plants x' = A x + B u + d, y = C x (paper Eqs. 17-22),
 /// valid for any A, singular included, through the block matrix exponential
 ///   exp([[A, B, d], [0, 0, 0], [0, 0, 0]] T) = [[e^{AT}, Gamma_T, gamma_T], [0, I, 0], [0, 0, 1]]
-/// with Gamma_T = int_0^T e^{As} ds B and gamma_T = int_0^T e^{As} ds d.
+/// with Gamma_T = int_0^T e^{As} ds B and gamma_T = int_0^T e^{As} ds d (the flow itself,
+/// LtiFlow and ComputeLtiFlow, is the plant's: systems/lti_flow.h).
 
 #include "lookahead/core/types.h"
+#include "lookahead/systems/lti_flow.h"
 #include "lookahead/systems/lti_plant.h"
 
 namespace lookahead {
-
-/// The exact flow of x' = A x + B u + d over a horizon T:
-/// x(T) = transition x(0) + input_gain u + offset.
-struct LtiFlow {
-  Matrix transition;  ///< e^{AT}, n x n
-  Matrix input_gain;  ///< Gamma_T = int_0^T e^{As} ds B, n x k
-  Vector offset;      ///< gamma_T = int_0^T e^{As} ds d, n
-};
-
-/// @throws std::invalid_argument when T < 0 or not finite.
-LtiFlow ComputeLtiFlow(const LtiPlant& plant, double T);
 
 /// g(u) = C (e^{AT} x + Gamma_T u + gamma_T) and its Jacobians (Eqs. 17-18).
 struct LtiPrediction {
