@@ -35,6 +35,7 @@
 #include "lookahead/io/csv_table.h"
 #include "lookahead/io/gnuplot_figure.h"
 #include "lookahead/io/json_summary.h"
+#include "lookahead/reporting/case_boundary_report.h"
 
 namespace {
 

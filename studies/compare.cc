@@ -37,6 +37,8 @@
 #include "lookahead/core/validation.h"
 #include "lookahead/io/gnuplot_figure.h"
 #include "lookahead/io/json_summary.h"
+#include "lookahead/reporting/closed_loop_case_report.h"
+#include "lookahead/reporting/lookahead_comparison_report.h"
 
 namespace {
 

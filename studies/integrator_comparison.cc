@@ -95,6 +95,9 @@
 #include "lookahead/io/gnuplot_figure.h"
 #include "lookahead/io/json_summary.h"
 #include "lookahead/prediction/predictor.h"
+#include "lookahead/reporting/closed_loop_case_report.h"
+#include "lookahead/reporting/lookahead_comparison_report.h"
+#include "lookahead/reporting/tolerance_proportionality_report.h"
 #include "lookahead/systems/inverted_pendulum_plant.h"
 #include "lookahead/systems/lti_plant.h"
 

@@ -47,6 +47,7 @@
 #include "lookahead/io/json_summary.h"
 #include "lookahead/nmpc/nmpc_case.h"
 #include "lookahead/prediction/predictor.h"
+#include "lookahead/reporting/closed_loop_case_report.h"
 #include "lookahead/simulation/step_compute_statistics.h"
 #include "lookahead/systems/inverted_pendulum_plant.h"
 

@@ -23,6 +23,7 @@
 #include "lookahead/control/sinusoid_reference.h"
 #include "lookahead/io/gnuplot_figure.h"
 #include "lookahead/io/json_summary.h"
+#include "lookahead/reporting/closed_loop_case_report.h"
 #include "lookahead/systems/inverted_pendulum_plant.h"
 
 namespace {

@@ -33,6 +33,7 @@
 #include "lookahead/integrators/integrator_config.h"
 #include "lookahead/io/gnuplot_figure.h"
 #include "lookahead/io/json_summary.h"
+#include "lookahead/reporting/closed_loop_case_report.h"
 #include "lookahead/systems/lti_plant.h"
 
 namespace {

@@ -23,6 +23,7 @@
 #include "lookahead/control/sinusoid_reference.h"
 #include "lookahead/io/gnuplot_figure.h"
 #include "lookahead/io/json_summary.h"
+#include "lookahead/reporting/closed_loop_case_report.h"
 #include "lookahead/simulation/metrics.h"
 #include "lookahead/systems/lti_plant.h"
 

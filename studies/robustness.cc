@@ -41,6 +41,7 @@
 #include "lookahead/control/sinusoid_reference.h"
 #include "lookahead/io/gnuplot_figure.h"
 #include "lookahead/io/json_summary.h"
+#include "lookahead/reporting/closed_loop_case_report.h"
 #include "lookahead/simulation/closed_loop_case.h"
 #include "lookahead/simulation/memoryless_experiment.h"
 #include "lookahead/sweep/sweep_runner.h"

@@ -48,6 +48,7 @@
 #include "lookahead/io/csv_table.h"
 #include "lookahead/io/gnuplot_figure.h"
 #include "lookahead/io/json_summary.h"
+#include "lookahead/reporting/case_boundary_report.h"
 #include "lookahead/simulation/closed_loop_case.h"
 #include "lookahead/systems/inverted_pendulum_plant.h"
 #include "lookahead/systems/lti_plant.h"

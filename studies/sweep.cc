@@ -27,6 +27,7 @@
 #include "lookahead/cases/case_file.h"
 #include "lookahead/io/gnuplot_figure.h"
 #include "lookahead/io/json_summary.h"
+#include "lookahead/reporting/closed_loop_case_report.h"
 #include "lookahead/sweep/case_sweep.h"
 #include "lookahead/sweep/mpi_launch.h"
 #include "lookahead/sweep/sweep_runner.h"
@@ -77,7 +78,7 @@ void AddFlags(CLI::App& app, SweepFlags& flags) {
 
 // The shared flags a grid field would contradict (both would set the same setting).
 void RefuseContradictions(const SweepGrid& grid, const StudyOptions& options) {
-  const nlohmann::json given = options.Overrides().ToJson();
+  const nlohmann::json given = CaseOverridesToJson(options.Overrides());
   const std::vector<std::pair<std::string, std::vector<std::string>>> settings = {
       {"T", {"controller.T"}},
       {"alpha", {"controller.alpha", "controller.alpha_schedule"}},
@@ -123,7 +124,7 @@ void Validate(const StudyOptions& options, const SweepFlags& flags, SweepSetup& 
   setup.sweep.emplace(LoadCaseFile(flags.case_path), what, options.Overrides());
   // The file was checked when loaded: a case it gives that the shared flags make invalid is
   // the flags' fault, named as such ("--dt 1e+12"), before any grid field is blamed.
-  if (!options.Overrides().ToJson().empty()) {
+  if (!CaseOverridesToJson(options.Overrides()).empty()) {
     ValidateCasesForFlags({ApplyStudyOptions(setup.sweep->file().closed_loop, options)}, options);
   }
   setup.sweep->CheckGrid(*setup.grid);
@@ -134,7 +135,7 @@ void Validate(const StudyOptions& options, const SweepFlags& flags, SweepSetup& 
                                               : std::filesystem::path(flags.checkpoint);
   setup.fingerprint = "case fnv1a64 " + SweepTextDigest(setup.sweep->file().text) + "; what " +
                       flags.what + "; " + setup.grid->Describe() + "; overrides " +
-                      options.Overrides().ToJson().dump();
+                      CaseOverridesToJson(options.Overrides()).dump();
 }
 
 // The first numeric column of interest: the error integral, or the simulated loop's first T*.
@@ -260,7 +261,7 @@ void WriteOutputs(const StudyOptions& options, const SweepSetup& setup,
   JsonSummary summary(options.study, options.command_line);
   summary.root()["options"] = options.ToJson();
   summary.root()["case_file"] = CaseFileToJson(sweep.file());
-  summary.root()["overrides"] = options.Overrides().ToJson();
+  summary.root()["overrides"] = CaseOverridesToJson(options.Overrides());
   summary.root()["what"] = CaseSweepWhatName(sweep.what());
   summary.root()["grid"] = GridJson(*setup.grid);
   summary.root()["columns"] = sweep.columns();

@@ -30,6 +30,7 @@
 #include "lookahead/io/csv_table.h"
 #include "lookahead/io/gnuplot_figure.h"
 #include "lookahead/io/json_summary.h"
+#include "lookahead/reporting/closed_loop_case_report.h"
 #include "lookahead/simulation/memoryless_experiment.h"
 #ifdef LOOKAHEAD_TRACK_WITH_NMPC
 #include "lookahead/nmpc/nmpc_case.h"

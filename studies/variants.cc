@@ -42,6 +42,7 @@
 #include "lookahead/core/validation.h"
 #include "lookahead/io/gnuplot_figure.h"
 #include "lookahead/io/json_summary.h"
+#include "lookahead/reporting/closed_loop_case_report.h"
 #include "lookahead/systems/inverted_pendulum_plant.h"
 #include "lookahead/systems/quadrotor_plant.h"
 

@@ -53,7 +53,7 @@ endif()
 # A static library linked into a shared module must be position-independent code. Without
 # semantic interposition the compiler still inlines and specialises the library's own
 # functions as it does for position-dependent code, so the C++ programs are not slowed.
-foreach(library IN ITEMS lookahead lookahead_expression lookahead_cases lookahead_nmpc)
+foreach(library IN ITEMS lookahead_core lookahead_reporting lookahead_expression lookahead_cases lookahead_nmpc)
   if(TARGET ${library})
     set_target_properties(${library} PROPERTIES POSITION_INDEPENDENT_CODE ON)
     if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")

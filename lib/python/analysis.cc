@@ -15,6 +15,8 @@
 #include "lookahead/analysis/case_boundary.h"
 #include "lookahead/analysis/lookahead_comparison.h"
 #include "lookahead/core/validation.h"
+#include "lookahead/reporting/case_boundary_report.h"
+#include "lookahead/reporting/lookahead_comparison_report.h"
 #include "lookahead/systems/lti_plant.h"
 
 namespace lookahead::python {

@@ -12,6 +12,7 @@
 #include "conversions.h"
 #include "interruption.h"
 #include "lookahead/core/validation.h"
+#include "lookahead/reporting/closed_loop_case_report.h"
 #include "lookahead/simulation/closed_loop_case.h"
 #include "lookahead/simulation/closed_loop_simulator.h"
 #include "lookahead/simulation/metrics.h"

@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include "common/closed_loop_case.h"
+#include "lookahead/reporting/closed_loop_case_report.h"
 
 namespace lookahead {
 namespace {
@@ -157,7 +158,7 @@ void CaseProgram::Load(const StudyOptions& options) {
 
 void CaseProgram::Describe(JsonSummary& summary, const StudyOptions& options) const {
   summary.root()["case_file"] = CaseFileToJson(*file_);
-  nlohmann::json overrides = options.Overrides().ToJson();
+  nlohmann::json overrides = CaseOverridesToJson(options.Overrides());
   overrides.update(ControllerFlagsJson(options));
   summary.root()["overrides"] = overrides;
   summary.root()["options"] = options.ToJson();

@@ -5,6 +5,7 @@
 
 #include "common/progress_reporter.h"
 #include "lookahead/core/validation.h"
+#include "lookahead/reporting/closed_loop_case_report.h"
 
 namespace lookahead {
 

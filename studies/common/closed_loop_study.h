@@ -13,6 +13,7 @@
 #include "common/closed_loop_case.h"
 #include "common/study_options.h"
 #include "lookahead/io/gnuplot_figure.h"
+#include "lookahead/reporting/closed_loop_case_report.h"
 
 namespace lookahead {
 

@@ -10,6 +10,7 @@
 #include "lookahead/analysis/position_example.h"
 #include "lookahead/analysis/spectral.h"
 #include "lookahead/control/constant_reference.h"
+#include "lookahead/reporting/case_boundary_report.h"
 #include "lookahead/systems/lti_plant.h"
 
 namespace lookahead {

@@ -13,6 +13,7 @@
 
 #include "lookahead/analysis/lti_closed_form.h"
 #include "lookahead/analysis/reference_mp_prediction.h"
+#include "lookahead/reporting/lookahead_comparison_report.h"
 #include "lookahead/systems/inverted_pendulum_plant.h"
 #include "lookahead/systems/lti_plant.h"
 #include "test_utilities/numeric_constants.h"

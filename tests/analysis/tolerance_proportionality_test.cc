@@ -9,6 +9,7 @@
 #include <string>
 
 #include "lookahead/analysis/lti_closed_form.h"
+#include "lookahead/reporting/tolerance_proportionality_report.h"
 #include "lookahead/systems/lti_plant.h"
 
 namespace lookahead {

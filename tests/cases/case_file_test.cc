@@ -12,6 +12,7 @@
 
 #include "lookahead/analysis/stability_map.h"
 #include "lookahead/control/input_limits.h"
+#include "lookahead/reporting/closed_loop_case_report.h"
 #include "lookahead/systems/lti_plant.h"
 
 namespace lookahead {
@@ -244,8 +245,8 @@ TEST(CaseFileTest, OverridesReplaceTheFilesSettings) {
   EXPECT_EQ(c.lookahead.step_count, 7);
   EXPECT_EQ(c.loop.step_size, 0.002);
   EXPECT_EQ(c.preview, ControllerConfig::ReferencePreview::kAhead);
-  EXPECT_EQ(overrides.ToJson().size(), 6u);
-  EXPECT_EQ(overrides.ToJson().at("T"), 0.5);
+  EXPECT_EQ(CaseOverridesToJson(overrides).size(), 6u);
+  EXPECT_EQ(CaseOverridesToJson(overrides).at("T"), 0.5);
   EXPECT_TRUE(CaseOverrides{}.empty());
 }
 

@@ -15,7 +15,6 @@
 #include "lookahead/core/interruption.h"
 #include "lookahead/core/validation.h"
 #include "lookahead/integrators/integrator_config.h"
-#include "lookahead/io/json_summary.h"
 
 namespace lookahead {
 namespace {
@@ -123,10 +122,6 @@ void ValidateSpec(const CaseBoundarySpec& spec, BoundaryParameter parameter) {
 std::vector<double> Grid(const BoundaryRange& range) {
   return range.logarithmic ? LogGrid(range.min, range.max, range.points)
                            : LinearGrid(range.min, range.max, range.points);
-}
-
-bool IsExactLookahead(const LookaheadSettings& lookahead) {
-  return lookahead.derivative_method == "analytic";
 }
 
 // Stages (right-hand sides) per step of a fixed-step scheme.
@@ -282,18 +277,11 @@ std::vector<CaseBoundaryRow> Search(const CaseBoundarySpec& spec, BoundaryParame
   return rows;
 }
 
-nlohmann::json CheckJson(const CrossingCheck& c, const std::string& p) {
-  if (!c.simulated) return {{"note", c.note}};
-  return {{p + "_below", NumberOrNull(c.below)},
-          {"growth_rate_below", NumberOrNull(c.growth_rate_below)},
-          {"predicted_below", NumberOrNull(c.predicted_below)},
-          {p + "_above", NumberOrNull(c.above)},
-          {"growth_rate_above", NumberOrNull(c.growth_rate_above)},
-          {"predicted_above", NumberOrNull(c.predicted_above)},
-          {"confirmed", c.confirmed}};
-}
-
 }  // namespace
+
+bool IsExactLookahead(const LookaheadSettings& lookahead) {
+  return lookahead.derivative_method == "analytic";
+}
 
 std::string BoundaryParameterName(BoundaryParameter parameter) {
   return parameter == BoundaryParameter::kHorizon ? "T" : "alpha";
@@ -336,49 +324,6 @@ ClosedLoopCase BoundaryCheckCase(const CaseBoundarySpec& spec, const BoundaryLoo
   check.output_step = std::max(loop.dt, c.output_step);
   check.error_window = {0.0, c.t_final};
   return check;
-}
-
-nlohmann::json CaseBoundaryRowToJson(const CaseBoundaryRow& row) {
-  const std::string p = BoundaryParameterName(row.parameter);
-  const IntegratorConfig& lookahead = row.lookahead.integrator;
-  const bool exact = IsExactLookahead(row.lookahead);
-  const bool fixed_step = !exact && IsFixedStepIntegratorName(lookahead.name);
-  nlohmann::json j;
-  j["plant"] = row.plant;
-  if (row.parameter == BoundaryParameter::kHorizon) {
-    j["alpha"] = row.alpha;
-  } else {
-    j["T"] = row.T;
-  }
-  j["loop_integrator"] = row.loop.integrator;
-  j["dt"] = row.discretization.scheme == LoopScheme::kContinuous ? nlohmann::json()
-                                                                 : nlohmann::json(row.loop.dt);
-  j["lookahead_integrator"] = exact ? std::string("exact") : lookahead.name;
-  j["lookahead_steps"] = fixed_step && !lookahead.step_size
-                             ? nlohmann::json(lookahead.step_count.value_or(100))
-                             : nlohmann::json();
-  if (fixed_step && lookahead.step_size) j["lookahead_step_size"] = *lookahead.step_size;
-  j["sensitivity_method"] = row.lookahead.derivative_method;
-  if (!exact && !IsFixedStepIntegratorName(lookahead.name)) {
-    j["rtol"] = lookahead.rtol;
-    j["atol"] = lookahead.atol;
-  }
-  nlohmann::json locations = nlohmann::json::array();
-  nlohmann::json directions = nlohmann::json::array();
-  for (const Crossing& c : row.crossings) {
-    locations.push_back(c.location);
-    directions.push_back(c.direction);
-  }
-  j[p + "_star"] = locations;
-  j["crossing_directions"] = directions;
-  j[p + "_star_analytic"] = row.analytic ? NumberOrNull(*row.analytic) : nlohmann::json();
-  j[p + "_star_minus_analytic"] = row.analytic && !row.crossings.empty()
-                                      ? NumberOrNull(row.crossings.back().location - *row.analytic)
-                                      : nlohmann::json();
-  nlohmann::json checks = nlohmann::json::array();
-  for (const CrossingCheck& c : row.checks) checks.push_back(CheckJson(c, p));
-  j["simulation_checks"] = checks;
-  return j;
 }
 
 }  // namespace lookahead

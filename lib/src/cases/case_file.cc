@@ -5,6 +5,7 @@
 #include "lookahead/analysis/equilibrium.h"
 #include "lookahead/analysis/stability_map.h"
 #include "lookahead/core/validation.h"
+#include "lookahead/reporting/nmpc_options_report.h"
 #include "case_file_text.h"
 #include "controller_variants_section.h"
 #include "nmpc_section.h"

@@ -2,7 +2,7 @@
 
 #include <cctype>
 
-#include "lookahead/sweep/sweep_checkpoint.h"
+#include "lookahead/io/text_digest.h"
 
 namespace lookahead {
 

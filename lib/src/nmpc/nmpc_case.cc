@@ -6,6 +6,7 @@
 #include "lookahead/control/input_limits.h"
 #include "lookahead/core/validation.h"
 #include "lookahead/io/json_summary.h"
+#include "lookahead/reporting/nmpc_options_report.h"
 
 namespace lookahead {
 

@@ -12,28 +12,11 @@ void DropStepSettingsIfAdaptive(IntegratorConfig& config) {
   config.step_count.reset();
 }
 
-template <typename T>
-void AddIfSet(nlohmann::json& json, const char* key, const std::optional<T>& value) {
-  if (value) json[key] = *value;
-}
-
 }  // namespace
 
-bool CaseOverrides::empty() const { return ToJson().empty(); }
-
-nlohmann::json CaseOverrides::ToJson() const {
-  nlohmann::json json = nlohmann::json::object();
-  AddIfSet(json, "loop_integrator", loop_integrator);
-  AddIfSet(json, "lookahead_integrator", lookahead_integrator);
-  AddIfSet(json, "dt", dt);
-  AddIfSet(json, "lookahead_steps", lookahead_steps);
-  AddIfSet(json, "rtol", rtol);
-  AddIfSet(json, "atol", atol);
-  AddIfSet(json, "sensitivity", sensitivity);
-  AddIfSet(json, "preview", preview);
-  AddIfSet(json, "T", T);
-  AddIfSet(json, "alpha", alpha);
-  return json;
+bool CaseOverrides::empty() const {
+  return !loop_integrator && !lookahead_integrator && !dt && !lookahead_steps && !rtol && !atol &&
+         !sensitivity && !preview && !T && !alpha;
 }
 
 IntegratorConfig ApplyLoopOverrides(IntegratorConfig config, const CaseOverrides& overrides) {

@@ -86,17 +86,6 @@ std::size_t ReadCheckpoint(const std::filesystem::path& path, const std::string&
 
 }  // namespace
 
-std::string SweepTextDigest(const std::string& text) {
-  std::uint64_t hash = 0xcbf29ce484222325ULL;
-  for (unsigned char ch : text) {
-    hash ^= ch;
-    hash *= 0x100000001b3ULL;
-  }
-  char digits[17];
-  std::snprintf(digits, sizeof(digits), "%016llx", static_cast<unsigned long long>(hash));
-  return digits;
-}
-
 SweepCheckpoint::SweepCheckpoint(std::filesystem::path path, const std::string& fingerprint,
                                  std::size_t value_count, std::size_t point_count)
     : path_(std::move(path)) {

@@ -18,7 +18,6 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
 
 #include "lookahead/analysis/boundary_search.h"
 #include "lookahead/analysis/closed_loop_stability.h"
@@ -157,18 +156,11 @@ std::vector<CaseBoundaryRow> FindCaseBoundariesInAlpha(const CaseBoundarySpec& s
 /// The tracking case a confirming simulation runs at (T, alpha) with `loop`: spec's plant,
 /// constant reference spec.target, lookahead and confirmation settings (x0 = x* + perturbation
 /// e_1, u0 = u*, t_final, output step max(dt, output_step), error window [0, t_final]).
+/// True when the lookahead is the exact LTI one (derivative_method "analytic"), not simulated.
+bool IsExactLookahead(const LookaheadSettings& lookahead);
+
 /// @throws std::invalid_argument as FindCaseBoundaries.
 ClosedLoopCase BoundaryCheckCase(const CaseBoundarySpec& spec, const BoundaryLoop& loop,
                                  double T, double alpha);
-
-/// The row as JSON: plant, alpha (search in T) or T (search in alpha), loop_integrator, dt
-/// (null for the continuous loop), lookahead_integrator ("exact" for the analytic method),
-/// lookahead_steps (null unless fixed-step by count; lookahead_step_size when by size),
-/// sensitivity_method, rtol and atol (adaptive lookahead), then with P = "T" or "alpha":
-/// P_star (the crossings), crossing_directions, P_star_analytic, P_star_minus_analytic (the
-/// last crossing minus it; null without either), simulation_checks (per crossing {"note"} or
-/// {P_below, growth_rate_below, predicted_below, P_above, growth_rate_above, predicted_above,
-/// confirmed}). Non-finite numbers are null.
-nlohmann::json CaseBoundaryRowToJson(const CaseBoundaryRow& row);
 
 }  // namespace lookahead

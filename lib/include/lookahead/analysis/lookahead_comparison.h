@@ -14,12 +14,10 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
 
 #include "lookahead/core/types.h"
 #include "lookahead/integrators/integrator_config.h"
 #include "lookahead/integrators/integrator_statistics.h"
-#include "lookahead/io/csv_table.h"
 #include "lookahead/prediction/predictor.h"
 #include "lookahead/systems/lti_plant.h"
 #include "lookahead/systems/plant.h"
@@ -240,26 +238,5 @@ OrderRow FitObservedOrder(const std::vector<const WorkPrecisionRow*>& rows, doub
 LookaheadComparison CompareLookaheads(const Plant& plant, const LookaheadPoint& point,
                                       const ComparisonReference& reference,
                                       const LookaheadComparisonConfig& config);
-
-/// The `work_precision` row: problem, integrator, setting, step_count, tolerance, error_g,
-/// error_dgdu, error_dgdx, seconds_per_eval, rhs_evals, sensitivity_rhs_evals, jacobian_evals,
-/// steps, rejected_steps, status ("ok" or "diverged"), reason (non-finite numbers as null).
-nlohmann::json WorkPrecisionRowToJson(const WorkPrecisionRow& row);
-/// The `orders` row: problem, integrator, quantity, order (null when absent), expected_order,
-/// step_counts_used, error_floor.
-nlohmann::json OrderRowToJson(const OrderRow& row);
-/// The `sensitivity_agreement` row: problem, T, method_a, method_b, max_rel_diff_dgdu.
-nlohmann::json AgreementRowToJson(const AgreementRow& row);
-
-/// CSV tables with the study's columns: work_precision.csv (problem, integrator, setting,
-/// step_count, tolerance, error_g, error_dgdu, error_dgdx, seconds_per_eval, rhs_evals,
-/// sensitivity_rhs_evals, jacobian_evals, steps, status), orders.csv (problem, integrator, quantity,
-/// observed_order, expected_order, points), sensitivity_agreement.csv (problem, T, method_a,
-/// method_b, max_rel_diff).
-///@{
-CsvTable WorkPrecisionTable(const std::vector<WorkPrecisionRow>& rows);
-CsvTable OrdersTable(const std::vector<OrderRow>& rows);
-CsvTable AgreementTable(const std::vector<AgreementRow>& rows);
-///@}
 
 }  // namespace lookahead

@@ -10,10 +10,8 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
 
 #include "lookahead/analysis/lookahead_comparison.h"
-#include "lookahead/io/csv_table.h"
 #include "lookahead/prediction/predictor.h"
 #include "lookahead/systems/plant.h"
 
@@ -74,12 +72,5 @@ ToleranceProportionality MeasureToleranceProportionality(const Plant& plant,
                                                          const LookaheadPoint& point,
                                                          const Prediction& reference,
                                                          const ToleranceProportionalitySpec& spec);
-
-/// problem, integrator, sensitivity_error_control, rtol, atol, error_g, error_dgdu, steps.
-nlohmann::json ToleranceRowToJson(const ToleranceRow& row);
-/// problem, integrator, sensitivity_error_control, quantity, slope (null when absent), points.
-nlohmann::json ToleranceFitToJson(const ToleranceFit& fit);
-/// tolerance_proportionality.csv: the columns of ToleranceRowToJson.
-CsvTable ToleranceProportionalityTable(const std::vector<ToleranceRow>& rows);
 
 }  // namespace lookahead

@@ -7,8 +7,6 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "lookahead/core/types.h"
 
 namespace lookahead {
@@ -57,10 +55,5 @@ const std::vector<std::string>& NmpcHessianNames();
 ///   horizon_steps = 0; must be >= 1"), also for weights or box of a size other than
 ///   output_dimension / input_dimension, a box with lower_i >= upper_i, an unknown hessian.
 void ValidateNmpcOptions(const NmpcOptions& options, int input_dimension, int output_dimension);
-
-/// The NMPC options under their case-file keys: horizon_steps, Q, R, terminal_weight,
-/// max_iterations, tolerance, time_budget (null for none), hessian, warm_start,
-/// accept_iteration_limit, and the box (input_lower, input_upper) when set.
-nlohmann::json NmpcOptionsToJson(const NmpcOptions& options);
 
 }  // namespace lookahead

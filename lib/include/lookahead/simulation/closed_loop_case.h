@@ -11,7 +11,6 @@
 #include <stdexcept>
 #include <string>
 
-#include <nlohmann/json.hpp>
 
 #include "lookahead/control/gain_schedule.h"
 #include "lookahead/control/newton_flow_controller.h"
@@ -117,17 +116,5 @@ ClosedLoopCaseRun RunClosedLoopCase(const ClosedLoopCase& spec);
 
 /// "euler dt=0.01" / "rk4 100 steps" / "cvodes-bdf rtol=1e-08 atol=1e-10".
 std::string DescribeIntegrator(const IntegratorConfig& config);
-
-/// {"label", "params": {...}, "metrics": {...}} with the keys: params plant, T, alpha
-/// (and alpha0, ramp_time for a ramp), preview, loop_integrator, lookahead_integrator, dt,
-/// lookahead_steps, sensitivity_method, rtol, atol, t_final, law, newton, newton_damping,
-/// newton_cutoff, input_limits, barrier_gamma (and, only when set, model, measurement_noise
-/// {standard_deviation, seed}, input_delay_samples); metrics error_integral, error_window,
-/// mean_abs_error, max_abs_output, final_output, diverged, divergence_time, peak_abs_input,
-/// peak_abs_input_rate, input_limit_violation, min_reciprocal_condition, plus statistics.
-nlohmann::json ClosedLoopCaseToJson(const ClosedLoopCaseRun& run);
-
-/// CSV with a header row: t, x1..xn, u1..uk, y1..yp, r1..rk, error (|r - y|), udot1..udotk.
-void WriteClosedLoopCaseCsv(const ClosedLoopCaseRun& run, const std::filesystem::path& path);
 
 }  // namespace lookahead

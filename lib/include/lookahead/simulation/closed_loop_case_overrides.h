@@ -7,8 +7,6 @@
 #include <optional>
 #include <string>
 
-#include <nlohmann/json.hpp>
-
 #include "lookahead/integrators/integrator_config.h"
 
 namespace lookahead {
@@ -34,8 +32,6 @@ struct CaseOverrides {
 
   /// True when no member is set.
   bool empty() const;
-  /// The members that are set, by the flag's name without dashes ("T", "loop_integrator").
-  nlohmann::json ToJson() const;
 };
 
 /// `config` with the loop overrides: name (an adaptive name drops the fixed-step settings),

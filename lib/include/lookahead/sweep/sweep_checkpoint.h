@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "lookahead/io/text_digest.h"
 #include "lookahead/sweep/sweep_row.h"
 
 namespace lookahead {
@@ -65,11 +66,6 @@ class SweepCheckpoint {
   std::FILE* file_ = nullptr;
   std::vector<SweepRow> resumed_;
 };
-
-/// The FNV-1a 64-bit hash of `text` as 16 hexadecimal digits: a short digest of a case file
-/// for a fingerprint and a checkpoint row's checksum (not a cryptographic hash: it tells sweeps
-/// apart and finds edited or corrupted rows, it does not stand up to a forger).
-std::string SweepTextDigest(const std::string& text);
 
 /// The checkpoint's first line (format 2: rows with a checksum; a format-1 file is another
 /// sweep's).

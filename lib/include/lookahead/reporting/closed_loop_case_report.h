@@ -1,0 +1,31 @@
+#pragma once
+/// @file
+/// The study contract's shapes for a tracking case (reporting layer): its summary.json entry,
+/// its CSV time series and the overrides a program was given.
+
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "lookahead/simulation/closed_loop_case.h"
+#include "lookahead/simulation/closed_loop_case_overrides.h"
+
+namespace lookahead {
+
+/// {"label", "params": {...}, "metrics": {...}} with the keys: params plant, T, alpha
+/// (and alpha0, ramp_time for a ramp), preview, loop_integrator, lookahead_integrator, dt,
+/// lookahead_steps, sensitivity_method, rtol, atol, t_final, law, newton, newton_damping,
+/// newton_cutoff, input_limits, barrier_gamma (and, only when set, model, measurement_noise
+/// {standard_deviation, seed}, input_delay_samples); metrics error_integral, error_window,
+/// mean_abs_error, max_abs_output, final_output, diverged, divergence_time, peak_abs_input,
+/// peak_abs_input_rate, input_limit_violation, min_reciprocal_condition, plus statistics.
+nlohmann::json ClosedLoopCaseToJson(const ClosedLoopCaseRun& run);
+
+/// CSV with a header row: t, x1..xn, u1..uk, y1..yp, r1..rk, error (|r - y|), udot1..udotk.
+void WriteClosedLoopCaseCsv(const ClosedLoopCaseRun& run, const std::filesystem::path& path);
+
+/// The members of `overrides` that are set, by the flag's name without dashes ("T",
+/// "loop_integrator"); an empty object when none is.
+nlohmann::json CaseOverridesToJson(const CaseOverrides& overrides);
+
+}  // namespace lookahead

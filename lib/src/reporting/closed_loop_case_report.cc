@@ -1,0 +1,159 @@
+#include "lookahead/reporting/closed_loop_case_report.h"
+
+#include <string>
+#include <vector>
+
+#include "lookahead/core/validation.h"
+#include "lookahead/io/csv_table.h"
+#include "lookahead/io/json_summary.h"
+
+namespace lookahead {
+namespace {
+
+nlohmann::json IntegratorJson(const IntegratorConfig& config) {
+  nlohmann::json j;
+  j["name"] = config.name;
+  if (IsFixedStepIntegratorName(config.name)) {
+    j["step_size"] = config.step_size ? nlohmann::json(*config.step_size) : nlohmann::json();
+    j["step_count"] = config.step_count ? nlohmann::json(*config.step_count) : nlohmann::json();
+  } else {
+    j["rtol"] = config.rtol;
+    j["atol"] = config.atol;
+  }
+  return j;
+}
+
+nlohmann::json StatisticsJson(const IntegratorStatistics& s) {
+  return {{"calls", s.calls},
+          {"steps", s.steps},
+          {"rhs_evaluations", s.rhs_evaluations},
+          {"sensitivity_rhs_evaluations", s.sensitivity_rhs_evaluations},
+          {"jacobian_evaluations", s.jacobian_evaluations},
+          {"rejected_steps", s.rejected_steps}};
+}
+
+template <typename T>
+void AddIfSet(nlohmann::json& json, const char* key, const std::optional<T>& value) {
+  if (value) json[key] = *value;
+}
+
+}  // namespace
+
+nlohmann::json ClosedLoopCaseToJson(const ClosedLoopCaseRun& run) {
+  const ClosedLoopCase& c = run.spec;
+  const TrackingMetrics& m = run.metrics;
+  nlohmann::json params;
+  params["plant"] = c.plant->name();
+  params["reference"] = c.reference->Describe();
+  params["T"] = c.T;
+  params["alpha"] = c.gain.final_alpha();
+  if (!c.gain.is_constant()) {
+    params["alpha0"] = c.gain.initial_alpha();
+    params["ramp_time"] = c.gain.ramp_time();
+  }
+  params["preview"] = ReferencePreviewName(c.preview);
+  params["law"] = ControlLawName(c.law);
+  params["newton"] = NewtonStepMethodName(c.newton.method);
+  params["newton_damping"] = c.newton.method == NewtonStepConfig::Method::kDamped
+                                 ? nlohmann::json(c.newton.damping_or_default())
+                                 : nlohmann::json();
+  params["newton_cutoff"] = c.newton.method == NewtonStepConfig::Method::kPseudoInverse
+                                ? nlohmann::json(c.newton.cutoff_or_default())
+                                : nlohmann::json();
+  params["input_limits"] = DescribeInputLimits(c.input_limits);
+  params["barrier_gamma"] =
+      c.input_limits.active() ? nlohmann::json(c.input_limits.gamma) : nlohmann::json();
+  params["loop_integrator"] = c.loop.name;
+  // What ran (Simulate's resolved settings), not only what was asked.
+  params["dt"] =
+      c.sample_period ? nlohmann::json(*c.sample_period) : NumberOrNull(run.result.loop_step_size);
+  params["sampled_data"] = c.sample_period.has_value();
+  params["lookahead_integrator"] = c.lookahead.name;
+  params["lookahead_steps"] = IsFixedStepIntegratorName(c.lookahead.name) && !c.lookahead.step_size
+                                  ? nlohmann::json(c.lookahead.step_count.value_or(100))
+                                  : nlohmann::json();
+  params["sensitivity_method"] = c.sensitivity;
+  params["loop"] = IntegratorJson(c.loop);
+  params["lookahead"] = IntegratorJson(c.lookahead);
+  params["t_final"] = c.t_final;
+  params["output_step"] = run.result.output_step;
+  params["x0"] = VectorToJson(c.x0.size() ? c.x0 : Vector::Zero(c.plant->state_dimension()));
+  params["u0"] = VectorToJson(c.u0.size() ? c.u0 : Vector::Zero(c.plant->input_dimension()));
+  if (c.model) params["model"] = c.model->name();
+  if (c.measurement_noise.enabled()) {
+    params["measurement_noise"] = {{"standard_deviation", c.measurement_noise.standard_deviation},
+                                   {"seed", c.measurement_noise.seed}};
+  }
+  if (c.input_delay_samples != 0) params["input_delay_samples"] = c.input_delay_samples;
+
+  nlohmann::json metrics;
+  metrics["error_integral"] = NumberOrNull(m.error_integral);
+  metrics["error_window"] = {m.error_window[0], m.error_window[1]};
+  metrics["mean_abs_error"] = NumberOrNull(m.mean_abs_error);
+  metrics["max_abs_output"] = NumberOrNull(m.max_abs_output);
+  metrics["final_output"] = VectorToJson(m.final_output);
+  metrics["final_state"] = VectorToJson(m.final_state);
+  metrics["diverged"] = m.diverged;
+  metrics["divergence_time"] = NumberOrNull(m.divergence_time);
+  metrics["divergence_reason"] = run.result.divergence_reason;
+  metrics["peak_abs_input"] = NumberOrNull(m.peak_abs_input);
+  metrics["peak_abs_input_rate"] = NumberOrNull(m.peak_abs_input_rate);
+  metrics["input_limit_violation"] =
+      NumberOrNull(MaxLimitViolation(c.input_limits, run.result.states, run.result.inputs));
+  metrics["min_reciprocal_condition"] = NumberOrNull(m.min_reciprocal_condition);
+
+  return {{"label", c.label},
+          {"params", params},
+          {"metrics", metrics},
+          {"statistics",
+           {{"loop", StatisticsJson(run.result.loop)},
+            {"lookahead", StatisticsJson(run.result.lookahead)},
+            {"wall_seconds", run.wall_seconds}}}};
+}
+
+void WriteClosedLoopCaseCsv(const ClosedLoopCaseRun& run, const std::filesystem::path& path) {
+  const SimulationResult& r = run.result;
+  std::vector<std::string> header{"t"};
+  auto add = [&](const std::string& stem, Eigen::Index count) {
+    for (Eigen::Index i = 0; i < count; ++i) header.push_back(stem + std::to_string(i + 1));
+  };
+  add("x", r.states.cols());
+  add("u", r.inputs.cols());
+  add("y", r.outputs.cols());
+  add("r", r.references.cols());
+  header.push_back("error");
+  add("udot", r.input_rates.cols());
+  CsvTable table(header);
+  for (std::size_t i = 0; i < r.sample_count(); ++i) {
+    const Eigen::Index row = static_cast<Eigen::Index>(i);
+    std::vector<double> values{r.time[i]};
+    auto append = [&](const Matrix& m) {
+      for (Eigen::Index j = 0; j < m.cols(); ++j) values.push_back(m(row, j));
+    };
+    append(r.states);
+    append(r.inputs);
+    append(r.outputs);
+    append(r.references);
+    values.push_back((r.references.row(row) - r.outputs.row(row)).norm());
+    append(r.input_rates);
+    table.AddRow(values);
+  }
+  table.WriteCsv(path);
+}
+
+nlohmann::json CaseOverridesToJson(const CaseOverrides& overrides) {
+  nlohmann::json json = nlohmann::json::object();
+  AddIfSet(json, "loop_integrator", overrides.loop_integrator);
+  AddIfSet(json, "lookahead_integrator", overrides.lookahead_integrator);
+  AddIfSet(json, "dt", overrides.dt);
+  AddIfSet(json, "lookahead_steps", overrides.lookahead_steps);
+  AddIfSet(json, "rtol", overrides.rtol);
+  AddIfSet(json, "atol", overrides.atol);
+  AddIfSet(json, "sensitivity", overrides.sensitivity);
+  AddIfSet(json, "preview", overrides.preview);
+  AddIfSet(json, "T", overrides.T);
+  AddIfSet(json, "alpha", overrides.alpha);
+  return json;
+}
+
+}  // namespace lookahead
