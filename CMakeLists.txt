@@ -79,10 +79,11 @@ endif()
 # `installable`: every target that `cmake --install` installs (the library, its optional
 # components and the Python module, each when configured), so that
 # `cmake --build build --target installable && cmake --install build` works on a fresh build
-# directory; the target `lookahead` alone builds the core library only.
+# directory; the targets lookahead_core and lookahead_reporting alone build the library's two
+# required layers only.
 if(LOOKAHEAD_INSTALL)
   add_custom_target(installable)
-  foreach(installed IN ITEMS lookahead lookahead_expression lookahead_cases lookahead_sweep_cases
+  foreach(installed IN ITEMS lookahead_core lookahead_reporting lookahead_expression lookahead_cases lookahead_sweep_cases
                              lookahead_sweep_mpi lookahead_python)
     if(TARGET ${installed})
       add_dependencies(installable ${installed})

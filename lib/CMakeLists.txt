@@ -1,116 +1,59 @@
-# The lookahead library: plants, integrators, prediction, control, analysis, io.
-add_library(lookahead
-  src/core/errors.cc
-  src/core/interruption.cc
-  src/core/validation.cc
-  src/core/thread_cpu_time.cc
-  src/systems/ode_system.cc
-  src/systems/plant.cc
-  src/systems/finite_difference_jacobian.cc
-  src/systems/lti_plant.cc
-  src/systems/lti_flow.cc
-  src/systems/inverted_pendulum_plant.cc
-  src/systems/unicycle_point_ahead_plant.cc
-  src/systems/quadrotor_plant.cc
-  src/systems/memoryless_plant.cc
-  src/systems/extended_precision_models.cc
-  src/integrators/integrator.cc
-  src/integrators/integrator_statistics.cc
-  src/integrators/integrator_config.cc
-  src/kernels/fixed_step_grid.cc
-  src/integrators/fixed_step_integrator.cc
-  src/integrators/cvodes_integrator.cc
-  src/integrators/sundials_compat.h
-  src/integrators/odeint_runge_kutta4_integrator.cc
-  src/integrators/odeint_adaptive_integrators.cc
-  src/integrators/reference_mp_integrator.cc
-  src/analysis/lti_closed_form.cc
-  src/analysis/position_example.cc
-  src/analysis/platoon_steady_state.cc
-  src/analysis/equilibrium.cc
-  src/analysis/closed_loop_jacobian.cc
-  src/analysis/discrete_step_jacobian.cc
-  src/analysis/spectral.cc
-  src/analysis/closed_loop_stability.cc
-  src/analysis/parameter_grid.cc
-  src/analysis/boundary_search.cc
-  src/analysis/case_boundary.cc
-  src/analysis/stability_map.cc
-  src/analysis/envelope_growth_rate.cc
-  src/analysis/line_fit.cc
-  src/analysis/leading_order_fit.cc
-  src/analysis/lookahead_comparison.cc
-  src/analysis/comparison_point.cc
-  src/analysis/closed_loop_rest.cc
-  src/analysis/reference_mp_prediction.cc
-  src/analysis/tolerance_proportionality.cc
-  src/prediction/derivative_method.cc
-  src/prediction/predictor.cc
-  src/control/reference.cc
-  src/control/constant_reference.cc
-  src/control/ramp_reference.cc
-  src/control/sinusoid_reference.cc
-  src/control/sum_reference.cc
-  src/control/gain_schedule.cc
-  src/control/control_law.cc
-  src/control/newton_step.cc
-  src/control/input_norm_constraint.cc
-  src/control/input_limits.cc
-  src/control/halfspace_projection.cc
-  src/control/integral_barrier_filter.cc
-  src/control/newton_direction_solver.cc
-  src/control/newton_flow_controller.cc
-  src/control/memoryless_newton.cc
-  src/simulation/closed_loop_system.cc
-  src/simulation/simulation_config.cc
-  src/simulation/measurement_noise.cc
-  src/simulation/interval_integrators.cc
-  src/simulation/closed_loop_simulator.cc
-  src/simulation/sample_recorder.cc
-  src/simulation/closed_loop_case.cc
-  src/simulation/closed_loop_case_overrides.cc
-  src/simulation/memoryless_experiment.cc
-  src/simulation/metrics.cc
-  src/simulation/platoon_config.cc
-  src/simulation/platoon_geometry.cc
-  src/simulation/platoon_simulator.cc
-  src/simulation/platoon_metrics.cc
-  src/io/atomic_file.cc
-  src/io/staged_directory.cc
-  src/io/output_listing.cc
-  src/io/csv_table.cc
-  src/io/json_summary.cc
-  src/io/gnuplot_figure.cc
-  src/io/file_name_slug.cc
-  src/sweep/sweep_grid.cc
-  src/sweep/sweep_row.cc
-  src/sweep/sweep_table.cc
-  src/sweep/sweep_checkpoint.cc
-  src/sweep/sweep_work_queue.cc
-  src/sweep/sweep_progress.cc
-  src/sweep/sweep_collector.cc
-  src/sweep/sweep_runner.cc
-  src/sweep/mpi_launch.cc
-  src/nmpc/nmpc_options.cc
-  src/simulation/step_compute_statistics.cc
-)
+# The lookahead library in layers (lib/cmake/layers.txt, bottom first): lookahead::core (core,
+# kernels, systems, integrators, prediction, control, simulation, analysis: no file I/O, no
+# JSON), lookahead::reporting above it (io, the summary.json and CSV writers of results in
+# reporting/, the sweep engine and its tables), and the optional components below, each on the
+# layers it needs. lookahead::lookahead is both required layers, for consumers.
+include(cmake/layers.cmake)
+lookahead_layer_sources(core lookahead_core_sources)
+add_library(lookahead_core ${lookahead_core_sources})
+lookahead_layer_sources(reporting lookahead_reporting_sources)
+add_library(lookahead_reporting ${lookahead_reporting_sources})
+add_library(lookahead INTERFACE)
+target_link_libraries(lookahead INTERFACE lookahead_reporting lookahead_core)
 add_library(lookahead::lookahead ALIAS lookahead)
+add_library(lookahead::core ALIAS lookahead_core)
+add_library(lookahead::reporting ALIAS lookahead_reporting)
+# The layers hold at build time: an upward include anywhere in lib/ (a file including a layer
+# above its own, or the core including nlohmann-json) fails the build of lookahead_core, by the
+# script the test tests.layers runs (tests/cmake/check_layers.py; rerun when a file changes).
+find_package(Python3 COMPONENTS Interpreter QUIET)
+if(PROJECT_IS_TOP_LEVEL AND Python3_Interpreter_FOUND)
+  file(GLOB_RECURSE lookahead_layer_files CONFIGURE_DEPENDS
+       ${CMAKE_CURRENT_SOURCE_DIR}/include/lookahead/*.h ${CMAKE_CURRENT_SOURCE_DIR}/src/*.h
+       ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc)
+  add_custom_command(
+    OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/layers_checked.stamp
+    COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/tests/cmake/check_layers.py
+            ${CMAKE_CURRENT_SOURCE_DIR}
+    COMMAND ${CMAKE_COMMAND} -E touch ${CMAKE_CURRENT_BINARY_DIR}/layers_checked.stamp
+    DEPENDS ${lookahead_layer_files} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/layers.txt
+            ${PROJECT_SOURCE_DIR}/tests/cmake/check_layers.py
+    COMMENT "Checking the include graph of lib/ against lib/cmake/layers.txt" VERBATIM)
+  add_custom_target(lookahead_layer_check
+                    DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/layers_checked.stamp)
+  add_dependencies(lookahead_core lookahead_layer_check)
+endif()
 include(GNUInstallDirs)
 # lookahead/version.h: LOOKAHEAD_VERSION, the project version, for the library and its users.
 configure_file(include/lookahead/version.h.in include/lookahead/version.h @ONLY)
-target_include_directories(lookahead PUBLIC
+target_include_directories(lookahead_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # Consumers inherit the standard the headers need.
-target_compile_features(lookahead PUBLIC cxx_std_20)
+target_compile_features(lookahead_core PUBLIC cxx_std_20)
 set_target_properties(lookahead PROPERTIES EXPORT_NAME lookahead)
-target_link_libraries(lookahead
-  PUBLIC Eigen3::Eigen Boost::headers Threads::Threads nlohmann_json::nlohmann_json
+set_target_properties(lookahead_core PROPERTIES EXPORT_NAME core)
+set_target_properties(lookahead_reporting PROPERTIES EXPORT_NAME reporting)
+target_link_libraries(lookahead_core
+  PUBLIC Eigen3::Eigen Boost::headers Threads::Threads
   PRIVATE SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
           SUNDIALS::sunlinsoldense_shared SUNDIALS::sunnonlinsolnewton_shared
           SUNDIALS::sunnonlinsolfixedpoint_shared)
-lookahead_set_warnings(lookahead)
+# The reporting layer writes JSON: nlohmann-json is its dependency, never the core's.
+target_link_libraries(lookahead_reporting PUBLIC lookahead_core nlohmann_json::nlohmann_json)
+lookahead_set_warnings(lookahead_core)
+lookahead_set_warnings(lookahead_reporting)
 # Records the files of a unity-built target for the test tests.unity_name_clashes (a line
 # "<target> <file>;<file>..." in the global property LOOKAHEAD_UNITY_GROUPS; files compiled on
 # their own are left out).
@@ -137,14 +80,15 @@ endfunction()
 # (GCC's -Wsubobject-linkage outside the main file), and the two files that instantiate
 # Boost.Multiprecision (reference-mp and the plants' extended-precision models), so that no
 # batch parses it.
-set_target_properties(lookahead PROPERTIES UNITY_BUILD ${LOOKAHEAD_UNITY_BUILD}
-                                           UNITY_BUILD_BATCH_SIZE 8)
+set_target_properties(lookahead_core lookahead_reporting PROPERTIES
+                      UNITY_BUILD ${LOOKAHEAD_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 8)
 set_source_files_properties(
   src/integrators/cvodes_integrator.cc src/integrators/odeint_runge_kutta4_integrator.cc
   src/integrators/odeint_adaptive_integrators.cc
   src/integrators/reference_mp_integrator.cc src/systems/extended_precision_models.cc
   PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
-lookahead_record_unity_sources(lookahead)
+lookahead_record_unity_sources(lookahead_core)
+lookahead_record_unity_sources(lookahead_reporting)
 
 # Expression plants and references (lookahead::expression): f, h and r(t) as text, parsed and
 # differentiated by GiNaC, evaluated by muParser. A target of its own because GiNaC is
@@ -171,21 +115,12 @@ if(LOOKAHEAD_BUILD_EXPRESSIONS)
   endif()
   # GiNaC is included only by symbolic_expression.cc, muParser only by bytecode_program.cc,
   # Boost.Multiprecision only by extended_precision_tape.cc.
-  add_library(lookahead_expression
-    src/expression/expression_error.cc
-    src/expression/expression_names.cc
-    src/expression/symbolic_expression.cc
-    src/expression/bytecode_program.cc
-    src/expression/tape.cc
-    src/expression/extended_precision_tape.cc
-    src/expression/model_evaluator.cc
-    src/expression/expression_plant.cc
-    src/expression/expression_reference.cc
-  )
+  lookahead_layer_sources(expression lookahead_expression_sources)
+  add_library(lookahead_expression ${lookahead_expression_sources})
   add_library(lookahead::expression ALIAS lookahead_expression)
   set_target_properties(lookahead_expression PROPERTIES EXPORT_NAME expression)
   target_link_libraries(lookahead_expression
-    PUBLIC lookahead
+    PUBLIC lookahead_core
     PRIVATE PkgConfig::LOOKAHEAD_GINAC PkgConfig::LOOKAHEAD_MUPARSER)
   lookahead_set_warnings(lookahead_expression)
   # A unity build like the core, except the file that includes GiNaC and the one that
@@ -211,20 +146,11 @@ if(LOOKAHEAD_BUILD_CASES)
     message(FATAL_ERROR "LOOKAHEAD_BUILD_CASES is ON but toml++ was not found: install "
                         "libtomlplusplus-dev, or set it OFF")
   endif()
-  add_library(lookahead_cases
-    src/cases/case_file_error.cc
-    src/cases/case_file_text.cc
-    src/cases/toml_document.cc
-    src/cases/section_reader.cc
-    src/cases/plant_section.cc
-    src/cases/reference_section.cc
-    src/cases/controller_variants_section.cc
-    src/cases/case_file.cc
-    src/cases/nmpc_section.cc
-  )
+  lookahead_layer_sources(cases lookahead_cases_sources)
+  add_library(lookahead_cases ${lookahead_cases_sources})
   add_library(lookahead::cases ALIAS lookahead_cases)
   set_target_properties(lookahead_cases PROPERTIES EXPORT_NAME cases)
-  target_link_libraries(lookahead_cases PUBLIC lookahead PRIVATE tomlplusplus::tomlplusplus)
+  target_link_libraries(lookahead_cases PUBLIC lookahead_reporting PRIVATE tomlplusplus::tomlplusplus)
   if(TARGET lookahead_expression)
     target_link_libraries(lookahead_cases PRIVATE lookahead_expression)
     target_compile_definitions(lookahead_cases PRIVATE LOOKAHEAD_CASES_WITH_EXPRESSIONS)
@@ -247,10 +173,11 @@ if(LOOKAHEAD_BUILD_MPI)
     message(FATAL_ERROR "LOOKAHEAD_BUILD_MPI is ON but no MPI was found: install "
                         "libopenmpi-dev, or set it OFF")
   endif()
-  add_library(lookahead_sweep_mpi src/sweep_mpi/mpi_sweep_runner.cc)
+  lookahead_layer_sources(sweep_mpi lookahead_sweep_mpi_sources)
+  add_library(lookahead_sweep_mpi ${lookahead_sweep_mpi_sources})
   add_library(lookahead::sweep_mpi ALIAS lookahead_sweep_mpi)
   set_target_properties(lookahead_sweep_mpi PROPERTIES EXPORT_NAME sweep_mpi)
-  target_link_libraries(lookahead_sweep_mpi PUBLIC lookahead PRIVATE MPI::MPI_CXX)
+  target_link_libraries(lookahead_sweep_mpi PUBLIC lookahead_reporting PRIVATE MPI::MPI_CXX)
   # The C API only: no C++ bindings pulled in by mpi.h.
   target_compile_definitions(lookahead_sweep_mpi PRIVATE OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
   lookahead_set_warnings(lookahead_sweep_mpi)
@@ -260,10 +187,11 @@ endif()
 # values written into the file's TOML table (toml++ in this one file) before the case loader
 # reads it.
 if(TARGET lookahead_cases)
-  add_library(lookahead_sweep_cases src/sweep_cases/case_sweep.cc)
+  lookahead_layer_sources(sweep_cases lookahead_sweep_cases_sources)
+  add_library(lookahead_sweep_cases ${lookahead_sweep_cases_sources})
   add_library(lookahead::sweep_cases ALIAS lookahead_sweep_cases)
   set_target_properties(lookahead_sweep_cases PROPERTIES EXPORT_NAME sweep_cases)
-  target_link_libraries(lookahead_sweep_cases PUBLIC lookahead_cases lookahead
+  target_link_libraries(lookahead_sweep_cases PUBLIC lookahead_cases lookahead_reporting
                         PRIVATE tomlplusplus::tomlplusplus)
   lookahead_set_warnings(lookahead_sweep_cases)
 endif()
@@ -282,16 +210,11 @@ if(LOOKAHEAD_BUILD_NMPC)
     message(FATAL_ERROR "LOOKAHEAD_BUILD_NMPC is ON but IPOPT (pkg-config ipopt) was not "
                         "found: install coinor-libipopt-dev, or set it OFF")
   endif()
-  add_library(lookahead_nmpc
-    src/nmpc/multiple_shooting_problem.cc
-    src/nmpc/nmpc_controller.cc
-    src/nmpc/nmpc_compute_statistics.cc
-    src/nmpc/nmpc_closed_loop.cc
-    src/nmpc/nmpc_case.cc
-  )
+  lookahead_layer_sources(nmpc lookahead_nmpc_sources)
+  add_library(lookahead_nmpc ${lookahead_nmpc_sources})
   add_library(lookahead::nmpc ALIAS lookahead_nmpc)
   set_target_properties(lookahead_nmpc PROPERTIES EXPORT_NAME nmpc)
-  target_link_libraries(lookahead_nmpc PUBLIC lookahead PRIVATE PkgConfig::LOOKAHEAD_IPOPT)
+  target_link_libraries(lookahead_nmpc PUBLIC lookahead_reporting PRIVATE PkgConfig::LOOKAHEAD_IPOPT)
   lookahead_set_warnings(lookahead_nmpc)
 endif()
 

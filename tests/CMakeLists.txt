@@ -109,6 +109,12 @@ function(lookahead_create_test_executables)
              COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/unity_name_clashes.py
                      ${CMAKE_CURRENT_BINARY_DIR}/unity_groups.txt)
     set_tests_properties(tests.unity_name_clashes PROPERTIES LABELS unit)
+    # The include graph of lib/ against the layers of lib/cmake/layers.txt (also checked when
+    # lookahead_core builds).
+    add_test(NAME tests.layers
+             COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/cmake/check_layers.py
+                     ${PROJECT_SOURCE_DIR}/lib)
+    set_tests_properties(tests.layers PROPERTIES LABELS "unit;layers")
   endif()
 endfunction()
 # Deferred to the end of this directory, so a lookahead_add_test line may go anywhere below.

@@ -5,7 +5,8 @@ include(CMakePackageConfigHelpers)
 
 set(LOOKAHEAD_CMAKE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/lookahead)
 
-install(TARGETS lookahead EXPORT lookaheadTargets
+# The layers (lookahead::core, lookahead::reporting) and lookahead::lookahead, which links both.
+install(TARGETS lookahead_core lookahead_reporting lookahead EXPORT lookaheadTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
@@ -43,7 +44,7 @@ install(EXPORT lookaheadTargets NAMESPACE lookahead::
         DESTINATION ${LOOKAHEAD_CMAKE_INSTALL_DIR})
 
 # The config finds every dependency the exported target names, with the versions required
-# here; SUNDIALS too, since a static liblookahead passes its SUNDIALS libraries on to the link.
+# here; SUNDIALS too, since a static liblookahead_core passes its SUNDIALS libraries on to the link.
 if(TARGET lookahead_expression)
   set(LOOKAHEAD_CONFIG_WITH_EXPRESSION ON)
 else()

@@ -18,7 +18,7 @@ cmake -S "$source_dir" -B build -G Ninja -DCMAKE_BUILD_TYPE=Release > configure.
 echo "+ $command"
 HOME=$work sh -c "$command" > install.log
 prefix=$work/.local
-for file in lib/liblookahead.a include/lookahead/version.h lib/cmake/lookahead/lookaheadConfig.cmake \
+for file in lib/liblookahead_core.a lib/liblookahead_reporting.a include/lookahead/version.h lib/cmake/lookahead/lookaheadConfig.cmake \
             lib/cmake/lookahead/lookaheadTargets.cmake lib/pkgconfig/lookahead.pc; do
   if [ ! -f "$prefix/$file" ]; then
     echo "install_command_test: $prefix/$file was not installed" >&2
