@@ -81,6 +81,7 @@
 #include "common/closed_loop_case.h"
 #include "common/progress_reporter.h"
 #include "common/study_options.h"
+#include "lookahead/analysis/boundary_search.h"
 #include "lookahead/analysis/closed_loop_jacobian.h"
 #include "lookahead/analysis/lookahead_comparison.h"
 #include "lookahead/analysis/lti_closed_form.h"
@@ -433,23 +434,24 @@ struct HorizonRow {
   double rho_high = 0.0;
 };
 
-// Bisection on T over [0.3, 1.0] for rho(I + dt J(T)) = 1 (unstable below, stable above; one
-// crossing assumed there, checked at the ends only), to |interval| < 1e-9.
-// Later this can use the stability-boundary search of analysis/boundary_search.
+// The root of rho(I + dt J(T)) - 1 over [0.3, 1.0] (unstable below, stable above; one
+// crossing assumed there, checked at the ends only), by the library's boundary search (TOMS 748)
+// to a bracket of 1e-9.
 HorizonRow CriticalHorizon(const lookahead::LtiPlant& plant,
                            const std::optional<IntegratorConfig>& lookahead, double alpha,
                            double dt) {
   HorizonRow row;
   row.lookahead = lookahead ? lookahead::DescribeIntegrator(*lookahead) : "analytic (Phi_T)";
-  double low = 0.3, high = 1.0;
-  row.rho_low = LoopSpectralRadius(plant, lookahead, low, alpha, dt);
-  row.rho_high = LoopSpectralRadius(plant, lookahead, high, alpha, dt);
+  constexpr double kLow = 0.3, kHigh = 1.0;
+  row.rho_low = LoopSpectralRadius(plant, lookahead, kLow, alpha, dt);
+  row.rho_high = LoopSpectralRadius(plant, lookahead, kHigh, alpha, dt);
   if (!(row.rho_low > 1.0 && row.rho_high < 1.0)) return row;
-  while (high - low > 1e-9) {
-    const double mid = 0.5 * (low + high);
-    (LoopSpectralRadius(plant, lookahead, mid, alpha, dt) > 1.0 ? low : high) = mid;
-  }
-  row.T_star = 0.5 * (low + high);
+  lookahead::BoundarySearchOptions options;
+  options.absolute_tolerance = 1e-9;
+  const std::vector<lookahead::Crossing> crossings = lookahead::FindCrossingsFromSamples(
+      [&](double T) { return LoopSpectralRadius(plant, lookahead, T, alpha, dt) - 1.0; },
+      {kLow, kHigh}, {row.rho_low - 1.0, row.rho_high - 1.0}, options);
+  if (crossings.size() == 1) row.T_star = crossings.front().location;
   return row;
 }
 
@@ -775,8 +777,8 @@ void AddStabilityHorizons(const std::vector<HorizonRow>& horizons, double dt,
   }
   summary.root()["stability_horizon"] = horizons_json;
   summary.root()["stability_horizon_note"] =
-      "T* where the spectral radius of the Euler loop step I + dt J crosses 1 (bisection over "
-      "[0.3, 1.0]); continuous-time boundary 1 / (alpha - a) = " +
+      "T* where the spectral radius of the Euler loop step I + dt J crosses 1 (TOMS 748 over "
+      "[0.3, 1.0], to 1e-9); continuous-time boundary 1 / (alpha - a) = " +
       lookahead::FormatNumber(
           lookahead::PositionExampleCriticalHorizon(kHorizonDrag, kHorizonAlpha));
 }
