@@ -329,7 +329,7 @@ if(LOOKAHEAD_BUILD_STUDIES)
   # The set-up time script (studies/FINDINGS.md) on bad arguments.
   add_test(NAME study.setup_time.usage
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/studies/setup_time_usage_test.sh
-                   ${PROJECT_SOURCE_DIR}/studies/setup_time.sh
+                   ${PROJECT_SOURCE_DIR}/studies/tools/setup_time.sh
                    ${CMAKE_BINARY_DIR}/study-tests/setup_time_usage)
   set_tests_properties(study.setup_time.usage PROPERTIES LABELS study TIMEOUT 60)
   # The study executables against bad inputs, interrupted and concurrent runs.

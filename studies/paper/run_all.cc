@@ -32,8 +32,8 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "common/child_jobs.h"
-#include "common/paper_report.h"
+#include "paper/common/child_jobs.h"
+#include "paper/common/paper_report.h"
 #include "common/study_options.h"
 #include "lookahead/io/atomic_file.h"
 #include "lookahead/io/json_summary.h"

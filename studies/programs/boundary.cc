@@ -22,9 +22,9 @@
 #include <optional>
 #include <string>
 
-#include "common/case_program.h"
+#include "programs/common/case_program.h"
 #include "common/closed_loop_study.h"
-#include "common/figure_outputs.h"
+#include "programs/common/figure_outputs.h"
 #include "common/progress_reporter.h"
 #include "common/study_options.h"
 #include "lookahead/analysis/case_boundary.h"

@@ -25,10 +25,10 @@
 #include <cstdio>
 #include <map>
 
-#include "common/case_program.h"
+#include "programs/common/case_program.h"
 #include "common/closed_loop_case.h"
 #include "common/closed_loop_study.h"
-#include "common/figure_outputs.h"
+#include "programs/common/figure_outputs.h"
 #include "common/progress_reporter.h"
 #include "common/study_options.h"
 #include "lookahead/analysis/comparison_point.h"

@@ -22,7 +22,7 @@
 #include <CLI/CLI.hpp>
 
 #include "common/closed_loop_case.h"
-#include "common/figure_outputs.h"
+#include "programs/common/figure_outputs.h"
 #include "common/study_options.h"
 #include "lookahead/cases/case_file.h"
 #include "lookahead/io/gnuplot_figure.h"

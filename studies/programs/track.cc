@@ -22,10 +22,10 @@
 #include <cstdio>
 #include <limits>
 
-#include "common/case_program.h"
+#include "programs/common/case_program.h"
 #include "common/closed_loop_case.h"
 #include "common/closed_loop_study.h"
-#include "common/figure_outputs.h"
+#include "programs/common/figure_outputs.h"
 #include "common/study_options.h"
 #include "lookahead/io/csv_table.h"
 #include "lookahead/io/gnuplot_figure.h"

@@ -14,7 +14,7 @@
 //     Euler lookahead with 100 steps, exact discrete sensitivity), built and run through the
 //     library (Predictor + NewtonFlowController + Simulate, recording only the two ends; and
 //     ClosedLoopSystem + EulerIntegrator), and the hand-fused baseline of the same arithmetic
-//     (studies/common/pendulum_sine_benchmark_case.h); the same with an RK4 lookahead.
+//     (studies/tools/common/pendulum_sine_benchmark_case.h); the same with an RK4 lookahead.
 //     ratio_to_fused = toolkit median / fused median, from the same run. Before timing, the
 //     toolkit's and the baseline's trajectories are compared at every loop step.
 //   - map: the kernel of a (T, alpha) stability map of the position example (Eq. 26, a = -1):
@@ -62,7 +62,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "common/pendulum_sine_benchmark_case.h"
+#include "tools/common/pendulum_sine_benchmark_case.h"
 #include "common/study_options.h"
 #include "lookahead/analysis/spectral.h"
 #include "lookahead/control/newton_flow_controller.h"

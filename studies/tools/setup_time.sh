@@ -4,7 +4,7 @@
 # each command and every compiler run (CMAKE_CXX_COMPILER_LAUNCHER, also inherited by the
 # consumer projects that CTest builds).
 #
-# Usage: sh studies/setup_time.sh OUTDIR [COMMIT]
+# Usage: sh studies/tools/setup_time.sh OUTDIR [COMMIT]
 #   OUTDIR  a new or empty directory; receives clone/ (the fresh clone and its build), the two
 #           commands' logs, compile_main.tsv / compile_test.tsv (one row per compiler run:
 #           user_s, sys_s, wall_s, output) and setup_time.json:
@@ -15,14 +15,14 @@
 # The figures in studies/FINDINGS.md ("Set-up time") come from this script.
 set -eu
 if [ $# -lt 1 ] || [ $# -gt 2 ]; then
-  echo "usage: sh studies/setup_time.sh OUTDIR [COMMIT]" >&2
+  echo "usage: sh studies/tools/setup_time.sh OUTDIR [COMMIT]" >&2
   exit 2
 fi
 if [ ! -x /usr/bin/time ]; then
   echo "setup_time.sh: needs /usr/bin/time (Debian package time: apt-get install time)" >&2
   exit 2
 fi
-source_dir=$(cd "$(dirname "$0")/.." && pwd)
+source_dir=$(cd "$(dirname "$0")/../.." && pwd)
 out=$1
 commit=${2:-HEAD}
 if [ -e "$out" ] && [ -n "$(ls -A "$out" 2>/dev/null)" ]; then

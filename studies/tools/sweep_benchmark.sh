@@ -13,7 +13,7 @@ set -eu
 build=$1
 out=${2:-results/sweep_benchmark}
 rounds=${3:-1}
-here=$(cd "$(dirname "$0")/.." && pwd)
+here=$(cd "$(dirname "$0")/../.." && pwd)
 case_file="$here/data/cases/pendulum_sine_T0.2_alpha8_preview_ahead.toml"
 grid="--grid controller.T=lin:0.15:1:40 --grid controller.alpha=lin:1:20:50"
 export OMPI_ALLOW_RUN_AS_ROOT=${OMPI_ALLOW_RUN_AS_ROOT:-1}

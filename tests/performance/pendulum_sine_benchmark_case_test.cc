@@ -1,7 +1,7 @@
 // The hand-fused baseline of the performance study does the toolkit's work: same trajectory of
 // the pendulum_sine case (T = 0.15, alpha = 20) at every loop step, Euler and RK4 lookahead.
 
-#include "common/pendulum_sine_benchmark_case.h"
+#include "tools/common/pendulum_sine_benchmark_case.h"
 
 #include <gtest/gtest.h>
 

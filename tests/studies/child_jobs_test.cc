@@ -1,7 +1,7 @@
 // RunChildJobs: a child dies with its runner, even when the runner gets SIGKILL, which no
 // handler can forward (run_all's study was left running, reparented, holding its --out lock).
 
-#include "common/child_jobs.h"
+#include "paper/common/child_jobs.h"
 
 #include <signal.h>
 #include <sys/prctl.h>

@@ -1,5 +1,5 @@
 #!/bin/sh
-# studies/setup_time.sh refuses bad arguments with exit status 2 and writes nothing.
+# studies/tools/setup_time.sh refuses bad arguments with exit status 2 and writes nothing.
 # Usage: sh setup_time_usage_test.sh SCRIPT SCRATCH_DIR
 set -u
 script=$1

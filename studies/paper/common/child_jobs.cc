@@ -1,4 +1,4 @@
-#include "common/child_jobs.h"
+#include "paper/common/child_jobs.h"
 
 #include <fcntl.h>
 #include <signal.h>

@@ -1,4 +1,4 @@
-#include "common/paper_report.h"
+#include "paper/common/paper_report.h"
 
 #include <cmath>
 #include <cstdio>

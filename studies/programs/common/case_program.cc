@@ -1,4 +1,4 @@
-#include "common/case_program.h"
+#include "programs/common/case_program.h"
 
 #include <stdexcept>
 

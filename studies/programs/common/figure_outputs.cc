@@ -1,4 +1,4 @@
-#include "common/figure_outputs.h"
+#include "programs/common/figure_outputs.h"
 
 #include <iostream>
 #include <utility>

@@ -1,4 +1,4 @@
-#include "common/pendulum_sine_benchmark_case.h"
+#include "tools/common/pendulum_sine_benchmark_case.h"
 
 #include <cmath>
 
