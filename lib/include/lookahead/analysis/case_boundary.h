@@ -10,14 +10,14 @@
 /// the closed loop just below and just above it: the fitted growth rates of the deviation's
 /// envelope (envelope_growth_rate.h) must have opposite signs, the unstable side growing.
 ///
-/// Rows and their JSON are the `boundaries` rows of the stability_boundary study.
+/// Rows and their JSON (reporting/case_boundary_report.h) are the `boundaries` rows of the
+/// stability_boundary study.
 
 #include <limits>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
-
 
 #include "lookahead/analysis/boundary_search.h"
 #include "lookahead/analysis/closed_loop_stability.h"

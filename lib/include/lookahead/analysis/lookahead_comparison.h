@@ -4,8 +4,8 @@
 /// a list of integrator settings at one point (t, x, u) of any Plant, measured against a
 /// reference (an integrator setting or a closed form supplied by the caller); observed orders
 /// of convergence of the fixed-step schemes; agreement of the derivative methods. Rows and
-/// their JSON / CSV shapes are those of the integrator_comparison study (`work_precision`,
-/// `orders`, `sensitivity_agreement`).
+/// their JSON / CSV shapes (reporting/lookahead_comparison_report.h) are those of the
+/// integrator_comparison study (`work_precision`, `orders`, `sensitivity_agreement`).
 
 #include <filesystem>
 #include <functional>
@@ -13,7 +13,6 @@
 #include <optional>
 #include <string>
 #include <vector>
-
 
 #include "lookahead/core/types.h"
 #include "lookahead/integrators/integrator_config.h"

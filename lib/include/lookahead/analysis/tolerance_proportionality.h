@@ -10,7 +10,6 @@
 #include <string>
 #include <vector>
 
-
 #include "lookahead/analysis/lookahead_comparison.h"
 #include "lookahead/prediction/predictor.h"
 #include "lookahead/systems/plant.h"

@@ -1,16 +1,14 @@
 #pragma once
 /// @file
 /// A tracking case: plant, reference, controller and simulation settings in, the run and its
-/// metrics out (one row of the paper's experiment tables, or a user's own case), and the
-/// study contract's shapes for it (summary.json case, CSV time series).
+/// metrics out (one row of the paper's experiment tables, or a user's own case). Its
+/// summary.json and CSV shapes are in the reporting layer (reporting/closed_loop_case_report.h).
 
 #include <array>
-#include <filesystem>
 #include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
-
 
 #include "lookahead/control/gain_schedule.h"
 #include "lookahead/control/newton_flow_controller.h"
