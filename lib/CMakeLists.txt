@@ -180,6 +180,7 @@ if(LOOKAHEAD_BUILD_EXPRESSIONS)
     src/expression/model_evaluator.cc
     src/expression/expression_plant.cc
     src/expression/expression_reference.cc
+    src/expression/builtin_expression_forms.cc
   )
   add_library(lookahead::expression ALIAS lookahead_expression)
   set_target_properties(lookahead_expression PROPERTIES EXPORT_NAME expression)

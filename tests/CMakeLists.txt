@@ -231,6 +231,7 @@ if(TARGET lookahead_expression)
                      LINK lookahead::expression)
   lookahead_add_test(expression/expression_reference_test LABELS unit LINK lookahead::expression)
   lookahead_add_test(expression/expression_error_test LABELS unit LINK lookahead::expression)
+  lookahead_add_test(expression/builtin_expression_forms_test LABELS unit LINK lookahead::expression)
   if(NOT LOOKAHEAD_SANITIZE)  # replaces malloc, as performance/allocation_test
     lookahead_add_test(expression/expression_allocation_test LABELS unit STANDALONE
                        SOURCES test_utilities/allocation_counter
