@@ -68,6 +68,8 @@ add_library(lookahead
   src/simulation/sample_recorder.cc
   src/simulation/closed_loop_case.cc
   src/simulation/closed_loop_case_overrides.cc
+  src/simulation/quadrotor_path_case.cc
+  src/simulation/tracking_rmse.cc
   src/simulation/memoryless_experiment.cc
   src/simulation/metrics.cc
   src/simulation/platoon_config.cc
@@ -80,6 +82,7 @@ add_library(lookahead
   src/io/csv_table.cc
   src/io/json_summary.cc
   src/io/gnuplot_figure.cc
+  src/io/padded_axis_range.cc
   src/io/file_name_slug.cc
   src/sweep/sweep_grid.cc
   src/sweep/sweep_row.cc

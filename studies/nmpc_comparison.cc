@@ -11,25 +11,37 @@
 // control barrier function (gamma = 20). NMPC: Q = 100, R = 1e-4 (on u_i - u_{i-1}),
 // terminal weight 1, Gauss-Newton Hessian, each interval h integrated by Euler steps of
 // 0.0015 (7 steps, the NR lookahead's step), the same box where set; horizons N = 10, 20, 40
-// at tolerance 1e-6, N = 20 at 1e-3 and 1e-9 and without the box, and the RTI-like
-// max_iterations = 1, 2, 3 warm-started (the iterate applied; 1 also without the box). Per controller: E, mean |e|,
-// peak |u|, box violation, CPU per control step (median, p95, p99, max us), IPOPT iterations,
-// failures. Second case (full run only): the two tanks of data/cases/two_tanks.toml, a plant the
+// at tolerance 1e-6, N = 20 at 1e-3 and without the box, and the RTI-like max_iterations = 1,
+// 2, 3 warm-started (the iterate applied). Per controller: E, the tracking RMSE over the same
+// window (TrackingRmse: of the position for the quadrotor), mean |e|, peak |u|, box violation,
+// CPU per control step (median, p95, p99, max us), IPOPT iterations, failures. Second case
+// (full run only): the two tanks of data/cases/two_tanks.toml, a plant the
 // toolkit does not ship (x1' = u - c1 sqrt(x1), x2' = c1 sqrt(x1) - c2 sqrt(x2), y = x2,
 // c1 = 0.5, c2 = 0.4, written here as a Plant with exact Jacobians), level 1 from half-full
 // tanks, 40 s, E over [0, 40], sampled at 10 Hz (h = 0.1, Euler loop steps of 0.01); NR T = 1.5,
 // alpha = 1, RK4 lookahead steps of 0.03 (the case's 50), box 0.1 <= u <= 0.6; NMPC Q = 100,
-// R = 0.01, the same RK4 steps (4 per interval), N = 10, 20, 40 and RTI-like, the same box.
+// R = 0.01, the same RK4 steps (4 per interval), N = 10, 20, RTI-like with one iteration, the
+// same box, and N = 20 without it. Third and fourth cases: the quadrotor (QuadrotorPathCase,
+// 1 kg) on the horizontal circle (full run) and the figure-eight of `variants` at 2 m/s, 5 s
+// (variants flies 10 s), RMSE and E over [1, 5]; 100 Hz, RK4 plant steps; NR T = 0.5,
+// alpha = 10, RK4 lookahead steps of T / 20 = 0.025, box on the thrust only, 7.5 <= F <= 11.2 N
+// (barrier gamma = 20); NMPC Q = (100, 100, 100, 10) on (x, y, z, yaw), R = 1e-3 on the
+// changes of thrust and rates, one RK4 step of 0.01 per interval (the NR's step, rounded to
+// the interval), N = 10, 20 and RTI-like with one iteration, all with the thrust box.
 // The published acados and NR figures of the follow-up papers are listed beside
 // ours, labelled as published (they come from other plants and machines).
-// Run:    nmpc_comparison [--out DIR] [--quick]  (quick: t to 3 s, NR paper law and NMPC
-//         N = 10 without the box, converged and RTI-like with one iteration)
+// Run:    nmpc_comparison [--out DIR] [--quick]  (quick: the pendulum to 3 s, NR paper law and
+//         NMPC N = 10 without the box, converged and RTI-like with one iteration; the
+//         quadrotor figure-eight to 1 s, NR paper law and NMPC N = 10 converged)
 // Writes: DIR/summary.json, DIR/<controller>.csv, DIR/nmpc_comparison_error_compute.{png,svg}
-//         (E against median CPU per step, one point per controller and setting, a panel per
-//         case), DIR/nmpc_comparison_trajectories.{png,svg} (pendulum x1 against r, and u),
-//         DIR/nmpc_comparison_two_tanks.{png,svg} (level and pump, full run); a table on stdout.
+//         (E and RMSE against median CPU per step, one point per controller and setting, a
+//         column per case), DIR/nmpc_comparison_trajectories.{png,svg} (pendulum x1 against
+//         r, and u), DIR/nmpc_comparison_two_tanks.{png,svg} (level and pump, full run),
+//         DIR/nmpc_comparison_quadrotor.{png,svg} (top views, the figure-eight's thrust
+//         against its box); a table on stdout.
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <numbers>
 #include <string>
@@ -45,9 +57,12 @@
 #include "lookahead/core/validation.h"
 #include "lookahead/io/gnuplot_figure.h"
 #include "lookahead/io/json_summary.h"
+#include "lookahead/io/padded_axis_range.h"
 #include "lookahead/nmpc/nmpc_case.h"
 #include "lookahead/prediction/predictor.h"
+#include "lookahead/simulation/quadrotor_path_case.h"
 #include "lookahead/simulation/step_compute_statistics.h"
+#include "lookahead/simulation/tracking_rmse.h"
 #include "lookahead/systems/inverted_pendulum_plant.h"
 
 namespace {
@@ -73,6 +88,16 @@ constexpr double kTanksT = 1.5;
 constexpr double kTanksLookaheadStep = kTanksT / 50.0;  // the case file's 50 RK4 steps
 constexpr double kTanksPumpMin = 0.1;
 constexpr double kTanksPumpMax = 0.6;
+
+// The quadrotor circle and figure-eight of `variants` (full run; quick: the figure-eight,
+// shorter), its thrust box; the NR's RK4 lookahead steps T / 20 also integrate the NMPC's
+// intervals (one step per 0.01 s sample).
+constexpr double kQuadRun = 5.0;         // s (variants flies 10 s)
+constexpr double kQuadQuickRun = 1.0;    // s
+constexpr double kQuadWindowStart = 1.0; // s
+constexpr double kQuadSpeed = 2.0;       // m/s, the variants' fast paths
+constexpr double kThrustMin = 7.5;       // N (1 kg: hover 9.81 N), the variants' thrust box
+constexpr double kThrustMax = 11.2;      // N
 
 // x1' = u - c1 sqrt(x1), x2' = c1 sqrt(x1) - c2 sqrt(x2), y = x2 (levels > 0).
 class TwoTanksPlant final : public Plant {
@@ -118,11 +143,12 @@ struct NmpcSetting {
 // One plant of the comparison: its case (plant, target, loop, lookahead, NR horizon and gain),
 // the box both controllers keep, and the NMPC's weights.
 struct PlantCase {
-  std::string name;  // "pendulum" or "two tanks"
+  std::string name;  // "pendulum", "two tanks", "quadrotor circle", "quadrotor figure-eight"
   ClosedLoopCase base;
   InputLimits box;
-  double output_weight;
-  double input_change_weight;
+  Vector output_weight;        // diag Q
+  Vector input_change_weight;  // diag R
+  Eigen::Index rmse_components;  // outputs in the RMSE: the quadrotor's position (3)
 };
 
 // A controller's run in the comparison's shape.
@@ -131,6 +157,7 @@ struct ComparisonRow {
   std::string controller;  // "NR" or "NMPC"
   std::string setting;
   ClosedLoopCaseRun run;
+  double rmse = 0.0;  // TrackingRmse over the case's window
   StepComputeStatistics compute;
   double mean_iterations = 0.0;
   int failures = 0;
@@ -188,9 +215,45 @@ InputLimits TanksBox() {
   return box;
 }
 
+ClosedLoopCase QuadrotorBase(QuadrotorPath path, bool quick) {
+  QuadrotorPathSettings settings;
+  settings.path = path;
+  settings.speed = kQuadSpeed;
+  settings.t_final = quick ? kQuadQuickRun : kQuadRun;
+  settings.window_start = quick ? 0.0 : kQuadWindowStart;
+  ClosedLoopCase c = QuadrotorPathCase(settings);
+  c.lookahead.step_count.reset();
+  c.lookahead.step_size = c.T / settings.lookahead_steps;  // the same 20 steps over T
+  c.output_step = settings.sample_period;
+  return c;
+}
+
+// Thrust in [kThrustMin, kThrustMax], the body rates free.
+InputLimits ThrustBox() {
+  const double inf = std::numeric_limits<double>::infinity();
+  InputLimits box;
+  box.lower = (Vector(4) << kThrustMin, -inf, -inf, -inf).finished();
+  box.upper = (Vector(4) << kThrustMax, inf, inf, inf).finished();
+  box.gamma = kBarrierGamma;
+  return box;
+}
+
+PlantCase QuadrotorCase(QuadrotorPath path, bool quick) {
+  const std::string name = path == QuadrotorPath::kFigureEight ? "figure-eight" : "circle";
+  // Q on the position (yaw lighter), R on the changes of thrust and rates.
+  return {"quadrotor " + name, QuadrotorBase(path, quick), ThrustBox(),
+          (Vector(4) << 100.0, 100.0, 100.0, 10.0).finished(), Vector::Constant(4, 1e-3), 3};
+}
+
 std::vector<PlantCase> PlantCases(bool quick) {
-  std::vector<PlantCase> cases{{"pendulum", PendulumBase(quick), PendulumBox(), 100.0, 1e-4}};
-  if (!quick) cases.push_back({"two tanks", TanksBase(), TanksBox(), 100.0, 0.01});
+  std::vector<PlantCase> cases{{"pendulum", PendulumBase(quick), PendulumBox(),
+                                Vector::Constant(1, 100.0), Vector::Constant(1, 1e-4), 1}};
+  if (!quick) {
+    cases.push_back({"two tanks", TanksBase(), TanksBox(), Vector::Constant(1, 100.0),
+                     Vector::Constant(1, 0.01), 1});
+    cases.push_back(QuadrotorCase(QuadrotorPath::kHorizontalCircle, quick));
+  }
+  cases.push_back(QuadrotorCase(QuadrotorPath::kFigureEight, quick));
   return cases;
 }
 
@@ -204,10 +267,24 @@ std::vector<NrSetting> NrSettings(bool quick) {
 
 std::vector<NmpcSetting> NmpcSettings(bool quick) {
   if (quick) return {{10, 1e-6, 100, false}, {10, 1e-6, 1, false}};
+  // (N = 20 at tol 1e-9, and one iteration without the box, measured before: the E of tol 1e-6
+  // and of the converged free solve; left out to pay for the quadrotor.)
   return {{10, 1e-6, 100, true}, {20, 1e-6, 100, true}, {40, 1e-6, 100, true},
-          {20, 1e-3, 100, true}, {20, 1e-9, 100, true}, {20, 1e-6, 100, false},
-          {20, 1e-6, 1, true},   {20, 1e-6, 2, true},   {20, 1e-6, 3, true},
-          {20, 1e-6, 1, false}};
+          {20, 1e-3, 100, true}, {20, 1e-6, 100, false}, {20, 1e-6, 1, true},
+          {20, 1e-6, 2, true},   {20, 1e-6, 3, true}};
+}
+
+bool IsQuadrotor(const PlantCase& plant) { return plant.name.rfind("quadrotor", 0) == 0; }
+
+// The pendulum runs every setting; the tanks N = 10 and 20 with the box and RTI-like with one
+// iteration, and N = 20 without the box (N = 40 gave the E of N = 10 and 20); the quadrotor
+// N = 10 and 20 and RTI-like with one iteration, with the box (quick: N = 10 converged).
+bool RunsOn(const PlantCase& plant, const NmpcSetting& s, bool quick) {
+  if (plant.name == "pendulum") return true;
+  if (quick) return s.max_iterations >= 100;
+  const bool rti_one = s.max_iterations == 1;
+  if (s.tolerance != 1e-6 || s.horizon > 20 || !(s.max_iterations >= 100 || rti_one)) return false;
+  return plant.name == "two tanks" || s.box;
 }
 
 std::string NmpcSettingName(const NmpcSetting& s) {
@@ -223,14 +300,15 @@ ComparisonRow RunNr(const PlantCase& plant_case, const NrSetting& setting) {
   c.label = plant_case.name + ", NR, " + setting.name;
   c.law = setting.law;
   if (setting.box) c.input_limits = plant_case.box;
-  ComparisonRow row{plant_case.name, "NR", setting.name, RunClosedLoopCase(c), {}, 0.0, 0, 0.0,
-                    {}};
+  ComparisonRow row{plant_case.name, "NR", setting.name, RunClosedLoopCase(c), 0.0, {}, 0.0,
+                    0, 0.0, {}};
   PredictorConfig predictor_config;
   predictor_config.horizon = c.T;
   predictor_config.lookahead = c.lookahead;
   Predictor predictor(*c.plant, predictor_config);
   NewtonFlowController controller(predictor, *c.reference, ControllerConfigOf(c));
   row.compute = SummarizeStepCpu(TimeControllerSteps(controller, row.run.result));
+  row.rmse = TrackingRmse(row.run.result, c.error_window, plant_case.rmse_components);
   row.box_violation =
       MaxLimitViolation(plant_case.box, row.run.result.states, row.run.result.inputs);
   row.json = ClosedLoopCaseToJson(row.run);
@@ -242,8 +320,8 @@ ComparisonRow RunNmpc(const PlantCase& plant_case, const NmpcSetting& setting) {
   c.label = plant_case.name + ", NMPC, " + NmpcSettingName(setting);
   NmpcOptions options;
   options.horizon_steps = setting.horizon;
-  options.output_weight = Vector::Constant(1, plant_case.output_weight);
-  options.input_change_weight = Vector::Constant(1, plant_case.input_change_weight);
+  options.output_weight = plant_case.output_weight;
+  options.input_change_weight = plant_case.input_change_weight;
   options.tolerance = setting.tolerance;
   options.max_iterations = setting.max_iterations;
   options.accept_iteration_limit = setting.max_iterations < 100;
@@ -253,12 +331,12 @@ ComparisonRow RunNmpc(const PlantCase& plant_case, const NmpcSetting& setting) {
     options.input_upper = plant_case.box.upper;
   }
   const NmpcCaseRun nmpc = RunNmpcCase(c, options);
-  ComparisonRow row{plant_case.name,          "NMPC", NmpcSettingName(setting),
-                    AsClosedLoopCaseRun(nmpc), {},     0.0,
-                    0,                        0.0,    NmpcCaseRunToJson(nmpc)};
+  ComparisonRow row{plant_case.name, "NMPC", NmpcSettingName(setting),
+                    AsClosedLoopCaseRun(nmpc), 0.0, {}, 0.0, 0, 0.0, NmpcCaseRunToJson(nmpc)};
   std::vector<double> cpu;
   for (const NmpcSolveRecord& solve : nmpc.run.solves) cpu.push_back(solve.cpu_seconds);
   row.compute = SummarizeStepCpu(cpu);
+  row.rmse = TrackingRmse(row.run.result, c.error_window, plant_case.rmse_components);
   row.mean_iterations = nmpc.run.compute.mean_iterations;
   row.failures = nmpc.run.compute.failures;
   row.box_violation =
@@ -285,46 +363,62 @@ nlohmann::json PublishedFigures() {
 }
 
 void PrintTable(const std::string& study, const std::vector<ComparisonRow>& rows) {
-  std::printf("%s: E over the window, CPU us per control step\n", study.c_str());
-  std::printf("%-10s %-6s %-32s %12s %9s %9s %9s %9s %9s %7s %6s\n", "plant", "ctrl", "setting", "E",
-              "peak|u|", "median", "p95", "p99", "max", "iter", "fail");
+  std::printf("%s: E and RMSE over the window, CPU us per control step\n", study.c_str());
+  std::printf("%-22s %-5s %-32s %11s %11s %9s %9s %9s %9s %9s %9s %7s %5s\n", "case", "ctrl",
+              "setting", "E", "RMSE", "peak|u|", "violation", "median", "p95", "p99", "max",
+              "iter", "fail");
   for (const ComparisonRow& row : rows) {
-    std::printf("%-10s %-6s %-32s %12.6g %9.4g %9.1f %9.1f %9.1f %9.1f %7.2f %6d\n",
-                row.plant.c_str(), row.controller.c_str(), row.setting.c_str(), row.run.metrics.error_integral,
-                row.run.metrics.peak_abs_input, row.compute.median_cpu_us,
+    std::printf("%-22s %-5s %-32s %11.5g %11.5g %9.4g %9.3g %9.1f %9.1f %9.1f %9.1f %7.2f %5d\n",
+                row.plant.c_str(), row.controller.c_str(), row.setting.c_str(),
+                row.run.metrics.error_integral, row.rmse, row.run.metrics.peak_abs_input,
+                row.box_violation, row.compute.median_cpu_us,
                 row.compute.p95_cpu_us, row.compute.p99_cpu_us, row.compute.max_cpu_us,
                 row.mean_iterations, row.failures);
   }
 }
 
-// E against the median CPU per step: one point per controller and setting.
-Figure ErrorComputePanel(const std::vector<ComparisonRow>& rows, const std::string& plant) {
+// E (or the RMSE) against the median CPU per step: one point per controller and setting, the
+// axes padded so that no point sits on the frame.
+Figure ErrorComputePanel(const std::vector<ComparisonRow>& rows, const std::string& plant,
+                         bool rmse) {
   Figure figure;
-  figure.title = plant + ": E against CPU per control step";
+  figure.title = plant + ": " + (rmse ? "RMSE" : "E") + " against CPU per control step";
   figure.x_label = "median CPU per control step (us, log scale)";
-  figure.y_label = "E = int |r - x1| dt over the window (log scale)";
+  figure.y_label = rmse ? "RMSE of the tracked outputs over the window (log scale)"
+                        : "E = int ||r - y|| dt over the window (log scale)";
   figure.log_x = true;
   figure.log_y = true;
-  figure.legend = LegendPosition::kBelow;
+  figure.legend = rmse ? LegendPosition::kBelow : LegendPosition::kHidden;
+  std::vector<double> xs, ys;
   for (const ComparisonRow& row : rows) {
     if (row.plant != plant) continue;
+    const double y = rmse ? row.rmse : row.run.metrics.error_integral;
     Series point;
     point.label = row.controller + ", " + row.setting;
     point.x = {row.compute.median_cpu_us};
-    point.y = {row.run.metrics.error_integral > 0.0 ? row.run.metrics.error_integral
-                                                    : std::nan("")};
+    point.y = {y > 0.0 ? y : std::nan("")};
     point.style = "points";
     point.color = row.controller == "NR" ? "#0072b2" : "#d55e00";  // blue NR, vermilion NMPC
     figure.series.push_back(point);
+    xs.push_back(point.x[0]);
+    ys.push_back(point.y[0]);
   }
+  figure.x_range = PaddedAxisRange(xs, true);
+  figure.y_range = PaddedAxisRange(ys, true);
   return figure;
 }
 
+// A column per case: E on top, the RMSE below it (with the legend, the same points).
 MultiPanelFigure ErrorComputeFigure(const std::vector<ComparisonRow>& rows,
                                     const std::vector<PlantCase>& plants) {
   MultiPanelFigure figure;
   figure.title = "NR (blue) against NMPC (vermilion): tracking error against compute per step";
-  for (const PlantCase& plant : plants) figure.panels.push_back(ErrorComputePanel(rows, plant.name));
+  figure.columns = static_cast<int>(plants.size());
+  for (bool rmse : {false, true}) {
+    for (const PlantCase& plant : plants) {
+      figure.panels.push_back(ErrorComputePanel(rows, plant.name, rmse));
+    }
+  }
   return figure;
 }
 
@@ -393,6 +487,83 @@ MultiPanelFigure TanksFigure(const std::vector<ComparisonRow>& rows) {
   return figure;
 }
 
+Series PlaneSeries(const Matrix& values, const std::string& label) {
+  Series s;
+  s.label = label;
+  for (Eigen::Index i = 0; i < values.rows(); ++i) {
+    s.x.push_back(values(i, 0));
+    s.y.push_back(values(i, 1));
+  }
+  return s;
+}
+
+// A colour per setting (the same in every panel), NR solid, NMPC dashed.
+void StyleSetting(Series& series, std::size_t setting, const std::string& controller) {
+  static const char* const kColors[] = {"#e69f00", "#56b4e9", "#009e73", "#0072b2",
+                                        "#d55e00", "#cc79a7", "#999999", "#882255"};
+  series.color = kColors[setting % std::size(kColors)];
+  series.style = controller == "NR" ? "lines" : "dashed";
+}
+
+// The quadrotor cases: top views of the paths against the target, and the figure-eight's
+// thrust against its box.
+MultiPanelFigure QuadrotorFigure(const std::vector<ComparisonRow>& rows,
+                                 const std::vector<PlantCase>& plants) {
+  MultiPanelFigure figure;
+  figure.title = "Quadrotor at " + FormatNumber(kQuadSpeed) +
+                 " m/s: NR against NMPC, 100 Hz, thrust in [" + FormatNumber(kThrustMin) +
+                 ", " + FormatNumber(kThrustMax) + "] N where boxed";
+  Figure thrust;
+  thrust.title = "figure-eight: thrust F";
+  thrust.x_label = "time t (s)";
+  thrust.y_label = "F (N)";
+  thrust.legend = LegendPosition::kBelow;
+  thrust.vary_dash_types = false;
+  for (const PlantCase& plant : plants) {
+    if (!IsQuadrotor(plant)) continue;
+    Figure top;
+    top.title = plant.name + ", top view";
+    top.x_label = "x (m)";
+    top.y_label = "y (m)";
+    top.equal_aspect = true;
+    top.legend = LegendPosition::kBelow;
+    top.vary_dash_types = false;
+    std::size_t setting = 0;
+    for (const ComparisonRow& row : rows) {
+      if (row.plant != plant.name) continue;
+      if (top.series.empty()) {
+        Series target = PlaneSeries(row.run.result.references, "target");
+        target.style = "dotted";
+        target.color = "#000000";
+        top.series.push_back(target);
+      }
+      const std::string label = row.controller + ", " + row.setting;
+      top.series.push_back(PlaneSeries(row.run.result.outputs, label));
+      StyleSetting(top.series.back(), setting++, row.controller);
+      if (plant.name != "quadrotor figure-eight") continue;
+      if (thrust.series.empty()) {
+        const double t0 = row.run.result.time.front(), t1 = row.run.result.time.back();
+        thrust.series.push_back({"thrust box", {t0, t1}, {kThrustMin, kThrustMin}, "dotted",
+                                 "#000000", 1.5});
+        thrust.series.push_back({"", {t0, t1}, {kThrustMax, kThrustMax}, "dotted", "#000000",
+                                 1.5});
+      }
+      Series u = top.series.back();
+      u.label = "";  // the top view's legend names the settings
+      u.x = row.run.result.time;
+      u.y.assign(row.run.result.inputs.col(0).data(),
+                 row.run.result.inputs.col(0).data() + row.run.result.inputs.rows());
+      thrust.series.push_back(u);
+    }
+    figure.panels.push_back(top);
+  }
+  std::vector<double> forces;  // every thrust and the box: none on the frame
+  for (const Series& series : thrust.series) forces.insert(forces.end(), series.y.begin(), series.y.end());
+  thrust.y_range = PaddedAxisRange(forces, false);
+  if (!thrust.series.empty()) figure.panels.push_back(thrust);
+  return figure;
+}
+
 // Every shared flag would change one side of the comparison only, or the case both share.
 void Validate(const StudyOptions& options) {
   const nlohmann::json given = options.ToJson();
@@ -414,10 +585,7 @@ int Run(const StudyOptions& options) {
       rows.push_back(RunNr(plant, setting));
     }
     for (const NmpcSetting& setting : NmpcSettings(options.quick)) {
-      if (plant.name == "two tanks" && (setting.tolerance != 1e-6 || setting.max_iterations == 2 ||
-                                        setting.max_iterations == 3)) {
-        continue;  // the tanks: horizons, RTI-like with one iteration, and without the box
-      }
+      if (!RunsOn(plant, setting, options.quick)) continue;
       std::fprintf(stderr, "[%s] %s: NMPC %s\n", options.study.c_str(), plant.name.c_str(),
                    NmpcSettingName(setting).c_str());
       rows.push_back(RunNmpc(plant, setting));
@@ -436,6 +604,7 @@ int Run(const StudyOptions& options) {
     json["metrics"]["mean_ipopt_iterations"] = row.mean_iterations;
     json["metrics"]["failures"] = row.failures;
     json["metrics"]["box_violation"] = row.box_violation;
+    json["metrics"]["rmse"] = row.rmse;
     summary.AddCase(json);
     runs.push_back(row.run);
   }
@@ -453,10 +622,12 @@ int Run(const StudyOptions& options) {
   RenderFigure(TrajectoryFigure(rows), options.out / "nmpc_comparison_trajectories", wide);
   std::vector<std::string> figures{"nmpc_comparison_error_compute",
                                    "nmpc_comparison_trajectories"};
-  if (plants.size() > 1) {
+  if (!options.quick) {
     RenderFigure(TanksFigure(rows), options.out / "nmpc_comparison_two_tanks", wide);
     figures.push_back("nmpc_comparison_two_tanks");
   }
+  RenderFigure(QuadrotorFigure(rows, plants), options.out / "nmpc_comparison_quadrotor", tall);
+  figures.push_back("nmpc_comparison_quadrotor");
   summary.root()["outputs"] = OutputFilesJson(figures, csv);
   summary.Write(options.out / "summary.json");
   return 0;
@@ -470,7 +641,8 @@ int main(int argc, char** argv) {
                    "NR against NMPC: the Newton-Raphson flow controller (paper and feed-forward "
                    "laws, with and without the barrier-kept box) and the tracking NMPC over "
                    "IPOPT (horizons, tolerances, RTI-like iteration limits) on the pendulum-sine "
-                   "case of Fig. 5, the same plant, lookahead integrator and 100 Hz loop; E, "
+                   "case of Fig. 5, the two tanks and the quadrotor circle and figure-eight "
+                   "(thrust box), the same plant, lookahead integrator and loop; E, RMSE, "
                    "peak |u|, box violation and CPU per control step.",
                    nullptr, Validate},
                   Run);

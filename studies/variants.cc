@@ -43,7 +43,8 @@
 #include "lookahead/io/gnuplot_figure.h"
 #include "lookahead/io/json_summary.h"
 #include "lookahead/systems/inverted_pendulum_plant.h"
-#include "lookahead/systems/quadrotor_plant.h"
+#include "lookahead/simulation/quadrotor_path_case.h"
+#include "lookahead/simulation/tracking_rmse.h"
 
 namespace {
 
@@ -81,17 +82,10 @@ std::string VariantName(Variant v) {
   return "paper";
 }
 
-enum class Path { kHorizontalCircle, kVerticalCircle, kFigureEight };
+using Path = QuadrotorPath;
 constexpr Path kPaths[] = {Path::kHorizontalCircle, Path::kVerticalCircle, Path::kFigureEight};
 
-std::string PathName(Path p) {
-  switch (p) {
-    case Path::kHorizontalCircle: return "horizontal circle";
-    case Path::kVerticalCircle: return "vertical circle";
-    case Path::kFigureEight: return "figure-eight";
-  }
-  return "";
-}
+std::string PathName(Path p) { return QuadrotorPathName(p); }
 
 // The limits of a plant: from --input-limits when given (one entry: every input), else the
 // study's own.
@@ -111,49 +105,6 @@ InputLimits PlantLimits(const ClosedLoopCase& c, const StudyOptions& options, bo
   }
   probe.input_limits.gamma = options.barrier_gamma.value_or(kBarrierGamma);
   return probe.input_limits;
-}
-
-// The reference of a path at a speed: (x, y, z, yaw = 0) with omega = speed / radius.
-std::shared_ptr<const Reference> PathReference(Path path, double speed) {
-  const double w = speed / kRadius;
-  Vector offset = (Vector(4) << 0.0, 0.0, kHeight, 0.0).finished();
-  Vector amplitude = Vector::Zero(4);
-  Vector omega = Vector::Constant(4, w);
-  Vector phase = Vector::Zero(4);
-  switch (path) {
-    case Path::kHorizontalCircle:  // (R cos wt, R sin wt, h)
-      amplitude << kRadius, kRadius, 0.0, 0.0;
-      phase(0) = kPi / 2;
-      break;
-    case Path::kVerticalCircle:  // (R cos wt, 0, h + R sin wt)
-      amplitude << kRadius, 0.0, kRadius, 0.0;
-      phase(0) = kPi / 2;
-      break;
-    case Path::kFigureEight:  // (R sin wt, (R / 2) sin 2wt, h): speed at t = 0 is about sqrt2 Rw
-      amplitude << kRadius, kRadius / 2, 0.0, 0.0;
-      omega(1) = 2.0 * w;
-      break;
-  }
-  return std::make_shared<const SinusoidReference>(offset, amplitude, omega, phase);
-}
-
-// Hovering on the path at t = 0 with the path's velocity.
-void StartOnPath(ClosedLoopCase& c, const QuadrotorPlant& plant) {
-  Vector r(4), r_dot(4);
-  c.reference->Value(0.0, r);
-  c.reference->Derivative(0.0, r_dot);
-  c.x0 = Vector::Zero(9);
-  c.x0.head(3) = r.head(3);
-  c.x0.segment(3, 3) = r_dot.head(3);
-  c.x0(8) = r(3);
-  c.u0 = (Vector(4) << plant.hover_thrust(), 0.0, 0.0, 0.0).finished();
-}
-
-IntegratorConfig FixedStep(const std::string& name, int steps) {
-  IntegratorConfig config;
-  config.name = name;
-  config.step_count = steps;
-  return config;
 }
 
 ClosedLoopCase WithVariant(ClosedLoopCase c, Variant v, const InputLimits& limits) {
@@ -182,22 +133,20 @@ std::vector<ClosedLoopCase> PendulumCases(const StudyOptions& options) {
 }
 
 std::vector<ClosedLoopCase> QuadrotorCases(const StudyOptions& options) {
-  const auto plant = std::make_shared<const QuadrotorPlant>();
   std::vector<ClosedLoopCase> cases;
   for (Path path : kPaths) {
     for (double speed : {kSlowSpeed, kFastSpeed}) {
-      ClosedLoopCase c;
-      c.label = PathName(path) + " " + FormatNumber(speed) + " m/s";
-      c.plant = plant;
-      c.reference = PathReference(path, speed);
-      c.T = kQuadT;
-      c.gain = GainSchedule(kQuadAlpha);
-      c.loop = FixedStep("rk4", 1);
-      c.lookahead = FixedStep("rk4", 20);
-      c.sample_period = kSamplePeriod;
-      c.t_final = options.quick ? 3.0 : 10.0;
-      c.error_window = {options.quick ? 1.0 : 2.0, c.t_final};
-      StartOnPath(c, *plant);
+      QuadrotorPathSettings settings;
+      settings.path = path;
+      settings.speed = speed;
+      settings.radius = kRadius;
+      settings.height = kHeight;
+      settings.T = kQuadT;
+      settings.alpha = kQuadAlpha;
+      settings.sample_period = kSamplePeriod;
+      settings.t_final = options.quick ? 3.0 : 10.0;
+      settings.window_start = options.quick ? 1.0 : 2.0;
+      ClosedLoopCase c = QuadrotorPathCase(settings);
       c = ApplyStudyOptions(c, options);
       const InputLimits limits = PlantLimits(c, options, true);
       for (Variant v : kVariants) cases.push_back(WithVariant(c, v, limits));
@@ -216,18 +165,7 @@ bool IsQuadrotor(const ClosedLoopCaseRun& run) { return run.spec.plant->name() =
 
 // RMSE of the position (outputs 0..2, the angle for the pendulum) over the case's window.
 double PositionRmse(const ClosedLoopCaseRun& run) {
-  const SimulationResult& r = run.result;
-  const Eigen::Index components = IsQuadrotor(run) ? 3 : 1;
-  double sum = 0.0;
-  int count = 0;
-  for (std::size_t i = 0; i < r.sample_count(); ++i) {
-    if (r.time[i] < run.spec.error_window[0] || r.time[i] > run.spec.error_window[1]) continue;
-    const auto row = static_cast<Eigen::Index>(i);
-    sum += (r.references.row(row).head(components) - r.outputs.row(row).head(components))
-               .squaredNorm();
-    ++count;
-  }
-  return count > 0 ? std::sqrt(sum / count) : std::nan("");
+  return TrackingRmse(run.result, run.spec.error_window, IsQuadrotor(run) ? 3 : 1);
 }
 
 // max over samples of |column| per column, NaN entries skipped.
