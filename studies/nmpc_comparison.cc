@@ -24,10 +24,10 @@
 // same box, and N = 20 without it. Third and fourth cases: the quadrotor (QuadrotorPathCase,
 // 1 kg) on the horizontal circle (full run) and the figure-eight of `variants` at 2 m/s, 5 s
 // (variants flies 10 s), RMSE and E over [1, 5]; 100 Hz, RK4 plant steps; NR T = 0.5,
-// alpha = 10, RK4 lookahead steps of T / 20 = 0.025, box on the thrust only, 7.5 <= F <= 11.2 N
+// alpha = 10, RK4 lookahead steps of T / 20 = 0.025, box on the thrust only, 7.5 <= F <= 10.2 N
 // (barrier gamma = 20); NMPC Q = (100, 100, 100, 10) on (x, y, z, yaw), R = 1e-3 on the
 // changes of thrust and rates, one RK4 step of 0.01 per interval (the NR's step, rounded to
-// the interval), N = 10, 20 and RTI-like with one iteration, all with the thrust box.
+// the interval), N = 20 and RTI-like with one iteration, both with the thrust box.
 // The published acados and NR figures of the follow-up papers are listed beside
 // ours, labelled as published (they come from other plants and machines).
 // Run:    nmpc_comparison [--out DIR] [--quick]  (quick: the pendulum to 3 s, NR paper law and
@@ -96,8 +96,10 @@ constexpr double kQuadRun = 5.0;         // s (variants flies 10 s)
 constexpr double kQuadQuickRun = 1.0;    // s
 constexpr double kQuadWindowStart = 1.0; // s
 constexpr double kQuadSpeed = 2.0;       // m/s, the variants' fast paths
-constexpr double kThrustMin = 7.5;       // N (1 kg: hover 9.81 N), the variants' thrust box
-constexpr double kThrustMax = 11.2;      // N
+constexpr double kThrustMin = 7.5;       // N (1 kg: hover 9.81 N), the variants' lower bound
+// N: the circle's steady thrust is m sqrt(g^2 + (v^2 / R)^2) = 10.01 N; the free laws peak at
+// 10.3 (circle) and 10.6 N (figure-eight), so this box binds where variants' 11.2 N did not.
+constexpr double kThrustMax = 10.2;
 
 // x1' = u - c1 sqrt(x1), x2' = c1 sqrt(x1) - c2 sqrt(x2), y = x2 (levels > 0).
 class TwoTanksPlant final : public Plant {
@@ -278,13 +280,14 @@ bool IsQuadrotor(const PlantCase& plant) { return plant.name.rfind("quadrotor", 
 
 // The pendulum runs every setting; the tanks N = 10 and 20 with the box and RTI-like with one
 // iteration, and N = 20 without the box (N = 40 gave the E of N = 10 and 20); the quadrotor
-// N = 10 and 20 and RTI-like with one iteration, with the box (quick: N = 10 converged).
+// N = 20 and RTI-like with one iteration, with the box (quick: N = 10 converged; N = 10 in
+// the full run, measured once, failed 265 of 501 solves on the circle at 115 ms each).
 bool RunsOn(const PlantCase& plant, const NmpcSetting& s, bool quick) {
   if (plant.name == "pendulum") return true;
   if (quick) return s.max_iterations >= 100;
   const bool rti_one = s.max_iterations == 1;
   if (s.tolerance != 1e-6 || s.horizon > 20 || !(s.max_iterations >= 100 || rti_one)) return false;
-  return plant.name == "two tanks" || s.box;
+  return plant.name == "two tanks" || (s.box && s.horizon == 20);
 }
 
 std::string NmpcSettingName(const NmpcSetting& s) {
