@@ -385,13 +385,12 @@ void PrintTable(const std::string& study, const std::vector<ComparisonRow>& rows
 Figure ErrorComputePanel(const std::vector<ComparisonRow>& rows, const std::string& plant,
                          bool rmse) {
   Figure figure;
-  figure.title = plant + ": " + (rmse ? "RMSE" : "E") + " against CPU per control step";
-  figure.x_label = "median CPU per control step (us, log scale)";
-  figure.y_label = rmse ? "RMSE of the tracked outputs over the window (log scale)"
-                        : "E = int ||r - y|| dt over the window (log scale)";
+  figure.title = plant + ": " + (rmse ? "RMSE" : "E") + " against CPU per step";
+  figure.x_label = "median CPU per control step (us)";
+  figure.y_label = rmse ? "RMSE over the window" : "E = int ||r - y|| dt over the window";
   figure.log_x = true;
   figure.log_y = true;
-  figure.legend = rmse ? LegendPosition::kBelow : LegendPosition::kHidden;
+  figure.legend = LegendPosition::kBelow;  // on both panels of a row, so they keep one height
   std::vector<double> xs, ys;
   for (const ComparisonRow& row : rows) {
     if (row.plant != plant) continue;
@@ -411,16 +410,14 @@ Figure ErrorComputePanel(const std::vector<ComparisonRow>& rows, const std::stri
   return figure;
 }
 
-// A column per case: E on top, the RMSE below it (with the legend, the same points).
+// A row per case: E, then the RMSE (the same points). Log axes.
 MultiPanelFigure ErrorComputeFigure(const std::vector<ComparisonRow>& rows,
                                     const std::vector<PlantCase>& plants) {
   MultiPanelFigure figure;
   figure.title = "NR (blue) against NMPC (vermilion): tracking error against compute per step";
-  figure.columns = static_cast<int>(plants.size());
-  for (bool rmse : {false, true}) {
-    for (const PlantCase& plant : plants) {
-      figure.panels.push_back(ErrorComputePanel(rows, plant.name, rmse));
-    }
+  figure.columns = 2;
+  for (const PlantCase& plant : plants) {
+    for (bool rmse : {false, true}) figure.panels.push_back(ErrorComputePanel(rows, plant.name, rmse));
   }
   return figure;
 }
@@ -620,8 +617,10 @@ int Run(const StudyOptions& options) {
   // keeps the plots their height.
   RenderOptions tall = wide;
   tall.height = 1150;
+  RenderOptions rows_of_cases = wide;  // 2 columns, a row of 650 per case (legends below)
+  rows_of_cases.height = 100 + 650 * static_cast<int>(plants.size());
   RenderFigure(ErrorComputeFigure(rows, plants), options.out / "nmpc_comparison_error_compute",
-               tall);
+               rows_of_cases);
   RenderFigure(TrajectoryFigure(rows), options.out / "nmpc_comparison_trajectories", wide);
   std::vector<std::string> figures{"nmpc_comparison_error_compute",
                                    "nmpc_comparison_trajectories"};
