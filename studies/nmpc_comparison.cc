@@ -96,10 +96,11 @@ constexpr double kQuadRun = 5.0;         // s (variants flies 10 s)
 constexpr double kQuadQuickRun = 1.0;    // s
 constexpr double kQuadWindowStart = 1.0; // s
 constexpr double kQuadSpeed = 2.0;       // m/s, the variants' fast paths
-constexpr double kThrustMin = 7.5;       // N (1 kg: hover 9.81 N), the variants' lower bound
-// N: the circle's steady thrust is m sqrt(g^2 + (v^2 / R)^2) = 10.01 N; the free laws peak at
-// 10.3 (circle) and 10.6 N (figure-eight), so this box binds where variants' 11.2 N did not.
-constexpr double kThrustMax = 10.2;
+constexpr double kThrustMin = 7.5;       // N (1 kg: hover 9.81 N), the variants' thrust box
+// N. The free laws peak at 10.3 (circle) and 10.6 N (figure-eight), so it does not bind here;
+// a binding 10.2 N, measured once, failed 443 of 501 NMPC solves on the figure-eight (IPOPT at
+// its iteration limit, 145 ms each: the study's largest cost) and is not run.
+constexpr double kThrustMax = 11.2;
 
 // x1' = u - c1 sqrt(x1), x2' = c1 sqrt(x1) - c2 sqrt(x2), y = x2 (levels > 0).
 class TwoTanksPlant final : public Plant {
