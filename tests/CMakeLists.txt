@@ -177,6 +177,8 @@ lookahead_add_test(simulation/platoon_test LABELS unit)
 lookahead_add_test(simulation/measurement_noise_test LABELS unit)
 lookahead_add_test(simulation/loop_imperfections_test LABELS unit)
 lookahead_add_test(simulation/step_compute_statistics_test LABELS unit)
+lookahead_add_test(simulation/tracking_rmse_test LABELS unit)
+lookahead_add_test(simulation/quadrotor_path_case_test LABELS unit)
 # Counts every malloc to prove the hot paths allocate nothing; it replaces malloc, which a
 # sanitizer's allocator owns, so it is left out of the sanitizer build.
 if(NOT LOOKAHEAD_SANITIZE)
@@ -189,6 +191,7 @@ lookahead_add_test(io/csv_table_test LABELS unit)
 lookahead_add_test(io/json_summary_test LABELS unit)
 lookahead_add_test(io/gnuplot_figure_test LABELS unit)
 lookahead_add_test(io/file_name_slug_test LABELS unit)
+lookahead_add_test(io/padded_axis_range_test LABELS unit)
 lookahead_add_test(sweep/sweep_grid_test LABELS unit)
 lookahead_add_test(sweep/sweep_row_test LABELS unit)
 lookahead_add_test(sweep/sweep_table_test LABELS unit)
@@ -237,6 +240,7 @@ if(TARGET lookahead_expression)
                      LINK lookahead::expression)
   lookahead_add_test(expression/expression_reference_test LABELS unit LINK lookahead::expression)
   lookahead_add_test(expression/expression_error_test LABELS unit LINK lookahead::expression)
+  lookahead_add_test(expression/builtin_expression_forms_test LABELS unit LINK lookahead::expression)
   if(NOT LOOKAHEAD_SANITIZE)  # replaces malloc, as performance/allocation_test
     lookahead_add_test(expression/expression_allocation_test LABELS unit STANDALONE
                        SOURCES test_utilities/allocation_counter
