@@ -82,7 +82,7 @@ endif()
 # directory; the target `lookahead` alone builds the core library only.
 if(LOOKAHEAD_INSTALL)
   add_custom_target(installable)
-  foreach(installed IN ITEMS lookahead lookahead_expression lookahead_cases lookahead_sweep_cases
+  foreach(installed IN ITEMS lookahead lookahead_expression lookahead_codegen lookahead_cases lookahead_sweep_cases
                              lookahead_sweep_mpi lookahead_python)
     if(TARGET ${installed})
       add_dependencies(installable ${installed})

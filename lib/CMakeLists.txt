@@ -235,6 +235,27 @@ if(LOOKAHEAD_BUILD_CASES)
   lookahead_record_unity_sources(lookahead_cases)
 endif()
 
+# Generated C controllers (lookahead::codegen, codegen/controller_c_source.h): from a case with an
+# expression plant, the sampled-data controller as C99 source. Built with the expression plants
+# (it prints their expressions through GiNaC's C printer: bound by its GPL like them). GiNaC is
+# included only by src/codegen/ginac_c_printer.cc.
+if(TARGET lookahead_expression)
+  add_library(lookahead_codegen
+    src/codegen/ginac_c_printer.cc
+    src/codegen/plant_c_source.cc
+    src/codegen/controller_template.cc
+    src/codegen/reference_template.cc
+    src/codegen/demo_template.cc
+    src/codegen/controller_c_source.cc
+  )
+  add_library(lookahead::codegen ALIAS lookahead_codegen)
+  set_target_properties(lookahead_codegen PROPERTIES EXPORT_NAME codegen)
+  target_link_libraries(lookahead_codegen PUBLIC lookahead_expression lookahead
+                        PRIVATE PkgConfig::LOOKAHEAD_GINAC)
+  target_compile_definitions(lookahead_codegen PRIVATE LOOKAHEAD_CODEGEN_WITH_EXPRESSIONS)
+  lookahead_set_warnings(lookahead_codegen)
+endif()
+
 # Sweeps over MPI ranks (lookahead::sweep_mpi, sweep/mpi_sweep_runner.h): the MPI C API (found
 # through the CXX component: the project enables no C compiler)
 # (Debian libopenmpi-dev), in a target of its own so that the core never needs MPI. Built when

@@ -107,6 +107,12 @@ if(TARGET lookahead_cases)
     target_link_libraries(track PRIVATE lookahead::nmpc)
     target_compile_definitions(track PRIVATE LOOKAHEAD_TRACK_WITH_NMPC)
   endif()
+  # codegen: the case's controller as C source (with the expression plants, lookahead::codegen).
+  if(TARGET lookahead_codegen)
+    lookahead_add_study(codegen NOT_RUN_BY_RUN_ALL)
+    target_link_libraries(codegen PRIVATE lookahead_case_program lookahead::codegen)
+    add_dependencies(programs codegen)
+  endif()
 endif()
 
 # sweep: a case file over a grid, on threads or MPI ranks; one of the `programs`.

@@ -334,6 +334,19 @@ if(LOOKAHEAD_BUILD_STUDIES)
   if(TARGET performance)
     lookahead_add_study_test(performance)
   endif()
+  # The generated C controllers (codegen) against track in sampled-data mode, compiled by the
+  # system's C compiler (tests/codegen/codegen_equality_test.py).
+  if(TARGET codegen AND Python3_Interpreter_FOUND)
+    find_program(LOOKAHEAD_TEST_CC NAMES cc gcc clang)
+    if(LOOKAHEAD_TEST_CC)
+      add_test(NAME codegen.equality
+               COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/codegen/codegen_equality_test.py
+                       $<TARGET_FILE_DIR:codegen> ${PROJECT_SOURCE_DIR}/data/cases
+                       ${CMAKE_CURRENT_SOURCE_DIR}/codegen ${CMAKE_BINARY_DIR}/codegen-tests)
+      set_tests_properties(codegen.equality PROPERTIES LABELS codegen TIMEOUT 600
+                           ENVIRONMENT "CC=${LOOKAHEAD_TEST_CC}")
+    endif()
+  endif()
   # The case-file programs: every paper case file against its study, the bad files
   # and flags, and a plant the toolkit does not ship (expression plants) against a compiled one.
   if(TARGET track)

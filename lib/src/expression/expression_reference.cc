@@ -93,6 +93,8 @@ void ExpressionReference::Derivative(double t, VectorRef r_dot) const {
   for (Eigen::Index i = 0; i < r_dot.size(); ++i) r_dot(i) = results[static_cast<int>(i)];
 }
 
+const ExpressionReferenceSpec& ExpressionReference::spec() const { return model_->spec; }
+
 std::string ExpressionReference::Describe() const {
   std::string text = "expression(r = " + QuotedList(model_->spec.r) +
                      ", r' = " + QuotedList(model_->derivatives);

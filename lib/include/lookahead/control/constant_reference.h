@@ -16,6 +16,8 @@ class ConstantReference final : public Reference {
   void Value(double t, VectorRef r) const override;
   void Derivative(double t, VectorRef r_dot) const override;
   std::string Describe() const override;
+  /// The constant value r (for code generation).
+  const Vector& value() const { return value_; }
 
  private:
   Vector value_;

@@ -17,6 +17,10 @@ class RampReference final : public Reference {
   void Value(double t, VectorRef r) const override;
   void Derivative(double t, VectorRef r_dot) const override;
   std::string Describe() const override;
+  /// The offset r(0) (for code generation).
+  const Vector& offset() const { return offset_; }
+  /// The slope r' (for code generation).
+  const Vector& slope() const { return slope_; }
 
  private:
   Vector offset_;

@@ -25,6 +25,14 @@ class SinusoidReference final : public Reference {
   /// "sinusoid(offset = ..., amplitude = ..., omega = w, phase = p)", with vectors for omega
   /// and phase when they differ between components.
   std::string Describe() const override;
+  /// The offset, per component (for code generation).
+  const Vector& offset() const { return offset_; }
+  /// The amplitude, per component.
+  const Vector& amplitude() const { return amplitude_; }
+  /// The angular frequency omega, per component.
+  const Vector& omega() const { return omega_; }
+  /// The phase, per component.
+  const Vector& phase() const { return phase_; }
 
  private:
   Vector offset_;

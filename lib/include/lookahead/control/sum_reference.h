@@ -21,6 +21,8 @@ class SumReference final : public Reference {
   void Value(double t, VectorRef r) const override;
   void Derivative(double t, VectorRef r_dot) const override;
   std::string Describe() const override;
+  /// The terms, summed in this order (for code generation).
+  const std::vector<std::shared_ptr<const Reference>>& terms() const { return terms_; }
 
  private:
   std::vector<std::shared_ptr<const Reference>> terms_;

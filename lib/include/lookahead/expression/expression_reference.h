@@ -46,6 +46,8 @@ class ExpressionReference final : public Reference {
   void Derivative(double t, VectorRef r_dot) const override;
   /// "expression(r = [\"pi6 + amp*sin(t)\"], r' = [\"amp*cos(t)\"], amp = 0.3927, ...)".
   std::string Describe() const override;
+  /// The spec the reference was made from (for code generation).
+  const ExpressionReferenceSpec& spec() const;
 
   /// r'(t) as printed by GiNaC, one entry per component.
   const std::vector<std::string>& derivative_expressions() const;

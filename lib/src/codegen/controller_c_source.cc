@@ -1,0 +1,187 @@
+#include "lookahead/codegen/controller_c_source.h"
+
+#include <cmath>
+#include <limits>
+#include <regex>
+
+#include "codegen_parts.h"
+#include "lookahead/integrators/fixed_step_grid.h"
+#include "lookahead/io/atomic_file.h"
+
+namespace lookahead {
+
+CodegenUnsupported::CodegenUnsupported(std::string key, const std::string& message)
+    : std::invalid_argument(key + ": " + message), key_(std::move(key)) {}
+
+namespace {
+
+using codegen_internal::ControllerLayout;
+
+// Steps of a fixed-step scheme over `length` given a step size: the nearest integer when the
+// quotient is one to 64 eps, else its ceiling (as the predictor and the loop count them).
+long StepsIn(double length, double step) {
+  const double quotient = length / step;
+  const double nearest = std::round(quotient);
+  const double slack = 64.0 * std::numeric_limits<double>::epsilon() * std::max(1.0, quotient);
+  const double count = std::abs(quotient - nearest) <= slack ? nearest : std::ceil(quotient);
+  return static_cast<long>(std::max(1.0, count));
+}
+
+long StepsOf(const IntegratorConfig& config, double length) {
+  if (config.step_count) return *config.step_count;
+  if (config.step_size) return StepsIn(length, *config.step_size);
+  return 100;  // FixedStepGrid's default
+}
+
+void RequireFixedStep(const IntegratorConfig& config, const std::string& key) {
+  if (config.name != "euler" && config.name != "rk4") {
+    throw CodegenUnsupported(key, "\"" + config.name +
+                                      "\": the generator implements the fixed-step euler and "
+                                      "rk4 (adaptive and CVODES integrators are not generated)");
+  }
+}
+
+const ExpressionPlant& RequireExpressionPlant(const ClosedLoopCase& spec) {
+  if (!spec.plant) {
+    throw CodegenUnsupported("plant.type", "a memoryless plant: the generator needs a plant "
+                                           "with state (x' = f(x, u), y = h(x))");
+  }
+  if (spec.model && spec.model != spec.plant) {
+    throw CodegenUnsupported("model", "a model other than the plant is not generated");
+  }
+  const auto* plant = dynamic_cast<const ExpressionPlant*>(spec.plant.get());
+  if (plant == nullptr) {
+    throw CodegenUnsupported("plant.type", "\"" + spec.plant->name() +
+                                               "\": the generator needs an expression plant "
+                                               "(type = \"expression\")");
+  }
+  return *plant;
+}
+
+void CheckNewton(const ClosedLoopCase& spec, int k) {
+  const std::string method = NewtonStepMethodName(spec.newton.method);
+  if (method == "damped" && k > 2) {
+    throw CodegenUnsupported("controller.newton", "\"damped\" is generated for k <= 2 inputs "
+                                                  "(this plant has " + std::to_string(k) + ")");
+  }
+  if (method == "pinv" && k > 1) {
+    throw CodegenUnsupported("controller.newton", "\"pinv\" is generated for one input only "
+                                                  "(its closed form; this plant has " +
+                                                      std::to_string(k) + ")");
+  }
+}
+
+double SamplePeriod(const ClosedLoopCase& spec, std::string& source) {
+  if (spec.sample_period) {
+    source = "simulation.sample_period";
+    return *spec.sample_period;
+  }
+  if (!spec.loop.step_size) {
+    throw CodegenUnsupported("simulation.sample_period",
+                             "unset, and the loop has no step_size to take as the controller's "
+                             "sample period: set one of the two");
+  }
+  source = "loop.step_size";
+  return *spec.loop.step_size;
+}
+
+ControllerLayout Layout(const ClosedLoopCase& spec, const ControllerCodeOptions& options,
+                        double h) {
+  const ExpressionPlant& plant = RequireExpressionPlant(spec);
+  ControllerLayout l;
+  l.prefix = options.prefix;
+  l.precision = options.precision;
+  l.label = std::regex_replace(spec.label, std::regex(R"(\*/|[^ -~])"), "?");
+  l.n = plant.state_dimension();
+  l.k = plant.input_dimension();
+  l.feedforward = spec.law == ControlLaw::kFeedforward;
+  l.rk4_lookahead = spec.lookahead.name == "rk4";
+  l.horizon = spec.T;
+  l.lookahead_steps = StepsOf(spec.lookahead, spec.T);
+  l.preview_ahead = spec.preview == ControllerConfig::ReferencePreview::kAhead;
+  l.alpha0 = spec.gain.initial_alpha();
+  l.alpha = spec.gain.final_alpha();
+  l.ramp_time = spec.gain.ramp_time();
+  l.newton = NewtonStepMethodName(spec.newton.method);
+  l.damping = spec.newton.damping_or_default();
+  l.cutoff = spec.newton.cutoff_or_default();
+  l.min_reciprocal_condition = ControllerConfigOf(spec).min_reciprocal_condition;
+  l.box = spec.input_limits.has_box();
+  l.lower = spec.input_limits.lower;
+  l.upper = spec.input_limits.upper;
+  l.gamma = spec.input_limits.gamma;
+  l.sample_period = h;
+  l.rk4_loop = spec.loop.name == "rk4";
+  const FixedStepGrid grid(0.0, spec.t_final, FixedStepSettings{h, std::nullopt});
+  l.samples = static_cast<long>(grid.step_count());
+  l.loop_steps = StepsOf(spec.loop, h);
+  const double last = grid.time(grid.step_count()) - grid.time(grid.step_count() - 1);
+  l.loop_steps_last =
+      std::abs(last - h) > 64.0 * std::numeric_limits<double>::epsilon() * spec.t_final
+          ? StepsOf(spec.loop, last)
+          : l.loop_steps;
+  l.stride = std::max<long>(1, std::lround(spec.output_step / h));
+  l.t_final = spec.t_final;
+  l.error_window = spec.error_window;
+  l.x0 = spec.x0.size() ? spec.x0 : Vector(Vector::Zero(l.n));
+  l.u0 = spec.u0.size() ? spec.u0 : Vector(Vector::Zero(l.k));
+  return l;
+}
+
+}  // namespace
+
+void CheckControllerGeneratable(const ClosedLoopCase& spec) {
+  const ExpressionPlant& plant = RequireExpressionPlant(spec);
+  RequireFixedStep(spec.lookahead, "lookahead.name");
+  if (spec.sensitivity != "integrator") {
+    throw CodegenUnsupported("controller.derivative_method",
+                             "\"" + spec.sensitivity +
+                                 "\": the generator implements the exact discrete sensitivities "
+                                 "(\"integrator\"), not finite differences or analytic ones");
+  }
+  RequireFixedStep(spec.loop, "loop.name");
+  CheckNewton(spec, plant.input_dimension());
+  if (!spec.input_limits.constraints.empty()) {
+    throw CodegenUnsupported("controller.input_limits",
+                             "constraints other than the box are not generated");
+  }
+  if (spec.measurement_noise.enabled() || spec.input_delay_samples != 0) {
+    throw CodegenUnsupported("simulation", "measurement noise and input delay are not generated");
+  }
+  std::string source;
+  SamplePeriod(spec, source);
+}
+
+GeneratedController GenerateController(const ClosedLoopCase& spec,
+                                       const ControllerCodeOptions& options) {
+  if (!std::regex_match(options.prefix, std::regex("[A-Za-z_][A-Za-z0-9_]{0,63}"))) {
+    throw std::invalid_argument("prefix: \"" + options.prefix +
+                                "\"; must be a C identifier of at most 64 characters");
+  }
+  CheckControllerGeneratable(spec);
+  GeneratedController out;
+  out.sample_period = SamplePeriod(spec, out.sample_period_source);
+  const ControllerLayout layout = Layout(spec, options, out.sample_period);
+  const std::string plant = EmitPlantC(RequireExpressionPlant(spec), options.prefix,
+                                       options.precision);
+  const std::string reference = codegen_internal::ReferenceFunctions(*spec.reference, layout);
+  const std::string& p = options.prefix;
+  out.files.push_back({p + ".h", codegen_internal::ControllerHeader(layout)});
+  out.files.push_back({p + ".c", codegen_internal::ControllerSource(layout, plant, reference)});
+  out.files.push_back({p + "_demo.c", codegen_internal::DemoSource(layout)});
+  out.files.push_back({"CMakeLists.txt", codegen_internal::DemoCMakeLists(layout)});
+  return out;
+}
+
+std::vector<std::filesystem::path> WriteGeneratedController(
+    const GeneratedController& controller, const std::filesystem::path& directory) {
+  std::filesystem::create_directories(directory);
+  std::vector<std::filesystem::path> paths;
+  for (const GeneratedFile& file : controller.files) {
+    paths.push_back(directory / file.name);
+    WriteFileAtomically(paths.back(), file.text);
+  }
+  return paths;
+}
+
+}  // namespace lookahead
