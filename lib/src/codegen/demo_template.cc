@@ -102,7 +102,7 @@ int main(void) {
         finite = finite && isfinite(ws.u[a]);
         if (FABS(ws.u[a]) > norm) norm = FABS(ws.u[a]);
       }
-      if (!finite || norm > LIT(1e100)) {
+      if (!finite || (double)norm > 1e100) {
         diverged = 1;
         divergence_time = (double)t_next;
         printf("stopped %.17g %s\n", (double)t_next, finite ? "|z|_inf above 1e100" : "non-finite state");
