@@ -180,6 +180,7 @@ if(LOOKAHEAD_BUILD_EXPRESSIONS)
     src/expression/model_evaluator.cc
     src/expression/expression_plant.cc
     src/expression/expression_reference.cc
+    src/expression/tape_c_source.cc
   )
   add_library(lookahead::expression ALIAS lookahead_expression)
   set_target_properties(lookahead_expression PROPERTIES EXPORT_NAME expression)
@@ -187,6 +188,9 @@ if(LOOKAHEAD_BUILD_EXPRESSIONS)
     PUBLIC lookahead
     PRIVATE PkgConfig::LOOKAHEAD_GINAC PkgConfig::LOOKAHEAD_MUPARSER)
   lookahead_set_warnings(lookahead_expression)
+  # The system's C compiler (the project enables no C language), for the C the tests generate.
+  find_program(LOOKAHEAD_C_COMPILER NAMES cc gcc clang
+               DOC "C compiler for the C the tests generate")
   # A unity build like the core, except the file that includes GiNaC and the one that
   # instantiates the tape in Boost.Multiprecision (no other batch parses either).
   set_target_properties(lookahead_expression PROPERTIES UNITY_BUILD ${LOOKAHEAD_UNITY_BUILD}
@@ -195,6 +199,14 @@ if(LOOKAHEAD_BUILD_EXPRESSIONS)
                               src/expression/extended_precision_tape.cc
                               PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
   lookahead_record_unity_sources(lookahead_expression)
+
+  # Expression plants as C99 source (lookahead::codegen, codegen/plant_c_source.h): built with
+  # lookahead::expression, whose tape it prints.
+  add_library(lookahead_codegen src/codegen/plant_c_source.cc)
+  add_library(lookahead::codegen ALIAS lookahead_codegen)
+  set_target_properties(lookahead_codegen PROPERTIES EXPORT_NAME codegen)
+  target_link_libraries(lookahead_codegen PUBLIC lookahead_expression lookahead)
+  lookahead_set_warnings(lookahead_codegen)
 endif()
 
 # Case files (lookahead::cases): a tracking case, its integrators and its analysis settings from

@@ -13,10 +13,16 @@ add_library(lookahead_test_utilities
   test_utilities/expect_invalid_argument.cc
   test_utilities/extended_lti_closed_form.cc
   test_utilities/singular_values.cc
+  test_utilities/c_program.cc
 )
 target_include_directories(lookahead_test_utilities PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lookahead_test_utilities PUBLIC lookahead::lookahead GTest::gtest)
 lookahead_set_warnings(lookahead_test_utilities)
+# The C compiler CMake found (lib/CMakeLists.txt, LOOKAHEAD_C_COMPILER) compiles the C a test
+# generates (test_utilities/c_program.h).
+set_source_files_properties(test_utilities/c_program.cc PROPERTIES
+  COMPILE_DEFINITIONS "LOOKAHEAD_TEST_C_COMPILER=\"${LOOKAHEAD_C_COMPILER}\""
+  SKIP_PRECOMPILE_HEADERS ON)
 # Test code compiles at -Og in Release: it checks the library (built at -O3) and spends little
 # time in its own code (the suite's test times do not change). -O1 compiled the two largest test
 # files in 24 % less CPU than -O3 (10.3 s against 13.6 s); -Og compiles three test batches in
@@ -235,6 +241,11 @@ if(TARGET lookahead_expression)
     lookahead_add_test(expression/expression_allocation_test LABELS unit STANDALONE
                        SOURCES test_utilities/allocation_counter
                        LINK lookahead::expression)
+  endif()
+  # Expression plants as C (lookahead::codegen): the emitted C compiled by the system's C
+  # compiler and run against the tape.
+  if(LOOKAHEAD_C_COMPILER)
+    lookahead_add_test(codegen/plant_c_source_test LABELS unit LINK lookahead::codegen)
   endif()
 endif()
 

@@ -20,13 +20,13 @@ if(TARGET lookahead_expression)
           INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   set(LOOKAHEAD_EXPRESSION_HEADERS_EXCLUDE "")
 else()
-  set(LOOKAHEAD_EXPRESSION_HEADERS_EXCLUDE PATTERN expression EXCLUDE)
+  set(LOOKAHEAD_EXPRESSION_HEADERS_EXCLUDE PATTERN expression EXCLUDE PATTERN codegen EXCLUDE)
 endif()
 # lookahead::cases, lookahead::sweep_cases, lookahead::sweep_mpi and lookahead::nmpc (when
 # built) join it too: their static libraries name toml++, MPI and IPOPT as link-only
 # dependencies, which the config finds again; lookahead::cases also names lookahead::expression
 # when it was built with it.
-foreach(component cases sweep_cases sweep_mpi nmpc)
+foreach(component codegen cases sweep_cases sweep_mpi nmpc)
   if(TARGET lookahead_${component})
     install(TARGETS lookahead_${component} EXPORT lookaheadTargets
             ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
@@ -51,7 +51,7 @@ else()
 endif()
 # The components this package has, for find_package(lookahead COMPONENTS ...).
 set(LOOKAHEAD_CONFIG_COMPONENTS "")
-foreach(component expression cases sweep_cases sweep_mpi nmpc)
+foreach(component expression codegen cases sweep_cases sweep_mpi nmpc)
   if(TARGET lookahead_${component})
     list(APPEND LOOKAHEAD_CONFIG_COMPONENTS ${component})
   endif()

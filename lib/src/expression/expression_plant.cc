@@ -305,6 +305,10 @@ const ExpressionPlantDerivatives& ExpressionPlant::derivatives() const {
   return model_->derivatives;
 }
 
+const expression_internal::Tape& expression_internal::PlantTape(const ExpressionPlant& plant) {
+  return *plant.model_->evaluation.tape;
+}
+
 std::unique_ptr<Plant> MakeExpressionPlant(const ExpressionPlantSpec& spec) {
   return std::make_unique<ExpressionPlant>(spec);
 }

@@ -17,6 +17,15 @@
 
 namespace lookahead {
 
+class ExpressionPlant;
+
+/// Internals of the expression library, not an interface.
+namespace expression_internal {
+struct Tape;
+/// The plant's evaluation tape (lib/src/expression/tape.h), for the C emitter.
+const Tape& PlantTape(const ExpressionPlant& plant);
+}  // namespace expression_internal
+
 /// The plant x' = f(x, u), y = h(x) as text. Expressions use + - * / ^, parentheses, decimal
 /// numbers and the functions sin cos tan asin acos atan sinh cosh tanh asinh acosh atanh exp
 /// log sqrt abs; the names are the states, inputs and parameters (identifiers of letters,
@@ -125,6 +134,8 @@ class ExpressionPlant final : public Plant {
   const ExpressionPlantDerivatives& derivatives() const;
 
  private:
+  friend const expression_internal::Tape& expression_internal::PlantTape(
+      const ExpressionPlant& plant);
   struct Model;      // expressions, classification and the evaluator pool (in the .cc)
   std::unique_ptr<Model> model_;
 };
