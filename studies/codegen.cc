@@ -35,7 +35,7 @@ int main(int argc, char** argv) {
       [&](const StudyOptions& options) {
         program.Load(options);
         code_options.prefix = prefix;
-        code_options.precision = ParseCPrecision(precision);
+        code_options.precision = ParseCScalarType(precision);
         try {
           CheckControllerGeneratable(program.file().closed_loop);
           GenerateController(program.file().closed_loop, code_options);
@@ -58,13 +58,13 @@ int main(int argc, char** argv) {
     nlohmann::json files = nlohmann::json::array();
     for (const auto& path : paths) files.push_back(path.filename().string());
     summary.root()["generated"] = {{"prefix", code_options.prefix},
-                                   {"precision", CPrecisionName(code_options.precision)},
+                                   {"precision", CScalarTypeName(code_options.precision)},
                                    {"sample_period", controller.sample_period},
                                    {"sample_period_source", controller.sample_period_source},
                                    {"files", files}};
     summary.Write(options.out / "summary.json");
     std::printf("codegen: %s -> %s (%s, h = %g s)\n", program.file().closed_loop.label.c_str(),
-                options.out_requested.string().c_str(), CPrecisionName(code_options.precision).c_str(),
+                options.out_requested.string().c_str(), CScalarTypeName(code_options.precision).c_str(),
                 controller.sample_period);
     return 0;
   });

@@ -11,7 +11,7 @@ namespace lookahead::codegen_internal {
 /// Everything the templates need, resolved from the case.
 struct ControllerLayout {
   std::string prefix;
-  CPrecision precision = CPrecision::kDouble;
+  CScalarType precision = CScalarType::kDouble;
   int n = 0, k = 0;
   bool feedforward = false;
   bool rk4_lookahead = false;

@@ -13,6 +13,16 @@ namespace lookahead {
 CodegenUnsupported::CodegenUnsupported(std::string key, const std::string& message)
     : std::invalid_argument(key + ": " + message), key_(std::move(key)) {}
 
+std::string CScalarTypeName(CScalarType scalar) {
+  return scalar == CScalarType::kFloat ? "float" : "double";
+}
+
+CScalarType ParseCScalarType(const std::string& name) {
+  if (name == "double") return CScalarType::kDouble;
+  if (name == "float") return CScalarType::kFloat;
+  throw std::invalid_argument("precision: \"" + name + "\"; must be one of double, float");
+}
+
 namespace {
 
 using codegen_internal::ControllerLayout;
@@ -154,16 +164,21 @@ void CheckControllerGeneratable(const ClosedLoopCase& spec) {
 
 GeneratedController GenerateController(const ClosedLoopCase& spec,
                                        const ControllerCodeOptions& options) {
-  if (!std::regex_match(options.prefix, std::regex("[A-Za-z_][A-Za-z0-9_]{0,63}"))) {
+  if (!std::regex_match(options.prefix, std::regex("[A-Za-z_][A-Za-z0-9_]{0,57}"))) {
     throw std::invalid_argument("prefix: \"" + options.prefix +
-                                "\"; must be a C identifier of at most 64 characters");
+                                "\"; must be a C identifier of at most 58 characters");
   }
   CheckControllerGeneratable(spec);
   GeneratedController out;
   out.sample_period = SamplePeriod(spec, out.sample_period_source);
   const ControllerLayout layout = Layout(spec, options, out.sample_period);
-  const std::string plant = EmitPlantC(RequireExpressionPlant(spec), options.prefix,
-                                       options.precision);
+  PlantCOptions plant_options;
+  plant_options.prefix = options.prefix + "_plant";
+  plant_options.scalar = options.precision;
+  plant_options.layout = CMatrixLayout::kRowMajor;
+  const PlantCSource plant_source = EmitPlantC(RequireExpressionPlant(spec), plant_options);
+  const std::string plant = "/* The plant: f, its Jacobians (row-major), h and dh/dx. */\n" +
+                            plant_source.declarations + "\n" + plant_source.definitions + "\n";
   const std::string reference = codegen_internal::ReferenceFunctions(*spec.reference, layout);
   const std::string& p = options.prefix;
   out.files.push_back({p + ".h", codegen_internal::ControllerHeader(layout)});

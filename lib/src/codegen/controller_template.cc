@@ -131,26 +131,26 @@ static void $P_add_rk4($R* y, $R a, const $R* z1, const $R* z2, const $R* z3, co
 }
 )";
 
-const char* kEulerStep = R"(    $P_f_jac(ws->xi, u, ws->k1, ws->dfdx, ws->dfdu);
+const char* kEulerStep = R"(    $P_plant_f_and_jacobians(t, ws->xi, u, ws->k1, ws->dfdx, ws->dfdu);
     $P_slope(ws->K1, ws->dfdx, ws->W, ws->dfdu);
     for (a = 0; a < $P_N; ++a) ws->xi[a] += h * ws->k1[a];
     for (a = 0; a < $P_N * $P_M; ++a) ws->W[a] += h * ws->K1[a];
 )";
 
 const char* kRk4Step = R"(    const $R half = LIT(0.5) * h;
-    $P_f_jac(ws->xi, u, ws->k1, ws->dfdx, ws->dfdu);
+    $P_plant_f_and_jacobians(t, ws->xi, u, ws->k1, ws->dfdx, ws->dfdu);
     $P_slope(ws->K1, ws->dfdx, ws->W, ws->dfdu);
     $P_set_sum_scaled(ws->stage, ws->xi, half, ws->k1, $P_N);
     $P_set_sum_scaled(ws->stage_W, ws->W, half, ws->K1, $P_N * $P_M);
-    $P_f_jac(ws->stage, u, ws->k2, ws->dfdx, ws->dfdu);
+    $P_plant_f_and_jacobians(t, ws->stage, u, ws->k2, ws->dfdx, ws->dfdu);
     $P_slope(ws->K2, ws->dfdx, ws->stage_W, ws->dfdu);
     $P_set_sum_scaled(ws->stage, ws->xi, half, ws->k2, $P_N);
     $P_set_sum_scaled(ws->stage_W, ws->W, half, ws->K2, $P_N * $P_M);
-    $P_f_jac(ws->stage, u, ws->k3, ws->dfdx, ws->dfdu);
+    $P_plant_f_and_jacobians(t, ws->stage, u, ws->k3, ws->dfdx, ws->dfdu);
     $P_slope(ws->K3, ws->dfdx, ws->stage_W, ws->dfdu);
     $P_set_sum_scaled(ws->stage, ws->xi, h, ws->k3, $P_N);
     $P_set_sum_scaled(ws->stage_W, ws->W, h, ws->K3, $P_N * $P_M);
-    $P_f_jac(ws->stage, u, ws->k4, ws->dfdx, ws->dfdu);
+    $P_plant_f_and_jacobians(t, ws->stage, u, ws->k4, ws->dfdx, ws->dfdu);
     $P_slope(ws->K4, ws->dfdx, ws->stage_W, ws->dfdu);
     $P_add_rk4(ws->xi, h / LIT(6.0), ws->k1, ws->k2, ws->k3, ws->k4, $P_N);
     $P_add_rk4(ws->W, h / LIT(6.0), ws->K1, ws->K2, ws->K3, ws->K4, $P_N * $P_M);
@@ -172,8 +172,8 @@ static void $P_lookahead($P_workspace* ws, $R t0, const $R* x, const $R* u) {
     const $R t = t0 + ($R)i * step;
     const $R h = (i + 1 >= $STEPS ? t1 : t0 + ($R)(i + 1) * step) - t;
 $STEP  }
-  $P_h(ws->xi, ws->g);
-  $P_h_jac(ws->xi, ws->dhdx);
+  $P_plant_h(ws->xi, ws->g);
+  $P_plant_dhdx(ws->xi, ws->dhdx);
   for (a = 0; a < $P_K; ++a) {
     for (b = 0; b < $P_M; ++b) {
       $R sum = ws->dhdx[a * $P_N] * ws->W[b];
@@ -364,10 +364,10 @@ void $P_reference($R t, $R r[$P_K], $R r_rate[$P_K]) {
 }
 
 void $P_plant_dynamics(const $R x[$P_N], const $R u[$P_K], $R xdot[$P_N]) {
-  $P_f(x, u, xdot);
+  $P_plant_f(LIT(0.0), x, u, xdot);
 }
 
-void $P_plant_output(const $R x[$P_N], $R y[$P_K]) { $P_h(x, y); }
+void $P_plant_output(const $R x[$P_N], $R y[$P_K]) { $P_plant_h(x, y); }
 )";
 
 std::string AlphaFunction(const ControllerLayout& l) {
@@ -390,7 +390,7 @@ std::string LawBody(const ControllerLayout& l) {
            "  for (i = 0; i < $P_K; ++i) ws->rate[i] = ws->dir[i] * $P_alpha(t);\n";
   }
   return "  /* feed-forward law: u' = (dg/du)^-1 (alpha e + r' - dg/dx f(x, u)) */\n"
-         "  $P_f(x, u, ws->f);\n"
+         "  $P_plant_f(t, x, u, ws->f);\n"
          "  for (i = 0; i < $P_K; ++i) {\n"
          "    $R product = ws->dgdx[i * $P_N] * ws->f[0];\n"
          "    for (j = 1; j < $P_N; ++j) product += ws->dgdx[i * $P_N + j] * ws->f[j];\n"
@@ -441,7 +441,7 @@ std::string NewtonFunctions(const ControllerLayout& l) {
 }  // namespace
 
 std::string Instantiate(std::string text, const ControllerLayout& layout) {
-  const bool single = layout.precision == CPrecision::kFloat;
+  const bool single = layout.precision == CScalarType::kFloat;
   text = Replace(text, "$SIZES", Sizes(layout));
   text = Replace(text, "$LABEL", layout.label);
   text = Replace(text, "$P", layout.prefix);

@@ -27,25 +27,25 @@ std::string ToFloatFunctions(const std::string& text) {
 
 }  // namespace
 
-std::string CLiteral(double value, CPrecision precision) {
+std::string CLiteral(double value, CScalarType precision) {
   if (std::isinf(value)) {
-    return std::string(value < 0 ? "-" : "") + (precision == CPrecision::kFloat ? "HUGE_VALF" : "HUGE_VAL");
+    return std::string(value < 0 ? "-" : "") + (precision == CScalarType::kFloat ? "HUGE_VALF" : "HUGE_VAL");
   }
   char buffer[64];
   std::snprintf(buffer, sizeof buffer, "%a", value);
   std::string text = buffer;
-  if (precision == CPrecision::kFloat) text = "(float)" + text;
+  if (precision == CScalarType::kFloat) text = "(float)" + text;
   return "(" + text + ")";
 }
 
 GinacCPrinter::GinacCPrinter(std::vector<std::pair<std::string, std::string>> variables,
                              std::vector<std::pair<std::string, double>> parameters,
-                             CPrecision precision)
+                             CScalarType precision)
     : variables_(std::move(variables)), parameters_(std::move(parameters)),
       precision_(precision) {}
 
 std::string GinacCPrinter::ParameterDeclarations() const {
-  const char* real = precision_ == CPrecision::kFloat ? "float" : "double";
+  const char* real = precision_ == CScalarType::kFloat ? "float" : "double";
   std::string out;
   for (const auto& [name, value] : parameters_) {
     out += "  const " + std::string(real) + " p_" + name + " = " + CLiteral(value, precision_) +
@@ -77,9 +77,9 @@ Parsed Parse(const std::vector<std::pair<std::string, std::string>>& variables,
   return parsed;
 }
 
-std::string Print(const GiNaC::ex& e, CPrecision precision) {
+std::string Print(const GiNaC::ex& e, CScalarType precision) {
   std::ostringstream os;
-  if (precision == CPrecision::kFloat) {
+  if (precision == CScalarType::kFloat) {
     e.print(GiNaC::print_csrc_float(os));
     return ToFloatFunctions(os.str());
   }

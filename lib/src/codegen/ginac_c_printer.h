@@ -17,7 +17,7 @@ class GinacCPrinter {
   /// @param variables (name in the expressions, C text), e.g. {"x1", "x[0]"}
   /// @param parameters (name, value): emitted as `const R p_NAME = <hex>;`
   GinacCPrinter(std::vector<std::pair<std::string, std::string>> variables,
-                std::vector<std::pair<std::string, double>> parameters, CPrecision precision);
+                std::vector<std::pair<std::string, double>> parameters, CScalarType precision);
 
   /// The parameters' declarations (one line each, indented by two spaces).
   std::string ParameterDeclarations() const;
@@ -35,10 +35,10 @@ class GinacCPrinter {
  private:
   std::vector<std::pair<std::string, std::string>> variables_;
   std::vector<std::pair<std::string, double>> parameters_;
-  CPrecision precision_;
+  CScalarType precision_;
 };
 
 /// A double as a C literal: hexadecimal (exact), with an `f` suffix for float.
-std::string CLiteral(double value, CPrecision precision);
+std::string CLiteral(double value, CScalarType precision);
 
 }  // namespace lookahead::codegen_internal

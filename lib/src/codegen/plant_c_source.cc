@@ -2,52 +2,40 @@
 
 #include <stdexcept>
 
-#include "ginac_c_printer.h"
+#include "../expression/plant_tape.h"
+#include "../expression/tape_c_source.h"
 
 namespace lookahead {
+namespace {
 
-std::string CPrecisionName(CPrecision precision) {
-  return precision == CPrecision::kFloat ? "float" : "double";
+bool IsCIdentifier(const std::string& text) {
+  if (text.empty() || text.size() > 64) return false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    const bool letter = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_';
+    if (!letter && !(i > 0 && c >= '0' && c <= '9')) return false;
+  }
+  return true;
 }
 
-CPrecision ParseCPrecision(const std::string& name) {
-  if (name == "double") return CPrecision::kDouble;
-  if (name == "float") return CPrecision::kFloat;
-  throw std::invalid_argument("precision: \"" + name + "\"; must be one of double, float");
-}
+}  // namespace
 
-std::string EmitPlantC(const ExpressionPlant& plant, const std::string& prefix,
-                       CPrecision precision) {
-  const ExpressionPlantSpec& spec = plant.spec();
-  const std::string real = CPrecisionName(precision);
-  std::vector<std::pair<std::string, std::string>> variables;
-  std::vector<int> states, inputs;
-  for (std::size_t i = 0; i < spec.states.size(); ++i) {
-    states.push_back(static_cast<int>(variables.size()));
-    variables.emplace_back(spec.states[i], "x[" + std::to_string(i) + "]");
+PlantCSource EmitPlantC(const ExpressionPlant& plant, const PlantCOptions& options) {
+  if (!IsCIdentifier(options.prefix)) {
+    throw std::invalid_argument("EmitPlantC: prefix '" + options.prefix +
+                                "' is not a C identifier ([A-Za-z_][A-Za-z0-9_]*, at most 64 "
+                                "characters)");
   }
-  for (std::size_t i = 0; i < spec.inputs.size(); ++i) {
-    inputs.push_back(static_cast<int>(variables.size()));
-    variables.emplace_back(spec.inputs[i], "u[" + std::to_string(i) + "]");
-  }
-  const codegen_internal::GinacCPrinter printer(variables, spec.parameters, precision);
-  const std::string parameters = printer.ParameterDeclarations();
-  const std::string r = "const " + real + "* ";
-  std::string out;
-  out += "/* x' = f(x, u) */\nstatic void " + prefix + "_f(" + r + "x, " + r + "u, " + real +
-         "* xdot) {\n  (void)x; (void)u;\n" + parameters + printer.Assignments(spec.f, "xdot") +
-         "}\n\n";
-  out += "/* f, df/dx (n x n), df/du (n x k), row-major */\nstatic void " + prefix + "_f_jac(" +
-         r + "x, " + r + "u, " + real + "* xdot, " + real + "* dfdx, " + real +
-         "* dfdu) {\n  (void)x; (void)u;\n" + parameters + printer.Assignments(spec.f, "xdot") +
-         printer.JacobianAssignments(spec.f, states, "dfdx") +
-         printer.JacobianAssignments(spec.f, inputs, "dfdu") + "}\n\n";
-  out += "/* y = h(x) */\nstatic void " + prefix + "_h(" + r + "x, " + real +
-         "* y) {\n  (void)x;\n" + parameters + printer.Assignments(spec.h, "y") + "}\n\n";
-  out += "/* dh/dx (p x n), row-major */\nstatic void " + prefix + "_h_jac(" + r + "x, " + real +
-         "* dhdx) {\n  (void)x;\n" + parameters +
-         printer.JacobianAssignments(spec.h, states, "dhdx") + "}\n\n";
-  return out;
+  expression_internal::TapeCOptions tape_options;
+  tape_options.prefix = options.prefix;
+  tape_options.single_precision = options.scalar == CScalarType::kFloat;
+  tape_options.row_major = options.layout == CMatrixLayout::kRowMajor;
+  tape_options.n = plant.state_dimension();
+  tape_options.k = plant.input_dimension();
+  tape_options.p = plant.output_dimension();
+  const expression_internal::TapeCSource source =
+      expression_internal::EmitTapeC(expression_internal::PlantTape(plant), tape_options);
+  return {source.declarations, source.definitions};
 }
 
 }  // namespace lookahead

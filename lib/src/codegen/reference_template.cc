@@ -81,7 +81,7 @@ std::string Emit(const Reference& reference, const std::string& name,
 std::string ReferenceFunctions(const Reference& reference, const ControllerLayout& layout) {
   std::string text = "/* The reference r(t) and its rate r'(t). */\n" +
                      Emit(reference, "$P_reference", layout);
-  const bool single = layout.precision == CPrecision::kFloat;
+  const bool single = layout.precision == CScalarType::kFloat;
   for (const auto& [from, to] : {std::pair<std::string, std::string>{"SIN(", single ? "sinf(" : "sin("},
                                  {"COS(", single ? "cosf(" : "cos("}}) {
     for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at)) {

@@ -31,12 +31,20 @@ class CodegenUnsupported : public std::invalid_argument {
   std::string key_;
 };
 
+/// "double" or "float".
+std::string CScalarTypeName(CScalarType scalar);
+
+/// CScalarType from "double" or "float".
+/// @throws std::invalid_argument naming the value.
+CScalarType ParseCScalarType(const std::string& name);
+
 /// How the controller is generated.
 struct ControllerCodeOptions {
-  /// The C prefix of every name and file (an identifier, at most 64 characters).
+  /// The C prefix of every name and file (a C identifier, at most 58 characters: the plant's
+  /// functions are NAME_plant_f, ...).
   std::string prefix = "controller";
   /// double or float arithmetic throughout.
-  CPrecision precision = CPrecision::kDouble;
+  CScalarType precision = CScalarType::kDouble;
 };
 
 /// One generated file: its name in the output directory and its text.
