@@ -12,6 +12,8 @@
 // Writes: DIR/NAME.h, DIR/NAME.c, DIR/NAME_demo.c, DIR/CMakeLists.txt, DIR/summary.json (the
 //         case file, the overrides, the files written, the sample period and its source).
 #include <cstdio>
+#include <regex>
+#include <stdexcept>
 
 #include <CLI/CLI.hpp>
 
@@ -35,7 +37,15 @@ int main(int argc, char** argv) {
       [&](const StudyOptions& options) {
         program.Load(options);
         code_options.prefix = prefix;
+        if (precision != "double" && precision != "float") {
+          throw std::invalid_argument("--precision: \"" + precision +
+                                      "\"; must be one of double, float");
+        }
         code_options.precision = ParseCScalarType(precision);
+        if (!std::regex_match(prefix, std::regex("[A-Za-z_][A-Za-z0-9_]{0,57}"))) {
+          throw std::invalid_argument("--prefix: \"" + prefix +
+                                      "\"; must be a C identifier of at most 58 characters");
+        }
         try {
           CheckControllerGeneratable(program.file().closed_loop);
           GenerateController(program.file().closed_loop, code_options);

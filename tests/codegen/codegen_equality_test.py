@@ -9,10 +9,13 @@ C++), run the demo and compare every sample of x and u with `track` run in sampl
 ([simulation] sample_period = the controller's period) on the same case.
 
 Agreement: |x_c - x_lib| <= 1e-12 * max(|x_lib|, max |x_lib| of that column) for every sample.
-Not bit-identical because f, its Jacobians and h are computed by the C that GiNaC prints, in
-its own order, while the library evaluates its tape (sums in variable order, sincos), and the
-LU / rcond and damped steps are closed forms in C where the library calls Eigen: each step
-differs by a few ulps, which the closed loop carries along but does not amplify on these cases.
+The plant's C is the library's evaluation tape printed statement by statement (EmitPlantC), the
+lookahead's loops are the kernels' loops in the same order, so most cases agree to the last
+bit; not always bit-identical: the Newton step is partial-pivoting LU (and the damped step a
+closed form) written in C where the library calls Eigen, the products dh/dx W are summed in
+index order where Eigen may pair terms, and an expression reference is printed by GiNaC's C
+printer rather than the tape: each a few ulps per step, which these closed loops carry along
+without amplifying them.
 
 Also: `nm` shows no allocation function in the controller's object; two workspaces stepped in
 one process, interleaved, give exactly the samples of one alone; the generated CMakeLists.txt
@@ -243,8 +246,23 @@ def check_cmake(out, prefix):
                         f"{configure.stderr}{built.stderr}")
 
 
+def check_usage():
+    """--help exits 0; a bad --precision or --prefix exits 2 naming the flag, writing nothing."""
+    tanks = os.path.join(cases_dir, "two_tanks.toml")
+    if run([os.path.join(bin_dir, "codegen"), "--help"]).returncode != 0:
+        failures.append("codegen --help did not exit 0")
+    for flag, value in (("--precision", "half"), ("--prefix", "9lives"), ("--prefix", "a-b")):
+        out = os.path.join(scratch, "usage")
+        result = run([os.path.join(bin_dir, "codegen"), tanks, "--out", out, flag, value])
+        if result.returncode != 2 or flag not in result.stderr or value not in result.stderr:
+            failures.append(f"codegen {flag} {value}: exit {result.returncode}, {result.stderr}")
+        if os.path.exists(out):
+            failures.append(f"codegen {flag} {value} wrote {out}")
+
+
 shutil.rmtree(scratch, ignore_errors=True)
 os.makedirs(scratch)
+check_usage()
 tanks = None
 for case in sorted(glob.glob(os.path.join(cases_dir, "*.toml"))):
     checked = check_case(case, must_accept=os.path.basename(case) == "two_tanks.toml")
