@@ -11,6 +11,9 @@
 #include "interruption.h"
 #include "lookahead/cases/case_file.h"
 #include "lookahead/simulation/closed_loop_case.h"
+#ifdef LOOKAHEAD_PYTHON_CODEGEN
+#include "lookahead/codegen/controller_c_source.h"
+#endif
 
 namespace lookahead::python {
 
@@ -188,6 +191,42 @@ void BindCase(py::module_& module) {
       py::arg("rtol") = py::none(), py::arg("atol") = py::none(), kRunCaseDoc);
 }
 
+#ifdef LOOKAHEAD_PYTHON_CODEGEN
+constexpr const char* kCodegenDoc = R"doc(
+Generates the case's sampled-data controller as C99 source, as the program `codegen` does
+(GenerateController): NAME.h, NAME.c, NAME_demo.c and CMakeLists.txt written into out_dir
+(created if missing); returns the paths written, in that order.
+case: a path or a Case from load_case(). prefix: the C prefix (a C identifier of at most 58
+characters); precision: "double" or "float". Raises CaseFileError (a ValueError naming the key)
+on a case the generator does not implement, ValueError on a bad prefix or precision.)doc";
+
+std::vector<std::string> Codegen(py::handle case_or_path, py::handle out_dir,
+                                 const std::string& prefix, const std::string& precision) {
+  std::unique_ptr<PythonCase> loaded;
+  if (py::isinstance<PythonCase>(case_or_path)) {
+    loaded = WrapCase(case_or_path.cast<const PythonCase&>().file);
+  } else {
+    loaded = LoadCase(case_or_path);
+  }
+  const std::string directory =
+      py::module_::import("os").attr("fspath")(out_dir).cast<std::string>();
+  ControllerCodeOptions options;
+  options.prefix = prefix;
+  options.precision = ParseCScalarType(precision);
+  GeneratedController controller;
+  try {
+    controller = GenerateController(loaded->file.closed_loop, options);
+  } catch (const CodegenUnsupported& error) {
+    loaded->file.Fail(error.key(), error.what() + error.key().size() + 2);
+  }
+  std::vector<std::string> paths;
+  for (const auto& path : WriteGeneratedController(controller, directory)) {
+    paths.push_back(path.string());
+  }
+  return paths;
+}
+#endif
+
 }  // namespace
 
 void BindCases(py::module_& module) {
@@ -197,6 +236,10 @@ void BindCases(py::module_& module) {
   module.add_object("CaseFileError", py::handle(case_file_error_type));
   py::register_exception_translator(&TranslateCaseFileError);
   BindCase(module);
+#ifdef LOOKAHEAD_PYTHON_CODEGEN
+  module.def("codegen", &Codegen, py::arg("case"), py::arg("out_dir"), py::kw_only(),
+             py::arg("prefix") = "controller", py::arg("precision") = "double", kCodegenDoc);
+#endif
 }
 
 }  // namespace lookahead::python
