@@ -258,6 +258,15 @@ def check_usage():
             failures.append(f"codegen {flag} {value}: exit {result.returncode}, {result.stderr}")
         if os.path.exists(out):
             failures.append(f"codegen {flag} {value} wrote {out}")
+    # Settings the generator does not implement, set by a flag: exit 2 naming the case's key.
+    for flags, key in ((["--sensitivity", "finite-difference"], "controller.derivative_method"),
+                       (["--lookahead-integrator", "cvodes-bdf"], "lookahead.name"),
+                       (["--loop-integrator", "odeint-dopri5"], "loop.name")):
+        out = os.path.join(scratch, "usage")
+        result = run([os.path.join(bin_dir, "codegen"), tanks, "--out", out, *flags])
+        if result.returncode != 2 or f": {key}: " not in result.stderr or os.path.exists(out):
+            failures.append(f"codegen {' '.join(flags)}: exit {result.returncode}, "
+                            f"{result.stderr.strip()} (expected the key {key})")
 
 
 shutil.rmtree(scratch, ignore_errors=True)
