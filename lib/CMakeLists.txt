@@ -181,6 +181,7 @@ if(LOOKAHEAD_BUILD_EXPRESSIONS)
     src/expression/expression_plant.cc
     src/expression/expression_reference.cc
     src/expression/tape_c_source.cc
+    src/expression/compiled_plant.cc
   )
   add_library(lookahead::expression ALIAS lookahead_expression)
   set_target_properties(lookahead_expression PROPERTIES EXPORT_NAME expression)
@@ -188,9 +189,17 @@ if(LOOKAHEAD_BUILD_EXPRESSIONS)
     PUBLIC lookahead
     PRIVATE PkgConfig::LOOKAHEAD_GINAC PkgConfig::LOOKAHEAD_MUPARSER)
   lookahead_set_warnings(lookahead_expression)
-  # The system's C compiler (the project enables no C language), for the C the tests generate.
+  # The evaluator "compiled": the system's C compiler found now (LOOKAHEAD_CC overrides it at
+  # run time) and dlopen.
   find_program(LOOKAHEAD_C_COMPILER NAMES cc gcc clang
-               DOC "C compiler for the C the tests generate")
+               DOC "C compiler for expression plants with the evaluator compiled")
+  if(NOT LOOKAHEAD_C_COMPILER)
+    set(LOOKAHEAD_C_COMPILER "")
+  endif()
+  set_source_files_properties(src/expression/compiled_plant.cc PROPERTIES
+    COMPILE_DEFINITIONS "LOOKAHEAD_DEFAULT_C_COMPILER=\"${LOOKAHEAD_C_COMPILER}\""
+    SKIP_UNITY_BUILD_INCLUSION ON)
+  target_link_libraries(lookahead_expression PRIVATE ${CMAKE_DL_LIBS})
   # A unity build like the core, except the file that includes GiNaC and the one that
   # instantiates the tape in Boost.Multiprecision (no other batch parses either).
   set_target_properties(lookahead_expression PROPERTIES UNITY_BUILD ${LOOKAHEAD_UNITY_BUILD}

@@ -246,6 +246,9 @@ if(TARGET lookahead_expression)
   # compiler and run against the tape.
   if(LOOKAHEAD_C_COMPILER)
     lookahead_add_test(codegen/plant_c_source_test LABELS unit LINK lookahead::codegen)
+    # The evaluator "compiled": against the tape, the cache, bad compilers and caches, two
+    # threads and two processes.
+    lookahead_add_test(expression/compiled_plant_test LABELS unit LINK lookahead::expression)
   endif()
 endif()
 

@@ -95,8 +95,9 @@ void BindExpressionPlant(py::module_& module) {
            py::arg("parameters") = py::dict(), py::arg("name") = "expression",
            py::arg("evaluator") = "tape",
            "states, inputs: the names; f: n expressions; h: p expressions in states and "
-           "parameters; parameters: a dict (or pairs) name -> value; evaluator: 'tape' or "
-           "'muparser'.")
+           "parameters; parameters: a dict (or pairs) name -> value; evaluator: 'tape', "
+           "'muparser' or 'compiled' (C compiled by the system's C compiler, $LOOKAHEAD_CC, "
+           "cached under $XDG_CACHE_HOME/lookahead; ExpressionError if it cannot be).")
       .def_property_readonly(
           "derivatives",
           [](const ExpressionPlant& self) {

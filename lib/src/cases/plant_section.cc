@@ -21,7 +21,8 @@ std::vector<std::string> PlantKeysOf(const std::string& type) {
   if (type == "unicycle-point-ahead") return {"type", "lookahead_distance", "speed_limit"};
   if (type == "single-integrator") return {"type", "dimension"};
   if (type == "memoryless-cubic" || type == "memoryless-tanh") return {"type", "c"};
-  if (type == "expression") return {"type", "name", "states", "inputs", "parameters", "f", "h"};
+  if (type == "expression") return {"type", "name", "states", "inputs", "parameters", "f", "h",
+                                    "evaluator"};
   return {"type"};
 }
 
@@ -71,6 +72,7 @@ std::shared_ptr<const Plant> ReadExpressionPlant(SectionReader& plant) {
   spec.inputs = plant.Strings("inputs");
   spec.f = plant.Strings("f");
   spec.h = plant.Strings("h");
+  spec.evaluator = plant.OptionalString("evaluator").value_or("tape");
   const TomlNode* parameters_node = nullptr;
   if (std::optional<SectionReader> parameters = plant.OptionalTable("parameters")) {
     parameters_node = plant.Find("parameters");

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 
 #include "../integrators/fixed_size_dispatch.h"
+#include "compiled_plant.h"
 #include "evaluator_pool.h"
 #include "expression_names.h"
 #include "extended_precision_tape.h"
@@ -150,6 +151,46 @@ class KernelEvaluator {
   mutable std::uintptr_t input_storage_ = 0;     // the u whose values are written
 };
 
+// The fixed-step kernels' evaluator over the compiled functions (evaluator "compiled"): the
+// kernels' fixed-size storage is contiguous and column-major, as the functions write.
+class CompiledKernelEvaluator {
+ public:
+  explicit CompiledKernelEvaluator(const expression_internal::CompiledPlantFunctions& functions)
+      : functions_(functions) {}
+
+  template <class V>
+  const V& ReadView(const V& v) const { return v; }
+  template <class V>
+  V& WriteView(V& v) const { return v; }
+  template <class M>
+  M& WriteMatrixView(M& m) const { return m; }
+
+  template <class X, class U, class Xdot>
+  void Dynamics(double t, const X& x, const U& u, Xdot& xdot) const {
+    functions_.f(t, x.data(), u.data(), xdot.data());
+  }
+  template <class X, class U, class Xdot, class DfDx, class DfDu>
+  void DynamicsAndJacobians(double t, const X& x, const U& u, Xdot& xdot, DfDx& dfdx,
+                            DfDu& dfdu) const {
+    functions_.f_and_jacobians(t, x.data(), u.data(), xdot.data(), dfdx.data(), dfdu.data());
+  }
+
+ private:
+  const expression_internal::CompiledPlantFunctions& functions_;
+};
+
+// m's storage when it is contiguous column-major, else scratch sized for it (a matrix block
+// of a larger matrix; the scratch of the calling thread, which grows once).
+double* ContiguousStorage(MatrixRef& m, std::vector<double>& scratch) {
+  if (m.cols() <= 1 || m.outerStride() == m.rows()) return m.data();
+  scratch.resize(static_cast<std::size_t>(m.size()));
+  return scratch.data();
+}
+
+void CopyBack(const double* storage, MatrixRef& m) {
+  if (storage != m.data()) m = Eigen::Map<const Matrix>(storage, m.rows(), m.cols());
+}
+
 // The ids of d(entries[i])/d(variable first_variable + j), i < rows, j < cols, column-major;
 // their printed forms row-major into printed.
 std::vector<int> Jacobian(expression_internal::SymbolicModel& symbols,
@@ -177,6 +218,8 @@ struct ExpressionPlant::Model {
   int p = 0;
   expression_internal::Evaluation evaluation;
   std::shared_ptr<const ExtendedPrecisionModel> extended;  // holds the tape itself
+  // The evaluator "compiled": the loaded object and its functions (else null).
+  std::shared_ptr<const expression_internal::CompiledPlantLibrary> compiled;
   // Last: its evaluators refer to evaluation.
   std::unique_ptr<expression_internal::EvaluatorPool<ModelEvaluator>> pool;
 };
@@ -188,9 +231,10 @@ ExpressionPlant::ExpressionPlant(const ExpressionPlantSpec& spec)
   model.n = static_cast<int>(spec.states.size());
   model.k = static_cast<int>(spec.inputs.size());
   model.p = static_cast<int>(spec.h.size());
-  if (!expression_internal::IsEvaluatorName(spec.evaluator)) {
+  if (!expression_internal::IsEvaluatorName(spec.evaluator) && spec.evaluator != "compiled") {
     ThrowExpressionError(kPlantContext, "evaluator", -1, "",
-                         "unknown evaluator '" + spec.evaluator + "'; must be tape or muparser",
+                         "unknown evaluator '" + spec.evaluator +
+                             "'; must be tape, muparser or compiled",
                          spec.evaluator);
   }
   CheckDimension("states", spec.states.size());  // before the names are checked
@@ -227,6 +271,10 @@ ExpressionPlant::ExpressionPlant(const ExpressionPlantSpec& spec)
   }
   model.extended = expression_internal::MakeExtendedPrecisionTapeModel(
       model.evaluation.tape, model.n, model.k, model.p);
+  if (spec.evaluator == "compiled") {
+    model.compiled = expression_internal::CompiledPlantLibrary::Load(*model.evaluation.tape,
+                                                                     model.n, model.k, model.p);
+  }
   const expression_internal::Evaluation* evaluation = &model.evaluation;
   model.pool = std::make_unique<expression_internal::EvaluatorPool<ModelEvaluator>>(
       [evaluation] { return std::make_unique<ModelEvaluator>(*evaluation); });
@@ -239,16 +287,29 @@ int ExpressionPlant::state_dimension() const { return model_->n; }
 int ExpressionPlant::input_dimension() const { return model_->k; }
 int ExpressionPlant::output_dimension() const { return model_->p; }
 
-void ExpressionPlant::Dynamics(double /*t*/, const VectorConstRef& x, const VectorConstRef& u,
+void ExpressionPlant::Dynamics(double t, const VectorConstRef& x, const VectorConstRef& u,
                                VectorRef xdot) const {
+  if (model_->compiled) {
+    model_->compiled->functions().f(t, x.data(), u.data(), xdot.data());
+    return;
+  }
   const auto evaluator = model_->pool->Acquire();
   SetVariables(*evaluator, x, u);
   CopyVector(evaluator->Run(kDynamics), xdot);
 }
 
-void ExpressionPlant::DynamicsJacobians(double /*t*/, const VectorConstRef& x,
+void ExpressionPlant::DynamicsJacobians(double t, const VectorConstRef& x,
                                         const VectorConstRef& u, MatrixRef dfdx,
                                         MatrixRef dfdu) const {
+  if (model_->compiled) {
+    thread_local std::vector<double> dfdx_scratch, dfdu_scratch;
+    double* dfdx_storage = ContiguousStorage(dfdx, dfdx_scratch);
+    double* dfdu_storage = ContiguousStorage(dfdu, dfdu_scratch);
+    model_->compiled->functions().jacobians(t, x.data(), u.data(), dfdx_storage, dfdu_storage);
+    CopyBack(dfdx_storage, dfdx);
+    CopyBack(dfdu_storage, dfdu);
+    return;
+  }
   const auto evaluator = model_->pool->Acquire();
   SetVariables(*evaluator, x, u);
   const ProgramResults results = evaluator->Run(kDynamicsAndJacobians);
@@ -260,15 +321,26 @@ void ExpressionPlant::DynamicsJacobians(double /*t*/, const VectorConstRef& x,
 void ExpressionPlant::DynamicsAndJacobians(double t, const VectorConstRef& x,
                                            const VectorConstRef& u, VectorRef xdot,
                                            MatrixRef dfdx, MatrixRef dfdu) const {
+  if (model_->compiled) {
+    thread_local std::vector<double> dfdx_scratch, dfdu_scratch;
+    double* dfdx_storage = ContiguousStorage(dfdx, dfdx_scratch);
+    double* dfdu_storage = ContiguousStorage(dfdu, dfdu_scratch);
+    model_->compiled->functions().f_and_jacobians(t, x.data(), u.data(), xdot.data(),
+                                                  dfdx_storage, dfdu_storage);
+    CopyBack(dfdx_storage, dfdx);
+    CopyBack(dfdu_storage, dfdu);
+    return;
+  }
   const auto evaluator = model_->pool->Acquire();
   KernelEvaluator(*evaluator, model_->n).DynamicsAndJacobians(t, x, u, xdot, dfdx, dfdu);
 }
 
-// One evaluator for the whole run, the kernels compiled against it with the sizes the
-// integrators use (n <= 4, k <= 2); other sizes take the integrators' virtual route.
-bool ExpressionPlant::RunFixedStepKernel(const FixedStepRun& run) const {
-  const auto evaluator = model_->pool->Acquire();
-  const KernelEvaluator f(*evaluator, model_->n);
+namespace {
+
+// The fixed-step kernels compiled against f with the sizes the integrators use (n <= 4,
+// k <= 2); false for other sizes, which take the integrators' virtual route.
+template <class F>
+bool RunKernel(const F& f, const FixedStepRun& run) {
   const VectorConstRef& u = *run.u;
   if (run.dx_du == nullptr) {
     return internal::DispatchStateSize(run.x->size(), [&](auto state_size) {
@@ -283,13 +355,35 @@ bool ExpressionPlant::RunFixedStepKernel(const FixedStepRun& run) const {
       });
 }
 
+}  // namespace
+
+// One evaluator (or the compiled functions) for the whole run.
+bool ExpressionPlant::RunFixedStepKernel(const FixedStepRun& run) const {
+  if (model_->compiled) {
+    return RunKernel(CompiledKernelEvaluator(model_->compiled->functions()), run);
+  }
+  const auto evaluator = model_->pool->Acquire();
+  return RunKernel(KernelEvaluator(*evaluator, model_->n), run);
+}
+
 void ExpressionPlant::Output(const VectorConstRef& x, VectorRef y) const {
+  if (model_->compiled) {
+    model_->compiled->functions().h(x.data(), y.data());
+    return;
+  }
   const auto evaluator = model_->pool->Acquire();
   SetStates(*evaluator, x);
   CopyVector(evaluator->Run(kOutput), y);
 }
 
 void ExpressionPlant::OutputJacobian(const VectorConstRef& x, MatrixRef dhdx) const {
+  if (model_->compiled) {
+    thread_local std::vector<double> scratch;
+    double* storage = ContiguousStorage(dhdx, scratch);
+    model_->compiled->functions().dhdx(x.data(), storage);
+    CopyBack(storage, dhdx);
+    return;
+  }
   const auto evaluator = model_->pool->Acquire();
   SetStates(*evaluator, x);
   CopyMatrix(evaluator->Run(kOutputJacobian), 0, dhdx);

@@ -11,7 +11,7 @@ Evaluation MakeEvaluation(SymbolicModel& symbols, const std::vector<std::vector<
                           const std::vector<std::pair<std::string, double>>& parameters,
                           const std::string& evaluator) {
   Evaluation evaluation;
-  evaluation.use_tape = evaluator == "tape";
+  evaluation.use_tape = evaluator != "muparser";  // "compiled" keeps the tape's evaluators too
   evaluation.tape = std::make_shared<const Tape>(symbols.BuildTape(programs));
   if (evaluation.use_tape) return evaluation;
   std::vector<std::vector<CompiledExpression>> compiled;

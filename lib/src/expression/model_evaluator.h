@@ -14,7 +14,8 @@
 
 namespace lookahead::expression_internal {
 
-/// The evaluators a spec may name ("tape", "muparser").
+/// The evaluators a reference's spec may name ("tape", "muparser"; a plant's also "compiled",
+/// compiled_plant.h, which runs the tape's C and keeps the tape for its extended precision).
 bool IsEvaluatorName(const std::string& name);
 
 /// Everything a model's evaluators share, immutable. The tape is built for either evaluator:
@@ -26,7 +27,8 @@ struct Evaluation {
   ProgramSet bytecode;
 };
 
-/// The programs (lists of expression ids of symbols) for evaluator "tape" or "muparser", and
+/// The programs (lists of expression ids of symbols) for evaluator "tape" (or "compiled") or
+/// "muparser", and
 /// their tape in either case.
 /// @throws ExpressionError as SymbolicModel::Compile and BuildTape.
 Evaluation MakeEvaluation(SymbolicModel& symbols, const std::vector<std::vector<int>>& programs,

@@ -46,8 +46,14 @@ struct ExpressionPlantSpec {
   /// y = h(x).
   std::vector<std::string> h;
   /// How the expressions are evaluated: "tape" (default: the toolkit's evaluation tape, common
-  /// subexpressions once, constants folded) or "muparser" (muParser's bytecode; slower, an
-  /// independent second evaluator). Both give the same numbers to rounding.
+  /// subexpressions once, constants folded), "muparser" (muParser's bytecode; slower, an
+  /// independent second evaluator) or "compiled" (the tape printed as C by EmitPlantC's
+  /// printer, compiled when the plant is made by the system's C compiler into a shared object
+  /// cached under `$XDG_CACHE_HOME/lookahead`, or `~/.cache/lookahead`, by the hash of its
+  /// source, compiler and flags, and loaded with dlopen; the compiler is `$LOOKAHEAD_CC` when
+  /// set, else the one CMake found at configure time). The tape and muParser give the same
+  /// numbers to rounding; "compiled" gives the tape's numbers bit for bit (the same
+  /// operations in the same order, compiled with -ffp-contract=off).
   std::string evaluator = "tape";
 };
 
@@ -71,6 +77,13 @@ struct ExpressionPlantDerivatives {
 /// negative powers as one division, so `a*sin(x1) - b*x2 + u1` is evaluated as written
 /// whatever order GiNaC keeps. Evaluation allocates nothing.
 ///
+/// With "compiled", f, the Jacobians, h and dh/dx call the loaded C functions (the fixed-step
+/// kernels too); no compiler, a failed compile, an unwritable cache or a refused dlopen is an
+/// ExpressionError naming the evaluator and the cause, never a silent fallback to the tape.
+/// Threads and processes making the same plant at once are safe: each compiles under a
+/// temporary name and renames the object into place (atomic), and a cached object is loaded
+/// without compiling.
+///
 /// Threads: an evaluator keeps its registers (and muParser its stack) inside, so each call
 /// needs one to itself. The plant keeps a pool of evaluators; a call takes a free one with one
 /// atomic exchange and puts it back. A thread that finds every evaluator busy makes a new one
@@ -93,7 +106,9 @@ struct ExpressionPlantDerivatives {
 /// double evaluation's (a pool of register files).
 class ExpressionPlant final : public Plant {
  public:
-  /// @throws ExpressionError naming field, index and symbol: an unknown evaluator; a name that
+  /// @throws ExpressionError naming field, index and symbol: an unknown evaluator; for
+  ///   "compiled", no C compiler, a compiler that cannot be run or fails, a cache directory
+  ///   that cannot be made or written, a shared object dlopen refuses; a name that
   ///   is not an identifier,
   ///   used twice or reserved (`t`, a function, a GiNaC constant); a non-finite parameter;
   ///   no states or no inputs; more than kMaxExpressionDimension states, inputs or entries
