@@ -22,10 +22,10 @@
 //     of I + dt J, J = [[A, B], [-alpha (dg/du)^{-1} dg/dx, -alpha]]; one thread and std::thread
 //     over all cores; points per second.
 //   - expression: the same lookahead (g and dg/du, T = 0.15, 100 steps, Euler and RK4) on the
-//     pendulum written as an expression plant (lookahead::expression, when built; the tape
-//     evaluator, and the muParser one with Euler);
-//     ratio_expression_to_compiled = its Euler median / the compiled InvertedPendulumPlant's
-//     (target <= 3).
+//     pendulum written as an expression plant (lookahead::expression, when built; the evaluator
+//     compiled, the tape, and muParser with Euler);
+//     ratio_expression_to_compiled = the compiled evaluator's Euler median / the compiled
+//     InvertedPendulumPlant's (target <= 1.2); the tape's as ratio_tape_to_compiled_euler.
 //   - cvodes: the cvodes-bdf lookahead of the pendulum at rtol 1e-6, 1e-8, 1e-10 (atol =
 //     rtol / 100), solver memory reused, beside a direct CVODES call written here with the same
 //     settings (forward sensitivity of dx/du alone, as Predict without dg/dx, staggered,
@@ -95,7 +95,7 @@ constexpr int kFixedSteps = 100;
 constexpr unsigned kLtiSeed = 7u;
 constexpr double kTargetRatioToFused = 1.25;
 constexpr double kTargetRatioToRawCvodes = 1.2;
-constexpr double kTargetRatioExpressionToCompiled = 3.0;
+constexpr double kTargetRatioExpressionToCompiled = 1.2;
 constexpr std::array<double, 3> kCvodesTolerances{1e-6, 1e-8, 1e-10};
 // Position example of the stability map (paper Eq. 26 with the position_ramp drag a = -1).
 constexpr double kMapDrag = -1.0;
@@ -187,9 +187,12 @@ struct LookaheadBenchmark {
 std::shared_ptr<const lookahead::Plant> MakeBenchmarkPlant(const std::string& name) {
   if (name == "pendulum") return std::make_shared<lookahead::InvertedPendulumPlant>(1.0, 0.2);
 #if LOOKAHEAD_HAVE_EXPRESSIONS
-  if (name == "pendulum-expression" || name == "pendulum-muparser") {  // as text
+  if (name == "pendulum-expression" || name == "pendulum-muparser" ||
+      name == "pendulum-compiled") {  // as text
     lookahead::ExpressionPlantSpec spec;
-    spec.evaluator = name == "pendulum-expression" ? "tape" : "muparser";
+    spec.evaluator = name == "pendulum-expression" ? "tape"
+                     : name == "pendulum-muparser" ? "muparser"
+                                                   : "compiled";
     spec.states = {"x1", "x2"};
     spec.inputs = {"u1"};
     spec.parameters = {{"a", 1.0}, {"b", 0.2}};
@@ -664,6 +667,7 @@ std::vector<LookaheadBenchmark> LookaheadBenchmarks() {
 #if LOOKAHEAD_HAVE_EXPRESSIONS
   for (const std::string integrator : {"euler", "rk4"}) {
     lookaheads.push_back({"pendulum-expression", integrator, "integrator"});
+    lookaheads.push_back({"pendulum-compiled", integrator, "integrator"});
   }
   lookaheads.push_back({"pendulum-muparser", "euler", "integrator"});
 #endif
@@ -867,8 +871,10 @@ double AddCvodes(const Results& results, nlohmann::json& root,
 // The expression pendulum's lookahead against the compiled pendulum's (same settings); NaN
 // when lookahead::expression is not built.
 struct ExpressionRatio {
-  double euler = std::nan("");
+  double euler = std::nan("");  // the evaluator compiled
   double rk4 = std::nan("");
+  double tape_euler = std::nan("");  // the tape
+  double tape_rk4 = std::nan("");
 };
 
 ExpressionRatio AddExpressionRatio(const Results& results, nlohmann::json& root) {
@@ -877,24 +883,33 @@ ExpressionRatio AddExpressionRatio(const Results& results, nlohmann::json& root)
   const auto name = [](const std::string& plant, const std::string& integrator) {
     return LookaheadBenchmark{plant, integrator, "integrator"}.Name();
   };
-  ratio.euler = results.median(name("pendulum-expression", "euler")) /
-                results.median(name("pendulum", "euler"));
-  ratio.rk4 = results.median(name("pendulum-expression", "rk4")) /
-              results.median(name("pendulum", "rk4"));
+  const auto ratio_of = [&](const std::string& plant, const std::string& integrator) {
+    return results.median(name(plant, integrator)) / results.median(name("pendulum", integrator));
+  };
+  ratio.euler = ratio_of("pendulum-compiled", "euler");
+  ratio.rk4 = ratio_of("pendulum-compiled", "rk4");
+  ratio.tape_euler = ratio_of("pendulum-expression", "euler");
+  ratio.tape_rk4 = ratio_of("pendulum-expression", "rk4");
   root["ratio_expression_to_compiled"] = ratio.euler;
   root["expression_plant"] = {
       {"ratio_expression_to_compiled_euler", ratio.euler},
       {"ratio_expression_to_compiled_rk4", ratio.rk4},
+      {"ratio_tape_to_compiled_euler", ratio.tape_euler},
+      {"ratio_tape_to_compiled_rk4", ratio.tape_rk4},
       {"ratio_muparser_to_compiled_euler",
        results.median(name("pendulum-muparser", "euler")) /
            results.median(name("pendulum", "euler"))},
       {"ratio_expression_to_compiled_fastest_repetitions",
+       results.minimum(name("pendulum-compiled", "euler")) /
+           results.minimum(name("pendulum", "euler"))},
+      {"ratio_tape_to_compiled_fastest_repetitions",
        results.minimum(name("pendulum-expression", "euler")) /
            results.minimum(name("pendulum", "euler"))},
       {"case",
        "one Predict (g and dg/du) of the pendulum, T = 0.15, 100 steps: the plant written as "
-       "expressions (GiNaC Jacobians; evaluated by the tape, or by muParser's bytecode for "
-       "the muparser ratio) against InvertedPendulumPlant"}};
+       "expressions (GiNaC Jacobians; evaluated by the evaluator compiled, the tape's C "
+       "compiled at load, for ratio_expression_to_compiled; by the tape for the tape ratios; "
+       "by muParser's bytecode for the muparser ratio) against InvertedPendulumPlant"}};
 #else
   root["ratio_expression_to_compiled"] = nullptr;
   root["expression_plant"] = {{"note", "lookahead::expression was not built"}};
@@ -1030,12 +1045,16 @@ int RunPerformance(const lookahead::StudyOptions& options, const Settings& reque
   WriteLookaheadTable(results, table);
   if (std::isfinite(expression.euler)) {
     table << "\nThe pendulum as an expression plant (lookahead::expression), g and dg/du, "
-             "T = 0.15, 100 steps: Euler "
-          << FormatTime(results.median("lookahead/pendulum-expression/euler/integrator"))
+             "T = 0.15, 100 steps, evaluator compiled: Euler "
+          << FormatTime(results.median("lookahead/pendulum-compiled/euler/integrator"))
           << " (ratio_expression_to_compiled = " << FormatNumber(expression.euler)
-          << ", target <= 3), RK4 "
+          << ", target <= 1.2), RK4 "
+          << FormatTime(results.median("lookahead/pendulum-compiled/rk4/integrator"))
+          << " (ratio " << FormatNumber(expression.rk4) << "); evaluated by the tape, Euler "
+          << FormatTime(results.median("lookahead/pendulum-expression/euler/integrator"))
+          << " (ratio " << FormatNumber(expression.tape_euler) << "), RK4 "
           << FormatTime(results.median("lookahead/pendulum-expression/rk4/integrator"))
-          << " (ratio " << FormatNumber(expression.rk4) << "); evaluated by muParser instead, "
+          << " (ratio " << FormatNumber(expression.tape_rk4) << "); by muParser, "
           << "Euler " << FormatTime(results.median("lookahead/pendulum-muparser/euler/integrator"))
           << ".\n";
   }

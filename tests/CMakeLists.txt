@@ -288,7 +288,10 @@ if(LOOKAHEAD_BUILD_STUDIES)
     set(out ${CMAKE_BINARY_DIR}/study-tests/${study})
     add_test(NAME study.${study}.quick
              COMMAND sh -c "mkdir -p '${CMAKE_BINARY_DIR}/study-tests' && rm -rf '${out}' && '$<TARGET_FILE:${study}>' --quick --out '${out}' > '${out}.stdout' && '$<TARGET_FILE:check_golden>' '${out}/summary.json' '${PROJECT_SOURCE_DIR}/data/golden/${study}.json'")
-    set_tests_properties(study.${study}.quick PROPERTIES LABELS study TIMEOUT 600)
+    # The evaluator "compiled" (the performance study's compiled expression pendulum) caches
+    # its shared objects under the build tree, never the real home.
+    set_tests_properties(study.${study}.quick PROPERTIES LABELS study TIMEOUT 600
+                         ENVIRONMENT "XDG_CACHE_HOME=${CMAKE_BINARY_DIR}/test-cache")
   endfunction()
 
   lookahead_add_study_test(platoon)

@@ -30,7 +30,7 @@ constexpr const char* kCompiledContext = "expression plant";
 constexpr const char* kCompiledPrefix = "lookahead_plant";
 // Position-independent, IEEE arithmetic as the tape does it: no contraction into fused
 // multiply-adds, no fast-math reordering, so the compiled functions equal the tape's.
-const std::vector<std::string> kCompiledFlags = {"-std=c99", "-O2", "-fPIC", "-shared",
+const std::vector<std::string> kCompiledFlags = {"-std=c99", "-O3", "-fno-plt", "-fPIC", "-shared",
                                                  "-ffp-contract=off"};
 
 [[noreturn]] void Fail(const std::string& problem) {
