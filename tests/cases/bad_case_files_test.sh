@@ -198,6 +198,20 @@ TOML
   expect_bad subnormal_text track subnormal_text.toml "subnormal_text.toml:5:12: plant.f[1]:"
   grep -q "below the normal doubles" subnormal_text.stderr ||
     fail "subnormal_text: the number is not named as below the normal doubles"
+  # The evaluator key: an unknown one refused by name; "compiled" without a compiler refused
+  # by name (never the tape instead); "compiled" with one tracks exactly as the tape does. Its
+  # shared objects are cached here, not in the home directory.
+  export XDG_CACHE_HOME="$PWD/xdg-cache"
+  sed 's/^h = .*/h = ["x1"]\nevaluator = "bogus"/' expression.toml > bad_evaluator.toml
+  expect_bad bad_evaluator track bad_evaluator.toml "bad_evaluator.toml:7:13: plant.evaluator: Invalid expression plant: evaluator: unknown evaluator 'bogus'"
+  sed 's/^h = .*/h = ["x1"]\nevaluator = "compiled"/' expression.toml > compiled.toml
+  export LOOKAHEAD_CC=/nonexistent/cc
+  expect_bad no_compiler track compiled.toml "compiled.toml:7:13: plant.evaluator: Invalid expression plant: evaluator: compiled: LOOKAHEAD_CC='/nonexistent/cc' cannot be run"
+  unset LOOKAHEAD_CC
+  "$bin/track" compiled.toml --out out-compiled > compiled.stdout 2> compiled.stderr ||
+    fail "compiled: track failed with the evaluator compiled ($(cat compiled.stderr))"
+  cmp -s out-expression/expression.csv out-compiled/compiled.csv ||
+    fail "compiled: the trajectory (compiled.csv) differs from the tape's (expression.csv)"
   sed 's/^value = .*/value = [0.5]\ntype_ = 1/' expression.toml > unknown_reference_key.toml
   expect_bad unknown_reference_key track unknown_reference_key.toml "unknown_reference_key.toml:14:1: reference.type_: unknown key"
 fi

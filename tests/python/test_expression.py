@@ -21,8 +21,10 @@ def expression_pendulum(evaluator="tape"):
         evaluator=evaluator)
 
 
-@pytest.mark.parametrize("evaluator", ["tape", "muparser"])
-def test_expression_pendulum_tracks_as_the_built_in_plant(pendulum, target, evaluator):
+@pytest.mark.parametrize("evaluator", ["tape", "muparser", "compiled"])
+def test_expression_pendulum_tracks_as_the_built_in_plant(pendulum, target, evaluator,
+                                                          tmp_path, monkeypatch):
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))  # "compiled" caches here, not in home
     plant = expression_pendulum(evaluator)
     assert plant.has_analytic_jacobians and plant.name == "expression-pendulum"
     expected = lookahead.simulate(pendulum, target, T=0.15, alpha=20, t_final=35,
@@ -32,6 +34,17 @@ def test_expression_pendulum_tracks_as_the_built_in_plant(pendulum, target, eval
     assert relative_difference(actual.states, expected.states) <= SAME_ARITHMETIC
     assert relative_difference(actual.metrics.error_integral,
                                expected.metrics.error_integral) <= SAME_ARITHMETIC
+
+
+def test_compiled_evaluator_without_a_compiler_is_a_value_error(tmp_path, monkeypatch):
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    monkeypatch.setenv("LOOKAHEAD_CC", "/nonexistent/cc")
+    with pytest.raises(lookahead.ExpressionError) as error:
+        expression_pendulum("compiled")
+    assert isinstance(error.value, ValueError)
+    assert "LOOKAHEAD_CC='/nonexistent/cc' cannot be run" in str(error.value)
+    assert error.value.field == "evaluator"
+    assert list((tmp_path / "lookahead").iterdir()) == []  # nothing left behind
 
 
 def test_symbolic_jacobians(pendulum):
