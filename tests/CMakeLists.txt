@@ -250,6 +250,8 @@ if(TARGET lookahead_expression)
   # compiler and run against the tape.
   if(LOOKAHEAD_C_COMPILER)
     lookahead_add_test(codegen/plant_c_source_test LABELS unit LINK lookahead::codegen)
+    # The generated controllers of the quadrotor flights against the library; the refusals.
+    lookahead_add_test(codegen/controller_c_source_test LABELS codegen LINK lookahead::codegen)
     # The evaluator "compiled": against the tape, the cache, bad compilers and caches, two
     # threads and two processes.
     lookahead_add_test(expression/compiled_plant_test LABELS unit LINK lookahead::expression)

@@ -4,8 +4,8 @@
 The generated C controllers against the library. For every case file of data/cases/ that
 `codegen` accepts (it refuses the others with exit 2 naming a key, which is checked too) and for
 the test's own plants (tests/codegen/*.toml, plants the toolkit does not ship, which must be
-accepted): generate, compile with cc -std=c99 -O2 -Wall -Wextra -Wpedantic -Werror (and once as
-C++), run the demo and compare every sample of x and u with `track` run in sampled-data mode
+accepted): generate, compile with cc -std=c99 -O2 -Wall -Wextra -Wpedantic -Werror (the two tanks;
+the others at -O1 with the same warnings, and once as C++), run the demo and compare every sample of x and u with `track` run in sampled-data mode
 ([simulation] sample_period = the controller's period) on the same case.
 
 Agreement: |x_c - x_lib| <= 1e-12 * max(|x_lib|, max |x_lib| of that column) for every sample.
@@ -34,6 +34,8 @@ bin_dir, cases_dir, own_dir, scratch = sys.argv[1:5]
 CC = os.environ.get("CC", "cc")
 CXX = os.environ.get("CXX", "g++")
 STRICT = ["-std=c99", "-O2", "-Wall", "-Wextra", "-Wpedantic", "-Werror"]
+# The other cases compile at -O1 with the same warnings (half the compile time on 2 cores).
+QUICK = ["-std=c99", "-O1", "-Wall", "-Wextra", "-Wpedantic", "-Werror"]
 failures = []
 
 
@@ -101,7 +103,12 @@ def compare(name, generated, library, tolerance=1e-12):
     return worst
 
 
-def check_case(case, must_accept):
+# The shipped cases the generator refuses, and the key it must name.
+REFUSED = {"nmpc_pendulum_sine.toml": "controller.kind",
+           "two_tanks_reference_mp.toml": "lookahead.name"}
+
+
+def check_case(case, refused_at):
     name = os.path.splitext(os.path.basename(case))[0]
     out = os.path.join(scratch, name)
     prefix = re.sub(r"\W", "_", name)
@@ -109,13 +116,15 @@ def check_case(case, must_accept):
         prefix = "c_" + prefix
     result = generate(case, out, prefix)
     if result.returncode == 2:
-        if must_accept:
+        if refused_at is None:
             failures.append(f"{name}: refused: {result.stderr.strip()}")
-        elif not re.search(r":\d+:\d+: [a-z_]+(\.[a-z_]+)*: ", result.stderr):
-            failures.append(f"{name}: refused without naming a key: {result.stderr.strip()}")
+        elif not re.search(rf":\d+:\d+: {re.escape(refused_at)}: ", result.stderr):
+            failures.append(f"{name}: refused without naming {refused_at}: {result.stderr.strip()}")
         else:
             print(f"refused  {name}: {result.stderr.strip().splitlines()[-1]}")
         return None
+    if refused_at is not None:
+        failures.append(f"{name}: accepted, expected a refusal at {refused_at}")
     if result.returncode != 0:
         failures.append(f"{name}: codegen exited {result.returncode}: {result.stderr}")
         return None
@@ -125,7 +134,7 @@ def check_case(case, must_accept):
     if summary["generated"]["files"] != [prefix + ".h", prefix + ".c", prefix + "_demo.c",
                                          "CMakeLists.txt"]:
         failures.append(f"{name}: summary.json files {summary['generated']['files']}")
-    exe = compile_demo(out, prefix, STRICT)
+    exe = compile_demo(out, prefix, STRICT if name == "two_tanks" else QUICK)
     if exe is None:
         return None
     generated, metrics = demo_samples(exe)
@@ -274,11 +283,11 @@ os.makedirs(scratch)
 check_usage()
 tanks = None
 for case in sorted(glob.glob(os.path.join(cases_dir, "*.toml"))):
-    checked = check_case(case, must_accept=os.path.basename(case) == "two_tanks.toml")
+    checked = check_case(case, refused_at=REFUSED.get(os.path.basename(case)))
     if checked and os.path.basename(case) == "two_tanks.toml":
         tanks = checked
 for case in sorted(glob.glob(os.path.join(own_dir, "*.toml"))):
-    checked = check_case(case, must_accept=True)
+    checked = check_case(case, refused_at=None)
     if checked:
         check_no_allocation(checked[0], checked[1])
 if tanks:

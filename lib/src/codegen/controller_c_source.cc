@@ -2,9 +2,12 @@
 
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <optional>
 #include <regex>
 
 #include "codegen_parts.h"
+#include "lookahead/expression/builtin_expression_forms.h"
 #include "lookahead/integrators/fixed_step_grid.h"
 #include "lookahead/io/atomic_file.h"
 
@@ -51,7 +54,9 @@ void RequireFixedStep(const IntegratorConfig& config, const std::string& key) {
   }
 }
 
-const ExpressionPlant& RequireExpressionPlant(const ClosedLoopCase& spec) {
+// The plant as an expression plant: the case's own, or the expression form of a built-in
+// plant (BuiltinExpressionForm: the same model, its C printed from the same tape).
+std::shared_ptr<const ExpressionPlant> RequireExpressionPlant(const ClosedLoopCase& spec) {
   if (!spec.plant) {
     throw CodegenUnsupported("plant.type", "a memoryless plant: the generator needs a plant "
                                            "with state (x' = f(x, u), y = h(x))");
@@ -59,13 +64,19 @@ const ExpressionPlant& RequireExpressionPlant(const ClosedLoopCase& spec) {
   if (spec.model && spec.model != spec.plant) {
     throw CodegenUnsupported("model", "a model other than the plant is not generated");
   }
-  const auto* plant = dynamic_cast<const ExpressionPlant*>(spec.plant.get());
-  if (plant == nullptr) {
-    throw CodegenUnsupported("plant.type", "\"" + spec.plant->name() +
-                                               "\": the generator needs an expression plant "
-                                               "(type = \"expression\")");
+  if (auto plant = std::dynamic_pointer_cast<const ExpressionPlant>(spec.plant)) return plant;
+  std::optional<ExpressionPlantSpec> form;
+  try {
+    form = BuiltinExpressionForm(*spec.plant);
+  } catch (const std::invalid_argument& error) {
+    throw CodegenUnsupported("plant.speed_limit", error.what());
   }
-  return *plant;
+  if (!form) {
+    throw CodegenUnsupported("plant.type", "\"" + spec.plant->name() +
+                                               "\": the generator needs an expression plant or "
+                                               "a built-in plant with an expression form");
+  }
+  return std::make_shared<const ExpressionPlant>(*form);
 }
 
 void CheckNewton(const ClosedLoopCase& spec, int k) {
@@ -97,7 +108,8 @@ double SamplePeriod(const ClosedLoopCase& spec, std::string& source) {
 
 ControllerLayout Layout(const ClosedLoopCase& spec, const ControllerCodeOptions& options,
                         double h) {
-  const ExpressionPlant& plant = RequireExpressionPlant(spec);
+  const std::shared_ptr<const ExpressionPlant> expression = RequireExpressionPlant(spec);
+  const ExpressionPlant& plant = *expression;
   ControllerLayout l;
   l.prefix = options.prefix;
   l.precision = options.precision;
@@ -141,7 +153,7 @@ ControllerLayout Layout(const ClosedLoopCase& spec, const ControllerCodeOptions&
 }  // namespace
 
 void CheckControllerGeneratable(const ClosedLoopCase& spec) {
-  const ExpressionPlant& plant = RequireExpressionPlant(spec);
+  const ExpressionPlant& plant = *RequireExpressionPlant(spec);
   RequireFixedStep(spec.lookahead, "lookahead.name");
   if (spec.sensitivity != "integrator") {
     throw CodegenUnsupported("controller.derivative_method",
@@ -176,7 +188,7 @@ GeneratedController GenerateController(const ClosedLoopCase& spec,
   plant_options.prefix = options.prefix + "_plant";
   plant_options.scalar = options.precision;
   plant_options.layout = CMatrixLayout::kRowMajor;
-  const PlantCSource plant_source = EmitPlantC(RequireExpressionPlant(spec), plant_options);
+  const PlantCSource plant_source = EmitPlantC(*RequireExpressionPlant(spec), plant_options);
   const std::string plant = "/* The plant: f, its Jacobians (row-major), h and dh/dx. */\n" +
                             plant_source.declarations + "\n" + plant_source.definitions + "\n";
   const std::string reference = codegen_internal::ReferenceFunctions(*spec.reference, layout);

@@ -1,6 +1,7 @@
 #pragma once
 /// @file
-/// Generated C controllers: from a tracking case (ClosedLoopCase with an ExpressionPlant), the
+/// Generated C controllers: from a tracking case (ClosedLoopCase with an ExpressionPlant or a
+/// built-in plant with an expression form), the
 /// sampled-data Newton-flow controller as C99 source (NAME.h, NAME.c), a demo of the case's
 /// closed loop (NAME_demo.c) and a CMakeLists.txt that builds both with a C compiler and libm.
 /// The generated code allocates nothing, has no global mutable state, no recursion and no I/O
@@ -63,7 +64,10 @@ struct GeneratedController {
   std::string sample_period_source;
 };
 
-/// Checks that the case can be generated: an ExpressionPlant (plant and model the same), a
+/// Checks that the case can be generated: an ExpressionPlant, or a built-in plant with an
+/// expression form (BuiltinExpressionForm: lti, position, single-integrator,
+/// inverted-pendulum, quadrotor, unicycle-point-ahead without speed limit; plant and model the
+/// same), a
 /// lookahead `euler` or `rk4` with derivative method `integrator`, a loop `euler` or `rk4` with
 /// a step size (or a sample period), Newton step `lu` or `damped` for k <= 2 or `pinv` for
 /// k = 1, input limits a box only, no measurement noise or input delay, references constant,
