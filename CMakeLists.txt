@@ -83,7 +83,7 @@ endif()
 # required layers only.
 if(LOOKAHEAD_INSTALL)
   add_custom_target(installable)
-  foreach(installed IN ITEMS lookahead_core lookahead_reporting lookahead_expression lookahead_cases lookahead_sweep_cases
+  foreach(installed IN ITEMS lookahead_core lookahead_reporting lookahead_expression lookahead_codegen lookahead_cases lookahead_sweep_cases
                              lookahead_sweep_mpi lookahead_python)
     if(TARGET ${installed})
       add_dependencies(installable ${installed})

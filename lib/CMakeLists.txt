@@ -123,6 +123,17 @@ if(LOOKAHEAD_BUILD_EXPRESSIONS)
     PUBLIC lookahead_core
     PRIVATE PkgConfig::LOOKAHEAD_GINAC PkgConfig::LOOKAHEAD_MUPARSER)
   lookahead_set_warnings(lookahead_expression)
+  # The evaluator "compiled": the system's C compiler found now (LOOKAHEAD_CC overrides it at
+  # run time) and dlopen.
+  find_program(LOOKAHEAD_C_COMPILER NAMES cc gcc clang
+               DOC "C compiler for expression plants with the evaluator compiled")
+  if(NOT LOOKAHEAD_C_COMPILER)
+    set(LOOKAHEAD_C_COMPILER "")
+  endif()
+  set_source_files_properties(src/expression/compiled_plant.cc PROPERTIES
+    COMPILE_DEFINITIONS "LOOKAHEAD_DEFAULT_C_COMPILER=\"${LOOKAHEAD_C_COMPILER}\""
+    SKIP_UNITY_BUILD_INCLUSION ON)
+  target_link_libraries(lookahead_expression PRIVATE ${CMAKE_DL_LIBS})
   # A unity build like the core, except the file that includes GiNaC and the one that
   # instantiates the tape in Boost.Multiprecision (no other batch parses either).
   set_target_properties(lookahead_expression PROPERTIES UNITY_BUILD ${LOOKAHEAD_UNITY_BUILD}
@@ -131,6 +142,20 @@ if(LOOKAHEAD_BUILD_EXPRESSIONS)
                               src/expression/extended_precision_tape.cc
                               PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
   lookahead_record_unity_sources(lookahead_expression)
+
+  # Expression plants as C99 source (lookahead::codegen, codegen/plant_c_source.h): built with
+  # lookahead::expression, whose tape it prints.
+  # The generated controllers (codegen/controller_c_source.h) live here too: the controller
+  # around the plant's C, the reference's C (an expression reference through GiNaC's C printer,
+  # included only by src/codegen/ginac_c_printer.cc), the demo and its CMakeLists.txt.
+  lookahead_layer_sources(codegen lookahead_codegen_sources)
+  add_library(lookahead_codegen ${lookahead_codegen_sources})
+  add_library(lookahead::codegen ALIAS lookahead_codegen)
+  set_target_properties(lookahead_codegen PROPERTIES EXPORT_NAME codegen)
+  target_link_libraries(lookahead_codegen PUBLIC lookahead_expression lookahead_reporting lookahead_core
+                        PRIVATE PkgConfig::LOOKAHEAD_GINAC)
+  target_compile_definitions(lookahead_codegen PRIVATE LOOKAHEAD_CODEGEN_WITH_EXPRESSIONS)
+  lookahead_set_warnings(lookahead_codegen)
 endif()
 
 # Case files (lookahead::cases): a tracking case, its integrators and its analysis settings from

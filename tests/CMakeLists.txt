@@ -13,10 +13,16 @@ add_library(lookahead_test_utilities
   test_utilities/expect_invalid_argument.cc
   test_utilities/extended_lti_closed_form.cc
   test_utilities/singular_values.cc
+  test_utilities/c_program.cc
 )
 target_include_directories(lookahead_test_utilities PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lookahead_test_utilities PUBLIC lookahead::lookahead GTest::gtest)
 lookahead_set_warnings(lookahead_test_utilities)
+# The C compiler CMake found (lib/CMakeLists.txt, LOOKAHEAD_C_COMPILER) compiles the C a test
+# generates (test_utilities/c_program.h).
+set_source_files_properties(test_utilities/c_program.cc PROPERTIES
+  COMPILE_DEFINITIONS "LOOKAHEAD_TEST_C_COMPILER=\"${LOOKAHEAD_C_COMPILER}\""
+  SKIP_PRECOMPILE_HEADERS ON)
 # Test code compiles at -Og in Release: it checks the library (built at -O3) and spends little
 # time in its own code (the suite's test times do not change). -O1 compiled the two largest test
 # files in 24 % less CPU than -O3 (10.3 s against 13.6 s); -Og compiles three test batches in
@@ -246,6 +252,16 @@ if(TARGET lookahead_expression)
                        SOURCES test_utilities/allocation_counter
                        LINK lookahead::expression)
   endif()
+  # Expression plants as C (lookahead::codegen): the emitted C compiled by the system's C
+  # compiler and run against the tape.
+  if(LOOKAHEAD_C_COMPILER)
+    lookahead_add_test(codegen/plant_c_source_test LABELS unit LINK lookahead::codegen)
+    # The generated controllers of the quadrotor flights against the library; the refusals.
+    lookahead_add_test(codegen/controller_c_source_test LABELS codegen LINK lookahead::codegen)
+    # The evaluator "compiled": against the tape, the cache, bad compilers and caches, two
+    # threads and two processes.
+    lookahead_add_test(expression/compiled_plant_test LABELS unit LINK lookahead::expression)
+  endif()
 endif()
 
 # The NMPC baseline (lookahead::nmpc), when that target is built.
@@ -284,7 +300,10 @@ if(LOOKAHEAD_BUILD_STUDIES)
     set(out ${CMAKE_BINARY_DIR}/study-tests/${study})
     add_test(NAME study.${study}.quick
              COMMAND sh -c "mkdir -p '${CMAKE_BINARY_DIR}/study-tests' && rm -rf '${out}' && '$<TARGET_FILE:${study}>' --quick --out '${out}' > '${out}.stdout' && '$<TARGET_FILE:check_golden>' '${out}/summary.json' '${PROJECT_SOURCE_DIR}/data/golden/${study}.json'")
-    set_tests_properties(study.${study}.quick PROPERTIES LABELS study TIMEOUT 600)
+    # The evaluator "compiled" (the performance study's compiled expression pendulum) caches
+    # its shared objects under the build tree, never the real home.
+    set_tests_properties(study.${study}.quick PROPERTIES LABELS study TIMEOUT 600
+                         ENVIRONMENT "XDG_CACHE_HOME=${CMAKE_BINARY_DIR}/test-cache")
   endfunction()
 
   lookahead_add_study_test(platoon)
@@ -343,6 +362,18 @@ if(LOOKAHEAD_BUILD_STUDIES)
   set_tests_properties(study.contract PROPERTIES LABELS study TIMEOUT 600)
   if(TARGET performance)
     lookahead_add_study_test(performance)
+  endif()
+  # The generated C controllers (codegen) against track in sampled-data mode, compiled by the
+  # system's C compiler (tests/codegen/codegen_equality_test.py).
+  if(TARGET codegen AND Python3_Interpreter_FOUND)
+    if(LOOKAHEAD_C_COMPILER)
+      add_test(NAME codegen.equality
+               COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/codegen/codegen_equality_test.py
+                       $<TARGET_FILE_DIR:codegen> ${PROJECT_SOURCE_DIR}/data/cases
+                       ${CMAKE_CURRENT_SOURCE_DIR}/codegen ${CMAKE_BINARY_DIR}/codegen-tests)
+      set_tests_properties(codegen.equality PROPERTIES LABELS codegen TIMEOUT 600
+                           ENVIRONMENT "CC=${LOOKAHEAD_C_COMPILER}")
+    endif()
   endif()
   # The case-file programs: every paper case file against its study, the bad files
   # and flags, and a plant the toolkit does not ship (expression plants) against a compiled one.
