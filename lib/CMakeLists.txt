@@ -45,6 +45,7 @@ add_library(lookahead
   src/analysis/tolerance_proportionality.cc
   src/prediction/derivative_method.cc
   src/prediction/predictor.cc
+  src/prediction/second_order_sensitivities.cc
   src/control/reference.cc
   src/control/constant_reference.cc
   src/control/ramp_reference.cc

@@ -25,6 +25,8 @@ using expression_internal::kDynamics;
 using expression_internal::kDynamicsAndJacobians;
 using expression_internal::kOutput;
 using expression_internal::kOutputJacobian;
+using expression_internal::kOutputSecondDerivatives;
+using expression_internal::kDynamicsSecondDerivatives;
 
 // At most kMaxExpressionDimension entries of field (checked before any is parsed).
 void CheckDimension(const char* field, std::size_t size) {
@@ -167,6 +169,33 @@ std::vector<int> Jacobian(expression_internal::SymbolicModel& symbols,
   return ids;
 }
 
+// The ids of the Hessians of entries[i] in the first `variables` variables, laid out as the
+// columns of a variables x (rows variables) matrix, column-major (Plant's d2f and d2h layout):
+// entry (a, i variables + b) is d^2 entries[i] / (dv_a dv_b), each pair differentiated once.
+std::vector<int> Hessians(expression_internal::SymbolicModel& symbols,
+                          const std::vector<int>& entries, int variables) {
+  const auto m = static_cast<std::size_t>(variables);
+  std::vector<int> ids(entries.size() * m * m);
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    for (int b = 0; b < variables; ++b) {
+      const int first = symbols.Differentiate(entries[i], b);
+      for (int a = b; a < variables; ++a) {
+        const int id = symbols.Differentiate(first, a);
+        ids[a + m * (i * m + b)] = id;
+        ids[b + m * (i * m + a)] = id;
+      }
+    }
+  }
+  return ids;
+}
+
+// True when f's and h's second derivatives fit kMaxExpressionSecondDerivatives.
+bool SecondDerivativesFit(int n, int k, int p) {
+  const long long m = n + k;
+  return static_cast<long long>(n) * m * m + static_cast<long long>(p) * n * n <=
+         kMaxExpressionSecondDerivatives;
+}
+
 }  // namespace
 
 struct ExpressionPlant::Model {
@@ -175,6 +204,7 @@ struct ExpressionPlant::Model {
   int n = 0;
   int k = 0;
   int p = 0;
+  bool second_derivatives = false;  // programs kDynamicsSecondDerivatives and kOutput... exist
   expression_internal::Evaluation evaluation;
   std::shared_ptr<const ExtendedPrecisionModel> extended;  // holds the tape itself
   // Last: its evaluators refer to evaluation.
@@ -220,6 +250,11 @@ ExpressionPlant::ExpressionPlant(const ExpressionPlantSpec& spec)
       with_jacobians.push_back(id);
     }
     programs[kOutputJacobian] = Jacobian(symbols, h, 0, model.n, model.derivatives.dhdx);
+    model.second_derivatives = SecondDerivativesFit(model.n, model.k, model.p);
+    if (model.second_derivatives) {
+      programs.push_back(Hessians(symbols, f, model.n + model.k));
+      programs.push_back(Hessians(symbols, h, model.n));
+    }
     std::vector<std::string> variables = spec.states;
     variables.insert(variables.end(), spec.inputs.begin(), spec.inputs.end());
     model.evaluation = expression_internal::MakeEvaluation(
@@ -293,6 +328,29 @@ void ExpressionPlant::OutputJacobian(const VectorConstRef& x, MatrixRef dhdx) co
   const auto evaluator = model_->pool->Acquire();
   SetStates(*evaluator, x);
   CopyMatrix(evaluator->Run(kOutputJacobian), 0, dhdx);
+}
+
+bool ExpressionPlant::has_second_derivatives() const { return model_->second_derivatives; }
+
+void ExpressionPlant::DynamicsSecondDerivatives(double t, const VectorConstRef& x,
+                                                const VectorConstRef& u, MatrixRef d2f) const {
+  if (!model_->second_derivatives) {
+    Plant::DynamicsSecondDerivatives(t, x, u, d2f);  // refuses by name
+    return;
+  }
+  const auto evaluator = model_->pool->Acquire();
+  SetVariables(*evaluator, x, u);
+  CopyMatrix(evaluator->Run(kDynamicsSecondDerivatives), 0, d2f);
+}
+
+void ExpressionPlant::OutputSecondDerivatives(const VectorConstRef& x, MatrixRef d2h) const {
+  if (!model_->second_derivatives) {
+    Plant::OutputSecondDerivatives(x, d2h);
+    return;
+  }
+  const auto evaluator = model_->pool->Acquire();
+  SetStates(*evaluator, x);
+  CopyMatrix(evaluator->Run(kOutputSecondDerivatives), 0, d2h);
 }
 
 std::shared_ptr<const ExtendedPrecisionModel> ExpressionPlant::extended_precision_model() const {

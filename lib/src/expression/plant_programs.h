@@ -10,6 +10,9 @@ enum PlantProgram : int {
   kDynamicsAndJacobians = 1,  // f (n), df/dx (n x n), df/du (n x k)
   kOutput = 2,                // h (p)
   kOutputJacobian = 3,        // dh/dx (p x n)
+  // Only when the plant has second derivatives (kMaxExpressionSecondDerivatives):
+  kDynamicsSecondDerivatives = 4,  // d2f/dz2, m x (n m), z = (x, u), m = n + k
+  kOutputSecondDerivatives = 5,    // d2h/dx2, n x (p n)
 };
 
 }  // namespace lookahead::expression_internal

@@ -51,6 +51,15 @@ void LtiPlant::Output(const VectorConstRef& x, VectorRef y) const { y.noalias() 
 
 void LtiPlant::OutputJacobian(const VectorConstRef& /*x*/, MatrixRef dhdx) const { dhdx = C_; }
 
+void LtiPlant::DynamicsSecondDerivatives(double /*t*/, const VectorConstRef& /*x*/,
+                                         const VectorConstRef& /*u*/, MatrixRef d2f) const {
+  d2f.setZero();
+}
+
+void LtiPlant::OutputSecondDerivatives(const VectorConstRef& /*x*/, MatrixRef d2h) const {
+  d2h.setZero();
+}
+
 LtiPlant MakePositionWithDrag(double a, double ramp_slope) {
   RequireFinite("MakePositionWithDrag", "a", a);
   RequireFinite("MakePositionWithDrag", "ramp_slope", ramp_slope);

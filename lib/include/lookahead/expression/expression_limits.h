@@ -18,4 +18,10 @@ inline constexpr int kMaxExpressionNesting = 100;
 /// made (1,000 states take 5 s and 0.3 GB; 10,000 would take hours and 30 GB).
 inline constexpr int kMaxExpressionDimension = 1000;
 
+/// The most second derivatives an expression plant computes when it is made: n (n + k)^2 of f
+/// plus p n^2 of h (each Hessian entry once and mirrored, differentiated and compiled). A
+/// larger plant (e.g. 20 states and 5 inputs have 12,500 + p 400) is made without them:
+/// has_second_derivatives() is false and the second-order sensitivities refuse it by name.
+inline constexpr int kMaxExpressionSecondDerivatives = 20000;
+
 }  // namespace lookahead

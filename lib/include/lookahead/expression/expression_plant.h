@@ -115,6 +115,18 @@ class ExpressionPlant final : public Plant {
   bool has_analytic_output_jacobian() const override { return true; }
   void OutputJacobian(const VectorConstRef& x, MatrixRef dhdx) const override;
 
+  /// True unless the plant is too large for its second derivatives
+  /// (kMaxExpressionSecondDerivatives): then they were not computed.
+  bool has_second_derivatives() const override;
+  /// The exact Hessians of f in (x, u) (Plant's layout), differentiated twice by GiNaC when
+  /// the plant was made and evaluated from their own program; no allocation.
+  /// @throws std::invalid_argument naming the plant when has_second_derivatives() is false.
+  void DynamicsSecondDerivatives(double t, const VectorConstRef& x, const VectorConstRef& u,
+                                 MatrixRef d2f) const override;
+  /// The exact Hessians of h in x (Plant's layout), as DynamicsSecondDerivatives.
+  /// @throws std::invalid_argument naming the plant when has_second_derivatives() is false.
+  void OutputSecondDerivatives(const VectorConstRef& x, MatrixRef d2h) const override;
+
   /// f, df/dx, df/du, h and dh/dx in cpp_bin_float_50 (see above); holds what it needs, so it
   /// stays valid after the plant is gone.
   std::shared_ptr<const ExtendedPrecisionModel> extended_precision_model() const override;

@@ -61,6 +61,13 @@ class InvertedPendulumPlant final : public FixedSizePlant<InvertedPendulumPlant,
   void Output(const VectorConstRef& x, VectorRef y) const override;
   bool has_analytic_output_jacobian() const override { return true; }
   void OutputJacobian(const VectorConstRef& x, MatrixRef dhdx) const override;
+  bool has_second_derivatives() const override { return true; }
+  /// d2f (3 x 6, z = (x1, x2, u)): f_1 = x2 is linear, f_2 has the one nonzero entry
+  /// d^2 f_2 / dx1^2 = -a sin x1 (column 3 + 0, row 0).
+  void DynamicsSecondDerivatives(double t, const VectorConstRef& x, const VectorConstRef& u,
+                                 MatrixRef d2f) const override;
+  /// h = x1 is linear: d2h (2 x 2) is zero.
+  void OutputSecondDerivatives(const VectorConstRef& x, MatrixRef d2h) const override;
   /// The model in cpp_bin_float_50 from the templates above (defined in
   /// src/systems/extended_precision_models.cc).
   std::shared_ptr<const ExtendedPrecisionModel> extended_precision_model() const override;

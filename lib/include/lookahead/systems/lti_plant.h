@@ -32,6 +32,12 @@ class LtiPlant : public Plant {
   void Output(const VectorConstRef& x, VectorRef y) const override;
   bool has_analytic_output_jacobian() const override { return true; }
   void OutputJacobian(const VectorConstRef& x, MatrixRef dhdx) const override;
+  bool has_second_derivatives() const override { return true; }
+  /// f is affine in (x, u): d2f (m x (n m)) is zero.
+  void DynamicsSecondDerivatives(double t, const VectorConstRef& x, const VectorConstRef& u,
+                                 MatrixRef d2f) const override;
+  /// h = C x is linear: d2h (n x (p n)) is zero.
+  void OutputSecondDerivatives(const VectorConstRef& x, MatrixRef d2h) const override;
   /// The same plant in cpp_bin_float_50 (A, B, C, d converted exactly; defined in
   /// src/systems/extended_precision_models.cc).
   std::shared_ptr<const ExtendedPrecisionModel> extended_precision_model() const override;
