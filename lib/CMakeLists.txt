@@ -43,6 +43,7 @@ add_library(lookahead
   src/analysis/closed_loop_rest.cc
   src/analysis/reference_mp_prediction.cc
   src/analysis/tolerance_proportionality.cc
+  src/analysis/tracking_linearization.cc
   src/prediction/derivative_method.cc
   src/prediction/predictor.cc
   src/prediction/second_order_sensitivities.cc

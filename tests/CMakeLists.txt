@@ -232,6 +232,8 @@ if(TARGET lookahead_expression)
   lookahead_add_test(expression/expression_reference_test LABELS unit LINK lookahead::expression)
   lookahead_add_test(prediction/second_order_sensitivities_test LABELS unit sensitivity
                      LINK lookahead::expression)
+  lookahead_add_test(analysis/tracking_linearization_test LABELS unit sensitivity
+                     LINK lookahead::expression)
   lookahead_add_test(expression/expression_error_test LABELS unit LINK lookahead::expression)
   if(NOT LOOKAHEAD_SANITIZE)  # replaces malloc, as performance/allocation_test
     lookahead_add_test(expression/expression_allocation_test LABELS unit STANDALONE

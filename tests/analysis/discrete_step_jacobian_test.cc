@@ -143,13 +143,11 @@ TEST(DiscreteStepJacobianTest, FineStepsRecoverTheContinuousGrowthRateOfProposit
   }
 }
 
-TEST(DiscreteStepJacobianTest, StepOfATrackingCaseNeedsAFixedStepPlainLoop) {
+// Sampled-data cases are accepted (one sample; checked in tracking_linearization_test).
+TEST(DiscreteStepJacobianTest, StepOfATrackingCaseNeedsAFixedStepLoop) {
   ClosedLoopCase c = RampCase(1.0);
   c.loop.name = "cvodes-bdf";
   c.loop.step_size.reset();
-  EXPECT_THROW(LoopStepJacobianByFiniteDifference(c, 0.0, Vector::Zero(3)), std::invalid_argument);
-  c = RampCase(1.0);
-  c.sample_period = 0.05;
   EXPECT_THROW(LoopStepJacobianByFiniteDifference(c, 0.0, Vector::Zero(3)), std::invalid_argument);
   c = RampCase(1.0);
   EXPECT_THROW(LoopStepJacobianByFiniteDifference(c, 0.0, Vector::Zero(2)), std::invalid_argument);

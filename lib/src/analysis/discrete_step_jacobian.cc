@@ -7,6 +7,7 @@
 #include "lookahead/control/newton_flow_controller.h"
 #include "lookahead/core/validation.h"
 #include "lookahead/prediction/predictor.h"
+#include "lookahead/simulation/interval_integrators.h"
 
 namespace lookahead {
 
@@ -91,6 +92,45 @@ Matrix LoopStepJacobianByFiniteDifference(const ClosedLoopSystem& system, Integr
   return jacobian;
 }
 
+namespace {
+
+// One sample of the sampled-data loop, as Simulate runs it: the plant over [t, t + h] by the
+// loop integrator with u held, u + h u'(t, x, u); central differences of that map.
+Matrix SampleJacobianByFiniteDifference(const ClosedLoopCase& spec,
+                                        NewtonFlowController& controller, double t,
+                                        const VectorConstRef& z, double relative_step) {
+  constexpr const char* kContext = "LoopStepJacobianByFiniteDifference";
+  const int n = spec.plant->state_dimension();
+  const int k = spec.plant->input_dimension();
+  RequireDimension(kContext, "z", z.size(), n + k);
+  RequireFinite(kContext, "z", z);
+  RequirePositive(kContext, "relative_step", relative_step);
+  const double h = *spec.sample_period;
+  const std::unique_ptr<Integrator> integrator = MakeIntervalIntegrator(spec.loop, h);
+  Vector rate(k);
+  const auto sample = [&](Vector& point) {
+    controller.InputRate(t, point.head(n), point.tail(k), rate);
+    integrator->Advance(*spec.plant, t, t + h, point.tail(k), point.head(n));
+    point.tail(k) += h * rate;
+  };
+  Matrix jacobian(n + k, n + k);
+  Vector plus(n + k), minus(n + k);
+  for (int j = 0; j < n + k; ++j) {
+    const double step = relative_step * std::max(1.0, std::abs(z(j)));
+    plus = z;
+    minus = z;
+    plus(j) += step;
+    minus(j) -= step;
+    const double denominator = plus(j) - minus(j);
+    sample(plus);
+    sample(minus);
+    jacobian.col(j) = (plus - minus) / denominator;
+  }
+  return jacobian;
+}
+
+}  // namespace
+
 Matrix LoopStepJacobianByFiniteDifference(const ClosedLoopCase& spec, double t,
                                           const VectorConstRef& z, double relative_step) {
   const std::string context = "LoopStepJacobianByFiniteDifference: ClosedLoopCase " + spec.label;
@@ -100,16 +140,15 @@ Matrix LoopStepJacobianByFiniteDifference(const ClosedLoopCase& spec, double t,
     ThrowInvalidArgument(context, "loop", DescribeIntegrator(spec.loop),
                          "a fixed-step integrator with a step_size");
   }
-  if (spec.sample_period) {
-    ThrowInvalidArgument(context, "sample_period", FormatNumber(*spec.sample_period),
-                         "unset (one step of the plain loop)");
-  }
   PredictorConfig predictor_config;
   predictor_config.horizon = spec.T;
   predictor_config.lookahead = spec.lookahead;
   predictor_config.derivative_method = spec.sensitivity;
   Predictor predictor(spec.model ? *spec.model : *spec.plant, predictor_config);
   NewtonFlowController controller(predictor, *spec.reference, ControllerConfigOf(spec));
+  if (spec.sample_period) {
+    return SampleJacobianByFiniteDifference(spec, controller, t, z, relative_step);
+  }
   const ClosedLoopSystem system(controller, *spec.plant);  // the model predicts, the plant moves
   const std::unique_ptr<Integrator> integrator = MakeIntegrator(spec.loop);
   return LoopStepJacobianByFiniteDifference(system, *integrator, t, *spec.loop.step_size, z,

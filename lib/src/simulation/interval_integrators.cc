@@ -6,7 +6,7 @@
 
 namespace lookahead {
 
-std::unique_ptr<Integrator> MakeIntervalIntegrator(const IntegratorConfig& loop, double interval) {
+IntegratorConfig IntervalIntegratorConfig(const IntegratorConfig& loop, double interval) {
   IntegratorConfig config = loop;
   if (IsFixedStepIntegratorName(config.name) && config.step_size) {
     const double quotient = interval / *config.step_size;
@@ -16,7 +16,11 @@ std::unique_ptr<Integrator> MakeIntervalIntegrator(const IntegratorConfig& loop,
     config.step_size.reset();
     config.step_count = static_cast<int>(std::max(1.0, count));
   }
-  return MakeIntegrator(config);
+  return config;
+}
+
+std::unique_ptr<Integrator> MakeIntervalIntegrator(const IntegratorConfig& loop, double interval) {
+  return MakeIntegrator(IntervalIntegratorConfig(loop, interval));
 }
 
 IntervalIntegrators::IntervalIntegrators(const IntegratorConfig& loop, const FixedStepGrid& grid)

@@ -63,13 +63,16 @@ Matrix LoopStepJacobianByFiniteDifference(const ClosedLoopSystem& system, Integr
 
 /// The same Jacobian for a tracking case: one step of its loop integrator (spec.loop, fixed
 /// step with a step_size dt) on the closed loop of its predictor, controller and reference
-/// (the predictor of spec.model and the dynamics of spec.plant under model mismatch).
+/// (the predictor of spec.model and the dynamics of spec.plant under model mismatch). In
+/// sampled-data mode (spec.sample_period = h) one sample instead, as Simulate runs it: the
+/// controller's rate u' at (t, x, u), the plant over [t, t + h] by the loop integrator (a whole
+/// number of its steps) with u held, then u + h u'.
 /// For an LTI plant with a fixed-step lookahead, a constant alpha and a constant reference the
 /// step map is affine, so any step gives the exact Jacobian up to rounding (relative_step = 1 at
 /// z = 0 perturbs each coordinate by 1).
 /// @param z the point (x, u), size n + k.
 /// @throws std::invalid_argument when the case has no plant or reference, its loop integrator
-///   is not fixed-step with a step_size, it is sampled-data, z has the wrong size; as above.
+///   is not fixed-step with a step_size, z has the wrong size; as above.
 /// @param spec the case: plant, reference, controller and loop integrator.
 /// @param t the time the step starts at.
 /// @param relative_step the difference step relative to max(1, |z_j|), > 0.

@@ -19,6 +19,10 @@ namespace lookahead {
 /// @throws std::invalid_argument as MakeIntegrator.
 std::unique_ptr<Integrator> MakeIntervalIntegrator(const IntegratorConfig& loop, double interval);
 
+/// The settings MakeIntervalIntegrator builds from: `loop` with a fixed-step step_size replaced
+/// by the step_count of whole steps in `interval` (the rule above); other settings unchanged.
+IntegratorConfig IntervalIntegratorConfig(const IntegratorConfig& loop, double interval);
+
 /// The integrators of MakeIntervalIntegrator for the intervals of a grid: For(i) is the one
 /// for interval i (the last one's own when it is shorter than the others).
 class IntervalIntegrators {
