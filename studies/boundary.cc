@@ -8,7 +8,10 @@
 // of opposite sign; FindCaseBoundaries / FindCaseBoundariesInAlpha; the continuous loop's
 // crossings by an RK4 loop of step 0.005, recorded as confirmation_loop); and the (T, alpha) map
 // of the simulated loop's growth rate per unit time with the discrete and continuous
-// boundaries drawn over it ([analysis] map_T, map_alpha).
+// boundaries drawn over it ([analysis] map_T, map_alpha). A sampled-data case ([simulation]
+// sample_period h) adds the sampled loop's rows, with the plant's exact flow between samples and
+// with the case's loop integrator (the last, the map's loop): the crossings of the spectral
+// radius of the one-sample map at rest through 1.
 // Run:    boundary CASE.toml [--out DIR] [--quick] [--T T] [--alpha A] [--loop-integrator NAME]
 //         [--dt DT] [--lookahead-integrator NAME] [--lookahead-steps N] [--rtol R] [--atol A]
 //         [--sensitivity NAME]   (--quick: 60-point searches, a 20 x 20 map, 30 s checks)
@@ -18,6 +21,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -30,6 +34,7 @@
 #include "lookahead/analysis/case_boundary.h"
 #include "lookahead/analysis/closed_loop_stability.h"
 #include "lookahead/analysis/parameter_grid.h"
+#include "lookahead/analysis/sampled_loop_rest.h"
 #include "lookahead/analysis/stability_map.h"
 #include "lookahead/core/validation.h"
 #include "lookahead/io/csv_table.h"
@@ -59,6 +64,12 @@ double LoopStep(const ClosedLoopCase& c) {
   return resolved.output_step / resolved.loop.step_count.value_or(1);
 }
 
+// A row's loop in the table and CSV: the integrator, and the sample period when sampled.
+std::string LoopLabel(const BoundaryLoop& loop) {
+  if (!loop.sample_period) return loop.integrator;
+  return loop.integrator + " sampled h=" + FormatNumber(*loop.sample_period);
+}
+
 BoundaryRange Quick(BoundaryRange range, int points, bool quick) {
   if (quick) range.points = std::min(range.points, points);
   return range;
@@ -69,7 +80,14 @@ CaseBoundarySpec MakeSpec(const CaseFile& file, bool quick) {
   const ClosedLoopCase& c = file.closed_loop;
   CaseBoundarySpec spec = CaseBoundarySpecAtEquilibrium(file);
   spec.loops = {{"continuous", 0.0}};
-  if (LoopSchemeForIntegrator(c.loop.name) != LoopScheme::kContinuous) {
+  if (c.sample_period) {
+    // The sampled-data loop: with the plant's exact flow between samples, and with the case's
+    // loop integrator moving it (the loop the case simulates), last.
+    spec.loops.push_back({"continuous", 0.0, c.sample_period});
+    if (LoopSchemeForIntegrator(c.loop.name) != LoopScheme::kContinuous) {
+      spec.loops.push_back({c.loop.name, LoopStep(c), c.sample_period});
+    }
+  } else if (LoopSchemeForIntegrator(c.loop.name) != LoopScheme::kContinuous) {
     spec.loops.push_back({c.loop.name, LoopStep(c)});
   }
   spec.lookahead = {c.lookahead, c.sensitivity};
@@ -88,10 +106,34 @@ struct StabilityMapResult {
   std::vector<double> discrete_T, discrete_alpha, continuous_T, continuous_alpha;
 };
 
-// Per alpha column, the crossings in T of the loop's indicator, refined.
-void ColumnCrossings(ClosedLoopStabilityAnalyzer& analyzer, const LoopDiscretization& loop,
+// The growth rate per unit time of the map's loop at (T, alpha): a plain loop's from the
+// eigenvalues of J, a sampled loop's from its one-sample map (sampled_loop_rest.h).
+struct MapLoop {
+  LoopDiscretization discretization;
+  std::optional<BoundaryLoop> sampled;  // set for a sampled-data loop
+};
+
+std::function<double(double, double)> GrowthFunction(const ClosedLoopStabilityAnalyzer& prototype,
+                                                     const MapLoop& loop) {
+  std::shared_ptr<ClosedLoopStabilityAnalyzer> analyzer = prototype.Clone();
+  if (!loop.sampled) {
+    return [analyzer, loop](double T, double alpha) {
+      return analyzer->GrowthRate(loop.discretization, T, alpha);
+    };
+  }
+  auto indicator = std::make_shared<SampledLoopIndicator>(
+      analyzer->plant(), analyzer->equilibrium(), loop.sampled->integrator, loop.sampled->dt,
+      *loop.sampled->sample_period);
+  return [analyzer, indicator](double T, double alpha) {
+    return indicator->GrowthRate(*analyzer, T, alpha);
+  };
+}
+
+// Per alpha column, the crossings in T of the loop's growth rate, refined.
+void ColumnCrossings(const ClosedLoopStabilityAnalyzer& prototype, const MapLoop& loop,
                      const StabilityMapResult& map, const Matrix& values,
                      std::vector<double>& curve_T, std::vector<double>& curve_alpha) {
+  const std::function<double(double, double)> growth = GrowthFunction(prototype, loop);
   for (std::size_t j = 0; j < map.alpha.size(); ++j) {
     const double alpha = map.alpha[j];
     std::vector<double> column(map.T.size());
@@ -99,7 +141,7 @@ void ColumnCrossings(ClosedLoopStabilityAnalyzer& analyzer, const LoopDiscretiza
     BoundarySearchOptions search;
     search.absolute_tolerance = 1e-9;
     for (const Crossing& c : FindCrossingsFromSamples(
-             [&](double T) { return analyzer.Indicator(loop, T, alpha); }, map.T, column,
+             [&](double T) { return growth(T, alpha); }, map.T, column,
              search)) {
       curve_T.push_back(c.location);
       curve_alpha.push_back(alpha);
@@ -107,16 +149,13 @@ void ColumnCrossings(ClosedLoopStabilityAnalyzer& analyzer, const LoopDiscretiza
   }
 }
 
-Matrix GrowthGrid(const ClosedLoopStabilityAnalyzer& prototype, const LoopDiscretization& loop,
+Matrix GrowthGrid(const ClosedLoopStabilityAnalyzer& prototype, const MapLoop& loop,
                   const StabilityMapResult& map, ProgressReporter& progress, long long offset) {
   StabilityMapOptions options;
   options.progress = [&](long long done, long long) { progress.Update(offset + done); };
-  return EvaluateOnGrid(map.T, map.alpha, [&]() -> GridFunction {
-    std::shared_ptr<ClosedLoopStabilityAnalyzer> analyzer = prototype.Clone();
-    return [analyzer, loop](double T, double alpha) {
-      return analyzer->GrowthRate(loop, T, alpha);
-    };
-  }, options);
+  return EvaluateOnGrid(map.T, map.alpha,
+                        [&]() -> GridFunction { return GrowthFunction(prototype, loop); },
+                        options);
 }
 
 StabilityMapResult StabilityMap(const CaseBoundarySpec& spec, const CaseFile& file, bool quick,
@@ -131,11 +170,13 @@ StabilityMapResult StabilityMap(const CaseBoundarySpec& spec, const CaseFile& fi
   map.alpha = axis(a.map_alpha);
   ClosedLoopStabilityAnalyzer analyzer(*spec.plant, *spec.equilibrium, spec.lookahead);
   const BoundaryLoop& simulated = spec.loops.back();
-  const LoopDiscretization loop{LoopSchemeForIntegrator(simulated.integrator == "continuous"
-                                                            ? "cvodes-bdf"
-                                                            : simulated.integrator),
-                                simulated.dt > 0.0 ? simulated.dt : 1.0};
-  const LoopDiscretization continuous{LoopScheme::kContinuous, 1.0};
+  MapLoop loop{{LoopSchemeForIntegrator(simulated.integrator == "continuous"
+                                            ? "cvodes-bdf"
+                                            : simulated.integrator),
+                 simulated.dt > 0.0 ? simulated.dt : 1.0},
+                std::nullopt};
+  if (simulated.sample_period) loop.sampled = simulated;
+  const MapLoop continuous{{LoopScheme::kContinuous, 1.0}, std::nullopt};
   ProgressReporter progress(study, "map rows (T x alpha)", 2 * static_cast<long long>(map.T.size()));
   map.growth = GrowthGrid(analyzer, loop, map, progress, 0);
   const Matrix abscissa =
@@ -151,7 +192,7 @@ void RenderMap(const StabilityMapResult& map, const CaseFile& file, const CaseBo
   const double limit = std::max(1e-6, map.growth.cwiseAbs().maxCoeff());
   HeatMap heat;
   heat.title = file.closed_loop.label + ": growth rate per unit time of the simulated loop (" +
-               spec.loops.back().integrator + ")\nwhite points: the continuous loop's boundary, "
+               LoopLabel(spec.loops.back()) + ")\nwhite points: the continuous loop's boundary, "
                "black points: the simulated loop's (rate 0)";
   heat.x_label = "lookahead horizon T (s)";
   heat.y_label = "speed-up alpha";
@@ -190,7 +231,7 @@ void ConfirmContinuousCrossings(const CaseBoundarySpec& spec, std::vector<CaseBo
   const CaseBoundaryRow in_T = FindCaseBoundaries(fine).front();
   const CaseBoundaryRow in_alpha = FindCaseBoundariesInAlpha(fine).front();
   for (CaseBoundaryRow& row : rows) {
-    if (row.loop.integrator != "continuous") continue;
+    if (row.loop.integrator != "continuous" || row.loop.sample_period) continue;
     const CaseBoundaryRow& proxy = row.parameter == BoundaryParameter::kHorizon ? in_T : in_alpha;
     for (std::size_t i = 0; i < row.crossings.size(); ++i) {
       for (std::size_t j = 0; j < proxy.crossings.size(); ++j) {
@@ -201,23 +242,24 @@ void ConfirmContinuousCrossings(const CaseBoundarySpec& spec, std::vector<CaseBo
   }
 }
 
+
 // boundaries.csv and the stdout table: one line per crossing.
 void WriteBoundaries(const std::vector<CaseBoundaryRow>& rows, const std::filesystem::path& path) {
   CsvTable csv({"parameter", "loop", "dt", "p_star", "direction", "below", "growth_below",
                 "above", "growth_above", "confirmed"});
-  std::printf("%-6s %-12s %10s %20s %10s %10s\n", "param", "loop", "dt", "p*", "direction",
+  std::printf("%-6s %-26s %10s %20s %10s %10s\n", "param", "loop", "dt", "p*", "direction",
               "confirmed");
   for (const CaseBoundaryRow& row : rows) {
     const std::string parameter = BoundaryParameterName(row.parameter);
     for (std::size_t i = 0; i < row.crossings.size(); ++i) {
       const CrossingCheck& check = row.checks[i];
       const double confirmed = check.simulated ? (check.confirmed ? 1.0 : 0.0) : std::nan("");
-      csv.AddMixedRow({parameter, row.loop.integrator, row.loop.dt, row.crossings[i].location,
+      csv.AddMixedRow({parameter, LoopLabel(row.loop), row.loop.dt, row.crossings[i].location,
                        static_cast<double>(row.crossings[i].direction), check.below,
                        check.growth_rate_below, check.above, check.growth_rate_above,
                        confirmed});
-      std::printf("%-6s %-12s %10g %20.14g %10s %10s\n", parameter.c_str(),
-                  row.loop.integrator.c_str(), row.loop.dt, row.crossings[i].location,
+      std::printf("%-6s %-26s %10g %20.14g %10s %10s\n", parameter.c_str(),
+                  LoopLabel(row.loop).c_str(), row.loop.dt, row.crossings[i].location,
                   row.crossings[i].direction > 0 ? "unstable" : "stable",
                   check.simulated ? (check.confirmed ? "yes" : "NO") : "not run");
     }
@@ -241,7 +283,7 @@ int Run(const StudyOptions& options, const CaseProgram& program) {
   summary.root()["boundaries"] = nlohmann::json::array();
   for (const CaseBoundaryRow& row : rows) {
     nlohmann::json json = CaseBoundaryRowToJson(row);
-    if (row.loop.integrator == "continuous") {
+    if (row.loop.integrator == "continuous" && !row.loop.sample_period) {
       json["confirmation_loop"] = "rk4 dt=" + FormatNumber(kFineLoopStep);
     }
     summary.root()["boundaries"].push_back(json);
@@ -249,6 +291,10 @@ int Run(const StudyOptions& options, const CaseProgram& program) {
   summary.root()["map"] = {{"T", map.T},
                            {"alpha", map.alpha},
                            {"simulated_loop", spec.loops.back().integrator},
+                           {"simulated_loop_sample_period",
+                            spec.loops.back().sample_period
+                                ? nlohmann::json(*spec.loops.back().sample_period)
+                                : nlohmann::json()},
                            {"discrete_T_star", map.discrete_T},
                            {"discrete_alpha", map.discrete_alpha},
                            {"continuous_T_star", map.continuous_T},
@@ -300,10 +346,6 @@ int main(int argc, char** argv) {
     if (!file.memoryless_plant) RefuseControllerVariants(file, options);
     if (file.memoryless_plant) {
       file.Fail("plant.type", "boundary needs a plant with state and a lookahead");
-    }
-    if (file.closed_loop.sample_period) {
-      file.Fail("simulation.sample_period", "boundary analyses the loop integrated with its step "
-                                            "dt; a sampled-data loop is not analysed");
     }
     CaseEquilibriumTarget(file);
   };

@@ -5,12 +5,15 @@
 #include <cmath>
 #include <exception>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <utility>
 
 #include "lookahead/analysis/envelope_growth_rate.h"
 #include "lookahead/analysis/parameter_grid.h"
+#include "lookahead/analysis/sampled_loop_rest.h"
+#include "lookahead/analysis/spectral.h"
 #include "lookahead/control/constant_reference.h"
 #include "lookahead/core/interruption.h"
 #include "lookahead/core/validation.h"
@@ -117,7 +120,16 @@ void ValidateSpec(const CaseBoundarySpec& spec, BoundaryParameter parameter) {
     if (IsFixedStepIntegratorName(loop.integrator)) {
       RequirePositive(kCaseBoundaryContext, field + ".dt", loop.dt);
     }
+    if (loop.sample_period) {
+      RequirePositive(kCaseBoundaryContext, field + ".sample_period", *loop.sample_period);
+    }
   }
+}
+
+// The indicator of a sampled row (sampled_loop_rest.h).
+SampledLoopIndicator MakeSampledIndicator(const Plant& plant, const Equilibrium& point,
+                                          const BoundaryLoop& loop) {
+  return SampledLoopIndicator(plant, point, loop.integrator, loop.dt, *loop.sample_period);
 }
 
 std::vector<double> Grid(const BoundaryRange& range) {
@@ -140,8 +152,13 @@ double EstimatedCost(const CaseBoundaryRow& row, double T, double t_final) {
   const double steps = lookahead.step_size
                            ? std::ceil(T / *lookahead.step_size)
                            : static_cast<double>(lookahead.step_count.value_or(100));
-  return t_final / row.loop.dt * StagesPerFixedStep(row.loop.integrator) * steps *
-         StagesPerFixedStep(lookahead.name);
+  const double lookahead_cost = steps * StagesPerFixedStep(lookahead.name);
+  if (row.loop.sample_period) {  // one lookahead per sample, the plant between samples
+    const double h = *row.loop.sample_period;
+    return t_final / h *
+           (lookahead_cost + std::ceil(h / row.loop.dt) * StagesPerFixedStep(row.loop.integrator));
+  }
+  return t_final / row.loop.dt * StagesPerFixedStep(row.loop.integrator) * lookahead_cost;
 }
 
 // The (T, alpha) of a row at parameter value p.
@@ -153,7 +170,10 @@ std::pair<double, double> At(const CaseBoundaryRow& row, double p) {
 // Why a row's crossings are not simulated, or empty when they are.
 std::string SkipReason(const CaseBoundarySpec& spec, const CaseBoundaryRow& row, double p) {
   const BoundaryConfirmation& c = spec.confirmation;
-  if (row.discretization.scheme == LoopScheme::kContinuous) {
+  if (row.loop.sample_period && row.loop.integrator == "continuous") {
+    return "not simulated: the exact plant flow between samples is an analysis device";
+  }
+  if (!row.loop.sample_period && row.discretization.scheme == LoopScheme::kContinuous) {
     return "not simulated: the continuous loop has no step";
   }
   if (IsExactLookahead(row.lookahead) && !c.simulate_exact_lookahead) {
@@ -178,9 +198,14 @@ CrossingCheck Confirm(const CaseBoundarySpec& spec, const CaseBoundaryRow& row,
     const ClosedLoopCaseRun run = RunClosedLoopCase(BoundaryCheckCase(spec, row.loop, T, alpha));
     return DeviationGrowthRate(run.result, spec.target(c.output), c.fit_start, c.output);
   };
+  std::optional<SampledLoopIndicator> sampled;
+  if (row.loop.sample_period) {
+    sampled.emplace(MakeSampledIndicator(analyzer.plant(), analyzer.equilibrium(), row.loop));
+  }
   auto predicted_rate = [&](double p) {
     const auto [T, alpha] = At(row, p);
-    return analyzer.GrowthRate(row.discretization, T, alpha);
+    return sampled ? sampled->GrowthRate(analyzer, T, alpha)
+                   : analyzer.GrowthRate(row.discretization, T, alpha);
   };
   check.growth_rate_below = simulated_rate(check.below);
   check.growth_rate_above = simulated_rate(check.above);
@@ -265,17 +290,20 @@ std::vector<CaseBoundaryRow> Search(const CaseBoundarySpec& spec, BoundaryParame
     row.discretization = Discretize(loop);
     row.lookahead = spec.lookahead;
     row.analytic = spec.analytic;
+    std::optional<SampledLoopIndicator> sampled;
+    if (loop.sample_period) sampled.emplace(MakeSampledIndicator(*spec.plant, point, loop));
+    auto indicator = [&](double p) {
+      PollInterruption(kCaseBoundaryContext);
+      const auto [T, alpha] = at(p);
+      return sampled ? sampled->SpectralRadius(analyzer, T, alpha) - 1.0
+                     : analyzer.Indicator(row.discretization, T, alpha);
+    };
     std::vector<double> values(grid.size());
     for (std::size_t i = 0; i < grid.size(); ++i) {
-      values[i] = StabilityIndicator(row.discretization, eigenvalues[i]);
+      values[i] = sampled ? indicator(grid[i])
+                          : StabilityIndicator(row.discretization, eigenvalues[i]);
     }
-    row.crossings = FindCrossingsFromSamples(
-        [&](double p) {
-          PollInterruption(kCaseBoundaryContext);
-          const auto [T, alpha] = at(p);
-          return analyzer.Indicator(row.discretization, T, alpha);
-        },
-        grid, values, spec.search);
+    row.crossings = FindCrossingsFromSamples(indicator, grid, values, spec.search);
     rows.push_back(std::move(row));
   }
   ConfirmAll(spec, analyzer, rows);
@@ -334,6 +362,12 @@ ClosedLoopCase BoundaryCheckCase(const CaseBoundarySpec& spec, const BoundaryLoo
   check.u0 = point.u;
   check.t_final = c.t_final;
   check.output_step = std::max(loop.dt, c.output_step);
+  if (loop.sample_period) {
+    RequirePositive(kCaseBoundaryContext, "loop.sample_period", *loop.sample_period);
+    const double h = *loop.sample_period;
+    check.sample_period = h;
+    check.output_step = h * std::max(1.0, std::round(check.output_step / h));
+  }
   check.error_window = {0.0, c.t_final};
   return check;
 }
@@ -353,6 +387,7 @@ nlohmann::json CaseBoundaryRowToJson(const CaseBoundaryRow& row) {
   j["loop_integrator"] = row.loop.integrator;
   j["dt"] = row.discretization.scheme == LoopScheme::kContinuous ? nlohmann::json()
                                                                  : nlohmann::json(row.loop.dt);
+  if (row.loop.sample_period) j["sample_period"] = *row.loop.sample_period;
   j["lookahead_integrator"] = exact ? std::string("exact") : lookahead.name;
   j["lookahead_steps"] = fixed_step && !lookahead.step_size
                              ? nlohmann::json(lookahead.step_count.value_or(100))

@@ -16,6 +16,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -32,11 +33,24 @@ namespace lookahead {
 
 /// One loop whose boundary is searched.
 struct BoundaryLoop {
+  /// The paper's loop: euler, dt = 0.01, not sampled.
+  BoundaryLoop() = default;
+  /// A loop of integrator and step dt, sampled-data when sample_period is set.
+  BoundaryLoop(std::string integrator_name, double step,
+               std::optional<double> sample = std::nullopt)
+      : integrator(std::move(integrator_name)), dt(step), sample_period(sample) {}
+
   /// "continuous" (the exact flow of z' = F(z), the dt -> 0 limit) or a loop integrator name
   /// (IntegratorNames()): euler is analysed as forward Euler, rk4 and odeint-rk4 as RK4, both
   /// with step dt; an adaptive integrator is analysed as the continuous loop.
   std::string integrator = "euler";
   double dt = 0.01;  ///< the loop step, > 0 for a fixed-step integrator; ignored otherwise
+  /// The sampled-data loop when set (> 0): the controller updates every sample_period h with
+  /// u held in between, and `integrator` moves the plant over each sample ("continuous": its
+  /// exact flow; a fixed-step name: that scheme with step dt, a whole number of steps per
+  /// sample). Analysed by the one-sample map's exact Jacobian at rest (sampled_loop_rest.h):
+  /// indicator rho(M) - 1, growth rate ln(rho(M)) / h.
+  std::optional<double> sample_period;
 };
 
 /// The most points of a BoundaryRange: each is one closed-loop stability evaluation, and
@@ -156,13 +170,15 @@ std::vector<CaseBoundaryRow> FindCaseBoundariesInAlpha(const CaseBoundarySpec& s
 
 /// The tracking case a confirming simulation runs at (T, alpha) with `loop`: spec's plant,
 /// constant reference spec.target, lookahead and confirmation settings (x0 = x* + perturbation
-/// e_1, u0 = u*, t_final, output step max(dt, output_step), error window [0, t_final]).
+/// e_1, u0 = u*, t_final, output step max(dt, output_step), error window [0, t_final]). A
+/// sampled loop runs in sampled-data mode, its output step the nearest whole number (>= 1) of
+/// samples to that.
 /// @throws std::invalid_argument as FindCaseBoundaries.
 ClosedLoopCase BoundaryCheckCase(const CaseBoundarySpec& spec, const BoundaryLoop& loop,
                                  double T, double alpha);
 
 /// The row as JSON: plant, alpha (search in T) or T (search in alpha), loop_integrator, dt
-/// (null for the continuous loop), lookahead_integrator ("exact" for the analytic method),
+/// (null for the continuous loop), sample_period (only for a sampled loop), lookahead_integrator ("exact" for the analytic method),
 /// lookahead_steps (null unless fixed-step by count; lookahead_step_size when by size),
 /// sensitivity_method, rtol and atol (adaptive lookahead), then with P = "T" or "alpha":
 /// P_star (the crossings), crossing_directions, P_star_analytic, P_star_minus_analytic (the
