@@ -45,6 +45,7 @@ add_library(lookahead
   src/analysis/tolerance_proportionality.cc
   src/analysis/tracking_linearization.cc
   src/analysis/sampled_loop_rest.cc
+  src/analysis/tracking_lyapunov.cc
   src/prediction/derivative_method.cc
   src/prediction/predictor.cc
   src/prediction/second_order_sensitivities.cc

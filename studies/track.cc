@@ -15,7 +15,9 @@
 // Writes: DIR/summary.json (the case file, the overrides, the case's params and metrics),
 //         DIR/<label>.csv (t, x, u, y, r, error, u'), DIR/track_output.{png,svg} (y and r),
 //         DIR/track_error.{png,svg} (|r - y| on a log axis), DIR/track_input.{png,svg} (u),
-//         DIR/track_input_rate.{png,svg} (u'); a table on stdout.
+//         DIR/track_input_rate.{png,svg} (u'); a table on stdout. With [analysis]
+//         lyapunov_window = [a, b]: the loop's finite-time Lyapunov exponents over it
+//         (ComputeTrackingLyapunovExponents), printed and as summary.json lyapunov_exponents.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -27,6 +29,9 @@
 #include "common/closed_loop_study.h"
 #include "common/figure_outputs.h"
 #include "common/study_options.h"
+#include "lookahead/analysis/tracking_linearization.h"
+#include "lookahead/analysis/tracking_lyapunov.h"
+#include "lookahead/integrators/integrator_config.h"
 #include "lookahead/io/csv_table.h"
 #include "lookahead/io/gnuplot_figure.h"
 #include "lookahead/io/json_summary.h"
@@ -98,10 +103,58 @@ void AddOutputs(JsonSummary& summary, const FigureOutputs& figures,
   summary.root()["figures_not_drawn"] = figures.NotDrawnJson();
 }
 
+// [analysis] lyapunov_window: the finite-time Lyapunov exponents of the loop over it, printed
+// and in the summary's lyapunov_exponents.
+void AddLyapunovExponents(const StudyOptions& options, const CaseFile& file,
+                          JsonSummary& summary) {
+  if (!file.analysis.lyapunov_window) return;
+  const std::array<double, 2>& window = *file.analysis.lyapunov_window;
+  const TrackingLyapunovExponents lyapunov =
+      ComputeTrackingLyapunovExponents(file.closed_loop, window);
+  summary.root()["lyapunov_exponents"] = {
+      {"exponents", VectorToJson(lyapunov.exponents)},
+      {"requested_window", {window[0], window[1]}},
+      {"window", {lyapunov.window_start, lyapunov.window_end}},
+      {"steps", lyapunov.steps},
+      {"step", lyapunov.step},
+      {"sampled", file.closed_loop.sample_period.has_value()},
+      {"diverged", lyapunov.diverged},
+      {"exact_second_derivatives", lyapunov.exact_second_derivatives}};
+  std::printf("%s: Lyapunov exponents over [%g, %g] (%lld steps of %g s)%s:", options.study.c_str(),
+              lyapunov.window_start, lyapunov.window_end, lyapunov.steps, lyapunov.step,
+              lyapunov.diverged ? ", diverged before the end" : "");
+  for (Eigen::Index i = 0; i < lyapunov.exponents.size(); ++i) {
+    std::printf(" %.6g", lyapunov.exponents[i]);
+  }
+  std::printf(" 1/s\n");
+}
+
+// The window's case must have a step map with a linearisation: refused before anything runs.
+void ValidateLyapunovWindow(const CaseFile& file) {
+  if (!file.analysis.lyapunov_window) return;
+  if (file.is_nmpc()) {
+    file.Fail("analysis.lyapunov_window", "the NMPC loop has no linearisation here; remove the "
+                                          "key");
+  }
+  const ClosedLoopCase& c = file.closed_loop;
+  if (!c.sample_period && !IsFixedStepIntegratorName(c.loop.name)) {
+    file.Fail("analysis.lyapunov_window",
+              "needs a step map: loop.name = \"" + c.loop.name +
+                  "\" is adaptive (use euler, rk4 or odeint-rk4, or a sampled-data loop)");
+  }
+  try {
+    const TrackingLinearization linearization(c);
+  } catch (const std::invalid_argument& error) {
+    file.Fail("analysis.lyapunov_window", std::string("the loop has no linearisation: ") +
+                                              error.what());
+  }
+}
+
 int RunClosedLoop(const StudyOptions& options, const CaseProgram& program) {
   const ClosedLoopCaseRun run = RunCases(options.study, {program.file().closed_loop}).front();
   JsonSummary summary(options.study, options.command_line);
   program.Describe(summary, options);
+  AddLyapunovExponents(options, program.file(), summary);
   nlohmann::json json = ClosedLoopCaseToJson(run);
   const SimulationResult& r = run.result;
   json["metrics"]["max_abs_error"] =
@@ -244,6 +297,7 @@ int main(int argc, char** argv) {
           "[controller] keys.",
           [&](const StudyOptions& options) {
             program.Load(options);
+            if (!program.file().memoryless_plant) ValidateLyapunovWindow(program.file());
 #ifndef LOOKAHEAD_TRACK_WITH_NMPC
             if (program.file().is_nmpc()) {
               program.file().Fail("controller.kind",

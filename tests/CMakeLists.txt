@@ -154,6 +154,7 @@ lookahead_add_test(analysis/tolerance_proportionality_test LABELS unit sensitivi
 lookahead_add_test(analysis/closed_loop_stability_test LABELS unit)
 lookahead_add_test(analysis/closed_loop_rest_test LABELS unit)
 lookahead_add_test(analysis/sampled_loop_rest_test LABELS unit sensitivity)
+lookahead_add_test(analysis/tracking_lyapunov_test LABELS unit sensitivity)
 lookahead_add_test(prediction/predictor_test LABELS unit sensitivity)
 lookahead_add_test(control/reference_test LABELS unit)
 lookahead_add_test(control/gain_schedule_test LABELS unit)

@@ -2,6 +2,7 @@
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
+#include <array>
 #include <memory>
 #include <optional>
 #include <string>
@@ -9,6 +10,7 @@
 
 #include "bindings.h"
 #include "interruption.h"
+#include "lookahead/analysis/tracking_lyapunov.h"
 #include "lookahead/cases/case_file.h"
 #include "lookahead/simulation/closed_loop_case.h"
 
@@ -125,6 +127,31 @@ py::object RunCase(py::handle case_or_path, const OverrideArguments& arguments) 
   return WrapSimulationRun(std::move(run), loaded->plant_object, loaded->reference_object);
 }
 
+// The finite-time Lyapunov exponents of a case's loop over window (tracking_lyapunov.h).
+py::dict LyapunovExponents(py::handle case_or_path, const std::array<double, 2>& window) {
+  std::unique_ptr<PythonCase> loaded;
+  if (py::isinstance<PythonCase>(case_or_path)) {
+    loaded = WrapCase(case_or_path.cast<const PythonCase&>().file);
+  } else {
+    loaded = LoadCase(case_or_path);
+  }
+  if (loaded->file.is_nmpc() || loaded->file.memoryless_plant) {
+    throw py::value_error(loaded->file.source +
+                          ": lyapunov_exponents needs a Newton-flow loop of plant and lookahead");
+  }
+  const TrackingLyapunovExponents result = RunInterruptible(
+      [&] { return ComputeTrackingLyapunovExponents(loaded->file.closed_loop, window); });
+  py::dict out;
+  out["exponents"] = std::vector<double>(result.exponents.data(),
+                                         result.exponents.data() + result.exponents.size());
+  out["window"] = py::make_tuple(result.window_start, result.window_end);
+  out["steps"] = result.steps;
+  out["step"] = result.step;
+  out["diverged"] = result.diverged;
+  out["exact_second_derivatives"] = result.exact_second_derivatives;
+  return out;
+}
+
 constexpr const char* kRunCaseDoc = R"doc(
 Runs the tracking case of a case file (TOML; data/cases/README.md) as the
 program `track` does: plant, reference, controller, loop and lookahead integrators and
@@ -163,6 +190,13 @@ void BindCase(py::module_& module) {
                              [](const Case& c) { return c.file.closed_loop.error_window; })
       .def_property_readonly("is_memoryless",
                              [](const Case& c) { return c.file.memoryless_plant != nullptr; });
+  module.def("lyapunov_exponents", &LyapunovExponents, py::arg("case"), py::arg("window"),
+             "Finite-time Lyapunov exponents (1/s, largest first) of the case's simulated loop "
+             "over window = (a, b), by the QR method over its steps "
+             "(ComputeTrackingLyapunovExponents). case: a path or a Case. Returns a dict: "
+             "exponents, window (on the steps' grid), steps, step, diverged, "
+             "exact_second_derivatives. ValueError on a bad window or a loop without a "
+             "linearisation (feed-forward law, input limits, adaptive loop integrator).");
   module.def("load_case", &LoadCase, py::arg("path"),
              "Reads and parses a case file (TOML). CaseFileError (a ValueError, "
              "'FILE:LINE:COLUMN: key: message') on anything wrong.");

@@ -131,7 +131,8 @@ TEST(SampledLoopRest, BoundaryInAlphaIsTheClosedFormsAndSimulationsConfirmIt) {
   ASSERT_FALSE(rows[1].crossings.empty());
   for (const CrossingCheck& check : rows[1].checks) {
     EXPECT_TRUE(check.simulated) << check.note;
-    EXPECT_TRUE(check.confirmed) << check.below << " " << check.growth_rate_below << " " << check.predicted_below << " " << check.above << " " << check.growth_rate_above << " " << check.predicted_above;
+    EXPECT_TRUE(check.confirmed) << check.below << " " << check.growth_rate_below << " "
+                                 << check.above << " " << check.growth_rate_above;
   }
   EXPECT_EQ(CaseBoundaryRowToJson(rows[1])["sample_period"], 0.1);
 }

@@ -91,6 +91,8 @@ expect_bad directory boundary directory.toml "directory.toml: a directory, not a
 expect_bad large compare large.toml "large.toml: the case file is larger than the limit of 1048576 bytes"
 { cat good.toml; printf '[analysis]\nmap_T = { min = 0.1, max = 1, points = 100000 }\nmap_alpha = { min = 0.1, max = 1, points = 100000 }\n'; } > large_map.toml
 expect_bad large_map boundary large_map.toml "large_map.toml:19:13: analysis.map_alpha: the (T, alpha) map would have 100000 x 100000 points; the limit is 1000000"
+{ cat good.toml; printf '[analysis]\nlyapunov_window = [1.0, 9.0]\n'; } > lyapunov_late.toml
+expect_bad lyapunov_late track lyapunov_late.toml "lyapunov_late.toml:18:19: analysis.lyapunov_window: must be inside [0, t_final = 5]"
 # Flags over the file: named, never ignored.
 expect_bad flag_T track good.toml "Invalid command line: --T" --T 0
 expect_bad flag_analytic track good.toml "Invalid command line: --sensitivity analytic" --sensitivity analytic

@@ -102,3 +102,18 @@ def test_a_device_or_a_directory_is_refused_as_the_case_file(tmp_path):
     with pytest.raises(lookahead.CaseFileError) as raised:
         lookahead.load_case(str(tmp_path))
     assert "a directory, not a case file" in str(raised.value)
+
+
+def test_lyapunov_exponents_of_the_fig5_cases_change_sign_with_alpha():
+    """Paper Fig. 5 at T = 0.15: alpha = 20 tracks (largest exponent < 0), alpha = 1 loses the
+    reference (> 0); the exponents are sorted and a bad window raises ValueError."""
+    fast = lookahead.lyapunov_exponents(
+        os.path.join(CASES, "pendulum_sine_T0.15_alpha20_preview_ahead.toml"), (5.0, 35.0))
+    slow = lookahead.lyapunov_exponents(
+        os.path.join(CASES, "pendulum_sine_T0.15_preview_ahead.toml"), (0.0, 35.0))
+    assert fast["exponents"][0] < 0 < slow["exponents"][0]
+    assert fast["exponents"] == sorted(fast["exponents"], reverse=True)
+    assert fast["steps"] == 3000 and not fast["diverged"] and fast["exact_second_derivatives"]
+    with pytest.raises(ValueError, match="window"):
+        lookahead.lyapunov_exponents(
+            os.path.join(CASES, "pendulum_sine_T0.15_alpha20_preview_ahead.toml"), (5.0, 99.0))

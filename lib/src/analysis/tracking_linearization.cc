@@ -17,7 +17,7 @@ namespace lookahead {
 namespace {
 
 // The least reciprocal condition of G_u accepted (as LinearizeClosedLoop).
-constexpr double kMinReciprocalCondition = 1e-14;
+constexpr double kLinearizationMinReciprocalCondition = 1e-14;
 
 void RefuseVariants(const ClosedLoopCase& spec) {
   const std::string context = "TrackingLinearization: case " + spec.label;
@@ -147,8 +147,8 @@ void TrackingLinearization::SolveLaw(double t) {
   e_ = r_ - g_;
   lu_.compute(gz_.rightCols(k_));
   const double rcond = lu_.rcond();
-  if (!(rcond >= kMinReciprocalCondition)) {
-    throw SingularJacobianError(t, rcond, kMinReciprocalCondition);
+  if (!(rcond >= kLinearizationMinReciprocalCondition)) {
+    throw SingularJacobianError(t, rcond, kLinearizationMinReciprocalCondition);
   }
   w_ = lu_.solve(e_);
 }

@@ -123,7 +123,7 @@ BoundaryRange ReadRange(std::optional<SectionReader> range, BoundaryRange value)
 }
 
 // [analysis]: error_window, target, T_range, alpha_range, map_T, map_alpha,
-// confirmation_t_final.
+// confirmation_t_final, lyapunov_window.
 void ReadAnalysis(std::optional<SectionReader> analysis, CaseFile& file, int k, bool memoryless) {
   ClosedLoopCase& c = file.closed_loop;
   c.error_window = {0.0, c.t_final};
@@ -133,7 +133,7 @@ void ReadAnalysis(std::optional<SectionReader> analysis, CaseFile& file, int k, 
   }
   if (memoryless) {
     for (const char* key : {"target", "T_range", "alpha_range", "map_T", "map_alpha",
-                            "confirmation_t_final"}) {
+                            "confirmation_t_final", "lyapunov_window"}) {
       analysis->Refuse(key, kMemoryless);
     }
   }
@@ -151,8 +151,15 @@ void ReadAnalysis(std::optional<SectionReader> analysis, CaseFile& file, int k, 
   }
   a.confirmation_t_final = analysis->Number("confirmation_t_final", a.confirmation_t_final);
   if (!(a.confirmation_t_final > 0.0)) analysis->FailAt("confirmation_t_final", "must be > 0");
+  if (std::optional<Vector> window = analysis->OptionalVector("lyapunov_window", 2)) {
+    a.lyapunov_window = std::array<double, 2>{(*window)(0), (*window)(1)};
+    if (!(0.0 <= (*window)(0) && (*window)(0) < (*window)(1) && (*window)(1) <= c.t_final)) {
+      analysis->FailAt("lyapunov_window", "must be inside [0, t_final = " +
+                                              FormatNumber(c.t_final) + "], a < b");
+    }
+  }
   analysis->Finish({"error_window", "target", "T_range", "alpha_range", "map_T", "map_alpha",
-                    "confirmation_t_final"});
+                    "confirmation_t_final", "lyapunov_window"});
 }
 
 // "step_size" of "loop: Invalid IntegratorConfig: step_size = 0; must be > 0".

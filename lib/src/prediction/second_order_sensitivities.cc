@@ -7,10 +7,12 @@
 namespace lookahead {
 namespace {
 
-constexpr const char* kContext = "SecondOrderSensitivityIntegrator";
+constexpr const char* kSecondOrderContext = "SecondOrderSensitivityIntegrator";
 
 void RequireFiniteEntries(const char* name, const VectorConstRef& v) {
-  if (!v.allFinite()) ThrowInvalidArgument(kContext, name, "(a non-finite entry)", "finite");
+  if (!v.allFinite()) {
+    ThrowInvalidArgument(kSecondOrderContext, name, "(a non-finite entry)", "finite");
+  }
 }
 
 }  // namespace
@@ -31,7 +33,8 @@ SecondOrderSensitivityIntegrator::SecondOrderSensitivityIntegrator(const Plant& 
       k_(plant.input_dimension()),
       m_(n_ + k_) {
   if (!plant.has_second_derivatives()) {
-    throw std::invalid_argument("Invalid " + std::string(kContext) + ": plant '" + plant.name() +
+    throw std::invalid_argument("Invalid " + std::string(kSecondOrderContext) + ": plant '" +
+                                plant.name() +
                                 "' has no second derivatives (has_second_derivatives() is false)");
   }
   X_.resize(n_);
@@ -71,12 +74,12 @@ void SecondOrderSensitivityIntegrator::Integrate(double t0, double t1,
                                                  const VectorConstRef& x0,
                                                  const VectorConstRef& u,
                                                  SecondOrderSensitivities& out) {
-  RequireFinite(kContext, "t0", t0);
-  RequireFinite(kContext, "t1", t1);
-  if (!(t1 > t0)) ThrowInvalidArgument(kContext, "t1", FormatNumber(t1), "> t0");
+  RequireFinite(kSecondOrderContext, "t0", t0);
+  RequireFinite(kSecondOrderContext, "t1", t1);
+  if (!(t1 > t0)) ThrowInvalidArgument(kSecondOrderContext, "t1", FormatNumber(t1), "> t0");
   ValidateFixedStepSettings(settings);
-  RequireDimension(kContext, "x0", x0.size(), n_);
-  RequireDimension(kContext, "u", u.size(), k_);
+  RequireDimension(kSecondOrderContext, "x0", x0.size(), n_);
+  RequireDimension(kSecondOrderContext, "u", u.size(), k_);
   RequireFiniteEntries("x0", x0);
   RequireFiniteEntries("u", u);
   out.x = x0;

@@ -34,6 +34,7 @@
 /// The parser (toml++) and the expression plants (GiNaC, muParser) are compiled into this
 /// target's sources only; this header includes neither.
 
+#include <array>
 #include <cstddef>
 #include <filesystem>
 #include <map>
@@ -68,6 +69,9 @@ struct CaseAnalysis {
   BoundaryRange map_T{0.02, 3.0, 60, false};         ///< the (T, alpha) stability map's T axis
   BoundaryRange map_alpha{0.2, 20.0, 60, false};     ///< and its alpha axis
   double confirmation_t_final = 60.0;  ///< length of each confirming simulation, > 0
+  /// [a, b] of the finite-time Lyapunov exponents `track` reports (lyapunov_exponents in its
+  /// summary; ComputeTrackingLyapunovExponents); empty: not computed. 0 <= a < b <= t_final.
+  std::optional<std::array<double, 2>> lyapunov_window;
 };
 
 /// A loaded case file.
