@@ -49,7 +49,12 @@ void AssembleSampledLoopJacobian(const SampleFlow& flow, const MatrixConstRef& j
 /// J(T, alpha). The indicator of boundary searches (rho - 1) and of their growth rates.
 class SampledLoopIndicator {
  public:
-  /// @param integrator, dt, h as PlantSampleFlow. @throws as PlantSampleFlow.
+  /// @param plant the plant (its sample flow is computed here; not referenced after).
+  /// @param equilibrium the rest point (x*, u*).
+  /// @param integrator as PlantSampleFlow.
+  /// @param dt as PlantSampleFlow.
+  /// @param h the sample period, > 0.
+  /// @throws as PlantSampleFlow.
   SampledLoopIndicator(const Plant& plant, const Equilibrium& equilibrium,
                        const std::string& integrator, double dt, double h);
   /// rho(M(T, alpha)). @throws as ClosedLoopStabilityAnalyzer::Jacobian and SpectralRadius.

@@ -66,6 +66,7 @@ struct SecondOrderSensitivities {
 class SecondOrderSensitivityIntegrator {
  public:
   /// @param plant must outlive the integrator.
+  /// @param scheme euler or rk4.
   /// @throws std::invalid_argument naming the plant when it has no second derivatives.
   SecondOrderSensitivityIntegrator(const Plant& plant, SecondOrderScheme scheme);
 
@@ -101,7 +102,13 @@ class SecondOrderSensitivityIntegrator {
 };
 
 /// One call of SecondOrderSensitivityIntegrator (allocates its workspace and result).
+/// @param plant a plant with second derivatives.
 /// @param scheme "euler" or "rk4".
+/// @param t0 the interval's start.
+/// @param t1 its end, > t0.
+/// @param steps the number of equal steps, >= 1.
+/// @param x0 x(t0), size n.
+/// @param u the held input, size k.
 /// @throws std::invalid_argument as ParseSecondOrderScheme and the integrator.
 SecondOrderSensitivities ComputeSecondOrderSensitivities(const Plant& plant,
                                                          const std::string& scheme, double t0,
