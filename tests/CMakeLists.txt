@@ -165,6 +165,8 @@ lookahead_add_test(analysis/reference_mp_prediction_test LABELS unit sensitivity
 lookahead_add_test(analysis/tolerance_proportionality_test LABELS unit sensitivity)
 lookahead_add_test(analysis/closed_loop_stability_test LABELS unit)
 lookahead_add_test(analysis/closed_loop_rest_test LABELS unit)
+lookahead_add_test(analysis/sampled_loop_rest_test LABELS unit sensitivity)
+lookahead_add_test(analysis/tracking_lyapunov_test LABELS unit sensitivity)
 lookahead_add_test(prediction/predictor_test LABELS unit sensitivity)
 lookahead_add_test(control/reference_test LABELS unit)
 lookahead_add_test(control/gain_schedule_test LABELS unit)
@@ -245,6 +247,10 @@ if(TARGET lookahead_expression)
   lookahead_add_test(expression/extended_precision_tape_test LABELS unit sensitivity
                      LINK lookahead::expression)
   lookahead_add_test(expression/expression_reference_test LABELS unit LINK lookahead::expression)
+  lookahead_add_test(prediction/second_order_sensitivities_test LABELS unit sensitivity
+                     LINK lookahead::expression)
+  lookahead_add_test(analysis/tracking_linearization_test LABELS unit sensitivity
+                     LINK lookahead::expression)
   lookahead_add_test(expression/expression_error_test LABELS unit LINK lookahead::expression)
   lookahead_add_test(expression/builtin_expression_forms_test LABELS unit LINK lookahead::expression)
   if(NOT LOOKAHEAD_SANITIZE)  # replaces malloc, as performance/allocation_test

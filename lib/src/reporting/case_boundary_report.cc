@@ -36,6 +36,7 @@ nlohmann::json CaseBoundaryRowToJson(const CaseBoundaryRow& row) {
   j["loop_integrator"] = row.loop.integrator;
   j["dt"] = row.discretization.scheme == LoopScheme::kContinuous ? nlohmann::json()
                                                                  : nlohmann::json(row.loop.dt);
+  if (row.loop.sample_period) j["sample_period"] = *row.loop.sample_period;
   j["lookahead_integrator"] = exact ? std::string("exact") : lookahead.name;
   j["lookahead_steps"] = fixed_step && !lookahead.step_size
                              ? nlohmann::json(lookahead.step_count.value_or(100))
