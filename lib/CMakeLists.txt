@@ -16,6 +16,7 @@ add_library(lookahead
   src/integrators/integrator.cc
   src/integrators/integrator_statistics.cc
   src/integrators/integrator_config.cc
+  src/integrators/integrator_registry.cc
   src/integrators/fixed_step_grid.cc
   src/integrators/fixed_step_integrator.cc
   src/integrators/cvodes_integrator.cc

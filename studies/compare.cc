@@ -35,6 +35,7 @@
 #include "lookahead/analysis/lookahead_comparison.h"
 #include "lookahead/analysis/reference_mp_prediction.h"
 #include "lookahead/core/validation.h"
+#include "lookahead/integrators/integrator_registry.h"
 #include "lookahead/io/gnuplot_figure.h"
 #include "lookahead/io/json_summary.h"
 
@@ -42,7 +43,14 @@ namespace {
 
 using namespace lookahead;
 
-const std::vector<std::string> kFixedStepNames{"euler", "rk4", "odeint-rk4"};
+// Every fixed-step scheme of the registry, in its order (a new one joins with its declared order).
+const std::vector<std::string> kFixedStepNames = [] {
+  std::vector<std::string> names;
+  for (const lookahead::IntegratorEntry& entry : lookahead::IntegratorRegistry()) {
+    if (entry.fixed_step) names.push_back(entry.name);
+  }
+  return names;
+}();
 const std::vector<std::string> kAdaptiveNames{"cvodes-bdf", "cvodes-adams", "odeint-dopri5",
                                               "odeint-rk78", "odeint-bulirsch-stoer"};
 // reference-mp's tolerance: its own uncertainty is then below 1e-20 (integrator_comparison).

@@ -22,6 +22,7 @@
 
 #include "lookahead/analysis/lti_closed_form.h"
 #include "lookahead/integrators/integrator_config.h"
+#include "lookahead/integrators/integrator_registry.h"
 #include "lookahead/systems/lti_plant.h"
 
 namespace {
@@ -85,7 +86,9 @@ int Run(const lookahead::StudyOptions& options) {
               a, T, exact.g(0), exact.dg_du(0, 0));
   std::printf("%-21s %10s %12s %12s %8s %8s %10s\n", "integrator", "steps", "error_g",
               "error_dgdu", "order_g", "order_dg", "rhs_evals");
-  for (const std::string name : {"euler", "rk4", "odeint-rk4"}) {
+  for (const lookahead::IntegratorEntry& entry : lookahead::IntegratorRegistry()) {
+    if (!entry.fixed_step) continue;  // every fixed-step scheme of the registry
+    const std::string& name = entry.name;
     Row previous{};
     for (int steps = 10; steps <= max_steps; steps *= 2) {
       IntegratorConfig config;

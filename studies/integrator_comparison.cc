@@ -91,6 +91,7 @@
 #include "lookahead/control/sinusoid_reference.h"
 #include "lookahead/core/validation.h"
 #include "lookahead/integrators/integrator_config.h"
+#include "lookahead/integrators/integrator_registry.h"
 #include "lookahead/io/csv_table.h"
 #include "lookahead/io/gnuplot_figure.h"
 #include "lookahead/io/json_summary.h"
@@ -318,7 +319,14 @@ json ReferenceCheckToJson(const ReferenceCheck& c) {
 
 // ----- the comparison of every problem -----
 
-const std::vector<std::string> kFixedStepNames{"euler", "rk4", "odeint-rk4"};
+// Every fixed-step scheme of the registry, in its order (a new one joins with its declared order).
+const std::vector<std::string> kFixedStepNames = [] {
+  std::vector<std::string> names;
+  for (const lookahead::IntegratorEntry& entry : lookahead::IntegratorRegistry()) {
+    if (entry.fixed_step) names.push_back(entry.name);
+  }
+  return names;
+}();
 const std::vector<std::string> kAdaptiveNames{"cvodes-bdf", "cvodes-adams", "odeint-dopri5",
                                               "odeint-rk78", "odeint-bulirsch-stoer"};
 
@@ -934,6 +942,7 @@ int Run(const lookahead::StudyOptions& options) {
 int main(int argc, char** argv) {
   lookahead::StudyDescription description;
   description.name = kStudy;
+  description.takes_seed = true;
   description.summary =
       "How accurate are g and dg/du? Error against a reference-mp reference (50 digits, own "
       "uncertainty below 1e-20; position example, random 4-state LTI, pendulum) for every "

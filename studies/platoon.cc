@@ -297,7 +297,21 @@ PlatoonConfig BaseConfig(const StudyFlags& flags, const lookahead::StudyOptions&
     lookahead::ThrowInvalidArgument("command line", "--sensitivity", *o.sensitivity,
                                     "integrator (the platoon's only derivative method)");
   }
-  lookahead::ValidatePlatoonConfig(base);
+  // --rtol and --atol need an adaptive integrator; --dt is the controller_rate's inverse.
+  const std::string dt_flag = o.dt ? "--dt " + lookahead::FormatNumber(*o.dt) : "";
+  try {
+    lookahead::RequireToleranceOverridesRead(o.Overrides(), {base.loop.name, base.lookahead.name});
+    lookahead::ValidatePlatoonConfig(base);
+  } catch (const std::invalid_argument& error) {
+    const std::string message = error.what();
+    const bool tolerance = message.rfind("rtol = ", 0) == 0 || message.rfind("atol = ", 0) == 0;
+    const std::string flag = tolerance ? (o.rtol ? "--rtol " + lookahead::FormatNumber(*o.rtol)
+                                                 : "--atol " + lookahead::FormatNumber(*o.atol))
+                             : message.find("controller_rate") != std::string::npos ? dt_flag
+                                                                                    : "";
+    if (flag.empty()) throw;
+    throw std::invalid_argument("Invalid command line: " + flag + ": " + message);
+  }
   return base;
 }
 
@@ -406,6 +420,7 @@ int main(int argc, char** argv) {
   StudyFlags flags;
   lookahead::StudyDescription description;
   description.name = "platoon";
+  description.takes_seed = true;
   description.summary =
       "Platoon of unicycle robots on a circle (paper Sec. III.C, Figs. 6-7): positions at "
       "t = 0, 7, 20 s and the spacing of adjacent robots, previews t+T and t, against the "
@@ -422,7 +437,7 @@ int main(int argc, char** argv) {
         "--robots", [&flags](const int& n) { flags.robots = n; },
         "number of robots (>= 1; default 8, 4 with --quick)");
   };
-  description.validate = [&flags](const lookahead::StudyOptions&) {
+  description.validate = [&flags](const lookahead::StudyOptions& o) {
     lookahead::RequireFinite("command line", "--leader-speed", flags.leader_speed);
     if (flags.speed_limit) lookahead::RequirePositive("command line", "--speed-limit", *flags.speed_limit);
     // Each robot adds its own lookahead per controller sample and its state to every
@@ -432,6 +447,7 @@ int main(int argc, char** argv) {
       lookahead::ThrowInvalidArgument("command line", "--robots", std::to_string(*flags.robots),
                                       ">= 1 and <= " + std::to_string(kMaxRobots));
     }
+    BaseConfig(flags, o);  // the flags' settings, refused here before anything is written
   };
   return lookahead::RunStudy(argc, argv, description,
                              [&flags](const lookahead::StudyOptions& o) { return Run(flags, o); });

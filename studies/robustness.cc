@@ -519,7 +519,7 @@ int main(int argc, char** argv) {
                                     "threads of the sweeps (0: all cores; the numbers do not "
                                     "depend on it)")
                          ->capture_default_str()
-                         ->check(CLI::NonNegativeNumber);
+                         ->check(CLI::Range(0, lookahead::kMaxSweepThreads));
                    },
                    RefuseSharedFlags},
                   [&](const StudyOptions& options) { return Run(options, threads); });

@@ -102,6 +102,18 @@ void RefuseContradictions(const SweepGrid& grid, const StudyOptions& options) {
   }
 }
 
+// True when an axis of the grid sets the loop's or the lookahead's integrator or derivative
+// method, which decide whether a point reads tolerances.
+bool GridChoosesIntegrators(const SweepGrid& grid) {
+  for (const SweepAxis& axis : grid.axes()) {
+    for (const char* field : {"loop.name", "loop.integrator", "lookahead.name",
+                              "lookahead.integrator", "controller.derivative_method"}) {
+      if (axis.field == field) return true;
+    }
+  }
+  return false;
+}
+
 void Validate(const StudyOptions& options, const SweepFlags& flags, SweepSetup& setup) {
   if (options.quick) {
     throw std::invalid_argument("Invalid command line: --quick: sweep has no quick mode");
@@ -110,9 +122,11 @@ void Validate(const StudyOptions& options, const SweepFlags& flags, SweepSetup& 
     throw std::invalid_argument("Invalid command line: --seed: sweep seeds by the grid "
                                 "(--grid noise.seed=seq:1:10)");
   }
-  if (flags.threads < 0) {
-    throw std::invalid_argument("Invalid command line: --threads = " +
-                                std::to_string(flags.threads) + "; must be >= 0");
+  try {
+    ValidateSweepThreads(flags.threads);
+  } catch (const std::invalid_argument& error) {
+    throw std::invalid_argument("Invalid command line: --threads " +
+                                std::to_string(flags.threads) + ": " + error.what());
   }
   std::vector<SweepAxis> axes;
   for (const std::string& spec : flags.grids) axes.push_back(ParseSweepAxis(spec));
@@ -125,6 +139,12 @@ void Validate(const StudyOptions& options, const SweepFlags& flags, SweepSetup& 
   // the flags' fault, named as such ("--dt 1e+12"), before any grid field is blamed.
   if (!options.Overrides().ToJson().empty()) {
     ValidateCasesForFlags({ApplyStudyOptions(setup.sweep->file().closed_loop, options)}, options);
+  }
+  // --rtol and --atol need an adaptive integrator of the file's case (a grid over the
+  // integrators' names chooses them per point; the points then refuse what they cannot read).
+  if (!GridChoosesIntegrators(*setup.grid)) {
+    RequireToleranceFlagsUsed({ApplyStudyOptions(setup.sweep->file().closed_loop, options)},
+                              options);
   }
   setup.sweep->CheckGrid(*setup.grid);
   // Beside --out, not inside it: --out is replaced whole when the run's outputs go in place.

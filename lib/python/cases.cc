@@ -106,6 +106,8 @@ py::object RunCase(py::handle case_or_path, const OverrideArguments& arguments) 
     }
   }
   if (!overrides.empty()) loaded = WrapCase(ApplyCaseOverrides(std::move(loaded->file), overrides));
+  // rtol and atol: honoured by an adaptive integrator of the case, else refused (ValueError).
+  RequireToleranceOverridesRead(overrides, IntegratorsRunBy(loaded->file.closed_loop));
   if (loaded->file.is_nmpc()) {
 #ifdef LOOKAHEAD_PYTHON_NMPC
     ValidateNmpcCase(loaded->file);

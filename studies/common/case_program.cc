@@ -150,6 +150,7 @@ void CaseProgram::Load(const StudyOptions& options) {
   } else {
     RequireNewtonFlagsFit(file, options);
     file.closed_loop = ApplyControllerOptions(std::move(file.closed_loop), options);
+    file.closed_loop.label = MarkOverriddenLabel(file.closed_loop.label, ControllerFlagsJson(options));
     ValidateStudyCases({file.closed_loop}, options);
   }
   file_ = std::move(file);

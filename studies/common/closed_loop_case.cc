@@ -102,22 +102,17 @@ void ValidateCasesForFlags(const std::vector<ClosedLoopCase>& cases, const Study
 
 void RequireToleranceFlagsUsed(const std::vector<ClosedLoopCase>& cases,
                                const StudyOptions& options) {
-  if (!options.rtol && !options.atol) return;
+  std::vector<std::string> integrators;
   for (const ClosedLoopCase& c : cases) {
-    const bool exact_lookahead = c.sensitivity == "analytic";
-    if (!IsFixedStepIntegratorName(c.loop.name)) return;
-    if (!exact_lookahead && !IsFixedStepIntegratorName(c.lookahead.name)) return;
+    for (std::string& name : IntegratorsRunBy(c)) integrators.push_back(std::move(name));
   }
-  const std::string flag = options.rtol ? "--rtol " + FormatNumber(*options.rtol)
-                                        : "--atol " + FormatNumber(*options.atol);
-  const std::string integrators =
-      cases.empty() ? std::string("none")
-                    : "loop " + cases.front().loop.name + ", lookahead " +
-                          cases.front().lookahead.name;
-  throw std::invalid_argument("Invalid command line: " + flag +
-                              ": every integrator of this run is fixed-step (" + integrators +
-                              ") and reads no tolerance; give an adaptive --loop-integrator or "
-                              "--lookahead-integrator with it, or drop it");
+  try {
+    RequireToleranceOverridesRead(options.Overrides(), integrators);
+  } catch (const std::invalid_argument& error) {
+    const std::string flag = options.rtol ? "--rtol " + FormatNumber(*options.rtol)
+                                          : "--atol " + FormatNumber(*options.atol);
+    throw std::invalid_argument("Invalid command line: " + flag + ": " + error.what());
+  }
 }
 
 void RequireBarrierGammaUsed(const std::vector<ClosedLoopCase>& cases,

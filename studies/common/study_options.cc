@@ -18,10 +18,14 @@
 
 #include <CLI/CLI.hpp>
 
+#include "lookahead/control/control_law.h"
+#include "lookahead/control/newton_flow_controller.h"
+#include "lookahead/control/newton_step.h"
 #include "lookahead/core/validation.h"
 #include "lookahead/io/atomic_file.h"
 #include "lookahead/io/output_listing.h"
 #include "lookahead/io/staged_directory.h"
+#include "lookahead/prediction/derivative_method.h"
 
 namespace lookahead {
 namespace {
@@ -54,15 +58,15 @@ void RequirePositiveOption(const char* flag, const std::optional<double>& value)
 void CheckOptions(const StudyOptions& options, bool newton_with_case) {
   RequireName("--loop-integrator", options.loop_integrator, IntegratorNames());
   RequireName("--lookahead-integrator", options.lookahead_integrator, IntegratorNames());
-  RequireName("--sensitivity", options.sensitivity, SensitivityMethodNames());
-  RequireName("--preview", options.preview, PreviewModeNames());
+  RequireName("--sensitivity", options.sensitivity, DerivativeMethodNames());
+  RequireName("--preview", options.preview, ReferencePreviewNames());
   RequirePositiveOption("--dt", options.dt);
   RequirePositiveOption("--rtol", options.rtol);
   RequirePositiveOption("--atol", options.atol);
   RequirePositiveOption("--T", options.T);
   RequirePositiveOption("--alpha", options.alpha);
   RequireName("--law", options.law, ControlLawNames());
-  RequireName("--newton", options.newton, NewtonStepNames());
+  RequireName("--newton", options.newton, NewtonStepMethodNames());
   RequirePositiveOption("--newton-damping", options.newton_damping);
   RequirePositiveOption("--barrier-gamma", options.barrier_gamma);
   if (options.newton_damping && !newton_with_case && options.newton.value_or("lu") != "damped") {
@@ -248,26 +252,6 @@ void ParseRefusingEmptyValues(CLI::App& app, int argc, char** argv) {
   CheckEveryValueIsNotEmpty(app);
   RefuseEmptyValuesAfterEquals(app, argc, argv);
   app.parse(argc, argv);
-}
-
-const std::vector<std::string>& SensitivityMethodNames() {
-  static const std::vector<std::string> kNames = {"integrator", "finite-difference", "analytic"};
-  return kNames;
-}
-
-const std::vector<std::string>& PreviewModeNames() {
-  static const std::vector<std::string> kNames = {"t+T", "t"};
-  return kNames;
-}
-
-const std::vector<std::string>& ControlLawNames() {
-  static const std::vector<std::string> kNames = {"paper", "feedforward"};
-  return kNames;
-}
-
-const std::vector<std::string>& NewtonStepNames() {
-  static const std::vector<std::string> kNames = {"lu", "damped", "pinv"};
-  return kNames;
 }
 
 namespace {
@@ -465,7 +449,7 @@ void AddSharedFlags(CLI::App& app, StudyOptions& options, std::string& out) {
   Bind(app, "--rtol", options.rtol, "relative tolerance of adaptive integrators (> 0)");
   Bind(app, "--atol", options.atol, "absolute tolerance of adaptive integrators (> 0)");
   Bind(app, "--sensitivity", options.sensitivity,
-       "how dg/du is computed: one of " + Join(SensitivityMethodNames()));
+       "how dg/du is computed: one of " + Join(DerivativeMethodNames()));
   Bind(app, "--preview", options.preview,
        "reference used by the controller: t+T (previewed) or t (current)");
   Bind(app, "--T", options.T, "lookahead horizon T in seconds (> 0); runs this one case");
@@ -526,6 +510,10 @@ std::optional<int> ParseAndCheck(int argc, char** argv, const StudyDescription& 
                                   "variants apply to; drop the flag");
     }
     if (description.validate) description.validate(options);
+    if (!description.takes_seed && options.seed) {
+      throw std::invalid_argument("Invalid command line: --seed " + std::to_string(*options.seed) +
+                                  ": " + name + " draws no random numbers; drop it");
+    }
   } catch (const std::invalid_argument& error) {
     std::cerr << name << ": " << OneLine(error.what()) << "\n";
     return 2;

@@ -48,12 +48,12 @@ struct StudyOptions {
   std::optional<int> lookahead_steps;     ///< --lookahead-steps, fixed steps per lookahead, >= 1
   std::optional<double> rtol;             ///< --rtol of adaptive integrators, > 0
   std::optional<double> atol;             ///< --atol of adaptive integrators, > 0
-  std::optional<std::string> sensitivity; ///< --sensitivity, one of SensitivityMethodNames()
-  std::optional<std::string> preview;     ///< --preview, one of PreviewModeNames()
+  std::optional<std::string> sensitivity; ///< --sensitivity, one of DerivativeMethodNames()
+  std::optional<std::string> preview;     ///< --preview, one of ReferencePreviewNames()
   std::optional<double> T;                ///< --T, the lookahead horizon, > 0
   std::optional<double> alpha;            ///< --alpha, the controller gain, > 0
   std::optional<std::string> law;         ///< --law, one of ControlLawNames()
-  std::optional<std::string> newton;      ///< --newton, one of NewtonStepNames()
+  std::optional<std::string> newton;      ///< --newton, one of NewtonStepMethodNames()
   std::optional<double> newton_damping;   ///< --newton-damping lambda > 0 (--newton damped)
   std::optional<double> newton_cutoff;    ///< --newton-cutoff in (0, 1) (--newton pinv)
   /// --input-limits: a box kept by the barrier, as text "U" (|u_i| <= U), "LO:HI", or one
@@ -108,15 +108,6 @@ void ParseRefusingEmptyValues(CLI::App& app, int argc, char** argv);
 /// lookaheads; RK4's error at h = 1e-6 T is far below round-off already).
 inline constexpr int kMaxLookaheadSteps = 1000000;
 
-/// The valid --sensitivity names: integrator, finite-difference, analytic.
-const std::vector<std::string>& SensitivityMethodNames();
-/// The valid --preview names: "t+T" (reference previewed at the end of the horizon) and "t".
-const std::vector<std::string>& PreviewModeNames();
-/// The valid --law names: paper, feedforward.
-const std::vector<std::string>& ControlLawNames();
-/// The valid --newton names: lu, damped, pinv.
-const std::vector<std::string>& NewtonStepNames();
-
 /// One input's interval of --input-limits.
 struct InputInterval {
   double lower;
@@ -156,6 +147,9 @@ struct StudyDescription {
   /// (the file's controller.newton, or --newton) by the program (CaseProgram::Load), not
   /// refused here for want of --newton.
   bool controller_flags_over_case_file = false;
+  /// True for a study that draws random numbers from --seed (integrator_comparison, platoon);
+  /// any other study refuses --seed (exit 2), which would change nothing.
+  bool takes_seed = false;
 };
 
 /// Parses and checks the command line, creates the output directory, runs `body` and maps

@@ -11,6 +11,10 @@
 #                        and the comparison made where the state moves
 #   sweep --what boundary on a sinusoid target; sweep --dt 1e12: refused, naming the reason
 #   sweep, a diverged point: its error integral up to the divergence, not inf
+#   settings accepted and silently unused, each refused naming the setting and the value (or,
+#   for the label, marked): a tolerance on a fixed-step scheme (case file, sweep flags, sweep
+#   grid), a noise seed without noise, --threads beyond kMaxSweepThreads, a u0 outside the
+#   input limits; track --alpha 1e6 marks the file's label "alpha = 8" as overridden
 set -u
 bin=$1
 cases=$2
@@ -108,6 +112,32 @@ case "$row" in
   0,0.01,diverged,*) ;;
   *) fail "sweep_diverged: not a diverged row: $row" ;;
 esac
+
+# Settings accepted and silently unused: honoured or refused, never dropped.
+alpha8="$cases/pendulum_sine_T0.2_alpha8_preview_ahead.toml"
+sed 's/^\[lookahead\].*/&\nrtol = 1e-6/; /^\[lookahead\]/,/^\[/ s/^name = .*/name = "rk4"/' \
+  "$alpha8" > rk4_rtol.toml
+grep -q '^rtol = 1e-6' rk4_rtol.toml && grep -q '^name = "rk4"' rk4_rtol.toml ||
+  fail "rk4_rtol: the test's case file was not made: $(cat rk4_rtol.toml)"
+expect_refused rk4_rtol "lookahead.rtol: 1e-06: the fixed-step integrator rk4" track rk4_rtol.toml
+sed '/^rtol = 1e-6/d' rk4_rtol.toml > rk4.toml
+expect_refused sweep_rtol "--rtol 1e+12" sweep "$alpha8" --rtol 1e12 --grid controller.alpha=1,2
+expect_refused sweep_atol "--atol 1e+12" sweep "$alpha8" --atol 1e12 --grid controller.alpha=1,2
+expect_refused grid_rtol "lookahead.rtol" sweep rk4.toml --grid lookahead.rtol=1e-6,1e-8
+expect_refused grid_seed "measurement_noise.seed = 1" sweep "$alpha8" --grid noise.seed=1,2
+expect_refused sweep_threads "--threads 1000000000" sweep "$alpha8" --threads 1000000000 \
+  --grid controller.alpha=1,2
+limits="$cases/pendulum_feedforward_limits.toml"
+sed 's/^t_final = 35.0/t_final = 35.0\nu0 = [3.0]/' "$limits" > u0_outside.toml
+expect_refused u0_outside "simulation.u0: " track u0_outside.toml
+grep -qF "u0[0] = 3" u0_outside.stderr || fail "u0_outside: the value is not named: $(cat u0_outside.stderr)"
+sed 's/^t_final = 35.0/t_final = 1.0/; s/^error_window = .*/error_window = [0.0, 1.0]/' "$alpha8" \
+  > short_alpha8.toml
+expect_ok relabelled track short_alpha8.toml --alpha 1e6
+grep -qF '"label": "T = 0.2, alpha = 8, preview t+T (overridden: alpha = 1e+06)"' \
+  out-relabelled/summary.json 2>/dev/null || fail "relabelled: the label states alpha = 8 unmarked"
+ls out-relabelled | grep -q 'overriddenalpha1e06' ||
+  fail "relabelled: the CSV name is the file label's: $(ls out-relabelled | tr '\n' ' ')"
 
 [ $failures -eq 0 ] || { echo "$failures failure(s)"; exit 1; }
 echo "every late failure is refused up front or its run written whole"

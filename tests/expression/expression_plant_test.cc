@@ -131,8 +131,10 @@ TEST_P(ExpressionPendulumLookaheadTest, EqualsTheCompiledPendulumToOneInTenToThe
     config.horizon = horizon;
     config.lookahead.name = c.integrator;
     if (IsFixedStepIntegratorName(c.integrator)) config.lookahead.step_count = 100;
-    config.lookahead.rtol = c.integrator == "reference-mp" ? 1e-26 : 1e-9;
-    config.lookahead.atol = c.integrator == "reference-mp" ? 1e-26 : 1e-11;
+    if (IntegratorReadsTolerances(c.integrator)) {  // a fixed-step scheme refuses them
+      config.lookahead.rtol = c.integrator == "reference-mp" ? 1e-26 : 1e-9;
+      config.lookahead.atol = c.integrator == "reference-mp" ? 1e-26 : 1e-11;
+    }
     config.derivative_method = c.method;
     Predictor on_compiled(compiled, config);
     Predictor on_expression(*expression, config);

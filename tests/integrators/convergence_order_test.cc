@@ -2,10 +2,12 @@
 // tolerance (adaptive schemes), for the state and the sensitivities, on the nonlinear pendulum.
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "lookahead/integrators/integrator_config.h"
+#include "lookahead/integrators/integrator_registry.h"
 #include "lookahead/systems/inverted_pendulum_plant.h"
 #include "test_utilities/analytic_systems.h"
 #include "test_utilities/test_names.h"
@@ -82,9 +84,20 @@ TEST_P(FixedStepOrderTest, ObservedOrderByStepHalvingIsNominal) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(FixedStep, FixedStepOrderTest,
-                         ::testing::Values(OrderCase{"euler", 1, 80}, OrderCase{"rk4", 4, 8},
-                                           OrderCase{"odeint-rk4", 4, 8}),
+// Every fixed-step scheme of the registry against its declared order (a new scheme is fitted
+// with no edit here). The step halving starts where the error is asymptotic and, at 8 times
+// the steps, still far above round-off on this unit interval: 80 steps for first order, 8 for
+// fourth and above (RK4 at 64 steps: error ~ 1e-9).
+std::vector<OrderCase> RegistryOrderCases() {
+  std::vector<OrderCase> cases;
+  for (const IntegratorEntry& entry : IntegratorRegistry()) {
+    if (!entry.fixed_step) continue;
+    cases.push_back({entry.name, entry.order, entry.order >= 4 ? 8 : 80});
+  }
+  return cases;
+}
+
+INSTANTIATE_TEST_SUITE_P(FixedStep, FixedStepOrderTest, ::testing::ValuesIn(RegistryOrderCases()),
                          [](const auto& info) { return test::GoogleTestName(info.param.name); });
 
 class AdaptiveAccuracyTest : public ::testing::TestWithParam<std::string> {};
@@ -104,9 +117,16 @@ TEST_P(AdaptiveAccuracyTest, GlobalErrorIsASmallMultipleOfTheTolerance) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Adaptive, AdaptiveAccuracyTest,
-                         ::testing::Values("cvodes-bdf", "cvodes-adams", "odeint-dopri5",
-                                           "odeint-rk78", "odeint-bulirsch-stoer"),
+// Every adaptive scheme of the registry in double precision (reference-mp: its own test).
+std::vector<std::string> RegistryAdaptiveNames() {
+  std::vector<std::string> names;
+  for (const IntegratorEntry& entry : IntegratorRegistry()) {
+    if (!entry.fixed_step && !entry.needs_extended_precision_model) names.push_back(entry.name);
+  }
+  return names;
+}
+
+INSTANTIATE_TEST_SUITE_P(Adaptive, AdaptiveAccuracyTest, ::testing::ValuesIn(RegistryAdaptiveNames()),
                          [](const auto& info) { return test::GoogleTestName(info.param); });
 
 }  // namespace

@@ -81,6 +81,31 @@ TEST(IntegratorConfigTest, StepSettingsOfAnAdaptiveSchemeAreRefused) {
   }
 }
 
+// And a fixed-step scheme reads no tolerance: rtol or atol other than the defaults is refused
+// (IntegratorReadsTolerances decides it for every front-end).
+TEST(IntegratorConfigTest, TolerancesOfAFixedStepSchemeAreRefused) {
+  for (const std::string& name : IntegratorNames()) {
+    IntegratorConfig config;
+    config.name = name;
+    config.rtol = 1e-6;
+    if (IntegratorReadsTolerances(name)) {
+      EXPECT_FALSE(IsFixedStepIntegratorName(name)) << name;
+      EXPECT_NO_THROW(ValidateIntegratorConfig(config)) << name;
+      continue;
+    }
+    EXPECT_NE(MessageOf(config).find("rtol = 1e-06; must be unset for the fixed-step integrator " +
+                                     name),
+              std::string::npos)
+        << MessageOf(config);
+    config.rtol = IntegratorConfig{}.rtol;
+    config.atol = 1e-3;
+    EXPECT_NE(MessageOf(config).find("atol = 0.001; must be unset"), std::string::npos)
+        << MessageOf(config);
+    config.atol = IntegratorConfig{}.atol;
+    EXPECT_NO_THROW(ValidateIntegratorConfig(config));
+  }
+}
+
 // odeint's bulirsch_stoer keeps its own error checker over the whole augmented state: turning
 // the sensitivities out of the norm is refused, not ignored.
 TEST(IntegratorConfigTest, BulirschStoerRefusesStateOnlyErrorControl) {

@@ -9,6 +9,7 @@
 
 #include "lookahead/core/errors.h"
 #include "lookahead/integrators/integrator_config.h"
+#include "lookahead/integrators/integrator_registry.h"
 #include "lookahead/systems/inverted_pendulum_plant.h"
 #include "test_utilities/analytic_systems.h"
 #include "test_utilities/numeric_constants.h"
@@ -23,8 +24,10 @@ IntegratorConfig ConfigFor(const std::string& name) {
   IntegratorConfig config;
   config.name = name;
   if (IsFixedStepIntegratorName(name)) config.step_count = 50;
-  config.rtol = 1e-9;
-  config.atol = 1e-11;
+  if (IntegratorReadsTolerances(name)) {  // a fixed-step scheme refuses a tolerance
+    config.rtol = 1e-9;
+    config.atol = 1e-11;
+  }
   return config;
 }
 
@@ -235,13 +238,13 @@ TEST_P(IntegratorContractTest, NonFiniteStateIsASolverErrorNotASilentNan) {
                SolverError);
 }
 
-// Every integrator in double precision; reference-mp needs a plant with an extended-precision
-// model (the test systems here are written for double only) and keeps this contract in
-// integrators/reference_mp_integrator_test.
+// Every integrator of the registry in double precision; one that needs a plant with an
+// extended-precision model (reference-mp: the test systems here are written for double only)
+// keeps this contract in integrators/reference_mp_integrator_test.
 std::vector<std::string> DoublePrecisionIntegratorNames() {
   std::vector<std::string> names;
-  for (const std::string& name : IntegratorNames()) {
-    if (name != "reference-mp") names.push_back(name);
+  for (const IntegratorEntry& entry : IntegratorRegistry()) {
+    if (!entry.needs_extended_precision_model) names.push_back(entry.name);
   }
   return names;
 }

@@ -30,9 +30,13 @@ void ExpectPredictionMatchesClosedForm(const AccuracyCase& c, const LtiPlant& pl
   IntegratorConfig config;
   config.name = c.name;
   // An adaptive scheme refuses a step setting (it would be ignored).
-  if (IsFixedStepIntegratorName(c.name)) config.step_count = c.step_count;
-  config.rtol = 1e-10;
-  config.atol = 1e-12;
+  // A fixed-step scheme refuses a tolerance (it would be ignored too).
+  if (IsFixedStepIntegratorName(c.name)) {
+    config.step_count = c.step_count;
+  } else {
+    config.rtol = 1e-10;
+    config.atol = 1e-12;
+  }
   auto integrator = MakeIntegrator(config);
   const double tolerance =
       c.order > 0 ? kErrorConstant * std::pow(T / c.step_count, c.order) : c.tolerance;

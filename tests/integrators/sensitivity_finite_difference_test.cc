@@ -18,9 +18,13 @@ void ExpectSensitivitiesMatchFiniteDifferences(const std::string& name, const Od
   IntegratorConfig config;
   config.name = name;
   // An adaptive scheme refuses a step setting (it would be ignored).
-  if (IsFixedStepIntegratorName(name)) config.step_count = 40;
-  config.rtol = 1e-12;
-  config.atol = 1e-12;
+  // A fixed-step scheme refuses a tolerance (it would be ignored too).
+  if (IsFixedStepIntegratorName(name)) {
+    config.step_count = 40;
+  } else {
+    config.rtol = 1e-12;
+    config.atol = 1e-12;
+  }
   auto integrator = MakeIntegrator(config);
   const Eigen::Index n = x0.size();
   const Eigen::Index k = u.size();

@@ -97,9 +97,13 @@ TEST(RandomLtiPropertyTest, IntegratorsMatchTheClosedForm) {
       IntegratorConfig config;
       config.name = name;
       // An adaptive scheme refuses a step setting (it would be ignored).
-      if (IsFixedStepIntegratorName(name)) config.step_count = 400;
-      config.rtol = 1e-10;
-      config.atol = 1e-12;
+      // A fixed-step scheme refuses a tolerance (it would be ignored too).
+      if (IsFixedStepIntegratorName(name)) {
+        config.step_count = 400;
+      } else {
+        config.rtol = 1e-10;
+        config.atol = 1e-12;
+      }
       auto integrator = MakeIntegrator(config);
       const Eigen::Index n = c.x0.size();
       const Eigen::Index k = c.u.size();

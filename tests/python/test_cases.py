@@ -28,6 +28,9 @@ def test_keywords_override_the_file(pendulum, target):
     case = lookahead.load_case(os.path.join(CASES, "pendulum_sine_T0.15_alpha20_preview_ahead.toml"))
     assert case.T == 0.15 and case.alpha.final_alpha == 20.0 and case.preview == "t+T"
     run = lookahead.run_case(case, T=0.2, alpha=8.0, preview="t")
+    # The file's label states T = 0.15, alpha = 20: it is marked with what replaced them.
+    assert run.label == "T = 0.15, alpha = 20, preview t+T (overridden: T = 0.2, alpha = 8, " \
+                        "preview = t)"
     direct = lookahead.simulate(pendulum, target, T=0.2, alpha=8, preview="t", t_final=35,
                                 error_window=(5, 35))
     assert relative_difference(run.metrics.error_integral, direct.metrics.error_integral) <= \
@@ -92,6 +95,22 @@ def test_run_case_number_keywords_are_refused_by_name(kwargs, message):
     case = os.path.join(CASES, "pendulum_sine_T0.15_alpha20_preview_ahead.toml")
     with pytest.raises(ValueError, match=message):
         lookahead.run_case(case, **kwargs)
+
+
+def test_a_tolerance_no_integrator_reads_is_refused_by_name():
+    # Fixed-step schemes read step_size or step_count: a tolerance for one would change nothing.
+    with pytest.raises(ValueError, match=r"rtol = 1e-06; must be unset for the fixed-step "
+                                         r"integrator euler"):
+        lookahead.IntegratorConfig("euler", rtol=1e-6)
+    with pytest.raises(ValueError, match=r"atol = 1e-09; must be unset for the fixed-step "
+                                         r"integrator rk4"):
+        lookahead.IntegratorConfig("rk4", atol=1e-9)
+    case = os.path.join(CASES, "pendulum_sine_T0.15_alpha20_preview_ahead.toml")
+    with pytest.raises(ValueError, match=r"^rtol = 1e-06: every integrator of this run is "
+                                         r"fixed-step \(euler, euler\)"):
+        lookahead.run_case(case, rtol=1e-6)
+    with pytest.raises(ValueError, match=r"^atol = 1e-09: every integrator"):
+        lookahead.run_case(case, atol=1e-9)
 
 
 def test_a_device_or_a_directory_is_refused_as_the_case_file(tmp_path):

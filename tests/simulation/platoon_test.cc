@@ -263,6 +263,10 @@ TEST(PlatoonConfigTest, BadConfigsAreRejected) {
   expect_invalid([](PlatoonConfig& c) { c.spacing = 0.56; }, "spacing");  // = 2R
   expect_invalid([](PlatoonConfig& c) { c.spacing = 0.0; }, "spacing");
   expect_invalid([](PlatoonConfig& c) { c.controller_rate = 0.0; }, "controller_rate");
+  // A sample period longer than the run (--dt 1e12 ran at 1e-12 Hz), or more samples than a
+  // run records.
+  expect_invalid([](PlatoonConfig& c) { c.controller_rate = 1e-12; }, "controller_rate = 1e-12");
+  expect_invalid([](PlatoonConfig& c) { c.controller_rate = 1e12; }, "controller_rate = 1e+12");
   expect_invalid([](PlatoonConfig& c) { c.T = -0.6; }, "T");
   expect_invalid([](PlatoonConfig& c) { c.alpha = std::nan(""); }, "alpha");
   expect_invalid([](PlatoonConfig& c) { c.speed_limit = 0.0; }, "speed_limit");

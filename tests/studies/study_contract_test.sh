@@ -87,6 +87,15 @@ expect_in run_all_no_jobs.stderr "--jobs" "run_all_no_jobs"
 expect_usage_error seed_negative platoon --quick --seed -1
 expect_usage_error seed_empty platoon --quick --seed ""
 expect_usage_error table_a0 convergence_table --a 0
+# Settings accepted and silently unused: refused, naming the flag and its value.
+expect_usage_error platoon_rtol platoon --quick --rtol 1e-6
+expect_in platoon_rtol.stderr "--rtol 1e-06" "platoon_rtol"
+expect_usage_error platoon_atol platoon --quick --atol 1e-6
+expect_in platoon_atol.stderr "--atol 1e-06" "platoon_atol"
+expect_usage_error platoon_dt platoon --quick --dt 1e12
+expect_in platoon_dt.stderr "--dt 1e+12" "platoon_dt"
+expect_usage_error seed_unused pendulum_sine --quick --seed 0
+expect_in seed_unused.stderr "--seed 0" "seed_unused"
 "$bin/convergence_table" --quick --out table > table.stdout 2> table.stderr ||
   fail "table: convergence_table --quick --out failed ($(cat table.stderr))"
 [ -f table/summary.json ] || fail "table: no summary.json"

@@ -31,8 +31,15 @@ struct StudyRun {
   std::string stdout_text;
 };
 
+// The demo study draws random numbers (takes --seed), as integrator_comparison and platoon do.
+StudyDescription DemoStudy() {
+  StudyDescription description{"demo", "A demo study.", {}, {}};
+  description.takes_seed = true;
+  return description;
+}
+
 StudyRun RunWith(std::vector<std::string> args, const std::function<int(const StudyOptions&)>& body,
-            const StudyDescription& description = {"demo", "A demo study.", {}, {}}) {
+            const StudyDescription& description = DemoStudy()) {
   args.insert(args.begin(), "demo");
   std::vector<char*> argv;
   for (std::string& arg : args) argv.push_back(arg.data());
@@ -306,6 +313,19 @@ TEST(StudyOptionsTest, EveryNumericFlagRefusesNanInfEmptyJunkHexAndOutOfRange) {
     const StudyRun run = RunWith({"--out", out, "--seed", value}, Succeed, description);
     EXPECT_EQ(run.status, 2) << value;
   }
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+// A study that draws no random numbers refuses --seed, which would change nothing.
+TEST(StudyOptionsTest, SeedIsRefusedByAStudyThatDrawsNoRandomNumbers) {
+  ScratchDirectory dir;
+  const std::string out = (dir.path() / "out").string();
+  const StudyRun run = RunWith({"--out", out, "--seed", "0"}, Succeed,
+                               StudyDescription{"demo", "A demo study.", {}, {}});
+  EXPECT_EQ(run.status, 2);
+  EXPECT_FALSE(run.body_ran);
+  EXPECT_NE(run.stderr_text.find("--seed 0: demo draws no random numbers"), std::string::npos)
+      << run.stderr_text;
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 

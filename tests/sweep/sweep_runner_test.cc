@@ -104,6 +104,30 @@ TEST(SweepRunnerTest, AnEvaluatorWithTheWrongNumberOfValuesGivesAFailedRow) {
   EXPECT_THROW(RunSweep(Grid(), 2, PendulumRow, bad), std::invalid_argument);
 }
 
+// Threads asked for are started (at most one per point, and recorded as started) or refused:
+// a billion threads were silently two and recorded as a billion.
+TEST(SweepRunnerTest, ThreadsAreStartedAsAskedOrRefusedByName) {
+  EXPECT_NO_THROW(ValidateSweepThreads(0));
+  EXPECT_NO_THROW(ValidateSweepThreads(kMaxSweepThreads));
+  for (int threads : {-1, kMaxSweepThreads + 1, 1000000000}) {
+    try {
+      ValidateSweepThreads(threads);
+      ADD_FAILURE() << threads << " accepted";
+    } catch (const std::invalid_argument& error) {
+      EXPECT_NE(std::string(error.what()).find("threads = " + std::to_string(threads)),
+                std::string::npos)
+          << error.what();
+    }
+  }
+  SweepRunOptions many;
+  many.threads = 100;  // 21 points: 21 threads
+  const SweepResult result = RunSweep(Grid(), 2, PendulumRow, many);
+  EXPECT_EQ(result.threads, 21);
+  EXPECT_EQ(result.workers.size(), 21u);
+  many.threads = 1000000000;
+  EXPECT_THROW(RunSweep(Grid(), 2, PendulumRow, many), std::invalid_argument);
+}
+
 // Each thread's figures add up to the run: every computed point counted once, busy time within
 // the thread's life, and the line names them all.
 TEST(SweepRunnerTest, WorkerFiguresAccountForEveryComputedPoint) {

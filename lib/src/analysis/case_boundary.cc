@@ -15,6 +15,7 @@
 #include "lookahead/core/interruption.h"
 #include "lookahead/core/validation.h"
 #include "lookahead/integrators/integrator_config.h"
+#include "lookahead/integrators/integrator_registry.h"
 #include "lookahead/io/json_summary.h"
 
 namespace lookahead {
@@ -131,7 +132,7 @@ bool IsExactLookahead(const LookaheadSettings& lookahead) {
 
 // Stages (right-hand sides) per step of a fixed-step scheme.
 double StagesPerFixedStep(const std::string& fixed_step_name) {
-  return fixed_step_name == "euler" ? 1.0 : 4.0;
+  return IntegratorEntryOf(fixed_step_name).stages_per_step;
 }
 
 double EstimatedCost(const CaseBoundaryRow& row, double T, double t_final) {

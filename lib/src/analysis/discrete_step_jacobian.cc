@@ -10,25 +10,8 @@
 
 namespace lookahead {
 
-std::string LoopSchemeName(LoopScheme scheme) {
-  switch (scheme) {
-    case LoopScheme::kContinuous:
-      return "continuous";
-    case LoopScheme::kEuler:
-      return "euler";
-    case LoopScheme::kRungeKutta4:
-      return "rk4";
-  }
-  return "unknown";
-}
-
 LoopScheme LoopSchemeForIntegrator(const std::string& integrator_name) {
-  IntegratorConfig config;
-  config.name = integrator_name;
-  ValidateIntegratorConfig(config);  // throws for an unknown name, listing the valid ones
-  if (integrator_name == "euler") return LoopScheme::kEuler;
-  if (integrator_name == "rk4" || integrator_name == "odeint-rk4") return LoopScheme::kRungeKutta4;
-  return LoopScheme::kContinuous;
+  return IntegratorEntryOf(integrator_name).loop_scheme;  // an unknown name lists the valid ones
 }
 
 std::complex<double> StabilityFunction(LoopScheme scheme, std::complex<double> z) {

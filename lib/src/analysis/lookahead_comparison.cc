@@ -15,6 +15,7 @@
 #include "lookahead/core/errors.h"
 #include "lookahead/core/interruption.h"
 #include "lookahead/core/validation.h"
+#include "lookahead/integrators/integrator_registry.h"
 #include "lookahead/io/json_summary.h"
 #include "lookahead/prediction/derivative_method.h"
 #include "lookahead/simulation/closed_loop_case.h"
@@ -343,10 +344,16 @@ void ValidateLookaheadComparisonConfig(const LookaheadComparisonConfig& config) 
 }
 
 int NominalOrder(const std::string& fixed_step_name) {
-  if (fixed_step_name == "euler") return 1;
-  if (fixed_step_name == "rk4" || fixed_step_name == "odeint-rk4") return 4;
-  ThrowInvalidArgument("NominalOrder", "name", fixed_step_name,
-                       "a fixed-step scheme (euler, rk4, odeint-rk4)");
+  const IntegratorEntry* entry = FindIntegratorEntry(fixed_step_name);
+  if (!entry || !entry->fixed_step) {
+    std::string fixed;
+    for (const IntegratorEntry& e : IntegratorRegistry()) {
+      if (e.fixed_step) fixed += (fixed.empty() ? "" : ", ") + e.name;
+    }
+    ThrowInvalidArgument("NominalOrder", "name", fixed_step_name,
+                         "a fixed-step scheme (" + fixed + ")");
+  }
+  return entry->order;
 }
 
 OrderRow FitObservedOrder(const std::vector<const WorkPrecisionRow*>& rows, double T,

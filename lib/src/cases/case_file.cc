@@ -21,11 +21,6 @@ namespace {
 
 constexpr const char* kMemoryless = "a memoryless plant y = g(u) has no state and no lookahead";
 
-const std::vector<std::string>& DerivativeMethodNames() {
-  static const std::vector<std::string> kNames = {"integrator", "finite-difference", "analytic"};
-  return kNames;
-}
-
 // [controller]: T, alpha or alpha_schedule, preview, derivative_method and the controller
 // variants (controller_variants_section.h) for a plant with k inputs.
 void ReadController(SectionReader controller, ClosedLoopCase& c, int k, bool memoryless) {
@@ -37,7 +32,7 @@ void ReadController(SectionReader controller, ClosedLoopCase& c, int k, bool mem
     c.T = controller.Number("T");
     if (!(c.T > 0.0)) controller.FailAt("T", FormatNumber(c.T) + "; the horizon must be > 0");
     c.preview = ParseReferencePreview(
-        controller.OptionalChoice("preview", {"t+T", "t"}).value_or("t+T"));
+        controller.OptionalChoice("preview", ReferencePreviewNames()).value_or("t+T"));
     c.sensitivity =
         controller.OptionalChoice("derivative_method", DerivativeMethodNames()).value_or("integrator");
   }
@@ -81,8 +76,16 @@ void ReadIntegrator(std::optional<SectionReader> table, IntegratorConfig& config
     config.step_size = step_size;
     config.step_count = step_count;
   }
-  if (std::optional<double> rtol = table->OptionalNumber("rtol")) config.rtol = *rtol;
-  if (std::optional<double> atol = table->OptionalNumber("atol")) config.atol = *atol;
+  for (const char* key : {"rtol", "atol"}) {
+    const std::optional<double> tolerance = table->OptionalNumber(key);
+    if (!tolerance) continue;
+    if (!IntegratorReadsTolerances(config.name)) {  // read by the adaptive schemes only
+      table->FailAt(key, FormatNumber(*tolerance) + ": the fixed-step integrator " + config.name +
+                             " reads no tolerance (it reads step_size or step_count); give an "
+                             "adaptive name with it, or drop it");
+    }
+    (std::string(key) == "rtol" ? config.rtol : config.atol) = *tolerance;
+  }
   if (std::optional<long> steps = table->OptionalLong("max_steps", 1, 1000000000L)) {
     config.max_steps = *steps;
   }
@@ -182,6 +185,7 @@ std::string KeyOfValidationError(ClosedLoopCasePart part, const std::string& fie
       if (field.rfind("loop.", 0) == 0) return field;
       return field.empty() ? "simulation" : "simulation." + field;
     case ClosedLoopCasePart::kController:
+      if (field.rfind("u0", 0) == 0) return "simulation.u0";
       if (field == "damping") return "controller.newton_damping";
       if (field == "singular_value_cutoff") return "controller.newton_cutoff";
       if (field == "gamma" || field == "lower" || field == "upper") {
@@ -366,6 +370,7 @@ MemorylessFlowSettings CaseMemorylessFlowSettings(const CaseFile& file) {
 
 CaseFile ApplyCaseOverrides(CaseFile file, const CaseOverrides& overrides) {
   file.closed_loop = ApplyCaseOverrides(std::move(file.closed_loop), overrides);
+  file.closed_loop.label = MarkOverriddenLabel(file.closed_loop.label, overrides.ToJson());
   return file;
 }
 

@@ -6,16 +6,6 @@
 namespace lookahead::cases_internal {
 namespace {
 
-const std::vector<std::string>& LawNames() {
-  static const std::vector<std::string> kNames = {"paper", "feedforward"};
-  return kNames;
-}
-
-const std::vector<std::string>& NewtonNames() {
-  static const std::vector<std::string> kNames = {"lu", "damped", "pinv"};
-  return kNames;
-}
-
 // newton_damping / newton_cutoff: read, and refused unless the method is `method`.
 std::optional<double> MethodSetting(SectionReader& controller, const std::string& key,
                                     const std::string& method, const std::string& chosen,
@@ -57,8 +47,8 @@ const std::vector<std::string>& ControllerVariantKeys() {
 }
 
 void ReadControllerVariants(SectionReader& controller, ClosedLoopCase& c, int k) {
-  c.law = ParseControlLaw(controller.OptionalChoice("law", LawNames()).value_or("paper"));
-  const std::string newton = controller.OptionalChoice("newton", NewtonNames()).value_or("lu");
+  c.law = ParseControlLaw(controller.OptionalChoice("law", ControlLawNames()).value_or("paper"));
+  const std::string newton = controller.OptionalChoice("newton", NewtonStepMethodNames()).value_or("lu");
   c.newton.method = ParseNewtonStepMethod(newton);
   c.newton.damping = MethodSetting(controller, "newton_damping", "damped", newton, "damping");
   if (c.newton.damping && !(*c.newton.damping > 0.0)) {

@@ -1,17 +1,25 @@
 #include "lookahead/control/control_law.h"
 
-#include "lookahead/core/validation.h"
+#include "lookahead/core/name_table.h"
 
 namespace lookahead {
 
-ControlLaw ParseControlLaw(const std::string& name) {
-  if (name == "paper") return ControlLaw::kPaper;
-  if (name == "feedforward") return ControlLaw::kFeedforward;
-  ThrowInvalidArgument("ControllerConfig", "law", "\"" + name + "\"", "one of paper, feedforward");
+namespace {
+
+constexpr NamedValue<ControlLaw> kControlLaws[] = {{"paper", ControlLaw::kPaper},
+                                                   {"feedforward", ControlLaw::kFeedforward}};
+
+}  // namespace
+
+const std::vector<std::string>& ControlLawNames() {
+  static const std::vector<std::string> kNames = NamesOf(kControlLaws);
+  return kNames;
 }
 
-std::string ControlLawName(ControlLaw law) {
-  return law == ControlLaw::kPaper ? "paper" : "feedforward";
+ControlLaw ParseControlLaw(const std::string& name) {
+  return ParseNamed(kControlLaws, name, "ControllerConfig", "law");
 }
+
+std::string ControlLawName(ControlLaw law) { return NameOf(kControlLaws, law); }
 
 }  // namespace lookahead

@@ -2,19 +2,31 @@
 
 #include "lookahead/control/integral_barrier_filter.h"
 #include "lookahead/core/errors.h"
+#include "lookahead/core/name_table.h"
 #include "lookahead/core/validation.h"
 #include "newton_direction_solver.h"
 
 namespace lookahead {
 
+namespace {
+
+constexpr NamedValue<ControllerConfig::ReferencePreview> kReferencePreviews[] = {
+    {"t+T", ControllerConfig::ReferencePreview::kAhead},
+    {"t", ControllerConfig::ReferencePreview::kCurrent}};
+
+}  // namespace
+
+const std::vector<std::string>& ReferencePreviewNames() {
+  static const std::vector<std::string> kNames = NamesOf(kReferencePreviews);
+  return kNames;
+}
+
 ControllerConfig::ReferencePreview ParseReferencePreview(const std::string& name) {
-  if (name == "t+T") return ControllerConfig::ReferencePreview::kAhead;
-  if (name == "t") return ControllerConfig::ReferencePreview::kCurrent;
-  ThrowInvalidArgument("ControllerConfig", "preview", "\"" + name + "\"", "one of t+T, t");
+  return ParseNamed(kReferencePreviews, name, "ControllerConfig", "preview");
 }
 
 std::string ReferencePreviewName(ControllerConfig::ReferencePreview preview) {
-  return preview == ControllerConfig::ReferencePreview::kAhead ? "t+T" : "t";
+  return NameOf(kReferencePreviews, preview);
 }
 
 void ValidateControllerConfig(const ControllerConfig& config, int input_dimension) {

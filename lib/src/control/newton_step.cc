@@ -1,5 +1,6 @@
 #include "lookahead/control/newton_step.h"
 
+#include "lookahead/core/name_table.h"
 #include "lookahead/core/validation.h"
 
 namespace lookahead {
@@ -10,21 +11,26 @@ double NewtonStepConfig::cutoff_or_default() const {
   return singular_value_cutoff.value_or(kDefaultSingularValueCutoff);
 }
 
+namespace {
+
+constexpr NamedValue<NewtonStepConfig::Method> kNewtonStepMethods[] = {
+    {"lu", NewtonStepConfig::Method::kLu},
+    {"damped", NewtonStepConfig::Method::kDamped},
+    {"pinv", NewtonStepConfig::Method::kPseudoInverse}};
+
+}  // namespace
+
+const std::vector<std::string>& NewtonStepMethodNames() {
+  static const std::vector<std::string> kNames = NamesOf(kNewtonStepMethods);
+  return kNames;
+}
+
 NewtonStepConfig::Method ParseNewtonStepMethod(const std::string& name) {
-  if (name == "lu") return NewtonStepConfig::Method::kLu;
-  if (name == "damped") return NewtonStepConfig::Method::kDamped;
-  if (name == "pinv") return NewtonStepConfig::Method::kPseudoInverse;
-  ThrowInvalidArgument("NewtonStepConfig", "method", "\"" + name + "\"",
-                       "one of lu, damped, pinv");
+  return ParseNamed(kNewtonStepMethods, name, "NewtonStepConfig", "method");
 }
 
 std::string NewtonStepMethodName(NewtonStepConfig::Method method) {
-  switch (method) {
-    case NewtonStepConfig::Method::kLu: return "lu";
-    case NewtonStepConfig::Method::kDamped: return "damped";
-    case NewtonStepConfig::Method::kPseudoInverse: return "pinv";
-  }
-  return "lu";
+  return NameOf(kNewtonStepMethods, method);
 }
 
 void ValidateNewtonStepConfig(const NewtonStepConfig& config) {

@@ -3,81 +3,61 @@
 #include <algorithm>
 
 #include "lookahead/core/validation.h"
-#include "lookahead/integrators/cvodes_integrator.h"
-#include "lookahead/integrators/euler_integrator.h"
-#include "lookahead/integrators/odeint_bulirsch_stoer_integrator.h"
-#include "lookahead/integrators/odeint_dopri5_integrator.h"
-#include "lookahead/integrators/odeint_fehlberg78_integrator.h"
-#include "lookahead/integrators/odeint_runge_kutta4_integrator.h"
-#include "lookahead/integrators/reference_mp_integrator.h"
-#include "lookahead/integrators/runge_kutta4_integrator.h"
+#include "lookahead/integrators/fixed_step_grid.h"
+#include "lookahead/integrators/integrator_registry.h"
 
 namespace lookahead {
 namespace {
 
 constexpr const char* kIntegratorConfigContext = "IntegratorConfig";
 
-std::string JoinNames() {
-  std::string joined;
-  for (const std::string& name : IntegratorNames()) {
-    if (!joined.empty()) joined += ", ";
-    joined += name;
-  }
-  return joined;
-}
-
 FixedStepSettings FixedStepFrom(const IntegratorConfig& config) {
   return FixedStepSettings{config.step_size, config.step_count};
-}
-
-OdeintAdaptiveOptions OdeintOptionsFrom(const IntegratorConfig& config) {
-  return OdeintAdaptiveOptions{config.rtol, config.atol, config.max_steps,
-                               config.sensitivity_error_control};
-}
-
-// The adaptive schemes of Boost.Odeint in double and reference-mp, or nullptr.
-std::unique_ptr<Integrator> MakeOdeintAdaptive(const IntegratorConfig& config) {
-  if (config.name == "odeint-dopri5") {
-    return std::make_unique<OdeintDopri5Integrator>(OdeintOptionsFrom(config));
-  }
-  if (config.name == "odeint-rk78") {
-    return std::make_unique<OdeintFehlberg78Integrator>(OdeintOptionsFrom(config));
-  }
-  if (config.name == "odeint-bulirsch-stoer") {
-    return std::make_unique<OdeintBulirschStoerIntegrator>(OdeintOptionsFrom(config));
-  }
-  if (config.name == "reference-mp") {
-    ReferenceMpIntegrator::Options options;
-    options.rtol = config.rtol;
-    options.atol = config.atol;
-    options.max_steps = config.max_steps;
-    options.sensitivity_error_control = config.sensitivity_error_control;
-    return std::make_unique<ReferenceMpIntegrator>(options);
-  }
-  return nullptr;
 }
 
 }  // namespace
 
 const std::vector<std::string>& IntegratorNames() {
-  static const std::vector<std::string> kNames = {
-      "euler",         "rk4",         "cvodes-bdf",           "cvodes-adams", "odeint-rk4",
-      "odeint-dopri5", "odeint-rk78", "odeint-bulirsch-stoer", "reference-mp"};
+  static const std::vector<std::string> kNames = [] {
+    std::vector<std::string> names;
+    for (const IntegratorEntry& entry : IntegratorRegistry()) names.push_back(entry.name);
+    return names;
+  }();
   return kNames;
 }
 
 bool IsFixedStepIntegratorName(const std::string& name) {
-  return name == "euler" || name == "rk4" || name == "odeint-rk4";
+  const IntegratorEntry* entry = FindIntegratorEntry(name);
+  return entry && entry->fixed_step;
 }
 
+bool IntegratorReadsTolerances(const std::string& name) {
+  const IntegratorEntry* entry = FindIntegratorEntry(name);
+  return entry && !entry->fixed_step;
+}
+
+namespace {
+
+// A fixed-step scheme reads no tolerance: one other than the default would be silently unused.
+void RequireDefaultTolerances(const IntegratorConfig& config) {
+  const IntegratorConfig defaults;
+  const auto refuse = [&](const char* field, double value) {
+    ThrowInvalidArgument(kIntegratorConfigContext, field, FormatNumber(value),
+                         "unset for the fixed-step integrator " + config.name +
+                             " (it reads step_size or step_count; tolerances apply to adaptive "
+                             "integrators)");
+  };
+  if (config.rtol != defaults.rtol) refuse("rtol", config.rtol);
+  if (config.atol != defaults.atol) refuse("atol", config.atol);
+}
+
+}  // namespace
+
 void ValidateIntegratorConfig(const IntegratorConfig& config) {
-  const auto& names = IntegratorNames();
-  if (std::find(names.begin(), names.end(), config.name) == names.end()) {
-    ThrowInvalidArgument(kIntegratorConfigContext, "name", "\"" + config.name + "\"",
-                         "one of " + JoinNames());
-  }
-  if (IsFixedStepIntegratorName(config.name)) {
+  IntegratorEntryOf(config.name);  // an unknown name is refused, listing the valid ones
+  if (!IntegratorReadsTolerances(config.name)) {
     ValidateFixedStepSettings(FixedStepFrom(config));
+    RequireDefaultTolerances(config);
   } else {
     // An adaptive scheme chooses its own steps: a step setting would be silently ignored.
     if (config.step_size) {
@@ -107,20 +87,7 @@ void ValidateIntegratorConfig(const IntegratorConfig& config) {
 
 std::unique_ptr<Integrator> MakeIntegrator(const IntegratorConfig& config) {
   ValidateIntegratorConfig(config);
-  if (config.name == "euler") return std::make_unique<EulerIntegrator>(FixedStepFrom(config));
-  if (config.name == "rk4") return std::make_unique<RungeKutta4Integrator>(FixedStepFrom(config));
-  if (config.name == "odeint-rk4") {
-    return std::make_unique<OdeintRungeKutta4Integrator>(FixedStepFrom(config));
-  }
-  if (std::unique_ptr<Integrator> odeint = MakeOdeintAdaptive(config)) return odeint;
-  CvodesIntegrator::Options options;
-  options.method = config.name == "cvodes-bdf" ? CvodesIntegrator::Method::kBdf
-                                               : CvodesIntegrator::Method::kAdams;
-  options.rtol = config.rtol;
-  options.atol = config.atol;
-  options.max_steps = config.max_steps;
-  options.sensitivity_error_control = config.sensitivity_error_control;
-  return std::make_unique<CvodesIntegrator>(options);
+  return IntegratorEntryOf(config.name).make(config);
 }
 
 }  // namespace lookahead

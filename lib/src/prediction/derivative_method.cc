@@ -1,27 +1,29 @@
 #include "lookahead/prediction/derivative_method.h"
 
-#include "lookahead/core/validation.h"
+#include "lookahead/core/name_table.h"
 
 namespace lookahead {
 
+namespace {
+
+constexpr NamedValue<DerivativeMethod> kDerivativeMethods[] = {
+    {"integrator", DerivativeMethod::kIntegrator},
+    {"finite-difference", DerivativeMethod::kFiniteDifference},
+    {"analytic", DerivativeMethod::kAnalytic}};
+
+}  // namespace
+
+const std::vector<std::string>& DerivativeMethodNames() {
+  static const std::vector<std::string> kNames = NamesOf(kDerivativeMethods);
+  return kNames;
+}
+
 DerivativeMethod ParseDerivativeMethod(const std::string& name) {
-  if (name == "integrator") return DerivativeMethod::kIntegrator;
-  if (name == "finite-difference") return DerivativeMethod::kFiniteDifference;
-  if (name == "analytic") return DerivativeMethod::kAnalytic;
-  ThrowInvalidArgument("derivative method", "name", "\"" + name + "\"",
-                       "one of integrator, finite-difference, analytic");
+  return ParseNamed(kDerivativeMethods, name, "derivative method", "name");
 }
 
 std::string DerivativeMethodName(DerivativeMethod method) {
-  switch (method) {
-    case DerivativeMethod::kIntegrator:
-      return "integrator";
-    case DerivativeMethod::kFiniteDifference:
-      return "finite-difference";
-    case DerivativeMethod::kAnalytic:
-      return "analytic";
-  }
-  return "unknown";
+  return NameOf(kDerivativeMethods, method);
 }
 
 }  // namespace lookahead

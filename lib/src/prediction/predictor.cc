@@ -6,6 +6,7 @@
 
 #include "lookahead/analysis/lti_closed_form.h"
 #include "lookahead/core/validation.h"
+#include "lookahead/integrators/integrator_registry.h"
 #include "lookahead/systems/finite_difference_jacobian.h"
 #include "lookahead/systems/lti_plant.h"
 
@@ -73,8 +74,10 @@ Predictor::Predictor(const Plant& plant, const PredictorConfig& config)
   }
   // The reference integrator computes in 50 digits on the plant's extended-precision model: a
   // plant written for double only is refused here, not at the first prediction.
-  if (config_.lookahead.name == "reference-mp" && !plant_.extended_precision_model()) {
-    ThrowInvalidArgument(kPredictorContext, "lookahead.name", "\"reference-mp\"",
+  const IntegratorEntry* lookahead = FindIntegratorEntry(config_.lookahead.name);
+  if (lookahead && lookahead->needs_extended_precision_model &&
+      !plant_.extended_precision_model()) {
+    ThrowInvalidArgument(kPredictorContext, "lookahead.name", "\"" + lookahead->name + "\"",
                          "a double-precision integrator for plant \"" + plant_.name() +
                              "\" (written for double only: it has no extended-precision model; "
                              "InvertedPendulumPlant, LtiPlant and expression plants have one)");

@@ -71,6 +71,22 @@ void CheckPart(ClosedLoopCasePart part, Check&& check) {
   }
 }
 
+// The barrier keeps u inside the box only from a start inside it: a u0 outside would stay
+// outside (the filter slows the approach to a bound, it does not pull u back).
+void RequireInitialInputInBox(const std::string& context, const ClosedLoopCase& spec) {
+  const InputLimits& limits = spec.input_limits;
+  if (!limits.has_box()) return;
+  const Vector u0 = spec.u0.size() ? spec.u0 : Vector::Zero(spec.plant->input_dimension());
+  for (Eigen::Index i = 0; i < u0.size() && i < limits.lower.size(); ++i) {
+    if (!(limits.lower(i) <= u0(i) && u0(i) <= limits.upper(i))) {
+      ThrowInvalidArgument(context, "u0[" + std::to_string(i) + "]",
+                           FormatNumber(u0(i)) + (spec.u0.size() ? "" : " (the default u0 = 0)"),
+                           "inside the input limits [" + FormatNumber(limits.lower(i)) + ", " +
+                               FormatNumber(limits.upper(i)) + "]");
+    }
+  }
+}
+
 }  // namespace
 
 SimulationConfig SimulationConfigOf(const ClosedLoopCase& spec) {
@@ -111,6 +127,7 @@ void ValidateClosedLoopCase(const ClosedLoopCase& spec) {
             [&] { ResolveSimulationConfig(SimulationConfigOf(spec)); });
   CheckPart(ClosedLoopCasePart::kController, [&] {
     ValidateControllerConfig(ControllerConfigOf(spec), spec.plant->input_dimension());
+    RequireInitialInputInBox(context, spec);
   });
 }
 

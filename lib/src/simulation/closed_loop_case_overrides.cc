@@ -2,14 +2,32 @@
 
 #include "lookahead/simulation/closed_loop_case.h"
 
+#include <stdexcept>
+
+#include "lookahead/core/validation.h"
+
 namespace lookahead {
 namespace {
 
-// An adaptive scheme reads no step setting: the case's fixed-step one goes with the old name.
-void DropStepSettingsIfAdaptive(IntegratorConfig& config) {
-  if (IsFixedStepIntegratorName(config.name)) return;
-  config.step_size.reset();
-  config.step_count.reset();
+// An adaptive scheme reads no step setting, a fixed-step one no tolerance: the case's settings
+// the new name does not read go with the old name.
+void DropSettingsTheNameDoesNotRead(IntegratorConfig& config) {
+  if (IntegratorReadsTolerances(config.name)) {
+    config.step_size.reset();
+    config.step_count.reset();
+  } else {
+    const IntegratorConfig defaults;
+    config.rtol = defaults.rtol;
+    config.atol = defaults.atol;
+  }
+}
+
+// rtol and atol onto a scheme that reads them (RequireToleranceOverridesRead refuses them when
+// no integrator of the run does).
+void ApplyTolerances(IntegratorConfig& config, const CaseOverrides& overrides) {
+  if (!IntegratorReadsTolerances(config.name)) return;
+  if (overrides.rtol) config.rtol = *overrides.rtol;
+  if (overrides.atol) config.atol = *overrides.atol;
 }
 
 template <typename T>
@@ -39,10 +57,9 @@ nlohmann::json CaseOverrides::ToJson() const {
 IntegratorConfig ApplyLoopOverrides(IntegratorConfig config, const CaseOverrides& overrides) {
   if (overrides.loop_integrator) {
     config.name = *overrides.loop_integrator;
-    DropStepSettingsIfAdaptive(config);
+    DropSettingsTheNameDoesNotRead(config);
   }
-  if (overrides.rtol) config.rtol = *overrides.rtol;
-  if (overrides.atol) config.atol = *overrides.atol;
+  ApplyTolerances(config, overrides);
   return config;
 }
 
@@ -50,15 +67,48 @@ IntegratorConfig ApplyLookaheadOverrides(IntegratorConfig config,
                                          const CaseOverrides& overrides) {
   if (overrides.lookahead_integrator) {
     config.name = *overrides.lookahead_integrator;
-    DropStepSettingsIfAdaptive(config);
+    DropSettingsTheNameDoesNotRead(config);
   }
   if (overrides.lookahead_steps) {
     config.step_count = *overrides.lookahead_steps;
     config.step_size.reset();
   }
-  if (overrides.rtol) config.rtol = *overrides.rtol;
-  if (overrides.atol) config.atol = *overrides.atol;
+  ApplyTolerances(config, overrides);
   return config;
+}
+
+std::string MarkOverriddenLabel(const std::string& label, const nlohmann::json& given) {
+  if (given.empty()) return label;
+  std::string settings;
+  for (const auto& [key, value] : given.items()) {
+    if (!settings.empty()) settings += ", ";
+    settings += key + " = " + (value.is_string()         ? value.get<std::string>()
+                               : value.is_number_float() ? FormatNumber(value.get<double>())
+                                                         : value.dump());
+  }
+  return label + " (overridden: " + settings + ")";
+}
+
+std::vector<std::string> IntegratorsRunBy(const ClosedLoopCase& spec) {
+  std::vector<std::string> names{spec.loop.name};
+  if (spec.sensitivity != "analytic") names.push_back(spec.lookahead.name);
+  return names;
+}
+
+void RequireToleranceOverridesRead(const CaseOverrides& overrides,
+                                   const std::vector<std::string>& integrators) {
+  if (!overrides.rtol && !overrides.atol) return;
+  std::string list;
+  for (const std::string& name : integrators) {
+    if (IntegratorReadsTolerances(name)) return;
+    list += (list.empty() ? "" : ", ") + name;
+  }
+  const std::string given = overrides.rtol ? "rtol = " + FormatNumber(*overrides.rtol)
+                                           : "atol = " + FormatNumber(*overrides.atol);
+  throw std::invalid_argument(given + ": every integrator of this run is fixed-step (" +
+                              (list.empty() ? std::string("none") : list) +
+                              ") and reads no tolerance; give an adaptive loop or lookahead "
+                              "integrator with it, or drop it");
 }
 
 ClosedLoopCase ApplyCaseOverrides(ClosedLoopCase spec, const CaseOverrides& overrides) {

@@ -29,6 +29,12 @@ void ValidateMeasurementNoise(const char* context, const MeasurementNoise& noise
     ThrowInvalidArgument(context, "measurement_noise.standard_deviation",
                          FormatNumber(noise.standard_deviation), ">= 0 and finite");
   }
+  // Without noise there is no sequence for a seed to select: it would change nothing.
+  if (!noise.enabled() && noise.seed != 0) {
+    ThrowInvalidArgument(context, "measurement_noise.seed", std::to_string(noise.seed),
+                         "0 unless measurement_noise.standard_deviation > 0 (no noise, no "
+                         "sequence to select)");
+  }
 }
 
 double StandardNormalSample(std::uint64_t seed, std::uint64_t sample, std::uint64_t component) {

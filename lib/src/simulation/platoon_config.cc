@@ -4,6 +4,7 @@
 #include <string>
 
 #include "lookahead/core/validation.h"
+#include "lookahead/simulation/simulation_config.h"
 
 namespace lookahead {
 
@@ -41,6 +42,19 @@ void ValidatePlatoonConfig(const PlatoonConfig& config) {
   RequirePositive(kContext, "alpha", config.alpha);
   RequirePositive(kContext, "controller_rate", config.controller_rate);
   RequirePositive(kContext, "t_final", config.t_final);
+  // One sample period at least, and no more samples than a run records (kMaxRecordedSamples).
+  if (!(config.sample_period() <= config.t_final)) {
+    ThrowInvalidArgument(kContext, "controller_rate", FormatNumber(config.controller_rate),
+                         ">= 1 / t_final = " + FormatNumber(1.0 / config.t_final) +
+                             " (a sample period of " + FormatNumber(config.sample_period()) +
+                             " s is longer than the run)");
+  }
+  if (!(config.t_final * config.controller_rate <= kMaxRecordedSamples)) {
+    ThrowInvalidArgument(kContext, "controller_rate", FormatNumber(config.controller_rate),
+                         "<= " + FormatNumber(kMaxRecordedSamples / config.t_final) +
+                             " (at most " + FormatNumber(kMaxRecordedSamples) +
+                             " samples in the run)");
+  }
   if (!(config.speed_limit > 0.0)) {
     ThrowInvalidArgument(kContext, "speed_limit", FormatNumber(config.speed_limit),
                          "> 0 (or +infinity for none)");

@@ -153,12 +153,16 @@ std::string SweepWorkersLine(const std::string& label, int rank,
          cpu + " s)" + text;
 }
 
+void ValidateSweepThreads(int threads) {
+  if (threads < 0 || threads > kMaxSweepThreads) {
+    throw std::invalid_argument("Invalid SweepRunOptions: threads = " + std::to_string(threads) +
+                                "; must be >= 0 and <= " + std::to_string(kMaxSweepThreads));
+  }
+}
+
 SweepResult RunSweep(const SweepGrid& grid, std::size_t value_count,
                      const SweepEvaluator& evaluate, const SweepRunOptions& options) {
-  if (options.threads < 0) {
-    throw std::invalid_argument("Invalid SweepRunOptions: threads = " +
-                                std::to_string(options.threads) + "; must be >= 0");
-  }
+  ValidateSweepThreads(options.threads);
   std::optional<SweepCheckpoint> checkpoint;
   if (options.checkpoint) {
     checkpoint.emplace(*options.checkpoint, options.fingerprint, value_count, grid.size());
@@ -181,9 +185,10 @@ SweepResult RunSweep(const SweepGrid& grid, std::size_t value_count,
   std::mutex outbox_mutex;
   std::condition_variable outbox_ready;
   std::vector<SweepRow> outbox;
-  SweepWorkers workers(grid, value_count, evaluate, queue,
-                       std::min<int>(result.threads, static_cast<int>(std::max<std::size_t>(
-                                                         missing.size(), 1))),
+  result.threads = std::min<int>(
+      result.threads, static_cast<int>(std::min<std::size_t>(std::max<std::size_t>(missing.size(), 1),
+                                                             kMaxSweepThreads)));
+  SweepWorkers workers(grid, value_count, evaluate, queue, result.threads,
                        [&](SweepRow row) {
                          {
                            std::lock_guard<std::mutex> lock(outbox_mutex);

@@ -281,10 +281,7 @@ MpiSweepAborted::MpiSweepAborted(int status)
 SweepResult RunSweepMpi(const MpiSession& session, const SweepGrid& grid,
                         std::size_t value_count, const SweepEvaluator& evaluate,
                         const SweepRunOptions& options) {
-  if (options.threads < 0) {
-    throw std::invalid_argument("Invalid SweepRunOptions: threads = " +
-                                std::to_string(options.threads) + "; must be >= 0");
-  }
+  ValidateSweepThreads(options.threads);
   SweepResult result;
   result.ranks = session.size();
   // By default the machine's cores over its ranks, and no more than this rank may run on:

@@ -14,24 +14,16 @@
 #include "lookahead/core/types.h"
 #include "lookahead/integrators/integrator.h"
 #include "lookahead/integrators/integrator_config.h"
+#include "lookahead/integrators/integrator_registry.h"
 #include "lookahead/simulation/closed_loop_case.h"
 #include "lookahead/simulation/closed_loop_system.h"
 
 namespace lookahead {
 
-/// How the loop is discretised.
-enum class LoopScheme {
-  kContinuous,   ///< the exact flow of z' = F(z) (the dt -> 0 limit; adaptive loop integrators)
-  kEuler,        ///< forward Euler with step dt (the paper's loop)
-  kRungeKutta4,  ///< classical RK4 with step dt (rk4, odeint-rk4)
-};
-
-/// "continuous", "euler" or "rk4".
-std::string LoopSchemeName(LoopScheme scheme);
-
-/// The scheme of a loop integrator: euler -> kEuler, rk4 and odeint-rk4 -> kRungeKutta4, the
-/// adaptive ones -> kContinuous (their step follows a tolerance, so the continuous analysis is
-/// the one that applies, up to that tolerance).
+/// The scheme of a loop integrator, its registry entry's loop_scheme (IntegratorRegistry):
+/// euler -> kEuler, rk4 and odeint-rk4 -> kRungeKutta4, the adaptive ones -> kContinuous
+/// (their step follows a tolerance, so the continuous analysis is the one that applies, up to
+/// that tolerance).
 /// @throws std::invalid_argument for a name not in IntegratorNames().
 LoopScheme LoopSchemeForIntegrator(const std::string& integrator_name);
 

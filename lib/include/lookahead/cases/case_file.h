@@ -135,7 +135,8 @@ CaseBoundarySpec CaseBoundarySpecAtEquilibrium(const CaseFile& file);
 ///   the file has no memoryless plant.
 MemorylessFlowSettings CaseMemorylessFlowSettings(const CaseFile& file);
 
-/// The case file with `overrides` applied to its tracking case (ApplyCaseOverrides).
+/// The case file with `overrides` applied to its tracking case (ApplyCaseOverrides), its label
+/// marked with them (MarkOverriddenLabel: the file's label may state the settings replaced).
 CaseFile ApplyCaseOverrides(CaseFile file, const CaseOverrides& overrides);
 
 /// {"path": source, "text": text, "controller": {...}}: the file as it was read, and (for a

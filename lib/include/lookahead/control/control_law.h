@@ -4,6 +4,7 @@
 /// ("enhanced") law of the follow-up literature.
 
 #include <string>
+#include <vector>
 
 namespace lookahead {
 
@@ -20,6 +21,10 @@ enum class ControlLaw {
 
 /// Parses "paper" or "feedforward". @throws std::invalid_argument otherwise.
 ControlLaw ParseControlLaw(const std::string& name);
+
+/// The law names, from the one table ParseControlLaw and ControlLawName read: paper,
+/// feedforward.
+const std::vector<std::string>& ControlLawNames();
 /// "paper" or "feedforward".
 std::string ControlLawName(ControlLaw law);
 

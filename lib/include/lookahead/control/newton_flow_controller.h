@@ -6,6 +6,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "lookahead/control/control_law.h"
 #include "lookahead/control/gain_schedule.h"
@@ -49,6 +50,10 @@ void ValidateControllerConfig(const ControllerConfig& config, int input_dimensio
 
 /// Parses "t+T" (kAhead) or "t" (kCurrent). @throws std::invalid_argument otherwise.
 ControllerConfig::ReferencePreview ParseReferencePreview(const std::string& name);
+
+/// The preview names, from the one table ParseReferencePreview and ReferencePreviewName read:
+/// "t+T", "t".
+const std::vector<std::string>& ReferencePreviewNames();
 /// "t+T" or "t".
 std::string ReferencePreviewName(ControllerConfig::ReferencePreview preview);
 

@@ -5,6 +5,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace lookahead {
 
@@ -47,6 +48,10 @@ inline constexpr double kDefaultSingularValueCutoff = 1e-8;
 
 /// Parses "lu", "damped" or "pinv". @throws std::invalid_argument otherwise.
 NewtonStepConfig::Method ParseNewtonStepMethod(const std::string& name);
+
+/// The Newton step names, from the one table ParseNewtonStepMethod and NewtonStepMethodName
+/// read: lu, damped, pinv.
+const std::vector<std::string>& NewtonStepMethodNames();
 /// "lu", "damped" or "pinv".
 std::string NewtonStepMethodName(NewtonStepConfig::Method method);
 

@@ -36,9 +36,14 @@ const std::vector<std::string>& IntegratorNames();
 /// True for the fixed-step names (euler, rk4, odeint-rk4).
 bool IsFixedStepIntegratorName(const std::string& name);
 
+/// True when the scheme reads rtol and atol: the adaptive ones. A fixed-step scheme reads
+/// step_size or step_count instead; every front-end refuses a tolerance given for one.
+bool IntegratorReadsTolerances(const std::string& name);
+
 /// Checks the config; @throws std::invalid_argument naming the bad field and its value (an
 /// unknown name lists the valid ones). A setting the scheme does not read is refused, not
-/// ignored: step_size or step_count on an adaptive scheme, sensitivity_error_control = false on
+/// ignored: step_size or step_count on an adaptive scheme, rtol or atol other than the defaults
+/// on a fixed-step scheme (IntegratorReadsTolerances), sensitivity_error_control = false on
 /// odeint-bulirsch-stoer.
 void ValidateIntegratorConfig(const IntegratorConfig& config);
 

@@ -3,6 +3,7 @@
 /// How the predictor computes dg/du (and dg/dx): the strategies behind Predictor.
 
 #include <string>
+#include <vector>
 
 namespace lookahead {
 
@@ -20,6 +21,10 @@ enum class DerivativeMethod {
 /// Parses "integrator", "finite-difference" or "analytic".
 /// @throws std::invalid_argument for any other name, listing the valid names.
 DerivativeMethod ParseDerivativeMethod(const std::string& name);
+
+/// The derivative method names, from the one table ParseDerivativeMethod and
+/// DerivativeMethodName read: integrator, finite-difference, analytic.
+const std::vector<std::string>& DerivativeMethodNames();
 
 /// The name ParseDerivativeMethod accepts for m.
 std::string DerivativeMethodName(DerivativeMethod method);

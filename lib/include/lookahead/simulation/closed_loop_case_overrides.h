@@ -6,6 +6,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -25,8 +26,9 @@ struct CaseOverrides {
   /// sampled-data case.
   std::optional<double> dt;
   std::optional<int> lookahead_steps;  ///< lookahead.step_count (step_size cleared)
-  std::optional<double> rtol;          ///< loop.rtol and lookahead.rtol
-  std::optional<double> atol;          ///< loop.atol and lookahead.atol
+  /// loop.rtol and lookahead.rtol, of those that read tolerances (IntegratorReadsTolerances).
+  std::optional<double> rtol;
+  std::optional<double> atol;  ///< loop.atol and lookahead.atol, likewise
   std::optional<std::string> sensitivity;  ///< the derivative method
   std::optional<std::string> preview;      ///< "t+T" or "t"
   std::optional<double> T;                 ///< the horizon
@@ -38,18 +40,39 @@ struct CaseOverrides {
   nlohmann::json ToJson() const;
 };
 
-/// `config` with the loop overrides: name (an adaptive name drops the fixed-step settings),
-/// rtol, atol (dt is applied by ApplyCaseOverrides, which knows about sampled data).
+/// `config` with the loop overrides: name (an adaptive name drops the fixed-step settings, a
+/// fixed-step name the tolerances), rtol, atol when the scheme reads them (dt is applied by ApplyCaseOverrides, which knows about sampled data).
 IntegratorConfig ApplyLoopOverrides(IntegratorConfig config, const CaseOverrides& overrides);
 
 /// `config` with the lookahead overrides: name (an adaptive name drops the fixed-step
-/// settings), step_count from lookahead_steps (clearing step_size; kept for an adaptive scheme
-/// so that validating the config refuses it rather than ignoring it), rtol, atol.
+/// settings, a fixed-step name the tolerances), step_count from lookahead_steps (clearing step_size; kept for an adaptive scheme
+/// so that validating the config refuses it rather than ignoring it), rtol, atol when the
+/// scheme reads them.
 IntegratorConfig ApplyLookaheadOverrides(IntegratorConfig config, const CaseOverrides& overrides);
 
 /// The case with every override applied (the label is kept). Nothing is validated here: a
 /// setting the case cannot take is refused by ValidateClosedLoopCase, never dropped (e.g. a dt
 /// given with an adaptive loop integrator stays set as its step_size).
 ClosedLoopCase ApplyCaseOverrides(ClosedLoopCase spec, const CaseOverrides& overrides);
+
+/// A case file's label with the settings that replaced the file's marked after it:
+/// "T = 0.2, alpha = 8 (overridden: alpha = 1e+06)". A file's label is free text that may state
+/// the file's settings; it is not regenerated (it need not name them), it is marked, so that
+/// the summary, the table and the CSV name never state settings other than those run. `given`
+/// maps a setting to its value (CaseOverrides::ToJson(), and the controller flags' settings);
+/// empty: the label unchanged.
+std::string MarkOverriddenLabel(const std::string& label, const nlohmann::json& given);
+
+/// The integrators a case runs: its loop's, and its lookahead's unless the derivative method
+/// is "analytic" (which integrates nothing).
+std::vector<std::string> IntegratorsRunBy(const ClosedLoopCase& spec);
+
+/// The rule "a tolerance is read only by an adaptive integrator", for a run of the given
+/// integrators (IntegratorsRunBy of each case): rtol and atol overrides are honoured where
+/// they are read and refused when none of them reads them (never silently unused).
+/// @throws std::invalid_argument "rtol = 1e+12: every integrator of this run is fixed-step
+///   (rk4, euler) and reads no tolerance; ..." naming the setting and its value.
+void RequireToleranceOverridesRead(const CaseOverrides& overrides,
+                                   const std::vector<std::string>& integrators);
 
 }  // namespace lookahead

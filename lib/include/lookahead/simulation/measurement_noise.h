@@ -21,7 +21,8 @@ struct MeasurementNoise {
 };
 
 /// @throws std::invalid_argument naming `<context>: measurement_noise.standard_deviation` when it
-///   is negative or not finite.
+///   is negative or not finite, and `measurement_noise.seed` when it is set (not 0) without
+///   noise (it would select nothing).
 void ValidateMeasurementNoise(const char* context, const MeasurementNoise& noise);
 
 /// A standard normal number for (seed, sample, component): the Box-Muller transform of two

@@ -69,7 +69,8 @@ struct PlatoonConfig {
 };
 
 /// Checks every field; @throws std::invalid_argument naming the field and its value
-/// (robot_count < 1, radius <= 0, spacing <= 0 or >= 2R, controller_rate <= 0, ...).
+/// (robot_count < 1, radius <= 0, spacing <= 0 or >= 2R, controller_rate <= 0, a sample period
+/// longer than t_final or more than kMaxRecordedSamples samples, ...).
 void ValidatePlatoonConfig(const PlatoonConfig& config);
 
 }  // namespace lookahead

@@ -84,9 +84,17 @@ class SweepWorkers {
 /// where the mask cannot be read), at least 1.
 int DefaultSweepThreads();
 
+/// The most threads a sweep process starts: far beyond any machine's cores, below the point
+/// where creating them would fail or exhaust memory.
+inline constexpr int kMaxSweepThreads = 4096;
+
+/// @throws std::invalid_argument "threads = 1000000000; must be >= 0 and <= 4096" (0: the
+///   default, DefaultSweepThreads()).
+void ValidateSweepThreads(int threads);
+
 /// Settings of RunSweep.
 struct SweepRunOptions {
-  int threads = 0;  ///< >= 0; 0: DefaultSweepThreads()
+  int threads = 0;  ///< 0 to kMaxSweepThreads; 0: DefaultSweepThreads()
   /// The checkpoint file; none: no checkpoint (nothing survives a kill).
   std::optional<std::filesystem::path> checkpoint;
   /// Identifies the sweep in the checkpoint (case, grid, what is computed).
@@ -100,7 +108,8 @@ struct SweepResult {
   std::vector<SweepRow> rows;  ///< one per grid point, in grid order
   std::size_t resumed = 0;     ///< rows read from the checkpoint
   std::size_t computed = 0;    ///< rows computed by this run
-  int threads = 0;             ///< threads used
+  /// Threads started: the threads asked for (or the default), at most one per missing point.
+  int threads = 0;
   int ranks = 1;               ///< MPI ranks used (1 here)
   /// This process's evaluation threads (under MPI: this rank's), for the load-balance line.
   std::vector<SweepWorkerStats> workers;

@@ -1,0 +1,141 @@
+// ApplyCaseOverrides and its rules, which every front-end passes through (the shared flags of
+// the studies and case-file programs, the sweep's points, Python's run_case): each override
+// replaces exactly its setting; a setting the new scheme does not read goes with the old one;
+// a tolerance no integrator of the run reads is refused by name; a case file's label is marked
+// with what replaced the file's settings.
+
+#include "lookahead/simulation/closed_loop_case_overrides.h"
+
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <string>
+
+#include "lookahead/control/constant_reference.h"
+#include "lookahead/simulation/closed_loop_case.h"
+#include "test_utilities/duffing_plant.h"
+#include "test_utilities/expect_invalid_argument.h"
+#include "test_utilities/vector_literal.h"
+
+namespace lookahead {
+namespace {
+
+ClosedLoopCase DuffingOverridesCase() {
+  ClosedLoopCase c;
+  c.label = "duffing, T = 0.5";
+  c.plant = std::make_shared<test::DuffingPlant>();
+  c.reference = std::make_shared<ConstantReference>(test::V({0.3}));
+  c.T = 0.5;
+  c.t_final = 2.0;
+  c.error_window = {0.0, 2.0};
+  return c;
+}
+
+TEST(ApplyCaseOverridesTest, NoOverrideLeavesTheCaseAsItWas) {
+  const ClosedLoopCase c = DuffingOverridesCase();
+  const ClosedLoopCase same = ApplyCaseOverrides(c, CaseOverrides{});
+  EXPECT_EQ(same.label, c.label);
+  EXPECT_EQ(same.T, c.T);
+  EXPECT_EQ(same.loop.name, c.loop.name);
+  EXPECT_EQ(same.loop.step_size, c.loop.step_size);
+  EXPECT_EQ(same.lookahead.step_count, c.lookahead.step_count);
+  EXPECT_TRUE(CaseOverrides{}.empty());
+}
+
+TEST(ApplyCaseOverridesTest, EachOverrideReplacesItsSetting) {
+  CaseOverrides o;
+  o.T = 0.2;
+  o.alpha = 8.0;
+  o.dt = 0.005;
+  o.lookahead_steps = 40;
+  o.preview = "t";
+  o.sensitivity = "finite-difference";
+  const ClosedLoopCase c = ApplyCaseOverrides(DuffingOverridesCase(), o);
+  EXPECT_EQ(c.T, 0.2);
+  EXPECT_TRUE(c.gain.is_constant());
+  EXPECT_EQ(c.gain.final_alpha(), 8.0);
+  EXPECT_EQ(c.loop.step_size, 0.005);
+  EXPECT_FALSE(c.loop.step_count);
+  EXPECT_EQ(c.lookahead.step_count, 40);
+  EXPECT_FALSE(c.lookahead.step_size);
+  EXPECT_EQ(c.preview, ControllerConfig::ReferencePreview::kCurrent);
+  EXPECT_EQ(c.sensitivity, "finite-difference");
+  EXPECT_EQ(c.label, "duffing, T = 0.5");  // marking the label is the case file's
+  EXPECT_NO_THROW(ValidateClosedLoopCase(c));
+}
+
+// In sampled-data mode dt is the sample period, not the loop step.
+TEST(ApplyCaseOverridesTest, DtOfASampledDataCaseIsItsSamplePeriod) {
+  ClosedLoopCase sampled = DuffingOverridesCase();
+  sampled.sample_period = 0.1;
+  CaseOverrides o;
+  o.dt = 0.05;
+  const ClosedLoopCase c = ApplyCaseOverrides(sampled, o);
+  EXPECT_EQ(c.sample_period, 0.05);
+  EXPECT_EQ(c.loop.step_size, sampled.loop.step_size);
+}
+
+// rtol and atol reach the schemes that read them; a new name drops the old one's settings it
+// does not read (an adaptive name the step settings, a fixed-step name the tolerances).
+TEST(ApplyCaseOverridesTest, TolerancesGoToTheAdaptiveSchemesOnly) {
+  CaseOverrides o;
+  o.loop_integrator = "cvodes-bdf";
+  o.rtol = 1e-6;
+  o.atol = 1e-9;
+  const ClosedLoopCase c = ApplyCaseOverrides(DuffingOverridesCase(), o);
+  EXPECT_EQ(c.loop.rtol, 1e-6);
+  EXPECT_EQ(c.loop.atol, 1e-9);
+  EXPECT_FALSE(c.loop.step_size);
+  EXPECT_EQ(c.lookahead.rtol, IntegratorConfig{}.rtol);  // euler reads none
+  EXPECT_EQ(c.lookahead.atol, IntegratorConfig{}.atol);
+  EXPECT_NO_THROW(ValidateClosedLoopCase(c));
+  EXPECT_NO_THROW(RequireToleranceOverridesRead(o, IntegratorsRunBy(c)));
+
+  ClosedLoopCase adaptive = DuffingOverridesCase();
+  adaptive.loop.name = "odeint-dopri5";
+  adaptive.loop.step_size.reset();
+  adaptive.loop.rtol = 1e-5;
+  adaptive.loop.atol = 1e-7;
+  CaseOverrides fixed;
+  fixed.loop_integrator = "rk4";
+  const ClosedLoopCase back = ApplyCaseOverrides(adaptive, fixed);
+  EXPECT_EQ(back.loop.rtol, IntegratorConfig{}.rtol);
+  EXPECT_EQ(back.loop.atol, IntegratorConfig{}.atol);
+  EXPECT_NO_THROW(ValidateIntegratorConfig(back.loop));
+}
+
+TEST(ApplyCaseOverridesTest, ATolerancesNoIntegratorReadsIsRefusedByName) {
+  CaseOverrides o;
+  o.rtol = 1e12;
+  const ClosedLoopCase c = ApplyCaseOverrides(DuffingOverridesCase(), o);
+  EXPECT_EQ(IntegratorsRunBy(c), (std::vector<std::string>{"euler", "euler"}));
+  test::ExpectInvalidArgument([&] { RequireToleranceOverridesRead(o, IntegratorsRunBy(c)); },
+                              "rtol = 1e+12: every integrator of this run is fixed-step "
+                              "(euler, euler)");
+  o.rtol.reset();
+  o.atol = 1e-3;
+  test::ExpectInvalidArgument([&] { RequireToleranceOverridesRead(o, {"rk4"}); },
+                              "atol = 0.001: every integrator");
+  EXPECT_NO_THROW(RequireToleranceOverridesRead(o, {"rk4", "cvodes-adams"}));
+  // "analytic" integrates nothing: its adaptive lookahead reads no tolerance.
+  ClosedLoopCase analytic = DuffingOverridesCase();
+  analytic.sensitivity = "analytic";
+  analytic.lookahead.name = "cvodes-bdf";
+  analytic.lookahead.step_count.reset();
+  EXPECT_EQ(IntegratorsRunBy(analytic), (std::vector<std::string>{"euler"}));
+}
+
+TEST(ApplyCaseOverridesTest, TheLabelIsMarkedWithTheSettingsThatReplacedTheFiles) {
+  EXPECT_EQ(MarkOverriddenLabel("T = 0.2, alpha = 8", nlohmann::json::object()),
+            "T = 0.2, alpha = 8");
+  CaseOverrides o;
+  o.alpha = 1e6;
+  o.loop_integrator = "rk4";
+  EXPECT_EQ(MarkOverriddenLabel("T = 0.2, alpha = 8", o.ToJson()),
+            "T = 0.2, alpha = 8 (overridden: alpha = 1e+06, loop_integrator = rk4)");
+  EXPECT_EQ(MarkOverriddenLabel("x", nlohmann::json{{"lookahead_steps", 40}}),
+            "x (overridden: lookahead_steps = 40)");
+}
+
+}  // namespace
+}  // namespace lookahead
