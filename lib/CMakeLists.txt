@@ -63,6 +63,7 @@ add_library(lookahead
   src/control/memoryless_newton.cc
   src/simulation/closed_loop_system.cc
   src/simulation/simulation_config.cc
+  src/simulation/simulation_result.cc
   src/simulation/measurement_noise.cc
   src/simulation/interval_integrators.cc
   src/simulation/closed_loop_simulator.cc

@@ -172,9 +172,10 @@ bool NumericIncreasing(const SweepAxis& axis) {
 
 bool IsLogAxis(const SweepAxis& axis) { return axis.spec.rfind("log:", 0) == 0; }
 
-std::size_t CountOf(const std::vector<SweepRow>& rows, const std::string& status) {
+// Rows of runs that stopped early (diverged, solver failure, singular dg/du), values kept.
+std::size_t StoppedEarlyCount(const std::vector<SweepRow>& rows) {
   std::size_t count = 0;
-  for (const SweepRow& row : rows) count += row.status == status;
+  for (const SweepRow& row : rows) count += SweepRowStoppedEarly(row.status);
   return count;
 }
 
@@ -209,14 +210,14 @@ std::string RenderSweepFigure(const SweepGrid& grid, const CaseSweep& sweep,
     for (std::size_t i = 0; i < rows.size(); ++i) {
       const double value = rows[i].values[column];
       const double shown = positive && !(value > 0.0) ? kNaN : value;
-      const bool is_diverged = rows[i].status == kSweepDiverged;
+      const bool is_diverged = SweepRowStoppedEarly(rows[i].status);
       series.x.push_back(*axis.values[i].number);
       series.y.push_back(is_diverged ? kNaN : shown);
       diverged.x.push_back(*axis.values[i].number);
       diverged.y.push_back(is_diverged ? shown : kNaN);
     }
     figure.series.push_back(series);
-    if (positive && CountOf(rows, kSweepDiverged) > 0) figure.series.push_back(diverged);
+    if (positive && StoppedEarlyCount(rows) > 0) figure.series.push_back(diverged);
     return drawn(figures.Render(figure, "sweep"));
   }
   if (grid.dimension() != 2) return kNotAGrid;
@@ -238,7 +239,7 @@ std::string RenderSweepFigure(const SweepGrid& grid, const CaseSweep& sweep,
   for (std::size_t i = 0; i < map.x.size(); ++i) {
     for (std::size_t j = 0; j < map.y.size(); ++j) {
       const SweepRow& row = rows[i * map.y.size() + j];
-      const bool blank = positive && row.status == kSweepDiverged;
+      const bool blank = positive && SweepRowStoppedEarly(row.status);
       map.z(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
           blank ? std::numeric_limits<double>::quiet_NaN() : row.values[column];
     }
@@ -260,13 +261,16 @@ nlohmann::json GridJson(const SweepGrid& grid) {
 }
 
 nlohmann::json CountsJson(const SweepResult& result) {
-  std::size_t ok = 0, diverged = 0, failed = 0;
+  std::size_t ok = 0, diverged = 0, solver_failure = 0, singular_jacobian = 0, failed = 0;
   for (const SweepRow& row : result.rows) {
     ok += row.status == kSweepOk;
     diverged += row.status == kSweepDiverged;
+    solver_failure += row.status == kSweepSolverFailure;
+    singular_jacobian += row.status == kSweepSingularJacobian;
     failed += row.status == kSweepFailed;
   }
-  return {{"ok", ok}, {"diverged", diverged}, {"failed", failed},
+  return {{"ok", ok}, {"diverged", diverged}, {"solver_failure", solver_failure},
+          {"singular_jacobian", singular_jacobian}, {"failed", failed},
           {"resumed", result.resumed}, {"computed", result.computed},
           {"ranks", result.ranks}, {"threads_per_rank", result.threads}};
 }

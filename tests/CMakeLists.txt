@@ -174,6 +174,7 @@ lookahead_add_test(simulation/loop_imperfections_test LABELS unit)
 lookahead_add_test(simulation/step_compute_statistics_test LABELS unit)
 lookahead_add_test(simulation/closed_loop_case_test LABELS unit)
 lookahead_add_test(simulation/closed_loop_case_overrides_test LABELS unit)
+lookahead_add_test(simulation/simulation_result_test LABELS unit)
 # Counts every malloc to prove the hot paths allocate nothing; it replaces malloc, which a
 # sanitizer's allocator owns, so it is left out of the sanitizer build.
 if(NOT LOOKAHEAD_SANITIZE)

@@ -267,6 +267,11 @@ void BindRunInformation(py::class_<PythonSimulationRun>& result) {
           "'non-finite state', '|z|_inf = ... above divergence_bound = ...', or the message of\n"
           "the SolverError / SingularJacobianError caught; empty when not diverged.")
       .def_property_readonly(
+          "status", [](const Run& self) { return RunStatusName(self.run.result.status); },
+          "How the run ended: 'completed', 'diverged' (a non-finite state or one above the\n"
+          "bound), 'solver_failure' (an integrator failed), 'singular_jacobian' (dg/du could not\n"
+          "be inverted) or 'interrupted'.")
+      .def_property_readonly(
           "output_step", [](const Run& self) { return self.run.result.output_step; },
           "The recording step that ran.")
       .def_property_readonly(

@@ -113,6 +113,23 @@ def test_a_tolerance_no_integrator_reads_is_refused_by_name():
         lookahead.run_case(case, atol=1e-9)
 
 
+def test_a_failed_solve_and_an_unstable_loop_end_with_different_statuses(tmp_path):
+    text = open(os.path.join(CASES, "pendulum_sine_T0.15_alpha20_preview_ahead.toml")).read()
+    path = tmp_path / "short.toml"
+    path.write_text(text.replace("t_final = 35.0", "t_final = 2.0")
+                    .replace("error_window = [5.0, 35.0]", "error_window = [0.0, 2.0]"))
+    assert lookahead.run_case(path).status == "completed"
+    # Forward Euler at alpha dt = 1e4 x 0.01 = 100: the loop is unstable.
+    unstable = lookahead.run_case(path, alpha=1e4)
+    assert unstable.diverged and unstable.status == "diverged"
+    # CVODES allowed one internal step per call: CV_TOO_MUCH_WORK, a failed solve.
+    failing = tmp_path / "failing.toml"
+    failing.write_text(path.read_text().replace('[loop]', '[loop]\nmax_steps = 1', 1))
+    failed = lookahead.run_case(failing, loop_integrator="cvodes-bdf")
+    assert failed.diverged and failed.status == "solver_failure", failed.divergence_reason
+    assert "CV_TOO_MUCH_WORK" in failed.divergence_reason
+
+
 def test_a_device_or_a_directory_is_refused_as_the_case_file(tmp_path):
     # /dev/zero was read until bad_alloc (2.1 GB); a directory read as an empty file.
     with pytest.raises(lookahead.CaseFileError) as raised:

@@ -65,8 +65,10 @@ void CheckNmpcLoop(const Plant& plant, const NmpcController& controller,
   RequireFinite(kSimulateNmpcContext, "u0", u0);
 }
 
-void MarkNmpcDiverged(SimulationResult& result, double t, std::string reason) {
+void MarkNmpcDiverged(SimulationResult& result, double t, std::string reason,
+                      RunStatus status = RunStatus::kDiverged) {
   result.diverged = true;
+  result.status = status;
   result.divergence_time = t;
   result.divergence_reason = std::move(reason);
 }
@@ -127,7 +129,8 @@ NmpcSimulationResult SimulateNmpc(const Plant& plant, NmpcController& controller
     try {
       loop.For(j).Advance(plant, t, t_next, u, x);
     } catch (const SolverError& error) {
-      MarkNmpcDiverged(result, std::isfinite(error.time()) ? error.time() : t, error.what());
+      MarkNmpcDiverged(result, std::isfinite(error.time()) ? error.time() : t, error.what(),
+                       RunStatus::kSolverFailure);
       break;
     }
     if (Diverges(x, u, resolved.divergence_bound, reason)) {

@@ -238,6 +238,7 @@ nlohmann::json ClosedLoopCaseToJson(const ClosedLoopCaseRun& run) {
   metrics["diverged"] = m.diverged;
   metrics["divergence_time"] = NumberOrNull(m.divergence_time);
   metrics["divergence_reason"] = run.result.divergence_reason;
+  metrics["status"] = RunStatusName(run.result.status);
   metrics["peak_abs_input"] = NumberOrNull(m.peak_abs_input);
   metrics["peak_abs_input_rate"] = NumberOrNull(m.peak_abs_input_rate);
   metrics["input_limit_violation"] =

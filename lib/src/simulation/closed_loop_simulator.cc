@@ -39,8 +39,10 @@ void StopIfInterrupted(double t) {
   }
 }
 
-void MarkDiverged(SimulationResult& result, double t, std::string reason) {
+void MarkDiverged(SimulationResult& result, double t, std::string reason,
+                  RunStatus status = RunStatus::kDiverged) {
   result.diverged = true;
+  result.status = status;
   result.divergence_time = t;
   result.divergence_reason = std::move(reason);
 }
@@ -52,10 +54,10 @@ void RunGuarded(SimulationResult& result, const double& fallback_time, Body&& bo
   try {
     body();
   } catch (const SingularJacobianError& error) {
-    MarkDiverged(result, error.time(), error.what());
+    MarkDiverged(result, error.time(), error.what(), RunStatusOfError(error));
   } catch (const SolverError& error) {
     MarkDiverged(result, std::isfinite(error.time()) ? error.time() : fallback_time,
-                 error.what());
+                 error.what(), RunStatusOfError(error));
   }
 }
 

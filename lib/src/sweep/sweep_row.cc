@@ -31,6 +31,11 @@ std::string EncodeSweepRow(const SweepRow& row) {
   return text;
 }
 
+bool SweepRowStoppedEarly(const std::string& status) {
+  return status == kSweepDiverged || status == kSweepSolverFailure ||
+         status == kSweepSingularJacobian;
+}
+
 SweepRow DecodeSweepRow(const std::string& text, std::size_t value_count) {
   std::vector<std::string> fields;
   std::size_t start = 0;
@@ -51,7 +56,7 @@ SweepRow DecodeSweepRow(const std::string& text, std::size_t value_count) {
   const auto [stop, error] = std::from_chars(fields[0].data(), end, row.index);
   if (fields[0].empty() || error != std::errc() || stop != end) ThrowBadRow(text, "bad index");
   row.status = fields[1];
-  if (row.status != kSweepOk && row.status != kSweepDiverged && row.status != kSweepFailed) {
+  if (row.status != kSweepOk && !SweepRowStoppedEarly(row.status) && row.status != kSweepFailed) {
     ThrowBadRow(text, "unknown status");
   }
   for (std::size_t i = 0; i < value_count; ++i) {

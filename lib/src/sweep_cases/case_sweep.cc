@@ -218,8 +218,8 @@ SweepRow MetricsRow(const ClosedLoopCase& spec) {
   row.values = {m.error_integral,     m.mean_abs_error, final_error,
                 m.max_abs_output,     m.peak_abs_input, m.peak_abs_input_rate,
                 m.divergence_time,    static_cast<double>(r.lookahead.steps)};
-  if (m.diverged) {
-    row.status = kSweepDiverged;
+  if (m.diverged) {  // diverged, solver_failure or singular_jacobian: the run's status
+    row.status = RunStatusName(r.status);
     row.reason = r.divergence_reason;
   }
   return row;

@@ -123,7 +123,8 @@ std::string DescribeIntegrator(const IntegratorConfig& config);
 /// lookahead_steps, sensitivity_method, rtol, atol, t_final, law, newton, newton_damping,
 /// newton_cutoff, input_limits, barrier_gamma (and, only when set, model, measurement_noise
 /// {standard_deviation, seed}, input_delay_samples); metrics error_integral, error_window,
-/// mean_abs_error, max_abs_output, final_output, diverged, divergence_time, peak_abs_input,
+/// mean_abs_error, max_abs_output, final_output, diverged, divergence_time, divergence_reason,
+/// status (RunStatusName: completed, diverged, solver_failure, ...), peak_abs_input,
 /// peak_abs_input_rate, input_limit_violation, min_reciprocal_condition, plus statistics.
 nlohmann::json ClosedLoopCaseToJson(const ClosedLoopCaseRun& run);
 

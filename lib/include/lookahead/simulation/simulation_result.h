@@ -2,6 +2,7 @@
 /// @file
 /// What a closed-loop run records.
 
+#include <exception>
 #include <string>
 #include <vector>
 
@@ -9,6 +10,25 @@
 #include "lookahead/integrators/integrator_statistics.h"
 
 namespace lookahead {
+
+/// How a run ended: to its end, or stopped early and why (beside divergence_reason's text, so a
+/// sweep or a script tells an unstable loop from a failed solve without parsing it).
+enum class RunStatus {
+  kCompleted,         ///< ran to t_final
+  kDiverged,          ///< a non-finite state or one above the divergence bound: the loop's own
+  kSolverFailure,     ///< an integrator failed (SolverError: CVODES, odeint, reference-mp)
+  kSingularJacobian,  ///< dg/du singular or too ill-conditioned to invert (SingularJacobianError)
+  kInterrupted,       ///< stopped by the interruption check (InterruptedError, e.g. Ctrl-C)
+};
+
+/// "completed", "diverged", "solver_failure", "singular_jacobian", "interrupted".
+std::string RunStatusName(RunStatus status);
+
+/// The status of a run an exception ended: SolverError -> kSolverFailure (kDiverged for its
+/// NON_FINITE_STATE: the state left the floating-point range, the loop diverged),
+/// SingularJacobianError -> kSingularJacobian, InterruptedError -> kInterrupted (Simulate lets
+/// it through; a caller that keeps the partial run records this), anything else kDiverged.
+RunStatus RunStatusOfError(const std::exception& error);
 
 /// Samples on the output grid; row i of each matrix belongs to time[i].
 struct SimulationResult {
@@ -40,6 +60,8 @@ struct SimulationResult {
   /// Why: "non-finite state", "|z|_inf = ... above divergence_bound = ...", or the message of
   /// the SolverError / SingularJacobianError caught. Empty when not diverged.
   std::string divergence_reason;
+  /// How the run ended (kCompleted unless diverged; a stopped run says why).
+  RunStatus status = RunStatus::kCompleted;
   IntegratorStatistics loop;       ///< the loop integrator's counters
   IntegratorStatistics lookahead;  ///< the predictor's lookahead integrator's counters
 

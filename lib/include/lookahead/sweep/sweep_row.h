@@ -14,14 +14,22 @@ namespace lookahead {
 /// What happened at a point.
 inline constexpr const char* kSweepOk = "ok";              ///< ran to the end
 inline constexpr const char* kSweepDiverged = "diverged";  ///< the run diverged (values kept)
+/// The run stopped early on an integrator's failure (values kept up to it).
+inline constexpr const char* kSweepSolverFailure = "solver_failure";
+/// The run stopped early on a singular dg/du (values kept up to it).
+inline constexpr const char* kSweepSingularJacobian = "singular_jacobian";
 inline constexpr const char* kSweepFailed = "failed";      ///< an error: no values, a reason
+
+/// True for a row whose run stopped early with its values kept up to the stop: kSweepDiverged,
+/// kSweepSolverFailure, kSweepSingularJacobian (the names of RunStatus, RunStatusName).
+bool SweepRowStoppedEarly(const std::string& status);
 
 /// One point's row: status, the evaluator's values (one per column, NaN where none) and why
 /// a point diverged or failed.
 struct SweepRow {
   /// The point's index in the grid.
   std::size_t index = 0;
-  /// kSweepOk, kSweepDiverged or kSweepFailed.
+  /// kSweepOk, kSweepDiverged, kSweepSolverFailure, kSweepSingularJacobian or kSweepFailed.
   std::string status = kSweepOk;
   /// One value per column (NaN where none: all of them for a failed point).
   std::vector<double> values;
