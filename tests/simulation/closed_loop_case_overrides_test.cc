@@ -104,7 +104,7 @@ TEST(ApplyCaseOverridesTest, TolerancesGoToTheAdaptiveSchemesOnly) {
   EXPECT_NO_THROW(ValidateIntegratorConfig(back.loop));
 }
 
-TEST(ApplyCaseOverridesTest, ATolerancesNoIntegratorReadsIsRefusedByName) {
+TEST(ApplyCaseOverridesTest, AToleranceNoIntegratorReadsIsRefusedByName) {
   CaseOverrides o;
   o.rtol = 1e12;
   const ClosedLoopCase c = ApplyCaseOverrides(DuffingOverridesCase(), o);

@@ -68,7 +68,7 @@ TEST(ValidateClosedLoopCaseTest, EachPartIsRefusedByNameWithItsValue) {
 
 // A tolerance is read by the adaptive integrators only: on a fixed-step loop or lookahead it
 // would change nothing, and is refused (the defaults are not a value given).
-TEST(ValidateClosedLoopCaseTest, ATolerancesOnAFixedStepSchemeIsRefused) {
+TEST(ValidateClosedLoopCaseTest, AToleranceOnAFixedStepSchemeIsRefused) {
   ClosedLoopCase c = DuffingCase();
   c.loop.rtol = 1e-6;
   ExpectCaseRefused(c, ClosedLoopCasePart::kLoop, "rtol = 1e-06; must be unset for the fixed-step");

@@ -37,7 +37,7 @@ ClosedLoopCase PendulumCase() {
 TEST(LoopImperfectionsTest, OffByDefaultAndExplicitZeroChangeNothing) {
   const ClosedLoopCase nominal = PendulumCase();
   ClosedLoopCase zero = nominal;
-  zero.measurement_noise = {0.0, 99};
+  zero.measurement_noise = {0.0, 0};  // a seed without noise is refused: it selects nothing
   zero.input_delay_samples = 0;
   zero.model = nominal.plant;  // the same object: no mismatch
   const ClosedLoopCaseRun a = RunClosedLoopCase(nominal);

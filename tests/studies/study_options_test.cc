@@ -124,8 +124,10 @@ TEST(StudyOptionsTest, EveryFlagIsParsed) {
   EXPECT_EQ(lookahead.name, "euler");
   EXPECT_EQ(lookahead.step_count, 20);
   EXPECT_FALSE(lookahead.step_size.has_value());
-  EXPECT_EQ(lookahead.rtol, 1e-6);
+  // --rtol reaches the adaptive loop only: euler reads no tolerance.
+  EXPECT_EQ(lookahead.rtol, IntegratorConfig{}.rtol);
   EXPECT_EQ(o.LoopIntegratorConfig(paper).name, "cvodes-bdf");
+  EXPECT_EQ(o.LoopIntegratorConfig(paper).rtol, 1e-6);
 }
 
 TEST(StudyOptionsTest, PreviewAcceptsTPlusT) {
