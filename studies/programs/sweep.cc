@@ -103,6 +103,18 @@ void RefuseContradictions(const SweepGrid& grid, const StudyOptions& options) {
   }
 }
 
+// True when an axis of the grid sets the loop's or the lookahead's integrator or derivative
+// method, which decide whether a point reads tolerances.
+bool GridChoosesIntegrators(const SweepGrid& grid) {
+  for (const SweepAxis& axis : grid.axes()) {
+    for (const char* field : {"loop.name", "loop.integrator", "lookahead.name",
+                              "lookahead.integrator", "controller.derivative_method"}) {
+      if (axis.field == field) return true;
+    }
+  }
+  return false;
+}
+
 void Validate(const StudyOptions& options, const SweepFlags& flags, SweepSetup& setup) {
   if (options.quick) {
     throw std::invalid_argument("Invalid command line: --quick: sweep has no quick mode");
@@ -111,9 +123,11 @@ void Validate(const StudyOptions& options, const SweepFlags& flags, SweepSetup& 
     throw std::invalid_argument("Invalid command line: --seed: sweep seeds by the grid "
                                 "(--grid noise.seed=seq:1:10)");
   }
-  if (flags.threads < 0) {
-    throw std::invalid_argument("Invalid command line: --threads = " +
-                                std::to_string(flags.threads) + "; must be >= 0");
+  try {
+    ValidateSweepThreads(flags.threads);
+  } catch (const std::invalid_argument& error) {
+    throw std::invalid_argument("Invalid command line: --threads " +
+                                std::to_string(flags.threads) + ": " + error.what());
   }
   std::vector<SweepAxis> axes;
   for (const std::string& spec : flags.grids) axes.push_back(ParseSweepAxis(spec));
@@ -126,6 +140,12 @@ void Validate(const StudyOptions& options, const SweepFlags& flags, SweepSetup& 
   // the flags' fault, named as such ("--dt 1e+12"), before any grid field is blamed.
   if (!CaseOverridesToJson(options.Overrides()).empty()) {
     ValidateCasesForFlags({ApplyStudyOptions(setup.sweep->file().closed_loop, options)}, options);
+  }
+  // --rtol and --atol need an adaptive integrator of the file's case (a grid over the
+  // integrators' names chooses them per point; the points then refuse what they cannot read).
+  if (!GridChoosesIntegrators(*setup.grid)) {
+    RequireToleranceFlagsUsed({ApplyStudyOptions(setup.sweep->file().closed_loop, options)},
+                              options);
   }
   setup.sweep->CheckGrid(*setup.grid);
   // Beside --out, not inside it: --out is replaced whole when the run's outputs go in place.
@@ -153,9 +173,10 @@ bool NumericIncreasing(const SweepAxis& axis) {
 
 bool IsLogAxis(const SweepAxis& axis) { return axis.spec.rfind("log:", 0) == 0; }
 
-std::size_t CountOf(const std::vector<SweepRow>& rows, const std::string& status) {
+// Rows of runs that stopped early (diverged, solver failure, singular dg/du), values kept.
+std::size_t StoppedEarlyCount(const std::vector<SweepRow>& rows) {
   std::size_t count = 0;
-  for (const SweepRow& row : rows) count += row.status == status;
+  for (const SweepRow& row : rows) count += SweepRowStoppedEarly(row.status);
   return count;
 }
 
@@ -190,14 +211,14 @@ std::string RenderSweepFigure(const SweepGrid& grid, const CaseSweep& sweep,
     for (std::size_t i = 0; i < rows.size(); ++i) {
       const double value = rows[i].values[column];
       const double shown = positive && !(value > 0.0) ? kNaN : value;
-      const bool is_diverged = rows[i].status == kSweepDiverged;
+      const bool is_diverged = SweepRowStoppedEarly(rows[i].status);
       series.x.push_back(*axis.values[i].number);
       series.y.push_back(is_diverged ? kNaN : shown);
       diverged.x.push_back(*axis.values[i].number);
       diverged.y.push_back(is_diverged ? shown : kNaN);
     }
     figure.series.push_back(series);
-    if (positive && CountOf(rows, kSweepDiverged) > 0) figure.series.push_back(diverged);
+    if (positive && StoppedEarlyCount(rows) > 0) figure.series.push_back(diverged);
     return drawn(figures.Render(figure, "sweep"));
   }
   if (grid.dimension() != 2) return kNotAGrid;
@@ -219,7 +240,7 @@ std::string RenderSweepFigure(const SweepGrid& grid, const CaseSweep& sweep,
   for (std::size_t i = 0; i < map.x.size(); ++i) {
     for (std::size_t j = 0; j < map.y.size(); ++j) {
       const SweepRow& row = rows[i * map.y.size() + j];
-      const bool blank = positive && row.status == kSweepDiverged;
+      const bool blank = positive && SweepRowStoppedEarly(row.status);
       map.z(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
           blank ? std::numeric_limits<double>::quiet_NaN() : row.values[column];
     }
@@ -241,13 +262,16 @@ nlohmann::json GridJson(const SweepGrid& grid) {
 }
 
 nlohmann::json CountsJson(const SweepResult& result) {
-  std::size_t ok = 0, diverged = 0, failed = 0;
+  std::size_t ok = 0, diverged = 0, solver_failure = 0, singular_jacobian = 0, failed = 0;
   for (const SweepRow& row : result.rows) {
     ok += row.status == kSweepOk;
     diverged += row.status == kSweepDiverged;
+    solver_failure += row.status == kSweepSolverFailure;
+    singular_jacobian += row.status == kSweepSingularJacobian;
     failed += row.status == kSweepFailed;
   }
-  return {{"ok", ok}, {"diverged", diverged}, {"failed", failed},
+  return {{"ok", ok}, {"diverged", diverged}, {"solver_failure", solver_failure},
+          {"singular_jacobian", singular_jacobian}, {"failed", failed},
           {"resumed", result.resumed}, {"computed", result.computed},
           {"ranks", result.ranks}, {"threads_per_rank", result.threads}};
 }

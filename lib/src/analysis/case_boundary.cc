@@ -18,6 +18,7 @@
 #include "lookahead/core/interruption.h"
 #include "lookahead/core/validation.h"
 #include "lookahead/integrators/integrator_config.h"
+#include "lookahead/integrators/integrator_registry.h"
 
 namespace lookahead {
 namespace {
@@ -138,7 +139,7 @@ std::vector<double> Grid(const BoundaryRange& range) {
 
 // Stages (right-hand sides) per step of a fixed-step scheme.
 double StagesPerFixedStep(const std::string& fixed_step_name) {
-  return fixed_step_name == "euler" ? 1.0 : 4.0;
+  return IntegratorEntryOf(fixed_step_name).stages_per_step;
 }
 
 double EstimatedCost(const CaseBoundaryRow& row, double T, double t_final) {
