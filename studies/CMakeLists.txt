@@ -115,7 +115,7 @@ if(TARGET lookahead_cases)
   endif()
   # codegen: the case's controller as C source (with the expression plants, lookahead::codegen).
   if(TARGET lookahead_codegen)
-    lookahead_add_study(codegen NOT_RUN_BY_RUN_ALL)
+    lookahead_add_study(programs codegen NOT_RUN_BY_RUN_ALL)
     target_link_libraries(codegen PRIVATE lookahead_case_program lookahead::codegen)
     add_dependencies(programs codegen)
   endif()
