@@ -8,7 +8,7 @@
 
 #include "codegen_parts.h"
 #include "lookahead/expression/builtin_expression_forms.h"
-#include "lookahead/integrators/fixed_step_grid.h"
+#include "lookahead/kernels/fixed_step_grid.h"
 #include "lookahead/io/atomic_file.h"
 
 namespace lookahead {

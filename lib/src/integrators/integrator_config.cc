@@ -3,7 +3,7 @@
 #include <algorithm>
 
 #include "lookahead/core/validation.h"
-#include "lookahead/integrators/fixed_step_grid.h"
+#include "lookahead/kernels/fixed_step_grid.h"
 #include "lookahead/integrators/integrator_registry.h"
 
 namespace lookahead {

@@ -33,7 +33,7 @@
 #include <string>
 
 #include "lookahead/core/types.h"
-#include "lookahead/integrators/fixed_step_grid.h"
+#include "lookahead/kernels/fixed_step_grid.h"
 #include "lookahead/systems/plant.h"
 
 namespace lookahead {
