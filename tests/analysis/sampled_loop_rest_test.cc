@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "lookahead/analysis/case_boundary.h"
+#include "lookahead/reporting/case_boundary_report.h"
 #include "lookahead/analysis/lti_closed_form.h"
 #include "lookahead/analysis/spectral.h"
 #include "lookahead/analysis/tracking_linearization.h"

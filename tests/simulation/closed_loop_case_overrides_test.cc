@@ -12,6 +12,7 @@
 #include <string>
 
 #include "lookahead/control/constant_reference.h"
+#include "lookahead/reporting/closed_loop_case_report.h"
 #include "lookahead/simulation/closed_loop_case.h"
 #include "test_utilities/duffing_plant.h"
 #include "test_utilities/expect_invalid_argument.h"
@@ -131,7 +132,7 @@ TEST(ApplyCaseOverridesTest, TheLabelIsMarkedWithTheSettingsThatReplacedTheFiles
   CaseOverrides o;
   o.alpha = 1e6;
   o.loop_integrator = "rk4";
-  EXPECT_EQ(MarkOverriddenLabel("T = 0.2, alpha = 8", o.ToJson()),
+  EXPECT_EQ(MarkOverriddenLabel("T = 0.2, alpha = 8", CaseOverridesToJson(o)),
             "T = 0.2, alpha = 8 (overridden: alpha = 1e+06, loop_integrator = rk4)");
   EXPECT_EQ(MarkOverriddenLabel("x", nlohmann::json{{"lookahead_steps", 40}}),
             "x (overridden: lookahead_steps = 40)");

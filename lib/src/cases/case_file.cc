@@ -5,6 +5,7 @@
 #include "lookahead/analysis/equilibrium.h"
 #include "lookahead/analysis/stability_map.h"
 #include "lookahead/core/validation.h"
+#include "lookahead/reporting/closed_loop_case_report.h"
 #include "lookahead/reporting/nmpc_options_report.h"
 #include "case_file_text.h"
 #include "controller_variants_section.h"
@@ -378,7 +379,7 @@ MemorylessFlowSettings CaseMemorylessFlowSettings(const CaseFile& file) {
 
 CaseFile ApplyCaseOverrides(CaseFile file, const CaseOverrides& overrides) {
   file.closed_loop = ApplyCaseOverrides(std::move(file.closed_loop), overrides);
-  file.closed_loop.label = MarkOverriddenLabel(file.closed_loop.label, overrides.ToJson());
+  file.closed_loop.label = MarkOverriddenLabel(file.closed_loop.label, CaseOverridesToJson(overrides));
   return file;
 }
 

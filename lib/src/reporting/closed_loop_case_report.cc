@@ -157,4 +157,16 @@ nlohmann::json CaseOverridesToJson(const CaseOverrides& overrides) {
   return json;
 }
 
+std::string MarkOverriddenLabel(const std::string& label, const nlohmann::json& given) {
+  if (given.empty()) return label;
+  std::string settings;
+  for (const auto& [key, value] : given.items()) {
+    if (!settings.empty()) settings += ", ";
+    settings += key + " = " + (value.is_string()         ? value.get<std::string>()
+                               : value.is_number_float() ? FormatNumber(value.get<double>())
+                                                         : value.dump());
+  }
+  return label + " (overridden: " + settings + ")";
+}
+
 }  // namespace lookahead

@@ -60,18 +60,6 @@ IntegratorConfig ApplyLookaheadOverrides(IntegratorConfig config,
   return config;
 }
 
-std::string MarkOverriddenLabel(const std::string& label, const nlohmann::json& given) {
-  if (given.empty()) return label;
-  std::string settings;
-  for (const auto& [key, value] : given.items()) {
-    if (!settings.empty()) settings += ", ";
-    settings += key + " = " + (value.is_string()         ? value.get<std::string>()
-                               : value.is_number_float() ? FormatNumber(value.get<double>())
-                                                         : value.dump());
-  }
-  return label + " (overridden: " + settings + ")";
-}
-
 std::vector<std::string> IntegratorsRunBy(const ClosedLoopCase& spec) {
   std::vector<std::string> names{spec.loop.name};
   if (spec.sensitivity != "analytic") names.push_back(spec.lookahead.name);

@@ -4,6 +4,7 @@
 /// its CSV time series and the overrides a program was given.
 
 #include <filesystem>
+#include <string>
 
 #include <nlohmann/json.hpp>
 
@@ -28,5 +29,13 @@ void WriteClosedLoopCaseCsv(const ClosedLoopCaseRun& run, const std::filesystem:
 /// The members of `overrides` that are set, by the flag's name without dashes ("T",
 /// "loop_integrator"); an empty object when none is.
 nlohmann::json CaseOverridesToJson(const CaseOverrides& overrides);
+
+/// A case file's label with the settings that replaced the file's marked after it:
+/// "T = 0.2, alpha = 8 (overridden: alpha = 1e+06)". A file's label is free text that may state
+/// the file's settings; it is not regenerated (it need not name them), it is marked, so that
+/// the summary, the table and the CSV name never state settings other than those run. `given`
+/// maps a setting to its value (CaseOverridesToJson(), and the controller flags' settings);
+/// empty: the label unchanged.
+std::string MarkOverriddenLabel(const std::string& label, const nlohmann::json& given);
 
 }  // namespace lookahead

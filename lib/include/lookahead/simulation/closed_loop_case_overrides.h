@@ -51,14 +51,6 @@ IntegratorConfig ApplyLookaheadOverrides(IntegratorConfig config, const CaseOver
 /// given with an adaptive loop integrator stays set as its step_size).
 ClosedLoopCase ApplyCaseOverrides(ClosedLoopCase spec, const CaseOverrides& overrides);
 
-/// A case file's label with the settings that replaced the file's marked after it:
-/// "T = 0.2, alpha = 8 (overridden: alpha = 1e+06)". A file's label is free text that may state
-/// the file's settings; it is not regenerated (it need not name them), it is marked, so that
-/// the summary, the table and the CSV name never state settings other than those run. `given`
-/// maps a setting to its value (CaseOverrides::ToJson(), and the controller flags' settings);
-/// empty: the label unchanged.
-std::string MarkOverriddenLabel(const std::string& label, const nlohmann::json& given);
-
 /// The integrators a case runs: its loop's, and its lookahead's unless the derivative method
 /// is "analytic" (which integrates nothing).
 std::vector<std::string> IntegratorsRunBy(const ClosedLoopCase& spec);
