@@ -3,6 +3,7 @@ case, its keywords override the file as the programs' flags do, an expression-pl
 and a bad file raises CaseFileError with its FILE:LINE:COLUMN."""
 import math
 import os
+import re
 
 import pytest
 
@@ -116,8 +117,9 @@ def test_a_tolerance_no_integrator_reads_is_refused_by_name():
 def test_a_failed_solve_and_an_unstable_loop_end_with_different_statuses(tmp_path):
     text = open(os.path.join(CASES, "pendulum_sine_T0.15_alpha20_preview_ahead.toml")).read()
     path = tmp_path / "short.toml"
-    path.write_text(text.replace("t_final = 35.0", "t_final = 2.0")
-                    .replace("error_window = [5.0, 35.0]", "error_window = [0.0, 2.0]"))
+    path.write_text(re.sub(r"(?m)^lyapunov_window = .*$", "",
+                           text.replace("t_final = 35.0", "t_final = 2.0")
+                           .replace("error_window = [5.0, 35.0]", "error_window = [0.0, 2.0]")))
     assert lookahead.run_case(path).status == "completed"
     # Forward Euler at alpha dt = 1e4 x 0.01 = 100: the loop is unstable.
     unstable = lookahead.run_case(path, alpha=1e4)
