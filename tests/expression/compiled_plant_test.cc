@@ -1,5 +1,6 @@
 // The evaluator "compiled" of expression plants: bit for bit the tape (f, Jacobians, h, dh/dx,
-// a matrix block, and a lookahead through the fixed-step kernels and through CVODES) on the
+// a matrix block, and a lookahead through the fixed-step kernels and through CVODES; the
+// object's whole-run Euler and RK4 kernel against the library's loops) on the
 // two tanks and a plant the toolkit does not ship; the shared object reused from the cache;
 // a bad LOOKAHEAD_CC, a failing compiler and an unwritable cache refused by name; two threads
 // and two processes making the same plant at once. Every test points XDG_CACHE_HOME at a
@@ -11,6 +12,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <optional>
 #include <random>
 #include <string>
@@ -170,6 +172,88 @@ TEST_F(CompiledPlantTest, LookaheadEqualsTheTapeThroughKernelsAndCvodes) {
     EXPECT_EQ(actual.dg_du, expected.dg_du) << integrator;
     EXPECT_EQ(actual.dg_dx, expected.dg_dx) << integrator;
   }
+}
+
+// Not shipped, wider than the library's fixed-size kernels (n = 5, k = 3): a chain of three
+// coupled rotors with two thrusters.
+ExpressionPlantSpec CompiledRotorChainSpec(const std::string& evaluator) {
+  ExpressionPlantSpec spec;
+  spec.name = "rotor-chain";
+  spec.states = {"a", "b", "c", "wa", "wb"};
+  spec.inputs = {"p", "q", "s"};
+  spec.parameters = {{"k", 0.8}};
+  spec.f = {"wa + s", "wb", "-c + sin(a - b)", "-k*sin(a - b) + p - 0.1*wa*abs(wa)",
+            "k*sin(a - b) - sin(b - c) + q*cos(c)"};
+  spec.h = {"a", "b + c", "wa*wb"};
+  spec.evaluator = evaluator;
+  return spec;
+}
+
+// The lookahead with dg/du and dg/dx by the compiled object's whole-run kernel against the tape
+// through the library's loops (fixed_step_kernels.h), Euler and RK4, a step count and a step
+// size whose last step is a sliver. For n <= 4, k <= 2 the library runs its fixed-size loops,
+// coefficient by coefficient in the order the generated C uses, with the same f and
+// Jacobians (the tape printed op for op, -ffp-contract=off): equal bit for bit. Wider plants
+// take the library's dynamic-size route, whose dfdx * W is Eigen's product (its own order of
+// the sums), so there the two agree to rounding: 64 eps relative to the largest entry, far
+// below any wrong coefficient or stage (which moves the result by O(h)).
+void ExpectKernelEqualsTape(const ExpressionPlantSpec& tape_spec,
+                            const ExpressionPlantSpec& compiled_spec, const Vector& x,
+                            const Vector& u, bool exact) {
+  const ExpressionPlant tape(tape_spec);
+  const ExpressionPlant compiled(compiled_spec);
+  for (const char* integrator : {"euler", "rk4"}) {
+    for (const bool by_size : {false, true}) {
+      PredictorConfig config;
+      config.horizon = 0.4;
+      config.lookahead.name = integrator;
+      if (by_size) {
+        config.lookahead.step_size = 0.013;  // 30 steps and a sliver
+      } else {
+        config.lookahead.step_count = 37;
+      }
+      Predictor on_tape(tape, config);
+      Predictor on_compiled(compiled, config);
+      for (const bool with_dg_dx : {false, true}) {
+        const Prediction expected = on_tape.Predict(0.1, x, u, with_dg_dx);
+        const Prediction& actual = on_compiled.Predict(0.1, x, u, with_dg_dx);
+        const std::string where = std::string(integrator) + (by_size ? " step_size" : " step_count") +
+                                  (with_dg_dx ? " with dg/dx" : "");
+        if (exact) {
+          EXPECT_EQ(actual.g, expected.g) << where;
+          EXPECT_EQ(actual.dg_du, expected.dg_du) << where;
+          if (with_dg_dx) {
+            EXPECT_EQ(actual.dg_dx, expected.dg_dx) << where;
+          }
+        } else {
+          const double eps = std::numeric_limits<double>::epsilon();
+          EXPECT_LE((actual.g - expected.g).lpNorm<Eigen::Infinity>(),
+                    64 * eps * expected.g.lpNorm<Eigen::Infinity>()) << where;
+          EXPECT_LE((actual.dg_du - expected.dg_du).lpNorm<Eigen::Infinity>(),
+                    64 * eps * expected.dg_du.lpNorm<Eigen::Infinity>()) << where;
+          if (with_dg_dx) {
+            EXPECT_LE((actual.dg_dx - expected.dg_dx).lpNorm<Eigen::Infinity>(),
+                      64 * eps * expected.dg_dx.lpNorm<Eigen::Infinity>()) << where;
+          }
+        }
+      }
+    }
+  }
+}
+
+TEST_F(CompiledPlantTest, WholeRunKernelEqualsTheTapeOnTheTwoTanks) {
+  ExpectKernelEqualsTape(CompiledTanksSpec("tape"), CompiledTanksSpec("compiled"),
+                         Vector{{0.9, 0.4}}, Vector{{0.3}}, true);
+}
+
+TEST_F(CompiledPlantTest, WholeRunKernelEqualsTheTapeOnAnUnshippedPlant) {
+  ExpectKernelEqualsTape(CompiledCartSpec("tape"), CompiledCartSpec("compiled"),
+                         Vector{{0.2, -0.3, 0.5, 0.1}}, Vector{{0.4, -0.2}}, true);
+}
+
+TEST_F(CompiledPlantTest, WholeRunKernelAgreesWithTheTapeBeyondTheFixedSizes) {
+  ExpectKernelEqualsTape(CompiledRotorChainSpec("tape"), CompiledRotorChainSpec("compiled"),
+                         Vector{{0.3, -0.2, 0.4, 0.5, -0.6}}, Vector{{0.2, -0.1, 0.3}}, false);
 }
 
 TEST_F(CompiledPlantTest, SecondLoadReusesTheCachedObject) {

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "expression_names.h"
+#include "fixed_step_c_template.h"
 #include "tape_c_source.h"
 
 extern char** environ;
@@ -28,10 +29,19 @@ namespace {
 
 constexpr const char* kCompiledContext = "expression plant";
 constexpr const char* kCompiledPrefix = "lookahead_plant";
+constexpr const char* kKernelPlantPrefix = "lookahead_kernel_plant";
 // Position-independent, IEEE arithmetic as the tape does it: no contraction into fused
 // multiply-adds, no fast-math reordering, so the compiled functions equal the tape's.
 const std::vector<std::string> kCompiledFlags = {"-std=c99", "-O3", "-fno-plt", "-fPIC", "-shared",
                                                  "-ffp-contract=off"};
+
+std::string ReplaceEvery(std::string text, const std::string& from, const std::string& to) {
+  for (std::size_t at = text.find(from); at != std::string::npos;
+       at = text.find(from, at + to.size())) {
+    text.replace(at, from.size(), to);
+  }
+  return text;
+}
 
 [[noreturn]] void Fail(const std::string& problem) {
   ThrowExpressionError(kCompiledContext, "evaluator", -1, "", "compiled: " + problem,
@@ -182,6 +192,16 @@ void Resolve(void* handle, const std::string& path, const char* suffix, Function
 
 }  // namespace
 
+std::string CompileToCache(const std::string& source, const std::string& stem) {
+  const CCompiler compiler = Compiler();
+  std::string identity = source + '\n' + compiler.command;
+  for (const std::string& flag : kCompiledFlags) identity += ' ' + flag;
+  const std::filesystem::path object = CacheDirectory() / (stem + "-" + Hash(identity) + ".so");
+  std::error_code error;
+  if (!std::filesystem::exists(object, error)) Compile(compiler, source, object);
+  return object.string();
+}
+
 std::shared_ptr<const CompiledPlantLibrary> CompiledPlantLibrary::Load(const Tape& tape, int n,
                                                                         int k, int p) {
   TapeCOptions options;
@@ -190,15 +210,17 @@ std::shared_ptr<const CompiledPlantLibrary> CompiledPlantLibrary::Load(const Tap
   options.k = k;
   options.p = p;
   const TapeCSource c = EmitTapeC(tape, options);
-  const std::string source = c.declarations + c.definitions;
-  const CCompiler compiler = Compiler();
-  std::string identity = source + '\n' + compiler.command;
-  for (const std::string& flag : kCompiledFlags) identity += ' ' + flag;
-  const std::filesystem::path object = CacheDirectory() / ("plant-" + Hash(identity) + ".so");
-  std::error_code error;
-  if (!std::filesystem::exists(object, error)) Compile(compiler, source, object);
+  // The kernels call a row-major copy of f and its Jacobians, static so that the compiler
+  // inlines it into their loops.
+  options.prefix = kKernelPlantPrefix;
+  options.row_major = true;
+  const std::string kernel_plant =
+      ReplaceEvery(EmitTapeC(tape, options).definitions, std::string("void ") + kKernelPlantPrefix,
+              std::string("static void ") + kKernelPlantPrefix);
+  const std::string source = c.declarations + c.definitions + kernel_plant +
+                             FixedStepKernelC(kCompiledPrefix, kKernelPlantPrefix, n, k);
   std::shared_ptr<CompiledPlantLibrary> library(new CompiledPlantLibrary());
-  library->path_ = object.string();
+  library->path_ = CompileToCache(source, "plant");
   library->handle_ = ::dlopen(library->path_.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (library->handle_ == nullptr) {
     Fail("dlopen refused " + library->path_ + ": " + ::dlerror());
@@ -209,6 +231,8 @@ std::shared_ptr<const CompiledPlantLibrary> CompiledPlantLibrary::Load(const Tap
   Resolve(library->handle_, library->path_, "_jacobians", functions.jacobians);
   Resolve(library->handle_, library->path_, "_h", functions.h);
   Resolve(library->handle_, library->path_, "_dhdx", functions.dhdx);
+  Resolve(library->handle_, library->path_, "_run_u", functions.run_u);
+  Resolve(library->handle_, library->path_, "_run_xu", functions.run_xu);
   return library;
 }
 

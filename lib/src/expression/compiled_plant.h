@@ -20,7 +20,18 @@ struct CompiledPlantFunctions {
                     double* dfdu) = nullptr;
   void (*h)(const double* x, double* y) = nullptr;
   void (*dhdx)(const double* x, double* dhdx) = nullptr;
+  /// The whole fixed-step run with dx/du (fixed_step_c_template.h: FixedStepKernelC).
+  void (*run_u)(int rk4, long steps, double t0, double t1, double step, const double* u,
+                double* x, double* dx_du, long ld_du) = nullptr;
+  /// The whole fixed-step run with dx/dx0 and dx/du.
+  void (*run_xu)(int rk4, long steps, double t0, double t1, double step, const double* u,
+                 double* x, double* dx_dx0, long ld_x0, double* dx_du, long ld_du) = nullptr;
 };
+
+/// Compiles C99 source into a shared object (stem-HASH.so in the cache, HASH that of the
+/// source, compiler and flags) unless the cache holds it, and returns its path; the compiler,
+/// flags, cache and errors are those of CompiledPlantLibrary::Load.
+std::string CompileToCache(const std::string& source, const std::string& stem);
 
 /// A loaded shared object; closed when the last owner is gone.
 class CompiledPlantLibrary {

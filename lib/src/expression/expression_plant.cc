@@ -392,9 +392,40 @@ bool RunKernel(const F& f, const FixedStepRun& run) {
 
 }  // namespace
 
-// One evaluator (or the compiled functions) for the whole run.
+namespace {
+
+// A run with sensitivities by the compiled object's whole-run kernel (one call, the plant
+// inlined into the loop; fixed_step_c_template.h): it writes what the loops of
+// fixed_step_kernels.h write.
+void RunCompiledKernel(const expression_internal::CompiledPlantFunctions& functions,
+                       const FixedStepRun& run) {
+  const FixedStepGrid& grid = *run.grid;
+  const std::int64_t steps = grid.step_count();
+  const int rk4 = run.scheme == FixedStepScheme::kRungeKutta4 ? 1 : 0;
+  MatrixRef& dx_du = *run.dx_du;
+  if (run.dx_dx0 == nullptr) {
+    functions.run_u(rk4, static_cast<long>(steps), grid.time(0), grid.time(steps),
+                    grid.step_size(), run.u->data(), run.x->data(), dx_du.data(),
+                    static_cast<long>(dx_du.outerStride()));
+    return;
+  }
+  MatrixRef& dx_dx0 = *run.dx_dx0;
+  functions.run_xu(rk4, static_cast<long>(steps), grid.time(0), grid.time(steps),
+                   grid.step_size(), run.u->data(), run.x->data(), dx_dx0.data(),
+                   static_cast<long>(dx_dx0.outerStride()), dx_du.data(),
+                   static_cast<long>(dx_du.outerStride()));
+}
+
+}  // namespace
+
+// One evaluator (or the compiled functions) for the whole run; with the evaluator compiled, a
+// run with sensitivities is one call of the compiled whole-run kernel (any n and k).
 bool ExpressionPlant::RunFixedStepKernel(const FixedStepRun& run) const {
   if (model_->compiled) {
+    if (run.dx_du != nullptr) {
+      RunCompiledKernel(model_->compiled->functions(), run);
+      return true;
+    }
     return RunKernel(CompiledKernelEvaluator(model_->compiled->functions()), run);
   }
   const auto evaluator = model_->pool->Acquire();
