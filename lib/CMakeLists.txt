@@ -153,7 +153,8 @@ if(LOOKAHEAD_BUILD_EXPRESSIONS)
   add_library(lookahead::codegen ALIAS lookahead_codegen)
   set_target_properties(lookahead_codegen PROPERTIES EXPORT_NAME codegen)
   target_link_libraries(lookahead_codegen PUBLIC lookahead_expression lookahead_reporting lookahead_core
-                        PRIVATE PkgConfig::LOOKAHEAD_GINAC)
+                        PRIVATE PkgConfig::LOOKAHEAD_GINAC ${CMAKE_DL_LIBS})
+  # codegen/loaded_controller.h: a generated controller compiled and loaded with dlopen.
   target_compile_definitions(lookahead_codegen PRIVATE LOOKAHEAD_CODEGEN_WITH_EXPRESSIONS)
   lookahead_set_warnings(lookahead_codegen)
 endif()

@@ -89,7 +89,7 @@ if(benchmark_FOUND)
                         SUNDIALS::sunlinsoldense_shared)
   # The expression pendulum's rows (ratio_expression_to_compiled), when that target is built.
   if(TARGET lookahead_expression)
-    target_link_libraries(performance PRIVATE lookahead::expression)
+    target_link_libraries(performance PRIVATE lookahead::expression lookahead::codegen)
     target_compile_definitions(performance PRIVATE LOOKAHEAD_HAVE_EXPRESSIONS=1)
   endif()
 endif()

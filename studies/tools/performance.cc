@@ -78,6 +78,7 @@
 #include "lookahead/systems/lti_plant.h"
 #if LOOKAHEAD_HAVE_EXPRESSIONS
 #include "lookahead/expression/expression_plant.h"
+#include "tools/performance_controller_step.h"
 #endif
 
 namespace {
@@ -674,6 +675,43 @@ std::vector<LookaheadBenchmark> LookaheadBenchmarks() {
   return lookaheads;
 }
 
+#if LOOKAHEAD_HAVE_EXPRESSIONS
+// The generated-controller cases (performance_controller_step.h), prepared before the
+// benchmarks run.
+using ControllerStepCases = std::vector<std::unique_ptr<lookahead::performance::ControllerStepCase>>;
+
+ControllerStepCases PrepareControllerSteps(bool quick) {
+  ControllerStepCases cases;
+  cases.push_back(lookahead::performance::PrepareControllerStepCase(
+      "pendulum-sine", lookahead::performance::PendulumSineSampledCase(quick ? 5.0 : 35.0)));
+  cases.push_back(lookahead::performance::PrepareControllerStepCase(
+      "quadrotor-figure-eight", lookahead::performance::QuadrotorFigureEightCase()));
+  return cases;
+}
+
+// controller_step/<case>/library and .../generated: one step each, cycling over the samples.
+void RegisterControllerSteps(ControllerStepCases& cases, const Settings& settings) {
+  for (auto& c : cases) {
+    lookahead::performance::ControllerStepCase* step_case = c.get();
+    Register("controller_step/" + c->name + "/library", settings,
+             [step_case](benchmark::State& state) {
+               Vector rate(step_case->inputs[0].size());
+               for (auto _ : state) {
+                 lookahead::performance::LibraryStep(*step_case, rate);
+                 benchmark::DoNotOptimize(rate.data());
+               }
+             });
+    Register("controller_step/" + c->name + "/generated", settings,
+             [step_case](benchmark::State& state) {
+               std::vector<double> u(static_cast<std::size_t>(step_case->inputs[0].size()));
+               for (auto _ : state) {
+                 benchmark::DoNotOptimize(lookahead::performance::GeneratedStep(*step_case, u.data()));
+               }
+             });
+  }
+}
+#endif
+
 void RegisterBenchmarks(const std::vector<LookaheadBenchmark>& lookaheads, const MapGrid& grid,
                         unsigned threads, const Settings& settings) {
   for (const LookaheadBenchmark& spec : lookaheads) {
@@ -917,6 +955,69 @@ ExpressionRatio AddExpressionRatio(const Results& results, nlohmann::json& root)
   return ratio;
 }
 
+#if LOOKAHEAD_HAVE_EXPRESSIONS
+constexpr double kTargetRatioGeneratedToLibrary = 1.1;
+constexpr double kTargetLatencyP99Microseconds = 25.0;
+
+// The generated controllers' rows: step ratios, input agreement, the quadrotor's latency beside
+// the published figures. Returns the worst ratio.
+double AddGeneratedController(const Results& results, const ControllerStepCases& cases,
+                              const lookahead::performance::StepLatency& latency,
+                              nlohmann::json& root, std::ostringstream& table) {
+  nlohmann::json rows = nlohmann::json::object();
+  double worst = 0.0;
+  table << "\nGenerated controller (codegen, compiled by the system C compiler, loaded with "
+           "dlopen) against the library's sampled-data step (InputRate) at the same samples of "
+           "the case's run:\n\n| case | library step | generated step | ratio (target <= 1.1) "
+           "| max input difference (relative) |\n|---|---|---|---|---|\n";
+  for (const auto& c : cases) {
+    const double library = results.median("controller_step/" + c->name + "/library");
+    const double generated = results.median("controller_step/" + c->name + "/generated");
+    const double ratio = generated / library;
+    worst = std::max(worst, ratio);
+    rows[c->name] = {{"library_step_ns", library},
+                     {"generated_step_ns", generated},
+                     {"ratio_generated_to_library", ratio},
+                     {"max_relative_input_difference", c->max_relative_input_difference},
+                     {"samples", c->times.size()}};
+    table << "| " << c->name << " | " << FormatTime(library) << " | " << FormatTime(generated)
+          << " | " << FormatNumber(ratio) << " | "
+          << FormatNumber(c->max_relative_input_difference) << " |\n";
+  }
+  root["generated_controller"] = {
+      {"cases", rows},
+      {"ratio_generated_to_library_max", worst},
+      {"quadrotor_step_latency_us",
+       {{"steps", latency.steps},
+        {"median", latency.median_us},
+        {"p99", latency.p99_us},
+        {"max", latency.max_us},
+        {"published",
+         {{"nr_quadrotor_x86_ms", {0.5, 0.9}},
+          {"nr_quadrotor_raspberry_pi4_ms", {2.0, 4.0}},
+          {"acados_nmpc_ms", {2.2, 2.4}},
+          {"note", "published figures of other implementations and machines, not measured here"}}}}},
+      {"note",
+       "ratio = median generated step / median library step (InputRate), both cycling over the "
+       "samples of the case's own sampled-data run; latency: single generated steps of the "
+       "quadrotor figure-eight timed one by one with steady_clock"}};
+  root["targets"]["ratio_generated_to_library_max"] = kTargetRatioGeneratedToLibrary;
+  root["targets"]["ratio_generated_to_library_met"] = worst <= kTargetRatioGeneratedToLibrary;
+  root["targets"]["quadrotor_step_latency_p99_us_max"] = kTargetLatencyP99Microseconds;
+  root["targets"]["quadrotor_step_latency_p99_met"] =
+      latency.p99_us <= kTargetLatencyP99Microseconds;
+  root["checks"]["generated_controller_max_relative_input_difference"] =
+      std::max(cases[0]->max_relative_input_difference, cases[1]->max_relative_input_difference);
+  table << "\nGenerated quadrotor step, " << latency.steps << " steps one by one: median "
+        << FormatNumber(latency.median_us) << " us, p99 " << FormatNumber(latency.p99_us)
+        << " us (target <= 25 us), max " << FormatNumber(latency.max_us)
+        << " us. Published (other implementations and machines, not measured here): NR "
+           "quadrotor 0.5-0.9 ms per step on x86, 2-4 ms on a Raspberry Pi 4; acados NMPC "
+           "2.2-2.4 ms.\n";
+  return worst;
+}
+#endif
+
 void AddTargetsAndChecks(const WholeCase& w, const nlohmann::json& minimum_ratio_to_raw,
                          double worst_raw_ratio, const ExpressionRatio& expression,
                          const Checks& checks, nlohmann::json& root) {
@@ -1018,8 +1119,17 @@ int RunPerformance(const lookahead::StudyOptions& options, const Settings& reque
   const std::vector<LookaheadBenchmark> lookaheads = LookaheadBenchmarks();
   const MapGrid grid = MakeMapGrid(options.quick);
   RegisterBenchmarks(lookaheads, grid, threads, settings);
+#if LOOKAHEAD_HAVE_EXPRESSIONS
+  ControllerStepCases controller_steps = PrepareControllerSteps(options.quick);
+  RegisterControllerSteps(controller_steps, settings);
+#endif
   CollectingReporter reporter;
   RunBenchmarks(reporter);
+#if LOOKAHEAD_HAVE_EXPRESSIONS
+  const lookahead::performance::StepLatency latency =
+      lookahead::performance::MeasureGeneratedLatency(*controller_steps[1],
+                                                      options.quick ? 10000 : 100000);
+#endif
   const std::string load_end = LoadAverage();
   const Results results{reporter.measurements()};
 
@@ -1033,6 +1143,10 @@ int RunPerformance(const lookahead::StudyOptions& options, const Settings& reque
   const double worst_raw_ratio = AddCvodes(results, root, minimum_ratio_to_raw);
   const ExpressionRatio expression = AddExpressionRatio(results, root);
   AddTargetsAndChecks(whole, minimum_ratio_to_raw, worst_raw_ratio, expression, checks, root);
+#if LOOKAHEAD_HAVE_EXPRESSIONS
+  std::ostringstream generated_table;
+  AddGeneratedController(results, controller_steps, latency, root, generated_table);
+#endif
   summary.Write(options.out / "summary.json");
 
   // The table (stdout and table.md).
@@ -1058,6 +1172,9 @@ int RunPerformance(const lookahead::StudyOptions& options, const Settings& reque
           << "Euler " << FormatTime(results.median("lookahead/pendulum-muparser/euler/integrator"))
           << ".\n";
   }
+#if LOOKAHEAD_HAVE_EXPRESSIONS
+  table << generated_table.str();
+#endif
   std::cout << table.str();
   lookahead::WriteFileAtomically(options.out / "table.md", table.str());
   return 0;
