@@ -407,6 +407,10 @@ if(LOOKAHEAD_BUILD_STUDIES)
              COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cases/bad_case_files_test.sh
                      $<TARGET_FILE_DIR:track> ${CMAKE_BINARY_DIR}/case-tests/bad ${case_expressions})
     set_tests_properties(cases.bad_files PROPERTIES LABELS cases TIMEOUT 600)
+    add_test(NAME cases.tracking_boundary_program
+             COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cases/tracking_boundary_program_test.sh
+                     $<TARGET_FILE_DIR:track> ${CMAKE_BINARY_DIR}/case-tests/tracking_boundary)
+    set_tests_properties(cases.tracking_boundary_program PROPERTIES LABELS cases TIMEOUT 300)
     # track on the NMPC case file, and the flags and programs an NMPC case refuses.
     if(TARGET lookahead_nmpc)
       add_test(NAME cases.nmpc_track

@@ -12,9 +12,17 @@
 // sample_period h) adds the sampled loop's rows, with the plant's exact flow between samples and
 // with the case's loop integrator (the last, the map's loop): the crossings of the spectral
 // radius of the one-sample map at rest through 1.
+// A case with a non-constant reference gets the tracking boundary instead
+// (FindTrackingBoundaries, tracking_boundary.h): the crossings through 0 of the largest
+// finite-time Lyapunov exponent of the case's own loop over [analysis] lyapunov_window (default
+// the error window), in T_range at the case's alpha and in alpha_range at its T, each confirmed
+// by two perturbed runs at 0.98 p* and 1.02 p*; the (T, alpha) map of that exponent with the
+// boundary at rest of the mean target (a sinusoid's offset, [analysis] target when given)
+// drawn over it; and that rest boundary's crossings (not simulated) beside the rows.
 // Run:    boundary CASE.toml [--out DIR] [--quick] [--T T] [--alpha A] [--loop-integrator NAME]
 //         [--dt DT] [--lookahead-integrator NAME] [--lookahead-steps N] [--rtol R] [--atol A]
-//         [--sensitivity NAME]   (--quick: 60-point searches, a 20 x 20 map, 30 s checks)
+//         [--sensitivity NAME]   (--quick: 60-point searches, a 20 x 20 map, 30 s checks;
+//         tracking: 10-point searches and a 10 x 10 map)
 // Writes: DIR/summary.json (equilibrium, boundaries in T and in alpha with their checks, the
 //         map's curves), DIR/boundaries.csv, DIR/stability_map.csv,
 //         DIR/stability_map.{png,svg}; a table on stdout.
@@ -36,11 +44,13 @@
 #include "lookahead/analysis/parameter_grid.h"
 #include "lookahead/analysis/sampled_loop_rest.h"
 #include "lookahead/analysis/stability_map.h"
+#include "lookahead/analysis/tracking_boundary.h"
 #include "lookahead/core/validation.h"
 #include "lookahead/io/csv_table.h"
 #include "lookahead/io/gnuplot_figure.h"
 #include "lookahead/io/json_summary.h"
 #include "lookahead/reporting/case_boundary_report.h"
+#include "lookahead/reporting/tracking_boundary_report.h"
 
 namespace {
 
@@ -310,6 +320,147 @@ int Run(const StudyOptions& options, const CaseProgram& program) {
   return 0;
 }
 
+// ---- The tracking boundary of a case with a non-constant reference.
+
+// Each point is a run of the case's length with its linearisation: --quick keeps few.
+constexpr int kQuickTrackingPoints = 10;
+
+TrackingBoundarySpec MakeTrackingSpec(const CaseFile& file, bool quick) {
+  const ClosedLoopCase& c = file.closed_loop;
+  TrackingBoundarySpec spec;
+  spec.base = c;
+  spec.window = file.analysis.lyapunov_window.value_or(c.error_window);
+  spec.alpha = c.gain.final_alpha();
+  spec.T = c.T;
+  spec.T_range = Quick(file.analysis.T_range, kQuickTrackingPoints, quick);
+  spec.alpha_range = Quick(file.analysis.alpha_range, kQuickTrackingPoints, quick);
+  spec.confirmation.fit_start = spec.window[0];
+  return spec;
+}
+
+// The rest analysis at the mean target: the case's loops as MakeSpec, no confirmation.
+CaseBoundarySpec MeanTargetSpec(const CaseFile& file, const Vector& target, bool quick) {
+  CaseFile at_rest = file;
+  at_rest.analysis.target = target;
+  CaseBoundarySpec spec = MakeSpec(at_rest, quick);
+  spec.confirmation.enabled = false;
+  return spec;
+}
+
+std::vector<double> TrackingAxis(const BoundaryRange& r, bool quick) {
+  const int points = quick ? std::min(r.points, kQuickTrackingPoints) : r.points;
+  return r.logarithmic ? LogGrid(r.min, r.max, points) : LinearGrid(r.min, r.max, points);
+}
+
+void RenderTrackingMap(const CaseFile& file, const std::vector<double>& T,
+                       const std::vector<double>& alpha, const Matrix& exponent,
+                       const StabilityMapResult& rest, const std::filesystem::path& out,
+                       FigureOutputs& figures) {
+  const double clip = std::min(std::max(1e-6, exponent.cwiseAbs().maxCoeff()), 1.0);
+  HeatMap heat;
+  heat.title = file.closed_loop.label + ": largest Lyapunov exponent along the reference"
+               "\nwhite/black points: the boundary at rest of the mean target "
+               "(continuous / simulated loop)";
+  heat.x_label = "lookahead horizon T (s)";
+  heat.y_label = "speed-up alpha";
+  heat.colorbar_label = "lambda_1 (1/s), clipped to +-" + FormatNumber(clip);
+  heat.x = T;
+  heat.y = alpha;
+  heat.log_x = file.analysis.map_T.logarithmic;
+  heat.log_y = file.analysis.map_alpha.logarithmic;
+  heat.z = exponent.cwiseMax(-clip).cwiseMin(clip);
+  heat.z_range = AxisRange{-clip, clip};
+  if (!rest.continuous_T.empty()) {
+    heat.overlays.push_back({"at rest, continuous loop", rest.continuous_T, rest.continuous_alpha,
+                             "points", "#ffffff", 1.5});
+  }
+  if (!rest.discrete_T.empty()) {
+    heat.overlays.push_back({"at rest, simulated loop", rest.discrete_T, rest.discrete_alpha,
+                             "points", "#000000", 1.0});
+  }
+  figures.Render(heat, "tracking_map");
+  CsvTable csv({"T", "alpha", "largest_exponent"});
+  for (std::size_t i = 0; i < T.size(); ++i) {
+    for (std::size_t j = 0; j < alpha.size(); ++j) csv.AddRow({T[i], alpha[j], exponent(i, j)});
+  }
+  csv.WriteCsv(out / "tracking_map.csv");
+}
+
+void WriteTrackingBoundaries(const std::vector<TrackingBoundaryRow>& rows,
+                             const std::filesystem::path& path) {
+  CsvTable csv({"parameter", "alpha", "T", "p_star", "direction", "below", "growth_below",
+                "exponent_below", "above", "growth_above", "exponent_above", "confirmed"});
+  std::printf("tracking boundary (largest Lyapunov exponent through 0):\n");
+  std::printf("%-6s %10s %10s %16s %10s %12s %12s %10s\n", "param", "alpha", "T", "p*",
+              "direction", "rate below", "rate above", "confirmed");
+  for (const TrackingBoundaryRow& row : rows) {
+    const std::string parameter = BoundaryParameterName(row.parameter);
+    for (std::size_t i = 0; i < row.crossings.size(); ++i) {
+      const TrackingCrossingCheck& c = row.checks[i];
+      csv.AddMixedRow({parameter, row.alpha, row.T, row.crossings[i].location,
+                       static_cast<double>(row.crossings[i].direction), c.below,
+                       c.growth_rate_below, c.exponent_below, c.above, c.growth_rate_above,
+                       c.exponent_above, c.simulated ? (c.confirmed ? 1.0 : 0.0) : std::nan("")});
+      std::printf("%-6s %10g %10g %16.10g %10s %12.4g %12.4g %10s\n", parameter.c_str(),
+                  row.alpha, row.T, row.crossings[i].location,
+                  row.crossings[i].direction > 0 ? "lost" : "tracks", c.growth_rate_below,
+                  c.growth_rate_above, c.simulated ? (c.confirmed ? "yes" : "NO") : "not run");
+    }
+  }
+  csv.WriteCsv(path);
+}
+
+int RunTracking(const StudyOptions& options, const CaseProgram& program) {
+  const CaseFile& file = program.file();
+  const TrackingBoundarySpec spec = MakeTrackingSpec(file, options.quick);
+  const std::vector<TrackingBoundaryRow> rows = FindTrackingBoundaries(spec);
+  const Vector mean = file.analysis.target ? *file.analysis.target
+                                           : TrackingMeanTarget(spec.base, spec.window);
+  const CaseBoundarySpec rest = MeanTargetSpec(file, mean, options.quick);
+  std::vector<CaseBoundaryRow> rest_rows = FindCaseBoundaries(rest);
+  for (CaseBoundaryRow& row : FindCaseBoundariesInAlpha(rest)) rest_rows.push_back(std::move(row));
+  const StabilityMapResult rest_map = StabilityMap(rest, file, options.quick, options.study);
+  const std::vector<double> map_T = TrackingAxis(file.analysis.map_T, options.quick);
+  const std::vector<double> map_alpha = TrackingAxis(file.analysis.map_alpha, options.quick);
+  const Matrix exponent = LargestTrackingExponentMap(spec.base, spec.window, map_T, map_alpha);
+
+  JsonSummary summary(options.study, options.command_line);
+  program.Describe(summary, options);
+  summary.root()["lyapunov_window"] = spec.window;
+  summary.root()["mean_target"] = VectorToJson(mean);
+  summary.root()["tracking_boundaries"] = nlohmann::json::array();
+  for (const TrackingBoundaryRow& row : rows) {
+    summary.root()["tracking_boundaries"].push_back(TrackingBoundaryRowToJson(row));
+  }
+  summary.root()["rest_boundaries"] = nlohmann::json::array();
+  for (const CaseBoundaryRow& row : rest_rows) {
+    summary.root()["rest_boundaries"].push_back(CaseBoundaryRowToJson(row));
+  }
+  nlohmann::json lambda = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < exponent.rows(); ++i) {
+    nlohmann::json line = nlohmann::json::array();
+    for (Eigen::Index j = 0; j < exponent.cols(); ++j) line.push_back(NumberOrNull(exponent(i, j)));
+    lambda.push_back(line);
+  }
+  summary.root()["tracking_map"] = {{"T", map_T},
+                                    {"alpha", map_alpha},
+                                    {"largest_exponent", lambda},
+                                    {"rest_discrete_T_star", rest_map.discrete_T},
+                                    {"rest_discrete_alpha", rest_map.discrete_alpha},
+                                    {"rest_continuous_T_star", rest_map.continuous_T},
+                                    {"rest_continuous_alpha", rest_map.continuous_alpha}};
+  WriteTrackingBoundaries(rows, options.out / "tracking_boundaries.csv");
+  std::printf("at rest at the mean target %s:\n", FormatNumber(mean[0]).c_str());
+  WriteBoundaries(rest_rows, options.out / "boundaries.csv");
+  FigureOutputs figures(options.study, options.out);
+  RenderTrackingMap(file, map_T, map_alpha, exponent, rest_map, options.out, figures);
+  summary.root()["outputs"] = OutputFilesJson(
+      figures.drawn(), {"tracking_boundaries.csv", "boundaries.csv", "tracking_map.csv"});
+  summary.root()["figures_not_drawn"] = figures.NotDrawnJson();
+  summary.Write(options.out / "summary.json");
+  return 0;
+}
+
 }  // namespace
 
 // The stability analysis linearises the paper's law u' = alpha G_u^{-1} e solved by LU, without
@@ -348,7 +499,7 @@ int main(int argc, char** argv) {
     if (file.memoryless_plant) {
       file.Fail("plant.type", "boundary needs a plant with state and a lookahead");
     }
-    CaseEquilibriumTarget(file);
+    if (file.constant_reference) CaseEquilibriumTarget(file);
   };
   return RunStudy(
       argc, argv,
@@ -358,7 +509,13 @@ int main(int argc, char** argv) {
           "the simulated loop at the equilibrium of the case's constant target, confirmed by "
           "simulation, and the (T, alpha) map with both boundaries. The analysis "
           "models the paper's law: the controller variants (law, newton, input limits) are "
-          "refused.",
+          "refused. A case with a non-constant reference gets the tracking boundary: the "
+          "crossings of the largest Lyapunov exponent along the reference through 0, confirmed "
+          "by perturbed runs, and its (T, alpha) map with the boundary at rest of the mean "
+          "target.",
           validate),
-      [&](const StudyOptions& options) { return Run(options, program); });
+      [&](const StudyOptions& options) {
+        return program.file().constant_reference ? Run(options, program)
+                                                 : RunTracking(options, program);
+      });
 }

@@ -76,9 +76,10 @@ bad bad_name 's/^type = "inverted-pendulum"/type = "pendulum"/'
 expect_bad bad_name track bad_name.toml "bad_name.toml:2:8: plant.type: \"pendulum\" is not one of"
 bad analytic_pendulum 's/^alpha = 1.0/derivative_method = "analytic"/'
 expect_bad analytic_pendulum track analytic_pendulum.toml "analytic_pendulum.toml:12:21: controller.derivative_method"
-# A varying target has no equilibrium: boundary refuses it at [reference].
-bad varying 's/^type = "constant"/type = "ramp"\nslope = [1.0]/; s/^value = /offset = /'
-expect_bad varying boundary varying.toml "varying.toml:6:1: reference: the equilibrium analysis needs a constant target"
+# A varying target gets boundary's tracking analysis (tracking_boundary_program_test.sh); its
+# window must lie in the run.
+bad varying_window 's/^type = "constant"/type = "ramp"\nslope = [1.0]/; s/^value = /offset = /; $a [analysis]\nlyapunov_window = [1.0, 1e9]'
+expect_bad varying_window boundary varying_window.toml "varying_window.toml:19:19: analysis.lyapunov_window: must be inside [0, t_final = 5]"
 expect_bad missing_file track no-such-file.toml "no-such-file.toml: cannot read"
 # Input limits: only a regular file within the size limit is read (/dev/zero was read until
 # bad_alloc; a directory read as an empty file), a (T, alpha) map within its points.
