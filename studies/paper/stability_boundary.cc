@@ -9,13 +9,19 @@
 // checked by simulating the loop just below and just above it (the envelope growth rate
 // changes sign). Position example (a, alpha) in {(-1, 1), (0.5, 5)}; pendulum at the constant
 // target pi/6 for alpha in {1, 8, 20}; the paper's 0.5 against 0.53 attributed to loop step and
-// lookahead step.
+// lookahead step. And the boundary while tracking (paper Fig. 5: pendulum following
+// pi/6 + (pi/8) sin t): the crossings through 0 of the largest finite-time Lyapunov exponent
+// over [5, 35] s (FindTrackingBoundaries, lookahead/analysis/tracking_boundary.h) in alpha at
+// T = 0.15 and 0.2 and in T at alpha = 1, 8, 20, for the paper's Euler loop and for an RK4 loop
+// of step 0.01 (the continuous loop's stand-in; --quick: its search at T = 0.15 only), each
+// confirmed by perturbed runs, beside the
+// boundary at rest of the mean target pi/6; and where Fig. 5's alpha = 1 run lies.
 //
 // Run:    stability_boundary [--out DIR] [--quick] [--loop-integrator NAME] [--dt DT]
 //         [--lookahead-integrator NAME] [--lookahead-steps N] [--alpha A] [--rtol R --atol A]
 //         (each given flag restricts the sweep to that value; --T and --preview do not apply:
 //         T is searched, the target is constant)
-// Writes: DIR/summary.json (boundaries, orders, explanation, map_timing, cases),
+// Writes: DIR/summary.json (boundaries, orders, explanation, map_timing, tracking, cases),
 //         DIR/boundaries.csv, DIR/growth_rate_near_tstar.csv, DIR/stability_map.csv,
 //         DIR/stability_map.{png,svg}, DIR/stability_map_dt.{png,svg},
 //         DIR/tstar_vs_dt.{png,svg}, DIR/growth_rate_near_tstar.{png,svg}; a table on stdout.
@@ -44,11 +50,16 @@
 #include "lookahead/analysis/parameter_grid.h"
 #include "lookahead/analysis/position_example.h"
 #include "lookahead/analysis/stability_map.h"
+#include "lookahead/analysis/tracking_boundary.h"
+#include "lookahead/analysis/tracking_lyapunov.h"
+#include "lookahead/control/sinusoid_reference.h"
+#include "lookahead/core/validation.h"
 #include "lookahead/control/constant_reference.h"
 #include "lookahead/io/csv_table.h"
 #include "lookahead/io/gnuplot_figure.h"
 #include "lookahead/io/json_summary.h"
 #include "lookahead/reporting/case_boundary_report.h"
+#include "lookahead/reporting/tracking_boundary_report.h"
 #include "lookahead/simulation/closed_loop_case.h"
 #include "lookahead/systems/inverted_pendulum_plant.h"
 #include "lookahead/systems/lti_plant.h"
@@ -868,6 +879,145 @@ void PrintTables(const std::vector<StudyRow>& rows, const nlohmann::json& orders
   std::printf("\n%s\n", explanation_text.c_str());
 }
 
+// --- The tracking boundary of paper Fig. 5 (tracking_boundary.h).
+
+// The continuous loop's stand-in (the linearisation needs a step map): RK4 at the paper's step,
+// whose boundary at rest differs from the continuous one by O(dt^5) (studies/FINDINGS.md).
+constexpr double kTrackingFineStep = 0.01;
+
+// Fig. 5's case at alpha = 1: the pendulum (a = 1, b = 0.2) following pi/6 + (pi/8) sin t with
+// preview t+T (Eq. 15), T = 0.15, the paper's Euler lookahead (100 steps), to t = 35 s, with
+// loop `loop` of step dt.
+ClosedLoopCase Fig5Case(const std::string& loop, double dt) {
+  ClosedLoopCase c;
+  c.label = "pendulum sine";
+  c.plant = std::make_shared<const InvertedPendulumPlant>(1.0, 0.2);
+  c.reference = std::make_shared<const SinusoidReference>(
+      Vector::Constant(1, std::numbers::pi / 6), Vector::Constant(1, std::numbers::pi / 8), 1.0);
+  c.T = 0.15;
+  c.loop.name = loop;
+  c.loop.step_size = dt;
+  c.t_final = 35.0;
+  c.error_window = {5.0, 35.0};
+  return c;
+}
+
+// One search: alpha at T (T > 0) or T at alpha (alpha > 0), on `points` grid points.
+nlohmann::json TrackingSearch(const ClosedLoopCase& base, double T, double alpha, int points,
+                              double tolerance) {
+  TrackingBoundarySpec spec;
+  spec.base = base;
+  spec.window = {5.0, 35.0};
+  spec.T = T > 0.0 ? T : base.T;
+  spec.alpha = alpha > 0.0 ? alpha : 1.0;
+  spec.T_range = {0.05, 3.0, points, true};
+  spec.alpha_range = {1.0, 20.0, points, true};
+  spec.search = {0.0, tolerance, 40, false};  // relative: each evaluation is a 35 s run
+  const BoundaryParameter parameter =
+      T > 0.0 ? BoundaryParameter::kAlpha : BoundaryParameter::kHorizon;
+  nlohmann::json j = TrackingBoundaryRowToJson(FindTrackingBoundary(spec, parameter));
+  j["loop"] = base.loop.name + " dt=" + FormatNumber(*base.loop.step_size);
+  return j;
+}
+
+// The boundary at rest of the mean target pi/6 for the same loop: alpha* at T and T* at alpha.
+double RestCrossing(const ClosedLoopCase& base, const LookaheadVariant& lookahead, double T,
+                    double alpha) {
+  CaseBoundarySpec spec;
+  spec.plant = base.plant;
+  spec.target = Vector::Constant(1, std::numbers::pi / 6);
+  spec.lookahead = lookahead.settings;
+  spec.loops = {{base.loop.name, *base.loop.step_size}};
+  spec.T = T > 0.0 ? T : 1.0;
+  spec.alpha = alpha > 0.0 ? alpha : 1.0;
+  spec.T_range = {0.05, 3.0, 120, true};
+  spec.alpha_range = {1.0, 20.0, 120, true};
+  const CaseBoundaryRow row =
+      (T > 0.0 ? FindCaseBoundariesInAlpha(spec) : FindCaseBoundaries(spec)).front();
+  return row.crossings.empty() ? std::nan("") : row.crossings.back().location;
+}
+
+nlohmann::json TrackingSection(const LookaheadVariant& euler100, bool quick, std::string& text) {
+  const auto start = std::chrono::steady_clock::now();
+  const int points = quick ? 4 : 6;
+  // The crossings' relative bracket: well inside the confirmations' 2 % sides.
+  const double tolerance = quick ? 5e-3 : 1e-3;
+  nlohmann::json rows = nlohmann::json::array();
+  nlohmann::json rest = nlohmann::json::array();
+  // Each evaluation is a 35 s run with its linearisation, the RK4 loop's four times the Euler
+  // loop's: --quick keeps the RK4 loop's search in alpha at T = 0.15 only.
+  const bool all_fine = !quick;
+  ProgressReporter progress(kStudy, "tracking boundary searches (Fig. 5)", all_fine ? 10 : 6);
+  long long done = 0;
+  for (const auto& [loop, dt] : {std::pair{std::string("euler"), 0.01},
+                                 std::pair{std::string("rk4"), kTrackingFineStep}}) {
+    const ClosedLoopCase base = Fig5Case(loop, dt);
+    const bool fine = loop == "rk4";
+    for (const double T : {0.15, 0.2}) {
+      if (fine && !all_fine && T != 0.15) continue;
+      rows.push_back(TrackingSearch(base, T, 0.0, points, tolerance));
+      rest.push_back({{"loop", rows.back()["loop"]}, {"T", T},
+                      {"alpha_star", NumberOrNull(RestCrossing(base, euler100, T, 0.0))}});
+      progress.Update(++done);
+    }
+    for (const double alpha : {1.0, 8.0, 20.0}) {
+      if (fine && !all_fine) continue;
+      rows.push_back(TrackingSearch(base, 0.0, alpha, points, tolerance));
+      rest.push_back({{"loop", rows.back()["loop"]}, {"alpha", alpha},
+                      {"T_star", NumberOrNull(RestCrossing(base, euler100, 0.0, alpha))}});
+      progress.Update(++done);
+    }
+  }
+  progress.Finish();
+  // Fig. 5's alpha = 1 run (Euler loop, T = 0.15): its exponent while the state is of order 1.
+  const ClosedLoopCase fig5 = Fig5Case("euler", 0.01);
+  const TrackingLyapunovExponents early = ComputeTrackingLyapunovExponents(fig5, {0.0, 5.0});
+  auto analyzer = std::make_unique<ClosedLoopStabilityAnalyzer>(
+      *fig5.plant, FindEquilibrium(*fig5.plant, Vector::Constant(1, std::numbers::pi / 6)),
+      euler100.settings);
+  const double rest_rate = analyzer->GrowthRate({LoopScheme::kEuler, 0.01}, 0.15, 1.0);
+  const nlohmann::json& at_015 = rows[0];  // Euler loop, in alpha at T = 0.15
+  const nlohmann::json& at_alpha1 = rows[2];  // Euler loop, in T at alpha = 1
+  auto last = [](const nlohmann::json& row, const std::string& key) {
+    return row[key].empty() ? std::nan("") : row[key].back().get<double>();
+  };
+  nlohmann::json fig5_json = {
+      {"alpha_star_tracking_T015", NumberOrNull(last(at_015, "alpha_star"))},
+      {"alpha_star_rest_T015", rest[0]["alpha_star"]},
+      {"T_star_tracking_alpha1", NumberOrNull(last(at_alpha1, "T_star"))},
+      {"T_star_rest_alpha1", rest[2]["T_star"]},
+      {"largest_exponent_alpha1_T015_window_5_35", at_015["largest_exponent"][0]},
+      {"largest_exponent_alpha1_T015_window_0_5",
+       NumberOrNull(early.exponents.size() ? early.exponents[0] : std::nan(""))},
+      {"rest_growth_rate_alpha1_T015", NumberOrNull(rest_rate)},
+  };
+  char buffer[2048];
+  std::snprintf(
+      buffer, sizeof buffer,
+      "Fig. 5 (pendulum, r = pi/6 + (pi/8) sin t, paper's Euler loop and lookahead): at "
+      "T = 0.15 tracking holds for alpha above alpha* = %.4g (largest Lyapunov exponent over "
+      "[5, 35] s through 0; at rest at the mean target pi/6: alpha* = %.4g). At alpha = 1 the "
+      "tracking boundary is T* = %.4g (at rest %.4g): Fig. 5's T = 0.15 lies below both, so "
+      "the loop is unstable even at the mean target (growth rate at rest %.3g 1/s) and the "
+      "exponent is %+.3g 1/s over [0, 5] s while the state is still of order 1: nearby runs "
+      "separate from the start and the run grows without bound.",
+      last(at_015, "alpha_star"), rest[0]["alpha_star"].is_null() ? std::nan("")
+                                                                 : rest[0]["alpha_star"].get<double>(),
+      last(at_alpha1, "T_star"),
+      rest[2]["T_star"].is_null() ? std::nan("") : rest[2]["T_star"].get<double>(), rest_rate,
+      early.exponents.size() ? early.exponents[0] : std::nan(""));
+  text = buffer;
+  fig5_json["text"] = text;
+  return {{"window", {5.0, 35.0}},
+          {"grid_points", points},
+          {"relative_tolerance", tolerance},
+          {"rows", rows},
+          {"rest_mean_target", rest},
+          {"fig5", fig5_json},
+          {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+                          .count()}};
+}
+
 int Run(const StudyOptions& options) {
   const auto study_start = std::chrono::steady_clock::now();
   const Sweep sweep = MakeSweep(options);
@@ -886,11 +1036,17 @@ int Run(const StudyOptions& options) {
   const nlohmann::json map_timing = TAlphaMap(paper, sweep, options);
   TDtMap(paper, sweep, options);
   TStarFigure(cases, order_series, options);
+  std::string tracking_text;
+  const nlohmann::json tracking = TrackingSection(paper.euler100, options.quick, tracking_text);
 
   WriteOutputs(rows, sweep,
-               {{"orders", orders}, {"explanation", explanation}, {"map_timing", map_timing}},
+               {{"orders", orders},
+                {"explanation", explanation},
+                {"map_timing", map_timing},
+                {"tracking", tracking}},
                options, study_start);
   PrintTables(rows, orders, map_timing, explanation_text);
+  std::printf("\n%s (%.1f s)\n", tracking_text.c_str(), tracking["seconds"].get<double>());
   return 0;
 }
 
