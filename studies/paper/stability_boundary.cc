@@ -53,6 +53,7 @@
 #include "lookahead/analysis/tracking_boundary.h"
 #include "lookahead/analysis/tracking_lyapunov.h"
 #include "lookahead/control/sinusoid_reference.h"
+#include "lookahead/core/interruption.h"
 #include "lookahead/core/validation.h"
 #include "lookahead/control/constant_reference.h"
 #include "lookahead/io/csv_table.h"
@@ -913,6 +914,7 @@ nlohmann::json TrackingSearch(const ClosedLoopCase& base, double T, double alpha
   spec.T_range = {0.05, 3.0, points, true};
   spec.alpha_range = {1.0, 20.0, points, true};
   spec.search = {0.0, tolerance, 40, false};  // relative: each evaluation is a 35 s run
+  spec.threads = 1;  // the searches run side by side (TrackingSection)
   const BoundaryParameter parameter =
       T > 0.0 ? BoundaryParameter::kAlpha : BoundaryParameter::kHorizon;
   nlohmann::json j = TrackingBoundaryRowToJson(FindTrackingBoundary(spec, parameter));
@@ -947,26 +949,45 @@ nlohmann::json TrackingSection(const LookaheadVariant& euler100, bool quick, std
   // Each evaluation is a 35 s run with its linearisation, the RK4 loop's four times the Euler
   // loop's: --quick keeps the RK4 loop's search in alpha at T = 0.15 only.
   const bool all_fine = !quick;
-  ProgressReporter progress(kStudy, "tracking boundary searches (Fig. 5)", all_fine ? 10 : 6);
-  long long done = 0;
+  struct Search {
+    ClosedLoopCase base;
+    double T, alpha;  // T > 0: in alpha at T; else in T at alpha
+  };
+  std::vector<Search> searches;
   for (const auto& [loop, dt] : {std::pair{std::string("euler"), 0.01},
                                  std::pair{std::string("rk4"), kTrackingFineStep}}) {
-    const ClosedLoopCase base = Fig5Case(loop, dt);
     const bool fine = loop == "rk4";
     for (const double T : {0.15, 0.2}) {
-      if (fine && !all_fine && T != 0.15) continue;
-      rows.push_back(TrackingSearch(base, T, 0.0, points, tolerance));
-      rest.push_back({{"loop", rows.back()["loop"]}, {"T", T},
-                      {"alpha_star", NumberOrNull(RestCrossing(base, euler100, T, 0.0))}});
-      progress.Update(++done);
+      if (!fine || all_fine || T == 0.15) searches.push_back({Fig5Case(loop, dt), T, 0.0});
     }
     for (const double alpha : {1.0, 8.0, 20.0}) {
-      if (fine && !all_fine) continue;
-      rows.push_back(TrackingSearch(base, 0.0, alpha, points, tolerance));
-      rest.push_back({{"loop", rows.back()["loop"]}, {"alpha", alpha},
-                      {"T_star", NumberOrNull(RestCrossing(base, euler100, 0.0, alpha))}});
-      progress.Update(++done);
+      if (!fine || all_fine) searches.push_back({Fig5Case(loop, dt), 0.0, alpha});
     }
+  }
+  // The searches side by side (each on one thread: its refinement is sequential), in order.
+  const auto interruption = CurrentInterruption();
+  std::vector<std::future<nlohmann::json>> futures;
+  for (const Search& search : searches) {
+    futures.push_back(std::async(std::launch::async, [&search, &interruption, points, tolerance] {
+      const ForwardedInterruption forwarded(interruption);
+      return TrackingSearch(search.base, search.T, search.alpha, points, tolerance);
+    }));
+  }
+  ProgressReporter progress(kStudy, "tracking boundary searches (Fig. 5)",
+                            static_cast<long long>(searches.size()));
+  for (std::size_t i = 0; i < searches.size(); ++i) {
+    rows.push_back(futures[i].get());
+    const Search& search = searches[i];
+    if (search.T > 0.0) {
+      rest.push_back({{"loop", rows.back()["loop"]}, {"T", search.T},
+                      {"alpha_star", NumberOrNull(RestCrossing(search.base, euler100, search.T,
+                                                                0.0))}});
+    } else {
+      rest.push_back({{"loop", rows.back()["loop"]}, {"alpha", search.alpha},
+                      {"T_star", NumberOrNull(RestCrossing(search.base, euler100, 0.0,
+                                                           search.alpha))}});
+    }
+    progress.Update(static_cast<long long>(i + 1));
   }
   progress.Finish();
   // Fig. 5's alpha = 1 run (Euler loop, T = 0.15): its exponent while the state is of order 1.
