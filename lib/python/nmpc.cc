@@ -112,7 +112,9 @@ interval_integrator (a fixed-step scheme: its exact discrete sensitivities are t
 Jacobian), subject to the box input_lower <= u_i <= input_upper, warm-started from the previous
 solution. Q, R: the diagonals (a number or one per output / input; default 1 and 0.01);
 terminal_weight w_N; tolerance and max_iterations are IPOPT's; time_budget CPU seconds per
-solve (inf: none); hessian "limited-memory" (L-BFGS) or "gauss-newton" (exact for LTI plants);
+solve (inf: none); hessian "limited-memory" (L-BFGS), "gauss-newton" (exact for LTI plants)
+or "exact" (the Lagrangian's Hessian: a plant with second derivatives, an euler or rk4
+interval_integrator);
 accept_iteration_limit applies the iterate of a solve stopped at max_iterations (RTI-like).
 A solve that fails or exceeds its budget holds the previous input. ValueError names a bad
 setting.

@@ -118,8 +118,8 @@ TEST(NmpcSectionTest, BadKeysAreRefusedAtTheirKey) {
                       17, 13, "must be > 0");
   ExpectNmpcCaseError(EditNmpcCase(text, "time_budget = 0.5", "time_budget = -1"),
                       "nmpc.time_budget", 18, 15, "must be > 0");
-  ExpectNmpcCaseError(EditNmpcCase(text, "\"gauss-newton\"", "\"exact\""), "nmpc.hessian", 19,
-                      11, "is not one of limited-memory, gauss-newton");
+  ExpectNmpcCaseError(EditNmpcCase(text, "\"gauss-newton\"", "\"newton\""), "nmpc.hessian", 19,
+                      11, "is not one of limited-memory, gauss-newton, exact");
   ExpectNmpcCaseError(EditNmpcCase(text, "warm_start = false", "warmstart = false"),
                       "nmpc.warmstart", 20, 1, "unknown key");
   ExpectNmpcCaseError(EditNmpcCase(text, "name = \"rk4\"\nstep_count = 5", "name = \"cvodes-bdf\""),

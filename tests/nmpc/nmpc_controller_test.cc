@@ -146,6 +146,12 @@ TEST(NmpcControllerTest, LimitedMemoryHessianReachesTheRiccatiLqSolution) {
   ExpectLqSolution("limited-memory", 1e-12, 1e-8);
 }
 
+// The exact Lagrangian Hessian: on an LTI plant Phi is affine, so it is the Gauss-Newton one
+// plus zero curvature from the constraints, and IPOPT takes Newton steps on the same QP.
+TEST(NmpcControllerTest, ExactHessianReachesTheRiccatiLqSolution) {
+  ExpectLqSolution("exact", 1e-12, 1e-8);
+}
+
 // The Duffing plant tracking a sine over a few samples: each solve starts either from the
 // previous solution shifted (warm) or from the cold guess.
 std::vector<int> DuffingIterations(bool warm_start, const Vector& lower, const Vector& upper) {

@@ -45,7 +45,7 @@ TEST(NmpcOptionsTest, BadFieldsAreRefusedByName) {
       {[](NmpcOptions& o) { o.max_iterations = 0; }, "max_iterations = 0"},
       {[](NmpcOptions& o) { o.time_budget = 0.0; }, "time_budget = 0"},
       {[](NmpcOptions& o) { o.time_budget = NAN; }, "time_budget = nan"},
-      {[](NmpcOptions& o) { o.hessian = "exact"; }, "hessian = \"exact\""},
+      {[](NmpcOptions& o) { o.hessian = "newton"; }, "hessian = \"newton\""},
   };
   for (const auto& [change, fragment] : cases) {
     NmpcOptions options;

@@ -31,6 +31,15 @@ def test_solve_reports_ipopts_status_and_keeps_the_box(pendulum, target):
     assert report["input"].shape == (1,) and abs(report["input"][0]) <= 2.0
 
 
+def test_exact_hessian_reaches_the_gauss_newton_optimum(pendulum, target):
+    # One solve to a tight tolerance from the same start: the same KKT point either way.
+    tight = dict(tolerance=1e-10, max_iterations=500)
+    exact = nmpc(pendulum, target, hessian="exact", **tight).solve(0.0, np.zeros(2), np.zeros(1))
+    gauss = nmpc(pendulum, target, **tight).solve(0.0, np.zeros(2), np.zeros(1))
+    assert exact["applied"] and gauss["applied"]
+    assert abs(exact["input"][0] - gauss["input"][0]) <= 1e-6
+
+
 def test_a_starved_solve_holds_the_previous_input(pendulum, target):
     controller = nmpc(pendulum, target, time_budget=1e-9)
     report = controller.solve(0.0, np.zeros(2), np.array([0.25]))
@@ -53,8 +62,13 @@ def test_run_case_equals_the_controllers_simulate(pendulum, target):
 def test_bad_settings_are_refused_by_name(pendulum, target):
     with pytest.raises(ValueError, match="horizon_steps = 0"):
         nmpc(pendulum, target, horizon_steps=0)
+    with pytest.raises(ValueError, match='hessian = "newton"'):
+        nmpc(pendulum, target, hessian="newton")
+    # The exact Hessian needs the plant's second derivatives: the unicycle has none.
+    unicycle = lookahead.UnicyclePointAheadPlant()
+    circle = lookahead.SinusoidReference(offset=[0.0, 0.0], amplitude=[1.0, 1.0], omega=1.0)
     with pytest.raises(ValueError, match='hessian = "exact"'):
-        nmpc(pendulum, target, hessian="exact")
+        lookahead.NmpcController(unicycle, circle, sample_period=0.05, hessian="exact")
     with pytest.raises(ValueError, match="output_weight size = 2"):
         nmpc(pendulum, target, Q=[1.0, 2.0])
     with pytest.raises(ValueError, match="interval_integrator.name"):

@@ -56,6 +56,27 @@ MultipleShootingProblem::MultipleShootingProblem(const Plant& plant, const Refer
   state_scratch_.resize(n_);
   output_jacobian_.resize(p_, n_);
   BuildStructure();
+  if (options.hessian == "exact") {
+    if (!plant.has_second_derivatives()) {
+      ThrowInvalidArgument(kShootingContext, "hessian", "\"exact\"",
+                           "a plant with second derivatives (Plant::has_second_derivatives); "
+                           "plant \"" + plant.name() + "\" has none");
+    }
+    if (interval_integrator.name != "euler" && interval_integrator.name != "rk4") {
+      ThrowInvalidArgument(kShootingContext, "interval_integrator.name",
+                           "\"" + interval_integrator.name + "\"",
+                           "euler or rk4 with hessian = \"exact\" (the schemes with "
+                           "second-order sensitivities)");
+    }
+    const IntegratorConfig per_interval =
+        IntervalIntegratorConfig(interval_integrator, sample_period);
+    second_order_grid_ = FixedStepSettings{per_interval.step_size, per_interval.step_count};
+    second_order_ = std::make_unique<SecondOrderSensitivityIntegrator>(
+        plant, ParseSecondOrderScheme(interval_integrator.name));
+    stage_block_.resize(n_ + k_, n_ + k_);
+    output_hessians_.resize(n_, static_cast<Eigen::Index>(p_) * n_);
+    BuildLagrangianStructure();
+  }
   SetStage(0.0, measured_state_, previous_input_);
 }
 
@@ -252,6 +273,102 @@ void MultipleShootingProblem::HessianValues(const VectorConstRef& w, double obje
       if (i + 1 < horizon_) values(next++) = -r;
     }
   }
+}
+
+// Lower triangles of the stage blocks z_i = (x_i, u_i), of x_N, then the u_{i+1}, u_i coupling.
+void MultipleShootingProblem::BuildLagrangianStructure() {
+  auto add = [this](Eigen::Index row, Eigen::Index column) {
+    lagrangian_rows_.push_back(static_cast<int>(row));
+    lagrangian_columns_.push_back(static_cast<int>(column));
+  };
+  const int m = n_ + k_;
+  for (int i = 0; i < horizon_; ++i) {
+    for (int r = 0; r < m; ++r) {
+      for (int c = 0; c <= r; ++c) add(state_offset(i) + r, state_offset(i) + c);
+    }
+  }
+  for (int r = 0; r < n_; ++r) {
+    for (int c = 0; c <= r; ++c) add(state_offset(horizon_) + r, state_offset(horizon_) + c);
+  }
+  for (int i = 0; i + 1 < horizon_; ++i) {
+    for (int j = 0; j < k_; ++j) add(input_offset(i + 1) + j, input_offset(i) + j);
+  }
+}
+
+// block += factor (dh/dx^T Q dh/dx + sum_j Q_j e_j d2h_j/dx2), e = h(x) - r: the Hessian of
+// factor / 2 ||h(x) - r||^2_Q.
+void MultipleShootingProblem::AddOutputCostHessian(const VectorConstRef& x,
+                                                   const VectorConstRef& reference,
+                                                   double factor, MatrixRef block) {
+  plant_.Output(x, output_);
+  output_ -= reference;
+  plant_.OutputJacobian(x, output_jacobian_);
+  plant_.OutputSecondDerivatives(x, output_hessians_);
+  block.noalias() +=
+      factor * output_jacobian_.transpose() * output_weight_.asDiagonal() * output_jacobian_;
+  for (int j = 0; j < p_; ++j) {
+    block += (factor * output_weight_(j) * output_(j)) *
+             output_hessians_.middleCols(static_cast<Eigen::Index>(j) * n_, n_);
+  }
+}
+
+void MultipleShootingProblem::LagrangianHessianValues(const VectorConstRef& w,
+                                                      double objective_factor,
+                                                      const VectorConstRef& multipliers,
+                                                      VectorRef values) {
+  if (!second_order_) {
+    ThrowInvalidArgument(kShootingContext, "hessian", "\"" + options_.hessian + "\"",
+                         "\"exact\" for the Lagrangian's Hessian");
+  }
+  const int m = n_ + k_;
+  Eigen::Index next = 0;
+  for (int i = 0; i < horizon_; ++i) {
+    const double t = t0_ + i * sample_period_;
+    second_order_->Integrate(t, t + sample_period_, second_order_grid_,
+                             w.segment(state_offset(i), n_), w.segment(input_offset(i), k_),
+                             second_order_result_);
+    stage_block_.setZero();
+    for (int r = 0; r < n_; ++r) {
+      stage_block_ += multipliers(static_cast<Eigen::Index>(i + 1) * n_ + r) *
+                      second_order_result_.d2x.middleCols(static_cast<Eigen::Index>(r) * m, m);
+    }
+    if (i >= 1) {
+      AddOutputCostHessian(w.segment(state_offset(i), n_), references_.col(i),
+                           2.0 * objective_factor, stage_block_.topLeftCorner(n_, n_));
+    }
+    for (int j = 0; j < k_; ++j) {
+      const double r = 2.0 * objective_factor * input_change_weight_(j);
+      stage_block_(n_ + j, n_ + j) += i + 1 < horizon_ ? 2.0 * r : r;
+    }
+    for (int r = 0; r < m; ++r) {
+      for (int c = 0; c <= r; ++c) values(next++) = stage_block_(r, c);
+    }
+  }
+  auto terminal = stage_block_.topLeftCorner(n_, n_);
+  terminal.setZero();
+  AddOutputCostHessian(w.segment(state_offset(horizon_), n_), references_.col(horizon_),
+                       2.0 * objective_factor * options_.terminal_weight, terminal);
+  for (int r = 0; r < n_; ++r) {
+    for (int c = 0; c <= r; ++c) values(next++) = terminal(r, c);
+  }
+  for (int i = 0; i + 1 < horizon_; ++i) {
+    for (int j = 0; j < k_; ++j) values(next++) = -2.0 * objective_factor * input_change_weight_(j);
+  }
+}
+
+Matrix MultipleShootingProblem::DenseLagrangianHessian(const VectorConstRef& w,
+                                                       double objective_factor,
+                                                       const VectorConstRef& multipliers) {
+  Vector values(static_cast<Eigen::Index>(lagrangian_hessian_nonzeros()));
+  LagrangianHessianValues(w, objective_factor, multipliers, values);
+  Matrix hessian = Matrix::Zero(variable_count(), variable_count());
+  for (std::size_t e = 0; e < lagrangian_hessian_nonzeros(); ++e) {
+    const int row = lagrangian_rows_[e];
+    const int column = lagrangian_columns_[e];
+    hessian(row, column) += values(static_cast<Eigen::Index>(e));
+    if (row != column) hessian(column, row) += values(static_cast<Eigen::Index>(e));
+  }
+  return hessian;
 }
 
 }  // namespace lookahead

@@ -9,6 +9,7 @@
 #include <exception>
 #include <limits>
 #include <stdexcept>
+#include <string>
 #include <utility>
 
 #include "lookahead/core/thread_cpu_time.h"
@@ -58,8 +59,11 @@ struct Iterate {
 // IPOPT shorten the step or stop with Invalid_Number_Detected.
 class ShootingNlp final : public Ipopt::TNLP {
  public:
-  ShootingNlp(MultipleShootingProblem& problem, bool exact_hessian)
-      : problem_(problem), exact_hessian_(exact_hessian) {}
+  // hessian: NmpcOptions::hessian; "limited-memory" gives IPOPT no Hessian.
+  ShootingNlp(MultipleShootingProblem& problem, const std::string& hessian)
+      : problem_(problem),
+        gauss_newton_(hessian == "gauss-newton"),
+        lagrangian_(hessian == "exact") {}
 
   Iterate start;     // read by get_starting_point
   Iterate solution;  // written by finalize_solution
@@ -70,7 +74,9 @@ class ShootingNlp final : public Ipopt::TNLP {
     n = static_cast<Ipopt::Index>(problem_.variable_count());
     m = static_cast<Ipopt::Index>(problem_.constraint_count());
     nnz_jac_g = static_cast<Ipopt::Index>(problem_.jacobian_nonzeros());
-    nnz_h_lag = exact_hessian_ ? static_cast<Ipopt::Index>(problem_.hessian_nonzeros()) : 0;
+    nnz_h_lag = gauss_newton_ ? static_cast<Ipopt::Index>(problem_.hessian_nonzeros())
+                : lagrangian_ ? static_cast<Ipopt::Index>(problem_.lagrangian_hessian_nonzeros())
+                              : 0;
     index_style = C_STYLE;
     return true;
   }
@@ -136,17 +142,25 @@ class ShootingNlp final : public Ipopt::TNLP {
   }
 
   bool eval_h(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Number obj_factor,
-              Ipopt::Index, const Ipopt::Number*, bool, Ipopt::Index nele_hess,
+              Ipopt::Index m, const Ipopt::Number* lambda, bool, Ipopt::Index nele_hess,
               Ipopt::Index* rows, Ipopt::Index* columns, Ipopt::Number* values) override {
-    if (!exact_hessian_) return false;
+    if (!gauss_newton_ && !lagrangian_) return false;
     if (values == nullptr) {
-      std::copy(problem_.hessian_rows().begin(), problem_.hessian_rows().end(), rows);
-      std::copy(problem_.hessian_columns().begin(), problem_.hessian_columns().end(), columns);
+      const auto& r = gauss_newton_ ? problem_.hessian_rows() : problem_.lagrangian_hessian_rows();
+      const auto& c =
+          gauss_newton_ ? problem_.hessian_columns() : problem_.lagrangian_hessian_columns();
+      std::copy(r.begin(), r.end(), rows);
+      std::copy(c.begin(), c.end(), columns);
       return true;
     }
     return Guarded([&] {
       Eigen::Map<Vector> out(values, nele_hess);
-      problem_.HessianValues(Eigen::Map<const Vector>(x, n), obj_factor, out);
+      const Eigen::Map<const Vector> w(x, n);
+      if (gauss_newton_) {
+        problem_.HessianValues(w, obj_factor, out);
+      } else {
+        problem_.LagrangianHessianValues(w, obj_factor, Eigen::Map<const Vector>(lambda, m), out);
+      }
     });
   }
 
@@ -177,7 +191,8 @@ class ShootingNlp final : public Ipopt::TNLP {
   }
 
   MultipleShootingProblem& problem_;
-  bool exact_hessian_;
+  bool gauss_newton_;
+  bool lagrangian_;
 };
 
 // The previous solution moved one interval on: block i takes block i + 1, the last block is
@@ -199,7 +214,7 @@ struct NmpcController::Impl {
         options(options_in),
         sample_period(period),
         problem(plant_in, reference_in, integrator, period, options_in),
-        nlp(new ShootingNlp(problem, options_in.hessian == "gauss-newton")),
+        nlp(new ShootingNlp(problem, options_in.hessian)),
         application(IpoptApplicationFactory()) {
     Ipopt::OptionsList& list = *application->Options();
     list.SetIntegerValue("print_level", 0);
@@ -208,7 +223,7 @@ struct NmpcController::Impl {
     list.SetIntegerValue("max_iter", options.max_iterations);
     list.SetNumericValue("max_cpu_time", std::min(options.time_budget, 1e20));
     list.SetStringValue("hessian_approximation",
-                        options.hessian == "gauss-newton" ? "exact" : "limited-memory");
+                        options.hessian == "limited-memory" ? "limited-memory" : "exact");
     // The box is the actuator's: IPOPT neither relaxes it nor returns a point outside it.
     list.SetNumericValue("bound_relax_factor", 0.0);
     list.SetStringValue("honor_original_bounds", "yes");

@@ -23,7 +23,7 @@ void RequireWeights(const Vector& weights, const char* name, int expected_size) 
 }  // namespace
 
 const std::vector<std::string>& NmpcHessianNames() {
-  static const std::vector<std::string> names = {"limited-memory", "gauss-newton"};
+  static const std::vector<std::string> names = {"limited-memory", "gauss-newton", "exact"};
   return names;
 }
 
@@ -77,7 +77,7 @@ void ValidateNmpcOptions(const NmpcOptions& options, int input_dimension, int ou
   const auto& names = NmpcHessianNames();
   if (std::find(names.begin(), names.end(), options.hessian) == names.end()) {
     ThrowInvalidArgument(kNmpcOptionsContext, "hessian", "\"" + options.hessian + "\"",
-                         "one of \"limited-memory\", \"gauss-newton\"");
+                         "one of \"limited-memory\", \"gauss-newton\", \"exact\"");
   }
 }
 

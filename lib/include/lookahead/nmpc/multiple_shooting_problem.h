@@ -11,6 +11,7 @@
 #include "lookahead/integrators/integrator.h"
 #include "lookahead/integrators/integrator_config.h"
 #include "lookahead/nmpc/nmpc_options.h"
+#include "lookahead/prediction/second_order_sensitivities.h"
 #include "lookahead/systems/plant.h"
 
 namespace lookahead {
@@ -134,9 +135,46 @@ class MultipleShootingProblem {
   /// @param values overwritten, size hessian_nonzeros().
   void HessianValues(const VectorConstRef& w, double objective_factor, VectorRef values);
 
+  /// The exact Hessian of the Lagrangian (NmpcOptions::hessian = "exact"): the number of
+  /// entries of its lower triangle, N m (m + 1) / 2 + n (n + 1) / 2 + (N - 1) k, m = n + k;
+  /// 0 under the other settings.
+  std::size_t lagrangian_hessian_nonzeros() const { return lagrangian_rows_.size(); }
+  /// The row (index in w) of each entry of the Lagrangian's Hessian, fixed at construction:
+  /// for each interval i the lower triangle, row by row, of the (n + k) x (n + k) block of
+  /// z_i = (x_i, u_i) (contiguous in w), then that of the n x n block of x_N, then the
+  /// coupling of u_{i+1} with u_i (i < N - 1), one entry per input. Empty unless "exact".
+  const std::vector<int>& lagrangian_hessian_rows() const { return lagrangian_rows_; }
+  /// The column (index in w) of each entry, in the order of lagrangian_hessian_rows().
+  const std::vector<int>& lagrangian_hessian_columns() const { return lagrangian_columns_; }
+  /// The Hessian of L(w) = objective_factor Cost(w) + multipliers^T Constraints(w), in the
+  /// order of lagrangian_hessian_rows(): on z_i, sum_r lambda_{(i+1) n + r} d2Phi_{i,r}/dz_i^2
+  /// (the interval integrator's second-order sensitivities, exact for the scheme) plus, on
+  /// x_i (i >= 1), objective_factor 2 w_i (dh/dx^T Q dh/dx + sum_j Q_j e_j d2h_j/dx2),
+  /// e = h(x_i) - r(t_i), and on u_i the R terms of HessianValues. The rows of x_0 - x(t_0)
+  /// are linear: their multipliers are not read. Integrates every interval once (allocates
+  /// nothing).
+  /// @param w the variables, size variable_count().
+  /// @param objective_factor the factor on the cost's Hessian (IPOPT's obj_factor).
+  /// @param multipliers lambda, one per constraint, size constraint_count().
+  /// @param values overwritten, size lagrangian_hessian_nonzeros().
+  /// @throws std::invalid_argument naming hessian unless NmpcOptions::hessian is "exact"; as
+  ///   Constraints from the integrator.
+  void LagrangianHessianValues(const VectorConstRef& w, double objective_factor,
+                               const VectorConstRef& multipliers, VectorRef values);
+  /// The Lagrangian's Hessian as a dense symmetric matrix (for tests and small problems).
+  /// @param w the variables, size variable_count().
+  /// @param objective_factor the factor on the cost's Hessian.
+  /// @param multipliers lambda, size constraint_count().
+  /// @throws as LagrangianHessianValues.
+  Matrix DenseLagrangianHessian(const VectorConstRef& w, double objective_factor,
+                                const VectorConstRef& multipliers);
+
  private:
   void Propagate(const VectorConstRef& w);
   void BuildStructure();
+  void BuildLagrangianStructure();
+  void AddOutputCostHessian(const VectorConstRef& x, const VectorConstRef& reference,
+                            double factor, MatrixRef block);
 
   const Plant& plant_;
   const Reference& reference_;
@@ -162,6 +200,14 @@ class MultipleShootingProblem {
   std::vector<Matrix> s_x_, s_u_;
   Vector output_, state_scratch_;
   Matrix output_jacobian_;
+  // The exact Hessian ("exact" only): the second-order recursion of the interval integrator,
+  // its grid per interval, its result, a stage block and h's Hessians.
+  std::unique_ptr<SecondOrderSensitivityIntegrator> second_order_;
+  FixedStepSettings second_order_grid_;
+  SecondOrderSensitivities second_order_result_;
+  Matrix stage_block_;
+  Matrix output_hessians_;
+  std::vector<int> lagrangian_rows_, lagrangian_columns_;
 };
 
 }  // namespace lookahead

@@ -41,9 +41,13 @@ struct NmpcOptions {
   /// instead of failing: the RTI-like setting of max_iterations = 1..3 warm-started. Off: such
   /// a solve is a failure, and the loop holds the previous input.
   bool accept_iteration_limit = false;
-  /// "limited-memory" (IPOPT's L-BFGS, any plant) or "gauss-newton": the cost's Gauss-Newton
+  /// "limited-memory" (IPOPT's L-BFGS, any plant), "gauss-newton": the cost's Gauss-Newton
   /// Hessian 2 w_i dh/dx^T Q dh/dx (+ the R terms), with no curvature of Phi or h; exact for an
-  /// LTI plant (affine Phi, linear h), where IPOPT then takes Newton steps on a QP.
+  /// LTI plant (affine Phi, linear h), where IPOPT then takes Newton steps on a QP; or "exact":
+  /// the Lagrangian's Hessian, the cost's with the curvature of h plus sum_i lambda_i^T
+  /// d2Phi_i/dz_i^2 from the interval integrator's second-order sensitivities (needs
+  /// Plant::has_second_derivatives() and an "euler" or "rk4" interval integrator;
+  /// MultipleShootingProblem refuses others by name).
   std::string hessian = "limited-memory";
   bool warm_start = true;  ///< start from the previous solution shifted by one interval
 };
