@@ -6,7 +6,8 @@
 //   [nmpc]         horizon_steps (>= 1), Q (diag, a number or p numbers >= 0), R (diag, a
 //                  number or k numbers >= 0), terminal_weight (>= 0), max_iterations (>= 1),
 //                  tolerance (> 0), time_budget (CPU seconds > 0), hessian
-//                  ("limited-memory" | "gauss-newton" | "exact"), warm_start, accept_iteration_limit
+//                  ("limited-memory" | "gauss-newton" | "exact"), warm_start,
+//                  accept_iteration_limit
 
 #include <string>
 #include <vector>
