@@ -280,6 +280,10 @@ if(TARGET lookahead_nmpc)
   lookahead_add_test(nmpc/multiple_shooting_problem_test LABELS unit nmpc LINK lookahead::nmpc)
   lookahead_add_test(nmpc/nmpc_controller_test LABELS unit nmpc LINK lookahead::nmpc)
   lookahead_add_test(nmpc/nmpc_exact_hessian_test LABELS unit nmpc LINK lookahead::nmpc)
+  if(NOT LOOKAHEAD_SANITIZE)  # replaces malloc, as performance/allocation_test
+    lookahead_add_test(nmpc/nmpc_hessian_allocation_test LABELS unit nmpc STANDALONE
+                       SOURCES test_utilities/allocation_counter LINK lookahead::nmpc)
+  endif()
   lookahead_add_test(nmpc/nmpc_compute_statistics_test LABELS unit nmpc LINK lookahead::nmpc)
   lookahead_add_test(nmpc/nmpc_closed_loop_test LABELS unit nmpc LINK lookahead::nmpc)
 endif()

@@ -75,6 +75,7 @@ MultipleShootingProblem::MultipleShootingProblem(const Plant& plant, const Refer
         plant, ParseSecondOrderScheme(interval_integrator.name));
     stage_block_.resize(n_ + k_, n_ + k_);
     output_hessians_.resize(n_, static_cast<Eigen::Index>(p_) * n_);
+    weighted_output_jacobian_.resize(p_, n_);
     BuildLagrangianStructure();
   }
   SetStage(0.0, measured_state_, previous_input_);
@@ -304,8 +305,8 @@ void MultipleShootingProblem::AddOutputCostHessian(const VectorConstRef& x,
   output_ -= reference;
   plant_.OutputJacobian(x, output_jacobian_);
   plant_.OutputSecondDerivatives(x, output_hessians_);
-  block.noalias() +=
-      factor * output_jacobian_.transpose() * output_weight_.asDiagonal() * output_jacobian_;
+  weighted_output_jacobian_.noalias() = output_weight_.asDiagonal() * output_jacobian_;
+  block.noalias() += factor * output_jacobian_.transpose() * weighted_output_jacobian_;
   for (int j = 0; j < p_; ++j) {
     block += (factor * output_weight_(j) * output_(j)) *
              output_hessians_.middleCols(static_cast<Eigen::Index>(j) * n_, n_);

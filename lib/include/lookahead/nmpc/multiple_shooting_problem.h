@@ -207,6 +207,7 @@ class MultipleShootingProblem {
   SecondOrderSensitivities second_order_result_;
   Matrix stage_block_;
   Matrix output_hessians_;
+  Matrix weighted_output_jacobian_;  // Q dh/dx
   std::vector<int> lagrangian_rows_, lagrangian_columns_;
 };
 
