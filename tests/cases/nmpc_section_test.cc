@@ -126,6 +126,14 @@ TEST(NmpcSectionTest, BadKeysAreRefusedAtTheirKey) {
                       "lookahead.name", 23, 8, "fixed-step");
   ExpectNmpcCaseError(EditNmpcCase(text, "sample_period = 0.05\n", ""), "simulation.sample_period",
                       25, 1, "missing required key");
+  // The exact Hessian: a plant without second derivatives, or a scheme without the recursion.
+  const std::string exact = EditNmpcCase(text, "\"gauss-newton\"", "\"exact\"");
+  std::string unicycle =
+      EditNmpcCase(exact, "\"inverted-pendulum\"", "\"unicycle-point-ahead\"");
+  unicycle = EditNmpcCase(EditNmpcCase(unicycle, "[0.5]", "[0.5, 0.5]"), "[0.1]", "0.1");
+  ExpectNmpcCaseError(unicycle, "nmpc.hessian", 19, 11, "has none");
+  ExpectNmpcCaseError(EditNmpcCase(exact, "name = \"rk4\"", "name = \"odeint-rk4\""),
+                      "lookahead.name", 23, 8, "needs euler or rk4");
 }
 
 TEST(NmpcSectionTest, NewtonFlowCasesRefuseTheNmpcTable) {

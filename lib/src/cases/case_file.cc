@@ -242,6 +242,19 @@ void ValidateNmpcCase(const CaseFile& file) {
   check("nmpc", [&] {
     ValidateNmpcOptions(file.nmpc, c.plant->input_dimension(), c.plant->output_dimension());
   });
+  if (file.nmpc.hessian == "exact") {
+    if (!c.plant->has_second_derivatives()) {
+      file.Fail("nmpc.hessian", "\"exact\": the Lagrangian's Hessian needs the plant's second "
+                                "derivatives; plant \"" + c.plant->name() +
+                                    "\" has none (expression plants, inverted-pendulum and lti "
+                                    "have them)");
+    }
+    if (c.lookahead.name != "euler" && c.lookahead.name != "rk4") {
+      file.Fail("lookahead.name", "\"" + c.lookahead.name +
+                                      "\": nmpc.hessian = \"exact\" needs euler or rk4 (the "
+                                      "schemes with second-order sensitivities)");
+    }
+  }
 }
 
 namespace {
