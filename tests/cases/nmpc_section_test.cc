@@ -118,14 +118,22 @@ TEST(NmpcSectionTest, BadKeysAreRefusedAtTheirKey) {
                       17, 13, "must be > 0");
   ExpectNmpcCaseError(EditNmpcCase(text, "time_budget = 0.5", "time_budget = -1"),
                       "nmpc.time_budget", 18, 15, "must be > 0");
-  ExpectNmpcCaseError(EditNmpcCase(text, "\"gauss-newton\"", "\"exact\""), "nmpc.hessian", 19,
-                      11, "is not one of limited-memory, gauss-newton");
+  ExpectNmpcCaseError(EditNmpcCase(text, "\"gauss-newton\"", "\"newton\""), "nmpc.hessian", 19,
+                      11, "is not one of limited-memory, gauss-newton, exact");
   ExpectNmpcCaseError(EditNmpcCase(text, "warm_start = false", "warmstart = false"),
                       "nmpc.warmstart", 20, 1, "unknown key");
   ExpectNmpcCaseError(EditNmpcCase(text, "name = \"rk4\"\nstep_count = 5", "name = \"cvodes-bdf\""),
                       "lookahead.name", 23, 8, "fixed-step");
   ExpectNmpcCaseError(EditNmpcCase(text, "sample_period = 0.05\n", ""), "simulation.sample_period",
                       25, 1, "missing required key");
+  // The exact Hessian: a plant without second derivatives, or a scheme without the recursion.
+  const std::string exact = EditNmpcCase(text, "\"gauss-newton\"", "\"exact\"");
+  std::string unicycle =
+      EditNmpcCase(exact, "\"inverted-pendulum\"", "\"unicycle-point-ahead\"");
+  unicycle = EditNmpcCase(EditNmpcCase(unicycle, "[0.5]", "[0.5, 0.5]"), "[0.1]", "0.1");
+  ExpectNmpcCaseError(unicycle, "nmpc.hessian", 19, 11, "has none");
+  ExpectNmpcCaseError(EditNmpcCase(exact, "name = \"rk4\"", "name = \"odeint-rk4\""),
+                      "lookahead.name", 23, 8, "needs euler or rk4");
 }
 
 TEST(NmpcSectionTest, NewtonFlowCasesRefuseTheNmpcTable) {
