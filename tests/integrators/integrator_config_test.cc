@@ -1,4 +1,5 @@
 #include "lookahead/integrators/integrator_config.h"
+#include "lookahead/integrators/integrator_registry.h"
 
 #include <stdexcept>
 #include <string>
@@ -103,6 +104,32 @@ TEST(IntegratorConfigTest, TolerancesOfAFixedStepSchemeAreRefused) {
         << MessageOf(config);
     config.atol = IntegratorConfig{}.atol;
     EXPECT_NO_THROW(ValidateIntegratorConfig(config));
+  }
+}
+
+// Nor max_steps or sensitivity_error_control: other than the defaults they are refused on every
+// scheme the registry says steps fixed, and read by every adaptive one.
+TEST(IntegratorConfigTest, AdaptiveSettingsOfAFixedStepSchemeAreRefused) {
+  for (const IntegratorEntry& entry : IntegratorRegistry()) {
+    IntegratorConfig config;
+    config.name = entry.name;
+    config.max_steps = 50;
+    if (!entry.fixed_step) {
+      EXPECT_NO_THROW(ValidateIntegratorConfig(config)) << entry.name;
+      continue;
+    }
+    EXPECT_NE(MessageOf(config).find("max_steps = 50; must be unset for the fixed-step "
+                                     "integrator " + entry.name),
+              std::string::npos)
+        << MessageOf(config);
+    config.max_steps = IntegratorConfig{}.max_steps;
+    config.sensitivity_error_control = false;
+    EXPECT_NE(MessageOf(config).find("sensitivity_error_control = false; must be unset for the "
+                                     "fixed-step integrator " + entry.name),
+              std::string::npos)
+        << MessageOf(config);
+    config.sensitivity_error_control = true;
+    EXPECT_NO_THROW(ValidateIntegratorConfig(config)) << entry.name;
   }
 }
 

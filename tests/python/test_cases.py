@@ -105,6 +105,16 @@ def test_a_tolerance_no_integrator_reads_is_refused_by_name():
     with pytest.raises(ValueError, match=r"atol = 1e-09; must be unset for the fixed-step "
                                          r"integrator rk4"):
         lookahead.IntegratorConfig("rk4", atol=1e-9)
+    with pytest.raises(ValueError, match=r"max_steps = 50; must be unset for the fixed-step "
+                                         r"integrator rk4"):
+        lookahead.IntegratorConfig("rk4", max_steps=50)
+    with pytest.raises(ValueError, match=r"sensitivity_error_control = false; must be unset "
+                                         r"for the fixed-step integrator euler"):
+        lookahead.IntegratorConfig("euler", sensitivity_error_control=False)
+    config = lookahead.IntegratorConfig("euler")
+    config.max_steps = 50  # set after construction: refused when it is checked
+    with pytest.raises(ValueError, match=r"max_steps = 50; must be unset"):
+        config.validate()
     case = os.path.join(CASES, "pendulum_sine_T0.15_alpha20_preview_ahead.toml")
     with pytest.raises(ValueError, match=r"^rtol = 1e-06: every integrator of this run is "
                                          r"fixed-step \(euler, euler\)"):
@@ -117,15 +127,18 @@ def test_a_failed_solve_and_an_unstable_loop_end_with_different_statuses(tmp_pat
     text = open(os.path.join(CASES, "pendulum_sine_T0.15_alpha20_preview_ahead.toml")).read()
     path = tmp_path / "short.toml"
     path.write_text(text.replace("t_final = 35.0", "t_final = 2.0")
-                    .replace("error_window = [5.0, 35.0]", "error_window = [0.0, 2.0]"))
+                    .replace("error_window = [5.0, 35.0]", "error_window = [0.0, 2.0]")
+                    .replace("lyapunov_window = [5.0, 35.0]", "lyapunov_window = [0.0, 2.0]"))
     assert lookahead.run_case(path).status == "completed"
     # Forward Euler at alpha dt = 1e4 x 0.01 = 100: the loop is unstable.
     unstable = lookahead.run_case(path, alpha=1e4)
     assert unstable.diverged and unstable.status == "diverged"
     # CVODES allowed one internal step per call: CV_TOO_MUCH_WORK, a failed solve.
     failing = tmp_path / "failing.toml"
-    failing.write_text(path.read_text().replace('[loop]', '[loop]\nmax_steps = 1', 1))
-    failed = lookahead.run_case(failing, loop_integrator="cvodes-bdf")
+    failing.write_text(path.read_text().replace('name = "euler"\nstep_size = 0.01',
+                                                'name = "cvodes-bdf"\nmax_steps = 1', 1))
+    assert 'max_steps = 1' in failing.read_text()
+    failed = lookahead.run_case(failing)
     assert failed.diverged and failed.status == "solver_failure", failed.divergence_reason
     assert "CV_TOO_MUCH_WORK" in failed.divergence_reason
 

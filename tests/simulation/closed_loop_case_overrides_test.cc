@@ -77,7 +77,8 @@ TEST(ApplyCaseOverridesTest, DtOfASampledDataCaseIsItsSamplePeriod) {
 }
 
 // rtol and atol reach the schemes that read them; a new name drops the old one's settings it
-// does not read (an adaptive name the step settings, a fixed-step name the tolerances).
+// does not read (an adaptive name the step settings, a fixed-step name the tolerances,
+// max_steps and sensitivity_error_control).
 TEST(ApplyCaseOverridesTest, TolerancesGoToTheAdaptiveSchemesOnly) {
   CaseOverrides o;
   o.loop_integrator = "cvodes-bdf";
@@ -97,11 +98,15 @@ TEST(ApplyCaseOverridesTest, TolerancesGoToTheAdaptiveSchemesOnly) {
   adaptive.loop.step_size.reset();
   adaptive.loop.rtol = 1e-5;
   adaptive.loop.atol = 1e-7;
+  adaptive.loop.max_steps = 500;
+  adaptive.loop.sensitivity_error_control = false;
   CaseOverrides fixed;
   fixed.loop_integrator = "rk4";
   const ClosedLoopCase back = ApplyCaseOverrides(adaptive, fixed);
   EXPECT_EQ(back.loop.rtol, IntegratorConfig{}.rtol);
   EXPECT_EQ(back.loop.atol, IntegratorConfig{}.atol);
+  EXPECT_EQ(back.loop.max_steps, IntegratorConfig{}.max_steps);
+  EXPECT_EQ(back.loop.sensitivity_error_control, IntegratorConfig{}.sensitivity_error_control);
   EXPECT_NO_THROW(ValidateIntegratorConfig(back.loop));
 }
 

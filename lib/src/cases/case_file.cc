@@ -88,10 +88,19 @@ void ReadIntegrator(std::optional<SectionReader> table, IntegratorConfig& config
     }
     (std::string(key) == "rtol" ? config.rtol : config.atol) = *tolerance;
   }
+  // max_steps and sensitivity_error_control: read by the adaptive schemes only, likewise.
+  const auto refuse_on_fixed_step = [&](const char* key, const std::string& value) {
+    if (IntegratorReadsTolerances(config.name)) return;
+    table->FailAt(key, value + ": the fixed-step integrator " + config.name + " reads no " +
+                           key + " (it reads step_size or step_count); give an adaptive name "
+                           "with it, or drop it");
+  };
   if (std::optional<long> steps = table->OptionalLong("max_steps", 1, 1000000000L)) {
+    refuse_on_fixed_step("max_steps", std::to_string(*steps));
     config.max_steps = *steps;
   }
   if (std::optional<bool> control = table->OptionalBoolean("sensitivity_error_control")) {
+    refuse_on_fixed_step("sensitivity_error_control", *control ? "true" : "false");
     config.sensitivity_error_control = *control;
   }
   table->Finish({"name", "step_size", "step_count", "rtol", "atol", "max_steps",

@@ -38,17 +38,24 @@ bool IntegratorReadsTolerances(const std::string& name) {
 
 namespace {
 
-// A fixed-step scheme reads no tolerance: one other than the default would be silently unused.
-void RequireDefaultTolerances(const IntegratorConfig& config) {
+// A fixed-step scheme reads none of the adaptive settings (rtol, atol, max_steps,
+// sensitivity_error_control): one other than the default would be silently unused.
+void RequireDefaultAdaptiveSettings(const IntegratorConfig& config) {
   const IntegratorConfig defaults;
-  const auto refuse = [&](const char* field, double value) {
-    ThrowInvalidArgument(kIntegratorConfigContext, field, FormatNumber(value),
+  const auto refuse = [&](const char* field, const std::string& value) {
+    ThrowInvalidArgument(kIntegratorConfigContext, field, value,
                          "unset for the fixed-step integrator " + config.name +
-                             " (it reads step_size or step_count; tolerances apply to adaptive "
-                             "integrators)");
+                             " (it reads step_size or step_count; " + field +
+                             " applies to adaptive integrators)");
   };
-  if (config.rtol != defaults.rtol) refuse("rtol", config.rtol);
-  if (config.atol != defaults.atol) refuse("atol", config.atol);
+  if (config.rtol != defaults.rtol) refuse("rtol", FormatNumber(config.rtol));
+  if (config.atol != defaults.atol) refuse("atol", FormatNumber(config.atol));
+  if (config.max_steps != defaults.max_steps) {
+    refuse("max_steps", std::to_string(config.max_steps));
+  }
+  if (config.sensitivity_error_control != defaults.sensitivity_error_control) {
+    refuse("sensitivity_error_control", config.sensitivity_error_control ? "true" : "false");
+  }
 }
 
 }  // namespace
@@ -57,7 +64,7 @@ void ValidateIntegratorConfig(const IntegratorConfig& config) {
   IntegratorEntryOf(config.name);  // an unknown name is refused, listing the valid ones
   if (!IntegratorReadsTolerances(config.name)) {
     ValidateFixedStepSettings(FixedStepFrom(config));
-    RequireDefaultTolerances(config);
+    RequireDefaultAdaptiveSettings(config);
   } else {
     // An adaptive scheme chooses its own steps: a step setting would be silently ignored.
     if (config.step_size) {

@@ -9,7 +9,8 @@
 namespace lookahead {
 namespace {
 
-// An adaptive scheme reads no step setting, a fixed-step one no tolerance: the case's settings
+// An adaptive scheme reads no step setting, a fixed-step one no tolerance, max_steps or
+// sensitivity_error_control: the case's settings
 // the new name does not read go with the old name.
 void DropSettingsTheNameDoesNotRead(IntegratorConfig& config) {
   if (IntegratorReadsTolerances(config.name)) {
@@ -19,6 +20,8 @@ void DropSettingsTheNameDoesNotRead(IntegratorConfig& config) {
     const IntegratorConfig defaults;
     config.rtol = defaults.rtol;
     config.atol = defaults.atol;
+    config.max_steps = defaults.max_steps;
+    config.sensitivity_error_control = defaults.sensitivity_error_control;
   }
 }
 

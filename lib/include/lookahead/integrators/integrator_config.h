@@ -42,8 +42,9 @@ bool IntegratorReadsTolerances(const std::string& name);
 
 /// Checks the config; @throws std::invalid_argument naming the bad field and its value (an
 /// unknown name lists the valid ones). A setting the scheme does not read is refused, not
-/// ignored: step_size or step_count on an adaptive scheme, rtol or atol other than the defaults
-/// on a fixed-step scheme (IntegratorReadsTolerances), sensitivity_error_control = false on
+/// ignored: step_size or step_count on an adaptive scheme; rtol, atol, max_steps or
+/// sensitivity_error_control other than the defaults on a fixed-step scheme
+/// (IntegratorReadsTolerances, the registry's fixed_step); sensitivity_error_control = false on
 /// odeint-bulirsch-stoer.
 void ValidateIntegratorConfig(const IntegratorConfig& config);
 
