@@ -142,7 +142,8 @@ void Validate(const StudyOptions& options, const SweepFlags& flags, SweepSetup& 
     ValidateCasesForFlags({ApplyStudyOptions(setup.sweep->file().closed_loop, options)}, options);
   }
   // --rtol and --atol need an adaptive integrator of the file's case (a grid over the
-  // integrators' names chooses them per point; the points then refuse what they cannot read).
+  // integrators' names chooses them per point: CheckGrid refuses, naming it, a point whose
+  // integrators are all fixed-step).
   if (!GridChoosesIntegrators(*setup.grid)) {
     RequireToleranceFlagsUsed({ApplyStudyOptions(setup.sweep->file().closed_loop, options)},
                               options);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
@@ -189,6 +190,70 @@ ClosedLoopCase BuildCase(const CaseFile& file, const CaseOverrides& overrides,
   return spec;
 }
 
+// The fields whose values choose the integrators a point runs (IntegratorsRunBy), and so
+// whether it reads the --rtol and --atol overrides.
+bool ChoosesIntegrators(const std::string& field) {
+  for (const char* chooser : {"loop.name", "loop.integrator", "lookahead.name",
+                              "lookahead.integrator", "controller.derivative_method"}) {
+    if (field == chooser) return true;
+  }
+  return false;
+}
+
+// The values of the axes `chosen` at combination `c` of them (the others at their first value):
+// row-major over the chosen axes for a product grid, index c of each for a zip.
+SweepPoint ChoiceAt(const SweepGrid& grid, const std::vector<std::size_t>& chosen, std::size_t c) {
+  const std::vector<SweepAxis>& axes = grid.axes();
+  std::vector<std::size_t> index(axes.size(), 0);
+  for (std::size_t i = chosen.size(); i-- > 0;) {
+    const std::size_t count = axes[chosen[i]].values.size();
+    index[chosen[i]] = grid.combination() == SweepCombination::kZip ? c : c % count;
+    c /= count;
+  }
+  SweepPoint point;
+  for (std::size_t a = 0; a < axes.size(); ++a) {
+    point.values.emplace_back(axes[a].field, axes[a].values[index[a]]);
+  }
+  return point;
+}
+
+// --rtol / --atol at every distinct choice of the grid's integrators: a point whose integrators
+// are all fixed-step would drop them silently, so it is refused up front, named.
+void RequireToleranceOverridesReadAtEveryChoice(const CaseFile& file,
+                                                const CaseOverrides& overrides,
+                                                const SweepGrid& grid) {
+  if (!overrides.rtol && !overrides.atol) return;
+  std::vector<std::size_t> chosen;
+  std::size_t choices = 1;
+  for (std::size_t a = 0; a < grid.axes().size(); ++a) {
+    if (!ChoosesIntegrators(grid.axes()[a].field)) continue;
+    chosen.push_back(a);
+    if (grid.combination() == SweepCombination::kProduct) choices *= grid.axes()[a].values.size();
+  }
+  if (grid.combination() == SweepCombination::kZip && !chosen.empty()) choices = grid.size();
+  std::set<std::vector<std::string>> seen;
+  for (std::size_t c = 0; c < choices; ++c) {
+    const SweepPoint point = ChoiceAt(grid, chosen, c);
+    std::vector<std::string> key;
+    std::string where;
+    for (std::size_t a : chosen) {
+      key.push_back(point.values[a].second.text);
+      where += (where.empty() ? "" : " ") + point.values[a].first + "=" +
+               point.values[a].second.text;
+    }
+    if (!seen.insert(key).second) continue;
+    try {
+      RequireToleranceOverridesRead(overrides, IntegratorsRunBy(BuildCase(file, overrides, point)));
+    } catch (const std::invalid_argument& error) {
+      const std::string message = error.what();
+      if (StartsWith(message, "Invalid grid field ")) throw;
+      throw std::invalid_argument(
+          "Invalid grid point " + (where.empty() ? std::string("(every point)") : where) + ": " +
+          message);
+    }
+  }
+}
+
 std::vector<std::string> ColumnsOf(CaseSweepWhat what) {
   if (what == CaseSweepWhat::kMetrics) {
     return {"error_integral", "mean_abs_error", "final_abs_error", "max_abs_output",
@@ -303,6 +368,7 @@ void CaseSweep::CheckGrid(const SweepGrid& grid) const {
       }
     }
   }
+  RequireToleranceOverridesReadAtEveryChoice(file_, overrides_, grid);
 }
 
 SweepRow CaseSweep::Evaluate(const SweepPoint& point) const {

@@ -64,8 +64,14 @@ class CaseSweep {
   /// Refuses a grid any of whose values the case cannot take, before anything runs: every
   /// value of every axis (the other axes at their first value; at most 1000 values per axis,
   /// beyond that the first and the last) is applied and the case checked
-  /// (ValidateClosedLoopCase).
-  /// @throws std::invalid_argument "Invalid grid field <field>: <value>: <why>".
+  /// (ValidateClosedLoopCase). With an rtol or atol override, every distinct choice of the
+  /// axes that choose integrators (loop.name / loop.integrator, lookahead.name /
+  /// lookahead.integrator, controller.derivative_method) must run an integrator that reads it
+  /// (RequireToleranceOverridesRead): a point whose integrators are all fixed-step is refused
+  /// rather than run with the tolerance dropped.
+  /// @throws std::invalid_argument "Invalid grid field <field>: <value>: <why>", or "Invalid
+  ///   grid point lookahead.integrator=rk4: rtol = 1e-06: every integrator of this run is
+  ///   fixed-step ...".
   void CheckGrid(const SweepGrid& grid) const;
 
   /// The case at a point. @throws std::invalid_argument naming the field when a value cannot
