@@ -140,6 +140,7 @@ void CaseProgram::Load(const StudyOptions& options) {
     file_ = std::move(file);
     return;
   }
+  const std::string file_label = file.closed_loop.label;
   file = ApplyCaseOverrides(std::move(file), options.Overrides());
   if (file.memoryless_plant) {
     RefuseLookaheadFlags(options);
@@ -151,7 +152,11 @@ void CaseProgram::Load(const StudyOptions& options) {
   } else {
     RequireNewtonFlagsFit(file, options);
     file.closed_loop = ApplyControllerOptions(std::move(file.closed_loop), options);
-    file.closed_loop.label = MarkOverriddenLabel(file.closed_loop.label, ControllerFlagsJson(options));
+    // One mark with every override, the shared flags' and the controller flags' (the label
+    // ApplyCaseOverrides marked with the shared flags alone is replaced).
+    nlohmann::json given = CaseOverridesToJson(options.Overrides());
+    given.update(ControllerFlagsJson(options));
+    file.closed_loop.label = MarkOverriddenLabel(file_label, given);
     ValidateStudyCases({file.closed_loop}, options);
   }
   file_ = std::move(file);
