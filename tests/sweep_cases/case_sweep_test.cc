@@ -5,13 +5,18 @@
 // CheckGrid naming the field.
 #include "lookahead/sweep/case_sweep.h"
 
+#include <chrono>
 #include <cmath>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
 
 #include "lookahead/cases/case_file.h"
+#include "lookahead/core/interruption.h"
 #include "lookahead/simulation/metrics.h"
+#include "lookahead/sweep/sweep_runner.h"
 
 namespace lookahead {
 namespace {
@@ -122,6 +127,43 @@ TEST(CaseSweepTest, ADivergedRowHasTheMetricsUpToTheDivergence) {
   EXPECT_TRUE(std::isfinite(row.values.at(0))) << row.values.at(0);
   EXPECT_EQ(row.values.at(0), up_to.error_integral);
   EXPECT_EQ(row.values.at(1), up_to.mean_abs_error);
+}
+
+// The sinusoid's case file with its loop made CVODES allowed one internal step per call
+// (CV_TOO_MUCH_WORK at the first sample, a failed solve).
+CaseFile SinusoidWithAFailingSolve() {
+  std::ifstream in(kSinusoid);
+  std::stringstream read;
+  read << in.rdbuf();
+  std::string text = read.str();
+  const std::string loop = "name = \"euler\"\nstep_size = 0.01";
+  const std::size_t at = text.find(loop, text.find("[loop]"));
+  if (at == std::string::npos) ADD_FAILURE() << "no euler loop in " << kSinusoid;
+  else text.replace(at, loop.size(), "name = \"cvodes-bdf\"\nmax_steps = 1");
+  return ParseCaseText(text, kSinusoid + " with a CVODES loop of max_steps = 1");
+}
+
+// A sweep tells an unstable loop from a failed solve by the row's status, not its text.
+TEST(CaseSweepTest, AFailedSolveAndAnUnstableLoopGiveDifferentStatuses) {
+  const CaseSweep failing(SinusoidWithAFailingSolve(), CaseSweepWhat::kMetrics);
+  const SweepRow failed = failing.Evaluate(Grid({"controller.T=0.15"}).Point(0));
+  EXPECT_EQ(failed.status, kSweepSolverFailure) << failed.reason;
+  EXPECT_NE(failed.reason.find("CV_TOO_MUCH_WORK"), std::string::npos) << failed.reason;
+  const CaseSweep paper(LoadCaseFile(kSinusoid), CaseSweepWhat::kMetrics);
+  const SweepRow diverged = paper.Evaluate(Grid({"controller.T=0.01"}).Point(0));
+  EXPECT_EQ(diverged.status, kSweepDiverged) << diverged.reason;
+}
+
+// An evaluation the interruption check stops is an "interrupted" row, not a "failed" one.
+TEST(CaseSweepTest, AnInterruptedPointIsAnInterruptedRow) {
+  const CaseSweep sweep(LoadCaseFile(kSinusoid), CaseSweepWhat::kMetrics);
+  const SweepGrid grid = Grid({"controller.T=0.15"});
+  const ScopedInterruptionCheck stop([] { return true; }, std::chrono::nanoseconds(0));
+  const SweepRow row = EvaluateSweepPoint([&](const SweepPoint& p) { return sweep.Evaluate(p); },
+                                          grid.Point(0), sweep.columns().size());
+  EXPECT_EQ(row.status, kSweepInterrupted) << row.reason;
+  EXPECT_NE(row.reason.find("interrupted"), std::string::npos) << row.reason;
+  EXPECT_EQ(DecodeSweepRow(EncodeSweepRow(row), row.values.size()).status, kSweepInterrupted);
 }
 
 }  // namespace

@@ -56,7 +56,8 @@ SweepRow DecodeSweepRow(const std::string& text, std::size_t value_count) {
   const auto [stop, error] = std::from_chars(fields[0].data(), end, row.index);
   if (fields[0].empty() || error != std::errc() || stop != end) ThrowBadRow(text, "bad index");
   row.status = fields[1];
-  if (row.status != kSweepOk && !SweepRowStoppedEarly(row.status) && row.status != kSweepFailed) {
+  if (row.status != kSweepOk && !SweepRowStoppedEarly(row.status) && row.status != kSweepFailed &&
+      row.status != kSweepInterrupted) {
     ThrowBadRow(text, "unknown status");
   }
   for (std::size_t i = 0; i < value_count; ++i) {

@@ -14,6 +14,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "lookahead/core/interruption.h"
 #include "lookahead/core/thread_cpu_time.h"
 #include "lookahead/sweep/sweep_checkpoint.h"
 #include "lookahead/sweep/sweep_progress.h"
@@ -21,10 +22,11 @@
 namespace lookahead {
 namespace {
 
-SweepRow FailedRow(std::size_t index, std::size_t value_count, std::string reason) {
+SweepRow FailedRow(std::size_t index, std::size_t value_count, std::string reason,
+                   const char* status = kSweepFailed) {
   SweepRow row;
   row.index = index;
-  row.status = kSweepFailed;
+  row.status = status;
   row.values.assign(value_count, std::numeric_limits<double>::quiet_NaN());
   row.reason = std::move(reason);
   return row;
@@ -37,6 +39,8 @@ SweepRow EvaluateSweepPoint(const SweepEvaluator& evaluate, const SweepPoint& po
   SweepRow row;
   try {
     row = evaluate(point);
+  } catch (const InterruptedError& error) {  // stopped, not failed: said as such
+    return FailedRow(point.index, value_count, error.what(), kSweepInterrupted);
   } catch (const std::exception& error) {
     return FailedRow(point.index, value_count, error.what());
   } catch (...) {

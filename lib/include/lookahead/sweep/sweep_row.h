@@ -19,6 +19,9 @@ inline constexpr const char* kSweepSolverFailure = "solver_failure";
 /// The run stopped early on a singular dg/du (values kept up to it).
 inline constexpr const char* kSweepSingularJacobian = "singular_jacobian";
 inline constexpr const char* kSweepFailed = "failed";      ///< an error: no values, a reason
+/// The evaluation was stopped by the installed interruption check (InterruptedError,
+/// core/interruption.h): no values, the reason where it stopped.
+inline constexpr const char* kSweepInterrupted = "interrupted";
 
 /// True for a row whose run stopped early with its values kept up to the stop: kSweepDiverged,
 /// kSweepSolverFailure, kSweepSingularJacobian (the names of RunStatus, RunStatusName).
@@ -29,7 +32,8 @@ bool SweepRowStoppedEarly(const std::string& status);
 struct SweepRow {
   /// The point's index in the grid.
   std::size_t index = 0;
-  /// kSweepOk, kSweepDiverged, kSweepSolverFailure, kSweepSingularJacobian or kSweepFailed.
+  /// kSweepOk, kSweepDiverged, kSweepSolverFailure, kSweepSingularJacobian, kSweepFailed or
+  /// kSweepInterrupted.
   std::string status = kSweepOk;
   /// One value per column (NaN where none: all of them for a failed point).
   std::vector<double> values;

@@ -33,7 +33,9 @@ using SweepEvaluator = std::function<SweepRow(const SweepPoint&)>;
 /// evaluate(point) with the row's index set to the point's, or, when it throws, a "failed"
 /// row with NaN values and the exception's message as its reason (never throws, so one bad
 /// point never aborts a sweep). A row with a number of values other than value_count is a
-/// "failed" row too (the evaluator's bug named in the reason).
+/// "failed" row too (the evaluator's bug named in the reason). An evaluation stopped by the
+/// installed interruption check (InterruptedError, core/interruption.h) is an "interrupted"
+/// row (kSweepInterrupted), told from a failure; its values are NaN.
 SweepRow EvaluateSweepPoint(const SweepEvaluator& evaluate, const SweepPoint& point,
                             std::size_t value_count);
 
