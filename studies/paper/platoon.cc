@@ -123,6 +123,7 @@ nlohmann::json CaseToJson(const PlatoonCase& c) {
                          {"min_pair_distance", NumberOrNull(m.min_pair_distance)},
                          {"final_pair_distances", lookahead::VectorToJson(m.final_pair_distances)},
                          {"diverged", m.diverged},
+                         {"status", lookahead::RunStatusName(c.result.status)},
                          {"divergence_time", NumberOrNull(m.divergence_time)},
                          {"divergence_reason", c.result.divergence_reason},
                          {"peak_abs_input", NumberOrNull(m.peak_abs_input)},

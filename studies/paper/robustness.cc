@@ -117,8 +117,8 @@ SweepRow TrackingRow(const ClosedLoopCase& c) {
   SweepRow row;
   row.values = {run.metrics.error_integral, run.metrics.diverged ? kNaN : steady,
                 run.metrics.peak_abs_input};
-  if (run.metrics.diverged) {
-    row.status = kSweepDiverged;
+  if (run.metrics.diverged) {  // diverged, solver_failure or singular_jacobian: the run's status
+    row.status = RunStatusName(r.status);
     row.reason = r.divergence_reason;
   }
   return row;
@@ -249,8 +249,8 @@ SweepRow MemorylessRow(double alpha, double delta, double t_final) {
   SweepRow row;
   row.values = {run.limsup_error, run.bound, (1.0 + delta) * run.bound,
                 kAmplitude / std::hypot(effective, 1.0)};
-  if (run.diverged) {
-    row.status = kSweepDiverged;
+  if (run.diverged) {  // the run's status, as the tracking rows'
+    row.status = RunStatusName(run.status);
     row.reason = run.divergence_reason;
   }
   return row;

@@ -225,6 +225,7 @@ nlohmann::json MemorylessJson(const CaseFile& file, const MemorylessFlowRun& run
             {"peak_abs_input", run.peak_abs_input},
             {"peak_abs_input_rate", run.peak_abs_input_rate},
             {"diverged", run.diverged},
+            {"status", RunStatusName(run.status)},
             {"divergence_time", run.divergence_time},
             {"divergence_reason", run.divergence_reason}}}};
 }

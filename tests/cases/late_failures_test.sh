@@ -14,7 +14,9 @@
 #   settings accepted and silently unused, each refused naming the setting and the value (or,
 #   for the label, marked): a tolerance on a fixed-step scheme (case file, sweep flags, sweep
 #   grid), a noise seed without noise, --threads beyond kMaxSweepThreads, a u0 outside the
-#   input limits; track --alpha 1e6 marks the file's label "alpha = 8" as overridden
+#   input limits, max_steps or sensitivity_error_control on a fixed-step scheme (file, grid),
+#   --rtol with a grid point whose integrators are all fixed-step; track --alpha 1e6 marks the
+#   file's label "alpha = 8" as overridden, once with --newton pinv too
 set -u
 bin=$1
 cases=$2
@@ -124,6 +126,21 @@ sed '/^rtol = 1e-6/d' rk4_rtol.toml > rk4.toml
 expect_refused sweep_rtol "--rtol 1e+12" sweep "$alpha8" --rtol 1e12 --grid controller.alpha=1,2
 expect_refused sweep_atol "--atol 1e+12" sweep "$alpha8" --atol 1e12 --grid controller.alpha=1,2
 expect_refused grid_rtol "lookahead.rtol" sweep rk4.toml --grid lookahead.rtol=1e-6,1e-8
+sed 's/^\[lookahead\].*/&\nmax_steps = 5000/' rk4.toml > rk4_max_steps.toml
+expect_refused rk4_max_steps "lookahead.max_steps: 5000: the fixed-step integrator rk4" \
+  track rk4_max_steps.toml
+sed 's/^\[lookahead\].*/&\nsensitivity_error_control = false/' rk4.toml > rk4_control.toml
+expect_refused rk4_control "lookahead.sensitivity_error_control: false: the fixed-step" \
+  track rk4_control.toml
+expect_refused grid_max_steps "lookahead.max_steps" sweep rk4.toml --grid lookahead.max_steps=10,20
+# A grid over the integrators' names with --rtol: the point that runs fixed-step schemes only
+# (the file's euler loop with an rk4 lookahead) is refused up front, named.
+sed '/^step_count = 100/d' "$alpha8" > lookahead_steps_unset.toml
+expect_refused sweep_rtol_point "Invalid grid point lookahead.integrator=rk4: rtol = 1e-06" \
+  sweep lookahead_steps_unset.toml --rtol 1e-6 --grid lookahead.integrator=cvodes-bdf,rk4
+expect_refused sweep_rtol_zip "Invalid grid point lookahead.integrator=euler: rtol = 1e-06" \
+  sweep lookahead_steps_unset.toml --rtol 1e-6 --zip \
+  --grid lookahead.integrator=cvodes-bdf,euler --grid controller.alpha=1,2
 expect_refused grid_seed "measurement_noise.seed = 1" sweep "$alpha8" --grid noise.seed=1,2
 expect_refused sweep_threads "--threads 1000000000" sweep "$alpha8" --threads 1000000000 \
   --grid controller.alpha=1,2
@@ -138,6 +155,11 @@ grep -qF '"label": "T = 0.2, alpha = 8, preview t+T (overridden: alpha = 1e+06)"
   out-relabelled/summary.json 2>/dev/null || fail "relabelled: the label states alpha = 8 unmarked"
 ls out-relabelled | grep -q 'overriddenalpha1e06' ||
   fail "relabelled: the CSV name is the file label's: $(ls out-relabelled | tr '\n' ' ')"
+# Overridden by a shared flag and a controller flag: marked once, with both.
+expect_ok relabelled_twice track short_alpha8.toml --alpha 1e6 --newton pinv
+grep -qF '"label": "T = 0.2, alpha = 8, preview t+T (overridden: alpha = 1e+06, newton = pinv)"' \
+  out-relabelled_twice/summary.json 2>/dev/null ||
+  fail "relabelled_twice: $(grep -o '"label": "[^"]*"' out-relabelled_twice/summary.json | head -1)"
 
 [ $failures -eq 0 ] || { echo "$failures failure(s)"; exit 1; }
 echo "every late failure is refused up front or its run written whole"

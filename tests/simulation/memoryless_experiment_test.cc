@@ -66,6 +66,7 @@ TEST(RunMemorylessFlowTest, TracksASinusoidWithinTheContinuousLimitAndTheBound) 
   settings.sup_reference_rate = amplitude * omega;
   const MemorylessFlowRun run = RunMemorylessFlow(plant, reference, settings);
   ASSERT_FALSE(run.diverged);
+  EXPECT_EQ(run.status, RunStatus::kCompleted);
   EXPECT_EQ(run.time.size(), 1501u);
   EXPECT_EQ(run.inputs.rows(), 1501);
   EXPECT_DOUBLE_EQ(run.time.back(), 15.0);
@@ -96,6 +97,7 @@ TEST(RunMemorylessFlowTest, ASingularJacobianEndsTheRunAsDivergedWithoutThrowing
   settings.t_final = 1.0;
   const MemorylessFlowRun run = RunMemorylessFlow(plant, reference, settings);
   EXPECT_TRUE(run.diverged);
+  EXPECT_EQ(RunStatusName(run.status), "singular_jacobian");
   EXPECT_DOUBLE_EQ(run.divergence_time, 0.0);
   EXPECT_FALSE(run.divergence_reason.empty());
   EXPECT_TRUE(run.time.empty());

@@ -102,6 +102,30 @@ TEST(PlatoonSimulatorTest, RobotOnItsReferenceAtRestStaysThere) {
   }
 }
 
+// The run's end as a value, as a tracking run gives it: completed, diverged at the divergence
+// bound (every state of a robot 0.28 m from the centre exceeds 1 mm), and a failed CVODES
+// solve of the plant allowed one internal step per sample (CV_TOO_MUCH_WORK).
+TEST(PlatoonSimulatorTest, TheStatusTellsADivergenceFromAFailedSolve) {
+  PlatoonConfig config;
+  config.robot_count = 2;
+  config.t_final = 0.5;
+  EXPECT_EQ(SimulatePlatoon(config).status, RunStatus::kCompleted);
+  PlatoonConfig bounded = config;
+  bounded.divergence_bound = 1e-3;
+  const PlatoonResult diverged = SimulatePlatoon(bounded);
+  EXPECT_TRUE(diverged.diverged);
+  EXPECT_EQ(diverged.status, RunStatus::kDiverged) << diverged.divergence_reason;
+  PlatoonConfig failing = config;
+  failing.loop = IntegratorConfig{};
+  failing.loop.name = "cvodes-bdf";
+  failing.loop.max_steps = 1;
+  const PlatoonResult failed = SimulatePlatoon(failing);
+  EXPECT_TRUE(failed.diverged);
+  EXPECT_EQ(failed.status, RunStatus::kSolverFailure) << failed.divergence_reason;
+  EXPECT_NE(failed.divergence_reason.find("CV_TOO_MUCH_WORK"), std::string::npos)
+      << failed.divergence_reason;
+}
+
 TEST(PlatoonSimulatorTest, LeaderSteadyStateMatchesDiscreteClosedForm) {
   PlatoonConfig config = WithRk4Lookahead(PlatoonConfig{});
   config.robot_count = 1;

@@ -151,10 +151,12 @@ MemorylessFlowRun RunMemorylessFlow(const MemorylessPlant& plant, const Referenc
     }
   } catch (const SolverError& error) {
     run.diverged = true;
+    run.status = RunStatusOfError(error);
     run.divergence_time = error.time();
     run.divergence_reason = error.what();
   } catch (const SingularJacobianError& error) {
     run.diverged = true;
+    run.status = RunStatusOfError(error);
     run.divergence_time = error.time();
     run.divergence_reason = error.what();
   }

@@ -208,6 +208,7 @@ PlatoonResult SimulatePlatoon(const PlatoonConfig& config, const VectorConstRef&
       inputs += (t_next - t) * rates;
       if (auto reason = PlatoonDivergenceReason(states, inputs, config.divergence_bound)) {
         result.diverged = true;
+        result.status = RunStatus::kDiverged;
         result.divergence_time = t_next;
         result.divergence_reason = *reason;
         break;
@@ -215,10 +216,12 @@ PlatoonResult SimulatePlatoon(const PlatoonConfig& config, const VectorConstRef&
     }
   } catch (const SolverError& error) {
     result.diverged = true;
+    result.status = RunStatusOfError(error);
     result.divergence_time = error.time();
     result.divergence_reason = error.what();
   } catch (const SingularJacobianError& error) {
     result.diverged = true;
+    result.status = RunStatusOfError(error);
     result.divergence_time = error.time();
     result.divergence_reason = error.what();
   }

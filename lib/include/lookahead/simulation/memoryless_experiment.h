@@ -16,6 +16,7 @@
 #include "lookahead/integrators/integrator_config.h"
 #include "lookahead/integrators/integrator_statistics.h"
 #include "lookahead/simulation/simulation_config.h"
+#include "lookahead/simulation/simulation_result.h"
 #include "lookahead/systems/memoryless_plant.h"
 
 namespace lookahead {
@@ -88,6 +89,9 @@ struct MemorylessFlowRun {
   /// y at the last sample.
   Vector final_output;
   bool diverged = false;        ///< a SolverError or SingularJacobianError stopped the run
+  /// How the run ended, as the tracking runs say it (RunStatusOfError of the error that
+  /// stopped it: kSolverFailure or kSingularJacobian, kDiverged for a non-finite state).
+  RunStatus status = RunStatus::kCompleted;
   double divergence_time = 0.0; ///< NaN when not diverged
   /// The message of the error that stopped the run; empty when not diverged.
   std::string divergence_reason;

@@ -9,6 +9,7 @@
 
 #include "lookahead/core/types.h"
 #include "lookahead/integrators/integrator_statistics.h"
+#include "lookahead/simulation/simulation_result.h"
 
 namespace lookahead {
 
@@ -34,6 +35,9 @@ struct PlatoonResult {
   Matrix radial_errors;   ///< samples x N: |p_i - C| - R (signed: < 0 inside the circle)
   /// The run stopped early: a non-finite state or input, the divergence bound, or an error caught.
   bool diverged = false;
+  /// How the run ended, as a tracking run says it (SimulationResult::status): kDiverged for the
+  /// divergence bound or a non-finite value, RunStatusOfError of an error caught.
+  RunStatus status = RunStatus::kCompleted;
   double divergence_time = 0.0;  ///< NaN when not diverged
   std::string divergence_reason;  ///< empty when not diverged
   IntegratorStatistics loop;       ///< summed over the robots' plant integrations
