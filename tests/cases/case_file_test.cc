@@ -320,7 +320,7 @@ TEST(CaseFileTest, SemanticErrorsAreReportedAtTheirKey) {
   ExpectError(Edit(kPendulum, "rtol = 1e-9", "step_size = 0.1"), "lookahead.step_size", 26, 13,
               "adaptive");
   ExpectError(Edit(Edit(kPendulum, "name = \"cvodes-bdf\"", "name = \"euler\"\nstep_size = 0.5"),
-                   "rtol = 1e-9\natol = 1e-11\n", ""),  // euler reads no tolerance
+                   "rtol = 1e-9\natol = 1e-11\nmax_steps = 5000\n", ""),  // euler reads none
               "lookahead.step_size", 26, 13, "step_size");
   ExpectError(Edit(kPendulum, "[2.0, 12.5]", "[2.0, 13]"), "analysis.error_window", 37, 16,
               "error_window");
