@@ -106,6 +106,16 @@ def test_a_tolerance_no_integrator_reads_is_refused_by_name():
     with pytest.raises(ValueError, match=r"atol = 1e-09; must be unset for the fixed-step "
                                          r"integrator rk4"):
         lookahead.IntegratorConfig("rk4", atol=1e-9)
+    with pytest.raises(ValueError, match=r"max_steps = 50; must be unset for the fixed-step "
+                                         r"integrator rk4"):
+        lookahead.IntegratorConfig("rk4", max_steps=50)
+    with pytest.raises(ValueError, match=r"sensitivity_error_control = false; must be unset "
+                                         r"for the fixed-step integrator euler"):
+        lookahead.IntegratorConfig("euler", sensitivity_error_control=False)
+    config = lookahead.IntegratorConfig("euler")
+    config.max_steps = 50  # set after construction: refused when it is checked
+    with pytest.raises(ValueError, match=r"max_steps = 50; must be unset"):
+        config.validate()
     case = os.path.join(CASES, "pendulum_sine_T0.15_alpha20_preview_ahead.toml")
     with pytest.raises(ValueError, match=r"^rtol = 1e-06: every integrator of this run is "
                                          r"fixed-step \(euler, euler\)"):
@@ -126,8 +136,10 @@ def test_a_failed_solve_and_an_unstable_loop_end_with_different_statuses(tmp_pat
     assert unstable.diverged and unstable.status == "diverged"
     # CVODES allowed one internal step per call: CV_TOO_MUCH_WORK, a failed solve.
     failing = tmp_path / "failing.toml"
-    failing.write_text(path.read_text().replace('[loop]', '[loop]\nmax_steps = 1', 1))
-    failed = lookahead.run_case(failing, loop_integrator="cvodes-bdf")
+    failing.write_text(path.read_text().replace('name = "euler"\nstep_size = 0.01',
+                                                'name = "cvodes-bdf"\nmax_steps = 1', 1))
+    assert 'max_steps = 1' in failing.read_text()
+    failed = lookahead.run_case(failing)
     assert failed.diverged and failed.status == "solver_failure", failed.divergence_reason
     assert "CV_TOO_MUCH_WORK" in failed.divergence_reason
 
