@@ -255,6 +255,8 @@ if(TARGET lookahead_expression)
                      LINK lookahead::expression)
   lookahead_add_test(analysis/tracking_linearization_test LABELS unit sensitivity
                      LINK lookahead::expression)
+  lookahead_add_test(analysis/floquet_multipliers_test LABELS unit sensitivity
+                     LINK lookahead::expression)
   lookahead_add_test(expression/expression_error_test LABELS unit LINK lookahead::expression)
   lookahead_add_test(expression/builtin_expression_forms_test LABELS unit LINK lookahead::expression)
   if(NOT LOOKAHEAD_SANITIZE)  # replaces malloc, as performance/allocation_test
