@@ -1,15 +1,19 @@
 // Case files (lookahead::cases) from Python: load_case(path) and run_case(path).
+#include <pybind11/complex.h>
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
 #include <array>
+#include <complex>
 #include <memory>
 #include <optional>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "bindings.h"
 #include "interruption.h"
+#include "lookahead/analysis/floquet_multipliers.h"
 #include "lookahead/analysis/tracking_lyapunov.h"
 #include "lookahead/cases/case_file.h"
 #include "lookahead/simulation/closed_loop_case.h"
@@ -157,6 +161,48 @@ py::dict LyapunovExponents(py::handle case_or_path, const std::array<double, 2>&
   return out;
 }
 
+// The Floquet multipliers of a case's loop along its periodic reference
+// (floquet_multipliers.h); loop is "loop" (the case's own) or "continuous".
+py::dict FloquetMultipliersOfCase(py::handle case_or_path, const std::string& loop) {
+  if (loop != "loop" && loop != "continuous") {
+    throw py::value_error("floquet_multipliers: loop = '" + loop +
+                          "'; must be 'loop' or 'continuous'");
+  }
+  std::unique_ptr<PythonCase> loaded;
+  if (py::isinstance<PythonCase>(case_or_path)) {
+    loaded = WrapCase(case_or_path.cast<const PythonCase&>().file);
+  } else {
+    loaded = LoadCase(case_or_path);
+  }
+  if (loaded->file.is_nmpc() || loaded->file.memoryless_plant) {
+    throw py::value_error(loaded->file.source +
+                          ": floquet_multipliers needs a Newton-flow loop of plant and lookahead");
+  }
+  FloquetOptions options;
+  options.loop = loop == "continuous" ? FloquetLoop::kContinuous : FloquetLoop::kCaseLoop;
+  const FloquetMultipliers result = RunInterruptible(
+      [&] { return ComputeFloquetMultipliers(loaded->file.closed_loop, options); });
+  py::dict out;
+  std::vector<std::complex<double>> multipliers(result.multipliers.data(),
+                                                result.multipliers.data() +
+                                                    result.multipliers.size());
+  out["multipliers"] = multipliers;
+  out["moduli"] = std::vector<double>(result.moduli.data(),
+                                      result.moduli.data() + result.moduli.size());
+  out["period"] = result.period;
+  out["loop"] = result.loop;
+  out["steps_per_period"] = result.steps_per_period;
+  out["step"] = result.step;
+  out["settled"] = result.settled;
+  out["orbit_found"] = result.orbit_found;
+  out["iterations"] = result.iterations;
+  out["residual"] = result.residual;
+  out["orbit_state"] = std::vector<double>(result.orbit_state.data(),
+                                           result.orbit_state.data() + result.orbit_state.size());
+  out["exact_second_derivatives"] = result.exact_second_derivatives;
+  return out;
+}
+
 constexpr const char* kRunCaseDoc = R"doc(
 Runs the tracking case of a case file (TOML; data/cases/README.md) as the
 program `track` does: plant, reference, controller, loop and lookahead integrators and
@@ -202,6 +248,18 @@ void BindCase(py::module_& module) {
              "exponents, window (on the steps' grid), steps, step, diverged, "
              "exact_second_derivatives. ValueError on a bad window or a loop without a "
              "linearisation (feed-forward law, input limits, adaptive loop integrator).");
+  module.def("floquet_multipliers", &FloquetMultipliersOfCase, py::arg("case"),
+             py::arg("loop") = "loop",
+             "Floquet multipliers of the case's loop along its periodic reference "
+             "(ComputeFloquetMultipliers): the periodic orbit by shooting (Newton on the period "
+             "map), the eigenvalues of its monodromy, largest modulus first. case: a path or a "
+             "Case; loop: 'loop' (the case's own: step product, sample product, or the "
+             "continuous loop for an adaptive loop integrator) or 'continuous' (z' = F and its "
+             "variational equation). Returns a dict: multipliers (complex), moduli, period, "
+             "loop, steps_per_period, step, settled, orbit_found, iterations, residual, "
+             "orbit_state, exact_second_derivatives. ValueError on a reference with no period, "
+             "a period that is not a whole number of loop steps or samples, a loop without a "
+             "linearisation.");
   module.def("load_case", &LoadCase, py::arg("path"),
              "Reads and parses a case file (TOML). CaseFileError (a ValueError, "
              "'FILE:LINE:COLUMN: key: message') on anything wrong.");

@@ -18,6 +18,9 @@
 //         DIR/track_input_rate.{png,svg} (u'); a table on stdout. With [analysis]
 //         lyapunov_window = [a, b]: the loop's finite-time Lyapunov exponents over it
 //         (ComputeTrackingLyapunovExponents), printed and as summary.json lyapunov_exponents.
+//         With [analysis] floquet = "loop" or "continuous": the Floquet multipliers of that loop
+//         along the periodic reference (ComputeFloquetMultipliers), printed and as
+//         summary.json floquet_multipliers.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -29,6 +32,7 @@
 #include "common/closed_loop_study.h"
 #include "programs/common/figure_outputs.h"
 #include "common/study_options.h"
+#include "lookahead/analysis/floquet_multipliers.h"
 #include "lookahead/analysis/tracking_linearization.h"
 #include "lookahead/analysis/tracking_lyapunov.h"
 #include "lookahead/integrators/integrator_config.h"
@@ -151,11 +155,63 @@ void ValidateLyapunovWindow(const CaseFile& file) {
   }
 }
 
+// The options of [analysis] floquet ("loop" or "continuous").
+FloquetOptions FloquetOptionsOf(const CaseFile& file) {
+  FloquetOptions floquet;
+  floquet.loop = *file.analysis.floquet == "continuous" ? FloquetLoop::kContinuous
+                                                        : FloquetLoop::kCaseLoop;
+  return floquet;
+}
+
+// [analysis] floquet: the periodic orbit and its multipliers, printed and in the summary's
+// floquet_multipliers.
+void AddFloquetMultipliers(const StudyOptions& options, const CaseFile& file,
+                           JsonSummary& summary) {
+  if (!file.analysis.floquet) return;
+  const FloquetMultipliers f = ComputeFloquetMultipliers(file.closed_loop, FloquetOptionsOf(file));
+  summary.root()["floquet_multipliers"] = {
+      {"requested_loop", *file.analysis.floquet},
+      {"loop", f.loop},
+      {"period", f.period},
+      {"steps_per_period", f.steps_per_period},
+      {"step", f.step},
+      {"settled", f.settled},
+      {"orbit_found", f.orbit_found},
+      {"iterations", f.iterations},
+      {"residual", f.residual},
+      {"moduli", VectorToJson(f.moduli)},
+      {"real", VectorToJson(f.multipliers.real())},
+      {"imag", VectorToJson(f.multipliers.imag())},
+      {"orbit_state", VectorToJson(f.orbit_state)},
+      {"exact_second_derivatives", f.exact_second_derivatives}};
+  std::printf("%s: Floquet multipliers of the %s loop, period %g s: orbit %s (%d Newton updates, "
+              "residual %.3g); moduli",
+              options.study.c_str(), f.loop.c_str(), f.period,
+              f.orbit_found ? "found" : "not found", f.iterations, f.residual);
+  for (Eigen::Index i = 0; i < f.moduli.size(); ++i) std::printf(" %.6g", f.moduli[i]);
+  std::printf("\n");
+}
+
+// [analysis] floquet's refusals (no period, P not a whole number of steps, ...) before
+// anything runs.
+void ValidateFloquet(const CaseFile& file) {
+  if (!file.analysis.floquet) return;
+  if (file.is_nmpc()) {
+    file.Fail("analysis.floquet", "the NMPC loop has no linearisation here; remove the key");
+  }
+  try {
+    CheckFloquetCase(file.closed_loop, FloquetOptionsOf(file));
+  } catch (const std::invalid_argument& error) {
+    file.Fail("analysis.floquet", error.what());
+  }
+}
+
 int RunClosedLoop(const StudyOptions& options, const CaseProgram& program) {
   const ClosedLoopCaseRun run = RunCases(options.study, {program.file().closed_loop}).front();
   JsonSummary summary(options.study, options.command_line);
   program.Describe(summary, options);
   AddLyapunovExponents(options, program.file(), summary);
+  AddFloquetMultipliers(options, program.file(), summary);
   nlohmann::json json = ClosedLoopCaseToJson(run);
   const SimulationResult& r = run.result;
   json["metrics"]["max_abs_error"] =
@@ -298,7 +354,10 @@ int main(int argc, char** argv) {
           "[controller] keys.",
           [&](const StudyOptions& options) {
             program.Load(options);
-            if (!program.file().memoryless_plant) ValidateLyapunovWindow(program.file());
+            if (!program.file().memoryless_plant) {
+              ValidateLyapunovWindow(program.file());
+              ValidateFloquet(program.file());
+            }
 #ifndef LOOKAHEAD_TRACK_WITH_NMPC
             if (program.file().is_nmpc()) {
               program.file().Fail("controller.kind",

@@ -93,6 +93,10 @@ expect_bad large compare large.toml "large.toml: the case file is larger than th
 expect_bad large_map boundary large_map.toml "large_map.toml:19:13: analysis.map_alpha: the (T, alpha) map would have 100000 x 100000 points; the limit is 1000000"
 { cat good.toml; printf '[analysis]\nlyapunov_window = [1.0, 9.0]\n'; } > lyapunov_late.toml
 expect_bad lyapunov_late track lyapunov_late.toml "lyapunov_late.toml:18:19: analysis.lyapunov_window: must be inside [0, t_final = 5]"
+{ cat good.toml; printf '[analysis]\nfloquet = "yes"\n'; } > floquet_value.toml
+expect_bad floquet_value track floquet_value.toml "floquet_value.toml:18:11: analysis.floquet: is \"yes\"; must be \"loop\" or \"continuous\""
+{ cat good.toml; printf '[analysis]\nfloquet = "loop"\n'; } > floquet_constant.toml
+expect_bad floquet_constant track floquet_constant.toml "floquet_constant.toml:18:11: analysis.floquet: Invalid ComputeFloquetMultipliers: reference = constant"
 # Flags over the file: named, never ignored.
 expect_bad flag_T track good.toml "Invalid command line: --T" --T 0
 expect_bad flag_analytic track good.toml "Invalid command line: --sensitivity analytic" --sensitivity analytic

@@ -140,6 +140,32 @@ def test_a_device_or_a_directory_is_refused_as_the_case_file(tmp_path):
     assert "a directory, not a case file" in str(raised.value)
 
 
+def test_floquet_multipliers_of_the_fig5_case(tmp_path):
+    """Paper Fig. 5 at T = 0.15, alpha = 20: the orbit attracts (|mu| < 1, largest first, a
+    period of 2 pi); the paper's Euler loop (dt = 0.01) does not divide 2 pi and is refused by
+    name, as is a loop other than 'loop' / 'continuous' and a constant reference."""
+    fig5 = os.path.join(CASES, "pendulum_sine_T0.15_alpha20_preview_ahead.toml")
+    with pytest.raises(ValueError, match="period = 6.28"):
+        lookahead.floquet_multipliers(fig5)
+    with pytest.raises(ValueError, match="loop"):
+        lookahead.floquet_multipliers(fig5, loop="euler")
+    text = open(fig5).read().replace("step_size = 0.01", "step_size = %r" % (2 * math.pi / 629))
+    case = tmp_path / "fig5_629_steps.toml"
+    case.write_text(text)
+    result = lookahead.floquet_multipliers(str(case))
+    assert result["orbit_found"] and result["steps_per_period"] == 629
+    assert abs(result["period"] - 2 * math.pi) < 1e-12
+    assert result["moduli"] == sorted(result["moduli"], reverse=True)
+    assert [abs(mu) for mu in result["multipliers"]] == result["moduli"]
+    assert result["moduli"][0] < 1
+    constant = tmp_path / "constant.toml"
+    constant.write_text(text.replace('type = "sinusoid"', 'type = "constant"\nvalue = [0.5]')
+                        .replace("offset = [", "# offset = [").replace("amplitude = [", "# a = [")
+                        .replace("omega = 1.0", ""))
+    with pytest.raises(ValueError, match="reference"):
+        lookahead.floquet_multipliers(str(constant))
+
+
 def test_lyapunov_exponents_of_the_fig5_cases_change_sign_with_alpha():
     """Paper Fig. 5 at T = 0.15: alpha = 20 tracks (largest exponent < 0), alpha = 1 loses the
     reference (> 0); the exponents are sorted and a bad window raises ValueError."""

@@ -128,7 +128,7 @@ BoundaryRange ReadRange(std::optional<SectionReader> range, BoundaryRange value)
 }
 
 // [analysis]: error_window, target, T_range, alpha_range, map_T, map_alpha,
-// confirmation_t_final, lyapunov_window.
+// confirmation_t_final, lyapunov_window, floquet.
 void ReadAnalysis(std::optional<SectionReader> analysis, CaseFile& file, int k, bool memoryless) {
   ClosedLoopCase& c = file.closed_loop;
   c.error_window = {0.0, c.t_final};
@@ -138,7 +138,7 @@ void ReadAnalysis(std::optional<SectionReader> analysis, CaseFile& file, int k, 
   }
   if (memoryless) {
     for (const char* key : {"target", "T_range", "alpha_range", "map_T", "map_alpha",
-                            "confirmation_t_final", "lyapunov_window"}) {
+                            "confirmation_t_final", "lyapunov_window", "floquet"}) {
       analysis->Refuse(key, kMemoryless);
     }
   }
@@ -163,8 +163,12 @@ void ReadAnalysis(std::optional<SectionReader> analysis, CaseFile& file, int k, 
                                               FormatNumber(c.t_final) + "], a < b");
     }
   }
+  a.floquet = analysis->OptionalString("floquet");
+  if (a.floquet && *a.floquet != "loop" && *a.floquet != "continuous") {
+    analysis->FailAt("floquet", "is \"" + *a.floquet + "\"; must be \"loop\" or \"continuous\"");
+  }
   analysis->Finish({"error_window", "target", "T_range", "alpha_range", "map_T", "map_alpha",
-                    "confirmation_t_final", "lyapunov_window"});
+                    "confirmation_t_final", "lyapunov_window", "floquet"});
 }
 
 // "step_size" of "loop: Invalid IntegratorConfig: step_size = 0; must be > 0".

@@ -72,6 +72,10 @@ struct CaseAnalysis {
   /// [a, b] of the finite-time Lyapunov exponents `track` reports (lyapunov_exponents in its
   /// summary; ComputeTrackingLyapunovExponents); empty: not computed. 0 <= a < b <= t_final.
   std::optional<std::array<double, 2>> lyapunov_window;
+  /// The Floquet multipliers `track` reports (floquet_multipliers in its summary;
+  /// ComputeFloquetMultipliers): "loop" (the case's own loop) or "continuous" (z' = F and its
+  /// variational equation); empty: not computed. Needs a periodic reference.
+  std::optional<std::string> floquet;
 };
 
 /// A loaded case file.
