@@ -23,6 +23,10 @@ constexpr const char* kFloquetContext = "ComputeFloquetMultipliers";
 // |z|_inf beyond this (or a non-finite entry) ends a period map as diverged.
 constexpr double kFloquetDivergence = 1e12;
 
+// Thrown by VariationalLoop when z leaves the divergence bound, so that the integrator stops
+// there instead of following the run to its step limit.
+struct PeriodMapDiverged {};
+
 // w = (z, vec M) with z' = F(t, z), M' = DF(t, z) M: the variational equation of the
 // continuous loop. Holds the linearisation and scratch: one integrator, one thread (the
 // OdeSystem contract's thread safety does not hold for this private system).
@@ -35,6 +39,7 @@ class VariationalLoop final : public OdeSystem {
   int input_dimension() const override { return 0; }
   void Dynamics(double t, const VectorConstRef& w, const VectorConstRef& /*u*/,
                 VectorRef wdot) const override {
+    if (!(w.head(m_).cwiseAbs().maxCoeff() <= kFloquetDivergence)) throw PeriodMapDiverged{};
     linearization_->Rate(t, w.head(m_), rate_, jacobian_);
     wdot.head(m_) = rate_;
     const Eigen::Map<const Matrix> monodromy(w.data() + m_, m_, m_);
@@ -135,6 +140,8 @@ bool TryApply(PeriodMap& map, Vector& z, Matrix& monodromy) {
   } catch (const SolverError&) {
     return false;
   } catch (const SingularJacobianError&) {
+    return false;
+  } catch (const PeriodMapDiverged&) {
     return false;
   }
 }

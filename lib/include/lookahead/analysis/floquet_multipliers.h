@@ -52,9 +52,11 @@ struct FloquetOptions {
   int max_iterations = 20;    ///< Newton updates at most, >= 1
   double tolerance = 1e-9;    ///< relative residual |Phi_P(z) - z|_inf / max(1, |z|_inf), > 0
   /// The integrator of the continuous loop under kContinuous (adaptive; tolerances tight
-  /// enough for the residual above).
+  /// enough for the residual above). Its max_steps (20000 per period) bounds the work on a
+  /// run that leaves the orbit: a period that needs more counts as diverged (a diverging
+  /// settling run on the Fig. 5 pendulum at alpha = 1 otherwise takes minutes).
   IntegratorConfig continuous_integrator = {"odeint-dopri5", std::nullopt, std::nullopt, 1e-11,
-                                            1e-13, 1000000, true};
+                                            1e-13, 20000, true};
 };
 
 /// The periodic steady state and its multipliers.
