@@ -146,14 +146,14 @@ if(LOOKAHEAD_BUILD_EXPRESSIONS)
   # Expression plants as C99 source (lookahead::codegen, codegen/plant_c_source.h): built with
   # lookahead::expression, whose tape it prints.
   # The generated controllers (codegen/controller_c_source.h) live here too: the controller
-  # around the plant's C, the reference's C (an expression reference through GiNaC's C printer,
-  # included only by src/codegen/ginac_c_printer.cc), the demo and its CMakeLists.txt.
+  # around the plant's C, the reference's C (an expression reference's tape printed as the
+  # plant's), the demo and its CMakeLists.txt.
   lookahead_layer_sources(codegen lookahead_codegen_sources)
   add_library(lookahead_codegen ${lookahead_codegen_sources})
   add_library(lookahead::codegen ALIAS lookahead_codegen)
   set_target_properties(lookahead_codegen PROPERTIES EXPORT_NAME codegen)
   target_link_libraries(lookahead_codegen PUBLIC lookahead_expression lookahead_reporting lookahead_core
-                        PRIVATE PkgConfig::LOOKAHEAD_GINAC ${CMAKE_DL_LIBS})
+                        PRIVATE ${CMAKE_DL_LIBS})
   # codegen/loaded_controller.h: a generated controller compiled and loaded with dlopen.
   target_compile_definitions(lookahead_codegen PRIVATE LOOKAHEAD_CODEGEN_WITH_EXPRESSIONS)
   lookahead_set_warnings(lookahead_codegen)

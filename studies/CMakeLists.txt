@@ -55,6 +55,8 @@ function(lookahead_add_study kind name)
 endfunction()
 
 lookahead_add_study(tools convergence_table NOT_RUN_BY_RUN_ALL)
+# The settings schema's key table for the reference docs (the docs.settings_table test).
+lookahead_add_study(tools settings_table NOT_RUN_BY_RUN_ALL)
 lookahead_add_study(paper platoon)
 lookahead_add_study(paper memoryless)
 lookahead_add_study(paper integrator_comparison)

@@ -9,6 +9,7 @@ include(GoogleTest)
 add_library(lookahead_test_utilities
   test_utilities/analytic_systems.cc
   test_utilities/discrete_lti_flow.cc
+  test_utilities/duffing_case.cc
   test_utilities/duffing_plant.cc
   test_utilities/expect_invalid_argument.cc
   test_utilities/extended_lti_closed_form.cc
@@ -190,6 +191,7 @@ lookahead_add_test(simulation/step_compute_statistics_test LABELS unit)
 lookahead_add_test(simulation/tracking_rmse_test LABELS unit)
 lookahead_add_test(simulation/quadrotor_path_case_test LABELS unit)
 lookahead_add_test(simulation/closed_loop_case_test LABELS unit)
+lookahead_add_test(simulation/case_settings_test LABELS unit)
 lookahead_add_test(simulation/closed_loop_case_overrides_test LABELS unit)
 lookahead_add_test(simulation/simulation_result_test LABELS unit)
 # Counts every malloc to prove the hot paths allocate nothing; it replaces malloc, which a
@@ -200,6 +202,7 @@ if(NOT LOOKAHEAD_SANITIZE)
 endif()
 lookahead_add_test(io/atomic_file_test LABELS unit)
 lookahead_add_test(io/staged_directory_test LABELS unit)
+lookahead_add_test(io/output_listing_test LABELS unit)
 lookahead_add_test(io/csv_table_test LABELS unit)
 lookahead_add_test(io/json_summary_test LABELS unit)
 lookahead_add_test(io/gnuplot_figure_test LABELS unit)
@@ -271,6 +274,16 @@ if(TARGET lookahead_expression)
     lookahead_add_test(codegen/plant_c_source_test LABELS unit LINK lookahead::codegen)
     # The generated controllers of the quadrotor flights against the library; the refusals.
     lookahead_add_test(codegen/controller_c_source_test LABELS codegen LINK lookahead::codegen)
+    # The generated text is the same in every process: the helper prints the quadrotor's
+    # controller and an unshipped expression plant's, three runs must be byte-identical.
+    add_executable(generated_text_helper codegen/generated_text_helper.cc)
+    target_link_libraries(generated_text_helper PRIVATE lookahead::codegen)
+    lookahead_set_warnings(generated_text_helper)
+    add_test(NAME codegen.same_text_in_every_process
+             COMMAND ${CMAKE_COMMAND} -DHELPER=$<TARGET_FILE:generated_text_helper>
+                     -DOUT=${CMAKE_BINARY_DIR}/codegen-same-text
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/codegen/same_text_test.cmake)
+    set_tests_properties(codegen.same_text_in_every_process PROPERTIES LABELS codegen TIMEOUT 60)
     # The evaluator "compiled": against the tape, the cache, bad compilers and caches, two
     # threads and two processes.
     lookahead_add_test(expression/compiled_plant_test LABELS unit LINK lookahead::expression)
@@ -346,13 +359,13 @@ if(LOOKAHEAD_BUILD_STUDIES)
   # The sweep program on a paper case file: threads, MPI ranks, kill and resume, bad grids.
   if(TARGET sweep)
     set(sweep_program_script ${CMAKE_CURRENT_SOURCE_DIR}/studies/sweep_program_test.sh)
-    foreach(mode threads kill_resume tampered bad_grid)
+    foreach(mode threads kill_resume tampered bad_grid law)
       add_test(NAME study.sweep.${mode}
                COMMAND sh ${sweep_program_script} ${mode} $<TARGET_FILE:sweep>
                        ${PROJECT_SOURCE_DIR}/data/cases ${CMAKE_BINARY_DIR}/study-tests/sweep_${mode})
     endforeach()
     set_tests_properties(study.sweep.threads study.sweep.kill_resume study.sweep.tampered
-                         study.sweep.bad_grid
+                         study.sweep.bad_grid study.sweep.law
                          PROPERTIES LABELS "study;sweep" TIMEOUT 300)
     find_program(LOOKAHEAD_MPIEXEC NAMES mpirun mpiexec)
     if(TARGET lookahead_sweep_mpi AND LOOKAHEAD_MPIEXEC)
@@ -457,6 +470,11 @@ endif()
 if(TARGET lookahead_python)
   add_subdirectory(python)
 endif()
+# The cross-front-end test (tests/crossfront, label crossfront): every settings schema entry
+# through track's flag, the case file, a sweep point and run_case's keyword.
+if(TARGET lookahead_python AND TARGET lookahead_expression AND TARGET track AND TARGET sweep)
+  add_subdirectory(crossfront)
+endif()
 
 # The installed package, used by another project (tests/consumer): this build installed into a
 # prefix under the build directory, then the consumer configured, built and run against it
@@ -552,6 +570,14 @@ foreach(page IN ITEMS lib data/cases)
                    -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/readme_copy_test.cmake)
   set_tests_properties(docs.copies.${page_name} PROPERTIES LABELS docs)
 endforeach()
+# The settings table of data/cases/README.md (between <!-- settings-table --> and
+# <!-- /settings-table -->) equals the one generated from the settings schema; the failure says
+# how to regenerate it (settings_table --write).
+if(TARGET settings_table)
+  add_test(NAME docs.settings_table
+           COMMAND settings_table --check ${PROJECT_SOURCE_DIR}/data/cases/README.md)
+  set_tests_properties(docs.settings_table PROPERTIES LABELS docs)
+endif()
 # The API reference (lib/cmake/docs.cmake): Doxygen over the public headers with the target
 # docs' settings fails on any warning, an undocumented public declaration or a doc error.
 if(TARGET docs)

@@ -13,6 +13,7 @@ pybind11_add_module(lookahead_python MODULE NO_EXTRAS
   control.cc
   simulation.cc
   analysis.cc
+  case_keywords.cc
 )
 set_target_properties(lookahead_python PROPERTIES
   OUTPUT_NAME lookahead
@@ -37,6 +38,11 @@ if(TARGET lookahead_cases)
   target_link_libraries(lookahead_python PRIVATE lookahead::cases)
   target_compile_definitions(lookahead_python PRIVATE LOOKAHEAD_PYTHON_CASES)
 endif()
+# A sweep point of a case file (run_sweep_point, lookahead::sweep_cases).
+if(TARGET lookahead_sweep_cases)
+  target_link_libraries(lookahead_python PRIVATE lookahead::sweep_cases)
+  target_compile_definitions(lookahead_python PRIVATE LOOKAHEAD_PYTHON_SWEEP)
+endif()
 if(TARGET lookahead_cases AND TARGET lookahead_codegen)
   target_link_libraries(lookahead_python PRIVATE lookahead::codegen)
   target_compile_definitions(lookahead_python PRIVATE LOOKAHEAD_PYTHON_CODEGEN)
@@ -57,7 +63,7 @@ endif()
 # A static library linked into a shared module must be position-independent code. Without
 # semantic interposition the compiler still inlines and specialises the library's own
 # functions as it does for position-dependent code, so the C++ programs are not slowed.
-foreach(library IN ITEMS lookahead_core lookahead_reporting lookahead_expression lookahead_codegen lookahead_cases lookahead_nmpc)
+foreach(library IN ITEMS lookahead_core lookahead_reporting lookahead_expression lookahead_codegen lookahead_cases lookahead_sweep_cases lookahead_nmpc)
   if(TARGET ${library})
     set_target_properties(${library} PROPERTIES POSITION_INDEPENDENT_CODE ON)
     if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")

@@ -83,7 +83,7 @@ constexpr const char* kBoundaryDoc = R"doc(
 Every horizon T* at which the closed loop of the plant, at the equilibrium for the constant
 target, turns stable or unstable, over T_range at the given alpha: one row per loop of `loops`,
 each a dict in the shape of the stability_boundary study's `boundaries` rows (plant, alpha,
-loop_integrator, dt, lookahead_integrator, lookahead_steps, sensitivity_method, T_star,
+loop_integrator, dt, lookahead_integrator, lookahead_steps, derivative_method, T_star,
 crossing_directions, T_star_analytic, T_star_minus_analytic, simulation_checks).
 
 A grid of T is searched for sign changes of the loop's stability indicator (max Re lambda(J)

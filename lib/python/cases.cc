@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "bindings.h"
+#include "case_keywords.h"
 #include "interruption.h"
 #include "lookahead/analysis/floquet_multipliers.h"
 #include "lookahead/analysis/tracking_lyapunov.h"
@@ -19,6 +20,10 @@
 #include "lookahead/simulation/closed_loop_case.h"
 #ifdef LOOKAHEAD_PYTHON_CODEGEN
 #include "lookahead/codegen/controller_c_source.h"
+#endif
+#ifdef LOOKAHEAD_PYTHON_SWEEP
+#include "lookahead/sweep/case_sweep.h"
+#include "lookahead/sweep/sweep_grid.h"
 #endif
 
 namespace lookahead::python {
@@ -71,52 +76,49 @@ std::unique_ptr<PythonCase> LoadCase(py::handle path) {
   return WrapCase(LoadCaseFile(name));
 }
 
-// The settings run_case may replace, as the programs' flags do (CaseOverrides).
-struct OverrideArguments {
-  std::optional<double> T, alpha, dt, rtol, atol;
-  std::optional<std::string> preview, sensitivity, loop_integrator, lookahead_integrator;
-  std::optional<int> lookahead_steps;
-};
-
-CaseOverrides Overrides(const OverrideArguments& arguments) {
-  CaseOverrides overrides;
-  overrides.T = arguments.T;
-  overrides.alpha = arguments.alpha;
-  overrides.dt = arguments.dt;
-  overrides.rtol = arguments.rtol;
-  overrides.atol = arguments.atol;
-  overrides.preview = arguments.preview;
-  overrides.sensitivity = arguments.sensitivity;
-  overrides.loop_integrator = arguments.loop_integrator;
-  overrides.lookahead_integrator = arguments.lookahead_integrator;
-  overrides.lookahead_steps = arguments.lookahead_steps;
-  return overrides;
+// Whether an NMPC case would leave `setting` unread: it has no Newton-flow controller (the
+// [controller] settings but the input box's bounds, which are the NMPC's box; its lookahead
+// integrates the shooting intervals).
+bool NmpcLeavesUnread(const CaseSetting& setting) {
+  const std::string& key = setting.file_key;
+  const bool box = key == "controller.input_limits.lower" ||
+                   key == "controller.input_limits.upper" || setting.name == "input_limits";
+  return key.rfind("controller.", 0) == 0 && !box;
 }
 
-py::object RunCase(py::handle case_or_path, const OverrideArguments& arguments) {
-  std::unique_ptr<PythonCase> loaded;
+// A case given as a Case (copied) or as a path (loaded).
+std::unique_ptr<PythonCase> CaseOrPath(py::handle case_or_path) {
   if (py::isinstance<PythonCase>(case_or_path)) {
-    loaded = WrapCase(case_or_path.cast<const PythonCase&>().file);
-  } else {
-    loaded = LoadCase(case_or_path);
+    return WrapCase(case_or_path.cast<const PythonCase&>().file);
   }
-  const CaseOverrides overrides = Overrides(arguments);
+  return LoadCase(case_or_path);
+}
+
+// ValueError unless the case is a Newton-flow loop of plant and lookahead (what the loop's
+// analyses linearise).
+void RequireNewtonFlowLoop(const PythonCase& loaded, const char* what) {
+  if (loaded.file.is_nmpc() || loaded.file.memoryless_plant) {
+    throw py::value_error(loaded.file.source + ": " + what +
+                          " needs a Newton-flow loop of plant and lookahead");
+  }
+}
+
+py::object RunCase(py::handle case_or_path, const py::kwargs& keywords) {
+  std::unique_ptr<PythonCase> loaded = CaseOrPath(case_or_path);
+  const CaseOverrides overrides = KeywordOverrides(keywords);
   if (loaded->file.is_nmpc()) {
-    for (const auto& [name, given] :
-         {std::pair<const char*, bool>{"T", overrides.T.has_value()},
-          {"alpha", overrides.alpha.has_value()},
-          {"preview", overrides.preview.has_value()},
-          {"sensitivity", overrides.sensitivity.has_value()}}) {
-      if (given) {
-        throw py::value_error(loaded->file.source + ": " + name +
+    for (const GivenSetting& given : overrides.given()) {
+      if (NmpcLeavesUnread(*given.setting)) {
+        throw py::value_error(given.origin + ": " + SettingLabel(*given.setting) +
                               ": controller.kind = \"nmpc\" has no Newton-flow controller "
                               "(set the NMPC in [nmpc])");
       }
     }
   }
   if (!overrides.empty()) loaded = WrapCase(ApplyCaseOverrides(std::move(loaded->file), overrides));
-  // rtol and atol: honoured by an adaptive integrator of the case, else refused (ValueError).
-  RequireToleranceOverridesRead(overrides, IntegratorsRunBy(loaded->file.closed_loop));
+  // A keyword the case would not read (a read_when condition fails, or two that exclude each
+  // other) is refused (ValueError), never ignored.
+  RequireSettingsRead(loaded->file.closed_loop, overrides.given());
   if (loaded->file.is_nmpc()) {
 #ifdef LOOKAHEAD_PYTHON_NMPC
     ValidateNmpcCase(loaded->file);
@@ -136,18 +138,48 @@ py::object RunCase(py::handle case_or_path, const OverrideArguments& arguments) 
   return WrapSimulationRun(std::move(run), loaded->plant_object, loaded->reference_object);
 }
 
+#ifdef LOOKAHEAD_PYTHON_SWEEP
+// A value of a grid field as the program sweep reads it: a str as given, a number in the
+// grid's shortest round-trip form (FormatSweepNumber).
+std::string GridValueText(const std::string& field, py::handle value) {
+  if (py::isinstance<py::str>(value)) return value.cast<std::string>();
+  if (PyBool_Check(value.ptr()) || !(PyFloat_Check(value.ptr()) || PyLong_Check(value.ptr()))) {
+    throw py::type_error("run_sweep_point: point[" + field + "] = " +
+                         py::repr(value).cast<std::string>() +
+                         ": a grid value is a number or a str (as written after --grid FIELD=)");
+  }
+  return FormatSweepNumber(value.cast<double>());
+}
+
+// The case a one-point grid of the program sweep builds (CaseSweep::CheckGrid, then CaseAt:
+// the values written into the file's text before it is read), run as a sweep point runs.
+py::object RunSweepPoint(py::handle case_or_path, const py::dict& point) {
+  std::unique_ptr<PythonCase> loaded = CaseOrPath(case_or_path);
+  if (point.empty()) throw py::value_error("run_sweep_point: point is empty; give a field");
+  std::vector<SweepAxis> axes;
+  for (const auto& [key, value] : point) {
+    const std::string field = py::str(key).cast<std::string>();
+    axes.push_back(ParseSweepAxis(field + "=" + GridValueText(field, value)));
+    if (axes.back().values.size() != 1) {
+      throw py::value_error("run_sweep_point: point[" + field + "]: one value, not " +
+                            std::to_string(axes.back().values.size()));
+    }
+  }
+  const SweepGrid grid(std::move(axes), SweepCombination::kProduct);
+  const CaseSweep sweep(loaded->file, CaseSweepWhat::kMetrics);
+  sweep.CheckGrid(grid);
+  ClosedLoopCase spec = sweep.CaseAt(grid.Point(0));
+  py::object plant = py::cast(std::const_pointer_cast<Plant>(spec.plant));
+  py::object reference = py::cast(std::const_pointer_cast<Reference>(spec.reference));
+  ClosedLoopCaseRun run = RunInterruptible([&] { return RunClosedLoopCase(spec); });
+  return WrapSimulationRun(std::move(run), plant, reference);
+}
+#endif
+
 // The finite-time Lyapunov exponents of a case's loop over window (tracking_lyapunov.h).
 py::dict LyapunovExponents(py::handle case_or_path, const std::array<double, 2>& window) {
-  std::unique_ptr<PythonCase> loaded;
-  if (py::isinstance<PythonCase>(case_or_path)) {
-    loaded = WrapCase(case_or_path.cast<const PythonCase&>().file);
-  } else {
-    loaded = LoadCase(case_or_path);
-  }
-  if (loaded->file.is_nmpc() || loaded->file.memoryless_plant) {
-    throw py::value_error(loaded->file.source +
-                          ": lyapunov_exponents needs a Newton-flow loop of plant and lookahead");
-  }
+  std::unique_ptr<PythonCase> loaded = CaseOrPath(case_or_path);
+  RequireNewtonFlowLoop(*loaded, "lyapunov_exponents");
   const TrackingLyapunovExponents result = RunInterruptible(
       [&] { return ComputeTrackingLyapunovExponents(loaded->file.closed_loop, window); });
   py::dict out;
@@ -168,16 +200,8 @@ py::dict FloquetMultipliersOfCase(py::handle case_or_path, const std::string& lo
     throw py::value_error("floquet_multipliers: loop = '" + loop +
                           "'; must be 'loop' or 'continuous'");
   }
-  std::unique_ptr<PythonCase> loaded;
-  if (py::isinstance<PythonCase>(case_or_path)) {
-    loaded = WrapCase(case_or_path.cast<const PythonCase&>().file);
-  } else {
-    loaded = LoadCase(case_or_path);
-  }
-  if (loaded->file.is_nmpc() || loaded->file.memoryless_plant) {
-    throw py::value_error(loaded->file.source +
-                          ": floquet_multipliers needs a Newton-flow loop of plant and lookahead");
-  }
+  std::unique_ptr<PythonCase> loaded = CaseOrPath(case_or_path);
+  RequireNewtonFlowLoop(*loaded, "floquet_multipliers");
   FloquetOptions options;
   options.loop = loop == "continuous" ? FloquetLoop::kContinuous : FloquetLoop::kCaseLoop;
   const FloquetMultipliers result = RunInterruptible(
@@ -203,18 +227,27 @@ py::dict FloquetMultipliersOfCase(py::handle case_or_path, const std::string& lo
   return out;
 }
 
-constexpr const char* kRunCaseDoc = R"doc(
-Runs the tracking case of a case file (TOML; data/cases/README.md) as the
-program `track` does: plant, reference, controller, loop and lookahead integrators and
-simulation from the file, then simulate() (RunClosedLoopCase); returns a SimulationResult, or
-for a case of controller.kind = "nmpc" the NMPC's NmpcRun (RunNmpcCase; T, alpha, preview and
-sensitivity are refused there).
-case: a path or a Case from load_case(). The keywords replace the file's settings as the
-programs' flags do (T, alpha, preview, sensitivity, loop_integrator, lookahead_integrator, dt,
-lookahead_steps, rtol, atol). Raises CaseFileError (a ValueError, 'FILE:LINE:COLUMN: key:
-message') on a bad file, ValueError on a setting the case cannot take. The GIL is released
-while it runs; Ctrl-C stops it within a fraction of a second (KeyboardInterrupt).
-)doc";
+// run_case's docstring: what it does, then one line per keyword from the settings schema.
+const char* RunCaseDoc() {
+  static const std::string doc =
+      "Runs the tracking case of a case file (TOML; data/cases/README.md) as the\n"
+      "program `track` does: plant, reference, controller, loop and lookahead integrators and\n"
+      "simulation from the file, then simulate() (RunClosedLoopCase); returns a SimulationResult,\n"
+      "or for a case of controller.kind = \"nmpc\" the NMPC's NmpcRun (RunNmpcCase; the\n"
+      "Newton-flow controller's keywords are refused there, the input box's are the NMPC's).\n"
+      "case: a path or a Case from load_case(). **settings: the keywords of the settings schema\n"
+      "(case_settings(); the programs' flags and the case file's keys are the same settings),\n"
+      "each replacing the file's value as a flag does (ApplyCaseOverrides over the file, then\n"
+      "RequireSettingsRead: a keyword the case would not read is refused). Raises TypeError on\n"
+      "an unknown keyword or a value of the wrong type (\"keyword alpha: controller.alpha =\n"
+      "'abc': must be a number > 0\"), ValueError on a bad value or a keyword the case would\n"
+      "not read, CaseFileError (a ValueError, 'FILE:LINE:COLUMN: key: message') on a bad file.\n"
+      "The GIL is released while it runs; Ctrl-C stops it within a fraction of a second\n"
+      "(KeyboardInterrupt).\n\n"
+      "Keywords (type, range [unit]; default (its source); what it sets):\n" +
+      KeywordDocLines();
+  return doc.c_str();
+}
 
 void BindCase(py::module_& module) {
   using Case = PythonCase;
@@ -234,11 +267,11 @@ void BindCase(py::module_& module) {
       .def_property_readonly("loop", [](const Case& c) { return c.file.closed_loop.loop; })
       .def_property_readonly("lookahead",
                              [](const Case& c) { return c.file.closed_loop.lookahead; })
-      .def_property_readonly("sensitivity",
-                             [](const Case& c) { return c.file.closed_loop.sensitivity; })
+      .def_property_readonly("derivative_method",
+                             [](const Case& c) { return c.file.closed_loop.derivative_method; })
       .def_property_readonly("t_final", [](const Case& c) { return c.file.closed_loop.t_final; })
       .def_property_readonly("error_window",
-                             [](const Case& c) { return c.file.closed_loop.error_window; })
+                             [](const Case& c) { return ErrorWindowOf(c.file.closed_loop); })
       .def_property_readonly("is_memoryless",
                              [](const Case& c) { return c.file.memoryless_plant != nullptr; });
   module.def("lyapunov_exponents", &LyapunovExponents, py::arg("case"), py::arg("window"),
@@ -263,26 +296,22 @@ void BindCase(py::module_& module) {
   module.def("load_case", &LoadCase, py::arg("path"),
              "Reads and parses a case file (TOML). CaseFileError (a ValueError, "
              "'FILE:LINE:COLUMN: key: message') on anything wrong.");
+#ifdef LOOKAHEAD_PYTHON_SWEEP
+  module.def("run_sweep_point", &RunSweepPoint, py::arg("case"), py::arg("point"),
+             "Runs the case one point of the program `sweep` builds: point maps grid fields "
+             "to one value each ({'controller.alpha': 2, 'loop.name': 'rk4'}, as after "
+             "--grid FIELD=), checked as the sweep checks its grid (CaseSweep::CheckGrid) and "
+             "written into the file's text before it is read (CaseSweep::CaseAt); returns its "
+             "SimulationResult (to_json(): the case JSON). case: a path or a Case. ValueError "
+             "on a field or value the sweep refuses, TypeError on a value that is neither a "
+             "number nor a str.");
+#endif
   module.def(
       "run_case",
-      [](py::object case_or_path, std::optional<Real> T, std::optional<Real> alpha,
-         std::optional<std::string> preview, std::optional<std::string> sensitivity,
-         std::optional<std::string> loop_integrator,
-         std::optional<std::string> lookahead_integrator, std::optional<Real> dt,
-         std::optional<Integer> lookahead_steps, std::optional<Real> rtol,
-         std::optional<Real> atol) {
-        return RunCase(case_or_path,
-                       {OptionalRealArgument(T, "T"), OptionalRealArgument(alpha, "alpha"),
-                        OptionalRealArgument(dt, "dt"), OptionalRealArgument(rtol, "rtol"),
-                        OptionalRealArgument(atol, "atol"), preview, sensitivity,
-                        loop_integrator, lookahead_integrator,
-                        OptionalIntArgument(lookahead_steps, "lookahead_steps", 1)});
+      [](py::object case_or_path, const py::kwargs& settings) {
+        return RunCase(case_or_path, settings);
       },
-      py::arg("case"), py::kw_only(), py::arg("T") = py::none(), py::arg("alpha") = py::none(),
-      py::arg("preview") = py::none(), py::arg("sensitivity") = py::none(),
-      py::arg("loop_integrator") = py::none(), py::arg("lookahead_integrator") = py::none(),
-      py::arg("dt") = py::none(), py::arg("lookahead_steps") = py::none(),
-      py::arg("rtol") = py::none(), py::arg("atol") = py::none(), kRunCaseDoc);
+      py::arg("case"), RunCaseDoc());
 }
 
 #ifdef LOOKAHEAD_PYTHON_CODEGEN
@@ -296,12 +325,7 @@ on a case the generator does not implement, ValueError on a bad prefix or precis
 
 std::vector<std::string> Codegen(py::handle case_or_path, py::handle out_dir,
                                  const std::string& prefix, const std::string& precision) {
-  std::unique_ptr<PythonCase> loaded;
-  if (py::isinstance<PythonCase>(case_or_path)) {
-    loaded = WrapCase(case_or_path.cast<const PythonCase&>().file);
-  } else {
-    loaded = LoadCase(case_or_path);
-  }
+  std::unique_ptr<PythonCase> loaded = CaseOrPath(case_or_path);
   const std::string directory =
       py::module_::import("os").attr("fspath")(out_dir).cast<std::string>();
   ControllerCodeOptions options;

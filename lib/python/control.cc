@@ -50,11 +50,11 @@ std::unique_ptr<PythonController> MakeController(const ControllerArguments& argu
   settings.preview = ParseReferencePreview(arguments.preview);
   settings.lookahead = IntegratorArgument(arguments.lookahead, "lookahead",
                                           ClosedLoopCase::PaperLookaheadIntegratorConfig());
-  settings.sensitivity = DerivativeMethodArgument(arguments.sensitivity, "sensitivity");
+  settings.derivative_method = DerivativeMethodArgument(arguments.sensitivity, "sensitivity");
   PredictorConfig predictor_config;
   predictor_config.horizon = settings.T;
   predictor_config.lookahead = settings.lookahead;
-  predictor_config.derivative_method = settings.sensitivity;
+  predictor_config.derivative_method = settings.derivative_method;
   predictor_config.finite_difference_step = arguments.finite_difference_step;
   result->predictor = std::make_unique<Predictor>(*settings.plant, predictor_config);
   ControllerConfig controller_config;
@@ -244,7 +244,8 @@ void BindController(py::module_& module) {
       .def_property_readonly("lookahead",
                              [](const PythonController& self) { return self.settings.lookahead; })
       .def_property_readonly(
-          "sensitivity", [](const PythonController& self) { return self.settings.sensitivity; });
+          "derivative_method",
+          [](const PythonController& self) { return self.settings.derivative_method; });
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // The module `lookahead`: the toolkit's C++ objects from Python (pybind11), NumPy arrays in and
 // out, the GIL released while C++ runs.
 #include "bindings.h"
+#include "case_keywords.h"
 #include "lookahead/version.h"
 
 namespace {
@@ -47,6 +48,7 @@ PYBIND11_MODULE(lookahead, module) {
   BindNmpc(module);
 #endif
   BindAnalysis(module);
+  BindCaseSettings(module);
 #ifdef LOOKAHEAD_PYTHON_CASES
   BindCases(module);
 #endif

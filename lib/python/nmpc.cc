@@ -207,7 +207,6 @@ void BindNmpcController(py::module_& module) {
             spec.loop = IntegratorArgument(loop, "loop", self.interval_integrator);
             if (!x0.is_none()) spec.x0 = VectorArgument(x0, "x0").copy();
             if (!u0.is_none()) spec.u0 = VectorArgument(u0, "u0").copy();
-            spec.error_window = {0.0, t_final};
             if (!error_window.is_none()) {
               const VectorArgument window(error_window, "error_window");
               RequireDimension("NmpcController.simulate", "error_window", window.size(), 2);

@@ -72,7 +72,6 @@ void ApplyRunArguments(const RunArguments& arguments, ClosedLoopCase& spec) {
     RequireVector("simulate", "u0", u0, plant.input_dimension());
     spec.u0 = u0.copy();
   }
-  spec.error_window = {0.0, spec.t_final};
   if (!arguments.error_window.is_none()) {
     const VectorArgument window(arguments.error_window, "error_window");
     RequireDimension("simulate", "error_window", window.size(), 2);
@@ -101,7 +100,7 @@ py::object SimulateCase(std::shared_ptr<Plant> plant, std::shared_ptr<Reference>
   spec.gain = GainArgument(alpha);
   spec.preview = ParseReferencePreview(preview);
   spec.lookahead = IntegratorArgument(lookahead, "lookahead", spec.lookahead);
-  spec.sensitivity = DerivativeMethodArgument(sensitivity, "sensitivity");
+  spec.derivative_method = DerivativeMethodArgument(sensitivity, "sensitivity");
   ApplyRunArguments(arguments, spec);
   ClosedLoopCaseRun run = RunInterruptible([&] { return RunClosedLoopCase(spec); });
   return Wrap(std::move(run), py::cast(plant), py::cast(reference));
@@ -125,7 +124,7 @@ py::object SimulateController(PythonController& controller, double divergence_bo
   RunInterruptible([&] {
     const auto start = std::chrono::steady_clock::now();
     run.result = Simulate(*spec.plant, *controller.controller, *spec.reference, x0, u0, config);
-    run.metrics = ComputeMetrics(run.result, spec.error_window);
+    run.metrics = ComputeMetrics(run.result, ErrorWindowOf(spec));
     run.wall_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   });

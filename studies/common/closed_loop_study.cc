@@ -35,7 +35,7 @@ std::string CaseLabel(double T, double alpha) {
 
 std::vector<ClosedLoopCase> ResolveCases(const std::vector<ClosedLoopCase>& paper_cases,
                                          const StudyOptions& options) {
-  if (!options.T && !options.alpha) {
+  if (!options.Has("T") && !options.Has("alpha")) {
     std::vector<ClosedLoopCase> cases;
     for (const ClosedLoopCase& c : paper_cases) cases.push_back(ApplyStudyOptions(c, options));
     return cases;

@@ -1,97 +1,25 @@
 #include "common/study_options.h"
 
-#include <fcntl.h>
-#include <signal.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <cerrno>
-#include <cmath>
 #include <cstdlib>
 #include <exception>
-#include <fstream>
-#include <mutex>
-#include <thread>
-#include <limits>
 #include <iostream>
 #include <stdexcept>
 
 #include <CLI/CLI.hpp>
 
-#include "lookahead/control/control_law.h"
-#include "lookahead/control/newton_flow_controller.h"
-#include "lookahead/control/newton_step.h"
-#include "lookahead/core/validation.h"
-#include "lookahead/io/atomic_file.h"
 #include "lookahead/io/output_listing.h"
 #include "lookahead/io/staged_directory.h"
-#include "lookahead/prediction/derivative_method.h"
+#include "lookahead/reporting/closed_loop_case_report.h"
+#include "lookahead/simulation/closed_loop_case.h"
 
 namespace lookahead {
 namespace {
 
-constexpr const char* kContext = "command line";
+const std::string kInvalid = "Invalid command line: ";
 
-std::string Join(const std::vector<std::string>& names) {
-  std::string joined;
-  for (const std::string& name : names) {
-    if (!joined.empty()) joined += ", ";
-    joined += name;
-  }
-  return joined;
-}
-
-void RequireName(const char* flag, const std::optional<std::string>& value,
-                 const std::vector<std::string>& valid) {
-  if (!value) return;
-  if (std::find(valid.begin(), valid.end(), *value) == valid.end()) {
-    ThrowInvalidArgument(kContext, flag, "\"" + *value + "\"", "one of " + Join(valid));
-  }
-}
-
-void RequirePositiveOption(const char* flag, const std::optional<double>& value) {
-  if (value) RequirePositive(kContext, flag, *value);
-}
-
-// `newton_with_case`: the case file's Newton step decides whether --newton-damping and
-// --newton-cutoff apply (StudyDescription::controller_flags_over_case_file), not --newton alone.
-void CheckOptions(const StudyOptions& options, bool newton_with_case) {
-  RequireName("--loop-integrator", options.loop_integrator, IntegratorNames());
-  RequireName("--lookahead-integrator", options.lookahead_integrator, IntegratorNames());
-  RequireName("--sensitivity", options.sensitivity, DerivativeMethodNames());
-  RequireName("--preview", options.preview, ReferencePreviewNames());
-  RequirePositiveOption("--dt", options.dt);
-  RequirePositiveOption("--rtol", options.rtol);
-  RequirePositiveOption("--atol", options.atol);
-  RequirePositiveOption("--T", options.T);
-  RequirePositiveOption("--alpha", options.alpha);
-  RequireName("--law", options.law, ControlLawNames());
-  RequireName("--newton", options.newton, NewtonStepMethodNames());
-  RequirePositiveOption("--newton-damping", options.newton_damping);
-  RequirePositiveOption("--barrier-gamma", options.barrier_gamma);
-  if (options.newton_damping && !newton_with_case && options.newton.value_or("lu") != "damped") {
-    ThrowInvalidArgument(kContext, "--newton-damping", FormatNumber(*options.newton_damping),
-                         "given with --newton damped only (--newton " +
-                             options.newton.value_or("lu") + " has no damping)");
-  }
-  if (options.newton_cutoff) {
-    if (!newton_with_case && options.newton.value_or("lu") != "pinv") {
-      ThrowInvalidArgument(kContext, "--newton-cutoff", FormatNumber(*options.newton_cutoff),
-                           "given with --newton pinv only (--newton " +
-                               options.newton.value_or("lu") + " has no cut-off)");
-    }
-    if (!(*options.newton_cutoff > 0.0 && *options.newton_cutoff < 1.0)) {
-      ThrowInvalidArgument(kContext, "--newton-cutoff", FormatNumber(*options.newton_cutoff),
-                           "in (0, 1)");
-    }
-  }
-  if (options.input_limits) ParseInputLimitsText(*options.input_limits);
-  if (options.lookahead_steps &&
-      (*options.lookahead_steps < 1 || *options.lookahead_steps > kMaxLookaheadSteps)) {
-    ThrowInvalidArgument(kContext, "--lookahead-steps", std::to_string(*options.lookahead_steps),
-                         ">= 1 and <= " + std::to_string(kMaxLookaheadSteps));
-  }
-}
+// The flags given for the settings, as text, until the schema parses them after CLI11.
+using SettingTexts = std::vector<std::pair<const CaseSetting*, std::string>>;
 
 // Messages are reported on one line.
 std::string OneLine(std::string text) {
@@ -103,57 +31,6 @@ std::string OneLine(std::string text) {
 std::string EndWithNewline(std::string text) {
   if (text.empty() || text.back() != '\n') text += '\n';
   return text;
-}
-
-bool IsDigit(char ch) { return ch >= '0' && ch <= '9'; }
-
-std::string Shown(const std::string& text) {
-  constexpr std::size_t kShownLength = 40;
-  if (text.size() <= kShownLength) return "\"" + text + "\"";
-  return "\"" + text.substr(0, kShownLength) + "...\" (" + std::to_string(text.size()) +
-         " characters)";
-}
-
-// Digits from position i on; returns the position after them.
-std::size_t SkipDigits(const std::string& text, std::size_t i) {
-  while (i < text.size() && IsDigit(text[i])) ++i;
-  return i;
-}
-
-// The decimal grammar: [sign] digits [. digits] [(e|E) [sign] digits], the parts allowed by
-// kind; at least one digit in the mantissa.
-bool IsDecimal(const std::string& text, NumberKind kind) {
-  std::size_t i = 0;
-  if (i < text.size() && (text[i] == '-' || text[i] == '+')) {
-    if (kind == NumberKind::kUnsigned) return false;
-    ++i;
-  }
-  const std::size_t integer_end = SkipDigits(text, i);
-  std::size_t digits = integer_end - i;
-  i = integer_end;
-  if (kind == NumberKind::kReal && i < text.size() && text[i] == '.') {
-    const std::size_t fraction_end = SkipDigits(text, i + 1);
-    digits += fraction_end - i - 1;
-    i = fraction_end;
-  }
-  if (digits == 0) return false;
-  if (kind == NumberKind::kReal && i < text.size() && (text[i] == 'e' || text[i] == 'E')) {
-    ++i;
-    if (i < text.size() && (text[i] == '-' || text[i] == '+')) ++i;
-    const std::size_t exponent_end = SkipDigits(text, i);
-    if (exponent_end == i) return false;
-    i = exponent_end;
-  }
-  return i == text.size();
-}
-
-const char* KindName(NumberKind kind) {
-  switch (kind) {
-    case NumberKind::kReal: return "a finite decimal number";
-    case NumberKind::kInteger: return "a decimal integer";
-    case NumberKind::kUnsigned: return "a decimal integer >= 0 without a sign";
-  }
-  return "a number";
 }
 
 std::optional<NumberKind> KindOfOption(const CLI::Option& option) {
@@ -178,15 +55,24 @@ void CheckEveryNumericOption(CLI::App& app) {
 // help text says what it takes.
 std::string EmptyValueProblem(const CLI::Option& option) {
   if (const std::optional<NumberKind> kind = KindOfOption(option)) return CheckNumberText("", *kind);
+  if (const CaseSetting* setting = FindCaseSettingByFlag(option.get_name())) {
+    try {
+      ParseSettingText(*setting, "");
+    } catch (const InvalidSettingValue& error) {
+      return error.what();
+    }
+  }
   return "empty value; expected " + option.get_description();
 }
 
 bool TakesValue(const CLI::Option& option) { return option.get_items_expected_max() > 0; }
 
-// "" as the value of any option that takes one (numbers have CheckNumberText already).
+// "" as the value of any option that takes one (numbers have CheckNumberText already, the
+// settings flags the schema's check after parsing).
 void CheckEveryValueIsNotEmpty(CLI::App& app) {
   for (CLI::Option* option : app.get_options()) {
     if (!TakesValue(*option) || KindOfOption(*option)) continue;
+    if (FindCaseSettingByFlag(option->get_name()) != nullptr) continue;
     const std::string problem = EmptyValueProblem(*option);
     option->check(CLI::Validator(
         [problem](std::string& text) { return text.empty() ? problem : std::string(); }, ""));
@@ -214,39 +100,56 @@ void Bind(CLI::App& app, const char* flag, std::optional<T>& target, const std::
   app.add_option_function<T>(flag, [&target](const T& value) { target = value; }, help);
 }
 
-template <typename T>
-nlohmann::json OrNull(const std::optional<T>& value) {
-  return value ? nlohmann::json(*value) : nlohmann::json(nullptr);
+// One option per entry of the schema with a flag, its help the entry's; the text is kept for
+// the schema to parse after CLI11 (CollectSettings).
+void AddSettingFlags(CLI::App& app, SettingTexts& texts) {
+  for (const CaseSetting& setting : CaseSettings()) {
+    if (setting.flag.empty()) continue;
+    std::string help = SettingHelpText(setting);
+    // CLI11 takes "-1:2" after a flag for an option: a value that may be negative goes after "=".
+    const bool may_be_negative = setting.type == SettingType::kText ||
+                                 ((setting.type == SettingType::kReal ||
+                                   setting.type == SettingType::kInteger) &&
+                                  setting.minimum < 0.0);
+    if (may_be_negative) help += "; write " + setting.flag + "=-1... for a negative value";
+    // Not CLI11's number type names (KindOfOption): the schema checks these values.
+    const char* type = setting.type == SettingType::kReal      ? "REAL"
+                       : setting.type == SettingType::kInteger ? "N"
+                       : setting.type == SettingType::kName    ? "NAME"
+                                                               : "TEXT";
+    app.add_option_function<std::string>(
+           setting.flag,
+           [&texts, &setting](const std::string& text) { texts.emplace_back(&setting, text); },
+           help)
+        ->type_name(type);
+  }
+}
+
+// Each flag's text parsed and checked by its entry, the flag as origin.
+CaseOverrides CollectSettings(const SettingTexts& texts) {
+  CaseOverrides settings;
+  for (const auto& [setting, text] : texts) {
+    try {
+      SettingValue value = ParseSettingText(*setting, text);
+      // A real as the library formats it, as every message and the label's mark show it (an
+      // integer keeps its digits: FormatNumber would write 1000000 as 1e+06).
+      if (setting->type == SettingType::kReal) value = SettingValue::Number(value.number);
+      settings.Set(setting->name, std::move(value), setting->flag);
+    } catch (const InvalidSettingValue& error) {
+      throw std::invalid_argument(kInvalid + setting->flag + ": " + error.what());
+    }
+  }
+  return settings;
+}
+
+// The flag's JSON key: its name without dashes ("newton_damping").
+std::string FlagKey(const std::string& flag) {
+  std::string key = flag.substr(2);
+  std::replace(key.begin(), key.end(), '-', '_');
+  return key;
 }
 
 }  // namespace
-
-std::string CheckNumberText(const std::string& text, NumberKind kind) {
-  if (text.empty()) return std::string("empty value; must be ") + KindName(kind);
-  if (!IsDecimal(text, kind)) {
-    return Shown(text) + " is not " + KindName(kind) +
-           " (no spaces, hexadecimal, nan or inf)";
-  }
-  errno = 0;
-  char* end = nullptr;
-  if (kind == NumberKind::kReal) {
-    const double value = std::strtod(text.c_str(), &end);
-    if (errno == ERANGE || !std::isfinite(value)) {
-      return Shown(text) + " is out of the range of a double (magnitude between " +
-             FormatNumber(std::numeric_limits<double>::min()) + " and " +
-             FormatNumber(std::numeric_limits<double>::max()) + ", or 0)";
-    }
-  } else if (kind == NumberKind::kInteger) {
-    std::strtoll(text.c_str(), &end, 10);
-  } else {
-    std::strtoull(text.c_str(), &end, 10);
-  }
-  if (errno == ERANGE) {
-    return Shown(text) + " is out of the range of a " +
-           (kind == NumberKind::kInteger ? "64-bit integer" : "64-bit unsigned integer");
-  }
-  return "";
-}
 
 void ParseRefusingEmptyValues(CLI::App& app, int argc, char** argv) {
   CheckEveryValueIsNotEmpty(app);
@@ -254,222 +157,93 @@ void ParseRefusingEmptyValues(CLI::App& app, int argc, char** argv) {
   app.parse(argc, argv);
 }
 
-namespace {
-
-// One number of an --input-limits entry, by the one parser's rules.
-double InputLimitNumber(const std::string& text, const std::string& entry) {
-  const std::string problem = CheckNumberText(text, NumberKind::kReal);
-  if (!problem.empty()) {
-    ThrowInvalidArgument(kContext, "--input-limits entry", "\"" + entry + "\"",
-                         "U or LO:HI with decimal numbers (" + problem + ")");
-  }
-  return std::strtod(text.c_str(), nullptr);
-}
-
-}  // namespace
-
-std::vector<InputInterval> ParseInputLimitsText(const std::string& text) {
-  std::vector<InputInterval> intervals;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = text.find(',', start);
-    const std::string entry = text.substr(start, comma == std::string::npos ? std::string::npos
-                                                                           : comma - start);
-    const std::size_t colon = entry.find(':');
-    InputInterval interval{};
-    if (colon == std::string::npos) {
-      const double bound = InputLimitNumber(entry, entry);
-      interval = {-bound, bound};
-    } else {
-      interval = {InputLimitNumber(entry.substr(0, colon), entry),
-                  InputLimitNumber(entry.substr(colon + 1), entry)};
-    }
-    if (!(interval.lower < interval.upper)) {
-      ThrowInvalidArgument(kContext, "--input-limits entry", "\"" + entry + "\"",
-                           "U > 0 or LO:HI with LO < HI");
-    }
-    intervals.push_back(interval);
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return intervals;
-}
-
-std::string GivenControllerFlags(const StudyOptions& options) {
+std::string GivenSettingsFlags(const CaseOverrides& settings) {
   std::string text;
-  auto add = [&text](const char* flag, const std::string& value) {
-    if (!text.empty()) text += " ";
-    text += std::string(flag) + " " + value;
-  };
-  if (options.law) add("--law", *options.law);
-  if (options.newton) add("--newton", *options.newton);
-  if (options.newton_damping) add("--newton-damping", FormatNumber(*options.newton_damping));
-  if (options.newton_cutoff) add("--newton-cutoff", FormatNumber(*options.newton_cutoff));
-  if (options.input_limits) add("--input-limits", *options.input_limits);
-  if (options.barrier_gamma) add("--barrier-gamma", FormatNumber(*options.barrier_gamma));
+  for (const GivenSetting& g : settings.given()) {
+    text += (text.empty() ? "" : " ") + g.setting->flag + " " + g.value.text;
+  }
   return text;
 }
 
-bool HasControllerFlags(const StudyOptions& options) {
-  return options.law || options.newton || options.newton_damping || options.newton_cutoff ||
-         options.input_limits || options.barrier_gamma;
+std::vector<SettingGroup> StudySettingGroups() {
+  return {SettingGroup::kLoop, SettingGroup::kLookahead, SettingGroup::kPrediction,
+          SettingGroup::kGain};
+}
+
+std::vector<SettingGroup> StudySettingGroupsWithControllerVariants() {
+  std::vector<SettingGroup> groups = StudySettingGroups();
+  groups.push_back(SettingGroup::kControllerVariant);
+  return groups;
+}
+
+std::optional<double> StudyOptions::Number(const std::string& name) const {
+  const SettingValue* value = settings.Find(name);
+  return value ? std::optional<double>(value->number) : std::nullopt;
+}
+
+std::optional<std::string> StudyOptions::Text(const std::string& name) const {
+  const SettingValue* value = settings.Find(name);
+  return value ? std::optional<std::string>(value->text) : std::nullopt;
 }
 
 IntegratorConfig StudyOptions::LookaheadIntegratorConfig(IntegratorConfig paper) const {
-  return ApplyLookaheadOverrides(std::move(paper), Overrides());
+  ClosedLoopCase c;
+  c.lookahead = std::move(paper);
+  return ApplyCaseOverrides(std::move(c), settings).lookahead;
 }
 
 IntegratorConfig StudyOptions::LoopIntegratorConfig(IntegratorConfig paper) const {
-  return ApplyLoopOverrides(std::move(paper), Overrides());
-}
-
-CaseOverrides StudyOptions::Overrides() const {
-  CaseOverrides overrides;
-  overrides.loop_integrator = loop_integrator;
-  overrides.lookahead_integrator = lookahead_integrator;
-  overrides.dt = dt;
-  overrides.lookahead_steps = lookahead_steps;
-  overrides.rtol = rtol;
-  overrides.atol = atol;
-  overrides.sensitivity = sensitivity;
-  overrides.preview = preview;
-  overrides.T = T;
-  overrides.alpha = alpha;
-  return overrides;
+  ClosedLoopCase c;
+  c.loop = std::move(paper);
+  return ApplyCaseOverrides(std::move(c), settings).loop;
 }
 
 nlohmann::json StudyOptions::ToJson() const {
-  return {{"out", out_requested.string()},
-          {"loop_integrator", OrNull(loop_integrator)},
-          {"lookahead_integrator", OrNull(lookahead_integrator)},
-          {"dt", OrNull(dt)},
-          {"lookahead_steps", OrNull(lookahead_steps)},
-          {"rtol", OrNull(rtol)},
-          {"atol", OrNull(atol)},
-          {"sensitivity", OrNull(sensitivity)},
-          {"preview", OrNull(preview)},
-          {"T", OrNull(T)},
-          {"alpha", OrNull(alpha)},
-          {"law", OrNull(law)},
-          {"newton", OrNull(newton)},
-          {"newton_damping", OrNull(newton_damping)},
-          {"newton_cutoff", OrNull(newton_cutoff)},
-          {"input_limits", OrNull(input_limits)},
-          {"barrier_gamma", OrNull(barrier_gamma)},
-          {"quick", quick},
-          {"seed", OrNull(seed)}};
+  nlohmann::json json = {{"out", out_requested.string()}};
+  for (const CaseSetting& setting : CaseSettings()) {
+    if (setting.flag.empty()) continue;
+    const SettingValue* value = settings.Find(setting.name);
+    json[FlagKey(setting.flag)] = value ? SettingValueToJson(setting, *value) : nlohmann::json();
+  }
+  json["quick"] = quick;
+  json["seed"] = seed ? nlohmann::json(*seed) : nlohmann::json();
+  return json;
 }
 
 namespace {
 
-// ---- SIGINT / SIGTERM: remove the staged outputs, exit 128 + signal -----------------------
-
-int g_signal_pipe[2] = {-1, -1};
-
-void OnSignal(int signal_number) {
-  const auto byte = static_cast<unsigned char>(signal_number);
-  const int saved = errno;
-  (void)!write(g_signal_pipe[1], &byte, 1);  // async-signal-safe; the thread does the rest
-  errno = saved;
-}
-
-// A thread waits for the signal handler's byte, removes every staged directory and its lock,
-// and exits with 130 (SIGINT) or 143 (SIGTERM). Installed once per process.
-void InstallInterruptCleanup(const std::string& study) {
-  static std::once_flag once;
-  std::call_once(once, [&study] {
-    if (pipe2(g_signal_pipe, O_CLOEXEC) != 0) return;
-    std::thread([name = study] {
-      unsigned char byte = 0;
-      while (read(g_signal_pipe[0], &byte, 1) != 1) {
-        if (errno != EINTR) return;
-      }
-      RemoveAllStagedDirectories();
-      const std::string message = name + ": interrupted by " +
-                                  (byte == SIGINT ? "SIGINT" : "SIGTERM") +
-                                  "; the outputs of this run were removed\n";
-      (void)!write(STDERR_FILENO, message.data(), message.size());
-      _exit(128 + byte);
-    }).detach();
-    struct sigaction action = {};
-    action.sa_handler = OnSignal;
-    sigemptyset(&action.sa_mask);
-    action.sa_flags = SA_RESTART;
-    sigaction(SIGINT, &action, nullptr);
-    sigaction(SIGTERM, &action, nullptr);
-  });
-}
-
-// ---- the outputs list ----------------------------------------------------------------------
-
-// Completes summary.json's "outputs" with "files" (every file the run wrote, itself included)
-// and, when the study gave none, "figures" (every PNG with its SVG), so a reader such as
-// run_all never has to look at the directory.
-void ListOutputs(const std::filesystem::path& dir) {
-  const std::filesystem::path path = dir / "summary.json";
-  if (!std::filesystem::exists(path)) return;
-  nlohmann::json summary;
-  std::ifstream(path) >> summary;
-  nlohmann::json& outputs = summary["outputs"];
-  if (!outputs.is_object()) outputs = nlohmann::json::object();
-  const std::vector<std::string> files = FilesUnder(dir);
-  outputs["files"] = files;
-  if (!outputs.contains("figures")) {
-    nlohmann::json figures = nlohmann::json::array();
-    for (const std::string& file : files) {
-      const std::filesystem::path png(file);
-      if (png.extension() != ".png") continue;
-      nlohmann::json figure = {{"png", file}};
-      const std::string svg = std::filesystem::path(png).replace_extension(".svg").generic_string();
-      if (std::binary_search(files.begin(), files.end(), svg)) figure["svg"] = svg;
-      figures.push_back(figure);
-    }
-    outputs["figures"] = figures;
-  }
-  WriteFileAtomically(path, summary.dump(2, ' ', false,
-                                         nlohmann::json::error_handler_t::replace) + "\n");
-}
-
 // ---- the steps of RunStudy -----------------------------------------------------------------
 
-void AddSharedFlags(CLI::App& app, StudyOptions& options, std::string& out) {
+void AddSharedFlags(CLI::App& app, StudyOptions& options, std::string& out, SettingTexts& texts) {
   app.add_option("--out", out, "output directory (created if missing; an earlier output of this "
                                "program is replaced whole, so it holds exactly that run's "
                                "outputs; a directory holding other files is refused; a "
                                "symbolic link is followed)")
       ->capture_default_str();
-  Bind(app, "--loop-integrator", options.loop_integrator,
-       "integrator of the closed loop: one of " + Join(IntegratorNames()));
-  Bind(app, "--lookahead-integrator", options.lookahead_integrator,
-       "integrator of the lookahead simulation: one of " + Join(IntegratorNames()));
-  Bind(app, "--dt", options.dt, "time step of the closed loop in seconds (> 0)");
-  Bind(app, "--lookahead-steps", options.lookahead_steps,
-       "fixed steps per lookahead simulation (>= 1, <= " + std::to_string(kMaxLookaheadSteps) +
-           ")");
-  Bind(app, "--rtol", options.rtol, "relative tolerance of adaptive integrators (> 0)");
-  Bind(app, "--atol", options.atol, "absolute tolerance of adaptive integrators (> 0)");
-  Bind(app, "--sensitivity", options.sensitivity,
-       "how dg/du is computed: one of " + Join(DerivativeMethodNames()));
-  Bind(app, "--preview", options.preview,
-       "reference used by the controller: t+T (previewed) or t (current)");
-  Bind(app, "--T", options.T, "lookahead horizon T in seconds (> 0); runs this one case");
-  Bind(app, "--alpha", options.alpha, "controller gain alpha (> 0); runs this one case");
-  Bind(app, "--law", options.law,
-       "flow law of the controller: paper (Eq. 15) or feedforward (adds r'(t+T) - dg/dx f)");
-  Bind(app, "--newton", options.newton,
-       "Newton direction: lu (paper), damped (damped least squares) or pinv (pseudo-inverse)");
-  Bind(app, "--newton-damping", options.newton_damping,
-       "lambda of --newton damped (> 0, default 1e-3)");
-  Bind(app, "--newton-cutoff", options.newton_cutoff,
-       "relative singular-value cut-off of --newton pinv (in (0, 1), default 1e-8)");
-  Bind(app, "--input-limits", options.input_limits,
-       "input box kept by an integral control barrier function: U (|u_i| <= U), LO:HI, or one "
-       "entry per input, comma-separated (write --input-limits=-1:2 for a negative LO)");
-  Bind(app, "--barrier-gamma", options.barrier_gamma,
-       "gamma of the barrier (> 0, 1/s; default 20): forward Euler with gamma dt <= 1 never "
-       "leaves the box");
+  AddSettingFlags(app, texts);
   app.add_flag("--quick", options.quick, "a reduced set of cases (smoke test)");
   Bind(app, "--seed", options.seed, "seed of the random number generator (0 to 2^64 - 1)");
+}
+
+// The study's own refusals of flags it does not read, --seed, and the setting groups it takes.
+void CheckTakenFlags(const StudyOptions& options, const StudyDescription& description) {
+  for (const RefusedFlag& refused : description.refused) {
+    const CaseSetting* setting = FindCaseSettingByFlag(refused.flag);
+    const bool given = setting ? options.Has(setting->name) : refused.flag == "--quick" && options.quick;
+    if (given) throw std::invalid_argument(kInvalid + refused.flag + ": " + refused.why);
+  }
+  try {
+    RequireSettingGroups(options.settings.given(), description.setting_groups,
+                         description.settings_refused_why.empty()
+                             ? description.name + " runs no case that reads it"
+                             : description.settings_refused_why);
+  } catch (const InvalidSettingValue& error) {
+    throw std::invalid_argument(kInvalid + error.what());
+  }
+  if (!description.takes_seed && options.seed) {
+    throw std::invalid_argument(kInvalid + "--seed " + std::to_string(*options.seed) + ": " +
+                                description.name + " draws no random numbers; drop it");
+  }
 }
 
 // Parses and checks; returns the exit status when the run stops here (help or usage error).
@@ -478,8 +252,9 @@ std::optional<int> ParseAndCheck(int argc, char** argv, const StudyDescription& 
   const std::string& name = description.name;
   CLI::App app{description.summary, name};
   std::string out = "results/" + name;
+  SettingTexts texts;
   try {
-    AddSharedFlags(app, options, out);
+    AddSharedFlags(app, options, out, texts);
     if (description.add_flags) description.add_flags(app);
     CheckEveryNumericOption(app);
   } catch (const std::exception& error) {
@@ -503,17 +278,9 @@ std::optional<int> ParseAndCheck(int argc, char** argv, const StudyDescription& 
   try {
     options.out = out;
     options.out_requested = out;
-    CheckOptions(options, description.controller_flags_over_case_file);
-    if (!description.takes_controller_flags && HasControllerFlags(options)) {
-      throw std::invalid_argument("Invalid command line: " + GivenControllerFlags(options) +
-                                  ": " + name + " runs no tracking case that the controller "
-                                  "variants apply to; drop the flag");
-    }
+    options.settings = CollectSettings(texts);
+    CheckTakenFlags(options, description);
     if (description.validate) description.validate(options);
-    if (!description.takes_seed && options.seed) {
-      throw std::invalid_argument("Invalid command line: --seed " + std::to_string(*options.seed) +
-                                  ": " + name + " draws no random numbers; drop it");
-    }
   } catch (const std::invalid_argument& error) {
     std::cerr << name << ": " << OneLine(error.what()) << "\n";
     return 2;
@@ -550,7 +317,7 @@ int RunStudy(int argc, char** argv, const StudyDescription& description,
     return *status;
   }
   if (!description.writes_output) return RunWithoutOutput(name, options, body);
-  InstallInterruptCleanup(name);
+  RemoveStagedDirectoriesOnInterrupt(name);
   try {
     std::optional<StagedDirectory> stage;
     try {
@@ -563,7 +330,7 @@ int RunStudy(int argc, char** argv, const StudyDescription& description,
     // A body that returns (even with a failure status, e.g. a check that failed but whose
     // summary says so) has written its outputs: they go in place together.
     const int status = body(options);
-    ListOutputs(stage->path());
+    ListRunOutputs(stage->path());
     stage->Commit();
     return status;
   } catch (const std::invalid_argument& error) {

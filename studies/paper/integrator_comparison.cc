@@ -662,8 +662,8 @@ std::vector<IntegratorConfig> ClosedLoopLookaheads(const lookahead::StudyOptions
       FixedStep("euler", 100),         FixedStep("rk4", 100),
       Adaptive("cvodes-bdf", 1e-8, 1e-10), Adaptive("odeint-dopri5", 1e-8, 1e-10),
       Adaptive("odeint-rk78", 1e-8, 1e-10), Adaptive("odeint-bulirsch-stoer", 1e-8, 1e-10)};
-  if (options.lookahead_integrator) {
-    const std::string& name = *options.lookahead_integrator;
+  if (options.Has("lookahead_integrator")) {
+    const std::string& name = *options.Text("lookahead_integrator");
     configs = {lookahead::IsFixedStepIntegratorName(name) ? FixedStep(name, 100)
                                                           : Adaptive(name, 1e-8, 1e-10)};
   }
@@ -732,7 +732,7 @@ std::vector<lookahead::ClosedLoopCaseRun> RunClosedLoops(
   std::vector<lookahead::ControllerConfig::ReferencePreview> previews{
       lookahead::ControllerConfig::ReferencePreview::kAhead,
       lookahead::ControllerConfig::ReferencePreview::kCurrent};
-  if (options.preview) previews = {lookahead::ParseReferencePreview(*options.preview)};
+  if (options.Has("preview")) previews = {lookahead::ParseReferencePreview(*options.Text("preview"))};
   std::vector<lookahead::ClosedLoopCaseRun> runs;
   lookahead::ProgressReporter progress(
       kStudy, "closed loops", static_cast<long long>(lookaheads.size() * previews.size()));
@@ -923,7 +923,7 @@ int Run(const lookahead::StudyOptions& options) {
     summary.AddCase(lookahead::ClosedLoopCaseToJson(run));
     lookahead::WriteClosedLoopCaseCsv(run, options.out / ClosedLoopFileName(run.spec));
   }
-  const double dt = options.dt.value_or(0.01);
+  const double dt = options.Number("dt").value_or(0.01);
   const std::vector<HorizonRow> horizons = StabilityHorizons(lookaheads, dt);
   lookahead::CsvTable horizons_csv({"lookahead", "T_star", "rho_at_0.3", "rho_at_1.0"});
   AddStabilityHorizons(horizons, dt, summary, horizons_csv);

@@ -311,43 +311,28 @@ void PrintTables(const std::vector<PlantSetup>& plants,
 // would take hours, 10^-12 overflowed the step count).
 lookahead::IntegratorConfig FlowLoop(const lookahead::StudyOptions& o) {
   lookahead::IntegratorConfig loop = o.LoopIntegratorConfig(lookahead::PaperLoopIntegratorConfig());
-  if (o.dt) {
+  if (const std::optional<double> dt = o.Number("dt")) {
     if (!lookahead::IsFixedStepIntegratorName(loop.name)) {
-      lookahead::ThrowInvalidArgument("command line", "--dt", lookahead::FormatNumber(*o.dt),
+      lookahead::ThrowInvalidArgument("command line", "--dt", lookahead::FormatNumber(*dt),
                                       "absent with the adaptive --loop-integrator " + loop.name);
     }
     constexpr double kMaxStepsPerOutputStep = 1e4;
-    if (*o.dt > kOutputStep * (1.0 + 1e-12) || *o.dt < kOutputStep / kMaxStepsPerOutputStep) {
-      lookahead::ThrowInvalidArgument("command line", "--dt", lookahead::FormatNumber(*o.dt),
+    if (*dt > kOutputStep * (1.0 + 1e-12) || *dt < kOutputStep / kMaxStepsPerOutputStep) {
+      lookahead::ThrowInvalidArgument("command line", "--dt", lookahead::FormatNumber(*dt),
                                       "between 1e-06 and the output step 0.01");
     }
-    loop.step_size = *o.dt;
+    loop.step_size = *dt;
     loop.step_count.reset();
   }
   lookahead::ValidateIntegratorConfig(loop);
   return loop;
 }
 
-// Flags of the lookahead do not apply to a plant without dynamics.
-void RejectLookaheadFlags(const lookahead::StudyOptions& o) {
-  const auto reject = [](bool given, const char* flag) {
-    if (given) {
-      lookahead::ThrowInvalidArgument("command line", flag, "given",
-                                      "absent: memoryless plants have no lookahead");
-    }
-  };
-  reject(o.T.has_value(), "--T");
-  reject(o.preview.has_value(), "--preview");
-  reject(o.lookahead_integrator.has_value(), "--lookahead-integrator");
-  reject(o.lookahead_steps.has_value(), "--lookahead-steps");
-  reject(o.sensitivity.has_value(), "--sensitivity");
-}
-
 int Run(const lookahead::StudyOptions& o) {
   const lookahead::IntegratorConfig loop = FlowLoop(o);
   const double t_final = o.quick ? 15.0 : 30.0;
   std::vector<double> alphas{1.0, 5.0, 20.0};
-  if (o.alpha) alphas = {*o.alpha};
+  if (o.Has("alpha")) alphas = {*o.Number("alpha")};
   const std::vector<PlantSetup> plants = Plants();
 
   lookahead::JsonSummary summary("memoryless", o.command_line);
@@ -391,9 +376,10 @@ int main(int argc, char** argv) {
       "Memoryless plants y = g(u) (paper Sec. II.A): the discrete Newton-Raphson integrator on a "
       "constant target (quadratic convergence) and the continuous flow u' = alpha (dg/du)^-1 "
       "(r - g(u)) on sinusoids, limsup |r - y| against sup|r'| / alpha (Prop. 1, Eq. 10).";
-  description.validate = [](const lookahead::StudyOptions& o) {
-    RejectLookaheadFlags(o);
-    FlowLoop(o);
-  };
+  // Settings of the lookahead and the prediction do not apply to a plant without dynamics.
+  description.setting_groups = {lookahead::SettingGroup::kLoop, lookahead::SettingGroup::kGain};
+  description.settings_refused_why =
+      "a memoryless plant y = g(u) runs the paper's flow only, with no lookahead";
+  description.validate = [](const lookahead::StudyOptions& o) { FlowLoop(o); };
   return lookahead::RunStudy(argc, argv, description, Run);
 }

@@ -313,7 +313,7 @@ ComparisonRow RunNr(const PlantCase& plant_case, const NrSetting& setting) {
   Predictor predictor(*c.plant, predictor_config);
   NewtonFlowController controller(predictor, *c.reference, ControllerConfigOf(c));
   row.compute = SummarizeStepCpu(TimeControllerSteps(controller, row.run.result));
-  row.rmse = TrackingRmse(row.run.result, c.error_window, plant_case.rmse_components);
+  row.rmse = TrackingRmse(row.run.result, ErrorWindowOf(c), plant_case.rmse_components);
   row.box_violation =
       MaxLimitViolation(plant_case.box, row.run.result.states, row.run.result.inputs);
   row.json = ClosedLoopCaseToJson(row.run);
@@ -341,7 +341,7 @@ ComparisonRow RunNmpc(const PlantCase& plant_case, const NmpcSetting& setting) {
   std::vector<double> cpu;
   for (const NmpcSolveRecord& solve : nmpc.run.solves) cpu.push_back(solve.cpu_seconds);
   row.compute = SummarizeStepCpu(cpu);
-  row.rmse = TrackingRmse(row.run.result, c.error_window, plant_case.rmse_components);
+  row.rmse = TrackingRmse(row.run.result, ErrorWindowOf(c), plant_case.rmse_components);
   row.mean_iterations = nmpc.run.compute.mean_iterations;
   row.failures = nmpc.run.compute.failures;
   row.box_violation =
@@ -567,18 +567,6 @@ MultiPanelFigure QuadrotorFigure(const std::vector<ComparisonRow>& rows,
 }
 
 // Every shared flag would change one side of the comparison only, or the case both share.
-void Validate(const StudyOptions& options) {
-  const nlohmann::json given = options.ToJson();
-  for (const auto& [key, value] : given.items()) {
-    if (key == "quick" || key == "out" || value.is_null() || value.is_boolean()) continue;
-    std::string flag = "--" + key;
-    for (char& ch : flag) ch = ch == '_' ? '-' : ch;
-    throw std::invalid_argument("Invalid command line: " + flag +
-                                ": nmpc_comparison runs its fixed settings (the NR and the NMPC "
-                                "on the same loop and lookahead; see --help)");
-  }
-}
-
 int Run(const StudyOptions& options) {
   const std::vector<PlantCase> plants = PlantCases(options.quick);
   std::vector<ComparisonRow> rows;
@@ -640,14 +628,18 @@ int Run(const StudyOptions& options) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return RunStudy(argc, argv,
-                  {"nmpc_comparison",
+  StudyDescription description{"nmpc_comparison",
                    "NR against NMPC: the Newton-Raphson flow controller (paper and feed-forward "
                    "laws, with and without the barrier-kept box) and the tracking NMPC over "
                    "IPOPT (horizons, tolerances, RTI-like iteration limits) on the pendulum-sine "
                    "case of Fig. 5, the two tanks and the quadrotor circle and figure-eight "
                    "(thrust box), the same plant, lookahead integrator and loop; E, RMSE, "
                    "peak |u|, box violation and CPU per control step.",
-                   nullptr, Validate},
-                  Run);
+                   nullptr, nullptr};
+  // The NR and the NMPC run fixed settings on the same loop and lookahead: every settings flag
+  // is refused.
+  description.setting_groups = {};
+  description.settings_refused_why = "nmpc_comparison runs its fixed settings (the NR and the "
+                                     "NMPC on the same loop and lookahead; see --help)";
+  return RunStudy(argc, argv, description, Run);
 }

@@ -87,6 +87,6 @@ int main(int argc, char** argv) {
                   {"pendulum_constant",
                    "Paper Fig. 4: inverted pendulum (a = 1, b = 0.2) regulated to pi/6 with "
                    "T = 2 and T = 0.8.",
-                   nullptr, Validate, /*takes_controller_flags=*/true},
+                   nullptr, Validate, StudySettingGroupsWithControllerVariants()},
                   Run);
 }

@@ -47,7 +47,7 @@ bool IsUnstablePaperCase(const ClosedLoopCase& c) {
 
 // The previews this run takes: both, or the one --preview names.
 std::vector<Preview> Previews(const StudyOptions& options) {
-  if (options.preview) return {ParseReferencePreview(*options.preview)};
+  if (options.Has("preview")) return {ParseReferencePreview(*options.Text("preview"))};
   return {Preview::kAhead, Preview::kCurrent};
 }
 
@@ -151,6 +151,6 @@ int main(int argc, char** argv) {
                    "Paper Fig. 5: inverted pendulum tracking pi/6 + (pi/8) sin t with T = 2; "
                    "T = 0.15; T = 0.15, alpha = 20; T = 0.2, alpha = 8; each with the preview "
                    "r(t+T) and r(t); E = int_5^35 |r - x1| dt.",
-                   nullptr, Validate, /*takes_controller_flags=*/true},
+                   nullptr, Validate, StudySettingGroupsWithControllerVariants()},
                   Run);
 }

@@ -35,6 +35,8 @@
 #include "lookahead/io/csv_table.h"
 #include "lookahead/io/gnuplot_figure.h"
 #include "lookahead/io/json_summary.h"
+#include "lookahead/simulation/case_settings.h"
+#include "lookahead/simulation/closed_loop_case.h"
 #include "lookahead/simulation/platoon_geometry.h"
 #include "lookahead/simulation/platoon_metrics.h"
 #include "lookahead/simulation/platoon_simulator.h"
@@ -106,7 +108,7 @@ nlohmann::json CaseToJson(const PlatoonCase& c) {
        lookahead::IsFixedStepIntegratorName(p.lookahead.name) && !p.lookahead.step_size
            ? nlohmann::json(p.lookahead.step_count.value_or(100))
            : nlohmann::json()},
-      {"sensitivity_method", "integrator"},
+      {"derivative_method", "integrator"},
       {"loop", IntegratorJson(p.loop)},
       {"lookahead", IntegratorJson(p.lookahead)},
       {"speed_limit", NumberOrNull(p.speed_limit)},
@@ -288,30 +290,36 @@ PlatoonConfig BaseConfig(const StudyFlags& flags, const lookahead::StudyOptions&
   base.t_final = o.quick ? 8.0 : 20.0;
   base.leader_speed = flags.leader_speed;
   if (flags.speed_limit) base.speed_limit = *flags.speed_limit;
-  if (o.T) base.T = *o.T;
-  if (o.alpha) base.alpha = *o.alpha;
-  if (o.dt) base.controller_rate = 1.0 / *o.dt;
+  if (o.Has("T")) base.T = *o.Number("T");
+  if (o.Has("alpha")) base.alpha = *o.Number("alpha");
+  if (o.Has("dt")) base.controller_rate = 1.0 / *o.Number("dt");
   if (o.seed) base.seed = *o.seed;
   base.lookahead = o.LookaheadIntegratorConfig(base.lookahead);
   base.loop = o.LoopIntegratorConfig(base.loop);
-  if (o.sensitivity && *o.sensitivity != "integrator") {
-    lookahead::ThrowInvalidArgument("command line", "--sensitivity", *o.sensitivity,
+  if (o.Text("derivative_method").value_or("integrator") != "integrator") {
+    lookahead::ThrowInvalidArgument("command line", "--sensitivity", *o.Text("derivative_method"),
                                     "integrator (the platoon's only derivative method)");
   }
   // --rtol and --atol need an adaptive integrator; --dt is the controller_rate's inverse.
-  const std::string dt_flag = o.dt ? "--dt " + lookahead::FormatNumber(*o.dt) : "";
+  const std::string dt_flag = o.Has("dt") ? "--dt " + *o.Text("dt") : "";
+  lookahead::ClosedLoopCase integrators;
+  integrators.loop = base.loop;
+  integrators.lookahead = base.lookahead;
+  std::vector<lookahead::GivenSetting> tolerances;
+  for (const lookahead::GivenSetting& g : o.settings.given()) {
+    if (g.setting->name == "rtol" || g.setting->name == "atol") tolerances.push_back(g);
+  }
   try {
-    lookahead::RequireToleranceOverridesRead(o.Overrides(), {base.loop.name, base.lookahead.name});
+    lookahead::RequireSettingsRead(integrators, tolerances);
+  } catch (const lookahead::InvalidSettingValue& error) {
+    throw std::invalid_argument(std::string("Invalid command line: ") + error.what());
+  }
+  try {
     lookahead::ValidatePlatoonConfig(base);
   } catch (const std::invalid_argument& error) {
     const std::string message = error.what();
-    const bool tolerance = message.rfind("rtol = ", 0) == 0 || message.rfind("atol = ", 0) == 0;
-    const std::string flag = tolerance ? (o.rtol ? "--rtol " + lookahead::FormatNumber(*o.rtol)
-                                                 : "--atol " + lookahead::FormatNumber(*o.atol))
-                             : message.find("controller_rate") != std::string::npos ? dt_flag
-                                                                                    : "";
-    if (flag.empty()) throw;
-    throw std::invalid_argument("Invalid command line: " + flag + ": " + message);
+    if (message.find("controller_rate") == std::string::npos || dt_flag.empty()) throw;
+    throw std::invalid_argument("Invalid command line: " + dt_flag + ": " + message);
   }
   return base;
 }
@@ -320,7 +328,7 @@ PlatoonConfig BaseConfig(const StudyFlags& flags, const lookahead::StudyOptions&
 std::vector<PlatoonCase> RunCases(const PlatoonConfig& base, const std::array<double, 2>& window,
                                   const lookahead::StudyOptions& o) {
   std::vector<std::string> previews{"t+T", "t"};
-  if (o.preview) previews = {*o.preview};
+  if (o.Has("preview")) previews = {*o.Text("preview")};
   std::vector<PlatoonCase> cases;
   lookahead::ProgressReporter progress("platoon", "cases", static_cast<long long>(previews.size()));
   for (const std::string& preview : previews) {

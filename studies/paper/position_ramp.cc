@@ -181,6 +181,6 @@ int main(int argc, char** argv) {
                    "Paper Fig. 2: position control with drag (a = -1) tracking the ramp 2 t, "
                    "T = 1, 0.5, 0.53; spectral radius of the simulated discrete loop and the "
                    "fitted growth rate of the oscillation envelope.",
-                   nullptr, Validate, /*takes_controller_flags=*/true},
+                   nullptr, Validate, StudySettingGroupsWithControllerVariants()},
                   Run);
 }

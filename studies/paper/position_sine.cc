@@ -117,6 +117,6 @@ int main(int argc, char** argv) {
                   {"position_sine",
                    "Paper Fig. 3: unstable position plant (a = 0.5) tracking 2 + sin t: T = 3; "
                    "T = 0.4 with alpha = 5; and alpha ramped 1 -> 5 over 3 s (start-up jerk).",
-                   nullptr, Validate, /*takes_controller_flags=*/true},
+                   nullptr, Validate, StudySettingGroupsWithControllerVariants()},
                   Run);
 }

@@ -448,30 +448,6 @@ nlohmann::json HeadlineCase(const std::string& label, const ClosedLoopCase& c) {
   return ClosedLoopCaseToJson(RunClosedLoopCase(spec));
 }
 
-// The study runs its own grids with the paper's integrators: every shared flag that would set
-// one of its settings is refused (exit 2) rather than ignored.
-void RefuseSharedFlags(const StudyOptions& options) {
-  const std::vector<std::pair<std::string, bool>> flags = {
-      {"--T", options.T.has_value()},
-      {"--alpha", options.alpha.has_value()},
-      {"--dt", options.dt.has_value()},
-      {"--loop-integrator", options.loop_integrator.has_value()},
-      {"--lookahead-integrator", options.lookahead_integrator.has_value()},
-      {"--lookahead-steps", options.lookahead_steps.has_value()},
-      {"--rtol", options.rtol.has_value()},
-      {"--atol", options.atol.has_value()},
-      {"--sensitivity", options.sensitivity.has_value()},
-      {"--preview", options.preview.has_value()},
-      {"--seed", options.seed.has_value()}};
-  for (const auto& [flag, given] : flags) {
-    if (given) {
-      throw std::invalid_argument("Invalid command line: " + flag +
-                                  ": robustness runs its own grids of T and alpha with the "
-                                  "paper's integrators (use sweep for other settings)");
-    }
-  }
-}
-
 int Run(const StudyOptions& options, int threads) {
   const Grids g = GridsFor(options.quick);
   const std::vector<Experiment> experiments = RunExperiments(g, threads);
@@ -511,8 +487,7 @@ int Run(const StudyOptions& options, int threads) {
 
 int main(int argc, char** argv) {
   int threads = 0;
-  return RunStudy(argc, argv,
-                  {"robustness",
+  StudyDescription description{"robustness",
                    "Tracking error and T* under model mismatch, measurement noise and input "
                    "delay (pendulum, position example, memoryless cubic), on the sweep engine.",
                    [&](CLI::App& app) {
@@ -522,6 +497,12 @@ int main(int argc, char** argv) {
                          ->capture_default_str()
                          ->check(CLI::Range(0, lookahead::kMaxSweepThreads));
                    },
-                   RefuseSharedFlags},
+                   {}};
+  // The study runs its own grids with the paper's integrators: every settings flag is refused
+  // (exit 2) rather than ignored.
+  description.setting_groups = {};
+  description.settings_refused_why = "robustness runs its own grids of T and alpha with the "
+                                     "paper's integrators (use sweep for other settings)";
+  return RunStudy(argc, argv, description,
                   [&](const StudyOptions& options) { return Run(options, threads); });
 }

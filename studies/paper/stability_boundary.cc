@@ -129,11 +129,11 @@ LookaheadVariant MakeLookahead(const std::string& name, std::optional<int> steps
     return variant;
   }
   variant.settings.integrator.name = name;
-  variant.settings.derivative_method = options.sensitivity.value_or("integrator");
+  variant.settings.derivative_method = options.Text("derivative_method").value_or("integrator");
   if (steps) variant.settings.integrator.step_count = *steps;
   if (!IsFixedStepIntegratorName(name)) {
-    variant.settings.integrator.rtol = options.rtol.value_or(1e-10);
-    variant.settings.integrator.atol = options.atol.value_or(1e-12);
+    variant.settings.integrator.rtol = options.Number("rtol").value_or(1e-10);
+    variant.settings.integrator.atol = options.Number("atol").value_or(1e-12);
   }
   return variant;
 }
@@ -166,7 +166,7 @@ std::string RowLabel(const StudyRow& row) {
 std::vector<BoundaryLoop> SweepLoops(const StudyOptions& options, const std::vector<double>& dts) {
   std::vector<BoundaryLoop> loops;
   const std::vector<std::string> names =
-      options.loop_integrator ? std::vector<std::string>{*options.loop_integrator}
+      options.Has("loop_integrator") ? std::vector<std::string>{*options.Text("loop_integrator")}
                               : std::vector<std::string>{"continuous", "euler", "rk4"};
   for (const std::string& name : names) {
     // An adaptive loop integrator follows a tolerance: the continuous analysis applies.
@@ -176,7 +176,7 @@ std::vector<BoundaryLoop> SweepLoops(const StudyOptions& options, const std::vec
       for (double dt : dts) loops.push_back({name, dt});
     }
   }
-  if (options.quick && !options.loop_integrator) {
+  if (options.quick && !options.Has("loop_integrator")) {
     std::erase_if(loops,
                   [](const BoundaryLoop& l) { return l.integrator == "rk4" && l.dt != 0.01; });
   }
@@ -186,10 +186,10 @@ std::vector<BoundaryLoop> SweepLoops(const StudyOptions& options, const std::vec
 std::vector<LookaheadVariant> SweepLookaheads(const StudyOptions& options) {
   const bool quick = options.quick;
   std::vector<int> steps = quick ? std::vector<int>{100} : std::vector<int>{10, 100, 1000};
-  if (options.lookahead_steps) steps = {*options.lookahead_steps};
+  if (options.Has("lookahead_steps")) steps = {static_cast<int>(*options.Number("lookahead_steps"))};
   const std::vector<std::string> names =
-      options.lookahead_integrator
-          ? std::vector<std::string>{*options.lookahead_integrator}
+      options.Has("lookahead_integrator")
+          ? std::vector<std::string>{*options.Text("lookahead_integrator")}
           : (quick ? std::vector<std::string>{"exact", "euler"}
                    : std::vector<std::string>{"exact", "euler", "rk4", "cvodes-bdf"});
   std::vector<LookaheadVariant> lookaheads;
@@ -208,18 +208,18 @@ Sweep MakeSweep(const StudyOptions& options) {
   sweep.quick = options.quick;
   sweep.dts = options.quick ? std::vector<double>{0.01, 0.005}
                             : std::vector<double>{0.1, 0.05, 0.01, 0.005, 0.001};
-  if (options.dt) sweep.dts = {*options.dt};
+  if (options.Has("dt")) sweep.dts = {*options.Number("dt")};
   sweep.loops = SweepLoops(options, sweep.dts);
   sweep.lookaheads = SweepLookaheads(options);
   sweep.position_cases = options.quick ? std::vector<std::pair<double, double>>{{-1.0, 1.0}}
                                        : std::vector<std::pair<double, double>>{{-1.0, 1.0},
                                                                                {0.5, 5.0}};
-  if (options.alpha) {
-    for (auto& c : sweep.position_cases) c.second = *options.alpha;
+  if (options.Has("alpha")) {
+    for (auto& c : sweep.position_cases) c.second = *options.Number("alpha");
   }
   sweep.pendulum_alphas = options.quick ? std::vector<double>{1.0}
                                         : std::vector<double>{1.0, 8.0, 20.0};
-  if (options.alpha) sweep.pendulum_alphas = {*options.alpha};
+  if (options.Has("alpha")) sweep.pendulum_alphas = {*options.Number("alpha")};
   // T grid of the searches: log-spaced, dense enough that no two crossings share a cell.
   sweep.T_range = {0.02, 10.0, options.quick ? 120 : 240, true};
   sweep.check_t_final = options.quick ? 40.0 : 60.0;
@@ -760,7 +760,7 @@ nlohmann::json CaseJson(const StudyRow& row, const nlohmann::json& j) {
                          {"dt", j["dt"]},
                          {"lookahead_integrator", j["lookahead_integrator"]},
                          {"lookahead_steps", j["lookahead_steps"]},
-                         {"sensitivity_method", j["sensitivity_method"]}};
+                         {"derivative_method", j["derivative_method"]}};
   case_json["metrics"] = {{"T_star", j["T_star"]},
                           {"T_star_analytic", j["T_star_analytic"]},
                           {"T_star_minus_analytic", j["T_star_minus_analytic"]},

@@ -92,10 +92,10 @@ std::string PathName(Path p) { return QuadrotorPathName(p); }
 // study's own.
 InputLimits PlantLimits(const ClosedLoopCase& c, const StudyOptions& options, bool quadrotor) {
   ClosedLoopCase probe = c;
-  if (options.input_limits) {
-    StudyOptions only_limits;
-    only_limits.input_limits = options.input_limits;
-    probe = ApplyControllerOptions(probe, only_limits);
+  if (const SettingValue* box = options.settings.Find("input_limits")) {
+    CaseOverrides only_limits;
+    only_limits.Set("input_limits", *box, "--input-limits");
+    probe = ApplyCaseOverrides(probe, only_limits);
   } else if (quadrotor) {
     probe.input_limits.lower = (Vector(4) << kThrustMin, -kTiltRateLimit, -kTiltRateLimit,
                                 -kYawRateLimit).finished();
@@ -104,7 +104,7 @@ InputLimits PlantLimits(const ClosedLoopCase& c, const StudyOptions& options, bo
   } else {
     probe.input_limits = SymmetricBox(Vector::Constant(1, kPendulumInputLimit));
   }
-  probe.input_limits.gamma = options.barrier_gamma.value_or(kBarrierGamma);
+  probe.input_limits.gamma = options.Number("barrier_gamma").value_or(kBarrierGamma);
   return probe.input_limits;
 }
 
@@ -166,7 +166,7 @@ bool IsQuadrotor(const ClosedLoopCaseRun& run) { return run.spec.plant->name() =
 
 // RMSE of the position (outputs 0..2, the angle for the pendulum) over the case's window.
 double PositionRmse(const ClosedLoopCaseRun& run) {
-  return TrackingRmse(run.result, run.spec.error_window, IsQuadrotor(run) ? 3 : 1);
+  return TrackingRmse(run.result, ErrorWindowOf(run.spec), IsQuadrotor(run) ? 3 : 1);
 }
 
 // max over samples of |column| per column, NaN entries skipped.
@@ -323,8 +323,8 @@ InputLimits MeasuredLimits(const std::vector<ClosedLoopCase>& cases, const Close
 }
 
 void Validate(const StudyOptions& options) {
-  if (options.law) {
-    ThrowInvalidArgument("command line", "--law", *options.law,
+  if (options.Has("law")) {
+    ThrowInvalidArgument("command line", "--law", *options.Text("law"),
                          "unset: variants runs the paper and the feed-forward law itself");
   }
   ValidateStudyCases(Cases(options), options);
@@ -374,6 +374,6 @@ int main(int argc, char** argv) {
       "integral control barrier function, on the pendulum-sine case and a quadrotor flying a "
       "horizontal circle, a vertical circle and a figure-eight at two speeds (100 Hz).";
   description.validate = Validate;
-  description.takes_controller_flags = true;
+  description.setting_groups = StudySettingGroupsWithControllerVariants();
   return RunStudy(argc, argv, description, Run);
 }

@@ -101,7 +101,7 @@ CaseBoundarySpec MakeSpec(const CaseFile& file, bool quick) {
   } else if (LoopSchemeForIntegrator(c.loop.name) != LoopScheme::kContinuous) {
     spec.loops.push_back({c.loop.name, LoopStep(c)});
   }
-  spec.lookahead = {c.lookahead, c.sensitivity};
+  spec.lookahead = {c.lookahead, c.derivative_method};
   spec.T_range = Quick(file.analysis.T_range, 60, quick);
   spec.alpha_range = Quick(file.analysis.alpha_range, 60, quick);
   spec.confirmation.enabled = true;
@@ -329,7 +329,7 @@ TrackingBoundarySpec MakeTrackingSpec(const CaseFile& file, bool quick) {
   const ClosedLoopCase& c = file.closed_loop;
   TrackingBoundarySpec spec;
   spec.base = c;
-  spec.window = file.analysis.lyapunov_window.value_or(c.error_window);
+  spec.window = file.analysis.lyapunov_window.value_or(ErrorWindowOf(c));
   spec.alpha = c.gain.final_alpha();
   spec.T = c.T;
   spec.T_range = Quick(file.analysis.T_range, kQuickTrackingPoints, quick);
@@ -481,11 +481,11 @@ void RefuseControllerVariants(const CaseFile& file, const StudyOptions& options)
     }
     file.Fail(key, value + ": " + kWhy + "; remove the key to analyse the paper's loop");
   };
-  refuse(c.law != ControlLaw::kPaper, options.law, "--law", "controller.law",
+  refuse(c.law != ControlLaw::kPaper, options.Text("law"), "--law", "controller.law",
          ControlLawName(c.law));
-  refuse(c.newton.method != NewtonStepConfig::Method::kLu, options.newton, "--newton",
+  refuse(c.newton.method != NewtonStepConfig::Method::kLu, options.Text("newton"), "--newton",
          "controller.newton", NewtonStepMethodName(c.newton.method));
-  refuse(c.input_limits.active(), options.input_limits, "--input-limits",
+  refuse(c.input_limits.active(), options.Text("input_limits"), "--input-limits",
          "controller.input_limits", DescribeInputLimits(c.input_limits));
 }
 

@@ -313,7 +313,7 @@ int Run(const StudyOptions& options, const CaseProgram& program) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CaseProgram program(std::vector<UnusedFlag>{{"--seed", "nothing in compare is random"}});
+  CaseProgram program(std::vector<RefusedFlag>{{"--seed", "nothing in compare is random"}});
   auto validate = [&](const StudyOptions& options) {
     program.Load(options);
     if (program.file().memoryless_plant) {

@@ -76,45 +76,6 @@ void AddFlags(CLI::App& app, SweepFlags& flags) {
                  "the checkpoint file (default: the --out directory's name + .checkpoint)");
 }
 
-// The shared flags a grid field would contradict (both would set the same setting).
-void RefuseContradictions(const SweepGrid& grid, const StudyOptions& options) {
-  const nlohmann::json given = CaseOverridesToJson(options.Overrides());
-  const std::vector<std::pair<std::string, std::vector<std::string>>> settings = {
-      {"T", {"controller.T"}},
-      {"alpha", {"controller.alpha", "controller.alpha_schedule"}},
-      {"loop_integrator", {"loop.name", "loop.integrator"}},
-      {"lookahead_integrator", {"lookahead.name", "lookahead.integrator"}},
-      {"dt", {"loop.step_size", "loop.step_count", "simulation.sample_period"}},
-      {"lookahead_steps", {"lookahead.step_count", "lookahead.step_size"}},
-      {"rtol", {"loop.rtol", "lookahead.rtol"}},
-      {"atol", {"loop.atol", "lookahead.atol"}},
-      {"sensitivity", {"controller.derivative_method"}},
-      {"preview", {"controller.preview"}}};
-  for (const auto& [flag, fields] : settings) {
-    if (!given.contains(flag)) continue;
-    for (const SweepAxis& axis : grid.axes()) {
-      for (const std::string& field : fields) {
-        if (axis.field.rfind(field, 0) == 0) {
-          throw std::invalid_argument("Invalid command line: --" + flag + " and --grid " +
-                                      axis.field + " set the same setting; give one");
-        }
-      }
-    }
-  }
-}
-
-// True when an axis of the grid sets the loop's or the lookahead's integrator or derivative
-// method, which decide whether a point reads tolerances.
-bool GridChoosesIntegrators(const SweepGrid& grid) {
-  for (const SweepAxis& axis : grid.axes()) {
-    for (const char* field : {"loop.name", "loop.integrator", "lookahead.name",
-                              "lookahead.integrator", "controller.derivative_method"}) {
-      if (axis.field == field) return true;
-    }
-  }
-  return false;
-}
-
 void Validate(const StudyOptions& options, const SweepFlags& flags, SweepSetup& setup) {
   if (options.quick) {
     throw std::invalid_argument("Invalid command line: --quick: sweep has no quick mode");
@@ -133,21 +94,17 @@ void Validate(const StudyOptions& options, const SweepFlags& flags, SweepSetup& 
   for (const std::string& spec : flags.grids) axes.push_back(ParseSweepAxis(spec));
   setup.grid.emplace(std::move(axes),
                      flags.zip ? SweepCombination::kZip : SweepCombination::kProduct);
-  RefuseContradictions(*setup.grid, options);
   const CaseSweepWhat what = ParseCaseSweepWhat(flags.what);
-  setup.sweep.emplace(LoadCaseFile(flags.case_path), what, options.Overrides());
+  setup.sweep.emplace(LoadCaseFile(flags.case_path), what, options.settings);
   // The file was checked when loaded: a case it gives that the shared flags make invalid is
   // the flags' fault, named as such ("--dt 1e+12"), before any grid field is blamed.
-  if (!CaseOverridesToJson(options.Overrides()).empty()) {
+  if (!options.settings.empty()) {
     ValidateCasesForFlags({ApplyStudyOptions(setup.sweep->file().closed_loop, options)}, options);
   }
-  // --rtol and --atol need an adaptive integrator of the file's case (a grid over the
-  // integrators' names chooses them per point: CheckGrid refuses, naming it, a point whose
-  // integrators are all fixed-step).
-  if (!GridChoosesIntegrators(*setup.grid)) {
-    RequireToleranceFlagsUsed({ApplyStudyOptions(setup.sweep->file().closed_loop, options)},
-                              options);
-  }
+  // A flag or a grid value that leaves a setting unread (--rtol where every integrator is
+  // fixed-step, --newton lu over the file's newton_damping) is refused by CheckGrid, at the
+  // first point and at every choice of the grid's integrators; so is a grid field that sets
+  // what a flag sets.
   setup.sweep->CheckGrid(*setup.grid);
   // Beside --out, not inside it: --out is replaced whole when the run's outputs go in place.
   std::filesystem::path out = options.out_requested.lexically_normal();
@@ -156,7 +113,7 @@ void Validate(const StudyOptions& options, const SweepFlags& flags, SweepSetup& 
                                               : std::filesystem::path(flags.checkpoint);
   setup.fingerprint = "case fnv1a64 " + SweepTextDigest(setup.sweep->file().text) + "; what " +
                       flags.what + "; " + setup.grid->Describe() + "; overrides " +
-                      CaseOverridesToJson(options.Overrides()).dump();
+                      CaseOverridesToJson(options.settings).dump();
 }
 
 // The first numeric column of interest: the error integral, or the simulated loop's first T*.
@@ -286,7 +243,7 @@ void WriteOutputs(const StudyOptions& options, const SweepSetup& setup,
   JsonSummary summary(options.study, options.command_line);
   summary.root()["options"] = options.ToJson();
   summary.root()["case_file"] = CaseFileToJson(sweep.file());
-  summary.root()["overrides"] = CaseOverridesToJson(options.Overrides());
+  summary.root()["overrides"] = CaseOverridesToJson(options.settings);
   summary.root()["what"] = CaseSweepWhatName(sweep.what());
   summary.root()["grid"] = GridJson(*setup.grid);
   summary.root()["columns"] = sweep.columns();
@@ -333,6 +290,8 @@ int main(int argc, char** argv) {
         validated = true;
       }};
   description.writes_output = writer;
+  // The controller variants too: applied to every point.
+  description.setting_groups = StudySettingGroupsWithControllerVariants();
   const int status = RunStudy(argc, argv, description, [&](const StudyOptions& options) {
     SweepRunOptions run;
     run.threads = flags.threads;

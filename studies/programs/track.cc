@@ -274,7 +274,7 @@ nlohmann::json MemorylessJson(const CaseFile& file, const MemorylessFlowRun& run
            {{"limsup_error", run.limsup_error},
             {"mean_abs_error", run.mean_abs_error},
             {"max_abs_error", MaxErrorInWindow(run.time, run.references, run.outputs,
-                                               c.error_window)},
+                                               ErrorWindowOf(c))},
             {"error_window", {run.window_start, c.t_final}},
             {"max_abs_output", run.max_abs_output},
             {"final_output", VectorToJson(run.final_output)},

@@ -72,7 +72,7 @@ double g_a = -1.0;  // --a
 
 int Run(const lookahead::StudyOptions& options) {
   const double a = g_a;
-  const double T = options.T.value_or(1.0);
+  const double T = options.Number("T").value_or(1.0);
   const int max_steps = options.quick ? 640 : 5120;
   const double min_tolerance = options.quick ? 1e-7 : 1e-12;
   const lookahead::LtiPlant plant = lookahead::MakePositionWithDrag(a, 2.0);
@@ -142,20 +142,17 @@ int main(int argc, char** argv) {
     app.add_option("--a", g_a, "drag coefficient a of the plant (finite, a != 0)")
         ->capture_default_str();
   };
-  description.validate = [](const lookahead::StudyOptions& options) {
+  description.validate = [](const lookahead::StudyOptions&) {
     if (!std::isfinite(g_a) || g_a == 0.0) {
       lookahead::ThrowInvalidArgument("command line", "--a", lookahead::FormatNumber(g_a),
                                       "finite and != 0");
     }
-    const bool unread = options.loop_integrator || options.lookahead_integrator || options.dt ||
-                        options.lookahead_steps || options.rtol || options.atol ||
-                        options.sensitivity || options.preview || options.alpha ||
-                        options.seed;
-    if (unread) {
-      throw std::invalid_argument(
-          "Invalid command line: convergence_table takes of the shared flags only --T, --out "
-          "and --quick (it runs every integrator at every setting)");
-    }
   };
+  // Of the settings flags only --T: every integrator runs at every setting.
+  const char* const kWhy = "convergence_table takes of the shared flags only --T, --out and "
+                           "--quick (it runs every integrator at every setting)";
+  description.setting_groups = {lookahead::SettingGroup::kPrediction};
+  description.settings_refused_why = kWhy;
+  description.refused = {{"--preview", kWhy}, {"--sensitivity", kWhy}};
   return lookahead::RunStudy(argc, argv, description, Run);
 }

@@ -1201,19 +1201,12 @@ int main(int argc, char** argv) {
         ->check(CLI::PositiveNumber)
         ->capture_default_str();
   };
-  // The benchmarks time fixed, named settings (the cases of the performance targets); a shared override would
-  // silently not apply, so it is refused as a usage error.
-  description.validate = [](const lookahead::StudyOptions& options) {
-    const bool overridden = options.loop_integrator || options.lookahead_integrator ||
-                            options.dt || options.lookahead_steps || options.rtol ||
-                            options.atol || options.sensitivity || options.preview ||
-                            options.T || options.alpha || options.seed;
-    if (overridden) {
-      throw std::invalid_argument(
-          "the performance study times fixed cases; of the shared flags it takes only --out "
-          "and --quick (see --help for --repetitions and --min-time)");
-    }
-  };
+  // The benchmarks time fixed, named settings (the cases of the performance targets); a
+  // settings flag would silently not apply, so every one is refused as a usage error.
+  description.setting_groups = {};
+  description.settings_refused_why =
+      "the performance study times fixed cases; of the shared flags it takes only --out and "
+      "--quick (see --help for --repetitions and --min-time)";
   return lookahead::RunStudy(argc, argv, description,
                              [&settings](const lookahead::StudyOptions& options) {
                                return RunPerformance(options, settings);

@@ -83,7 +83,7 @@ inline std::unique_ptr<ControllerStepCase> PrepareControllerStepCase(const std::
   PredictorConfig config;
   config.horizon = spec.T;
   config.lookahead = spec.lookahead;
-  config.derivative_method = spec.sensitivity;
+  config.derivative_method = spec.derivative_method;
   c->predictor = std::make_unique<Predictor>(spec.model ? *spec.model : *spec.plant, config);
   c->controller =
       std::make_unique<NewtonFlowController>(*c->predictor, *spec.reference, ControllerConfigOf(spec));

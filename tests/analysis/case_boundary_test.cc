@@ -203,7 +203,7 @@ TEST(CaseBoundaryTest, RowJsonHasTheStudysKeys) {
   spec.loops = {{"continuous", 0.0}};
   const nlohmann::json j = CaseBoundaryRowToJson(FindCaseBoundaries(spec).front());
   for (const char* key : {"plant", "alpha", "loop_integrator", "dt", "lookahead_integrator",
-                          "lookahead_steps", "sensitivity_method", "T_star",
+                          "lookahead_steps", "derivative_method", "T_star",
                           "crossing_directions", "T_star_analytic", "T_star_minus_analytic",
                           "simulation_checks"}) {
     EXPECT_TRUE(j.contains(key)) << key;

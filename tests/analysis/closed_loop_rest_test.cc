@@ -52,7 +52,7 @@ TEST(ClosedLoopRestTest, ScalarLtiMismatchMatchesTheClosedForm) {
   ClosedLoopCase c = ConstantTargetCase(std::make_shared<const LtiPlant>(ScalarPlant(a_plant)),
                                         r, T);
   c.model = std::make_shared<const LtiPlant>(ScalarPlant(a_model));
-  c.sensitivity = "analytic";
+  c.derivative_method = "analytic";
   c.gain = GainSchedule(alpha);
   const ClosedLoopRest rest = FindClosedLoopRest(c);
   const double e = std::exp(a_model * T);

@@ -77,7 +77,7 @@ DifferencedRate DifferenceRate(const ClosedLoopCase& c, double t, const Vector& 
   PredictorConfig config;
   config.horizon = c.T;
   config.lookahead = c.lookahead;
-  config.derivative_method = c.sensitivity;
+  config.derivative_method = c.derivative_method;
   Predictor predictor(*c.plant, config);
   NewtonFlowController controller(predictor, *c.reference, ControllerConfigOf(c));
   const ClosedLoopSystem system(controller, *c.plant);

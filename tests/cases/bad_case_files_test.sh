@@ -67,9 +67,9 @@ expect_bad unknown_key track unknown_key.toml "unknown_key.toml:12:1: controller
 bad missing_key '/^T = 2.0/d'
 expect_bad missing_key track missing_key.toml "missing_key.toml:10:1: controller.T: missing required key"
 bad wrong_type 's/^T = 2.0/T = "2"/'
-expect_bad wrong_type track wrong_type.toml "wrong_type.toml:11:5: controller.T: wrong type"
+expect_bad wrong_type track wrong_type.toml "wrong_type.toml:11:5: controller.T = \"2\": must be a number > 0"
 bad wrong_dimension 's/^x0 = .*/x0 = [0.0, 0.0, 0.0]/'
-expect_bad wrong_dimension boundary wrong_dimension.toml "wrong_dimension.toml:16:6: simulation.x0: wrong dimension"
+expect_bad wrong_dimension boundary wrong_dimension.toml "wrong_dimension.toml:16:6: simulation.x0 = [0, 0, 0]: wrong dimension: 3 entries; must be 2"
 bad syntax 's/^a = 1.0/a = = 1.0/'
 expect_bad syntax compare syntax.toml "syntax.toml:3:"
 bad bad_name 's/^type = "inverted-pendulum"/type = "pendulum"/'
@@ -106,9 +106,9 @@ expect_bad flag_quick track good.toml "Invalid command line: --quick" --quick
 # The controller variants: bad [controller] keys at their position, flags checked
 # against the file's keys, and boundary refusing what its analysis does not model.
 bad bad_law 's/^alpha = 1.0/alpha = 1.0\nlaw = "enhanced"/'
-expect_bad bad_law track bad_law.toml "bad_law.toml:13:7: controller.law: \"enhanced\" is not one of paper, feedforward"
+expect_bad bad_law track bad_law.toml "bad_law.toml:13:7: controller.law = \"enhanced\": must be one of paper, feedforward"
 bad damping_with_lu 's/^alpha = 1.0/alpha = 1.0\nnewton_damping = 0.1/'
-expect_bad damping_with_lu track damping_with_lu.toml "damping_with_lu.toml:13:18: controller.newton_damping: given with newton = \"damped\" only"
+expect_bad damping_with_lu track damping_with_lu.toml "damping_with_lu.toml:13:18: controller.newton_damping = 0.1: not read by this case: it is read when controller.newton = \"damped\", and the case has \"lu\""
 bad bad_box 's/^alpha = 1.0/alpha = 1.0\n[controller.input_limits]\nlower = 1\nupper = -1/'
 expect_bad bad_box compare bad_box.toml "bad_box.toml:15:9: controller.input_limits.upper: upper[0] = -1 must be > lower[0] = 1"
 bad damped 's/^alpha = 1.0/alpha = 1.0\nnewton = "damped"\nnewton_damping = 0.1/'
@@ -116,10 +116,10 @@ bad damped 's/^alpha = 1.0/alpha = 1.0\nnewton = "damped"\nnewton_damping = 0.1/
   fail "damped: --newton-damping over a file's newton = \"damped\" was refused"
 grep -q '"newton_damping": 0.05' out-damped/summary.json 2>/dev/null ||
   fail "damped: the flag's damping is not in the summary"
-expect_bad newton_over_damping track damped.toml "Invalid command line: --newton lu: the case file sets controller.newton_damping (damped.toml:14:18), which only the Newton step \"damped\" reads" --newton lu
-expect_bad cutoff_with_damped track damped.toml "Invalid command line: --newton-cutoff 0.1: --newton-cutoff is read with the Newton step \"pinv\" only, and this case's is \"damped\" (controller.newton at damped.toml:13:10)" --newton-cutoff 0.1
-expect_bad damping_over_default_lu track good.toml "Invalid command line: --newton-damping 0.1: --newton-damping is read with the Newton step \"damped\" only, and this case's is \"lu\" (the default of good.toml" --newton-damping 0.1
-expect_bad flag_gamma_without_limits track good.toml "Invalid command line: --barrier-gamma 5: no case of this run has input limits" --barrier-gamma 5
+expect_bad newton_over_damping track damped.toml "Invalid command line: damped.toml:14:18: controller.newton_damping = 0.1: not read by this case: it is read when controller.newton = \"damped\", and the case has \"lu\" (from --newton)" --newton lu
+expect_bad cutoff_with_damped track damped.toml "Invalid command line: --newton-cutoff: controller.newton_cutoff = 0.1: not read by this case: it is read when controller.newton = \"pinv\", and the case has \"damped\" (from damped.toml:13:10)" --newton-cutoff 0.1
+expect_bad damping_over_default_lu track good.toml "Invalid command line: --newton-damping: controller.newton_damping = 0.1: not read by this case: it is read when controller.newton = \"damped\", and the case has \"lu\"; drop it" --newton-damping 0.1
+expect_bad flag_gamma_without_limits track good.toml "Invalid command line: --barrier-gamma: controller.input_limits.gamma = 5: not read by this case: it is read when the case has input limits, and the case has no input limits" --barrier-gamma 5
 bad feedforward 's/^alpha = 1.0/alpha = 1.0\nlaw = "feedforward"/'
 expect_bad boundary_feedforward boundary feedforward.toml "feedforward.toml:13:7: controller.law: feedforward: boundary's stability analysis"
 expect_bad boundary_law_flag boundary good.toml "Invalid command line: --law feedforward: boundary's stability analysis" --law feedforward
@@ -151,7 +151,7 @@ grep -q '"limsup_error"' out-memoryless/summary.json 2>/dev/null ||
   fail "memoryless: no limsup_error in the summary"
 expect_bad memoryless_boundary boundary memoryless.toml "memoryless.toml:2:8: plant.type: boundary needs a plant with state"
 expect_bad memoryless_T track memoryless.toml "Invalid command line: --T" --T 1
-expect_bad memoryless_law track memoryless.toml "Invalid command line: --law feedforward: a memoryless plant" --law feedforward
+expect_bad memoryless_law track memoryless.toml "Invalid command line: --law: controller.law = \"feedforward\": a memoryless plant" --law feedforward
 
 if [ "$expressions" = ON ]; then
   cat > expression.toml <<'TOML'

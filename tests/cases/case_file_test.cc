@@ -79,9 +79,13 @@ void ExpectError(const std::string& text, const std::string& key, int line, int 
     EXPECT_EQ(error.position().line, line) << error.what();
     EXPECT_EQ(error.position().column, column) << error.what();
     EXPECT_NE(error.message().find(words), std::string::npos) << error.what();
-    const std::string prefix = "bad.toml:" + std::to_string(line) + ":" +
-                               std::to_string(column) + ": " + (key.empty() ? "" : key + ": ");
-    EXPECT_EQ(std::string(error.what()).rfind(prefix, 0), 0u) << error.what();
+    // "FILE:LINE:COLUMN: key: message", or the settings schema's "FILE:LINE:COLUMN: key =
+    // value: message", which names the key itself.
+    const std::string at = "bad.toml:" + std::to_string(line) + ":" + std::to_string(column) + ": ";
+    const std::string what = error.what();
+    EXPECT_TRUE(what.rfind(at + (key.empty() ? "" : key + ": "), 0) == 0 ||
+                (!key.empty() && what.rfind(at + key + " = ", 0) == 0))
+        << what;
   }
 }
 
@@ -101,7 +105,7 @@ TEST(CaseFileTest, EverySectionIsRead) {
   EXPECT_EQ(c.gain.final_alpha(), 8.0);
   EXPECT_TRUE(c.gain.is_constant());
   EXPECT_EQ(c.preview, ControllerConfig::ReferencePreview::kCurrent);
-  EXPECT_EQ(c.sensitivity, "finite-difference");
+  EXPECT_EQ(c.derivative_method, "finite-difference");
   EXPECT_EQ(c.loop.name, "rk4");
   EXPECT_EQ(c.loop.step_size, 0.005);
   EXPECT_FALSE(c.loop.step_count);
@@ -115,8 +119,9 @@ TEST(CaseFileTest, EverySectionIsRead) {
   EXPECT_EQ(c.u0, Vector::Constant(1, 0.3));
   EXPECT_EQ(c.output_step, 0.02);
   EXPECT_FALSE(c.sample_period);
-  EXPECT_EQ(c.error_window[0], 2.0);
-  EXPECT_EQ(c.error_window[1], 12.5);
+  ASSERT_TRUE(c.error_window);
+  EXPECT_EQ((*c.error_window)[0], 2.0);
+  EXPECT_EQ((*c.error_window)[1], 12.5);
   ASSERT_TRUE(file.analysis.target);
   EXPECT_EQ((*file.analysis.target)(0), 0.4);
   EXPECT_EQ(file.analysis.T_range.min, 0.05);
@@ -144,12 +149,14 @@ t_final = 5
   EXPECT_EQ(c.plant->name(), "position-with-drag");
   EXPECT_EQ(c.gain.final_alpha(), 1.0);
   EXPECT_EQ(c.preview, ControllerConfig::ReferencePreview::kAhead);
-  EXPECT_EQ(c.sensitivity, "integrator");
+  EXPECT_EQ(c.derivative_method, "integrator");
   EXPECT_EQ(c.loop.name, "euler");
   EXPECT_EQ(c.loop.step_size, 0.01);
   EXPECT_EQ(c.lookahead.name, "euler");
   EXPECT_EQ(c.lookahead.step_count, 100);
-  EXPECT_EQ(c.error_window[1], 5.0);
+  EXPECT_FALSE(c.error_window);  // unset: ErrorWindowOf gives [0, t_final]
+  EXPECT_EQ(ErrorWindowOf(c)[0], 0.0);
+  EXPECT_EQ(ErrorWindowOf(c)[1], 5.0);
   EXPECT_EQ(c.x0.size(), 0);
   ASSERT_TRUE(file.constant_reference);
   EXPECT_EQ(CaseEquilibriumTarget(file), Vector::Constant(1, 1.0));
@@ -231,13 +238,17 @@ error_window = [1, 2]
 
 TEST(CaseFileTest, OverridesReplaceTheFilesSettings) {
   CaseOverrides overrides;
-  overrides.T = 0.5;
-  overrides.alpha = 3.0;
-  overrides.lookahead_integrator = "rk4";
-  overrides.lookahead_steps = 7;
-  overrides.dt = 0.002;
-  overrides.preview = "t+T";
-  const CaseFile file = ApplyCaseOverrides(ParseCaseText(kPendulum, "p.toml"), overrides);
+  overrides.Set("T", SettingValue::Number(0.5));
+  overrides.Set("alpha", SettingValue::Number(3.0));
+  overrides.Set("lookahead_integrator", SettingValue::Text("rk4"));
+  overrides.Set("lookahead_steps", SettingValue::Number(7));
+  overrides.Set("dt", SettingValue::Number(0.002));
+  overrides.Set("preview", SettingValue::Text("t+T"));
+  // rk4 reads none of the file's CVODES settings: without them the overrides replace the rest
+  // (with them, see AFileKeyAnOverrideLeavesUnreadIsRefusedAtItsPosition).
+  const std::string adaptive_defaults =
+      Edit(kPendulum, "rtol = 1e-9\natol = 1e-11\nmax_steps = 5000\n", "");
+  const CaseFile file = ApplyCaseOverrides(ParseCaseText(adaptive_defaults, "p.toml"), overrides);
   const ClosedLoopCase& c = file.closed_loop;
   EXPECT_EQ(c.T, 0.5);
   EXPECT_EQ(c.gain.final_alpha(), 3.0);
@@ -273,16 +284,17 @@ TEST(CaseFileTest, MissingRequiredKeysAreRefusedAtTheirTable) {
 }
 
 TEST(CaseFileTest, WrongTypesAreRefusedAtTheValue) {
+  // A wrong type gets the schema's text, as a bad value does.
   ExpectError(Edit(kPendulum, "T = 0.2", "T = \"0.2\""), "controller.T", 15, 5,
-              "wrong type: string; must be a number");
+              "controller.T = \"0.2\": must be a number > 0");
   ExpectError(Edit(kPendulum, "step_size = 0.005", "step_count = 1.5"), "loop.step_count", 22,
               14, "must be an integer");
-  ExpectError(Edit(kPendulum, "x0 = [0.1, -0.2]", "x0 = [0.1, true]"), "simulation.x0[1]", 32,
-              12, "wrong type: boolean");
+  ExpectError(Edit(kPendulum, "x0 = [0.1, -0.2]", "x0 = [0.1, true]"), "simulation.x0", 32,
+              6, "simulation.x0 = [0.1, true]: must be an array of numbers");
   ExpectError(Edit(kPendulum, "preview = \"t\"", "preview = \"t+1\""), "controller.preview", 17,
-              11, "is not one of t+T, t");
+              11, "controller.preview = \"t+1\": must be one of t+T, t");
   ExpectError(Edit(kPendulum, "name = \"rk4\"", "name = \"rk5\""), "loop.name", 21, 8,
-              "is not one of euler, rk4");
+              "loop.name = \"rk5\": must be one of euler, rk4");
   ExpectError(Edit(kPendulum, "a = 1.5", "a = nan"), "plant.a", 4, 5, "not a finite number");
   ExpectError(Edit(Edit(kPendulum, "[loop]", "[loop_]"), "label = \"pendulum\"",
                    "label = \"pendulum\"\nloop = 3"),
@@ -318,15 +330,24 @@ TEST(CaseFileTest, SemanticErrorsAreReportedAtTheirKey) {
   // ValidateClosedLoopCase's findings, located: an adaptive scheme with a step setting, a
   // lookahead step longer than the horizon, a window outside the run, analytic on a pendulum.
   ExpectError(Edit(kPendulum, "rtol = 1e-9", "step_size = 0.1"), "lookahead.step_size", 26, 13,
-              "adaptive");
+              "lookahead.step_size = 0.1: not read by this case: it is read when the lookahead "
+              "integrator is fixed-step (and runs), and the case has \"cvodes-bdf\"");
   ExpectError(Edit(Edit(kPendulum, "name = \"cvodes-bdf\"", "name = \"euler\"\nstep_size = 0.5"),
                    "rtol = 1e-9\natol = 1e-11\nmax_steps = 5000\n", ""),  // euler reads none
               "lookahead.step_size", 26, 13, "step_size");
   ExpectError(Edit(kPendulum, "[2.0, 12.5]", "[2.0, 13]"), "analysis.error_window", 37, 16,
               "error_window");
-  ExpectError(Edit(kPendulum, "\"finite-difference\"", "\"analytic\""),
+  const std::string no_tolerances =
+      Edit(kPendulum, "rtol = 1e-9\natol = 1e-11\nmax_steps = 5000\n", "");
+  ExpectError(Edit(no_tolerances, "\"finite-difference\"", "\"analytic\""),
               "controller.derivative_method", 18, 21, "analytic");
-  ExpectError(Edit(kPendulum, "T = 0.2", "T = -1"), "controller.T", 15, 5, "must be > 0");
+  // With the lookahead's tolerances, which "analytic" (integrating nothing) would not read.
+  ExpectError(Edit(kPendulum, "\"finite-difference\"", "\"analytic\""), "lookahead.rtol", 26, 8,
+              "lookahead.rtol = 1e-09: not read by this case: it is read when the lookahead "
+              "integrator is adaptive (and runs), and the case has derivative_method "
+              "\"analytic\", which integrates nothing (from bad.toml:18:21, bad.toml:25:8)");
+  ExpectError(Edit(kPendulum, "T = 0.2", "T = -1"), "controller.T", 15, 5,
+              "controller.T = -1: must be a number > 0");
 }
 
 TEST(CaseFileTest, SyntaxErrorsAndUnreadableFiles) {
@@ -477,34 +498,43 @@ TEST(CaseFileTest, ControllerVariantsAreWrittenBackAndReadAsTheSame) {
 
 TEST(CaseFileTest, BadControllerVariantsAreRefusedAtTheirKey) {
   ExpectError(WithVariants("law = \"enhanced\"\n"), "controller.law", 19, 7,
-              "is not one of paper, feedforward");
+              "controller.law = \"enhanced\": must be one of paper, feedforward");
   ExpectError(WithVariants("newton = \"qr\"\n"), "controller.newton", 19, 10,
-              "is not one of lu, damped, pinv");
-  ExpectError(WithVariants("law = 1\n"), "controller.law", 19, 7, "wrong type");
+              "controller.newton = \"qr\": must be one of lu, damped, pinv");
+  ExpectError(WithVariants("law = 1\n"), "controller.law", 19, 7,
+              "controller.law = 1: must be one of paper, feedforward");
   // A damping or cut-off the Newton step does not read: refused, never ignored.
   ExpectError(WithVariants("newton_damping = 0.1\n"), "controller.newton_damping", 19, 18,
-              "given with newton = \"damped\" only (newton = \"lu\" has no damping)");
+              "controller.newton_damping = 0.1: not read by this case: it is read when "
+              "controller.newton = \"damped\", and the case has \"lu\"; drop it or change that");
   ExpectError(WithVariants("newton = \"pinv\"\nnewton_damping = 0.1\n"),
-              "controller.newton_damping", 20, 18, "newton = \"pinv\" has no damping");
+              "controller.newton_damping", 20, 18,
+              "it is read when controller.newton = \"damped\", and the case has \"pinv\" "
+              "(from bad.toml:19:10)");
   ExpectError(WithVariants("newton = \"damped\"\nnewton_cutoff = 0.1\n"),
-              "controller.newton_cutoff", 20, 17, "given with newton = \"pinv\" only");
+              "controller.newton_cutoff", 20, 17,
+              "it is read when controller.newton = \"pinv\", and the case has \"damped\"");
   ExpectError(Edit(WithVariants(), "newton_damping = 0.01", "newton_damping = 0"),
-              "controller.newton_damping", 21, 18, "must be > 0");
+              "controller.newton_damping", 21, 18,
+              "controller.newton_damping = 0: must be a number > 0");
   ExpectError(WithVariants("newton = \"pinv\"\nnewton_cutoff = 1\n"),
-              "controller.newton_cutoff", 20, 17, "must be in (0, 1)");
+              "controller.newton_cutoff", 20, 17,
+              "controller.newton_cutoff = 1: must be a number in (0, 1)");
   // Input limits: dimension, order, gamma, unknown and missing keys.
   ExpectError(Edit(WithVariants(), "lower = [-2.5]", "lower = [-2.5, 0]"),
               "controller.input_limits.lower", 23, 9, "wrong dimension: 2 entries; must be 1");
   ExpectError(Edit(WithVariants(), "upper = 1.5", "upper = -3"),
               "controller.input_limits.upper", 24, 9, "upper[0] = -3 must be > lower[0] = -2.5");
   ExpectError(Edit(WithVariants(), "gamma = 40", "gamma = -1"),
-              "controller.input_limits.gamma", 25, 9, "gamma must be > 0");
+              "controller.input_limits.gamma", 25, 9,
+              "controller.input_limits.gamma = -1: must be a number > 0");
   ExpectError(Edit(WithVariants(), "gamma = 40", "gama = 40"), "controller.input_limits.gama",
               25, 1, "the keys are: lower, upper, gamma");
   ExpectError(Edit(WithVariants(), "upper = 1.5\n", ""), "controller.input_limits.upper", 22, 1,
               "missing required key");
   ExpectError(Edit(WithVariants(), "lower = [-2.5]", "lower = [nan]"),
-              "controller.input_limits.lower[0]", 23, 10, "not a finite number");
+              "controller.input_limits.lower", 23, 9,
+              "controller.input_limits.lower = [nan]: must be a number or an array of numbers");
 }
 
 TEST(CaseFileTest, MemorylessPlantsRefuseTheControllerVariants) {
@@ -522,6 +552,159 @@ t_final = 1
   ExpectError(memoryless, "controller.law", 8, 7, "no lookahead");
   ExpectError(Edit(memoryless, "law = \"feedforward\"", "[controller.input_limits]\nlower = -1\nupper = 1"),
               "controller.input_limits", 8, 1, "not a setting of this case");
+}
+
+// The message of the refusal of ApplyCaseOverrides(file, overrides); "" when accepted.
+std::string OverrideRefusal(const CaseFile& file, const CaseOverrides& overrides) {
+  try {
+    ApplyCaseOverrides(file, overrides);
+  } catch (const std::invalid_argument& error) {
+    return error.what();
+  }
+  return "";
+}
+
+TEST(CaseFileTest, AFileKeyAnOverrideLeavesUnreadIsRefusedAtItsPosition) {
+  // A new integrator name replaces the file's settings of the old scheme: --lookahead-integrator
+  // rk4 over [lookahead] rtol (line 26) drops the tolerance, cvodes-bdf over step_count the
+  // step count; the overrides record the name.
+  const CaseFile pendulum = ParseCaseText(kPendulum, "p.toml");
+  CaseOverrides rk4;
+  rk4.Set("lookahead_integrator", SettingValue::Text("rk4"), "--lookahead-integrator");
+  EXPECT_EQ(OverrideRefusal(pendulum, rk4), "");
+  EXPECT_EQ(ApplyCaseOverrides(pendulum, rk4).closed_loop.lookahead.rtol, IntegratorConfig{}.rtol);
+  const CaseFile steps = ParseCaseText(
+      Edit(kPendulum, "name = \"cvodes-bdf\"\nrtol = 1e-9\natol = 1e-11\nmax_steps = 5000",
+           "name = \"rk4\"\nstep_count = 20"),
+      "s.toml");
+  CaseOverrides bdf;
+  bdf.Set("lookahead_integrator", SettingValue::Text("cvodes-bdf"), "--lookahead-integrator");
+  EXPECT_EQ(OverrideRefusal(steps, bdf), "");
+  EXPECT_FALSE(ApplyCaseOverrides(steps, bdf).closed_loop.lookahead.step_count);
+  // --newton lu over controller.newton_damping (line 21 of the variants' file).
+  const CaseFile damped = ParseCaseText(WithVariants(), "v.toml");
+  CaseOverrides lu;
+  lu.Set("newton", SettingValue::Text("lu"), "--newton");
+  EXPECT_NE(OverrideRefusal(damped, lu).find("v.toml:21:18: controller.newton_damping = 0.01: "
+                                            "not read by this case"),
+            std::string::npos)
+      << OverrideRefusal(damped, lu);
+  EXPECT_NE(OverrideRefusal(damped, lu).find("(from --newton)"), std::string::npos);
+  // An override of the same setting replaces the file's, which is then not refused.
+  CaseOverrides damping;
+  damping.Set("newton", SettingValue::Text("lu"), "--newton");
+  damping.Set("newton_damping", SettingValue::Number(0.1), "--newton-damping");
+  EXPECT_NE(OverrideRefusal(damped, damping).find("--newton-damping: controller.newton_damping = "
+                                                 "0.1: not read"),
+            std::string::npos)
+      << OverrideRefusal(damped, damping);
+  CaseOverrides still_damped;
+  still_damped.Set("newton", SettingValue::Text("damped"), "--newton");
+  EXPECT_EQ(OverrideRefusal(damped, still_damped), "");
+}
+
+TEST(CaseFileTest, TheFilesSettingsAreRecordedWithTheirPositions) {
+  const CaseFile file = ParseCaseText(kPendulum, "p.toml");
+  std::vector<std::string> names;
+  for (const GivenSetting& g : file.settings) {
+    EXPECT_EQ(g.layer, 0);
+    names.push_back(g.setting->name);
+    if (g.setting->name == "alpha") {
+      EXPECT_EQ(g.origin, "p.toml:16:9");
+      EXPECT_EQ(g.value.number, 8.0);
+    }
+  }
+  // Schema order; the analyses' own keys (target, T_range) are no settings.
+  EXPECT_EQ(names, (std::vector<std::string>{
+                       "T", "alpha", "preview", "derivative_method", "loop_integrator",
+                       "loop_step_size", "lookahead_integrator", "lookahead_rtol",
+                       "lookahead_atol", "lookahead_max_steps", "t_final", "output_step", "x0",
+                       "u0", "error_window"}));
+}
+
+TEST(CaseFileTest, AWrongTypeGetsTheSchemasText) {
+  try {
+    ParseCaseText(Edit(kPendulum, "alpha = 8", "alpha = \"abc\""), "bad.toml");
+    ADD_FAILURE() << "accepted";
+  } catch (const CaseFileError& error) {
+    EXPECT_EQ(std::string(error.what()),
+              "bad.toml:16:9: controller.alpha = \"abc\": must be a number > 0");
+    EXPECT_EQ(error.key(), "controller.alpha");
+  }
+  ExpectError(Edit(kPendulum, "alpha = 8", "alpha = -1"), "controller.alpha", 16, 9,
+              "controller.alpha = -1: must be a number > 0");
+  ExpectError(Edit(kPendulum, "max_steps = 5000", "max_steps = true"), "lookahead.max_steps", 28,
+              13, "lookahead.max_steps = true: must be an integer >= 1 and <= 1000000000");
+  ExpectError(Edit(kPendulum, "x0 = [0.1, -0.2]", "x0 = 0.1"), "simulation.x0", 32, 6,
+              "simulation.x0 = 0.1: must be an array of numbers");
+  ExpectError(Edit(kPendulum, "alpha = 8", "alpha_schedule = 2"), "controller.alpha_schedule", 16,
+              18, "must be a table of numbers {initial, final, ramp_time}");
+  ExpectError(Edit(kPendulum, "max_steps = 5000", "sensitivity_error_control = 1"),
+              "lookahead.sensitivity_error_control", 28, 29, "= 1: must be true or false");
+}
+
+// Settings of the file that exclude each other, a schedule its apply function refuses, a table
+// setting with a missing or unknown field: refused at the key.
+TEST(CaseFileTest, ExcludedPairsAndAppliedValuesAreRefusedAtTheKey) {
+  ExpectError(Edit(kPendulum, "alpha = 8",
+                   "alpha = 8\nalpha_schedule = { initial = 1, final = 8, ramp_time = 2 }"),
+              "controller.alpha_schedule", 17, 18,
+              "given with controller.alpha = 8 (bad.toml:16:9); give one, not both");
+  ExpectError(Edit(kPendulum, "step_size = 0.005", "step_size = 0.005\nstep_count = 2"),
+              "loop.step_count", 23, 14,
+              "given with loop.step_size = 0.005 (bad.toml:22:13); give one, not both");
+  ExpectError(Edit(kPendulum, "alpha = 8",
+                   "alpha_schedule = { initial = 0, final = 8, ramp_time = 2 }"),
+              "controller.alpha_schedule", 16, 18, "alpha0 = 0");
+  ExpectError(Edit(kPendulum, "alpha = 8", "alpha_schedule = { initial = 1, final = 8 }"),
+              "controller.alpha_schedule.ramp_time", 16, 18, "missing required key");
+  ExpectError(Edit(kPendulum, "alpha = 8",
+                   "alpha_schedule = { initial = 1, final = 8, ramp_time = 2, slope = 1 }"),
+              "controller.alpha_schedule.slope", 16, 59, "the keys are: initial, final, ramp_time");
+  // A step count replaces the paper's default step size rather than joining it.
+  const CaseFile counted =
+      ParseCaseText(Edit(kPendulum, "step_size = 0.005", "step_count = 4"), "c.toml");
+  EXPECT_EQ(counted.closed_loop.loop.step_count, 4);
+  EXPECT_FALSE(counted.closed_loop.loop.step_size.has_value());
+}
+
+// The vector settings' sizes come from the plant the file describes: a user's LTI plant with 3
+// states and 2 inputs (no shipped plant has these), x0 of 3, u0 and the box of 2 (a number
+// filling the box's bound for every input).
+TEST(CaseFileTest, VectorSettingsHaveThePlantsDimensions) {
+  const std::string text = R"([plant]
+type = "lti"
+A = [[0, 1, 0], [0, 0, 1], [-1, -2, -3]]
+B = [[0, 0], [1, 0], [0, 1]]
+C = [[1, 0, 0], [0, 1, 0]]
+[reference]
+type = "constant"
+value = [0.5, 0]
+[controller]
+T = 0.5
+newton = "damped"
+[controller.input_limits]
+lower = -3
+upper = [3, 4]
+[simulation]
+t_final = 2
+x0 = [0.1, 0, 0]
+u0 = [0.5, -0.5]
+)";
+  const ClosedLoopCase c = ParseCaseText(text, "user.toml").closed_loop;
+  EXPECT_EQ(c.x0, Vector::Constant(3, 0.0) + Vector::Unit(3, 0) * 0.1);
+  EXPECT_EQ(c.u0.size(), 2);
+  EXPECT_EQ(c.input_limits.lower, Vector::Constant(2, -3.0));
+  EXPECT_EQ(c.input_limits.upper(1), 4.0);
+  EXPECT_EQ(c.newton.method, NewtonStepConfig::Method::kDamped);
+  ExpectError(Edit(text, "x0 = [0.1, 0, 0]", "x0 = [0.1, 0]"), "simulation.x0", 17, 6,
+              "simulation.x0 = [0.1, 0]: wrong dimension: 2 entries; must be 3");
+  ExpectError(Edit(text, "u0 = [0.5, -0.5]", "u0 = 0.5"), "simulation.u0", 18, 6,
+              "simulation.u0 = 0.5: must be an array of numbers");
+  ExpectError(Edit(text, "upper = [3, 4]", "upper = [3, 4, 5]"), "controller.input_limits.upper",
+              14, 9, "wrong dimension: 3 entries; must be 2");
+  ExpectError(Edit(text, "u0 = [0.5, -0.5]", "u0 = [0.5, -3.5]"), "simulation.u0", 18, 6,
+              "u0[1]");  // outside the box: ValidateClosedLoopCase, at the key
 }
 
 }  // namespace

@@ -5,7 +5,7 @@
 // mean_abs_error, max_abs_output, final_output, final_state, diverged, divergence_time,
 // peak_abs_input, peak_abs_input_rate) and the params that define the run (plant, T, alpha,
 // alpha0, ramp_time, preview, loop_integrator, dt, lookahead_integrator, lookahead_steps,
-// sensitivity_method, t_final, output_step, x0, u0). Numbers agree within
+// derivative_method, t_final, output_step, x0, u0). Numbers agree within
 // REL_TOL * max(|a|, |b|) (both null, or equal, passes), everything else exactly. Prints each
 // difference; exits 0 when all agree, 1 otherwise, 2 on unreadable input.
 #include <cmath>
@@ -77,7 +77,7 @@ int main(int argc, char** argv) {
   }
   for (const char* key : {"plant", "T", "alpha", "alpha0", "ramp_time", "preview",
                           "loop_integrator", "dt", "lookahead_integrator", "lookahead_steps",
-                          "sensitivity_method", "t_final", "output_step", "x0", "u0"}) {
+                          "derivative_method", "t_final", "output_step", "x0", "u0"}) {
     const json& params = study_case->at("params");
     const json missing;
     Compare(params.contains(key) ? params.at(key) : missing,

@@ -121,27 +121,27 @@ sed 's/^\[lookahead\].*/&\nrtol = 1e-6/; /^\[lookahead\]/,/^\[/ s/^name = .*/nam
   "$alpha8" > rk4_rtol.toml
 grep -q '^rtol = 1e-6' rk4_rtol.toml && grep -q '^name = "rk4"' rk4_rtol.toml ||
   fail "rk4_rtol: the test's case file was not made: $(cat rk4_rtol.toml)"
-expect_refused rk4_rtol "lookahead.rtol: 1e-06: the fixed-step integrator rk4" track rk4_rtol.toml
+expect_refused rk4_rtol "rk4_rtol.toml:26:8: lookahead.rtol = 1e-06: not read by this case: it is read when the lookahead integrator is adaptive (and runs), and the case has \"rk4\"" track rk4_rtol.toml
 sed '/^rtol = 1e-6/d' rk4_rtol.toml > rk4.toml
-expect_refused sweep_rtol "--rtol 1e+12" sweep "$alpha8" --rtol 1e12 --grid controller.alpha=1,2
-expect_refused sweep_atol "--atol 1e+12" sweep "$alpha8" --atol 1e12 --grid controller.alpha=1,2
+expect_refused sweep_rtol "--rtol: rtol = 1e+12: not read" sweep "$alpha8" --rtol 1e12 --grid controller.alpha=1,2
+expect_refused sweep_atol "--atol: atol = 1e+12: not read" sweep "$alpha8" --atol 1e12 --grid controller.alpha=1,2
 expect_refused grid_rtol "lookahead.rtol" sweep rk4.toml --grid lookahead.rtol=1e-6,1e-8
 sed 's/^\[lookahead\].*/&\nmax_steps = 5000/' rk4.toml > rk4_max_steps.toml
-expect_refused rk4_max_steps "lookahead.max_steps: 5000: the fixed-step integrator rk4" \
+expect_refused rk4_max_steps "lookahead.max_steps = 5000: not read by this case: it is read when the lookahead integrator is adaptive" \
   track rk4_max_steps.toml
 sed 's/^\[lookahead\].*/&\nsensitivity_error_control = false/' rk4.toml > rk4_control.toml
-expect_refused rk4_control "lookahead.sensitivity_error_control: false: the fixed-step" \
+expect_refused rk4_control "lookahead.sensitivity_error_control = false: not read by this case" \
   track rk4_control.toml
 expect_refused grid_max_steps "lookahead.max_steps" sweep rk4.toml --grid lookahead.max_steps=10,20
 # A grid over the integrators' names with --rtol: the point that runs fixed-step schemes only
 # (the file's euler loop with an rk4 lookahead) is refused up front, named.
 sed '/^step_count = 100/d' "$alpha8" > lookahead_steps_unset.toml
-expect_refused sweep_rtol_point "Invalid grid point lookahead.integrator=rk4: rtol = 1e-06" \
+expect_refused sweep_rtol_point "Invalid grid point lookahead.integrator=rk4: --rtol: rtol = 1e-06: not read" \
   sweep lookahead_steps_unset.toml --rtol 1e-6 --grid lookahead.integrator=cvodes-bdf,rk4
-expect_refused sweep_rtol_zip "Invalid grid point lookahead.integrator=euler: rtol = 1e-06" \
+expect_refused sweep_rtol_zip "Invalid grid point lookahead.integrator=euler controller.alpha=1: --rtol: rtol = 1e-06: not read" \
   sweep lookahead_steps_unset.toml --rtol 1e-6 --zip \
   --grid lookahead.integrator=cvodes-bdf,euler --grid controller.alpha=1,2
-expect_refused grid_seed "measurement_noise.seed = 1" sweep "$alpha8" --grid noise.seed=1,2
+expect_refused grid_seed "Invalid grid point noise.seed=1: noise_seed = 1: not read by this case: it is read when simulation.sample_period is set" sweep "$alpha8" --grid noise.seed=1,2
 expect_refused sweep_threads "--threads 1000000000" sweep "$alpha8" --threads 1000000000 \
   --grid controller.alpha=1,2
 limits="$cases/pendulum_feedforward_limits.toml"

@@ -49,12 +49,17 @@ expect_usage() {  # name, expected fragment of stderr, program and arguments
   grep -qF -e "$words" "$scratch/$name.stderr" || fail "$name: stderr lacks '$words': $(cat "$scratch/$name.stderr")"
   [ ! -e "$scratch/$name" ] || fail "$name: wrote $scratch/$name"
 }
-expect_usage T_flag "--T: controller.kind = \"nmpc\" has no Newton-flow controller" \
+expect_usage T_flag "--T: controller.T = 1: controller.kind = \"nmpc\" has no Newton-flow controller" \
   "$bin/track" "$case_file" --T 1
-expect_usage law_flag "--law feedforward: controller.kind = \"nmpc\"" \
+expect_usage law_flag "--law: controller.law = \"feedforward\": controller.kind = \"nmpc\"" \
   "$bin/track" "$case_file" --law feedforward
-expect_usage adaptive_lookahead "lookahead.name: \"cvodes-bdf\": the NMPC's shooting intervals need a fixed-step scheme" \
+# An adaptive lookahead's name replaces the file's step_size (the old scheme's setting): the
+# NMPC's own reason refuses it, with and without the key.
+expect_usage adaptive_lookahead_step "lookahead.name: \"cvodes-bdf\": the NMPC's shooting intervals need a fixed-step scheme" \
   "$bin/track" "$case_file" --lookahead-integrator cvodes-bdf
+sed '/^step_size = 0.01$/d' "$case_file" > "$scratch/no_step.toml"
+expect_usage adaptive_lookahead "lookahead.name: \"cvodes-bdf\": the NMPC's shooting intervals need a fixed-step scheme" \
+  "$bin/track" "$scratch/no_step.toml" --lookahead-integrator cvodes-bdf
 expect_usage boundary "controller.kind: \"nmpc\": this program analyses the Newton-flow loop" \
   "$bin/boundary" "$case_file"
 expect_usage compare "controller.kind: \"nmpc\": this program analyses the Newton-flow loop" \

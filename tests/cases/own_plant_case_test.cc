@@ -150,7 +150,7 @@ TEST(OwnPlantCaseTest, BoundaryAgreesWithTheCompiledPlantAndTheEigenvalues) {
   spec.equilibrium = Equilibrium{(Vector(2) << 0.64, 1.0).finished(), Vector::Constant(1, 0.4)};
   spec.alpha = 1.0;
   spec.loops = {{"continuous", 0.0}, {"euler", 0.01}};
-  spec.lookahead = {c.lookahead, c.sensitivity};
+  spec.lookahead = {c.lookahead, c.derivative_method};
   spec.T_range = {0.05, 10.0, 60, true};  // boundary --quick: 60 points
   const std::vector<CaseBoundaryRow> rows = FindCaseBoundaries(spec);
   ClosedLoopStabilityAnalyzer analyzer(*spec.plant, *spec.equilibrium, spec.lookahead);

@@ -23,6 +23,7 @@ builds the two-tanks controller and demo on its own; the float controller of the
 measured against the double one (its deviation printed, bounded by 1e-3 relative).
 """
 import csv
+import math
 import glob
 import os
 import re
@@ -61,8 +62,8 @@ def demo_samples(exe):
     result = run([exe])
     rows = [list(map(float, line.split()[1:])) for line in result.stdout.splitlines()
             if line.startswith("sample ")]
-    metrics = dict(line.split()[1:3] for line in result.stdout.splitlines()
-                   if line.startswith("metric "))
+    metrics = {line.split()[1]: line.split()[2:] for line in result.stdout.splitlines()
+               if line.startswith("metric ")}
     return rows, metrics
 
 
@@ -100,6 +101,70 @@ def compare(name, generated, library, tolerance=1e-12):
             worst = max(worst, abs(a[j] - b[j]) / bound)
     if worst > tolerance:
         failures.append(f"{name}: largest relative difference {worst:.3g} > {tolerance:g}")
+    return worst
+
+
+# The demo's metrics against track's summary.json, every one track reports for the case.
+SCALARS = ["error_integral", "mean_abs_error", "max_abs_error", "max_abs_output",
+           "peak_abs_input", "peak_abs_input_rate", "input_limit_violation"]
+VECTORS = ["final_output", "final_state"]
+
+
+def compare_metrics(name, demo, track, k, newton, tolerance=1e-12):
+    """Each metric to 1e-12 relative (the samples they are computed from agree to that), except
+    min_reciprocal_condition for LU with k >= 2: the library takes Eigen's estimate of
+    1/(|A|_1 |A^-1|_1), the generated code the exact value; the estimate bounds |A^-1|_1 from
+    below, so the library's value is >= the exact one, and checked to be within 1e-12 of it or
+    above. A value the library leaves null is NaN (or inf) in the demo."""
+    worst = 0.0
+
+    def number(text):
+        return float(text)
+
+    def check(metric, mine, theirs, scale):
+        nonlocal worst
+        if theirs is None:
+            if not (math.isnan(mine) or math.isinf(mine)):
+                failures.append(f"{name}: {metric} {mine} from the demo, null from track")
+            return
+        if mine == theirs:
+            return
+        difference = abs(mine - theirs) / max(scale, 1e-300)
+        worst = max(worst, difference)
+        if not difference <= tolerance:
+            failures.append(f"{name}: {metric} {mine!r} from the demo, {theirs!r} from track")
+
+    missing = [m for m in SCALARS + VECTORS + ["min_reciprocal_condition", "status",
+                                               "diverged", "divergence_time"] if m not in demo]
+    if missing:
+        failures.append(f"{name}: the demo printed no {missing}")
+        return float("inf")
+    for metric in SCALARS:
+        theirs = track[metric]
+        # The violation is a difference of inputs: relative to the inputs' size.
+        scale = abs(theirs or 0.0) if metric != "input_limit_violation" else track["peak_abs_input"]
+        check(metric, number(demo[metric][0]), theirs, scale)
+    for metric in VECTORS:
+        mine = [number(v) for v in demo[metric]]
+        if len(mine) != len(track[metric]):
+            failures.append(f"{name}: {metric} has {len(mine)} entries, track {len(track[metric])}")
+            continue
+        scale = max(abs(v) for v in track[metric])
+        for a, b in zip(mine, track[metric]):
+            check(metric, a, b, scale)
+    mine, theirs = number(demo["min_reciprocal_condition"][0]), track["min_reciprocal_condition"]
+    if k >= 2 and newton == "lu" and theirs is not None:
+        if mine > theirs:  # the estimate is at or above the exact value
+            check("min_reciprocal_condition", mine, theirs, theirs)
+        print(f"rcond    {name}: exact {mine:.6g}, Eigen's estimate {theirs:.6g}")
+    else:
+        check("min_reciprocal_condition", mine, theirs, abs(theirs or 0.0))
+    if demo["status"][0] != track["status"]:
+        failures.append(f"{name}: status {demo['status'][0]} from the demo, {track['status']} "
+                        "from track")
+    if (demo["diverged"][0] == "1") != track["diverged"]:
+        failures.append(f"{name}: diverged {demo['diverged'][0]}, track {track['diverged']}")
+    check("divergence_time", number(demo["divergence_time"][0]), track["divergence_time"], 1.0)
     return worst
 
 
@@ -148,10 +213,10 @@ def check_case(case, refused_at):
         return None
     worst = compare(name, generated, library)
     track = json.load(open(os.path.join(out + "_track", "summary.json")))
-    integral = track["cases"][0]["metrics"]["error_integral"]
-    if abs(float(metrics["error_integral"]) - integral) > 1e-10 * max(1.0, abs(integral)):
-        failures.append(f"{name}: demo error integral {metrics['error_integral']}, track {integral}")
-    print(f"agrees   {name}: {len(generated)} samples, largest relative difference {worst:.2e}")
+    metric_worst = compare_metrics(name, metrics, track["cases"][0]["metrics"], k,
+                                   track["cases"][0]["params"]["newton"])
+    print(f"agrees   {name}: {len(generated)} samples, largest relative difference {worst:.2e}, "
+          f"metrics {metric_worst:.2e}")
     return out, prefix, generated
 
 

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "lookahead/codegen/controller_c_source.h"
@@ -69,12 +70,14 @@ double LargestRelativeDifference(const std::vector<std::vector<double>>& generat
 // in C where the library calls Eigen. Over 2 s of a stable flight that stays at 1e-12.
 constexpr double kAgreement = 1e-12;
 
-void ExpectFlightAgrees(QuadrotorPath path, const std::string& name) {
+void ExpectFlightAgrees(QuadrotorPath path, const std::string& name,
+                        std::optional<NewtonStepConfig> newton = std::nullopt) {
   QuadrotorPathSettings settings;
   settings.path = path;
   settings.t_final = 2.0;
   settings.window_start = 0.5;
-  const ClosedLoopCase spec = QuadrotorPathCase(settings);
+  ClosedLoopCase spec = QuadrotorPathCase(settings);
+  if (newton) spec.newton = *newton;
   const ClosedLoopCaseRun run = RunClosedLoopCase(spec);
   ASSERT_FALSE(run.metrics.diverged);
   const auto generated = RunGeneratedDemo(spec, name);
@@ -91,6 +94,15 @@ TEST(GeneratedControllerTest, TheQuadrotorCircleAgreesWithTheLibrary) {
 
 TEST(GeneratedControllerTest, TheQuadrotorFigureEightAgreesWithTheLibrary) {
   ExpectFlightAgrees(QuadrotorPath::kFigureEight, "quad_eight");
+}
+
+// Damped least squares with k = 4: the generated one-sided Jacobi SVD against Eigen's
+// two-sided JacobiSVD in the library, the same formula d = V diag(s / (s^2 + lambda^2)) U^T b.
+TEST(GeneratedControllerTest, TheQuadrotorWithDampedStepsAgreesWithTheLibrary) {
+  NewtonStepConfig damped;
+  damped.method = NewtonStepConfig::Method::kDamped;
+  damped.damping = 0.05;
+  ExpectFlightAgrees(QuadrotorPath::kFigureEight, "quad_damped", damped);
 }
 
 std::string RefusedKey(const ClosedLoopCase& spec) {
@@ -110,14 +122,14 @@ TEST(GeneratedControllerTest, WhatItDoesNotGenerateIsRefusedByKey) {
   c.lookahead.name = "cvodes-bdf";
   EXPECT_EQ(RefusedKey(c), "lookahead.name");
   c = quadrotor;
-  c.sensitivity = "finite-difference";
+  c.derivative_method = "finite-difference";
   EXPECT_EQ(RefusedKey(c), "controller.derivative_method");
   c = quadrotor;
   c.loop.name = "odeint-rk4";
   EXPECT_EQ(RefusedKey(c), "loop.name");
   c = quadrotor;
   c.newton.method = NewtonStepConfig::Method::kDamped;
-  EXPECT_EQ(RefusedKey(c), "controller.newton");  // k = 4 > 2
+  EXPECT_EQ(RefusedKey(c), "");  // any k
   c = quadrotor;
   c.newton.method = NewtonStepConfig::Method::kPseudoInverse;
   EXPECT_EQ(RefusedKey(c), "controller.newton");  // k = 4 > 1

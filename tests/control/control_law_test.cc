@@ -53,7 +53,7 @@ ClosedLoopCase FeedforwardCase(std::shared_ptr<const Reference> reference, Contr
   c.reference = std::move(reference);
   c.T = kT;
   c.gain = GainSchedule(kAlpha);
-  c.sensitivity = "analytic";
+  c.derivative_method = "analytic";
   c.law = law;
   c.t_final = 4.0;
   c.error_window = {0.0, 4.0};

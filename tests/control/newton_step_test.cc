@@ -136,7 +136,7 @@ ClosedLoopCase SingularCase(NewtonStepConfig::Method method) {
   c.plant = std::make_shared<const LtiPlant>(A, B, C);
   c.reference = std::make_shared<const ConstantReference>((Vector(2) << 1.0, 0.0).finished());
   c.T = 1.0;
-  c.sensitivity = "analytic";
+  c.derivative_method = "analytic";
   c.newton.method = method;
   c.x0 = (Vector(2) << 0.0, 0.5).finished();
   return c;  // alpha = 1, Euler loop dt = 0.01, 10 s

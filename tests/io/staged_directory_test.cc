@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <csignal>
 #include <chrono>
 #include <thread>
 #include <fstream>
@@ -188,6 +189,24 @@ TEST(StagedDirectoryTest, RemoveAllStagedDirectoriesCleansUpLiveStages) {
   std::ofstream(stage.path() / ".figure.gp.tmp.1.1") << "partial";
   RemoveAllStagedDirectories();
   EXPECT_TRUE(DirectoryEntries(dir.path()).empty());
+}
+
+// SIGTERM after RemoveStagedDirectoriesOnInterrupt: the staged files and the lock are removed,
+// the message names the program, and the process exits with 128 + 15.
+void StageThenInterrupt(const std::filesystem::path& target) {
+  StagedDirectory stage(target, "demo");
+  std::ofstream(stage.path() / "a.csv") << "partial";
+  RemoveStagedDirectoriesOnInterrupt("demo");
+  std::raise(SIGTERM);
+  for (;;) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+}
+
+TEST(StagedDirectoryDeathTest, AnInterruptRemovesTheStagesAndExits128PlusTheSignal) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  ScratchDirectory dir;
+  EXPECT_EXIT(StageThenInterrupt(dir.path() / "out"), ::testing::ExitedWithCode(143),
+              "demo: interrupted by SIGTERM; the outputs of this run were removed");
+  EXPECT_TRUE(DirectoryEntries(dir.path()).empty()) << "no staging directory or lock left";
 }
 
 }  // namespace

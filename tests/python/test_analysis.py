@@ -41,6 +41,8 @@ def test_boundary_in_alpha_of_the_position_example():
         alpha_range=lookahead.BoundaryRange(0.05, 5.0, 80, True),
         loops=[("continuous", 0.0)], sensitivity="analytic")
     assert abs(rows[0]["alpha_star"][0] - (a + 1.0 / T)) <= 1e-9
+    # The row's keys are summary.json's: the keyword sensitivity is recorded as derivative_method.
+    assert rows[0]["derivative_method"] == "analytic" and "sensitivity_method" not in rows[0]
 
 
 def test_bad_boundary_settings_name_the_field(pendulum):

@@ -84,18 +84,68 @@ def test_a_bad_file_raises_case_file_error_at_its_line(tmp_path):
     assert str(error).startswith(f"{path}:3:")
 
 
-@pytest.mark.parametrize("kwargs, message", [
-    (dict(lookahead_steps=10**12), r"^lookahead_steps = 1000000000000 is out of range; must be an "
-                                   r"integer in \[1, 2147483647\]$"),
-    (dict(lookahead_steps=2.5), r"^lookahead_steps = 2.5 is a float"),
-    (dict(T=math.nan), r"^T = nan; must be a number, not NaN$"),
-    (dict(alpha=1j), r"^alpha = 1j is complex"),
-    (dict(dt=True), r"^dt = True is a bool"),
+@pytest.mark.parametrize("kwargs, error, message", [
+    (dict(lookahead_steps=10**12), ValueError,
+     r"^keyword lookahead_steps: lookahead.step_count = 1000000000000: must be an integer >= 1 "
+     r"and <= 1000000$"),
+    (dict(lookahead_steps=2.5), TypeError,
+     r"^keyword lookahead_steps: lookahead.step_count = 2.5: must be an integer >= 1"),
+    (dict(T=math.nan), ValueError, r"^keyword T: controller.T = nan: must be a number > 0$"),
+    (dict(alpha=-1.0), ValueError, r"^keyword alpha: controller.alpha = -1: must be a number > 0$"),
+    (dict(alpha="abc"), TypeError,
+     r"^keyword alpha: controller.alpha = 'abc': must be a number > 0$"),
+    (dict(alpha=1j), TypeError, r"^keyword alpha: controller.alpha = 1j: must be a number > 0$"),
+    (dict(dt=True), TypeError, r"^keyword dt: dt = True: must be a number > 0$"),
+    (dict(law="fast"), ValueError,
+     r"^keyword law: controller.law = \"fast\": must be one of paper, feedforward$"),
+    (dict(alhpa=2.0), TypeError, r"^run_case: unknown keyword 'alhpa'; the keywords are T, alpha, "),
 ])
-def test_run_case_number_keywords_are_refused_by_name(kwargs, message):
+def test_run_case_keywords_are_refused_with_the_schemas_text(kwargs, error, message):
+    # A value of the wrong Python type: TypeError; a bad value: ValueError; each with the
+    # settings schema's text (the one a flag, a case-file key and a sweep point give).
     case = os.path.join(CASES, "pendulum_sine_T0.15_alpha20_preview_ahead.toml")
-    with pytest.raises(ValueError, match=message):
+    with pytest.raises(error, match=message) as raised:
         lookahead.run_case(case, **kwargs)
+    assert type(raised.value) is error
+
+
+def test_the_controller_variants_reach_run_case(tmp_path):
+    # law, newton, newton_damping, input_limits, barrier_gamma: keywords of the schema, each
+    # honoured (recorded in the case JSON) or refused when the case would not read it.
+    path = os.path.join(CASES, "pendulum_sine_T0.15_alpha20_preview_ahead.toml")
+    text = open(path).read().replace("t_final = 35.0", "t_final = 1.0")
+    short = tmp_path / "short.toml"
+    short.write_text(re.sub(r"(?m)^(lyapunov_window|error_window) = .*$", "", text))
+    run = lookahead.run_case(short, law="feedforward", newton="damped", newton_damping=0.01,
+                             input_limits="3", barrier_gamma=10.0)
+    params = run.to_json()["params"]
+    assert (params["law"], params["newton"], params["newton_damping"]) == ("feedforward",
+                                                                           "damped", 0.01)
+    assert params["barrier_gamma"] == 10.0 and "3" in params["input_limits"]
+    with pytest.raises(ValueError, match=r"^keyword newton_damping: controller.newton_damping = "
+                                         r"0.01: not read by this case: it is read when "
+                                         r"controller.newton = \"damped\""):
+        lookahead.run_case(short, newton_damping=0.01)
+    with pytest.raises(ValueError, match=r"^keyword barrier_gamma: controller.input_limits.gamma"
+                                         r" = 10: not read by this case"):
+        lookahead.run_case(short, barrier_gamma=10.0)
+
+
+def test_case_settings_is_the_schema_and_run_case_documents_every_keyword():
+    settings = lookahead.case_settings()
+    names = [s["name"] for s in settings]
+    assert len(names) == len(set(names)) and "alpha" in names and "newton_damping" in names
+    alpha = next(s for s in settings if s["name"] == "alpha")
+    assert (alpha["file_key"], alpha["flag"], alpha["python"], alpha["type"], alpha["range"],
+            alpha["unit"]) == ("controller.alpha", "--alpha", "alpha", "real", "> 0", "1/s")
+    assert set(alpha) == {"name", "file_key", "flag", "python", "sweep_key", "type", "range",
+                          "unit", "default", "default_source", "applies_to", "read_when",
+                          "excludes", "help"}
+    doc = lookahead.run_case.__doc__
+    for s in settings:
+        if s["python"]:
+            assert f"\n  {s['python']}: {s['type']}" in doc, s["python"]
+            assert s["help"] in doc
 
 
 def test_a_tolerance_no_integrator_reads_is_refused_by_name():
@@ -117,11 +167,34 @@ def test_a_tolerance_no_integrator_reads_is_refused_by_name():
     with pytest.raises(ValueError, match=r"max_steps = 50; must be unset"):
         config.validate()
     case = os.path.join(CASES, "pendulum_sine_T0.15_alpha20_preview_ahead.toml")
-    with pytest.raises(ValueError, match=r"^rtol = 1e-06: every integrator of this run is "
-                                         r"fixed-step \(euler, euler\)"):
+    with pytest.raises(ValueError, match=r"^keyword rtol: rtol = 1e-06: not read by this case: "
+                                         r"it is read when the loop or the lookahead integrator "
+                                         r"is adaptive, and the case has loop \"euler\" and "
+                                         r"lookahead \"euler\""):
         lookahead.run_case(case, rtol=1e-6)
-    with pytest.raises(ValueError, match=r"^atol = 1e-09: every integrator"):
+    with pytest.raises(ValueError, match=r"^keyword atol: atol = 1e-09: not read by this case"):
         lookahead.run_case(case, atol=1e-9)
+
+
+def test_a_case_reads_back_under_the_summary_names_and_defaults(tmp_path, pendulum, target):
+    """Case.derivative_method (the summary's params.derivative_method, the flag --sensitivity)
+    and an unset error window: the whole run, [0, t_final], as in simulate()."""
+    text = open(os.path.join(CASES, "pendulum_sine_T0.15_alpha20_preview_ahead.toml")).read()
+    path = tmp_path / "whole_run.toml"
+    text = re.sub(r"(?m)^(error|lyapunov)_window = .*$", "", text)
+    path.write_text(re.sub(r"(?m)^T = 0.15$", 'T = 0.15\nderivative_method = "finite-difference"',
+                           text))
+    case = lookahead.load_case(path)
+    assert case.derivative_method == "finite-difference"
+    assert not hasattr(case, "sensitivity")
+    assert case.t_final == 35.0 and list(case.error_window) == [0.0, 35.0]
+    assert list(lookahead.run_case(case, T=0.5).metrics.error_window) == [0.0, 35.0]
+    assert list(lookahead.simulate(pendulum, target, T=0.5, t_final=20.0).metrics.error_window) \
+        == [0.0, 20.0]
+    controller = lookahead.NewtonFlowController(pendulum, target, T=0.5,
+                                                sensitivity="finite-difference")
+    assert controller.derivative_method == "finite-difference"
+    assert not hasattr(controller, "sensitivity")
 
 
 def test_a_failed_solve_and_an_unstable_loop_end_with_different_statuses(tmp_path):

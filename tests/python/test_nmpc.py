@@ -77,3 +77,11 @@ def test_bad_settings_are_refused_by_name(pendulum, target):
         nmpc(pendulum, target, horizon_steps="ten")
     with pytest.raises(ValueError, match="T: controller.kind"):
         lookahead.run_case(os.path.join(CASES, "nmpc_pendulum_sine.toml"), T=1.0)
+    # Every Newton-flow controller keyword of the schema, not a hand-kept list: the NMPC would
+    # not read it.
+    for keyword, value in [("law", "feedforward"), ("newton", "damped"), ("alpha_schedule",
+                           {"initial": 1.0, "final": 2.0, "ramp_time": 1.0}),
+                           ("barrier_gamma", 10.0), ("sensitivity", "analytic")]:
+        with pytest.raises(ValueError, match=rf"^keyword {keyword}: controller\.[a-z_.]+: "
+                                             r"controller.kind = \"nmpc\" has no Newton-flow"):
+            lookahead.run_case(os.path.join(CASES, "nmpc_pendulum_sine.toml"), **{keyword: value})

@@ -14,6 +14,7 @@
 #include "lookahead/control/constant_reference.h"
 #include "lookahead/reporting/closed_loop_case_report.h"
 #include "lookahead/simulation/closed_loop_case.h"
+#include "test_utilities/duffing_case.h"
 #include "test_utilities/duffing_plant.h"
 #include "test_utilities/expect_invalid_argument.h"
 #include "test_utilities/vector_literal.h"
@@ -21,16 +22,7 @@
 namespace lookahead {
 namespace {
 
-ClosedLoopCase DuffingOverridesCase() {
-  ClosedLoopCase c;
-  c.label = "duffing, T = 0.5";
-  c.plant = std::make_shared<test::DuffingPlant>();
-  c.reference = std::make_shared<ConstantReference>(test::V({0.3}));
-  c.T = 0.5;
-  c.t_final = 2.0;
-  c.error_window = {0.0, 2.0};
-  return c;
-}
+ClosedLoopCase DuffingOverridesCase() { return test::DuffingTrackingCase("duffing, T = 0.5"); }
 
 TEST(ApplyCaseOverridesTest, NoOverrideLeavesTheCaseAsItWas) {
   const ClosedLoopCase c = DuffingOverridesCase();
@@ -45,12 +37,12 @@ TEST(ApplyCaseOverridesTest, NoOverrideLeavesTheCaseAsItWas) {
 
 TEST(ApplyCaseOverridesTest, EachOverrideReplacesItsSetting) {
   CaseOverrides o;
-  o.T = 0.2;
-  o.alpha = 8.0;
-  o.dt = 0.005;
-  o.lookahead_steps = 40;
-  o.preview = "t";
-  o.sensitivity = "finite-difference";
+  o.Set("T", SettingValue::Number(0.2));
+  o.Set("alpha", SettingValue::Number(8.0));
+  o.Set("dt", SettingValue::Number(0.005));
+  o.Set("lookahead_steps", SettingValue::Number(40));
+  o.Set("preview", SettingValue::Text("t"));
+  o.Set("derivative_method", SettingValue::Text("finite-difference"));
   const ClosedLoopCase c = ApplyCaseOverrides(DuffingOverridesCase(), o);
   EXPECT_EQ(c.T, 0.2);
   EXPECT_TRUE(c.gain.is_constant());
@@ -60,7 +52,7 @@ TEST(ApplyCaseOverridesTest, EachOverrideReplacesItsSetting) {
   EXPECT_EQ(c.lookahead.step_count, 40);
   EXPECT_FALSE(c.lookahead.step_size);
   EXPECT_EQ(c.preview, ControllerConfig::ReferencePreview::kCurrent);
-  EXPECT_EQ(c.sensitivity, "finite-difference");
+  EXPECT_EQ(c.derivative_method, "finite-difference");
   EXPECT_EQ(c.label, "duffing, T = 0.5");  // marking the label is the case file's
   EXPECT_NO_THROW(ValidateClosedLoopCase(c));
 }
@@ -70,7 +62,7 @@ TEST(ApplyCaseOverridesTest, DtOfASampledDataCaseIsItsSamplePeriod) {
   ClosedLoopCase sampled = DuffingOverridesCase();
   sampled.sample_period = 0.1;
   CaseOverrides o;
-  o.dt = 0.05;
+  o.Set("dt", SettingValue::Number(0.05));
   const ClosedLoopCase c = ApplyCaseOverrides(sampled, o);
   EXPECT_EQ(c.sample_period, 0.05);
   EXPECT_EQ(c.loop.step_size, sampled.loop.step_size);
@@ -81,9 +73,9 @@ TEST(ApplyCaseOverridesTest, DtOfASampledDataCaseIsItsSamplePeriod) {
 // max_steps and sensitivity_error_control).
 TEST(ApplyCaseOverridesTest, TolerancesGoToTheAdaptiveSchemesOnly) {
   CaseOverrides o;
-  o.loop_integrator = "cvodes-bdf";
-  o.rtol = 1e-6;
-  o.atol = 1e-9;
+  o.Set("loop_integrator", SettingValue::Text("cvodes-bdf"));
+  o.Set("rtol", SettingValue::Number(1e-6));
+  o.Set("atol", SettingValue::Number(1e-9));
   const ClosedLoopCase c = ApplyCaseOverrides(DuffingOverridesCase(), o);
   EXPECT_EQ(c.loop.rtol, 1e-6);
   EXPECT_EQ(c.loop.atol, 1e-9);
@@ -91,7 +83,7 @@ TEST(ApplyCaseOverridesTest, TolerancesGoToTheAdaptiveSchemesOnly) {
   EXPECT_EQ(c.lookahead.rtol, IntegratorConfig{}.rtol);  // euler reads none
   EXPECT_EQ(c.lookahead.atol, IntegratorConfig{}.atol);
   EXPECT_NO_THROW(ValidateClosedLoopCase(c));
-  EXPECT_NO_THROW(RequireToleranceOverridesRead(o, IntegratorsRunBy(c)));
+  EXPECT_NO_THROW(RequireSettingsRead(c, o.given()));
 
   ClosedLoopCase adaptive = DuffingOverridesCase();
   adaptive.loop.name = "odeint-dopri5";
@@ -101,7 +93,7 @@ TEST(ApplyCaseOverridesTest, TolerancesGoToTheAdaptiveSchemesOnly) {
   adaptive.loop.max_steps = 500;
   adaptive.loop.sensitivity_error_control = false;
   CaseOverrides fixed;
-  fixed.loop_integrator = "rk4";
+  fixed.Set("loop_integrator", SettingValue::Text("rk4"));
   const ClosedLoopCase back = ApplyCaseOverrides(adaptive, fixed);
   EXPECT_EQ(back.loop.rtol, IntegratorConfig{}.rtol);
   EXPECT_EQ(back.loop.atol, IntegratorConfig{}.atol);
@@ -112,31 +104,37 @@ TEST(ApplyCaseOverridesTest, TolerancesGoToTheAdaptiveSchemesOnly) {
 
 TEST(ApplyCaseOverridesTest, AToleranceNoIntegratorReadsIsRefusedByName) {
   CaseOverrides o;
-  o.rtol = 1e12;
+  o.Set("rtol", SettingValue::Number(1e12), "--rtol");
   const ClosedLoopCase c = ApplyCaseOverrides(DuffingOverridesCase(), o);
   EXPECT_EQ(IntegratorsRunBy(c), (std::vector<std::string>{"euler", "euler"}));
-  test::ExpectInvalidArgument([&] { RequireToleranceOverridesRead(o, IntegratorsRunBy(c)); },
-                              "rtol = 1e+12: every integrator of this run is fixed-step "
-                              "(euler, euler)");
-  o.rtol.reset();
-  o.atol = 1e-3;
-  test::ExpectInvalidArgument([&] { RequireToleranceOverridesRead(o, {"rk4"}); },
-                              "atol = 0.001: every integrator");
-  EXPECT_NO_THROW(RequireToleranceOverridesRead(o, {"rk4", "cvodes-adams"}));
+  test::ExpectInvalidArgument([&] { RequireSettingsRead(c, o.given()); },
+                              "--rtol: rtol = 1e+12: not read by this case: it is read when the "
+                              "loop or the lookahead integrator is adaptive");
+  CaseOverrides a;
+  a.Set("atol", SettingValue::Number(1e-3));
+  ClosedLoopCase rk4 = DuffingOverridesCase();
+  rk4.loop.name = "rk4";
+  test::ExpectInvalidArgument([&] { RequireSettingsRead(rk4, a.given()); }, "atol = 0.001: not read");
+  ClosedLoopCase adaptive = rk4;
+  adaptive.lookahead.name = "cvodes-adams";
+  adaptive.lookahead.step_count.reset();
+  EXPECT_NO_THROW(RequireSettingsRead(adaptive, a.given()));
+  EXPECT_NO_THROW(RequireSettingsReadByRun({rk4, adaptive}, a.given()));
   // "analytic" integrates nothing: its adaptive lookahead reads no tolerance.
   ClosedLoopCase analytic = DuffingOverridesCase();
-  analytic.sensitivity = "analytic";
+  analytic.derivative_method = "analytic";
   analytic.lookahead.name = "cvodes-bdf";
   analytic.lookahead.step_count.reset();
   EXPECT_EQ(IntegratorsRunBy(analytic), (std::vector<std::string>{"euler"}));
+  test::ExpectInvalidArgument([&] { RequireSettingsRead(analytic, a.given()); }, "not read");
 }
 
 TEST(ApplyCaseOverridesTest, TheLabelIsMarkedWithTheSettingsThatReplacedTheFiles) {
   EXPECT_EQ(MarkOverriddenLabel("T = 0.2, alpha = 8", nlohmann::json::object()),
             "T = 0.2, alpha = 8");
   CaseOverrides o;
-  o.alpha = 1e6;
-  o.loop_integrator = "rk4";
+  o.Set("alpha", SettingValue::Number(1e6));
+  o.Set("loop_integrator", SettingValue::Text("rk4"));
   EXPECT_EQ(MarkOverriddenLabel("T = 0.2, alpha = 8", CaseOverridesToJson(o)),
             "T = 0.2, alpha = 8 (overridden: alpha = 1e+06, loop_integrator = rk4)");
   EXPECT_EQ(MarkOverriddenLabel("x", nlohmann::json{{"lookahead_steps", 40}}),

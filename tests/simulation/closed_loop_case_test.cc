@@ -6,27 +6,20 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <memory>
 #include <string>
 
 #include "lookahead/control/constant_reference.h"
 #include "lookahead/control/input_limits.h"
+#include "test_utilities/duffing_case.h"
 #include "test_utilities/duffing_plant.h"
 #include "test_utilities/vector_literal.h"
 
 namespace lookahead {
 namespace {
 
-ClosedLoopCase DuffingCase() {
-  ClosedLoopCase c;
-  c.label = "duffing";
-  c.plant = std::make_shared<test::DuffingPlant>();
-  c.reference = std::make_shared<ConstantReference>(test::V({0.3}));
-  c.T = 0.5;
-  c.t_final = 2.0;
-  c.error_window = {0.0, 2.0};
-  return c;
-}
+ClosedLoopCase DuffingCase() { return test::DuffingTrackingCase(); }
 
 // The part and the message's fragment of ValidateClosedLoopCase's refusal of `c`.
 void ExpectCaseRefused(const ClosedLoopCase& c, ClosedLoopCasePart part, const std::string& fragment) {
@@ -110,6 +103,26 @@ TEST(ValidateClosedLoopCaseTest, ANoiseSeedWithoutNoiseIsRefused) {
   ExpectCaseRefused(c, ClosedLoopCasePart::kSimulation, "measurement_noise.seed = 3");
   c.measurement_noise.standard_deviation = 0.01;
   EXPECT_NO_THROW(ValidateClosedLoopCase(c));
+}
+
+// An unset window is [0, t_final] whatever t_final is (a fixed default such as [0, 10] would be
+// refused on this 2 s run, and would cut a longer one): the run's metrics are those of the
+// explicit [0, t_final].
+TEST(ErrorWindowOfTest, AnUnsetWindowIsTheWholeRun) {
+  ClosedLoopCase c = DuffingCase();
+  c.error_window.reset();
+  EXPECT_EQ(ErrorWindowOf(c), (std::array<double, 2>{0.0, 2.0}));
+  c.t_final = 25.0;
+  EXPECT_EQ(ErrorWindowOf(c), (std::array<double, 2>{0.0, 25.0}));
+  c.t_final = 2.0;
+  const ClosedLoopCaseRun unset = RunClosedLoopCase(c);
+  c.error_window = {0.0, 2.0};
+  const ClosedLoopCaseRun explicit_window = RunClosedLoopCase(c);
+  EXPECT_EQ(unset.metrics.error_window, explicit_window.metrics.error_window);
+  EXPECT_EQ(unset.metrics.error_integral, explicit_window.metrics.error_integral);
+  c.error_window = {0.5, 1.5};
+  EXPECT_EQ(ErrorWindowOf(c), (std::array<double, 2>{0.5, 1.5}));
+  EXPECT_EQ(RunClosedLoopCase(c).metrics.error_window, (std::array<double, 2>{0.5, 1.5}));
 }
 
 }  // namespace

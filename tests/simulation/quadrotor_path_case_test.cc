@@ -66,8 +66,8 @@ TEST(QuadrotorPathCaseTest, StartsOnThePathHovering) {
   EXPECT_EQ(c.loop.name, "rk4");
   EXPECT_EQ(c.lookahead.step_count, 20);
   EXPECT_EQ(*c.sample_period, 0.01);
-  EXPECT_EQ(c.error_window[0], 1.5);
-  EXPECT_EQ(c.error_window[1], 4.0);
+  EXPECT_EQ(ErrorWindowOf(c)[0], 1.5);
+  EXPECT_EQ(ErrorWindowOf(c)[1], 4.0);
   EXPECT_EQ(c.T, 0.5);
 }
 

@@ -58,15 +58,15 @@ expect_in analytic_comparison.stderr "--sensitivity analytic" "analytic_comparis
 expect_usage_error memoryless_dt16 memoryless --dt 16
 expect_in memoryless_dt16.stderr "--dt" "memoryless_dt16"
 expect_usage_error adaptive_loop_dt pendulum_constant --quick --loop-integrator cvodes-bdf --dt 0.05
-expect_in adaptive_loop_dt.stderr "--loop-integrator cvodes-bdf --dt 0.05" "adaptive_loop_dt"
+expect_in adaptive_loop_dt.stderr "--dt: dt = 0.05: not read by this case: it is read when the loop is fixed-step or sampled-data, and the case has loop \"cvodes-bdf\" without a sample period (from --loop-integrator)" "adaptive_loop_dt"
 # --rtol / --atol with only fixed-step integrators would change nothing: refused, not ignored.
 expect_usage_error rtol_fixed_step pendulum_constant --quick --rtol 1e-8
-expect_in rtol_fixed_step.stderr "--rtol 1e-08" "rtol_fixed_step"
+expect_in rtol_fixed_step.stderr "--rtol: rtol = 1e-08: not read" "rtol_fixed_step"
 expect_usage_error atol_fixed_step position_ramp --quick --atol 1e-9
-expect_in atol_fixed_step.stderr "--atol 1e-09" "atol_fixed_step"
+expect_in atol_fixed_step.stderr "--atol: atol = 1e-09: not read" "atol_fixed_step"
 expect_usage_error adaptive_steps position_ramp --quick --lookahead-integrator cvodes-bdf \
   --lookahead-steps 5
-expect_in adaptive_steps.stderr "--lookahead-steps 5" "adaptive_steps"
+expect_in adaptive_steps.stderr "--lookahead-steps: lookahead.step_count = 5: not read by this case" "adaptive_steps"
 
 # Item 10: NaN and friends in study-specific flags.
 expect_usage_error agreement_nan integrator_comparison --quick --reference-agreement nan
@@ -89,9 +89,9 @@ expect_usage_error seed_empty platoon --quick --seed ""
 expect_usage_error table_a0 convergence_table --a 0
 # Settings accepted and silently unused: refused, naming the flag and its value.
 expect_usage_error platoon_rtol platoon --quick --rtol 1e-6
-expect_in platoon_rtol.stderr "--rtol 1e-06" "platoon_rtol"
+expect_in platoon_rtol.stderr "--rtol: rtol = 1e-06: not read" "platoon_rtol"
 expect_usage_error platoon_atol platoon --quick --atol 1e-6
-expect_in platoon_atol.stderr "--atol 1e-06" "platoon_atol"
+expect_in platoon_atol.stderr "--atol: atol = 1e-06: not read" "platoon_atol"
 expect_usage_error platoon_dt platoon --quick --dt 1e12
 expect_in platoon_dt.stderr "--dt 1e+12" "platoon_dt"
 expect_usage_error seed_unused pendulum_sine --quick --seed 0
@@ -189,9 +189,9 @@ expect_in limits_junk.stderr "--input-limits" "limits_junk"
 expect_usage_error gamma_without_limits pendulum_constant --quick --barrier-gamma 5
 expect_in gamma_without_limits.stderr "--barrier-gamma" "gamma_without_limits"
 expect_usage_error law_memoryless memoryless --law feedforward
-expect_in law_memoryless.stderr "--law feedforward" "law_memoryless"
+expect_in law_memoryless.stderr "--law: controller.law = \"feedforward\": a memoryless plant" "law_memoryless"
 expect_usage_error law_platoon platoon --quick --newton damped
-expect_in law_platoon.stderr "--newton damped" "law_platoon"
+expect_in law_platoon.stderr "--newton: controller.newton = \"damped\": platoon runs no case" "law_platoon"
 expect_usage_error law_variants variants --quick --law paper
 expect_in law_variants.stderr "--law" "law_variants"
 
@@ -257,9 +257,9 @@ for program in position_ramp position_sine pendulum_constant pendulum_sine plato
   expect_in "empty-$program.stderr" "--out: empty value" "empty --out $program"
 done
 expect_usage_error empty_after_equals pendulum_sine --quick --loop-integrator=
-expect_in empty_after_equals.stderr "--loop-integrator: empty value; expected integrator of the closed loop: one of euler" "empty_after_equals"
+expect_in empty_after_equals.stderr "--loop-integrator: loop.name = \"\": must be one of euler" "empty_after_equals"
 expect_usage_error empty_after_equals_first pendulum_sine --loop-integrator= --quick
-expect_in empty_after_equals_first.stderr "--loop-integrator: empty value" "empty_after_equals_first"
+expect_in empty_after_equals_first.stderr "--loop-integrator: loop.name = \"\": must be one of" "empty_after_equals_first"
 
 # A symbolic link as --out is followed: the outputs land in the directory it names, the link
 # stays (it was replaced by a real folder, its target left empty).

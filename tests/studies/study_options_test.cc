@@ -16,6 +16,8 @@
 
 #include "io/test_directory.h"
 #include "lookahead/core/errors.h"
+#include "lookahead/reporting/closed_loop_case_report.h"
+#include "lookahead/simulation/closed_loop_case.h"
 
 namespace lookahead {
 namespace {
@@ -74,10 +76,8 @@ TEST(StudyOptionsTest, NoFlagsMeansPaperSettingsAndDefaultOut) {
   EXPECT_EQ(run.options.study, "demo");
   EXPECT_EQ(run.options.out_requested, std::filesystem::path("results/demo"));
   EXPECT_TRUE(std::filesystem::is_directory(dir.path() / "results" / "demo"));
-  EXPECT_FALSE(run.options.loop_integrator || run.options.lookahead_integrator ||
-               run.options.dt || run.options.lookahead_steps || run.options.rtol ||
-               run.options.atol || run.options.sensitivity || run.options.preview ||
-               run.options.T || run.options.alpha || run.options.seed);
+  EXPECT_TRUE(run.options.settings.empty());
+  EXPECT_FALSE(run.options.seed);
   EXPECT_FALSE(run.options.quick);
   EXPECT_EQ(run.options.command_line, std::vector<std::string>{"demo"});
 }
@@ -95,16 +95,18 @@ TEST(StudyOptionsTest, EveryFlagIsParsed) {
   const StudyOptions& o = run.options;
   EXPECT_EQ(o.out_requested, out);
   EXPECT_TRUE(std::filesystem::is_directory(out));
-  EXPECT_EQ(o.loop_integrator, "cvodes-bdf");
-  EXPECT_EQ(o.lookahead_integrator, "euler");
-  EXPECT_EQ(o.dt, 0.001);
-  EXPECT_EQ(o.lookahead_steps, 20);
-  EXPECT_EQ(o.rtol, 1e-6);
-  EXPECT_EQ(o.atol, 1e-9);
-  EXPECT_EQ(o.sensitivity, "finite-difference");
-  EXPECT_EQ(o.preview, "t");
-  EXPECT_EQ(o.T, 0.25);
-  EXPECT_EQ(o.alpha, 12.5);
+  EXPECT_EQ(o.Text("loop_integrator"), "cvodes-bdf");
+  EXPECT_EQ(o.Text("lookahead_integrator"), "euler");
+  EXPECT_EQ(o.Number("dt"), 0.001);
+  EXPECT_EQ(o.Number("lookahead_steps"), 20);
+  EXPECT_EQ(o.Number("rtol"), 1e-6);
+  EXPECT_EQ(o.Number("atol"), 1e-9);
+  EXPECT_EQ(o.Text("derivative_method"), "finite-difference");
+  EXPECT_EQ(o.Text("preview"), "t");
+  EXPECT_EQ(o.Number("T"), 0.25);
+  EXPECT_EQ(o.Number("alpha"), 12.5);
+  // Each setting's origin is its flag.
+  for (const GivenSetting& g : o.settings.given()) EXPECT_EQ(g.origin, g.setting->flag);
   EXPECT_TRUE(o.quick);
   EXPECT_EQ(o.seed, 42u);
   ASSERT_EQ(o.command_line.size(), 25u);  // argv[0] + 11 flag-value pairs + 2 single words
@@ -115,6 +117,16 @@ TEST(StudyOptionsTest, EveryFlagIsParsed) {
   const nlohmann::json json = o.ToJson();
   EXPECT_EQ(json.at("T"), 0.25);
   EXPECT_EQ(json.at("preview"), "t");
+  EXPECT_EQ(json.at("sensitivity"), "finite-difference");
+  EXPECT_EQ(json.at("lookahead_steps"), 20);
+  // A large integer keeps its digits (the summary records 1000000, not 1).
+  const StudyRun steps = RunWith({"--out", (dir.path() / "steps").string(), "--lookahead-steps",
+                                  "1000000"},
+                                 Succeed);
+  ASSERT_EQ(steps.status, 0) << steps.stderr_text;
+  EXPECT_EQ(steps.options.ToJson().at("lookahead_steps"), 1000000);
+  EXPECT_EQ(CaseOverridesToJson(steps.options.settings).at("lookahead_steps"), 1000000);
+  EXPECT_TRUE(json.at("newton_damping").is_null()) << "every shared flag, null when not given";
   EXPECT_EQ(json.at("seed"), 42);
 
   IntegratorConfig paper;
@@ -134,7 +146,7 @@ TEST(StudyOptionsTest, PreviewAcceptsTPlusT) {
   ScratchDirectory dir;
   const StudyRun run = RunWith({"--out", dir.path().string(), "--preview", "t+T"}, Succeed);
   ASSERT_EQ(run.status, 0) << run.stderr_text;
-  EXPECT_EQ(run.options.preview, "t+T");
+  EXPECT_EQ(run.options.Text("preview"), "t+T");
   EXPECT_TRUE(run.options.ToJson().at("dt").is_null());
 }
 
@@ -160,20 +172,20 @@ TEST(StudyOptionsTest, UsageErrorsExitTwoWithoutRunningOrWriting) {
   const std::string out = (dir.path() / "out").string();
   const std::vector<BadCase> cases = {
       {{"--no-such-flag"}, "--no-such-flag"},
-      {{"--T", "-1"}, "--T = -1; must be finite and > 0"},
-      {{"--T", "nan"}, "--T: \"nan\" is not a finite decimal number"},
-      {{"--dt", "0"}, "--dt = 0; must be finite and > 0"},
+      {{"--T", "-1"}, "Invalid command line: --T: controller.T = -1: must be a number > 0"},
+      {{"--T", "nan"}, "--T: controller.T = nan: must be a number > 0"},
+      {{"--dt", "0"}, "--dt: dt = 0: must be a number > 0"},
       {{"--dt", "abc"}, "abc"},
       {{"--dt"}, "--dt"},
-      {{"--alpha", "-2"}, "--alpha = -2"},
-      {{"--rtol", "0"}, "--rtol = 0"},
-      {{"--atol", "-1e-9"}, "--atol = -1e-09"},
-      {{"--lookahead-steps", "0"}, "--lookahead-steps = 0; must be >= 1"},
+      {{"--alpha", "-2"}, "--alpha: controller.alpha = -2"},
+      {{"--rtol", "0"}, "--rtol: rtol = 0"},
+      {{"--atol", "-1e-9"}, "--atol: atol = -1e-9"},
+      {{"--lookahead-steps", "0"}, "--lookahead-steps: lookahead.step_count = 0: must be an integer >= 1"},
       {{"--lookahead-steps", "2.5"}, "2.5"},
-      {{"--lookahead-integrator", "foo"}, "--lookahead-integrator = \"foo\"; must be one of euler"},
+      {{"--lookahead-integrator", "foo"}, "--lookahead-integrator: lookahead.name = \"foo\": must be one of euler"},
       {{"--loop-integrator", "rk5"}, "cvodes-bdf, cvodes-adams, odeint-rk4, odeint-dopri5"},
       {{"--sensitivity", "adjoint"}, "integrator, finite-difference, analytic"},
-      {{"--preview", "x"}, "--preview = \"x\"; must be one of t+T, t"},
+      {{"--preview", "x"}, "--preview: controller.preview = \"x\": must be one of t+T, t"},
       {{"--seed", "minus"}, "minus"},
   };
   for (const BadCase& bad : cases) {
@@ -299,7 +311,9 @@ TEST(StudyOptionsTest, EveryNumericFlagRefusesNanInfEmptyJunkHexAndOutOfRange) {
       const StudyRun run = RunWith({"--out", out, flag, value}, Succeed, description);
       EXPECT_EQ(run.status, 2) << flag << " '" << value << "'";
       EXPECT_FALSE(run.body_ran) << flag << " '" << value << "'";
-      EXPECT_EQ(run.stderr_text.rfind("demo: " + flag, 0), 0u) << run.stderr_text;
+      const std::string named = flag == "--min-time" ? "demo: " + flag
+                                                     : "demo: Invalid command line: " + flag + ": ";
+      EXPECT_EQ(run.stderr_text.rfind(named, 0), 0u) << run.stderr_text;
       EXPECT_FALSE(std::filesystem::exists(out));
     }
   }
@@ -337,7 +351,8 @@ TEST(StudyOptionsTest, LookaheadStepsAreRangeChecked) {
   const std::string out = (dir.path() / "out").string();
   const StudyRun run = RunWith({"--out", out, "--lookahead-steps", "2000000000"}, Succeed);
   EXPECT_EQ(run.status, 2);
-  EXPECT_NE(run.stderr_text.find("--lookahead-steps = 2000000000; must be >= 1 and <= 1000000"),
+  EXPECT_NE(run.stderr_text.find("--lookahead-steps: lookahead.step_count = 2000000000: must be "
+                                 "an integer >= 1 and <= 1000000"),
             std::string::npos)
       << run.stderr_text;
   EXPECT_FALSE(std::filesystem::exists(out));
@@ -439,11 +454,11 @@ TEST(StudyOptionsTest, EmptyValuesAreRefusedNamingTheFlag) {
   const std::string out = (dir.path() / "out").string();
   const std::vector<BadCase> cases = {
       {{"--out", ""}, "--out: empty value; expected output directory"},
-      {{"--loop-integrator=", "--out", out}, "--loop-integrator: empty value; expected integrator"},
-      {{"--out", out, "--loop-integrator", ""}, "--loop-integrator: empty value; expected"},
-      {{"--out", out, "--preview="}, "--preview: empty value; expected reference used"},
-      {{"--out", out, "--input-limits", ""}, "--input-limits: empty value; expected input box"},
-      {{"--dt=", "--out", out}, "--dt: empty value; must be a finite decimal number"},
+      {{"--loop-integrator=", "--out", out}, "--loop-integrator: loop.name = \"\": must be one of"},
+      {{"--out", out, "--loop-integrator", ""}, "--loop-integrator: loop.name = \"\": must be one of"},
+      {{"--out", out, "--preview="}, "--preview: controller.preview = \"\": must be one of t+T, t"},
+      {{"--out", out, "--input-limits", ""}, "--input-limits: input_limits = \"\": must be text (input box"},
+      {{"--dt=", "--out", out}, "--dt: dt = \"\": must be a number > 0"},
       {{"--out=", "--T", "1"}, "--out: empty value"},
   };
   for (const BadCase& bad : cases) {
@@ -495,20 +510,20 @@ TEST(StudyOptionsTest, InputLimitsTextIsSymmetricOrIntervalsPerInput) {
 TEST(StudyOptionsTest, ControllerFlagsAreTakenByStudiesThatSayTheyAre) {
   ScratchDirectory dir;
   StudyDescription takes{"demo", "A demo study.", {}, {}};
-  takes.takes_controller_flags = true;
+  takes.setting_groups = StudySettingGroupsWithControllerVariants();
   const StudyRun run =
       RunWith({"--out", (dir.path() / "a").string(), "--law", "feedforward", "--newton",
                "damped", "--newton-damping", "0.01", "--input-limits", "1:3", "--barrier-gamma",
                "40"},
               Succeed, takes);
   ASSERT_EQ(run.status, 0) << run.stderr_text;
-  EXPECT_EQ(run.options.law, "feedforward");
-  EXPECT_EQ(run.options.newton, "damped");
-  EXPECT_EQ(run.options.newton_damping, 0.01);
-  EXPECT_EQ(run.options.input_limits, "1:3");
-  EXPECT_EQ(run.options.barrier_gamma, 40.0);
+  EXPECT_EQ(run.options.Text("law"), "feedforward");
+  EXPECT_EQ(run.options.Text("newton"), "damped");
+  EXPECT_EQ(run.options.Number("newton_damping"), 0.01);
+  EXPECT_EQ(run.options.Text("input_limits"), "1:3");
+  EXPECT_EQ(run.options.Number("barrier_gamma"), 40.0);
   EXPECT_EQ(run.options.ToJson().at("law"), "feedforward");
-  EXPECT_EQ(GivenControllerFlags(run.options),
+  EXPECT_EQ(GivenSettingsFlags(run.options.settings),
             "--law feedforward --newton damped --newton-damping 0.01 --input-limits 1:3 "
             "--barrier-gamma 40");
   // The default description takes none of them: exit 2 before the body, naming the flag.
@@ -516,13 +531,21 @@ TEST(StudyOptionsTest, ControllerFlagsAreTakenByStudiesThatSayTheyAre) {
                                    Succeed);
   EXPECT_EQ(refused.status, 2);
   EXPECT_FALSE(refused.body_ran);
-  EXPECT_NE(refused.stderr_text.find("--law paper"), std::string::npos) << refused.stderr_text;
+  EXPECT_NE(refused.stderr_text.find("Invalid command line: --law: controller.law = \"paper\": "
+                                     "demo runs no case that reads it (the controller variants"),
+            std::string::npos)
+      << refused.stderr_text;
 }
 
 TEST(StudyOptionsTest, NewtonSettingsOfAnotherMethodAreUsageErrors) {
   ScratchDirectory dir;
-  StudyDescription takes{"demo", "A demo study.", {}, {}};
-  takes.takes_controller_flags = true;
+  // The study's one case: a Newton step's setting that it does not read is refused by the
+  // schema's rule, as a study's ValidateStudyCases does.
+  StudyDescription takes{"demo", "A demo study.", {}, [](const StudyOptions& options) {
+                           const ClosedLoopCase c = ApplyCaseOverrides(ClosedLoopCase{}, options.settings);
+                           RequireSettingsRead(c, options.settings.given());
+                         }};
+  takes.setting_groups = StudySettingGroupsWithControllerVariants();
   for (const std::vector<std::string>& args :
        {std::vector<std::string>{"--newton-damping", "0.1"},
         std::vector<std::string>{"--newton", "pinv", "--newton-damping", "0.1"},
@@ -536,6 +559,63 @@ TEST(StudyOptionsTest, NewtonSettingsOfAnotherMethodAreUsageErrors) {
     const StudyRun run = RunWith(full, Succeed, takes);
     EXPECT_EQ(run.status, 2) << args.front() << " " << args.back();
     EXPECT_FALSE(run.body_ran);
+  }
+}
+
+// The help of every settings flag is its schema entry's (SettingHelpText), in every study.
+TEST(StudyOptionsTest, HelpOfEverySettingsFlagIsTheSchemas) {
+  const StudyRun run = RunWith({"--help"}, Succeed);
+  ASSERT_EQ(run.status, 0);
+  // CLI11 may wrap a long description: compare with runs of spaces and newlines as one space.
+  const auto squeeze = [](const std::string& text) {
+    std::string out;
+    for (char ch : text) {
+      const char c = ch == '\n' ? ' ' : ch;
+      if (c == ' ' && !out.empty() && out.back() == ' ') continue;
+      out += c;
+    }
+    return out;
+  };
+  const std::string help = squeeze(run.stdout_text);
+  int flags = 0;
+  for (const CaseSetting& setting : CaseSettings()) {
+    if (setting.flag.empty()) continue;
+    ++flags;
+    EXPECT_NE(help.find(setting.flag), std::string::npos) << setting.flag;
+    EXPECT_NE(help.find(squeeze(SettingHelpText(setting))), std::string::npos)
+        << setting.flag << ": " << SettingHelpText(setting) << "\n" << run.stdout_text;
+  }
+  EXPECT_GE(flags, 16) << "the 16 settings flags of the studies";
+  EXPECT_NE(help.find("lookahead horizon T (> 0; unit s; default required, from the case)"),
+            std::string::npos)
+      << run.stdout_text;
+}
+
+// A bad value of a settings flag says the schema's one message (CheckSettingValue), after
+// "Invalid command line: FLAG: ".
+TEST(StudyOptionsTest, BadValueOfASettingsFlagSaysCheckSettingValuesText) {
+  ScratchDirectory dir;
+  const std::string out = (dir.path() / "out").string();
+  StudyDescription all{"demo", "A demo study.", {}, {}};
+  all.setting_groups = StudySettingGroupsWithControllerVariants();
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"--alpha", "-1"},          {"--T", "0x10"},         {"--lookahead-steps", "0"},
+      {"--newton", "qr"},         {"--newton-cutoff", "1"}, {"--input-limits", "3:2"},
+      {"--loop-integrator", "x"}, {"--barrier-gamma", "inf"}};
+  for (const auto& [flag, value] : bad) {
+    const CaseSetting& setting = *FindCaseSettingByFlag(flag);
+    std::string expected;
+    try {
+      CheckSettingValue(setting, ParseSettingText(setting, value));
+    } catch (const InvalidSettingValue& error) {
+      expected = error.what();
+    }
+    ASSERT_FALSE(expected.empty()) << flag << " " << value << " is refused by the schema";
+    const StudyRun run = RunWith({"--out", out, flag, value}, Succeed, all);
+    EXPECT_EQ(run.status, 2) << flag;
+    EXPECT_FALSE(run.body_ran) << flag;
+    EXPECT_EQ(run.stderr_text, "demo: Invalid command line: " + flag + ": " + expected + "\n");
+    EXPECT_FALSE(std::filesystem::exists(out));
   }
 }
 

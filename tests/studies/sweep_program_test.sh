@@ -10,6 +10,8 @@
 #                checkpoint left as it was, no output written
 #   bad_grid     bad grid specs exit 2 naming the field, with nothing written; a checkpoint of
 #                another grid is refused (exit 2)
+#   law          --law feedforward is applied to every point (recorded, every row changed);
+#                --newton-damping over the file's lu step is refused
 # OpenMPI refuses root without --allow-run-as-root: the test sets its environment variables.
 set -eu
 mode=$1
@@ -100,10 +102,45 @@ bad_grid)
   status=0
   "$sweep" "$case_file" --grid controller.T=0.5 --T 1 --out "$work/bad" > /dev/null 2> "$work/stderr" || status=$?
   [ $status -eq 2 ] || fail "--T with --grid controller.T accepted"
+  # A flag and a grid field of the same setting, or of one the flag's setting excludes (the
+  # schema's sweep keys and excludes): refused, naming both.
+  for pair in "--sensitivity finite-difference controller.derivative_method=integrator,analytic" \
+              "--dt 0.005 loop.step_size=0.01,0.02" "--alpha 2 controller.alpha=1,3"; do
+    set -- $pair
+    status=0
+    "$sweep" "$case_file" "$1" "$2" --grid "$3" --out "$work/bad" > /dev/null 2> "$work/stderr" || status=$?
+    [ $status -eq 2 ] && grep -q -- "$1 and --grid ${3%%=*} set the same setting" "$work/stderr" ||
+      fail "$1 with --grid $3: exit $status, $(cat "$work/stderr")"
+  done
   printf '# lookahead sweep checkpoint, format 1\n# another sweep\n' > "$work/other.checkpoint"
   status=0
   "$sweep" "$case_file" --grid controller.T=0.5 --out "$work/other" > /dev/null 2> "$work/stderr" || status=$?
   [ $status -eq 2 ] && grep -q "another sweep" "$work/stderr" || fail "foreign checkpoint accepted: $status $(cat "$work/stderr")"
+  ;;
+law)
+  # The controller variants' flags apply to every point: --law feedforward is recorded and
+  # changes every row's error integral (the paper law's rows differ from it).
+  "$sweep" "$case_file" --grid controller.alpha=4,8 --threads 1 --out "$work/paper" > /dev/null 2>&1 \
+    || fail "the paper sweep failed"
+  status=0
+  "$sweep" "$case_file" --grid controller.alpha=4,8 --law feedforward --threads 1 \
+    --out "$work/feedforward" > /dev/null 2> "$work/stderr" || status=$?
+  [ $status -eq 0 ] || fail "--law feedforward: exit $status: $(cat "$work/stderr")"
+  grep -q '"law": "feedforward"' "$work/feedforward/summary.json" || fail "--law not recorded"
+  paper_rows=$(tail -n +2 "$work/paper/sweep.csv" | cut -d, -f4)
+  law_rows=$(tail -n +2 "$work/feedforward/sweep.csv" | cut -d, -f4)
+  [ -n "$law_rows" ] || fail "no rows"
+  for a in $paper_rows; do
+    for b in $law_rows; do [ "$a" != "$b" ] || fail "a row's error integral did not change: $a"; done
+  done
+  grep -c ',ok,' "$work/feedforward/sweep.csv" | grep -qx 2 || fail "not 2 ok rows: $(cat "$work/feedforward/sweep.csv")"
+  # --newton-damping where the file's Newton step is lu: refused, never ignored.
+  status=0
+  "$sweep" "$case_file" --grid controller.alpha=4 --newton-damping 0.1 --out "$work/bad" \
+    > /dev/null 2> "$work/stderr" || status=$?
+  [ $status -eq 2 ] && grep -q "newton.damping.* 0.1" "$work/stderr" \
+    || fail "--newton-damping over lu: exit $status: $(cat "$work/stderr")"
+  [ ! -e "$work/bad" ] || fail "output written"
   ;;
 *)
   fail "unknown mode $mode"

@@ -15,6 +15,7 @@
 
 #include "lookahead/cases/case_file.h"
 #include "lookahead/core/interruption.h"
+#include "lookahead/integrators/integrator_config.h"
 #include "lookahead/simulation/metrics.h"
 #include "lookahead/sweep/sweep_runner.h"
 
@@ -85,7 +86,8 @@ TEST(CaseSweepTest, BadControllerVariantValuesAreRefusedByField) {
             std::string::npos);
   EXPECT_NE(Refusal(sweep, "controller.newton_damping=0.01,-1").find("controller.newton_damping"),
             std::string::npos);
-  EXPECT_NE(Refusal(sweep, "controller.input_limits.gamma=0").find("gamma must be > 0"),
+  EXPECT_NE(Refusal(sweep, "controller.input_limits.gamma=0")
+                .find("controller.input_limits.gamma = 0: must be a number > 0"),
             std::string::npos);
   // A cut-off with the file's damped step: refused, never ignored.
   EXPECT_NE(Refusal(sweep, "controller.newton_cutoff=1e-6").find("controller.newton_cutoff"),
@@ -123,7 +125,7 @@ TEST(CaseSweepTest, ADivergedRowHasTheMetricsUpToTheDivergence) {
   const ClosedLoopCaseRun run = RunClosedLoopCase(sweep.CaseAt(grid.Point(0)));
   ASSERT_TRUE(run.metrics.diverged);
   EXPECT_TRUE(std::isinf(run.metrics.error_integral));
-  const TrackingMetrics up_to = ComputeMetricsUpToDivergence(run.result, run.spec.error_window);
+  const TrackingMetrics up_to = ComputeMetricsUpToDivergence(run.result, ErrorWindowOf(run.spec));
   EXPECT_TRUE(std::isfinite(row.values.at(0))) << row.values.at(0);
   EXPECT_EQ(row.values.at(0), up_to.error_integral);
   EXPECT_EQ(row.values.at(1), up_to.mean_abs_error);
@@ -164,6 +166,94 @@ TEST(CaseSweepTest, AnInterruptedPointIsAnInterruptedRow) {
   EXPECT_EQ(row.status, kSweepInterrupted) << row.reason;
   EXPECT_NE(row.reason.find("interrupted"), std::string::npos) << row.reason;
   EXPECT_EQ(DecodeSweepRow(EncodeSweepRow(row), row.values.size()).status, kSweepInterrupted);
+}
+
+// A grid value gets the schema's text, as a file's or a flag's value does.
+TEST(CaseSweepTest, AGridValueOutOfRangeGetsTheSchemasText) {
+  const CaseSweep sweep(LoadCaseFile(kSinusoid), CaseSweepWhat::kMetrics);
+  EXPECT_EQ(Refusal(sweep, "controller.alpha=2,-1"),
+            "Invalid grid point controller.alpha=-1: controller.alpha = -1: must be a number > 0");
+  EXPECT_EQ(Refusal(sweep, "lookahead.step_count=0"),
+            "Invalid grid point lookahead.step_count=0: lookahead.step_count = 0: must be an "
+            "integer >= 1 and <= 1000000");
+  EXPECT_EQ(Refusal(sweep, "loop.integrator=rk5"),
+            "Invalid grid point loop.integrator=rk5: loop.name = \"rk5\": must be one of " +
+                [] {
+                  std::string names;
+                  for (const std::string& n : IntegratorNames()) names += (names.empty() ? "" : ", ") + n;
+                  return names;
+                }());
+  // A point's integrator name replaces the file's settings of the old scheme (its
+  // step_count under an adaptive lookahead), as a flag's does: no refusal, the step goes.
+  EXPECT_EQ(Refusal(sweep, "lookahead.name=euler,cvodes-bdf"), "");
+}
+
+// The sinusoid's case file made sampled-data (noise and delay need a sample period).
+CaseFile SampledSinusoid() {
+  std::ifstream in(kSinusoid);
+  std::stringstream read;
+  read << in.rdbuf();
+  std::string text = read.str();
+  const std::size_t at = text.find("[simulation]");
+  if (at == std::string::npos) ADD_FAILURE() << "no [simulation] in " << kSinusoid;
+  else text.insert(at + std::string("[simulation]").size(), "\nsample_period = 0.01");
+  return ParseCaseText(text, kSinusoid + " sampled");
+}
+
+// noise.* and delay.* are the schema's entries: applied to the point's case, refused by its
+// ranges and by its rule that a setting the case would not read is refused.
+TEST(CaseSweepTest, NoiseAndDelayAreTheSchemasSettings) {
+  const CaseSweep sampled(SampledSinusoid(), CaseSweepWhat::kMetrics);
+  const SweepGrid grid =
+      Grid({"noise.standard_deviation=0.01,0.02", "noise.seed=7", "delay.samples=2"});
+  sampled.CheckGrid(grid);
+  const ClosedLoopCase last = sampled.CaseAt(grid.Point(1));
+  EXPECT_EQ(last.measurement_noise.standard_deviation, 0.02);
+  EXPECT_EQ(last.measurement_noise.seed, 7u);
+  EXPECT_EQ(last.input_delay_samples, 2);
+  EXPECT_EQ(Refusal(sampled, "noise.standard_deviation=-1"),
+            "Invalid grid point noise.standard_deviation=-1: noise_standard_deviation = -1: must "
+            "be a number >= 0");
+  EXPECT_NE(Refusal(sampled, "delay.samples=1.5").find("must be an integer >= 0"),
+            std::string::npos);
+  EXPECT_NE(Refusal(sampled, "noise.bogus=1").find("unknown setting (noise.standard_deviation, "
+                                                  "noise.seed, delay.samples)"),
+            std::string::npos);
+  // Without a sample period the case reads no noise: refused, never ignored.
+  const CaseSweep continuous(LoadCaseFile(kSinusoid), CaseSweepWhat::kMetrics);
+  EXPECT_NE(Refusal(continuous, "noise.standard_deviation=0.01")
+                .find("not read by this case: it is read when simulation.sample_period is set"),
+            std::string::npos)
+      << Refusal(continuous, "noise.standard_deviation=0.01");
+}
+
+// The overrides (sweep's flags, --law feedforward among them) apply to every point; a grid
+// field that sets what a flag sets is refused.
+TEST(CaseSweepTest, TheOverridesApplyToEveryPoint) {
+  CaseOverrides feedforward;
+  feedforward.Set("law", SettingValue::Text("feedforward"), "--law");
+  const CaseSweep with_law(LoadCaseFile(kSinusoid), CaseSweepWhat::kMetrics, feedforward);
+  const CaseSweep paper(LoadCaseFile(kSinusoid), CaseSweepWhat::kMetrics);
+  const SweepGrid grid = Grid({"controller.alpha=10,20"});
+  with_law.CheckGrid(grid);
+  for (std::size_t i = 0; i < grid.size(); ++i) {
+    EXPECT_EQ(with_law.CaseAt(grid.Point(i)).law, ControlLaw::kFeedforward);
+    EXPECT_EQ(paper.CaseAt(grid.Point(i)).law, ControlLaw::kPaper);
+    EXPECT_EQ(with_law.CaseAt(grid.Point(i)).gain.final_alpha(), i == 0 ? 10.0 : 20.0);
+    const SweepRow a = with_law.Evaluate(grid.Point(i));
+    const SweepRow b = paper.Evaluate(grid.Point(i));
+    ASSERT_EQ(a.status, kSweepOk) << a.reason;
+    EXPECT_NE(a.values.at(0), b.values.at(0));  // the feed-forward law's error integral
+  }
+  CaseOverrides alpha;
+  alpha.Set("alpha", SettingValue::Number(5.0), "--alpha");
+  const CaseSweep with_alpha(LoadCaseFile(kSinusoid), CaseSweepWhat::kMetrics, alpha);
+  EXPECT_EQ(Refusal(with_alpha, "controller.alpha=1,2"),
+            "Invalid command line: --alpha and --grid controller.alpha set the same setting; "
+            "give one");
+  EXPECT_NE(Refusal(with_alpha, "controller.alpha_schedule.final=1,2").find("--alpha and --grid"),
+            std::string::npos);
+  EXPECT_EQ(Refusal(with_alpha, "controller.T=0.1,0.2"), "");
 }
 
 }  // namespace

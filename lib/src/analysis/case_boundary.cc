@@ -345,7 +345,7 @@ ClosedLoopCase BoundaryCheckCase(const CaseBoundarySpec& spec, const BoundaryLoo
   check.loop.name = loop.integrator;
   check.loop.step_size = loop.dt;
   check.lookahead = spec.lookahead.integrator;
-  check.sensitivity = spec.lookahead.derivative_method;
+  check.derivative_method = spec.lookahead.derivative_method;
   check.x0 = point.x;
   check.x0(0) += c.perturbation;
   check.u0 = point.u;
@@ -357,7 +357,6 @@ ClosedLoopCase BoundaryCheckCase(const CaseBoundarySpec& spec, const BoundaryLoo
     check.sample_period = h;
     check.output_step = h * std::max(1.0, std::round(check.output_step / h));
   }
-  check.error_window = {0.0, c.t_final};
   return check;
 }
 

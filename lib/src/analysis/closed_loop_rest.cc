@@ -48,7 +48,7 @@ ClosedLoopRest FindClosedLoopRest(const ClosedLoopCase& spec,
   PredictorConfig predictor_config;
   predictor_config.horizon = spec.T;
   predictor_config.lookahead = spec.lookahead;
-  predictor_config.derivative_method = spec.sensitivity;
+  predictor_config.derivative_method = spec.derivative_method;
   Predictor predictor(model, predictor_config);
   ControllerConfig controller_config;
   controller_config.gain = spec.gain;

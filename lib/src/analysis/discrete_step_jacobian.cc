@@ -126,7 +126,7 @@ Matrix LoopStepJacobianByFiniteDifference(const ClosedLoopCase& spec, double t,
   PredictorConfig predictor_config;
   predictor_config.horizon = spec.T;
   predictor_config.lookahead = spec.lookahead;
-  predictor_config.derivative_method = spec.sensitivity;
+  predictor_config.derivative_method = spec.derivative_method;
   Predictor predictor(spec.model ? *spec.model : *spec.plant, predictor_config);
   NewtonFlowController controller(predictor, *spec.reference, ControllerConfigOf(spec));
   if (spec.sample_period) {

@@ -69,7 +69,7 @@ TrackingLinearization::TrackingLinearization(const ClosedLoopCase& spec) : spec_
                                       : simulation.output_step / *simulation.loop.step_count;
   }
   const IntegratorConfig lookahead = IntervalIntegratorConfig(spec.lookahead, spec.T);
-  exact_ = IsSecondOrderScheme(lookahead.name) && spec.sensitivity != "analytic" &&
+  exact_ = IsSecondOrderScheme(lookahead.name) && spec.derivative_method != "analytic" &&
            model_->has_second_derivatives();
   if (exact_) {
     second_ = std::make_unique<SecondOrderSensitivityIntegrator>(
@@ -79,10 +79,10 @@ TrackingLinearization::TrackingLinearization(const ClosedLoopCase& spec) : spec_
     PredictorConfig config;
     config.horizon = spec.T;
     config.lookahead = spec.lookahead;
-    config.derivative_method = spec.sensitivity;
+    config.derivative_method = spec.derivative_method;
     predictor_ = std::make_unique<Predictor>(*model_, config);
     const bool exact_to_rounding =
-        IsFixedStepIntegratorName(lookahead.name) || spec.sensitivity == "analytic";
+        IsFixedStepIntegratorName(lookahead.name) || spec.derivative_method == "analytic";
     difference_step_ = std::cbrt(exact_to_rounding ? std::numeric_limits<double>::epsilon()
                                                    : lookahead.rtol);
   }

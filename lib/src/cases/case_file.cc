@@ -13,114 +13,101 @@
 #include "plant_section.h"
 #include "reference_section.h"
 #include "section_reader.h"
+#include "settings_section.h"
 #include "toml_document.h"
 
 namespace lookahead {
 
+using cases_internal::KeysOfTable;
+using cases_internal::ReadSettingsOfTable;
 using cases_internal::SectionReader;
+using cases_internal::SettingSizes;
 
 namespace {
 
 constexpr const char* kMemoryless = "a memoryless plant y = g(u) has no state and no lookahead";
 
-// [controller]: T, alpha or alpha_schedule, preview, derivative_method and the controller
-// variants (controller_variants_section.h) for a plant with k inputs.
-void ReadController(SectionReader controller, ClosedLoopCase& c, int k, bool memoryless) {
+// [controller]: the settings of the schema (T, alpha or alpha_schedule, preview,
+// derivative_method, the controller variants and [controller.input_limits]) and kind.
+void ReadController(SectionReader controller, CaseFile& file, const SettingSizes& sizes,
+                    bool memoryless) {
   if (memoryless) {
     for (const char* key : {"T", "preview", "derivative_method"}) controller.Refuse(key, kMemoryless);
     cases_internal::RefuseControllerVariants(controller, kMemoryless);
-  } else {
-    cases_internal::ReadControllerVariants(controller, c, k);
-    c.T = controller.Number("T");
-    if (!(c.T > 0.0)) controller.FailAt("T", FormatNumber(c.T) + "; the horizon must be > 0");
-    c.preview = ParseReferencePreview(
-        controller.OptionalChoice("preview", ReferencePreviewNames()).value_or("t+T"));
-    c.sensitivity =
-        controller.OptionalChoice("derivative_method", DerivativeMethodNames()).value_or("integrator");
   }
-  if (controller.Has("alpha") && controller.Has("alpha_schedule")) {
-    controller.FailAt("alpha_schedule", "give alpha or alpha_schedule, not both");
-  }
-  const std::optional<double> alpha = controller.OptionalNumber("alpha");
-  std::optional<SectionReader> schedule = controller.OptionalTable("alpha_schedule");
-  std::optional<std::array<double, 3>> ramp;  // initial, final, ramp_time
-  if (schedule) {
-    ramp = std::array<double, 3>{schedule->Number("initial"), schedule->Number("final"),
-                                 schedule->Number("ramp_time")};
-    schedule->Finish({"initial", "final", "ramp_time"});
-  }
-  try {
-    if (alpha) c.gain = GainSchedule(*alpha);
-    if (ramp) c.gain = GainSchedule::Ramp((*ramp)[0], (*ramp)[1], (*ramp)[2]);
-  } catch (const std::invalid_argument& error) {
-    controller.FailAt(alpha ? "alpha" : "alpha_schedule", error.what());
+  ReadSettingsOfTable(controller, sizes, file.settings,
+                      memoryless ? std::vector<std::string>{"T"} : std::vector<std::string>{});
+  if (std::optional<SectionReader> limits = controller.OptionalTable("input_limits")) {
+    if (limits->Has("lower") || limits->Has("upper")) {  // a box has both bounds
+      limits->Require("lower");
+      limits->Require("upper");
+    }  // a gamma alone is refused by the schema's rule: no box reads it
+    ReadSettingsOfTable(*limits, sizes, file.settings);
+    limits->Finish(KeysOfTable("controller.input_limits"));
   }
   controller.OptionalChoice("kind", cases_internal::ControllerKindNames());
-  std::vector<std::string> known = {"kind", "T", "alpha", "alpha_schedule", "preview",
-                                    "derivative_method"};
-  for (const std::string& key : cases_internal::ControllerVariantKeys()) known.push_back(key);
-  controller.Finish(known);
+  controller.Finish(KeysOfTable("controller", {"kind", "input_limits"}));
 }
 
-// [loop] / [lookahead]: the IntegratorConfig fields over the paper's settings `config`.
-void ReadIntegrator(std::optional<SectionReader> table, IntegratorConfig& config) {
+// [loop] / [lookahead]: the integrator settings of the schema.
+void ReadIntegrator(std::optional<SectionReader> table, CaseFile& file, const SettingSizes& sizes) {
   if (!table) return;
-  if (std::optional<std::string> name = table->OptionalChoice("name", IntegratorNames())) {
-    config.name = *name;
-    if (!IsFixedStepIntegratorName(config.name)) {  // the paper's step settings go with it
-      config.step_size.reset();
-      config.step_count.reset();
-    }
-  }
-  const std::optional<double> step_size = table->OptionalNumber("step_size");
-  const std::optional<int> step_count = table->OptionalInteger("step_count", 1, 100000000);
-  if (step_size || step_count) {
-    config.step_size = step_size;
-    config.step_count = step_count;
-  }
-  for (const char* key : {"rtol", "atol"}) {
-    const std::optional<double> tolerance = table->OptionalNumber(key);
-    if (!tolerance) continue;
-    if (!IntegratorReadsTolerances(config.name)) {  // read by the adaptive schemes only
-      table->FailAt(key, FormatNumber(*tolerance) + ": the fixed-step integrator " + config.name +
-                             " reads no tolerance (it reads step_size or step_count); give an "
-                             "adaptive name with it, or drop it");
-    }
-    (std::string(key) == "rtol" ? config.rtol : config.atol) = *tolerance;
-  }
-  // max_steps and sensitivity_error_control: read by the adaptive schemes only, likewise.
-  const auto refuse_on_fixed_step = [&](const char* key, const std::string& value) {
-    if (IntegratorReadsTolerances(config.name)) return;
-    table->FailAt(key, value + ": the fixed-step integrator " + config.name + " reads no " +
-                           key + " (it reads step_size or step_count); give an adaptive name "
-                           "with it, or drop it");
-  };
-  if (std::optional<long> steps = table->OptionalLong("max_steps", 1, 1000000000L)) {
-    refuse_on_fixed_step("max_steps", std::to_string(*steps));
-    config.max_steps = *steps;
-  }
-  if (std::optional<bool> control = table->OptionalBoolean("sensitivity_error_control")) {
-    refuse_on_fixed_step("sensitivity_error_control", *control ? "true" : "false");
-    config.sensitivity_error_control = *control;
-  }
-  table->Finish({"name", "step_size", "step_count", "rtol", "atol", "max_steps",
-                 "sensitivity_error_control"});
+  ReadSettingsOfTable(*table, sizes, file.settings);
+  table->Finish(KeysOfTable(table->path()));
 }
 
-// [simulation]: t_final, x0, u0, output_step, sample_period.
-void ReadSimulation(SectionReader simulation, ClosedLoopCase& c, int n, int k, bool memoryless) {
-  c.t_final = simulation.Number("t_final");
-  if (!(c.t_final > 0.0)) simulation.FailAt("t_final", "must be > 0 (the run is [0, t_final])");
+// [simulation]: t_final, x0, u0, output_step, sample_period (the schema's).
+void ReadSimulation(SectionReader simulation, CaseFile& file, const SettingSizes& sizes,
+                    bool memoryless) {
   if (memoryless) {
     simulation.Refuse("x0", kMemoryless);
     simulation.Refuse("sample_period", kMemoryless);
-  } else {
-    c.x0 = simulation.OptionalVector("x0", n).value_or(Vector());
   }
-  c.u0 = simulation.OptionalVector("u0", k).value_or(Vector());
-  c.output_step = simulation.Number("output_step", c.output_step);
-  c.sample_period = simulation.OptionalNumber("sample_period");
-  simulation.Finish({"t_final", "x0", "u0", "output_step", "sample_period"});
+  ReadSettingsOfTable(simulation, sizes, file.settings);
+  simulation.Finish(KeysOfTable("simulation"));
+}
+
+// Applies the file's settings from `first` on to its tracking case, each at its key when its
+// apply function refuses it (an alpha schedule GainSchedule refuses).
+void ApplyFileSettings(CaseFile& file, std::size_t first) {
+  for (std::size_t i = first; i < file.settings.size(); ++i) {
+    const GivenSetting& g = file.settings[i];
+    try {
+      file.closed_loop = ApplyGivenSettings(file.closed_loop, {g});
+    } catch (const std::invalid_argument& error) {
+      file.Fail(g.setting->file_key, error.what());
+    }
+  }
+}
+
+// The box of [controller.input_limits] has lower < upper in every input.
+void RequireInputBoxOrdered(const CaseFile& file) {
+  const InputLimits& box = file.closed_loop.input_limits;
+  for (Eigen::Index i = 0; i < box.lower.size() && i < box.upper.size(); ++i) {
+    if (box.lower(i) < box.upper(i)) continue;
+    const std::string index = "[" + std::to_string(i) + "]";
+    file.Fail("controller.input_limits.upper", "upper" + index + " = " + FormatNumber(box.upper(i)) +
+                                                   " must be > lower" + index + " = " +
+                                                   FormatNumber(box.lower(i)));
+  }
+}
+
+// The rule "a setting the case would not read is refused" over the file's own settings, at the
+// key of the setting refused (the schema's message, e.g. a newton_damping without newton =
+// "damped", a tolerance of a fixed-step integrator).
+void RequireFileSettingsRead(const CaseFile& file) {
+  try {
+    RequireSettingsRead(file.closed_loop, file.settings);
+  } catch (const InvalidSettingValue& error) {
+    for (const GivenSetting& g : file.settings) {
+      if (g.setting->name != error.setting()) continue;
+      std::string message = error.what();
+      const std::string prefix = g.origin + ": ";
+      if (message.rfind(prefix, 0) == 0) message = message.substr(prefix.size());
+      file.Fail(g.setting->file_key, message);
+    }
+    throw;
+  }
 }
 
 BoundaryRange ReadRange(std::optional<SectionReader> range, BoundaryRange value) {
@@ -140,11 +127,10 @@ BoundaryRange ReadRange(std::optional<SectionReader> range, BoundaryRange value)
 // confirmation_t_final, lyapunov_window, floquet.
 void ReadAnalysis(std::optional<SectionReader> analysis, CaseFile& file, int k, bool memoryless) {
   ClosedLoopCase& c = file.closed_loop;
-  c.error_window = {0.0, c.t_final};
   if (!analysis) return;
-  if (std::optional<Vector> window = analysis->OptionalVector("error_window", 2)) {
-    c.error_window = {(*window)(0), (*window)(1)};
-  }
+  const std::size_t first = file.settings.size();
+  ReadSettingsOfTable(*analysis, SettingSizes{}, file.settings);  // error_window
+  ApplyFileSettings(file, first);
   if (memoryless) {
     for (const char* key : {"target", "T_range", "alpha_range", "map_T", "map_alpha",
                             "confirmation_t_final", "lyapunov_window", "floquet"}) {
@@ -176,8 +162,10 @@ void ReadAnalysis(std::optional<SectionReader> analysis, CaseFile& file, int k, 
   if (a.floquet && *a.floquet != "loop" && *a.floquet != "continuous") {
     analysis->FailAt("floquet", "is \"" + *a.floquet + "\"; must be \"loop\" or \"continuous\"");
   }
-  analysis->Finish({"error_window", "target", "T_range", "alpha_range", "map_T", "map_alpha",
-                    "confirmation_t_final", "lyapunov_window", "floquet"});
+  // The analyses' own keys (not settings of the closed-loop case) beside the schema's.
+  analysis->Finish(KeysOfTable("analysis", {"target", "T_range", "alpha_range", "map_T",
+                                            "map_alpha", "confirmation_t_final",
+                                            "lyapunov_window", "floquet"}));
 }
 
 // "step_size" of "loop: Invalid IntegratorConfig: step_size = 0; must be > 0".
@@ -247,7 +235,7 @@ void ValidateNmpcCase(const CaseFile& file) {
   check("loop", [&] { ValidateIntegratorConfig(c.loop); });
   check("lookahead", [&] { ValidateIntegratorConfig(c.lookahead); });
   check("simulation", [&] { ResolveSimulationConfig(SimulationConfigOf(c)); });
-  const auto& [a, b] = c.error_window;
+  const auto [a, b] = ErrorWindowOf(c);
   if (!(0.0 <= a && a < b && b <= c.t_final)) {
     file.Fail("analysis.error_window", "must be inside [0, t_final = " +
                                            FormatNumber(c.t_final) + "], a < b");
@@ -317,6 +305,7 @@ CaseFile ParseCaseText(const std::string& text, const std::string& source_name) 
   file.memoryless_plant = plant.memoryless;
   const int k = memoryless ? plant.memoryless->dimension() : plant.plant->input_dimension();
   const int n = memoryless ? 0 : plant.plant->state_dimension();
+  const SettingSizes sizes{n, k};
   cases_internal::ReferenceSection reference =
       cases_internal::ReadReferenceSection(root.Table("reference"), k);
   c.reference = reference.reference;
@@ -333,15 +322,18 @@ CaseFile ParseCaseText(const std::string& text, const std::string& source_name) 
   } else {
     root.Refuse("nmpc", "controller.kind = \"newton-flow\" (set kind = \"nmpc\" to run the "
                         "NMPC)");
-    ReadController(controller, c, k, memoryless);
+    ReadController(controller, file, sizes, memoryless);
   }
   if (memoryless) root.Refuse("lookahead", kMemoryless);
-  ReadIntegrator(root.OptionalTable("loop"), c.loop);
-  ReadIntegrator(root.OptionalTable("lookahead"), c.lookahead);
-  ReadSimulation(root.Table("simulation"), c, n, k, memoryless);
+  ReadIntegrator(root.OptionalTable("loop"), file, sizes);
+  ReadIntegrator(root.OptionalTable("lookahead"), file, sizes);
+  ReadSimulation(root.Table("simulation"), file, sizes, memoryless);
+  ApplyFileSettings(file, 0);
+  if (!file.is_nmpc()) RequireInputBoxOrdered(file);
   ReadAnalysis(root.OptionalTable("analysis"), file, k, memoryless);
   root.Finish({"label", "plant", "reference", "controller", "loop", "lookahead", "simulation",
                "analysis", "nmpc"});
+  RequireFileSettingsRead(file);
   if (file.is_nmpc()) {
     ValidateNmpcCase(file);
   } else if (!memoryless) {
@@ -378,7 +370,7 @@ CaseBoundarySpec CaseBoundarySpecAtEquilibrium(const CaseFile& file) {
 MemorylessFlowSettings CaseMemorylessFlowSettings(const CaseFile& file) {
   if (!file.memoryless_plant) file.Fail("plant.type", "not a memoryless plant");
   const ClosedLoopCase& c = file.closed_loop;
-  if (c.error_window[1] != c.t_final) {
+  if (ErrorWindowOf(c)[1] != c.t_final) {
     file.Fail("analysis.error_window", "a memoryless flow's window must end at t_final = " +
                                            FormatNumber(c.t_final));
   }
@@ -387,7 +379,7 @@ MemorylessFlowSettings CaseMemorylessFlowSettings(const CaseFile& file) {
   settings.loop = c.loop;
   settings.t_final = c.t_final;
   settings.output_step = c.output_step;
-  settings.window_start = c.error_window[0];
+  settings.window_start = ErrorWindowOf(c)[0];
   settings.u0 = c.u0;
   try {
     ValidateMemorylessFlowSettings(settings);
@@ -405,6 +397,9 @@ MemorylessFlowSettings CaseMemorylessFlowSettings(const CaseFile& file) {
 
 CaseFile ApplyCaseOverrides(CaseFile file, const CaseOverrides& overrides) {
   file.closed_loop = ApplyCaseOverrides(std::move(file.closed_loop), overrides);
+  std::vector<GivenSetting> given = file.settings;  // layer 0 under the overrides' layer 1
+  given.insert(given.end(), overrides.given().begin(), overrides.given().end());
+  RequireSettingsRead(file.closed_loop, given);
   file.closed_loop.label = MarkOverriddenLabel(file.closed_loop.label, CaseOverridesToJson(overrides));
   return file;
 }

@@ -12,7 +12,9 @@ namespace {
 std::string ErrorText(const std::string& source, SourcePosition position, const std::string& key,
                       const std::string& message) {
   std::string text = FormatSourceLocation(source, position) + ": ";
-  if (!key.empty()) text += key + ": ";
+  // A message that begins with its key (the settings schema's "controller.alpha = -1: ...")
+  // names it already.
+  if (!key.empty() && message.rfind(key + " = ", 0) != 0) text += key + ": ";
   return text + message;
 }
 

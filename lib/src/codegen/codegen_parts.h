@@ -44,9 +44,12 @@ std::string Instantiate(std::string text, const ControllerLayout& layout);
 
 /// NAME.h.
 std::string ControllerHeader(const ControllerLayout& layout);
-/// NAME.c, with the plant's functions and the reference's.
+/// NAME.c, with the plant's functions and the reference's; slope_functions, when not empty,
+/// defines $P_lookahead_f_and_jacobians and $P_slope for the lookahead (SlopeFunctions), else
+/// the dense kFixedStepCSlope and $P_plant_f_and_jacobians are used.
 std::string ControllerSource(const ControllerLayout& layout, const std::string& plant_functions,
-                             const std::string& reference_functions);
+                             const std::string& reference_functions,
+                             const std::string& slope_functions);
 /// The reference's C: static $P_reference_value(t, r) and $P_reference_rate(t, r_dot).
 /// @throws CodegenUnsupported ("reference.type") for a kind it does not know.
 std::string ReferenceFunctions(const Reference& reference, const ControllerLayout& layout);

@@ -6,6 +6,8 @@
 #include <optional>
 #include <regex>
 
+#include "../expression/plant_tape.h"
+#include "../expression/tape_c_source.h"
 #include "codegen_parts.h"
 #include "lookahead/expression/builtin_expression_forms.h"
 #include "lookahead/kernels/fixed_step_grid.h"
@@ -81,10 +83,6 @@ std::shared_ptr<const ExpressionPlant> RequireExpressionPlant(const ClosedLoopCa
 
 void CheckNewton(const ClosedLoopCase& spec, int k) {
   const std::string method = NewtonStepMethodName(spec.newton.method);
-  if (method == "damped" && k > 2) {
-    throw CodegenUnsupported("controller.newton", "\"damped\" is generated for k <= 2 inputs "
-                                                  "(this plant has " + std::to_string(k) + ")");
-  }
   if (method == "pinv" && k > 1) {
     throw CodegenUnsupported("controller.newton", "\"pinv\" is generated for one input only "
                                                   "(its closed form; this plant has " +
@@ -144,10 +142,26 @@ ControllerLayout Layout(const ClosedLoopCase& spec, const ControllerCodeOptions&
           : l.loop_steps;
   l.stride = std::max<long>(1, std::lround(spec.output_step / h));
   l.t_final = spec.t_final;
-  l.error_window = spec.error_window;
+  l.error_window = ErrorWindowOf(spec);
   l.x0 = spec.x0.size() ? spec.x0 : Vector(Vector::Zero(l.n));
   l.u0 = spec.u0.size() ? spec.u0 : Vector(Vector::Zero(l.k));
   return l;
+}
+
+// The lookahead's f and Jacobians without the constant entries, and the slope unrolled over
+// the entries that are not constant zeros (the quadrotor's df/dx has 24 of 81): the dense
+// n x n times n x M product was most of the generated quadrotor step. Up to kMaxSlopeTerms
+// terms; a larger plant keeps the dense loops.
+std::string SlopeFunctions(const ExpressionPlant& plant, const ControllerLayout& l) {
+  constexpr long kMaxSlopeTerms = 20000;
+  const int m = l.feedforward ? l.n + l.k : l.k;
+  if (static_cast<long>(l.n) * (l.n + l.k) * m > kMaxSlopeTerms) return "";
+  const expression_internal::Tape& tape = expression_internal::PlantTape(plant);
+  const bool single = l.precision == CScalarType::kFloat;
+  return "\n" +
+         expression_internal::EmitVaryingJacobiansC(tape, l.n, l.k,
+                                                    "$P_lookahead_f_and_jacobians", single) +
+         "\n" + expression_internal::EmitSparseSlopeC(tape, l.n, l.k, m, "$P_slope", single);
 }
 
 }  // namespace
@@ -155,9 +169,9 @@ ControllerLayout Layout(const ClosedLoopCase& spec, const ControllerCodeOptions&
 void CheckControllerGeneratable(const ClosedLoopCase& spec) {
   const ExpressionPlant& plant = *RequireExpressionPlant(spec);
   RequireFixedStep(spec.lookahead, "lookahead.name");
-  if (spec.sensitivity != "integrator") {
+  if (spec.derivative_method != "integrator") {
     throw CodegenUnsupported("controller.derivative_method",
-                             "\"" + spec.sensitivity +
+                             "\"" + spec.derivative_method +
                                  "\": the generator implements the exact discrete sensitivities "
                                  "(\"integrator\"), not finite differences or analytic ones");
   }
@@ -188,13 +202,15 @@ GeneratedController GenerateController(const ClosedLoopCase& spec,
   plant_options.prefix = options.prefix + "_plant";
   plant_options.scalar = options.precision;
   plant_options.layout = CMatrixLayout::kRowMajor;
-  const PlantCSource plant_source = EmitPlantC(*RequireExpressionPlant(spec), plant_options);
+  const std::shared_ptr<const ExpressionPlant> expression_plant = RequireExpressionPlant(spec);
+  const PlantCSource plant_source = EmitPlantC(*expression_plant, plant_options);
   const std::string plant = "/* The plant: f, its Jacobians (row-major), h and dh/dx. */\n" +
                             plant_source.declarations + "\n" + plant_source.definitions + "\n";
   const std::string reference = codegen_internal::ReferenceFunctions(*spec.reference, layout);
+  const std::string slope = SlopeFunctions(*expression_plant, layout);
   const std::string& p = options.prefix;
   out.files.push_back({p + ".h", codegen_internal::ControllerHeader(layout)});
-  out.files.push_back({p + ".c", codegen_internal::ControllerSource(layout, plant, reference)});
+  out.files.push_back({p + ".c", codegen_internal::ControllerSource(layout, plant, reference, slope)});
   out.files.push_back({p + "_demo.c", codegen_internal::DemoSource(layout)});
   out.files.push_back({"CMakeLists.txt", codegen_internal::DemoCMakeLists(layout)});
   return out;

@@ -4,7 +4,7 @@
 
 #include "../expression/fixed_step_c_template.h"
 #include "codegen_parts.h"
-#include "ginac_c_printer.h"
+#include "c_literal.h"
 
 namespace lookahead::codegen_internal {
 namespace {
@@ -72,6 +72,7 @@ typedef struct {
   $R K1[$P_N * $P_M], K2[$P_N * $P_M], K3[$P_N * $P_M], K4[$P_N * $P_M];
   $R dfdx[$P_N * $P_N], dfdu[$P_N * $P_K], dhdx[$P_K * $P_N];
   $R lu[$P_K * $P_K];
+  $R svd_v[$P_K * $P_K];          /* right singular vectors (damped steps, k >= 3) */
   int perm[$P_K];
 } $P_workspace;
 
@@ -253,6 +254,71 @@ static int $P_newton($P_workspace* ws, const $R* b) {
 }
 )";
 
+// k >= 3, damped: the singular values and right singular vectors of G by one-sided (Hestenes)
+// Jacobi rotations of its columns, then the library's formula d = V diag(s / (s^2 + lambda^2))
+// U^T b, written as sum_j V_j (a_j . b) / (s_j^2 + lambda^2) with a_j = s_j U_j the rotated
+// column (no division by a zero s_j). Bounded sweeps, no recursion.
+const char* kDampedJacobiSolve = R"(
+/* dir = V diag(s / (s^2 + lambda^2)) U^T b, the damped least-squares step, from the one-sided
+ * Jacobi SVD of G = dg/du; rcond = s_min / s_max. */
+static int $P_newton($P_workspace* ws, const $R* b) {
+  $R* A = ws->lu;
+  $R* V = ws->svd_v;
+  const $R l2 = $P_DAMPING * $P_DAMPING;
+  $R largest = LIT(0.0), smallest = LIT(0.0);
+  int i, p, q, sweep, rotated = 1;
+  for (i = 0; i < $P_K * $P_K; ++i) {
+    if (!isfinite(ws->dgdu[i])) {
+      ws->rcond = NAN;
+      return 0;
+    }
+  }
+  memcpy(A, ws->dgdu, sizeof ws->lu);
+  for (i = 0; i < $P_K * $P_K; ++i) V[i] = i % ($P_K + 1) == 0 ? LIT(1.0) : LIT(0.0);
+  for (sweep = 0; sweep < 60 && rotated; ++sweep) {
+    rotated = 0;
+    for (p = 0; p < $P_K - 1; ++p) {
+      for (q = p + 1; q < $P_K; ++q) {
+        $R alpha = LIT(0.0), beta = LIT(0.0), gamma = LIT(0.0), zeta, t, c, s;
+        for (i = 0; i < $P_K; ++i) {
+          alpha += A[i * $P_K + p] * A[i * $P_K + p];
+          beta += A[i * $P_K + q] * A[i * $P_K + q];
+          gamma += A[i * $P_K + p] * A[i * $P_K + q];
+        }
+        if (!(FABS(gamma) > $P_EPSILON * SQRT(alpha * beta))) continue;
+        rotated = 1;
+        zeta = (beta - alpha) / (LIT(2.0) * gamma);
+        t = (zeta < LIT(0.0) ? LIT(-1.0) : LIT(1.0)) / (FABS(zeta) + HYPOT(LIT(1.0), zeta));
+        c = LIT(1.0) / SQRT(LIT(1.0) + t * t);
+        s = c * t;
+        for (i = 0; i < $P_K; ++i) {
+          const $R ap = A[i * $P_K + p], aq = A[i * $P_K + q];
+          const $R vp = V[i * $P_K + p], vq = V[i * $P_K + q];
+          A[i * $P_K + p] = c * ap - s * aq;
+          A[i * $P_K + q] = s * ap + c * aq;
+          V[i * $P_K + p] = c * vp - s * vq;
+          V[i * $P_K + q] = s * vp + c * vq;
+        }
+      }
+    }
+  }
+  memset(ws->dir, 0, sizeof ws->dir);
+  for (q = 0; q < $P_K; ++q) {
+    $R s2 = LIT(0.0), ab = LIT(0.0), sigma;
+    for (i = 0; i < $P_K; ++i) {
+      s2 += A[i * $P_K + q] * A[i * $P_K + q];
+      ab += A[i * $P_K + q] * b[i];
+    }
+    sigma = SQRT(s2);
+    if (q == 0 || sigma > largest) largest = sigma;
+    if (q == 0 || sigma < smallest) smallest = sigma;
+    for (i = 0; i < $P_K; ++i) ws->dir[i] += V[i * $P_K + q] * (ab / (s2 + l2));
+  }
+  ws->rcond = largest > LIT(0.0) ? smallest / largest : LIT(0.0);
+  return 1;
+}
+)";
+
 const char* kRate = R"(
 /* The rate u' at (t, x, u) for the previewed reference in ws->r (and ws->r_rate). */
 static int $P_rate($P_workspace* ws, $R t, const $R* x, const $R* u) {
@@ -370,6 +436,11 @@ std::string NewtonFunctions(const ControllerLayout& l) {
   if (l.newton == "damped" && l.k == 2) {
     return out + "#define $P_DAMPING " + Lit(l.damping, l) + "\n" + kDamped2Solve;
   }
+  if (l.newton == "damped" && l.k > 2) {
+    const double epsilon = l.precision == CScalarType::kFloat ? 0x1p-23 : 0x1p-52;
+    return out + "#define $P_DAMPING " + Lit(l.damping, l) + "\n#define $P_EPSILON " +
+           Lit(epsilon, l) + "\n" + kDampedJacobiSolve;
+  }
   std::string weight;
   if (l.newton == "damped") {
     weight = "  weight = s / (s * s + " + Lit(l.damping, l) + " * " + Lit(l.damping, l) + ");\n";
@@ -390,6 +461,7 @@ std::string Instantiate(std::string text, const ControllerLayout& layout) {
   text = Replace(text, "$F", single ? "f" : "");
   text = Replace(text, "FABS(", single ? "fabsf(" : "fabs(");
   text = Replace(text, "SQRT(", single ? "sqrtf(" : "sqrt(");
+  text = Replace(text, "HYPOT(", single ? "hypotf(" : "hypot(");
   static const std::regex literal(R"(LIT\(([^)]*)\))");
   return std::regex_replace(text, literal, single ? "$1f" : "$1");
 }
@@ -403,12 +475,17 @@ std::string ControllerHeader(const ControllerLayout& l) {
 }
 
 std::string ControllerSource(const ControllerLayout& l, const std::string& plant_functions,
-                             const std::string& reference_functions) {
-  // The loop and its step are the compiled evaluator's too (fixed_step_c_template.h).
-  std::string lookahead = Replace(
-      kLookahead, "$LOOP",
+                             const std::string& reference_functions,
+                             const std::string& slope_functions) {
+  // The loop and its step are the compiled evaluator's too (fixed_step_c_template.h); with
+  // slope_functions, its f and Jacobians are $P_lookahead_f_and_jacobians.
+  std::string loop =
       expression_internal::FixedStepCLoop(l.rk4_lookahead ? expression_internal::kFixedStepCRk4Step
-                                                          : expression_internal::kFixedStepCEulerStep));
+                                                          : expression_internal::kFixedStepCEulerStep);
+  if (!slope_functions.empty()) {
+    loop = Replace(loop, "$P_plant_f_and_jacobians(", "$P_lookahead_f_and_jacobians(");
+  }
+  std::string lookahead = Replace(kLookahead, "$LOOP", loop);
   lookahead = Replace(lookahead, "$STEPS", Int(l.lookahead_steps));
   lookahead = Replace(lookahead, "$SCHEME", l.rk4_lookahead ? "rk4" : "euler");
   std::string rate = Replace(kRate, "$LAW_BODY", LawBody(l));
@@ -417,7 +494,8 @@ std::string ControllerSource(const ControllerLayout& l, const std::string& plant
   std::string text = "/* $P.c: generated by the lookahead toolkit's codegen (see $P.h). */\n"
                      "#include \"$P.h\"\n\n#include <math.h>\n#include <string.h>\n\n" +
                      plant_functions + reference_functions + AlphaFunction(l) +
-                     expression_internal::kFixedStepCSlope +
+                     (slope_functions.empty() ? std::string(expression_internal::kFixedStepCSlope)
+                                              : slope_functions) +
                      (l.rk4_lookahead ? expression_internal::kFixedStepCRk4Helpers : "") +
                      lookahead + NewtonFunctions(l) + rate;
   return Instantiate(text, l);

@@ -1,6 +1,6 @@
 // The generated demo (the case's closed loop) and CMakeLists.txt.
 #include "codegen_parts.h"
-#include "ginac_c_printer.h"
+#include "c_literal.h"
 
 namespace lookahead::codegen_internal {
 namespace {
@@ -9,7 +9,10 @@ const char* kDemo = R"(/* $P_demo.c: the closed loop of the case "$LABEL": the p
  * integrator ($LOOP, $LOOP_STEPS step(s) per sample period) with the input held, the controller
  * every sample period h = $P_SAMPLE_PERIOD s over [0, $T_FINAL]. Prints every recorded sample as
  *   sample t x_1 .. x_n u_1 .. u_k
- * (u: the input held from t on), then the metrics as track reports them. */
+ * (u: the input held from t on), then the metrics of track's summary.json ("metric NAME
+ * value..."): error_integral, mean_abs_error and max_abs_error over the error window,
+ * max_abs_output, final_output, final_state, peak_abs_input, peak_abs_input_rate,
+ * input_limit_violation, min_reciprocal_condition, status, diverged, divergence_time. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -37,9 +40,13 @@ int main(void) {
   $R x[$P_N] = {$X0};
   const $R u0[$P_K] = {$U0};
   const $R window[2] = {$WINDOW};
-  $R u[$P_K], y[$P_K], r[$P_K];
-  $R previous_t = 0, previous_e = 0, integral = 0, max_error = 0, peak_u = 0, peak_rate = 0;
+$BOX  $R u[$P_K], y[$P_K], r[$P_K], final_x[$P_N], final_y[$P_K];
+  $R previous_t = 0, previous_e = 0, integral = 0, max_error = NAN, peak_u = 0, peak_rate = 0;
+  $R max_output = 0, violation = 0, min_rcond = NAN;
   int has_previous = 0, diverged = 0, a;
+  const char* status_name = "completed";
+  memset(final_x, 0, sizeof final_x);
+  memset(final_y, 0, sizeof final_y);
   long j;
   double divergence_time = NAN;
   $P_init(&ws, u0);
@@ -56,12 +63,16 @@ int main(void) {
       printf("\n");
       $P_plant_output(x, y);
       $P_reference(t, r, NULL);
+      memcpy(final_x, x, sizeof final_x);
+      memcpy(final_y, y, sizeof final_y);
       for (a = 0; a < $P_K; ++a) {
         e += (r[a] - y[a]) * (r[a] - y[a]);
         if (FABS(ws.u[a]) > peak_u) peak_u = FABS(ws.u[a]);
+        if (FABS(y[a]) > max_output) max_output = FABS(y[a]);
       }
       e = SQRT(e);
-      if (t >= window[0] && t <= window[1] && e > max_error) max_error = e;
+      if (t >= window[0] && t <= window[1] && (isnan(max_error) || e > max_error)) max_error = e;
+$VIOLATION
       if (has_previous) { /* the trapezoid rule over the window, e linear between samples */
         const $R left = previous_t > window[0] ? previous_t : window[0];
         const $R right = t < window[1] ? t : window[1];
@@ -80,6 +91,7 @@ int main(void) {
     if (status == $P_SINGULAR || status == $P_NON_FINITE) {
       diverged = 1;
       divergence_time = (double)t;
+      status_name = status == $P_SINGULAR ? "singular_jacobian" : "diverged";
       printf("stopped %.17g %s (rcond %.3g)\n", (double)t,
              status == $P_SINGULAR ? "singular dg/du" : "non-finite rate", (double)ws.rcond);
       break;
@@ -88,6 +100,7 @@ int main(void) {
       for (a = 0; a < $P_K; ++a) {
         if (FABS(ws.rate[a]) > peak_rate) peak_rate = FABS(ws.rate[a]);
       }
+      if (!isnan(ws.rcond) && !(min_rcond <= ws.rcond)) min_rcond = ws.rcond;
     }
     if (j >= SAMPLES) break;
     advance(t, t_next, j + 1 == SAMPLES ? $LOOP_STEPS_LAST : $LOOP_STEPS, x, u);
@@ -105,6 +118,7 @@ int main(void) {
       if (!finite || (double)norm > 1e100) {
         diverged = 1;
         divergence_time = (double)t_next;
+        status_name = "diverged";
         printf("stopped %.17g %s\n", (double)t_next, finite ? "|z|_inf above 1e100" : "non-finite state");
         break;
       }
@@ -117,8 +131,16 @@ int main(void) {
     printf("metric error_integral inf\nmetric mean_abs_error inf\n");
   }
   printf("metric max_abs_error %.17g\n", (double)max_error);
-  printf("metric peak_abs_input %.17g\n", (double)peak_u);
+  printf("metric max_abs_output %.17g\n", (double)max_output);
+  printf("metric final_output");
+  for (a = 0; a < $P_K; ++a) printf(" %.17g", (double)final_y[a]);
+  printf("\nmetric final_state");
+  for (a = 0; a < $P_N; ++a) printf(" %.17g", (double)final_x[a]);
+  printf("\nmetric peak_abs_input %.17g\n", (double)peak_u);
   printf("metric peak_abs_input_rate %.17g\n", (double)peak_rate);
+  printf("metric input_limit_violation %.17g\n", (double)violation);
+  printf("metric min_reciprocal_condition %.17g\n", (double)min_rcond);
+  printf("metric status %s\n", status_name);
   printf("metric diverged %d\n", diverged);
   printf("metric divergence_time %.17g\n", divergence_time);
   return 0;
@@ -140,6 +162,17 @@ const char* kRk4Loop = R"(    const $R half = LIT(0.5) * h;
     for (a = 0; a < $P_N; ++a) {
       x[a] += (h / LIT(6.0)) * (k1[a] + LIT(2.0) * k2[a] + LIT(2.0) * k3[a] + k4[a]);
     }
+)";
+
+const char* kViolation = R"(      {
+        int finite = 1;
+        for (a = 0; a < $P_N; ++a) finite = finite && isfinite(x[a]);
+        for (a = 0; a < $P_K; ++a) finite = finite && isfinite(ws.u[a]);
+        for (a = 0; finite && a < $P_K; ++a) {
+          if (ws.u[a] - upper[a] > violation) violation = ws.u[a] - upper[a];
+          if (lower[a] - ws.u[a] > violation) violation = lower[a] - ws.u[a];
+        }
+      }
 )";
 
 std::string Replace(std::string text, const std::string& from, const std::string& to) {
@@ -171,6 +204,11 @@ std::string DemoSource(const ControllerLayout& l) {
   Vector window(2);
   window << l.error_window[0], l.error_window[1];
   text = Replace(text, "$WINDOW", List(window, l));
+  // input_limit_violation: max over the samples with finite x and u of u - upper, lower - u.
+  text = Replace(text, "$BOX", l.box ? "  const $R lower[$P_K] = {" + List(l.lower, l) +
+                                           "}, upper[$P_K] = {" + List(l.upper, l) + "};\n"
+                                     : "");
+  text = Replace(text, "$VIOLATION", l.box ? kViolation : "");
   return Instantiate(text, l);
 }
 

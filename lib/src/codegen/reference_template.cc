@@ -1,11 +1,12 @@
 // The generated reference r(t) and r'(t), in the arithmetic of the library's references.
 #include "codegen_parts.h"
-#include "ginac_c_printer.h"
+#include "c_literal.h"
 #include "lookahead/control/constant_reference.h"
 #include "lookahead/control/ramp_reference.h"
 #include "lookahead/control/sinusoid_reference.h"
 #include "lookahead/control/sum_reference.h"
 #ifdef LOOKAHEAD_CODEGEN_WITH_EXPRESSIONS
+#include "../expression/tape_c_source.h"
 #include "lookahead/expression/expression_reference.h"
 #endif
 
@@ -62,11 +63,14 @@ std::string Emit(const Reference& reference, const std::string& name,
            Function(name + "_rate", locals + rate + "  (void)s; (void)i;\n");
 #ifdef LOOKAHEAD_CODEGEN_WITH_EXPRESSIONS
   } else if (const auto* e = dynamic_cast<const ExpressionReference*>(&reference)) {
-    const GinacCPrinter printer({{"t", "t"}}, e->spec().parameters, l.precision);
-    const std::string parameters = printer.ParameterDeclarations();
-    value = parameters + printer.Assignments(e->spec().r, "r");
-    const std::string jacobian = printer.JacobianAssignments(e->spec().r, {0}, "r");
-    rate = parameters + jacobian;
+    // The reference's own tape printed (as the plant's): the library's operations in its
+    // order, the same text in every process.
+    const expression_internal::Tape& tape = expression_internal::ReferenceTape(*e);
+    const bool single = l.precision == CScalarType::kFloat;
+    std::vector<std::string> targets;
+    for (int i = 0; i < e->dimension(); ++i) targets.push_back("r[" + std::to_string(i) + "]");
+    value = expression_internal::EmitTapeBody(tape, 0, {"t"}, targets, single);
+    rate = expression_internal::EmitTapeBody(tape, 1, {"t"}, targets, single);
 #endif
   } else {
     throw CodegenUnsupported("reference.type", "\"" + reference.Describe() +

@@ -67,7 +67,8 @@ ExpressionPlantSpec QuadrotorExpressionForm(const QuadrotorPlant& plant) {
   spec.states = {"px", "py", "pz", "vx", "vy", "vz", "roll", "pitch", "yaw"};
   spec.inputs = {"F", "p", "q", "r"};
   spec.parameters = {{"m", plant.mass()}, {"g", plant.gravity()}, {"d", plant.drag()}};
-  // v' = (F / m) R e3 - g e3 - d v; eta' = W(roll, pitch) omega.
+  // v' = (F / m) R e3 - g e3 - d v; eta' = W(roll, pitch) omega. tan(pitch) written as
+  // sin(pitch)/cos(pitch), as QuadrotorPlant computes it: no tan call beside the sincos.
   const std::string turn = "(sin(roll)*q + cos(roll)*r)";
   spec.f = {"vx",
             "vy",
@@ -75,7 +76,7 @@ ExpressionPlantSpec QuadrotorExpressionForm(const QuadrotorPlant& plant) {
             "F/m*(cos(yaw)*sin(pitch)*cos(roll) + sin(yaw)*sin(roll)) - d*vx",
             "F/m*(sin(yaw)*sin(pitch)*cos(roll) - cos(yaw)*sin(roll)) - d*vy",
             "F/m*cos(pitch)*cos(roll) - g - d*vz",
-            "p + " + turn + "*tan(pitch)",
+            "p + " + turn + "*(sin(pitch)/cos(pitch))",
             "cos(roll)*q - sin(roll)*r",
             turn + "/cos(pitch)"};
   spec.h = {"px", "py", "pz", "yaw"};

@@ -108,6 +108,11 @@ const std::vector<std::string>& ExpressionReference::derivative_expressions() co
   return model_->derivatives;
 }
 
+const expression_internal::Tape& expression_internal::ReferenceTape(
+    const ExpressionReference& reference) {
+  return *reference.model_->evaluation.tape;
+}
+
 std::unique_ptr<Reference> MakeExpressionReference(const ExpressionReferenceSpec& spec) {
   return std::make_unique<ExpressionReference>(spec);
 }

@@ -1,6 +1,7 @@
 #include "symbolic_expression.h"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -8,6 +9,7 @@
 #include <limits>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <tuple>
@@ -400,6 +402,20 @@ namespace {
 
 // Builds a Tape from expressions: registers for variables, constants (one per value) and
 // results; within a program one register per distinct subexpression and per operation.
+//
+// The tape does not depend on how GiNaC happens to store an expression. GiNaC keeps the terms
+// of a sum and the factors of a product in the order of their hash values, and those hash
+// values come from addresses (the type names' in the executable, placed by ASLR) and symbol
+// serials, so they differ between processes; and the order decides some of the form too: a
+// product normalises a sum factor so that its first term has a positive coefficient, so one
+// process stores F*(a - b) and another -F*(b - a). The builder therefore works on a canonical
+// form: every subexpression e is sign * N(e), with N(e) the normalised expression whose sum
+// factors have a positive first term in the builder's own order (the variables the terms
+// contain, then the printed key; see Canon), signs collected into the enclosing product's
+// numeric coefficient, and a difference evaluated as a subtraction. Equal canonical forms give
+// the same operations in the same order, so the same tape (and the same emitted C) in every
+// process. Every rewrite is exact: -(b - a) and a - b, x + (-y) and x - y, (-c)*x and -(c*x)
+// are the same doubles.
 class TapeBuilder {
  public:
   explicit TapeBuilder(const SymbolicModel::Impl& model) : model_(model) {
@@ -418,112 +434,237 @@ class TapeBuilder {
 
   void Output(const StoredExpression& origin) {
     origin_ = &origin;
-    tape_.outputs.back().push_back(Emit(origin.expression));
+    tape_.outputs.back().push_back(EmitValue(origin.expression));
   }
 
   Tape Finish() { return std::move(tape_); }
 
  private:
-  int Emit(const GiNaC::ex& e) {
-    const auto found = expressions_.find(e);
-    if (found != expressions_.end()) return found->second;
-    const int result = EmitNew(e);
-    expressions_.emplace(e, result);
-    return result;
+  // e = sign * N(e); key names N(e) whatever order and sign convention GiNaC used.
+  struct Canon {
+    int sign = 1;
+    std::string key;
+  };
+
+  static bool IntegerExponent(const GiNaC::ex& e) {
+    return GiNaC::is_a<GiNaC::power>(e) && GiNaC::is_a<GiNaC::numeric>(e.op(1)) &&
+           GiNaC::ex_to<GiNaC::numeric>(e.op(1)).is_integer();
   }
 
-  int EmitNew(const GiNaC::ex& e) {
+  static std::string Signed(const Canon& c) { return (c.sign < 0 ? "-" : "+") + c.key; }
+
+  const Canon& CanonOf(const GiNaC::ex& e) {
+    const auto found = canons_.find(e);
+    if (found != canons_.end()) return found->second;
+    return canons_.emplace(e, MakeCanon(e)).first->second;
+  }
+
+  Canon MakeCanon(const GiNaC::ex& e) {
     if (GiNaC::is_a<GiNaC::numeric>(e)) {
       const GiNaC::numeric& q = GiNaC::ex_to<GiNaC::numeric>(e);
       if (!q.is_real()) model_.Fail(*origin_, "complex numbers are not supported", "I");
-      return Number(q);
+      return {q.is_negative() ? -1 : 1, "#" + Print(GiNaC::abs(q))};
     }
-    if (GiNaC::is_a<GiNaC::symbol>(e)) {
-      for (std::size_t i = 0; i < model_.variables.size(); ++i) {
-        if (e.is_equal(model_.variables[i])) return static_cast<int>(i);
+    if (GiNaC::is_a<GiNaC::symbol>(e) || GiNaC::is_a<GiNaC::constant>(e)) return {1, Print(e)};
+    if (GiNaC::is_a<GiNaC::add>(e)) {
+      const std::vector<GiNaC::ex> terms = Ordered(Operands(e), false);
+      const int first = CanonOf(terms[0]).sign;
+      std::string key = "(";
+      for (const GiNaC::ex& term : terms) {
+        const Canon& c = CanonOf(term);
+        key += (c.sign * first < 0 ? "-" : "+") + c.key;
       }
-      for (std::size_t i = 0; i < model_.parameters.size(); ++i) {
-        if (e.is_equal(model_.parameters[i])) return Constant(model_.parameter_doubles[i]);
-      }
+      return {first, key + ")"};
     }
-    if (GiNaC::is_a<GiNaC::constant>(e)) return Number(GiNaC::ex_to<GiNaC::numeric>(e.evalf()));
-    if (GiNaC::is_a<GiNaC::add>(e)) return Sum(e);
-    if (GiNaC::is_a<GiNaC::mul>(e)) return Product(e);
-    if (GiNaC::is_a<GiNaC::power>(e)) return Power(e.op(0), e.op(1));
+    if (GiNaC::is_a<GiNaC::mul>(e)) {
+      // A coefficient of magnitude 1 is only a sign (GiNaC stores x*y, -x*y as x*y*(-1) and
+      // -x as x*(-1)): -x has the key of x.
+      if (const std::optional<GiNaC::ex> single = SingleFactor(e)) {
+        const Canon& c = CanonOf(*single);
+        return {c.sign * CoefficientSign(e), c.key};
+      }
+      int sign = 1;
+      std::string key = "*(";
+      for (const GiNaC::ex& factor : Ordered(Operands(e), true)) {
+        const Canon& c = CanonOf(factor);
+        sign *= c.sign;
+        if (c.key != "#1") key += c.key + ";";
+      }
+      return {sign, key + ")"};
+    }
+    if (GiNaC::is_a<GiNaC::power>(e)) {
+      const Canon& base = CanonOf(e.op(0));
+      const Canon& exponent = CanonOf(e.op(1));
+      if (IntegerExponent(e)) {
+        const bool odd = GiNaC::ex_to<GiNaC::numeric>(e.op(1)).is_odd();
+        return {odd ? base.sign : 1, "^(" + base.key + "," + Signed(exponent) + ")"};
+      }
+      return {1, "^(" + Signed(base) + "," + Signed(exponent) + ")"};
+    }
     if (GiNaC::is_a<GiNaC::function>(e) && e.nops() == 1) {
-      return Function(GiNaC::ex_to<GiNaC::function>(e).get_name(), e);
+      return {1, GiNaC::ex_to<GiNaC::function>(e).get_name() + "(" + Signed(CanonOf(e.op(0))) +
+                     ")"};
     }
     model_.Fail(*origin_, Print(e) + " cannot be evaluated numerically");
   }
 
-  // Operands in the evaluation order of CompiledExpression::text.
-  std::vector<GiNaC::ex> Ordered(std::vector<GiNaC::ex> operands, bool constants_first) const {
+  // The one factor of a product c*f with |c| = 1, else null.
+  static std::optional<GiNaC::ex> SingleFactor(const GiNaC::ex& e) {
+    if (e.nops() != 2 || !GiNaC::is_a<GiNaC::numeric>(e.op(1)) ||
+        !GiNaC::abs(GiNaC::ex_to<GiNaC::numeric>(e.op(1))).is_equal(GiNaC::numeric(1))) {
+      return std::nullopt;
+    }
+    return e.op(0);
+  }
+
+  static int CoefficientSign(const GiNaC::ex& e) {
+    return GiNaC::ex_to<GiNaC::numeric>(e.op(1)).is_negative() ? -1 : 1;
+  }
+
+  static std::vector<GiNaC::ex> Operands(const GiNaC::ex& e) {
+    std::vector<GiNaC::ex> operands;
+    for (std::size_t i = 0; i < e.nops(); ++i) operands.push_back(e.op(i));
+    return operands;
+  }
+
+  // Operands in evaluation order: by the first variable they contain (constants first or
+  // last), then by their canonical key (the same in every process), then + before -.
+  std::vector<GiNaC::ex> Ordered(std::vector<GiNaC::ex> operands, bool constants_first) {
     std::map<std::string, double> numbers;
     MuParserPrinter printer(model_, *origin_, numbers);
-    std::vector<std::pair<std::pair<int, std::string>, GiNaC::ex>> keyed;
+    std::vector<std::pair<std::tuple<int, std::string, int>, GiNaC::ex>> keyed;
     for (const GiNaC::ex& operand : operands) {
-      keyed.push_back({{printer.OrderKey(operand, constants_first), printer.Print(operand)},
-                       operand});
+      const Canon& c = CanonOf(operand);
+      keyed.push_back({{printer.OrderKey(operand, constants_first), c.key, -c.sign}, operand});
     }
-    std::sort(keyed.begin(), keyed.end(),
-              [](const auto& x, const auto& y) { return x.first < y.first; });
+    std::stable_sort(keyed.begin(), keyed.end(),
+                     [](const auto& x, const auto& y) { return x.first < y.first; });
     std::vector<GiNaC::ex> ordered;
     for (const auto& entry : keyed) ordered.push_back(entry.second);
     return ordered;
   }
 
-  int Sum(const GiNaC::ex& e) {
-    std::vector<GiNaC::ex> terms;
-    for (std::size_t i = 0; i < e.nops(); ++i) terms.push_back(e.op(i));
-    terms = Ordered(terms, false);
-    int result = Emit(terms[0]);
+  // The register of e's value.
+  int EmitValue(const GiNaC::ex& e) { return Emit(e, CanonOf(e).sign); }
+
+  // The register of s * N(e) (s = +1 or -1).
+  int Emit(const GiNaC::ex& e, int s) {
+    auto found = expressions_.find(e);
+    if (found != expressions_.end() && found->second[s > 0] >= 0) return found->second[s > 0];
+    const int result = EmitNew(e, s);
+    found = expressions_.emplace(e, std::array<int, 2>{-1, -1}).first;
+    found->second[s > 0] = result;
+    return result;
+  }
+
+  int Negated(int reg, int s) { return s > 0 ? reg : Operation(TapeCode::kNegate, reg); }
+
+  int EmitNew(const GiNaC::ex& e, int s) {
+    if (GiNaC::is_a<GiNaC::numeric>(e)) {
+      const GiNaC::numeric q = GiNaC::abs(GiNaC::ex_to<GiNaC::numeric>(e));
+      return Number(s > 0 ? q : -q);
+    }
+    if (GiNaC::is_a<GiNaC::symbol>(e)) {
+      for (std::size_t i = 0; i < model_.variables.size(); ++i) {
+        if (e.is_equal(model_.variables[i])) return Negated(static_cast<int>(i), s);
+      }
+      for (std::size_t i = 0; i < model_.parameters.size(); ++i) {
+        if (e.is_equal(model_.parameters[i])) return Constant(s * model_.parameter_doubles[i]);
+      }
+    }
+    if (GiNaC::is_a<GiNaC::constant>(e)) {
+      const GiNaC::numeric q = GiNaC::ex_to<GiNaC::numeric>(e.evalf());
+      return Number(s > 0 ? q : -q);
+    }
+    if (GiNaC::is_a<GiNaC::add>(e)) return Sum(e, s);
+    if (GiNaC::is_a<GiNaC::mul>(e)) return Product(e, s);
+    if (GiNaC::is_a<GiNaC::power>(e)) return Power(e, s);
+    if (GiNaC::is_a<GiNaC::function>(e) && e.nops() == 1) {
+      return Negated(Function(GiNaC::ex_to<GiNaC::function>(e).get_name(), e), s);
+    }
+    model_.Fail(*origin_, Print(e) + " cannot be evaluated numerically");
+  }
+
+  // s * N(sum): the first term with the sign s, the others added or subtracted.
+  int Sum(const GiNaC::ex& e, int s) {
+    const std::vector<GiNaC::ex> terms = Ordered(Operands(e), false);
+    const int first = CanonOf(terms[0]).sign;
+    int result = Emit(terms[0], s);
     for (std::size_t i = 1; i < terms.size(); ++i) {
-      result = Operation(TapeCode::kAdd, result, Emit(terms[i]));
+      const int relative = s * CanonOf(terms[i]).sign * first;
+      result = Operation(relative > 0 ? TapeCode::kAdd : TapeCode::kSubtract, result,
+                         Emit(terms[i], 1));
     }
     return result;
   }
 
-  // The product of factors (constants first), -1 when there is none.
-  int Multiply(const std::vector<GiNaC::ex>& factors) {
-    int result = -1;
+  // The product of the normalised factors, the numeric coefficient (with the sign s) first;
+  // -1 when there is none.
+  int Multiply(const std::vector<GiNaC::ex>& factors, const GiNaC::numeric& coefficient) {
+    int result = coefficient.is_equal(GiNaC::numeric(1)) ? -1 : Number(coefficient);
     for (const GiNaC::ex& factor : Ordered(factors, true)) {
-      const int next = Emit(factor);
+      const int next = IntegerExponent(factor) ? PowerOf(factor.op(0), factor.op(1), 1)
+                                               : Emit(factor, 1);
       result = result < 0 ? next : Operation(TapeCode::kMultiply, result, next);
     }
     return result;
   }
 
-  // numerator / denominator, the denominator the factors with negative numeric exponents.
-  int Product(const GiNaC::ex& e) {
+  // s * N(product): numerator / denominator, the denominator the factors with negative
+  // numeric exponents.
+  int Product(const GiNaC::ex& e, int s) {
+    if (const std::optional<GiNaC::ex> single = SingleFactor(e)) return Emit(*single, s);
     std::vector<GiNaC::ex> numerator;
     std::vector<GiNaC::ex> denominator;
+    GiNaC::numeric coefficient(s);
     for (std::size_t i = 0; i < e.nops(); ++i) {
       const GiNaC::ex factor = e.op(i);
-      if (GiNaC::is_a<GiNaC::power>(factor) && GiNaC::is_a<GiNaC::numeric>(factor.op(1)) &&
-          GiNaC::ex_to<GiNaC::numeric>(factor.op(1)).is_negative()) {
+      if (GiNaC::is_a<GiNaC::numeric>(factor)) {
+        coefficient *= GiNaC::abs(GiNaC::ex_to<GiNaC::numeric>(factor));
+      } else if (GiNaC::is_a<GiNaC::power>(factor) && GiNaC::is_a<GiNaC::numeric>(factor.op(1)) &&
+                 GiNaC::ex_to<GiNaC::numeric>(factor.op(1)).is_negative()) {
         denominator.push_back(GiNaC::pow(factor.op(0), -factor.op(1)));
       } else {
         numerator.push_back(factor);
       }
     }
-    const int top = numerator.empty() ? Constant(1.0) : Multiply(numerator);
-    return denominator.empty() ? top : Operation(TapeCode::kDivide, top, Multiply(denominator));
+    const int top = numerator.empty() ? Number(coefficient) : Multiply(numerator, coefficient);
+    if (denominator.empty()) return top;
+    return Operation(TapeCode::kDivide, top, Multiply(denominator, GiNaC::numeric(1)));
   }
 
-  int Power(const GiNaC::ex& base, const GiNaC::ex& exponent) {
+  // s * N(base^exponent).
+  int Power(const GiNaC::ex& e, int s) {
+    const GiNaC::ex base = e.op(0);
+    const GiNaC::ex exponent = e.op(1);
     if (!GiNaC::is_a<GiNaC::numeric>(exponent)) {
-      return Operation(TapeCode::kPower, Emit(base), Emit(exponent));
+      return Negated(Operation(TapeCode::kPower, EmitValue(base), EmitValue(exponent)), s);
     }
     const GiNaC::numeric q = GiNaC::ex_to<GiNaC::numeric>(exponent);
+    if (q.is_integer() && q.is_negative()) {
+      return Operation(TapeCode::kDivide, Constant(s), PowerOf(base, -exponent, 1));
+    }
+    if (q.is_integer()) return PowerOf(base, exponent, s);
     if (q.is_negative()) {
-      return Operation(TapeCode::kDivide, Constant(1.0), Emit(GiNaC::pow(base, -exponent)));
+      return Operation(TapeCode::kDivide, Constant(s), EmitValue(GiNaC::pow(base, -exponent)));
     }
-    if (q == GiNaC::numeric(1, 2)) return Operation(TapeCode::kSqrt, Emit(base));
-    if (q == GiNaC::numeric(2)) return Operation(TapeCode::kSquare, Emit(base));
-    if (q.is_integer() && q < GiNaC::numeric(1L << 30)) {
-      return Operation(TapeCode::kPowerInteger, Emit(base), -1, static_cast<int>(q.to_long()));
+    if (q == GiNaC::numeric(1, 2)) return Negated(Operation(TapeCode::kSqrt, EmitValue(base)), s);
+    return Negated(Operation(TapeCode::kPower, EmitValue(base), Number(q)), s);
+  }
+
+  // s * N(base)^m for a positive integer m (N(base^m) = N(base)^m).
+  int PowerOf(const GiNaC::ex& base, const GiNaC::ex& exponent, int s) {
+    const GiNaC::numeric m = GiNaC::ex_to<GiNaC::numeric>(exponent);
+    if (m.is_negative()) {
+      return Operation(TapeCode::kDivide, Constant(s), PowerOf(base, -exponent, 1));
     }
-    return Operation(TapeCode::kPower, Emit(base), Number(q));
+    const int b = Emit(base, 1);
+    if (m == GiNaC::numeric(1)) return Negated(b, s);
+    if (m == GiNaC::numeric(2)) return Negated(Operation(TapeCode::kSquare, b), s);
+    if (m < GiNaC::numeric(1L << 30)) {
+      return Negated(Operation(TapeCode::kPowerInteger, b, -1, static_cast<int>(m.to_long())), s);
+    }
+    return Negated(Operation(TapeCode::kPower, b, Number(m)), s);
   }
 
   int Function(const std::string& name, const GiNaC::ex& e) {
@@ -533,7 +674,7 @@ class TapeBuilder {
         {"tanh", TapeCode::kTanh},   {"asinh", TapeCode::kAsinh}, {"acosh", TapeCode::kAcosh},
         {"atanh", TapeCode::kAtanh}, {"exp", TapeCode::kExp},     {"log", TapeCode::kLog},
         {"abs", TapeCode::kAbs},     {"csgn", TapeCode::kSign}};
-    const int argument = Emit(e.op(0));
+    const int argument = EmitValue(e.op(0));
     if (name == "sin" || name == "cos") {
       const int sine = Operation(TapeCode::kSinCos, argument);
       return name == "sin" ? sine : sine + 1;
@@ -581,7 +722,22 @@ class TapeBuilder {
 
   // One operation, computed now when its operands are constants (the result a constant; for
   // sin/cos two adjacent ones), else appended to the program once per distinct operation.
+  // The value of a constant register, NaN for any other.
+  double ConstantValue(int reg) const {
+    return constant_[static_cast<std::size_t>(reg)] ? values_[static_cast<std::size_t>(reg)]
+                                                    : std::numeric_limits<double>::quiet_NaN();
+  }
+
   int Operation(TapeCode code, int a, int b = -1, int n = 0) {
+    // Exact identities (x * 1 = x / 1 = x, -1 * x = -x for every double, infinities and NaN
+    // included): a parameter of value 1 (a unit mass) costs no division.
+    if ((code == TapeCode::kMultiply || code == TapeCode::kDivide) && ConstantValue(b) == 1.0) {
+      return a;
+    }
+    if (code == TapeCode::kMultiply && ConstantValue(a) == 1.0) return b;
+    if (code == TapeCode::kMultiply && ConstantValue(a) == -1.0 && !constant_[b]) {
+      return Operation(TapeCode::kNegate, b);
+    }
     const auto key = std::make_tuple(static_cast<int>(code), a, b, n);
     const auto found = operations_.find(key);
     if (found != operations_.end()) return found->second;
@@ -610,7 +766,8 @@ class TapeBuilder {
   std::vector<bool> constant_;
   std::vector<double> values_;  // of the constant registers
   std::map<std::pair<std::uint64_t, std::string>, int> constants_;
-  std::map<GiNaC::ex, int, GiNaC::ex_is_less> expressions_;        // this program's
+  std::map<GiNaC::ex, std::array<int, 2>, GiNaC::ex_is_less> expressions_;  // this program's
+  std::map<GiNaC::ex, Canon, GiNaC::ex_is_less> canons_;
   std::map<std::tuple<int, int, int, int>, int> operations_;        // this program's
 };
 

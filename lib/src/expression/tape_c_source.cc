@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <map>
 #include <sstream>
+#include <utility>
 #include <vector>
 
 #include "plant_programs.h"
@@ -38,17 +39,35 @@ const char* FunctionName(TapeCode code) {
   }
 }
 
+// A literal of the scalar type that round-trips (17 significant digits for a double, 9 and the
+// suffix f for a float), in parentheses when negative.
+std::string CLiteralOf(double value, bool single) {
+  if (std::isnan(value)) return "NAN";
+  if (std::isinf(value)) return value > 0 ? "INFINITY" : "(-INFINITY)";
+  char text[64];
+  if (single) {
+    std::snprintf(text, sizeof text, "%.9g", static_cast<double>(static_cast<float>(value)));
+  } else {
+    std::snprintf(text, sizeof text, "%.17g", value);
+  }
+  std::string literal = text;
+  if (literal.find_first_of(".e") == std::string::npos) literal += ".0";
+  if (single) literal += "f";
+  return literal[0] == '-' ? "(" + literal + ")" : literal;
+}
+
 // Prints one function of a program: locals r<N> for the registers it computes, the
 // variables as x[i] and u[j], the constants as literals that round-trip (17 significant
 // digits for a double, 9 and the suffix f for a float).
 class FunctionPrinter {
  public:
-  FunctionPrinter(const Tape& tape, const TapeCOptions& options)
-      : tape_(tape), options_(options) {
+  // variables: the C text of each variable register (x[0], ..., u[0], ...).
+  FunctionPrinter(const Tape& tape, bool single_precision, std::vector<std::string> variables)
+      : tape_(tape), single_precision_(single_precision), variables_(std::move(variables)) {
     for (const TapeConstant& constant : tape.constants) constants_[constant.index] = constant.value;
   }
 
-  std::string Scalar() const { return options_.single_precision ? "float" : "double"; }
+  std::string Scalar() const { return single_precision_ ? "float" : "double"; }
 
   // The statements computing program's results (index i into the tape's outputs) wanted,
   // each assigned to targets[i] (empty: not written); dead operations left out.
@@ -92,7 +111,7 @@ class FunctionPrinter {
   }
 
   std::string Call(const std::string& name, const std::string& argument) const {
-    return name + (options_.single_precision ? "f(" : "(") + argument + ")";
+    return name + (single_precision_ ? "f(" : "(") + argument + ")";
   }
 
   std::string Expression(const TapeOperation& op) const {
@@ -117,33 +136,17 @@ class FunctionPrinter {
   }
 
   std::string Read(int reg) const {
-    const int n = options_.n;
-    if (reg < n) return "x[" + std::to_string(reg) + "]";
-    if (reg < tape_.variables) return "u[" + std::to_string(reg - n) + "]";
+    if (reg < tape_.variables) return variables_[static_cast<std::size_t>(reg)];
     const auto constant = constants_.find(reg);
     if (constant != constants_.end()) return Literal(constant->second);
     return "r" + std::to_string(reg);
   }
 
-  // A literal of the scalar type, in parentheses when negative.
-  std::string Literal(double value) const {
-    const bool single = options_.single_precision;
-    if (std::isnan(value)) return "NAN";
-    if (std::isinf(value)) return value > 0 ? "INFINITY" : "(-INFINITY)";
-    char text[64];
-    if (single) {
-      std::snprintf(text, sizeof text, "%.9g", static_cast<double>(static_cast<float>(value)));
-    } else {
-      std::snprintf(text, sizeof text, "%.17g", value);
-    }
-    std::string literal = text;
-    if (literal.find_first_of(".e") == std::string::npos) literal += ".0";
-    if (single) literal += "f";
-    return literal[0] == '-' ? "(" + literal + ")" : literal;
-  }
+  std::string Literal(double value) const { return CLiteralOf(value, single_precision_); }
 
   const Tape& tape_;
-  const TapeCOptions& options_;
+  bool single_precision_;
+  std::vector<std::string> variables_;
   std::map<int, double> constants_;
 };
 
@@ -172,8 +175,85 @@ void MatrixTargets(std::vector<std::string>& targets, int first, const std::stri
 
 }  // namespace
 
+std::string EmitTapeBody(const Tape& tape, int program, const std::vector<std::string>& variables,
+                         const std::vector<std::string>& targets, bool single_precision) {
+  return FunctionPrinter(tape, single_precision, variables).Body(program, targets);
+}
+
+std::map<int, double> ConstantJacobianEntries(const Tape& tape, int n, int k) {
+  std::map<int, double> values;
+  for (const TapeConstant& constant : tape.constants) values[constant.index] = constant.value;
+  std::map<int, double> entries;
+  const std::vector<int>& outputs = tape.outputs[kDynamicsAndJacobians];
+  for (int i = n; i < n + n * n + n * k; ++i) {
+    const auto found = values.find(outputs[static_cast<std::size_t>(i)]);
+    if (found != values.end()) entries[i - n] = found->second;
+  }
+  return entries;
+}
+
+std::string EmitVaryingJacobiansC(const Tape& tape, int n, int k, const std::string& name,
+                                  bool single_precision) {
+  const std::string s = single_precision ? "float" : "double";
+  std::vector<std::string> variables;
+  for (int i = 0; i < n; ++i) variables.push_back("x[" + std::to_string(i) + "]");
+  for (int j = 0; j < k; ++j) variables.push_back("u[" + std::to_string(j) + "]");
+  std::vector<std::string> targets(static_cast<std::size_t>(n + n * n + n * k));
+  for (int i = 0; i < n; ++i) targets[i] = "xdot[" + std::to_string(i) + "]";
+  MatrixTargets(targets, n, "dfdx", n, n, true);
+  MatrixTargets(targets, n + n * n, "dfdu", n, k, true);
+  for (const auto& [entry, value] : ConstantJacobianEntries(tape, n, k)) targets[n + entry].clear();
+  return "static void " + name + "(" + s + " t, const " + s + " *x, const " + s + " *u, " + s +
+         " *xdot, " + s + " *dfdx, " + s + " *dfdu) {\n  (void)t;\n  (void)x;\n  (void)u;\n" +
+         "  (void)dfdx;\n  (void)dfdu;\n" +
+         FunctionPrinter(tape, single_precision, variables).Body(kDynamicsAndJacobians, targets) +
+         "}\n";
+}
+
+std::string EmitSparseSlopeC(const Tape& tape, int n, int k, int m, const std::string& name,
+                             bool single_precision) {
+  const std::map<int, double> constants = ConstantJacobianEntries(tape, n, k);
+  const std::string s = single_precision ? "float" : "double";
+  // The entry (r, c) of df/dx (column-major index r + c n) and of df/du (n n + r + c n).
+  const auto term = [&](int entry, const std::string& matrix, const std::string& row_major,
+                        const std::string& factor) -> std::string {
+    const auto constant = constants.find(entry);
+    if (constant == constants.end()) return matrix + "[" + row_major + "]" + factor;
+    if (constant->second == 0.0) return "";
+    if (constant->second == 1.0 && !factor.empty()) return factor.substr(3);
+    return CLiteralOf(constant->second, single_precision) + factor;
+  };
+  std::ostringstream c;
+  c << "/* K = df/dx W + [0 | df/du] (the variational equation's slope), unrolled over the\n"
+       " * entries of df/dx and df/du that are not constant zeros, constants inlined. */\n"
+    << "static void " << name << "(" << s << "* K, const " << s << "* dfdx, const " << s
+    << "* W, const " << s << "* dfdu) {\n  (void)dfdx;\n  (void)dfdu;\n";
+  for (int r = 0; r < n; ++r) {
+    for (int j = 0; j < m; ++j) {
+      std::string sum;
+      for (int l = 0; l < n; ++l) {
+        const std::string t = term(r + l * n, "dfdx", std::to_string(r * n + l),
+                                   " * W[" + std::to_string(l * m + j) + "]");
+        if (!t.empty()) sum += (sum.empty() ? "" : " + ") + t;
+      }
+      if (j >= m - k) {
+        const int b = j - (m - k);
+        const std::string t = term(n * n + r + b * n, "dfdu", std::to_string(r * k + b), "");
+        if (!t.empty()) sum += (sum.empty() ? "" : " + ") + t;
+      }
+      c << "  K[" << r * m + j << "] = " << (sum.empty() ? CLiteralOf(0.0, single_precision) : sum)
+        << ";\n";
+    }
+  }
+  c << "}\n";
+  return c.str();
+}
+
 TapeCSource EmitTapeC(const Tape& tape, const TapeCOptions& options) {
-  const FunctionPrinter printer(tape, options);
+  std::vector<std::string> variables;
+  for (int i = 0; i < options.n; ++i) variables.push_back("x[" + std::to_string(i) + "]");
+  for (int j = 0; j < options.k; ++j) variables.push_back("u[" + std::to_string(j) + "]");
+  const FunctionPrinter printer(tape, options.single_precision, variables);
   const std::string s = printer.Scalar();
   const std::string& name = options.prefix;
   const int n = options.n;

@@ -115,4 +115,29 @@ void ListOutputFile(const std::filesystem::path& dir, const std::string& file) {
                       summary.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
 }
 
+void ListRunOutputs(const std::filesystem::path& dir) {
+  const std::filesystem::path path = dir / kOutputSummaryName;
+  if (!std::filesystem::exists(path)) return;
+  nlohmann::json summary;
+  std::ifstream(path) >> summary;
+  nlohmann::json& outputs = summary["outputs"];
+  if (!outputs.is_object()) outputs = nlohmann::json::object();
+  const std::vector<std::string> files = FilesUnder(dir);
+  outputs["files"] = files;
+  if (!outputs.contains("figures")) {
+    nlohmann::json figures = nlohmann::json::array();
+    for (const std::string& file : files) {
+      const std::filesystem::path png(file);
+      if (png.extension() != ".png") continue;
+      nlohmann::json figure = {{"png", file}};
+      const std::string svg = std::filesystem::path(png).replace_extension(".svg").generic_string();
+      if (std::binary_search(files.begin(), files.end(), svg)) figure["svg"] = svg;
+      figures.push_back(figure);
+    }
+    outputs["figures"] = figures;
+  }
+  WriteFileAtomically(path, summary.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) +
+                                "\n");
+}
+
 }  // namespace lookahead

@@ -233,4 +233,44 @@ void RemoveAllStagedDirectories() noexcept {
   }
 }
 
+namespace {
+
+int g_signal_pipe[2] = {-1, -1};
+
+void OnInterruptSignal(int signal_number) {
+  const auto byte = static_cast<unsigned char>(signal_number);
+  const int saved = errno;
+  (void)!write(g_signal_pipe[1], &byte, 1);  // async-signal-safe; the thread does the rest
+  errno = saved;
+}
+
+}  // namespace
+
+// A thread waits for the signal handler's byte, removes every staged directory and its lock,
+// and exits with 130 (SIGINT) or 143 (SIGTERM).
+void RemoveStagedDirectoriesOnInterrupt(const std::string& program) {
+  static std::once_flag once;
+  std::call_once(once, [&program] {
+    if (pipe2(g_signal_pipe, O_CLOEXEC) != 0) return;
+    std::thread([name = program] {
+      unsigned char byte = 0;
+      while (read(g_signal_pipe[0], &byte, 1) != 1) {
+        if (errno != EINTR) return;
+      }
+      RemoveAllStagedDirectories();
+      const std::string message = name + ": interrupted by " +
+                                  (byte == SIGINT ? "SIGINT" : "SIGTERM") +
+                                  "; the outputs of this run were removed\n";
+      (void)!write(STDERR_FILENO, message.data(), message.size());
+      _exit(128 + byte);
+    }).detach();
+    struct sigaction action = {};
+    action.sa_handler = OnInterruptSignal;
+    sigemptyset(&action.sa_mask);
+    action.sa_flags = SA_RESTART;
+    sigaction(SIGINT, &action, nullptr);
+    sigaction(SIGTERM, &action, nullptr);
+  });
+}
+
 }  // namespace lookahead

@@ -24,7 +24,7 @@ NmpcCaseRun RunNmpcCase(const ClosedLoopCase& spec, const NmpcOptions& options) 
   NmpcCaseRun result{spec, options, {}, {}, 0.0, 0.0};
   result.run = SimulateNmpc(*spec.plant, controller, *spec.reference, x0, u0,
                             SimulationConfigOf(spec));
-  result.metrics = ComputeMetrics(result.run.trajectory, spec.error_window);
+  result.metrics = ComputeMetrics(result.run.trajectory, ErrorWindowOf(spec));
   InputLimits box;
   box.lower = options.input_lower;
   box.upper = options.input_upper;

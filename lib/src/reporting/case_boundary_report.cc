@@ -42,7 +42,7 @@ nlohmann::json CaseBoundaryRowToJson(const CaseBoundaryRow& row) {
                              ? nlohmann::json(lookahead.step_count.value_or(100))
                              : nlohmann::json();
   if (fixed_step && lookahead.step_size) j["lookahead_step_size"] = *lookahead.step_size;
-  j["sensitivity_method"] = row.lookahead.derivative_method;
+  j["derivative_method"] = row.lookahead.derivative_method;
   if (!exact && !IsFixedStepIntegratorName(lookahead.name)) {
     j["rtol"] = lookahead.rtol;
     j["atol"] = lookahead.atol;

@@ -1,5 +1,7 @@
 #include "lookahead/reporting/closed_loop_case_report.h"
 
+#include <cstdlib>
+
 #include <string>
 #include <vector>
 
@@ -19,6 +21,8 @@ nlohmann::json IntegratorJson(const IntegratorConfig& config) {
   } else {
     j["rtol"] = config.rtol;
     j["atol"] = config.atol;
+    j["max_steps"] = config.max_steps;
+    j["sensitivity_error_control"] = config.sensitivity_error_control;
   }
   return j;
 }
@@ -30,11 +34,6 @@ nlohmann::json StatisticsJson(const IntegratorStatistics& s) {
           {"sensitivity_rhs_evaluations", s.sensitivity_rhs_evaluations},
           {"jacobian_evaluations", s.jacobian_evaluations},
           {"rejected_steps", s.rejected_steps}};
-}
-
-template <typename T>
-void AddIfSet(nlohmann::json& json, const char* key, const std::optional<T>& value) {
-  if (value) json[key] = *value;
 }
 
 }  // namespace
@@ -72,7 +71,7 @@ nlohmann::json ClosedLoopCaseToJson(const ClosedLoopCaseRun& run) {
   params["lookahead_steps"] = IsFixedStepIntegratorName(c.lookahead.name) && !c.lookahead.step_size
                                   ? nlohmann::json(c.lookahead.step_count.value_or(100))
                                   : nlohmann::json();
-  params["sensitivity_method"] = c.sensitivity;
+  params["derivative_method"] = c.derivative_method;
   params["loop"] = IntegratorJson(c.loop);
   params["lookahead"] = IntegratorJson(c.lookahead);
   params["t_final"] = c.t_final;
@@ -144,17 +143,25 @@ void WriteClosedLoopCaseCsv(const ClosedLoopCaseRun& run, const std::filesystem:
 
 nlohmann::json CaseOverridesToJson(const CaseOverrides& overrides) {
   nlohmann::json json = nlohmann::json::object();
-  AddIfSet(json, "loop_integrator", overrides.loop_integrator);
-  AddIfSet(json, "lookahead_integrator", overrides.lookahead_integrator);
-  AddIfSet(json, "dt", overrides.dt);
-  AddIfSet(json, "lookahead_steps", overrides.lookahead_steps);
-  AddIfSet(json, "rtol", overrides.rtol);
-  AddIfSet(json, "atol", overrides.atol);
-  AddIfSet(json, "sensitivity", overrides.sensitivity);
-  AddIfSet(json, "preview", overrides.preview);
-  AddIfSet(json, "T", overrides.T);
-  AddIfSet(json, "alpha", overrides.alpha);
+  for (const GivenSetting& g : overrides.given()) {
+    json[g.setting->name] = SettingValueToJson(*g.setting, g.value);
+  }
   return json;
+}
+
+nlohmann::json SettingValueToJson(const CaseSetting& setting, const SettingValue& value) {
+  switch (setting.type) {
+    case SettingType::kReal: return value.number;
+    case SettingType::kInteger:
+      if (setting.minimum >= 0.0) return std::strtoull(value.text.c_str(), nullptr, 10);
+      return static_cast<long long>(value.number);
+    case SettingType::kBoolean: return value.number != 0.0;
+    case SettingType::kName:
+    case SettingType::kText: return value.text;
+    case SettingType::kVector:
+    case SettingType::kTable: return value.numbers;
+  }
+  return nullptr;
 }
 
 std::string MarkOverriddenLabel(const std::string& label, const nlohmann::json& given) {

@@ -17,6 +17,10 @@ IntegratorConfig ClosedLoopCase::PaperLookaheadIntegratorConfig() {
   return config;
 }
 
+std::array<double, 2> ErrorWindowOf(const ClosedLoopCase& spec) {
+  return spec.error_window.value_or(std::array<double, 2>{0.0, spec.t_final});
+}
+
 ControllerConfig ControllerConfigOf(const ClosedLoopCase& spec) {
   ControllerConfig config;
   config.gain = spec.gain;
@@ -48,7 +52,7 @@ PredictorConfig PredictorConfigOf(const ClosedLoopCase& spec) {
   PredictorConfig config;
   config.horizon = spec.T;
   config.lookahead = spec.lookahead;
-  config.derivative_method = spec.sensitivity;
+  config.derivative_method = spec.derivative_method;
   return config;
 }
 
@@ -110,7 +114,7 @@ void ValidateClosedLoopCase(const ClosedLoopCase& spec) {
       RequireDimension(context, "model input dimension", spec.model->input_dimension(),
                        spec.plant->input_dimension());
     }
-    const auto& [a, b] = spec.error_window;
+    const auto [a, b] = ErrorWindowOf(spec);
     if (!(std::isfinite(a) && std::isfinite(b) && 0.0 <= a && a < b && b <= spec.t_final)) {
       ThrowInvalidArgument(context, "error_window",
                            "[" + FormatNumber(a) + ", " + FormatNumber(b) + "]",
@@ -139,7 +143,7 @@ ClosedLoopCaseRun RunClosedLoopCase(const ClosedLoopCase& spec) {
   ClosedLoopCaseRun run{spec, Simulate(*spec.plant, controller, *spec.reference, x0, u0,
                                        SimulationConfigOf(spec)),
                         {}, 0.0};
-  run.metrics = ComputeMetrics(run.result, spec.error_window);
+  run.metrics = ComputeMetrics(run.result, ErrorWindowOf(spec));
   run.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return run;

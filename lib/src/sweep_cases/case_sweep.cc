@@ -13,6 +13,7 @@
 
 #include "lookahead/analysis/case_boundary.h"
 #include "lookahead/analysis/equilibrium.h"
+#include "lookahead/simulation/case_settings.h"
 #include "lookahead/simulation/closed_loop_case.h"
 #include "lookahead/simulation/metrics.h"
 #include "lookahead/simulation/simulation_config.h"
@@ -110,37 +111,48 @@ void SetKey(toml::table& root, const std::string& field, const std::string& key,
   }
 }
 
-// The case file's key a field stands for ("lookahead.integrator" is lookahead.name).
+// The case file's key a field stands for ("lookahead.integrator" is lookahead.name): the two
+// kept aliases of the schema's sweep keys loop.name and lookahead.name.
 std::string FileKey(const std::string& field) {
   if (field == "loop.integrator") return "loop.name";
   if (field == "lookahead.integrator") return "lookahead.name";
   return field;
 }
 
-bool IsCaseSetting(const std::string& field) {
-  return StartsWith(field, "noise.") || StartsWith(field, "delay.");
+// The schema's entry a field sets by its sweep key (or a kept alias); nullptr for the keys of
+// the file that are not settings (plant.*, reference.*, model.*, an entry simulation.x0[1],
+// the fields of controller.alpha_schedule, the analyses' keys), written into the file.
+// @throws std::invalid_argument for a noise.* or delay.* field that is no sweep key.
+const CaseSetting* SettingOfField(const std::string& field) {
+  const CaseSetting* setting = FindCaseSettingBySweepKey(FileKey(field));
+  if (setting == nullptr && (StartsWith(field, "noise.") || StartsWith(field, "delay."))) {
+    std::string keys;
+    for (const CaseSetting& s : CaseSettings()) {
+      if (StartsWith(s.sweep_key, "noise.") || StartsWith(s.sweep_key, "delay.")) {
+        keys += (keys.empty() ? "" : ", ") + s.sweep_key;
+      }
+    }
+    ThrowFieldError(field, "unknown setting (" + keys + ")");
+  }
+  return setting;
 }
 
-// Noise and delay go onto the loaded case.
-void ApplyCaseSetting(ClosedLoopCase& spec, const std::string& field, const SweepValue& value) {
-  if (!value.is_number()) ThrowFieldError(field, "\"" + value.text + "\" is not a number");
-  const double number = *value.number;
-  const auto integer = [&](double low) {
-    if (!(std::floor(number) == number && number >= low && number < 9.007199254740992e15)) {
-      ThrowFieldError(field, value.text + " is not an integer >= " + FormatSweepNumber(low));
-    }
-    return number;
-  };
-  if (field == "noise.standard_deviation") {
-    spec.measurement_noise.standard_deviation = number;
-  } else if (field == "noise.seed") {
-    spec.measurement_noise.seed = static_cast<std::uint64_t>(integer(0.0));
-  } else if (field == "delay.samples") {
-    spec.input_delay_samples = static_cast<int>(std::min(integer(0.0), 2147483647.0));
-  } else {
-    ThrowFieldError(field, "unknown setting (noise.standard_deviation, noise.seed, "
-                           "delay.samples)");
+// The setting whose case-file key a field written into the file lies in (controller.alpha_schedule
+// for controller.alpha_schedule.final, simulation.x0 for simulation.x0[1]); nullptr for none.
+const CaseSetting* SettingContaining(const std::string& field) {
+  for (const CaseSetting& s : CaseSettings()) {
+    if (s.file_key.empty() || !StartsWith(field, s.file_key)) continue;
+    const char next = field.size() > s.file_key.size() ? field[s.file_key.size()] : '\0';
+    if (next == '\0' || next == '.' || next == '[') return &s;
   }
+  return nullptr;
+}
+
+bool Excludes(const CaseSetting& a, const CaseSetting& b) {
+  const auto names = [](const CaseSetting& x, const CaseSetting& y) {
+    return std::find(x.excludes.begin(), x.excludes.end(), y.name) != x.excludes.end();
+  };
+  return &a == &b || names(a, b) || names(b, a);
 }
 
 std::string Serialise(const toml::table& table) {
@@ -149,27 +161,59 @@ std::string Serialise(const toml::table& table) {
   return text.str();
 }
 
-// The point's case: the file with the point's keys; under mismatch its model is the same file
-// with the model.* keys as plant parameters.
+// "controller.alpha=2 loop.name=rk4": the point's values.
+std::string PointText(const SweepPoint& point) {
+  std::string text;
+  for (const auto& [field, value] : point.values) {
+    text += (text.empty() ? "" : " ") + field + "=" + value.text;
+  }
+  return text;
+}
+
+// The point's settings over the file, as overrides with the flags' (a grid field never sets
+// what a flag sets: CheckGrid). @throws std::invalid_argument "Invalid grid point
+// controller.alpha=-1: controller.alpha = -1: must be a number > 0".
+CaseOverrides PointOverrides(const CaseOverrides& overrides, const SweepPoint& point) {
+  CaseOverrides given = overrides;
+  for (const auto& [field, value] : point.values) {
+    const CaseSetting* setting = SettingOfField(field);
+    if (setting == nullptr) continue;
+    const std::string origin = "grid point " + field + "=" + value.text;
+    try {
+      given.Set(setting->name, ParseSettingText(*setting, value.text), origin);
+    } catch (const InvalidSettingValue& error) {
+      throw std::invalid_argument("Invalid " + origin + ": " + error.what());
+    }
+  }
+  return given;
+}
+
+// The point's case: the file with the point's keys that are not settings written into it and
+// its settings over it (ApplyCaseOverrides: a key of the file the point leaves unread is
+// refused); under mismatch its model is the same file with the model.* keys as plant
+// parameters.
 ClosedLoopCase BuildCase(const CaseFile& file, const CaseOverrides& overrides,
                          const SweepPoint& point) {
+  const CaseOverrides given = PointOverrides(overrides, point);
   toml::table plant_table = toml::parse(file.text, file.source);
   bool mismatched = false;
+  bool rewritten = false;
   for (const auto& [field, value] : point.values) {
-    if (IsCaseSetting(field)) continue;
+    if (SettingOfField(field)) continue;
     if (StartsWith(field, "model.")) {
       mismatched = true;
       continue;
     }
     SetKey(plant_table, field, FileKey(field), value);
+    rewritten = true;
   }
   // Positions in messages are those of the file rewritten with the point's values.
-  std::string source = file.source + " with";
-  for (const auto& [field, value] : point.values) source += " " + field + "=" + value.text;
+  const std::string source = file.source + " with " + PointText(point);
   ClosedLoopCase spec;
   try {
-    spec = ApplyCaseOverrides(ParseCaseText(Serialise(plant_table), source).closed_loop,
-                              overrides);
+    const CaseFile loaded = rewritten ? ParseCaseText(Serialise(plant_table), source) : file;
+    spec = ApplyCaseOverrides(loaded, given).closed_loop;
+    spec.label = loaded.closed_loop.label;
     if (mismatched) {
       toml::table model_table = plant_table;
       for (const auto& [field, value] : point.values) {
@@ -179,15 +223,32 @@ ClosedLoopCase BuildCase(const CaseFile& file, const CaseOverrides& overrides,
       }
       spec.model = ParseCaseText(Serialise(model_table), source + " (model)").closed_loop.plant;
     }
+  } catch (const InvalidSettingValue& error) {
+    const std::string message = error.what();
+    if (StartsWith(message, "grid point ")) throw std::invalid_argument("Invalid " + message);
+    throw std::invalid_argument("Invalid grid point " + PointText(point) + ": " + message);
   } catch (const std::invalid_argument& error) {
     const std::string message = error.what();
     if (StartsWith(message, "Invalid grid field ")) throw;
     throw std::invalid_argument("the case file refuses this point: " + message);
   }
-  for (const auto& [field, value] : point.values) {
-    if (IsCaseSetting(field)) ApplyCaseSetting(spec, field, value);
-  }
   return spec;
+}
+
+// A grid field that sets what a flag sets (the same setting, or one it excludes: --alpha and
+// controller.alpha_schedule.final, --dt and loop.step_size): refused, naming both.
+void RefuseFieldsSetByOverrides(const SweepGrid& grid, const CaseOverrides& overrides) {
+  for (const SweepAxis& axis : grid.axes()) {
+    const CaseSetting* setting = SettingOfField(axis.field);
+    if (setting == nullptr) setting = SettingContaining(axis.field);
+    if (setting == nullptr) continue;
+    for (const GivenSetting& g : overrides.given()) {
+      if (!Excludes(*g.setting, *setting)) continue;
+      throw std::invalid_argument("Invalid command line: " +
+                                  (g.origin.empty() ? g.setting->name : g.origin) +
+                                  " and --grid " + axis.field + " set the same setting; give one");
+    }
+  }
 }
 
 // The fields whose values choose the integrators a point runs (IntegratorsRunBy), and so
@@ -217,12 +278,13 @@ SweepPoint ChoiceAt(const SweepGrid& grid, const std::vector<std::size_t>& chose
   return point;
 }
 
-// --rtol / --atol at every distinct choice of the grid's integrators: a point whose integrators
-// are all fixed-step would drop them silently, so it is refused up front, named.
-void RequireToleranceOverridesReadAtEveryChoice(const CaseFile& file,
+// The overrides at every distinct choice of the grid's integrators: a point that would not read
+// one (RequireSettingsRead: --rtol where every integrator is fixed-step) is refused up front,
+// named.
+void RequireOverridesReadAtEveryChoice(const CaseFile& file,
                                                 const CaseOverrides& overrides,
                                                 const SweepGrid& grid) {
-  if (!overrides.rtol && !overrides.atol) return;
+  if (overrides.empty()) return;
   std::vector<std::size_t> chosen;
   std::size_t choices = 1;
   for (std::size_t a = 0; a < grid.axes().size(); ++a) {
@@ -243,10 +305,10 @@ void RequireToleranceOverridesReadAtEveryChoice(const CaseFile& file,
     }
     if (!seen.insert(key).second) continue;
     try {
-      RequireToleranceOverridesRead(overrides, IntegratorsRunBy(BuildCase(file, overrides, point)));
+      RequireSettingsRead(BuildCase(file, overrides, point), overrides.given());
     } catch (const std::invalid_argument& error) {
       const std::string message = error.what();
-      if (StartsWith(message, "Invalid grid field ")) throw;
+      if (StartsWith(message, "Invalid grid ")) throw;
       throw std::invalid_argument(
           "Invalid grid point " + (where.empty() ? std::string("(every point)") : where) + ": " +
           message);
@@ -272,7 +334,7 @@ std::vector<std::string> ColumnsOf(CaseSweepWhat what) {
 SweepRow MetricsRow(const ClosedLoopCase& spec) {
   const ClosedLoopCaseRun run = RunClosedLoopCase(spec);
   // A diverged row gets the metrics up to its divergence (the window cut at the last sample).
-  const TrackingMetrics m = ComputeMetricsUpToDivergence(run.result, spec.error_window);
+  const TrackingMetrics m = ComputeMetricsUpToDivergence(run.result, ErrorWindowOf(spec));
   const SimulationResult& r = run.result;
   double final_error = kNoValue;
   if (r.sample_count() > 0) {
@@ -304,7 +366,7 @@ SweepRow BoundaryRow(const CaseFile& file, const ClosedLoopCase& c) {
                                             : resolved.output_step /
                                                   resolved.loop.step_count.value_or(1);
   spec.loops = {{"continuous", 0.0}, {c.loop.name, c.sample_period.value_or(dt)}};
-  spec.lookahead = {c.lookahead, c.sensitivity};
+  spec.lookahead = {c.lookahead, c.derivative_method};
   spec.T_range = file.analysis.T_range;
   SweepRow row;
   for (const CaseBoundaryRow& boundary : FindCaseBoundaries(spec)) {
@@ -347,6 +409,7 @@ ClosedLoopCase CaseSweep::CaseAt(const SweepPoint& point) const {
 }
 
 void CaseSweep::CheckGrid(const SweepGrid& grid) const {
+  RefuseFieldsSetByOverrides(grid, overrides_);
   const std::vector<SweepAxis>& axes = grid.axes();
   for (std::size_t a = 0; a < axes.size(); ++a) {
     const std::size_t count = axes[a].values.size();
@@ -363,12 +426,12 @@ void CaseSweep::CheckGrid(const SweepGrid& grid) const {
         ValidateClosedLoopCase(BuildCase(file_, overrides_, point));
       } catch (const std::invalid_argument& error) {
         const std::string message = error.what();
-        if (StartsWith(message, "Invalid grid field ")) throw;
+        if (StartsWith(message, "Invalid grid ")) throw;
         ThrowFieldError(axes[a].field, axes[a].values[v].text + ": " + message);
       }
     }
   }
-  RequireToleranceOverridesReadAtEveryChoice(file_, overrides_, grid);
+  RequireOverridesReadAtEveryChoice(file_, overrides_, grid);
 }
 
 SweepRow CaseSweep::Evaluate(const SweepPoint& point) const {

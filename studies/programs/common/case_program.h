@@ -15,35 +15,29 @@
 
 namespace lookahead {
 
-/// The shared flags a program does not read; each is refused (exit 2) when given, with `why`.
-struct UnusedFlag {
-  std::string flag;  ///< e.g. "--preview"
-  std::string why;   ///< e.g. "the target of an equilibrium is constant"
-};
-
 /// The case file of one program run.
 class CaseProgram {
  public:
-  /// @param unused the shared flags this program refuses.
-  explicit CaseProgram(std::vector<UnusedFlag> unused);
+  /// @param refused the shared flags this program refuses, with why (StudyDescription::refused).
+  explicit CaseProgram(std::vector<RefusedFlag> refused);
 
   /// Adds the required positional argument CASE.toml to the parser.
   void AddArgument(CLI::App& app);
 
-  /// A program's description for RunStudy: `name`, `summary`, the argument CASE.toml, and
-  /// `validate` (which calls Load); the controller variants' flags are taken and checked
-  /// against the case file's settings (takes_controller_flags, controller_flags_over_case_file).
+  /// A program's description for RunStudy: `name`, `summary`, the argument CASE.toml, the
+  /// refused flags, and `validate` (which calls Load); every setting group is taken (the case
+  /// file decides which of them its case reads: Load checks).
   StudyDescription Description(std::string name, std::string summary,
                                std::function<void(const StudyOptions&)> validate);
 
-  /// Loads the file, applies the shared flags (CaseOverrides, then the controller variants'
-  /// flags --law, --newton, --newton-damping, --newton-cutoff, --input-limits, --barrier-gamma
-  /// over the file's [controller] keys) and checks the result as the studies do
-  /// (ValidateStudyCases, naming the flags given). A flag that leaves a key of the file without
-  /// meaning is refused (--newton lu over a file's controller.newton_damping), as is a
-  /// --newton-damping or --newton-cutoff that the case's Newton step does not read. A
-  /// memoryless case accepts only --alpha, --loop-integrator, --dt, --rtol and --atol. Keeps the
-  /// result for file().
+  /// Loads the file, applies the settings flags over the file's settings (ApplyCaseOverrides)
+  /// and checks the result: the schema's rule over both layers (RequireSettingsRead), then
+  /// ValidateCasesForFlags as the studies do. The file's keys (layer 0, FILE:LINE:COLUMN) and the
+  /// flags (layer 1) must each be read by the case: --newton lu over a file's
+  /// controller.newton_damping is refused, as is a --newton-damping that the case's Newton step
+  /// does not read. A memoryless case takes only the loop's and the gain's settings, an NMPC
+  /// case only the loop's and the lookahead's (RequireSettingGroups). Keeps the result for
+  /// file().
   /// @throws CaseFileError or std::invalid_argument (usage errors, exit status 2).
   void Load(const StudyOptions& options);
 
@@ -55,12 +49,13 @@ class CaseProgram {
   const CaseFile& file() const { return *file_; }
 
   /// Adds "case_file" (CaseFileToJson: path, text, the controller variants that ran),
-  /// "overrides" (the flags that replaced a setting of the file, by name, e.g. {"T": 0.5,
-  /// "law": "feedforward"}) and "options" to the summary's root.
+  /// "overrides" (CaseOverridesToJson: the flags that replaced a setting of the file, by the
+  /// schema's names, e.g. {"T": 0.5, "derivative_method": "analytic"}) and "options" to the
+  /// summary's root.
   void Describe(JsonSummary& summary, const StudyOptions& options) const;
 
  private:
-  std::vector<UnusedFlag> unused_;
+  std::vector<RefusedFlag> refused_;
   std::string path_;
   std::optional<CaseFile> file_;
   bool accepts_nmpc_ = false;

@@ -30,6 +30,12 @@
 /// Every unknown key, missing required key, value of the wrong type or dimension, and every
 /// setting the case cannot take is refused with a CaseFileError "FILE:LINE:COLUMN: key:
 /// message"; the semantic checks are ValidateClosedLoopCase's, reported at the key they concern.
+/// The settings of the closed-loop case ([controller], [controller.input_limits], [loop],
+/// [lookahead], [simulation], analysis.error_window) are read by the settings schema
+/// (case_settings.h): by its types and ranges, refused in its words ("FILE:LINE:COLUMN:
+/// controller.alpha = -1: must be a number > 0"), and by its rule that a setting the case would
+/// not read is refused; the file's key lists are the schema's (CaseSettingKeysOfSection) and
+/// the structural keys (controller.kind, the tables).
 ///
 /// The parser (toml++) and the expression plants (GiNaC, muParser) are compiled into this
 /// target's sources only; this header includes neither.
@@ -41,6 +47,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -98,6 +105,10 @@ struct CaseFile {
   /// True for controller.kind = "nmpc": the case runs the NMPC with `nmpc` (RunNmpcCase) rather
   /// than closed_loop's Newton-flow controller.
   bool is_nmpc() const { return controller_kind == "nmpc"; }
+  /// The settings of the schema (case_settings.h) the file gives, in schema order, each of
+  /// layer 0 with its origin "FILE:LINE:COLUMN" (the value's position): what ApplyCaseOverrides
+  /// checks the overrides against (RequireSettingsRead).
+  std::vector<GivenSetting> settings;
   /// Each key read from the file (dotted, e.g. "controller.T", "plant.f[1]") and each table
   /// ("plant") with the position of its value.
   std::map<std::string, SourcePosition> positions;
@@ -145,6 +156,13 @@ MemorylessFlowSettings CaseMemorylessFlowSettings(const CaseFile& file);
 
 /// The case file with `overrides` applied to its tracking case (ApplyCaseOverrides), its label
 /// marked with them (MarkOverriddenLabel: the file's label may state the settings replaced).
+/// The file's settings and the overrides over them must all be read by the resulting case
+/// (RequireSettingsRead over file.settings, layer 0, and overrides.given(), layer 1): an
+/// override that leaves a key of the file unread (--newton lu over controller.newton_damping)
+/// is refused naming the key's FILE:LINE:COLUMN and the flag.
+/// @throws InvalidSettingValue "FILE:LINE:COLUMN: controller.newton_damping = 0.1: not read by
+///   this case: it is read when controller.newton = "damped", and the case has "lu" (from
+///   --newton); drop it or change that".
 CaseFile ApplyCaseOverrides(CaseFile file, const CaseOverrides& overrides);
 
 /// {"path": source, "text": text, "controller": {...}}: the file as it was read, and (for a

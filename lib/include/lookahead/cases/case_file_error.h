@@ -23,7 +23,8 @@ struct SourcePosition {
 class CaseFileError : public std::invalid_argument {
  public:
   /// what() is "<source>:<line>:<column>: <key>: <message>" (": <key>" left out when key is
-  /// empty, line and column left out when 0).
+  /// empty or the message begins with "<key> = ", as the settings schema's messages do;
+  /// line and column left out when 0).
   CaseFileError(std::string source, SourcePosition position, std::string key,
                 const std::string& message);
 

@@ -69,7 +69,7 @@ struct GeneratedController {
 /// inverted-pendulum, quadrotor, unicycle-point-ahead without speed limit; plant and model the
 /// same), a
 /// lookahead `euler` or `rk4` with derivative method `integrator`, a loop `euler` or `rk4` with
-/// a step size (or a sample period), Newton step `lu` or `damped` for k <= 2 or `pinv` for
+/// a step size (or a sample period), Newton step `lu`, `damped` (any k) or `pinv` for
 /// k = 1, input limits a box only, no measurement noise or input delay, references constant,
 /// ramp, sinusoid, sum or expression.
 /// @throws CodegenUnsupported naming the key.

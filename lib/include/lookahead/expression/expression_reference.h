@@ -15,6 +15,16 @@
 
 namespace lookahead {
 
+class ExpressionReference;
+
+/// Internals of the expression library, not an interface.
+namespace expression_internal {
+struct Tape;
+/// The reference's evaluation tape (lib/src/expression/tape.h; programs 0: r(t), 1: r'(t)),
+/// for the C emitter. Built whatever the evaluator.
+const Tape& ReferenceTape(const ExpressionReference& reference);
+}  // namespace expression_internal
+
 /// r(t) as text: k expressions in `t` and the parameters, with the syntax and functions of
 /// ExpressionPlantSpec.
 struct ExpressionReferenceSpec {
@@ -53,6 +63,8 @@ class ExpressionReference final : public Reference {
   const std::vector<std::string>& derivative_expressions() const;
 
  private:
+  friend const expression_internal::Tape& expression_internal::ReferenceTape(
+      const ExpressionReference& reference);
   struct Model;
   std::unique_ptr<Model> model_;
 };

@@ -30,4 +30,12 @@ std::string WhyNotReplaceableOutput(const std::filesystem::path& dir, const std:
 /// @throws std::runtime_error when summary.json cannot be read as a JSON object or written.
 void ListOutputFile(const std::filesystem::path& dir, const std::string& file);
 
+/// Completes dir/summary.json's "outputs" after a run wrote `dir`: "files" (every file under it,
+/// summary.json included: FilesUnder) and, when the run gave none, "figures" (every PNG with
+/// its SVG beside it: {"png": ..., "svg": ...}), so that a reader such as run_all never has to
+/// look at the directory. Does nothing when there is no summary.json.
+/// @param dir the run's output directory.
+/// @throws std::runtime_error when summary.json is not JSON or cannot be rewritten.
+void ListRunOutputs(const std::filesystem::path& dir);
+
 }  // namespace lookahead

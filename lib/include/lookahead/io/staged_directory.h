@@ -69,4 +69,11 @@ class StagedDirectory {
 /// afterwards.
 void RemoveAllStagedDirectories() noexcept;
 
+/// Installs, once per process, SIGINT and SIGTERM handlers whose thread removes every live
+/// StagedDirectory (RemoveAllStagedDirectories), writes "<program>: interrupted by SIGINT; the
+/// outputs of this run were removed" to stderr and exits with 128 + the signal (130, 143), so
+/// that an interrupted run leaves its --out as it was. Later calls do nothing.
+/// @param program the name that starts the message (the study's).
+void RemoveStagedDirectoriesOnInterrupt(const std::string& program);
+
 }  // namespace lookahead

@@ -11,7 +11,7 @@ namespace lookahead {
 /// The row as JSON: plant, alpha (search in T) or T (search in alpha), loop_integrator, dt
 /// (null for the continuous loop), sample_period (only for a sampled loop), lookahead_integrator ("exact" for the analytic method),
 /// lookahead_steps (null unless fixed-step by count; lookahead_step_size when by size),
-/// sensitivity_method, rtol and atol (adaptive lookahead), then with P = "T" or "alpha":
+/// derivative_method, rtol and atol (adaptive lookahead), then with P = "T" or "alpha":
 /// P_star (the crossings), crossing_directions, P_star_analytic, P_star_minus_analytic (the
 /// last crossing minus it; null without either), simulation_checks (per crossing {"note"} or
 /// {P_below, growth_rate_below, predicted_below, P_above, growth_rate_above, predicted_above,

@@ -15,7 +15,7 @@ namespace lookahead {
 
 /// {"label", "params": {...}, "metrics": {...}} with the keys: params plant, T, alpha
 /// (and alpha0, ramp_time for a ramp), preview, loop_integrator, lookahead_integrator, dt,
-/// lookahead_steps, sensitivity_method, rtol, atol, t_final, law, newton, newton_damping,
+/// lookahead_steps, derivative_method, rtol, atol, t_final, law, newton, newton_damping,
 /// newton_cutoff, input_limits, barrier_gamma (and, only when set, model, measurement_noise
 /// {standard_deviation, seed}, input_delay_samples); metrics error_integral, error_window,
 /// mean_abs_error, max_abs_output, final_output, diverged, divergence_time, divergence_reason,
@@ -29,6 +29,9 @@ void WriteClosedLoopCaseCsv(const ClosedLoopCaseRun& run, const std::filesystem:
 /// The members of `overrides` that are set, by the flag's name without dashes ("T",
 /// "loop_integrator"); an empty object when none is.
 nlohmann::json CaseOverridesToJson(const CaseOverrides& overrides);
+
+/// A setting's value as JSON by its type: a number, an integer, a boolean, a string or an array.
+nlohmann::json SettingValueToJson(const CaseSetting& setting, const SettingValue& value);
 
 /// A case file's label with the settings that replaced the file's marked after it:
 /// "T = 0.2, alpha = 8 (overridden: alpha = 1e+06)". A file's label is free text that may state

@@ -39,7 +39,9 @@ struct ClosedLoopCase {
   IntegratorConfig loop = PaperLoopIntegratorConfig();  ///< euler, step_size 0.01
   /// The lookahead integrator (default the paper's: euler, 100 steps).
   IntegratorConfig lookahead = PaperLookaheadIntegratorConfig();
-  std::string sensitivity = "integrator";       ///< derivative method name
+  /// The derivative method of dg/du: "integrator" (default), "finite-difference" or "analytic"
+  /// (case file controller.derivative_method, flag --sensitivity, summary derivative_method).
+  std::string derivative_method = "integrator";
   Vector x0;                                    ///< empty: zero of size n
   Vector u0;                                    ///< empty: zero of size k
   /// The run's end, s, > 0 (the run starts at 0).
@@ -47,7 +49,9 @@ struct ClosedLoopCase {
   /// The recording step, s, > 0.
   double output_step = 0.01;
   std::optional<double> sample_period;          ///< sampled-data mode
-  std::array<double, 2> error_window{0.0, 10.0};  ///< for error_integral
+  /// The window [a, b] of the tracking metrics (error_integral, ...); empty: [0, t_final].
+  /// Read it through ErrorWindowOf, never directly.
+  std::optional<std::array<double, 2>> error_window;
 
   // Robustness (all off by default; the run is then bit for bit the one without them).
   /// The controller's model, predicted by the lookahead; empty: `plant` itself. A model other
@@ -62,6 +66,10 @@ struct ClosedLoopCase {
   static IntegratorConfig PaperLookaheadIntegratorConfig();
 };
 
+/// The window the metrics of spec are computed over: spec.error_window when set, otherwise
+/// [0, spec.t_final] (the one default of every front-end: case file, flags, Python).
+std::array<double, 2> ErrorWindowOf(const ClosedLoopCase& spec);
+
 /// The controller settings of a case: gain, preview, law, Newton step and input limits.
 ControllerConfig ControllerConfigOf(const ClosedLoopCase& spec);
 
@@ -75,7 +83,7 @@ struct ClosedLoopCaseRun {
   ClosedLoopCase spec;
   /// The recorded run.
   SimulationResult result;
-  /// Its metrics over error_window.
+  /// Its metrics over ErrorWindowOf(spec).
   TrackingMetrics metrics;
   /// Wall time of the run, s.
   double wall_seconds = 0.0;
@@ -103,12 +111,12 @@ class InvalidClosedLoopCase : public std::invalid_argument {
 /// Checks everything RunClosedLoopCase would refuse, without running: plant and reference
 /// set, a model of the plant's dimensions, the loop IntegratorConfig, the lookahead IntegratorConfig, the predictor (horizon,
 /// derivative method on this plant, by building it), the resolved SimulationConfig (loop step
-/// against the recording step, sizes), error_window inside [0, t_final], and the controller's
+/// against the recording step, sizes), ErrorWindowOf(spec) inside [0, t_final], and the controller's
 /// variants (ValidateControllerConfig: Newton step settings, input limits against k).
 /// @throws InvalidClosedLoopCase naming the part, the field and its value.
 void ValidateClosedLoopCase(const ClosedLoopCase& spec);
 
-/// Builds predictor and controller, simulates and computes the metrics over error_window.
+/// Builds predictor and controller, simulates and computes the metrics over ErrorWindowOf(spec).
 /// @throws InvalidClosedLoopCase (a std::invalid_argument) on a bad case, before running.
 ClosedLoopCaseRun RunClosedLoopCase(const ClosedLoopCase& spec);
 

@@ -1,17 +1,21 @@
 #pragma once
 /// @file
-/// A case file over a sweep grid (target lookahead::sweep_cases, with lookahead::cases): each
-/// point's values are written into the file's TOML table before the loader reads it, so any
-/// key of the file can be swept and every value is checked by the loader exactly as if it had
-/// been written in the file. Fields:
-///   a key of the file, dotted: `controller.T`, `controller.alpha`, `loop.step_size`,
-///     `lookahead.step_count`, `lookahead.rtol`, `plant.a`, `simulation.t_final`, ...;
-///     an element of an array by its 0-based index: `simulation.x0[1]` is x0's second entry;
-///     `loop.integrator` and `lookahead.integrator` are the tables' `name` (integrator names);
+/// A case file over a sweep grid (target lookahead::sweep_cases, with lookahead::cases). Fields:
+///   a setting of the closed-loop case by its sweep key in the settings schema
+///     (case_settings.h: `controller.T`, `controller.alpha`, `controller.law`,
+///     `loop.step_size`, `lookahead.step_count`, `lookahead.rtol`, `simulation.t_final`,
+///     `noise.standard_deviation`, `noise.seed`, `delay.samples`, ...; `loop.integrator` and
+///     `lookahead.integrator` are kept aliases of `loop.name` and `lookahead.name`): the value
+///     is parsed and checked by the schema (ParseSettingText: "Invalid grid point
+///     controller.alpha=-1: controller.alpha = -1: must be a number > 0") and given over the
+///     file's settings with the overrides (ApplyCaseOverrides, so a key of the file the point
+///     leaves unread is refused at its position; noise and delay need simulation.sample_period);
+///   any other key of the file, dotted (`plant.a`, `reference.omega`,
+///     `controller.alpha_schedule.final`, an entry of an array by its 0-based index:
+///     `simulation.x0[1]` is x0's second entry): written into the file's TOML table before the
+///     loader reads it, checked by the loader exactly as if it had been written in the file;
 ///   `model.<plant key>`: the controller's model gets that plant parameter while the simulated
-///     plant keeps the file's (model mismatch, ClosedLoopCase::model);
-///   `noise.standard_deviation`, `noise.seed`: measurement noise on the sampled state, and
-///   `delay.samples`: an input delay in sample periods (both need simulation.sample_period).
+///     plant keeps the file's (model mismatch, ClosedLoopCase::model).
 /// What a point yields: the tracking metrics (kMetrics), or the horizons T* of the continuous
 /// loop and of the case's simulated loop at the equilibrium of its target (kBoundary,
 /// FindCaseBoundaries over [analysis] T_range, without confirming simulations).
@@ -43,7 +47,8 @@ class CaseSweep {
  public:
   /// @param file a loaded case file (LoadCaseFile); its text is what the points modify.
   /// @param overrides applied to every point's case after the file is read (the programs'
-  ///   shared flags, ApplyCaseOverrides); a grid field must not set what they set.
+  ///   shared flags, the controller variants' among them: ApplyCaseOverrides); a grid field
+  ///   must not set what they set (CheckGrid refuses it).
   /// @throws std::invalid_argument when the case has no plant with state (a memoryless plant:
   ///   sweeps run the closed loop); CaseFileError at [reference] for kBoundary on a case
   ///   without a constant target (CaseEquilibriumTarget, as the boundary program).
@@ -69,9 +74,13 @@ class CaseSweep {
   /// lookahead.integrator, controller.derivative_method) must run an integrator that reads it
   /// (RequireToleranceOverridesRead): a point whose integrators are all fixed-step is refused
   /// rather than run with the tolerance dropped.
-  /// @throws std::invalid_argument "Invalid grid field <field>: <value>: <why>", or "Invalid
-  ///   grid point lookahead.integrator=rk4: rtol = 1e-06: every integrator of this run is
-  ///   fixed-step ...".
+  /// A grid field that sets a setting the overrides set (or one it excludes: --alpha and
+  /// controller.alpha_schedule.final) is refused first.
+  /// @throws std::invalid_argument "Invalid grid field <field>: <value>: <why>", "Invalid grid
+  ///   point controller.alpha=-1: controller.alpha = -1: must be a number > 0", "Invalid grid
+  ///   point lookahead.integrator=rk4: --rtol: rtol = 1e-06: not read by this case ...", or
+  ///   "Invalid command line: --alpha and --grid controller.alpha set the same setting; give
+  ///   one".
   void CheckGrid(const SweepGrid& grid) const;
 
   /// The case at a point. @throws std::invalid_argument naming the field when a value cannot
