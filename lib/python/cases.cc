@@ -260,16 +260,22 @@ void BindCase(py::module_& module) {
           "plant", [](const Case& c) { return c.plant_object; },
           "The plant (None for a memoryless case).")
       .def_property_readonly("reference", [](const Case& c) { return c.reference_object; })
-      .def_property_readonly("T", [](const Case& c) { return c.file.closed_loop.T; })
-      .def_property_readonly("alpha", [](const Case& c) { return c.file.closed_loop.gain; })
+      .def_property_readonly("T",
+                             [](const Case& c) { return c.file.closed_loop.predictor.horizon; })
+      .def_property_readonly("alpha",
+                             [](const Case& c) { return c.file.closed_loop.controller.gain; })
       .def_property_readonly(
-          "preview", [](const Case& c) { return ReferencePreviewName(c.file.closed_loop.preview); })
-      .def_property_readonly("loop", [](const Case& c) { return c.file.closed_loop.loop; })
+          "preview",
+          [](const Case& c) { return ReferencePreviewName(c.file.closed_loop.controller.preview); })
+      .def_property_readonly("loop",
+                             [](const Case& c) { return c.file.closed_loop.simulation.loop; })
       .def_property_readonly("lookahead",
-                             [](const Case& c) { return c.file.closed_loop.lookahead; })
-      .def_property_readonly("derivative_method",
-                             [](const Case& c) { return c.file.closed_loop.derivative_method; })
-      .def_property_readonly("t_final", [](const Case& c) { return c.file.closed_loop.t_final; })
+                             [](const Case& c) { return c.file.closed_loop.predictor.lookahead; })
+      .def_property_readonly(
+          "derivative_method",
+          [](const Case& c) { return c.file.closed_loop.predictor.derivative_method; })
+      .def_property_readonly("t_final",
+                             [](const Case& c) { return c.file.closed_loop.simulation.t_final; })
       .def_property_readonly("error_window",
                              [](const Case& c) { return ErrorWindowOf(c.file.closed_loop); })
       .def_property_readonly("is_memoryless",

@@ -45,24 +45,18 @@ std::unique_ptr<PythonController> MakeController(const ControllerArguments& argu
   settings.reference = arguments.reference;
   result->plant_object = py::cast(arguments.plant);
   result->reference_object = py::cast(arguments.reference);
-  settings.T = arguments.T;
-  settings.gain = GainArgument(arguments.alpha);
-  settings.preview = ParseReferencePreview(arguments.preview);
-  settings.lookahead = IntegratorArgument(arguments.lookahead, "lookahead",
+  settings.predictor.horizon = arguments.T;
+  settings.controller.gain = GainArgument(arguments.alpha);
+  settings.controller.preview = ParseReferencePreview(arguments.preview);
+  settings.predictor.lookahead = IntegratorArgument(arguments.lookahead, "lookahead",
                                           ClosedLoopCase::PaperLookaheadIntegratorConfig());
-  settings.derivative_method = DerivativeMethodArgument(arguments.sensitivity, "sensitivity");
-  PredictorConfig predictor_config;
-  predictor_config.horizon = settings.T;
-  predictor_config.lookahead = settings.lookahead;
-  predictor_config.derivative_method = settings.derivative_method;
-  predictor_config.finite_difference_step = arguments.finite_difference_step;
-  result->predictor = std::make_unique<Predictor>(*settings.plant, predictor_config);
-  ControllerConfig controller_config;
-  controller_config.gain = settings.gain;
-  controller_config.preview = settings.preview;
-  controller_config.min_reciprocal_condition = arguments.min_reciprocal_condition;
+  settings.predictor.derivative_method =
+      DerivativeMethodArgument(arguments.sensitivity, "sensitivity");
+  settings.predictor.finite_difference_step = arguments.finite_difference_step;
+  settings.controller.min_reciprocal_condition = arguments.min_reciprocal_condition;
+  result->predictor = std::make_unique<Predictor>(*settings.plant, settings.predictor);
   result->controller = std::make_unique<NewtonFlowController>(
-      *result->predictor, *settings.reference, controller_config);
+      *result->predictor, *settings.reference, settings.controller);
   return result;
 }
 
@@ -235,17 +229,20 @@ void BindController(py::module_& module) {
                              [](const PythonController& self) { return self.plant_object; })
       .def_property_readonly("reference",
                              [](const PythonController& self) { return self.reference_object; })
-      .def_property_readonly("T", [](const PythonController& self) { return self.settings.T; })
-      .def_property_readonly("alpha",
-                             [](const PythonController& self) { return self.settings.gain; })
       .def_property_readonly(
-          "preview",
-          [](const PythonController& self) { return ReferencePreviewName(self.settings.preview); })
-      .def_property_readonly("lookahead",
-                             [](const PythonController& self) { return self.settings.lookahead; })
+          "T", [](const PythonController& self) { return self.settings.predictor.horizon; })
       .def_property_readonly(
-          "derivative_method",
-          [](const PythonController& self) { return self.settings.derivative_method; });
+          "alpha", [](const PythonController& self) { return self.settings.controller.gain; })
+      .def_property_readonly("preview",
+                             [](const PythonController& self) {
+                               return ReferencePreviewName(self.settings.controller.preview);
+                             })
+      .def_property_readonly(
+          "lookahead",
+          [](const PythonController& self) { return self.settings.predictor.lookahead; })
+      .def_property_readonly("derivative_method", [](const PythonController& self) {
+        return self.settings.predictor.derivative_method;
+      });
 }
 
 }  // namespace

@@ -200,11 +200,11 @@ void BindNmpcController(py::module_& module) {
             spec.label = "nmpc";
             spec.plant = self.plant;
             spec.reference = self.reference;
-            spec.lookahead = self.interval_integrator;
-            spec.sample_period = self.controller->sample_period();
-            spec.output_step = output_step.value_or(*spec.sample_period);
-            spec.t_final = t_final;
-            spec.loop = IntegratorArgument(loop, "loop", self.interval_integrator);
+            spec.predictor.lookahead = self.interval_integrator;
+            spec.simulation.sample_period = self.controller->sample_period();
+            spec.simulation.output_step = output_step.value_or(*spec.simulation.sample_period);
+            spec.simulation.t_final = t_final;
+            spec.simulation.loop = IntegratorArgument(loop, "loop", self.interval_integrator);
             if (!x0.is_none()) spec.x0 = VectorArgument(x0, "x0").copy();
             if (!u0.is_none()) spec.u0 = VectorArgument(u0, "u0").copy();
             if (!error_window.is_none()) {

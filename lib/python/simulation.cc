@@ -58,10 +58,10 @@ RunArguments RunSettings(py::handle x0, py::handle u0, py::handle loop, py::hand
 void ApplyRunArguments(const RunArguments& arguments, ClosedLoopCase& spec) {
   const Plant& plant = *spec.plant;
   spec.label = arguments.label;
-  spec.loop = IntegratorArgument(arguments.loop, "loop", PaperLoopIntegratorConfig());
-  spec.t_final = arguments.t_final;
-  spec.output_step = arguments.output_step;
-  spec.sample_period = arguments.sample_period;
+  spec.simulation.loop = IntegratorArgument(arguments.loop, "loop", PaperLoopIntegratorConfig());
+  spec.simulation.t_final = arguments.t_final;
+  spec.simulation.output_step = arguments.output_step;
+  spec.simulation.sample_period = arguments.sample_period;
   if (!arguments.x0.is_none()) {
     const VectorArgument x0(arguments.x0, "x0");
     RequireVector("simulate", "x0", x0, plant.state_dimension());
@@ -96,11 +96,11 @@ py::object SimulateCase(std::shared_ptr<Plant> plant, std::shared_ptr<Reference>
   ClosedLoopCase spec;
   spec.plant = plant;
   spec.reference = reference;
-  spec.T = T;
-  spec.gain = GainArgument(alpha);
-  spec.preview = ParseReferencePreview(preview);
-  spec.lookahead = IntegratorArgument(lookahead, "lookahead", spec.lookahead);
-  spec.derivative_method = DerivativeMethodArgument(sensitivity, "sensitivity");
+  spec.predictor.horizon = T;
+  spec.controller.gain = GainArgument(alpha);
+  spec.controller.preview = ParseReferencePreview(preview);
+  spec.predictor.lookahead = IntegratorArgument(lookahead, "lookahead", spec.predictor.lookahead);
+  spec.predictor.derivative_method = DerivativeMethodArgument(sensitivity, "sensitivity");
   ApplyRunArguments(arguments, spec);
   ClosedLoopCaseRun run = RunInterruptible([&] { return RunClosedLoopCase(spec); });
   return Wrap(std::move(run), py::cast(plant), py::cast(reference));
@@ -111,11 +111,7 @@ py::object SimulateController(PythonController& controller, double divergence_bo
   ClosedLoopCase spec = controller.settings;
   ApplyRunArguments(arguments, spec);
   ValidateClosedLoopCase(spec);
-  SimulationConfig config;
-  config.t_final = spec.t_final;
-  config.output_step = spec.output_step;
-  config.loop = spec.loop;
-  config.sample_period = spec.sample_period;
+  SimulationConfig config = SimulationConfigOf(spec);
   config.divergence_bound = divergence_bound;
   const Vector x0 = spec.x0.size() ? spec.x0 : Vector::Zero(spec.plant->state_dimension());
   const Vector u0 = spec.u0.size() ? spec.u0 : Vector::Zero(spec.plant->input_dimension());

@@ -41,7 +41,7 @@ std::vector<ClosedLoopCase> ResolveCases(const std::vector<ClosedLoopCase>& pape
     return cases;
   }
   ClosedLoopCase single = ApplyStudyOptions(paper_cases.front(), options);
-  single.label = CaseLabel(single.T, single.gain.final_alpha());
+  single.label = CaseLabel(single.predictor.horizon, single.controller.gain.final_alpha());
   return {single};
 }
 

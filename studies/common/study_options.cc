@@ -188,14 +188,14 @@ std::optional<std::string> StudyOptions::Text(const std::string& name) const {
 
 IntegratorConfig StudyOptions::LookaheadIntegratorConfig(IntegratorConfig paper) const {
   ClosedLoopCase c;
-  c.lookahead = std::move(paper);
-  return ApplyCaseOverrides(std::move(c), settings).lookahead;
+  c.predictor.lookahead = std::move(paper);
+  return ApplyCaseOverrides(std::move(c), settings).predictor.lookahead;
 }
 
 IntegratorConfig StudyOptions::LoopIntegratorConfig(IntegratorConfig paper) const {
   ClosedLoopCase c;
-  c.loop = std::move(paper);
-  return ApplyCaseOverrides(std::move(c), settings).loop;
+  c.simulation.loop = std::move(paper);
+  return ApplyCaseOverrides(std::move(c), settings).simulation.loop;
 }
 
 nlohmann::json StudyOptions::ToJson() const {

@@ -629,11 +629,12 @@ std::string ShortDescription(const IntegratorConfig& config) {
 
 // File name of a closed-loop series: closed_loop_<preview>_<lookahead>.csv.
 std::string ClosedLoopFileName(const lookahead::ClosedLoopCase& c) {
-  std::string name = "closed_loop_" +
-                     std::string(c.preview == lookahead::ControllerConfig::ReferencePreview::kAhead
-                                     ? "preview_t+T_"
-                                     : "preview_t_") +
-                     ShortDescription(c.lookahead) + ".csv";
+  std::string name =
+      "closed_loop_" +
+      std::string(c.controller.preview == lookahead::ControllerConfig::ReferencePreview::kAhead
+                      ? "preview_t+T_"
+                      : "preview_t_") +
+      ShortDescription(c.predictor.lookahead) + ".csv";
   std::replace(name.begin(), name.end(), ' ', '_');
   return name;
 }
@@ -645,15 +646,16 @@ lookahead::ClosedLoopCase PendulumSineCase(const IntegratorConfig& lookahead_con
   c.plant = std::make_shared<lookahead::InvertedPendulumPlant>(1.0, 0.2);
   c.reference = std::make_shared<lookahead::SinusoidReference>(
       Vector::Constant(1, kPi / 6.0), Vector::Constant(1, kPi / 8.0), 1.0);
-  c.T = 0.15;
-  c.gain = lookahead::GainSchedule(20.0);
-  c.preview = preview;
-  c.t_final = quick ? 7.0 : 35.0;
-  c.error_window = {5.0, c.t_final};
-  c.lookahead = lookahead_config;
+  c.predictor.horizon = 0.15;
+  c.controller.gain = lookahead::GainSchedule(20.0);
+  c.controller.preview = preview;
+  c.simulation.t_final = quick ? 7.0 : 35.0;
+  c.error_window = {5.0, c.simulation.t_final};
+  c.predictor.lookahead = lookahead_config;
   c = lookahead::ApplyStudyOptions(c, options);
   // Short label for the table: preview and lookahead (T, alpha, loop are in params).
-  c.label = lookahead::ReferencePreviewName(c.preview) + " | " + ShortDescription(c.lookahead);
+  c.label = lookahead::ReferencePreviewName(c.controller.preview) + " | " +
+            ShortDescription(c.predictor.lookahead);
   return c;
 }
 
@@ -833,9 +835,9 @@ void PrintClosedLoopAndHorizons(const std::vector<lookahead::ClosedLoopCaseRun>&
                                 const std::vector<HorizonRow>& horizons, double dt) {
   const lookahead::ClosedLoopCase& first = runs.front().spec;
   lookahead::PrintClosedLoopTable(
-      "Closed loop pendulum_sine, T = " + lookahead::FormatNumber(first.T) +
-          ", alpha = " + lookahead::FormatNumber(first.gain.final_alpha()) + ", loop " +
-          lookahead::DescribeIntegrator(first.loop) +
+      "Closed loop pendulum_sine, T = " + lookahead::FormatNumber(first.predictor.horizon) +
+          ", alpha = " + lookahead::FormatNumber(first.controller.gain.final_alpha()) + ", loop " +
+          lookahead::DescribeIntegrator(first.simulation.loop) +
           " (case: preview | lookahead; the paper reports E = 1.056 over [5, 35] for T = 0.15, "
           "alpha = 20 with preview t+T, euler 100)",
       runs);

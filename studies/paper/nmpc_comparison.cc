@@ -175,16 +175,16 @@ ClosedLoopCase PendulumBase(bool quick) {
   c.plant = std::make_shared<const InvertedPendulumPlant>(1.0, 0.2);
   c.reference = std::make_shared<const SinusoidReference>(
       Vector::Constant(1, std::numbers::pi / 6), Vector::Constant(1, std::numbers::pi / 8), 1.0);
-  c.T = kHorizonT;
-  c.gain = GainSchedule(kAlpha);
-  c.loop.name = "euler";
-  c.loop.step_size = kSamplePeriod;
-  c.lookahead.name = "euler";
-  c.lookahead.step_count.reset();
-  c.lookahead.step_size = kLookaheadStep;
-  c.sample_period = kSamplePeriod;
-  c.output_step = kSamplePeriod;  // every sample recorded: every control step is timed
-  c.t_final = t_final;
+  c.predictor.horizon = kHorizonT;
+  c.controller.gain = GainSchedule(kAlpha);
+  c.simulation.loop.name = "euler";
+  c.simulation.loop.step_size = kSamplePeriod;
+  c.predictor.lookahead.name = "euler";
+  c.predictor.lookahead.step_count.reset();
+  c.predictor.lookahead.step_size = kLookaheadStep;
+  c.simulation.sample_period = kSamplePeriod;
+  c.simulation.output_step = kSamplePeriod;  // every sample recorded: every control step is timed
+  c.simulation.t_final = t_final;
   c.error_window = {quick ? kQuickWindowStart : kWindowStart, t_final};
   return c;
 }
@@ -195,18 +195,18 @@ ClosedLoopCase TanksBase() {
   ClosedLoopCase c;
   c.plant = std::make_shared<const TwoTanksPlant>();
   c.reference = std::make_shared<const ConstantReference>(Vector::Constant(1, 1.0));
-  c.T = kTanksT;
-  c.gain = GainSchedule(1.0);
-  c.loop.name = "euler";
-  c.loop.step_size = kTanksLoopStep;
-  c.lookahead.name = "rk4";
-  c.lookahead.step_count.reset();
-  c.lookahead.step_size = kTanksLookaheadStep;
-  c.sample_period = kTanksSamplePeriod;
-  c.output_step = kTanksSamplePeriod;
+  c.predictor.horizon = kTanksT;
+  c.controller.gain = GainSchedule(1.0);
+  c.simulation.loop.name = "euler";
+  c.simulation.loop.step_size = kTanksLoopStep;
+  c.predictor.lookahead.name = "rk4";
+  c.predictor.lookahead.step_count.reset();
+  c.predictor.lookahead.step_size = kTanksLookaheadStep;
+  c.simulation.sample_period = kTanksSamplePeriod;
+  c.simulation.output_step = kTanksSamplePeriod;
   c.x0 = Vector::Constant(2, 0.5);
   c.u0 = Vector::Constant(1, 0.3);
-  c.t_final = kTanksRun;
+  c.simulation.t_final = kTanksRun;
   c.error_window = {0.0, kTanksRun};
   return c;
 }
@@ -226,9 +226,10 @@ ClosedLoopCase QuadrotorBase(QuadrotorPath path, bool quick) {
   settings.t_final = quick ? kQuadQuickRun : kQuadRun;
   settings.window_start = quick ? 0.0 : kQuadWindowStart;
   ClosedLoopCase c = QuadrotorPathCase(settings);
-  c.lookahead.step_count.reset();
-  c.lookahead.step_size = c.T / settings.lookahead_steps;  // the same 20 steps over T
-  c.output_step = settings.sample_period;
+  c.predictor.lookahead.step_count.reset();
+  c.predictor.lookahead.step_size =
+      c.predictor.horizon / settings.lookahead_steps;  // the same 20 steps over T
+  c.simulation.output_step = settings.sample_period;
   return c;
 }
 
@@ -303,15 +304,12 @@ std::string NmpcSettingName(const NmpcSetting& s) {
 ComparisonRow RunNr(const PlantCase& plant_case, const NrSetting& setting) {
   ClosedLoopCase c = plant_case.base;
   c.label = plant_case.name + ", NR, " + setting.name;
-  c.law = setting.law;
-  if (setting.box) c.input_limits = plant_case.box;
+  c.controller.law = setting.law;
+  if (setting.box) c.controller.input_limits = plant_case.box;
   ComparisonRow row{plant_case.name, "NR", setting.name, RunClosedLoopCase(c), 0.0, {}, 0.0,
                     0, 0.0, {}};
-  PredictorConfig predictor_config;
-  predictor_config.horizon = c.T;
-  predictor_config.lookahead = c.lookahead;
-  Predictor predictor(*c.plant, predictor_config);
-  NewtonFlowController controller(predictor, *c.reference, ControllerConfigOf(c));
+  Predictor predictor(*c.plant, c.predictor);
+  NewtonFlowController controller(predictor, *c.reference, c.controller);
   row.compute = SummarizeStepCpu(TimeControllerSteps(controller, row.run.result));
   row.rmse = TrackingRmse(row.run.result, ErrorWindowOf(c), plant_case.rmse_components);
   row.box_violation =

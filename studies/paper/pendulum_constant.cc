@@ -39,8 +39,8 @@ std::vector<ClosedLoopCase> Cases(const StudyOptions& options) {
     c.label = CaseLabel(T, 1.0);
     c.plant = plant;
     c.reference = target;
-    c.T = T;
-    c.t_final = t_final;
+    c.predictor.horizon = T;
+    c.simulation.t_final = t_final;
     c.error_window = {0.0, t_final};
     paper.push_back(c);
   }

@@ -42,7 +42,7 @@ struct PaperCase {
 constexpr PaperCase kCases[] = {{2.0, 1.0}, {0.15, 1.0}, {0.15, 20.0}, {0.2, 8.0}};
 
 bool IsUnstablePaperCase(const ClosedLoopCase& c) {
-  return c.T == 0.15 && c.gain.final_alpha() == 1.0;
+  return c.predictor.horizon == 0.15 && c.controller.gain.final_alpha() == 1.0;
 }
 
 // The previews this run takes: both, or the one --preview names.
@@ -66,10 +66,10 @@ std::vector<ClosedLoopCase> Cases(const StudyOptions& options) {
       c.label = CaseLabel(pc.T, pc.alpha);
       c.plant = plant;
       c.reference = target;
-      c.T = pc.T;
-      c.gain = GainSchedule(pc.alpha);
-      c.preview = preview;
-      c.t_final = t_final;
+      c.predictor.horizon = pc.T;
+      c.controller.gain = GainSchedule(pc.alpha);
+      c.controller.preview = preview;
+      c.simulation.t_final = t_final;
       c.error_window = {kWindowStart, t_final};
       paper.push_back(c);
     }
@@ -110,7 +110,7 @@ int Run(const StudyOptions& options) {
     panel.legend = LegendPosition::kBelow;
     bool reference_drawn = false;
     for (const ClosedLoopCaseRun& run : runs) {
-      if (run.spec.preview != preview) continue;
+      if (run.spec.controller.preview != preview) continue;
       if (IsUnstablePaperCase(run.spec)) {
         unstable.series.push_back(AbsoluteOutputSeries(run, run.spec.label));
         continue;

@@ -303,8 +303,8 @@ PlatoonConfig BaseConfig(const StudyFlags& flags, const lookahead::StudyOptions&
   // --rtol and --atol need an adaptive integrator; --dt is the controller_rate's inverse.
   const std::string dt_flag = o.Has("dt") ? "--dt " + *o.Text("dt") : "";
   lookahead::ClosedLoopCase integrators;
-  integrators.loop = base.loop;
-  integrators.lookahead = base.lookahead;
+  integrators.simulation.loop = base.loop;
+  integrators.predictor.lookahead = base.lookahead;
   std::vector<lookahead::GivenSetting> tolerances;
   for (const lookahead::GivenSetting& g : o.settings.given()) {
     if (g.setting->name == "rtol" || g.setting->name == "atol") tolerances.push_back(g);

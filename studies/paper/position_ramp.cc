@@ -60,20 +60,22 @@ StabilityMeasures Measure(const ClosedLoopCaseRun& run) {
   const ClosedLoopCase& c = run.spec;
   StabilityMeasures measures;
   // The step map is affine only for a fixed-step loop (and constant alpha); otherwise no radius.
-  if (IsFixedStepIntegratorName(c.loop.name) && c.loop.step_size && c.gain.is_constant() &&
-      !c.sample_period) {
+  if (IsFixedStepIntegratorName(c.simulation.loop.name) && c.simulation.loop.step_size &&
+      c.controller.gain.is_constant() && !c.simulation.sample_period) {
     const Vector z = Vector::Zero(3);
     const double radius = SpectralRadius(LoopStepJacobianByFiniteDifference(c, 0.0, z, 1.0));
     measures.spectral_radius = radius;
-    measures.implied_growth_rate = std::log(radius) / *c.loop.step_size;
+    measures.implied_growth_rate = std::log(radius) / *c.simulation.loop.step_size;
   }
   std::vector<double> x1(run.result.sample_count());
   for (std::size_t i = 0; i < x1.size(); ++i) x1[i] = run.result.states(static_cast<Eigen::Index>(i), 0);
   // At least three peaks, or no rate (a run that decays without oscillating).
-  if (const auto growth = TryFitEnvelopeGrowth(run.result.time, x1, 0.5 * c.t_final, 3)) {
+  if (const auto growth =
+          TryFitEnvelopeGrowth(run.result.time, x1, 0.5 * c.simulation.t_final, 3)) {
     measures.envelope_growth_rate = growth->rate;
   }
-  const Matrix phi = PositionExampleClosedLoopMatrix(kDrag, c.T, c.gain.final_alpha());
+  const Matrix phi =
+      PositionExampleClosedLoopMatrix(kDrag, c.predictor.horizon, c.controller.gain.final_alpha());
   measures.continuous_max_real_eigenvalue = lookahead::Eigenvalues(phi).real().maxCoeff();
   return measures;
 }
@@ -83,12 +85,12 @@ StabilityMeasures Measure(const ClosedLoopCaseRun& run) {
 // the first case's integrators and alpha. Empty when the radius is not defined (adaptive loop)
 // or does not cross 1 in the bracket.
 std::optional<double> DiscreteCriticalHorizon(ClosedLoopCase c) {
-  if (!IsFixedStepIntegratorName(c.loop.name) || !c.loop.step_size || !c.gain.is_constant() ||
-      c.sample_period) {
+  if (!IsFixedStepIntegratorName(c.simulation.loop.name) || !c.simulation.loop.step_size ||
+      !c.controller.gain.is_constant() || c.simulation.sample_period) {
     return std::nullopt;
   }
   auto radius_minus_one = [&](double T) {
-    c.T = T;
+    c.predictor.horizon = T;
     const Vector z = Vector::Zero(3);
     return SpectralRadius(LoopStepJacobianByFiniteDifference(c, 0.0, z, 1.0)) - 1.0;
   };
@@ -112,8 +114,8 @@ std::vector<ClosedLoopCase> Cases(const StudyOptions& options) {
     c.label = CaseLabel(T, 1.0);
     c.plant = plant;
     c.reference = target;
-    c.T = T;
-    c.t_final = t_final;
+    c.predictor.horizon = T;
+    c.simulation.t_final = t_final;
     c.error_window = {0.0, t_final};
     paper.push_back(c);
   }
@@ -135,7 +137,7 @@ int Run(const StudyOptions& options) {
   const std::optional<double> critical = DiscreteCriticalHorizon(runs.front().spec);
   summary.root()["discrete_critical_horizon"] = OptionalJson(critical);
   summary.root()["continuous_critical_horizon"] =
-      PositionExampleCriticalHorizon(kDrag, runs.front().spec.gain.final_alpha());
+      PositionExampleCriticalHorizon(kDrag, runs.front().spec.controller.gain.final_alpha());
   summary.root()["critical_horizon_method"] =
       "bisection to 1e-6 on spectral_radius(T) = 1 over T in [0.3, 1], first case's settings";
   std::printf("%-20s %16s %20s %20s %22s\n", "case", "spectral_radius", "implied_rate(1/s)",
@@ -152,9 +154,10 @@ int Run(const StudyOptions& options) {
                 m.spectral_radius.value_or(NAN), m.implied_growth_rate.value_or(NAN),
                 m.envelope_growth_rate.value_or(NAN), m.continuous_max_real_eigenvalue);
   }
-  std::printf("stability boundary: simulated loop T* = %.6f, continuous (Prop. 2) T* = %g\n\n",
-              critical.value_or(NAN),
-              PositionExampleCriticalHorizon(kDrag, runs.front().spec.gain.final_alpha()));
+  std::printf(
+      "stability boundary: simulated loop T* = %.6f, continuous (Prop. 2) T* = %g\n\n",
+      critical.value_or(NAN),
+      PositionExampleCriticalHorizon(kDrag, runs.front().spec.controller.gain.final_alpha()));
   PrintClosedLoopTable(options.study, runs);
 
   const std::vector<std::string> csv = WriteCaseCsvFiles(runs, options.out);

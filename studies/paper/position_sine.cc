@@ -48,9 +48,9 @@ std::vector<ClosedLoopCase> Cases(const StudyOptions& options) {
     c.label = label;
     c.plant = plant;
     c.reference = target;
-    c.T = T;
-    c.gain = gain;
-    c.t_final = t_final;
+    c.predictor.horizon = T;
+    c.controller.gain = gain;
+    c.simulation.t_final = t_final;
     c.error_window = {0.0, t_final};
     paper.push_back(c);
   };

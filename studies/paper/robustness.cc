@@ -96,11 +96,11 @@ ClosedLoopCase PendulumSineCase(double T, double alpha, double delta, double t_f
   if (delta != 0.0) c.model = model;
   c.reference = std::make_shared<const SinusoidReference>(
       Vector::Constant(1, M_PI / 6.0), Vector::Constant(1, M_PI / 8.0), 1.0);
-  c.T = T;
-  c.gain = GainSchedule(alpha);
-  c.t_final = t_final;
+  c.predictor.horizon = T;
+  c.controller.gain = GainSchedule(alpha);
+  c.simulation.t_final = t_final;
   c.error_window = {kErrorStart, t_final};
-  c.sample_period = kDt;
+  c.simulation.sample_period = kDt;
   return c;
 }
 
@@ -110,7 +110,7 @@ SweepRow TrackingRow(const ClosedLoopCase& c) {
   const SimulationResult& r = run.result;
   double steady = 0.0;
   for (std::size_t i = 0; i < r.sample_count(); ++i) {
-    if (r.time[i] < 2.0 * c.t_final / 3.0) continue;
+    if (r.time[i] < 2.0 * c.simulation.t_final / 3.0) continue;
     const auto row = static_cast<Eigen::Index>(i);
     steady = std::max(steady, (r.references.row(row) - r.outputs.row(row)).norm());
   }
@@ -164,7 +164,7 @@ nlohmann::json RowsJson(const std::vector<std::string>& axes,
 
 // The stability indicator of the loop at rest at horizon T (NaN where no rest is found).
 double Indicator(ClosedLoopCase c, double T, const LoopDiscretization& loop) {
-  c.T = T;
+  c.predictor.horizon = T;
   try {
     return StabilityIndicator(loop, Eigenvalues(FindClosedLoopRest(c).jacobian));
   } catch (const std::exception&) {
@@ -286,12 +286,13 @@ std::vector<Experiment> RunExperiments(const Grids& g, int threads) {
       },
       [&](const SweepPoint& p) {
         ClosedLoopCase c = PendulumSineCase(kNominalT, Number(p, "alpha"), 0.0, tf);
-        c.measurement_noise = {Number(p, "sigma"), static_cast<std::uint64_t>(Number(p, "seed"))};
+        c.simulation.measurement_noise = {Number(p, "sigma"),
+                                          static_cast<std::uint64_t>(Number(p, "seed"))};
         return TrackingRow(c);
       },
       [&](const SweepPoint& p) {
         ClosedLoopCase c = PendulumSineCase(kNominalT, Number(p, "alpha"), 0.0, tf);
-        c.input_delay_samples = static_cast<int>(Number(p, "delay"));
+        c.simulation.input_delay_samples = static_cast<int>(Number(p, "delay"));
         return TrackingRow(c);
       },
       [&](const SweepPoint& p) {

@@ -895,10 +895,10 @@ ClosedLoopCase Fig5Case(const std::string& loop, double dt) {
   c.plant = std::make_shared<const InvertedPendulumPlant>(1.0, 0.2);
   c.reference = std::make_shared<const SinusoidReference>(
       Vector::Constant(1, std::numbers::pi / 6), Vector::Constant(1, std::numbers::pi / 8), 1.0);
-  c.T = 0.15;
-  c.loop.name = loop;
-  c.loop.step_size = dt;
-  c.t_final = 35.0;
+  c.predictor.horizon = 0.15;
+  c.simulation.loop.name = loop;
+  c.simulation.loop.step_size = dt;
+  c.simulation.t_final = 35.0;
   c.error_window = {5.0, 35.0};
   return c;
 }
@@ -909,7 +909,7 @@ nlohmann::json TrackingSearch(const ClosedLoopCase& base, double T, double alpha
   TrackingBoundarySpec spec;
   spec.base = base;
   spec.window = {5.0, 35.0};
-  spec.T = T > 0.0 ? T : base.T;
+  spec.T = T > 0.0 ? T : base.predictor.horizon;
   spec.alpha = alpha > 0.0 ? alpha : 1.0;
   spec.T_range = {0.05, 3.0, points, true};
   spec.alpha_range = {1.0, 20.0, points, true};
@@ -918,7 +918,7 @@ nlohmann::json TrackingSearch(const ClosedLoopCase& base, double T, double alpha
   const BoundaryParameter parameter =
       T > 0.0 ? BoundaryParameter::kAlpha : BoundaryParameter::kHorizon;
   nlohmann::json j = TrackingBoundaryRowToJson(FindTrackingBoundary(spec, parameter));
-  j["loop"] = base.loop.name + " dt=" + FormatNumber(*base.loop.step_size);
+  j["loop"] = base.simulation.loop.name + " dt=" + FormatNumber(*base.simulation.loop.step_size);
   return j;
 }
 
@@ -929,7 +929,7 @@ double RestCrossing(const ClosedLoopCase& base, const LookaheadVariant& lookahea
   spec.plant = base.plant;
   spec.target = Vector::Constant(1, std::numbers::pi / 6);
   spec.lookahead = lookahead.settings;
-  spec.loops = {{base.loop.name, *base.loop.step_size}};
+  spec.loops = {{base.simulation.loop.name, *base.simulation.loop.step_size}};
   spec.T = T > 0.0 ? T : 1.0;
   spec.alpha = alpha > 0.0 ? alpha : 1.0;
   spec.T_range = {0.05, 3.0, 120, true};

@@ -97,22 +97,22 @@ InputLimits PlantLimits(const ClosedLoopCase& c, const StudyOptions& options, bo
     only_limits.Set("input_limits", *box, "--input-limits");
     probe = ApplyCaseOverrides(probe, only_limits);
   } else if (quadrotor) {
-    probe.input_limits.lower = (Vector(4) << kThrustMin, -kTiltRateLimit, -kTiltRateLimit,
-                                -kYawRateLimit).finished();
-    probe.input_limits.upper = (Vector(4) << kThrustMax, kTiltRateLimit, kTiltRateLimit,
+    probe.controller.input_limits.lower =
+        (Vector(4) << kThrustMin, -kTiltRateLimit, -kTiltRateLimit, -kYawRateLimit).finished();
+    probe.controller.input_limits.upper = (Vector(4) << kThrustMax, kTiltRateLimit, kTiltRateLimit,
                                 kYawRateLimit).finished();
   } else {
-    probe.input_limits = SymmetricBox(Vector::Constant(1, kPendulumInputLimit));
+    probe.controller.input_limits = SymmetricBox(Vector::Constant(1, kPendulumInputLimit));
   }
-  probe.input_limits.gamma = options.Number("barrier_gamma").value_or(kBarrierGamma);
-  return probe.input_limits;
+  probe.controller.input_limits.gamma = options.Number("barrier_gamma").value_or(kBarrierGamma);
+  return probe.controller.input_limits;
 }
 
 ClosedLoopCase WithVariant(ClosedLoopCase c, Variant v, const InputLimits& limits) {
   c.label += ", " + VariantName(v);
-  c.law = v == Variant::kPaper ? ControlLaw::kPaper : ControlLaw::kFeedforward;
+  c.controller.law = v == Variant::kPaper ? ControlLaw::kPaper : ControlLaw::kFeedforward;
   // ApplyStudyOptions gave every case the --input-limits box: only the limited variant keeps it.
-  c.input_limits = v == Variant::kLimited ? limits : InputLimits{};
+  c.controller.input_limits = v == Variant::kLimited ? limits : InputLimits{};
   return c;
 }
 
@@ -122,10 +122,10 @@ std::vector<ClosedLoopCase> PendulumCases(const StudyOptions& options) {
   c.plant = std::make_shared<const InvertedPendulumPlant>(1.0, 0.2);
   c.reference = std::make_shared<const SinusoidReference>(Vector::Constant(1, kPi / 6),
                                                           Vector::Constant(1, kPi / 8), 1.0);
-  c.T = kPendulumT;
-  c.gain = GainSchedule(kPendulumAlpha);
-  c.t_final = options.quick ? 10.0 : 35.0;
-  c.error_window = {5.0, c.t_final};
+  c.predictor.horizon = kPendulumT;
+  c.controller.gain = GainSchedule(kPendulumAlpha);
+  c.simulation.t_final = options.quick ? 10.0 : 35.0;
+  c.error_window = {5.0, c.simulation.t_final};
   c = ApplyStudyOptions(c, options);
   const InputLimits limits = PlantLimits(c, options, false);
   std::vector<ClosedLoopCase> cases;
@@ -183,7 +183,7 @@ Vector ColumnPeaks(const Matrix& values) {
 // The variants' metrics of a run, measured against its plant's limits.
 nlohmann::json VariantMetrics(const ClosedLoopCaseRun& run, const InputLimits& limits) {
   const SimulationResult& r = run.result;
-  const double step = run.spec.sample_period.value_or(r.loop_step_size);
+  const double step = run.spec.simulation.sample_period.value_or(r.loop_step_size);
   const double steps = std::round((r.time.back() - r.time.front()) / step);
   return {{"rmse_position", PositionRmse(run)},
           {"peak_abs_input", VectorToJson(ColumnPeaks(r.inputs))},
@@ -315,8 +315,8 @@ void PrintVariantTable(const std::vector<ClosedLoopCaseRun>& runs,
 // The limits each case is measured against: its plant's (those of its limited variant).
 InputLimits MeasuredLimits(const std::vector<ClosedLoopCase>& cases, const ClosedLoopCase& c) {
   for (const ClosedLoopCase& other : cases) {
-    if (other.input_limits.active() && other.plant->name() == c.plant->name()) {
-      return other.input_limits;
+    if (other.controller.input_limits.active() && other.plant->name() == c.plant->name()) {
+      return other.controller.input_limits;
     }
   }
   return {};

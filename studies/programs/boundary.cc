@@ -65,12 +65,7 @@ constexpr double kFineLoopStep = 0.005;
 
 // The loop step the case runs with (its step_size, or output_step / step_count).
 double LoopStep(const ClosedLoopCase& c) {
-  SimulationConfig config;
-  config.t_final = c.t_final;
-  config.output_step = c.output_step;
-  config.loop = c.loop;
-  config.sample_period = c.sample_period;
-  const SimulationConfig resolved = ResolveSimulationConfig(config);
+  const SimulationConfig resolved = ResolveSimulationConfig(c.simulation);
   if (resolved.loop.step_size) return *resolved.loop.step_size;
   return resolved.output_step / resolved.loop.step_count.value_or(1);
 }
@@ -91,17 +86,17 @@ CaseBoundarySpec MakeSpec(const CaseFile& file, bool quick) {
   const ClosedLoopCase& c = file.closed_loop;
   CaseBoundarySpec spec = CaseBoundarySpecAtEquilibrium(file);
   spec.loops = {{"continuous", 0.0}};
-  if (c.sample_period) {
+  if (c.simulation.sample_period) {
     // The sampled-data loop: with the plant's exact flow between samples, and with the case's
     // loop integrator moving it (the loop the case simulates), last.
-    spec.loops.push_back({"continuous", 0.0, c.sample_period});
-    if (LoopSchemeForIntegrator(c.loop.name) != LoopScheme::kContinuous) {
-      spec.loops.push_back({c.loop.name, LoopStep(c), c.sample_period});
+    spec.loops.push_back({"continuous", 0.0, c.simulation.sample_period});
+    if (LoopSchemeForIntegrator(c.simulation.loop.name) != LoopScheme::kContinuous) {
+      spec.loops.push_back({c.simulation.loop.name, LoopStep(c), c.simulation.sample_period});
     }
-  } else if (LoopSchemeForIntegrator(c.loop.name) != LoopScheme::kContinuous) {
-    spec.loops.push_back({c.loop.name, LoopStep(c)});
+  } else if (LoopSchemeForIntegrator(c.simulation.loop.name) != LoopScheme::kContinuous) {
+    spec.loops.push_back({c.simulation.loop.name, LoopStep(c)});
   }
-  spec.lookahead = {c.lookahead, c.derivative_method};
+  spec.lookahead = {c.predictor.lookahead, c.predictor.derivative_method};
   spec.T_range = Quick(file.analysis.T_range, 60, quick);
   spec.alpha_range = Quick(file.analysis.alpha_range, 60, quick);
   spec.confirmation.enabled = true;
@@ -330,8 +325,8 @@ TrackingBoundarySpec MakeTrackingSpec(const CaseFile& file, bool quick) {
   TrackingBoundarySpec spec;
   spec.base = c;
   spec.window = file.analysis.lyapunov_window.value_or(ErrorWindowOf(c));
-  spec.alpha = c.gain.final_alpha();
-  spec.T = c.T;
+  spec.alpha = c.controller.gain.final_alpha();
+  spec.T = c.predictor.horizon;
   spec.T_range = Quick(file.analysis.T_range, kQuickTrackingPoints, quick);
   spec.alpha_range = Quick(file.analysis.alpha_range, kQuickTrackingPoints, quick);
   spec.confirmation.fit_start = spec.window[0];
@@ -481,12 +476,12 @@ void RefuseControllerVariants(const CaseFile& file, const StudyOptions& options)
     }
     file.Fail(key, value + ": " + kWhy + "; remove the key to analyse the paper's loop");
   };
-  refuse(c.law != ControlLaw::kPaper, options.Text("law"), "--law", "controller.law",
-         ControlLawName(c.law));
-  refuse(c.newton.method != NewtonStepConfig::Method::kLu, options.Text("newton"), "--newton",
-         "controller.newton", NewtonStepMethodName(c.newton.method));
-  refuse(c.input_limits.active(), options.Text("input_limits"), "--input-limits",
-         "controller.input_limits", DescribeInputLimits(c.input_limits));
+  refuse(c.controller.law != ControlLaw::kPaper, options.Text("law"), "--law", "controller.law",
+         ControlLawName(c.controller.law));
+  refuse(c.controller.newton.method != NewtonStepConfig::Method::kLu, options.Text("newton"),
+         "--newton", "controller.newton", NewtonStepMethodName(c.controller.newton.method));
+  refuse(c.controller.input_limits.active(), options.Text("input_limits"), "--input-limits",
+         "controller.input_limits", DescribeInputLimits(c.controller.input_limits));
 }
 
 int main(int argc, char** argv) {

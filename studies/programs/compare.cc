@@ -119,12 +119,13 @@ ComparisonReference MakeReferenceShowingProgress(const Plant& plant, const Looka
 
 // The case's own lookahead first, then the others of the list that differ from it.
 std::vector<IntegratorConfig> ClosedLoopLookaheads(const ClosedLoopCase& c) {
-  std::vector<IntegratorConfig> configs{c.lookahead};
+  std::vector<IntegratorConfig> configs{c.predictor.lookahead};
   for (const IntegratorConfig& config :
        {FixedStepSetting("euler", 100).config, FixedStepSetting("rk4", 100).config,
         ToleranceSetting("cvodes-bdf", 1e-8, 1e-10).config,
         ToleranceSetting("odeint-dopri5", 1e-8, 1e-10).config}) {
-    if (DescribeIntegrator(config) != DescribeIntegrator(c.lookahead)) configs.push_back(config);
+    if (DescribeIntegrator(config) != DescribeIntegrator(c.predictor.lookahead))
+      configs.push_back(config);
   }
   return configs;
 }
@@ -134,7 +135,7 @@ std::vector<ClosedLoopCaseRun> RunClosedLoops(const ClosedLoopCase& base,
   std::vector<ClosedLoopCase> cases;
   for (const IntegratorConfig& lookahead : ClosedLoopLookaheads(base)) {
     ClosedLoopCase c = base;
-    c.lookahead = lookahead;
+    c.predictor.lookahead = lookahead;
     c.label = base.label + " | lookahead " + DescribeIntegrator(lookahead);
     cases.push_back(c);
   }
@@ -186,7 +187,7 @@ Figure WorkPrecisionFigure(const std::vector<WorkPrecisionRow>& rows, bool sensi
 Figure ClosedLoopErrorFigure(const std::string& label, const std::vector<ClosedLoopCaseRun>& runs) {
   Figure figure = TrackingErrorFigure(label + ": tracking error per lookahead integrator", runs);
   for (std::size_t i = 0; i < runs.size(); ++i) {
-    figure.series[i].label = "lookahead " + DescribeIntegrator(runs[i].spec.lookahead) +
+    figure.series[i].label = "lookahead " + DescribeIntegrator(runs[i].spec.predictor.lookahead) +
                              (i == 0 ? " (the case's)" : "");
   }
   figure.legend = LegendPosition::kBelow;
@@ -254,14 +255,14 @@ int Run(const StudyOptions& options, const CaseProgram& program) {
   const LookaheadPoint initial{c.plant->name(), 0.0,
                                c.x0.size() ? c.x0 : Vector::Zero(c.plant->state_dimension()),
                                c.u0.size() ? c.u0 : Vector::Zero(c.plant->input_dimension()),
-                               c.T};
+                               c.predictor.horizon};
   // The closed loops first: a rest point is compared at the first moving sample of the case's.
   const std::vector<ClosedLoopCaseRun> runs = RunClosedLoops(c, options.study);
   const ComparisonPointChoice choice =
       ChooseComparisonPoint(*c.plant, initial, &runs.front().result);
   if (!choice.note.empty()) std::fprintf(stderr, "%s: %s\n", options.study.c_str(), choice.note.c_str());
   const LookaheadPoint& point = choice.point;
-  LookaheadComparisonConfig config = MakeConfig(*c.plant, c.T, options.quick);
+  LookaheadComparisonConfig config = MakeConfig(*c.plant, c.predictor.horizon, options.quick);
   const ComparisonReference reference = MakeReferenceShowingProgress(*c.plant, point, options.study);
   ProgressReporter progress(options.study, "settings",
                             static_cast<long long>(config.settings.size()));

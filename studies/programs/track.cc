@@ -122,7 +122,7 @@ void AddLyapunovExponents(const StudyOptions& options, const CaseFile& file,
       {"window", {lyapunov.window_start, lyapunov.window_end}},
       {"steps", lyapunov.steps},
       {"step", lyapunov.step},
-      {"sampled", file.closed_loop.sample_period.has_value()},
+      {"sampled", file.closed_loop.simulation.sample_period.has_value()},
       {"diverged", lyapunov.diverged},
       {"exact_second_derivatives", lyapunov.exact_second_derivatives}};
   std::printf("%s: Lyapunov exponents over [%g, %g] (%lld steps of %g s)%s:", options.study.c_str(),
@@ -142,9 +142,9 @@ void ValidateLyapunovWindow(const CaseFile& file) {
                                           "key");
   }
   const ClosedLoopCase& c = file.closed_loop;
-  if (!c.sample_period && !IsFixedStepIntegratorName(c.loop.name)) {
+  if (!c.simulation.sample_period && !IsFixedStepIntegratorName(c.simulation.loop.name)) {
     file.Fail("analysis.lyapunov_window",
-              "needs a step map: loop.name = \"" + c.loop.name +
+              "needs a step map: loop.name = \"" + c.simulation.loop.name +
                   "\" is adaptive (use euler, rk4 or odeint-rk4, or a sampled-data loop)");
   }
   try {
@@ -267,15 +267,15 @@ nlohmann::json MemorylessJson(const CaseFile& file, const MemorylessFlowRun& run
           {"params",
            {{"plant", file.memoryless_plant->name()},
             {"reference", c.reference->Describe()},
-            {"alpha", c.gain.final_alpha()},
-            {"loop_integrator", c.loop.name},
-            {"t_final", c.t_final}}},
+            {"alpha", c.controller.gain.final_alpha()},
+            {"loop_integrator", c.simulation.loop.name},
+            {"t_final", c.simulation.t_final}}},
           {"metrics",
            {{"limsup_error", run.limsup_error},
             {"mean_abs_error", run.mean_abs_error},
             {"max_abs_error", MaxErrorInWindow(run.time, run.references, run.outputs,
                                                ErrorWindowOf(c))},
-            {"error_window", {run.window_start, c.t_final}},
+            {"error_window", {run.window_start, c.simulation.t_final}},
             {"max_abs_output", run.max_abs_output},
             {"final_output", VectorToJson(run.final_output)},
             {"peak_abs_input", run.peak_abs_input},
@@ -317,7 +317,7 @@ int RunMemoryless(const StudyOptions& options, const CaseProgram& program) {
   summary.AddCase(MemorylessJson(file, run));
   std::printf("%s: %s, limsup |r - y| %.6g, mean |r - y| %.6g over [%g, %g]%s\n",
               options.study.c_str(), file.closed_loop.label.c_str(), run.limsup_error,
-              run.mean_abs_error, run.window_start, file.closed_loop.t_final,
+              run.mean_abs_error, run.window_start, file.closed_loop.simulation.t_final,
               run.diverged ? ", diverged" : "");
   const std::string csv = Slug(file.closed_loop.label) + ".csv";
   WriteMemorylessCsv(run, options.out / csv);

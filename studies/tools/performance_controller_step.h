@@ -49,11 +49,11 @@ inline ClosedLoopCase PendulumSineSampledCase(double t_final) {
   spec.reference = std::make_shared<SinusoidReference>(Vector::Constant(1, std::numbers::pi / 6),
                                                        Vector::Constant(1, std::numbers::pi / 8),
                                                        1.0);
-  spec.T = 0.15;
-  spec.gain = GainSchedule(20.0);
-  spec.t_final = t_final;
-  spec.sample_period = 0.01;
-  spec.output_step = 0.01;
+  spec.predictor.horizon = 0.15;
+  spec.controller.gain = GainSchedule(20.0);
+  spec.simulation.t_final = t_final;
+  spec.simulation.sample_period = 0.01;
+  spec.simulation.output_step = 0.01;
   spec.error_window = {std::min(5.0, t_final / 2), t_final};
   return spec;
 }
@@ -63,7 +63,7 @@ inline ClosedLoopCase QuadrotorFigureEightCase() {
   QuadrotorPathSettings settings;
   settings.path = QuadrotorPath::kFigureEight;
   ClosedLoopCase spec = QuadrotorPathCase(settings);
-  spec.output_step = *spec.sample_period;
+  spec.simulation.output_step = *spec.simulation.sample_period;
   return spec;
 }
 
@@ -80,13 +80,10 @@ inline std::unique_ptr<ControllerStepCase> PrepareControllerStepCase(const std::
     c->states.push_back(run.result.states.row(j).transpose());
     c->inputs.push_back(run.result.inputs.row(j).transpose());
   }
-  PredictorConfig config;
-  config.horizon = spec.T;
-  config.lookahead = spec.lookahead;
-  config.derivative_method = spec.derivative_method;
-  c->predictor = std::make_unique<Predictor>(spec.model ? *spec.model : *spec.plant, config);
+  c->predictor =
+      std::make_unique<Predictor>(spec.model ? *spec.model : *spec.plant, spec.predictor);
   c->controller =
-      std::make_unique<NewtonFlowController>(*c->predictor, *spec.reference, ControllerConfigOf(spec));
+      std::make_unique<NewtonFlowController>(*c->predictor, *spec.reference, spec.controller);
   ControllerCodeOptions options;
   options.prefix = "performance_controller";
   c->generated = LoadedController::Load(GenerateController(spec, options), options.prefix);

@@ -96,7 +96,7 @@ TEST(CaseBoundaryTest, SimulatedLoopCrossingIsWhereTheStepMapsRadiusCrossesOne) 
   c.plant = spec.plant;
   c.reference = std::make_shared<const ConstantReference>(spec.target);
   auto radius_minus_one = [&](double T) {
-    c.T = T;
+    c.predictor.horizon = T;
     return SpectralRadius(LoopStepJacobianByFiniteDifference(c, 0.0, Vector::Zero(3), 1.0)) - 1.0;
   };
   double low = 0.4, high = 0.6;

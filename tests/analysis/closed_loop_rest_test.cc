@@ -20,7 +20,7 @@ ClosedLoopCase ConstantTargetCase(std::shared_ptr<const Plant> plant, double r, 
   ClosedLoopCase c;
   c.plant = std::move(plant);
   c.reference = std::make_shared<const ConstantReference>(Vector::Constant(1, r));
-  c.T = T;
+  c.predictor.horizon = T;
   return c;
 }
 
@@ -52,8 +52,8 @@ TEST(ClosedLoopRestTest, ScalarLtiMismatchMatchesTheClosedForm) {
   ClosedLoopCase c = ConstantTargetCase(std::make_shared<const LtiPlant>(ScalarPlant(a_plant)),
                                         r, T);
   c.model = std::make_shared<const LtiPlant>(ScalarPlant(a_model));
-  c.derivative_method = "analytic";
-  c.gain = GainSchedule(alpha);
+  c.predictor.derivative_method = "analytic";
+  c.controller.gain = GainSchedule(alpha);
   const ClosedLoopRest rest = FindClosedLoopRest(c);
   const double e = std::exp(a_model * T);
   const double g_u = (e - 1.0) / a_model;

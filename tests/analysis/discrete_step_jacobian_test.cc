@@ -91,8 +91,8 @@ ClosedLoopCase RampCase(double T, double alpha = 1.0) {
   c.label = "ramp";
   c.plant = std::make_shared<const LtiPlant>(MakePositionWithDrag(-1.0, 2.0));
   c.reference = std::make_shared<const ConstantReference>(Vector::Zero(1));
-  c.T = T;
-  c.gain = GainSchedule(alpha);
+  c.predictor.horizon = T;
+  c.controller.gain = GainSchedule(alpha);
   return c;
 }
 
@@ -104,7 +104,7 @@ TEST(DiscreteStepJacobianTest, StepOfATrackingCaseIsTheEulerFunctionOfTheClosedL
           LoopStepJacobianByFiniteDifference(c, 0.0, Vector::Zero(3), 1.0);
       PredictorConfig config;
       config.horizon = T;
-      config.lookahead = c.lookahead;
+      config.lookahead = c.predictor.lookahead;
       Predictor predictor(*c.plant, config);
       const Equilibrium point = FindEquilibrium(*c.plant, Vector::Zero(1));
       const Matrix J = ClosedLoopJacobian(predictor, point, alpha);
@@ -130,8 +130,8 @@ TEST(DiscreteStepJacobianTest, FineStepsRecoverTheContinuousGrowthRateOfProposit
   // Loop dt = 1e-4 and 10000 lookahead steps: ln(rho) / dt tends to max Re eig(Phi_T) (Eq. 30).
   for (double T : {1.0, 0.5, 0.4}) {
     ClosedLoopCase c = RampCase(T);
-    c.loop.step_size = 1e-4;
-    c.lookahead.step_count = 10000;
+    c.simulation.loop.step_size = 1e-4;
+    c.predictor.lookahead.step_count = 10000;
     const double rate =
         std::log(SpectralRadius(LoopStepJacobianByFiniteDifference(c, 0.0, Vector::Zero(3), 1.0))) /
         1e-4;
@@ -146,8 +146,8 @@ TEST(DiscreteStepJacobianTest, FineStepsRecoverTheContinuousGrowthRateOfProposit
 // Sampled-data cases are accepted (one sample; checked in tracking_linearization_test).
 TEST(DiscreteStepJacobianTest, StepOfATrackingCaseNeedsAFixedStepLoop) {
   ClosedLoopCase c = RampCase(1.0);
-  c.loop.name = "cvodes-bdf";
-  c.loop.step_size.reset();
+  c.simulation.loop.name = "cvodes-bdf";
+  c.simulation.loop.step_size.reset();
   EXPECT_THROW(LoopStepJacobianByFiniteDifference(c, 0.0, Vector::Zero(3)), std::invalid_argument);
   c = RampCase(1.0);
   EXPECT_THROW(LoopStepJacobianByFiniteDifference(c, 0.0, Vector::Zero(2)), std::invalid_argument);

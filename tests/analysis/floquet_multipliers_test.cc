@@ -60,12 +60,12 @@ ClosedLoopCase FloquetLtiCase(double omega) {
   c.label = "drag sine floquet";
   c.plant = std::make_shared<const LtiPlant>(MakePositionWithDrag(-0.6));
   c.reference = FloquetSine(omega);
-  c.T = 0.6;
-  c.gain = GainSchedule(1.5);
-  c.lookahead.step_count = 20;
-  c.loop.step_size = 0.02;
-  c.output_step = 0.02;
-  c.t_final = 40.0;
+  c.predictor.horizon = 0.6;
+  c.controller.gain = GainSchedule(1.5);
+  c.predictor.lookahead.step_count = 20;
+  c.simulation.loop.step_size = 0.02;
+  c.simulation.output_step = 0.02;
+  c.simulation.t_final = 40.0;
   c.error_window = {0.0, 40.0};
   return c;
 }
@@ -118,8 +118,8 @@ TEST(FloquetMultipliers, ContinuousLtiLoopHasTheEigenvaluesOfExpPJ) {
   EXPECT_GE(result.moduli[0], result.moduli[1]);
   EXPECT_GE(result.moduli[1], result.moduli[2]);
   // An adaptive loop integrator is the continuous loop under kCaseLoop too.
-  c.loop = IntegratorConfig{"odeint-rk78", std::nullopt, std::nullopt, 1e-12, 1e-14, 1000000,
-                            true};
+  c.simulation.loop =
+      IntegratorConfig{"odeint-rk78", std::nullopt, std::nullopt, 1e-12, 1e-14, 1000000, true};
   const FloquetMultipliers own = ComputeFloquetMultipliers(c);
   EXPECT_EQ(own.loop, "continuous");
   EXPECT_LT(MultiplierError(own.multipliers, expected), 1e-10);
@@ -143,8 +143,8 @@ TEST(FloquetMultipliers, EulerLtiLoopHasTheEigenvaluesOfTheStepPower) {
 
 TEST(FloquetMultipliers, SampledLtiLoopHasTheEigenvaluesOfTheSamplePower) {
   ClosedLoopCase c = FloquetLtiCase(2.0 * M_PI / 10.0);
-  c.sample_period = 0.05;  // P = 200 samples
-  c.output_step = 0.05;
+  c.simulation.sample_period = 0.05;  // P = 200 samples
+  c.simulation.output_step = 0.05;
   const Matrix sample = FloquetLtiJacobian(c, true);
   const FloquetMultipliers result = ComputeFloquetMultipliers(c);
   EXPECT_EQ(result.loop, "sampled");
@@ -178,7 +178,7 @@ TEST(FloquetMultipliers, NonPeriodicReferencesAndBadOptionsAreRefusedByName) {
   bad = FloquetOptions{};
   bad.settling_periods = -1;
   test::ExpectInvalidArgument([&] { ComputeFloquetMultipliers(c, bad); }, "settling_periods");
-  c.gain = GainSchedule::Ramp(1.0, 4.0, 2.0);
+  c.controller.gain = GainSchedule::Ramp(1.0, 4.0, 2.0);
   test::ExpectInvalidArgument([&] { ComputeFloquetMultipliers(c, {}); }, "gain");
 }
 
@@ -190,11 +190,11 @@ ClosedLoopCase FloquetPendulumSine(double alpha) {
   c.plant = std::make_shared<const InvertedPendulumPlant>(1.0, 0.2);
   c.reference = std::make_shared<const SinusoidReference>(Vector::Constant(1, M_PI / 6.0),
                                                           Vector::Constant(1, M_PI / 8.0), 1.0);
-  c.T = 0.15;
-  c.gain = GainSchedule(alpha);
-  c.loop.step_size = 2.0 * M_PI / 629.0;
-  c.output_step = *c.loop.step_size;
-  c.t_final = 80.0;
+  c.predictor.horizon = 0.15;
+  c.controller.gain = GainSchedule(alpha);
+  c.simulation.loop.step_size = 2.0 * M_PI / 629.0;
+  c.simulation.output_step = *c.simulation.loop.step_size;
+  c.simulation.t_final = 80.0;
   c.error_window = {0.0, 80.0};
   return c;
 }
@@ -241,7 +241,7 @@ std::shared_ptr<const Plant> FloquetForcedPendulum() {
 Vector FloquetSimulatedPeriod(ClosedLoopCase c, const Vector& z, double period) {
   c.x0 = z.head(2);
   c.u0 = z.tail(1);
-  c.t_final = period;
+  c.simulation.t_final = period;
   c.error_window = {0.0, period};
   const ClosedLoopCaseRun run = RunClosedLoopCase(c);
   const Eigen::Index last = run.result.states.rows() - 1;
@@ -260,12 +260,12 @@ TEST(FloquetMultipliers, ExpressionPlantOrbitAndMonodromyMatchSimulation) {
                                                 Vector::Constant(1, 0.2), 1.0),
       std::make_shared<const SinusoidReference>(Vector::Zero(1), Vector::Constant(1, 0.1), 2.0,
                                                 0.5)});
-  c.T = 0.3;
-  c.gain = GainSchedule(4.0);
-  c.lookahead.step_count = 30;
-  c.loop.step_size = 2.0 * M_PI / 400.0;  // P = 2 pi: 400 steps
-  c.output_step = *c.loop.step_size;
-  c.t_final = 30.0;
+  c.predictor.horizon = 0.3;
+  c.controller.gain = GainSchedule(4.0);
+  c.predictor.lookahead.step_count = 30;
+  c.simulation.loop.step_size = 2.0 * M_PI / 400.0;  // P = 2 pi: 400 steps
+  c.simulation.output_step = *c.simulation.loop.step_size;
+  c.simulation.t_final = 30.0;
   c.error_window = {0.0, 30.0};
   const FloquetMultipliers result = ComputeFloquetMultipliers(c);
   EXPECT_TRUE(result.exact_second_derivatives);
@@ -293,7 +293,7 @@ TEST(FloquetMultipliers, ExpressionPlantOrbitAndMonodromyMatchSimulation) {
   continuous.loop = FloquetLoop::kContinuous;
   const FloquetMultipliers flow = ComputeFloquetMultipliers(c, continuous);
   ASSERT_TRUE(flow.orbit_found);
-  c.loop.name = "rk4";
+  c.simulation.loop.name = "rk4";
   const FloquetMultipliers rk4 = ComputeFloquetMultipliers(c);
   ASSERT_TRUE(rk4.orbit_found);
   EXPECT_EQ(rk4.loop, "rk4");

@@ -81,12 +81,12 @@ ClosedLoopCase SampledDragCase(double T, double alpha, double h) {
   c.label = "sampled position";
   c.plant = std::make_shared<const LtiPlant>(DragPlant());
   c.reference = std::make_shared<const ConstantReference>(Vector::Constant(1, 0.5));
-  c.T = T;
-  c.gain = GainSchedule(alpha);
-  c.loop.step_size = 0.02;
-  c.sample_period = h;
-  c.output_step = h;
-  c.t_final = 1.0;
+  c.predictor.horizon = T;
+  c.controller.gain = GainSchedule(alpha);
+  c.simulation.loop.step_size = 0.02;
+  c.simulation.sample_period = h;
+  c.simulation.output_step = h;
+  c.simulation.t_final = 1.0;
   c.error_window = {0.0, 1.0};
   return c;
 }

@@ -34,11 +34,11 @@ ClosedLoopCase DragSineCase(const std::string& loop, double dt) {
   c.plant = std::make_shared<const LtiPlant>(A, B, C, "drag");
   c.reference = std::make_shared<const SinusoidReference>(Vector::Constant(1, 0.2),
                                                           Vector::Constant(1, 0.5), 0.9);
-  c.lookahead.step_count = 20;  // the test's cost; any lookahead gives an LTI loop
-  c.loop.name = loop;
-  c.loop.step_size = dt;
-  c.output_step = dt;
-  c.t_final = 30.0;
+  c.predictor.lookahead.step_count = 20;  // the test's cost; any lookahead gives an LTI loop
+  c.simulation.loop.name = loop;
+  c.simulation.loop.step_size = dt;
+  c.simulation.output_step = dt;
+  c.simulation.t_final = 30.0;
   c.error_window = {0.0, 30.0};
   return c;
 }
@@ -123,7 +123,7 @@ TEST(TrackingBoundary, PendulumSineFindsOneConfirmedCrossingInAlphaAtT015) {
   spec.base.plant = std::make_shared<const InvertedPendulumPlant>(1.0, 0.2);
   spec.base.reference = std::make_shared<const SinusoidReference>(
       Vector::Constant(1, M_PI / 6.0), Vector::Constant(1, M_PI / 8.0), 1.0);
-  spec.base.t_final = 25.0;
+  spec.base.simulation.t_final = 25.0;
   spec.base.error_window = {0.0, 25.0};
   spec.window = {5.0, 25.0};
   spec.T = 0.15;

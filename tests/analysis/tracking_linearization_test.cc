@@ -41,13 +41,13 @@ ClosedLoopCase OscillatorCase(const std::string& lookahead) {
   c.plant = OscillatorPlant();
   c.reference = std::make_shared<const SinusoidReference>(Vector::Constant(1, 0.4),
                                                           Vector::Constant(1, 0.3), 1.3);
-  c.T = 0.4;
-  c.gain = GainSchedule(3.0);
-  c.lookahead.name = lookahead;
-  c.lookahead.step_count = 25;
-  c.loop.step_size = 0.05;
-  c.output_step = 0.05;
-  c.t_final = 1.0;
+  c.predictor.horizon = 0.4;
+  c.controller.gain = GainSchedule(3.0);
+  c.predictor.lookahead.name = lookahead;
+  c.predictor.lookahead.step_count = 25;
+  c.simulation.loop.step_size = 0.05;
+  c.simulation.output_step = 0.05;
+  c.simulation.t_final = 1.0;
   c.error_window = {0.0, 1.0};
   return c;
 }
@@ -75,11 +75,11 @@ struct DifferencedRate {
 
 DifferencedRate DifferenceRate(const ClosedLoopCase& c, double t, const Vector& z) {
   PredictorConfig config;
-  config.horizon = c.T;
-  config.lookahead = c.lookahead;
-  config.derivative_method = c.derivative_method;
+  config.horizon = c.predictor.horizon;
+  config.lookahead = c.predictor.lookahead;
+  config.derivative_method = c.predictor.derivative_method;
   Predictor predictor(*c.plant, config);
-  NewtonFlowController controller(predictor, *c.reference, ControllerConfigOf(c));
+  NewtonFlowController controller(predictor, *c.reference, c.controller);
   const ClosedLoopSystem system(controller, *c.plant);
   const Vector none(0);
   DifferencedRate out{Vector(3), Matrix(3, 3), Matrix(3, 3)};
@@ -116,7 +116,7 @@ TEST(TrackingLinearization, ContinuousJacobianMatchesDifferencesOfTheLoop) {
 TEST(TrackingLinearization, EulerAndRk4LoopStepsMatchDifferencesOfTheStep) {
   for (const std::string loop : {"euler", "rk4"}) {
     ClosedLoopCase c = OscillatorCase("rk4");
-    c.loop.name = loop;
+    c.simulation.loop.name = loop;
     TrackingLinearization linearization(c);
     EXPECT_FALSE(linearization.sampled());
     EXPECT_DOUBLE_EQ(linearization.step(), 0.05);
@@ -129,13 +129,13 @@ TEST(TrackingLinearization, EulerAndRk4LoopStepsMatchDifferencesOfTheStep) {
     EXPECT_LT(RelativeMaxError(jacobian - identity, expected - identity), kTolerance) << loop;
     // z_next is one step of the loop integrator on the toolkit's closed loop.
     PredictorConfig config;
-    config.horizon = c.T;
-    config.lookahead = c.lookahead;
+    config.horizon = c.predictor.horizon;
+    config.lookahead = c.predictor.lookahead;
     Predictor predictor(*c.plant, config);
-    NewtonFlowController controller(predictor, *c.reference, ControllerConfigOf(c));
+    NewtonFlowController controller(predictor, *c.reference, c.controller);
     const ClosedLoopSystem system(controller, *c.plant);
     Vector z = OffRestPoint();
-    MakeIntegrator(c.loop)->Advance(system, t, t + 0.05, Vector(0), z);
+    MakeIntegrator(c.simulation.loop)->Advance(system, t, t + 0.05, Vector(0), z);
     EXPECT_LT((z_next - z).cwiseAbs().maxCoeff(), 1e-13) << loop;
   }
 }
@@ -143,10 +143,10 @@ TEST(TrackingLinearization, EulerAndRk4LoopStepsMatchDifferencesOfTheStep) {
 TEST(TrackingLinearization, SampledDataStepMatchesDifferencesOfOneSample) {
   for (const std::string lookahead : {"euler", "odeint-rk4"}) {
     ClosedLoopCase c = OscillatorCase(lookahead);
-    c.sample_period = 0.1;
-    c.output_step = 0.1;
-    c.loop.name = "rk4";
-    c.loop.step_size = 0.02;
+    c.simulation.sample_period = 0.1;
+    c.simulation.output_step = 0.1;
+    c.simulation.loop.name = "rk4";
+    c.simulation.loop.step_size = 0.02;
     TrackingLinearization linearization(c);
     EXPECT_TRUE(linearization.sampled());
     EXPECT_DOUBLE_EQ(linearization.step(), 0.1);
@@ -162,14 +162,14 @@ TEST(TrackingLinearization, SampledDataStepMatchesDifferencesOfOneSample) {
 
 TEST(TrackingLinearization, VariantsWithoutALinearisationAreRefusedByName) {
   ClosedLoopCase c = OscillatorCase("euler");
-  c.law = ControlLaw::kFeedforward;
+  c.controller.law = ControlLaw::kFeedforward;
   test::ExpectInvalidArgument([&] { TrackingLinearization{c}; }, "law = feedforward");
   c = OscillatorCase("euler");
-  c.input_limits = SymmetricBox(Vector::Constant(1, 5.0));
+  c.controller.input_limits = SymmetricBox(Vector::Constant(1, 5.0));
   test::ExpectInvalidArgument([&] { TrackingLinearization{c}; }, "input_limits");
   c = OscillatorCase("euler");
-  c.loop.name = "cvodes-bdf";
-  c.loop.step_size.reset();
+  c.simulation.loop.name = "cvodes-bdf";
+  c.simulation.loop.step_size.reset();
   TrackingLinearization adaptive(c);
   Vector z_next(3);
   Matrix jacobian(3, 3);

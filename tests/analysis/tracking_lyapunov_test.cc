@@ -26,11 +26,11 @@ ClosedLoopCase LtiSineCase() {
   c.plant = std::make_shared<const LtiPlant>(MakePositionWithDrag(-0.6));
   c.reference = std::make_shared<const SinusoidReference>(Vector::Constant(1, 0.2),
                                                           Vector::Constant(1, 0.5), 0.9);
-  c.T = 0.6;
-  c.gain = GainSchedule(4.0);
-  c.loop.step_size = 0.02;
-  c.output_step = 0.02;
-  c.t_final = 40.0;
+  c.predictor.horizon = 0.6;
+  c.controller.gain = GainSchedule(4.0);
+  c.simulation.loop.step_size = 0.02;
+  c.simulation.output_step = 0.02;
+  c.simulation.t_final = 40.0;
   c.error_window = {0.0, 40.0};
   return c;
 }
@@ -77,7 +77,7 @@ TEST(TrackingLyapunov, InvariantToTheOutputStepAndIdenticalOnTwoThreads) {
   c.plant = std::make_shared<const InvertedPendulumPlant>();
   const Vector reference = ComputeTrackingLyapunovExponents(c, {1.0, 6.0}).exponents;
   ClosedLoopCase coarse = c;
-  coarse.output_step = 0.1;
+  coarse.simulation.output_step = 0.1;
   EXPECT_EQ(ComputeTrackingLyapunovExponents(coarse, {1.0, 6.0}).exponents, reference);
   Vector first, second;
   std::thread a([&] { first = ComputeTrackingLyapunovExponents(c, {1.0, 6.0}).exponents; });
@@ -95,9 +95,9 @@ ClosedLoopCase PendulumSine(double alpha) {
   c.plant = std::make_shared<const InvertedPendulumPlant>(1.0, 0.2);
   c.reference = std::make_shared<const SinusoidReference>(Vector::Constant(1, M_PI / 6.0),
                                                           Vector::Constant(1, M_PI / 8.0), 1.0);
-  c.T = 0.15;
-  c.gain = GainSchedule(alpha);
-  c.t_final = 20.0;
+  c.predictor.horizon = 0.15;
+  c.controller.gain = GainSchedule(alpha);
+  c.simulation.t_final = 20.0;
   c.error_window = {0.0, 20.0};
   return c;
 }

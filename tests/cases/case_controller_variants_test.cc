@@ -45,9 +45,9 @@ ClosedLoopCase PaperPendulumSine() {
   c.plant = std::make_shared<InvertedPendulumPlant>(1.0, 0.2);
   c.reference = std::make_shared<SinusoidReference>(Vector::Constant(1, M_PI / 6.0),
                                                     Vector::Constant(1, M_PI / 8.0), 1.0);
-  c.T = 0.15;
-  c.gain = GainSchedule(20.0);
-  c.t_final = 35.0;
+  c.predictor.horizon = 0.15;
+  c.controller.gain = GainSchedule(20.0);
+  c.simulation.t_final = 35.0;
   c.error_window = {5.0, 35.0};
   return c;
 }
@@ -74,7 +74,7 @@ TEST(CaseControllerVariantsTest, FeedforwardFromTheFileIsTheLibrarysFeedforward)
   const ClosedLoopCaseRun from_file =
       RunClosedLoopCase(ParseCaseText(text, "feedforward.toml").closed_loop);
   ClosedLoopCase library = PaperPendulumSine();
-  library.law = ControlLaw::kFeedforward;
+  library.controller.law = ControlLaw::kFeedforward;
   ExpectSameRun(from_file, RunClosedLoopCase(library));
   // The law did change the run: the paper's law from the same file tracks differently.
   const ClosedLoopCaseRun paper_run =
@@ -87,10 +87,10 @@ TEST(CaseControllerVariantsTest, ExampleFileRunsTheLibrarysVariantsInsideItsBox)
   const CaseFile file = LoadCaseFile(kCases + "/pendulum_feedforward_limits.toml");
   const ClosedLoopCaseRun from_file = RunClosedLoopCase(file.closed_loop);
   ClosedLoopCase library = PaperPendulumSine();
-  library.law = ControlLaw::kFeedforward;
-  library.newton.method = NewtonStepConfig::Method::kDamped;
-  library.newton.damping = 1e-3;
-  library.input_limits = SymmetricBox(Vector::Constant(1, 2.0), 20.0);
+  library.controller.law = ControlLaw::kFeedforward;
+  library.controller.newton.method = NewtonStepConfig::Method::kDamped;
+  library.controller.newton.damping = 1e-3;
+  library.controller.input_limits = SymmetricBox(Vector::Constant(1, 2.0), 20.0);
   const ClosedLoopCaseRun library_run = RunClosedLoopCase(library);
   ExpectSameRun(from_file, library_run);
   EXPECT_FALSE(from_file.metrics.diverged);
@@ -98,12 +98,12 @@ TEST(CaseControllerVariantsTest, ExampleFileRunsTheLibrarysVariantsInsideItsBox)
   // rounding of u + dt u' (as the library's own barrier test).
   const double slack = 2.0 * 2.0 * std::numeric_limits<double>::epsilon();
   EXPECT_LE(from_file.metrics.peak_abs_input, 2.0 + slack);
-  EXPECT_LE(MaxLimitViolation(file.closed_loop.input_limits, from_file.result.states,
+  EXPECT_LE(MaxLimitViolation(file.closed_loop.controller.input_limits, from_file.result.states,
                               from_file.result.inputs),
             slack);
   // The box is active: without it the same law goes beyond 2.
   ClosedLoopCase unlimited = library;
-  unlimited.input_limits = InputLimits{};
+  unlimited.controller.input_limits = InputLimits{};
   EXPECT_GT(RunClosedLoopCase(unlimited).metrics.peak_abs_input, 2.0 + 0.1);
 }
 
@@ -127,7 +127,8 @@ TEST(CaseControllerVariantsTest, ExpressionPlantKeepsItsInputInTheBox) {
   const double slack = 2.0 * 0.6 * std::numeric_limits<double>::epsilon();
   EXPECT_GE(u.minCoeff(), 0.1 - slack);
   EXPECT_LE(u.maxCoeff(), 0.6 + slack);
-  EXPECT_LE(MaxLimitViolation(limited.closed_loop.input_limits, run.result.states, u), slack);
+  EXPECT_LE(MaxLimitViolation(limited.closed_loop.controller.input_limits, run.result.states, u),
+            slack);
   // The barrier was working: the input reached the upper bound's neighbourhood, and the level
   // still converges to the target (u* = 0.4 is inside the box).
   EXPECT_GT(u.maxCoeff(), 0.6 - 0.01);

@@ -101,24 +101,25 @@ TEST(CaseFileTest, EverySectionIsRead) {
   Vector r(1);
   c.reference->Value(1.0, r);
   EXPECT_DOUBLE_EQ(r(0), 0.5 + 0.25 * std::sin(2.0 + 0.1));
-  EXPECT_EQ(c.T, 0.2);
-  EXPECT_EQ(c.gain.final_alpha(), 8.0);
-  EXPECT_TRUE(c.gain.is_constant());
-  EXPECT_EQ(c.preview, ControllerConfig::ReferencePreview::kCurrent);
-  EXPECT_EQ(c.derivative_method, "finite-difference");
-  EXPECT_EQ(c.loop.name, "rk4");
-  EXPECT_EQ(c.loop.step_size, 0.005);
-  EXPECT_FALSE(c.loop.step_count);
-  EXPECT_EQ(c.lookahead.name, "cvodes-bdf");
-  EXPECT_FALSE(c.lookahead.step_count);  // the paper's 100 steps go with the fixed-step name
-  EXPECT_EQ(c.lookahead.rtol, 1e-9);
-  EXPECT_EQ(c.lookahead.atol, 1e-11);
-  EXPECT_EQ(c.lookahead.max_steps, 5000);
-  EXPECT_EQ(c.t_final, 12.5);
+  EXPECT_EQ(c.predictor.horizon, 0.2);
+  EXPECT_EQ(c.controller.gain.final_alpha(), 8.0);
+  EXPECT_TRUE(c.controller.gain.is_constant());
+  EXPECT_EQ(c.controller.preview, ControllerConfig::ReferencePreview::kCurrent);
+  EXPECT_EQ(c.predictor.derivative_method, "finite-difference");
+  EXPECT_EQ(c.simulation.loop.name, "rk4");
+  EXPECT_EQ(c.simulation.loop.step_size, 0.005);
+  EXPECT_FALSE(c.simulation.loop.step_count);
+  EXPECT_EQ(c.predictor.lookahead.name, "cvodes-bdf");
+  EXPECT_FALSE(
+      c.predictor.lookahead.step_count);  // the paper's 100 steps go with the fixed-step name
+  EXPECT_EQ(c.predictor.lookahead.rtol, 1e-9);
+  EXPECT_EQ(c.predictor.lookahead.atol, 1e-11);
+  EXPECT_EQ(c.predictor.lookahead.max_steps, 5000);
+  EXPECT_EQ(c.simulation.t_final, 12.5);
   EXPECT_EQ(c.x0, (Vector(2) << 0.1, -0.2).finished());
   EXPECT_EQ(c.u0, Vector::Constant(1, 0.3));
-  EXPECT_EQ(c.output_step, 0.02);
-  EXPECT_FALSE(c.sample_period);
+  EXPECT_EQ(c.simulation.output_step, 0.02);
+  EXPECT_FALSE(c.simulation.sample_period);
   ASSERT_TRUE(c.error_window);
   EXPECT_EQ((*c.error_window)[0], 2.0);
   EXPECT_EQ((*c.error_window)[1], 12.5);
@@ -147,13 +148,13 @@ t_final = 5
   const ClosedLoopCase& c = file.closed_loop;
   EXPECT_EQ(c.label, "minimal");  // the file's stem
   EXPECT_EQ(c.plant->name(), "position-with-drag");
-  EXPECT_EQ(c.gain.final_alpha(), 1.0);
-  EXPECT_EQ(c.preview, ControllerConfig::ReferencePreview::kAhead);
-  EXPECT_EQ(c.derivative_method, "integrator");
-  EXPECT_EQ(c.loop.name, "euler");
-  EXPECT_EQ(c.loop.step_size, 0.01);
-  EXPECT_EQ(c.lookahead.name, "euler");
-  EXPECT_EQ(c.lookahead.step_count, 100);
+  EXPECT_EQ(c.controller.gain.final_alpha(), 1.0);
+  EXPECT_EQ(c.controller.preview, ControllerConfig::ReferencePreview::kAhead);
+  EXPECT_EQ(c.predictor.derivative_method, "integrator");
+  EXPECT_EQ(c.simulation.loop.name, "euler");
+  EXPECT_EQ(c.simulation.loop.step_size, 0.01);
+  EXPECT_EQ(c.predictor.lookahead.name, "euler");
+  EXPECT_EQ(c.predictor.lookahead.step_count, 100);
   EXPECT_FALSE(c.error_window);  // unset: ErrorWindowOf gives [0, t_final]
   EXPECT_EQ(ErrorWindowOf(c)[0], 0.0);
   EXPECT_EQ(ErrorWindowOf(c)[1], 5.0);
@@ -203,13 +204,13 @@ output_step = 0.1
   EXPECT_DOUBLE_EQ(r_dot(0), 0.5 + 6.0 * std::cos(6.0));
   EXPECT_FALSE(file.constant_reference);
   EXPECT_THROW(CaseEquilibriumTarget(file), CaseFileError);  // a varying target has none
-  const GainSchedule& gain = file.closed_loop.gain;
+  const GainSchedule& gain = file.closed_loop.controller.gain;
   EXPECT_FALSE(gain.is_constant());
   EXPECT_EQ(gain.initial_alpha(), 1.0);
   EXPECT_EQ(gain.final_alpha(), 5.0);
   EXPECT_EQ(gain.ramp_time(), 2.0);
-  EXPECT_EQ(file.closed_loop.lookahead.step_count, 40);
-  EXPECT_EQ(file.closed_loop.sample_period, 0.05);
+  EXPECT_EQ(file.closed_loop.predictor.lookahead.step_count, 40);
+  EXPECT_EQ(file.closed_loop.simulation.sample_period, 0.05);
 }
 
 TEST(CaseFileTest, MemorylessPlantRunsTheFlowOnly) {
@@ -250,12 +251,12 @@ TEST(CaseFileTest, OverridesReplaceTheFilesSettings) {
       Edit(kPendulum, "rtol = 1e-9\natol = 1e-11\nmax_steps = 5000\n", "");
   const CaseFile file = ApplyCaseOverrides(ParseCaseText(adaptive_defaults, "p.toml"), overrides);
   const ClosedLoopCase& c = file.closed_loop;
-  EXPECT_EQ(c.T, 0.5);
-  EXPECT_EQ(c.gain.final_alpha(), 3.0);
-  EXPECT_EQ(c.lookahead.name, "rk4");
-  EXPECT_EQ(c.lookahead.step_count, 7);
-  EXPECT_EQ(c.loop.step_size, 0.002);
-  EXPECT_EQ(c.preview, ControllerConfig::ReferencePreview::kAhead);
+  EXPECT_EQ(c.predictor.horizon, 0.5);
+  EXPECT_EQ(c.controller.gain.final_alpha(), 3.0);
+  EXPECT_EQ(c.predictor.lookahead.name, "rk4");
+  EXPECT_EQ(c.predictor.lookahead.step_count, 7);
+  EXPECT_EQ(c.simulation.loop.step_size, 0.002);
+  EXPECT_EQ(c.controller.preview, ControllerConfig::ReferencePreview::kAhead);
   EXPECT_EQ(CaseOverridesToJson(overrides).size(), 6u);
   EXPECT_EQ(CaseOverridesToJson(overrides).at("T"), 0.5);
   EXPECT_TRUE(CaseOverrides{}.empty());
@@ -427,36 +428,36 @@ std::string WithVariants(const std::string& variants = kVariants) {
 
 TEST(CaseFileTest, ControllerVariantsAreRead) {
   const ClosedLoopCase c = ParseCaseText(WithVariants(), "v.toml").closed_loop;
-  EXPECT_EQ(c.law, ControlLaw::kFeedforward);
-  EXPECT_EQ(c.newton.method, NewtonStepConfig::Method::kDamped);
-  EXPECT_EQ(c.newton.damping, 0.01);
-  EXPECT_FALSE(c.newton.singular_value_cutoff);
-  ASSERT_TRUE(c.input_limits.has_box());
-  EXPECT_EQ(c.input_limits.lower, Vector::Constant(1, -2.5));
-  EXPECT_EQ(c.input_limits.upper, Vector::Constant(1, 1.5));  // a number: every input
-  EXPECT_EQ(c.input_limits.gamma, 40.0);
-  EXPECT_TRUE(c.input_limits.constraints.empty());
+  EXPECT_EQ(c.controller.law, ControlLaw::kFeedforward);
+  EXPECT_EQ(c.controller.newton.method, NewtonStepConfig::Method::kDamped);
+  EXPECT_EQ(c.controller.newton.damping, 0.01);
+  EXPECT_FALSE(c.controller.newton.singular_value_cutoff);
+  ASSERT_TRUE(c.controller.input_limits.has_box());
+  EXPECT_EQ(c.controller.input_limits.lower, Vector::Constant(1, -2.5));
+  EXPECT_EQ(c.controller.input_limits.upper, Vector::Constant(1, 1.5));  // a number: every input
+  EXPECT_EQ(c.controller.input_limits.gamma, 40.0);
+  EXPECT_TRUE(c.controller.input_limits.constraints.empty());
 
   const ClosedLoopCase pinv =
       ParseCaseText(WithVariants("newton = \"pinv\"\nnewton_cutoff = 1e-6\n"), "p.toml")
           .closed_loop;
-  EXPECT_EQ(pinv.law, ControlLaw::kPaper);
-  EXPECT_EQ(pinv.newton.method, NewtonStepConfig::Method::kPseudoInverse);
-  EXPECT_EQ(pinv.newton.singular_value_cutoff, 1e-6);
-  EXPECT_FALSE(pinv.newton.damping);
-  EXPECT_FALSE(pinv.input_limits.active());
+  EXPECT_EQ(pinv.controller.law, ControlLaw::kPaper);
+  EXPECT_EQ(pinv.controller.newton.method, NewtonStepConfig::Method::kPseudoInverse);
+  EXPECT_EQ(pinv.controller.newton.singular_value_cutoff, 1e-6);
+  EXPECT_FALSE(pinv.controller.newton.damping);
+  EXPECT_FALSE(pinv.controller.input_limits.active());
 
   // Defaults: the paper's law, the LU step, no limits; gamma as --barrier-gamma's default.
   const ClosedLoopCase paper = ParseCaseText(kPendulum, "p.toml").closed_loop;
-  EXPECT_EQ(paper.law, ControlLaw::kPaper);
-  EXPECT_EQ(paper.newton.method, NewtonStepConfig::Method::kLu);
-  EXPECT_FALSE(paper.newton.damping);
-  EXPECT_FALSE(paper.input_limits.active());
+  EXPECT_EQ(paper.controller.law, ControlLaw::kPaper);
+  EXPECT_EQ(paper.controller.newton.method, NewtonStepConfig::Method::kLu);
+  EXPECT_FALSE(paper.controller.newton.damping);
+  EXPECT_FALSE(paper.controller.input_limits.active());
   const ClosedLoopCase box = ParseCaseText(
       WithVariants("[controller.input_limits]\nlower = -1\nupper = [1]\n"), "b.toml")
                                  .closed_loop;
-  EXPECT_EQ(box.input_limits.gamma, InputLimits{}.gamma);
-  EXPECT_EQ(box.input_limits.lower, Vector::Constant(1, -1.0));
+  EXPECT_EQ(box.controller.input_limits.gamma, InputLimits{}.gamma);
+  EXPECT_EQ(box.controller.input_limits.lower, Vector::Constant(1, -1.0));
 }
 
 TEST(CaseFileTest, ControllerVariantsAreWrittenBackAndReadAsTheSame) {
@@ -484,12 +485,12 @@ TEST(CaseFileTest, ControllerVariantsAreWrittenBackAndReadAsTheSame) {
   const ClosedLoopCase again = ParseCaseText(WithVariants(keys), "again.toml").closed_loop;
   EXPECT_EQ(CaseFileToJson(ParseCaseText(WithVariants(keys), "again.toml")).at("controller"),
             controller);
-  EXPECT_EQ(again.law, file.closed_loop.law);
-  EXPECT_EQ(again.newton.method, file.closed_loop.newton.method);
-  EXPECT_EQ(again.newton.damping, file.closed_loop.newton.damping);
-  EXPECT_EQ(again.input_limits.lower, file.closed_loop.input_limits.lower);
-  EXPECT_EQ(again.input_limits.upper, file.closed_loop.input_limits.upper);
-  EXPECT_EQ(again.input_limits.gamma, file.closed_loop.input_limits.gamma);
+  EXPECT_EQ(again.controller.law, file.closed_loop.controller.law);
+  EXPECT_EQ(again.controller.newton.method, file.closed_loop.controller.newton.method);
+  EXPECT_EQ(again.controller.newton.damping, file.closed_loop.controller.newton.damping);
+  EXPECT_EQ(again.controller.input_limits.lower, file.closed_loop.controller.input_limits.lower);
+  EXPECT_EQ(again.controller.input_limits.upper, file.closed_loop.controller.input_limits.upper);
+  EXPECT_EQ(again.controller.input_limits.gamma, file.closed_loop.controller.input_limits.gamma);
 
   // The paper's case writes the defaults only.
   EXPECT_EQ(CaseFileToJson(ParseCaseText(kPendulum, "p.toml")).at("controller"),
@@ -572,7 +573,8 @@ TEST(CaseFileTest, AFileKeyAnOverrideLeavesUnreadIsRefusedAtItsPosition) {
   CaseOverrides rk4;
   rk4.Set("lookahead_integrator", SettingValue::Text("rk4"), "--lookahead-integrator");
   EXPECT_EQ(OverrideRefusal(pendulum, rk4), "");
-  EXPECT_EQ(ApplyCaseOverrides(pendulum, rk4).closed_loop.lookahead.rtol, IntegratorConfig{}.rtol);
+  EXPECT_EQ(ApplyCaseOverrides(pendulum, rk4).closed_loop.predictor.lookahead.rtol,
+            IntegratorConfig{}.rtol);
   const CaseFile steps = ParseCaseText(
       Edit(kPendulum, "name = \"cvodes-bdf\"\nrtol = 1e-9\natol = 1e-11\nmax_steps = 5000",
            "name = \"rk4\"\nstep_count = 20"),
@@ -580,7 +582,7 @@ TEST(CaseFileTest, AFileKeyAnOverrideLeavesUnreadIsRefusedAtItsPosition) {
   CaseOverrides bdf;
   bdf.Set("lookahead_integrator", SettingValue::Text("cvodes-bdf"), "--lookahead-integrator");
   EXPECT_EQ(OverrideRefusal(steps, bdf), "");
-  EXPECT_FALSE(ApplyCaseOverrides(steps, bdf).closed_loop.lookahead.step_count);
+  EXPECT_FALSE(ApplyCaseOverrides(steps, bdf).closed_loop.predictor.lookahead.step_count);
   // --newton lu over controller.newton_damping (line 21 of the variants' file).
   const CaseFile damped = ParseCaseText(WithVariants(), "v.toml");
   CaseOverrides lu;
@@ -664,8 +666,8 @@ TEST(CaseFileTest, ExcludedPairsAndAppliedValuesAreRefusedAtTheKey) {
   // A step count replaces the paper's default step size rather than joining it.
   const CaseFile counted =
       ParseCaseText(Edit(kPendulum, "step_size = 0.005", "step_count = 4"), "c.toml");
-  EXPECT_EQ(counted.closed_loop.loop.step_count, 4);
-  EXPECT_FALSE(counted.closed_loop.loop.step_size.has_value());
+  EXPECT_EQ(counted.closed_loop.simulation.loop.step_count, 4);
+  EXPECT_FALSE(counted.closed_loop.simulation.loop.step_size.has_value());
 }
 
 // The vector settings' sizes come from the plant the file describes: a user's LTI plant with 3
@@ -694,9 +696,9 @@ u0 = [0.5, -0.5]
   const ClosedLoopCase c = ParseCaseText(text, "user.toml").closed_loop;
   EXPECT_EQ(c.x0, Vector::Constant(3, 0.0) + Vector::Unit(3, 0) * 0.1);
   EXPECT_EQ(c.u0.size(), 2);
-  EXPECT_EQ(c.input_limits.lower, Vector::Constant(2, -3.0));
-  EXPECT_EQ(c.input_limits.upper(1), 4.0);
-  EXPECT_EQ(c.newton.method, NewtonStepConfig::Method::kDamped);
+  EXPECT_EQ(c.controller.input_limits.lower, Vector::Constant(2, -3.0));
+  EXPECT_EQ(c.controller.input_limits.upper(1), 4.0);
+  EXPECT_EQ(c.controller.newton.method, NewtonStepConfig::Method::kDamped);
   ExpectError(Edit(text, "x0 = [0.1, 0, 0]", "x0 = [0.1, 0]"), "simulation.x0", 17, 6,
               "simulation.x0 = [0.1, 0]: wrong dimension: 2 entries; must be 3");
   ExpectError(Edit(text, "u0 = [0.5, -0.5]", "u0 = 0.5"), "simulation.u0", 18, 6,

@@ -80,8 +80,8 @@ TEST(NmpcSectionTest, EveryKeyIsRead) {
   EXPECT_TRUE(o.accept_iteration_limit);
   EXPECT_EQ(o.input_lower(0), -2.0);
   EXPECT_EQ(o.input_upper(0), 2.0);
-  EXPECT_EQ(file.closed_loop.lookahead.name, "rk4");
-  EXPECT_EQ(*file.closed_loop.sample_period, 0.05);
+  EXPECT_EQ(file.closed_loop.predictor.lookahead.name, "rk4");
+  EXPECT_EQ(*file.closed_loop.simulation.sample_period, 0.05);
   const nlohmann::json json = CaseFileToJson(file);
   EXPECT_EQ(json.at("controller").at("kind"), "nmpc");
   EXPECT_EQ(json.at("nmpc").at("horizon_steps"), 8);
@@ -144,8 +144,8 @@ TEST(NmpcSectionTest, NewtonFlowCasesRefuseTheNmpcTable) {
   text = text.substr(0, text.find("[nmpc]")) + text.substr(text.find("[lookahead]"));
   const CaseFile file = ParseCaseText(text, "nmpc.toml");
   EXPECT_FALSE(file.is_nmpc());
-  EXPECT_EQ(file.closed_loop.T, 1.0);
-  EXPECT_TRUE(file.closed_loop.input_limits.has_box());
+  EXPECT_EQ(file.closed_loop.predictor.horizon, 1.0);
+  EXPECT_TRUE(file.closed_loop.controller.input_limits.has_box());
 }
 
 }  // namespace

@@ -91,10 +91,10 @@ constexpr double kLoopTolerance = 1e-9;
 TEST(OwnPlantCaseTest, TrackAgreesWithTheCompiledPlant) {
   const ClosedLoopCase c = CompiledCase();
   // The file's settings as written (the parse itself is case_file_test's).
-  EXPECT_EQ(c.T, 1.5);
-  EXPECT_EQ(c.lookahead.name, "rk4");
-  EXPECT_EQ(c.lookahead.step_count, 50);
-  EXPECT_EQ(c.t_final, 40.0);
+  EXPECT_EQ(c.predictor.horizon, 1.5);
+  EXPECT_EQ(c.predictor.lookahead.name, "rk4");
+  EXPECT_EQ(c.predictor.lookahead.step_count, 50);
+  EXPECT_EQ(c.simulation.t_final, 40.0);
   const nlohmann::json summary = RunProgram("track");
   const nlohmann::json& metrics = summary.at("cases").at(0).at("metrics");
   const ClosedLoopCaseRun run = RunClosedLoopCase(c);
@@ -117,15 +117,15 @@ TEST(OwnPlantCaseTest, TrackWithTheReferenceMpLookaheadAgreesWithTheCompiledPlan
   // (which is exact to its 1e-20), and the stable sampled loop of 200 samples keeps the
   // metrics' difference near that: 1e-9 relative leaves a factor ~100.
   ClosedLoopCase c = LoadCaseFile(kReferenceMpCase).closed_loop;
-  EXPECT_EQ(c.lookahead.name, "reference-mp");
-  EXPECT_EQ(c.lookahead.rtol, 1e-20);
-  ASSERT_TRUE(c.sample_period.has_value());
+  EXPECT_EQ(c.predictor.lookahead.name, "reference-mp");
+  EXPECT_EQ(c.predictor.lookahead.rtol, 1e-20);
+  ASSERT_TRUE(c.simulation.sample_period.has_value());
   ASSERT_NE(c.plant->extended_precision_model(), nullptr);
   const nlohmann::json summary = RunProgram("track", "", kReferenceMpCase);
   const nlohmann::json& json = summary.at("cases").at(0);
   EXPECT_EQ(json.at("params").at("lookahead").at("name"), "reference-mp") << json.dump();
   c.plant = std::make_shared<TwoTanksPlant>();
-  c.lookahead = ToleranceSetting("cvodes-bdf", 1e-12, 1e-14).config;
+  c.predictor.lookahead = ToleranceSetting("cvodes-bdf", 1e-12, 1e-14).config;
   const ClosedLoopCaseRun run = RunClosedLoopCase(c);
   ASSERT_FALSE(run.metrics.diverged);
   const nlohmann::json& metrics = json.at("metrics");
@@ -150,7 +150,7 @@ TEST(OwnPlantCaseTest, BoundaryAgreesWithTheCompiledPlantAndTheEigenvalues) {
   spec.equilibrium = Equilibrium{(Vector(2) << 0.64, 1.0).finished(), Vector::Constant(1, 0.4)};
   spec.alpha = 1.0;
   spec.loops = {{"continuous", 0.0}, {"euler", 0.01}};
-  spec.lookahead = {c.lookahead, c.derivative_method};
+  spec.lookahead = {c.predictor.lookahead, c.predictor.derivative_method};
   spec.T_range = {0.05, 10.0, 60, true};  // boundary --quick: 60 points
   const std::vector<CaseBoundaryRow> rows = FindCaseBoundaries(spec);
   ClosedLoopStabilityAnalyzer analyzer(*spec.plant, *spec.equilibrium, spec.lookahead);
@@ -179,7 +179,7 @@ TEST(OwnPlantCaseTest, BoundaryAgreesWithTheCompiledPlantAndTheEigenvalues) {
 TEST(OwnPlantCaseTest, CompareAgreesWithTheCompiledPlant) {
   const nlohmann::json summary = RunProgram("compare", "--quick");
   const ClosedLoopCase c = CompiledCase();
-  const Prediction reference = PredictOnce(*c.plant, 0.0, c.x0, c.u0, c.T,
+  const Prediction reference = PredictOnce(*c.plant, 0.0, c.x0, c.u0, c.predictor.horizon,
                                            ToleranceSetting("cvodes-bdf", 1e-12, 1e-14).config);
   // compare's reference is reference-mp (the expression plant has an extended-precision
   // model), recorded as such; CVODES at rtol 1e-12 on the compiled plant agrees with it to
@@ -199,20 +199,20 @@ TEST(OwnPlantCaseTest, CompareAgreesWithTheCompiledPlant) {
   for (const nlohmann::json& json : summary.at("cases")) {
     ClosedLoopCase compiled = c;
     const nlohmann::json& lookahead = json.at("params").at("lookahead");
-    compiled.lookahead.name = lookahead.at("name").get<std::string>();
-    compiled.lookahead.step_size.reset();
-    compiled.lookahead.step_count.reset();
+    compiled.predictor.lookahead.name = lookahead.at("name").get<std::string>();
+    compiled.predictor.lookahead.step_size.reset();
+    compiled.predictor.lookahead.step_count.reset();
     if (lookahead.contains("step_count") && !lookahead.at("step_count").is_null()) {
-      compiled.lookahead.step_count = lookahead.at("step_count").get<int>();
+      compiled.predictor.lookahead.step_count = lookahead.at("step_count").get<int>();
     }
     if (lookahead.contains("rtol")) {
-      compiled.lookahead.rtol = lookahead.at("rtol").get<double>();
-      compiled.lookahead.atol = lookahead.at("atol").get<double>();
+      compiled.predictor.lookahead.rtol = lookahead.at("rtol").get<double>();
+      compiled.predictor.lookahead.atol = lookahead.at("atol").get<double>();
     }
     // An adaptive lookahead's step sequence may differ by rounding between the two plants:
     // its closed loops then differ at the level of its tolerance (1e-8), not of rounding.
-    const double tolerance = IsFixedStepIntegratorName(compiled.lookahead.name) ? kLoopTolerance
-                                                                               : 1e-6;
+    const double tolerance =
+        IsFixedStepIntegratorName(compiled.predictor.lookahead.name) ? kLoopTolerance : 1e-6;
     ExpectClose(json.at("metrics").at("error_integral"),
                 RunClosedLoopCase(compiled).metrics.error_integral, tolerance,
                 json.at("label").get<std::string>());

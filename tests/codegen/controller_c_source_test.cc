@@ -77,7 +77,7 @@ void ExpectFlightAgrees(QuadrotorPath path, const std::string& name,
   settings.t_final = 2.0;
   settings.window_start = 0.5;
   ClosedLoopCase spec = QuadrotorPathCase(settings);
-  if (newton) spec.newton = *newton;
+  if (newton) spec.controller.newton = *newton;
   const ClosedLoopCaseRun run = RunClosedLoopCase(spec);
   ASSERT_FALSE(run.metrics.diverged);
   const auto generated = RunGeneratedDemo(spec, name);
@@ -118,28 +118,28 @@ TEST(GeneratedControllerTest, WhatItDoesNotGenerateIsRefusedByKey) {
   const ClosedLoopCase quadrotor = QuadrotorPathCase({});
   EXPECT_EQ(RefusedKey(quadrotor), "");
   ClosedLoopCase c = quadrotor;
-  c.lookahead = IntegratorConfig{};
-  c.lookahead.name = "cvodes-bdf";
+  c.predictor.lookahead = IntegratorConfig{};
+  c.predictor.lookahead.name = "cvodes-bdf";
   EXPECT_EQ(RefusedKey(c), "lookahead.name");
   c = quadrotor;
-  c.derivative_method = "finite-difference";
+  c.predictor.derivative_method = "finite-difference";
   EXPECT_EQ(RefusedKey(c), "controller.derivative_method");
   c = quadrotor;
-  c.loop.name = "odeint-rk4";
+  c.simulation.loop.name = "odeint-rk4";
   EXPECT_EQ(RefusedKey(c), "loop.name");
   c = quadrotor;
-  c.newton.method = NewtonStepConfig::Method::kDamped;
+  c.controller.newton.method = NewtonStepConfig::Method::kDamped;
   EXPECT_EQ(RefusedKey(c), "");  // any k
   c = quadrotor;
-  c.newton.method = NewtonStepConfig::Method::kPseudoInverse;
+  c.controller.newton.method = NewtonStepConfig::Method::kPseudoInverse;
   EXPECT_EQ(RefusedKey(c), "controller.newton");  // k = 4 > 1
   c = quadrotor;
   c.plant = nullptr;
   EXPECT_EQ(RefusedKey(c), "plant.type");
   c = quadrotor;
-  c.sample_period.reset();
-  c.loop.step_size.reset();
-  c.loop.step_count = 4;
+  c.simulation.sample_period.reset();
+  c.simulation.loop.step_size.reset();
+  c.simulation.loop.step_count = 4;
   EXPECT_EQ(RefusedKey(c), "simulation.sample_period");
   ControllerCodeOptions bad;
   bad.prefix = "9lives";

@@ -43,10 +43,10 @@ int main(int argc, char** argv) {
   reference.r = {"a + 0.2*sin(w*t)*cos(t) - t/(1 + t^2)", "0.5*(t - a)^2/(2 + t)"};
   reference.parameters = {{"a", 0.4}, {"w", 1.7}};
   own.reference = std::make_shared<ExpressionReference>(reference);
-  own.T = 0.2;
-  own.t_final = 1.0;
-  own.sample_period = 0.01;
-  own.output_step = 0.01;
+  own.predictor.horizon = 0.2;
+  own.simulation.t_final = 1.0;
+  own.simulation.sample_period = 0.01;
+  own.simulation.output_step = 0.01;
   own.x0 = Vector::Zero(3);
   own.u0 = Vector::Zero(2);
   for (const GeneratedFile& file : GenerateController(own, {}).files) {

@@ -53,7 +53,7 @@ int main() {
   tracking.label = "T = 1";
   tracking.plant = plant;
   tracking.reference = std::make_shared<ConstantReference>(Vector::Constant(1, 1.0));
-  tracking.t_final = 60.0;
+  tracking.simulation.t_final = 60.0;
   tracking.error_window = {0.0, 60.0};
   const ClosedLoopCaseRun run = RunClosedLoopCase(tracking);
   const double final_error = std::abs(run.metrics.final_output(0) - 1.0);

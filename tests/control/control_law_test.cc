@@ -51,11 +51,11 @@ ClosedLoopCase FeedforwardCase(std::shared_ptr<const Reference> reference, Contr
   ClosedLoopCase c;
   c.plant = Oscillator();
   c.reference = std::move(reference);
-  c.T = kT;
-  c.gain = GainSchedule(kAlpha);
-  c.derivative_method = "analytic";
-  c.law = law;
-  c.t_final = 4.0;
+  c.predictor.horizon = kT;
+  c.controller.gain = GainSchedule(kAlpha);
+  c.predictor.derivative_method = "analytic";
+  c.controller.law = law;
+  c.simulation.t_final = 4.0;
   c.error_window = {0.0, 4.0};
   return c;  // Euler loop, dt = 0.01 (the defaults)
 }

@@ -107,8 +107,8 @@ ClosedLoopCase PendulumCase() {
   c.plant = std::make_shared<const InvertedPendulumPlant>(1.0, 0.2);
   c.reference = std::make_shared<const SinusoidReference>(Vector::Constant(1, 0.5236),
                                                           Vector::Constant(1, 0.3927), 1.0);
-  c.T = 0.2;
-  c.gain = GainSchedule(8.0);
+  c.predictor.horizon = 0.2;
+  c.controller.gain = GainSchedule(8.0);
   return c;  // Euler loop dt = 0.01, 10 s
 }
 
@@ -118,7 +118,7 @@ TEST(IntegralBarrierFilterTest, EulerLoopNeverLeavesTheBoxWhenGammaDtIsAtMostOne
   ASSERT_GT(free.metrics.peak_abs_input, 1.5 * u_max);  // the limit is exceeded without it
   for (double gamma : {20.0, 100.0}) {  // gamma dt = 0.2 and 1
     ClosedLoopCase c = PendulumCase();
-    c.input_limits = SymmetricBox(Vector::Constant(1, u_max), gamma);
+    c.controller.input_limits = SymmetricBox(Vector::Constant(1, u_max), gamma);
     const ClosedLoopCaseRun run = RunClosedLoopCase(c);
     ASSERT_FALSE(run.metrics.diverged) << run.result.divergence_reason;
     // u + h gamma (u_max - u) <= u_max in exact arithmetic; 2 roundings of u_max at most.
@@ -134,9 +134,9 @@ TEST(IntegralBarrierFilterTest, Rk4LoopStaysWithinItsErrorOfTheBox) {
   const double u_max = 0.6;
   auto run_with = [&](double dt) {
     ClosedLoopCase c = PendulumCase();
-    c.loop.name = "rk4";
-    c.loop.step_size = dt;
-    c.input_limits = SymmetricBox(Vector::Constant(1, u_max), 20.0);
+    c.simulation.loop.name = "rk4";
+    c.simulation.loop.step_size = dt;
+    c.controller.input_limits = SymmetricBox(Vector::Constant(1, u_max), 20.0);
     return RunClosedLoopCase(c);
   };
   const ClosedLoopCaseRun coarse = run_with(0.01), fine = run_with(0.005);
@@ -149,9 +149,9 @@ TEST(IntegralBarrierFilterTest, Rk4LoopStaysWithinItsErrorOfTheBox) {
 TEST(IntegralBarrierFilterTest, InactiveLimitsLeaveTheLawBitForBit) {
   const ClosedLoopCaseRun free = RunClosedLoopCase(PendulumCase());
   ClosedLoopCase boxed = PendulumCase();
-  boxed.input_limits = SymmetricBox(Vector::Constant(1, 100.0), 20.0);
+  boxed.controller.input_limits = SymmetricBox(Vector::Constant(1, 100.0), 20.0);
   ClosedLoopCase normed = PendulumCase();
-  normed.input_limits.constraints = {
+  normed.controller.input_limits.constraints = {
       std::make_shared<const InputNormConstraint>(std::vector<int>{0}, 100.0)};
   for (const ClosedLoopCase& c : {boxed, normed}) {
     const ClosedLoopCaseRun run = RunClosedLoopCase(c);

@@ -115,10 +115,10 @@ TEST(NewtonStepTest, PseudoInverseRunEqualsTheLuRunOfAStableCase) {
   c.plant = std::make_shared<const InvertedPendulumPlant>(1.0, 0.2);
   c.reference = std::make_shared<const SinusoidReference>(Vector::Constant(1, 0.5236),
                                                           Vector::Constant(1, 0.3927), 1.0);
-  c.T = 0.2;
-  c.gain = GainSchedule(8.0);
+  c.predictor.horizon = 0.2;
+  c.controller.gain = GainSchedule(8.0);
   const ClosedLoopCaseRun lu = RunClosedLoopCase(c);
-  c.newton.method = NewtonStepConfig::Method::kPseudoInverse;
+  c.controller.newton.method = NewtonStepConfig::Method::kPseudoInverse;
   const ClosedLoopCaseRun pinv = RunClosedLoopCase(c);
   ASSERT_FALSE(lu.metrics.diverged);
   ASSERT_FALSE(pinv.metrics.diverged);
@@ -135,9 +135,9 @@ ClosedLoopCase SingularCase(NewtonStepConfig::Method method) {
   ClosedLoopCase c;
   c.plant = std::make_shared<const LtiPlant>(A, B, C);
   c.reference = std::make_shared<const ConstantReference>((Vector(2) << 1.0, 0.0).finished());
-  c.T = 1.0;
-  c.derivative_method = "analytic";
-  c.newton.method = method;
+  c.predictor.horizon = 1.0;
+  c.predictor.derivative_method = "analytic";
+  c.controller.newton.method = method;
   c.x0 = (Vector(2) << 0.0, 0.5).finished();
   return c;  // alpha = 1, Euler loop dt = 0.01, 10 s
 }

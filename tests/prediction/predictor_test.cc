@@ -277,7 +277,7 @@ TEST(PredictorTest, EveryDefaultLookaheadIsThePapers) {
   EXPECT_EQ(paper.name, "euler");
   EXPECT_EQ(paper.step_count.value_or(100), 100);
   for (const IntegratorConfig& config :
-       {IntegratorConfig{}, PredictorConfig{}.lookahead, ClosedLoopCase{}.lookahead,
+       {IntegratorConfig{}, PredictorConfig{}.lookahead, ClosedLoopCase{}.predictor.lookahead,
         CaseBoundarySpec{}.lookahead.integrator, LookaheadSettings{}.integrator}) {
     EXPECT_EQ(config.name, paper.name);
     EXPECT_EQ(config.step_count.value_or(100), paper.step_count.value_or(100));

@@ -105,20 +105,20 @@ TEST(CaseSettingsTest, EachSettingAppliesToItsField) {
              Given("barrier_gamma", SettingValue::Number(5.0), "", 0),
              Given("lookahead_steps", SettingValue::Number(40), "", 0),
              Given("u0", SettingValue::Numbers({0.5}), "", 0)});
-  EXPECT_EQ(c.newton.method, NewtonStepConfig::Method::kDamped);
-  EXPECT_EQ(c.newton.damping, 0.25);
-  EXPECT_EQ(c.input_limits.lower(0), -1.0);
-  EXPECT_EQ(c.input_limits.upper(0), 2.0);
-  EXPECT_EQ(c.input_limits.gamma, 5.0);
-  EXPECT_EQ(c.lookahead.step_count, 40);
+  EXPECT_EQ(c.controller.newton.method, NewtonStepConfig::Method::kDamped);
+  EXPECT_EQ(c.controller.newton.damping, 0.25);
+  EXPECT_EQ(c.controller.input_limits.lower(0), -1.0);
+  EXPECT_EQ(c.controller.input_limits.upper(0), 2.0);
+  EXPECT_EQ(c.controller.input_limits.gamma, 5.0);
+  EXPECT_EQ(c.predictor.lookahead.step_count, 40);
   EXPECT_EQ(c.u0(0), 0.5);
   EXPECT_NO_THROW(ValidateClosedLoopCase(c));
 
   ClosedLoopCase sampled = base;
-  sampled.sample_period = 0.1;
+  sampled.simulation.sample_period = 0.1;
   sampled = ApplyGivenSettings(sampled, {Given("dt", SettingValue::Number(0.05), "--dt", 1)});
-  EXPECT_EQ(sampled.sample_period, 0.05);
-  EXPECT_EQ(sampled.loop.step_size, base.loop.step_size);
+  EXPECT_EQ(sampled.simulation.sample_period, 0.05);
+  EXPECT_EQ(sampled.simulation.loop.step_size, base.simulation.loop.step_size);
 }
 
 // Layers: the file's settings first, the overrides over them; an override replaces the file's
@@ -130,9 +130,9 @@ TEST(CaseSettingsTest, OverridesReplaceTheFilesValues) {
       Given("alpha", SettingValue::Number(3.0), "--alpha", 1),
       Given("dt", SettingValue::Number(0.02), "--dt", 1)};
   const ClosedLoopCase c = ApplyGivenSettings(DuffingSettingsCase(), given);
-  EXPECT_TRUE(c.gain.is_constant());
-  EXPECT_EQ(c.gain.final_alpha(), 3.0);
-  EXPECT_EQ(c.sample_period, 0.02);  // dt of a sampled-data case is its sample period
+  EXPECT_TRUE(c.controller.gain.is_constant());
+  EXPECT_EQ(c.controller.gain.final_alpha(), 3.0);
+  EXPECT_EQ(c.simulation.sample_period, 0.02);  // dt of a sampled-data case is its sample period
   EXPECT_NO_THROW(RequireSettingsRead(c, given));
 }
 
@@ -166,13 +166,13 @@ TEST(CaseSettingsTest, AnIntegratorNameReplacesTheOldSchemesSettings) {
       Given("lookahead_steps", SettingValue::Number(20), "f.toml:8:1", 0),
       Given("lookahead_integrator", SettingValue::Text("cvodes-bdf"), "--lookahead-integrator", 1)};
   const ClosedLoopCase c = ApplyGivenSettings(DuffingSettingsCase(), adaptive);
-  EXPECT_EQ(c.lookahead.name, "cvodes-bdf");
-  EXPECT_FALSE(c.lookahead.step_count);
+  EXPECT_EQ(c.predictor.lookahead.name, "cvodes-bdf");
+  EXPECT_FALSE(c.predictor.lookahead.step_count);
   EXPECT_NO_THROW(RequireSettingsRead(c, adaptive));
   const std::vector<GivenSetting> fixed = {
       Given("lookahead_steps", SettingValue::Number(20), "f.toml:8:1", 0),
       Given("lookahead_integrator", SettingValue::Text("rk4"), "--lookahead-integrator", 1)};
-  EXPECT_EQ(ApplyGivenSettings(DuffingSettingsCase(), fixed).lookahead.step_count, 20);
+  EXPECT_EQ(ApplyGivenSettings(DuffingSettingsCase(), fixed).predictor.lookahead.step_count, 20);
   // In one layer the name does not replace: a file's own unread step count is refused.
   const std::vector<GivenSetting> file = {
       Given("lookahead_integrator", SettingValue::Text("cvodes-bdf"), "f.toml:7:1", 0),
@@ -194,8 +194,8 @@ TEST(CaseSettingsTest, SettingsOfOneLayerThatExcludeEachOtherAreRefused) {
       Given("lookahead_step_size", SettingValue::Number(0.01), "f.toml:7:1", 0),
       Given("lookahead_steps", SettingValue::Number(10), "--lookahead-steps", 1)};
   const ClosedLoopCase c = ApplyGivenSettings(DuffingSettingsCase(), over);
-  EXPECT_EQ(c.lookahead.step_count, 10);
-  EXPECT_FALSE(c.lookahead.step_size);
+  EXPECT_EQ(c.predictor.lookahead.step_count, 10);
+  EXPECT_FALSE(c.predictor.lookahead.step_size);
   EXPECT_NO_THROW(RequireSettingsRead(c, over));
 }
 
@@ -203,8 +203,8 @@ TEST(CaseSettingsTest, SettingsOfOneLayerThatExcludeEachOtherAreRefused) {
 TEST(CaseSettingsTest, ARunReadsASettingWhenOneOfItsCasesDoes) {
   ClosedLoopCase fixed = DuffingSettingsCase();
   ClosedLoopCase adaptive = fixed;
-  adaptive.loop.name = "cvodes-bdf";
-  adaptive.loop.step_size.reset();
+  adaptive.simulation.loop.name = "cvodes-bdf";
+  adaptive.simulation.loop.step_size.reset();
   const std::vector<GivenSetting> rtol = {Given("rtol", SettingValue::Number(1e-6), "--rtol", 1)};
   EXPECT_NO_THROW(RequireSettingsReadByRun({fixed, adaptive}, rtol));
   test::ExpectInvalidArgument([&] { RequireSettingsReadByRun({fixed, fixed}, rtol); },

@@ -28,10 +28,10 @@ TEST(ApplyCaseOverridesTest, NoOverrideLeavesTheCaseAsItWas) {
   const ClosedLoopCase c = DuffingOverridesCase();
   const ClosedLoopCase same = ApplyCaseOverrides(c, CaseOverrides{});
   EXPECT_EQ(same.label, c.label);
-  EXPECT_EQ(same.T, c.T);
-  EXPECT_EQ(same.loop.name, c.loop.name);
-  EXPECT_EQ(same.loop.step_size, c.loop.step_size);
-  EXPECT_EQ(same.lookahead.step_count, c.lookahead.step_count);
+  EXPECT_EQ(same.predictor.horizon, c.predictor.horizon);
+  EXPECT_EQ(same.simulation.loop.name, c.simulation.loop.name);
+  EXPECT_EQ(same.simulation.loop.step_size, c.simulation.loop.step_size);
+  EXPECT_EQ(same.predictor.lookahead.step_count, c.predictor.lookahead.step_count);
   EXPECT_TRUE(CaseOverrides{}.empty());
 }
 
@@ -44,15 +44,15 @@ TEST(ApplyCaseOverridesTest, EachOverrideReplacesItsSetting) {
   o.Set("preview", SettingValue::Text("t"));
   o.Set("derivative_method", SettingValue::Text("finite-difference"));
   const ClosedLoopCase c = ApplyCaseOverrides(DuffingOverridesCase(), o);
-  EXPECT_EQ(c.T, 0.2);
-  EXPECT_TRUE(c.gain.is_constant());
-  EXPECT_EQ(c.gain.final_alpha(), 8.0);
-  EXPECT_EQ(c.loop.step_size, 0.005);
-  EXPECT_FALSE(c.loop.step_count);
-  EXPECT_EQ(c.lookahead.step_count, 40);
-  EXPECT_FALSE(c.lookahead.step_size);
-  EXPECT_EQ(c.preview, ControllerConfig::ReferencePreview::kCurrent);
-  EXPECT_EQ(c.derivative_method, "finite-difference");
+  EXPECT_EQ(c.predictor.horizon, 0.2);
+  EXPECT_TRUE(c.controller.gain.is_constant());
+  EXPECT_EQ(c.controller.gain.final_alpha(), 8.0);
+  EXPECT_EQ(c.simulation.loop.step_size, 0.005);
+  EXPECT_FALSE(c.simulation.loop.step_count);
+  EXPECT_EQ(c.predictor.lookahead.step_count, 40);
+  EXPECT_FALSE(c.predictor.lookahead.step_size);
+  EXPECT_EQ(c.controller.preview, ControllerConfig::ReferencePreview::kCurrent);
+  EXPECT_EQ(c.predictor.derivative_method, "finite-difference");
   EXPECT_EQ(c.label, "duffing, T = 0.5");  // marking the label is the case file's
   EXPECT_NO_THROW(ValidateClosedLoopCase(c));
 }
@@ -60,12 +60,12 @@ TEST(ApplyCaseOverridesTest, EachOverrideReplacesItsSetting) {
 // In sampled-data mode dt is the sample period, not the loop step.
 TEST(ApplyCaseOverridesTest, DtOfASampledDataCaseIsItsSamplePeriod) {
   ClosedLoopCase sampled = DuffingOverridesCase();
-  sampled.sample_period = 0.1;
+  sampled.simulation.sample_period = 0.1;
   CaseOverrides o;
   o.Set("dt", SettingValue::Number(0.05));
   const ClosedLoopCase c = ApplyCaseOverrides(sampled, o);
-  EXPECT_EQ(c.sample_period, 0.05);
-  EXPECT_EQ(c.loop.step_size, sampled.loop.step_size);
+  EXPECT_EQ(c.simulation.sample_period, 0.05);
+  EXPECT_EQ(c.simulation.loop.step_size, sampled.simulation.loop.step_size);
 }
 
 // rtol and atol reach the schemes that read them; a new name drops the old one's settings it
@@ -77,29 +77,30 @@ TEST(ApplyCaseOverridesTest, TolerancesGoToTheAdaptiveSchemesOnly) {
   o.Set("rtol", SettingValue::Number(1e-6));
   o.Set("atol", SettingValue::Number(1e-9));
   const ClosedLoopCase c = ApplyCaseOverrides(DuffingOverridesCase(), o);
-  EXPECT_EQ(c.loop.rtol, 1e-6);
-  EXPECT_EQ(c.loop.atol, 1e-9);
-  EXPECT_FALSE(c.loop.step_size);
-  EXPECT_EQ(c.lookahead.rtol, IntegratorConfig{}.rtol);  // euler reads none
-  EXPECT_EQ(c.lookahead.atol, IntegratorConfig{}.atol);
+  EXPECT_EQ(c.simulation.loop.rtol, 1e-6);
+  EXPECT_EQ(c.simulation.loop.atol, 1e-9);
+  EXPECT_FALSE(c.simulation.loop.step_size);
+  EXPECT_EQ(c.predictor.lookahead.rtol, IntegratorConfig{}.rtol);  // euler reads none
+  EXPECT_EQ(c.predictor.lookahead.atol, IntegratorConfig{}.atol);
   EXPECT_NO_THROW(ValidateClosedLoopCase(c));
   EXPECT_NO_THROW(RequireSettingsRead(c, o.given()));
 
   ClosedLoopCase adaptive = DuffingOverridesCase();
-  adaptive.loop.name = "odeint-dopri5";
-  adaptive.loop.step_size.reset();
-  adaptive.loop.rtol = 1e-5;
-  adaptive.loop.atol = 1e-7;
-  adaptive.loop.max_steps = 500;
-  adaptive.loop.sensitivity_error_control = false;
+  adaptive.simulation.loop.name = "odeint-dopri5";
+  adaptive.simulation.loop.step_size.reset();
+  adaptive.simulation.loop.rtol = 1e-5;
+  adaptive.simulation.loop.atol = 1e-7;
+  adaptive.simulation.loop.max_steps = 500;
+  adaptive.simulation.loop.sensitivity_error_control = false;
   CaseOverrides fixed;
   fixed.Set("loop_integrator", SettingValue::Text("rk4"));
   const ClosedLoopCase back = ApplyCaseOverrides(adaptive, fixed);
-  EXPECT_EQ(back.loop.rtol, IntegratorConfig{}.rtol);
-  EXPECT_EQ(back.loop.atol, IntegratorConfig{}.atol);
-  EXPECT_EQ(back.loop.max_steps, IntegratorConfig{}.max_steps);
-  EXPECT_EQ(back.loop.sensitivity_error_control, IntegratorConfig{}.sensitivity_error_control);
-  EXPECT_NO_THROW(ValidateIntegratorConfig(back.loop));
+  EXPECT_EQ(back.simulation.loop.rtol, IntegratorConfig{}.rtol);
+  EXPECT_EQ(back.simulation.loop.atol, IntegratorConfig{}.atol);
+  EXPECT_EQ(back.simulation.loop.max_steps, IntegratorConfig{}.max_steps);
+  EXPECT_EQ(back.simulation.loop.sensitivity_error_control,
+            IntegratorConfig{}.sensitivity_error_control);
+  EXPECT_NO_THROW(ValidateIntegratorConfig(back.simulation.loop));
 }
 
 TEST(ApplyCaseOverridesTest, AToleranceNoIntegratorReadsIsRefusedByName) {
@@ -113,18 +114,18 @@ TEST(ApplyCaseOverridesTest, AToleranceNoIntegratorReadsIsRefusedByName) {
   CaseOverrides a;
   a.Set("atol", SettingValue::Number(1e-3));
   ClosedLoopCase rk4 = DuffingOverridesCase();
-  rk4.loop.name = "rk4";
+  rk4.simulation.loop.name = "rk4";
   test::ExpectInvalidArgument([&] { RequireSettingsRead(rk4, a.given()); }, "atol = 0.001: not read");
   ClosedLoopCase adaptive = rk4;
-  adaptive.lookahead.name = "cvodes-adams";
-  adaptive.lookahead.step_count.reset();
+  adaptive.predictor.lookahead.name = "cvodes-adams";
+  adaptive.predictor.lookahead.step_count.reset();
   EXPECT_NO_THROW(RequireSettingsRead(adaptive, a.given()));
   EXPECT_NO_THROW(RequireSettingsReadByRun({rk4, adaptive}, a.given()));
   // "analytic" integrates nothing: its adaptive lookahead reads no tolerance.
   ClosedLoopCase analytic = DuffingOverridesCase();
-  analytic.derivative_method = "analytic";
-  analytic.lookahead.name = "cvodes-bdf";
-  analytic.lookahead.step_count.reset();
+  analytic.predictor.derivative_method = "analytic";
+  analytic.predictor.lookahead.name = "cvodes-bdf";
+  analytic.predictor.lookahead.step_count.reset();
   EXPECT_EQ(IntegratorsRunBy(analytic), (std::vector<std::string>{"euler"}));
   test::ExpectInvalidArgument([&] { RequireSettingsRead(analytic, a.given()); }, "not read");
 }

@@ -26,19 +26,20 @@ ClosedLoopCase PendulumCase() {
   c.plant = std::make_shared<const InvertedPendulumPlant>(1.0, 0.2);
   c.reference = std::make_shared<const SinusoidReference>(
       Vector::Constant(1, M_PI / 6.0), Vector::Constant(1, M_PI / 8.0), 1.0);
-  c.T = 0.2;
-  c.gain = GainSchedule(8.0);
-  c.t_final = 5.0;
+  c.predictor.horizon = 0.2;
+  c.controller.gain = GainSchedule(8.0);
+  c.simulation.t_final = 5.0;
   c.error_window = {0.0, 5.0};
-  c.sample_period = 0.01;
+  c.simulation.sample_period = 0.01;
   return c;
 }
 
 TEST(LoopImperfectionsTest, OffByDefaultAndExplicitZeroChangeNothing) {
   const ClosedLoopCase nominal = PendulumCase();
   ClosedLoopCase zero = nominal;
-  zero.measurement_noise = {0.0, 0};  // a seed without noise is refused: it selects nothing
-  zero.input_delay_samples = 0;
+  zero.simulation.measurement_noise = {0.0,
+                                       0};  // a seed without noise is refused: it selects nothing
+  zero.simulation.input_delay_samples = 0;
   zero.model = nominal.plant;  // the same object: no mismatch
   const ClosedLoopCaseRun a = RunClosedLoopCase(nominal);
   const ClosedLoopCaseRun b = RunClosedLoopCase(zero);
@@ -55,11 +56,11 @@ TEST(LoopImperfectionsTest, InputDelayDrivesThePlantWithTheInputOfDSamplesBefore
   ClosedLoopCase c;
   c.plant = std::make_shared<const LtiPlant>(MakeSingleIntegrator(1));
   c.reference = std::make_shared<const ConstantReference>(Vector::Constant(1, 1.0));
-  c.T = 0.5;
-  c.t_final = 1.0;
+  c.predictor.horizon = 0.5;
+  c.simulation.t_final = 1.0;
   c.error_window = {0.0, 1.0};
-  c.sample_period = kH;
-  c.input_delay_samples = static_cast<int>(kDelay);
+  c.simulation.sample_period = kH;
+  c.simulation.input_delay_samples = static_cast<int>(kDelay);
   const SimulationResult r = RunClosedLoopCase(c).result;
   ASSERT_EQ(r.sample_count(), 101u);
   for (std::size_t j = 0; j + 1 < r.sample_count(); ++j) {
@@ -78,20 +79,20 @@ TEST(LoopImperfectionsTest, InputDelayDrivesThePlantWithTheInputOfDSamplesBefore
 // recorded state stays the true one; the same seed repeats the run, another seed does not.
 TEST(LoopImperfectionsTest, NoiseIsOnTheSampledStateAndSeeded) {
   ClosedLoopCase c = PendulumCase();
-  c.measurement_noise = {0.01, 5};
+  c.simulation.measurement_noise = {0.01, 5};
   const ClosedLoopCaseRun a = RunClosedLoopCase(c);
   const ClosedLoopCaseRun again = RunClosedLoopCase(c);
   EXPECT_EQ(a.result.states, again.result.states);
-  c.measurement_noise.seed = 6;
+  c.simulation.measurement_noise.seed = 6;
   const ClosedLoopCaseRun other = RunClosedLoopCase(c);
   EXPECT_NE(a.result.states, other.result.states);
 
   PredictorConfig predictor_config;
-  predictor_config.horizon = c.T;
-  predictor_config.lookahead = c.lookahead;
+  predictor_config.horizon = c.predictor.horizon;
+  predictor_config.lookahead = c.predictor.lookahead;
   Predictor predictor(*c.plant, predictor_config);
   ControllerConfig controller_config;
-  controller_config.gain = c.gain;
+  controller_config.gain = c.controller.gain;
   NewtonFlowController controller(predictor, *c.reference, controller_config);
   Vector measured(2), rate(1);
   AddMeasurementNoise({0.01, 5}, 0, Vector::Zero(2), measured);
@@ -105,7 +106,7 @@ TEST(LoopImperfectionsTest, NoiseIsOnTheSampledStateAndSeeded) {
 TEST(LoopImperfectionsTest, ModelMismatchSimulatesThePlantAndPredictsWithTheModel) {
   for (bool sampled : {false, true}) {
     ClosedLoopCase c = PendulumCase();
-    if (!sampled) c.sample_period.reset();
+    if (!sampled) c.simulation.sample_period.reset();
     c.x0 = Vector::Constant(2, 0.3);
     auto plant = std::make_shared<const InvertedPendulumPlant>(1.5, 0.1);
     c.model = c.plant;
@@ -135,14 +136,14 @@ TEST(LoopImperfectionsTest, BadSettingsAreRefusedByName) {
     return std::string("(accepted)");
   };
   ClosedLoopCase plain = PendulumCase();
-  plain.sample_period.reset();
-  plain.measurement_noise.standard_deviation = 0.1;
+  plain.simulation.sample_period.reset();
+  plain.simulation.measurement_noise.standard_deviation = 0.1;
   EXPECT_NE(message(plain).find("measurement_noise.standard_deviation"), std::string::npos);
-  plain.measurement_noise.standard_deviation = 0.0;
-  plain.input_delay_samples = 2;
+  plain.simulation.measurement_noise.standard_deviation = 0.0;
+  plain.simulation.input_delay_samples = 2;
   EXPECT_NE(message(plain).find("input_delay_samples"), std::string::npos);
   ClosedLoopCase negative = PendulumCase();
-  negative.input_delay_samples = -1;
+  negative.simulation.input_delay_samples = -1;
   EXPECT_NE(message(negative).find("input_delay_samples"), std::string::npos);
   ClosedLoopCase wrong_model = PendulumCase();
   wrong_model.model = std::make_shared<const LtiPlant>(MakeSingleIntegrator(1));

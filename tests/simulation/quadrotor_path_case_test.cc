@@ -63,12 +63,12 @@ TEST(QuadrotorPathCaseTest, StartsOnThePathHovering) {
   EXPECT_EQ(c.x0.segment(6, 3), Vector::Zero(3));
   EXPECT_DOUBLE_EQ(c.u0(0), QuadrotorPlant().hover_thrust());
   EXPECT_EQ(c.u0.tail(3), Vector::Zero(3));
-  EXPECT_EQ(c.loop.name, "rk4");
-  EXPECT_EQ(c.lookahead.step_count, 20);
-  EXPECT_EQ(*c.sample_period, 0.01);
+  EXPECT_EQ(c.simulation.loop.name, "rk4");
+  EXPECT_EQ(c.predictor.lookahead.step_count, 20);
+  EXPECT_EQ(*c.simulation.sample_period, 0.01);
   EXPECT_EQ(ErrorWindowOf(c)[0], 1.5);
   EXPECT_EQ(ErrorWindowOf(c)[1], 4.0);
-  EXPECT_EQ(c.T, 0.5);
+  EXPECT_EQ(c.predictor.horizon, 0.5);
 }
 
 TEST(QuadrotorPathCaseTest, RefusesBadGeometry) {

@@ -40,8 +40,8 @@ ClosedLoopCase DuffingStatusCase() {
   c.label = "duffing";
   c.plant = std::make_shared<test::DuffingPlant>();
   c.reference = std::make_shared<ConstantReference>(test::V({0.3}));
-  c.T = 0.5;
-  c.t_final = 2.0;
+  c.predictor.horizon = 0.5;
+  c.simulation.t_final = 2.0;
   c.error_window = {0.0, 2.0};
   return c;
 }
@@ -58,16 +58,16 @@ TEST(RunStatusTest, ACompletedRunSaysSo) {
 // their statuses tell them apart without reading the reason's text.
 TEST(RunStatusTest, AnUnstableLoopAndASolverFailureEndDifferently) {
   ClosedLoopCase unstable = DuffingStatusCase();
-  unstable.gain = GainSchedule(1e4);
+  unstable.controller.gain = GainSchedule(1e4);
   const ClosedLoopCaseRun diverged = RunClosedLoopCase(unstable);
   EXPECT_TRUE(diverged.result.diverged);
   EXPECT_EQ(diverged.result.status, RunStatus::kDiverged);
   EXPECT_EQ(ClosedLoopCaseToJson(diverged)["metrics"]["status"], "diverged");
 
   ClosedLoopCase failing = DuffingStatusCase();
-  failing.loop.name = "cvodes-bdf";
-  failing.loop.step_size.reset();
-  failing.loop.max_steps = 1;
+  failing.simulation.loop.name = "cvodes-bdf";
+  failing.simulation.loop.step_size.reset();
+  failing.simulation.loop.max_steps = 1;
   const ClosedLoopCaseRun failed = RunClosedLoopCase(failing);
   EXPECT_TRUE(failed.result.diverged);
   EXPECT_EQ(failed.result.status, RunStatus::kSolverFailure) << failed.result.divergence_reason;

@@ -60,9 +60,9 @@ SweepRow Evaluate(const SweepPoint& point, const DriverOptions& options) {
   c.plant = std::make_shared<const InvertedPendulumPlant>(1.0, 0.2);
   c.reference = std::make_shared<const SinusoidReference>(
       Vector::Constant(1, M_PI / 6.0), Vector::Constant(1, M_PI / 8.0), 1.0);
-  c.T = *point.Find("T")->number;
-  c.gain = GainSchedule(*point.Find("alpha")->number);
-  c.t_final = options.t_final;
+  c.predictor.horizon = *point.Find("T")->number;
+  c.controller.gain = GainSchedule(*point.Find("alpha")->number);
+  c.simulation.t_final = options.t_final;
   c.error_window = {0.0, options.t_final};
   if (options.sleep_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(options.sleep_ms));
   const ClosedLoopCaseRun run = RunClosedLoopCase(c);

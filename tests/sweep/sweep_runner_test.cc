@@ -27,11 +27,11 @@ SweepRow PendulumRow(const SweepPoint& point) {
   c.plant = std::make_shared<const InvertedPendulumPlant>(1.0, 0.2);
   c.reference = std::make_shared<const SinusoidReference>(
       Vector::Constant(1, M_PI / 6.0), Vector::Constant(1, M_PI / 8.0), 1.0);
-  c.T = *point.Find("T")->number;
-  c.gain = GainSchedule(*point.Find("alpha")->number);
-  c.t_final = 3.0;
+  c.predictor.horizon = *point.Find("T")->number;
+  c.controller.gain = GainSchedule(*point.Find("alpha")->number);
+  c.simulation.t_final = 3.0;
   c.error_window = {0.0, 3.0};
-  if (c.T > 0.95) throw std::runtime_error("refused on purpose");
+  if (c.predictor.horizon > 0.95) throw std::runtime_error("refused on purpose");
   const ClosedLoopCaseRun run = RunClosedLoopCase(c);
   SweepRow row;
   row.values = {run.metrics.error_integral, run.metrics.final_output(0)};

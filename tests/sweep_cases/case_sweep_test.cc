@@ -50,17 +50,17 @@ TEST(CaseSweepTest, ControllerVariantKeysAreSwept) {
   sweep.CheckGrid(grid);
   ASSERT_EQ(grid.size(), 16u);
   const ClosedLoopCase first = sweep.CaseAt(grid.Point(0));
-  EXPECT_EQ(first.law, ControlLaw::kPaper);
-  EXPECT_EQ(first.newton.damping, 1e-3);
-  EXPECT_EQ(first.input_limits.gamma, 10.0);
-  EXPECT_EQ(first.input_limits.upper, Vector::Constant(1, 1.5));
-  EXPECT_EQ(first.input_limits.lower, Vector::Constant(1, -2.0));  // the file's
+  EXPECT_EQ(first.controller.law, ControlLaw::kPaper);
+  EXPECT_EQ(first.controller.newton.damping, 1e-3);
+  EXPECT_EQ(first.controller.input_limits.gamma, 10.0);
+  EXPECT_EQ(first.controller.input_limits.upper, Vector::Constant(1, 1.5));
+  EXPECT_EQ(first.controller.input_limits.lower, Vector::Constant(1, -2.0));  // the file's
   const ClosedLoopCase last = sweep.CaseAt(grid.Point(15));
-  EXPECT_EQ(last.law, ControlLaw::kFeedforward);
-  EXPECT_EQ(last.newton.method, NewtonStepConfig::Method::kDamped);
-  EXPECT_EQ(last.newton.damping, 0.01);
-  EXPECT_EQ(last.input_limits.gamma, 40.0);
-  EXPECT_EQ(last.input_limits.upper, Vector::Constant(1, 2.5));
+  EXPECT_EQ(last.controller.law, ControlLaw::kFeedforward);
+  EXPECT_EQ(last.controller.newton.method, NewtonStepConfig::Method::kDamped);
+  EXPECT_EQ(last.controller.newton.damping, 0.01);
+  EXPECT_EQ(last.controller.input_limits.gamma, 40.0);
+  EXPECT_EQ(last.controller.input_limits.upper, Vector::Constant(1, 2.5));
 }
 
 TEST(CaseSweepTest, ARowIsTheRunOfItsPointsCase) {
@@ -208,9 +208,9 @@ TEST(CaseSweepTest, NoiseAndDelayAreTheSchemasSettings) {
       Grid({"noise.standard_deviation=0.01,0.02", "noise.seed=7", "delay.samples=2"});
   sampled.CheckGrid(grid);
   const ClosedLoopCase last = sampled.CaseAt(grid.Point(1));
-  EXPECT_EQ(last.measurement_noise.standard_deviation, 0.02);
-  EXPECT_EQ(last.measurement_noise.seed, 7u);
-  EXPECT_EQ(last.input_delay_samples, 2);
+  EXPECT_EQ(last.simulation.measurement_noise.standard_deviation, 0.02);
+  EXPECT_EQ(last.simulation.measurement_noise.seed, 7u);
+  EXPECT_EQ(last.simulation.input_delay_samples, 2);
   EXPECT_EQ(Refusal(sampled, "noise.standard_deviation=-1"),
             "Invalid grid point noise.standard_deviation=-1: noise_standard_deviation = -1: must "
             "be a number >= 0");
@@ -237,9 +237,9 @@ TEST(CaseSweepTest, TheOverridesApplyToEveryPoint) {
   const SweepGrid grid = Grid({"controller.alpha=10,20"});
   with_law.CheckGrid(grid);
   for (std::size_t i = 0; i < grid.size(); ++i) {
-    EXPECT_EQ(with_law.CaseAt(grid.Point(i)).law, ControlLaw::kFeedforward);
-    EXPECT_EQ(paper.CaseAt(grid.Point(i)).law, ControlLaw::kPaper);
-    EXPECT_EQ(with_law.CaseAt(grid.Point(i)).gain.final_alpha(), i == 0 ? 10.0 : 20.0);
+    EXPECT_EQ(with_law.CaseAt(grid.Point(i)).controller.law, ControlLaw::kFeedforward);
+    EXPECT_EQ(paper.CaseAt(grid.Point(i)).controller.law, ControlLaw::kPaper);
+    EXPECT_EQ(with_law.CaseAt(grid.Point(i)).controller.gain.final_alpha(), i == 0 ? 10.0 : 20.0);
     const SweepRow a = with_law.Evaluate(grid.Point(i));
     const SweepRow b = paper.Evaluate(grid.Point(i));
     ASSERT_EQ(a.status, kSweepOk) << a.reason;

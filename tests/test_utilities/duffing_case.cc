@@ -14,8 +14,8 @@ ClosedLoopCase DuffingTrackingCase(const std::string& label) {
   c.label = label;
   c.plant = std::make_shared<DuffingPlant>();
   c.reference = std::make_shared<ConstantReference>(V({0.3}));
-  c.T = 0.5;
-  c.t_final = 2.0;
+  c.predictor.horizon = 0.5;
+  c.simulation.t_final = 2.0;
   c.error_window = std::array<double, 2>{0.0, 2.0};
   return c;
 }

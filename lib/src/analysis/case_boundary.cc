@@ -339,23 +339,23 @@ ClosedLoopCase BoundaryCheckCase(const CaseBoundarySpec& spec, const BoundaryLoo
   check.label = (spec.label.empty() ? spec.plant->name() : spec.label) + " check";
   check.plant = spec.plant;
   check.reference = std::make_shared<const ConstantReference>(spec.target);
-  check.T = T;
-  check.gain = GainSchedule(alpha);
-  check.loop = PaperLoopIntegratorConfig();
-  check.loop.name = loop.integrator;
-  check.loop.step_size = loop.dt;
-  check.lookahead = spec.lookahead.integrator;
-  check.derivative_method = spec.lookahead.derivative_method;
+  check.predictor.horizon = T;
+  check.controller.gain = GainSchedule(alpha);
+  check.simulation.loop = PaperLoopIntegratorConfig();
+  check.simulation.loop.name = loop.integrator;
+  check.simulation.loop.step_size = loop.dt;
+  check.predictor.lookahead = spec.lookahead.integrator;
+  check.predictor.derivative_method = spec.lookahead.derivative_method;
   check.x0 = point.x;
   check.x0(0) += c.perturbation;
   check.u0 = point.u;
-  check.t_final = c.t_final;
-  check.output_step = std::max(loop.dt, c.output_step);
+  check.simulation.t_final = c.t_final;
+  check.simulation.output_step = std::max(loop.dt, c.output_step);
   if (loop.sample_period) {
     RequirePositive(kCaseBoundaryContext, "loop.sample_period", *loop.sample_period);
     const double h = *loop.sample_period;
-    check.sample_period = h;
-    check.output_step = h * std::max(1.0, std::round(check.output_step / h));
+    check.simulation.sample_period = h;
+    check.simulation.output_step = h * std::max(1.0, std::round(check.simulation.output_step / h));
   }
   return check;
 }

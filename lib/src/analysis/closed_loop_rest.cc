@@ -45,15 +45,8 @@ ClosedLoopRest FindClosedLoopRest(const ClosedLoopCase& spec,
                          std::to_string(options.max_iterations), ">= 1");
   }
   const Plant& model = spec.model ? *spec.model : *spec.plant;
-  PredictorConfig predictor_config;
-  predictor_config.horizon = spec.T;
-  predictor_config.lookahead = spec.lookahead;
-  predictor_config.derivative_method = spec.derivative_method;
-  Predictor predictor(model, predictor_config);
-  ControllerConfig controller_config;
-  controller_config.gain = spec.gain;
-  controller_config.preview = spec.preview;
-  NewtonFlowController controller(predictor, *spec.reference, controller_config);
+  Predictor predictor(model, spec.predictor);
+  NewtonFlowController controller(predictor, *spec.reference, spec.controller);
   const ClosedLoopSystem system(controller, *spec.plant);
   const Vector no_input(0);
   const auto F = [&](const VectorConstRef& z, VectorRef value) {

@@ -88,8 +88,8 @@ Matrix SampleJacobianByFiniteDifference(const ClosedLoopCase& spec,
   RequireDimension(kContext, "z", z.size(), n + k);
   RequireFinite(kContext, "z", z);
   RequirePositive(kContext, "relative_step", relative_step);
-  const double h = *spec.sample_period;
-  const std::unique_ptr<Integrator> integrator = MakeIntervalIntegrator(spec.loop, h);
+  const double h = *spec.simulation.sample_period;
+  const std::unique_ptr<Integrator> integrator = MakeIntervalIntegrator(spec.simulation.loop, h);
   Vector rate(k);
   const auto sample = [&](Vector& point) {
     controller.InputRate(t, point.head(n), point.tail(k), rate);
@@ -119,23 +119,19 @@ Matrix LoopStepJacobianByFiniteDifference(const ClosedLoopCase& spec, double t,
   const std::string context = "LoopStepJacobianByFiniteDifference: ClosedLoopCase " + spec.label;
   if (!spec.plant) ThrowInvalidArgument(context, "plant", "null", "set");
   if (!spec.reference) ThrowInvalidArgument(context, "reference", "null", "set");
-  if (!IsFixedStepIntegratorName(spec.loop.name) || !spec.loop.step_size) {
-    ThrowInvalidArgument(context, "loop", DescribeIntegrator(spec.loop),
+  if (!IsFixedStepIntegratorName(spec.simulation.loop.name) || !spec.simulation.loop.step_size) {
+    ThrowInvalidArgument(context, "loop", DescribeIntegrator(spec.simulation.loop),
                          "a fixed-step integrator with a step_size");
   }
-  PredictorConfig predictor_config;
-  predictor_config.horizon = spec.T;
-  predictor_config.lookahead = spec.lookahead;
-  predictor_config.derivative_method = spec.derivative_method;
-  Predictor predictor(spec.model ? *spec.model : *spec.plant, predictor_config);
-  NewtonFlowController controller(predictor, *spec.reference, ControllerConfigOf(spec));
-  if (spec.sample_period) {
+  Predictor predictor(spec.model ? *spec.model : *spec.plant, spec.predictor);
+  NewtonFlowController controller(predictor, *spec.reference, spec.controller);
+  if (spec.simulation.sample_period) {
     return SampleJacobianByFiniteDifference(spec, controller, t, z, relative_step);
   }
   const ClosedLoopSystem system(controller, *spec.plant);  // the model predicts, the plant moves
-  const std::unique_ptr<Integrator> integrator = MakeIntegrator(spec.loop);
-  return LoopStepJacobianByFiniteDifference(system, *integrator, t, *spec.loop.step_size, z,
-                                            relative_step);
+  const std::unique_ptr<Integrator> integrator = MakeIntegrator(spec.simulation.loop);
+  return LoopStepJacobianByFiniteDifference(system, *integrator, t, *spec.simulation.loop.step_size,
+                                            z, relative_step);
 }
 
 }  // namespace lookahead

@@ -67,13 +67,13 @@ class PeriodMap {
       name_ = "continuous";
       integrator_ = MakeIntegrator(options.loop == FloquetLoop::kContinuous
                                        ? options.continuous_integrator
-                                       : spec.loop);
+                                       : spec.simulation.loop);
       system_ = std::make_unique<VariationalLoop>(linearization_);
       w_.resize(m_ + m_ * m_);
       return;
     }
     step_ = linearization_.step();
-    name_ = linearization_.sampled() ? "sampled" : spec.loop.name;
+    name_ = linearization_.sampled() ? "sampled" : spec.simulation.loop.name;
     const double ratio = period / step_;
     steps_ = std::llround(ratio);
     if (steps_ < 1 || std::abs(ratio - static_cast<double>(steps_)) > 1e-9 * ratio) {
@@ -168,7 +168,7 @@ void ValidateOptions(const ClosedLoopCase& spec, const FloquetOptions& options) 
                          std::to_string(options.max_iterations), ">= 1");
   }
   RequirePositive(kFloquetContext, "tolerance", options.tolerance);
-  if (!spec.gain.is_constant()) {
+  if (!spec.controller.gain.is_constant()) {
     ThrowInvalidArgument(kFloquetContext, "gain", "a ramp",
                          "constant (a time-varying gain makes the loop aperiodic)");
   }

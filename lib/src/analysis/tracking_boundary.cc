@@ -56,10 +56,10 @@ void ValidateTrackingSpec(const TrackingBoundarySpec& spec) {
     ThrowInvalidArgument(kTrackingBoundaryContext, "confirmation.perturbation",
                          FormatNumber(c.perturbation), "finite and != 0");
   }
-  if (!(c.fit_start >= 0.0 && c.fit_start < spec.base.t_final)) {
+  if (!(c.fit_start >= 0.0 && c.fit_start < spec.base.simulation.t_final)) {
     ThrowInvalidArgument(kTrackingBoundaryContext, "confirmation.fit_start",
                          FormatNumber(c.fit_start),
-                         "in [0, t_final = " + FormatNumber(spec.base.t_final) + ")");
+                         "in [0, t_final = " + FormatNumber(spec.base.simulation.t_final) + ")");
   }
 }
 
@@ -124,8 +124,8 @@ TrackingCrossingCheck ConfirmTrackingCrossing(const TrackingBoundarySpec& spec, 
 
 ClosedLoopCase TrackingCaseAt(const ClosedLoopCase& base, double T, double alpha) {
   ClosedLoopCase c = base;
-  c.T = T;
-  c.gain = GainSchedule(alpha);
+  c.predictor.horizon = T;
+  c.controller.gain = GainSchedule(alpha);
   return c;
 }
 

@@ -21,26 +21,26 @@ constexpr double kLinearizationMinReciprocalCondition = 1e-14;
 
 void RefuseVariants(const ClosedLoopCase& spec) {
   const std::string context = "TrackingLinearization: case " + spec.label;
-  if (spec.law != ControlLaw::kPaper) {
-    ThrowInvalidArgument(context, "law", ControlLawName(spec.law),
+  if (spec.controller.law != ControlLaw::kPaper) {
+    ThrowInvalidArgument(context, "law", ControlLawName(spec.controller.law),
                          "paper (the feed-forward law's linearisation is not implemented)");
   }
-  if (spec.newton.method != NewtonStepConfig::Method::kLu) {
-    ThrowInvalidArgument(context, "newton", NewtonStepMethodName(spec.newton.method),
+  if (spec.controller.newton.method != NewtonStepConfig::Method::kLu) {
+    ThrowInvalidArgument(context, "newton", NewtonStepMethodName(spec.controller.newton.method),
                          "lu (the regularised steps' linearisation is not implemented)");
   }
-  if (spec.input_limits.active()) {
+  if (spec.controller.input_limits.active()) {
     ThrowInvalidArgument(context, "input_limits", "set",
                          "none (the integral-CBF filter's linearisation is not implemented)");
   }
-  if (spec.measurement_noise.enabled()) {
+  if (spec.simulation.measurement_noise.enabled()) {
     ThrowInvalidArgument(context, "measurement_noise.standard_deviation",
-                         FormatNumber(spec.measurement_noise.standard_deviation),
+                         FormatNumber(spec.simulation.measurement_noise.standard_deviation),
                          "0 (a noisy loop has no deterministic step map)");
   }
-  if (spec.input_delay_samples != 0) {
+  if (spec.simulation.input_delay_samples != 0) {
     ThrowInvalidArgument(context, "input_delay_samples",
-                         std::to_string(spec.input_delay_samples),
+                         std::to_string(spec.simulation.input_delay_samples),
                          "0 (the delayed loop's state includes past inputs)");
   }
 }
@@ -68,21 +68,18 @@ TrackingLinearization::TrackingLinearization(const ClosedLoopCase& spec) : spec_
     step_ = simulation.loop.step_size ? *simulation.loop.step_size
                                       : simulation.output_step / *simulation.loop.step_count;
   }
-  const IntegratorConfig lookahead = IntervalIntegratorConfig(spec.lookahead, spec.T);
-  exact_ = IsSecondOrderScheme(lookahead.name) && spec.derivative_method != "analytic" &&
+  const IntegratorConfig lookahead =
+      IntervalIntegratorConfig(spec.predictor.lookahead, spec.predictor.horizon);
+  exact_ = IsSecondOrderScheme(lookahead.name) && spec.predictor.derivative_method != "analytic" &&
            model_->has_second_derivatives();
   if (exact_) {
     second_ = std::make_unique<SecondOrderSensitivityIntegrator>(
         *model_, ParseSecondOrderScheme(lookahead.name));
     lookahead_grid_ = FixedStepSettings{lookahead.step_size, lookahead.step_count};
   } else {
-    PredictorConfig config;
-    config.horizon = spec.T;
-    config.lookahead = spec.lookahead;
-    config.derivative_method = spec.derivative_method;
-    predictor_ = std::make_unique<Predictor>(*model_, config);
+    predictor_ = std::make_unique<Predictor>(*model_, spec.predictor);
     const bool exact_to_rounding =
-        IsFixedStepIntegratorName(lookahead.name) || spec.derivative_method == "analytic";
+        IsFixedStepIntegratorName(lookahead.name) || spec.predictor.derivative_method == "analytic";
     difference_step_ = std::cbrt(exact_to_rounding ? std::numeric_limits<double>::epsilon()
                                                    : lookahead.rtol);
   }
@@ -122,7 +119,7 @@ TrackingLinearization::~TrackingLinearization() = default;
 void TrackingLinearization::ExactGDerivatives(double t, const VectorConstRef& x,
                                               const VectorConstRef& u) {
   const int m = n_ + k_;
-  second_->Integrate(t, t + spec_.T, lookahead_grid_, x, u, lookahead_);
+  second_->Integrate(t, t + spec_.predictor.horizon, lookahead_grid_, x, u, lookahead_);
   model_->Output(lookahead_.x, g_);
   model_->OutputJacobian(lookahead_.x, hx_);
   model_->OutputSecondDerivatives(lookahead_.x, hh_);
@@ -141,8 +138,9 @@ void TrackingLinearization::ExactGDerivatives(double t, const VectorConstRef& x,
 
 // e = r - g, the LU of G_u and w = G_u^{-1} e.
 void TrackingLinearization::SolveLaw(double t) {
-  const double preview =
-      spec_.preview == ControllerConfig::ReferencePreview::kAhead ? t + spec_.T : t;
+  const double preview = spec_.controller.preview == ControllerConfig::ReferencePreview::kAhead
+                             ? t + spec_.predictor.horizon
+                             : t;
   spec_.reference->Value(preview, r_);
   e_ = r_ - g_;
   lu_.compute(gz_.rightCols(k_));
@@ -195,7 +193,7 @@ void TrackingLinearization::LawDerivatives(double t, const VectorConstRef& x,
     SolveLaw(t);
     DifferencedGDerivatives(t, x, u);
   }
-  const double alpha = spec_.gain.Value(t);
+  const double alpha = spec_.controller.gain.Value(t);
   phi_ = alpha * w_;
   q_ += gz_;
   dphi_.noalias() = lu_.solve(q_);
@@ -232,7 +230,7 @@ void TrackingLinearization::Step(double t, const VectorConstRef& z, VectorRef z_
   }
   if (step_ <= 0.0) {
     ThrowInvalidArgument("TrackingLinearization: case " + spec_.label, "loop",
-                         DescribeIntegrator(spec_.loop),
+                         DescribeIntegrator(spec_.simulation.loop),
                          "euler, rk4 or odeint-rk4 for a step map (an adaptive loop is the "
                          "continuous one: use Rate)");
   }

@@ -70,10 +70,10 @@ TrackingLyapunovExponents ComputeTrackingLyapunovExponents(const ClosedLoopCase&
     linearization.Step(0.0, Vector::Zero(linearization.dimension()), next, m);
   }
   RequireNonNegative(kLyapunovContext, "window[0]", window[0]);
-  if (!(window[1] > window[0]) || !(window[1] <= spec.t_final)) {
+  if (!(window[1] > window[0]) || !(window[1] <= spec.simulation.t_final)) {
     ThrowInvalidArgument(kLyapunovContext, "window[1]", FormatNumber(window[1]),
                          "> window[0] = " + FormatNumber(window[0]) + " and <= t_final = " +
-                             FormatNumber(spec.t_final));
+                             FormatNumber(spec.simulation.t_final));
   }
   const auto first = static_cast<long long>(std::ceil(window[0] / dt - 1e-9));
   const auto last = static_cast<long long>(std::floor(window[1] / dt + 1e-9));

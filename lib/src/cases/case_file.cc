@@ -82,7 +82,7 @@ void ApplyFileSettings(CaseFile& file, std::size_t first) {
 
 // The box of [controller.input_limits] has lower < upper in every input.
 void RequireInputBoxOrdered(const CaseFile& file) {
-  const InputLimits& box = file.closed_loop.input_limits;
+  const InputLimits& box = file.closed_loop.controller.input_limits;
   for (Eigen::Index i = 0; i < box.lower.size() && i < box.upper.size(); ++i) {
     if (box.lower(i) < box.upper(i)) continue;
     const std::string index = "[" + std::to_string(i) + "]";
@@ -153,9 +153,10 @@ void ReadAnalysis(std::optional<SectionReader> analysis, CaseFile& file, int k, 
   if (!(a.confirmation_t_final > 0.0)) analysis->FailAt("confirmation_t_final", "must be > 0");
   if (std::optional<Vector> window = analysis->OptionalVector("lyapunov_window", 2)) {
     a.lyapunov_window = std::array<double, 2>{(*window)(0), (*window)(1)};
-    if (!(0.0 <= (*window)(0) && (*window)(0) < (*window)(1) && (*window)(1) <= c.t_final)) {
+    if (!(0.0 <= (*window)(0) && (*window)(0) < (*window)(1) &&
+          (*window)(1) <= c.simulation.t_final)) {
       analysis->FailAt("lyapunov_window", "must be inside [0, t_final = " +
-                                              FormatNumber(c.t_final) + "], a < b");
+                                              FormatNumber(c.simulation.t_final) + "], a < b");
     }
   }
   a.floquet = analysis->OptionalString("floquet");
@@ -213,13 +214,13 @@ std::string KeyOfValidationError(ClosedLoopCasePart part, const std::string& fie
 
 void ValidateNmpcCase(const CaseFile& file) {
   const ClosedLoopCase& c = file.closed_loop;
-  if (!c.sample_period) {
+  if (!c.simulation.sample_period) {
     file.Fail("simulation.sample_period",
               "missing required key: controller.kind = \"nmpc\" solves once per sample period, "
               "its shooting interval");
   }
-  if (!IsFixedStepIntegratorName(c.lookahead.name)) {
-    file.Fail("lookahead.name", "\"" + c.lookahead.name +
+  if (!IsFixedStepIntegratorName(c.predictor.lookahead.name)) {
+    file.Fail("lookahead.name", "\"" + c.predictor.lookahead.name +
                                     "\": the NMPC's shooting intervals need a fixed-step scheme "
                                     "(euler, rk4, odeint-rk4), whose discrete sensitivities are "
                                     "exact");
@@ -232,13 +233,13 @@ void ValidateNmpcCase(const CaseFile& file) {
       file.Fail(field.empty() ? prefix : prefix + "." + field, error.what());
     }
   };
-  check("loop", [&] { ValidateIntegratorConfig(c.loop); });
-  check("lookahead", [&] { ValidateIntegratorConfig(c.lookahead); });
+  check("loop", [&] { ValidateIntegratorConfig(c.simulation.loop); });
+  check("lookahead", [&] { ValidateIntegratorConfig(c.predictor.lookahead); });
   check("simulation", [&] { ResolveSimulationConfig(SimulationConfigOf(c)); });
   const auto [a, b] = ErrorWindowOf(c);
-  if (!(0.0 <= a && a < b && b <= c.t_final)) {
+  if (!(0.0 <= a && a < b && b <= c.simulation.t_final)) {
     file.Fail("analysis.error_window", "must be inside [0, t_final = " +
-                                           FormatNumber(c.t_final) + "], a < b");
+                                           FormatNumber(c.simulation.t_final) + "], a < b");
   }
   check("nmpc", [&] {
     ValidateNmpcOptions(file.nmpc, c.plant->input_dimension(), c.plant->output_dimension());
@@ -250,8 +251,8 @@ void ValidateNmpcCase(const CaseFile& file) {
                                     "\" has none (expression plants, inverted-pendulum and lti "
                                     "have them)");
     }
-    if (c.lookahead.name != "euler" && c.lookahead.name != "rk4") {
-      file.Fail("lookahead.name", "\"" + c.lookahead.name +
+    if (c.predictor.lookahead.name != "euler" && c.predictor.lookahead.name != "rk4") {
+      file.Fail("lookahead.name", "\"" + c.predictor.lookahead.name +
                                       "\": nmpc.hessian = \"exact\" needs euler or rk4 (the "
                                       "schemes with second-order sensitivities)");
     }
@@ -362,23 +363,23 @@ CaseBoundarySpec CaseBoundarySpecAtEquilibrium(const CaseFile& file) {
   start.initial_x = c.x0;
   start.initial_u = c.u0;
   spec.equilibrium = FindEquilibrium(*c.plant, spec.target, start);
-  spec.alpha = c.gain.final_alpha();
-  spec.T = c.T;
+  spec.alpha = c.controller.gain.final_alpha();
+  spec.T = c.predictor.horizon;
   return spec;
 }
 
 MemorylessFlowSettings CaseMemorylessFlowSettings(const CaseFile& file) {
   if (!file.memoryless_plant) file.Fail("plant.type", "not a memoryless plant");
   const ClosedLoopCase& c = file.closed_loop;
-  if (ErrorWindowOf(c)[1] != c.t_final) {
+  if (ErrorWindowOf(c)[1] != c.simulation.t_final) {
     file.Fail("analysis.error_window", "a memoryless flow's window must end at t_final = " +
-                                           FormatNumber(c.t_final));
+                                           FormatNumber(c.simulation.t_final));
   }
   MemorylessFlowSettings settings;
-  settings.gain = c.gain;
-  settings.loop = c.loop;
-  settings.t_final = c.t_final;
-  settings.output_step = c.output_step;
+  settings.gain = c.controller.gain;
+  settings.loop = c.simulation.loop;
+  settings.t_final = c.simulation.t_final;
+  settings.output_step = c.simulation.output_step;
   settings.window_start = ErrorWindowOf(c)[0];
   settings.u0 = c.u0;
   try {

@@ -16,14 +16,15 @@ void RefuseControllerVariants(const SectionReader& controller, const std::string
 }
 
 nlohmann::json ControllerVariantsToJson(const ClosedLoopCase& c) {
-  nlohmann::json json = {{"law", ControlLawName(c.law)},
-                         {"newton", NewtonStepMethodName(c.newton.method)}};
-  if (c.newton.damping) json["newton_damping"] = *c.newton.damping;
-  if (c.newton.singular_value_cutoff) json["newton_cutoff"] = *c.newton.singular_value_cutoff;
-  if (c.input_limits.has_box()) {
-    json["input_limits"] = {{"lower", VectorToJson(c.input_limits.lower)},
-                            {"upper", VectorToJson(c.input_limits.upper)},
-                            {"gamma", c.input_limits.gamma}};
+  nlohmann::json json = {{"law", ControlLawName(c.controller.law)},
+                         {"newton", NewtonStepMethodName(c.controller.newton.method)}};
+  if (c.controller.newton.damping) json["newton_damping"] = *c.controller.newton.damping;
+  if (c.controller.newton.singular_value_cutoff)
+    json["newton_cutoff"] = *c.controller.newton.singular_value_cutoff;
+  if (c.controller.input_limits.has_box()) {
+    json["input_limits"] = {{"lower", VectorToJson(c.controller.input_limits.lower)},
+                            {"upper", VectorToJson(c.controller.input_limits.upper)},
+                            {"gamma", c.controller.input_limits.gamma}};
   }
   return json;
 }

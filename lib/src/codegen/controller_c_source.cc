@@ -82,7 +82,7 @@ std::shared_ptr<const ExpressionPlant> RequireExpressionPlant(const ClosedLoopCa
 }
 
 void CheckNewton(const ClosedLoopCase& spec, int k) {
-  const std::string method = NewtonStepMethodName(spec.newton.method);
+  const std::string method = NewtonStepMethodName(spec.controller.newton.method);
   if (method == "pinv" && k > 1) {
     throw CodegenUnsupported("controller.newton", "\"pinv\" is generated for one input only "
                                                   "(its closed form; this plant has " +
@@ -91,17 +91,17 @@ void CheckNewton(const ClosedLoopCase& spec, int k) {
 }
 
 double SamplePeriod(const ClosedLoopCase& spec, std::string& source) {
-  if (spec.sample_period) {
+  if (spec.simulation.sample_period) {
     source = "simulation.sample_period";
-    return *spec.sample_period;
+    return *spec.simulation.sample_period;
   }
-  if (!spec.loop.step_size) {
+  if (!spec.simulation.loop.step_size) {
     throw CodegenUnsupported("simulation.sample_period",
                              "unset, and the loop has no step_size to take as the controller's "
                              "sample period: set one of the two");
   }
   source = "loop.step_size";
-  return *spec.loop.step_size;
+  return *spec.simulation.loop.step_size;
 }
 
 ControllerLayout Layout(const ClosedLoopCase& spec, const ControllerCodeOptions& options,
@@ -114,34 +114,34 @@ ControllerLayout Layout(const ClosedLoopCase& spec, const ControllerCodeOptions&
   l.label = std::regex_replace(spec.label, std::regex(R"(\*/|[^ -~])"), "?");
   l.n = plant.state_dimension();
   l.k = plant.input_dimension();
-  l.feedforward = spec.law == ControlLaw::kFeedforward;
-  l.rk4_lookahead = spec.lookahead.name == "rk4";
-  l.horizon = spec.T;
-  l.lookahead_steps = StepsOf(spec.lookahead, spec.T);
-  l.preview_ahead = spec.preview == ControllerConfig::ReferencePreview::kAhead;
-  l.alpha0 = spec.gain.initial_alpha();
-  l.alpha = spec.gain.final_alpha();
-  l.ramp_time = spec.gain.ramp_time();
-  l.newton = NewtonStepMethodName(spec.newton.method);
-  l.damping = spec.newton.damping_or_default();
-  l.cutoff = spec.newton.cutoff_or_default();
-  l.min_reciprocal_condition = ControllerConfigOf(spec).min_reciprocal_condition;
-  l.box = spec.input_limits.has_box();
-  l.lower = spec.input_limits.lower;
-  l.upper = spec.input_limits.upper;
-  l.gamma = spec.input_limits.gamma;
+  l.feedforward = spec.controller.law == ControlLaw::kFeedforward;
+  l.rk4_lookahead = spec.predictor.lookahead.name == "rk4";
+  l.horizon = spec.predictor.horizon;
+  l.lookahead_steps = StepsOf(spec.predictor.lookahead, spec.predictor.horizon);
+  l.preview_ahead = spec.controller.preview == ControllerConfig::ReferencePreview::kAhead;
+  l.alpha0 = spec.controller.gain.initial_alpha();
+  l.alpha = spec.controller.gain.final_alpha();
+  l.ramp_time = spec.controller.gain.ramp_time();
+  l.newton = NewtonStepMethodName(spec.controller.newton.method);
+  l.damping = spec.controller.newton.damping_or_default();
+  l.cutoff = spec.controller.newton.cutoff_or_default();
+  l.min_reciprocal_condition = spec.controller.min_reciprocal_condition;
+  l.box = spec.controller.input_limits.has_box();
+  l.lower = spec.controller.input_limits.lower;
+  l.upper = spec.controller.input_limits.upper;
+  l.gamma = spec.controller.input_limits.gamma;
   l.sample_period = h;
-  l.rk4_loop = spec.loop.name == "rk4";
-  const FixedStepGrid grid(0.0, spec.t_final, FixedStepSettings{h, std::nullopt});
+  l.rk4_loop = spec.simulation.loop.name == "rk4";
+  const FixedStepGrid grid(0.0, spec.simulation.t_final, FixedStepSettings{h, std::nullopt});
   l.samples = static_cast<long>(grid.step_count());
-  l.loop_steps = StepsOf(spec.loop, h);
+  l.loop_steps = StepsOf(spec.simulation.loop, h);
   const double last = grid.time(grid.step_count()) - grid.time(grid.step_count() - 1);
   l.loop_steps_last =
-      std::abs(last - h) > 64.0 * std::numeric_limits<double>::epsilon() * spec.t_final
-          ? StepsOf(spec.loop, last)
+      std::abs(last - h) > 64.0 * std::numeric_limits<double>::epsilon() * spec.simulation.t_final
+          ? StepsOf(spec.simulation.loop, last)
           : l.loop_steps;
-  l.stride = std::max<long>(1, std::lround(spec.output_step / h));
-  l.t_final = spec.t_final;
+  l.stride = std::max<long>(1, std::lround(spec.simulation.output_step / h));
+  l.t_final = spec.simulation.t_final;
   l.error_window = ErrorWindowOf(spec);
   l.x0 = spec.x0.size() ? spec.x0 : Vector(Vector::Zero(l.n));
   l.u0 = spec.u0.size() ? spec.u0 : Vector(Vector::Zero(l.k));
@@ -168,20 +168,20 @@ std::string SlopeFunctions(const ExpressionPlant& plant, const ControllerLayout&
 
 void CheckControllerGeneratable(const ClosedLoopCase& spec) {
   const ExpressionPlant& plant = *RequireExpressionPlant(spec);
-  RequireFixedStep(spec.lookahead, "lookahead.name");
-  if (spec.derivative_method != "integrator") {
+  RequireFixedStep(spec.predictor.lookahead, "lookahead.name");
+  if (spec.predictor.derivative_method != "integrator") {
     throw CodegenUnsupported("controller.derivative_method",
-                             "\"" + spec.derivative_method +
+                             "\"" + spec.predictor.derivative_method +
                                  "\": the generator implements the exact discrete sensitivities "
                                  "(\"integrator\"), not finite differences or analytic ones");
   }
-  RequireFixedStep(spec.loop, "loop.name");
+  RequireFixedStep(spec.simulation.loop, "loop.name");
   CheckNewton(spec, plant.input_dimension());
-  if (!spec.input_limits.constraints.empty()) {
+  if (!spec.controller.input_limits.constraints.empty()) {
     throw CodegenUnsupported("controller.input_limits",
                              "constraints other than the box are not generated");
   }
-  if (spec.measurement_noise.enabled() || spec.input_delay_samples != 0) {
+  if (spec.simulation.measurement_noise.enabled() || spec.simulation.input_delay_samples != 0) {
     throw CodegenUnsupported("simulation", "measurement noise and input delay are not generated");
   }
   std::string source;

@@ -11,14 +11,14 @@
 namespace lookahead {
 
 NmpcCaseRun RunNmpcCase(const ClosedLoopCase& spec, const NmpcOptions& options) {
-  if (!spec.sample_period) {
+  if (!spec.simulation.sample_period) {
     ThrowInvalidArgument("NmpcCase " + spec.label, "sample_period", "unset",
                          "set: the NMPC's shooting interval and sample period");
   }
   const auto start = std::chrono::steady_clock::now();
   const Plant& model = spec.model ? *spec.model : *spec.plant;
-  NmpcController controller(model, *spec.reference, spec.lookahead, *spec.sample_period,
-                            options);
+  NmpcController controller(model, *spec.reference, spec.predictor.lookahead,
+                            *spec.simulation.sample_period, options);
   const Vector x0 = spec.x0.size() ? spec.x0 : Vector::Zero(spec.plant->state_dimension());
   const Vector u0 = spec.u0.size() ? spec.u0 : Vector::Zero(spec.plant->input_dimension());
   NmpcCaseRun result{spec, options, {}, {}, 0.0, 0.0};
@@ -65,10 +65,10 @@ nlohmann::json NmpcCaseRunToJson(const NmpcCaseRun& run) {
             {"plant", spec.plant->name()},
             {"reference", spec.reference->Describe()},
             {"nmpc", NmpcOptionsToJson(run.options)},
-            {"loop_integrator", DescribeIntegrator(spec.loop)},
-            {"lookahead_integrator", DescribeIntegrator(spec.lookahead)},
-            {"sample_period", *spec.sample_period},
-            {"t_final", spec.t_final}}},
+            {"loop_integrator", DescribeIntegrator(spec.simulation.loop)},
+            {"lookahead_integrator", DescribeIntegrator(spec.predictor.lookahead)},
+            {"sample_period", *spec.simulation.sample_period},
+            {"t_final", spec.simulation.t_final}}},
           {"metrics",
            {{"error_integral", m.error_integral},
             {"error_window", {m.error_window[0], m.error_window[1]}},

@@ -44,46 +44,50 @@ nlohmann::json ClosedLoopCaseToJson(const ClosedLoopCaseRun& run) {
   nlohmann::json params;
   params["plant"] = c.plant->name();
   params["reference"] = c.reference->Describe();
-  params["T"] = c.T;
-  params["alpha"] = c.gain.final_alpha();
-  if (!c.gain.is_constant()) {
-    params["alpha0"] = c.gain.initial_alpha();
-    params["ramp_time"] = c.gain.ramp_time();
+  params["T"] = c.predictor.horizon;
+  params["alpha"] = c.controller.gain.final_alpha();
+  if (!c.controller.gain.is_constant()) {
+    params["alpha0"] = c.controller.gain.initial_alpha();
+    params["ramp_time"] = c.controller.gain.ramp_time();
   }
-  params["preview"] = ReferencePreviewName(c.preview);
-  params["law"] = ControlLawName(c.law);
-  params["newton"] = NewtonStepMethodName(c.newton.method);
-  params["newton_damping"] = c.newton.method == NewtonStepConfig::Method::kDamped
-                                 ? nlohmann::json(c.newton.damping_or_default())
+  params["preview"] = ReferencePreviewName(c.controller.preview);
+  params["law"] = ControlLawName(c.controller.law);
+  params["newton"] = NewtonStepMethodName(c.controller.newton.method);
+  params["newton_damping"] = c.controller.newton.method == NewtonStepConfig::Method::kDamped
+                                 ? nlohmann::json(c.controller.newton.damping_or_default())
                                  : nlohmann::json();
-  params["newton_cutoff"] = c.newton.method == NewtonStepConfig::Method::kPseudoInverse
-                                ? nlohmann::json(c.newton.cutoff_or_default())
+  params["newton_cutoff"] = c.controller.newton.method == NewtonStepConfig::Method::kPseudoInverse
+                                ? nlohmann::json(c.controller.newton.cutoff_or_default())
                                 : nlohmann::json();
-  params["input_limits"] = DescribeInputLimits(c.input_limits);
-  params["barrier_gamma"] =
-      c.input_limits.active() ? nlohmann::json(c.input_limits.gamma) : nlohmann::json();
-  params["loop_integrator"] = c.loop.name;
+  params["input_limits"] = DescribeInputLimits(c.controller.input_limits);
+  params["barrier_gamma"] = c.controller.input_limits.active()
+                                ? nlohmann::json(c.controller.input_limits.gamma)
+                                : nlohmann::json();
+  params["loop_integrator"] = c.simulation.loop.name;
   // What ran (Simulate's resolved settings), not only what was asked.
-  params["dt"] =
-      c.sample_period ? nlohmann::json(*c.sample_period) : NumberOrNull(run.result.loop_step_size);
-  params["sampled_data"] = c.sample_period.has_value();
-  params["lookahead_integrator"] = c.lookahead.name;
-  params["lookahead_steps"] = IsFixedStepIntegratorName(c.lookahead.name) && !c.lookahead.step_size
-                                  ? nlohmann::json(c.lookahead.step_count.value_or(100))
-                                  : nlohmann::json();
-  params["derivative_method"] = c.derivative_method;
-  params["loop"] = IntegratorJson(c.loop);
-  params["lookahead"] = IntegratorJson(c.lookahead);
-  params["t_final"] = c.t_final;
+  params["dt"] = c.simulation.sample_period ? nlohmann::json(*c.simulation.sample_period)
+                                            : NumberOrNull(run.result.loop_step_size);
+  params["sampled_data"] = c.simulation.sample_period.has_value();
+  params["lookahead_integrator"] = c.predictor.lookahead.name;
+  params["lookahead_steps"] =
+      IsFixedStepIntegratorName(c.predictor.lookahead.name) && !c.predictor.lookahead.step_size
+          ? nlohmann::json(c.predictor.lookahead.step_count.value_or(100))
+          : nlohmann::json();
+  params["derivative_method"] = c.predictor.derivative_method;
+  params["loop"] = IntegratorJson(c.simulation.loop);
+  params["lookahead"] = IntegratorJson(c.predictor.lookahead);
+  params["t_final"] = c.simulation.t_final;
   params["output_step"] = run.result.output_step;
   params["x0"] = VectorToJson(c.x0.size() ? c.x0 : Vector::Zero(c.plant->state_dimension()));
   params["u0"] = VectorToJson(c.u0.size() ? c.u0 : Vector::Zero(c.plant->input_dimension()));
   if (c.model) params["model"] = c.model->name();
-  if (c.measurement_noise.enabled()) {
-    params["measurement_noise"] = {{"standard_deviation", c.measurement_noise.standard_deviation},
-                                   {"seed", c.measurement_noise.seed}};
+  if (c.simulation.measurement_noise.enabled()) {
+    params["measurement_noise"] = {
+        {"standard_deviation", c.simulation.measurement_noise.standard_deviation},
+        {"seed", c.simulation.measurement_noise.seed}};
   }
-  if (c.input_delay_samples != 0) params["input_delay_samples"] = c.input_delay_samples;
+  if (c.simulation.input_delay_samples != 0)
+    params["input_delay_samples"] = c.simulation.input_delay_samples;
 
   nlohmann::json metrics;
   metrics["error_integral"] = NumberOrNull(m.error_integral);
@@ -98,8 +102,8 @@ nlohmann::json ClosedLoopCaseToJson(const ClosedLoopCaseRun& run) {
   metrics["status"] = RunStatusName(run.result.status);
   metrics["peak_abs_input"] = NumberOrNull(m.peak_abs_input);
   metrics["peak_abs_input_rate"] = NumberOrNull(m.peak_abs_input_rate);
-  metrics["input_limit_violation"] =
-      NumberOrNull(MaxLimitViolation(c.input_limits, run.result.states, run.result.inputs));
+  metrics["input_limit_violation"] = NumberOrNull(
+      MaxLimitViolation(c.controller.input_limits, run.result.states, run.result.inputs));
   metrics["min_reciprocal_condition"] = NumberOrNull(m.min_reciprocal_condition);
 
   return {{"label", c.label},

@@ -32,24 +32,26 @@ constexpr const char* kSampled = "sampled-data cases";
 
 // ---- conditions ------------------------------------------------------------------------------
 
-bool SampledData(const ClosedLoopCase& c) { return c.sample_period.has_value(); }
+bool SampledData(const ClosedLoopCase& c) { return c.simulation.sample_period.has_value(); }
 std::string SampleMode(const ClosedLoopCase& c) {
   return SampledData(c) ? "a sample period" : "no simulation.sample_period";
 }
 
-bool LoopReadsTolerances(const ClosedLoopCase& c) { return IntegratorReadsTolerances(c.loop.name); }
+bool LoopReadsTolerances(const ClosedLoopCase& c) {
+  return IntegratorReadsTolerances(c.simulation.loop.name);
+}
 bool LoopIsFixedStep(const ClosedLoopCase& c) { return !LoopReadsTolerances(c); }
-std::string LoopName(const ClosedLoopCase& c) { return "\"" + c.loop.name + "\""; }
+std::string LoopName(const ClosedLoopCase& c) { return "\"" + c.simulation.loop.name + "\""; }
 
-bool LookaheadRuns(const ClosedLoopCase& c) { return c.derivative_method != "analytic"; }
+bool LookaheadRuns(const ClosedLoopCase& c) { return c.predictor.derivative_method != "analytic"; }
 bool LookaheadReadsTolerances(const ClosedLoopCase& c) {
-  return LookaheadRuns(c) && IntegratorReadsTolerances(c.lookahead.name);
+  return LookaheadRuns(c) && IntegratorReadsTolerances(c.predictor.lookahead.name);
 }
 bool LookaheadIsFixedStep(const ClosedLoopCase& c) {
-  return LookaheadRuns(c) && !IntegratorReadsTolerances(c.lookahead.name);
+  return LookaheadRuns(c) && !IntegratorReadsTolerances(c.predictor.lookahead.name);
 }
 std::string LookaheadName(const ClosedLoopCase& c) {
-  return LookaheadRuns(c) ? "\"" + c.lookahead.name + "\""
+  return LookaheadRuns(c) ? "\"" + c.predictor.lookahead.name + "\""
                           : "derivative_method \"analytic\", which integrates nothing";
 }
 bool SomeIntegratorReadsTolerances(const ClosedLoopCase& c) {
@@ -64,17 +66,17 @@ std::string LoopOrSampled(const ClosedLoopCase& c) {
 }
 
 bool NewtonDamped(const ClosedLoopCase& c) {
-  return c.newton.method == NewtonStepConfig::Method::kDamped;
+  return c.controller.newton.method == NewtonStepConfig::Method::kDamped;
 }
 bool NewtonPinv(const ClosedLoopCase& c) {
-  return c.newton.method == NewtonStepConfig::Method::kPseudoInverse;
+  return c.controller.newton.method == NewtonStepConfig::Method::kPseudoInverse;
 }
 std::string NewtonName(const ClosedLoopCase& c) {
-  return "\"" + NewtonStepMethodName(c.newton.method) + "\"";
+  return "\"" + NewtonStepMethodName(c.controller.newton.method) + "\"";
 }
-bool HasInputLimits(const ClosedLoopCase& c) { return c.input_limits.active(); }
+bool HasInputLimits(const ClosedLoopCase& c) { return c.controller.input_limits.active(); }
 std::string InputLimitsState(const ClosedLoopCase&) { return "no input limits"; }
-bool NoiseOn(const ClosedLoopCase& c) { return c.measurement_noise.enabled(); }
+bool NoiseOn(const ClosedLoopCase& c) { return c.simulation.measurement_noise.enabled(); }
 std::string NoiseState(const ClosedLoopCase&) { return "no noise (standard_deviation 0)"; }
 
 const SettingCondition kSampledData{"simulation.sample_period is set", {"sample_period", "dt"},
@@ -132,120 +134,136 @@ Vector InputBound(const ClosedLoopCase& c, const std::vector<double>& values) {
   return ToVector(values);
 }
 
-void ApplyT(ClosedLoopCase& c, const SettingValue& v) { c.T = v.number; }
-void ApplyAlpha(ClosedLoopCase& c, const SettingValue& v) { c.gain = GainSchedule(v.number); }
+void ApplyT(ClosedLoopCase& c, const SettingValue& v) { c.predictor.horizon = v.number; }
+void ApplyAlpha(ClosedLoopCase& c, const SettingValue& v) {
+  c.controller.gain = GainSchedule(v.number);
+}
 void ApplyAlphaSchedule(ClosedLoopCase& c, const SettingValue& v) {
-  c.gain = GainSchedule::Ramp(v.numbers.at(0), v.numbers.at(1), v.numbers.at(2));
+  c.controller.gain = GainSchedule::Ramp(v.numbers.at(0), v.numbers.at(1), v.numbers.at(2));
 }
 void ApplyPreview(ClosedLoopCase& c, const SettingValue& v) {
-  c.preview = ParseReferencePreview(v.text);
+  c.controller.preview = ParseReferencePreview(v.text);
 }
-void ApplyDerivativeMethod(ClosedLoopCase& c, const SettingValue& v) { c.derivative_method = v.text; }
-void ApplyLaw(ClosedLoopCase& c, const SettingValue& v) { c.law = ParseControlLaw(v.text); }
+void ApplyDerivativeMethod(ClosedLoopCase& c, const SettingValue& v) {
+  c.predictor.derivative_method = v.text;
+}
+void ApplyLaw(ClosedLoopCase& c, const SettingValue& v) {
+  c.controller.law = ParseControlLaw(v.text);
+}
 void ApplyNewton(ClosedLoopCase& c, const SettingValue& v) {
-  c.newton.method = ParseNewtonStepMethod(v.text);
+  c.controller.newton.method = ParseNewtonStepMethod(v.text);
 }
-void ApplyNewtonDamping(ClosedLoopCase& c, const SettingValue& v) { c.newton.damping = v.number; }
+void ApplyNewtonDamping(ClosedLoopCase& c, const SettingValue& v) {
+  c.controller.newton.damping = v.number;
+}
 void ApplyNewtonCutoff(ClosedLoopCase& c, const SettingValue& v) {
-  c.newton.singular_value_cutoff = v.number;
+  c.controller.newton.singular_value_cutoff = v.number;
 }
 void ApplyInputLimitsText(ClosedLoopCase& c, const SettingValue& v) {
   const std::vector<InputInterval> intervals = ParseInputLimitsText(v.text);
   const auto k = static_cast<Eigen::Index>(
       intervals.size() == 1 && c.plant ? c.plant->input_dimension() : intervals.size());
-  c.input_limits.lower.resize(k);
-  c.input_limits.upper.resize(k);
+  c.controller.input_limits.lower.resize(k);
+  c.controller.input_limits.upper.resize(k);
   for (Eigen::Index i = 0; i < k; ++i) {
     const InputInterval& interval = intervals[intervals.size() == 1 ? 0 : i];
-    c.input_limits.lower(i) = interval.lower;
-    c.input_limits.upper(i) = interval.upper;
+    c.controller.input_limits.lower(i) = interval.lower;
+    c.controller.input_limits.upper(i) = interval.upper;
   }
 }
 void ApplyInputLower(ClosedLoopCase& c, const SettingValue& v) {
-  c.input_limits.lower = InputBound(c, v.numbers);
+  c.controller.input_limits.lower = InputBound(c, v.numbers);
 }
 void ApplyInputUpper(ClosedLoopCase& c, const SettingValue& v) {
-  c.input_limits.upper = InputBound(c, v.numbers);
+  c.controller.input_limits.upper = InputBound(c, v.numbers);
 }
 void ApplyBarrierGamma(ClosedLoopCase& c, const SettingValue& v) {
-  c.input_limits.gamma = v.number;
+  c.controller.input_limits.gamma = v.number;
 }
 
 void ApplyLoopIntegrator(ClosedLoopCase& c, const SettingValue& v) {
-  SetIntegratorName(c.loop, v.text);
+  SetIntegratorName(c.simulation.loop, v.text);
 }
 // A step size replaces a step count and the reverse (they exclude each other; one given over
 // a file's other replaces it).
 void ApplyLoopStepSize(ClosedLoopCase& c, const SettingValue& v) {
-  c.loop.step_size = v.number;
-  c.loop.step_count.reset();
+  c.simulation.loop.step_size = v.number;
+  c.simulation.loop.step_count.reset();
 }
 void ApplyLoopStepCount(ClosedLoopCase& c, const SettingValue& v) {
-  c.loop.step_count = static_cast<int>(v.number);
-  c.loop.step_size.reset();
+  c.simulation.loop.step_count = static_cast<int>(v.number);
+  c.simulation.loop.step_size.reset();
 }
 void ApplyDt(ClosedLoopCase& c, const SettingValue& v) {
-  if (c.sample_period) {
-    c.sample_period = v.number;
+  if (c.simulation.sample_period) {
+    c.simulation.sample_period = v.number;
   } else {
-    c.loop.step_size = v.number;
-    c.loop.step_count.reset();
+    c.simulation.loop.step_size = v.number;
+    c.simulation.loop.step_count.reset();
   }
 }
-void ApplyLoopRtol(ClosedLoopCase& c, const SettingValue& v) { c.loop.rtol = v.number; }
-void ApplyLoopAtol(ClosedLoopCase& c, const SettingValue& v) { c.loop.atol = v.number; }
+void ApplyLoopRtol(ClosedLoopCase& c, const SettingValue& v) { c.simulation.loop.rtol = v.number; }
+void ApplyLoopAtol(ClosedLoopCase& c, const SettingValue& v) { c.simulation.loop.atol = v.number; }
 void ApplyLoopMaxSteps(ClosedLoopCase& c, const SettingValue& v) {
-  c.loop.max_steps = static_cast<long>(v.number);
+  c.simulation.loop.max_steps = static_cast<long>(v.number);
 }
 void ApplyLoopSensitivityControl(ClosedLoopCase& c, const SettingValue& v) {
-  c.loop.sensitivity_error_control = v.number != 0.0;
+  c.simulation.loop.sensitivity_error_control = v.number != 0.0;
 }
 
 void ApplyLookaheadIntegrator(ClosedLoopCase& c, const SettingValue& v) {
-  SetIntegratorName(c.lookahead, v.text);
+  SetIntegratorName(c.predictor.lookahead, v.text);
 }
 void ApplyLookaheadStepSize(ClosedLoopCase& c, const SettingValue& v) {
-  c.lookahead.step_size = v.number;
-  c.lookahead.step_count.reset();
+  c.predictor.lookahead.step_size = v.number;
+  c.predictor.lookahead.step_count.reset();
 }
 void ApplyLookaheadSteps(ClosedLoopCase& c, const SettingValue& v) {
-  c.lookahead.step_count = static_cast<int>(v.number);
-  c.lookahead.step_size.reset();
+  c.predictor.lookahead.step_count = static_cast<int>(v.number);
+  c.predictor.lookahead.step_size.reset();
 }
-void ApplyLookaheadRtol(ClosedLoopCase& c, const SettingValue& v) { c.lookahead.rtol = v.number; }
-void ApplyLookaheadAtol(ClosedLoopCase& c, const SettingValue& v) { c.lookahead.atol = v.number; }
+void ApplyLookaheadRtol(ClosedLoopCase& c, const SettingValue& v) {
+  c.predictor.lookahead.rtol = v.number;
+}
+void ApplyLookaheadAtol(ClosedLoopCase& c, const SettingValue& v) {
+  c.predictor.lookahead.atol = v.number;
+}
 void ApplyLookaheadMaxSteps(ClosedLoopCase& c, const SettingValue& v) {
-  c.lookahead.max_steps = static_cast<long>(v.number);
+  c.predictor.lookahead.max_steps = static_cast<long>(v.number);
 }
 void ApplyLookaheadSensitivityControl(ClosedLoopCase& c, const SettingValue& v) {
-  c.lookahead.sensitivity_error_control = v.number != 0.0;
+  c.predictor.lookahead.sensitivity_error_control = v.number != 0.0;
 }
 // --rtol / --atol: onto each integrator of the case that reads tolerances.
 void ApplyRtol(ClosedLoopCase& c, const SettingValue& v) {
-  if (LoopReadsTolerances(c)) c.loop.rtol = v.number;
-  if (IntegratorReadsTolerances(c.lookahead.name)) c.lookahead.rtol = v.number;
+  if (LoopReadsTolerances(c)) c.simulation.loop.rtol = v.number;
+  if (IntegratorReadsTolerances(c.predictor.lookahead.name)) c.predictor.lookahead.rtol = v.number;
 }
 void ApplyAtol(ClosedLoopCase& c, const SettingValue& v) {
-  if (LoopReadsTolerances(c)) c.loop.atol = v.number;
-  if (IntegratorReadsTolerances(c.lookahead.name)) c.lookahead.atol = v.number;
+  if (LoopReadsTolerances(c)) c.simulation.loop.atol = v.number;
+  if (IntegratorReadsTolerances(c.predictor.lookahead.name)) c.predictor.lookahead.atol = v.number;
 }
 
-void ApplyTFinal(ClosedLoopCase& c, const SettingValue& v) { c.t_final = v.number; }
-void ApplyOutputStep(ClosedLoopCase& c, const SettingValue& v) { c.output_step = v.number; }
-void ApplySamplePeriod(ClosedLoopCase& c, const SettingValue& v) { c.sample_period = v.number; }
+void ApplyTFinal(ClosedLoopCase& c, const SettingValue& v) { c.simulation.t_final = v.number; }
+void ApplyOutputStep(ClosedLoopCase& c, const SettingValue& v) {
+  c.simulation.output_step = v.number;
+}
+void ApplySamplePeriod(ClosedLoopCase& c, const SettingValue& v) {
+  c.simulation.sample_period = v.number;
+}
 void ApplyX0(ClosedLoopCase& c, const SettingValue& v) { c.x0 = ToVector(v.numbers); }
 void ApplyU0(ClosedLoopCase& c, const SettingValue& v) { c.u0 = ToVector(v.numbers); }
 void ApplyErrorWindow(ClosedLoopCase& c, const SettingValue& v) {
   c.error_window = std::array<double, 2>{v.numbers.at(0), v.numbers.at(1)};
 }
 void ApplyNoiseDeviation(ClosedLoopCase& c, const SettingValue& v) {
-  c.measurement_noise.standard_deviation = v.number;
+  c.simulation.measurement_noise.standard_deviation = v.number;
 }
 void ApplyNoiseSeed(ClosedLoopCase& c, const SettingValue& v) {
-  c.measurement_noise.seed = std::strtoull(v.text.c_str(), nullptr, 10);
+  c.simulation.measurement_noise.seed = std::strtoull(v.text.c_str(), nullptr, 10);
 }
 void ApplyDelay(ClosedLoopCase& c, const SettingValue& v) {
-  c.input_delay_samples = static_cast<int>(v.number);
+  c.simulation.input_delay_samples = static_cast<int>(v.number);
 }
 
 // ---- the table -------------------------------------------------------------------------------
@@ -370,7 +388,7 @@ void AddControllerSettings(std::vector<CaseSetting>& t) {
                               .apply = ApplyAlphaSchedule});
     s.type = SettingType::kTable;
     s.fields = {"initial", "final", "ramp_time"};
-    s.minimum_excluded = false;  // ramp_time 0 is a step; GainSchedule checks the rest
+    s.minimum_excluded = false;  // >= 0 here; GainSchedule refuses what it cannot run (ramp_time 0)
     t.push_back(s);
   }
   t.push_back(NamedChoice({.name = "preview", .file_key = "controller.preview", .flag = "--preview",

@@ -17,18 +17,31 @@ IntegratorConfig ClosedLoopCase::PaperLookaheadIntegratorConfig() {
   return config;
 }
 
-std::array<double, 2> ErrorWindowOf(const ClosedLoopCase& spec) {
-  return spec.error_window.value_or(std::array<double, 2>{0.0, spec.t_final});
+PredictorConfig PaperPredictorConfig() {
+  PredictorConfig config;
+  config.horizon = 1.0;
+  config.lookahead = ClosedLoopCase::PaperLookaheadIntegratorConfig();
+  config.derivative_method = "integrator";
+  return config;
 }
 
-ControllerConfig ControllerConfigOf(const ClosedLoopCase& spec) {
-  ControllerConfig config;
-  config.gain = spec.gain;
-  config.preview = spec.preview;
-  config.law = spec.law;
-  config.newton = spec.newton;
-  config.input_limits = spec.input_limits;
+SimulationConfig PaperSimulationConfig() {
+  SimulationConfig config;
+  config.t_initial = 0.0;
+  config.t_final = 10.0;
+  config.output_step = 0.01;
+  config.loop = PaperLoopIntegratorConfig();
   return config;
+}
+
+std::array<double, 2> ErrorWindowOf(const ClosedLoopCase& spec) {
+  return spec.error_window.value_or(std::array<double, 2>{0.0, spec.simulation.t_final});
+}
+
+SimulationConfig SimulationConfigOf(const ClosedLoopCase& spec) {
+  SimulationConfig simulation = spec.simulation;
+  simulation.allow_model_mismatch = spec.model != nullptr;
+  return simulation;
 }
 
 std::string ClosedLoopCasePartName(ClosedLoopCasePart part) {
@@ -47,14 +60,6 @@ InvalidClosedLoopCase::InvalidClosedLoopCase(ClosedLoopCasePart part, const std:
     : std::invalid_argument(ClosedLoopCasePartName(part) + ": " + message), part_(part) {}
 
 namespace {
-
-PredictorConfig PredictorConfigOf(const ClosedLoopCase& spec) {
-  PredictorConfig config;
-  config.horizon = spec.T;
-  config.lookahead = spec.lookahead;
-  config.derivative_method = spec.derivative_method;
-  return config;
-}
 
 // The plant the controller predicts with.
 const Plant& ModelOf(const ClosedLoopCase& spec) {
@@ -76,7 +81,7 @@ void CheckPart(ClosedLoopCasePart part, Check&& check) {
 // The barrier keeps u inside the box only from a start inside it: a u0 outside would stay
 // outside (the filter slows the approach to a bound, it does not pull u back).
 void RequireInitialInputInBox(const std::string& context, const ClosedLoopCase& spec) {
-  const InputLimits& limits = spec.input_limits;
+  const InputLimits& limits = spec.controller.input_limits;
   if (!limits.has_box()) return;
   const Vector u0 = spec.u0.size() ? spec.u0 : Vector::Zero(spec.plant->input_dimension());
   for (Eigen::Index i = 0; i < u0.size() && i < limits.lower.size(); ++i) {
@@ -89,19 +94,20 @@ void RequireInitialInputInBox(const std::string& context, const ClosedLoopCase& 
   }
 }
 
-}  // namespace
-
-SimulationConfig SimulationConfigOf(const ClosedLoopCase& spec) {
-  SimulationConfig simulation;
-  simulation.t_final = spec.t_final;
-  simulation.output_step = spec.output_step;
-  simulation.loop = spec.loop;
-  simulation.sample_period = spec.sample_period;
-  simulation.measurement_noise = spec.measurement_noise;
-  simulation.input_delay_samples = spec.input_delay_samples;
-  simulation.allow_model_mismatch = spec.model != nullptr;
-  return simulation;
+// The two SimulationConfig fields a case does not take as set: the run starts at 0 (the error
+// window, the summary and the front-ends assume it), and model mismatch follows `model`.
+void RequireCaseSimulationFields(const std::string& context, const SimulationConfig& simulation) {
+  if (simulation.t_initial != 0.0) {
+    ThrowInvalidArgument(context, "simulation.t_initial", FormatNumber(simulation.t_initial),
+                         "0 (a case runs from t = 0)");
+  }
+  if (simulation.allow_model_mismatch) {
+    ThrowInvalidArgument(context, "simulation.allow_model_mismatch", "true",
+                         "false (a case derives it from model: set model instead)");
+  }
 }
+
+}  // namespace
 
 void ValidateClosedLoopCase(const ClosedLoopCase& spec) {
   const std::string context = "ClosedLoopCase " + spec.label;
@@ -115,20 +121,24 @@ void ValidateClosedLoopCase(const ClosedLoopCase& spec) {
                        spec.plant->input_dimension());
     }
     const auto [a, b] = ErrorWindowOf(spec);
-    if (!(std::isfinite(a) && std::isfinite(b) && 0.0 <= a && a < b && b <= spec.t_final)) {
+    const double t_final = spec.simulation.t_final;
+    if (!(std::isfinite(a) && std::isfinite(b) && 0.0 <= a && a < b && b <= t_final)) {
       ThrowInvalidArgument(context, "error_window",
                            "[" + FormatNumber(a) + ", " + FormatNumber(b) + "]",
-                           "inside [0, t_final = " + FormatNumber(spec.t_final) + "], a < b");
+                           "inside [0, t_final = " + FormatNumber(t_final) + "], a < b");
     }
   });
-  CheckPart(ClosedLoopCasePart::kLoop, [&] { ValidateIntegratorConfig(spec.loop); });
-  CheckPart(ClosedLoopCasePart::kLookahead, [&] { ValidateIntegratorConfig(spec.lookahead); });
+  CheckPart(ClosedLoopCasePart::kLoop, [&] { ValidateIntegratorConfig(spec.simulation.loop); });
+  CheckPart(ClosedLoopCasePart::kLookahead,
+            [&] { ValidateIntegratorConfig(spec.predictor.lookahead); });
   CheckPart(ClosedLoopCasePart::kPredictor,
-            [&] { Predictor predictor(ModelOf(spec), PredictorConfigOf(spec)); });
-  CheckPart(ClosedLoopCasePart::kSimulation,
-            [&] { ResolveSimulationConfig(SimulationConfigOf(spec)); });
+            [&] { Predictor predictor(ModelOf(spec), spec.predictor); });
+  CheckPart(ClosedLoopCasePart::kSimulation, [&] {
+    RequireCaseSimulationFields(context, spec.simulation);
+    ResolveSimulationConfig(SimulationConfigOf(spec));
+  });
   CheckPart(ClosedLoopCasePart::kController, [&] {
-    ValidateControllerConfig(ControllerConfigOf(spec), spec.plant->input_dimension());
+    ValidateControllerConfig(spec.controller, spec.plant->input_dimension());
     RequireInitialInputInBox(context, spec);
   });
 }
@@ -136,8 +146,8 @@ void ValidateClosedLoopCase(const ClosedLoopCase& spec) {
 ClosedLoopCaseRun RunClosedLoopCase(const ClosedLoopCase& spec) {
   ValidateClosedLoopCase(spec);
   const auto start = std::chrono::steady_clock::now();
-  Predictor predictor(ModelOf(spec), PredictorConfigOf(spec));
-  NewtonFlowController controller(predictor, *spec.reference, ControllerConfigOf(spec));
+  Predictor predictor(ModelOf(spec), spec.predictor);
+  NewtonFlowController controller(predictor, *spec.reference, spec.controller);
   const Vector x0 = spec.x0.size() ? spec.x0 : Vector::Zero(spec.plant->state_dimension());
   const Vector u0 = spec.u0.size() ? spec.u0 : Vector::Zero(spec.plant->input_dimension());
   ClosedLoopCaseRun run{spec, Simulate(*spec.plant, controller, *spec.reference, x0, u0,

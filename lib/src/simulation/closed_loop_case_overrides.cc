@@ -33,8 +33,9 @@ ClosedLoopCase ApplyCaseOverrides(ClosedLoopCase spec, const CaseOverrides& over
 }
 
 std::vector<std::string> IntegratorsRunBy(const ClosedLoopCase& spec) {
-  std::vector<std::string> names{spec.loop.name};
-  if (spec.derivative_method != "analytic") names.push_back(spec.lookahead.name);
+  std::vector<std::string> names{spec.simulation.loop.name};
+  if (spec.predictor.derivative_method != "analytic")
+    names.push_back(spec.predictor.lookahead.name);
   return names;
 }
 

@@ -62,12 +62,12 @@ ClosedLoopCase QuadrotorPathCase(const QuadrotorPathSettings& s) {
   c.label = QuadrotorPathName(s.path) + " " + FormatNumber(s.speed) + " m/s";
   c.plant = plant;
   c.reference = QuadrotorPathReference(s.path, s.speed, s.radius, s.height);
-  c.T = s.T;
-  c.gain = GainSchedule(s.alpha);
-  c.loop = PathRk4Steps(1);
-  c.lookahead = PathRk4Steps(s.lookahead_steps);
-  c.sample_period = s.sample_period;
-  c.t_final = s.t_final;
+  c.predictor.horizon = s.T;
+  c.controller.gain = GainSchedule(s.alpha);
+  c.simulation.loop = PathRk4Steps(1);
+  c.predictor.lookahead = PathRk4Steps(s.lookahead_steps);
+  c.simulation.sample_period = s.sample_period;
+  c.simulation.t_final = s.t_final;
   c.error_window = {s.window_start, s.t_final};
   // Hovering on the path at t = 0 with the path's velocity.
   Vector r(4), r_dot(4);

@@ -356,17 +356,13 @@ SweepRow BoundaryRow(const CaseFile& file, const ClosedLoopCase& c) {
   CaseFile loaded = file;
   loaded.closed_loop = c;
   CaseBoundarySpec spec = CaseBoundarySpecAtEquilibrium(loaded);
-  SimulationConfig config;
-  config.t_final = c.t_final;
-  config.output_step = c.output_step;
-  config.loop = c.loop;
-  config.sample_period = c.sample_period;
-  const SimulationConfig resolved = ResolveSimulationConfig(config);
+  const SimulationConfig resolved = ResolveSimulationConfig(c.simulation);
   const double dt = resolved.loop.step_size ? *resolved.loop.step_size
                                             : resolved.output_step /
                                                   resolved.loop.step_count.value_or(1);
-  spec.loops = {{"continuous", 0.0}, {c.loop.name, c.sample_period.value_or(dt)}};
-  spec.lookahead = {c.lookahead, c.derivative_method};
+  spec.loops = {{"continuous", 0.0},
+                {c.simulation.loop.name, c.simulation.sample_period.value_or(dt)}};
+  spec.lookahead = {c.predictor.lookahead, c.predictor.derivative_method};
   spec.T_range = file.analysis.T_range;
   SweepRow row;
   for (const CaseBoundaryRow& boundary : FindCaseBoundaries(spec)) {

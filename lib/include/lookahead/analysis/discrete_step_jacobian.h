@@ -53,12 +53,12 @@ Matrix LoopStepJacobianByFiniteDifference(const ClosedLoopSystem& system, Integr
                                           double t, double dt, const VectorConstRef& z,
                                           double relative_step = 1e-4);
 
-/// The same Jacobian for a tracking case: one step of its loop integrator (spec.loop, fixed
-/// step with a step_size dt) on the closed loop of its predictor, controller and reference
+/// The same Jacobian for a tracking case: one step of its loop integrator (spec.simulation.loop,
+/// fixed step with a step_size dt) on the closed loop of its predictor, controller and reference
 /// (the predictor of spec.model and the dynamics of spec.plant under model mismatch). In
-/// sampled-data mode (spec.sample_period = h) one sample instead, as Simulate runs it: the
-/// controller's rate u' at (t, x, u), the plant over [t, t + h] by the loop integrator (a whole
-/// number of its steps) with u held, then u + h u'.
+/// sampled-data mode (spec.simulation.sample_period = h) one sample instead, as Simulate runs it:
+/// the controller's rate u' at (t, x, u), the plant over [t, t + h] by the loop integrator (a
+/// whole number of its steps) with u held, then u + h u'.
 /// For an LTI plant with a fixed-step lookahead, a constant alpha and a constant reference the
 /// step map is affine, so any step gives the exact Jacobian up to rounding (relative_step = 1 at
 /// z = 0 perturbs each coordinate by 1).

@@ -39,9 +39,10 @@ struct TrackingConfirmation {
 /// What is searched.
 struct TrackingBoundarySpec {
   /// The tracking case: plant, (non-constant) reference, loop, lookahead, x0, u0, t_final,
-  /// preview. Its T and gain are replaced at each point (alpha constant).
+  /// preview. Its predictor.horizon and controller.gain are replaced at each point (alpha
+  /// constant).
   ClosedLoopCase base;
-  /// The exponents' window [a, b], 0 <= a < b <= base.t_final.
+  /// The exponents' window [a, b], 0 <= a < b <= base.simulation.t_final.
   std::array<double, 2> window{5.0, 35.0};
   double alpha = 1.0;  ///< the speed-up of the search in T, > 0
   double T = 1.0;      ///< the horizon of the search in alpha, > 0

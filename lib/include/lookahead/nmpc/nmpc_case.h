@@ -28,8 +28,8 @@ struct NmpcCaseRun {
 };
 
 /// Runs SimulateNmpc with an NmpcController on spec.plant (spec.model as the controller's
-/// model when set), spec.reference, spec.lookahead per sample period, and SimulationConfigOf
-/// (spec). The NR settings of spec (T, alpha, law, ...) are not read.
+/// model when set), spec.reference, spec.predictor.lookahead per sample period, and
+/// SimulationConfigOf(spec). The NR settings of spec (T, alpha, law, ...) are not read.
 /// @throws std::invalid_argument when spec has no sample_period, and as NmpcController and
 ///   SimulateNmpc.
 NmpcCaseRun RunNmpcCase(const ClosedLoopCase& spec, const NmpcOptions& options);

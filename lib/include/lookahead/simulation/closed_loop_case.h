@@ -14,6 +14,7 @@
 #include "lookahead/control/newton_flow_controller.h"
 #include "lookahead/control/reference.h"
 #include "lookahead/integrators/integrator_config.h"
+#include "lookahead/prediction/predictor.h"
 #include "lookahead/simulation/measurement_noise.h"
 #include "lookahead/simulation/metrics.h"
 #include "lookahead/simulation/simulation_config.h"
@@ -22,59 +23,68 @@
 
 namespace lookahead {
 
-/// Everything that defines a closed-loop case. Defaults are the paper's (its Section III):
-/// Euler loop dt = 0.01, Euler lookahead with 100 steps, exact discrete sensitivities,
-/// alpha = 1, preview t+T, x0 = 0, u0 = 0.
+/// The paper's predictor (its Section III): horizon T = 1, the Euler lookahead with 100 steps
+/// (ClosedLoopCase::PaperLookaheadIntegratorConfig), derivative_method "integrator" (exact discrete
+/// sensitivities), finite_difference_step unset.
+PredictorConfig PaperPredictorConfig();
+
+/// The paper's run: t_initial 0, t_final 10, output_step 0.01, the Euler loop with dt = 0.01
+/// (PaperLoopIntegratorConfig), plain (not sampled-data) mode, no loop imperfections.
+SimulationConfig PaperSimulationConfig();
+
+/// Everything that defines a closed-loop case: plant, reference and model, and the library's
+/// three settings structs as they are, the predictor's, the controller's and the run's
+/// (RunClosedLoopCase builds the Predictor, the NewtonFlowController and the Simulate call from
+/// them directly). Defaults are the paper's (its Section III): Euler loop dt = 0.01, Euler
+/// lookahead with 100 steps, exact discrete sensitivities, T = 1, alpha = 1, preview t+T,
+/// t_final 10, output_step 0.01, x0 = 0, u0 = 0.
+///
+/// Every field is honoured exactly as set, or refused by ValidateClosedLoopCase (never silently
+/// replaced):
+/// - predictor: all fields honoured (horizon is the case's T; finite_difference_step is read by
+///   derivative_method "finite-difference" and refused by the Predictor with another method);
+/// - controller: all fields honoured (min_reciprocal_condition included);
+/// - simulation: honoured, except t_initial, which must be 0 (the case runs from 0: the error
+///   window, the summary and every front-end assume it; another value is refused), and
+///   allow_model_mismatch, which the case derives from `model` (a model set is model mismatch
+///   allowed) and which must therefore stay false (true is refused: set `model` instead).
 struct ClosedLoopCase {
   std::string label;                            ///< e.g. "T = 0.15, alpha = 20"
   std::shared_ptr<const Plant> plant;           ///< required
   std::shared_ptr<const Reference> reference;   ///< required, dimension k
-  double T = 1.0;                               ///< lookahead horizon
-  GainSchedule gain;                            ///< alpha (constant 1 by default)
-  /// Which reference value g(u) is matched to: r(t + T) (default) or r(t).
-  ControllerConfig::ReferencePreview preview = ControllerConfig::ReferencePreview::kAhead;
-  ControlLaw law = ControlLaw::kPaper;          ///< the flow law (ControllerConfig::law)
-  NewtonStepConfig newton;                      ///< the Newton step (ControllerConfig::newton)
-  InputLimits input_limits;                     ///< barrier-kept limits (default none)
-  IntegratorConfig loop = PaperLoopIntegratorConfig();  ///< euler, step_size 0.01
-  /// The lookahead integrator (default the paper's: euler, 100 steps).
-  IntegratorConfig lookahead = PaperLookaheadIntegratorConfig();
-  /// The derivative method of dg/du: "integrator" (default), "finite-difference" or "analytic"
-  /// (case file controller.derivative_method, flag --sensitivity, summary derivative_method).
-  std::string derivative_method = "integrator";
+  /// The controller's model, predicted by the lookahead; empty: `plant` itself. A model other
+  /// than `plant` is model mismatch: `plant` is simulated, `model` predicted (same dimensions).
+  /// Off by default; the run is then bit for bit the one without it.
+  std::shared_ptr<const Plant> model;
+  /// The lookahead: horizon (T), lookahead integrator, derivative_method of dg/du
+  /// ("integrator", "finite-difference" or "analytic": case file controller.derivative_method,
+  /// flag --sensitivity, summary derivative_method) and finite_difference_step.
+  PredictorConfig predictor = PaperPredictorConfig();
+  /// The flow: gain (alpha, constant 1 by default), preview (r(t + T) by default, or r(t)),
+  /// law, newton step, input_limits (barrier-kept, default none), min_reciprocal_condition.
+  ControllerConfig controller;
+  /// The run: t_final (> 0; the run starts at t_initial = 0), output_step (the recording step,
+  /// > 0), loop (the loop integrator), sample_period (sampled-data mode), divergence_bound,
+  /// and the robustness imperfections measurement_noise and input_delay_samples (sampled-data
+  /// mode only, all off by default: the run is then bit for bit the one without them).
+  /// allow_model_mismatch is derived from `model` (see above).
+  SimulationConfig simulation = PaperSimulationConfig();
   Vector x0;                                    ///< empty: zero of size n
   Vector u0;                                    ///< empty: zero of size k
-  /// The run's end, s, > 0 (the run starts at 0).
-  double t_final = 10.0;
-  /// The recording step, s, > 0.
-  double output_step = 0.01;
-  std::optional<double> sample_period;          ///< sampled-data mode
   /// The window [a, b] of the tracking metrics (error_integral, ...); empty: [0, t_final].
   /// Read it through ErrorWindowOf, never directly.
   std::optional<std::array<double, 2>> error_window;
-
-  // Robustness (all off by default; the run is then bit for bit the one without them).
-  /// The controller's model, predicted by the lookahead; empty: `plant` itself. A model other
-  /// than `plant` is model mismatch: `plant` is simulated, `model` predicted (same dimensions).
-  std::shared_ptr<const Plant> model;
-  /// Noise on the state the controller samples (sampled-data mode only, see SimulationConfig).
-  MeasurementNoise measurement_noise;
-  /// Input delay in sample periods (sampled-data mode only, see SimulationConfig).
-  int input_delay_samples = 0;
 
   /// The paper's lookahead: forward Euler with 100 steps (step 0.01 T).
   static IntegratorConfig PaperLookaheadIntegratorConfig();
 };
 
 /// The window the metrics of spec are computed over: spec.error_window when set, otherwise
-/// [0, spec.t_final] (the one default of every front-end: case file, flags, Python).
+/// [0, spec.simulation.t_final] (the one default of every front-end: case file, flags, Python).
 std::array<double, 2> ErrorWindowOf(const ClosedLoopCase& spec);
 
-/// The controller settings of a case: gain, preview, law, Newton step and input limits.
-ControllerConfig ControllerConfigOf(const ClosedLoopCase& spec);
-
-/// The loop settings of a case: t_final, output_step, loop, sample_period, measurement noise,
-/// input delay, and allow_model_mismatch when it has a model.
+/// The settings Simulate runs the case with: spec.simulation with allow_model_mismatch =
+/// (spec.model != nullptr).
 SimulationConfig SimulationConfigOf(const ClosedLoopCase& spec);
 
 /// A case after it ran.
@@ -109,14 +119,18 @@ class InvalidClosedLoopCase : public std::invalid_argument {
 };
 
 /// Checks everything RunClosedLoopCase would refuse, without running: plant and reference
-/// set, a model of the plant's dimensions, the loop IntegratorConfig, the lookahead IntegratorConfig, the predictor (horizon,
-/// derivative method on this plant, by building it), the resolved SimulationConfig (loop step
-/// against the recording step, sizes), ErrorWindowOf(spec) inside [0, t_final], and the controller's
-/// variants (ValidateControllerConfig: Newton step settings, input limits against k).
+/// set, a model of the plant's dimensions, ErrorWindowOf(spec) inside [0, t_final], the loop
+/// IntegratorConfig (simulation.loop), the lookahead IntegratorConfig (predictor.lookahead), the
+/// predictor (horizon, derivative method on this plant, by building it), the simulation
+/// (t_initial = 0, allow_model_mismatch false, then the resolved SimulationConfigOf(spec): loop
+/// step against the recording step, sizes), and the controller (ValidateControllerConfig:
+/// min_reciprocal_condition, Newton step settings, input limits against k; u0 inside the limits).
 /// @throws InvalidClosedLoopCase naming the part, the field and its value.
 void ValidateClosedLoopCase(const ClosedLoopCase& spec);
 
-/// Builds predictor and controller, simulates and computes the metrics over ErrorWindowOf(spec).
+/// Builds the Predictor from spec.predictor (on spec.model, else spec.plant), the
+/// NewtonFlowController from spec.controller, simulates spec.plant with SimulationConfigOf(spec)
+/// and computes the metrics over ErrorWindowOf(spec).
 /// @throws InvalidClosedLoopCase (a std::invalid_argument) on a bad case, before running.
 ClosedLoopCaseRun RunClosedLoopCase(const ClosedLoopCase& spec);
 
