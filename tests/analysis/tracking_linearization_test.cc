@@ -74,11 +74,7 @@ struct DifferencedRate {
 };
 
 DifferencedRate DifferenceRate(const ClosedLoopCase& c, double t, const Vector& z) {
-  PredictorConfig config;
-  config.horizon = c.predictor.horizon;
-  config.lookahead = c.predictor.lookahead;
-  config.derivative_method = c.predictor.derivative_method;
-  Predictor predictor(*c.plant, config);
+  Predictor predictor(*c.plant, c.predictor);
   NewtonFlowController controller(predictor, *c.reference, c.controller);
   const ClosedLoopSystem system(controller, *c.plant);
   const Vector none(0);
@@ -128,10 +124,7 @@ TEST(TrackingLinearization, EulerAndRk4LoopStepsMatchDifferencesOfTheStep) {
     const Matrix identity = Matrix::Identity(3, 3);
     EXPECT_LT(RelativeMaxError(jacobian - identity, expected - identity), kTolerance) << loop;
     // z_next is one step of the loop integrator on the toolkit's closed loop.
-    PredictorConfig config;
-    config.horizon = c.predictor.horizon;
-    config.lookahead = c.predictor.lookahead;
-    Predictor predictor(*c.plant, config);
+    Predictor predictor(*c.plant, c.predictor);
     NewtonFlowController controller(predictor, *c.reference, c.controller);
     const ClosedLoopSystem system(controller, *c.plant);
     Vector z = OffRestPoint();

@@ -87,13 +87,8 @@ TEST(LoopImperfectionsTest, NoiseIsOnTheSampledStateAndSeeded) {
   const ClosedLoopCaseRun other = RunClosedLoopCase(c);
   EXPECT_NE(a.result.states, other.result.states);
 
-  PredictorConfig predictor_config;
-  predictor_config.horizon = c.predictor.horizon;
-  predictor_config.lookahead = c.predictor.lookahead;
-  Predictor predictor(*c.plant, predictor_config);
-  ControllerConfig controller_config;
-  controller_config.gain = c.controller.gain;
-  NewtonFlowController controller(predictor, *c.reference, controller_config);
+  Predictor predictor(*c.plant, c.predictor);
+  NewtonFlowController controller(predictor, *c.reference, c.controller);
   Vector measured(2), rate(1);
   AddMeasurementNoise({0.01, 5}, 0, Vector::Zero(2), measured);
   controller.InputRate(0.0, measured, Vector::Zero(1), rate);
