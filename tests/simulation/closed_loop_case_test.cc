@@ -12,6 +12,7 @@
 
 #include "lookahead/control/newton_flow_controller.h"
 #include "lookahead/prediction/predictor.h"
+#include "lookahead/reporting/closed_loop_case_report.h"
 #include "lookahead/simulation/closed_loop_simulator.h"
 #include "test_utilities/duffing_case.h"
 
@@ -47,11 +48,13 @@ TEST(RunClosedLoopCaseTest, RunsTheComposedSettingsAsTheyAre) {
 TEST(RunClosedLoopCaseTest, TheDivergenceBoundIsHonoured) {
   ClosedLoopCase c = test::DuffingTrackingCase();
   EXPECT_FALSE(RunClosedLoopCase(c).metrics.diverged);
+  EXPECT_FALSE(ClosedLoopCaseToJson(RunClosedLoopCase(c))["params"].contains("divergence_bound"));
   c.simulation.divergence_bound = 0.1;
   const ClosedLoopCaseRun run = RunClosedLoopCase(c);
   EXPECT_TRUE(run.metrics.diverged);
   EXPECT_NE(run.result.divergence_reason.find("divergence_bound = 0.1"), std::string::npos)
       << run.result.divergence_reason;
+  EXPECT_EQ(ClosedLoopCaseToJson(run)["params"]["divergence_bound"], 0.1);  // as it ran
 }
 
 // An unset window is [0, t_final] whatever t_final is (a fixed default such as [0, 10] would be

@@ -88,6 +88,13 @@ nlohmann::json ClosedLoopCaseToJson(const ClosedLoopCaseRun& run) {
   }
   if (c.simulation.input_delay_samples != 0)
     params["input_delay_samples"] = c.simulation.input_delay_samples;
+  // Settings of the composed structs that no front-end sets: recorded when not the default.
+  if (c.predictor.finite_difference_step)
+    params["finite_difference_step"] = *c.predictor.finite_difference_step;
+  if (c.controller.min_reciprocal_condition != ControllerConfig{}.min_reciprocal_condition)
+    params["min_reciprocal_condition"] = c.controller.min_reciprocal_condition;
+  if (c.simulation.divergence_bound != SimulationConfig{}.divergence_bound)
+    params["divergence_bound"] = c.simulation.divergence_bound;
 
   nlohmann::json metrics;
   metrics["error_integral"] = NumberOrNull(m.error_integral);
