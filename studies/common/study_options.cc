@@ -225,6 +225,24 @@ void AddSharedFlags(CLI::App& app, StudyOptions& options, std::string& out, Sett
   Bind(app, "--seed", options.seed, "seed of the random number generator (0 to 2^64 - 1)");
 }
 
+// The flags CheckTakenFlags refuses are listed apart in --help, under a heading of their own
+// after the flags the study takes; they are still parsed, so that giving one says why the study
+// refuses it rather than "unknown option". (Not hidden: CLI11 2.1 names a hidden option "" in
+// its errors.)
+void GroupRefusedFlags(CLI::App& app, const StudyDescription& description) {
+  const std::string heading = "Refused by " + description.name + " (exit 2 when given)";
+  const auto hide = [&app, &heading](const std::string& flag) {
+    if (CLI::Option* option = app.get_option_no_throw(flag)) option->group(heading);
+  };
+  const std::vector<SettingGroup>& groups = description.setting_groups;
+  for (const CaseSetting& setting : CaseSettings()) {
+    if (setting.flag.empty()) continue;
+    if (std::find(groups.begin(), groups.end(), setting.group) == groups.end()) hide(setting.flag);
+  }
+  for (const RefusedFlag& refused : description.refused) hide(refused.flag);
+  if (!description.takes_seed) hide("--seed");
+}
+
 // The study's own refusals of flags it does not read, --seed, and the setting groups it takes.
 void CheckTakenFlags(const StudyOptions& options, const StudyDescription& description) {
   for (const RefusedFlag& refused : description.refused) {
@@ -255,6 +273,7 @@ std::optional<int> ParseAndCheck(int argc, char** argv, const StudyDescription& 
   SettingTexts texts;
   try {
     AddSharedFlags(app, options, out, texts);
+    GroupRefusedFlags(app, description);
     if (description.add_flags) description.add_flags(app);
     CheckEveryNumericOption(app);
   } catch (const std::exception& error) {

@@ -562,9 +562,12 @@ TEST(StudyOptionsTest, NewtonSettingsOfAnotherMethodAreUsageErrors) {
   }
 }
 
-// The help of every settings flag is its schema entry's (SettingHelpText), in every study.
+// The help of every settings flag is its schema entry's (SettingHelpText), in every study that
+// takes it.
 TEST(StudyOptionsTest, HelpOfEverySettingsFlagIsTheSchemas) {
-  const StudyRun run = RunWith({"--help"}, Succeed);
+  StudyDescription all = DemoStudy();
+  all.setting_groups = StudySettingGroupsWithControllerVariants();
+  const StudyRun run = RunWith({"--help"}, Succeed, all);
   ASSERT_EQ(run.status, 0);
   // CLI11 may wrap a long description: compare with runs of spaces and newlines as one space.
   const auto squeeze = [](const std::string& text) {
@@ -589,6 +592,44 @@ TEST(StudyOptionsTest, HelpOfEverySettingsFlagIsTheSchemas) {
   EXPECT_NE(help.find("lookahead horizon T (> 0; unit s; default required, from the case)"),
             std::string::npos)
       << run.stdout_text;
+}
+
+// --help lists the flags the study refuses apart, after those it takes: a settings flag of a
+// group it does not take, a flag it refuses and --seed in a study that draws no random numbers;
+// each is still refused by name with the reason when given (exit 2, nothing run).
+TEST(StudyOptionsTest, HelpListsTheFlagsTheStudyRefusesApart) {
+  StudyDescription narrow{"demo", "A demo study.", {}, {}};
+  narrow.refused = {{"--preview", "the target of this demo is constant"}};
+  const StudyRun help = RunWith({"--help"}, Succeed, narrow);
+  ASSERT_EQ(help.status, 0);
+  const std::string& text = help.stdout_text;
+  const std::size_t heading = text.find("Refused by demo (exit 2 when given):");
+  ASSERT_NE(heading, std::string::npos) << text;
+  for (const char* refused : {"--law", "--newton", "--input-limits", "--preview", "--seed"}) {
+    EXPECT_GT(text.find(std::string("  ") + refused + " "), heading) << refused << "\n" << text;
+  }
+  for (const char* taken : {"--alpha", "--lookahead-integrator", "--quick", "--out"}) {
+    EXPECT_LT(text.find(std::string("  ") + taken + " "), heading) << taken << "\n" << text;
+  }
+  StudyDescription all = DemoStudy();
+  all.setting_groups = StudySettingGroupsWithControllerVariants();
+  EXPECT_EQ(RunWith({"--help"}, Succeed, all).stdout_text.find("Refused by"), std::string::npos)
+      << "a study taking --seed and every settings group refuses none of the shared flags";
+  ScratchDirectory dir;
+  const std::string out = (dir.path() / "out").string();
+  const std::vector<BadCase> refused = {
+      {{"--law", "paper"}, "--law"},
+      {{"--preview", "t"}, "the target of this demo is constant"},
+      {{"--seed", "3"}, "demo draws no random numbers"}};
+  for (const BadCase& bad : refused) {
+    std::vector<std::string> args = {"--out", out};
+    args.insert(args.end(), bad.args.begin(), bad.args.end());
+    const StudyRun run = RunWith(args, Succeed, narrow);
+    EXPECT_EQ(run.status, 2) << bad.args.front();
+    EXPECT_FALSE(run.body_ran);
+    EXPECT_NE(run.stderr_text.find(bad.expected_in_message), std::string::npos) << run.stderr_text;
+    EXPECT_FALSE(std::filesystem::exists(out));
+  }
 }
 
 // A bad value of a settings flag says the schema's one message (CheckSettingValue), after
