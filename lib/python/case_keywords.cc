@@ -146,6 +146,7 @@ py::dict SettingDict(const CaseSetting& s) {
   row["applies_to"] = s.applies_to;
   row["read_when"] = read_when;
   row["excludes"] = s.excludes;
+  row["replaces"] = s.replaces;
   row["help"] = s.help;
   return row;
 }

@@ -140,7 +140,10 @@ def test_case_settings_is_the_schema_and_run_case_documents_every_keyword():
             alpha["unit"]) == ("controller.alpha", "--alpha", "alpha", "real", "> 0", "1/s")
     assert set(alpha) == {"name", "file_key", "flag", "python", "sweep_key", "type", "range",
                           "unit", "default", "default_source", "applies_to", "read_when",
-                          "excludes", "help"}
+                          "excludes", "replaces", "help"}
+    assert alpha["excludes"] == ["alpha_schedule"]
+    loop = next(s for s in settings if s["name"] == "loop_integrator")
+    assert "loop_step_size" in loop["replaces"] and loop["excludes"] == []
     doc = lookahead.run_case.__doc__
     for s in settings:
         if s["python"]:

@@ -218,7 +218,7 @@ TEST(CaseSettingsTest, TheMarkdownTableHasOneRowPerEntry) {
   EXPECT_EQ(rows, CaseSettings().size() + 2);
   EXPECT_NE(table.find("| `newton_damping` | `controller.newton_damping` | `--newton-damping` |"),
             std::string::npos);
-  // Every row has the header's 11 cells: a "|" inside a cell (the input box's "|u_i| <= U")
+  // Every row has the header's 12 cells: a "|" inside a cell (the input box's "|u_i| <= U")
   // is escaped, else it would split the cell and shift the columns after it.
   std::size_t start = 0;
   while (start < table.size()) {
@@ -228,10 +228,13 @@ TEST(CaseSettingsTest, TheMarkdownTableHasOneRowPerEntry) {
     for (std::size_t i = 0; i < line.size(); ++i) {
       separators += line[i] == '|' && (i == 0 || line[i - 1] != '\\');
     }
-    EXPECT_EQ(separators, 12) << line;
+    EXPECT_EQ(separators, 13) << line;
     start = end + 1;
   }
   EXPECT_NE(table.find("U (\\|u_i\\| <= U)"), std::string::npos);
+  // The excludes and replaces columns, from the entries' lists.
+  EXPECT_NE(table.find("| excludes `alpha_schedule` |"), std::string::npos) << table;
+  EXPECT_NE(table.find("| replaces `loop_step_size`, `loop_step_count`,"), std::string::npos);
 }
 
 // The groups: every flag belongs to a part of the run that a front-end may lack, and a setting

@@ -424,11 +424,19 @@ std::string CaseSettingsMarkdownTable() {
   };
   std::string table =
       "| setting | case file | flag | Python | sweep | type and range | unit | default | "
-      "applies to | read when | help |\n"
-      "|---|---|---|---|---|---|---|---|---|---|---|\n";
+      "applies to | read when | excludes, replaces | help |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  const auto codes = [&code](const std::vector<std::string>& names) {
+    std::vector<std::string> coded;
+    for (const std::string& name : names) coded.push_back(code(name));
+    return Join(coded);
+  };
   for (const CaseSetting& s : CaseSettings()) {
     std::vector<std::string> when;
     for (const SettingCondition& c : s.read_when) when.push_back(c.text);
+    std::vector<std::string> relations;
+    if (!s.excludes.empty()) relations.push_back("excludes " + codes(s.excludes));
+    if (!s.replaces.empty()) relations.push_back("replaces " + codes(s.replaces));
     std::string type = SettingTypeName(s.type);
     const std::string range = SettingRangeText(s);
     if (!range.empty()) type += ", " + range;
@@ -436,7 +444,8 @@ std::string CaseSettingsMarkdownTable() {
     table += "| " + code(s.name) + " | " + code(s.file_key) + " | " + code(s.flag) + " | " +
              code(s.python) + " | " + code(s.sweep_key) + " | " + type + " | " + s.unit +
              " | " + s.default_value + " (" + s.default_source + ") | " + s.applies_to + " | " +
-             cell(when.empty() ? "always" : Join(when, "; ")) + " | " + cell(s.help) + " |\n";
+             cell(when.empty() ? "always" : Join(when, "; ")) + " | " + Join(relations, "; ") +
+             " | " + cell(s.help) + " |\n";
   }
   return table;
 }
